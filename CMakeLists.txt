@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.20)
+project(walkbench VERSION 0.1.0 LANGUAGES C)
+
+include(GNUInstallDirs)
+
+option(WALKBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WALKBENCH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(WALKBENCH_TESTS "Build the test suite" ON)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+
+# Warnings are the project's own business: PRIVATE to each target.
+set(WALKBENCH_WARNINGS -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
+if(WALKBENCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- core: engine-independent C11 library -----------------------------------
+add_library(walkbench_core
+  core/src/error.c core/src/desc.c core/src/scenario.c core/src/law.c
+  core/src/walker.c core/src/roles.c core/src/gait.c core/src/run.c
+  core/src/report.c)
+add_library(walkbench::core ALIAS walkbench_core)
+target_include_directories(walkbench_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# POSIX calls (mkstemp, fsync, clock_gettime) and M_PI under -std=c11.
+target_compile_definitions(walkbench_core PUBLIC _DEFAULT_SOURCE _POSIX_C_SOURCE=200809L)
+target_compile_options(walkbench_core PRIVATE ${WALKBENCH_WARNINGS})
+target_link_libraries(walkbench_core PRIVATE PkgConfig::INIH PkgConfig::CJSON PUBLIC m)
+
+# ---- engines: one folder each, behind core's engine interface ------------------
+add_library(walkbench_engines engines/engines.c engines/reference/reference.c)
+add_library(walkbench::engines ALIAS walkbench_engines)
+target_include_directories(walkbench_engines PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engines>)
+target_compile_options(walkbench_engines PRIVATE ${WALKBENCH_WARNINGS})
+target_link_libraries(walkbench_engines PUBLIC walkbench_core
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
+
+# ---- the command-line tool ------------------------------------------------------
+add_executable(walkbench cli/walkbench.c)
+target_compile_options(walkbench PRIVATE ${WALKBENCH_WARNINGS})
+target_link_libraries(walkbench PRIVATE walkbench_engines PkgConfig::CJSON)
+install(TARGETS walkbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# ---- benchmarks (timings live here, never in tests) ---------------------------
+add_subdirectory(bench)
+
+if(WALKBENCH_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,4 @@
+# Benchmarks: timings live here, never in the tests.
+add_executable(bench_reference bench_reference.c)
+target_compile_options(bench_reference PRIVATE ${WALKBENCH_WARNINGS})
+target_link_libraries(bench_reference PRIVATE walkbench_engines)

@@ -1,0 +1,318 @@
+/* walkbench — the command-line tool. */
+#include <cjson/cJSON.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "engines.h"
+#include "walkbench/report.h"
+#include "walkbench/run.h"
+#include "walkbench/scenario.h"
+
+#define EXIT_INPUT 2 /* bad arguments or scenario */
+#define EXIT_FAIL 1  /* the tool itself failed (I/O, engine construction) */
+
+static void usage_main(FILE *f)
+{
+    fprintf(f,
+            "usage: walkbench COMMAND [ARGS]\n"
+            "\n"
+            "A planar passive-dynamic walker (Qi, Wang & Li, Robotica 2010) built in\n"
+            "several physics engines, its foot contact forced to the paper's law.\n"
+            "\n"
+            "commands:\n"
+            "  run SCENARIO [options]   simulate one scenario on one engine; 'run --help'\n"
+            "  engines                  list the engines with their default time step\n"
+            "  keys                     list every scenario section and key with its unit\n"
+            "  help                     this text\n"
+            "\n"
+            "Exit status: 0 when the simulation ran (whether the walker walked, fell or\n"
+            "diverged: that is the result), 2 for bad arguments or a bad scenario (the\n"
+            "message names file, line and key; nothing is written), 1 when the tool\n"
+            "itself failed (an output could not be written).\n");
+}
+
+static void usage_run(FILE *f)
+{
+    fprintf(f,
+            "usage: walkbench run SCENARIO [--engine NAME] [--set SECTION.KEY=VALUE]...\n"
+            "                     [--time T | --steps N] [--dt H] [--out DIR] [--json]\n"
+            "\n"
+            "  --engine NAME   engine to run (default: reference); see 'walkbench engines'\n"
+            "  --set S.K=V     override one scenario key, e.g. --set model.gamma=0.015\n"
+            "                  (repeatable; applied after the file, validated the same way)\n"
+            "  --time T        simulated time limit [s] (default: the scenario's [run] time)\n"
+            "  --steps N       stop after N heel strikes (default: the scenario's [run] steps)\n"
+            "  --dt H          fixed time step [s] of a fixed-step engine (default: the\n"
+            "                  engine's documented one; not for the adaptive reference)\n"
+            "  --out DIR       write DIR/trajectory.csv (t, q, qdot, N and f per foot,\n"
+            "                  roles, events), DIR/steps.csv and DIR/summary.json, each\n"
+            "                  atomically; DIR is created if missing\n"
+            "  --json          print the result as one JSON object instead of a summary\n"
+            "\n"
+            "The result: whether and why the walker fell, heel strikes, the gait period\n"
+            "(1, 2, 4, 8 steps; 0 = aperiodic), and over the last full gait cycle the mean\n"
+            "step length [m], step period [s], speed [m/s], peak normal and friction force\n"
+            "[N], double-support time [s] and slip; with the wall time and the engine's\n"
+            "statistics.  A progress bar is drawn on stderr when it is a terminal.\n"
+            "\n"
+            "Scenario keys:\n");
+    wb_scenario_print_keys(f);
+}
+
+/* ---- progress bar -------------------------------------------------------- */
+
+static void progress(void *user, double frac)
+{
+    (void)user;
+    const int width = 40, n = (int)(frac * width + 0.5);
+    fprintf(stderr, "\r[");
+    for (int i = 0; i < width; ++i) fputc(i < n ? '#' : ' ', stderr);
+    fprintf(stderr, "] %3.0f%%", 100.0 * frac);
+    if (frac >= 1.0) fprintf(stderr, "\n");
+    fflush(stderr);
+}
+
+/* ---- run ------------------------------------------------------------------ */
+
+typedef struct sink {
+    wb_atomic traj;
+    int open;
+} sink;
+
+static void on_sample(void *user, const wb_sample *s)
+{
+    sink *k = user;
+    if (k->open) wb_sample_csv_row(k->traj.f, s);
+}
+
+static void print_summary(const wb_desc *d, const wb_result *r)
+{
+    const wb_gait_summary *s = &r->summary;
+    printf("walkbench: %s on %s\n", d->name, r->engine);
+    if (r->diverged)
+        printf("  DIVERGED: %s\n", r->diverge_reason);
+    if (r->fell)
+        printf("  FELL at t = %.4f s: %s\n", r->fall_time, r->fall_reason);
+    printf("  simulated %.3f s: %d heel strikes, %d complete steps, ", r->sim_time,
+           r->strikes, r->gait.nsteps);
+    if (s->period)
+        printf("period-%d gait\n", s->period);
+    else
+        printf("no periodic gait found (tolerance %g)\n", d->run.period_tol);
+    if (s->cycle_steps > 0) {
+        printf("  over the last %d step%s:\n", s->cycle_steps, s->cycle_steps > 1 ? "s" : "");
+        printf("    step length    %.6f m      step period  %.6f s\n", s->step_length, s->step_period);
+        printf("    speed          %.6f m/s    hip speed    %.6f m/s\n", s->speed, s->hip_speed);
+        printf("    peak normal    %.3f N      peak friction %.3f N\n", s->peak_normal, s->peak_friction);
+        printf("    double support %.6f s      slip: %s\n", s->double_support, s->slipped ? "yes" : "no");
+    }
+    printf("  wall %.4f s (%.0fx real time)", r->wall_time,
+           r->wall_time > 0 ? r->sim_time / r->wall_time : 0.0);
+    for (int i = 0; i < r->nstats; ++i)
+        printf("%s%s %.0f", i ? ", " : "; ", r->stats[i].name, r->stats[i].value);
+    printf("\n");
+}
+
+static int write_json_file(const char *path, const cJSON *j, wb_error *err)
+{
+    char *text = cJSON_Print(j);
+    if (!text) return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", path);
+    wb_atomic a;
+    int rc = wb_atomic_open(&a, path, err);
+    if (rc == WB_OK) {
+        fputs(text, a.f);
+        fputc('\n', a.f);
+        rc = wb_atomic_commit(&a, err);
+    }
+    free(text);
+    return rc;
+}
+
+static int cmd_run(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"engine", required_argument, 0, 'e'}, {"set", required_argument, 0, 's'},
+        {"time", required_argument, 0, 't'},   {"steps", required_argument, 0, 'n'},
+        {"dt", required_argument, 0, 'd'},     {"out", required_argument, 0, 'o'},
+        {"json", no_argument, 0, 'j'},         {"help", no_argument, 0, 'h'},
+        {0, 0, 0, 0}};
+    const char *engine = "reference", *out = NULL;
+    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+    int nsets = 0, json = 0;
+    double time = 0.0, dt = 0.0;
+    long steps = -1;
+    int c;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+        char *end = NULL;
+        switch (c) {
+        case 'e': engine = optarg; break;
+        case 's': sets[nsets++] = optarg; break;
+        case 't':
+            time = strtod(optarg, &end);
+            if (*optarg == '\0' || *end || !(time > 0) || !isfinite(time)) {
+                fprintf(stderr, "walkbench run: --time %s: expected a time > 0 s\n", optarg);
+                free(sets);
+                return EXIT_INPUT;
+            }
+            break;
+        case 'n':
+            steps = strtol(optarg, &end, 10);
+            if (*optarg == '\0' || *end || steps < 0 || steps > 1000000000L) {
+                fprintf(stderr, "walkbench run: --steps %s: expected a whole number >= 0\n", optarg);
+                free(sets);
+                return EXIT_INPUT;
+            }
+            break;
+        case 'd':
+            dt = strtod(optarg, &end);
+            if (*optarg == '\0' || *end || !(dt > 0) || !isfinite(dt)) {
+                fprintf(stderr, "walkbench run: --dt %s: expected a time step > 0 s\n", optarg);
+                free(sets);
+                return EXIT_INPUT;
+            }
+            break;
+        case 'o': out = optarg; break;
+        case 'j': json = 1; break;
+        case 'h': usage_run(stdout); free(sets); return 0;
+        default: usage_run(stderr); free(sets); return EXIT_INPUT;
+        }
+    }
+    if (optind != argc - 1) {
+        fprintf(stderr, "walkbench run: expected exactly one SCENARIO file (see 'walkbench run --help')\n");
+        free(sets);
+        return EXIT_INPUT;
+    }
+    if (time > 0 && steps >= 0) {
+        fprintf(stderr, "walkbench run: give --time or --steps, not both\n");
+        free(sets);
+        return EXIT_INPUT;
+    }
+    const wb_engine_ops *e = wb_engine_find(engine);
+    if (!e) {
+        fprintf(stderr, "walkbench run: --engine %s: unknown engine; 'walkbench engines' lists them\n", engine);
+        free(sets);
+        return EXIT_INPUT;
+    }
+    if (dt > 0 && e->default_dt == 0) {
+        fprintf(stderr, "walkbench run: --dt: engine %s is adaptive and takes no fixed step\n", engine);
+        free(sets);
+        return EXIT_INPUT;
+    }
+    wb_desc d;
+    wb_error err = {{0}};
+    if (wb_scenario_load(argv[optind], sets, nsets, &d, &err) != WB_OK) {
+        fprintf(stderr, "%s\n", err.msg);
+        free(sets);
+        return EXIT_INPUT;
+    }
+    free(sets);
+
+    sink k = {0};
+    char path[4096];
+    if (out) {
+        if (wb_mkdirs(out, &err) != WB_OK) {
+            fprintf(stderr, "walkbench run: %s\n", err.msg);
+            return EXIT_FAIL;
+        }
+        snprintf(path, sizeof path, "%s/trajectory.csv", out);
+        if (wb_atomic_open(&k.traj, path, &err) != WB_OK) {
+            fprintf(stderr, "walkbench run: %s\n", err.msg);
+            return EXIT_FAIL;
+        }
+        k.open = 1;
+        wb_sample_csv_header(k.traj.f);
+    }
+    wb_run_opts ro = wb_run_opts_default();
+    ro.time = time;
+    if (steps >= 0) {
+        ro.steps = (int)steps;
+        ro.time = 1e9; /* until the steps are done or it falls */
+    }
+    ro.on_sample = on_sample;
+    ro.user = &k;
+    if (isatty(STDERR_FILENO)) ro.on_progress = progress;
+    wb_engine_opts eo = {.dt = dt, .variant = 0};
+    wb_result r;
+    if (wb_run(&d, e, &eo, &ro, &r, &err) != WB_OK) {
+        fprintf(stderr, "walkbench run: %s\n", err.msg);
+        if (k.open) wb_atomic_abort(&k.traj);
+        return EXIT_FAIL;
+    }
+    int rc = 0;
+    cJSON *j = wb_result_json(&d, &r, 10);
+    if (!j) {
+        fprintf(stderr, "walkbench run: out of memory\n");
+        rc = EXIT_FAIL;
+    }
+    if (out && rc == 0) {
+        wb_atomic steps_f;
+        int ok = wb_atomic_commit(&k.traj, &err) == WB_OK;
+        k.open = 0;
+        snprintf(path, sizeof path, "%s/steps.csv", out);
+        if (ok && (ok = wb_atomic_open(&steps_f, path, &err) == WB_OK)) {
+            wb_steps_csv(steps_f.f, &r);
+            ok = wb_atomic_commit(&steps_f, &err) == WB_OK;
+        }
+        snprintf(path, sizeof path, "%s/summary.json", out);
+        if (ok) ok = write_json_file(path, j, &err) == WB_OK;
+        if (!ok) {
+            fprintf(stderr, "walkbench run: %s\n", err.msg);
+            rc = EXIT_FAIL;
+        }
+    }
+    if (k.open) wb_atomic_abort(&k.traj);
+    if (rc == 0) {
+        if (json) {
+            char *text = cJSON_Print(j);
+            if (text) puts(text);
+            free(text);
+        } else {
+            print_summary(&d, &r);
+        }
+    }
+    cJSON_Delete(j);
+    wb_result_free(&r);
+    return rc;
+}
+
+static int cmd_engines(void)
+{
+    printf("%-20s %-12s %s\n", "engine", "default dt", "description");
+    for (int i = 0; wb_engine_at(i); ++i) {
+        const wb_engine_ops *e = wb_engine_at(i);
+        char dt[32];
+        if (e->default_dt > 0)
+            snprintf(dt, sizeof dt, "%g s", e->default_dt);
+        else
+            snprintf(dt, sizeof dt, "adaptive");
+        printf("%-20s %-12s %s\n", e->name, dt, e->summary);
+    }
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage_main(stderr);
+        return EXIT_INPUT;
+    }
+    const char *cmd = argv[1];
+    if (!strcmp(cmd, "run")) return cmd_run(argc - 1, argv + 1);
+    if (!strcmp(cmd, "engines")) return cmd_engines();
+    if (!strcmp(cmd, "keys")) {
+        wb_scenario_print_keys(stdout);
+        return 0;
+    }
+    if (!strcmp(cmd, "help") || !strcmp(cmd, "--help") || !strcmp(cmd, "-h")) {
+        usage_main(stdout);
+        return 0;
+    }
+    fprintf(stderr, "walkbench: unknown command '%s'\n\n", cmd);
+    usage_main(stderr);
+    return EXIT_INPUT;
+}

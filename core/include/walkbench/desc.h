@@ -1,0 +1,104 @@
+/* walkbench — the walker description.
+ *
+ * One immutable description of a run: the walker (MODEL.md §1), its contact
+ * law (§4–§5), the initial state and the run settings.  It is built once
+ * (wb_desc_default(), then a scenario file and --set overrides), validated
+ * once by wb_desc_validate(), and never changed while engines run it; every
+ * engine keeps its own mutable state.
+ *
+ * Units are SI throughout: m, kg, s, rad, N.  Frame: X down the ramp along
+ * its surface, Y normal to it, away from the ramp; the ground is Y = 0.
+ */
+#ifndef WALKBENCH_DESC_H
+#define WALKBENCH_DESC_H
+
+#include "walkbench/error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** One straight leg with a round foot (MODEL.md §1). */
+typedef struct wb_leg {
+    double m; /**< mass [kg]; > 0.  Table I: 1 */
+    double l; /**< length, hip to the foot's lowest point when the leg is
+                   normal to the ground [m]; > 0.  Table I: 0.4 */
+    double c; /**< hip to centre of mass along the leg [m]; 0 <= c <= l.
+                   Table I: 0.1 */
+    double r; /**< foot radius [m]; 0 <= r < l, 0 is a point foot.
+                   Table I: 0.08 */
+    double J; /**< moment of inertia about the leg's own centre of mass,
+                   about the axis normal to the plane [kg m^2]; >= 0, and
+                   m c^2 + J > 0.  Table I: 0.0096 */
+} wb_leg;
+
+/** The contact law's parameters (MODEL.md §4–§5). */
+typedef struct wb_contact {
+    double k;   /**< Hertz stiffness [kg m^-1/2 s^-2]; > 0.  Table I: 1e6 */
+    double c;   /**< Hertz damping [kg m^-3/2 s^-1]; >= 0.  Table I: 1e7 */
+    double vs;  /**< slip speed of the static friction peak [m/s]; > 0.
+                     Table I: 1e-4 */
+    double vd;  /**< slip speed above which friction is kinetic [m/s]; > vs.
+                     Table I: 1e-3 */
+    double mus; /**< static peak friction coefficient [-]; >= mud.  0.5 */
+    double mud; /**< kinetic friction coefficient [-]; >= 0.  0.4 */
+    int enabled; /**< 0 switches every contact force off (a free-flight
+                      check of the equations); 1 by default */
+} wb_contact;
+
+/** The paper's initial state, in its order (MODEL.md §1). */
+typedef struct wb_initial {
+    double theta1, theta2; /**< leg angles from -Y towards +X [rad] */
+    double x0, y0;         /**< hip position [m] */
+    double omega1, omega2; /**< leg angular rates [rad/s] */
+    double vx0, vy0;       /**< hip velocity [m/s] */
+} wb_initial;
+
+/** Run settings. */
+typedef struct wb_run_settings {
+    double time;      /**< simulated time limit [s]; > 0.  Default 20 */
+    int steps;        /**< stop after this many heel strikes; 0 = no limit */
+    double rtol;      /**< integrator relative tolerance [-] (reference core);
+                           default from docs/convergence.md */
+    double atol;      /**< integrator absolute tolerance, every component of
+                           (q, qdot) in its SI unit; default ditto */
+    double max_step;  /**< largest internal step of the reference core [s];
+                           must stay below the shortest time a swing foot
+                           spends out of the ground before touch-down
+                           (docs/convergence.md).  Default 0.01 */
+    double output_dt; /**< spacing of trajectory samples [s]; 0 = every
+                           engine step.  Default 1e-3 */
+    double period_tol; /**< relative tolerance of the period-n test on step
+                            length and period [-].  Default 1e-4 */
+} wb_run_settings;
+
+/** The whole, immutable description of a run. */
+typedef struct wb_desc {
+    wb_leg leg[2];   /**< leg 1 and leg 2 ([model], overridden by [leg2]) */
+    double M;        /**< hip point mass [kg]; >= 0, 0 for the paper's walker */
+    double gamma;    /**< ramp slope [rad]; |gamma| < pi/2.  Table I: 0.02 */
+    double g;        /**< gravitational acceleration [m/s^2]; > 0.  9.8 */
+    wb_contact contact;
+    wb_initial init;
+    wb_run_settings run;
+    char name[256];  /**< scenario path it came from, for messages ("" if none) */
+} wb_desc;
+
+/** The defaults every scenario starts from: Table I's walker, contact and
+ *  initial state, and the run settings of docs/convergence.md. */
+wb_desc wb_desc_default(void);
+
+/** Checks that every value is finite and physical.  On failure returns
+ *  WB_ERR_INPUT with "<name>: <section>.<key> = <value>: <why>" in err and
+ *  writes the key's section and name to *section / *key (nullable) so that a
+ *  loader can attach a line number. */
+int wb_desc_validate(const wb_desc *d, wb_error *err, const char **section,
+                     const char **key);
+
+/** Total mass of the walker, m1 + m2 + M [kg]. */
+double wb_desc_total_mass(const wb_desc *d);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,88 @@
+/* walkbench — gait analysis (MODEL.md §7).
+ *
+ * Fed by the run loop with every heel strike and every sample of the
+ * contact forces; computes per-step records and the steady-gait summary.
+ * Step k runs from heel strike k-1 to heel strike k: its length is
+ * x_k - x_{k-1}, and its peaks, double-support time and slip are those
+ * seen in [t_{k-1}, t_k), so they include the impact of strike k-1.
+ */
+#ifndef WALKBENCH_GAIT_H
+#define WALKBENCH_GAIT_H
+
+#include "walkbench/desc.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** One complete step, ended by a heel strike. */
+typedef struct wb_step {
+    int leg;                  /**< the leg that struck at the end (0 or 1) */
+    double t;                 /**< time of that heel strike [s] */
+    double x_contact;         /**< its contact point x0 + (l - r) sin theta [m] */
+    double hip_x;             /**< hip x0 at the strike [m] */
+    double hip_x_start;       /**< hip x0 at the strike that began the step [m] */
+    double theta_stance;      /**< striking leg's angle at the strike [rad] */
+    double theta_trail;       /**< the other leg's angle at the strike [rad] */
+    double length;            /**< x_k - x_{k-1} [m] */
+    double period;            /**< t_k - t_{k-1} [s] */
+    double peak_normal[2];    /**< peak N of each foot during the step [N] */
+    double peak_friction[2];  /**< peak |f| of each foot during the step [N] */
+    double double_support;    /**< time with both legs in stance [s] */
+    int slipped;              /**< a foot slipped: |vt| > vd while N > 0 */
+} wb_step;
+
+/** The accumulating analysis.  Zero-initialise, then wb_gait_init(). */
+typedef struct wb_gait {
+    wb_step *steps;       /**< complete steps, oldest first (owned) */
+    int nsteps, cap;
+    int strikes;          /**< heel strikes seen (one more than nsteps once
+                               the first has happened) */
+    wb_step open;         /**< the step in progress */
+    double vd;            /**< slip threshold [m/s] */
+} wb_gait;
+
+/** Steady-gait summary over the last full gait cycle. */
+typedef struct wb_gait_summary {
+    int period;           /**< 1, 2, 4, 8; 0 = aperiodic (or too few steps) */
+    int cycle_steps;      /**< steps averaged: period, or 2 when aperiodic */
+    double step_length;   /**< mean over the cycle [m] (NaN: no step) */
+    double step_period;   /**< mean over the cycle [s] */
+    double speed;         /**< sum of lengths / sum of periods [m/s] */
+    double hip_speed;     /**< hip x0 advance over the cycle / its time [m/s] */
+    double peak_normal;   /**< largest N of either foot in the cycle [N] */
+    double peak_friction; /**< largest |f| in the cycle [N] */
+    double double_support;/**< mean double-support time per step [s] */
+    int slipped;          /**< any slip in the cycle */
+} wb_gait_summary;
+
+int wb_gait_init(wb_gait *g, const wb_desc *d);
+void wb_gait_free(wb_gait *g);
+
+/** Accounts the interval [t0, t1] [s] during which the roles were
+ *  `stance` (1 per stance leg) — for double support. */
+void wb_gait_interval(wb_gait *g, double t0, double t1, const int stance[2]);
+
+/** Accounts a sample of the applied forces: normal N [N], friction f [N],
+ *  slip velocity vt [m/s] of each foot. */
+void wb_gait_sample(wb_gait *g, const double N[2], const double f[2], const double vt[2]);
+
+/** A heel strike of leg `leg` at time t [s]; x_contact, hip_x [m], angles
+ *  [rad].  Returns the completed step, or NULL for the first strike (or
+ *  when out of memory, with *oom set). */
+const wb_step *wb_gait_strike(wb_gait *g, int leg, double t, double x_contact,
+                              double hip_x, double theta_stance, double theta_trail,
+                              int *oom);
+
+/** The smallest n in {1, 2, 4, 8} such that the last 2 n m steps (m = 3)
+ *  repeat with period n: |L_j - L_{j-n}| <= tol |L_j| and the same for the
+ *  period.  0 if none (aperiodic, or too few steps).  Pure. */
+int wb_gait_classify(const wb_step *steps, int n, double tol);
+
+/** The summary of the analysis so far, with tolerance tol for the period. */
+wb_gait_summary wb_gait_summarize(const wb_gait *g, double tol);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

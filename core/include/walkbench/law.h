@@ -1,0 +1,41 @@
+/* walkbench — the paper's contact law (MODEL.md §4–§5), with its errata.
+ *
+ * Pure functions: no state, no side effects, the same answer for the same
+ * arguments.  Every engine calls these, unchanged, to force its contact.
+ */
+#ifndef WALKBENCH_LAW_H
+#define WALKBENCH_LAW_H
+
+#include "walkbench/desc.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** ADAMS' cubic step: h0 below x0, h1 above x1, and in between
+ *  h0 + (h1 - h0) D^2 (3 - 2 D) with D = (x - x0) / (x1 - x0).
+ *  Requires x1 > x0.  *dh (nullable) receives dSTEP/dx.  Pure. */
+double wb_law_step(double x, double x0, double h0, double x1, double h1, double *dh);
+
+/** Normal force [N] at penetration delta [m] (> 0: in the ground) and
+ *  penetration rate delta_dot [m/s] (> 0: going deeper):
+ *    N = max(0, k delta^3/2 + c delta^3/2 delta_dot) for delta > 0, else 0.
+ *  The damping sign is MODEL.md §4's dissipative one (the paper prints -);
+ *  the clamp means the ground never pulls.  dN_ddelta and dN_drate
+ *  (nullable) receive the partial derivatives (0 where N is clamped).  Pure. */
+double wb_law_normal(const wb_contact *c, double delta, double delta_dot,
+                     double *dN_ddelta, double *dN_drate);
+
+/** Friction coefficient mu(v) [-] at slip velocity v [m/s]: odd, C^1, zero
+ *  at 0, -mus at v = vs, -mud for v >= vd (it opposes the slip).  The force
+ *  is f = mu(v) N.  *dmu (nullable) receives dmu/dv [s/m].  Pure. */
+double wb_law_friction_coef(const wb_contact *c, double v, double *dmu);
+
+/** Potential energy stored by the elastic part of the normal force,
+ *  (2/5) k delta^5/2 for delta > 0 [J].  Pure. */
+double wb_law_elastic_energy(const wb_contact *c, double delta);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,45 @@
+/* walkbench — results as JSON (cJSON) and CSV, written atomically. */
+#ifndef WALKBENCH_REPORT_H
+#define WALKBENCH_REPORT_H
+
+#include <stdio.h>
+
+#include "walkbench/run.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+struct cJSON;
+
+/** The result as a JSON object (caller frees with cJSON_Delete), with the
+ *  keys of docs/output.md; NULL when out of memory.  last_steps: how many
+ *  of the final steps to list in "last_steps". */
+struct cJSON *wb_result_json(const wb_desc *d, const wb_result *r, int last_steps);
+
+/** Writes the step records as CSV (header line first). */
+int wb_steps_csv(FILE *f, const wb_result *r);
+
+/** The header and one row of trajectory.csv. */
+void wb_sample_csv_header(FILE *f);
+void wb_sample_csv_row(FILE *f, const wb_sample *s);
+
+/** An output file written atomically: opened as a temporary beside path,
+ *  renamed over path by wb_atomic_commit, removed by wb_atomic_abort. */
+typedef struct wb_atomic {
+    FILE *f;
+    char tmp[4096];
+    char path[4096];
+} wb_atomic;
+
+int wb_atomic_open(wb_atomic *a, const char *path, wb_error *err);
+int wb_atomic_commit(wb_atomic *a, wb_error *err);
+void wb_atomic_abort(wb_atomic *a);
+
+/** Creates directory path (and its parents) if missing. */
+int wb_mkdirs(const char *path, wb_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

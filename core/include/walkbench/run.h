@@ -1,0 +1,75 @@
+/* walkbench — the run loop: one engine, the role machine, the gait analysis.
+ *
+ * Shared by every engine unchanged.  A fall or a divergence is a result,
+ * never an error: wb_run() fails only when the engine cannot be built.
+ */
+#ifndef WALKBENCH_RUN_H
+#define WALKBENCH_RUN_H
+
+#include "walkbench/engine.h"
+#include "walkbench/gait.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** One sample of the trajectory. */
+typedef struct wb_sample {
+    double t;                /**< [s] */
+    double q[4], qd[4];      /**< the paper's coordinates and rates */
+    wb_foot_force foot[2];   /**< forces applied at each foot */
+    wb_role role[2];
+    int armed[2];
+    wb_event_kind event;     /**< WB_EV_NONE, or the event at this sample */
+    int event_leg;           /**< its leg, -1 if none */
+} wb_sample;
+
+typedef void (*wb_sample_fn)(void *user, const wb_sample *s);
+typedef void (*wb_progress_fn)(void *user, double fraction);
+
+/** How to run: limits and observers.  Start from wb_run_opts_default(). */
+typedef struct wb_run_opts {
+    double time;            /**< time limit [s]; <= 0: the description's */
+    int steps;              /**< heel-strike limit; < 0: the description's, 0: none */
+    wb_sample_fn on_sample; /**< nullable: every output_dt and at every event */
+    wb_progress_fn on_progress; /**< nullable: now and then, fraction of time */
+    void *user;
+} wb_run_opts;
+
+/** The verdict and figures of one run. */
+typedef struct wb_result {
+    char engine[32];
+    int fell;                 /**< the walker fell (MODEL.md §7) */
+    char fall_reason[64];     /**< "hip_below_half_leg", "no_heel_strike_3s",
+                                   "nonpositive_step", or "" */
+    double fall_time;         /**< [s], NaN if it did not fall */
+    int diverged;             /**< the engine failed or the state blew up */
+    char diverge_reason[WB_ERROR_LEN];
+    int strikes;              /**< heel strikes */
+    wb_gait gait;             /**< every complete step (owned) */
+    wb_gait_summary summary;  /**< over the last gait cycle */
+    double sim_time;          /**< simulated [s] */
+    double wall_time;         /**< wall-clock [s] */
+    long engine_steps;        /**< advance() calls */
+    int nstats;
+    wb_stat stats[16];        /**< the engine's statistics at the end */
+} wb_result;
+
+wb_run_opts wb_run_opts_default(void);
+
+/** Runs d on engine e.  Returns WB_OK with the verdict in *res (to be freed
+ *  by wb_result_free), or an error code if the engine could not be built. */
+int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_engine_opts *eo,
+           const wb_run_opts *ro, wb_result *res, wb_error *err);
+
+void wb_result_free(wb_result *res);
+
+/** Total energy [J]: kinetic, gravity, and the elastic energy of the feet
+ *  in stance (with q, qd and roles as given). */
+double wb_total_energy(const wb_desc *d, const wb_roles *r, const double q[4],
+                       const double qd[4]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

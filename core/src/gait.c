@@ -1,0 +1,135 @@
+/* walkbench — gait analysis (gait.h). */
+#include "walkbench/gait.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void open_step(wb_gait *g, double t_start)
+{
+    memset(&g->open, 0, sizeof g->open);
+    g->open.t = t_start; /* start time until the strike closes it */
+}
+
+int wb_gait_init(wb_gait *g, const wb_desc *d)
+{
+    memset(g, 0, sizeof *g);
+    g->vd = d->contact.vd;
+    open_step(g, 0.0);
+    return WB_OK;
+}
+
+void wb_gait_free(wb_gait *g)
+{
+    free(g->steps);
+    memset(g, 0, sizeof *g);
+}
+
+void wb_gait_interval(wb_gait *g, double t0, double t1, const int stance[2])
+{
+    if (stance[0] && stance[1] && t1 > t0) g->open.double_support += t1 - t0;
+}
+
+void wb_gait_sample(wb_gait *g, const double N[2], const double f[2], const double vt[2])
+{
+    for (int i = 0; i < 2; ++i) {
+        if (N[i] > g->open.peak_normal[i]) g->open.peak_normal[i] = N[i];
+        if (fabs(f[i]) > g->open.peak_friction[i]) g->open.peak_friction[i] = fabs(f[i]);
+        if (N[i] > 0.0 && fabs(vt[i]) > g->vd) g->open.slipped = 1;
+    }
+}
+
+const wb_step *wb_gait_strike(wb_gait *g, int leg, double t, double x_contact,
+                              double hip_x, double theta_stance, double theta_trail,
+                              int *oom)
+{
+    if (oom) *oom = 0;
+    const int first = g->strikes == 0;
+    g->strikes++;
+    wb_step s = g->open;
+    s.leg = leg;
+    s.t = t;
+    s.x_contact = x_contact;
+    s.hip_x = hip_x;
+    s.theta_stance = theta_stance;
+    s.theta_trail = theta_trail;
+    /* The first strike closes no step: what came before it started from the
+     * scenario's state, not from a heel strike.  It is kept as the anchor. */
+    if (first) {
+        open_step(g, t);
+        g->open.x_contact = x_contact;
+        g->open.hip_x_start = hip_x;
+        return NULL;
+    }
+    s.length = x_contact - g->open.x_contact;
+    s.period = t - g->open.t;
+    if (g->nsteps == g->cap) {
+        int cap = g->cap ? 2 * g->cap : 64;
+        wb_step *p = realloc(g->steps, (size_t)cap * sizeof *p);
+        if (!p) {
+            if (oom) *oom = 1;
+            return NULL;
+        }
+        g->steps = p;
+        g->cap = cap;
+    }
+    g->steps[g->nsteps++] = s;
+    open_step(g, t);
+    g->open.x_contact = x_contact;
+    g->open.hip_x_start = hip_x;
+    return &g->steps[g->nsteps - 1];
+}
+
+static int close_rel(double a, double b, double tol)
+{
+    return fabs(a - b) <= tol * fmax(fabs(a), fabs(b));
+}
+
+int wb_gait_classify(const wb_step *steps, int n, double tol)
+{
+    enum { M = 3 };
+    for (int p = 1; p <= 8; p *= 2) {
+        const int window = 2 * p * M;
+        if (n < window + p) break; /* each compared step needs its partner */
+        int ok = 1;
+        for (int j = n - window; j < n && ok; ++j)
+            ok = close_rel(steps[j].length, steps[j - p].length, tol) &&
+                 close_rel(steps[j].period, steps[j - p].period, tol);
+        if (ok) return p;
+    }
+    return 0;
+}
+
+wb_gait_summary wb_gait_summarize(const wb_gait *g, double tol)
+{
+    wb_gait_summary s;
+    memset(&s, 0, sizeof s);
+    s.period = wb_gait_classify(g->steps, g->nsteps, tol);
+    int n = s.period ? s.period : 2;
+    if (n > g->nsteps) n = g->nsteps;
+    s.cycle_steps = n;
+    if (n == 0) {
+        s.step_length = s.step_period = s.speed = s.hip_speed = NAN;
+        s.peak_normal = s.peak_friction = s.double_support = NAN;
+        return s;
+    }
+    double L = 0, T = 0, ds = 0;
+    const wb_step *first = &g->steps[g->nsteps - n];
+    for (int j = g->nsteps - n; j < g->nsteps; ++j) {
+        const wb_step *st = &g->steps[j];
+        L += st->length;
+        T += st->period;
+        ds += st->double_support;
+        for (int i = 0; i < 2; ++i) {
+            s.peak_normal = fmax(s.peak_normal, st->peak_normal[i]);
+            s.peak_friction = fmax(s.peak_friction, st->peak_friction[i]);
+        }
+        s.slipped |= st->slipped;
+    }
+    s.step_length = L / n;
+    s.step_period = T / n;
+    s.speed = L / T;
+    s.hip_speed = (g->steps[g->nsteps - 1].hip_x - first->hip_x_start) / T;
+    s.double_support = ds / n;
+    return s;
+}

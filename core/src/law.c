@@ -1,0 +1,49 @@
+/* walkbench — the contact law (law.h). */
+#include "walkbench/law.h"
+
+#include <math.h>
+
+double wb_law_step(double x, double x0, double h0, double x1, double h1, double *dh)
+{
+    if (x <= x0) {
+        if (dh) *dh = 0.0;
+        return h0;
+    }
+    if (x >= x1) {
+        if (dh) *dh = 0.0;
+        return h1;
+    }
+    const double w = x1 - x0, D = (x - x0) / w;
+    if (dh) *dh = (h1 - h0) * 6.0 * D * (1.0 - D) / w;
+    return h0 + (h1 - h0) * D * D * (3.0 - 2.0 * D);
+}
+
+double wb_law_normal(const wb_contact *c, double delta, double delta_dot,
+                     double *dN_ddelta, double *dN_drate)
+{
+    if (dN_ddelta) *dN_ddelta = 0.0;
+    if (dN_drate) *dN_drate = 0.0;
+    if (!(delta > 0.0)) return 0.0;
+    const double s = sqrt(delta), d32 = delta * s;
+    const double N = d32 * (c->k + c->c * delta_dot);
+    if (N <= 0.0) return 0.0; /* no adhesion */
+    if (dN_ddelta) *dN_ddelta = 1.5 * s * (c->k + c->c * delta_dot);
+    if (dN_drate) *dN_drate = c->c * d32;
+    return N;
+}
+
+double wb_law_friction_coef(const wb_contact *c, double v, double *dmu)
+{
+    /* The five pieces of MODEL.md §5; each STEP is flat outside its interval,
+     * so choosing the piece by v is exact at the joints. */
+    if (v <= -c->vs)
+        return wb_law_step(v, -c->vd, c->mud, -c->vs, c->mus, dmu);
+    if (v < c->vs)
+        return wb_law_step(v, -c->vs, c->mus, c->vs, -c->mus, dmu);
+    return wb_law_step(v, c->vs, -c->mus, c->vd, -c->mud, dmu);
+}
+
+double wb_law_elastic_energy(const wb_contact *c, double delta)
+{
+    return delta > 0.0 ? 0.4 * c->k * delta * delta * sqrt(delta) : 0.0;
+}

@@ -1,0 +1,219 @@
+/* walkbench — results as JSON and CSV, atomic files (report.h). */
+#include "walkbench/report.h"
+
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* A number, or null where it is undefined (NaN: no step, no fall). */
+static void add_num(cJSON *o, const char *key, double v)
+{
+    if (isfinite(v))
+        cJSON_AddNumberToObject(o, key, v);
+    else
+        cJSON_AddNullToObject(o, key);
+}
+
+static cJSON *step_json(const wb_step *s)
+{
+    cJSON *o = cJSON_CreateObject();
+    if (!o) return NULL;
+    cJSON_AddNumberToObject(o, "leg", s->leg + 1);
+    add_num(o, "t_s", s->t);
+    add_num(o, "length_m", s->length);
+    add_num(o, "period_s", s->period);
+    add_num(o, "peak_normal_N", fmax(s->peak_normal[0], s->peak_normal[1]));
+    add_num(o, "peak_friction_N", fmax(s->peak_friction[0], s->peak_friction[1]));
+    cJSON *pn = cJSON_AddArrayToObject(o, "peak_normal_per_foot_N");
+    cJSON *pf = cJSON_AddArrayToObject(o, "peak_friction_per_foot_N");
+    for (int i = 0; i < 2 && pn && pf; ++i) {
+        cJSON_AddItemToArray(pn, cJSON_CreateNumber(s->peak_normal[i]));
+        cJSON_AddItemToArray(pf, cJSON_CreateNumber(s->peak_friction[i]));
+    }
+    add_num(o, "double_support_s", s->double_support);
+    cJSON_AddBoolToObject(o, "slipped", s->slipped);
+    add_num(o, "theta_stance_rad", s->theta_stance);
+    add_num(o, "theta_trail_rad", s->theta_trail);
+    return o;
+}
+
+static cJSON *desc_json(const wb_desc *d)
+{
+    cJSON *o = cJSON_CreateObject();
+    if (!o) return NULL;
+    cJSON_AddStringToObject(o, "scenario", d->name);
+    cJSON *legs = cJSON_AddArrayToObject(o, "legs");
+    for (int i = 0; i < 2 && legs; ++i) {
+        cJSON *L = cJSON_CreateObject();
+        cJSON_AddNumberToObject(L, "m_kg", d->leg[i].m);
+        cJSON_AddNumberToObject(L, "l_m", d->leg[i].l);
+        cJSON_AddNumberToObject(L, "c_m", d->leg[i].c);
+        cJSON_AddNumberToObject(L, "r_m", d->leg[i].r);
+        cJSON_AddNumberToObject(L, "J_kgm2", d->leg[i].J);
+        cJSON_AddItemToArray(legs, L);
+    }
+    cJSON_AddNumberToObject(o, "M_kg", d->M);
+    cJSON_AddNumberToObject(o, "gamma_rad", d->gamma);
+    cJSON_AddNumberToObject(o, "g_mps2", d->g);
+    cJSON *c = cJSON_AddObjectToObject(o, "contact");
+    if (c) {
+        cJSON_AddNumberToObject(c, "k", d->contact.k);
+        cJSON_AddNumberToObject(c, "c", d->contact.c);
+        cJSON_AddNumberToObject(c, "vs_mps", d->contact.vs);
+        cJSON_AddNumberToObject(c, "vd_mps", d->contact.vd);
+        cJSON_AddNumberToObject(c, "mus", d->contact.mus);
+        cJSON_AddNumberToObject(c, "mud", d->contact.mud);
+        cJSON_AddBoolToObject(c, "enabled", d->contact.enabled);
+    }
+    cJSON_AddNumberToObject(o, "rtol", d->run.rtol);
+    cJSON_AddNumberToObject(o, "atol", d->run.atol);
+    return o;
+}
+
+cJSON *wb_result_json(const wb_desc *d, const wb_result *r, int last_steps)
+{
+    const wb_gait_summary *s = &r->summary;
+    cJSON *o = cJSON_CreateObject();
+    if (!o) return NULL;
+    cJSON_AddStringToObject(o, "engine", r->engine);
+    cJSON_AddStringToObject(o, "scenario", d->name);
+    cJSON_AddBoolToObject(o, "fell", r->fell);
+    if (r->fell)
+        cJSON_AddStringToObject(o, "fall_reason", r->fall_reason);
+    else
+        cJSON_AddNullToObject(o, "fall_reason");
+    add_num(o, "fall_time_s", r->fall_time);
+    cJSON_AddBoolToObject(o, "diverged", r->diverged);
+    if (r->diverged)
+        cJSON_AddStringToObject(o, "diverge_reason", r->diverge_reason);
+    else
+        cJSON_AddNullToObject(o, "diverge_reason");
+    cJSON_AddNumberToObject(o, "steps", r->strikes);
+    cJSON_AddNumberToObject(o, "gait_period", s->period);
+    cJSON_AddNumberToObject(o, "cycle_steps", s->cycle_steps);
+    add_num(o, "step_length_m", s->step_length);
+    add_num(o, "step_period_s", s->step_period);
+    add_num(o, "speed_mps", s->speed);
+    add_num(o, "hip_speed_mps", s->hip_speed);
+    add_num(o, "peak_normal_N", s->peak_normal);
+    add_num(o, "peak_friction_N", s->peak_friction);
+    add_num(o, "double_support_s", s->double_support);
+    cJSON_AddBoolToObject(o, "slipped", s->slipped);
+    add_num(o, "sim_s", r->sim_time);
+    add_num(o, "wall_s", r->wall_time);
+    add_num(o, "real_time_factor", r->wall_time > 0 ? r->sim_time / r->wall_time : NAN);
+    cJSON_AddNumberToObject(o, "engine_steps", (double)r->engine_steps);
+    cJSON *st = cJSON_AddObjectToObject(o, "engine_stats");
+    for (int i = 0; i < r->nstats && st; ++i)
+        cJSON_AddNumberToObject(st, r->stats[i].name, r->stats[i].value);
+    cJSON *arr = cJSON_AddArrayToObject(o, "last_steps");
+    const int n = r->gait.nsteps, first = n > last_steps ? n - last_steps : 0;
+    for (int j = first; j < n && arr; ++j)
+        cJSON_AddItemToArray(arr, step_json(&r->gait.steps[j]));
+    cJSON_AddItemToObject(o, "description", desc_json(d));
+    return o;
+}
+
+int wb_steps_csv(FILE *f, const wb_result *r)
+{
+    fprintf(f, "step,leg,t_s,x_contact_m,hip_x_m,length_m,period_s,"
+               "peak_normal1_N,peak_normal2_N,peak_friction1_N,peak_friction2_N,"
+               "double_support_s,slipped,theta_stance_rad,theta_trail_rad\n");
+    for (int j = 0; j < r->gait.nsteps; ++j) {
+        const wb_step *s = &r->gait.steps[j];
+        fprintf(f, "%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g\n",
+                j + 1, s->leg + 1, s->t, s->x_contact, s->hip_x, s->length, s->period,
+                s->peak_normal[0], s->peak_normal[1], s->peak_friction[0],
+                s->peak_friction[1], s->double_support, s->slipped,
+                s->theta_stance, s->theta_trail);
+    }
+    return ferror(f) ? WB_ERR_IO : WB_OK;
+}
+
+void wb_sample_csv_header(FILE *f)
+{
+    fprintf(f, "t_s,x0_m,y0_m,theta1_rad,theta2_rad,vx0_mps,vy0_mps,omega1_radps,omega2_radps,"
+               "N1_N,f1_N,N2_N,f2_N,delta1_m,delta2_m,role1,role2,armed1,armed2,event,event_leg\n");
+}
+
+void wb_sample_csv_row(FILE *f, const wb_sample *s)
+{
+    fprintf(f, "%.17g", s->t);
+    for (int i = 0; i < 4; ++i) fprintf(f, ",%.17g", s->q[i]);
+    for (int i = 0; i < 4; ++i) fprintf(f, ",%.17g", s->qd[i]);
+    for (int i = 0; i < 2; ++i) fprintf(f, ",%.17g,%.17g", s->foot[i].N, s->foot[i].f);
+    fprintf(f, ",%.17g,%.17g,%s,%s,%d,%d,%s,%d\n", s->foot[0].delta, s->foot[1].delta,
+            s->role[0] == WB_STANCE ? "stance" : "swing",
+            s->role[1] == WB_STANCE ? "stance" : "swing", s->armed[0], s->armed[1],
+            wb_event_name(s->event), s->event_leg >= 0 ? s->event_leg + 1 : 0);
+}
+
+int wb_atomic_open(wb_atomic *a, const char *path, wb_error *err)
+{
+    memset(a, 0, sizeof a[0]);
+    if (snprintf(a->path, sizeof a->path, "%s", path) >= (int)sizeof a->path ||
+        snprintf(a->tmp, sizeof a->tmp, "%s.tmp.XXXXXX", path) >= (int)sizeof a->tmp)
+        return wb_fail(err, WB_ERR_IO, "%s: path too long", path);
+    int fd = mkstemp(a->tmp);
+    if (fd < 0) return wb_fail(err, WB_ERR_IO, "%s: cannot create: %s", path, strerror(errno));
+    a->f = fdopen(fd, "w");
+    if (!a->f) {
+        close(fd);
+        unlink(a->tmp);
+        return wb_fail(err, WB_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    }
+    return WB_OK;
+}
+
+int wb_atomic_commit(wb_atomic *a, wb_error *err)
+{
+    int bad = ferror(a->f);
+    bad |= fflush(a->f) != 0;
+    bad |= fsync(fileno(a->f)) != 0 && errno != EINVAL;
+    bad |= fclose(a->f) != 0;
+    a->f = NULL;
+    if (bad) {
+        unlink(a->tmp);
+        return wb_fail(err, WB_ERR_IO, "%s: write failed", a->path);
+    }
+    /* mkstemp makes the file 0600; outputs are ordinary files. */
+    chmod(a->tmp, 0644);
+    if (rename(a->tmp, a->path) != 0) {
+        int e = errno;
+        unlink(a->tmp);
+        return wb_fail(err, WB_ERR_IO, "%s: cannot rename into place: %s", a->path, strerror(e));
+    }
+    return WB_OK;
+}
+
+void wb_atomic_abort(wb_atomic *a)
+{
+    if (a->f) fclose(a->f);
+    a->f = NULL;
+    if (a->tmp[0]) unlink(a->tmp);
+}
+
+int wb_mkdirs(const char *path, wb_error *err)
+{
+    char buf[4096];
+    if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf)
+        return wb_fail(err, WB_ERR_IO, "%s: path too long", path);
+    for (char *p = buf + 1; ; ++p) {
+        const int end = *p == '\0';
+        if (*p == '/' || end) {
+            *p = '\0';
+            if (mkdir(buf, 0755) != 0 && errno != EEXIST)
+                return wb_fail(err, WB_ERR_IO, "%s: cannot create directory: %s", buf, strerror(errno));
+            if (end) break;
+            *p = '/';
+        }
+    }
+    struct stat st;
+    if (stat(path, &st) != 0 || !S_ISDIR(st.st_mode))
+        return wb_fail(err, WB_ERR_IO, "%s: not a directory", path);
+    return WB_OK;
+}

@@ -1,0 +1,287 @@
+/* walkbench — the run loop (run.h). */
+#include "walkbench/run.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "walkbench/law.h"
+#include "walkbench/walker.h"
+
+/* The state blew up when the walker gained more energy than it would take to
+ * lift it by a whole leg length: the law only dissipates, so no faithful
+ * engine comes near this. */
+static double runaway_margin(const wb_desc *d)
+{
+    return wb_desc_total_mass(d) * d->g * fmax(d->leg[0].l, d->leg[1].l);
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+wb_run_opts wb_run_opts_default(void)
+{
+    wb_run_opts o;
+    memset(&o, 0, sizeof o);
+    o.time = 0.0;
+    o.steps = -1;
+    return o;
+}
+
+double wb_total_energy(const wb_desc *d, const wb_roles *r, const double q[4],
+                       const double qd[4])
+{
+    const wb_pose p = wb_walker_pose(d, q);
+    double E = wb_walker_kinetic(d, &p, qd) + wb_walker_potential(d, &p);
+    if (d->contact.enabled)
+        for (int i = 0; i < 2; ++i)
+            if (wb_roles_loaded(r, i))
+                E += wb_law_elastic_energy(&d->contact, wb_walker_foot(d, &p, i, qd).delta);
+    return E;
+}
+
+void wb_result_free(wb_result *res)
+{
+    wb_gait_free(&res->gait);
+}
+
+/* One crossing found in a step, for sorting by time. */
+typedef struct crossing {
+    double t, s; /* time, and fraction of the step (0..1) */
+    int guard, dir;
+} crossing;
+
+typedef struct loop {
+    const wb_desc *d;
+    const wb_engine_ops *e;
+    void *ctx;
+    const wb_run_opts *ro;
+    wb_result *res;
+    wb_roles roles;
+    double t_end;
+    int max_steps;
+    double last_emit;
+    double E0;
+} loop;
+
+static void emit(loop *L, double t, const double q[4], const double qd[4],
+                 const wb_foot_force F[2], wb_event_kind ev, int leg)
+{
+    if (!L->ro->on_sample) return;
+    wb_sample s;
+    s.t = t;
+    memcpy(s.q, q, sizeof s.q);
+    memcpy(s.qd, qd, sizeof s.qd);
+    memcpy(s.foot, F, sizeof s.foot);
+    for (int i = 0; i < 2; ++i) {
+        s.role[i] = L->roles.role[i];
+        s.armed[i] = L->roles.armed[i];
+    }
+    s.event = ev;
+    s.event_leg = leg;
+    L->ro->on_sample(L->ro->user, &s);
+}
+
+static void fall(loop *L, const char *why, double t)
+{
+    if (L->res->fell) return;
+    L->res->fell = 1;
+    snprintf(L->res->fall_reason, sizeof L->res->fall_reason, "%s", why);
+    L->res->fall_time = t;
+}
+
+static void diverge(loop *L, const char *why, double t)
+{
+    L->res->diverged = 1;
+    snprintf(L->res->diverge_reason, sizeof L->res->diverge_reason,
+             "%.400s (at t = %.6g s)", why, t);
+}
+
+/* Applies one located crossing at time t, state (q, qd). */
+static void apply_crossing(loop *L, int guard, int dir, double t, const double q[4],
+                           const double qd[4], const wb_foot_force F[2])
+{
+    int leg = -1;
+    wb_event_kind k = wb_roles_cross(L->d, &L->roles, guard, dir, t, q, &leg);
+    if (k == WB_EV_NONE) return;
+    if (k == WB_EV_HEEL_STRIKE) {
+        const wb_pose p = wb_walker_pose(L->d, q);
+        const wb_foot ft = wb_walker_foot(L->d, &p, leg, qd);
+        int oom = 0;
+        const wb_step *s = wb_gait_strike(&L->res->gait, leg, t, ft.x, q[WB_X0],
+                                          q[WB_TH1 + leg], q[WB_TH1 + 1 - leg], &oom);
+        L->res->strikes = L->res->gait.strikes;
+        if (oom) diverge(L, "out of memory for the step records", t);
+        if (s && !(s->length > 0.0)) fall(L, "nonpositive_step", t);
+    } else if (k == WB_EV_FALL_HIP) {
+        fall(L, "hip_below_half_leg", t);
+    } else if (k == WB_EV_FALL_QUIET) {
+        fall(L, "no_heel_strike_3s", t);
+    }
+    emit(L, t, q, qd, F, k, leg);
+}
+
+static int cmp_crossing(const void *a, const void *b)
+{
+    const crossing *x = a, *y = b;
+    return (x->s > y->s) - (x->s < y->s);
+}
+
+static void sample_forces(loop *L, const wb_foot_force F[2])
+{
+    double N[2], f[2], vt[2];
+    for (int i = 0; i < 2; ++i) {
+        N[i] = F[i].N;
+        f[i] = F[i].f;
+        vt[i] = F[i].vt;
+    }
+    wb_gait_sample(&L->res->gait, N, f, vt);
+}
+
+static int finite_state(const double q[4], const double qd[4])
+{
+    for (int i = 0; i < 4; ++i)
+        if (!isfinite(q[i]) || !isfinite(qd[i])) return 0;
+    return 1;
+}
+
+static void stance_of(const wb_roles *r, int st[2])
+{
+    st[0] = r->role[0] == WB_STANCE;
+    st[1] = r->role[1] == WB_STANCE;
+}
+
+static void loop_body(loop *L)
+{
+    const wb_desc *d = L->d;
+    double t0, q0[4], qd0[4], g0[WB_NGUARDS];
+    wb_foot_force F[2];
+    L->e->state(L->ctx, &t0, q0, qd0);
+    L->e->forces(L->ctx, F);
+    wb_guards(d, &L->roles, t0, q0, g0);
+    emit(L, t0, q0, qd0, F, WB_EV_NONE, -1);
+    L->E0 = wb_total_energy(d, &L->roles, q0, qd0);
+    double next_progress = 0.0;
+
+    while (t0 < L->t_end && !L->res->fell && !L->res->diverged) {
+        wb_located ev = {0};
+        wb_error err = {{0}};
+        if (L->e->advance(L->ctx, L->t_end, &ev, &err) != WB_OK) {
+            diverge(L, err.msg[0] ? err.msg : "the engine failed", t0);
+            break;
+        }
+        L->res->engine_steps++;
+        double t1, q1[4], qd1[4];
+        L->e->state(L->ctx, &t1, q1, qd1);
+        if (!finite_state(q1, qd1) || !isfinite(t1)) {
+            diverge(L, "non-finite state", t1);
+            break;
+        }
+        L->e->forces(L->ctx, F);
+        sample_forces(L, F);
+
+        /* The crossings of this step, in time order. */
+        crossing cx[WB_NGUARDS];
+        int nc = 0;
+        if (L->e->locates_events) {
+            for (int i = 0; i < ev.n; ++i)
+                cx[nc++] = (crossing){t1, 1.0, ev.guard[i], ev.dir[i]};
+        } else {
+            double g1[WB_NGUARDS];
+            wb_guards(d, &L->roles, t1, q1, g1);
+            for (int k = 0; k < WB_NGUARDS; ++k) {
+                int dir = (g0[k] < 0.0 && g1[k] >= 0.0) ? 1
+                        : (g0[k] > 0.0 && g1[k] <= 0.0) ? -1 : 0;
+                if (!dir) continue;
+                const double s = g0[k] / (g0[k] - g1[k]);
+                cx[nc++] = (crossing){t0 + s * (t1 - t0), s, k, dir};
+            }
+            qsort(cx, (size_t)nc, sizeof cx[0], cmp_crossing);
+        }
+
+        /* Account the step piece by piece between crossings. */
+        double tp = t0;
+        const unsigned rev = L->roles.revision;
+        for (int c = 0; c < nc && !L->res->fell; ++c) {
+            int st[2];
+            stance_of(&L->roles, st);
+            wb_gait_interval(&L->res->gait, tp, cx[c].t, st);
+            tp = cx[c].t;
+            double qe[4], qde[4];
+            for (int i = 0; i < 4; ++i) {
+                qe[i] = q0[i] + cx[c].s * (q1[i] - q0[i]);
+                qde[i] = qd0[i] + cx[c].s * (qd1[i] - qd0[i]);
+            }
+            apply_crossing(L, cx[c].guard, cx[c].dir, cx[c].t, qe, qde, F);
+            if (L->max_steps > 0 && L->res->strikes >= L->max_steps) {
+                L->t_end = cx[c].t; /* stop here */
+                break;
+            }
+        }
+        int st[2];
+        stance_of(&L->roles, st);
+        wb_gait_interval(&L->res->gait, tp, t1, st);
+        if (L->roles.revision != rev && L->e->roles_changed)
+            L->e->roles_changed(L->ctx);
+
+        /* Samples, and the energy check with them: every output_dt. */
+        if (d->run.output_dt <= 0.0 || t1 - L->last_emit >= d->run.output_dt - 1e-12) {
+            emit(L, t1, q1, qd1, F, WB_EV_NONE, -1);
+            L->last_emit = t1;
+            if (wb_total_energy(d, &L->roles, q1, qd1) - L->E0 > runaway_margin(d))
+                diverge(L, "runaway energy: the walker gained more than m g l", t1);
+        }
+        if (L->ro->on_progress && t1 >= next_progress) {
+            L->ro->on_progress(L->ro->user, t1 / L->t_end);
+            next_progress = t1 + 0.01 * L->t_end;
+        }
+        t0 = t1;
+        memcpy(q0, q1, sizeof q0);
+        memcpy(qd0, qd1, sizeof qd0);
+        if (!L->e->locates_events) wb_guards(d, &L->roles, t1, q1, g0);
+        L->res->sim_time = t1;
+    }
+    if (L->ro->on_progress) L->ro->on_progress(L->ro->user, 1.0);
+}
+
+int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_engine_opts *eo,
+           const wb_run_opts *ro, wb_result *res, wb_error *err)
+{
+    wb_run_opts dflt = wb_run_opts_default();
+    if (!ro) ro = &dflt;
+    memset(res, 0, sizeof *res);
+    snprintf(res->engine, sizeof res->engine, "%s", e->name);
+    res->fall_time = NAN;
+    wb_gait_init(&res->gait, d);
+
+    loop L;
+    memset(&L, 0, sizeof L);
+    L.d = d;
+    L.e = e;
+    L.ro = ro;
+    L.res = res;
+    L.t_end = ro->time > 0 ? ro->time : d->run.time;
+    L.max_steps = ro->steps >= 0 ? ro->steps : d->run.steps;
+    L.last_emit = -INFINITY;
+    const double q[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
+    wb_roles_init(&L.roles, d, q);
+
+    wb_engine_opts none = {0};
+    const double w0 = now_s();
+    int rc = e->create(d, eo ? eo : &none, &L.roles, &L.ctx, err);
+    if (rc != WB_OK) {
+        wb_gait_free(&res->gait);
+        return rc;
+    }
+    loop_body(&L);
+    res->wall_time = now_s() - w0;
+    res->summary = wb_gait_summarize(&res->gait, d->run.period_tol);
+    if (e->stats) res->nstats = e->stats(L.ctx, res->stats, 16);
+    e->destroy(L.ctx);
+    return WB_OK;
+}

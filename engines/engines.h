@@ -1,0 +1,20 @@
+/* walkbench — the list of engines built into this binary. */
+#ifndef WALKBENCH_ENGINES_H
+#define WALKBENCH_ENGINES_H
+
+#include "walkbench/engine.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** The engine called name, or NULL. */
+const wb_engine_ops *wb_engine_find(const char *name);
+
+/** The i-th engine (0-based), or NULL past the last. */
+const wb_engine_ops *wb_engine_at(int i);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
