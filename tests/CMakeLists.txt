@@ -1,1 +1,30 @@
+# The test suite: cmocka test programs, run by ctest.
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
+function(walkbench_test name)
+  add_executable(${name} ${name}.c)
+  target_compile_options(${name} PRIVATE ${WALKBENCH_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    WB_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+    WB_CLI_PATH="$<TARGET_FILE:walkbench>")
+  target_link_libraries(${name} PRIVATE walkbench_engines PkgConfig::CMOCKA PkgConfig::CJSON)
+  add_test(NAME ${name} COMMAND ${name})
+endfunction()
+
+walkbench_test(test_law)
+walkbench_test(test_equations)
+walkbench_test(test_walking)
+walkbench_test(test_scenario)
+walkbench_test(test_cli)
+add_dependencies(test_scenario walkbench)
+add_dependencies(test_cli walkbench)
+
+# The fuzz target (libFuzzer) for the scenario loader: built with clang and
+# -DWALKBENCH_FUZZ=ON; run by hand (see docs/testing.md).  Its corpus seeds
+# are the scenarios.
+if(WALKBENCH_FUZZ)
+  add_executable(fuzz_scenario fuzz/fuzz_scenario.c)
+  target_compile_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_scenario PRIVATE walkbench_core)
+endif()

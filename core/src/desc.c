@@ -2,6 +2,8 @@
 #include "walkbench/desc.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 wb_desc wb_desc_default(void)
@@ -44,8 +46,13 @@ static int bad(check *ck, const char *section, const char *key, double v,
 {
     if (ck->section) *ck->section = section;
     if (ck->key) *ck->key = key;
-    return wb_fail(ck->err, WB_ERR_INPUT, "%s.%s = %.17g: %s", section, key,
-                   v, why);
+    /* The shortest form that reads back as the same double. */
+    char num[40];
+    for (int prec = 6; prec <= 17; ++prec) {
+        snprintf(num, sizeof num, "%.*g", prec, v);
+        if (strtod(num, NULL) == v || !isfinite(v)) break;
+    }
+    return wb_fail(ck->err, WB_ERR_INPUT, "%s.%s = %s: %s", section, key, num, why);
 }
 
 #define REQUIRE(cond, sec, key, v, why)                                       \

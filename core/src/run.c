@@ -168,7 +168,7 @@ static void loop_body(loop *L)
     L->E0 = wb_total_energy(d, &L->roles, q0, qd0);
     double next_progress = 0.0;
 
-    while (t0 < L->t_end && !L->res->fell && !L->res->diverged) {
+    while (t0 < L->t_end && !(L->res->fell && !L->ro->past_falls) && !L->res->diverged) {
         wb_located ev = {0};
         wb_error err = {{0}};
         if (L->e->advance(L->ctx, L->t_end, &ev, &err) != WB_OK) {
@@ -207,7 +207,7 @@ static void loop_body(loop *L)
         /* Account the step piece by piece between crossings. */
         double tp = t0;
         const unsigned rev = L->roles.revision;
-        for (int c = 0; c < nc && !L->res->fell; ++c) {
+        for (int c = 0; c < nc && !(L->res->fell && !L->ro->past_falls); ++c) {
             int st[2];
             stance_of(&L->roles, st);
             wb_gait_interval(&L->res->gait, tp, cx[c].t, st);

@@ -84,6 +84,7 @@ typedef struct parser {
     wb_desc desc;
     origin where[NKEYS];
     int failed;            /* the handler recorded an error in err */
+    int fail_line;         /* ... at this line */
     wb_error *err;
 } parser;
 
@@ -148,6 +149,7 @@ static int handler(void *user, const char *section, const char *key, const char 
 {
     parser *p = user;
     if (p->failed) return 1; /* only the first error is reported */
+    p->fail_line = p->line;
     int i = -1;
     const key_def *k = find_key(section, key, &i);
     if (!k) {
@@ -178,6 +180,33 @@ static int handler(void *user, const char *section, const char *key, const char 
     return 1;
 }
 
+/* A section header's name must be known even when no key follows it (inih
+ * reports sections to the handler only with their keys). */
+static void check_section_line(parser *p, const char *line)
+{
+    while (*line == ' ' || *line == '\t') ++line;
+    if (*line != '[' || p->failed) return;
+    p->fail_line = p->line;
+    const char *end = strchr(line, ']');
+    if (!end) return; /* inih reports the syntax error */
+    char name[64];
+    const size_t n = (size_t)(end - line - 1);
+    if (n >= sizeof name) {
+        p->failed = 1;
+        wb_fail(p->err, WB_ERR_INPUT, "%s:%d: unknown section [%.*s]", p->name, p->line,
+                (int)(n > 40 ? 40 : n), line + 1);
+        return;
+    }
+    memcpy(name, line + 1, n);
+    name[n] = '\0';
+    if (!known_section(name)) {
+        p->failed = 1;
+        wb_fail(p->err, WB_ERR_INPUT,
+                "%s:%d: unknown section [%s] (sections: model, leg2, contact, initial, run)",
+                p->name, p->line, name);
+    }
+}
+
 /* inih's line reader over the text in memory; counts lines. */
 static char *reader(char *str, int num, void *stream)
 {
@@ -191,6 +220,7 @@ static char *reader(char *str, int num, void *stream)
     }
     str[n] = '\0';
     p->line++;
+    check_section_line(p, str);
     return str;
 }
 
@@ -302,7 +332,7 @@ int wb_scenario_parse(const char *name, const char *text, size_t len,
     int rc = prescan(p, err);
     if (rc == WB_OK) {
         int line = ini_parse_stream(reader, p, handler, p);
-        if (p->failed) {
+        if (p->failed && !(line > 0 && line < p->fail_line)) {
             rc = WB_ERR_INPUT;
         } else if (line > 0) {
             rc = wb_fail(err, WB_ERR_INPUT,

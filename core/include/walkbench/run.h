@@ -33,6 +33,8 @@ typedef struct wb_run_opts {
     int steps;              /**< heel-strike limit; < 0: the description's, 0: none */
     wb_sample_fn on_sample; /**< nullable: every output_dt and at every event */
     wb_progress_fn on_progress; /**< nullable: now and then, fraction of time */
+    int past_falls;         /**< 1: carry on after a fall (for studies of
+                                 the equations); 0 (default): stop there */
     void *user;
 } wb_run_opts;
 

@@ -1,0 +1,140 @@
+/* Tests of the CLI's outputs: the JSON object, and the files of --out,
+ * consistent with each other and written atomically. */
+#include "test_util.h"
+
+#include <cjson/cJSON.h>
+#include <dirent.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+static char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    rewind(f);
+    char *buf = malloc((size_t)n + 1);
+    size_t got = fread(buf, 1, (size_t)n, f);
+    buf[got] = '\0';
+    fclose(f);
+    if (len) *len = got;
+    return buf;
+}
+
+/* Runs the CLI with stdout to a file; returns the exit status. */
+static int run_to(const char *const argv[], const char *stdout_path)
+{
+    pid_t pid = fork();
+    if (pid == 0) {
+        if (!freopen(stdout_path, "w", stdout)) _exit(126);
+        execv(WB_CLI_PATH, (char *const *)argv);
+        _exit(127);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static int count_lines(const char *text)
+{
+    int n = 0;
+    for (const char *p = text; *p; ++p) n += *p == '\n';
+    return n;
+}
+
+static void json_and_files_agree(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_out_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char out[512], stdout_path[512], path[600];
+    snprintf(out, sizeof out, "%s/run", dir);
+    snprintf(stdout_path, sizeof stdout_path, "%s/stdout.json", dir);
+    const char *argv[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--steps", "12",
+                          "--out", out, "--json", NULL};
+    assert_int_equal(run_to(argv, stdout_path), 0);
+
+    char *text = slurp(stdout_path, NULL);
+    cJSON *j = cJSON_Parse(text);
+    assert_non_null(j);
+    const char *keys[] = {"engine", "fell", "fall_reason", "fall_time_s", "steps", "gait_period",
+                          "step_length_m", "step_period_s", "speed_mps", "peak_normal_N",
+                          "peak_friction_N", "sim_s", "wall_s", "last_steps"};
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i)
+        assert_non_null(cJSON_GetObjectItemCaseSensitive(j, keys[i]));
+    assert_string_equal(cJSON_GetObjectItem(j, "engine")->valuestring, "reference");
+    assert_true(cJSON_IsFalse(cJSON_GetObjectItem(j, "fell")));
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(j, "fall_reason")));
+    assert_int_equal(cJSON_GetObjectItem(j, "steps")->valueint, 12);
+    const cJSON *last = cJSON_GetObjectItem(j, "last_steps");
+    assert_true(cJSON_GetArraySize(last) > 0);
+    const char *skeys[] = {"leg", "t_s", "length_m", "period_s", "peak_normal_N",
+                           "peak_friction_N", "slipped"};
+    const cJSON *s0 = cJSON_GetArrayItem(last, 0);
+    for (size_t i = 0; i < sizeof skeys / sizeof skeys[0]; ++i)
+        assert_non_null(cJSON_GetObjectItemCaseSensitive(s0, skeys[i]));
+
+    /* summary.json is the same object (but for the wall time) */
+    snprintf(path, sizeof path, "%s/summary.json", out);
+    char *stext = slurp(path, NULL);
+    cJSON *sj = cJSON_Parse(stext);
+    assert_non_null(sj);
+    cJSON_DeleteItemFromObject(j, "wall_s");
+    cJSON_DeleteItemFromObject(sj, "wall_s");
+    cJSON_DeleteItemFromObject(j, "real_time_factor");
+    cJSON_DeleteItemFromObject(sj, "real_time_factor");
+    assert_true(cJSON_Compare(j, sj, 1));
+
+    /* steps.csv: a header and one row per complete step (strikes - 1) */
+    snprintf(path, sizeof path, "%s/steps.csv", out);
+    char *steps = slurp(path, NULL);
+    assert_int_equal(count_lines(steps), 1 + 11);
+    /* its last row's length is the JSON's last step length */
+    const char *lastrow = steps + strlen(steps) - 1;
+    while (lastrow > steps && lastrow[-1] != '\n') --lastrow;
+    double fields[8];
+    assert_int_equal(sscanf(lastrow, "%lf,%lf,%lf,%lf,%lf,%lf", &fields[0], &fields[1], &fields[2],
+                            &fields[3], &fields[4], &fields[5]), 6);
+    const cJSON *ls = cJSON_GetArrayItem(last, cJSON_GetArraySize(last) - 1);
+    assert_near(fields[5], cJSON_GetObjectItem(ls, "length_m")->valuedouble, 1e-12);
+
+    /* trajectory.csv: a header and samples ending at the last strike */
+    snprintf(path, sizeof path, "%s/trajectory.csv", out);
+    char *traj = slurp(path, NULL);
+    assert_non_null(strstr(traj, "t_s,x0_m,y0_m,theta1_rad"));
+    assert_true(count_lines(traj) > 100);
+    assert_non_null(strstr(traj, "heel_strike"));
+
+    /* nothing half-written is left behind */
+    DIR *dd = opendir(out);
+    struct dirent *e;
+    int files = 0;
+    while ((e = readdir(dd))) {
+        if (e->d_name[0] == '.') continue;
+        assert_null(strstr(e->d_name, ".tmp"));
+        files++;
+    }
+    closedir(dd);
+    assert_int_equal(files, 3);
+
+    cJSON_Delete(j);
+    cJSON_Delete(sj);
+    free(text);
+    free(stext);
+    free(steps);
+    free(traj);
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(json_and_files_agree),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

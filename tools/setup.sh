@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# walkbench set-up for a fresh Debian 12 machine (run as root, or with sudo
+# available).  Idempotent: every step checks before it acts.
+#
+#   tools/setup.sh main      install what is missing, build, run the main job
+#   tools/setup.sh test      install what is missing, build, run every test
+#   tools/setup.sh build     install what is missing and build (no run)
+#
+# Environment: BUILD_DIR (default build), WALKBENCH_CMAKE_ARGS (extra
+# arguments to cmake's configure step, e.g. -DWALKBENCH_SANITIZE=ON).
+set -euo pipefail
+
+mode=${1:-main}
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$here"
+build=${BUILD_DIR:-build}
+deps="$here/.deps"   # shared by every build directory of this checkout
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
+
+# ---- 1. Debian packages ------------------------------------------------------
+packages=(build-essential cmake pkg-config dpkg-dev xz-utils
+          libsundials-dev libinih-dev libcjson-dev libcmocka-dev clang)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+
+# ---- 2. CVODE, optimised, from Debian's own source package ----------------------
+# Debian 12's libsundials binaries are compiled without optimisation
+# (debian/rules passes -DCMAKE_C_FLAGS=-fcommon, which replaces the -O2 of
+# the default flags; the disassembly shows -O0 code), which makes the
+# reference core three times slower.  So CVODE is rebuilt here, with -O2,
+# from the same Debian source package (sundials 6.4.1+dfsg1), and only its
+# serial, dense parts.  If Debian's sources cannot be had, the installed
+# libsundials-dev is used instead: everything works, only slower.
+sundials_prefix="$deps/sundials"
+if [ ! -f "$sundials_prefix/lib/cmake/sundials/SUNDIALSConfig.cmake" ]; then
+  (
+    set -e
+    mkdir -p "$deps/src"
+    cd "$deps/src"
+    if ! ls sundials-*/CMakeLists.txt >/dev/null 2>&1; then
+      if ! apt-get source --download-only sundials >/dev/null 2>&1; then
+        # Debian's source index is not enabled by default: enable it.
+        if [ ! -f /etc/apt/sources.list.d/walkbench-deb-src.sources ]; then
+          printf '%s\n' "Types: deb-src" "URIs: http://deb.debian.org/debian" \
+            "Suites: bookworm" "Components: main" \
+            "Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg" |
+            $SUDO tee /etc/apt/sources.list.d/walkbench-deb-src.sources >/dev/null
+        fi
+        $SUDO apt-get update -qq
+        apt-get source --download-only sundials >/dev/null 2>&1
+      fi
+      dpkg-source --no-check -x sundials_*.dsc >/dev/null
+    fi
+    src=$(ls -d sundials-*/ | head -n 1)
+    cmake -S "$src" -B sundials-build -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_INSTALL_PREFIX="$sundials_prefix" -DCMAKE_POSITION_INDEPENDENT_CODE=ON \
+      -DBUILD_ARKODE=OFF -DBUILD_CVODES=OFF -DBUILD_IDA=OFF -DBUILD_IDAS=OFF \
+      -DBUILD_KINSOL=OFF -DBUILD_SHARED_LIBS=OFF -DBUILD_STATIC_LIBS=ON \
+      -DEXAMPLES_ENABLE_C=OFF -DEXAMPLES_INSTALL=OFF \
+      -DBUILD_FORTRAN_MODULE_INTERFACE=OFF >/dev/null
+    cmake --build sundials-build -j"$(nproc)" >/dev/null
+    cmake --install sundials-build >/dev/null
+  ) || echo "setup: could not build CVODE from Debian's sources; using the installed libsundials-dev (slower)" >&2
+fi
+sundials_args=()
+if [ -f "$sundials_prefix/lib/cmake/sundials/SUNDIALSConfig.cmake" ]; then
+  sundials_args=(-DSUNDIALS_DIR="$sundials_prefix/lib/cmake/sundials")
+fi
+
+# ---- 3. build -------------------------------------------------------------------
+# shellcheck disable=SC2086
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release "${sundials_args[@]}" ${WALKBENCH_CMAKE_ARGS:-} >/dev/null
+cmake --build "$build" -j"$(nproc)"
+
+# ---- 4. run ---------------------------------------------------------------------
+case "$mode" in
+  main)  "$build/walkbench" run scenarios/table1.ini ;;
+  test)  ctest --test-dir "$build" --output-on-failure -j"$(nproc)" ;;
+  build) ;;
+  *) echo "usage: tools/setup.sh main|test|build" >&2; exit 2 ;;
+esac
