@@ -21,6 +21,11 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 
 # Warnings are the project's own business: PRIVATE to each target.
 set(WALKBENCH_WARNINGS -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
+if(WALKBENCH_FUZZ)
+  # Coverage for libFuzzer in every library the target links.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(WALKBENCH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
