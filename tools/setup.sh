@@ -67,8 +67,8 @@ if [ ! -f "$sundials_prefix/lib/cmake/sundials/SUNDIALSConfig.cmake" ]; then
       -DBUILD_KINSOL=OFF -DBUILD_SHARED_LIBS=OFF -DBUILD_STATIC_LIBS=ON \
       -DEXAMPLES_ENABLE_C=OFF -DEXAMPLES_INSTALL=OFF \
       -DBUILD_FORTRAN_MODULE_INTERFACE=OFF >/dev/null
-    cmake --build sundials-build -j"$(nproc)" >/dev/null
-    cmake --install sundials-build >/dev/null
+    cmake --build sundials-build -j"$(nproc)" >sundials-build.log 2>&1
+    cmake --install sundials-build >>sundials-build.log 2>&1
   ) || echo "setup: could not build CVODE from Debian's sources; using the installed libsundials-dev (slower)" >&2
 fi
 sundials_args=()
