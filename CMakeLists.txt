@@ -18,6 +18,8 @@ find_package(PkgConfig REQUIRED)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+find_package(Threads REQUIRED)
 
 # Warnings are the project's own business: PRIVATE to each target.
 set(WALKBENCH_WARNINGS -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
@@ -46,13 +48,15 @@ target_compile_options(walkbench_core PRIVATE ${WALKBENCH_WARNINGS})
 target_link_libraries(walkbench_core PRIVATE PkgConfig::INIH PkgConfig::CJSON PUBLIC m)
 
 # ---- engines: one folder each, behind core's engine interface ------------------
-add_library(walkbench_engines engines/engines.c engines/reference/reference.c)
+add_library(walkbench_engines engines/engines.c engines/reference/reference.c
+  engines/ode/ode_engine.c)
 add_library(walkbench::engines ALIAS walkbench_engines)
 target_include_directories(walkbench_engines PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engines>)
 target_compile_options(walkbench_engines PRIVATE ${WALKBENCH_WARNINGS})
 target_link_libraries(walkbench_engines PUBLIC walkbench_core
-  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
+          PkgConfig::ODE Threads::Threads)
 
 # ---- the command-line tool ------------------------------------------------------
 add_executable(walkbench cli/walkbench.c)

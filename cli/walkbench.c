@@ -39,7 +39,8 @@ static void usage_run(FILE *f)
 {
     fprintf(f,
             "usage: walkbench run SCENARIO [--engine NAME] [--set SECTION.KEY=VALUE]...\n"
-            "                     [--time T | --steps N] [--dt H] [--out DIR] [--json]\n"
+            "                     [--time T | --steps N] [--dt H] [--stepper NAME]\n"
+            "                     [--out DIR] [--json]\n"
             "\n"
             "  --engine NAME   engine to run (default: reference); see 'walkbench engines'\n"
             "  --set S.K=V     override one scenario key, e.g. --set model.gamma=0.015\n"
@@ -48,6 +49,8 @@ static void usage_run(FILE *f)
             "  --steps N       stop after N heel strikes (default: the scenario's [run] steps)\n"
             "  --dt H          fixed time step [s] of a fixed-step engine (default: the\n"
             "                  engine's documented one; not for the adaptive reference)\n"
+            "  --stepper NAME  an ODE engine's stepper: world (dWorldStep, default) or\n"
+            "                  quick (dWorldQuickStep)\n"
             "  --out DIR       write DIR/trajectory.csv (t, q, qdot, N and f per foot,\n"
             "                  roles, events), DIR/steps.csv and DIR/summary.json, each\n"
             "                  atomically; DIR is created if missing\n"
@@ -113,7 +116,7 @@ static void print_summary(const wb_desc *d, const wb_result *r)
     printf("  wall %.4f s (%.0fx real time)", r->wall_time,
            r->wall_time > 0 ? r->sim_time / r->wall_time : 0.0);
     for (int i = 0; i < r->nstats; ++i)
-        printf("%s%s %.0f", i ? ", " : "; ", r->stats[i].name, r->stats[i].value);
+        printf("%s%s %g", i ? ", " : "; ", r->stats[i].name, r->stats[i].value);
     printf("\n");
 }
 
@@ -139,8 +142,9 @@ static int cmd_run(int argc, char **argv)
         {"time", required_argument, 0, 't'},   {"steps", required_argument, 0, 'n'},
         {"dt", required_argument, 0, 'd'},     {"out", required_argument, 0, 'o'},
         {"json", no_argument, 0, 'j'},         {"help", no_argument, 0, 'h'},
+        {"stepper", required_argument, 0, 'S'},
         {0, 0, 0, 0}};
-    const char *engine = "reference", *out = NULL;
+    const char *engine = "reference", *out = NULL, *stepper = NULL;
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
     int nsets = 0, json = 0;
     double time = 0.0, dt = 0.0;
@@ -177,6 +181,7 @@ static int cmd_run(int argc, char **argv)
             }
             break;
         case 'o': out = optarg; break;
+        case 'S': stepper = optarg; break;
         case 'j': json = 1; break;
         case 'h': usage_run(stdout); free(sets); return 0;
         default: usage_run(stderr); free(sets); return EXIT_INPUT;
@@ -202,6 +207,18 @@ static int cmd_run(int argc, char **argv)
         fprintf(stderr, "walkbench run: --dt: engine %s is adaptive and takes no fixed step\n", engine);
         free(sets);
         return EXIT_INPUT;
+    }
+    int variant = 0;
+    if (stepper) {
+        variant = -1;
+        for (int i = 0; e->variants && e->variants[i]; ++i)
+            if (!strcmp(e->variants[i], stepper)) variant = i;
+        if (variant < 0) {
+            fprintf(stderr, "walkbench run: --stepper %s: engine %s has %s\n", stepper, engine,
+                    e->variants ? "the steppers listed by 'walkbench engines'" : "no stepper choice");
+            free(sets);
+            return EXIT_INPUT;
+        }
     }
     wb_desc d;
     wb_error err = {{0}};
@@ -236,7 +253,7 @@ static int cmd_run(int argc, char **argv)
     ro.on_sample = on_sample;
     ro.user = &k;
     if (isatty(STDERR_FILENO)) ro.on_progress = progress;
-    wb_engine_opts eo = {.dt = dt, .variant = 0};
+    wb_engine_opts eo = {.dt = dt, .variant = variant};
     wb_result r;
     if (wb_run(&d, e, &eo, &ro, &r, &err) != WB_OK) {
         fprintf(stderr, "walkbench run: %s\n", err.msg);
@@ -282,7 +299,7 @@ static int cmd_run(int argc, char **argv)
 
 static int cmd_engines(void)
 {
-    printf("%-20s %-12s %s\n", "engine", "default dt", "description");
+    printf("%-18s %-10s %s\n", "engine", "default dt", "description");
     for (int i = 0; wb_engine_at(i); ++i) {
         const wb_engine_ops *e = wb_engine_at(i);
         char dt[32];
@@ -290,7 +307,10 @@ static int cmd_engines(void)
             snprintf(dt, sizeof dt, "%g s", e->default_dt);
         else
             snprintf(dt, sizeof dt, "adaptive");
-        printf("%-20s %-12s %s\n", e->name, dt, e->summary);
+        printf("%-18s %-10s %s", e->name, dt, e->summary);
+        for (int k = 0; e->variants && e->variants[k]; ++k)
+            printf("%s%s", k ? "|" : "; --stepper ", e->variants[k]);
+        printf("\n");
     }
     return 0;
 }

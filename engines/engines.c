@@ -3,10 +3,14 @@
 
 #include <string.h>
 
+#include "ode/ode_engine.h"
 #include "reference/reference.h"
 
 static const wb_engine_ops *const ENGINES[] = {
     &wb_engine_reference,
+    &wb_engine_ode_forced,
+    &wb_engine_ode_native,
+    &wb_engine_ode_native_fixed,
 };
 
 const wb_engine_ops *wb_engine_at(int i)

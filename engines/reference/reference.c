@@ -404,6 +404,7 @@ const wb_engine_ops wb_engine_reference = {
     .summary = "the paper's equations, SUNDIALS CVODE (BDF, Newton, dense, analytic Jacobian), events by root-finding",
     .default_dt = 0.0,
     .locates_events = 1,
+    .variants = NULL,
     .create = ref_create,
     .advance = ref_advance,
     .state = ref_state,

@@ -22,7 +22,8 @@ extern "C" {
 typedef struct wb_engine_opts {
     double dt;   /**< fixed time step [s]; 0 = the engine's default (for an
                       adaptive engine: unused) */
-    int variant; /**< engine-specific choice (e.g. ODE's stepper); 0 = default */
+    int variant; /**< index into the engine's variants (e.g. ODE's stepper);
+                      0 = the default */
 } wb_engine_opts;
 
 /** The force an engine applied at one foot, and the geometry it saw. */
@@ -54,6 +55,9 @@ typedef struct wb_engine_ops {
     int locates_events;   /**< 1: advance() stops at every guard crossing and
                                reports it; 0: the run loop detects crossings
                                between steps and interpolates */
+    const char *const *variants; /**< names of wb_engine_opts.variant 0, 1, ...
+                                      (NULL-terminated; NULL: none), e.g. ODE's
+                                      steppers "world", "quick" */
 
     /** Builds the walker from d (which outlives the engine) in its initial
      *  state; roles (owned by the run loop, outlives the engine) say which
