@@ -19,6 +19,7 @@ find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunm
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 find_package(Threads REQUIRED)
 
 # Warnings are the project's own business: PRIVATE to each target.
@@ -37,7 +38,7 @@ endif()
 add_library(walkbench_core
   core/src/error.c core/src/desc.c core/src/scenario.c core/src/law.c
   core/src/walker.c core/src/roles.c core/src/gait.c core/src/run.c
-  core/src/report.c)
+  core/src/report.c core/src/geometry.c)
 add_library(walkbench::core ALIAS walkbench_core)
 target_include_directories(walkbench_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
@@ -45,7 +46,7 @@ target_include_directories(walkbench_core PUBLIC
 # POSIX calls (mkstemp, fsync, clock_gettime) and M_PI under -std=c11.
 target_compile_definitions(walkbench_core PUBLIC _DEFAULT_SOURCE _POSIX_C_SOURCE=200809L)
 target_compile_options(walkbench_core PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(walkbench_core PRIVATE PkgConfig::INIH PkgConfig::CJSON PUBLIC m)
+target_link_libraries(walkbench_core PRIVATE PkgConfig::INIH PkgConfig::CJSON PkgConfig::CCD PUBLIC m)
 
 # ---- engines: one folder each, behind core's engine interface ------------------
 add_library(walkbench_engines engines/engines.c engines/reference/reference.c

@@ -255,10 +255,12 @@ static int cmd_run(int argc, char **argv)
     if (isatty(STDERR_FILENO)) ro.on_progress = progress;
     wb_engine_opts eo = {.dt = dt, .variant = variant};
     wb_result r;
-    if (wb_run(&d, e, &eo, &ro, &r, &err) != WB_OK) {
+    const int rrc = wb_run(&d, e, &eo, &ro, &r, &err);
+    if (rrc != WB_OK) {
         fprintf(stderr, "walkbench run: %s\n", err.msg);
         if (k.open) wb_atomic_abort(&k.traj);
-        return EXIT_FAIL;
+        if (out) rmdir(out); /* only if we made it and it is empty */
+        return rrc == WB_ERR_INPUT ? EXIT_INPUT : EXIT_FAIL;
     }
     int rc = 0;
     cJSON *j = wb_result_json(&d, &r, 10);

@@ -19,6 +19,8 @@ wb_desc wb_desc_default(void)
     d.g = 9.8;
     d.contact = (wb_contact){.k = 1e6, .c = 1e7, .vs = 1e-4, .vd = 1e-3,
                              .mus = 0.5, .mud = 0.4, .enabled = 1};
+    d.foot = (wb_foot_def){.shape = WB_FOOT_SPHERE, .radius = 0.08, .length = 0.1,
+                           .height = 0.04, .width = 0.05};
     d.init = (wb_initial){.theta1 = 0.1655, .theta2 = -0.2479, .x0 = 0.0,
                           .y0 = 0.3950, .omega1 = -1.2565, .omega2 = 0.0052,
                           .vx0 = 0.4971, .vy0 = 0.0486};
@@ -99,6 +101,19 @@ int wb_desc_validate(const wb_desc *d, wb_error *err, const char **section,
     REQUIRE(c->mud >= 0, "contact", "mud", c->mud, "a friction coefficient must be >= 0");
     REQUIRE(c->mud <= c->mus, "contact", "mud", c->mud,
             "the kinetic coefficient mud must not exceed the static peak mus");
+
+    const wb_foot_def *ft = &d->foot;
+    const double lmin = fmin(d->leg[0].l, d->leg[1].l);
+    if (ft->shape == WB_FOOT_CAPSULE) {
+        REQUIRE(ft->radius > 0 && ft->radius < lmin, "foot", "radius", ft->radius,
+                "a capsule foot needs 0 < radius < l");
+        REQUIRE(ft->length >= 0, "foot", "length", ft->length, "the capsule length must be >= 0 m");
+    } else if (ft->shape == WB_FOOT_BOX) {
+        REQUIRE(ft->length > 0, "foot", "length", ft->length, "a box foot needs length > 0 m");
+        REQUIRE(ft->height > 0 && ft->height < lmin, "foot", "height", ft->height,
+                "a box foot needs 0 < height < l");
+        REQUIRE(ft->width > 0, "foot", "width", ft->width, "a box foot needs width > 0 m");
+    }
 
     const wb_initial *q = &d->init;
     const double init[8] = {q->theta1, q->theta2, q->x0, q->y0,

@@ -1,6 +1,7 @@
 /* walkbench — results as JSON and CSV, atomic files (report.h). */
 #include "walkbench/report.h"
 
+#include "walkbench/geometry.h"
 #include <cjson/cJSON.h>
 #include <errno.h>
 #include <math.h>
@@ -68,6 +69,16 @@ static cJSON *desc_json(const wb_desc *d)
         cJSON_AddNumberToObject(c, "mus", d->contact.mus);
         cJSON_AddNumberToObject(c, "mud", d->contact.mud);
         cJSON_AddBoolToObject(c, "enabled", d->contact.enabled);
+    }
+    cJSON *ft = cJSON_AddObjectToObject(o, "foot");
+    if (ft) {
+        cJSON_AddStringToObject(ft, "shape", wb_foot_shape_name(d->foot.shape));
+        if (d->foot.shape != WB_FOOT_SPHERE) {
+            cJSON_AddNumberToObject(ft, "radius_m", d->foot.radius);
+            cJSON_AddNumberToObject(ft, "length_m", d->foot.length);
+            cJSON_AddNumberToObject(ft, "height_m", d->foot.height);
+            cJSON_AddNumberToObject(ft, "width_m", d->foot.width);
+        }
     }
     cJSON_AddNumberToObject(o, "rtol", d->run.rtol);
     cJSON_AddNumberToObject(o, "atol", d->run.atol);

@@ -3,12 +3,12 @@
 
 #include <math.h>
 
+#include "walkbench/geometry.h"
 #include "walkbench/walker.h"
 
 static double delta_of(const wb_desc *d, int i, const double q[4])
 {
-    const wb_leg *L = &d->leg[i];
-    return -q[WB_Y0] + (L->l - L->r) * cos(q[WB_TH1 + i]) + L->r;
+    return wb_foot_penetration(d, i, q, NULL);
 }
 
 void wb_roles_init(wb_roles *r, const wb_desc *d, const double q[4])

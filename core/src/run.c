@@ -6,6 +6,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "walkbench/geometry.h"
 #include "walkbench/law.h"
 #include "walkbench/walker.h"
 
@@ -41,7 +42,7 @@ double wb_total_energy(const wb_desc *d, const wb_roles *r, const double q[4],
     if (d->contact.enabled)
         for (int i = 0; i < 2; ++i)
             if (wb_roles_loaded(r, i))
-                E += wb_law_elastic_energy(&d->contact, wb_walker_foot(d, &p, i, qd).delta);
+                E += wb_law_elastic_energy(&d->contact, wb_foot_penetration(d, i, q, NULL));
     return E;
 }
 
@@ -110,10 +111,10 @@ static void apply_crossing(loop *L, int guard, int dir, double t, const double q
     wb_event_kind k = wb_roles_cross(L->d, &L->roles, guard, dir, t, q, &leg);
     if (k == WB_EV_NONE) return;
     if (k == WB_EV_HEEL_STRIKE) {
-        const wb_pose p = wb_walker_pose(L->d, q);
-        const wb_foot ft = wb_walker_foot(L->d, &p, leg, qd);
+        double x_contact;
+        wb_foot_penetration(L->d, leg, q, &x_contact);
         int oom = 0;
-        const wb_step *s = wb_gait_strike(&L->res->gait, leg, t, ft.x, q[WB_X0],
+        const wb_step *s = wb_gait_strike(&L->res->gait, leg, t, x_contact, q[WB_X0],
                                           q[WB_TH1 + leg], q[WB_TH1 + 1 - leg], &oom);
         L->res->strikes = L->res->gait.strikes;
         if (oom) diverge(L, "out of memory for the step records", t);

@@ -17,7 +17,7 @@
 #include <string.h>
 #include <strings.h>
 
-typedef enum { T_DOUBLE, T_INT, T_BOOL } key_type;
+typedef enum { T_DOUBLE, T_INT, T_BOOL, T_SHAPE } key_type;
 
 typedef struct key_def {
     const char *section;
@@ -51,6 +51,11 @@ static const key_def KEYS[] = {
     {"contact", "mus", T_DOUBLE, D(contact.mus), 1, "static peak friction coefficient"},
     {"contact", "mud", T_DOUBLE, D(contact.mud), 1, "kinetic friction coefficient"},
     {"contact", "enabled", T_BOOL, D(contact.enabled), 0, "contact forces on (true)"},
+    {"foot", "shape", T_SHAPE, D(foot.shape), 0, "sphere (the paper's, radius model.r), capsule or box"},
+    {"foot", "radius", T_DOUBLE, D(foot.radius), 0, "capsule radius [m]"},
+    {"foot", "length", T_DOUBLE, D(foot.length), 0, "capsule or box length along the walk [m]"},
+    {"foot", "height", T_DOUBLE, D(foot.height), 0, "box height along the leg [m]"},
+    {"foot", "width", T_DOUBLE, D(foot.width), 0, "box width out of the plane [m]"},
     {"initial", "theta1", T_DOUBLE, D(init.theta1), 1, "leg 1 angle [rad]"},
     {"initial", "theta2", T_DOUBLE, D(init.theta2), 1, "leg 2 angle [rad]"},
     {"initial", "x0", T_DOUBLE, D(init.x0), 1, "hip x [m]"},
@@ -128,6 +133,15 @@ static const char *set_value(wb_desc *d, const key_def *k, const char *value)
         memcpy(field, &iv, sizeof iv);
         return NULL;
     }
+    case T_SHAPE: {
+        wb_foot_shape sh;
+        if (!strcmp(value, "sphere")) sh = WB_FOOT_SPHERE;
+        else if (!strcmp(value, "capsule")) sh = WB_FOOT_CAPSULE;
+        else if (!strcmp(value, "box")) sh = WB_FOOT_BOX;
+        else return "must be sphere, capsule or box";
+        memcpy(field, &sh, sizeof sh);
+        return NULL;
+    }
     case T_BOOL: {
         int b;
         if (!strcasecmp(value, "true") || !strcasecmp(value, "yes") ||
@@ -202,7 +216,7 @@ static void check_section_line(parser *p, const char *line)
     if (!known_section(name)) {
         p->failed = 1;
         wb_fail(p->err, WB_ERR_INPUT,
-                "%s:%d: unknown section [%s] (sections: model, leg2, contact, initial, run)",
+                "%s:%d: unknown section [%s] (sections: model, leg2, contact, foot, initial, run)",
                 p->name, p->line, name);
     }
 }

@@ -34,10 +34,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "walkbench/geometry.h"
 #include "walkbench/law.h"
 #include "walkbench/walker.h"
 
 enum { MODE_FORCED, MODE_NATIVE, MODE_NATIVE_FIXED };
+enum { MAX_CONTACTS = 4 }; /* per foot: a flat box foot touches at 4 corners */
 
 typedef struct ode_eng {
     const wb_desc *d;
@@ -49,8 +51,8 @@ typedef struct ode_eng {
     dJointID hinge, plane[2];
     dGeomID foot[2], ground;
     dJointGroupID contacts;
-    dJointFeedback fb[2];
-    int has_contact[2];     /* a contact joint this step (native) */
+    dJointFeedback fb[2][MAX_CONTACTS];
+    int ncontacts[2];       /* contact joints this step (native) */
     double kp0, kd0;        /* native-fixed constants [N/m, N s/m] */
     double theta[2];        /* last leg angles, for unwrapping [rad] */
     wb_foot_force applied[2];
@@ -155,7 +157,7 @@ static int ode_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles 
     for (int i = 0; i < 2; ++i) {
         if (!(d->leg[i].J > 0))
             return wb_fail(err, WB_ERR_INPUT, "%s: leg %d has J = 0; a rigid body needs J > 0", name, i + 1);
-        if (!(d->leg[i].r > 0))
+        if (d->foot.shape == WB_FOOT_SPHERE && !(d->leg[i].r > 0))
             return wb_fail(err, WB_ERR_INPUT, "%s: leg %d has a point foot (r = 0); ODE's sphere needs r > 0", name, i + 1);
     }
     if (d->M != 0)
@@ -196,10 +198,24 @@ static int ode_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles 
         dBodySetDamping(E->body[i], 0.0, 0.0);
         dBodySetGyroscopicMode(E->body[i], 0); /* planar: no gyroscopic term */
         place_leg(E, i);
-        E->foot[i] = dCreateSphere(0, L->r);
+        const wb_foot_def *fd = &d->foot;
+        if (fd->shape == WB_FOOT_CAPSULE)
+            E->foot[i] = dCreateCapsule(0, fd->radius, fd->length);
+        else if (fd->shape == WB_FOOT_BOX)
+            E->foot[i] = dCreateBox(0, fd->length, fd->height, fd->width);
+        else
+            E->foot[i] = dCreateSphere(0, L->r);
         dGeomSetBody(E->foot[i], E->body[i]);
-        /* the foot's centre: l - c - r below the centre of mass, on the leg */
-        dGeomSetOffsetPosition(E->foot[i], 0.0, -(L->l - L->c - L->r), 0.0);
+        /* the foot's centre on the leg axis (geometry.h), e.g. l - c - r below
+         * the centre of mass for the round foot */
+        double loc[3];
+        wb_foot_centre_local(d, i, loc);
+        dGeomSetOffsetPosition(E->foot[i], loc[0], loc[1], loc[2]);
+        if (fd->shape == WB_FOOT_CAPSULE) { /* ODE's capsule lies along Z: turn it to X */
+            dMatrix3 Rc;
+            dRFromAxisAndAngle(Rc, 0, 1, 0, M_PI / 2);
+            dGeomSetOffsetRotation(E->foot[i], Rc);
+        }
         E->plane[i] = dJointCreatePlane2D(E->world, 0);
         dJointAttach(E->plane[i], E->body[i], 0);
     }
@@ -218,21 +234,39 @@ static int ode_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles 
     return WB_OK;
 }
 
-/* Foot i's contact with the ground: 1 and the contact if it is in it. */
+static void ode_state(const void *content, double *t, double q[4], double qd[4]);
+
+/* Foot i's contact with the ground for the forced law: ODE's own collision
+ * for the round foot, the core's geometry module (libccd) for other shapes.
+ * Returns 1 and the contact if the foot is in the ground. */
 static int foot_contact(ode_eng *E, int i, dContactGeom *cg)
 {
-    return dCollide(E->foot[i], E->ground, 1, cg, sizeof *cg) > 0;
+    if (E->d->foot.shape == WB_FOOT_SPHERE)
+        return dCollide(E->foot[i], E->ground, 1, cg, sizeof *cg) > 0;
+    const dReal *p = dBodyGetPosition(E->body[i]), *R = dBodyGetRotation(E->body[i]);
+    const double com[3] = {p[0], p[1], p[2]};
+    const double R3[9] = {R[0], R[1], R[2], R[4], R[5], R[6], R[8], R[9], R[10]};
+    wb_ground_contact gc;
+    if (wb_foot_ground_contact(E->d, i, com, R3, 0, &gc) != 1) return 0;
+    memset(cg, 0, sizeof *cg);
+    cg->depth = gc.depth;
+    for (int k = 0; k < 3; ++k) {
+        cg->pos[k] = gc.point[k];
+        cg->normal[k] = gc.normal[k];
+    }
+    return 1;
 }
 
-/* What the engine reports when there is no contact: the analytic
- * separation of the sphere (negative penetration). */
+/* What the engine reports with no contact: the foot's clearance from the
+ * body's own state (negative penetration), its lowest point's velocity. */
 static wb_foot_force free_foot(ode_eng *E, int i)
 {
-    const dReal *p = dGeomGetPosition(E->foot[i]);
+    double t, q[4], qd[4], x;
+    ode_state(E, &t, q, qd);
+    const double delta = wb_foot_penetration(E->d, i, q, &x);
     dVector3 v;
-    const double r = E->d->leg[i].r;
-    dBodyGetPointVel(E->body[i], p[0], p[1] - r, 0.0, v);
-    return (wb_foot_force){0.0, 0.0, r - p[1], -v[1], v[0]};
+    dBodyGetPointVel(E->body[i], x, -delta, 0.0, v);
+    return (wb_foot_force){0.0, 0.0, delta, -v[1], v[0]};
 }
 
 static void apply_forced(ode_eng *E)
@@ -254,38 +288,45 @@ static void apply_forced(ode_eng *E)
     }
 }
 
-static void make_native_contacts(ode_eng *E)
+static void make_native_contacts(ode_eng *E, double h)
 {
     dJointGroupEmpty(E->contacts);
     for (int i = 0; i < 2; ++i) {
-        dContactGeom cg;
-        E->has_contact[i] = 0;
+        dContactGeom cg[MAX_CONTACTS];
+        E->ncontacts[i] = 0;
         E->applied[i] = free_foot(E, i);
-        if (!E->d->contact.enabled || !wb_roles_loaded(E->roles, i) || !foot_contact(E, i, &cg))
-            continue;
+        if (!E->d->contact.enabled || !wb_roles_loaded(E->roles, i)) continue;
+        const int n = dCollide(E->foot[i], E->ground, MAX_CONTACTS, cg, sizeof cg[0]);
         const wb_contact *c = &E->d->contact;
-        double kp = E->kp0, kd = E->kd0;
-        if (E->mode == MODE_NATIVE) {
-            kp = c->k * sqrt(cg.depth);
-            kd = c->c * cg.depth * sqrt(cg.depth);
+        for (int k = 0; k < n; ++k) {
+            double kp = E->kp0, kd = E->kd0;
+            if (E->mode == MODE_NATIVE) { /* the law linearized at this depth */
+                kp = c->k * sqrt(cg[k].depth);
+                kd = c->c * cg[k].depth * sqrt(cg[k].depth);
+            }
+            if (!(h * kp + kd > 0)) continue;
+            dContact ct;
+            memset(&ct, 0, sizeof ct);
+            ct.geom = cg[k];
+            ct.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
+            ct.surface.mu = c->mud;
+            ct.surface.soft_erp = h * kp / (h * kp + kd);
+            ct.surface.soft_cfm = 1.0 / (h * kp + kd);
+            dJointID j = dJointCreateContact(E->world, E->contacts, &ct);
+            dJointAttach(j, E->body[i], 0);
+            dJointSetFeedback(j, &E->fb[i][k]);
+            E->ncontacts[i]++;
         }
-        const double h = E->dt;
-        dContact ct;
-        memset(&ct, 0, sizeof ct);
-        ct.geom = cg;
-        ct.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
-        ct.surface.mu = c->mud;
-        ct.surface.soft_erp = h * kp / (h * kp + kd);
-        ct.surface.soft_cfm = 1.0 / (h * kp + kd);
-        dJointID j = dJointCreateContact(E->world, E->contacts, &ct);
-        dJointAttach(j, E->body[i], 0);
-        dJointSetFeedback(j, &E->fb[i]);
-        E->has_contact[i] = 1;
-        dVector3 v;
-        dBodyGetPointVel(E->body[i], cg.pos[0], cg.pos[1], cg.pos[2], v);
-        E->applied[i].delta = cg.depth;
-        E->applied[i].delta_dot = -v[1];
-        E->applied[i].vt = v[0];
+        if (n > 0) { /* the geometry the law would see: the deepest point */
+            int deep = 0;
+            for (int k = 1; k < n; ++k)
+                if (cg[k].depth > cg[deep].depth) deep = k;
+            dVector3 v;
+            dBodyGetPointVel(E->body[i], cg[deep].pos[0], cg[deep].pos[1], cg[deep].pos[2], v);
+            E->applied[i].delta = cg[deep].depth;
+            E->applied[i].delta_dot = -v[1];
+            E->applied[i].vt = v[0];
+        }
     }
 }
 
@@ -303,17 +344,19 @@ static int ode_advance(void *content, double t_stop, wb_located *ev, wb_error *e
     if (E->mode == MODE_FORCED)
         apply_forced(E);
     else
-        make_native_contacts(E);
+        make_native_contacts(E, h);
     if (E->quick)
         dWorldQuickStep(E->world, h);
     else
         dWorldStep(E->world, h);
-    if (E->mode != MODE_FORCED)
-        for (int i = 0; i < 2; ++i)
-            if (E->has_contact[i]) {
-                E->applied[i].N = E->fb[i].f1[1];
-                E->applied[i].f = E->fb[i].f1[0];
+    if (E->mode != MODE_FORCED) /* what the contact joints applied */
+        for (int i = 0; i < 2; ++i) {
+            E->applied[i].N = E->applied[i].f = 0.0;
+            for (int k = 0; k < E->ncontacts[i]; ++k) {
+                E->applied[i].N += E->fb[i][k].f1[1];
+                E->applied[i].f += E->fb[i][k].f1[0];
             }
+        }
     for (int i = 0; i < 2; ++i) E->theta[i] = leg_angle(E, i);
     ode_jump = NULL;
     E->t += h;

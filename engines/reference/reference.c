@@ -285,6 +285,11 @@ static int ref_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles 
                       void **content, wb_error *err)
 {
     (void)o;
+    if (d->foot.shape != WB_FOOT_SPHERE)
+        return wb_fail(err, WB_ERR_INPUT,
+                       "reference: the reference core integrates the paper's round foot only "
+                       "([foot] shape = sphere); a %s foot runs on the 3-D engines",
+                       d->foot.shape == WB_FOOT_CAPSULE ? "capsule" : "box");
     ref *R = calloc(1, sizeof *R);
     if (!R) return wb_fail(err, WB_ERR_NOMEM, "reference: out of memory");
     R->d = d;

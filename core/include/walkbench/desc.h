@@ -72,6 +72,23 @@ typedef struct wb_run_settings {
                             length and period [-].  Default 1e-4 */
 } wb_run_settings;
 
+/** Foot shapes: the paper's round foot, and two for later robot work. */
+typedef enum wb_foot_shape {
+    WB_FOOT_SPHERE = 0, /**< the paper's: radius [model] r */
+    WB_FOOT_CAPSULE,    /**< a bar along the walking direction */
+    WB_FOOT_BOX         /**< a flat foot */
+} wb_foot_shape;
+
+/** The foot shape of both legs ([foot]; see geometry.h for placement). */
+typedef struct wb_foot_def {
+    wb_foot_shape shape; /**< default: sphere */
+    double radius;       /**< capsule radius [m]; > 0 */
+    double length;       /**< capsule cylinder length, or box length along
+                              the walking direction [m]; >= 0 (box: > 0) */
+    double height;       /**< box height along the leg [m]; 0 < height < l */
+    double width;        /**< box width out of the plane [m]; > 0 */
+} wb_foot_def;
+
 /** The whole, immutable description of a run. */
 typedef struct wb_desc {
     wb_leg leg[2];   /**< leg 1 and leg 2 ([model], overridden by [leg2]) */
@@ -79,6 +96,7 @@ typedef struct wb_desc {
     double gamma;    /**< ramp slope [rad]; |gamma| < pi/2.  Table I: 0.02 */
     double g;        /**< gravitational acceleration [m/s^2]; > 0.  9.8 */
     wb_contact contact;
+    wb_foot_def foot;
     wb_initial init;
     wb_run_settings run;
     char name[256];  /**< scenario path it came from, for messages ("" if none) */
