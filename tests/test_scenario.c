@@ -182,6 +182,18 @@ static void bad_files(void **state)
     snprintf(want, sizeof want, "s.ini:%d: model.m given twice (first at line %d)", NLINES + 2, line_of("m = 1"));
     expect_error(t, want);
     free(t);
+    /* foot shapes: a name that is none, and non-physical dimensions */
+    t = scenario_text(0, NULL, "[foot]\nshape = triangle\n");
+    snprintf(want, sizeof want, "s.ini:%d: foot.shape = 'triangle' must be sphere, capsule or box", NLINES + 2);
+    expect_error(t, want);
+    free(t);
+    t = scenario_text(0, NULL, "[foot]\nshape = capsule\nradius = 0\n");
+    snprintf(want, sizeof want, "s.ini:%d: foot.radius = 0: a capsule foot needs 0 < radius < l", NLINES + 3);
+    expect_error(t, want);
+    free(t);
+    t = scenario_text(0, NULL, "[foot]\nshape = box\nheight = 0.5\n");
+    expect_error(t, "foot.height = 0.5: a box foot needs 0 < height < l");
+    free(t);
     /* unknown key in [run] and a bad whole number */
     t = scenario_text(0, NULL, "[run]\nsteps = 3.5\n");
     expect_error(t, "run.steps = '3.5' is not a whole number");

@@ -56,6 +56,9 @@ typedef struct ode_eng {
     double kp0, kd0;        /* native-fixed constants [N/m, N s/m] */
     double theta[2];        /* last leg angles, for unwrapping [rad] */
     wb_foot_force applied[2];
+    double contact_pos[2][3]; /* native: the deepest contact point of the step */
+    double contact_arm[2][3]; /* ... relative to the body's centre of mass then */
+    double rate_after[2];     /* native: the penetration rate there after it */
 } ode_eng;
 
 /* ---- errors: ODE's handlers jump back here -------------------------------- */
@@ -118,6 +121,35 @@ static double leg_angle(ode_eng *E, int i)
     while (th - E->theta[i] > M_PI) th -= 2 * M_PI;
     while (th - E->theta[i] < -M_PI) th += 2 * M_PI;
     return th;
+}
+
+void wb_ode_probe_foot(void *content, int leg, wb_ode_probe *p)
+{
+    ode_eng *E = content;
+    memset(p, 0, sizeof *p);
+    dContactGeom cg;
+    if (dCollide(E->foot[leg], E->ground, 1, &cg, sizeof cg) > 0) {
+        dVector3 v;
+        dBodyGetPointVel(E->body[leg], cg.pos[0], cg.pos[1], cg.pos[2], v);
+        p->in_contact = 1;
+        p->depth = cg.depth;
+        for (int k = 0; k < 3; ++k) {
+            p->point[k] = cg.pos[k];
+            p->normal[k] = cg.normal[k];
+            p->point_vel[k] = v[k];
+        }
+    }
+    const double c = E->d->leg[leg].c;
+    dVector3 h, hv;
+    dBodyGetRelPointPos(E->body[leg], 0.0, c, 0.0, h);
+    dBodyGetRelPointVel(E->body[leg], 0.0, c, 0.0, hv);
+    for (int k = 0; k < 3; ++k) {
+        p->hip[k] = h[k];
+        p->hip_vel[k] = hv[k];
+    }
+    p->theta = E->theta[leg];
+    p->omega = dBodyGetAngularVel(E->body[leg])[2];
+    p->rate_after = E->rate_after[leg];
 }
 
 /* Out-of-plane drift of the bodies (for the planarity test). */
@@ -323,6 +355,11 @@ static void make_native_contacts(ode_eng *E, double h)
                 if (cg[k].depth > cg[deep].depth) deep = k;
             dVector3 v;
             dBodyGetPointVel(E->body[i], cg[deep].pos[0], cg[deep].pos[1], cg[deep].pos[2], v);
+            const dReal *com = dBodyGetPosition(E->body[i]);
+            for (int k = 0; k < 3; ++k) {
+                E->contact_pos[i][k] = cg[deep].pos[k];
+                E->contact_arm[i][k] = cg[deep].pos[k] - com[k];
+            }
             E->applied[i].delta = cg[deep].depth;
             E->applied[i].delta_dot = -v[1];
             E->applied[i].vt = v[0];
@@ -355,6 +392,13 @@ static int ode_advance(void *content, double t_stop, wb_located *ev, wb_error *e
             for (int k = 0; k < E->ncontacts[i]; ++k) {
                 E->applied[i].N += E->fb[i][k].f1[1];
                 E->applied[i].f += E->fb[i][k].f1[0];
+            }
+            if (E->ncontacts[i]) {
+                /* the constraint's own measure: the new velocities through
+                 * the Jacobian of the step's start, i.e. the old lever arm */
+                const dReal *v = dBodyGetLinearVel(E->body[i]), *w = dBodyGetAngularVel(E->body[i]);
+                const double *r = E->contact_arm[i];
+                E->rate_after[i] = -(v[1] + w[2] * r[0] - w[0] * r[2]);
             }
         }
     for (int i = 0; i < 2; ++i) E->theta[i] = leg_angle(E, i);

@@ -1,0 +1,287 @@
+/* Tests of the ODE engines (engines/ode) against the reference core and
+ * against the paper's law. */
+#include "test_util.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "ode/ode_engine.h"
+#include "reference/reference.h"
+#include "walkbench/law.h"
+#include "walkbench/run.h"
+#include "walkbench/walker.h"
+
+static wb_result run_on(const wb_desc *d, const wb_engine_ops *e, double dt, double T,
+                        wb_sample_fn fn, void *user)
+{
+    wb_run_opts ro = wb_run_opts_default();
+    ro.time = T;
+    ro.on_sample = fn;
+    ro.user = user;
+    wb_engine_opts eo = {.dt = dt, .variant = 0};
+    wb_result r;
+    wb_error err = {{0}};
+    if (wb_run(d, e, &eo, &ro, &r, &err) != WB_OK) {
+        print_error("%s\n", err.msg);
+        fail();
+    }
+    return r;
+}
+
+static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
+
+/* ODE's collision and point velocity equal MODEL.md §3's analytic
+ * penetration, contact point and slip velocity, at states along a walk. */
+static void ode_geometry_is_the_model(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_roles roles;
+    const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
+    wb_roles_init(&roles, &d, q0);
+    wb_engine_opts eo = {.dt = 1e-4, .variant = 0};
+    void *ctx = NULL;
+    wb_error err = {{0}};
+    assert_int_equal(wb_engine_ode_forced.create(&d, &eo, &roles, &ctx, &err), WB_OK);
+    int checked = 0;
+    for (int k = 0; k < 3000; ++k) {
+        wb_located ev;
+        assert_int_equal(wb_engine_ode_forced.advance(ctx, 10.0, &ev, &err), WB_OK);
+        for (int i = 0; i < 2; ++i) {
+            wb_ode_probe p;
+            wb_ode_probe_foot(ctx, i, &p);
+            if (!p.in_contact) continue;
+            /* the leg's own coordinates, from its body */
+            double q[4] = {p.hip[0], p.hip[1], 0, 0}, qd[4] = {p.hip_vel[0], p.hip_vel[1], 0, 0};
+            q[2 + i] = p.theta;
+            qd[2 + i] = p.omega;
+            const wb_pose pose = wb_walker_pose(&d, q);
+            const wb_foot ft = wb_walker_foot(&d, &pose, i, qd);
+            assert_near(p.depth, ft.delta, 1e-12);
+            assert_near(p.point[0], ft.x, 1e-12);
+            assert_near(p.point[1], ft.y, 1e-12);
+            assert_near(p.normal[1], 1.0, 1e-15);
+            assert_near(p.point_vel[0], ft.vt, 1e-12);
+            assert_near(-p.point_vel[1], ft.delta_dot, 1e-12);
+            checked++;
+        }
+    }
+    assert_true(checked > 2000);
+    wb_engine_ode_forced.destroy(ctx);
+}
+
+/* At its documented dt, ode-forced agrees with the reference in steady
+ * state: step length and period within 1 %, peak normal force within 5 %. */
+static void ode_forced_agrees_with_reference(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_result ref = run_on(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
+    wb_result ode = run_on(&d, &wb_engine_ode_forced, 0, 10.0, NULL, NULL);
+    assert_false(ode.fell);
+    assert_false(ode.diverged);
+    assert_true(rel(ode.summary.step_length, ref.summary.step_length) < 0.01);
+    assert_true(rel(ode.summary.step_period, ref.summary.step_period) < 0.01);
+    assert_true(rel(ode.summary.peak_normal, ref.summary.peak_normal) < 0.05);
+    wb_result_free(&ref);
+    wb_result_free(&ode);
+}
+
+/* ---- ode-native: walks, and its read-back force is the law's -------------- */
+
+/* Steps ode-native by hand with both feet loaded for 1 s at dt, comparing
+ * each read-back normal force with (a) the backward-Euler spring-damper
+ * that ODE's ERP/CFM encode, worst relative error, and (b) the paper's law
+ * at the step's start, RMS relative difference. */
+static void native_fidelity(const wb_desc *d, double dt, double *worst_implicit, double *rms)
+{
+    wb_roles roles;
+    const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
+    wb_roles_init(&roles, d, q0);
+    roles.role[1] = WB_STANCE; /* both feet loaded: more contact samples */
+    wb_engine_opts eo = {.dt = dt, .variant = 0};
+    void *ctx = NULL;
+    wb_error err = {{0}};
+    assert_int_equal(wb_engine_ode_native.create(d, &eo, &roles, &ctx, &err), WB_OK);
+    int n = 0;
+    double sum_sq = 0.0, t = 0.0;
+    *worst_implicit = 0.0;
+    while (t < 1.0) {
+        wb_located ev;
+        double q[4], qd[4];
+        assert_int_equal(wb_engine_ode_native.advance(ctx, 10.0, &ev, &err), WB_OK);
+        wb_engine_ode_native.state(ctx, &t, q, qd);
+        wb_foot_force F[2];
+        wb_engine_ode_native.forces(ctx, F);
+        for (int i = 0; i < 2; ++i) {
+            if (!(F[i].N > 1.0)) continue;
+            wb_ode_probe p;
+            wb_ode_probe_foot(ctx, i, &p);
+            const double dn = F[i].delta;
+            const double implicit = d->contact.k * sqrt(dn) * (dn + dt * p.rate_after) +
+                                    d->contact.c * dn * sqrt(dn) * p.rate_after;
+            *worst_implicit = fmax(*worst_implicit, fabs(F[i].N - implicit) / F[i].N);
+            const double law = wb_law_normal(&d->contact, dn, F[i].delta_dot, NULL, NULL);
+            if (law > 1.0) {
+                sum_sq += (F[i].N - law) * (F[i].N - law) / (law * law);
+                n++;
+            }
+        }
+    }
+    wb_engine_ode_native.destroy(ctx);
+    assert_true(n > 500);
+    *rms = sqrt(sum_sq / n);
+}
+
+static void ode_native_walks_and_follows_the_law(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_result ref = run_on(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
+    wb_result nat = run_on(&d, &wb_engine_ode_native, 0, 10.0, NULL, NULL);
+    assert_false(nat.fell);
+    assert_false(nat.diverged);
+    assert_true(rel(nat.summary.step_length, ref.summary.step_length) < 0.01);
+    assert_true(rel(nat.summary.step_period, ref.summary.step_period) < 0.01);
+    assert_true(rel(nat.summary.peak_normal, ref.summary.peak_normal) < 0.05);
+
+    /* ODE's soft contact row, J v' = (ERP/h) delta - CFM lambda, with
+     * ERP = h kp/(h kp + kd) and CFM = 1/(h kp + kd), gives
+     * lambda = kp (delta_n + h rate') + kd rate': a spring and damper
+     * integrated by backward Euler, rate' the penetration rate at the end of
+     * the step (through the step's own Jacobian).  With kp = k delta_n^1/2
+     * and kd = c delta_n^3/2 the read-back force must equal that to the
+     * solver's round-off. */
+    double worst[2], rms[2];
+    const double dts[2] = {WB_ODE_NATIVE_DT, WB_ODE_NATIVE_DT / 2};
+    for (int k = 0; k < 2; ++k) native_fidelity(&d, dts[k], &worst[k], &rms[k]);
+    print_message("ode-native: implicit identity worst %.2e; RMS against the law at the step's start "
+                  "%.4f at dt %g, %.4f at dt %g\n", worst[0], rms[0], dts[0], rms[1], dts[1]);
+    assert_true(worst[0] < 1e-9 && worst[1] < 1e-9);
+    /* Against the law at the step's start — the paper's explicit rate — the
+     * difference is kp h rate' + kd (rate' - rate_n), first order in h:
+     * 7.8 % RMS measured at the default dt; halving dt must shrink it. */
+    assert_true(rms[0] < 0.15);
+    assert_true(rms[1] < 0.7 * rms[0]);
+    wb_result_free(&ref);
+    wb_result_free(&nat);
+}
+
+/* ode-native-fixed, as users usually set ODE's contact: one spring and
+ * damper from the static penetration.  Documented behaviour: it walks, but a
+ * linear spring stiff enough to carry the walker's weight at delta0 is far
+ * softer than Hertz at impact depth (k delta^3/2 grows faster than kp0
+ * delta), so impacts go deeper and softer and the peak normal force falls
+ * well below the law's. */
+static void ode_native_fixed_documented_failure(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_result ref = run_on(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
+    wb_result fx = run_on(&d, &wb_engine_ode_native_fixed, 0, 10.0, NULL, NULL);
+    assert_false(fx.fell);
+    assert_false(fx.diverged);
+    assert_true(fx.summary.peak_normal < 0.7 * ref.summary.peak_normal);
+    assert_true(rel(fx.summary.step_length, ref.summary.step_length) > 0.01);
+    wb_result_free(&ref);
+    wb_result_free(&fx);
+}
+
+/* ---- planarity and energy ------------------------------------------------- */
+
+static void planarity_over_10s(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const wb_engine_ops *engines[] = {&wb_engine_ode_forced, &wb_engine_ode_native};
+    for (int e = 0; e < 2; ++e) {
+        wb_roles roles;
+        const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
+        wb_roles_init(&roles, &d, q0);
+        roles.role[1] = WB_STANCE;
+        wb_engine_opts eo = {.dt = 0, .variant = 0};
+        void *ctx = NULL;
+        wb_error err = {{0}};
+        assert_int_equal(engines[e]->create(&d, &eo, &roles, &ctx, &err), WB_OK);
+        double worst = 0.0, t = 0.0, q[4], qd[4];
+        while (t < 10.0) {
+            wb_located ev;
+            assert_int_equal(engines[e]->advance(ctx, 10.0, &ev, &err), WB_OK);
+            engines[e]->state(ctx, &t, q, qd);
+            worst = fmax(worst, wb_ode_planarity(ctx));
+        }
+        engines[e]->destroy(ctx);
+        assert_true(worst < 1e-9);
+    }
+}
+
+typedef struct energy_watch {
+    const wb_desc *d;
+    double E0, worst;
+    int n;
+} energy_watch;
+
+static void watch_energy(void *user, const wb_sample *s)
+{
+    energy_watch *w = user;
+    wb_roles r = {.role = {s->role[0], s->role[1]}};
+    const double E = wb_total_energy(w->d, &r, s->q, s->qd);
+    if (w->n++ == 0) w->E0 = E;
+    w->worst = fmax(w->worst, fabs(E - w->E0));
+}
+
+/* With c = 0 and mu = 0 the forced walker's energy drift shrinks as dt
+ * shrinks: ODE's step is first order, so halving dt should about halve it. */
+static void ode_forced_energy_drift_shrinks(void **state)
+{
+    (void)state;
+    const char *sets[] = {"contact.c=0", "contact.mus=0", "contact.mud=0"};
+    const wb_desc d = load_scenario("table1.ini", sets, 3);
+    const double dts[3] = {4e-5, 2e-5, 1e-5};
+    double drift[3];
+    for (int k = 0; k < 3; ++k) {
+        energy_watch w = {&d, 0, 0, 0};
+        wb_run_opts ro = wb_run_opts_default();
+        ro.time = 2.0;
+        ro.on_sample = watch_energy;
+        ro.user = &w;
+        ro.past_falls = 1;
+        wb_engine_opts eo = {.dt = dts[k], .variant = 0};
+        wb_result r;
+        wb_error err = {{0}};
+        assert_int_equal(wb_run(&d, &wb_engine_ode_forced, &eo, &ro, &r, &err), WB_OK);
+        assert_false(r.diverged);
+        drift[k] = w.worst;
+        wb_result_free(&r);
+    }
+    print_message("energy drift [J] at dt 4e-5, 2e-5, 1e-5: %.3g %.3g %.3g\n", drift[0], drift[1], drift[2]);
+    /* at least first order: each halving removes at least 40 % */
+    assert_true(drift[1] < 0.6 * drift[0]);
+    assert_true(drift[2] < 0.6 * drift[1]);
+}
+
+/* A capsule foot runs without error (it walks or falls: a result). */
+static void capsule_foot_runs(void **state)
+{
+    (void)state;
+    const char *sets[] = {"foot.shape=capsule", "foot.radius=0.08", "foot.length=0.02"};
+    const wb_desc d = load_scenario("table1.ini", sets, 3);
+    wb_result r = run_on(&d, &wb_engine_ode_forced, 0, 5.0, NULL, NULL);
+    assert_false(r.diverged);
+    assert_true(r.fell || r.strikes > 5);
+    wb_result_free(&r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(ode_geometry_is_the_model),
+        cmocka_unit_test(ode_forced_agrees_with_reference),
+        cmocka_unit_test(ode_native_walks_and_follows_the_law),
+        cmocka_unit_test(ode_native_fixed_documented_failure),
+        cmocka_unit_test(planarity_over_10s),
+        cmocka_unit_test(ode_forced_energy_drift_shrinks),
+        cmocka_unit_test(capsule_foot_runs),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
