@@ -1,13 +1,17 @@
 # The test suite: cmocka test programs, run by ctest.
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
+add_library(walkbench_test_util STATIC test_util.c)
+target_compile_options(walkbench_test_util PRIVATE ${WALKBENCH_WARNINGS})
+target_compile_definitions(walkbench_test_util PUBLIC
+  WB_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+  WB_CLI_PATH="$<TARGET_FILE:walkbench>")
+target_link_libraries(walkbench_test_util PUBLIC walkbench_engines PkgConfig::CMOCKA)
+
 function(walkbench_test name)
   add_executable(${name} ${name}.c)
   target_compile_options(${name} PRIVATE ${WALKBENCH_WARNINGS})
-  target_compile_definitions(${name} PRIVATE
-    WB_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
-    WB_CLI_PATH="$<TARGET_FILE:walkbench>")
-  target_link_libraries(${name} PRIVATE walkbench_engines PkgConfig::CMOCKA PkgConfig::CJSON)
+  target_link_libraries(${name} PRIVATE walkbench_test_util PkgConfig::CJSON)
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 

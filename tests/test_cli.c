@@ -6,7 +6,6 @@
 #include <dirent.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 static char *slurp(const char *path, size_t *len)
@@ -22,20 +21,6 @@ static char *slurp(const char *path, size_t *len)
     fclose(f);
     if (len) *len = got;
     return buf;
-}
-
-/* Runs the CLI with stdout to a file; returns the exit status. */
-static int run_to(const char *const argv[], const char *stdout_path)
-{
-    pid_t pid = fork();
-    if (pid == 0) {
-        if (!freopen(stdout_path, "w", stdout)) _exit(126);
-        execv(WB_CLI_PATH, (char *const *)argv);
-        _exit(127);
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 static int count_lines(const char *text)
@@ -55,7 +40,7 @@ static void json_and_files_agree(void **state)
     snprintf(stdout_path, sizeof stdout_path, "%s/stdout.json", dir);
     const char *argv[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--steps", "12",
                           "--out", out, "--json", NULL};
-    assert_int_equal(run_to(argv, stdout_path), 0);
+    assert_int_equal(run_cli(argv, stdout_path, NULL, 0), 0);
 
     char *text = slurp(stdout_path, NULL);
     cJSON *j = cJSON_Parse(text);

@@ -215,38 +215,11 @@ static void accelerations_solve_the_equations(void **state)
 
 /* ---- energy conservation through the whole run loop ----------------------- */
 
-typedef struct energy_watch {
-    const wb_desc *d;
-    double E0, worst;
-    int n;
-} energy_watch;
-
-static void watch_energy(void *user, const wb_sample *s)
-{
-    energy_watch *w = user;
-    wb_roles r = {.role = {s->role[0], s->role[1]}};
-    const double E = wb_total_energy(w->d, &r, s->q, s->qd);
-    if (w->n++ == 0) w->E0 = E;
-    const double rel = fabs(E - w->E0) / fabs(w->E0);
-    if (rel > w->worst) w->worst = rel;
-}
-
 static double energy_drift(const wb_desc *d, double T)
 {
-    energy_watch w = {d, 0, 0, 0};
-    wb_run_opts ro = wb_run_opts_default();
-    ro.time = T;
-    ro.on_sample = watch_energy;
-    ro.user = &w;
-    ro.past_falls = 1; /* the equations, not the gait, are under test */
-    wb_result r;
-    wb_error err = {{0}};
-    assert_int_equal(wb_run(d, &wb_engine_reference, NULL, &ro, &r, &err), WB_OK);
-    assert_false(r.diverged);
-    assert_true(r.sim_time >= T - 1e-9);
-    assert_true(w.n > 100);
-    wb_result_free(&r);
-    return w.worst;
+    double E0;
+    const double worst = energy_excursion(d, &wb_engine_reference, 0, T, &E0);
+    return worst / fabs(E0);
 }
 
 /* Free flight: the Lagrangian alone conserves T + V. */

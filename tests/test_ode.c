@@ -11,23 +11,6 @@
 #include "walkbench/run.h"
 #include "walkbench/walker.h"
 
-static wb_result run_on(const wb_desc *d, const wb_engine_ops *e, double dt, double T,
-                        wb_sample_fn fn, void *user)
-{
-    wb_run_opts ro = wb_run_opts_default();
-    ro.time = T;
-    ro.on_sample = fn;
-    ro.user = user;
-    wb_engine_opts eo = {.dt = dt, .variant = 0};
-    wb_result r;
-    wb_error err = {{0}};
-    if (wb_run(d, e, &eo, &ro, &r, &err) != WB_OK) {
-        print_error("%s\n", err.msg);
-        fail();
-    }
-    return r;
-}
-
 static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
 
 /* ODE's collision and point velocity equal MODEL.md §3's analytic
@@ -70,21 +53,27 @@ static void ode_geometry_is_the_model(void **state)
     wb_engine_ode_forced.destroy(ctx);
 }
 
-/* At its documented dt, ode-forced agrees with the reference in steady
- * state: step length and period within 1 %, peak normal force within 5 %. */
+/* Engine e, at its documented dt, walks Table I for 10 s and agrees with
+ * the reference in steady state: step length and period within 1 %, peak
+ * normal force within 5 %. */
+static void agrees_with_reference(const wb_engine_ops *e)
+{
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_result ref = run_engine(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
+    wb_result r = run_engine(&d, e, 0, 10.0, NULL, NULL);
+    assert_false(r.fell);
+    assert_false(r.diverged);
+    assert_true(rel(r.summary.step_length, ref.summary.step_length) < 0.01);
+    assert_true(rel(r.summary.step_period, ref.summary.step_period) < 0.01);
+    assert_true(rel(r.summary.peak_normal, ref.summary.peak_normal) < 0.05);
+    wb_result_free(&ref);
+    wb_result_free(&r);
+}
+
 static void ode_forced_agrees_with_reference(void **state)
 {
     (void)state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    wb_result ref = run_on(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
-    wb_result ode = run_on(&d, &wb_engine_ode_forced, 0, 10.0, NULL, NULL);
-    assert_false(ode.fell);
-    assert_false(ode.diverged);
-    assert_true(rel(ode.summary.step_length, ref.summary.step_length) < 0.01);
-    assert_true(rel(ode.summary.step_period, ref.summary.step_period) < 0.01);
-    assert_true(rel(ode.summary.peak_normal, ref.summary.peak_normal) < 0.05);
-    wb_result_free(&ref);
-    wb_result_free(&ode);
+    agrees_with_reference(&wb_engine_ode_forced);
 }
 
 /* ---- ode-native: walks, and its read-back force is the law's -------------- */
@@ -137,13 +126,7 @@ static void ode_native_walks_and_follows_the_law(void **state)
 {
     (void)state;
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    wb_result ref = run_on(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
-    wb_result nat = run_on(&d, &wb_engine_ode_native, 0, 10.0, NULL, NULL);
-    assert_false(nat.fell);
-    assert_false(nat.diverged);
-    assert_true(rel(nat.summary.step_length, ref.summary.step_length) < 0.01);
-    assert_true(rel(nat.summary.step_period, ref.summary.step_period) < 0.01);
-    assert_true(rel(nat.summary.peak_normal, ref.summary.peak_normal) < 0.05);
+    agrees_with_reference(&wb_engine_ode_native);
 
     /* ODE's soft contact row, J v' = (ERP/h) delta - CFM lambda, with
      * ERP = h kp/(h kp + kd) and CFM = 1/(h kp + kd), gives
@@ -163,8 +146,6 @@ static void ode_native_walks_and_follows_the_law(void **state)
      * 7.8 % RMS measured at the default dt; halving dt must shrink it. */
     assert_true(rms[0] < 0.15);
     assert_true(rms[1] < 0.7 * rms[0]);
-    wb_result_free(&ref);
-    wb_result_free(&nat);
 }
 
 /* ode-native-fixed, as users usually set ODE's contact: one spring and
@@ -177,8 +158,8 @@ static void ode_native_fixed_documented_failure(void **state)
 {
     (void)state;
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    wb_result ref = run_on(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
-    wb_result fx = run_on(&d, &wb_engine_ode_native_fixed, 0, 10.0, NULL, NULL);
+    wb_result ref = run_engine(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
+    wb_result fx = run_engine(&d, &wb_engine_ode_native_fixed, 0, 10.0, NULL, NULL);
     assert_false(fx.fell);
     assert_false(fx.diverged);
     assert_true(fx.summary.peak_normal < 0.7 * ref.summary.peak_normal);
@@ -215,21 +196,6 @@ static void planarity_over_10s(void **state)
     }
 }
 
-typedef struct energy_watch {
-    const wb_desc *d;
-    double E0, worst;
-    int n;
-} energy_watch;
-
-static void watch_energy(void *user, const wb_sample *s)
-{
-    energy_watch *w = user;
-    wb_roles r = {.role = {s->role[0], s->role[1]}};
-    const double E = wb_total_energy(w->d, &r, s->q, s->qd);
-    if (w->n++ == 0) w->E0 = E;
-    w->worst = fmax(w->worst, fabs(E - w->E0));
-}
-
 /* With c = 0 and mu = 0 the forced walker's energy drift shrinks as dt
  * shrinks: ODE's step is first order, so halving dt should about halve it. */
 static void ode_forced_energy_drift_shrinks(void **state)
@@ -239,21 +205,7 @@ static void ode_forced_energy_drift_shrinks(void **state)
     const wb_desc d = load_scenario("table1.ini", sets, 3);
     const double dts[3] = {4e-5, 2e-5, 1e-5};
     double drift[3];
-    for (int k = 0; k < 3; ++k) {
-        energy_watch w = {&d, 0, 0, 0};
-        wb_run_opts ro = wb_run_opts_default();
-        ro.time = 2.0;
-        ro.on_sample = watch_energy;
-        ro.user = &w;
-        ro.past_falls = 1;
-        wb_engine_opts eo = {.dt = dts[k], .variant = 0};
-        wb_result r;
-        wb_error err = {{0}};
-        assert_int_equal(wb_run(&d, &wb_engine_ode_forced, &eo, &ro, &r, &err), WB_OK);
-        assert_false(r.diverged);
-        drift[k] = w.worst;
-        wb_result_free(&r);
-    }
+    for (int k = 0; k < 3; ++k) drift[k] = energy_excursion(&d, &wb_engine_ode_forced, dts[k], 2.0, NULL);
     print_message("energy drift [J] at dt 4e-5, 2e-5, 1e-5: %.3g %.3g %.3g\n", drift[0], drift[1], drift[2]);
     /* at least first order: each halving removes at least 40 % */
     assert_true(drift[1] < 0.6 * drift[0]);
@@ -266,7 +218,7 @@ static void capsule_foot_runs(void **state)
     (void)state;
     const char *sets[] = {"foot.shape=capsule", "foot.radius=0.08", "foot.length=0.02"};
     const wb_desc d = load_scenario("table1.ini", sets, 3);
-    wb_result r = run_on(&d, &wb_engine_ode_forced, 0, 5.0, NULL, NULL);
+    wb_result r = run_engine(&d, &wb_engine_ode_forced, 0, 5.0, NULL, NULL);
     assert_false(r.diverged);
     assert_true(r.fell || r.strikes > 5);
     wb_result_free(&r);

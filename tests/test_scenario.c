@@ -3,11 +3,9 @@
  * status 2, and nothing written. */
 #include "test_util.h"
 
-#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 /* Table I, as a template with one line replaceable. */
@@ -226,30 +224,6 @@ static void bad_files(void **state)
 
 /* ---- the CLI: exit status 2 and nothing written ------------------------------ */
 
-static int run_cli(const char *const argv[], char *errbuf, size_t errlen)
-{
-    char errpath[] = "/tmp/wb_test_err_XXXXXX";
-    int fd = mkstemp(errpath);
-    assert_true(fd >= 0);
-    pid_t pid = fork();
-    if (pid == 0) {
-        dup2(fd, 2);
-        int devnull = open("/dev/null", 1);
-        dup2(devnull, 1);
-        execv(WB_CLI_PATH, (char *const *)argv);
-        _exit(127);
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    FILE *f = fdopen(fd, "r");
-    rewind(f);
-    size_t n = fread(errbuf, 1, errlen - 1, f);
-    errbuf[n] = '\0';
-    fclose(f);
-    unlink(errpath);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 static void cli_rejects_bad_input(void **state)
 {
     (void)state;
@@ -273,7 +247,7 @@ static void cli_rejects_bad_input(void **state)
         fclose(f);
         free(text);
         const char *argv[] = {"walkbench", "run", path, "--out", out, "--json", NULL};
-        assert_int_equal(run_cli(argv, err, sizeof err), 2);
+        assert_int_equal(run_cli(argv, NULL, err, sizeof err), 2);
         char want[600];
         snprintf(want, sizeof want, "%s:", path);
         assert_non_null(strstr(err, want));
@@ -283,14 +257,14 @@ static void cli_rejects_bad_input(void **state)
     }
     /* bad arguments exit 2 too */
     const char *a1[] = {"walkbench", "run", path, "--steps", "many", NULL};
-    assert_int_equal(run_cli(a1, err, sizeof err), 2);
+    assert_int_equal(run_cli(a1, NULL, err, sizeof err), 2);
     const char *a2[] = {"walkbench", "run", path, "--engine", "nope", NULL};
-    assert_int_equal(run_cli(a2, err, sizeof err), 2);
+    assert_int_equal(run_cli(a2, NULL, err, sizeof err), 2);
     const char *a3[] = {"walkbench", "run", "/nonexistent.ini", NULL};
-    assert_int_equal(run_cli(a3, err, sizeof err), 2);
+    assert_int_equal(run_cli(a3, NULL, err, sizeof err), 2);
     assert_non_null(strstr(err, "/nonexistent.ini: cannot open"));
     const char *a4[] = {"walkbench", "frobnicate", NULL};
-    assert_int_equal(run_cli(a4, err, sizeof err), 2);
+    assert_int_equal(run_cli(a4, NULL, err, sizeof err), 2);
     unlink(path);
     rmdir(dir);
 }

@@ -12,6 +12,7 @@
 #include <cmocka.h>
 
 #include "walkbench/desc.h"
+#include "walkbench/run.h"
 #include "walkbench/scenario.h"
 
 /* |a - b| <= tol, with both values in the failure message. */
@@ -26,17 +27,21 @@
     } while (0)
 
 /* Loads scenarios/NAME (the directory is compiled in) with overrides. */
-static inline wb_desc load_scenario(const char *name, const char *const *sets, int n)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/%s", WB_SCENARIO_DIR, name);
-    wb_desc d;
-    wb_error err = {{0}};
-    if (wb_scenario_load(path, sets, n, &d, &err) != WB_OK) {
-        print_error("%s\n", err.msg);
-        fail();
-    }
-    return d;
-}
+wb_desc load_scenario(const char *name, const char *const *sets, int n);
+
+/* Runs d on engine e (dt 0: its default) for T simulated seconds, with an
+ * optional sample observer; fails the test if the engine cannot be built. */
+wb_result run_engine(const wb_desc *d, const wb_engine_ops *e, double dt, double T,
+                     wb_sample_fn fn, void *user);
+
+/* The largest |E(t) - E(0)| [J] of the total energy (wb_total_energy) over
+ * T seconds of d on engine e at dt, carrying on past falls; *E0 (nullable)
+ * receives E(0). */
+double energy_excursion(const wb_desc *d, const wb_engine_ops *e, double dt, double T, double *E0);
+
+/* Runs the walkbench CLI with argv (argv[0] ignored), stdout into
+ * stdout_path (NULL: discarded) and stderr into errbuf (nullable); returns
+ * its exit status (-1 if it did not exit). */
+int run_cli(const char *const argv[], const char *stdout_path, char *errbuf, size_t errlen);
 
 #endif

@@ -11,24 +11,12 @@
 #include "walkbench/run.h"
 #include "walkbench/walker.h"
 
-static wb_result run_desc(const wb_desc *d, double T, wb_sample_fn fn, void *user)
-{
-    wb_run_opts ro = wb_run_opts_default();
-    ro.time = T;
-    ro.on_sample = fn;
-    ro.user = user;
-    wb_result r;
-    wb_error err = {{0}};
-    assert_int_equal(wb_run(d, &wb_engine_reference, NULL, &ro, &r, &err), WB_OK);
-    return r;
-}
-
 /* Table I walks at least 30 steps without falling. */
 static void table1_walks_30_steps(void **state)
 {
     (void)state;
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    wb_result r = run_desc(&d, 20.0, NULL, NULL);
+    wb_result r = run_engine(&d, &wb_engine_reference, 0, 20.0, NULL, NULL);
     assert_false(r.fell);
     assert_false(r.diverged);
     assert_true(r.strikes >= 30);
@@ -69,7 +57,7 @@ static void events_alternate_and_are_located(void **state)
     const char *sets[] = {"run.output_dt=0"}; /* every integrator step is a sample */
     const wb_desc d = load_scenario("table1.ini", sets, 1);
     event_log L = {&d, 0, 0, NULL, 0};
-    wb_result r = run_desc(&d, 15.0, log_sample, &L);
+    wb_result r = run_engine(&d, &wb_engine_reference, 0, 15.0, log_sample, &L);
     assert_false(r.fell);
     assert_true(r.strikes >= 20);
     /* A swing leg never carries a contact force before it is armed. */
@@ -137,8 +125,8 @@ static void tolerances_converged(void **state)
     snprintf(at, sizeof at, "run.atol=%.17g", d.run.atol / 10);
     const char *sets[] = {rt, at};
     const wb_desc tight = load_scenario("table1.ini", sets, 2);
-    wb_result a = run_desc(&d, 20.0, NULL, NULL);
-    wb_result b = run_desc(&tight, 20.0, NULL, NULL);
+    wb_result a = run_engine(&d, &wb_engine_reference, 0, 20.0, NULL, NULL);
+    wb_result b = run_engine(&tight, &wb_engine_reference, 0, 20.0, NULL, NULL);
     assert_int_equal(a.summary.period, 1);
     assert_int_equal(b.summary.period, 1);
     assert_near(a.summary.step_length, b.summary.step_length, 1e-6);

@@ -1,0 +1,99 @@
+/* walkbench tests — shared helpers (test_util.h). */
+#include "test_util.h"
+
+#include <fcntl.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+wb_desc load_scenario(const char *name, const char *const *sets, int n)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", WB_SCENARIO_DIR, name);
+    wb_desc d;
+    wb_error err = {{0}};
+    if (wb_scenario_load(path, sets, n, &d, &err) != WB_OK) {
+        print_error("%s\n", err.msg);
+        fail();
+    }
+    return d;
+}
+
+static wb_result run_with(const wb_desc *d, const wb_engine_ops *e, double dt, double T,
+                          wb_sample_fn fn, void *user, int past_falls)
+{
+    wb_run_opts ro = wb_run_opts_default();
+    ro.time = T;
+    ro.on_sample = fn;
+    ro.user = user;
+    ro.past_falls = past_falls;
+    wb_engine_opts eo = {.dt = dt, .variant = 0};
+    wb_result r;
+    wb_error err = {{0}};
+    if (wb_run(d, e, &eo, &ro, &r, &err) != WB_OK) {
+        print_error("%s\n", err.msg);
+        fail();
+    }
+    return r;
+}
+
+wb_result run_engine(const wb_desc *d, const wb_engine_ops *e, double dt, double T,
+                     wb_sample_fn fn, void *user)
+{
+    return run_with(d, e, dt, T, fn, user, 0);
+}
+
+typedef struct energy_watch {
+    const wb_desc *d;
+    double E0, worst;
+    int n;
+} energy_watch;
+
+static void watch_energy(void *user, const wb_sample *s)
+{
+    energy_watch *w = user;
+    const wb_roles r = {.role = {s->role[0], s->role[1]}};
+    const double E = wb_total_energy(w->d, &r, s->q, s->qd);
+    if (w->n++ == 0) w->E0 = E;
+    w->worst = fmax(w->worst, fabs(E - w->E0));
+}
+
+double energy_excursion(const wb_desc *d, const wb_engine_ops *e, double dt, double T, double *E0)
+{
+    energy_watch w = {d, 0, 0, 0};
+    wb_result r = run_with(d, e, dt, T, watch_energy, &w, 1);
+    assert_false(r.diverged);
+    assert_true(r.sim_time >= T - 1e-9);
+    assert_true(w.n > 100);
+    wb_result_free(&r);
+    if (E0) *E0 = w.E0;
+    return w.worst;
+}
+
+int run_cli(const char *const argv[], const char *stdout_path, char *errbuf, size_t errlen)
+{
+    char errpath[] = "/tmp/wb_test_err_XXXXXX";
+    const int fd = mkstemp(errpath);
+    assert_true(fd >= 0);
+    const pid_t pid = fork();
+    if (pid == 0) {
+        dup2(fd, 2);
+        const int out = open(stdout_path ? stdout_path : "/dev/null", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        dup2(out, 1);
+        execv(WB_CLI_PATH, (char *const *)argv);
+        _exit(127);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (errbuf && errlen) {
+        FILE *f = fdopen(fd, "r");
+        rewind(f);
+        const size_t n = fread(errbuf, 1, errlen - 1, f);
+        errbuf[n] = '\0';
+        fclose(f);
+    } else {
+        close(fd);
+    }
+    unlink(errpath);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
