@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(walkbench VERSION 0.1.0 LANGUAGES C)
+project(walkbench VERSION 0.1.0 LANGUAGES C CXX)
 
 include(GNUInstallDirs)
 
@@ -10,6 +10,10 @@ option(WALKBENCH_TESTS "Build the test suite" ON)
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
+# C++ only inside the Bullet adapter (engines/bullet), behind a C interface.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
@@ -20,10 +24,14 @@ pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
+# Bullet in double precision: its Cflags carry -DBT_USE_DOUBLE_PRECISION,
+# which must reach every file that includes a Bullet header.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(Threads REQUIRED)
 
 # Warnings are the project's own business: PRIVATE to each target.
-set(WALKBENCH_WARNINGS -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes)
+set(WALKBENCH_WARNINGS -Wall -Wextra -Wshadow
+  $<$<COMPILE_LANGUAGE:C>:-Wstrict-prototypes -Wmissing-prototypes>)
 if(WALKBENCH_FUZZ)
   # Coverage for libFuzzer in every library the target links.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
@@ -50,14 +58,14 @@ target_link_libraries(walkbench_core PRIVATE PkgConfig::INIH PkgConfig::CJSON Pk
 
 # ---- engines: one folder each, behind core's engine interface ------------------
 add_library(walkbench_engines engines/engines.c engines/reference/reference.c
-  engines/ode/ode_engine.c)
+  engines/ode/ode_engine.c engines/bullet/bullet_engine.cpp)
 add_library(walkbench::engines ALIAS walkbench_engines)
 target_include_directories(walkbench_engines PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engines>)
 target_compile_options(walkbench_engines PRIVATE ${WALKBENCH_WARNINGS})
 target_link_libraries(walkbench_engines PUBLIC walkbench_core
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
-          PkgConfig::ODE Threads::Threads)
+          PkgConfig::ODE PkgConfig::BULLET Threads::Threads)
 
 # ---- the command-line tool ------------------------------------------------------
 add_executable(walkbench cli/walkbench.c)

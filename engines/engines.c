@@ -3,6 +3,7 @@
 
 #include <string.h>
 
+#include "bullet/bullet_engine.h"
 #include "ode/ode_engine.h"
 #include "reference/reference.h"
 
@@ -11,6 +12,10 @@ static const wb_engine_ops *const ENGINES[] = {
     &wb_engine_ode_forced,
     &wb_engine_ode_native,
     &wb_engine_ode_native_fixed,
+    &wb_engine_bullet_forced,
+    &wb_engine_bullet_native,
+    &wb_engine_bullet_mb_forced,
+    &wb_engine_bullet_mb_native,
 };
 
 const wb_engine_ops *wb_engine_at(int i)

@@ -1,0 +1,566 @@
+// walkbench — the walker in Bullet 3.24 (double precision), MODEL.md §8.
+//
+// The project's only C++: it implements the core's C engine interface
+// behind extern "C", catches every exception at that boundary, and keeps
+// every Bullet type inside this file.  Four engines:
+//
+//   bullet-forced, bullet-native         rigid bodies: btDiscreteDynamicsWorld,
+//       two btRigidBody legs (origin at the centre of mass, the foot an
+//       offset child of a btCompoundShape), a btHingeConstraint about Z at
+//       the hip, planar motion by linear factor (1,1,0) and angular factor
+//       (0,0,1), no deactivation, no damping;
+//   bullet-mb-forced, bullet-mb-native   a Featherstone multibody:
+//       btMultiBodyDynamicsWorld, a fixed massless base, a planar joint for
+//       leg 1 and a revolute joint for leg 2, damping zero (Bullet's
+//       default is 0.04).
+//
+// Forced: the feet have no contact response (CF_NO_CONTACT_RESPONSE keeps
+// Bullet's collision detection); in the pre-tick callback each loaded
+// foot's geometry comes from the core's geometry module, the core's law
+// gives N and f, and they are applied at the contact point.  The world is
+// stepped one substep per call (stepSimulation(h, 0)) and the callback
+// clears the forces and re-applies gravity before adding the contact
+// forces, so each force acts for exactly one step: the test
+// bullet_forced_impulse_is_F_h measures the momentum change against F h.
+//
+// Native: Bullet's own contact for loaded feet, its stiffness and damping
+// re-derived from the law before every step (kp = k delta^1/2,
+// kd = c delta^3/2) with setContactStiffnessAndDamping; the ground's
+// stiffness is effectively infinite (stiffnesses combine in series), its
+// damping zero (dampings add) and its friction 1 (frictions multiply), so
+// the foot's values are the ones used.  The forces are read back after the
+// step from the manifold points' applied impulses divided by h.
+
+#include "bullet_engine.h"
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <new>
+
+#include "walkbench/geometry.h"
+#include "walkbench/law.h"
+
+static_assert(sizeof(btScalar) == sizeof(double),
+              "Bullet must be compiled with BT_USE_DOUBLE_PRECISION (pkg-config bullet-float64)");
+
+namespace {
+
+enum class Mode { Forced, Native };
+
+struct Engine {
+    const wb_desc *d = nullptr;
+    const wb_roles *roles = nullptr;
+    bool multibody = false;
+    Mode mode = Mode::Forced;
+    double dt = 0, t = 0;
+    const char *name = "";
+
+    std::unique_ptr<btDefaultCollisionConfiguration> config;
+    std::unique_ptr<btCollisionDispatcher> dispatcher;
+    std::unique_ptr<btBroadphaseInterface> broadphase;
+    std::unique_ptr<btConstraintSolver> solver;
+    std::unique_ptr<btDiscreteDynamicsWorld> world;
+    btMultiBodyDynamicsWorld *mbworld = nullptr; // world, when multibody
+
+    std::unique_ptr<btCollisionShape> groundShape;
+    std::unique_ptr<btRigidBody> ground;
+    std::unique_ptr<btCollisionShape> footShape[2];
+    std::unique_ptr<btCompoundShape> legShape[2];
+    std::unique_ptr<btRigidBody> body[2];
+    std::unique_ptr<btHingeConstraint> hinge;
+    std::unique_ptr<btMultiBody> mb;
+    std::unique_ptr<btMultiBodyLinkCollider> collider[2];
+
+    wb_foot_force applied[2] = {};
+    double theta[2] = {0, 0};
+
+    ~Engine()
+    {
+        // reverse order of creation: constraints and bodies out of the world first
+        if (world) {
+            if (hinge) world->removeConstraint(hinge.get());
+            for (int i = 0; i < 2; ++i) {
+                if (body[i]) world->removeRigidBody(body[i].get());
+                if (collider[i]) world->removeCollisionObject(collider[i].get());
+            }
+            if (mb && mbworld) mbworld->removeMultiBody(mb.get());
+            if (ground) world->removeRigidBody(ground.get());
+        }
+    }
+
+    btCollisionObject *legObject(int i) const
+    {
+        return multibody ? static_cast<btCollisionObject *>(collider[i].get()) : body[i].get();
+    }
+
+    // The leg's centre of mass [m], rotation (row-major), velocity [m/s] and
+    // angular velocity about Z [rad/s], in the world.
+    void pose(int i, double com[3], double R[9], double v[3], double &w) const
+    {
+        if (!multibody) {
+            const btTransform &tr = body[i]->getCenterOfMassTransform();
+            const btMatrix3x3 &B = tr.getBasis();
+            for (int r = 0; r < 3; ++r) {
+                com[r] = tr.getOrigin()[r];
+                v[r] = body[i]->getLinearVelocity()[r];
+                for (int c = 0; c < 3; ++c) R[3 * r + c] = B[r][c];
+            }
+            w = body[i]->getAngularVelocity().z();
+            return;
+        }
+        const btVector3 p = mb->localPosToWorld(i, btVector3(0, 0, 0));
+        const btMatrix3x3 B = mb->localFrameToWorld(i, btMatrix3x3::getIdentity());
+        btVector3 omega[3], vel[3];
+        mb->compTreeLinkVelocities(omega, vel);
+        const btVector3 vw = mb->localDirToWorld(i, vel[i + 1]);
+        const btVector3 ww = mb->localDirToWorld(i, omega[i + 1]);
+        for (int r = 0; r < 3; ++r) {
+            com[r] = p[r];
+            v[r] = vw[r];
+            for (int c = 0; c < 3; ++c) R[3 * r + c] = B[r][c];
+        }
+        w = ww.z();
+    }
+
+    double angle(int i) const
+    {
+        double com[3], R[9], v[3], w;
+        pose(i, com, R, v, w);
+        double th = std::atan2(R[3], R[0]);
+        while (th - theta[i] > M_PI) th -= 2 * M_PI;
+        while (th - theta[i] < -M_PI) th += 2 * M_PI;
+        return th;
+    }
+
+    // Velocity of leg i's material point at world position p.
+    void pointVel(int i, const double p[3], double out[3]) const
+    {
+        double com[3], R[9], v[3], w;
+        pose(i, com, R, v, w);
+        out[0] = v[0] - w * (p[1] - com[1]);
+        out[1] = v[1] + w * (p[0] - com[0]);
+        out[2] = v[2];
+    }
+
+    // What the law sees at leg i's foot now; returns 1 when in contact.
+    int footContact(int i, wb_ground_contact &gc, wb_foot_force &ff) const
+    {
+        double com[3], R[9], v[3], w, q[4], x;
+        pose(i, com, R, v, w);
+        stateQ(q);
+        ff = wb_foot_force{0, 0, wb_foot_penetration(d, i, q, &x), 0, 0};
+        const int in = wb_foot_ground_contact(d, i, com, R, 0, &gc) == 1;
+        const double at[3] = {in ? gc.point[0] : x, in ? gc.point[1] : -ff.delta, 0.0};
+        double pv[3];
+        pointVel(i, at, pv);
+        ff.delta_dot = -pv[1];
+        ff.vt = pv[0];
+        if (in) ff.delta = gc.depth;
+        return in;
+    }
+
+    void stateQ(double q[4]) const
+    {
+        double com[3], R[9], v[3], w;
+        pose(0, com, R, v, w);
+        const double c = d->leg[0].c;
+        // hip = com + R (0, c, 0)
+        q[0] = com[0] + R[1] * c;
+        q[1] = com[1] + R[4] * c;
+        q[2] = theta[0];
+        q[3] = theta[1];
+    }
+
+    void addForce(int i, const double F[3], const double p[3])
+    {
+        double com[3], R[9], v[3], w;
+        pose(i, com, R, v, w);
+        const btVector3 f(F[0], F[1], F[2]), r(p[0] - com[0], p[1] - com[1], p[2] - com[2]);
+        if (multibody) {
+            mb->addLinkForce(i, f);
+            mb->addLinkTorque(i, r.cross(f));
+        } else {
+            body[i]->applyForce(f, r);
+        }
+    }
+
+    // Pre-tick (forced modes): clear what Bullet accumulated, gravity back,
+    // the law's contact forces on top.
+    void preTick()
+    {
+        const btVector3 g = world->getGravity();
+        if (multibody) {
+            mb->clearForcesAndTorques();
+            for (int i = 0; i < 2; ++i) mb->addLinkForce(i, g * mb->getLinkMass(i));
+        } else {
+            for (int i = 0; i < 2; ++i) {
+                body[i]->clearForces();
+                body[i]->applyGravity();
+            }
+        }
+        for (int i = 0; i < 2; ++i) {
+            wb_ground_contact gc;
+            const int in = footContact(i, gc, applied[i]);
+            if (!d->contact.enabled || !wb_roles_loaded(roles, i) || !in) continue;
+            const double N = wb_law_normal(&d->contact, gc.depth, applied[i].delta_dot, nullptr, nullptr);
+            const double f = wb_law_friction_coef(&d->contact, applied[i].vt, nullptr) * N;
+            const double F[3] = {N * gc.normal[0] + f, N * gc.normal[1], N * gc.normal[2]};
+            addForce(i, F, gc.point);
+            applied[i].N = N;
+            applied[i].f = f;
+        }
+    }
+
+    // Before a native step: contact response for loaded feet only, with the
+    // law linearized at each foot's penetration.
+    void prepareNative(double h)
+    {
+        (void)h;
+        for (int i = 0; i < 2; ++i) {
+            wb_ground_contact gc;
+            footContact(i, gc, applied[i]);
+            btCollisionObject *o = legObject(i);
+            const bool loaded = d->contact.enabled && wb_roles_loaded(roles, i);
+            o->setCollisionFlags(loaded ? (o->getCollisionFlags() & ~btCollisionObject::CF_NO_CONTACT_RESPONSE)
+                                        : (o->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE));
+            // at the contact's onset delta ~ 0 gives no stiffness at all:
+            // a floor of 1 micrometre keeps the constraint well posed
+            const double delta = std::fmax(applied[i].delta, 1e-6);
+            o->setContactStiffnessAndDamping(d->contact.k * std::sqrt(delta),
+                                             d->contact.c * delta * std::sqrt(delta));
+        }
+    }
+
+    // After a native step: the forces the contacts applied, from the
+    // manifold points' impulses.
+    void readNative(double h)
+    {
+        double F[2][2] = {{0, 0}, {0, 0}};
+        btDispatcher *disp = world->getDispatcher();
+        for (int k = 0; k < disp->getNumManifolds(); ++k) {
+            btPersistentManifold *m = disp->getManifoldByIndexInternal(k);
+            for (int i = 0; i < 2; ++i) {
+                double sign = 0;
+                if (m->getBody0() == legObject(i)) sign = 1;
+                if (m->getBody1() == legObject(i)) sign = -1;
+                if (sign == 0) continue;
+                for (int p = 0; p < m->getNumContacts(); ++p) {
+                    const btManifoldPoint &pt = m->getContactPoint(p);
+                    // the impulses act on body 0 along the normal on B and
+                    // the friction directions, on body 1 against them
+                    const btVector3 J = pt.m_normalWorldOnB * pt.m_appliedImpulse +
+                                        pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+                                        pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
+                    F[i][0] += sign * J.x() / h;
+                    F[i][1] += sign * J.y() / h;
+                }
+            }
+        }
+        for (int i = 0; i < 2; ++i) {
+            applied[i].f = F[i][0];
+            applied[i].N = F[i][1];
+        }
+    }
+};
+
+void pre_tick(btDynamicsWorld *w, btScalar)
+{
+    static_cast<Engine *>(w->getWorldUserInfo())->preTick();
+}
+
+// The world and the ground, shared by the rigid and the multibody builds.
+void build_world(Engine &E)
+{
+    const wb_desc *d = E.d;
+    E.config = std::make_unique<btDefaultCollisionConfiguration>();
+    E.dispatcher = std::make_unique<btCollisionDispatcher>(E.config.get());
+    E.broadphase = std::make_unique<btDbvtBroadphase>();
+    if (E.multibody) {
+        auto *s = new btMultiBodyConstraintSolver();
+        E.solver.reset(s);
+        auto *w = new btMultiBodyDynamicsWorld(E.dispatcher.get(), E.broadphase.get(), s, E.config.get());
+        E.world.reset(w);
+        E.mbworld = w;
+    } else {
+        E.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
+        E.world = std::make_unique<btDiscreteDynamicsWorld>(E.dispatcher.get(), E.broadphase.get(),
+                                                             E.solver.get(), E.config.get());
+    }
+    E.world->setGravity(btVector3(d->g * std::sin(d->gamma), -d->g * std::cos(d->gamma), 0));
+    btContactSolverInfo &si = E.world->getSolverInfo();
+    si.m_numIterations = WB_BULLET_SOLVER_ITERATIONS;
+    si.m_splitImpulse = false; // the law is the only position correction of a contact
+    E.groundShape = std::make_unique<btStaticPlaneShape>(btVector3(0, 1, 0), 0);
+    btRigidBody::btRigidBodyConstructionInfo gi(0, nullptr, E.groundShape.get());
+    E.ground = std::make_unique<btRigidBody>(gi);
+    E.ground->setFriction(1.0);
+    E.ground->setRestitution(0.0);
+    E.ground->setContactStiffnessAndDamping(BT_LARGE_FLOAT, 0.0);
+    E.world->addRigidBody(E.ground.get());
+    for (int i = 0; i < 2; ++i) {
+        const wb_foot_def &fd = d->foot;
+        if (fd.shape == WB_FOOT_CAPSULE)
+            E.footShape[i] = std::make_unique<btCapsuleShapeX>(fd.radius, fd.length);
+        else if (fd.shape == WB_FOOT_BOX)
+            E.footShape[i] = std::make_unique<btBoxShape>(btVector3(fd.length / 2, fd.height / 2, fd.width / 2));
+        else
+            E.footShape[i] = std::make_unique<btSphereShape>(d->leg[i].r);
+        double loc[3];
+        wb_foot_centre_local(d, i, loc);
+        E.legShape[i] = std::make_unique<btCompoundShape>();
+        E.legShape[i]->addChildShape(btTransform(btQuaternion::getIdentity(), btVector3(loc[0], loc[1], loc[2])),
+                                     E.footShape[i].get());
+    }
+    if (E.mode == Mode::Forced) E.world->setInternalTickCallback(pre_tick, &E, true);
+}
+
+void configure_leg_object(Engine &E, btCollisionObject *o, int i)
+{
+    o->setFriction(E.d->contact.mud);
+    o->setRestitution(0.0);
+    o->setRollingFriction(0.0);
+    o->setActivationState(DISABLE_DEACTIVATION);
+    if (E.mode == Mode::Forced)
+        o->setCollisionFlags(o->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+    (void)i;
+}
+
+void build_rigid(Engine &E)
+{
+    const wb_desc *d = E.d;
+    const double th[2] = {d->init.theta1, d->init.theta2}, w[2] = {d->init.omega1, d->init.omega2};
+    for (int i = 0; i < 2; ++i) {
+        const wb_leg &L = d->leg[i];
+        const double s = std::sin(th[i]), c = std::cos(th[i]);
+        btRigidBody::btRigidBodyConstructionInfo ci(L.m, nullptr, E.legShape[i].get(), btVector3(L.J, L.J, L.J));
+        E.body[i] = std::make_unique<btRigidBody>(ci);
+        btRigidBody *b = E.body[i].get();
+        b->setCenterOfMassTransform(btTransform(btQuaternion(btVector3(0, 0, 1), th[i]),
+                                                btVector3(d->init.x0 + L.c * s, d->init.y0 - L.c * c, 0)));
+        b->setLinearVelocity(btVector3(d->init.vx0 + L.c * w[i] * c, d->init.vy0 + L.c * w[i] * s, 0));
+        b->setAngularVelocity(btVector3(0, 0, w[i]));
+        b->setLinearFactor(btVector3(1, 1, 0));
+        b->setAngularFactor(btVector3(0, 0, 1));
+        b->setDamping(0, 0);
+        b->setSleepingThresholds(0, 0);
+        b->setFlags(0); // no gyroscopic term: the rotation is about a principal axis
+        configure_leg_object(E, b, i);
+        E.world->addRigidBody(b);
+        E.theta[i] = th[i];
+    }
+    E.hinge = std::make_unique<btHingeConstraint>(*E.body[0], *E.body[1], btVector3(0, d->leg[0].c, 0),
+                                                  btVector3(0, d->leg[1].c, 0), btVector3(0, 0, 1),
+                                                  btVector3(0, 0, 1));
+    E.world->addConstraint(E.hinge.get(), true); // the legs pass through each other
+}
+
+void build_multibody(Engine &E)
+{
+    const wb_desc *d = E.d;
+    const wb_leg &L1 = d->leg[0], &L2 = d->leg[1];
+    E.mb = std::make_unique<btMultiBody>(2, 0.0, btVector3(0, 0, 0), true, false);
+    btMultiBody *mb = E.mb.get();
+    mb->setBaseWorldTransform(btTransform::getIdentity());
+    // leg 1: planar joint to the fixed base; its joint coordinates are the
+    // angle and the translation (y, x) of its centre of mass in the base frame
+    mb->setupPlanar(0, L1.m, btVector3(L1.J, L1.J, L1.J), -1, btQuaternion::getIdentity(),
+                    btVector3(0, 0, 1), btVector3(0, 0, 0), true);
+    // leg 2: revolute about Z at the hip, c1 above leg 1's centre of mass;
+    // its angle is theta2 - theta1
+    mb->setupRevolute(1, L2.m, btVector3(L2.J, L2.J, L2.J), 0, btQuaternion::getIdentity(),
+                      btVector3(0, 0, 1), btVector3(0, L1.c, 0), btVector3(0, -L2.c, 0), true);
+    mb->finalizeMultiDof();
+    mb->setLinearDamping(0);
+    mb->setAngularDamping(0);
+    mb->setCanSleep(false);
+    mb->setHasSelfCollision(false);
+    mb->setUseGyroTerm(false);
+    const double th1 = d->init.theta1, w1 = d->init.omega1;
+    const double s = std::sin(th1), c = std::cos(th1);
+    const double vx = d->init.vx0 + L1.c * w1 * c, vy = d->init.vy0 + L1.c * w1 * s;
+    const double q1[3] = {th1, d->init.y0 - L1.c * c, d->init.x0 + L1.c * s};
+    // the planar joint's rates are in the leg's own (rotated) frame
+    const double qd1[3] = {w1, -s * vx + c * vy, c * vx + s * vy};
+    mb->setJointPosMultiDof(0, q1);
+    mb->setJointVelMultiDof(0, qd1);
+    mb->setJointPos(1, d->init.theta2 - th1);
+    mb->setJointVel(1, d->init.omega2 - w1);
+    E.mbworld->addMultiBody(mb);
+    btAlignedObjectArray<btQuaternion> rot;
+    btAlignedObjectArray<btVector3> org;
+    mb->forwardKinematics(rot, org);
+    for (int i = 0; i < 2; ++i) {
+        E.collider[i] = std::make_unique<btMultiBodyLinkCollider>(mb, i);
+        btMultiBodyLinkCollider *col = E.collider[i].get();
+        col->setCollisionShape(E.legShape[i].get());
+        configure_leg_object(E, col, i);
+        E.world->addCollisionObject(col, btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+        mb->getLink(i).m_collider = col;
+    }
+    mb->updateCollisionObjectWorldTransforms(rot, org);
+    E.theta[0] = th1;
+    E.theta[1] = d->init.theta2;
+}
+
+int fail(wb_error *err, int code, const char *name, const char *what)
+{
+    return wb_fail(err, code, "%s: %s", name, what);
+}
+
+int create(const wb_desc *d, const wb_engine_opts *o, const wb_roles *roles, void **content, wb_error *err,
+           bool multibody, Mode mode, const char *name, double default_dt) noexcept
+{
+    for (int i = 0; i < 2; ++i) {
+        if (!(d->leg[i].J > 0)) return fail(err, WB_ERR_INPUT, name, "a leg has J = 0; a rigid body needs J > 0");
+        if (d->foot.shape == WB_FOOT_SPHERE && !(d->leg[i].r > 0))
+            return fail(err, WB_ERR_INPUT, name, "a point foot (r = 0) has no sphere to collide");
+    }
+    if (d->M != 0) return fail(err, WB_ERR_INPUT, name, "a hip point mass (model.M) is not built in the 3-D engines");
+    try {
+        auto E = std::make_unique<Engine>();
+        E->d = d;
+        E->roles = roles;
+        E->multibody = multibody;
+        E->mode = mode;
+        E->name = name;
+        E->dt = o->dt > 0 ? o->dt : default_dt;
+        build_world(*E);
+        if (multibody)
+            build_multibody(*E);
+        else
+            build_rigid(*E);
+        for (int i = 0; i < 2; ++i) {
+            wb_ground_contact gc;
+            E->footContact(i, gc, E->applied[i]);
+        }
+        *content = E.release();
+        return WB_OK;
+    } catch (const std::bad_alloc &) {
+        return fail(err, WB_ERR_NOMEM, name, "out of memory");
+    } catch (const std::exception &e) {
+        return wb_fail(err, WB_ERR_SOLVER, "%s: %s", name, e.what());
+    } catch (...) {
+        return fail(err, WB_ERR_SOLVER, name, "unknown C++ exception");
+    }
+}
+
+} // namespace
+
+extern "C" {
+
+static int bt_advance(void *content, double t_stop, wb_located *ev, wb_error *err)
+{
+    Engine *E = static_cast<Engine *>(content);
+    ev->n = 0;
+    try {
+        const double h = (t_stop - E->t < E->dt && t_stop - E->t > 1e-12) ? t_stop - E->t : E->dt;
+        if (E->mode == Mode::Native) E->prepareNative(h);
+        // one substep of exactly h (maxSubSteps = 0: a variable step)
+        E->world->stepSimulation(h, 0);
+        if (E->mode == Mode::Native) E->readNative(h);
+        for (int i = 0; i < 2; ++i) E->theta[i] = E->angle(i);
+        E->t += h;
+        return WB_OK;
+    } catch (const std::exception &e) {
+        return wb_fail(err, WB_ERR_SOLVER, "%s: %s", E->name, e.what());
+    } catch (...) {
+        return wb_fail(err, WB_ERR_SOLVER, "%s: unknown C++ exception", E->name);
+    }
+}
+
+static void bt_state(const void *content, double *t, double q[4], double qd[4])
+{
+    const Engine *E = static_cast<const Engine *>(content);
+    *t = E->t;
+    E->stateQ(q);
+    double hip[3] = {q[0], q[1], 0.0}, v[3];
+    E->pointVel(0, hip, v);
+    qd[0] = v[0];
+    qd[1] = v[1];
+    for (int i = 0; i < 2; ++i) {
+        double com[3], R[9], vc[3], w;
+        E->pose(i, com, R, vc, w);
+        qd[2 + i] = w;
+    }
+}
+
+static void bt_forces(const void *content, wb_foot_force out[2])
+{
+    const Engine *E = static_cast<const Engine *>(content);
+    out[0] = E->applied[0];
+    out[1] = E->applied[1];
+}
+
+static int bt_stats(const void *content, wb_stat *out, int max)
+{
+    const Engine *E = static_cast<const Engine *>(content);
+    if (max < 2) return 0;
+    out[0] = wb_stat{"dt_s", E->dt};
+    out[1] = wb_stat{"solver_iterations", (double)E->world->getSolverInfo().m_numIterations};
+    return 2;
+}
+
+static void bt_destroy(void *content)
+{
+    delete static_cast<Engine *>(content);
+}
+
+void wb_bullet_momentum(const void *content, double P[2], double W[2], double F[2])
+{
+    const Engine *E = static_cast<const Engine *>(content);
+    const btVector3 g = E->world->getGravity();
+    P[0] = P[1] = W[0] = W[1] = 0;
+    for (int i = 0; i < 2; ++i) {
+        double com[3], R[9], v[3], w;
+        E->pose(i, com, R, v, w);
+        const double m = E->d->leg[i].m;
+        P[0] += m * v[0];
+        P[1] += m * v[1];
+        W[0] += m * g.x();
+        W[1] += m * g.y();
+    }
+    F[0] = E->applied[0].f + E->applied[1].f;
+    F[1] = E->applied[0].N + E->applied[1].N;
+}
+
+double wb_bullet_planarity(const void *content)
+{
+    const Engine *E = static_cast<const Engine *>(content);
+    double worst = 0;
+    for (int i = 0; i < 2; ++i) {
+        double com[3], R[9], v[3], w;
+        E->pose(i, com, R, v, w);
+        worst = std::fmax(worst, std::fabs(com[2]));
+        worst = std::fmax(worst, std::fmax(std::fabs(R[2]), std::fabs(R[5]))); // body Z's x, y
+    }
+    return worst;
+}
+
+#define BULLET_ENGINE(var, cname, MB, MODE, DT, SUMMARY)                                             \
+    static int var##_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles *r, void **c,  \
+                            wb_error *e)                                                             \
+    {                                                                                                \
+        return create(d, o, r, c, e, MB, MODE, cname, DT);                                           \
+    }                                                                                                \
+    const wb_engine_ops var = {cname,     SUMMARY,    DT,       0,           nullptr,  var##_create,  \
+                               bt_advance, bt_state,  bt_forces, nullptr,    bt_stats, bt_destroy}
+
+BULLET_ENGINE(wb_engine_bullet_forced, "bullet-forced", false, Mode::Forced, WB_BULLET_FORCED_DT,
+              "Bullet 3.24 rigid bodies and a hinge, the paper's law applied as forces each substep");
+BULLET_ENGINE(wb_engine_bullet_native, "bullet-native", false, Mode::Native, WB_BULLET_NATIVE_DT,
+              "Bullet 3.24 rigid bodies, its contact with stiffness and damping re-derived from the law");
+BULLET_ENGINE(wb_engine_bullet_mb_forced, "bullet-mb-forced", true, Mode::Forced, WB_BULLET_FORCED_DT,
+              "Bullet 3.24 Featherstone multibody (planar + revolute joints), the law applied as forces");
+BULLET_ENGINE(wb_engine_bullet_mb_native, "bullet-mb-native", true, Mode::Native, WB_BULLET_NATIVE_DT,
+              "Bullet 3.24 Featherstone multibody, its contact with stiffness and damping from the law");
+
+} // extern "C"

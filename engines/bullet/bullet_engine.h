@@ -1,0 +1,41 @@
+/* walkbench — the walker in Bullet 3.24, double precision (engines/bullet).
+ *
+ * A C interface to the project's only C++: nothing outside this folder sees
+ * a Bullet type, and no C++ exception crosses it.
+ */
+#ifndef WALKBENCH_BULLET_ENGINE_H
+#define WALKBENCH_BULLET_ENGINE_H
+
+#include "walkbench/engine.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Default time steps [s]: the largest of the dt ladder at which each mode
+ *  agrees with the reference core to 1 % on Table I (docs/engines.md). */
+#define WB_BULLET_FORCED_DT 1e-4
+#define WB_BULLET_NATIVE_DT 2e-4
+
+/** Constraint solver iterations for the native modes (Bullet's default is
+ *  10; docs/engines.md measures what is needed). */
+#define WB_BULLET_SOLVER_ITERATIONS 50
+
+extern const wb_engine_ops wb_engine_bullet_forced;
+extern const wb_engine_ops wb_engine_bullet_native;
+extern const wb_engine_ops wb_engine_bullet_mb_forced;
+extern const wb_engine_ops wb_engine_bullet_mb_native;
+
+/** For tests: the walker's linear momentum now [kg m/s] (x, y), its total
+ *  mass times gravity [N] (x, y), and the sum of the contact forces applied
+ *  during the last step [N] (x, y). */
+void wb_bullet_momentum(const void *content, double P[2], double W[2], double F[2]);
+
+/** For tests: the largest |z| [m] and out-of-plane tilt [rad] of the two
+ *  legs now. */
+double wb_bullet_planarity(const void *content);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
