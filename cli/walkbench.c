@@ -39,7 +39,7 @@ static void usage_run(FILE *f)
 {
     fprintf(f,
             "usage: walkbench run SCENARIO [--engine NAME] [--set SECTION.KEY=VALUE]...\n"
-            "                     [--time T | --steps N] [--dt H] [--stepper NAME]\n"
+            "                     [--time T | --steps N] [--dt H] [--stepper NAME] [--iterations N]\n"
             "                     [--out DIR] [--json]\n"
             "\n"
             "  --engine NAME   engine to run (default: reference); see 'walkbench engines'\n"
@@ -51,6 +51,8 @@ static void usage_run(FILE *f)
             "                  engine's documented one; not for the adaptive reference)\n"
             "  --stepper NAME  an ODE engine's stepper: world (dWorldStep, default) or\n"
             "                  quick (dWorldQuickStep)\n"
+            "  --iterations N  iterations of an iterative constraint solver (Bullet: 20 by\n"
+            "                  default; ODE's quick stepper: 100)\n"
             "  --out DIR       write DIR/trajectory.csv (t, q, qdot, N and f per foot,\n"
             "                  roles, events), DIR/steps.csv and DIR/summary.json, each\n"
             "                  atomically; DIR is created if missing\n"
@@ -142,13 +144,13 @@ static int cmd_run(int argc, char **argv)
         {"time", required_argument, 0, 't'},   {"steps", required_argument, 0, 'n'},
         {"dt", required_argument, 0, 'd'},     {"out", required_argument, 0, 'o'},
         {"json", no_argument, 0, 'j'},         {"help", no_argument, 0, 'h'},
-        {"stepper", required_argument, 0, 'S'},
+        {"stepper", required_argument, 0, 'S'}, {"iterations", required_argument, 0, 'I'},
         {0, 0, 0, 0}};
     const char *engine = "reference", *out = NULL, *stepper = NULL;
     const char **sets = calloc((size_t)argc + 1, sizeof *sets);
     int nsets = 0, json = 0;
     double time = 0.0, dt = 0.0;
-    long steps = -1;
+    long steps = -1, iterations = 0;
     int c;
     optind = 1;
     while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
@@ -182,6 +184,14 @@ static int cmd_run(int argc, char **argv)
             break;
         case 'o': out = optarg; break;
         case 'S': stepper = optarg; break;
+        case 'I':
+            iterations = strtol(optarg, &end, 10);
+            if (*optarg == '\0' || *end || iterations < 1 || iterations > 100000) {
+                fprintf(stderr, "walkbench run: --iterations %s: expected a whole number from 1 to 100000\n", optarg);
+                free(sets);
+                return EXIT_INPUT;
+            }
+            break;
         case 'j': json = 1; break;
         case 'h': usage_run(stdout); free(sets); return 0;
         default: usage_run(stderr); free(sets); return EXIT_INPUT;
@@ -253,7 +263,7 @@ static int cmd_run(int argc, char **argv)
     ro.on_sample = on_sample;
     ro.user = &k;
     if (isatty(STDERR_FILENO)) ro.on_progress = progress;
-    wb_engine_opts eo = {.dt = dt, .variant = variant};
+    wb_engine_opts eo = {.dt = dt, .variant = variant, .iterations = (int)iterations};
     wb_result r;
     const int rrc = wb_run(&d, e, &eo, &ro, &r, &err);
     if (rrc != WB_OK) {

@@ -11,7 +11,6 @@
 #include "walkbench/run.h"
 #include "walkbench/walker.h"
 
-static double rel(double a, double b) { return fabs(a - b) / fabs(b); }
 
 /* ODE's collision and point velocity equal MODEL.md §3's analytic
  * penetration, contact point and slip velocity, at states along a walk. */
@@ -51,23 +50,6 @@ static void ode_geometry_is_the_model(void **state)
     }
     assert_true(checked > 2000);
     wb_engine_ode_forced.destroy(ctx);
-}
-
-/* Engine e, at its documented dt, walks Table I for 10 s and agrees with
- * the reference in steady state: step length and period within 1 %, peak
- * normal force within 5 %. */
-static void agrees_with_reference(const wb_engine_ops *e)
-{
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    wb_result ref = run_engine(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
-    wb_result r = run_engine(&d, e, 0, 10.0, NULL, NULL);
-    assert_false(r.fell);
-    assert_false(r.diverged);
-    assert_true(rel(r.summary.step_length, ref.summary.step_length) < 0.01);
-    assert_true(rel(r.summary.step_period, ref.summary.step_period) < 0.01);
-    assert_true(rel(r.summary.peak_normal, ref.summary.peak_normal) < 0.05);
-    wb_result_free(&ref);
-    wb_result_free(&r);
 }
 
 static void ode_forced_agrees_with_reference(void **state)
@@ -163,7 +145,7 @@ static void ode_native_fixed_documented_failure(void **state)
     assert_false(fx.fell);
     assert_false(fx.diverged);
     assert_true(fx.summary.peak_normal < 0.7 * ref.summary.peak_normal);
-    assert_true(rel(fx.summary.step_length, ref.summary.step_length) > 0.01);
+    assert_true(rel_diff(fx.summary.step_length, ref.summary.step_length) > 0.01);
     wb_result_free(&ref);
     wb_result_free(&fx);
 }

@@ -1,6 +1,8 @@
 /* walkbench tests — shared helpers (test_util.h). */
 #include "test_util.h"
 
+#include "reference/reference.h"
+
 #include <fcntl.h>
 #include <stdlib.h>
 #include <sys/wait.h>
@@ -96,4 +98,27 @@ int run_cli(const char *const argv[], const char *stdout_path, char *errbuf, siz
     }
     unlink(errpath);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+double rel_diff(double a, double b)
+{
+    return fabs(a - b) / fabs(b);
+}
+
+void agrees_with_reference(const wb_engine_ops *e)
+{
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_result ref = run_engine(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
+    wb_result r = run_engine(&d, e, 0, 10.0, NULL, NULL);
+    assert_false(r.fell);
+    assert_false(r.diverged);
+    print_message("%s against the reference: L %+.3f %%, T %+.3f %%, peak N %+.3f %%\n", e->name,
+                  100 * (r.summary.step_length / ref.summary.step_length - 1),
+                  100 * (r.summary.step_period / ref.summary.step_period - 1),
+                  100 * (r.summary.peak_normal / ref.summary.peak_normal - 1));
+    assert_true(rel_diff(r.summary.step_length, ref.summary.step_length) < 0.01);
+    assert_true(rel_diff(r.summary.step_period, ref.summary.step_period) < 0.01);
+    assert_true(rel_diff(r.summary.peak_normal, ref.summary.peak_normal) < 0.05);
+    wb_result_free(&ref);
+    wb_result_free(&r);
 }

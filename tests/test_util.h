@@ -39,6 +39,14 @@ wb_result run_engine(const wb_desc *d, const wb_engine_ops *e, double dt, double
  * receives E(0). */
 double energy_excursion(const wb_desc *d, const wb_engine_ops *e, double dt, double T, double *E0);
 
+/* |a - b| / |b|. */
+double rel_diff(double a, double b);
+
+/* Engine e, at its documented dt, walks Table I for 10 s and agrees with
+ * the reference core in steady state: step length and period within 1 %,
+ * peak normal force within 5 % (the bars of issues 3 and 4). */
+void agrees_with_reference(const wb_engine_ops *e);
+
 /* Runs the walkbench CLI with argv (argv[0] ignored), stdout into
  * stdout_path (NULL: discarded) and stderr into errbuf (nullable); returns
  * its exit status (-1 if it did not exit). */

@@ -278,7 +278,7 @@ void pre_tick(btDynamicsWorld *w, btScalar)
 }
 
 // The world and the ground, shared by the rigid and the multibody builds.
-void build_world(Engine &E)
+void build_world(Engine &E, int iterations)
 {
     const wb_desc *d = E.d;
     E.config = std::make_unique<btDefaultCollisionConfiguration>();
@@ -297,7 +297,7 @@ void build_world(Engine &E)
     }
     E.world->setGravity(btVector3(d->g * std::sin(d->gamma), -d->g * std::cos(d->gamma), 0));
     btContactSolverInfo &si = E.world->getSolverInfo();
-    si.m_numIterations = WB_BULLET_SOLVER_ITERATIONS;
+    si.m_numIterations = iterations > 0 ? iterations : WB_BULLET_SOLVER_ITERATIONS;
     si.m_splitImpulse = false; // the law is the only position correction of a contact
     E.groundShape = std::make_unique<btStaticPlaneShape>(btVector3(0, 1, 0), 0);
     btRigidBody::btRigidBodyConstructionInfo gi(0, nullptr, E.groundShape.get());
@@ -433,7 +433,7 @@ int create(const wb_desc *d, const wb_engine_opts *o, const wb_roles *roles, voi
         E->mode = mode;
         E->name = name;
         E->dt = o->dt > 0 ? o->dt : default_dt;
-        build_world(*E);
+        build_world(*E, o->iterations);
         if (multibody)
             build_multibody(*E);
         else

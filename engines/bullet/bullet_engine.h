@@ -15,11 +15,13 @@ extern "C" {
 /** Default time steps [s]: the largest of the dt ladder at which each mode
  *  agrees with the reference core to 1 % on Table I (docs/engines.md). */
 #define WB_BULLET_FORCED_DT 1e-4
-#define WB_BULLET_NATIVE_DT 2e-4
+#define WB_BULLET_NATIVE_DT 5e-4
 
-/** Constraint solver iterations for the native modes (Bullet's default is
- *  10; docs/engines.md measures what is needed). */
-#define WB_BULLET_SOLVER_ITERATIONS 50
+/** Constraint solver iterations (Bullet's default is 10).  Measured on
+ *  Table I, 20 s, bullet-native at its default dt (docs/engines.md): 20,
+ *  100 and 200 iterations give the same gait to every printed digit; 10
+ *  moves the step length by 3e-5 relative. */
+#define WB_BULLET_SOLVER_ITERATIONS 20
 
 extern const wb_engine_ops wb_engine_bullet_forced;
 extern const wb_engine_ops wb_engine_bullet_native;

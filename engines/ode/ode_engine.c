@@ -216,7 +216,7 @@ static int ode_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles 
     /* The law is the only compliance: no global softness or correction. */
     dWorldSetERP(E->world, 0.2);
     dWorldSetCFM(E->world, 1e-10);
-    dWorldSetQuickStepNumIterations(E->world, 100);
+    dWorldSetQuickStepNumIterations(E->world, o->iterations > 0 ? o->iterations : 100);
     E->ground = dCreatePlane(0, 0.0, 1.0, 0.0, 0.0);
     E->contacts = dJointGroupCreate(0);
     for (int i = 0; i < 2; ++i) {

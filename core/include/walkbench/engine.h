@@ -24,6 +24,8 @@ typedef struct wb_engine_opts {
                       adaptive engine: unused) */
     int variant; /**< index into the engine's variants (e.g. ODE's stepper);
                       0 = the default */
+    int iterations; /**< an iterative constraint solver's iterations
+                         (Bullet, ODE's QuickStep); 0 = the engine's default */
 } wb_engine_opts;
 
 /** The force an engine applied at one foot, and the geometry it saw. */

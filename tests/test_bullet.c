@@ -1,0 +1,225 @@
+/* Tests of the Bullet engines (engines/bullet) against the reference core,
+ * against the paper's law, and of the force bookkeeping. */
+#include "test_util.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "bullet/bullet_engine.h"
+#include "walkbench/law.h"
+
+static void bullet_forced_agrees_with_reference(void **state)
+{
+    (void)state;
+    agrees_with_reference(&wb_engine_bullet_forced);
+}
+
+static void bullet_mb_forced_agrees_with_reference(void **state)
+{
+    (void)state;
+    agrees_with_reference(&wb_engine_bullet_mb_forced);
+}
+
+/* One engine built by hand, both feet loaded (more contact samples). */
+static void *make(const wb_engine_ops *e, const wb_desc *d, wb_roles *roles, double dt)
+{
+    const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
+    wb_roles_init(roles, d, q0);
+    roles->role[1] = WB_STANCE;
+    wb_engine_opts eo = {.dt = dt, .variant = 0, .iterations = 0};
+    void *ctx = NULL;
+    wb_error err = {{0}};
+    if (e->create(d, &eo, roles, &ctx, &err) != WB_OK) {
+        print_error("%s\n", err.msg);
+        fail();
+    }
+    return ctx;
+}
+
+/* Bullet adds forces up and clears them after the last substep; the
+ * adapter steps one substep per call and clears and re-applies gravity in
+ * the pre-tick callback.  So over every step the walker's momentum changes
+ * by exactly (contact forces + weight) h: the hinge's impulses are internal
+ * and cancel, the planar factors remove only Z.  For the rigid bodies this
+ * holds to round-off.  A force counted twice, or kept from the step
+ * before, would be off by a whole F h. */
+static void bullet_forced_impulse_is_F_h(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_roles roles;
+    const double h = 1e-4;
+    void *ctx = make(&wb_engine_bullet_forced, &d, &roles, h);
+    double worst = 0.0, Fmax = 0.0;
+    for (int k = 0; k < 3000; ++k) {
+        double P0[2], P1[2], W[2], F[2];
+        wb_bullet_momentum(ctx, P0, W, F);
+        wb_located ev;
+        wb_error err = {{0}};
+        assert_int_equal(wb_engine_bullet_forced.advance(ctx, 10.0, &ev, &err), WB_OK);
+        wb_bullet_momentum(ctx, P1, W, F); /* F: the forces of this step */
+        for (int j = 0; j < 2; ++j) {
+            worst = fmax(worst, fabs((P1[j] - P0[j]) - (F[j] + W[j]) * h));
+            Fmax = fmax(Fmax, fabs(F[j] + W[j]));
+        }
+    }
+    wb_engine_bullet_forced.destroy(ctx);
+    print_message("bullet-forced: worst |dP - (F + W) h| %.3g N s (largest (F + W) h %.3g)\n", worst, Fmax * h);
+    /* round-off of momenta of order 1 kg m/s */
+    assert_true(worst < 1e-12);
+    assert_true(Fmax * h > 1e-3);
+}
+
+/* The multibody's momentum is a nonlinear function of its reduced
+ * coordinates, so over a step it changes by (F + W) h only to first order
+ * in h: the discrepancy must shrink in proportion to h, and stay far below
+ * the F h that a doubled or missing force would add. */
+static void bullet_mb_forced_impulse_is_F_h(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    double worst[2], Fh[2];
+    const double hs[2] = {1e-4, 5e-5};
+    for (int m = 0; m < 2; ++m) {
+        wb_roles roles;
+        void *ctx = make(&wb_engine_bullet_mb_forced, &d, &roles, hs[m]);
+        worst[m] = 0.0;
+        Fh[m] = 0.0;
+        double t = 0, q[4], qd[4];
+        while (t < 0.3) {
+            double P0[2], P1[2], W[2], F[2];
+            wb_bullet_momentum(ctx, P0, W, F);
+            wb_located ev;
+            wb_error err = {{0}};
+            assert_int_equal(wb_engine_bullet_mb_forced.advance(ctx, 10.0, &ev, &err), WB_OK);
+            wb_engine_bullet_mb_forced.state(ctx, &t, q, qd);
+            wb_bullet_momentum(ctx, P1, W, F);
+            for (int j = 0; j < 2; ++j) {
+                worst[m] = fmax(worst[m], fabs((P1[j] - P0[j]) - (F[j] + W[j]) * hs[m]));
+                Fh[m] = fmax(Fh[m], fabs(F[j] + W[j]) * hs[m]);
+            }
+        }
+        wb_engine_bullet_mb_forced.destroy(ctx);
+    }
+    print_message("bullet-mb-forced: worst |dP - (F + W) h| %.3g at h = 1e-4, %.3g at 5e-5 (largest F h %.3g)\n",
+                  worst[0], worst[1], Fh[0]);
+    assert_true(worst[0] < 0.05 * Fh[0]);
+    assert_true(worst[1] < 0.6 * worst[0]);
+}
+
+/* ---- native: walks, and the read-back force against the law -------------- */
+
+typedef struct fidelity {
+    const wb_desc *d;
+    double sum_sq;
+    int n;
+} fidelity;
+
+static void watch_fidelity(void *user, const wb_sample *s)
+{
+    fidelity *F = user;
+    for (int i = 0; i < 2; ++i) {
+        const double law = wb_law_normal(&F->d->contact, s->foot[i].delta, s->foot[i].delta_dot, NULL, NULL);
+        if (!(law > 1.0) || !(s->foot[i].N > 0.0)) continue;
+        F->sum_sq += (s->foot[i].N - law) * (s->foot[i].N - law) / (law * law);
+        F->n++;
+    }
+}
+
+static double native_rms(const wb_engine_ops *e, double dt)
+{
+    const char *sets[] = {"run.output_dt=0"};
+    const wb_desc d = load_scenario("table1.ini", sets, 1);
+    fidelity F = {&d, 0, 0};
+    wb_result r = run_engine(&d, e, dt, 3.0, watch_fidelity, &F);
+    assert_false(r.fell);
+    wb_result_free(&r);
+    assert_true(F.n > 200);
+    return sqrt(F.sum_sq / F.n);
+}
+
+/* The native modes walk Table I and agree with the reference like the
+ * forced ones.  Their read-back normal force, against the law at Bullet's
+ * own penetration and rate at the step's start: Bullet's contact with
+ * stiffness kp and damping kd is, like ODE's, a spring and damper solved
+ * implicitly (ERP = h kp/(h kp + kd), CFM = 1/(h kp + kd)), so
+ * N = kp (delta + h rate') + kd rate', and N / law - 1 ~ h rate / delta.
+ * That is first order in h once a contact is established, but of order 1 at
+ * its first sample, where delta itself is a fraction of h rate.  Those
+ * samples dominate the RMS, so it falls like the square root of h: measured
+ * 3.6 % at the default dt, 2.9 % at half, 2.0 % at a quarter; the test asks
+ * for a decrease at each halving and at least 30 % over a factor four. */
+static void bullet_native_walks_and_follows_the_law(void **state)
+{
+    (void)state;
+    const wb_engine_ops *engines[] = {&wb_engine_bullet_native, &wb_engine_bullet_mb_native};
+    for (int k = 0; k < 2; ++k) {
+        agrees_with_reference(engines[k]);
+        const double a = native_rms(engines[k], WB_BULLET_NATIVE_DT);
+        const double b = native_rms(engines[k], WB_BULLET_NATIVE_DT / 2);
+        const double c = native_rms(engines[k], WB_BULLET_NATIVE_DT / 4);
+        print_message("%s law fidelity: RMS %.4f at dt %g, %.4f at dt/2, %.4f at dt/4\n", engines[k]->name,
+                      a, WB_BULLET_NATIVE_DT, b, c);
+        assert_true(a < 0.15);
+        assert_true(b < a && c < b);
+        assert_true(c < 0.7 * a);
+    }
+}
+
+/* ---- planarity and energy ------------------------------------------------- */
+
+static void planarity_over_10s(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const wb_engine_ops *engines[] = {&wb_engine_bullet_forced, &wb_engine_bullet_mb_forced,
+                                      &wb_engine_bullet_native, &wb_engine_bullet_mb_native};
+    for (int e = 0; e < 4; ++e) {
+        wb_roles roles;
+        void *ctx = make(engines[e], &d, &roles, 0);
+        double worst = 0.0, t = 0.0, q[4], qd[4];
+        while (t < 10.0) {
+            wb_located ev;
+            wb_error err = {{0}};
+            assert_int_equal(engines[e]->advance(ctx, 10.0, &ev, &err), WB_OK);
+            engines[e]->state(ctx, &t, q, qd);
+            worst = fmax(worst, wb_bullet_planarity(ctx));
+        }
+        engines[e]->destroy(ctx);
+        print_message("%s: out-of-plane %.3g over 10 s\n", engines[e]->name, worst);
+        assert_true(worst < 1e-9);
+    }
+}
+
+/* With c = 0 and mu = 0 the forced walker's energy drift shrinks as dt
+ * shrinks (Bullet's step is first order), for both builds. */
+static void bullet_forced_energy_drift_shrinks(void **state)
+{
+    (void)state;
+    const char *sets[] = {"contact.c=0", "contact.mus=0", "contact.mud=0"};
+    const wb_desc d = load_scenario("table1.ini", sets, 3);
+    const wb_engine_ops *engines[] = {&wb_engine_bullet_forced, &wb_engine_bullet_mb_forced};
+    const double dts[3] = {4e-5, 2e-5, 1e-5};
+    for (int e = 0; e < 2; ++e) {
+        double drift[3];
+        for (int k = 0; k < 3; ++k) drift[k] = energy_excursion(&d, engines[e], dts[k], 2.0, NULL);
+        print_message("%s energy drift [J] at dt 4e-5, 2e-5, 1e-5: %.3g %.3g %.3g\n", engines[e]->name,
+                      drift[0], drift[1], drift[2]);
+        assert_true(drift[1] < 0.6 * drift[0]);
+        assert_true(drift[2] < 0.6 * drift[1]);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(bullet_forced_agrees_with_reference),
+        cmocka_unit_test(bullet_mb_forced_agrees_with_reference),
+        cmocka_unit_test(bullet_forced_impulse_is_F_h),
+        cmocka_unit_test(bullet_mb_forced_impulse_is_F_h),
+        cmocka_unit_test(bullet_native_walks_and_follows_the_law),
+        cmocka_unit_test(planarity_over_10s),
+        cmocka_unit_test(bullet_forced_energy_drift_shrinks),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
