@@ -3,7 +3,9 @@
  * Runs every engine (or those given with --engine) on Table I (or the
  * scenario given) for 10 simulated seconds at its default settings,
  * repeated in one process after a warm-up run, and prints per engine the
- * real-time factor (median and best of the repetitions), the gait it
+ * real-time factor (median and best wall time of the repetitions, and on
+ * the median thread CPU time, which a shared virtual machine's stolen time
+ * does not inflate), the gait it
  * walked, and its statistics (CVODE's for the reference core).  The bar of
  * issue 2: the reference core at least 1000x real time on one core at the
  * default tolerances.  Timings live here, never in tests.
@@ -32,23 +34,27 @@ static int bench_one(const wb_desc *d, const wb_engine_ops *e, double T, int rep
     wb_run_opts ro = wb_run_opts_default();
     ro.time = T;
     double *wall = malloc((size_t)(reps + 1) * sizeof *wall);
+    double *cpu = malloc((size_t)(reps + 1) * sizeof *cpu);
     wb_result r;
     wb_error err = {{0}};
     for (int k = 0; k <= reps; ++k) { /* k = 0 warms caches up, untimed */
         if (wb_run(d, e, NULL, &ro, &r, &err) != WB_OK) {
             fprintf(stderr, "bench_engines: %s: %s\n", e->name, err.msg);
             free(wall);
+            free(cpu);
             return 1;
         }
         wall[k] = r.wall_time;
+        cpu[k] = r.cpu_time;
         if (k < reps) wb_result_free(&r);
     }
     qsort(wall + 1, (size_t)reps, sizeof *wall, cmp_double);
-    const double median = wall[1 + reps / 2], best = wall[1];
+    qsort(cpu + 1, (size_t)reps, sizeof *cpu, cmp_double);
+    const double median = wall[1 + reps / 2], best = wall[1], cpu_median = cpu[1 + reps / 2];
     char dt[32];
     snprintf(dt, sizeof dt, e->default_dt > 0 ? "%g" : "adaptive", e->default_dt);
-    printf("%-18s %-9s %9.0fx %9.0fx  %-9s P%d  L %.6f m  T %.6f s  Npeak %.2f N\n", e->name, dt,
-           r.sim_time / median, r.sim_time / best,
+    printf("%-18s %-9s %9.0fx %9.0fx %9.0fx  %-9s P%d  L %.6f m  T %.6f s  Npeak %.2f N\n", e->name, dt,
+           r.sim_time / median, r.sim_time / best, r.sim_time / cpu_median,
            r.fell ? "fell" : r.diverged ? "diverged" : "walks", r.summary.period,
            r.summary.step_length, r.summary.step_period, r.summary.peak_normal);
     for (int i = 0; i < r.nstats; ++i) printf("    %-16s %g\n", r.stats[i].name, r.stats[i].value);
@@ -56,6 +62,7 @@ static int bench_one(const wb_desc *d, const wb_engine_ops *e, double T, int rep
         printf("    %-16s %.1f\n", "steps per sim s", r.stats[0].value / r.sim_time);
     wb_result_free(&r);
     free(wall);
+    free(cpu);
     return 0;
 }
 
@@ -88,7 +95,7 @@ int main(int argc, char **argv)
         return 2;
     }
     printf("%s, %.1f simulated s, %d repetitions after a warm-up, one core\n", path, T, reps);
-    printf("%-18s %-9s %10s %10s  %s\n", "engine", "dt [s]", "RTF median", "RTF best", "result");
+    printf("%-18s %-9s %10s %10s %10s  %s\n", "engine", "dt [s]", "RTF median", "RTF best", "RTF CPU", "result");
     int rc = 0;
     if (nnames == 0)
         for (int i = 0; wb_engine_at(i); ++i) rc |= bench_one(&d, wb_engine_at(i), T, reps);

@@ -18,10 +18,10 @@ static double runaway_margin(const wb_desc *d)
     return wb_desc_total_mass(d) * d->g * fmax(d->leg[0].l, d->leg[1].l);
 }
 
-static double now_s(void)
+static double clock_s(clockid_t id)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(id, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -273,14 +273,15 @@ int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_engine_opts *eo,
     wb_roles_init(&L.roles, d, q);
 
     wb_engine_opts none = {0};
-    const double w0 = now_s();
+    const double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_THREAD_CPUTIME_ID);
     int rc = e->create(d, eo ? eo : &none, &L.roles, &L.ctx, err);
     if (rc != WB_OK) {
         wb_gait_free(&res->gait);
         return rc;
     }
     loop_body(&L);
-    res->wall_time = now_s() - w0;
+    res->wall_time = clock_s(CLOCK_MONOTONIC) - w0;
+    res->cpu_time = clock_s(CLOCK_THREAD_CPUTIME_ID) - c0;
     res->summary = wb_gait_summarize(&res->gait, d->run.period_tol);
     if (e->stats) res->nstats = e->stats(L.ctx, res->stats, 16);
     e->destroy(L.ctx);

@@ -52,6 +52,9 @@ typedef struct wb_result {
     wb_gait_summary summary;  /**< over the last gait cycle */
     double sim_time;          /**< simulated [s] */
     double wall_time;         /**< wall-clock [s] */
+    double cpu_time;          /**< CPU time of the running thread [s]: on a
+                                   shared virtual machine, free of the time
+                                   the host took the core away */
     long engine_steps;        /**< advance() calls */
     int nstats;
     wb_stat stats[16];        /**< the engine's statistics at the end */
