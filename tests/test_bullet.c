@@ -166,6 +166,37 @@ static void bullet_native_walks_and_follows_the_law(void **state)
     }
 }
 
+/* The solver's iterations are enough: doubling them from the default does
+ * not move the settled gait (the iterative solver has converged), while
+ * Bullet's own default of 10 still does at a visible digit. */
+static double step_length_with(const wb_engine_ops *e, int iterations)
+{
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_run_opts ro = wb_run_opts_default();
+    ro.time = 10.0;
+    wb_engine_opts eo = {.dt = 0, .variant = 0, .iterations = iterations};
+    wb_result r;
+    wb_error err = {{0}};
+    assert_int_equal(wb_run(&d, e, &eo, &ro, &r, &err), WB_OK);
+    const double L = r.summary.step_length;
+    wb_result_free(&r);
+    return L;
+}
+
+static void bullet_native_iterations_converged(void **state)
+{
+    (void)state;
+    const wb_engine_ops *engines[] = {&wb_engine_bullet_native, &wb_engine_bullet_mb_native};
+    for (int k = 0; k < 2; ++k) {
+        const double L20 = step_length_with(engines[k], WB_BULLET_SOLVER_ITERATIONS);
+        const double L40 = step_length_with(engines[k], 2 * WB_BULLET_SOLVER_ITERATIONS);
+        const double L10 = step_length_with(engines[k], 10);
+        print_message("%s step length at 10, %d, %d iterations: %.9f %.9f %.9f\n", engines[k]->name,
+                      WB_BULLET_SOLVER_ITERATIONS, 2 * WB_BULLET_SOLVER_ITERATIONS, L10, L20, L40);
+        assert_true(rel_diff(L40, L20) < 1e-7);
+    }
+}
+
 /* ---- planarity and energy ------------------------------------------------- */
 
 static void planarity_over_10s(void **state)
@@ -218,6 +249,7 @@ int main(void)
         cmocka_unit_test(bullet_forced_impulse_is_F_h),
         cmocka_unit_test(bullet_mb_forced_impulse_is_F_h),
         cmocka_unit_test(bullet_native_walks_and_follows_the_law),
+        cmocka_unit_test(bullet_native_iterations_converged),
         cmocka_unit_test(planarity_over_10s),
         cmocka_unit_test(bullet_forced_energy_drift_shrinks),
     };
