@@ -67,14 +67,14 @@ target_link_libraries(walkbench_engines PUBLIC walkbench_core
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
           PkgConfig::ODE PkgConfig::BULLET Threads::Threads)
 
+# ---- benchmarks and the harness (walkbench bench) ----------------------------------
+add_subdirectory(bench)
+
 # ---- the command-line tool ------------------------------------------------------
 add_executable(walkbench cli/walkbench.c)
 target_compile_options(walkbench PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(walkbench PRIVATE walkbench_engines PkgConfig::CJSON)
+target_link_libraries(walkbench PRIVATE walkbench_bench walkbench_engines PkgConfig::CJSON)
 install(TARGETS walkbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-
-# ---- benchmarks (timings live here, never in tests) ---------------------------
-add_subdirectory(bench)
 
 if(WALKBENCH_TESTS)
   enable_testing()

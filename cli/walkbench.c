@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "engines.h"
+#include "harness.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"
@@ -25,6 +26,8 @@ static void usage_main(FILE *f)
             "\n"
             "commands:\n"
             "  run SCENARIO [options]   simulate one scenario on one engine; 'run --help'\n"
+            "  bench [SCENARIO...]      run every engine and mode against the reference and\n"
+            "                           write a report; 'bench --help'\n"
             "  engines                  list the engines with their default time step\n"
             "  keys                     list every scenario section and key with its unit\n"
             "  help                     this text\n"
@@ -309,6 +312,132 @@ static int cmd_run(int argc, char **argv)
     return rc;
 }
 
+static void usage_bench(FILE *f)
+{
+    fprintf(f,
+            "usage: walkbench bench [SCENARIO...] [--engines LIST] [--dt LIST] [--time T]\n"
+            "                       [--jobs J] [--out DIR]\n"
+            "\n"
+            "Runs each scenario (default: scenarios/table1.ini and scenarios/table2.ini) on\n"
+            "every engine and mode, each fixed-step engine at its documented dt and at\n"
+            "0.25, 0.5, 2, 5, 10 and 20 times it, and compares every run with the reference\n"
+            "core on the same scenario.\n"
+            "\n"
+            "  --engines LIST  comma-separated engines (default: all; the reference is\n"
+            "                  always run, as the yardstick)\n"
+            "  --dt LIST       comma-separated time steps [s] for every fixed-step engine,\n"
+            "                  instead of the ladder\n"
+            "  --time T        simulated seconds per run (default 20)\n"
+            "  --jobs J        runs in parallel (default: the number of cores)\n"
+            "  --out DIR       output directory (default bench-out)\n"
+            "\n"
+            "Writes DIR/results.csv and DIR/results.json (one row per run: verdict, gait\n"
+            "period, step length, period, speed, peak forces, double support, slip, each\n"
+            "one's relative error from the reference, the native contacts' RMS distance\n"
+            "from the law, wall time and real-time factor), plots as PNG and SVG, and\n"
+            "DIR/report.md and a self-contained DIR/report.html ending in a recommendation.\n"
+            "Exit status 0 when the harness ran, whatever the walkers did; 2 for bad\n"
+            "arguments or a bad scenario; 1 when an output cannot be written.\n");
+}
+
+/* Splits a comma-separated list in place; returns the count (max n). */
+static int split_list(char *s, char **out, int n)
+{
+    int k = 0;
+    for (char *tok = strtok(s, ","); tok && k < n; tok = strtok(NULL, ",")) out[k++] = tok;
+    return k;
+}
+
+static int cmd_bench(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"engines", required_argument, 0, 'e'}, {"dt", required_argument, 0, 'd'},
+        {"time", required_argument, 0, 't'},    {"jobs", required_argument, 0, 'j'},
+        {"out", required_argument, 0, 'o'},     {"help", no_argument, 0, 'h'},
+        {0, 0, 0, 0}};
+    char *engines_arg = NULL, *dt_arg = NULL;
+    const char *out = "bench-out";
+    double time = 20.0;
+    long jobs = sysconf(_SC_NPROCESSORS_ONLN);
+    int c;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+        char *end = NULL;
+        switch (c) {
+        case 'e': engines_arg = optarg; break;
+        case 'd': dt_arg = optarg; break;
+        case 't':
+            time = strtod(optarg, &end);
+            if (*optarg == '\0' || *end || !(time > 0) || !isfinite(time)) {
+                fprintf(stderr, "walkbench bench: --time %s: expected a time > 0 s\n", optarg);
+                return EXIT_INPUT;
+            }
+            break;
+        case 'j':
+            jobs = strtol(optarg, &end, 10);
+            if (*optarg == '\0' || *end || jobs < 1 || jobs > 256) {
+                fprintf(stderr, "walkbench bench: --jobs %s: expected a whole number from 1 to 256\n", optarg);
+                return EXIT_INPUT;
+            }
+            break;
+        case 'o': out = optarg; break;
+        case 'h': usage_bench(stdout); return 0;
+        default: usage_bench(stderr); return EXIT_INPUT;
+        }
+    }
+    if (jobs < 1) jobs = 1;
+    static const char *const default_scenarios[] = {"scenarios/table1.ini", "scenarios/table2.ini"};
+    const char *const *scen = default_scenarios;
+    int nscen = 2;
+    if (optind < argc) {
+        scen = (const char *const *)(argv + optind);
+        nscen = argc - optind;
+    }
+    const wb_engine_ops *engines[64];
+    int ne = 0;
+    engines[ne++] = wb_engine_find("reference");
+    if (engines_arg) {
+        char *names[64];
+        const int n = split_list(engines_arg, names, 64);
+        for (int i = 0; i < n; ++i) {
+            const wb_engine_ops *e = wb_engine_find(names[i]);
+            if (!e) {
+                fprintf(stderr, "walkbench bench: --engines: unknown engine '%s'; 'walkbench engines' lists them\n", names[i]);
+                return EXIT_INPUT;
+            }
+            if (e != engines[0] && ne < 64) engines[ne++] = e;
+        }
+    } else {
+        for (int i = 0; wb_engine_at(i) && ne < 64; ++i)
+            if (wb_engine_at(i) != engines[0]) engines[ne++] = wb_engine_at(i);
+    }
+    double dts[64];
+    int ndts = 0;
+    if (dt_arg) {
+        char *items[64];
+        const int n = split_list(dt_arg, items, 64);
+        for (int i = 0; i < n; ++i) {
+            char *end = NULL;
+            dts[ndts] = strtod(items[i], &end);
+            if (*end || !(dts[ndts] > 0) || !isfinite(dts[ndts])) {
+                fprintf(stderr, "walkbench bench: --dt: '%s' is not a time step > 0 s\n", items[i]);
+                return EXIT_INPUT;
+            }
+            ndts++;
+        }
+    }
+    wb_bench_plan plan = {scen, nscen, engines, ne, ndts ? dts : NULL, ndts, time, (int)jobs, out,
+                          isatty(STDERR_FILENO)};
+    wb_error err = {{0}};
+    const int rc = wb_bench_run(&plan, &err);
+    if (rc != WB_OK) {
+        fprintf(stderr, "walkbench bench: %s\n", err.msg);
+        return rc == WB_ERR_INPUT ? EXIT_INPUT : EXIT_FAIL;
+    }
+    fprintf(stderr, "walkbench bench: wrote %s/report.html, report.md, results.csv, results.json\n", out);
+    return 0;
+}
+
 static int cmd_engines(void)
 {
     printf("%-18s %-10s %s\n", "engine", "default dt", "description");
@@ -336,6 +465,7 @@ int main(int argc, char **argv)
     const char *cmd = argv[1];
     if (!strcmp(cmd, "run")) return cmd_run(argc - 1, argv + 1);
     if (!strcmp(cmd, "engines")) return cmd_engines();
+    if (!strcmp(cmd, "bench")) return cmd_bench(argc - 1, argv + 1);
     if (!strcmp(cmd, "keys")) {
         wb_scenario_print_keys(stdout);
         return 0;

@@ -120,7 +120,7 @@ static void watch_fidelity(void *user, const wb_sample *s)
     fidelity *F = user;
     for (int i = 0; i < 2; ++i) {
         const double law = wb_law_normal(&F->d->contact, s->foot[i].delta, s->foot[i].delta_dot, NULL, NULL);
-        if (!(law > 1.0) || !(s->foot[i].N > 0.0)) continue;
+        if (s->role[i] != WB_STANCE || !(law > 1.0)) continue; /* the contact phases */
         F->sum_sq += (s->foot[i].N - law) * (s->foot[i].N - law) / (law * law);
         F->n++;
     }

@@ -1,0 +1,97 @@
+/* walkbench — the cross-engine benchmark harness (`walkbench bench`).
+ *
+ * Runs every scenario on every engine and mode, each fixed-step engine at
+ * its documented dt and on a ladder of dt around it, in parallel worker
+ * processes; compares every figure with the reference core's on the same
+ * scenario; measures the native contacts' fidelity to the paper's law; and
+ * writes results.csv, results.json, report.md and a self-contained
+ * report.html with plots (bench/plot.c, PLplot).
+ */
+#ifndef WALKBENCH_HARNESS_H
+#define WALKBENCH_HARNESS_H
+
+#include "walkbench/desc.h"
+#include "walkbench/engine.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** The ladder of dt factors around each engine's documented dt. */
+#define WB_BENCH_NLADDER 7
+extern const double wb_bench_ladder[WB_BENCH_NLADDER];
+
+/** Seconds of trajectory kept at the end of a run for the plots [s]. */
+#define WB_BENCH_TRAJ_SPAN 3.0
+enum { WB_TRAJ_T, WB_TRAJ_TH1, WB_TRAJ_TH2, WB_TRAJ_W1, WB_TRAJ_W2, WB_TRAJ_N1, WB_TRAJ_F1,
+       WB_TRAJ_N2, WB_TRAJ_F2, WB_TRAJ_COLS };
+enum { WB_BENCH_MAX_STRIKES = 16 };
+
+/** Verdicts of one run. */
+typedef enum wb_verdict { WB_WALKS = 0, WB_FELL, WB_DIVERGED, WB_ERROR } wb_verdict;
+
+/** One run: a scenario on an engine at a dt.  Errors are relative to the
+ *  reference core's figure on the same scenario ((x - ref) / ref), NaN
+ *  where undefined. */
+typedef struct wb_bench_row {
+    char scenario[256];
+    char engine[32];
+    double dt;              /**< [s]; 0 for the adaptive reference */
+    int default_dt;         /**< this is the engine's documented dt */
+    wb_verdict verdict;
+    char why[256];          /**< fall reason, divergence or error message */
+    double fall_time;       /**< [s] */
+    int strikes, period;
+    double step_length, step_period, speed;  /**< [m], [s], [m/s] */
+    double peak_normal, peak_friction;       /**< [N] */
+    double double_support;                   /**< [s] */
+    int slipped;
+    double sim_time, wall_time, cpu_time;    /**< [s] */
+    double fidelity;        /**< native modes: RMS relative difference of the
+                                 reported normal force from the law at the
+                                 engine's own penetration and rate, over the
+                                 contact phases; NaN otherwise */
+    int fidelity_samples;
+    double err_length, err_period, err_speed, err_normal, err_friction;
+    /* for the plots: the last strikes and the trajectory's last seconds */
+    int nstrikes;
+    double strike_t[WB_BENCH_MAX_STRIKES];
+    int strike_leg[WB_BENCH_MAX_STRIKES];
+    int ntraj;
+    double *traj;           /**< ntraj rows of WB_TRAJ_COLS (owned) */
+} wb_bench_row;
+
+/** What to run. */
+typedef struct wb_bench_plan {
+    const char *const *scenarios; /**< paths */
+    int nscenarios;
+    const wb_engine_ops *const *engines; /**< must include the reference */
+    int nengines;
+    const double *dts;      /**< explicit dt list (NULL: the ladder) */
+    int ndts;
+    double time;            /**< simulated seconds per run */
+    int jobs;               /**< parallel worker processes */
+    const char *out;        /**< output directory */
+    int progress;           /**< draw a progress bar on stderr */
+} wb_bench_plan;
+
+/** Runs the plan and writes its outputs.  Returns WB_OK when the harness
+ *  ran (whatever the walkers did), or an error (bad scenario: WB_ERR_INPUT;
+ *  unwritable output: WB_ERR_IO) with the message in err. */
+int wb_bench_run(const wb_bench_plan *plan, wb_error *err);
+
+/* ---- the report (bench/report.c, bench/plot.c) ------------------------- */
+
+/** Writes results.csv, results.json, the plots, report.md and report.html
+ *  into dir, each atomically. */
+int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_error *err);
+
+/** Draws the plots of scenario index s into dir as NAME.png and NAME.svg;
+ *  fills names[] (up to 8) with the plot base names written. */
+int wb_bench_plots(const wb_bench_plan *plan, const wb_bench_row *rows, int nrows, int s,
+                   char names[][64], int *nnames, wb_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,455 @@
+/* walkbench — the benchmark's outputs: CSV, JSON, Markdown, HTML (harness.h). */
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "harness.h"
+#include "walkbench/report.h"
+
+static const char *verdict_name(wb_verdict v)
+{
+    switch (v) {
+    case WB_WALKS: return "walks";
+    case WB_FELL: return "fell";
+    case WB_DIVERGED: return "diverged";
+    case WB_ERROR: return "error";
+    }
+    return "?";
+}
+
+static double rtf(const wb_bench_row *r)
+{
+    return r->wall_time > 0 ? r->sim_time / r->wall_time : NAN;
+}
+
+/* One table, every column with its unit, shared by the CSV and the JSON. */
+typedef struct column {
+    const char *name;
+    double (*get)(const wb_bench_row *);
+} column;
+
+#define GET(field) static double get_##field(const wb_bench_row *r) { return (double)r->field; }
+GET(dt) GET(fall_time) GET(strikes) GET(period) GET(step_length) GET(step_period) GET(speed)
+GET(peak_normal) GET(peak_friction) GET(double_support) GET(slipped) GET(sim_time) GET(wall_time)
+GET(cpu_time) GET(fidelity) GET(err_length) GET(err_period) GET(err_speed) GET(err_normal)
+GET(err_friction) GET(default_dt)
+#undef GET
+
+static const column COLUMNS[] = {
+    {"dt_s", get_dt}, {"default_dt", get_default_dt}, {"fall_time_s", get_fall_time},
+    {"heel_strikes", get_strikes}, {"gait_period", get_period}, {"step_length_m", get_step_length},
+    {"step_period_s", get_step_period}, {"speed_mps", get_speed}, {"peak_normal_N", get_peak_normal},
+    {"peak_friction_N", get_peak_friction}, {"double_support_s", get_double_support},
+    {"slipped", get_slipped}, {"rel_err_step_length", get_err_length},
+    {"rel_err_step_period", get_err_period}, {"rel_err_speed", get_err_speed},
+    {"rel_err_peak_normal", get_err_normal}, {"rel_err_peak_friction", get_err_friction},
+    {"law_fidelity_rms", get_fidelity}, {"sim_s", get_sim_time}, {"wall_s", get_wall_time},
+    {"cpu_s", get_cpu_time}, {"real_time_factor", rtf},
+};
+enum { NCOLUMNS = sizeof COLUMNS / sizeof COLUMNS[0] };
+
+static int write_csv(const char *path, const wb_bench_row *rows, int n, wb_error *err)
+{
+    wb_atomic a;
+    if (wb_atomic_open(&a, path, err) != WB_OK) return WB_ERR_IO;
+    fprintf(a.f, "scenario,engine,verdict,why");
+    for (int c = 0; c < NCOLUMNS; ++c) fprintf(a.f, ",%s", COLUMNS[c].name);
+    fputc('\n', a.f);
+    for (int k = 0; k < n; ++k) {
+        const wb_bench_row *r = &rows[k];
+        char why[256];
+        snprintf(why, sizeof why, "%s", r->why);
+        for (char *p = why; *p; ++p)
+            if (*p == ',' || *p == '"' || *p == '\n') *p = ';';
+        fprintf(a.f, "%s,%s,%s,%s", r->scenario, r->engine, verdict_name(r->verdict), why);
+        for (int c = 0; c < NCOLUMNS; ++c) {
+            const double v = COLUMNS[c].get(r);
+            if (isfinite(v)) fprintf(a.f, ",%.17g", v);
+            else fprintf(a.f, ",");
+        }
+        fputc('\n', a.f);
+    }
+    return wb_atomic_commit(&a, err);
+}
+
+/* ---- derived figures ---------------------------------------------------------- */
+
+/* Worst gait error of (engine, dt) over every scenario; NaN if any did
+ * not walk; *cost = wall time per simulated second over all of them. */
+static double combo_error(const wb_bench_row *rows, int n, const char *engine, double dt, double *cost)
+{
+    double worst = 0, wall = 0, sim = 0;
+    int seen = 0;
+    for (int k = 0; k < n; ++k) {
+        const wb_bench_row *r = &rows[k];
+        if (strcmp(r->engine, engine) || r->dt != dt) continue;
+        seen++;
+        wall += r->wall_time;
+        sim += r->sim_time;
+        if (r->verdict != WB_WALKS || !isfinite(r->err_length) || !isfinite(r->err_period)) worst = NAN;
+        else worst = fmax(worst, fmax(fabs(r->err_length), fabs(r->err_period)));
+    }
+    if (cost) *cost = sim > 0 ? wall / sim : NAN;
+    return seen ? worst : NAN;
+}
+
+static int walks_everywhere(const wb_bench_row *rows, int n, const char *engine, double dt)
+{
+    int seen = 0;
+    for (int k = 0; k < n; ++k)
+        if (!strcmp(rows[k].engine, engine) && rows[k].dt == dt) {
+            seen++;
+            if (rows[k].verdict != WB_WALKS) return 0;
+        }
+    return seen > 0;
+}
+
+typedef struct engine_summary {
+    char engine[32];
+    double default_dt, largest_walking, largest_1pct;
+    double fidelity; /* mean over scenarios at the documented dt */
+} engine_summary;
+
+static int summarize(const wb_bench_row *rows, int n, engine_summary *out, int max)
+{
+    int ne = 0;
+    for (int k = 0; k < n; ++k) {
+        int e = 0;
+        while (e < ne && strcmp(out[e].engine, rows[k].engine)) ++e;
+        if (e == ne) {
+            if (ne == max) continue;
+            memset(&out[ne], 0, sizeof out[ne]);
+            snprintf(out[ne].engine, sizeof out[ne].engine, "%s", rows[k].engine);
+            out[ne].largest_walking = out[ne].largest_1pct = out[ne].fidelity = NAN;
+            ne++;
+        }
+        engine_summary *s = &out[e];
+        const wb_bench_row *r = &rows[k];
+        if (r->default_dt) s->default_dt = r->dt;
+        if (walks_everywhere(rows, n, r->engine, r->dt) && !(r->dt <= s->largest_walking))
+            s->largest_walking = r->dt;
+        if (combo_error(rows, n, r->engine, r->dt, NULL) <= 0.01 && !(r->dt <= s->largest_1pct))
+            s->largest_1pct = r->dt;
+    }
+    for (int e = 0; e < ne; ++e) {
+        double sum = 0;
+        int m = 0;
+        for (int k = 0; k < n; ++k)
+            if (!strcmp(rows[k].engine, out[e].engine) && rows[k].default_dt && isfinite(rows[k].fidelity)) {
+                sum += rows[k].fidelity;
+                m++;
+            }
+        if (m) out[e].fidelity = sum / m;
+    }
+    return ne;
+}
+
+/* The cheapest (3-D engine, dt) whose gait is within target everywhere. */
+static int cheapest(const wb_bench_row *rows, int n, double target, char *engine, double *dt, double *cost,
+                    double *error)
+{
+    int found = 0;
+    for (int k = 0; k < n; ++k) {
+        if (!strcmp(rows[k].engine, "reference")) continue;
+        double c;
+        const double e = combo_error(rows, n, rows[k].engine, rows[k].dt, &c);
+        if (!(e <= target) || !isfinite(c)) continue;
+        if (!found || c < *cost) {
+            found = 1;
+            snprintf(engine, 32, "%s", rows[k].engine);
+            *dt = rows[k].dt;
+            *cost = c;
+            *error = e;
+        }
+    }
+    return found;
+}
+
+/* ---- JSON ----------------------------------------------------------------------- */
+
+static cJSON *rows_json(const wb_bench_row *rows, int n, const engine_summary *es, int ne)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON *arr = cJSON_AddArrayToObject(o, "runs");
+    for (int k = 0; k < n; ++k) {
+        const wb_bench_row *r = &rows[k];
+        cJSON *j = cJSON_CreateObject();
+        cJSON_AddStringToObject(j, "scenario", r->scenario);
+        cJSON_AddStringToObject(j, "engine", r->engine);
+        cJSON_AddStringToObject(j, "verdict", verdict_name(r->verdict));
+        cJSON_AddStringToObject(j, "why", r->why);
+        for (int c = 0; c < NCOLUMNS; ++c) {
+            const double v = COLUMNS[c].get(r);
+            if (isfinite(v)) cJSON_AddNumberToObject(j, COLUMNS[c].name, v);
+            else cJSON_AddNullToObject(j, COLUMNS[c].name);
+        }
+        cJSON_AddItemToArray(arr, j);
+    }
+    cJSON *eng = cJSON_AddArrayToObject(o, "engines");
+    for (int e = 0; e < ne; ++e) {
+        cJSON *j = cJSON_CreateObject();
+        cJSON_AddStringToObject(j, "engine", es[e].engine);
+        const double v[4] = {es[e].default_dt, es[e].largest_walking, es[e].largest_1pct, es[e].fidelity};
+        const char *k[4] = {"default_dt_s", "largest_walking_dt_s", "largest_dt_within_1pct_s", "law_fidelity_rms"};
+        for (int i = 0; i < 4; ++i) {
+            if (isfinite(v[i])) cJSON_AddNumberToObject(j, k[i], v[i]);
+            else cJSON_AddNullToObject(j, k[i]);
+        }
+        cJSON_AddItemToArray(eng, j);
+    }
+    return o;
+}
+
+static int write_text(const char *path, const char *text, wb_error *err)
+{
+    wb_atomic a;
+    if (wb_atomic_open(&a, path, err) != WB_OK) return WB_ERR_IO;
+    fputs(text, a.f);
+    return wb_atomic_commit(&a, err);
+}
+
+/* ---- Markdown and HTML ------------------------------------------------------------ */
+
+/* A growing text buffer. */
+typedef struct text {
+    char *s;
+    size_t n, cap;
+} text;
+
+static void tprintf(text *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void tprintf(text *t, const char *fmt, ...)
+{
+    va_list ap;
+    for (;;) {
+        va_start(ap, fmt);
+        const int need = vsnprintf(t->s ? t->s + t->n : NULL, t->s ? t->cap - t->n : 0, fmt, ap);
+        va_end(ap);
+        if (need < 0) return;
+        if (t->s && t->n + (size_t)need < t->cap) {
+            t->n += (size_t)need;
+            return;
+        }
+        size_t cap = t->cap ? t->cap : 4096;
+        while (cap < t->n + (size_t)need + 1) cap *= 2;
+        char *p = realloc(t->s, cap);
+        if (!p) return;
+        t->s = p;
+        t->cap = cap;
+        if (t->n == 0) t->s[0] = '\0';
+    }
+}
+
+static void pct(char *buf, size_t n, double v)
+{
+    if (isfinite(v)) snprintf(buf, n, "%+.2f %%", 100 * v);
+    else snprintf(buf, n, "–");
+}
+
+static void num(char *buf, size_t n, const char *fmt, double v)
+{
+    if (isfinite(v)) snprintf(buf, n, fmt, v);
+    else snprintf(buf, n, "–");
+}
+
+/* The comparison table of one scenario (documented dt rows), as Markdown
+ * (html = 0) or HTML. */
+static void table(text *t, const wb_bench_row *rows, int n, const char *scenario, int html)
+{
+    static const char *const head[] = {"engine", "dt [s]", "verdict", "gait", "step length [m]",
+                                       "step period [s]", "speed [m/s]", "peak N [N]", "peak |f| [N]",
+                                       "err L", "err T", "err N", "err f", "law fidelity", "RTF"};
+    enum { NH = sizeof head / sizeof head[0] };
+    if (html) {
+        tprintf(t, "<table>\n<tr>");
+        for (int i = 0; i < NH; ++i) tprintf(t, "<th>%s</th>", head[i]);
+        tprintf(t, "</tr>\n");
+    } else {
+        tprintf(t, "|");
+        for (int i = 0; i < NH; ++i) tprintf(t, " %s |", head[i]);
+        tprintf(t, "\n|");
+        for (int i = 0; i < NH; ++i) tprintf(t, "---|");
+        tprintf(t, "\n");
+    }
+    for (int pass = 0; pass < 2; ++pass) /* the reference on top */
+        for (int k = 0; k < n; ++k) {
+            const wb_bench_row *r = &rows[k];
+            if (strcmp(r->scenario, scenario) || !r->default_dt) continue;
+            if ((pass == 0) != (strcmp(r->engine, "reference") == 0)) continue;
+            char c[NH][64];
+            snprintf(c[0], 64, "%s", r->engine);
+            if (r->dt > 0) snprintf(c[1], 64, "%g", r->dt);
+            else snprintf(c[1], 64, "adaptive");
+            if (r->verdict == WB_WALKS) snprintf(c[2], 64, "walks");
+            else snprintf(c[2], 64, "%s: %.40s", verdict_name(r->verdict), r->why);
+            if (r->period) snprintf(c[3], 64, "period-%d", r->period);
+            else snprintf(c[3], 64, "aperiodic");
+            num(c[4], 64, "%.6f", r->step_length);
+            num(c[5], 64, "%.6f", r->step_period);
+            num(c[6], 64, "%.6f", r->speed);
+            num(c[7], 64, "%.2f", r->peak_normal);
+            num(c[8], 64, "%.2f", r->peak_friction);
+            pct(c[9], 64, r->err_length);
+            pct(c[10], 64, r->err_period);
+            pct(c[11], 64, r->err_normal);
+            pct(c[12], 64, r->err_friction);
+            if (isfinite(r->fidelity)) snprintf(c[13], 64, "%.1f %% RMS", 100 * r->fidelity);
+            else snprintf(c[13], 64, "–");
+            num(c[14], 64, "%.0f×", rtf(r));
+            if (html) {
+                tprintf(t, "<tr%s>", pass == 0 ? " class=\"ref\"" : "");
+                for (int i = 0; i < NH; ++i) tprintf(t, "<td>%s</td>", c[i]);
+                tprintf(t, "</tr>\n");
+            } else {
+                tprintf(t, "|");
+                for (int i = 0; i < NH; ++i) tprintf(t, " %s |", c[i]);
+                tprintf(t, "\n");
+            }
+        }
+    if (html) tprintf(t, "</table>\n");
+}
+
+static void engines_table(text *t, const engine_summary *es, int ne, int html)
+{
+    if (html)
+        tprintf(t, "<table>\n<tr><th>engine</th><th>documented dt [s]</th><th>largest dt that walks [s]</th>"
+                   "<th>largest dt within 1 %% [s]</th><th>law fidelity at the documented dt</th></tr>\n");
+    else
+        tprintf(t, "| engine | documented dt [s] | largest dt that walks [s] | largest dt within 1 %% [s] | law fidelity at the documented dt |\n|---|---|---|---|---|\n");
+    for (int e = 0; e < ne; ++e) {
+        char a[32], b[32], c[32], f[32];
+        if (es[e].default_dt > 0) snprintf(a, sizeof a, "%g", es[e].default_dt);
+        else snprintf(a, sizeof a, "adaptive");
+        num(b, sizeof b, "%g", es[e].largest_walking);
+        num(c, sizeof c, "%g", es[e].largest_1pct);
+        if (es[e].default_dt <= 0) snprintf(b, sizeof b, "–"), snprintf(c, sizeof c, "–");
+        if (isfinite(es[e].fidelity)) snprintf(f, sizeof f, "%.1f %% RMS", 100 * es[e].fidelity);
+        else snprintf(f, sizeof f, "–");
+        if (html) tprintf(t, "<tr><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td></tr>\n", es[e].engine, a, b, c, f);
+        else tprintf(t, "| %s | %s | %s | %s | %s |\n", es[e].engine, a, b, c, f);
+    }
+    if (html) tprintf(t, "</table>\n");
+}
+
+static void recommendation(text *t, const wb_bench_row *rows, int n, const engine_summary *es, int ne, int html)
+{
+    const char *p0 = html ? "<p>" : "", *p1 = html ? "</p>\n" : "\n\n";
+    const char *b0 = html ? "<b>" : "**", *b1 = html ? "</b>" : "**";
+    const double targets[2] = {0.01, 0.05};
+    for (int i = 0; i < 2; ++i) {
+        char engine[32];
+        double dt, cost, error;
+        if (cheapest(rows, n, targets[i], engine, &dt, &cost, &error))
+            tprintf(t, "%sFor a %.0f %% accuracy target (step length and period, on every scenario): "
+                       "%s%s%s at dt = %g s is the cheapest of the 3-D engines, %.0f× real time, "
+                       "worst error %.2f %%.%s",
+                    p0, 100 * targets[i], b0, engine, b1, dt, 1.0 / cost, 100 * error, p1);
+        else
+            tprintf(t, "%sFor a %.0f %% accuracy target no 3-D engine and dt of this run qualifies.%s", p0,
+                    100 * targets[i], p1);
+    }
+    int best = -1;
+    for (int e = 0; e < ne; ++e)
+        if (isfinite(es[e].fidelity) && (best < 0 || es[e].fidelity < es[best].fidelity)) best = e;
+    if (best >= 0)
+        tprintf(t, "%sThe native contact closest to the paper's law: %s%s%s, its normal force within "
+                   "%.1f %% RMS of the law at its own penetration and rate, at its documented dt.%s",
+                p0, b0, es[best].engine, b1, 100 * es[best].fidelity, p1);
+    tprintf(t, "%sThe reference core, which integrates the paper's own equations, is both exact and the "
+               "fastest here, but it exists only for this walker; the recommendation is among the "
+               "engines that build any robot.%s", p0, p1);
+}
+
+static void inline_svg(text *t, const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return;
+    char buf[65536];
+    size_t n;
+    int first = 1;
+    while ((n = fread(buf, 1, sizeof buf - 1, f)) > 0) {
+        buf[n] = '\0';
+        char *s = buf;
+        if (first) { /* drop the XML declaration */
+            char *svg = strstr(buf, "<svg");
+            if (svg) s = svg;
+            first = 0;
+        }
+        tprintf(t, "%s", s);
+    }
+    fclose(f);
+}
+
+int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_error *err)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/results.csv", plan->out);
+    if (write_csv(path, rows, nrows, err) != WB_OK) return WB_ERR_IO;
+    engine_summary es[32];
+    const int ne = summarize(rows, nrows, es, 32);
+    cJSON *j = rows_json(rows, nrows, es, ne);
+    char *js = j ? cJSON_Print(j) : NULL;
+    cJSON_Delete(j);
+    snprintf(path, sizeof path, "%s/results.json", plan->out);
+    const int jrc = js ? write_text(path, js, err) : wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    free(js);
+    if (jrc != WB_OK) return WB_ERR_IO;
+
+    text md = {0}, html = {0};
+    tprintf(&md, "# walkbench: the engines against the reference\n\n"
+                 "%d runs, %.1f simulated seconds each, every engine at its documented dt and on a "
+                 "ladder of dt around it. Errors are relative to the reference core on the same "
+                 "scenario; law fidelity is the RMS relative difference between a native contact's "
+                 "normal force and the paper's law at the engine's own penetration and rate; RTF is "
+                 "the real-time factor on one core.\n\n", nrows, plan->time);
+    tprintf(&html, "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>walkbench report</title>\n"
+                   "<style>body{font-family:sans-serif;max-width:1500px;margin:auto;padding:1em}"
+                   "table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #bbb;padding:3px 6px;"
+                   "text-align:right}th{background:#eee}td:first-child{text-align:left}tr.ref{background:#f4f4d0}"
+                   "svg{max-width:100%%;height:auto}</style></head><body>\n"
+                   "<h1>walkbench: the engines against the reference</h1>\n<p>%d runs, %.1f simulated seconds each, "
+                   "every engine at its documented dt and on a ladder of dt around it. Errors are relative to the "
+                   "reference core on the same scenario; law fidelity is the RMS relative difference between a "
+                   "native contact's normal force and the paper's law at the engine's own penetration and rate; "
+                   "RTF is the real-time factor on one core.</p>\n", nrows, plan->time);
+    for (int s = 0; s < plan->nscenarios; ++s) {
+        tprintf(&md, "## %s\n\n", plan->scenarios[s]);
+        tprintf(&html, "<h2>%s</h2>\n", plan->scenarios[s]);
+        table(&md, rows, nrows, plan->scenarios[s], 0);
+        table(&html, rows, nrows, plan->scenarios[s], 1);
+        char names[8][64];
+        int nn = 0;
+        if (wb_bench_plots(plan, rows, nrows, s, names, &nn, err) != WB_OK) return WB_ERR_IO;
+        static const char *const caption[] = {
+            "Leg angles over two strides (reference black, thick; leg 2 dashed)",
+            "Phase portrait of leg 1 over two strides (reference black)",
+            "Normal (solid) and friction (dashed) force of foot 1 over one step (reference black): the paper's Figs. 5-6",
+            "Gait error against dt (dotted: 1 % and 5 %)", "Gait error against cost"};
+        tprintf(&md, "\n");
+        for (int p = 0; p < nn; ++p) {
+            tprintf(&md, "%s:\n\n![%s](%s.png)\n\n", caption[p % 5], names[p], names[p]);
+            tprintf(&html, "<h3>%s</h3>\n", caption[p % 5]);
+            char svg[4300];
+            snprintf(svg, sizeof svg, "%s/%s.svg", plan->out, names[p]);
+            inline_svg(&html, svg);
+        }
+    }
+    tprintf(&md, "## Per engine\n\n");
+    tprintf(&html, "<h2>Per engine</h2>\n");
+    engines_table(&md, es, ne, 0);
+    engines_table(&html, es, ne, 1);
+    tprintf(&md, "\n## Recommendation\n\n");
+    tprintf(&html, "<h2>Recommendation</h2>\n");
+    recommendation(&md, rows, nrows, es, ne, 0);
+    recommendation(&html, rows, nrows, es, ne, 1);
+    tprintf(&html, "</body></html>\n");
+    snprintf(path, sizeof path, "%s/report.md", plan->out);
+    int rc = md.s ? write_text(path, md.s, err) : WB_ERR_NOMEM;
+    snprintf(path, sizeof path, "%s/report.html", plan->out);
+    if (rc == WB_OK) rc = html.s ? write_text(path, html.s, err) : WB_ERR_NOMEM;
+    free(md.s);
+    free(html.s);
+    return rc;
+}
