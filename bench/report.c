@@ -350,12 +350,16 @@ static void recommendation(text *t, const wb_bench_row *rows, int n, const engin
             tprintf(t, "%sFor a %.0f %% accuracy target no 3-D engine and dt of this run qualifies.%s", p0,
                     100 * targets[i], p1);
     }
+    /* among the native contacts that walk every scenario at their dt */
     int best = -1;
     for (int e = 0; e < ne; ++e)
-        if (isfinite(es[e].fidelity) && (best < 0 || es[e].fidelity < es[best].fidelity)) best = e;
+        if (isfinite(es[e].fidelity) && walks_everywhere(rows, n, es[e].engine, es[e].default_dt) &&
+            (best < 0 || es[e].fidelity < es[best].fidelity))
+            best = e;
     if (best >= 0)
-        tprintf(t, "%sThe native contact closest to the paper's law: %s%s%s, its normal force within "
-                   "%.1f %% RMS of the law at its own penetration and rate, at its documented dt.%s",
+        tprintf(t, "%sThe native contact closest to the paper's law, of those that walk every scenario at "
+                   "their documented dt: %s%s%s, its normal force within "
+                   "%.1f %% RMS of the law at its own penetration and rate.%s",
                 p0, b0, es[best].engine, b1, 100 * es[best].fidelity, p1);
     tprintf(t, "%sThe reference core, which integrates the paper's own equations, is both exact and the "
                "fastest here, but it exists only for this walker; the recommendation is among the "

@@ -2,7 +2,9 @@
 # walkbench set-up for a fresh Debian 12 machine (run as root, or with sudo
 # available).  Idempotent: every step checks before it acts.
 #
-#   tools/setup.sh main      install what is missing, build, run the main job
+#   tools/setup.sh main      install what is missing, build, run the main job:
+#                            walkbench bench (every engine against the
+#                            reference, the report in bench-out/)
 #   tools/setup.sh test      install what is missing, build, run every test
 #   tools/setup.sh build     install what is missing and build (no run)
 #
@@ -85,7 +87,7 @@ cmake --build "$build" -j"$(nproc)"
 
 # ---- 4. run ---------------------------------------------------------------------
 case "$mode" in
-  main)  "$build/walkbench" run scenarios/table1.ini ;;
+  main)  "$build/walkbench" bench --out bench-out ;;
   test)  ctest --test-dir "$build" --output-on-failure -j"$(nproc)" ;;
   build) ;;
   *) echo "usage: tools/setup.sh main|test|build" >&2; exit 2 ;;

@@ -1,0 +1,200 @@
+/* Tests of the benchmark harness (walkbench bench, bench/): its files agree
+ * with each other, a diverging run is a row and not a crash, the reference
+ * rows are walkbench run's numbers, and the results do not depend on the
+ * number of parallel jobs. */
+#include "test_util.h"
+
+#include <cjson/cJSON.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    const long n = ftell(f);
+    rewind(f);
+    char *buf = malloc((size_t)n + 1);
+    const size_t got = fread(buf, 1, (size_t)n, f);
+    buf[got] = '\0';
+    fclose(f);
+    return buf;
+}
+
+static int exists(const char *dir, const char *name)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    struct stat st;
+    return stat(path, &st) == 0 && st.st_size > 0;
+}
+
+/* Runs the small matrix: Table I for 2 s, ode-native at two dt and
+ * ode-forced at a far too large one, with `jobs` workers, into dir. */
+static void small_bench(const char *dir, const char *jobs)
+{
+    const char *argv[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", "--engines",
+                          "ode-native,ode-forced", "--dt", "5e-4,1e-3,0.02", "--time", "2",
+                          "--jobs", jobs, "--out", dir, NULL};
+    char err[4096];
+    assert_int_equal(run_cli(argv, NULL, err, sizeof err), 0);
+}
+
+static cJSON *runs_of(const char *dir, cJSON **root)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/results.json", dir);
+    char *text = slurp(path);
+    assert_non_null(text);
+    *root = cJSON_Parse(text);
+    free(text);
+    assert_non_null(*root);
+    cJSON *runs = cJSON_GetObjectItem(*root, "runs");
+    assert_non_null(runs);
+    return runs;
+}
+
+static const cJSON *find_run(const cJSON *runs, const char *engine, double dt)
+{
+    const cJSON *r;
+    cJSON_ArrayForEach(r, runs)
+    {
+        const cJSON *e = cJSON_GetObjectItem(r, "engine"), *d = cJSON_GetObjectItem(r, "dt_s");
+        if (!strcmp(e->valuestring, engine) && fabs(d->valuedouble - dt) <= 1e-12 * fmax(1.0, dt)) return r;
+    }
+    return NULL;
+}
+
+static void files_agree(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_bench_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    small_bench(dir, "2");
+    const char *files[] = {"results.csv", "results.json", "report.md", "report.html",
+                           "table1_angles.png", "table1_angles.svg", "table1_phase.png",
+                           "table1_forces.png", "table1_error_dt.png", "table1_error_wall.svg"};
+    for (size_t i = 0; i < sizeof files / sizeof files[0]; ++i) {
+        if (!exists(dir, files[i])) fail_msg("%s/%s missing", dir, files[i]);
+    }
+    cJSON *root;
+    const cJSON *runs = runs_of(dir, &root);
+    /* 1 reference + 2 engines x 3 dt */
+    assert_int_equal(cJSON_GetArraySize(runs), 7);
+    /* the CSV has the same rows with the same numbers */
+    char path[1024];
+    snprintf(path, sizeof path, "%s/results.csv", dir);
+    char *csv = slurp(path);
+    int lines = 0;
+    for (char *p = csv; *p; ++p) lines += *p == '\n';
+    assert_int_equal(lines, 1 + 7);
+    const cJSON *nat = find_run(runs, "ode-native", 5e-4);
+    assert_non_null(nat);
+    char want[128];
+    snprintf(want, sizeof want, "%.17g", cJSON_GetObjectItem(nat, "step_length_m")->valuedouble);
+    assert_non_null(strstr(csv, want));
+    /* the report shows it, rounded as its table prints it */
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    char *md = slurp(path);
+    snprintf(want, sizeof want, "| ode-native | 0.0005 | walks |");
+    assert_non_null(strstr(md, want));
+    snprintf(want, sizeof want, "%.6f", cJSON_GetObjectItem(nat, "step_length_m")->valuedouble);
+    assert_non_null(strstr(md, want));
+    assert_non_null(strstr(md, "## Recommendation"));
+    snprintf(path, sizeof path, "%s/report.html", dir);
+    char *html = slurp(path);
+    assert_non_null(strstr(html, "<svg"));
+    assert_non_null(strstr(html, want));
+    /* nothing half-written is left behind */
+    snprintf(path, sizeof path, "ls -A '%s' | grep -c tmp > /dev/null", dir);
+    assert_int_not_equal(system(path), 0);
+
+    /* a dt far too large for a forced contact: diverged, a row like others */
+    const cJSON *bad = find_run(runs, "ode-forced", 0.02);
+    assert_non_null(bad);
+    assert_string_equal(cJSON_GetObjectItem(bad, "verdict")->valuestring, "diverged");
+    const cJSON *good = find_run(runs, "ode-forced", 5e-4);
+    assert_string_equal(cJSON_GetObjectItem(good, "verdict")->valuestring, "walks");
+    assert_true(cJSON_IsNumber(cJSON_GetObjectItem(good, "rel_err_step_length")));
+
+    /* the reference row is walkbench run's result for the same scenario */
+    char out[1100];
+    snprintf(out, sizeof out, "%s/run.json", dir);
+    const char *argv[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--time", "2", "--json", NULL};
+    assert_int_equal(run_cli(argv, out, NULL, 0), 0);
+    char *rt = slurp(out);
+    cJSON *run = cJSON_Parse(rt);
+    const cJSON *ref = find_run(runs, "reference", 0.0);
+    assert_non_null(ref);
+    const char *keys[] = {"step_length_m", "step_period_s", "speed_mps", "peak_normal_N", "peak_friction_N"};
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i)
+        assert_near(cJSON_GetObjectItem(ref, keys[i])->valuedouble,
+                    cJSON_GetObjectItem(run, keys[i])->valuedouble, 0.0);
+    assert_int_equal(cJSON_GetObjectItem(ref, "gait_period")->valueint,
+                     cJSON_GetObjectItem(run, "gait_period")->valueint);
+
+    /* the same command with one job gives the same numbers, timings aside */
+    char dir1[] = "/tmp/wb_test_bench1_XXXXXX";
+    assert_non_null(mkdtemp(dir1));
+    small_bench(dir1, "1");
+    cJSON *root1;
+    const cJSON *runs1 = runs_of(dir1, &root1);
+    assert_int_equal(cJSON_GetArraySize(runs1), 7);
+    const cJSON *r;
+    cJSON_ArrayForEach(r, runs)
+    {
+        const cJSON *twin = find_run(runs1, cJSON_GetObjectItem(r, "engine")->valuestring,
+                                     cJSON_GetObjectItem(r, "dt_s")->valuedouble);
+        assert_non_null(twin);
+        const cJSON *f;
+        cJSON_ArrayForEach(f, r)
+        {
+            if (!strcmp(f->string, "wall_s") || !strcmp(f->string, "cpu_s") || !strcmp(f->string, "real_time_factor"))
+                continue;
+            assert_true(cJSON_Compare(f, cJSON_GetObjectItem(twin, f->string), 1));
+        }
+    }
+    cJSON_Delete(root);
+    cJSON_Delete(root1);
+    cJSON_Delete(run);
+    free(csv);
+    free(md);
+    free(html);
+    free(rt);
+    char cmd[2200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' '%s'", dir, dir1);
+    assert_int_equal(system(cmd), 0);
+}
+
+/* Bad arguments exit 2 and write nothing. */
+static void bad_arguments(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_bench_bad_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char out[1100], err[4096];
+    snprintf(out, sizeof out, "%s/out", dir);
+    const char *a1[] = {"walkbench", "bench", "--engines", "nope", "--out", out, NULL};
+    assert_int_equal(run_cli(a1, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "unknown engine 'nope'"));
+    const char *a2[] = {"walkbench", "bench", "--dt", "-1", "--out", out, NULL};
+    assert_int_equal(run_cli(a2, NULL, err, sizeof err), 2);
+    const char *a3[] = {"walkbench", "bench", "/nonexistent.ini", "--out", out, NULL};
+    assert_int_equal(run_cli(a3, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "/nonexistent.ini: cannot open"));
+    struct stat st;
+    assert_int_not_equal(stat(out, &st), 0);
+    rmdir(dir);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(files_agree),
+        cmocka_unit_test(bad_arguments),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
