@@ -100,7 +100,10 @@ void wb_foot_centre_local(const wb_desc *d, int leg, double p[3])
 double wb_foot_penetration(const wb_desc *d, int leg, const double q[4], double *x_low)
 {
     const wb_leg *L = &d->leg[leg];
-    const double th = q[2 + leg], s = sin(th), c = cos(th);
+    const double th = q[2 + leg];
+    if (d->foot.shape == WB_FOOT_SPHERE && !x_low) /* the hot case: the guards */
+        return -q[1] + (L->l - L->r) * cos(th) + L->r;
+    const double s = sin(th), c = cos(th);
     double loc[3];
     wb_foot_centre_local(d, leg, loc);
     const double a = -loc[1] + L->c; /* hip to the foot's centre */

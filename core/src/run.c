@@ -13,6 +13,8 @@
 /* The state blew up when the walker gained more energy than it would take to
  * lift it by a whole leg length: the law only dissipates, so no faithful
  * engine comes near this. */
+#define WB_ENERGY_CHECK_DT 0.01 /* [s] */
+
 static double runaway_margin(const wb_desc *d)
 {
     return wb_desc_total_mass(d) * d->g * fmax(d->leg[0].l, d->leg[1].l);
@@ -66,7 +68,7 @@ typedef struct loop {
     wb_roles roles;
     double t_end;
     int max_steps;
-    double last_emit;
+    double last_emit, last_energy;
     double E0;
 } loop;
 
@@ -230,10 +232,14 @@ static void loop_body(loop *L)
         if (L->roles.revision != rev && L->e->roles_changed)
             L->e->roles_changed(L->ctx);
 
-        /* Samples, and the energy check with them: every output_dt. */
+        /* Samples every output_dt; the energy check every 10 ms (a runaway
+         * grows exponentially: it is caught within a few checks). */
         if (d->run.output_dt <= 0.0 || t1 - L->last_emit >= d->run.output_dt - 1e-12) {
             emit(L, t1, q1, qd1, F, WB_EV_NONE, -1);
             L->last_emit = t1;
+        }
+        if (t1 - L->last_energy >= WB_ENERGY_CHECK_DT) {
+            L->last_energy = t1;
             if (wb_total_energy(d, &L->roles, q1, qd1) - L->E0 > runaway_margin(d))
                 diverge(L, "runaway energy: the walker gained more than m g l", t1);
         }
@@ -268,7 +274,7 @@ int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_engine_opts *eo,
     L.res = res;
     L.t_end = ro->time > 0 ? ro->time : d->run.time;
     L.max_steps = ro->steps >= 0 ? ro->steps : d->run.steps;
-    L.last_emit = -INFINITY;
+    L.last_emit = L.last_energy = -INFINITY;
     const double q[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
     wb_roles_init(&L.roles, d, q);
 

@@ -381,7 +381,8 @@ static void ref_forces(const void *content, wb_foot_force out[2])
 {
     const ref *R = content;
     const double *y = N_VGetArrayPointer(R->y);
-    const wb_pose p = wb_walker_pose(R->d, y);
+    wb_pose p = R->pose;
+    wb_walker_pose_move(&p, y);
     for (int i = 0; i < 2; ++i) {
         const wb_foot ft = wb_walker_foot(R->d, &p, i, y + 4);
         contact_eval ce = {0};
