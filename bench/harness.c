@@ -1,23 +1,20 @@
 /* walkbench — the benchmark harness: jobs, workers, comparison (harness.h).
  *
- * Each run goes to its own worker process (fork): engines keep their state
- * per process, a run that crashes an engine costs its row and nothing
- * else, and the runs are independent, so the numbers are the same whatever
- * --jobs is (timings aside).  A worker writes its row to a file in a
- * temporary directory; the parent reads it when the worker has exited.
+ * Each run goes to its own worker process (pool.h): a run that crashes an
+ * engine costs its row and nothing else, and the runs are independent, so
+ * the numbers are the same whatever --jobs is (timings aside).
  */
 #include "harness.h"
 
 #include <errno.h>
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
+#include "pool.h"
 #include "walkbench/law.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
@@ -194,16 +191,41 @@ static void compare(wb_bench_row *rows, int n)
     }
 }
 
-/* ---- the pool --------------------------------------------------------------- */
+/* ---- the pool ------------------------------------------------------------------- */
 
-static void progress_bar(int done, int total)
+typedef struct bench_ctx {
+    const wb_bench_plan *plan;
+    const wb_desc *desc;
+    const job *jobs;
+    wb_bench_row *rows;
+} bench_ctx;
+
+static int bench_work(void *user, int k, const char *path)
 {
-    const int width = 40, n = total ? done * width / total : width;
-    fprintf(stderr, "\r[");
-    for (int i = 0; i < width; ++i) fputc(i < n ? '#' : ' ', stderr);
-    fprintf(stderr, "] %d/%d runs", done, total);
-    if (done == total) fputc('\n', stderr);
-    fflush(stderr);
+    const bench_ctx *c = user;
+    wb_bench_row row;
+    run_job(c->plan, &c->desc[c->jobs[k].scenario], &c->jobs[k], &row);
+    return save_row(path, &row);
+}
+
+static void bench_collect(void *user, int k, const char *path, int ok, int sig)
+{
+    bench_ctx *c = user;
+    const job *j = &c->jobs[k];
+    wb_bench_row *row = &c->rows[k];
+    if (ok && load_row(path, row) == 0) return;
+    /* the engine took its worker down: that is this run's verdict */
+    memset(row, 0, sizeof *row);
+    snprintf(row->scenario, sizeof row->scenario, "%s", c->plan->scenarios[j->scenario]);
+    snprintf(row->engine, sizeof row->engine, "%s", j->engine->name);
+    row->dt = j->dt;
+    row->default_dt = j->default_dt;
+    row->verdict = WB_ERROR;
+    row->fidelity = row->fall_time = NAN;
+    if (sig)
+        snprintf(row->why, sizeof row->why, "the run crashed (signal %d)", sig);
+    else
+        snprintf(row->why, sizeof row->why, "the run's worker failed");
 }
 
 int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
@@ -220,13 +242,6 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
         free(desc);
         return WB_ERR_IO;
     }
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s/.runs.XXXXXX", plan->out);
-    if (!mkdtemp(tmp)) {
-        free(desc);
-        return wb_fail(err, WB_ERR_IO, "%s: cannot create a temporary directory: %s", plan->out, strerror(errno));
-    }
-
     /* the jobs: each engine at its documented dt and the ladder (or --dt) */
     int cap = plan->nscenarios * plan->nengines * (WB_BENCH_NLADDER + plan->ndts + 1), njobs = 0;
     job *jobs = calloc((size_t)cap, sizeof *jobs);
@@ -246,59 +261,19 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
             }
         }
     wb_bench_row *rows = calloc((size_t)njobs, sizeof *rows);
-    pid_t *pid = calloc((size_t)njobs, sizeof *pid);
-    int next = 0, running = 0, done = 0;
-    if (plan->progress) progress_bar(0, njobs);
-    while (done < njobs) {
-        while (running < plan->jobs && next < njobs) {
-            const pid_t p = fork();
-            if (p == 0) {
-                wb_bench_row row;
-                run_job(plan, &desc[jobs[next].scenario], &jobs[next], &row);
-                char path[4200];
-                snprintf(path, sizeof path, "%s/%d", tmp, next);
-                _exit(save_row(path, &row) == 0 ? 0 : 3);
-            }
-            if (p < 0) break; /* no more processes now: wait for one */
-            pid[next++] = p;
-            running++;
-        }
-        int status = 0;
-        const pid_t p = wait(&status);
-        if (p < 0) {
-            if (errno == EINTR) continue;
-            break;
-        }
-        int k = 0;
-        while (k < next && pid[k] != p) ++k;
-        if (k == next) continue;
-        running--;
-        done++;
-        char path[4200];
-        snprintf(path, sizeof path, "%s/%d", tmp, k);
-        if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) || load_row(path, &rows[k]) != 0) {
-            /* the engine took its worker down: that is this run's verdict */
-            memset(&rows[k], 0, sizeof rows[k]);
-            snprintf(rows[k].scenario, sizeof rows[k].scenario, "%s", plan->scenarios[jobs[k].scenario]);
-            snprintf(rows[k].engine, sizeof rows[k].engine, "%s", jobs[k].engine->name);
-            rows[k].dt = jobs[k].dt;
-            rows[k].default_dt = jobs[k].default_dt;
-            rows[k].verdict = WB_ERROR;
-            rows[k].fidelity = rows[k].fall_time = NAN;
-            if (WIFSIGNALED(status))
-                snprintf(rows[k].why, sizeof rows[k].why, "the run crashed (signal %d)", WTERMSIG(status));
-            else
-                snprintf(rows[k].why, sizeof rows[k].why, "the run's worker failed");
-        }
-        unlink(path);
-        if (plan->progress) progress_bar(done, njobs);
+    bench_ctx ctx = {plan, desc, jobs, rows};
+    int rc = wb_pool_run(njobs, plan->jobs, plan->out, plan->progress, "runs", bench_work, bench_collect,
+                         &ctx, err);
+    if (rc != WB_OK) {
+        free(rows);
+        free(jobs);
+        free(desc);
+        return rc;
     }
-    rmdir(tmp);
     compare(rows, njobs);
-    const int rc = wb_bench_write(plan, rows, njobs, err);
+    rc = wb_bench_write(plan, rows, njobs, err);
     for (int k = 0; k < njobs; ++k) free(rows[k].traj);
     free(rows);
-    free(pid);
     free(jobs);
     free(desc);
     return rc;
