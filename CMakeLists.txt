@@ -27,6 +27,7 @@ pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 # Bullet in double precision: its Cflags carry -DBT_USE_DOUBLE_PRECISION,
 # which must reach every file that includes a Bullet header.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 find_package(Threads REQUIRED)
 
 # Warnings are the project's own business: PRIVATE to each target.
@@ -69,11 +70,12 @@ target_link_libraries(walkbench_engines PUBLIC walkbench_core
 
 # ---- benchmarks and the harness (walkbench bench) ----------------------------------
 add_subdirectory(bench)
+add_subdirectory(studies)
 
 # ---- the command-line tool ------------------------------------------------------
 add_executable(walkbench cli/walkbench.c)
 target_compile_options(walkbench PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(walkbench PRIVATE walkbench_bench walkbench_engines PkgConfig::CJSON)
+target_link_libraries(walkbench PRIVATE walkbench_studies walkbench_bench walkbench_engines PkgConfig::CJSON)
 install(TARGETS walkbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(WALKBENCH_TESTS)

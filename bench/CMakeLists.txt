@@ -1,6 +1,5 @@
 # The benchmark harness (walkbench bench) and the timing programs: timings
 # live here, never in the tests.
-pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 add_library(walkbench_bench harness.c report.c plot.c pool.c)
 target_include_directories(walkbench_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(walkbench_bench PRIVATE ${WALKBENCH_WARNINGS})

@@ -9,6 +9,7 @@
 
 #include "engines.h"
 #include "harness.h"
+#include "sweep.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"
@@ -28,6 +29,9 @@ static void usage_main(FILE *f)
             "  run SCENARIO [options]   simulate one scenario on one engine; 'run --help'\n"
             "  bench [SCENARIO...]      run every engine and mode against the reference and\n"
             "                           write a report; 'bench --help'\n"
+            "  sweep SCENARIO --vary S.K=FROM:TO:STEP ...\n"
+            "                           walk a grid of variants, record the settled steps\n"
+            "                           (bifurcation diagrams); 'sweep --help'\n"
             "  engines                  list the engines with their default time step\n"
             "  keys                     list every scenario section and key with its unit\n"
             "  help                     this text\n"
@@ -438,6 +442,154 @@ static int cmd_bench(int argc, char **argv)
     return 0;
 }
 
+static void usage_sweep(FILE *f)
+{
+    fprintf(f,
+            "usage: walkbench sweep SCENARIO --vary SECTION.KEY=FROM:TO:STEP [--vary ...]\n"
+            "                       [--engine E] [--steps N] [--discard M] [--continue]\n"
+            "                       [--jobs J] [--out DIR] [--json]\n"
+            "\n"
+            "Walks the scenario at every point of the grid (up to %d varied keys, FROM to\n"
+            "TO inclusive) for N heel strikes (default 60) on engine E (default reference),\n"
+            "and records the steps after the first M strikes (default 40): step length and\n"
+            "inter-leg angle at each heel strike, with each point's gait period, step\n"
+            "length, period, speed, peak forces, and whether it fell.\n"
+            "\n"
+            "  --continue   start each point from the previous point's settled state (the\n"
+            "               state 50 ms after its N-th heel strike) instead of the\n"
+            "               scenario's, as a bifurcation study walks along the slope; the\n"
+            "               first varied key is the direction, every combination of the\n"
+            "               others an independent chain.  A point that falls hands the\n"
+            "               next one the scenario's initial state.\n"
+            "  --jobs J     points (or chains) in parallel (default: the number of cores);\n"
+            "               the results do not depend on it\n"
+            "  --out DIR    write DIR/sweep.csv (one row per point and recorded step, the\n"
+            "               varied keys first), DIR/sweep.json and the diagram\n"
+            "               DIR/sweep.png and .svg (step length at heel strike against the\n"
+            "               first varied key: the paper's Figs. 13-15)\n"
+            "  --json       print sweep.json on stdout instead of a table\n",
+            WB_SWEEP_MAX_VARY);
+}
+
+static int cmd_sweep(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"vary", required_argument, 0, 'v'},  {"engine", required_argument, 0, 'e'},
+        {"steps", required_argument, 0, 'n'}, {"discard", required_argument, 0, 'm'},
+        {"continue", no_argument, 0, 'c'},    {"jobs", required_argument, 0, 'j'},
+        {"out", required_argument, 0, 'o'},   {"json", no_argument, 0, 'J'},
+        {"help", no_argument, 0, 'h'},        {0, 0, 0, 0}};
+    wb_sweep_plan plan;
+    memset(&plan, 0, sizeof plan);
+    plan.steps = 60;
+    plan.discard = 40;
+    plan.jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
+    const char *engine = "reference", *out = NULL;
+    int json = 0, c;
+    wb_error err = {{0}};
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+        char *end = NULL;
+        long v;
+        switch (c) {
+        case 'v':
+            if (plan.nvary == WB_SWEEP_MAX_VARY) {
+                fprintf(stderr, "walkbench sweep: at most %d --vary\n", WB_SWEEP_MAX_VARY);
+                return EXIT_INPUT;
+            }
+            if (wb_vary_parse(optarg, &plan.vary[plan.nvary], &err) != WB_OK) {
+                fprintf(stderr, "walkbench sweep: %s\n", err.msg);
+                return EXIT_INPUT;
+            }
+            plan.nvary++;
+            break;
+        case 'e': engine = optarg; break;
+        case 'n':
+        case 'm':
+        case 'j':
+            v = strtol(optarg, &end, 10);
+            if (*optarg == '\0' || *end || v < (c == 'm' ? 0 : 1) || v > 100000) {
+                fprintf(stderr, "walkbench sweep: --%s %s: expected a whole number\n",
+                        c == 'n' ? "steps" : c == 'm' ? "discard" : "jobs", optarg);
+                return EXIT_INPUT;
+            }
+            if (c == 'n') plan.steps = (int)v;
+            else if (c == 'm') plan.discard = (int)v;
+            else plan.jobs = (int)v;
+            break;
+        case 'c': plan.cont = 1; break;
+        case 'o': out = optarg; break;
+        case 'J': json = 1; break;
+        case 'h': usage_sweep(stdout); return 0;
+        default: usage_sweep(stderr); return EXIT_INPUT;
+        }
+    }
+    if (optind != argc - 1 || plan.nvary == 0) {
+        fprintf(stderr, "walkbench sweep: expected one SCENARIO and at least one --vary (see 'walkbench sweep --help')\n");
+        return EXIT_INPUT;
+    }
+    if (plan.discard >= plan.steps) {
+        fprintf(stderr, "walkbench sweep: --discard %d must be below --steps %d\n", plan.discard, plan.steps);
+        return EXIT_INPUT;
+    }
+    if (plan.steps - plan.discard > WB_SWEEP_MAX_RECORD) {
+        fprintf(stderr, "walkbench sweep: at most %d recorded steps (--steps minus --discard)\n", WB_SWEEP_MAX_RECORD);
+        return EXIT_INPUT;
+    }
+    if (wb_sweep_size(&plan) > 1000000) {
+        fprintf(stderr, "walkbench sweep: more than 1000000 grid points\n");
+        return EXIT_INPUT;
+    }
+    plan.engine = wb_engine_find(engine);
+    if (!plan.engine) {
+        fprintf(stderr, "walkbench sweep: --engine %s: unknown engine; 'walkbench engines' lists them\n", engine);
+        return EXIT_INPUT;
+    }
+    wb_desc d;
+    if (wb_scenario_load(argv[optind], NULL, 0, &d, &err) != WB_OK) {
+        fprintf(stderr, "%s\n", err.msg);
+        return EXIT_INPUT;
+    }
+    plan.base = &d;
+    plan.progress = isatty(STDERR_FILENO);
+    char work[] = "/tmp/walkbench-sweep.XXXXXX";
+    if (!mkdtemp(work)) {
+        fprintf(stderr, "walkbench sweep: cannot create a working directory in /tmp\n");
+        return EXIT_FAIL;
+    }
+    plan.workdir = work;
+    const int n = wb_sweep_size(&plan);
+    wb_sweep_point *points = calloc((size_t)n, sizeof *points);
+    int rc = points ? wb_sweep_run(&plan, points, &err) : wb_fail(&err, WB_ERR_NOMEM, "out of memory");
+    rmdir(work);
+    if (rc == WB_OK && out) rc = wb_sweep_write(&plan, points, out, &err);
+    if (rc != WB_OK) {
+        fprintf(stderr, "walkbench sweep: %s\n", err.msg);
+        free(points);
+        return rc == WB_ERR_INPUT ? EXIT_INPUT : EXIT_FAIL;
+    }
+    if (json) {
+        cJSON *j = wb_sweep_json(&plan, points);
+        char *text = j ? cJSON_Print(j) : NULL;
+        if (text) puts(text);
+        free(text);
+        cJSON_Delete(j);
+    } else {
+        for (int k = 0; k < plan.nvary; ++k) printf("%-16s ", plan.vary[k].key);
+        printf("%-8s %-6s %-12s %-12s %s\n", "verdict", "gait", "length [m]", "period [s]", "recorded step lengths [m]");
+        for (int i = 0; i < n; ++i) {
+            const wb_sweep_point *pt = &points[i];
+            for (int k = 0; k < plan.nvary; ++k) printf("%-16.6g ", pt->value[k]);
+            printf("%-8s P%-5d %-12.6f %-12.6f", pt->fell ? "fell" : pt->diverged ? "diverged" : "walks", pt->period,
+                   pt->nrec ? pt->step_length : NAN, pt->nrec ? pt->step_period : NAN);
+            for (int r = 0; r < pt->nrec && r < 8; ++r) printf(" %.5f", pt->rec_length[r]);
+            printf("%s\n", pt->nrec > 8 ? " ..." : "");
+        }
+    }
+    free(points);
+    return 0;
+}
+
 static int cmd_engines(void)
 {
     printf("%-18s %-10s %s\n", "engine", "default dt", "description");
@@ -466,6 +618,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "run")) return cmd_run(argc - 1, argv + 1);
     if (!strcmp(cmd, "engines")) return cmd_engines();
     if (!strcmp(cmd, "bench")) return cmd_bench(argc - 1, argv + 1);
+    if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 1, argv + 1);
     if (!strcmp(cmd, "keys")) {
         wb_scenario_print_keys(stdout);
         return 0;

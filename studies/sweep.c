@@ -1,0 +1,382 @@
+/* walkbench — parameter sweeps (sweep.h). */
+#include "sweep.h"
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <plplot.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "pool.h"
+#include "walkbench/report.h"
+#include "walkbench/run.h"
+#include "walkbench/scenario.h"
+
+int wb_vary_parse(const char *text, wb_vary *v, wb_error *err)
+{
+    memset(v, 0, sizeof *v);
+    const char *eq = strchr(text, '=');
+    if (!eq || eq == text || (size_t)(eq - text) >= sizeof v->key || !strchr(text, '.'))
+        return wb_fail(err, WB_ERR_INPUT, "--vary %s: expected section.key=FROM:TO:STEP", text);
+    memcpy(v->key, text, (size_t)(eq - text));
+    char *end = NULL;
+    v->from = strtod(eq + 1, &end);
+    if (*end != ':') return wb_fail(err, WB_ERR_INPUT, "--vary %s: expected section.key=FROM:TO:STEP", text);
+    v->to = strtod(end + 1, &end);
+    if (*end != ':') return wb_fail(err, WB_ERR_INPUT, "--vary %s: expected section.key=FROM:TO:STEP", text);
+    const char *st = end + 1;
+    v->step = strtod(st, &end);
+    if (*end || end == st || !isfinite(v->from) || !isfinite(v->to) || !isfinite(v->step))
+        return wb_fail(err, WB_ERR_INPUT, "--vary %s: FROM, TO and STEP must be finite numbers", text);
+    if (!(v->step > 0)) return wb_fail(err, WB_ERR_INPUT, "--vary %s: STEP must be > 0", text);
+    if (v->to < v->from) return wb_fail(err, WB_ERR_INPUT, "--vary %s: TO must not be below FROM", text);
+    /* inclusive of TO up to rounding */
+    const double n = floor((v->to - v->from) / v->step + 1e-9) + 1;
+    if (n > 100000) return wb_fail(err, WB_ERR_INPUT, "--vary %s: more than 100000 values", text);
+    v->n = (int)n;
+    return WB_OK;
+}
+
+int wb_sweep_size(const wb_sweep_plan *p)
+{
+    int n = 1;
+    for (int k = 0; k < p->nvary; ++k) n *= p->vary[k].n;
+    return n;
+}
+
+static void point_values(const wb_sweep_plan *p, int idx, double v[WB_SWEEP_MAX_VARY])
+{
+    for (int k = 0; k < p->nvary; ++k) {
+        const int i = idx % p->vary[k].n;
+        idx /= p->vary[k].n;
+        v[k] = p->vary[k].from + i * p->vary[k].step;
+    }
+}
+
+/* The description of grid point idx. */
+static int point_desc(const wb_sweep_plan *p, int idx, wb_desc *d, wb_error *err)
+{
+    double v[WB_SWEEP_MAX_VARY];
+    point_values(p, idx, v);
+    *d = *p->base;
+    for (int k = 0; k < p->nvary; ++k) {
+        char set[128];
+        snprintf(set, sizeof set, "%s=%.17g", p->vary[k].key, v[k]);
+        if (wb_scenario_override(d, set, err) != WB_OK) return WB_ERR_INPUT;
+    }
+    return WB_OK;
+}
+
+/* ---- one point ----------------------------------------------------------------- */
+
+typedef struct settle {
+    int strikes_wanted, strikes_seen;
+    double t_strike, after;
+    int have;
+    wb_initial state;
+} settle;
+
+static void watch_settle(void *user, const wb_sample *s)
+{
+    settle *w = user;
+    if (s->event == WB_EV_HEEL_STRIKE && ++w->strikes_seen == w->strikes_wanted) w->t_strike = s->t;
+    if (w->have || w->strikes_seen < w->strikes_wanted || s->t < w->t_strike + w->after) return;
+    /* past the impact and the trailing leg's lift-off: the roles that rule 1
+     * gives a state here are the ones the walker has */
+    w->state = (wb_initial){.theta1 = s->q[2], .theta2 = s->q[3], .x0 = 0.0, .y0 = s->q[1],
+                            .omega1 = s->qd[2], .omega2 = s->qd[3], .vx0 = s->qd[0], .vy0 = s->qd[1]};
+    w->have = 1;
+}
+
+/* Time after the last recorded heel strike at which a continuation picks
+ * up the state [s]: longer than an impact and a double support (tens of ms
+ * on Table I), well inside a step. */
+#define WB_SETTLE_AFTER 0.05
+
+static void run_point(const wb_sweep_plan *p, const wb_desc *d, wb_sweep_point *pt, settle *w)
+{
+    wb_run_opts ro = wb_run_opts_default();
+    ro.steps = p->steps + (p->cont ? 1 : 0);
+    ro.time = 1e9;
+    memset(w, 0, sizeof *w);
+    w->strikes_wanted = p->steps;
+    w->after = WB_SETTLE_AFTER;
+    ro.on_sample = watch_settle;
+    ro.user = w;
+    wb_engine_opts eo = {0};
+    wb_result r;
+    wb_error err = {{0}};
+    if (wb_run(d, p->engine, &eo, &ro, &r, &err) != WB_OK) {
+        pt->diverged = 1;
+        snprintf(pt->why, sizeof pt->why, "%.120s", err.msg);
+        return;
+    }
+    pt->fell = r.fell;
+    pt->diverged = r.diverged;
+    if (r.fell) snprintf(pt->why, sizeof pt->why, "%s", r.fall_reason);
+    if (r.diverged) snprintf(pt->why, sizeof pt->why, "%.120s", r.diverge_reason);
+    pt->strikes = r.strikes;
+    /* the recorded steps: complete steps after the transient, up to the
+     * p->steps-th heel strike (step j ends at strike j + 2) */
+    for (int j = 0; j < r.gait.nsteps && pt->nrec < WB_SWEEP_MAX_RECORD; ++j) {
+        const int strike = j + 2;
+        if (strike <= p->discard || strike > p->steps) continue;
+        const wb_step *s = &r.gait.steps[j];
+        pt->rec_length[pt->nrec] = s->length;
+        pt->rec_angle[pt->nrec] = s->theta_stance - s->theta_trail;
+        pt->rec_period[pt->nrec] = s->period;
+        pt->rec_leg[pt->nrec] = s->leg + 1;
+        pt->nrec++;
+    }
+    /* the summary over the recorded steps only (not the extra one) */
+    wb_gait g = r.gait;
+    g.nsteps = 0;
+    for (int j = 0; j < r.gait.nsteps; ++j)
+        if (j + 2 <= p->steps) g.nsteps = j + 1;
+    const wb_gait_summary s = wb_gait_summarize(&g, d->run.period_tol);
+    pt->period = s.period;
+    pt->step_length = s.step_length;
+    pt->step_period = s.step_period;
+    pt->speed = s.speed;
+    pt->peak_normal = s.peak_normal;
+    pt->peak_friction = s.peak_friction;
+    wb_result_free(&r);
+}
+
+/* ---- chains on the pool ------------------------------------------------------------- */
+
+typedef struct sweep_ctx {
+    const wb_sweep_plan *p;
+    int chain_len, nchains;
+    wb_sweep_point *points;
+} sweep_ctx;
+
+static int chain_point(const sweep_ctx *c, int chain, int i)
+{
+    /* chains run along the first varied key */
+    return c->p->cont ? chain * c->chain_len + i : chain;
+}
+
+static int sweep_work(void *user, int chain, const char *path)
+{
+    const sweep_ctx *c = user;
+    const wb_sweep_plan *p = c->p;
+    const int len = p->cont ? c->chain_len : 1;
+    FILE *f = fopen(path, "wb");
+    if (!f) return -1;
+    settle w;
+    memset(&w, 0, sizeof w);
+    int have = 0;
+    wb_initial last;
+    for (int i = 0; i < len; ++i) {
+        const int idx = chain_point(c, chain, i);
+        wb_sweep_point pt;
+        memset(&pt, 0, sizeof pt);
+        point_values(p, idx, pt.value);
+        wb_desc d;
+        wb_error err = {{0}};
+        if (point_desc(p, idx, &d, &err) != WB_OK) { /* checked before: unreachable */
+            fclose(f);
+            return -1;
+        }
+        if (p->cont && have) {
+            d.init = last;
+            pt.continued = 1;
+        }
+        run_point(p, &d, &pt, &w);
+        /* a point that did not settle hands the next one the scenario's state */
+        have = p->cont && w.have && !pt.fell && !pt.diverged;
+        if (have) last = w.state;
+        if (fwrite(&pt, sizeof pt, 1, f) != 1) {
+            fclose(f);
+            return -1;
+        }
+    }
+    return fclose(f) == 0 ? 0 : -1;
+}
+
+static void sweep_collect(void *user, int chain, const char *path, int ok, int sig)
+{
+    sweep_ctx *c = user;
+    const int len = c->p->cont ? c->chain_len : 1;
+    FILE *f = ok ? fopen(path, "rb") : NULL;
+    for (int i = 0; i < len; ++i) {
+        wb_sweep_point *pt = &c->points[chain_point(c, chain, i)];
+        if (f && fread(pt, sizeof *pt, 1, f) == 1) continue;
+        memset(pt, 0, sizeof *pt);
+        point_values(c->p, chain_point(c, chain, i), pt->value);
+        pt->diverged = 1;
+        snprintf(pt->why, sizeof pt->why, sig ? "the run crashed (signal %d)" : "the worker failed", sig);
+    }
+    if (f) fclose(f);
+}
+
+int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
+{
+    const int n = wb_sweep_size(p);
+    for (int idx = 0; idx < n; ++idx) { /* every point valid before any run */
+        wb_desc d;
+        wb_error why = {{0}};
+        if (point_desc(p, idx, &d, &why) != WB_OK) {
+            double v[WB_SWEEP_MAX_VARY];
+            point_values(p, idx, v);
+            return wb_fail(err, WB_ERR_INPUT, "--vary %s reaches %.6g: %.400s", p->vary[0].key, v[0], why.msg);
+        }
+    }
+    sweep_ctx c = {p, p->vary[0].n, p->cont ? n / p->vary[0].n : n, points};
+    return wb_pool_run(c.nchains, p->jobs, p->workdir, p->progress, "points", sweep_work, sweep_collect, &c, err);
+}
+
+/* ---- outputs --------------------------------------------------------------------------- */
+
+cJSON *wb_sweep_json(const wb_sweep_plan *p, const wb_sweep_point *points)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "scenario", p->base->name);
+    cJSON_AddStringToObject(o, "engine", p->engine->name);
+    cJSON_AddNumberToObject(o, "steps", p->steps);
+    cJSON_AddNumberToObject(o, "discard", p->discard);
+    cJSON_AddBoolToObject(o, "continue", p->cont);
+    cJSON *vary = cJSON_AddArrayToObject(o, "vary");
+    for (int k = 0; k < p->nvary; ++k) {
+        cJSON *v = cJSON_CreateObject();
+        cJSON_AddStringToObject(v, "key", p->vary[k].key);
+        cJSON_AddNumberToObject(v, "from", p->vary[k].from);
+        cJSON_AddNumberToObject(v, "to", p->vary[k].to);
+        cJSON_AddNumberToObject(v, "step", p->vary[k].step);
+        cJSON_AddItemToArray(vary, v);
+    }
+    cJSON *arr = cJSON_AddArrayToObject(o, "points");
+    const int n = wb_sweep_size(p);
+    for (int i = 0; i < n; ++i) {
+        const wb_sweep_point *pt = &points[i];
+        cJSON *j = cJSON_CreateObject();
+        cJSON *vals = cJSON_AddObjectToObject(j, "values");
+        for (int k = 0; k < p->nvary; ++k) cJSON_AddNumberToObject(vals, p->vary[k].key, pt->value[k]);
+        cJSON_AddBoolToObject(j, "fell", pt->fell);
+        cJSON_AddBoolToObject(j, "diverged", pt->diverged);
+        cJSON_AddStringToObject(j, "why", pt->why);
+        cJSON_AddBoolToObject(j, "continued", pt->continued);
+        cJSON_AddNumberToObject(j, "heel_strikes", pt->strikes);
+        cJSON_AddNumberToObject(j, "gait_period", pt->period);
+        const double fig[5] = {pt->step_length, pt->step_period, pt->speed, pt->peak_normal, pt->peak_friction};
+        const char *key[5] = {"step_length_m", "step_period_s", "speed_mps", "peak_normal_N", "peak_friction_N"};
+        for (int k = 0; k < 5; ++k) {
+            if (isfinite(fig[k]) && pt->nrec) cJSON_AddNumberToObject(j, key[k], fig[k]);
+            else cJSON_AddNullToObject(j, key[k]);
+        }
+        cJSON *steps = cJSON_AddArrayToObject(j, "recorded_steps");
+        for (int r = 0; r < pt->nrec; ++r) {
+            cJSON *s = cJSON_CreateObject();
+            cJSON_AddNumberToObject(s, "leg", pt->rec_leg[r]);
+            cJSON_AddNumberToObject(s, "length_m", pt->rec_length[r]);
+            cJSON_AddNumberToObject(s, "interleg_angle_rad", pt->rec_angle[r]);
+            cJSON_AddNumberToObject(s, "period_s", pt->rec_period[r]);
+            cJSON_AddItemToArray(steps, s);
+        }
+        cJSON_AddItemToArray(arr, j);
+    }
+    return o;
+}
+
+static int write_csv(const wb_sweep_plan *p, const wb_sweep_point *points, const char *path, wb_error *err)
+{
+    wb_atomic a;
+    if (wb_atomic_open(&a, path, err) != WB_OK) return WB_ERR_IO;
+    for (int k = 0; k < p->nvary; ++k) fprintf(a.f, "%s,", p->vary[k].key);
+    fprintf(a.f, "point,step,leg,length_m,interleg_angle_rad,period_s,gait_period,step_length_m,"
+                 "step_period_s,speed_mps,peak_normal_N,peak_friction_N,fell,why\n");
+    const int n = wb_sweep_size(p);
+    for (int i = 0; i < n; ++i) {
+        const wb_sweep_point *pt = &points[i];
+        for (int r = 0; r < (pt->nrec ? pt->nrec : 1); ++r) {
+            for (int k = 0; k < p->nvary; ++k) fprintf(a.f, "%.17g,", pt->value[k]);
+            if (pt->nrec)
+                fprintf(a.f, "%d,%d,%d,%.17g,%.17g,%.17g,", i, r + 1, pt->rec_leg[r], pt->rec_length[r],
+                        pt->rec_angle[r], pt->rec_period[r]);
+            else
+                fprintf(a.f, "%d,,,,,,", i);
+            fprintf(a.f, "%d,", pt->period);
+            const double fig[5] = {pt->step_length, pt->step_period, pt->speed, pt->peak_normal, pt->peak_friction};
+            for (int k = 0; k < 5; ++k) {
+                if (isfinite(fig[k]) && pt->nrec) fprintf(a.f, "%.17g,", fig[k]);
+                else fprintf(a.f, ",");
+            }
+            fprintf(a.f, "%d,%s\n", pt->fell || pt->diverged, pt->why);
+        }
+    }
+    return wb_atomic_commit(&a, err);
+}
+
+/* The diagram: every recorded step length against the first varied key
+ * (one colour per value of the second, if any). */
+static void plot(const wb_sweep_plan *p, const wb_sweep_point *points, const char *dir, wb_error *err)
+{
+    static const char *const dev[2] = {"pngcairo", "svgcairo"}, *const ext[2] = {"png", "svg"};
+    const int n = wb_sweep_size(p);
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < n; ++i)
+        for (int r = 0; r < points[i].nrec; ++r) {
+            lo = fmin(lo, points[i].rec_length[r]);
+            hi = fmax(hi, points[i].rec_length[r]);
+        }
+    if (!(hi > lo)) lo = 0, hi = 0.5;
+    const double pad = 0.05 * (hi - lo);
+    const wb_vary *v0 = &p->vary[0];
+    for (int k = 0; k < 2; ++k) {
+        char path[4200], tmp[4300];
+        snprintf(path, sizeof path, "%s/sweep.%s", dir, ext[k]);
+        snprintf(tmp, sizeof tmp, "%s.tmp", path);
+        plsdev(dev[k]);
+        plsfnam(tmp);
+        plspage(0, 0, 900, 600, 0, 0);
+        PLINT rr[8] = {255, 0, 214, 31, 44, 148, 255, 140}, gg[8] = {255, 0, 39, 119, 160, 103, 127, 86},
+              bb[8] = {255, 0, 40, 180, 44, 189, 14, 75};
+        plscmap0(rr, gg, bb, 8);
+        plinit();
+        plcol0(1);
+        plenv(v0->from - 0.5 * v0->step, v0->to + 0.5 * v0->step, lo - pad, hi + pad, 0, 0);
+        char title[200];
+        snprintf(title, sizeof title, "%.120s on %s: steps %d-%d", p->base->name, p->engine->name, p->discard + 1, p->steps);
+        pllab(v0->key, "step length at heel strike [m]", title);
+        for (int i = 0; i < n; ++i) {
+            PLFLT x[WB_SWEEP_MAX_RECORD], y[WB_SWEEP_MAX_RECORD];
+            for (int r = 0; r < points[i].nrec; ++r) {
+                x[r] = points[i].value[0];
+                y[r] = points[i].rec_length[r];
+            }
+            const int series = p->nvary > 1 ? (i / v0->n) % 6 : 0;
+            plcol0(2 + series);
+            plssym(0, 0.7);
+            plpoin(points[i].nrec, x, y, 17);
+        }
+        plend();
+        if (rename(tmp, path) != 0) wb_fail(err, WB_ERR_IO, "%s: cannot rename into place", path);
+    }
+}
+
+int wb_sweep_write(const wb_sweep_plan *p, const wb_sweep_point *points, const char *dir, wb_error *err)
+{
+    if (wb_mkdirs(dir, err) != WB_OK) return WB_ERR_IO;
+    char path[4200];
+    snprintf(path, sizeof path, "%s/sweep.csv", dir);
+    if (write_csv(p, points, path, err) != WB_OK) return WB_ERR_IO;
+    cJSON *j = wb_sweep_json(p, points);
+    char *text = j ? cJSON_Print(j) : NULL;
+    cJSON_Delete(j);
+    if (!text) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    snprintf(path, sizeof path, "%s/sweep.json", dir);
+    wb_atomic a;
+    int rc = wb_atomic_open(&a, path, err);
+    if (rc == WB_OK) {
+        fputs(text, a.f);
+        fputc('\n', a.f);
+        rc = wb_atomic_commit(&a, err);
+    }
+    free(text);
+    if (rc != WB_OK) return rc;
+    err->msg[0] = '\0';
+    plot(p, points, dir, err);
+    return err->msg[0] ? WB_ERR_IO : WB_OK;
+}

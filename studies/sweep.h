@@ -1,0 +1,79 @@
+/* walkbench — parameter sweeps and bifurcation diagrams (`walkbench sweep`).
+ *
+ * A grid of scenario variants, each walked for a number of heel strikes on
+ * one engine; the steps after a transient are recorded (step length and
+ * inter-leg angle at each heel strike), the way the paper's Figs. 13-15 are
+ * drawn.  With continuation, each point starts from the previous point's
+ * settled state, as a bifurcation study walks along the slope; the grid's
+ * first varied key is the continuation direction and every combination of
+ * the others is an independent chain, so chains run in parallel.
+ */
+#ifndef WALKBENCH_SWEEP_H
+#define WALKBENCH_SWEEP_H
+
+#include "walkbench/desc.h"
+#include "walkbench/engine.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum { WB_SWEEP_MAX_VARY = 4, WB_SWEEP_MAX_RECORD = 256 };
+
+/** One varied key: section.key from `from` to `to` by `step`. */
+typedef struct wb_vary {
+    char key[64];     /**< "section.key" */
+    double from, to, step;
+    int n;            /**< number of values, from..to inclusive */
+} wb_vary;
+
+/** Parses "section.key=FROM:TO:STEP"; WB_ERR_INPUT with a message naming it. */
+int wb_vary_parse(const char *text, wb_vary *v, wb_error *err);
+
+/** One grid point's result. */
+typedef struct wb_sweep_point {
+    double value[WB_SWEEP_MAX_VARY]; /**< the varied keys' values */
+    int fell, diverged;
+    char why[128];
+    int strikes, period;
+    double step_length, step_period, speed, peak_normal, peak_friction; /**< SI */
+    int nrec;                                  /**< recorded steps */
+    double rec_length[WB_SWEEP_MAX_RECORD];    /**< step length [m] */
+    double rec_angle[WB_SWEEP_MAX_RECORD];     /**< inter-leg angle at the strike [rad] */
+    double rec_period[WB_SWEEP_MAX_RECORD];    /**< [s] */
+    int rec_leg[WB_SWEEP_MAX_RECORD];          /**< striking leg, 1 or 2 */
+    int continued;     /**< started from the previous point's settled state */
+} wb_sweep_point;
+
+typedef struct wb_sweep_plan {
+    const wb_desc *base;           /**< the scenario */
+    const wb_engine_ops *engine;
+    wb_vary vary[WB_SWEEP_MAX_VARY];
+    int nvary;
+    int steps;                     /**< heel strikes per point */
+    int discard;                   /**< of which the first are transient */
+    int cont;                      /**< continuation */
+    int jobs;                      /**< worker processes */
+    const char *workdir;           /**< for the workers' files (exists) */
+    int progress;
+} wb_sweep_plan;
+
+/** Number of grid points. */
+int wb_sweep_size(const wb_sweep_plan *p);
+
+/** Runs the grid into points[wb_sweep_size(p)], in grid order (the first
+ *  varied key fastest).  Returns WB_OK, or an error (a varied value that
+ *  makes the scenario invalid: WB_ERR_INPUT, naming it). */
+int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err);
+
+/** Writes sweep.csv, sweep.json and the diagram (sweep.png, sweep.svg)
+ *  into dir, atomically. */
+int wb_sweep_write(const wb_sweep_plan *p, const wb_sweep_point *points, const char *dir, wb_error *err);
+
+/** The sweep as a JSON object (caller frees with cJSON_Delete). */
+struct cJSON *wb_sweep_json(const wb_sweep_plan *p, const wb_sweep_point *points);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

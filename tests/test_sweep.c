@@ -1,0 +1,112 @@
+/* Tests of the sweeps (studies/sweep.c, walkbench sweep). */
+#include "test_util.h"
+
+#include <cjson/cJSON.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static cJSON *sweep_json(const char *const argv[])
+{
+    char out[] = "/tmp/wb_test_sweep_XXXXXX";
+    const int fd = mkstemp(out);
+    assert_true(fd >= 0);
+    close(fd);
+    char err[4096];
+    assert_int_equal(run_cli(argv, out, err, sizeof err), 0);
+    FILE *f = fopen(out, "rb");
+    fseek(f, 0, SEEK_END);
+    const long n = ftell(f);
+    rewind(f);
+    char *text = malloc((size_t)n + 1);
+    text[fread(text, 1, (size_t)n, f)] = '\0';
+    fclose(f);
+    unlink(out);
+    cJSON *j = cJSON_Parse(text);
+    free(text);
+    assert_non_null(j);
+    return j;
+}
+
+static double point_length(const cJSON *j, int i)
+{
+    const cJSON *pt = cJSON_GetArrayItem(cJSON_GetObjectItem(j, "points"), i);
+    assert_non_null(pt);
+    const cJSON *L = cJSON_GetObjectItem(pt, "step_length_m");
+    assert_true(cJSON_IsNumber(L));
+    return L->valuedouble;
+}
+
+/* A continuation sweep over a short slope range reaches the same gaits as
+ * separate runs started from a settled state (Table I's own walk at
+ * gamma = 0.02): each gamma has one stable period-one gait, and both roads
+ * lead to it.  Tolerance 1e-4 relative: the transients decay geometrically
+ * and, after 60 steps, leave a spread of about 1e-5 (measured). */
+static void continuation_matches_separate_runs(void **state)
+{
+    (void)state;
+    const char *cont[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary",
+                          "model.gamma=0.02:0.03:0.005", "--continue", "--json", NULL};
+    cJSON *c = sweep_json(cont);
+    /* separate runs: a two-point chain from gamma = 0.02 straight to the
+     * target gamma starts the target's point from Table I's settled state
+     * (for 0.02 itself: Table I's own walk) */
+    const double gammas[3] = {0.02, 0.025, 0.03};
+    for (int k = 0; k < 3; ++k) {
+        char vary[64];
+        snprintf(vary, sizeof vary, "model.gamma=0.02:%.3f:%.3f", gammas[k], k ? gammas[k] - 0.02 : 1.0);
+        const char *sep[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary", vary,
+                             "--continue", "--json", NULL};
+        cJSON *s = sweep_json(sep);
+        const int last = cJSON_GetArraySize(cJSON_GetObjectItem(s, "points")) - 1;
+        const double Lc = point_length(c, k), Ls = point_length(s, last);
+        print_message("gamma %.3f: continuation %.7f m, from Table I's settled state %.7f m\n", gammas[k], Lc, Ls);
+        assert_near(Lc, Ls, 1e-4 * Ls);
+        cJSON_Delete(s);
+    }
+    /* and the gait grows with the slope, as a walker's does */
+    assert_true(point_length(c, 0) < point_length(c, 1) && point_length(c, 1) < point_length(c, 2));
+    cJSON_Delete(c);
+}
+
+/* Independent points give the same numbers whatever the number of jobs. */
+static void jobs_do_not_change_results(void **state)
+{
+    (void)state;
+    const char *a1[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary", "model.gamma=0.015:0.025:0.005",
+                        "--vary", "contact.k=0.8e6:1e6:0.2e6", "--steps", "20", "--discard", "10", "--jobs", "1", "--json", NULL};
+    const char *a2[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary", "model.gamma=0.015:0.025:0.005",
+                        "--vary", "contact.k=0.8e6:1e6:0.2e6", "--steps", "20", "--discard", "10", "--jobs", "2", "--json", NULL};
+    cJSON *x = sweep_json(a1), *y = sweep_json(a2);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(x, "points")), 6);
+    assert_true(cJSON_Compare(cJSON_GetObjectItem(x, "points"), cJSON_GetObjectItem(y, "points"), 1));
+    /* each point records steps 11..20 */
+    const cJSON *p0 = cJSON_GetArrayItem(cJSON_GetObjectItem(x, "points"), 0);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(p0, "recorded_steps")), 10);
+    cJSON_Delete(x);
+    cJSON_Delete(y);
+}
+
+static void bad_arguments(void **state)
+{
+    (void)state;
+    char err[4096];
+    const char *a1[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary", "model.gamma=0.1:0.05:0.01", NULL};
+    assert_int_equal(run_cli(a1, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "TO must not be below FROM"));
+    const char *a2[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary", "model.m=-1:1:0.5", NULL};
+    assert_int_equal(run_cli(a2, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "model.m"));
+    const char *a3[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", NULL};
+    assert_int_equal(run_cli(a3, NULL, err, sizeof err), 2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(continuation_matches_separate_runs),
+        cmocka_unit_test(jobs_do_not_change_results),
+        cmocka_unit_test(bad_arguments),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
