@@ -70,40 +70,23 @@ static int point_desc(const wb_sweep_plan *p, int idx, wb_desc *d, wb_error *err
 
 /* ---- one point ----------------------------------------------------------------- */
 
-typedef struct settle {
-    int strikes_wanted, strikes_seen;
-    double t_strike, after;
-    int have;
-    wb_initial state;
-} settle;
-
-static void watch_settle(void *user, const wb_sample *s)
-{
-    settle *w = user;
-    if (s->event == WB_EV_HEEL_STRIKE && ++w->strikes_seen == w->strikes_wanted) w->t_strike = s->t;
-    if (w->have || w->strikes_seen < w->strikes_wanted || s->t < w->t_strike + w->after) return;
-    /* past the impact and the trailing leg's lift-off: the roles that rule 1
-     * gives a state here are the ones the walker has */
-    w->state = (wb_initial){.theta1 = s->q[2], .theta2 = s->q[3], .x0 = 0.0, .y0 = s->q[1],
-                            .omega1 = s->qd[2], .omega2 = s->qd[3], .vx0 = s->qd[0], .vy0 = s->qd[1]};
-    w->have = 1;
-}
-
 /* Time after the last recorded heel strike at which a continuation picks
  * up the state [s]: longer than an impact and a double support (tens of ms
  * on Table I), well inside a step. */
 #define WB_SETTLE_AFTER 0.05
 
-static void run_point(const wb_sweep_plan *p, const wb_desc *d, wb_sweep_point *pt, settle *w)
+/* Runs one point; *settled receives the state WB_SETTLE_AFTER after its
+ * last heel strike (x0 reset to 0) and *have whether it got there. */
+static void run_point(const wb_sweep_plan *p, const wb_desc *d, wb_sweep_point *pt, wb_initial *settled,
+                      int *have)
 {
     wb_run_opts ro = wb_run_opts_default();
-    ro.steps = p->steps + (p->cont ? 1 : 0);
+    ro.steps = 0;
     ro.time = 1e9;
-    memset(w, 0, sizeof *w);
-    w->strikes_wanted = p->steps;
-    w->after = WB_SETTLE_AFTER;
-    ro.on_sample = watch_settle;
-    ro.user = w;
+    ro.stop_strike = p->steps;
+    ro.stop_delay = WB_SETTLE_AFTER;
+    *have = 0;
+    memset(settled, 0, sizeof *settled);
     wb_engine_opts eo = {0};
     wb_result r;
     wb_error err = {{0}};
@@ -117,6 +100,12 @@ static void run_point(const wb_sweep_plan *p, const wb_desc *d, wb_sweep_point *
     if (r.fell) snprintf(pt->why, sizeof pt->why, "%s", r.fall_reason);
     if (r.diverged) snprintf(pt->why, sizeof pt->why, "%.120s", r.diverge_reason);
     pt->strikes = r.strikes;
+    /* past the impact and the trailing leg's lift-off: the roles that rule 1
+     * gives this state are the ones the walker has */
+    *have = !r.fell && !r.diverged && r.strikes >= p->steps;
+    *settled = (wb_initial){.theta1 = r.final_q[2], .theta2 = r.final_q[3], .x0 = 0.0, .y0 = r.final_q[1],
+                            .omega1 = r.final_qd[2], .omega2 = r.final_qd[3], .vx0 = r.final_qd[0],
+                            .vy0 = r.final_qd[1]};
     /* the recorded steps: complete steps after the transient, up to the
      * p->steps-th heel strike (step j ends at strike j + 2) */
     for (int j = 0; j < r.gait.nsteps && pt->nrec < WB_SWEEP_MAX_RECORD; ++j) {
@@ -129,12 +118,7 @@ static void run_point(const wb_sweep_plan *p, const wb_desc *d, wb_sweep_point *
         pt->rec_leg[pt->nrec] = s->leg + 1;
         pt->nrec++;
     }
-    /* the summary over the recorded steps only (not the extra one) */
-    wb_gait g = r.gait;
-    g.nsteps = 0;
-    for (int j = 0; j < r.gait.nsteps; ++j)
-        if (j + 2 <= p->steps) g.nsteps = j + 1;
-    const wb_gait_summary s = wb_gait_summarize(&g, d->run.period_tol);
+    const wb_gait_summary s = r.summary;
     pt->period = s.period;
     pt->step_length = s.step_length;
     pt->step_period = s.step_period;
@@ -165,10 +149,8 @@ static int sweep_work(void *user, int chain, const char *path)
     const int len = p->cont ? c->chain_len : 1;
     FILE *f = fopen(path, "wb");
     if (!f) return -1;
-    settle w;
-    memset(&w, 0, sizeof w);
-    int have = 0;
-    wb_initial last;
+    int have = 0, got = 0;
+    wb_initial last, settled;
     for (int i = 0; i < len; ++i) {
         const int idx = chain_point(c, chain, i);
         wb_sweep_point pt;
@@ -184,10 +166,10 @@ static int sweep_work(void *user, int chain, const char *path)
             d.init = last;
             pt.continued = 1;
         }
-        run_point(p, &d, &pt, &w);
+        run_point(p, &d, &pt, &settled, &got);
         /* a point that did not settle hands the next one the scenario's state */
-        have = p->cont && w.have && !pt.fell && !pt.diverged;
-        if (have) last = w.state;
+        have = p->cont && got;
+        if (have) last = settled;
         if (fwrite(&pt, sizeof pt, 1, f) != 1) {
             fclose(f);
             return -1;

@@ -220,7 +220,10 @@ static void loop_body(loop *L)
                 qe[i] = q0[i] + cx[c].s * (q1[i] - q0[i]);
                 qde[i] = qd0[i] + cx[c].s * (qd1[i] - qd0[i]);
             }
+            const int before = L->res->strikes;
             apply_crossing(L, cx[c].guard, cx[c].dir, cx[c].t, qe, qde, F);
+            if (L->ro->stop_strike > 0 && before < L->ro->stop_strike && L->res->strikes >= L->ro->stop_strike)
+                L->t_end = cx[c].t + L->ro->stop_delay; /* the engine lands there */
             if (L->max_steps > 0 && L->res->strikes >= L->max_steps) {
                 L->t_end = cx[c].t; /* stop here */
                 break;
@@ -252,6 +255,8 @@ static void loop_body(loop *L)
         memcpy(qd0, qd1, sizeof qd0);
         if (!L->e->locates_events) wb_guards(d, &L->roles, t1, q1, g0);
         L->res->sim_time = t1;
+        memcpy(L->res->final_q, q1, sizeof q1);
+        memcpy(L->res->final_qd, qd1, sizeof qd1);
     }
     if (L->ro->on_progress) L->ro->on_progress(L->ro->user, 1.0);
 }

@@ -35,6 +35,10 @@ typedef struct wb_run_opts {
     wb_progress_fn on_progress; /**< nullable: now and then, fraction of time */
     int past_falls;         /**< 1: carry on after a fall (for studies of
                                  the equations); 0 (default): stop there */
+    int stop_strike;        /**< > 0: stop stop_delay after this heel strike
+                                 (exactly: the last step is shortened to end
+                                 there), for return maps and continuation */
+    double stop_delay;      /**< [s], with stop_strike */
     void *user;
 } wb_run_opts;
 
@@ -56,6 +60,7 @@ typedef struct wb_result {
                                    shared virtual machine, free of the time
                                    the host took the core away */
     long engine_steps;        /**< advance() calls */
+    double final_q[4], final_qd[4]; /**< the state where the run ended */
     int nstats;
     wb_stat stats[16];        /**< the engine's statistics at the end */
 } wb_result;
