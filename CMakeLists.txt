@@ -28,6 +28,7 @@ pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 # which must reach every file that includes a Bullet header.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 find_package(Threads REQUIRED)
 
 # Warnings are the project's own business: PRIVATE to each target.

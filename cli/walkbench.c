@@ -9,6 +9,7 @@
 
 #include "engines.h"
 #include "harness.h"
+#include "fixedpoint.h"
 #include "sweep.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
@@ -29,6 +30,9 @@ static void usage_main(FILE *f)
             "  run SCENARIO [options]   simulate one scenario on one engine; 'run --help'\n"
             "  bench [SCENARIO...]      run every engine and mode against the reference and\n"
             "                           write a report; 'bench --help'\n"
+            "  fixedpoint SCENARIO      the periodic gait as a fixed point of the step-to-step\n"
+            "                           map, its Floquet multipliers and their continuation;\n"
+            "                           'fixedpoint --help'\n"
             "  sweep SCENARIO --vary S.K=FROM:TO:STEP ...\n"
             "                           walk a grid of variants, record the settled steps\n"
             "                           (bifurcation diagrams); 'sweep --help'\n"
@@ -590,6 +594,224 @@ static int cmd_sweep(int argc, char **argv)
     return 0;
 }
 
+static void usage_fixedpoint(FILE *f)
+{
+    fprintf(f,
+            "usage: walkbench fixedpoint SCENARIO [--period N] [--engine E]\n"
+            "                            [--vary SECTION.KEY=FROM:TO:STEP] [--json]\n"
+            "\n"
+            "Finds the period-N gait (default 1) as a fixed point of the step-to-step map\n"
+            "by Newton's method, from the scenario walked 40 steps: the map takes the\n"
+            "state %g s after a heel strike, without x0, to the same point of the next\n"
+            "step, the legs relabelled after each step for the symmetric walker.  The\n"
+            "Jacobian is by central differences; the Floquet multipliers are its\n"
+            "eigenvalues (LAPACK); one of them is 0 on this section (the flow's own\n"
+            "direction).  The gait is stable when every multiplier is inside the unit\n"
+            "circle.\n"
+            "\n"
+            "  --vary S.K=FROM:TO:STEP  continue the fixed point along the key, each\n"
+            "               value from the last one's fixed point, and report every period\n"
+            "               doubling (a multiplier through -1) and fold (through +1), its\n"
+            "               parameter value located by bisection\n"
+            "  --json       print a JSON object: step_length_m, step_period_s, multipliers\n"
+            "               ([re, im] each), stable, residual, iterations (an array of them,\n"
+            "               and the events, with --vary)\n",
+            WB_FP_DELAY);
+}
+
+static cJSON *fp_json(const wb_fixedpoint *fp, int n)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "period", n);
+    cJSON_AddBoolToObject(o, "converged", fp->converged);
+    if (!fp->converged) cJSON_AddStringToObject(o, "why", fp->why);
+    cJSON_AddNumberToObject(o, "iterations", fp->iterations);
+    cJSON_AddNumberToObject(o, "residual", fp->residual);
+    if (fp->converged) {
+        cJSON_AddNumberToObject(o, "step_length_m", fp->step_length);
+        cJSON_AddNumberToObject(o, "step_period_s", fp->step_period);
+        cJSON *m = cJSON_AddArrayToObject(o, "multipliers");
+        for (int i = 0; i < WB_FP_DIM; ++i) {
+            const double v[2] = {fp->mult_re[i], fp->mult_im[i]};
+            cJSON_AddItemToArray(m, cJSON_CreateDoubleArray(v, 2));
+        }
+        cJSON_AddNumberToObject(o, "largest_multiplier_modulus", fp->max_mult);
+        cJSON_AddBoolToObject(o, "stable", fp->stable);
+        cJSON *st = cJSON_AddArrayToObject(o, "section_state");
+        for (int i = 0; i < WB_FP_DIM; ++i) cJSON_AddItemToArray(st, cJSON_CreateNumber(fp->s[i]));
+    } else {
+        cJSON_AddNullToObject(o, "step_length_m");
+        cJSON_AddNullToObject(o, "step_period_s");
+        cJSON_AddNullToObject(o, "multipliers");
+        cJSON_AddBoolToObject(o, "stable", 0);
+    }
+    return o;
+}
+
+/* The number of real multipliers beyond -1 and beyond +1. */
+static void crossings(const wb_fixedpoint *fp, int *below_m1, int *above_p1)
+{
+    *below_m1 = *above_p1 = 0;
+    for (int i = 0; i < WB_FP_DIM; ++i) {
+        if (fabs(fp->mult_im[i]) > 1e-9) continue;
+        if (fp->mult_re[i] < -1.0) (*below_m1)++;
+        if (fp->mult_re[i] > 1.0) (*above_p1)++;
+    }
+}
+
+static int solve_at(const wb_desc *base, const char *key, double v, const wb_engine_ops *e, int n,
+                    const double *guess, wb_fixedpoint *fp, wb_error *err)
+{
+    wb_desc d = *base;
+    char set[128];
+    snprintf(set, sizeof set, "%s=%.17g", key, v);
+    if (wb_scenario_override(&d, set, err) != WB_OK) return WB_ERR_INPUT;
+    return wb_fp_solve(&d, e, n, guess, fp, err);
+}
+
+static int cmd_fixedpoint(int argc, char **argv)
+{
+    static const struct option opts[] = {
+        {"period", required_argument, 0, 'p'}, {"engine", required_argument, 0, 'e'},
+        {"vary", required_argument, 0, 'v'},   {"json", no_argument, 0, 'J'},
+        {"help", no_argument, 0, 'h'},         {0, 0, 0, 0}};
+    int n = 1, json = 0, have_vary = 0, c;
+    const char *engine = "reference";
+    wb_vary vary;
+    wb_error err = {{0}};
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+        char *end = NULL;
+        switch (c) {
+        case 'p':
+            n = (int)strtol(optarg, &end, 10);
+            if (*optarg == '\0' || *end || n < 1 || n > 16) {
+                fprintf(stderr, "walkbench fixedpoint: --period %s: expected 1 to 16\n", optarg);
+                return EXIT_INPUT;
+            }
+            break;
+        case 'e': engine = optarg; break;
+        case 'v':
+            if (wb_vary_parse(optarg, &vary, &err) != WB_OK) {
+                fprintf(stderr, "walkbench fixedpoint: %s\n", err.msg);
+                return EXIT_INPUT;
+            }
+            have_vary = 1;
+            break;
+        case 'J': json = 1; break;
+        case 'h': usage_fixedpoint(stdout); return 0;
+        default: usage_fixedpoint(stderr); return EXIT_INPUT;
+        }
+    }
+    if (optind != argc - 1) {
+        fprintf(stderr, "walkbench fixedpoint: expected one SCENARIO (see 'walkbench fixedpoint --help')\n");
+        return EXIT_INPUT;
+    }
+    const wb_engine_ops *e = wb_engine_find(engine);
+    if (!e) {
+        fprintf(stderr, "walkbench fixedpoint: --engine %s: unknown engine\n", engine);
+        return EXIT_INPUT;
+    }
+    wb_desc d;
+    if (wb_scenario_load(argv[optind], NULL, 0, &d, &err) != WB_OK) {
+        fprintf(stderr, "%s\n", err.msg);
+        return EXIT_INPUT;
+    }
+    if (!have_vary) {
+        wb_fixedpoint fp;
+        if (wb_fp_solve(&d, e, n, NULL, &fp, &err) != WB_OK) {
+            fprintf(stderr, "walkbench fixedpoint: %s\n", err.msg);
+            return EXIT_INPUT;
+        }
+        if (json) {
+            cJSON *j = fp_json(&fp, n);
+            char *text = cJSON_Print(j);
+            puts(text);
+            free(text);
+            cJSON_Delete(j);
+        } else if (!fp.converged) {
+            printf("no period-%d fixed point: %s\n", n, fp.why);
+        } else {
+            printf("period-%d fixed point after %d Newton iterations, residual %.2e\n", n, fp.iterations, fp.residual);
+            printf("  step length %.9f m, step period %.9f s\n", fp.step_length, fp.step_period);
+            printf("  Floquet multipliers:");
+            for (int i = 0; i < WB_FP_DIM; ++i) printf(" %.5f%+.5fi", fp.mult_re[i], fp.mult_im[i]);
+            printf("\n  %s (largest |multiplier| %.5f)\n", fp.stable ? "stable" : "unstable", fp.max_mult);
+        }
+        return 0;
+    }
+    /* continuation along the key */
+    cJSON *out = cJSON_CreateObject(), *pts = cJSON_AddArrayToObject(out, "points"),
+          *evs = cJSON_AddArrayToObject(out, "events");
+    cJSON_AddStringToObject(out, "key", vary.key);
+    wb_fixedpoint prev, cur;
+    int have_prev = 0;
+    double vprev = 0;
+    for (int i = 0; i < vary.n; ++i) {
+        const double v = vary.from + i * vary.step;
+        if (solve_at(&d, vary.key, v, e, n, have_prev ? prev.s : NULL, &cur, &err) != WB_OK) {
+            fprintf(stderr, "walkbench fixedpoint: --vary %s at %g: %s\n", vary.key, v, err.msg);
+            cJSON_Delete(out);
+            return EXIT_INPUT;
+        }
+        cJSON *pj = fp_json(&cur, n);
+        cJSON_AddNumberToObject(pj, vary.key, v);
+        cJSON_AddItemToArray(pts, pj);
+        if (!json)
+            printf("%s = %-10.6g %s  L %.6f m  T %.6f s  |mult| %.5f  %s\n", vary.key, v,
+                   cur.converged ? "converged" : "no fixed point", cur.converged ? cur.step_length : NAN,
+                   cur.converged ? cur.step_period : NAN, cur.converged ? cur.max_mult : NAN,
+                   cur.converged ? (cur.stable ? "stable" : "unstable") : cur.why);
+        if (!cur.converged) {
+            have_prev = 0;
+            continue;
+        }
+        if (have_prev) {
+            int a_m1, a_p1, b_m1, b_p1;
+            crossings(&prev, &a_m1, &a_p1);
+            crossings(&cur, &b_m1, &b_p1);
+            for (int kind = 0; kind < 2; ++kind) {
+                if ((kind == 0 && a_m1 == b_m1) || (kind == 1 && a_p1 == b_p1)) continue;
+                /* bisection between vprev and v for the change of that count */
+                double lo = vprev, hi = v;
+                wb_fixedpoint flo = prev, mid;
+                for (int it = 0; it < 12; ++it) {
+                    const double m = 0.5 * (lo + hi);
+                    if (solve_at(&d, vary.key, m, e, n, flo.s, &mid, &err) != WB_OK || !mid.converged) break;
+                    int m_m1, m_p1;
+                    crossings(&mid, &m_m1, &m_p1);
+                    const int same = kind == 0 ? m_m1 == a_m1 : m_p1 == a_p1;
+                    if (same) {
+                        lo = m;
+                        flo = mid;
+                    } else {
+                        hi = m;
+                    }
+                }
+                const char *what = kind == 0 ? "period_doubling" : "fold";
+                cJSON *ev = cJSON_CreateObject();
+                cJSON_AddStringToObject(ev, "kind", what);
+                cJSON_AddNumberToObject(ev, vary.key, 0.5 * (lo + hi));
+                cJSON_AddNumberToObject(ev, "bracket", hi - lo);
+                cJSON_AddItemToArray(evs, ev);
+                if (!json)
+                    printf("  %s at %s = %.6g (bracket %.2g)\n", kind == 0 ? "period doubling" : "fold", vary.key,
+                           0.5 * (lo + hi), hi - lo);
+            }
+        }
+        prev = cur;
+        vprev = v;
+        have_prev = 1;
+    }
+    if (json) {
+        char *text = cJSON_Print(out);
+        puts(text);
+        free(text);
+    }
+    cJSON_Delete(out);
+    return 0;
+}
+
 static int cmd_engines(void)
 {
     printf("%-18s %-10s %s\n", "engine", "default dt", "description");
@@ -619,6 +841,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "engines")) return cmd_engines();
     if (!strcmp(cmd, "bench")) return cmd_bench(argc - 1, argv + 1);
     if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 1, argv + 1);
+    if (!strcmp(cmd, "fixedpoint")) return cmd_fixedpoint(argc - 1, argv + 1);
     if (!strcmp(cmd, "keys")) {
         wb_scenario_print_keys(stdout);
         return 0;
