@@ -11,7 +11,7 @@ target_link_libraries(walkbench_test_util PUBLIC walkbench_engines PkgConfig::CM
 function(walkbench_test name)
   add_executable(${name} ${name}.c)
   target_compile_options(${name} PRIVATE ${WALKBENCH_WARNINGS})
-  target_link_libraries(${name} PRIVATE walkbench_test_util PkgConfig::CJSON)
+  target_link_libraries(${name} PRIVATE walkbench_test_util walkbench_studies PkgConfig::CJSON)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT 600
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
@@ -41,3 +41,4 @@ walkbench_test(test_bench)
 add_dependencies(test_bench walkbench)
 walkbench_test(test_sweep)
 add_dependencies(test_sweep walkbench)
+walkbench_test(test_fixedpoint)
