@@ -29,6 +29,7 @@ pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+find_package(MPI REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)
 
 # Warnings are the project's own business: PRIVATE to each target.
@@ -76,7 +77,7 @@ add_subdirectory(studies)
 # ---- the command-line tool ------------------------------------------------------
 add_executable(walkbench cli/walkbench.c)
 target_compile_options(walkbench PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(walkbench PRIVATE walkbench_studies walkbench_bench walkbench_engines PkgConfig::CJSON)
+target_link_libraries(walkbench PRIVATE walkbench_studies walkbench_bench walkbench_engines PkgConfig::CJSON MPI::MPI_C)
 install(TARGETS walkbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(WALKBENCH_TESTS)

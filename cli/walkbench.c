@@ -1,6 +1,7 @@
 /* walkbench — the command-line tool. */
 #include <cjson/cJSON.h>
 #include <getopt.h>
+#include <mpi.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -471,9 +472,15 @@ static void usage_sweep(FILE *f)
             "               varied keys first), DIR/sweep.json and the diagram\n"
             "               DIR/sweep.png and .svg (step length at heel strike against the\n"
             "               first varied key: the paper's Figs. 13-15)\n"
-            "  --json       print sweep.json on stdout instead of a table\n",
+            "  --json       print sweep.json on stdout instead of a table\n"
+            "\n"
+            "Under MPI (mpirun -n N walkbench sweep ...) the chains (or points) are split\n"
+            "across the ranks, each running its share in its own process, and rank 0\n"
+            "gathers one result set identical to a serial run's and writes it.\n",
             WB_SWEEP_MAX_VARY);
 }
+
+static int sweep_and_report(wb_sweep_plan *plan, const char *out, int json);
 
 static int cmd_sweep(int argc, char **argv)
 {
@@ -556,6 +563,22 @@ static int cmd_sweep(int argc, char **argv)
     }
     plan.base = &d;
     plan.progress = isatty(STDERR_FILENO);
+    plan.mpi_size = 1;
+    if (wb_sweep_under_mpi()) {
+        MPI_Init(NULL, NULL);
+        MPI_Comm_rank(MPI_COMM_WORLD, &plan.mpi_rank);
+        MPI_Comm_size(MPI_COMM_WORLD, &plan.mpi_size);
+        plan.progress = 0;
+    }
+    const int rc = sweep_and_report(&plan, out, json);
+    if (wb_sweep_under_mpi()) MPI_Finalize();
+    return rc;
+}
+
+static int sweep_and_report(wb_sweep_plan *plan_in, const char *out, int json)
+{
+    wb_sweep_plan plan = *plan_in;
+    wb_error err = {{0}};
     char work[] = "/tmp/walkbench-sweep.XXXXXX";
     if (!mkdtemp(work)) {
         fprintf(stderr, "walkbench sweep: cannot create a working directory in /tmp\n");
@@ -566,6 +589,10 @@ static int cmd_sweep(int argc, char **argv)
     wb_sweep_point *points = calloc((size_t)n, sizeof *points);
     int rc = points ? wb_sweep_run(&plan, points, &err) : wb_fail(&err, WB_ERR_NOMEM, "out of memory");
     rmdir(work);
+    if (plan.mpi_rank != 0) { /* rank 0 has the result and reports it */
+        free(points);
+        return rc == WB_OK ? 0 : EXIT_FAIL;
+    }
     if (rc == WB_OK && out) rc = wb_sweep_write(&plan, points, out, &err);
     if (rc != WB_OK) {
         fprintf(stderr, "walkbench sweep: %s\n", err.msg);

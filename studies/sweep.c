@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <mpi.h>
+
 #include "pool.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
@@ -36,6 +38,12 @@ int wb_vary_parse(const char *text, wb_vary *v, wb_error *err)
     if (n > 100000) return wb_fail(err, WB_ERR_INPUT, "--vary %s: more than 100000 values", text);
     v->n = (int)n;
     return WB_OK;
+}
+
+int wb_sweep_under_mpi(void)
+{
+    /* Open MPI, MPICH/Hydra and Slurm's PMI set these in every rank */
+    return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
 }
 
 int wb_sweep_size(const wb_sweep_plan *p)
@@ -142,40 +150,48 @@ static int chain_point(const sweep_ctx *c, int chain, int i)
     return c->p->cont ? chain * c->chain_len + i : chain;
 }
 
-static int sweep_work(void *user, int chain, const char *path)
+/* Runs chain `chain` into out[0..len): its points in continuation order. */
+static void run_chain(const sweep_ctx *c, int chain, wb_sweep_point *out)
 {
-    const sweep_ctx *c = user;
     const wb_sweep_plan *p = c->p;
     const int len = p->cont ? c->chain_len : 1;
-    FILE *f = fopen(path, "wb");
-    if (!f) return -1;
     int have = 0, got = 0;
     wb_initial last, settled;
     for (int i = 0; i < len; ++i) {
         const int idx = chain_point(c, chain, i);
-        wb_sweep_point pt;
-        memset(&pt, 0, sizeof pt);
-        point_values(p, idx, pt.value);
+        wb_sweep_point *pt = &out[i];
+        memset(pt, 0, sizeof *pt);
+        point_values(p, idx, pt->value);
         wb_desc d;
         wb_error err = {{0}};
-        if (point_desc(p, idx, &d, &err) != WB_OK) { /* checked before: unreachable */
-            fclose(f);
-            return -1;
+        if (point_desc(p, idx, &d, &err) != WB_OK) { /* checked before running: unreachable */
+            pt->diverged = 1;
+            snprintf(pt->why, sizeof pt->why, "%.120s", err.msg);
+            continue;
         }
         if (p->cont && have) {
             d.init = last;
-            pt.continued = 1;
+            pt->continued = 1;
         }
-        run_point(p, &d, &pt, &settled, &got);
+        run_point(p, &d, pt, &settled, &got);
         /* a point that did not settle hands the next one the scenario's state */
         have = p->cont && got;
         if (have) last = settled;
-        if (fwrite(&pt, sizeof pt, 1, f) != 1) {
-            fclose(f);
-            return -1;
-        }
     }
-    return fclose(f) == 0 ? 0 : -1;
+}
+
+static int sweep_work(void *user, int chain, const char *path)
+{
+    const sweep_ctx *c = user;
+    const int len = c->p->cont ? c->chain_len : 1;
+    wb_sweep_point *pts = calloc((size_t)len, sizeof *pts);
+    if (!pts) return -1;
+    run_chain(c, chain, pts);
+    FILE *f = fopen(path, "wb");
+    int ok = f && fwrite(pts, sizeof *pts, (size_t)len, f) == (size_t)len;
+    if (f) ok &= fclose(f) == 0;
+    free(pts);
+    return ok ? 0 : -1;
 }
 
 static void sweep_collect(void *user, int chain, const char *path, int ok, int sig)
@@ -194,6 +210,52 @@ static void sweep_collect(void *user, int chain, const char *path, int ok, int s
     if (f) fclose(f);
 }
 
+/* Under MPI: rank r runs chains r, r + size, ... in its own process and
+ * rank 0 gathers every chain's points.  The chains are the same as in a
+ * serial run and each is computed the same way, so the gathered result is
+ * identical to it (test_mpi_sweep). */
+static int run_mpi(sweep_ctx *c, wb_error *err)
+{
+    const wb_sweep_plan *p = c->p;
+    const int len = p->cont ? c->chain_len : 1;
+    int mine = 0;
+    for (int ch = p->mpi_rank; ch < c->nchains; ch += p->mpi_size) mine++;
+    wb_sweep_point *local = calloc((size_t)(mine * len + 1), sizeof *local);
+    if (!local) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    int k = 0;
+    for (int ch = p->mpi_rank; ch < c->nchains; ch += p->mpi_size, ++k) run_chain(c, ch, local + (size_t)k * len);
+    const int bytes = mine * len * (int)sizeof *local;
+    int *counts = NULL, *displs = NULL;
+    char *all = NULL;
+    if (p->mpi_rank == 0) {
+        counts = calloc((size_t)p->mpi_size, sizeof *counts);
+        displs = calloc((size_t)p->mpi_size, sizeof *displs);
+    }
+    MPI_Gather(&bytes, 1, MPI_INT, counts, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    int total = 0;
+    if (p->mpi_rank == 0) {
+        for (int r = 0; r < p->mpi_size; ++r) {
+            displs[r] = total;
+            total += counts[r];
+        }
+        all = malloc((size_t)total + 1);
+    }
+    MPI_Gatherv(local, bytes, MPI_BYTE, all, counts, displs, MPI_BYTE, 0, MPI_COMM_WORLD);
+    if (p->mpi_rank == 0) {
+        for (int r = 0; r < p->mpi_size; ++r) {
+            const wb_sweep_point *from = (const wb_sweep_point *)(all + displs[r]);
+            int j = 0;
+            for (int ch = r; ch < c->nchains; ch += p->mpi_size, ++j)
+                for (int i = 0; i < len; ++i) c->points[chain_point(c, ch, i)] = from[(size_t)j * len + i];
+        }
+    }
+    free(all);
+    free(counts);
+    free(displs);
+    free(local);
+    return WB_OK;
+}
+
 int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
 {
     const int n = wb_sweep_size(p);
@@ -207,6 +269,7 @@ int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
         }
     }
     sweep_ctx c = {p, p->vary[0].n, p->cont ? n / p->vary[0].n : n, points};
+    if (p->mpi_size > 1) return run_mpi(&c, err);
     return wb_pool_run(c.nchains, p->jobs, p->workdir, p->progress, "points", sweep_work, sweep_collect, &c, err);
 }
 

@@ -56,7 +56,14 @@ typedef struct wb_sweep_plan {
     int jobs;                      /**< worker processes */
     const char *workdir;           /**< for the workers' files (exists) */
     int progress;
+    int mpi_rank, mpi_size;        /**< under MPI (size > 1): the chains are
+                                        split across the ranks and gathered on
+                                        rank 0, which alone has the result */
 } wb_sweep_plan;
+
+/** Whether this process was started by an MPI launcher (mpirun, srun):
+ *  then `walkbench sweep` initialises MPI and splits the grid. */
+int wb_sweep_under_mpi(void);
 
 /** Number of grid points. */
 int wb_sweep_size(const wb_sweep_plan *p);

@@ -87,6 +87,47 @@ static void jobs_do_not_change_results(void **state)
     cJSON_Delete(y);
 }
 
+/* Under MPI the grid is split across ranks and gathered on rank 0: the
+ * result set equals the serial run's, continuation chains included. */
+static void mpi_equals_serial(void **state)
+{
+    (void)state;
+    const char *serial[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary", "model.gamma=0.02:0.03:0.005",
+                            "--vary", "contact.k=0.8e6:1e6:0.2e6", "--steps", "20", "--discard", "10",
+                            "--continue", "--json", NULL};
+    cJSON *a = sweep_json(serial);
+    char out[] = "/tmp/wb_test_mpi_XXXXXX";
+    const int fd = mkstemp(out);
+    assert_true(fd >= 0);
+    close(fd);
+    char cmd[2048];
+    /* Open MPI loads its components with dlopen and unloads them, so in the
+     * sanitizer build their exit-time allocations show as leaks of unknown
+     * modules that no suppression can name: leak checking is off for the
+     * ranks only.  The same sweep code runs under LeakSanitizer, serially,
+     * in the tests above. */
+    snprintf(cmd, sizeof cmd,
+             "ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -np 2 '%s' sweep '%s/table1.ini' --vary model.gamma=0.02:0.03:0.005 "
+             "--vary contact.k=0.8e6:1e6:0.2e6 --steps 20 --discard 10 --continue --json > '%s' 2>/dev/null",
+             WB_CLI_PATH, WB_SCENARIO_DIR, out);
+    assert_int_equal(system(cmd), 0);
+    FILE *f = fopen(out, "rb");
+    fseek(f, 0, SEEK_END);
+    const long n = ftell(f);
+    rewind(f);
+    char *text = malloc((size_t)n + 1);
+    text[fread(text, 1, (size_t)n, f)] = '\0';
+    fclose(f);
+    unlink(out);
+    cJSON *b = cJSON_Parse(text);
+    free(text);
+    assert_non_null(b);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(b, "points")), 6);
+    assert_true(cJSON_Compare(cJSON_GetObjectItem(a, "points"), cJSON_GetObjectItem(b, "points"), 1));
+    cJSON_Delete(a);
+    cJSON_Delete(b);
+}
+
 static void bad_arguments(void **state)
 {
     (void)state;
@@ -106,6 +147,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(continuation_matches_separate_runs),
         cmocka_unit_test(jobs_do_not_change_results),
+        cmocka_unit_test(mpi_equals_serial),
         cmocka_unit_test(bad_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
