@@ -12,3 +12,7 @@ target_link_libraries(bench_engines PRIVATE walkbench_engines)
 add_executable(convergence_study convergence_study.c)
 target_compile_options(convergence_study PRIVATE ${WALKBENCH_WARNINGS})
 target_link_libraries(convergence_study PRIVATE walkbench_engines)
+
+add_executable(bench_sweep bench_sweep.c)
+target_compile_options(bench_sweep PRIVATE ${WALKBENCH_WARNINGS})
+target_link_libraries(bench_sweep PRIVATE walkbench_studies walkbench_engines)
