@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "harness.h"
+#include "textbuf.h"
 #include "walkbench/report.h"
 
 static const char *verdict_name(wb_verdict v)
@@ -213,35 +214,6 @@ static int write_text(const char *path, const char *text, wb_error *err)
 
 /* ---- Markdown and HTML ------------------------------------------------------------ */
 
-/* A growing text buffer. */
-typedef struct text {
-    char *s;
-    size_t n, cap;
-} text;
-
-static void tprintf(text *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void tprintf(text *t, const char *fmt, ...)
-{
-    va_list ap;
-    for (;;) {
-        va_start(ap, fmt);
-        const int need = vsnprintf(t->s ? t->s + t->n : NULL, t->s ? t->cap - t->n : 0, fmt, ap);
-        va_end(ap);
-        if (need < 0) return;
-        if (t->s && t->n + (size_t)need < t->cap) {
-            t->n += (size_t)need;
-            return;
-        }
-        size_t cap = t->cap ? t->cap : 4096;
-        while (cap < t->n + (size_t)need + 1) cap *= 2;
-        char *p = realloc(t->s, cap);
-        if (!p) return;
-        t->s = p;
-        t->cap = cap;
-        if (t->n == 0) t->s[0] = '\0';
-    }
-}
-
 static void pct(char *buf, size_t n, double v)
 {
     if (isfinite(v)) snprintf(buf, n, "%+.2f %%", 100 * v);
@@ -256,22 +228,22 @@ static void num(char *buf, size_t n, const char *fmt, double v)
 
 /* The comparison table of one scenario (documented dt rows), as Markdown
  * (html = 0) or HTML. */
-static void table(text *t, const wb_bench_row *rows, int n, const char *scenario, int html)
+static void table(wb_text *t, const wb_bench_row *rows, int n, const char *scenario, int html)
 {
     static const char *const head[] = {"engine", "dt [s]", "verdict", "gait", "step length [m]",
                                        "step period [s]", "speed [m/s]", "peak N [N]", "peak |f| [N]",
                                        "err L", "err T", "err N", "err f", "law fidelity", "RTF"};
     enum { NH = sizeof head / sizeof head[0] };
     if (html) {
-        tprintf(t, "<table>\n<tr>");
-        for (int i = 0; i < NH; ++i) tprintf(t, "<th>%s</th>", head[i]);
-        tprintf(t, "</tr>\n");
+        wb_tprintf(t, "<table>\n<tr>");
+        for (int i = 0; i < NH; ++i) wb_tprintf(t, "<th>%s</th>", head[i]);
+        wb_tprintf(t, "</tr>\n");
     } else {
-        tprintf(t, "|");
-        for (int i = 0; i < NH; ++i) tprintf(t, " %s |", head[i]);
-        tprintf(t, "\n|");
-        for (int i = 0; i < NH; ++i) tprintf(t, "---|");
-        tprintf(t, "\n");
+        wb_tprintf(t, "|");
+        for (int i = 0; i < NH; ++i) wb_tprintf(t, " %s |", head[i]);
+        wb_tprintf(t, "\n|");
+        for (int i = 0; i < NH; ++i) wb_tprintf(t, "---|");
+        wb_tprintf(t, "\n");
     }
     for (int pass = 0; pass < 2; ++pass) /* the reference on top */
         for (int k = 0; k < n; ++k) {
@@ -299,25 +271,25 @@ static void table(text *t, const wb_bench_row *rows, int n, const char *scenario
             else snprintf(c[13], 64, "–");
             num(c[14], 64, "%.0f×", rtf(r));
             if (html) {
-                tprintf(t, "<tr%s>", pass == 0 ? " class=\"ref\"" : "");
-                for (int i = 0; i < NH; ++i) tprintf(t, "<td>%s</td>", c[i]);
-                tprintf(t, "</tr>\n");
+                wb_tprintf(t, "<tr%s>", pass == 0 ? " class=\"ref\"" : "");
+                for (int i = 0; i < NH; ++i) wb_tprintf(t, "<td>%s</td>", c[i]);
+                wb_tprintf(t, "</tr>\n");
             } else {
-                tprintf(t, "|");
-                for (int i = 0; i < NH; ++i) tprintf(t, " %s |", c[i]);
-                tprintf(t, "\n");
+                wb_tprintf(t, "|");
+                for (int i = 0; i < NH; ++i) wb_tprintf(t, " %s |", c[i]);
+                wb_tprintf(t, "\n");
             }
         }
-    if (html) tprintf(t, "</table>\n");
+    if (html) wb_tprintf(t, "</table>\n");
 }
 
-static void engines_table(text *t, const engine_summary *es, int ne, int html)
+static void engines_table(wb_text *t, const engine_summary *es, int ne, int html)
 {
     if (html)
-        tprintf(t, "<table>\n<tr><th>engine</th><th>documented dt [s]</th><th>largest dt that walks [s]</th>"
+        wb_tprintf(t, "<table>\n<tr><th>engine</th><th>documented dt [s]</th><th>largest dt that walks [s]</th>"
                    "<th>largest dt within 1 %% [s]</th><th>law fidelity at the documented dt</th></tr>\n");
     else
-        tprintf(t, "| engine | documented dt [s] | largest dt that walks [s] | largest dt within 1 %% [s] | law fidelity at the documented dt |\n|---|---|---|---|---|\n");
+        wb_tprintf(t, "| engine | documented dt [s] | largest dt that walks [s] | largest dt within 1 %% [s] | law fidelity at the documented dt |\n|---|---|---|---|---|\n");
     for (int e = 0; e < ne; ++e) {
         char a[32], b[32], c[32], f[32];
         if (es[e].default_dt > 0) snprintf(a, sizeof a, "%g", es[e].default_dt);
@@ -327,13 +299,13 @@ static void engines_table(text *t, const engine_summary *es, int ne, int html)
         if (es[e].default_dt <= 0) snprintf(b, sizeof b, "–"), snprintf(c, sizeof c, "–");
         if (isfinite(es[e].fidelity)) snprintf(f, sizeof f, "%.1f %% RMS", 100 * es[e].fidelity);
         else snprintf(f, sizeof f, "–");
-        if (html) tprintf(t, "<tr><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td></tr>\n", es[e].engine, a, b, c, f);
-        else tprintf(t, "| %s | %s | %s | %s | %s |\n", es[e].engine, a, b, c, f);
+        if (html) wb_tprintf(t, "<tr><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td></tr>\n", es[e].engine, a, b, c, f);
+        else wb_tprintf(t, "| %s | %s | %s | %s | %s |\n", es[e].engine, a, b, c, f);
     }
-    if (html) tprintf(t, "</table>\n");
+    if (html) wb_tprintf(t, "</table>\n");
 }
 
-static void recommendation(text *t, const wb_bench_row *rows, int n, const engine_summary *es, int ne, int html)
+static void recommendation(wb_text *t, const wb_bench_row *rows, int n, const engine_summary *es, int ne, int html)
 {
     const char *p0 = html ? "<p>" : "", *p1 = html ? "</p>\n" : "\n\n";
     const char *b0 = html ? "<b>" : "**", *b1 = html ? "</b>" : "**";
@@ -342,12 +314,12 @@ static void recommendation(text *t, const wb_bench_row *rows, int n, const engin
         char engine[32];
         double dt, cost, error;
         if (cheapest(rows, n, targets[i], engine, &dt, &cost, &error))
-            tprintf(t, "%sFor a %.0f %% accuracy target (step length and period, on every scenario): "
+            wb_tprintf(t, "%sFor a %.0f %% accuracy target (step length and period, on every scenario): "
                        "%s%s%s at dt = %g s is the cheapest of the 3-D engines, %.0f× real time, "
                        "worst error %.2f %%.%s",
                     p0, 100 * targets[i], b0, engine, b1, dt, 1.0 / cost, 100 * error, p1);
         else
-            tprintf(t, "%sFor a %.0f %% accuracy target no 3-D engine and dt of this run qualifies.%s", p0,
+            wb_tprintf(t, "%sFor a %.0f %% accuracy target no 3-D engine and dt of this run qualifies.%s", p0,
                     100 * targets[i], p1);
     }
     /* among the native contacts that walk every scenario at their dt */
@@ -357,33 +329,13 @@ static void recommendation(text *t, const wb_bench_row *rows, int n, const engin
             (best < 0 || es[e].fidelity < es[best].fidelity))
             best = e;
     if (best >= 0)
-        tprintf(t, "%sThe native contact closest to the paper's law, of those that walk every scenario at "
+        wb_tprintf(t, "%sThe native contact closest to the paper's law, of those that walk every scenario at "
                    "their documented dt: %s%s%s, its normal force within "
                    "%.1f %% RMS of the law at its own penetration and rate.%s",
                 p0, b0, es[best].engine, b1, 100 * es[best].fidelity, p1);
-    tprintf(t, "%sThe reference core, which integrates the paper's own equations, is both exact and the "
+    wb_tprintf(t, "%sThe reference core, which integrates the paper's own equations, is both exact and the "
                "fastest here, but it exists only for this walker; the recommendation is among the "
                "engines that build any robot.%s", p0, p1);
-}
-
-static void inline_svg(text *t, const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return;
-    char buf[65536];
-    size_t n;
-    int first = 1;
-    while ((n = fread(buf, 1, sizeof buf - 1, f)) > 0) {
-        buf[n] = '\0';
-        char *s = buf;
-        if (first) { /* drop the XML declaration */
-            char *svg = strstr(buf, "<svg");
-            if (svg) s = svg;
-            first = 0;
-        }
-        tprintf(t, "%s", s);
-    }
-    fclose(f);
 }
 
 int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_error *err)
@@ -401,14 +353,14 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
     free(js);
     if (jrc != WB_OK) return WB_ERR_IO;
 
-    text md = {0}, html = {0};
-    tprintf(&md, "# walkbench: the engines against the reference\n\n"
+    wb_text md = {0}, html = {0};
+    wb_tprintf(&md, "# walkbench: the engines against the reference\n\n"
                  "%d runs, %.1f simulated seconds each, every engine at its documented dt and on a "
                  "ladder of dt around it. Errors are relative to the reference core on the same "
                  "scenario; law fidelity is the RMS relative difference between a native contact's "
                  "normal force and the paper's law at the engine's own penetration and rate; RTF is "
                  "the real-time factor on one core.\n\n", nrows, plan->time);
-    tprintf(&html, "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>walkbench report</title>\n"
+    wb_tprintf(&html, "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>walkbench report</title>\n"
                    "<style>body{font-family:sans-serif;max-width:1500px;margin:auto;padding:1em}"
                    "table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #bbb;padding:3px 6px;"
                    "text-align:right}th{background:#eee}td:first-child{text-align:left}tr.ref{background:#f4f4d0}"
@@ -419,8 +371,8 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
                    "native contact's normal force and the paper's law at the engine's own penetration and rate; "
                    "RTF is the real-time factor on one core.</p>\n", nrows, plan->time);
     for (int s = 0; s < plan->nscenarios; ++s) {
-        tprintf(&md, "## %s\n\n", plan->scenarios[s]);
-        tprintf(&html, "<h2>%s</h2>\n", plan->scenarios[s]);
+        wb_tprintf(&md, "## %s\n\n", plan->scenarios[s]);
+        wb_tprintf(&html, "<h2>%s</h2>\n", plan->scenarios[s]);
         table(&md, rows, nrows, plan->scenarios[s], 0);
         table(&html, rows, nrows, plan->scenarios[s], 1);
         char names[8][64];
@@ -431,24 +383,24 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
             "Phase portrait of leg 1 over two strides (reference black)",
             "Normal (solid) and friction (dashed) force of foot 1 over one step (reference black): the paper's Figs. 5-6",
             "Gait error against dt (dotted: 1 % and 5 %)", "Gait error against cost"};
-        tprintf(&md, "\n");
+        wb_tprintf(&md, "\n");
         for (int p = 0; p < nn; ++p) {
-            tprintf(&md, "%s:\n\n![%s](%s.png)\n\n", caption[p % 5], names[p], names[p]);
-            tprintf(&html, "<h3>%s</h3>\n", caption[p % 5]);
+            wb_tprintf(&md, "%s:\n\n![%s](%s.png)\n\n", caption[p % 5], names[p], names[p]);
+            wb_tprintf(&html, "<h3>%s</h3>\n", caption[p % 5]);
             char svg[4300];
             snprintf(svg, sizeof svg, "%s/%s.svg", plan->out, names[p]);
-            inline_svg(&html, svg);
+            wb_text_inline_svg(&html, svg);
         }
     }
-    tprintf(&md, "## Per engine\n\n");
-    tprintf(&html, "<h2>Per engine</h2>\n");
+    wb_tprintf(&md, "## Per engine\n\n");
+    wb_tprintf(&html, "<h2>Per engine</h2>\n");
     engines_table(&md, es, ne, 0);
     engines_table(&html, es, ne, 1);
-    tprintf(&md, "\n## Recommendation\n\n");
-    tprintf(&html, "<h2>Recommendation</h2>\n");
+    wb_tprintf(&md, "\n## Recommendation\n\n");
+    wb_tprintf(&html, "<h2>Recommendation</h2>\n");
     recommendation(&md, rows, nrows, es, ne, 0);
     recommendation(&html, rows, nrows, es, ne, 1);
-    tprintf(&html, "</body></html>\n");
+    wb_tprintf(&html, "</body></html>\n");
     snprintf(path, sizeof path, "%s/report.md", plan->out);
     int rc = md.s ? write_text(path, md.s, err) : WB_ERR_NOMEM;
     snprintf(path, sizeof path, "%s/report.html", plan->out);

@@ -11,6 +11,7 @@
 #include "engines.h"
 #include "harness.h"
 #include "fixedpoint.h"
+#include "paper.h"
 #include "sweep.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
@@ -31,6 +32,7 @@ static void usage_main(FILE *f)
             "  run SCENARIO [options]   simulate one scenario on one engine; 'run --help'\n"
             "  bench [SCENARIO...]      run every engine and mode against the reference and\n"
             "                           write a report; 'bench --help'\n"
+            "  paper [--out DIR]        every study of the paper, claim by claim; 'paper --help'\n"
             "  fixedpoint SCENARIO      the periodic gait as a fixed point of the step-to-step\n"
             "                           map, its Floquet multipliers and their continuation;\n"
             "                           'fixedpoint --help'\n"
@@ -839,6 +841,45 @@ static int cmd_fixedpoint(int argc, char **argv)
     return 0;
 }
 
+static int cmd_paper(int argc, char **argv)
+{
+    static const struct option opts[] = {{"out", required_argument, 0, 'o'}, {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
+    const char *out = "paper-out";
+    int c;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
+        if (c == 'o') out = optarg;
+        else if (c == 'h') {
+            printf("usage: walkbench paper [--out DIR]\n\n"
+                   "Runs every study of Qi, Wang & Li (2010) on the reference core from the scenarios in\n"
+                   "scenarios/ — stiffness and damping (Figs. 8-11), friction pairs (Fig. 12), slope\n"
+                   "diagrams for four k, three c and three friction pairs (Figs. 13-15), Table IV — with\n"
+                   "fixed points, Floquet multipliers and continuation sweeps; checks the headline claims\n"
+                   "on every forced engine; and writes DIR/paper.md and DIR/paper.html (default\n"
+                   "paper-out) with the plots and, for each claim of MODEL.md §9, the numbers and\n"
+                   "whether it holds.  Nothing in the model is adjusted to agree.\n");
+            return 0;
+        } else {
+            fprintf(stderr, "usage: walkbench paper [--out DIR]\n");
+            return EXIT_INPUT;
+        }
+    }
+    if (optind != argc) {
+        fprintf(stderr, "walkbench paper: takes no SCENARIO (it runs the paper's own)\n");
+        return EXIT_INPUT;
+    }
+    wb_paper_plan plan = {"scenarios", out, (int)sysconf(_SC_NPROCESSORS_ONLN), isatty(STDERR_FILENO)};
+    wb_error err = {{0}};
+    const int rc = wb_paper_run(&plan, &err);
+    if (rc != WB_OK) {
+        fprintf(stderr, "walkbench paper: %s\n", err.msg);
+        return rc == WB_ERR_INPUT ? EXIT_INPUT : EXIT_FAIL;
+    }
+    fprintf(stderr, "walkbench paper: wrote %s/paper.md and paper.html\n", out);
+    return 0;
+}
+
 static int cmd_engines(void)
 {
     printf("%-18s %-10s %s\n", "engine", "default dt", "description");
@@ -869,6 +910,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "bench")) return cmd_bench(argc - 1, argv + 1);
     if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 1, argv + 1);
     if (!strcmp(cmd, "fixedpoint")) return cmd_fixedpoint(argc - 1, argv + 1);
+    if (!strcmp(cmd, "paper")) return cmd_paper(argc - 1, argv + 1);
     if (!strcmp(cmd, "keys")) {
         wb_scenario_print_keys(stdout);
         return 0;

@@ -1,0 +1,29 @@
+/* walkbench — a growing text buffer for the reports. */
+#ifndef WALKBENCH_TEXTBUF_H
+#define WALKBENCH_TEXTBUF_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct wb_text {
+    char *s;        /**< NUL-terminated (NULL while empty) */
+    size_t n, cap;
+} wb_text;
+
+/** Appends formatted text, of any length. */
+void wb_tprintf(wb_text *t, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/** Appends an SVG file's <svg> element (the XML declaration dropped). */
+void wb_text_inline_svg(wb_text *t, const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

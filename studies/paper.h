@@ -1,0 +1,35 @@
+/* walkbench — the paper's studies in one command (`walkbench paper`).
+ *
+ * Runs every study of Qi, Wang & Li (2010) on the reference core — the
+ * stiffness, damping and friction studies (Figs. 8-12), the slope diagrams
+ * for several k, c and friction pairs (Figs. 13-15), Table IV's directions
+ * of change — measures each claim of MODEL.md §9 with fixed points and
+ * sweeps, checks the headline claims on every forced engine, and writes
+ * paper.md and paper.html with the plots, claim by claim: holds or does not
+ * hold, with the numbers.  Nothing in the model is adjusted to agree.
+ */
+#ifndef WALKBENCH_PAPER_H
+#define WALKBENCH_PAPER_H
+
+#include "walkbench/error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct wb_paper_plan {
+    const char *scenario_dir; /**< where table1.ini, table2.ini and the
+                                   paper's friction scenarios are */
+    const char *out;          /**< output directory */
+    int jobs;                 /**< worker processes for the sweeps */
+    int progress;             /**< progress lines on stderr */
+} wb_paper_plan;
+
+/** Runs the studies and writes out/paper.md, out/paper.html and the plots.
+ *  Returns WB_OK when it ran (whatever the claims), or an error. */
+int wb_paper_run(const wb_paper_plan *plan, wb_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,83 @@
+/* Tests of `walkbench paper` (studies/paper.c): it runs the paper's
+ * studies and reports every claim of MODEL.md §9 with a verdict and its
+ * numbers, consistent with the fixed-point analysis run on its own. */
+#include "test_util.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "fixedpoint.h"
+#include "reference/reference.h"
+
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    const long n = ftell(f);
+    rewind(f);
+    char *buf = malloc((size_t)n + 1);
+    buf[fread(buf, 1, (size_t)n, f)] = '\0';
+    fclose(f);
+    return buf;
+}
+
+static void paper_reports_every_claim(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_paper_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    const char *argv[] = {"walkbench", "paper", "--out", dir, NULL};
+    char err[4096];
+    /* the paper's scenarios are found relative to the working directory */
+    assert_int_equal(chdir(WB_SCENARIO_DIR "/.."), 0);
+    assert_int_equal(run_cli(argv, NULL, err, sizeof err), 0);
+    char path[1100];
+    snprintf(path, sizeof path, "%s/paper.md", dir);
+    char *md = slurp(path);
+    assert_non_null(md);
+    const char *claims[] = {"| 1. ", "| 2. ", "| 3. ", "| 4a. ", "| 4b. ", "| 5. ", "| 6a. ", "| 6b. ", "| 6c. ", "| 7. "};
+    for (size_t i = 0; i < sizeof claims / sizeof claims[0]; ++i) {
+        const char *row = strstr(md, claims[i]);
+        if (!row) fail_msg("claim %s missing", claims[i]);
+        const char *end = strchr(row, '\n');
+        const int verdict = (strstr(row, "**holds**") && strstr(row, "**holds**") < end) ||
+                            (strstr(row, "**does not hold**") && strstr(row, "**does not hold**") < end) ||
+                            (strstr(row, "**not measured**") && strstr(row, "**not measured**") < end);
+        assert_true(verdict);
+    }
+    /* claim 1's numbers are the fixed point's, computed here on their own */
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_fixedpoint fp;
+    wb_error e = {{0}};
+    assert_int_equal(wb_fp_solve(&d, &wb_engine_reference, 1, NULL, &fp, &e), WB_OK);
+    char want[64];
+    snprintf(want, sizeof want, "step length %.6f m", fp.step_length);
+    assert_non_null(strstr(md, want));
+    /* the figures and the HTML with them inline */
+    const char *figs[] = {"fig08_09_stiffness.png", "fig10_11_damping.png", "fig13_stiffness.png",
+                          "fig14_damping.svg", "fig15_friction.svg", "paper.html"};
+    for (size_t i = 0; i < sizeof figs / sizeof figs[0]; ++i) {
+        snprintf(path, sizeof path, "%s/%s", dir, figs[i]);
+        struct stat st;
+        if (stat(path, &st) != 0 || st.st_size == 0) fail_msg("%s missing", figs[i]);
+    }
+    snprintf(path, sizeof path, "%s/paper.html", dir);
+    char *html = slurp(path);
+    assert_non_null(strstr(html, "<svg"));
+    free(md);
+    free(html);
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(paper_reports_every_claim),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
