@@ -1,5 +1,6 @@
 /* walkbench — the walker description: defaults and validation (desc.h). */
 #include "walkbench/desc.h"
+#include "walkbench/roles.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -27,7 +28,7 @@ wb_desc wb_desc_default(void)
     /* Tolerances: the convergence study of docs/convergence.md. */
     d.run = (wb_run_settings){.time = 20.0, .steps = 0, .rtol = 1e-6,
                               .atol = 1e-9, .max_step = 0.01, .output_dt = 1e-3,
-                              .period_tol = 1e-4};
+                              .period_tol = 1e-4, .quiet = WB_QUIET_LIMIT};
     return d;
 }
 
@@ -131,5 +132,6 @@ int wb_desc_validate(const wb_desc *d, wb_error *err, const char **section,
     REQUIRE(r->max_step > 0, "run", "max_step", r->max_step, "max_step must be > 0 s");
     REQUIRE(r->output_dt >= 0, "run", "output_dt", r->output_dt, "output_dt must be >= 0 s");
     REQUIRE(r->period_tol > 0, "run", "period_tol", r->period_tol, "period_tol must be > 0");
+    REQUIRE(r->quiet > 0, "run", "quiet", r->quiet, "the no-heel-strike fall time must be > 0 s");
     return WB_OK;
 }

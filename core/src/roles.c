@@ -31,7 +31,7 @@ void wb_guards(const wb_desc *d, const wb_roles *r, double t, const double q[4],
     g[WB_G_DELTA2] = delta_of(d, 1, q);
     g[WB_G_AHEAD] = q[WB_TH1] - q[WB_TH2];
     g[WB_G_HIP] = q[WB_Y0] - 0.5 * lmin;
-    g[WB_G_QUIET] = t - r->t_last_strike - WB_QUIET_LIMIT;
+    g[WB_G_QUIET] = t - r->t_last_strike - d->run.quiet;
 }
 
 wb_event_kind wb_roles_cross(const wb_desc *d, wb_roles *r, int guard, int dir,

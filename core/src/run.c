@@ -124,7 +124,7 @@ static void apply_crossing(loop *L, int guard, int dir, double t, const double q
     } else if (k == WB_EV_FALL_HIP) {
         fall(L, "hip_below_half_leg", t);
     } else if (k == WB_EV_FALL_QUIET) {
-        fall(L, "no_heel_strike_3s", t);
+        fall(L, "no_heel_strike", t);
     }
     emit(L, t, q, qd, F, k, leg);
 }

@@ -71,6 +71,7 @@ static const key_def KEYS[] = {
     {"run", "max_step", T_DOUBLE, D(run.max_step), 0, "largest reference-core step [s]"},
     {"run", "output_dt", T_DOUBLE, D(run.output_dt), 0, "trajectory sample spacing [s] (0: every step)"},
     {"run", "period_tol", T_DOUBLE, D(run.period_tol), 0, "relative tolerance of the period-n test"},
+    {"run", "quiet", T_DOUBLE, D(run.quiet), 0, "fallen after this long without a heel strike [s] (3)"},
 };
 #undef D
 enum { NKEYS = sizeof KEYS / sizeof KEYS[0] };

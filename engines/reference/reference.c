@@ -36,6 +36,8 @@ typedef struct ref {
     double t;
     char cv_msg[WB_ERROR_LEN]; /* CVODE's last error message */
     wb_pose pose;           /* scratch, with the slope's trigonometry set once */
+    int at_root;            /* the last CVode call returned at a root */
+    long base[7];           /* counters from before the last CVodeReInit */
 } ref;
 
 /* ---- the equations ------------------------------------------------------ */
@@ -346,15 +348,41 @@ static void counters(const ref *R, long v[7])
     CVodeGetNumGEvals(R->cvode, &v[6]);
 }
 
+/* CVODE fails with "Root found at and very near t" (CV_ILL_INPUT) when a
+ * root function is exactly 0.0 at the root it just returned and still
+ * exactly 0.0 a rounding step later, which happens when a guard moves by
+ * less than an ulp in that step (a slowly scuffing point foot in scaled
+ * units does).  Restarting the integrator there lets its start-up check
+ * (cvRcheck1) set such a guard aside until it moves off zero; its crossing
+ * has already been reported.  Only then: a restart drops the BDF history,
+ * and restarting at every root would cost accuracy at the default
+ * tolerances. */
+static int restart_here(ref *R, wb_error *err)
+{
+    long v[7];
+    counters(R, v);
+    for (int k = 0; k < 7; ++k) R->base[k] += v[k];
+    R->cv_msg[0] = '\0';
+    return ok(R, CVodeReInit(R->cvode, R->t, R->y), "CVodeReInit", err);
+}
+
 static int ref_advance(void *content, double t_stop, wb_located *ev, wb_error *err)
 {
     ref *R = content;
     ev->n = 0;
     if (!ok(R, CVodeSetStopTime(R->cvode, t_stop), "CVodeSetStopTime", err)) return WB_ERR_SOLVER;
     double t = R->t;
-    const int flag = CVode(R->cvode, t_stop, R->y, &t, CV_ONE_STEP);
+    int flag = CVode(R->cvode, t_stop, R->y, &t, CV_ONE_STEP);
+    if (flag == CV_ILL_INPUT && R->at_root) {
+        if (!restart_here(R, err) ||
+            !ok(R, CVodeSetStopTime(R->cvode, t_stop), "CVodeSetStopTime", err))
+            return WB_ERR_SOLVER;
+        t = R->t;
+        flag = CVode(R->cvode, t_stop, R->y, &t, CV_ONE_STEP);
+    }
     if (!ok(R, flag, "CVode", err)) return WB_ERR_SOLVER;
     R->t = t;
+    R->at_root = flag == CV_ROOT_RETURN;
     if (flag == CV_ROOT_RETURN) {
         int found[WB_NGUARDS];
         if (!ok(R, CVodeGetRootInfo(R->cvode, found), "CVodeGetRootInfo", err)) return WB_ERR_SOLVER;
@@ -397,6 +425,7 @@ static int ref_stats(const void *content, wb_stat *out, int max)
     const ref *R = content;
     long v[7] = {0};
     counters(R, v);
+    for (int k = 0; k < 7; ++k) v[k] += R->base[k];
     static const char *const names[7] = {
         "cvode_steps", "rhs_evals", "jac_evals", "lin_setups",
         "newton_iters", "err_test_fails", "root_evals"};

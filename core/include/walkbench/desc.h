@@ -70,6 +70,10 @@ typedef struct wb_run_settings {
                            engine step.  Default 1e-3 */
     double period_tol; /**< relative tolerance of the period-n test on step
                             length and period [-].  Default 1e-4 */
+    double quiet;      /**< the walker has fallen after this long without a
+                            heel strike [s].  Default MODEL.md §7's 3 s; a
+                            walker in scaled units (g = l = 1, steps of ~4)
+                            needs more */
 } wb_run_settings;
 
 /** Foot shapes: the paper's round foot, and two for later robot work. */

@@ -24,11 +24,12 @@ enum {
     WB_G_DELTA2 = 1, /**< leg 2 penetration delta_2 [m] */
     WB_G_AHEAD = 2,  /**< theta_1 - theta_2 [rad]: which leg is ahead */
     WB_G_HIP = 3,    /**< y0 - l/2 [m] (l the shorter leg): the hip fall */
-    WB_G_QUIET = 4,  /**< t - t_last_strike - 3 s: no heel strike for 3 s */
+    WB_G_QUIET = 4,  /**< t - t_last_strike - [run] quiet: no heel strike for that long */
     WB_NGUARDS = 5
 };
 
-/** Time without a heel strike after which the walker has fallen [s]. */
+/** MODEL.md §7's time without a heel strike after which the walker has
+ *  fallen [s]: the default of [run] quiet. */
 #define WB_QUIET_LIMIT 3.0
 
 typedef struct wb_roles {
@@ -51,7 +52,7 @@ typedef enum wb_event_kind {
                             entry is a heel strike */
     WB_EV_HEEL_STRIKE, /**< armed swing -> stance */
     WB_EV_FALL_HIP,    /**< the hip dropped below l/2 */
-    WB_EV_FALL_QUIET   /**< 3 s without a heel strike */
+    WB_EV_FALL_QUIET   /**< [run] quiet without a heel strike */
 } wb_event_kind;
 
 /** Whether the contact law acts on leg i's foot whenever it is in the
