@@ -856,9 +856,11 @@ static int cmd_paper(int argc, char **argv)
                    "scenarios/ — stiffness and damping (Figs. 8-11), friction pairs (Fig. 12), slope\n"
                    "diagrams for four k, three c and three friction pairs (Figs. 13-15), Table IV — with\n"
                    "fixed points, Floquet multipliers and continuation sweeps; checks the headline claims\n"
-                   "on every forced engine; and writes DIR/paper.md and DIR/paper.html (default\n"
-                   "paper-out) with the plots and, for each claim of MODEL.md §9, the numbers and\n"
-                   "whether it holds.  Nothing in the model is adjusted to agree.\n");
+                   "on every forced engine; compares the stiff-contact limit with Garcia et al.'s\n"
+                   "rigid simplest walker (scenarios/garcia.ini); and writes DIR/paper.md and\n"
+                   "DIR/paper.html (default paper-out) with the plots and, for each claim of\n"
+                   "MODEL.md §9, the numbers and whether it holds.  Nothing in the model is\n"
+                   "adjusted to agree.\n");
             return 0;
         } else {
             fprintf(stderr, "usage: walkbench paper [--out DIR]\n");

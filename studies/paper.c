@@ -1,5 +1,6 @@
 /* walkbench — the paper's studies and claims (paper.h). */
 #include "paper.h"
+#include "rigid.h"
 
 #include <math.h>
 #include <plplot.h>
@@ -336,8 +337,10 @@ static quick quick_run(const wb_desc *d, const wb_engine_ops *e, double T)
 int wb_paper_run(const wb_paper_plan *p, wb_error *err)
 {
     if (wb_mkdirs(p->out, err) != WB_OK) return WB_ERR_IO;
-    wb_desc t1, t2;
-    if (load(p, "table1.ini", &t1, err) != WB_OK || load(p, "table2.ini", &t2, err) != WB_OK) return WB_ERR_INPUT;
+    wb_desc t1, t2, gw;
+    if (load(p, "table1.ini", &t1, err) != WB_OK || load(p, "table2.ini", &t2, err) != WB_OK ||
+        load(p, "garcia.ini", &gw, err) != WB_OK)
+        return WB_ERR_INPUT;
     report R;
     memset(&R, 0, sizeof R);
     wb_text md = {0};
@@ -609,6 +612,33 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
                 s1.fell ? "falls" : (s1.slipped ? "walks, slips" : "walks"), s2.fell ? "falls" : "walks");
     }
 
+    /* Beyond the paper: the rigid-impact limit (Garcia et al. 1998) */
+    progress(p, "the stiff-contact limit against Garcia et al.'s simplest walker");
+    double rth, rtau;
+    wb_rigid_fixed_point(gw.gamma, 2.5e-5, &rth, &rtau);
+    wb_text lit = {0};
+    wb_tprintf(&lit, "| k (c = 1e4 k) | stance angle at heel strike [rad] | error | step time | error | step length | error |\n"
+                  "|---|---|---|---|---|---|---|\n");
+    static const double gk[] = {1e6, 1e7, 1e8};
+    for (size_t i = 0; i < sizeof gk / sizeof gk[0]; ++i) {
+        const wb_desc e = with2(&gw, "contact.c", 1e4 * gk[i], "contact.k", gk[i]);
+        wb_run_opts ro = wb_run_opts_default();
+        wb_result r;
+        wb_error er = {{0}};
+        if (wb_run(&e, &wb_engine_reference, NULL, &ro, &r, &er) != WB_OK) continue;
+        if (!r.fell && !r.diverged && r.gait.nsteps > 0) {
+            const wb_step *st = &r.gait.steps[r.gait.nsteps - 1];
+            const double th = 0.5 * (st->theta_stance - st->theta_trail);
+            wb_tprintf(&lit, "| %.0e | %.6f | %+.2e | %.6f | %+.2e | %.6f | %+.2e |\n", gk[i], th, th - rth,
+                       st->period, st->period - rtau, st->length, st->length - 2 * sin(rth));
+        } else {
+            wb_tprintf(&lit, "| %.0e | fell or diverged | | | | | |\n", gk[i]);
+        }
+        wb_result_free(&r);
+    }
+    double glost;
+    const double gdouble = doubling_slope(&gw, &glost);
+
     /* the report */
     int held = 0, unmeasured = 0;
     for (int i = 0; i < R.n; ++i) {
@@ -628,6 +658,16 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
         wb_tprintf(&md, "| %s | **%s** | %s |\n", R.c[i].text, verdict(R.c[i].holds), R.c[i].measured);
     wb_tprintf(&md, "\n## The headline claims on each forced engine (20 s runs at each engine's documented dt)\n\n%s\n",
             eng.s ? eng.s : "");
+    wb_tprintf(&md, "## Beyond the paper: the rigid-impact limit\n\n"
+                 "`%s/garcia.ini` is the simplest walker of Garcia, Chatterjee, Ruina & Coleman (1998) -- hip mass "
+                 "dominant (m/M = 1e-4), point feet, each leg's mass at its foot, g = l = 1 -- with the paper's "
+                 "contact made stiff at c/k = 1e4 s/m (restitution ~0) and friction 2/1.5, at gamma = %g. "
+                 "Garcia et al.'s rigid, plastic-impact walker has at gamma = 0.009 the stance angle 0.20031 rad "
+                 "and the step time 3.882; their equations integrated here (studies/rigid.c) give %.7f rad, "
+                 "%.6f and the step length 2 sin theta = %.6f, and the errors below are against those.\n\n%s\n"
+                 "Continuing the period-one fixed point up the slope, it doubles at gamma = %.5f (Garcia et al.: "
+                 "near 0.015).\n\n", p->scenario_dir, gw.gamma, rth, rtau, 2 * sin(rth), lit.s ? lit.s : "",
+                 gdouble);
     wb_tprintf(&md, "## Figures\n\n");
     static const char *const figs[][2] = {
         {"fig08_09_stiffness", "Figs. 8-9: step length, period and speed against the contact stiffness"},
@@ -651,6 +691,9 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
         wb_tprintf(&html, "<tr><td>%s</td><td class=\"%s\">%s</td><td>%s</td></tr>\n", R.c[i].text,
                 R.c[i].holds > 0 ? "holds" : "not", verdict(R.c[i].holds), R.c[i].measured);
     wb_tprintf(&html, "</table>\n<h2>The headline claims on each forced engine</h2>\n<pre>%s</pre>\n", eng.s ? eng.s : "");
+    wb_tprintf(&html, "<h2>Beyond the paper: the rigid-impact limit (Garcia et al. 1998, gamma = 0.009: stance "
+                   "angle 0.20031 rad, step time 3.882)</h2>\n<pre>%s</pre>\n<p>Period doubling of the "
+                   "period-one gait at gamma = %.5f (Garcia et al.: near 0.015).</p>\n", lit.s ? lit.s : "", gdouble);
     for (size_t i = 0; i < sizeof figs / sizeof figs[0]; ++i) {
         wb_tprintf(&html, "<h3>%s</h3>\n", figs[i][1]);
         char path[4200];
@@ -677,5 +720,6 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
     free(md.s);
     free(html.s);
     free(eng.s);
+    free(lit.s);
     return rc;
 }

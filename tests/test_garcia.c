@@ -5,11 +5,11 @@
  * (1998).  scenarios/garcia.ini is that walker in scaled units
  * (g = l = M = 1, m = 1e-4).
  *
- * The rigid values are not pasted: the rigid model is integrated here, by a
- * second method independent of everything in core/ (Garcia et al.'s own
- * equations for m/M -> 0, RK4, the heel strike phi = 2 theta located by
- * bisection, their impact map), and its fixed point is first checked
- * against the figures they print (stance angle 0.20031 rad, step time
+ * The rigid values are not pasted: the rigid model is integrated by a
+ * second method independent of everything in core/ (studies/rigid.c:
+ * Garcia et al.'s own equations for m/M -> 0, RK4, the heel strike
+ * phi = 2 theta located by bisection, their impact map), and its fixed
+ * point is first checked against the figures they print (stance angle 0.20031 rad, step time
  * 3.882, to the digits printed).  The compliant model is then compared with
  * the rigid fixed point at three stiffnesses, c/k fixed. */
 #include "test_util.h"
@@ -21,82 +21,8 @@
 #include <cjson/cJSON.h>
 
 #include "reference/reference.h"
+#include "rigid.h"
 #include "walkbench/gait.h"
-
-/* ---- the rigid simplest walker (Garcia et al. 1998, eqs. 4-5 for beta -> 0) */
-
-typedef struct rigid {
-    double gamma;
-} rigid;
-
-/* s = (theta, theta', phi, phi'): theta the stance leg's angle from the
- * slope normal, phi the swing leg's angle from the stance leg. */
-static void rigid_f(const rigid *R, const double s[4], double ds[4])
-{
-    const double th = s[0], thd = s[1], ph = s[2];
-    const double thdd = sin(th - R->gamma);
-    ds[0] = thd;
-    ds[1] = thdd;
-    ds[2] = s[3];
-    ds[3] = thdd + thd * thd * sin(ph) - cos(th - R->gamma) * sin(ph);
-}
-
-static void rigid_rk4(const rigid *R, const double s[4], double h, double out[4])
-{
-    double k1[4], k2[4], k3[4], k4[4], y[4];
-    rigid_f(R, s, k1);
-    for (int i = 0; i < 4; ++i) y[i] = s[i] + 0.5 * h * k1[i];
-    rigid_f(R, y, k2);
-    for (int i = 0; i < 4; ++i) y[i] = s[i] + 0.5 * h * k2[i];
-    rigid_f(R, y, k3);
-    for (int i = 0; i < 4; ++i) y[i] = s[i] + h * k3[i];
-    rigid_f(R, y, k4);
-    for (int i = 0; i < 4; ++i) out[i] = s[i] + h / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-}
-
-/* One step from just after a heel strike to just after the next; returns
- * the step time, *theta_strike the stance angle at the strike.  The swing
- * foot's scuffing while the legs are nearly parallel is ignored, as Garcia
- * et al. do: the strike is the first upward crossing of phi - 2 theta after
- * the first second (phi - 2 theta starts at zero after each impact). */
-static double rigid_step(const rigid *R, double s[4], double h, double *theta_strike)
-{
-    double t = 0.0, n[4];
-    for (;;) {
-        rigid_rk4(R, s, h, n);
-        const double g0 = s[2] - 2 * s[0], g1 = n[2] - 2 * n[0];
-        if (t > 1.0 && g0 < 0.0 && g1 >= 0.0) break;
-        memcpy(s, n, sizeof n);
-        t += h;
-    }
-    double lo = 0.0, hi = h;
-    for (int it = 0; it < 60; ++it) {
-        const double m = 0.5 * (lo + hi);
-        rigid_rk4(R, s, m, n);
-        if (n[2] - 2 * n[0] < 0.0) lo = m;
-        else hi = m;
-    }
-    rigid_rk4(R, s, hi, n);
-    t += hi;
-    *theta_strike = n[0];
-    /* the plastic impact and the legs' exchange (Garcia et al., eq. 6) */
-    const double c2 = cos(2 * n[0]);
-    s[0] = -n[0];
-    s[1] = c2 * n[1];
-    s[2] = -2 * n[0];
-    s[3] = c2 * (1 - c2) * n[1];
-    return t;
-}
-
-/* Garcia et al.'s printed fixed point at gamma = 0.009, iterated 40 steps
- * (its multipliers are ~0.56 in modulus, so 40 steps settle it to ~1e-10). */
-static void rigid_fixed_point(double h, double *theta, double *tau)
-{
-    const rigid R = {0.009};
-    double s[4] = {0.20031, -0.19983, 0.40062, -0.01593};
-    for (int k = 0; k < 40; ++k) *tau = rigid_step(&R, s, h, theta);
-    *theta = fabs(*theta);
-}
 
 /* The second method reproduces Garcia et al.'s figures to the digits they
  * print, and has converged in its step (h and h/4 agree to 1e-8). */
@@ -104,8 +30,8 @@ static void rigid_model_reproduces_garcia(void **state)
 {
     (void)state;
     double th1, tau1, th2, tau2;
-    rigid_fixed_point(1e-4, &th1, &tau1);
-    rigid_fixed_point(2.5e-5, &th2, &tau2);
+    wb_rigid_fixed_point(0.009, 1e-4, &th1, &tau1);
+    wb_rigid_fixed_point(0.009, 2.5e-5, &th2, &tau2);
     assert_near(th1, th2, 1e-8);
     assert_near(tau1, tau2, 1e-8);
     assert_near(th2, 0.20031, 0.5e-5);
@@ -142,7 +68,7 @@ static void stiff_limit_approaches_rigid_walker(void **state)
 {
     (void)state;
     double theta, tau;
-    rigid_fixed_point(2.5e-5, &theta, &tau);
+    wb_rigid_fixed_point(0.009, 2.5e-5, &theta, &tau);
     const char *ks[3][2] = {{"contact.k=1e6", "contact.c=1e10"},
                             {"contact.k=1e7", "contact.c=1e11"},
                             {"contact.k=1e8", "contact.c=1e12"}};

@@ -56,6 +56,15 @@ static void paper_reports_every_claim(void **state)
     char want[64];
     snprintf(want, sizeof want, "step length %.6f m", fp.step_length);
     assert_non_null(strstr(md, want));
+    /* the rigid-impact limit: three stiffnesses, and a doubling slope
+     * within Garcia et al.'s "near 0.015" (test_garcia checks it closely) */
+    const char *lim = strstr(md, "## Beyond the paper: the rigid-impact limit");
+    assert_non_null(lim);
+    assert_non_null(strstr(lim, "| 1e+06 | 0."));
+    assert_non_null(strstr(lim, "| 1e+08 | 0."));
+    const char *dbl = strstr(lim, "it doubles at gamma = ");
+    assert_non_null(dbl);
+    assert_near(strtod(dbl + strlen("it doubles at gamma = "), NULL), 0.015, 5e-4);
     /* the figures and the HTML with them inline */
     const char *figs[] = {"fig08_09_stiffness.png", "fig10_11_damping.png", "fig13_stiffness.png",
                           "fig14_damping.svg", "fig15_friction.svg", "paper.html"};
