@@ -843,15 +843,24 @@ static int cmd_fixedpoint(int argc, char **argv)
 
 static int cmd_paper(int argc, char **argv)
 {
-    static const struct option opts[] = {{"out", required_argument, 0, 'o'}, {"help", no_argument, 0, 'h'},
-                                         {0, 0, 0, 0}};
+    static const struct option opts[] = {{"out", required_argument, 0, 'o'}, {"jobs", required_argument, 0, 'j'},
+                                         {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
     const char *out = "paper-out";
+    long jobs = sysconf(_SC_NPROCESSORS_ONLN);
+    if (jobs < 1) jobs = 1;
     int c;
     optind = 1;
     while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
         if (c == 'o') out = optarg;
-        else if (c == 'h') {
-            printf("usage: walkbench paper [--out DIR]\n\n"
+        else if (c == 'j') {
+            char *end = NULL;
+            jobs = strtol(optarg, &end, 10);
+            if (*optarg == '\0' || *end || jobs < 1 || jobs > 256) {
+                fprintf(stderr, "walkbench paper: --jobs %s: expected a whole number from 1 to 256\n", optarg);
+                return EXIT_INPUT;
+            }
+        } else if (c == 'h') {
+            printf("usage: walkbench paper [--out DIR] [--jobs J]\n\n"
                    "Runs every study of Qi, Wang & Li (2010) on the reference core from the scenarios in\n"
                    "scenarios/ — stiffness and damping (Figs. 8-11), friction pairs (Fig. 12), slope\n"
                    "diagrams for four k, three c and three friction pairs (Figs. 13-15), Table IV — with\n"
@@ -860,10 +869,12 @@ static int cmd_paper(int argc, char **argv)
                    "rigid simplest walker (scenarios/garcia.ini); and writes DIR/paper.md and\n"
                    "DIR/paper.html (default paper-out) with the plots and, for each claim of\n"
                    "MODEL.md §9, the numbers and whether it holds.  Nothing in the model is\n"
-                   "adjusted to agree.\n");
+                   "adjusted to agree.  --jobs J runs the independent studies (slope diagrams,\n"
+                   "doubling slopes, the forced engines' runs) in J worker processes (default: the\n"
+                   "number of cores); the report is the same for any J.\n");
             return 0;
         } else {
-            fprintf(stderr, "usage: walkbench paper [--out DIR]\n");
+            fprintf(stderr, "usage: walkbench paper [--out DIR] [--jobs J]\n");
             return EXIT_INPUT;
         }
     }
@@ -871,7 +882,7 @@ static int cmd_paper(int argc, char **argv)
         fprintf(stderr, "walkbench paper: takes no SCENARIO (it runs the paper's own)\n");
         return EXIT_INPUT;
     }
-    wb_paper_plan plan = {"scenarios", out, (int)sysconf(_SC_NPROCESSORS_ONLN), isatty(STDERR_FILENO)};
+    wb_paper_plan plan = {"scenarios", out, (int)jobs, isatty(STDERR_FILENO)};
     wb_error err = {{0}};
     const int rc = wb_paper_run(&plan, &err);
     if (rc != WB_OK) {

@@ -13,6 +13,7 @@
 #include "fixedpoint.h"
 #include "textbuf.h"
 #include "reference/reference.h"
+#include "pool.h"
 #include "sweep.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
@@ -238,6 +239,112 @@ static void plot_one(const char *dir, const char *name, const char *xlabel, cons
     }
 }
 
+/* Fig. 12: the gait with slipping -- the leg angles over the last second,
+ * and at the last heel strike the striking foot's normal force and its
+ * tangential speed against the slip threshold vd. */
+typedef struct trace {
+    double t0;           /* record samples from here [s] */
+    int n, cap;
+    double *t, *th1, *th2, *N[2], *vt[2];
+    double t_strike;     /* the last heel strike recorded [s] */
+    int leg;             /* its leg */
+} trace;
+
+static void trace_sample(void *user, const wb_sample *s)
+{
+    trace *tr = user;
+    if (s->t < tr->t0) return;
+    if (tr->n == tr->cap) {
+        tr->cap = tr->cap ? 2 * tr->cap : 4096;
+        double **cols[7] = {&tr->t, &tr->th1, &tr->th2, &tr->N[0], &tr->N[1], &tr->vt[0], &tr->vt[1]};
+        for (int c = 0; c < 7; ++c) *cols[c] = realloc(*cols[c], (size_t)tr->cap * sizeof **cols[c]);
+    }
+    const int i = tr->n++;
+    tr->t[i] = s->t;
+    tr->th1[i] = s->q[2];
+    tr->th2[i] = s->q[3];
+    for (int k = 0; k < 2; ++k) {
+        tr->N[k][i] = s->foot[k].N;
+        tr->vt[k][i] = s->foot[k].vt;
+    }
+    if (s->event == WB_EV_HEEL_STRIKE && s->t < tr->t0 + 0.5) {
+        tr->t_strike = s->t;
+        tr->leg = s->event_leg;
+    }
+}
+
+static void plot_slip(const char *dir, const wb_desc *slip)
+{
+    wb_desc d = *slip;
+    d.run.output_dt = 1e-4;
+    trace tr = {.t0 = 9.0, .t_strike = NAN, .leg = -1};
+    wb_run_opts ro = wb_run_opts_default();
+    ro.time = 10.0;
+    ro.on_sample = trace_sample;
+    ro.user = &tr;
+    wb_result r;
+    wb_error err = {{0}};
+    const int ok = wb_run(&d, &wb_engine_reference, NULL, &ro, &r, &err) == WB_OK;
+    if (ok) wb_result_free(&r);
+    if (ok && tr.n > 1 && tr.leg >= 0) {
+        int a = 0, b = 0;
+        while (a < tr.n && tr.t[a] < tr.t_strike - 0.002) ++a;
+        b = a;
+        while (b < tr.n && tr.t[b] < tr.t_strike + 0.03) ++b;
+        const int m = b - a;
+        double *ms = malloc((size_t)(m > 0 ? m : 1) * sizeof *ms);
+        for (int i = 0; i < m; ++i) ms[i] = 1e3 * (tr.t[a + i] - tr.t_strike);
+        for (int k = 0; k < 2 && m > 1; ++k) {
+            char tmp[4200], fin[4200];
+            begin(dir, "fig12_slip", k, 3, tmp, fin, sizeof tmp);
+            double lo = tr.th1[0], hi = tr.th1[0];
+            for (int i = 0; i < tr.n; ++i)
+                lo = fmin(lo, fmin(tr.th1[i], tr.th2[i])), hi = fmax(hi, fmax(tr.th1[i], tr.th2[i]));
+            plcol0(1);
+            plenv(tr.t[0], tr.t[tr.n - 1], lo - 0.02, hi + 0.02, 0, 0);
+            pllab("t [s]", "leg angle [rad]", "mus/mud = 0.3/0.2: the gait");
+            plwidth(2);
+            plcol0(3);
+            plline(tr.n, tr.t, tr.th1);
+            plcol0(4);
+            plline(tr.n, tr.t, tr.th2);
+            plwidth(1);
+            const double *Nl = tr.N[tr.leg] + a;
+            double *vl = malloc((size_t)m * sizeof *vl); /* [mm/s] */
+            for (int i = 0; i < m; ++i) vl[i] = 1e3 * tr.vt[tr.leg][a + i];
+            const double vd = 1e3 * d.contact.vd;
+            double nhi = 1e-9, vlo = -vd, vhi = vd;
+            for (int i = 0; i < m; ++i) nhi = fmax(nhi, Nl[i]), vlo = fmin(vlo, vl[i]), vhi = fmax(vhi, vl[i]);
+            plcol0(1);
+            plenv(ms[0], ms[m - 1], 0, 1.1 * nhi, 0, 0);
+            pllab("t - heel strike [ms]", "N [N]", "the striking foot");
+            plcol0(2);
+            plwidth(2);
+            plline(m, ms, Nl);
+            plwidth(1);
+            plcol0(1);
+            const double pad = 0.1 * (vhi - vlo);
+            plenv(ms[0], ms[m - 1], vlo - pad, vhi + pad, 0, 0);
+            pllab("t - heel strike [ms]", "tangential speed vt [mm/s]", "slip: |vt| > vd (dashed)");
+            plcol0(2);
+            plwidth(2);
+            plline(m, ms, vl);
+            plwidth(1);
+            plcol0(6);
+            pllsty(2);
+            const double xs[2] = {ms[0], ms[m - 1]}, up[2] = {vd, vd}, dn[2] = {-vd, -vd};
+            plline(2, xs, up);
+            plline(2, xs, dn);
+            pllsty(1);
+            free(vl);
+            finish(tmp, fin);
+        }
+        free(ms);
+    }
+    free(tr.t), free(tr.th1), free(tr.th2);
+    for (int k = 0; k < 2; ++k) free(tr.N[k]), free(tr.vt[k]);
+}
+
 /* Slope diagrams for several values of a parameter (Figs. 13-15). */
 static void plot_diagrams(const char *dir, const char *name, const char *title, wb_sweep_point *const *pts,
                           const int *npts, const char *const *labels, int nser)
@@ -332,6 +439,79 @@ static quick quick_run(const wb_desc *d, const wb_engine_ops *e, double T)
     if (n >= 2) q.alternation = fabs(r.gait.steps[n - 1].length - r.gait.steps[n - 2].length) / q.L;
     wb_result_free(&r);
     return q;
+}
+
+/* The expensive studies -- slope diagrams, doubling slopes, the forced
+ * engines' headline runs -- are independent jobs on the worker pool
+ * (bench/pool.h): each in its own process, so the report is the same
+ * whatever --jobs is. */
+typedef enum { JOB_DIAGRAM, JOB_DOUBLING, JOB_ENGINE } job_kind;
+
+typedef struct job {
+    job_kind kind;
+    wb_desc d;                 /* the scenario (JOB_DIAGRAM, JOB_DOUBLING) */
+    const wb_engine_ops *e;    /* JOB_ENGINE */
+    const wb_desc *runs[6];    /* JOB_ENGINE: the six scenarios it runs */
+    /* results */
+    wb_sweep_point *pts;       /* JOB_DIAGRAM, owned */
+    int npts;
+    double slope, lost;        /* JOB_DOUBLING; NaN when not found */
+    quick q[6];                /* JOB_ENGINE; all fell when the job failed */
+} job;
+
+typedef struct jobs {
+    const wb_paper_plan *p;
+    job *j;
+} jobs;
+
+static int job_work(void *user, int k, const char *path)
+{
+    jobs *J = user;
+    job *j = &J->j[k];
+    FILE *f = fopen(path, "wb");
+    if (!f) return -1;
+    int ok = 0;
+    if (j->kind == JOB_DIAGRAM) {
+        int n = 0;
+        wb_sweep_point *pts = diagram(J->p, &j->d, &n);
+        ok = pts && fwrite(&n, sizeof n, 1, f) == 1 && fwrite(pts, sizeof *pts, (size_t)n, f) == (size_t)n;
+        free(pts);
+    } else if (j->kind == JOB_DOUBLING) {
+        double v[2];
+        v[0] = doubling_slope(&j->d, &v[1]);
+        ok = fwrite(v, sizeof v[0], 2, f) == 2;
+    } else {
+        quick q[6];
+        for (int i = 0; i < 6; ++i) q[i] = quick_run(j->runs[i], j->e, 20);
+        ok = fwrite(q, sizeof q[0], 6, f) == 6;
+    }
+    return fclose(f) == 0 && ok ? 0 : -1;
+}
+
+static void job_collect(void *user, int k, const char *path, int ok, int signal)
+{
+    (void)signal;
+    job *j = &((jobs *)user)->j[k];
+    j->pts = NULL;
+    j->npts = 0;
+    j->slope = j->lost = NAN;
+    for (int i = 0; i < 6; ++i) j->q[i] = (quick){.fell = 1};
+    FILE *f = ok ? fopen(path, "rb") : NULL;
+    if (!f) return;
+    if (j->kind == JOB_DIAGRAM) {
+        int n = 0;
+        if (fread(&n, sizeof n, 1, f) == 1 && n > 0 && n < 100000 && (j->pts = calloc((size_t)n, sizeof *j->pts))) {
+            if (fread(j->pts, sizeof *j->pts, (size_t)n, f) == (size_t)n) j->npts = n;
+            else free(j->pts), j->pts = NULL;
+        }
+    } else if (j->kind == JOB_DOUBLING) {
+        double v[2];
+        if (fread(v, sizeof v[0], 2, f) == 2) j->slope = v[0], j->lost = v[1];
+    } else {
+        quick q[6];
+        if (fread(q, sizeof q[0], 6, f) == 6) memcpy(j->q, q, sizeof q);
+    }
+    fclose(f);
 }
 
 int wb_paper_run(const wb_paper_plan *p, wb_error *err)
@@ -461,34 +641,64 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
     add(&R, "5. mus/mud = 0.3/0.2 walks with slipping; 0.2/0.1 cannot walk", !qs.fell && qs.slipped && ql.fell,
         "0.3/0.2: %s, period-%d, step length %.6f m, slip %s; 0.2/0.1: %s", qs.fell ? "falls" : "walks", qs.period,
         qs.L, qs.slipped ? "yes" : "no", ql.fell ? "falls" : "walks");
+    plot_slip(p->out, &slip);
 
     /* Claim 6 and Figs. 13-15: where period doubling starts */
     progress(p, "Figs. 13-15: period doubling for four k, three c, three friction pairs");
     const double k4[4] = {0.5e6, 0.75e6, 1.0e6, 1.5e6}, c3[3] = {5e6, 1e7, 2e7};
     const double mu3[3][2] = {{0.5, 0.4}, {0.4, 0.3}, {0.3, 0.2}};
-    double pdk[4], pdc[3], pdm[3], lost;
+    double pdk[4], pdc[3], pdm[3];
     int kfall[4] = {0}, cfall[3] = {0}, mfall[3] = {0};
     char kbuf[600] = "", cbuf[600] = "", mbuf[600] = "";
+    /* the jobs: 10 doubling slopes, 10 diagrams, the forced engines' runs,
+     * the hip-mass walker's doubling */
+    static const char *const forced[] = {"reference", "ode-forced", "bullet-forced", "bullet-mb-forced"};
+    enum { NFORCED = sizeof forced / sizeof forced[0], J_DK = 0, J_DC = 4, J_DM = 7, J_GK = 10, J_GC = 14,
+           J_GM = 17, J_ENG = 20, J_GARCIA = J_ENG + NFORCED, NJOBS = J_GARCIA + 1 };
+    const wb_desc klo = with(&t1, "contact.k", 0.5e6), khi = with(&t1, "contact.k", 1.5e6);
+    job *J = calloc(NJOBS, sizeof *J);
+    if (!J) return wb_fail(err, WB_ERR_IO, "out of memory");
     for (int i = 0; i < 4; ++i) {
-        const wb_desc e = with(&t1, "contact.k", k4[i]);
-        pdk[i] = doubling_slope(&e, &lost);
+        J[J_DK + i] = (job){.kind = JOB_DOUBLING, .d = with(&t1, "contact.k", k4[i])};
+        J[J_GK + i] = (job){.kind = JOB_DIAGRAM, .d = J[J_DK + i].d};
+    }
+    for (int i = 0; i < 3; ++i) {
+        J[J_DC + i] = (job){.kind = JOB_DOUBLING, .d = with(&t1, "contact.c", c3[i])};
+        J[J_GC + i] = (job){.kind = JOB_DIAGRAM, .d = J[J_DC + i].d};
+        J[J_DM + i] = (job){.kind = JOB_DOUBLING, .d = with2(&t1, "contact.mus", mu3[i][0], "contact.mud", mu3[i][1])};
+        J[J_GM + i] = (job){.kind = JOB_DIAGRAM, .d = J[J_DM + i].d};
+    }
+    for (int i = 0; i < NFORCED; ++i) {
+        const wb_engine_ops *e = wb_engine_find(forced[i]);
+        J[J_ENG + i] = (job){.kind = e ? JOB_ENGINE : JOB_DOUBLING, .d = t1, .e = e,
+                             .runs = {&t1, &t2, &klo, &khi, &slip, &low}};
+    }
+    J[J_GARCIA] = (job){.kind = JOB_DOUBLING, .d = gw};
+    jobs JS = {p, J};
+    if (wb_pool_run(NJOBS, p->jobs > 0 ? p->jobs : 1, p->out, p->progress, "paper studies", job_work,
+                    job_collect, &JS, err) != WB_OK) {
+        free(J);
+        free(md.s);
+        return WB_ERR_IO;
+    }
+    for (int i = 0; i < 4; ++i) {
+        pdk[i] = J[J_DK + i].slope;
         char b[64];
         snprintf(b, sizeof b, "%sk = %g: %.5f", i ? ", " : "", k4[i], pdk[i]);
         strncat(kbuf, b, sizeof kbuf - strlen(kbuf) - 1);
     }
     for (int i = 0; i < 3; ++i) {
-        const wb_desc e = with(&t1, "contact.c", c3[i]);
-        pdc[i] = doubling_slope(&e, &lost);
+        pdc[i] = J[J_DC + i].slope;
         char b[64];
         snprintf(b, sizeof b, "%sc = %g: %.5f", i ? ", " : "", c3[i], pdc[i]);
         strncat(cbuf, b, sizeof cbuf - strlen(cbuf) - 1);
     }
     for (int i = 0; i < 3; ++i) {
-        const wb_desc e = with2(&t1, "contact.mus", mu3[i][0], "contact.mud", mu3[i][1]);
-        pdm[i] = doubling_slope(&e, &lost);
+        pdm[i] = J[J_DM + i].slope;
         char b[96];
         if (isfinite(pdm[i])) snprintf(b, sizeof b, "%s%.1f/%.1f: %.5f", i ? ", " : "", mu3[i][0], mu3[i][1], pdm[i]);
-        else snprintf(b, sizeof b, "%s%.1f/%.1f: lost at %.3f without doubling", i ? ", " : "", mu3[i][0], mu3[i][1], lost);
+        else snprintf(b, sizeof b, "%s%.1f/%.1f: lost at %.3f without doubling", i ? ", " : "", mu3[i][0], mu3[i][1],
+                      J[J_DM + i].lost);
         strncat(mbuf, b, sizeof mbuf - strlen(mbuf) - 1);
     }
     /* the friction limit and the diagrams */
@@ -497,18 +707,18 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
     char labk[4][32], labc[3][32], labm[3][32];
     const char *lk[4], *lc[3], *lm[3];
     for (int i = 0; i < 4; ++i) {
-        const wb_desc e = with(&t1, "contact.k", k4[i]);
-        dk[i] = diagram(p, &e, &nk[i]);
+        dk[i] = J[J_GK + i].pts;
+        nk[i] = J[J_GK + i].npts;
         snprintf(labk[i], sizeof labk[i], "k = %g", k4[i]);
         lk[i] = labk[i];
     }
     for (int i = 0; i < 3; ++i) {
-        const wb_desc e = with(&t1, "contact.c", c3[i]);
-        dc[i] = diagram(p, &e, &nc[i]);
+        dc[i] = J[J_GC + i].pts;
+        nc[i] = J[J_GC + i].npts;
         snprintf(labc[i], sizeof labc[i], "c = %g", c3[i]);
         lc[i] = labc[i];
-        const wb_desc m = with2(&t1, "contact.mus", mu3[i][0], "contact.mud", mu3[i][1]);
-        dm[i] = diagram(p, &m, &nm[i]);
+        dm[i] = J[J_GM + i].pts;
+        nm[i] = J[J_GM + i].npts;
         snprintf(labm[i], sizeof labm[i], "mus/mud = %.1f/%.1f", mu3[i][0], mu3[i][1]);
         lm[i] = labm[i];
     }
@@ -589,18 +799,13 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
         dkL, dkT, dkV, kfirst, klast, dcV, dmL);
 
     /* the headline claims on each forced engine */
-    progress(p, "the headline claims on the forced engines");
-    static const char *const forced[] = {"reference", "ode-forced", "bullet-forced", "bullet-mb-forced"};
     wb_text eng = {0};
     wb_tprintf(&eng, "| engine | Table I | Table II | step length k 0.5e6 to 1.5e6 | 0.3/0.2 | 0.2/0.1 |\n"
                   "|---|---|---|---|---|---|\n");
-    for (size_t i = 0; i < sizeof forced / sizeof forced[0]; ++i) {
-        const wb_engine_ops *e = wb_engine_find(forced[i]);
-        if (!e) continue;
-        const quick a = quick_run(&t1, e, 20), b = quick_run(&t2, e, 20);
-        const wb_desc klo = with(&t1, "contact.k", 0.5e6), khi = with(&t1, "contact.k", 1.5e6);
-        const quick kl = quick_run(&klo, e, 20), kh = quick_run(&khi, e, 20);
-        const quick s1 = quick_run(&slip, e, 20), s2 = quick_run(&low, e, 20);
+    for (int i = 0; i < NFORCED; ++i) {
+        if (J[J_ENG + i].kind != JOB_ENGINE) continue;
+        const quick *q = J[J_ENG + i].q;
+        const quick a = q[0], b = q[1], kl = q[2], kh = q[3], s1 = q[4], s2 = q[5];
         char ta[64], tb[64], tk[64];
         if (a.fell) snprintf(ta, sizeof ta, "falls");
         else snprintf(ta, sizeof ta, "walks, %s, L %.4f m", a.period ? (a.period == 1 ? "period-1" : "periodic") : "aperiodic", a.L);
@@ -636,8 +841,7 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
         }
         wb_result_free(&r);
     }
-    double glost;
-    const double gdouble = doubling_slope(&gw, &glost);
+    const double gdouble = J[J_GARCIA].slope;
 
     /* the report */
     int held = 0, unmeasured = 0;
@@ -672,6 +876,7 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
     static const char *const figs[][2] = {
         {"fig08_09_stiffness", "Figs. 8-9: step length, period and speed against the contact stiffness"},
         {"fig10_11_damping", "Figs. 10-11: the hip's speed against the contact damping (the heel bounces in this range)"},
+        {"fig12_slip", "Fig. 12: the gait with slipping (mus/mud = 0.3/0.2): leg angles, and at a heel strike the striking foot's normal force and tangential speed"},
         {"fig13_stiffness", "Fig. 13: slope diagrams for four k"},
         {"fig14_damping", "Fig. 14: slope diagrams for three c"},
         {"fig15_friction", "Fig. 15: slope diagrams for three friction pairs"}};
@@ -721,5 +926,6 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
     free(html.s);
     free(eng.s);
     free(lit.s);
+    free(J);
     return rc;
 }

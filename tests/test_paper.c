@@ -1,6 +1,7 @@
 /* Tests of `walkbench paper` (studies/paper.c): it runs the paper's
  * studies and reports every claim of MODEL.md §9 with a verdict and its
- * numbers, consistent with the fixed-point analysis run on its own. */
+ * numbers, consistent with the fixed-point analysis run on its own, and
+ * the same report with one worker as with two. */
 #include "test_util.h"
 
 #include <stdlib.h>
@@ -29,7 +30,7 @@ static void paper_reports_every_claim(void **state)
     (void)state;
     char dir[] = "/tmp/wb_test_paper_XXXXXX";
     assert_non_null(mkdtemp(dir));
-    const char *argv[] = {"walkbench", "paper", "--out", dir, NULL};
+    const char *argv[] = {"walkbench", "paper", "--out", dir, "--jobs", "2", NULL};
     char err[4096];
     /* the paper's scenarios are found relative to the working directory */
     assert_int_equal(chdir(WB_SCENARIO_DIR "/.."), 0);
@@ -66,7 +67,8 @@ static void paper_reports_every_claim(void **state)
     assert_non_null(dbl);
     assert_near(strtod(dbl + strlen("it doubles at gamma = "), NULL), 0.015, 5e-4);
     /* the figures and the HTML with them inline */
-    const char *figs[] = {"fig08_09_stiffness.png", "fig10_11_damping.png", "fig13_stiffness.png",
+    const char *figs[] = {"fig08_09_stiffness.png", "fig10_11_damping.png", "fig12_slip.png", "fig12_slip.svg",
+                          "fig13_stiffness.png",
                           "fig14_damping.svg", "fig15_friction.svg", "paper.html"};
     for (size_t i = 0; i < sizeof figs / sizeof figs[0]; ++i) {
         snprintf(path, sizeof path, "%s/%s", dir, figs[i]);
@@ -76,10 +78,20 @@ static void paper_reports_every_claim(void **state)
     snprintf(path, sizeof path, "%s/paper.html", dir);
     char *html = slurp(path);
     assert_non_null(strstr(html, "<svg"));
+    /* one worker gives the same report, byte for byte (issue 6 §5) */
+    char dir1[] = "/tmp/wb_test_paper1_XXXXXX";
+    assert_non_null(mkdtemp(dir1));
+    const char *argv1[] = {"walkbench", "paper", "--out", dir1, "--jobs", "1", NULL};
+    assert_int_equal(run_cli(argv1, NULL, err, sizeof err), 0);
+    snprintf(path, sizeof path, "%s/paper.md", dir1);
+    char *md1 = slurp(path);
+    assert_non_null(md1);
+    assert_string_equal(md1, md);
+    free(md1);
     free(md);
     free(html);
     char cmd[1200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' '%s'", dir, dir1);
     assert_int_equal(system(cmd), 0);
 }
 
