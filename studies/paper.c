@@ -2,6 +2,7 @@
 #include "paper.h"
 #include "rigid.h"
 
+#include <cjson/cJSON.h>
 #include <math.h>
 #include <plplot.h>
 #include <stdarg.h>
@@ -825,6 +826,7 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
     wb_tprintf(&lit, "| k (c = 1e4 k) | stance angle at heel strike [rad] | error | step time | error | step length | error |\n"
                   "|---|---|---|---|---|---|---|\n");
     static const double gk[] = {1e6, 1e7, 1e8};
+    cJSON *grows = cJSON_CreateArray();
     for (size_t i = 0; i < sizeof gk / sizeof gk[0]; ++i) {
         const wb_desc e = with2(&gw, "contact.c", 1e4 * gk[i], "contact.k", gk[i]);
         wb_run_opts ro = wb_run_opts_default();
@@ -836,6 +838,13 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
             const double th = 0.5 * (st->theta_stance - st->theta_trail);
             wb_tprintf(&lit, "| %.0e | %.6f | %+.2e | %.6f | %+.2e | %.6f | %+.2e |\n", gk[i], th, th - rth,
                        st->period, st->period - rtau, st->length, st->length - 2 * sin(rth));
+            cJSON *row = cJSON_CreateObject();
+            cJSON_AddNumberToObject(row, "k", gk[i]);
+            cJSON_AddNumberToObject(row, "c", 1e4 * gk[i]);
+            cJSON_AddNumberToObject(row, "stance_angle_rad", th);
+            cJSON_AddNumberToObject(row, "step_time", st->period);
+            cJSON_AddNumberToObject(row, "step_length", st->length);
+            cJSON_AddItemToArray(grows, row);
         } else {
             wb_tprintf(&lit, "| %.0e | fell or diverged | | | | | |\n", gk[i]);
         }
@@ -907,10 +916,35 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
     }
     wb_tprintf(&html, "</body></html>\n");
 
+    /* JSON: the claims and the rigid-limit comparison, for scripts */
+    cJSON *js = cJSON_CreateObject();
+    cJSON_AddNumberToObject(js, "claims_held", held);
+    cJSON_AddNumberToObject(js, "claims_total", R.n);
+    cJSON *cl = cJSON_AddArrayToObject(js, "claims");
+    for (int i = 0; i < R.n; ++i) {
+        cJSON *o = cJSON_CreateObject();
+        cJSON_AddStringToObject(o, "claim", R.c[i].text);
+        cJSON_AddStringToObject(o, "verdict", verdict(R.c[i].holds));
+        cJSON_AddStringToObject(o, "measured", R.c[i].measured);
+        cJSON_AddItemToArray(cl, o);
+    }
+    cJSON *gj = cJSON_AddObjectToObject(js, "rigid_limit");
+    cJSON_AddNumberToObject(gj, "gamma", gw.gamma);
+    cJSON_AddNumberToObject(gj, "rigid_stance_angle_rad", rth);
+    cJSON_AddNumberToObject(gj, "rigid_step_time", rtau);
+    cJSON_AddItemToObject(gj, "compliant", grows);
+    if (isfinite(gdouble)) cJSON_AddNumberToObject(gj, "period_doubling_gamma", gdouble);
+    else cJSON_AddNullToObject(gj, "period_doubling_gamma");
+    char *jtext = cJSON_Print(js);
+    cJSON_Delete(js);
+    wb_text jt = {0};
+    wb_tprintf(&jt, "%s\n", jtext ? jtext : "{}");
+    free(jtext);
+
     int rc = WB_OK;
-    const char *names[2] = {"paper.md", "paper.html"};
-    wb_text *texts[2] = {&md, &html};
-    for (int k = 0; k < 2 && rc == WB_OK; ++k) {
+    const char *names[3] = {"paper.md", "paper.html", "paper.json"};
+    wb_text *texts[3] = {&md, &html, &jt};
+    for (int k = 0; k < 3 && rc == WB_OK; ++k) {
         char path[4200];
         snprintf(path, sizeof path, "%s/%s", p->out, names[k]);
         wb_atomic a;
@@ -926,6 +960,7 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
     free(html.s);
     free(eng.s);
     free(lit.s);
+    free(jt.s);
     free(J);
     return rc;
 }

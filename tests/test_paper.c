@@ -9,6 +9,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cjson/cJSON.h>
+
 #include "fixedpoint.h"
 #include "reference/reference.h"
 
@@ -78,6 +80,27 @@ static void paper_reports_every_claim(void **state)
     snprintf(path, sizeof path, "%s/paper.html", dir);
     char *html = slurp(path);
     assert_non_null(strstr(html, "<svg"));
+    /* paper.json: the same claims and verdicts as paper.md */
+    snprintf(path, sizeof path, "%s/paper.json", dir);
+    char *js = slurp(path);
+    assert_non_null(js);
+    cJSON *j = cJSON_Parse(js);
+    assert_non_null(j);
+    const cJSON *cl = cJSON_GetObjectItem(j, "claims");
+    assert_int_equal(cJSON_GetArraySize(cl), 10);
+    int held = 0;
+    for (int i = 0; i < 10; ++i) {
+        const cJSON *o = cJSON_GetArrayItem(cl, i);
+        const char *v = cJSON_GetObjectItem(o, "verdict")->valuestring;
+        char row[260];
+        snprintf(row, sizeof row, "| %s | **%s** |", cJSON_GetObjectItem(o, "claim")->valuestring, v);
+        assert_non_null(strstr(md, row));
+        held += !strcmp(v, "holds");
+    }
+    assert_int_equal(cJSON_GetObjectItem(j, "claims_held")->valueint, held);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "rigid_limit"), "compliant")), 3);
+    cJSON_Delete(j);
+    free(js);
     /* one worker gives the same report, byte for byte (issue 6 §5) */
     char dir1[] = "/tmp/wb_test_paper1_XXXXXX";
     assert_non_null(mkdtemp(dir1));
