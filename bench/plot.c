@@ -105,6 +105,19 @@ static void panel_limits(const PLFLT *v, int n, PLFLT *lo, PLFLT *hi)
     }
 }
 
+/* The reference's curve, thick in black, and engine e's over it in its
+ * colour (in the current line style). */
+static void against_reference(int nr, const PLFLT *xr, const PLFLT *yr, int n, const PLFLT *x, const PLFLT *y,
+                              int e)
+{
+    plwidth(2.5);
+    plcol0(1);
+    plline(nr, xr, yr);
+    plwidth(1.2);
+    plcol0(2 + e % (NCOL - 2));
+    plline(n, x, y);
+}
+
 /* One panel per engine: reference in black, the engine in colour. */
 static void draw_angles(const plot_ctx *c)
 {
@@ -127,13 +140,8 @@ static void draw_angles(const plot_ctx *c)
             const int col = leg ? WB_TRAJ_TH2 : WB_TRAJ_TH1;
             const int nr = series(c->ref, tr0, span, col, xr, yr, MAXPTS);
             const int n = series(r, t0, span, col, x, y, MAXPTS);
-            plwidth(2.5);
-            plcol0(1);
             pllsty(leg ? 2 : 1);
-            plline(nr, xr, yr);
-            plwidth(1.2);
-            plcol0(2 + e % (NCOL - 2));
-            plline(n, x, y);
+            against_reference(nr, xr, yr, n, x, y, e);
         }
         pllsty(1);
         plwidth(1);
@@ -167,12 +175,7 @@ static void draw_phase(const plot_ctx *c)
             plptex((lo + hi) / 2, 0, 1, 0, 0.5, "did not walk");
             continue;
         }
-        plwidth(2.5);
-        plcol0(1);
-        plline(nr, yr, wr);
-        plwidth(1.2);
-        plcol0(2 + e % (NCOL - 2));
-        plline(n, y, w);
+        against_reference(nr, yr, wr, n, y, w, e);
         plwidth(1);
     }
 }
@@ -201,12 +204,7 @@ static void draw_forces(const plot_ctx *c)
             const int nr = series(c->ref, tr0, span / 2, col, xr, yr, MAXPTS);
             const int n = series(r, t0, span / 2, col, x, y, MAXPTS);
             pllsty(k ? 2 : 1);
-            plwidth(2.5);
-            plcol0(1);
-            plline(nr, xr, yr);
-            plwidth(1.2);
-            plcol0(2 + e % (NCOL - 2));
-            plline(n, x, y);
+            against_reference(nr, xr, yr, n, x, y, e);
         }
         pllsty(1);
         plwidth(1);

@@ -204,14 +204,6 @@ static cJSON *rows_json(const wb_bench_row *rows, int n, const engine_summary *e
     return o;
 }
 
-static int write_text(const char *path, const char *text, wb_error *err)
-{
-    wb_atomic a;
-    if (wb_atomic_open(&a, path, err) != WB_OK) return WB_ERR_IO;
-    fputs(text, a.f);
-    return wb_atomic_commit(&a, err);
-}
-
 /* ---- Markdown and HTML ------------------------------------------------------------ */
 
 static void pct(char *buf, size_t n, double v)
@@ -346,11 +338,9 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
     engine_summary es[32];
     const int ne = summarize(rows, nrows, es, 32);
     cJSON *j = rows_json(rows, nrows, es, ne);
-    char *js = j ? cJSON_Print(j) : NULL;
-    cJSON_Delete(j);
     snprintf(path, sizeof path, "%s/results.json", plan->out);
-    const int jrc = js ? write_text(path, js, err) : wb_fail(err, WB_ERR_NOMEM, "out of memory");
-    free(js);
+    const int jrc = wb_write_json(path, j, err);
+    cJSON_Delete(j);
     if (jrc != WB_OK) return WB_ERR_IO;
 
     wb_text md = {0}, html = {0};
@@ -402,9 +392,9 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
     recommendation(&html, rows, nrows, es, ne, 1);
     wb_tprintf(&html, "</body></html>\n");
     snprintf(path, sizeof path, "%s/report.md", plan->out);
-    int rc = md.s ? write_text(path, md.s, err) : WB_ERR_NOMEM;
+    int rc = md.s ? wb_write_text(path, md.s, err) : WB_ERR_NOMEM;
     snprintf(path, sizeof path, "%s/report.html", plan->out);
-    if (rc == WB_OK) rc = html.s ? write_text(path, html.s, err) : WB_ERR_NOMEM;
+    if (rc == WB_OK) rc = html.s ? wb_write_text(path, html.s, err) : WB_ERR_NOMEM;
     free(md.s);
     free(html.s);
     return rc;

@@ -136,21 +136,6 @@ static void print_summary(const wb_desc *d, const wb_result *r)
     printf("\n");
 }
 
-static int write_json_file(const char *path, const cJSON *j, wb_error *err)
-{
-    char *text = cJSON_Print(j);
-    if (!text) return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", path);
-    wb_atomic a;
-    int rc = wb_atomic_open(&a, path, err);
-    if (rc == WB_OK) {
-        fputs(text, a.f);
-        fputc('\n', a.f);
-        rc = wb_atomic_commit(&a, err);
-    }
-    free(text);
-    return rc;
-}
-
 static int cmd_run(int argc, char **argv)
 {
     static const struct option opts[] = {
@@ -302,7 +287,7 @@ static int cmd_run(int argc, char **argv)
             ok = wb_atomic_commit(&steps_f, &err) == WB_OK;
         }
         snprintf(path, sizeof path, "%s/summary.json", out);
-        if (ok) ok = write_json_file(path, j, &err) == WB_OK;
+        if (ok) ok = wb_write_json(path, j, &err) == WB_OK;
         if (!ok) {
             fprintf(stderr, "walkbench run: %s\n", err.msg);
             rc = EXIT_FAIL;
@@ -889,7 +874,7 @@ static int cmd_paper(int argc, char **argv)
         fprintf(stderr, "walkbench paper: %s\n", err.msg);
         return rc == WB_ERR_INPUT ? EXIT_INPUT : EXIT_FAIL;
     }
-    fprintf(stderr, "walkbench paper: wrote %s/paper.md and paper.html\n", out);
+    fprintf(stderr, "walkbench paper: wrote %s/paper.md, paper.html and paper.json\n", out);
     return 0;
 }
 

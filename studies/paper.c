@@ -190,52 +190,46 @@ static void finish(const char *tmp, const char *final)
     rename(tmp, final);
 }
 
-/* Step length and speed against a parameter (Figs. 8-11). */
+/* One panel: y against x, line and points, its limits from the data. */
+static void trend_panel(const char *xlabel, const char *ylabel, const double *x, const double *y, int n)
+{
+    double lo = y[0], hi = y[0];
+    for (int i = 0; i < n; ++i) lo = fmin(lo, y[i]), hi = fmax(hi, y[i]);
+    const double pad = 0.1 * (hi - lo) + 1e-6;
+    plcol0(1);
+    plenv(x[0], x[n - 1], lo - pad, hi + pad, 0, 0);
+    pllab(xlabel, ylabel, "");
+    plcol0(2);
+    plwidth(2);
+    plline(n, x, y);
+    plpoin(n, x, y, 17);
+    plwidth(1);
+}
+
+/* Step length, period and speed against a parameter (Figs. 8-9). */
 static void plot_trend(const char *dir, const char *name, const char *xlabel, const double *x, const double *L,
                        const double *T, int n)
 {
     double v[16];
     for (int i = 0; i < n; ++i) v[i] = L[i] / T[i];
+    const double *ys[3] = {L, T, v};
+    const char *yl[3] = {"step length [m]", "step period [s]", "speed [m/s]"};
     for (int k = 0; k < 2; ++k) {
         char tmp[4200], fin[4200];
         begin(dir, name, k, 3, tmp, fin, sizeof tmp);
-        const double *ys[3] = {L, T, v};
-        const char *yl[3] = {"step length [m]", "step period [s]", "speed [m/s]"};
-        for (int p = 0; p < 3; ++p) {
-            double lo = ys[p][0], hi = ys[p][0];
-            for (int i = 0; i < n; ++i) lo = fmin(lo, ys[p][i]), hi = fmax(hi, ys[p][i]);
-            const double pad = 0.1 * (hi - lo) + 1e-6;
-            plcol0(1);
-            plenv(x[0], x[n - 1], lo - pad, hi + pad, 0, 0);
-            pllab(xlabel, yl[p], "");
-            plcol0(2);
-            plwidth(2);
-            plline(n, x, ys[p]);
-            plpoin(n, x, ys[p], 17);
-            plwidth(1);
-        }
+        for (int p = 0; p < 3; ++p) trend_panel(xlabel, yl[p], x, ys[p], n);
         finish(tmp, fin);
     }
 }
 
-/* One quantity against a parameter. */
+/* One quantity against a parameter (Figs. 10-11). */
 static void plot_one(const char *dir, const char *name, const char *xlabel, const char *ylabel, const double *x,
                      const double *y, int n)
 {
     for (int k = 0; k < 2; ++k) {
         char tmp[4200], fin[4200];
         begin(dir, name, k, 1, tmp, fin, sizeof tmp);
-        double lo = y[0], hi = y[0];
-        for (int i = 0; i < n; ++i) lo = fmin(lo, y[i]), hi = fmax(hi, y[i]);
-        const double pad = 0.1 * (hi - lo) + 1e-6;
-        plcol0(1);
-        plenv(x[0], x[n - 1], lo - pad, hi + pad, 0, 0);
-        pllab(xlabel, ylabel, "");
-        plcol0(2);
-        plwidth(2);
-        plline(n, x, y);
-        plpoin(n, x, y, 17);
-        plwidth(1);
+        trend_panel(xlabel, ylabel, x, y, n);
         finish(tmp, fin);
     }
 }
@@ -446,7 +440,7 @@ static quick quick_run(const wb_desc *d, const wb_engine_ops *e, double T)
  * engines' headline runs -- are independent jobs on the worker pool
  * (bench/pool.h): each in its own process, so the report is the same
  * whatever --jobs is. */
-typedef enum { JOB_DIAGRAM, JOB_DOUBLING, JOB_ENGINE } job_kind;
+typedef enum { JOB_NONE, JOB_DIAGRAM, JOB_DOUBLING, JOB_ENGINE } job_kind;
 
 typedef struct job {
     job_kind kind;
@@ -471,7 +465,7 @@ static int job_work(void *user, int k, const char *path)
     job *j = &J->j[k];
     FILE *f = fopen(path, "wb");
     if (!f) return -1;
-    int ok = 0;
+    int ok = j->kind == JOB_NONE;
     if (j->kind == JOB_DIAGRAM) {
         int n = 0;
         wb_sweep_point *pts = diagram(J->p, &j->d, &n);
@@ -481,7 +475,7 @@ static int job_work(void *user, int k, const char *path)
         double v[2];
         v[0] = doubling_slope(&j->d, &v[1]);
         ok = fwrite(v, sizeof v[0], 2, f) == 2;
-    } else {
+    } else if (j->kind == JOB_ENGINE) {
         quick q[6];
         for (int i = 0; i < 6; ++i) q[i] = quick_run(j->runs[i], j->e, 20);
         ok = fwrite(q, sizeof q[0], 6, f) == 6;
@@ -508,7 +502,7 @@ static void job_collect(void *user, int k, const char *path, int ok, int signal)
     } else if (j->kind == JOB_DOUBLING) {
         double v[2];
         if (fread(v, sizeof v[0], 2, f) == 2) j->slope = v[0], j->lost = v[1];
-    } else {
+    } else if (j->kind == JOB_ENGINE) {
         quick q[6];
         if (fread(q, sizeof q[0], 6, f) == 6) memcpy(j->q, q, sizeof q);
     }
@@ -671,7 +665,7 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
     }
     for (int i = 0; i < NFORCED; ++i) {
         const wb_engine_ops *e = wb_engine_find(forced[i]);
-        J[J_ENG + i] = (job){.kind = e ? JOB_ENGINE : JOB_DOUBLING, .d = t1, .e = e,
+        J[J_ENG + i] = (job){.kind = e ? JOB_ENGINE : JOB_NONE, .e = e,
                              .runs = {&t1, &t2, &klo, &khi, &slip, &low}};
     }
     J[J_GARCIA] = (job){.kind = JOB_DOUBLING, .d = gw};
@@ -935,32 +929,20 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
     cJSON_AddItemToObject(gj, "compliant", grows);
     if (isfinite(gdouble)) cJSON_AddNumberToObject(gj, "period_doubling_gamma", gdouble);
     else cJSON_AddNullToObject(gj, "period_doubling_gamma");
-    char *jtext = cJSON_Print(js);
+    char path[4200];
+    snprintf(path, sizeof path, "%s/paper.md", p->out);
+    int rc = wb_write_text(path, md.s ? md.s : "", err);
+    snprintf(path, sizeof path, "%s/paper.html", p->out);
+    if (rc == WB_OK) rc = wb_write_text(path, html.s ? html.s : "", err);
+    snprintf(path, sizeof path, "%s/paper.json", p->out);
+    if (rc == WB_OK) rc = wb_write_json(path, js, err);
     cJSON_Delete(js);
-    wb_text jt = {0};
-    wb_tprintf(&jt, "%s\n", jtext ? jtext : "{}");
-    free(jtext);
-
-    int rc = WB_OK;
-    const char *names[3] = {"paper.md", "paper.html", "paper.json"};
-    wb_text *texts[3] = {&md, &html, &jt};
-    for (int k = 0; k < 3 && rc == WB_OK; ++k) {
-        char path[4200];
-        snprintf(path, sizeof path, "%s/%s", p->out, names[k]);
-        wb_atomic a;
-        rc = wb_atomic_open(&a, path, err);
-        if (rc == WB_OK) {
-            fputs(texts[k]->s ? texts[k]->s : "", a.f);
-            rc = wb_atomic_commit(&a, err);
-        }
-    }
     for (int i = 0; i < 4; ++i) free(dk[i]);
     for (int i = 0; i < 3; ++i) free(dc[i]), free(dm[i]);
     free(md.s);
     free(html.s);
     free(eng.s);
     free(lit.s);
-    free(jt.s);
     free(J);
     return rc;
 }

@@ -408,18 +408,9 @@ int wb_sweep_write(const wb_sweep_plan *p, const wb_sweep_point *points, const c
     snprintf(path, sizeof path, "%s/sweep.csv", dir);
     if (write_csv(p, points, path, err) != WB_OK) return WB_ERR_IO;
     cJSON *j = wb_sweep_json(p, points);
-    char *text = j ? cJSON_Print(j) : NULL;
-    cJSON_Delete(j);
-    if (!text) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
     snprintf(path, sizeof path, "%s/sweep.json", dir);
-    wb_atomic a;
-    int rc = wb_atomic_open(&a, path, err);
-    if (rc == WB_OK) {
-        fputs(text, a.f);
-        fputc('\n', a.f);
-        rc = wb_atomic_commit(&a, err);
-    }
-    free(text);
+    const int rc = wb_write_json(path, j, err);
+    cJSON_Delete(j);
     if (rc != WB_OK) return rc;
     err->msg[0] = '\0';
     plot(p, points, dir, err);

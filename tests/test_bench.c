@@ -10,20 +10,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    const long n = ftell(f);
-    rewind(f);
-    char *buf = malloc((size_t)n + 1);
-    const size_t got = fread(buf, 1, (size_t)n, f);
-    buf[got] = '\0';
-    fclose(f);
-    return buf;
-}
-
 static int exists(const char *dir, const char *name)
 {
     char path[1024];
@@ -47,7 +33,7 @@ static cJSON *runs_of(const char *dir, cJSON **root)
 {
     char path[1024];
     snprintf(path, sizeof path, "%s/results.json", dir);
-    char *text = slurp(path);
+    char *text = slurp(path, NULL);
     assert_non_null(text);
     *root = cJSON_Parse(text);
     free(text);
@@ -87,7 +73,7 @@ static void files_agree(void **state)
     /* the CSV has the same rows with the same numbers */
     char path[1024];
     snprintf(path, sizeof path, "%s/results.csv", dir);
-    char *csv = slurp(path);
+    char *csv = slurp(path, NULL);
     int lines = 0;
     for (char *p = csv; *p; ++p) lines += *p == '\n';
     assert_int_equal(lines, 1 + 7);
@@ -98,14 +84,14 @@ static void files_agree(void **state)
     assert_non_null(strstr(csv, want));
     /* the report shows it, rounded as its table prints it */
     snprintf(path, sizeof path, "%s/report.md", dir);
-    char *md = slurp(path);
+    char *md = slurp(path, NULL);
     snprintf(want, sizeof want, "| ode-native | 0.0005 | walks |");
     assert_non_null(strstr(md, want));
     snprintf(want, sizeof want, "%.6f", cJSON_GetObjectItem(nat, "step_length_m")->valuedouble);
     assert_non_null(strstr(md, want));
     assert_non_null(strstr(md, "## Recommendation"));
     snprintf(path, sizeof path, "%s/report.html", dir);
-    char *html = slurp(path);
+    char *html = slurp(path, NULL);
     assert_non_null(strstr(html, "<svg"));
     assert_non_null(strstr(html, want));
     /* nothing half-written is left behind */
@@ -125,7 +111,7 @@ static void files_agree(void **state)
     snprintf(out, sizeof out, "%s/run.json", dir);
     const char *argv[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--time", "2", "--json", NULL};
     assert_int_equal(run_cli(argv, out, NULL, 0), 0);
-    char *rt = slurp(out);
+    char *rt = slurp(out, NULL);
     cJSON *run = cJSON_Parse(rt);
     const cJSON *ref = find_run(runs, "reference", 0.0);
     assert_non_null(ref);

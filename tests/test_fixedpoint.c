@@ -7,6 +7,20 @@
 #include "fixedpoint.h"
 #include "reference/reference.h"
 
+/* Table I's period-one fixed point, solved once for the tests below. */
+static wb_fixedpoint table1_fixed_point(void)
+{
+    static wb_fixedpoint fp;
+    static int solved;
+    if (!solved) {
+        const wb_desc d = load_scenario("table1.ini", NULL, 0);
+        wb_error err = {{0}};
+        assert_int_equal(wb_fp_solve(&d, &wb_engine_reference, 1, NULL, &fp, &err), WB_OK);
+        solved = 1;
+    }
+    return fp;
+}
+
 /* Newton converges from Table I's settled gait to a residual below 1e-10,
  * and the fixed point is the gait the direct simulation converges to: the
  * tightest run of docs/convergence.md's study settles at 0.1927404906 m
@@ -14,10 +28,7 @@
 static void newton_converges_on_table1(void **state)
 {
     (void)state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    wb_fixedpoint fp;
-    wb_error err = {{0}};
-    assert_int_equal(wb_fp_solve(&d, &wb_engine_reference, 1, NULL, &fp, &err), WB_OK);
+    const wb_fixedpoint fp = table1_fixed_point();
     assert_true(fp.converged);
     assert_true(fp.residual < 1e-10);
     assert_near(fp.step_length, 0.1927404906, 2e-9);
@@ -38,9 +49,7 @@ static void multipliers_match_perturbation_decay(void **state)
 {
     (void)state;
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    wb_fixedpoint fp;
-    wb_error err = {{0}};
-    assert_int_equal(wb_fp_solve(&d, &wb_engine_reference, 1, NULL, &fp, &err), WB_OK);
+    const wb_fixedpoint fp = table1_fixed_point();
     assert_true(fp.converged);
     double s[WB_FP_DIM];
     memcpy(s, fp.s, sizeof s);

@@ -109,13 +109,11 @@ static void continuation_finds_the_doubling(void **state)
     const char *argv[] = {"walkbench", "fixedpoint", WB_SCENARIO_DIR "/garcia.ini",
                           "--vary", "model.gamma=0.013:0.017:0.001", "--json", NULL};
     assert_int_equal(run_cli(argv, out, NULL, 0), 0);
-    FILE *f = fopen(out, "rb");
-    assert_non_null(f);
-    static char buf[1 << 20];
-    buf[fread(buf, 1, sizeof buf - 1, f)] = '\0';
-    fclose(f);
+    char *text = slurp(out, NULL);
     unlink(out);
-    cJSON *j = cJSON_Parse(buf);
+    assert_non_null(text);
+    cJSON *j = cJSON_Parse(text);
+    free(text);
     assert_non_null(j);
     const cJSON *ev = cJSON_GetObjectItem(j, "events");
     assert_int_equal(cJSON_GetArraySize(ev), 1);

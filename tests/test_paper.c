@@ -14,19 +14,6 @@
 #include "fixedpoint.h"
 #include "reference/reference.h"
 
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    const long n = ftell(f);
-    rewind(f);
-    char *buf = malloc((size_t)n + 1);
-    buf[fread(buf, 1, (size_t)n, f)] = '\0';
-    fclose(f);
-    return buf;
-}
-
 static void paper_reports_every_claim(void **state)
 {
     (void)state;
@@ -39,7 +26,7 @@ static void paper_reports_every_claim(void **state)
     assert_int_equal(run_cli(argv, NULL, err, sizeof err), 0);
     char path[1100];
     snprintf(path, sizeof path, "%s/paper.md", dir);
-    char *md = slurp(path);
+    char *md = slurp(path, NULL);
     assert_non_null(md);
     const char *claims[] = {"| 1. ", "| 2. ", "| 3. ", "| 4a. ", "| 4b. ", "| 5. ", "| 6a. ", "| 6b. ", "| 6c. ", "| 7. "};
     for (size_t i = 0; i < sizeof claims / sizeof claims[0]; ++i) {
@@ -78,11 +65,11 @@ static void paper_reports_every_claim(void **state)
         if (stat(path, &st) != 0 || st.st_size == 0) fail_msg("%s missing", figs[i]);
     }
     snprintf(path, sizeof path, "%s/paper.html", dir);
-    char *html = slurp(path);
+    char *html = slurp(path, NULL);
     assert_non_null(strstr(html, "<svg"));
     /* paper.json: the same claims and verdicts as paper.md */
     snprintf(path, sizeof path, "%s/paper.json", dir);
-    char *js = slurp(path);
+    char *js = slurp(path, NULL);
     assert_non_null(js);
     cJSON *j = cJSON_Parse(js);
     assert_non_null(j);
@@ -107,7 +94,7 @@ static void paper_reports_every_claim(void **state)
     const char *argv1[] = {"walkbench", "paper", "--out", dir1, "--jobs", "1", NULL};
     assert_int_equal(run_cli(argv1, NULL, err, sizeof err), 0);
     snprintf(path, sizeof path, "%s/paper.md", dir1);
-    char *md1 = slurp(path);
+    char *md1 = slurp(path, NULL);
     assert_non_null(md1);
     assert_string_equal(md1, md);
     free(md1);

@@ -14,14 +14,9 @@ static cJSON *sweep_json(const char *const argv[])
     close(fd);
     char err[4096];
     assert_int_equal(run_cli(argv, out, err, sizeof err), 0);
-    FILE *f = fopen(out, "rb");
-    fseek(f, 0, SEEK_END);
-    const long n = ftell(f);
-    rewind(f);
-    char *text = malloc((size_t)n + 1);
-    text[fread(text, 1, (size_t)n, f)] = '\0';
-    fclose(f);
+    char *text = slurp(out, NULL);
     unlink(out);
+    assert_non_null(text);
     cJSON *j = cJSON_Parse(text);
     free(text);
     assert_non_null(j);
@@ -111,14 +106,9 @@ static void mpi_equals_serial(void **state)
              "--vary contact.k=0.8e6:1e6:0.2e6 --steps 20 --discard 10 --continue --json > '%s' 2>/dev/null",
              WB_CLI_PATH, WB_SCENARIO_DIR, out);
     assert_int_equal(system(cmd), 0);
-    FILE *f = fopen(out, "rb");
-    fseek(f, 0, SEEK_END);
-    const long n = ftell(f);
-    rewind(f);
-    char *text = malloc((size_t)n + 1);
-    text[fread(text, 1, (size_t)n, f)] = '\0';
-    fclose(f);
+    char *text = slurp(out, NULL);
     unlink(out);
+    assert_non_null(text);
     cJSON *b = cJSON_Parse(text);
     free(text);
     assert_non_null(b);

@@ -39,6 +39,10 @@ wb_result run_engine(const wb_desc *d, const wb_engine_ops *e, double dt, double
  * receives E(0). */
 double energy_excursion(const wb_desc *d, const wb_engine_ops *e, double dt, double T, double *E0);
 
+/* The whole of the file at path, NUL-terminated (caller frees); *len
+ * (nullable) its length.  NULL if it cannot be read. */
+char *slurp(const char *path, size_t *len);
+
 /* |a - b| / |b|. */
 double rel_diff(double a, double b);
 

@@ -201,6 +201,29 @@ int wb_atomic_commit(wb_atomic *a, wb_error *err)
     return WB_OK;
 }
 
+int wb_write_text(const char *path, const char *text, wb_error *err)
+{
+    wb_atomic a;
+    if (wb_atomic_open(&a, path, err) != WB_OK) return WB_ERR_IO;
+    fputs(text, a.f);
+    return wb_atomic_commit(&a, err);
+}
+
+int wb_write_json(const char *path, const cJSON *j, wb_error *err)
+{
+    char *text = j ? cJSON_Print(j) : NULL;
+    if (!text) return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", path);
+    wb_atomic a;
+    int rc = wb_atomic_open(&a, path, err);
+    if (rc == WB_OK) {
+        fputs(text, a.f);
+        fputc('\n', a.f);
+        rc = wb_atomic_commit(&a, err);
+    }
+    free(text);
+    return rc;
+}
+
 void wb_atomic_abort(wb_atomic *a)
 {
     if (a->f) fclose(a->f);

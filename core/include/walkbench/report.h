@@ -36,6 +36,12 @@ int wb_atomic_open(wb_atomic *a, const char *path, wb_error *err);
 int wb_atomic_commit(wb_atomic *a, wb_error *err);
 void wb_atomic_abort(wb_atomic *a);
 
+/** Writes text to path atomically (wb_atomic). */
+int wb_write_text(const char *path, const char *text, wb_error *err);
+
+/** Writes j, printed by cJSON and ended by a newline, to path atomically. */
+int wb_write_json(const char *path, const struct cJSON *j, wb_error *err);
+
 /** Creates directory path (and its parents) if missing. */
 int wb_mkdirs(const char *path, wb_error *err);
 
