@@ -49,7 +49,7 @@ endif()
 add_library(walkbench_core
   core/src/error.c core/src/desc.c core/src/scenario.c core/src/law.c
   core/src/walker.c core/src/roles.c core/src/gait.c core/src/run.c
-  core/src/report.c core/src/geometry.c)
+  core/src/report.c core/src/geometry.c core/src/params.c)
 add_library(walkbench::core ALIAS walkbench_core)
 target_include_directories(walkbench_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
@@ -66,6 +66,9 @@ add_library(walkbench::engines ALIAS walkbench_engines)
 target_include_directories(walkbench_engines PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engines>)
 target_compile_options(walkbench_engines PRIVATE ${WALKBENCH_WARNINGS})
+# The libraries' versions as built against, for the engines' metadata.
+target_compile_definitions(walkbench_engines PRIVATE WB_ODE_VERSION="${ODE_VERSION}"
+  WB_BULLET_VERSION="${BULLET_VERSION}")
 target_link_libraries(walkbench_engines PUBLIC walkbench_core
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
           PkgConfig::ODE PkgConfig::BULLET Threads::Threads)

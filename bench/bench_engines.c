@@ -38,7 +38,7 @@ static int bench_one(const wb_desc *d, const wb_engine_ops *e, double T, int rep
     wb_result r;
     wb_error err = {{0}};
     for (int k = 0; k <= reps; ++k) { /* k = 0 warms caches up, untimed */
-        if (wb_run(d, e, NULL, &ro, &r, &err) != WB_OK) {
+        if (wb_run(d, e, &ro, &r, &err) != WB_OK) {
             fprintf(stderr, "bench_engines: %s: %s\n", e->name, err.msg);
             free(wall);
             free(cpu);
@@ -52,7 +52,7 @@ static int bench_one(const wb_desc *d, const wb_engine_ops *e, double T, int rep
     qsort(cpu + 1, (size_t)reps, sizeof *cpu, cmp_double);
     const double median = wall[1 + reps / 2], best = wall[1], cpu_median = cpu[1 + reps / 2];
     char dt[32];
-    snprintf(dt, sizeof dt, e->default_dt > 0 ? "%g" : "adaptive", e->default_dt);
+    snprintf(dt, sizeof dt, wb_engine_default_dt(e) > 0 ? "%g" : "adaptive", wb_engine_default_dt(e));
     printf("%-18s %-9s %9.0fx %9.0fx %9.0fx  %-9s P%d  L %.6f m  T %.6f s  Npeak %.2f N\n", e->name, dt,
            r.sim_time / median, r.sim_time / best, r.sim_time / cpu_median,
            r.fell ? "fell" : r.diverged ? "diverged" : "walks", r.summary.period,

@@ -44,7 +44,7 @@ int main(int argc, char **argv)
     ro.stop_strike = 60;
     ro.stop_delay = 0.05;
     wb_result r;
-    if (wb_run(&d, &wb_engine_reference, NULL, &ro, &r, &err) != WB_OK || r.fell) {
+    if (wb_run(&d, &wb_engine_reference, &ro, &r, &err) != WB_OK || r.fell) {
         fprintf(stderr, "bench_sweep: the scenario does not settle\n");
         return 1;
     }

@@ -31,20 +31,26 @@ typedef struct cell {
 static cell run_one(const wb_desc *base, double rtol, double atol, double T)
 {
     wb_desc d = *base;
-    d.run.rtol = rtol;
-    d.run.atol = atol;
+    wb_error err = {{0}};
+    cell c = {NAN, NAN, 0, 0};
+    if (wb_desc_set_param(&d, "reference", "rtol", rtol, "convergence_study", &err) != WB_OK ||
+        wb_desc_set_param(&d, "reference", "atol", atol, "convergence_study", &err) != WB_OK)
+        return c;
     wb_run_opts ro = wb_run_opts_default();
     ro.time = T;
     wb_result r;
-    wb_error err = {{0}};
-    cell c = {NAN, NAN, 0, 0};
-    if (wb_run(&d, &wb_engine_reference, NULL, &ro, &r, &err) != WB_OK) return c;
+    if (wb_run(&d, &wb_engine_reference, &ro, &r, &err) != WB_OK) return c;
     c.L = r.fell || r.diverged ? NAN : r.summary.step_length;
     c.period = r.summary.period;
     c.wall = r.wall_time;
     c.steps = r.nstats ? (long)r.stats[0].value : 0;
     wb_result_free(&r);
     return c;
+}
+
+static double default_of(const char *name)
+{
+    return wb_engine_reference.params[wb_param_index(&wb_engine_reference, name)].def;
 }
 
 int main(int argc, char **argv)
@@ -77,7 +83,7 @@ int main(int argc, char **argv)
                 snprintf(change, sizeof change, "%.1e", fabs(grid[i + 1][j + 1].L - c->L));
             printf("| %g | %g | P%d | %.10f | %.1e | %s | %ld | %.1f |%s\n", RT[i], AT[j], c->period,
                    c->L, fabs(c->L - Lref), change, c->steps, 1e3 * c->wall,
-                   (RT[i] == d.run.rtol && AT[j] == d.run.atol) ? " **default**" : "");
+                   (RT[i] == default_of("rtol") && AT[j] == default_of("atol")) ? " **default**" : "");
         }
     return 0;
 }

@@ -97,16 +97,17 @@ static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, w
     observer o;
     memset(&o, 0, sizeof o);
     o.d = d;
-    o.native = strstr(j->engine->name, "native") != NULL;
+    o.native = (j->engine->flags & WB_ENGINE_NATIVE_FORCE) != 0;
     o.t_keep = plan->time - WB_BENCH_TRAJ_SPAN;
     wb_run_opts ro = wb_run_opts_default();
     ro.time = plan->time;
     ro.on_sample = observe;
     ro.user = &o;
-    wb_engine_opts eo = {.dt = j->dt, .variant = 0, .iterations = 0};
     wb_result r;
     wb_error err = {{0}};
-    if (wb_run(d, j->engine, &eo, &ro, &r, &err) != WB_OK) {
+    wb_desc dj = *d; /* this run's time step, as an engine setting */
+    if ((j->dt > 0 && wb_desc_set_param(&dj, j->engine->name, "dt", j->dt, "--dt", &err) != WB_OK) ||
+        wb_run(&dj, j->engine, &ro, &r, &err) != WB_OK) {
         row->verdict = WB_ERROR;
         snprintf(row->why, sizeof row->why, "%.250s", err.msg);
         free(o.traj);
@@ -248,16 +249,17 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
     for (int s = 0; s < plan->nscenarios; ++s)
         for (int e = 0; e < plan->nengines; ++e) {
             const wb_engine_ops *eng = plan->engines[e];
-            if (eng->default_dt <= 0) {
+            const double dt0 = wb_engine_default_dt(eng);
+            if (dt0 <= 0) {
                 jobs[njobs++] = (job){s, eng, 0.0, 1};
                 continue;
             }
             if (plan->dts) {
                 for (int k = 0; k < plan->ndts; ++k)
-                    jobs[njobs++] = (job){s, eng, plan->dts[k], plan->dts[k] == eng->default_dt};
+                    jobs[njobs++] = (job){s, eng, plan->dts[k], plan->dts[k] == dt0};
             } else {
                 for (int k = 0; k < WB_BENCH_NLADDER; ++k)
-                    jobs[njobs++] = (job){s, eng, eng->default_dt * wb_bench_ladder[k], wb_bench_ladder[k] == 1.0};
+                    jobs[njobs++] = (job){s, eng, dt0 * wb_bench_ladder[k], wb_bench_ladder[k] == 1.0};
             }
         }
     wb_bench_row *rows = calloc((size_t)njobs, sizeof *rows);

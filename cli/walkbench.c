@@ -212,22 +212,10 @@ static int cmd_run(int argc, char **argv)
         free(sets);
         return EXIT_INPUT;
     }
-    if (dt > 0 && e->default_dt == 0) {
+    if (dt > 0 && wb_param_index(e, "dt") < 0) {
         fprintf(stderr, "walkbench run: --dt: engine %s is adaptive and takes no fixed step\n", engine);
         free(sets);
         return EXIT_INPUT;
-    }
-    int variant = 0;
-    if (stepper) {
-        variant = -1;
-        for (int i = 0; e->variants && e->variants[i]; ++i)
-            if (!strcmp(e->variants[i], stepper)) variant = i;
-        if (variant < 0) {
-            fprintf(stderr, "walkbench run: --stepper %s: engine %s has %s\n", stepper, engine,
-                    e->variants ? "the steppers listed by 'walkbench engines'" : "no stepper choice");
-            free(sets);
-            return EXIT_INPUT;
-        }
     }
     wb_desc d;
     wb_error err = {{0}};
@@ -237,6 +225,12 @@ static int cmd_run(int argc, char **argv)
         return EXIT_INPUT;
     }
     free(sets);
+    if ((dt > 0 && wb_desc_set_param(&d, engine, "dt", dt, "--dt", &err) != WB_OK) ||
+        (stepper && wb_desc_add_setting(&d, engine, "stepper", stepper, "--stepper", &err) != WB_OK) ||
+        (iterations && wb_desc_set_param(&d, engine, "iterations", (double)iterations, "--iterations", &err) != WB_OK)) {
+        fprintf(stderr, "walkbench run: %s\n", err.msg);
+        return EXIT_INPUT;
+    }
 
     sink k = {0};
     char path[4096];
@@ -262,9 +256,8 @@ static int cmd_run(int argc, char **argv)
     ro.on_sample = on_sample;
     ro.user = &k;
     if (isatty(STDERR_FILENO)) ro.on_progress = progress;
-    wb_engine_opts eo = {.dt = dt, .variant = variant, .iterations = (int)iterations};
     wb_result r;
-    const int rrc = wb_run(&d, e, &eo, &ro, &r, &err);
+    const int rrc = wb_run(&d, e, &ro, &r, &err);
     if (rrc != WB_OK) {
         fprintf(stderr, "walkbench run: %s\n", err.msg);
         if (k.open) wb_atomic_abort(&k.traj);
@@ -880,18 +873,27 @@ static int cmd_paper(int argc, char **argv)
 
 static int cmd_engines(void)
 {
-    printf("%-18s %-10s %s\n", "engine", "default dt", "description");
+    printf("%-18s %-13s %-16s %s\n", "engine", "mode", "library", "description");
     for (int i = 0; wb_engine_at(i); ++i) {
         const wb_engine_ops *e = wb_engine_at(i);
-        char dt[32];
-        if (e->default_dt > 0)
-            snprintf(dt, sizeof dt, "%g s", e->default_dt);
-        else
-            snprintf(dt, sizeof dt, "adaptive");
-        printf("%-18s %-10s %s", e->name, dt, e->summary);
-        for (int k = 0; e->variants && e->variants[k]; ++k)
-            printf("%s%s", k ? "|" : "; --stepper ", e->variants[k]);
-        printf("\n");
+        char lib[64];
+        snprintf(lib, sizeof lib, "%s %s", e->library, e->version);
+        printf("%-18s %-13s %-16s %s\n", e->name, wb_engine_mode_name(e->mode), lib, e->summary);
+        for (int k = 0; k < e->nparams; ++k) {
+            const wb_param_def *p = &e->params[k];
+            char def[32], range[96];
+            wb_param_format(p, p->def, def, sizeof def);
+            if (p->type == WB_PARAM_CHOICE) {
+                range[0] = '\0';
+                for (int c = 0; p->choices[c]; ++c) {
+                    const size_t n = strlen(range);
+                    snprintf(range + n, sizeof range - n, "%s%s", c ? "|" : "", p->choices[c]);
+                }
+            } else {
+                snprintf(range, sizeof range, "%g..%g", p->lo, p->hi);
+            }
+            printf("    %s.%-12s %-8s default %-10s %-16s %s\n", e->name, p->name, p->unit, def, range, p->help);
+        }
     }
     return 0;
 }

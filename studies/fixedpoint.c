@@ -64,10 +64,10 @@ static int one_step(const wb_desc *base, const wb_engine_ops *e, const double s[
 {
     wb_desc d = *base;
     d.init = initial_of(s);
-    if (e->default_dt == 0.0) {
-        d.run.rtol = FP_RTOL;
-        d.run.atol = FP_ATOL;
-    }
+    if (e->mode == WB_MODE_REFERENCE &&
+        (wb_desc_set_param(&d, e->name, "rtol", FP_RTOL, "fixedpoint", NULL) != WB_OK ||
+         wb_desc_set_param(&d, e->name, "atol", FP_ATOL, "fixedpoint", NULL) != WB_OK))
+        return -1;
     strike_watch w = {-1, 0.0};
     wb_run_opts ro = wb_run_opts_default();
     ro.time = 10.0; /* a step is well under a second; 3 s without one is a fall */
@@ -76,10 +76,9 @@ static int one_step(const wb_desc *base, const wb_engine_ops *e, const double s[
     ro.stop_delay = WB_FP_DELAY;
     ro.on_sample = watch_strike;
     ro.user = &w;
-    wb_engine_opts eo = {0};
     wb_result r;
     wb_error err = {{0}};
-    if (wb_run(&d, e, &eo, &ro, &r, &err) != WB_OK) return -1;
+    if (wb_run(&d, e, &ro, &r, &err) != WB_OK) return -1;
     const int ok = !r.fell && !r.diverged && r.strikes == 1 && w.leg >= 0;
     if (ok) {
         const double *q = r.final_q, *qd = r.final_qd;

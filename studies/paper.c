@@ -279,7 +279,7 @@ static void plot_slip(const char *dir, const wb_desc *slip)
     ro.user = &tr;
     wb_result r;
     wb_error err = {{0}};
-    const int ok = wb_run(&d, &wb_engine_reference, NULL, &ro, &r, &err) == WB_OK;
+    const int ok = wb_run(&d, &wb_engine_reference, &ro, &r, &err) == WB_OK;
     if (ok) wb_result_free(&r);
     if (ok && tr.n > 1 && tr.leg >= 0) {
         int a = 0, b = 0;
@@ -421,7 +421,7 @@ static quick quick_run(const wb_desc *d, const wb_engine_ops *e, double T)
     ro.time = T;
     wb_result r;
     wb_error err = {{0}};
-    if (wb_run(d, e, NULL, &ro, &r, &err) != WB_OK) {
+    if (wb_run(d, e, &ro, &r, &err) != WB_OK) {
         q.fell = 1;
         return q;
     }
@@ -578,9 +578,9 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
         wb_run_opts ro = wb_run_opts_default();
         wb_result r10, r20;
         ro.time = 10;
-        if (wb_run(&e, &wb_engine_reference, NULL, &ro, &r10, err) != WB_OK) return WB_ERR_SOLVER;
+        if (wb_run(&e, &wb_engine_reference, &ro, &r10, err) != WB_OK) return WB_ERR_SOLVER;
         ro.time = 20;
-        if (wb_run(&e, &wb_engine_reference, NULL, &ro, &r20, err) != WB_OK) return WB_ERR_SOLVER;
+        if (wb_run(&e, &wb_engine_reference, &ro, &r20, err) != WB_OK) return WB_ERR_SOLVER;
         const int ok = !r10.fell && !r20.fell;
         cV[i] = ok ? (r20.final_q[0] - r10.final_q[0]) / (r20.sim_time - r10.sim_time) : NAN;
         crate[i] = ok ? (r20.strikes - r10.strikes) / (r20.sim_time - r10.sim_time) : NAN;
@@ -616,7 +616,7 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
         wb_run_opts ro = wb_run_opts_default();
         ro.time = 20;
         wb_result r;
-        if (wb_run(&e, &wb_engine_reference, NULL, &ro, &r, err) != WB_OK) return WB_ERR_SOLVER;
+        if (wb_run(&e, &wb_engine_reference, &ro, &r, err) != WB_OK) return WB_ERR_SOLVER;
         falls += r.fell;
         bounces += r.fell && r.fall_time > 0 && r.strikes / r.fall_time > 4.0; /* > 2x the walking rate */
         char b[128];
@@ -826,7 +826,7 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
         wb_run_opts ro = wb_run_opts_default();
         wb_result r;
         wb_error er = {{0}};
-        if (wb_run(&e, &wb_engine_reference, NULL, &ro, &r, &er) != WB_OK) continue;
+        if (wb_run(&e, &wb_engine_reference, &ro, &r, &er) != WB_OK) continue;
         if (!r.fell && !r.diverged && r.gait.nsteps > 0) {
             const wb_step *st = &r.gait.steps[r.gait.nsteps - 1];
             const double th = 0.5 * (st->theta_stance - st->theta_trail);

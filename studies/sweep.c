@@ -95,10 +95,9 @@ static void run_point(const wb_sweep_plan *p, const wb_desc *d, wb_sweep_point *
     ro.stop_delay = WB_SETTLE_AFTER;
     *have = 0;
     memset(settled, 0, sizeof *settled);
-    wb_engine_opts eo = {0};
     wb_result r;
     wb_error err = {{0}};
-    if (wb_run(d, p->engine, &eo, &ro, &r, &err) != WB_OK) {
+    if (wb_run(d, p->engine, &ro, &r, &err) != WB_OK) {
         pt->diverged = 1;
         snprintf(pt->why, sizeof pt->why, "%.120s", err.msg);
         return;

@@ -26,14 +26,7 @@ static void *make(const wb_engine_ops *e, const wb_desc *d, wb_roles *roles, dou
     const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
     wb_roles_init(roles, d, q0);
     roles->role[1] = WB_STANCE;
-    wb_engine_opts eo = {.dt = dt, .variant = 0, .iterations = 0};
-    void *ctx = NULL;
-    wb_error err = {{0}};
-    if (e->create(d, &eo, roles, &ctx, &err) != WB_OK) {
-        print_error("%s\n", err.msg);
-        fail();
-    }
-    return ctx;
+    return create_engine(d, e, dt, NULL, 0);
 }
 
 /* Bullet adds forces up and clears them after the last substep; the
@@ -56,7 +49,7 @@ static void bullet_forced_impulse_is_F_h(void **state)
         wb_bullet_momentum(ctx, P0, W, F);
         wb_located ev;
         wb_error err = {{0}};
-        assert_int_equal(wb_engine_bullet_forced.advance(ctx, 10.0, &ev, &err), WB_OK);
+        assert_int_equal(wb_engine_bullet_forced.advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
         wb_bullet_momentum(ctx, P1, W, F); /* F: the forces of this step */
         for (int j = 0; j < 2; ++j) {
             worst = fmax(worst, fabs((P1[j] - P0[j]) - (F[j] + W[j]) * h));
@@ -91,7 +84,7 @@ static void bullet_mb_forced_impulse_is_F_h(void **state)
             wb_bullet_momentum(ctx, P0, W, F);
             wb_located ev;
             wb_error err = {{0}};
-            assert_int_equal(wb_engine_bullet_mb_forced.advance(ctx, 10.0, &ev, &err), WB_OK);
+            assert_int_equal(wb_engine_bullet_mb_forced.advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
             wb_engine_bullet_mb_forced.state(ctx, &t, q, qd);
             wb_bullet_momentum(ctx, P1, W, F);
             for (int j = 0; j < 2; ++j) {
@@ -171,13 +164,13 @@ static void bullet_native_walks_and_follows_the_law(void **state)
  * Bullet's own default of 10 still does at a visible digit. */
 static double step_length_with(const wb_engine_ops *e, int iterations)
 {
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_desc d = load_scenario("table1.ini", NULL, 0);
     wb_run_opts ro = wb_run_opts_default();
     ro.time = 10.0;
-    wb_engine_opts eo = {.dt = 0, .variant = 0, .iterations = iterations};
     wb_result r;
     wb_error err = {{0}};
-    assert_int_equal(wb_run(&d, e, &eo, &ro, &r, &err), WB_OK);
+    assert_int_equal(wb_desc_set_param(&d, e->name, "iterations", iterations, "test", &err), WB_OK);
+    assert_int_equal(wb_run(&d, e, &ro, &r, &err), WB_OK);
     const double L = r.summary.step_length;
     wb_result_free(&r);
     return L;
@@ -212,7 +205,7 @@ static void planarity_over_10s(void **state)
         while (t < 10.0) {
             wb_located ev;
             wb_error err = {{0}};
-            assert_int_equal(engines[e]->advance(ctx, 10.0, &ev, &err), WB_OK);
+            assert_int_equal(engines[e]->advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
             engines[e]->state(ctx, &t, q, qd);
             worst = fmax(worst, wb_bullet_planarity(ctx));
         }

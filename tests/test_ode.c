@@ -21,14 +21,13 @@ static void ode_geometry_is_the_model(void **state)
     wb_roles roles;
     const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
     wb_roles_init(&roles, &d, q0);
-    wb_engine_opts eo = {.dt = 1e-4, .variant = 0};
     void *ctx = NULL;
     wb_error err = {{0}};
-    assert_int_equal(wb_engine_ode_forced.create(&d, &eo, &roles, &ctx, &err), WB_OK);
+    ctx = create_engine(&d, &wb_engine_ode_forced, 1e-4, NULL, 0);
     int checked = 0;
     for (int k = 0; k < 3000; ++k) {
         wb_located ev;
-        assert_int_equal(wb_engine_ode_forced.advance(ctx, 10.0, &ev, &err), WB_OK);
+        assert_int_equal(wb_engine_ode_forced.advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
         for (int i = 0; i < 2; ++i) {
             wb_ode_probe p;
             wb_ode_probe_foot(ctx, i, &p);
@@ -70,20 +69,19 @@ static void native_fidelity(const wb_desc *d, double dt, double *worst_implicit,
     const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
     wb_roles_init(&roles, d, q0);
     roles.role[1] = WB_STANCE; /* both feet loaded: more contact samples */
-    wb_engine_opts eo = {.dt = dt, .variant = 0};
     void *ctx = NULL;
     wb_error err = {{0}};
-    assert_int_equal(wb_engine_ode_native.create(d, &eo, &roles, &ctx, &err), WB_OK);
+    ctx = create_engine(d, &wb_engine_ode_native, dt, NULL, 0);
     int n = 0;
     double sum_sq = 0.0, t = 0.0;
     *worst_implicit = 0.0;
     while (t < 1.0) {
         wb_located ev;
         double q[4], qd[4];
-        assert_int_equal(wb_engine_ode_native.advance(ctx, 10.0, &ev, &err), WB_OK);
+        assert_int_equal(wb_engine_ode_native.advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
         wb_engine_ode_native.state(ctx, &t, q, qd);
         wb_foot_force F[2];
-        wb_engine_ode_native.forces(ctx, F);
+        wb_engine_ode_native.forces(ctx, &roles, F);
         for (int i = 0; i < 2; ++i) {
             if (!(F[i].N > 1.0)) continue;
             wb_ode_probe p;
@@ -162,14 +160,13 @@ static void planarity_over_10s(void **state)
         const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
         wb_roles_init(&roles, &d, q0);
         roles.role[1] = WB_STANCE;
-        wb_engine_opts eo = {.dt = 0, .variant = 0};
         void *ctx = NULL;
         wb_error err = {{0}};
-        assert_int_equal(engines[e]->create(&d, &eo, &roles, &ctx, &err), WB_OK);
+        ctx = create_engine(&d, engines[e], 0, NULL, 0);
         double worst = 0.0, t = 0.0, q[4], qd[4];
         while (t < 10.0) {
             wb_located ev;
-            assert_int_equal(engines[e]->advance(ctx, 10.0, &ev, &err), WB_OK);
+            assert_int_equal(engines[e]->advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
             engines[e]->state(ctx, &t, q, qd);
             worst = fmax(worst, wb_ode_planarity(ctx));
         }

@@ -29,10 +29,14 @@ static wb_result run_with(const wb_desc *d, const wb_engine_ops *e, double dt, d
     ro.on_sample = fn;
     ro.user = user;
     ro.past_falls = past_falls;
-    wb_engine_opts eo = {.dt = dt, .variant = 0};
     wb_result r;
     wb_error err = {{0}};
-    if (wb_run(d, e, &eo, &ro, &r, &err) != WB_OK) {
+    wb_desc dd = *d;
+    if (dt > 0 && wb_desc_set_param(&dd, e->name, "dt", dt, "test", &err) != WB_OK) {
+        print_error("%s\n", err.msg);
+        fail();
+    }
+    if (wb_run(&dd, e, &ro, &r, &err) != WB_OK) {
         print_error("%s\n", err.msg);
         fail();
     }
@@ -140,4 +144,31 @@ char *slurp(const char *path, size_t *len)
     fclose(f);
     if (len) *len = got;
     return buf;
+}
+
+void *create_engine(const wb_desc *d, const wb_engine_ops *e, double dt, const char *const *params, int n)
+{
+    static _Thread_local wb_desc held[8];
+    static _Thread_local int next;
+    wb_desc *dd = &held[next++ % 8]; /* outlives the engine while fewer than 8 are alive */
+    *dd = *d;
+    wb_error err = {{0}};
+    if (dt > 0 && wb_desc_set_param(dd, e->name, "dt", dt, "test", &err) != WB_OK) goto bad;
+    for (int i = 0; i + 1 < 2 * n; i += 2)
+        if (wb_desc_add_setting(dd, e->name, params[i], params[i + 1], "test", &err) != WB_OK) goto bad;
+    wb_params p;
+    void *ctx = NULL;
+    if (wb_params_resolve(e, dd, &p, &err) != WB_OK || e->create(dd, &p, &ctx, &err) != WB_OK) goto bad;
+    return ctx;
+bad:
+    print_error("%s: %s\n", e->name, err.msg);
+    fail();
+    return NULL;
+}
+
+double ref_param(const char *name)
+{
+    const int i = wb_param_index(&wb_engine_reference, name);
+    assert_true(i >= 0);
+    return wb_engine_reference.params[i].def;
 }

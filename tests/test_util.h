@@ -34,6 +34,14 @@ wb_desc load_scenario(const char *name, const char *const *sets, int n);
 wb_result run_engine(const wb_desc *d, const wb_engine_ops *e, double dt, double T,
                      wb_sample_fn fn, void *user);
 
+/* Creates engine e for d (copied; valid while fewer than 8 engines made
+ * here are alive) at dt (0: its default) with n more parameter settings
+ * params[2i] = params[2i + 1]; fails the test if it cannot. */
+void *create_engine(const wb_desc *d, const wb_engine_ops *e, double dt, const char *const *params, int n);
+
+/* The reference engine's default of parameter name (e.g. "rtol"). */
+double ref_param(const char *name);
+
 /* The largest |E(t) - E(0)| [J] of the total energy (wb_total_energy) over
  * T seconds of d on engine e at dt, carrying on past falls; *E0 (nullable)
  * receives E(0). */

@@ -74,7 +74,7 @@ static void events_alternate_and_are_located(void **state)
         const wb_foot ft = wb_walker_foot(&d, &p, i >= 0 ? i : 0, s->qd);
         /* Every event sits on its guard's zero, to the integrator's
          * tolerance: atol plus rtol times the scale of the coordinate. */
-        const double tol = 10.0 * (d.run.atol + d.run.rtol * d.leg[0].l);
+        const double tol = 10.0 * (ref_param("atol") + ref_param("rtol") * d.leg[0].l);
         switch (s->event) {
         case WB_EV_HEEL_STRIKE:
             assert_near(ft.delta, 0.0, tol);
@@ -121,8 +121,8 @@ static void tolerances_converged(void **state)
     (void)state;
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
     char rt[64], at[64];
-    snprintf(rt, sizeof rt, "run.rtol=%.17g", d.run.rtol / 10);
-    snprintf(at, sizeof at, "run.atol=%.17g", d.run.atol / 10);
+    snprintf(rt, sizeof rt, "engine.reference.rtol=%.17g", ref_param("rtol") / 10);
+    snprintf(at, sizeof at, "engine.reference.atol=%.17g", ref_param("atol") / 10);
     const char *sets[] = {rt, at};
     const wb_desc tight = load_scenario("table1.ini", sets, 2);
     wb_result a = run_engine(&d, &wb_engine_reference, 0, 20.0, NULL, NULL);

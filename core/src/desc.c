@@ -26,10 +26,37 @@ wb_desc wb_desc_default(void)
                           .y0 = 0.3950, .omega1 = -1.2565, .omega2 = 0.0052,
                           .vx0 = 0.4971, .vy0 = 0.0486};
     /* Tolerances: the convergence study of docs/convergence.md. */
-    d.run = (wb_run_settings){.time = 20.0, .steps = 0, .rtol = 1e-6,
-                              .atol = 1e-9, .max_step = 0.01, .output_dt = 1e-3,
+    d.run = (wb_run_settings){.time = 20.0, .steps = 0, .output_dt = 1e-3,
                               .period_tol = 1e-4, .quiet = WB_QUIET_LIMIT};
     return d;
+}
+
+int wb_desc_add_setting(wb_desc *d, const char *engine, const char *key, const char *value,
+                        const char *where, wb_error *err)
+{
+    if (d->nsettings == WB_MAX_SETTINGS)
+        return wb_fail(err, WB_ERR_INPUT, "%s: more than %d engine settings", where, WB_MAX_SETTINGS);
+    wb_setting *s = &d->settings[d->nsettings];
+    if (!engine[0] || !key[0] || strlen(engine) >= sizeof s->engine || strlen(key) >= sizeof s->key)
+        return wb_fail(err, WB_ERR_INPUT, "%s: engine setting '%.60s.%.60s': expected ENGINE.KEY", where,
+                       engine, key);
+    if (strlen(value) >= sizeof s->value)
+        return wb_fail(err, WB_ERR_INPUT, "%s: %s.%s: value longer than %zu characters", where, engine, key,
+                       sizeof s->value - 1);
+    snprintf(s->engine, sizeof s->engine, "%s", engine);
+    snprintf(s->key, sizeof s->key, "%s", key);
+    snprintf(s->value, sizeof s->value, "%s", value);
+    snprintf(s->where, sizeof s->where, "%s", where);
+    d->nsettings++;
+    return WB_OK;
+}
+
+int wb_desc_set_param(wb_desc *d, const char *engine, const char *key, double value, const char *where,
+                      wb_error *err)
+{
+    char text[40];
+    snprintf(text, sizeof text, "%.17g", value);
+    return wb_desc_add_setting(d, engine, key, text, where, err);
 }
 
 double wb_desc_total_mass(const wb_desc *d)
@@ -127,9 +154,6 @@ int wb_desc_validate(const wb_desc *d, wb_error *err, const char **section,
     const wb_run_settings *r = &d->run;
     REQUIRE(r->time > 0, "run", "time", r->time, "the time limit must be > 0 s");
     REQUIRE(r->steps >= 0, "run", "steps", (double)r->steps, "steps must be >= 0");
-    REQUIRE(r->rtol > 0 && r->rtol < 1, "run", "rtol", r->rtol, "rtol must be in (0, 1)");
-    REQUIRE(r->atol > 0, "run", "atol", r->atol, "atol must be > 0");
-    REQUIRE(r->max_step > 0, "run", "max_step", r->max_step, "max_step must be > 0 s");
     REQUIRE(r->output_dt >= 0, "run", "output_dt", r->output_dt, "output_dt must be >= 0 s");
     REQUIRE(r->period_tol > 0, "run", "period_tol", r->period_tol, "period_tol must be > 0");
     REQUIRE(r->quiet > 0, "run", "quiet", r->quiet, "the no-heel-strike fall time must be > 0 s");

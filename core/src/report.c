@@ -80,8 +80,14 @@ static cJSON *desc_json(const wb_desc *d)
             cJSON_AddNumberToObject(ft, "width_m", d->foot.width);
         }
     }
-    cJSON_AddNumberToObject(o, "rtol", d->run.rtol);
-    cJSON_AddNumberToObject(o, "atol", d->run.atol);
+    cJSON *st = cJSON_AddArrayToObject(o, "engine_settings");
+    for (int i = 0; st && i < d->nsettings; ++i) {
+        cJSON *e = cJSON_CreateObject();
+        cJSON_AddStringToObject(e, "engine", d->settings[i].engine);
+        cJSON_AddStringToObject(e, "key", d->settings[i].key);
+        cJSON_AddStringToObject(e, "value", d->settings[i].value);
+        cJSON_AddItemToArray(st, e);
+    }
     return o;
 }
 
@@ -91,6 +97,8 @@ cJSON *wb_result_json(const wb_desc *d, const wb_result *r, int last_steps)
     cJSON *o = cJSON_CreateObject();
     if (!o) return NULL;
     cJSON_AddStringToObject(o, "engine", r->engine);
+    cJSON *pj = cJSON_AddObjectToObject(o, "engine_params");
+    for (int i = 0; pj && i < r->nparams; ++i) cJSON_AddStringToObject(pj, r->param_name[i], r->param_value[i]);
     cJSON_AddStringToObject(o, "scenario", d->name);
     cJSON_AddBoolToObject(o, "fell", r->fell);
     if (r->fell)

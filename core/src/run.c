@@ -165,7 +165,7 @@ static void loop_body(loop *L)
     double t0, q0[4], qd0[4], g0[WB_NGUARDS];
     wb_foot_force F[2];
     L->e->state(L->ctx, &t0, q0, qd0);
-    L->e->forces(L->ctx, F);
+    L->e->forces(L->ctx, &L->roles, F);
     wb_guards(d, &L->roles, t0, q0, g0);
     emit(L, t0, q0, qd0, F, WB_EV_NONE, -1);
     L->E0 = wb_total_energy(d, &L->roles, q0, qd0);
@@ -174,7 +174,7 @@ static void loop_body(loop *L)
     while (t0 < L->t_end && !(L->res->fell && !L->ro->past_falls) && !L->res->diverged) {
         wb_located ev = {0};
         wb_error err = {{0}};
-        if (L->e->advance(L->ctx, L->t_end, &ev, &err) != WB_OK) {
+        if (L->e->advance(L->ctx, &L->roles, L->t_end, &ev, &err) != WB_OK) {
             diverge(L, err.msg[0] ? err.msg : "the engine failed", t0);
             break;
         }
@@ -185,8 +185,7 @@ static void loop_body(loop *L)
             diverge(L, "non-finite state", t1);
             break;
         }
-        L->e->forces(L->ctx, F);
-        sample_forces(L, F);
+        L->e->forces(L->ctx, &L->roles, F);
 
         /* The crossings of this step, in time order. */
         crossing cx[WB_NGUARDS];
@@ -232,8 +231,11 @@ static void loop_body(loop *L)
         int st[2];
         stance_of(&L->roles, st);
         wb_gait_interval(&L->res->gait, tp, t1, st);
-        if (L->roles.revision != rev && L->e->roles_changed)
-            L->e->roles_changed(L->ctx);
+        /* The forces at t1 for the roles after this step's events, counted
+         * in the step they belong to (a sample just after a heel strike is
+         * the new step's). */
+        if (L->roles.revision != rev) L->e->forces(L->ctx, &L->roles, F);
+        sample_forces(L, F);
 
         /* Samples every output_dt; the energy check every 10 ms (a runaway
          * grows exponentially: it is caught within a few checks). */
@@ -261,8 +263,8 @@ static void loop_body(loop *L)
     if (L->ro->on_progress) L->ro->on_progress(L->ro->user, 1.0);
 }
 
-int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_engine_opts *eo,
-           const wb_run_opts *ro, wb_result *res, wb_error *err)
+int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_run_opts *ro, wb_result *res,
+           wb_error *err)
 {
     wb_run_opts dflt = wb_run_opts_default();
     if (!ro) ro = &dflt;
@@ -283,9 +285,19 @@ int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_engine_opts *eo,
     const double q[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
     wb_roles_init(&L.roles, d, q);
 
-    wb_engine_opts none = {0};
+    wb_params prm;
+    int rc = wb_params_resolve(e, d, &prm, err);
+    if (rc != WB_OK) {
+        wb_gait_free(&res->gait);
+        return rc;
+    }
+    res->nparams = e->nparams;
+    for (int i = 0; i < e->nparams; ++i) {
+        snprintf(res->param_name[i], sizeof res->param_name[i], "%s", e->params[i].name);
+        wb_param_format(&e->params[i], prm.v[i], res->param_value[i], sizeof res->param_value[i]);
+    }
     const double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_THREAD_CPUTIME_ID);
-    int rc = e->create(d, eo ? eo : &none, &L.roles, &L.ctx, err);
+    rc = e->create(d, &prm, &L.ctx, err);
     if (rc != WB_OK) {
         wb_gait_free(&res->gait);
         return rc;

@@ -66,9 +66,6 @@ static const key_def KEYS[] = {
     {"initial", "vy0", T_DOUBLE, D(init.vy0), 1, "hip y velocity [m/s]"},
     {"run", "time", T_DOUBLE, D(run.time), 0, "simulated time limit [s] (20)"},
     {"run", "steps", T_INT, D(run.steps), 0, "stop after N heel strikes (0: no limit)"},
-    {"run", "rtol", T_DOUBLE, D(run.rtol), 0, "integrator relative tolerance"},
-    {"run", "atol", T_DOUBLE, D(run.atol), 0, "integrator absolute tolerance [SI]"},
-    {"run", "max_step", T_DOUBLE, D(run.max_step), 0, "largest reference-core step [s]"},
     {"run", "output_dt", T_DOUBLE, D(run.output_dt), 0, "trajectory sample spacing [s] (0: every step)"},
     {"run", "period_tol", T_DOUBLE, D(run.period_tol), 0, "relative tolerance of the period-n test"},
     {"run", "quiet", T_DOUBLE, D(run.quiet), 0, "fallen after this long without a heel strike [s] (3)"},
@@ -104,8 +101,34 @@ static const key_def *find_key(const char *section, const char *key, int *index)
     return NULL;
 }
 
+/* An engine's section: [engine.NAME]. */
+#define ENGINE_SECTION "engine."
+
+static int engine_section(const char *section)
+{
+    return strncmp(section, ENGINE_SECTION, strlen(ENGINE_SECTION)) == 0 &&
+           section[strlen(ENGINE_SECTION)] != '\0';
+}
+
+/* Keys of [run] that older scenario files use for the reference core's
+ * tolerances: they are the reference engine's parameters now. */
+static int reference_alias(const char *section, const char *key)
+{
+    return strcmp(section, "run") == 0 &&
+           (!strcmp(key, "rtol") || !strcmp(key, "atol") || !strcmp(key, "max_step"));
+}
+
+/* Stores an engine setting (an [engine.NAME] key or a [run] alias). */
+static int add_engine_setting(wb_desc *d, const char *section, const char *key,
+                              const char *value, const char *where, wb_error *err)
+{
+    const char *engine = engine_section(section) ? section + strlen(ENGINE_SECTION) : "reference";
+    return wb_desc_add_setting(d, engine, key, value, where, err);
+}
+
 static int known_section(const char *section)
 {
+    if (engine_section(section)) return 1;
     for (int i = 0; i < NKEYS; ++i)
         if (strcmp(KEYS[i].section, section) == 0) return 1;
     return 0;
@@ -165,6 +188,15 @@ static int handler(void *user, const char *section, const char *key, const char 
     parser *p = user;
     if (p->failed) return 1; /* only the first error is reported */
     p->fail_line = p->line;
+    if (engine_section(section) || reference_alias(section, key)) {
+        char where[WB_ERROR_LEN / 2];
+        snprintf(where, sizeof where, "%s:%d", p->name, p->line);
+        if (add_engine_setting(&p->desc, section, key, value, where, p->err) != WB_OK) {
+            p->failed = 1;
+            return 0;
+        }
+        return 1;
+    }
     int i = -1;
     const key_def *k = find_key(section, key, &i);
     if (!k) {
@@ -217,7 +249,8 @@ static void check_section_line(parser *p, const char *line)
     if (!known_section(name)) {
         p->failed = 1;
         wb_fail(p->err, WB_ERR_INPUT,
-                "%s:%d: unknown section [%s] (sections: model, leg2, contact, foot, initial, run)",
+                "%s:%d: unknown section [%s] (sections: model, leg2, contact, foot, initial, run, "
+                "engine.NAME)",
                 p->name, p->line, name);
     }
 }
@@ -277,6 +310,11 @@ static int apply_override(parser *p, const char *assignment)
     section[ns] = '\0';
     memcpy(key, dot + 1, nk);
     key[nk] = '\0';
+    if (engine_section(section) || reference_alias(section, key)) {
+        char where[WB_ERROR_LEN / 2];
+        snprintf(where, sizeof where, "--set %.200s", assignment);
+        return add_engine_setting(&p->desc, section, key, eq + 1, where, p->err);
+    }
     int i = -1;
     const key_def *k = find_key(section, key, &i);
     if (!k)

@@ -62,6 +62,7 @@ struct Engine {
     bool multibody = false;
     Mode mode = Mode::Forced;
     double dt = 0, t = 0;
+    bool stepped = false; // at least one step taken
     const char *name = "";
 
     std::unique_ptr<btDefaultCollisionConfiguration> config;
@@ -157,7 +158,8 @@ struct Engine {
         double com[3], R[9], v[3], w, q[4], x;
         pose(i, com, R, v, w);
         stateQ(q);
-        ff = wb_foot_force{0, 0, wb_foot_penetration(d, i, q, &x), 0, 0};
+        ff = wb_foot_force{};
+        ff.delta = wb_foot_penetration(d, i, q, &x);
         const int in = wb_foot_ground_contact(d, i, com, R, 0, &gc) == 1;
         const double at[3] = {in ? gc.point[0] : x, in ? gc.point[1] : -ff.delta, 0.0};
         double pv[3];
@@ -165,6 +167,8 @@ struct Engine {
         ff.delta_dot = -pv[1];
         ff.vt = pv[0];
         if (in) ff.delta = gc.depth;
+        ff.cop[0] = at[0];
+        ff.cop[1] = at[1];
         return in;
     }
 
@@ -193,6 +197,30 @@ struct Engine {
         }
     }
 
+    // The law at foot i now (for the roles given); gc receives the contact.
+    // Returns 1 when the foot is loaded and in the ground.
+    int forcedLaw(const wb_roles *r, int i, wb_ground_contact &gc, wb_foot_force &ff) const
+    {
+        const int in = footContact(i, gc, ff);
+        if (!d->contact.enabled || !wb_roles_loaded(r, i) || !in) return 0;
+        ff.N = wb_law_normal(&d->contact, gc.depth, ff.delta_dot, nullptr, nullptr);
+        ff.f = wb_law_friction_coef(&d->contact, ff.vt, nullptr) * ff.N;
+        ff.contacts = ff.N > 0;
+        ff.cop[0] = gc.point[0];
+        ff.cop[1] = gc.point[1];
+        return 1;
+    }
+
+    // A native contact's stiffness and damping at penetration delta: at the
+    // contact's onset delta ~ 0 gives no stiffness at all, so a floor of 1
+    // micrometre keeps the constraint well posed.
+    void nativeSpring(double delta, double &kp, double &kd) const
+    {
+        delta = std::fmax(delta, 1e-6);
+        kp = d->contact.k * std::sqrt(delta);
+        kd = d->contact.c * delta * std::sqrt(delta);
+    }
+
     // Pre-tick (forced modes): clear what Bullet accumulated, gravity back,
     // the law's contact forces on top.
     void preTick()
@@ -209,14 +237,10 @@ struct Engine {
         }
         for (int i = 0; i < 2; ++i) {
             wb_ground_contact gc;
-            const int in = footContact(i, gc, applied[i]);
-            if (!d->contact.enabled || !wb_roles_loaded(roles, i) || !in) continue;
-            const double N = wb_law_normal(&d->contact, gc.depth, applied[i].delta_dot, nullptr, nullptr);
-            const double f = wb_law_friction_coef(&d->contact, applied[i].vt, nullptr) * N;
+            if (!forcedLaw(roles, i, gc, applied[i])) continue;
+            const double N = applied[i].N, f = applied[i].f;
             const double F[3] = {N * gc.normal[0] + f, N * gc.normal[1], N * gc.normal[2]};
             addForce(i, F, gc.point);
-            applied[i].N = N;
-            applied[i].f = f;
         }
     }
 
@@ -232,11 +256,9 @@ struct Engine {
             const bool loaded = d->contact.enabled && wb_roles_loaded(roles, i);
             o->setCollisionFlags(loaded ? (o->getCollisionFlags() & ~btCollisionObject::CF_NO_CONTACT_RESPONSE)
                                         : (o->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE));
-            // at the contact's onset delta ~ 0 gives no stiffness at all:
-            // a floor of 1 micrometre keeps the constraint well posed
-            const double delta = std::fmax(applied[i].delta, 1e-6);
-            o->setContactStiffnessAndDamping(d->contact.k * std::sqrt(delta),
-                                             d->contact.c * delta * std::sqrt(delta));
+            double kp, kd;
+            nativeSpring(applied[i].delta, kp, kd);
+            o->setContactStiffnessAndDamping(kp, kd);
         }
     }
 
@@ -244,7 +266,8 @@ struct Engine {
     // manifold points' impulses.
     void readNative(double h)
     {
-        double F[2][2] = {{0, 0}, {0, 0}};
+        double F[2][2] = {{0, 0}, {0, 0}}, W[2][2] = {{0, 0}, {0, 0}};
+        int n[2] = {0, 0};
         btDispatcher *disp = world->getDispatcher();
         for (int k = 0; k < disp->getNumManifolds(); ++k) {
             btPersistentManifold *m = disp->getManifoldByIndexInternal(k);
@@ -262,12 +285,21 @@ struct Engine {
                                         pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
                     F[i][0] += sign * J.x() / h;
                     F[i][1] += sign * J.y() / h;
+                    const btVector3 &at = sign > 0 ? pt.m_positionWorldOnA : pt.m_positionWorldOnB;
+                    W[i][0] += sign * J.y() / h * at.x();
+                    W[i][1] += sign * J.y() / h * at.y();
+                    n[i] += pt.m_appliedImpulse != 0;
                 }
             }
         }
         for (int i = 0; i < 2; ++i) {
             applied[i].f = F[i][0];
             applied[i].N = F[i][1];
+            applied[i].contacts = n[i];
+            if (F[i][1] > 0) {
+                applied[i].cop[0] = W[i][0] / F[i][1];
+                applied[i].cop[1] = W[i][1] / F[i][1];
+            }
         }
     }
 };
@@ -416,8 +448,18 @@ int fail(wb_error *err, int code, const char *name, const char *what)
     return wb_fail(err, code, "%s: %s", name, what);
 }
 
-int create(const wb_desc *d, const wb_engine_opts *o, const wb_roles *roles, void **content, wb_error *err,
-           bool multibody, Mode mode, const char *name, double default_dt) noexcept
+// The parameters of every Bullet mode.
+enum { P_DT, P_ITERATIONS, NPARAMS };
+#define BULLET_PARAMS(DT)                                                                              \
+    {{.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = DT, .lo = 1e-7, .hi = 0.05, .choices = nullptr, \
+      .help = "fixed time step (one substep per step)"},                                                  \
+     {.name = "iterations", .unit = "-", .type = WB_PARAM_INT, .def = WB_BULLET_SOLVER_ITERATIONS, .lo = 1,  \
+      .hi = 100000, .choices = nullptr, .help = "the constraint solver's iterations"}}
+const wb_param_def forced_params[NPARAMS] = BULLET_PARAMS(WB_BULLET_FORCED_DT);
+const wb_param_def native_params[NPARAMS] = BULLET_PARAMS(WB_BULLET_NATIVE_DT);
+
+int create(const wb_desc *d, const wb_params *p, void **content, wb_error *err, bool multibody, Mode mode,
+           const char *name) noexcept
 {
     for (int i = 0; i < 2; ++i) {
         if (!(d->leg[i].J > 0)) return fail(err, WB_ERR_INPUT, name, "a leg has J = 0; a rigid body needs J > 0");
@@ -428,20 +470,15 @@ int create(const wb_desc *d, const wb_engine_opts *o, const wb_roles *roles, voi
     try {
         auto E = std::make_unique<Engine>();
         E->d = d;
-        E->roles = roles;
         E->multibody = multibody;
         E->mode = mode;
         E->name = name;
-        E->dt = o->dt > 0 ? o->dt : default_dt;
-        build_world(*E, o->iterations);
+        E->dt = p->v[P_DT];
+        build_world(*E, (int)p->v[P_ITERATIONS]);
         if (multibody)
             build_multibody(*E);
         else
             build_rigid(*E);
-        for (int i = 0; i < 2; ++i) {
-            wb_ground_contact gc;
-            E->footContact(i, gc, E->applied[i]);
-        }
         *content = E.release();
         return WB_OK;
     } catch (const std::bad_alloc &) {
@@ -457,9 +494,10 @@ int create(const wb_desc *d, const wb_engine_opts *o, const wb_roles *roles, voi
 
 extern "C" {
 
-static int bt_advance(void *content, double t_stop, wb_located *ev, wb_error *err)
+static int bt_advance(void *content, const wb_roles *roles, double t_stop, wb_located *ev, wb_error *err)
 {
     Engine *E = static_cast<Engine *>(content);
+    E->roles = roles; // read by the pre-tick callback during this step
     ev->n = 0;
     try {
         const double h = (t_stop - E->t < E->dt && t_stop - E->t > 1e-12) ? t_stop - E->t : E->dt;
@@ -469,6 +507,7 @@ static int bt_advance(void *content, double t_stop, wb_located *ev, wb_error *er
         if (E->mode == Mode::Native) E->readNative(h);
         for (int i = 0; i < 2; ++i) E->theta[i] = E->angle(i);
         E->t += h;
+        E->stepped = true;
         return WB_OK;
     } catch (const std::exception &e) {
         return wb_fail(err, WB_ERR_SOLVER, "%s: %s", E->name, e.what());
@@ -493,11 +532,24 @@ static void bt_state(const void *content, double *t, double q[4], double qd[4])
     }
 }
 
-static void bt_forces(const void *content, wb_foot_force out[2])
+static void bt_forces(const void *content, const wb_roles *roles, wb_foot_force out[2])
 {
     const Engine *E = static_cast<const Engine *>(content);
-    out[0] = E->applied[0];
-    out[1] = E->applied[1];
+    for (int i = 0; i < 2; ++i) {
+        wb_ground_contact gc;
+        if (E->mode == Mode::Forced) {
+            E->forcedLaw(roles, i, gc, out[i]);
+        } else if (E->stepped) {
+            out[i] = E->applied[i];
+        } else if (E->forcedLaw(roles, i, gc, out[i])) {
+            // before the first step: Bullet's spring and damper at the state
+            double kp, kd;
+            E->nativeSpring(out[i].delta, kp, kd);
+            out[i].N = std::fmax(0.0, kp * out[i].delta + kd * out[i].delta_dot);
+            out[i].f = 0.0;
+            out[i].contacts = out[i].N > 0;
+        }
+    }
 }
 
 static int bt_stats(const void *content, wb_stat *out, int max)
@@ -545,22 +597,28 @@ double wb_bullet_planarity(const void *content)
     return worst;
 }
 
-#define BULLET_ENGINE(var, cname, MB, MODE, DT, SUMMARY)                                             \
-    static int var##_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles *r, void **c,  \
-                            wb_error *e)                                                             \
-    {                                                                                                \
-        return create(d, o, r, c, e, MB, MODE, cname, DT);                                           \
-    }                                                                                                \
-    const wb_engine_ops var = {cname,     SUMMARY,    DT,       0,           nullptr,  var##_create,  \
-                               bt_advance, bt_state,  bt_forces, nullptr,    bt_stats, bt_destroy}
+// Designated initializers (in declaration order, as C++17 compilers accept
+// them): a field added to wb_engine_ops cannot shift the others.
+#define BULLET_ENGINE(var, cname, MB, MODE, WBMODE, FLAGS, PARAMS, SUMMARY)                         \
+    static int var##_create(const wb_desc *d, const wb_params *p, void **c, wb_error *e)           \
+    {                                                                                              \
+        return create(d, p, c, e, MB, MODE, cname);                                                \
+    }                                                                                              \
+    const wb_engine_ops var = {.name = cname, .summary = SUMMARY, .mode = WBMODE,                  \
+                               .library = "Bullet", .version = WB_BULLET_VERSION, .flags = FLAGS,  \
+                               .locates_events = 0, .params = PARAMS, .nparams = NPARAMS,          \
+                               .create = var##_create, .advance = bt_advance, .state = bt_state,   \
+                               .forces = bt_forces, .stats = bt_stats, .destroy = bt_destroy}
 
-BULLET_ENGINE(wb_engine_bullet_forced, "bullet-forced", false, Mode::Forced, WB_BULLET_FORCED_DT,
-              "Bullet 3.24 rigid bodies and a hinge, the paper's law applied as forces each substep");
-BULLET_ENGINE(wb_engine_bullet_native, "bullet-native", false, Mode::Native, WB_BULLET_NATIVE_DT,
-              "Bullet 3.24 rigid bodies, its contact with stiffness and damping re-derived from the law");
-BULLET_ENGINE(wb_engine_bullet_mb_forced, "bullet-mb-forced", true, Mode::Forced, WB_BULLET_FORCED_DT,
-              "Bullet 3.24 Featherstone multibody (planar + revolute joints), the law applied as forces");
-BULLET_ENGINE(wb_engine_bullet_mb_native, "bullet-mb-native", true, Mode::Native, WB_BULLET_NATIVE_DT,
-              "Bullet 3.24 Featherstone multibody, its contact with stiffness and damping from the law");
+BULLET_ENGINE(wb_engine_bullet_forced, "bullet-forced", false, Mode::Forced, WB_MODE_FORCED, 0u, forced_params,
+              "rigid bodies and a hinge, the paper's law applied as forces each substep");
+BULLET_ENGINE(wb_engine_bullet_native, "bullet-native", false, Mode::Native, WB_MODE_NATIVE,
+              WB_ENGINE_NATIVE_FORCE, native_params,
+              "rigid bodies, Bullet's contact with stiffness and damping re-derived from the law");
+BULLET_ENGINE(wb_engine_bullet_mb_forced, "bullet-mb-forced", true, Mode::Forced, WB_MODE_FORCED, 0u,
+              forced_params, "Featherstone multibody (planar + revolute joints), the law applied as forces");
+BULLET_ENGINE(wb_engine_bullet_mb_native, "bullet-mb-native", true, Mode::Native, WB_MODE_NATIVE,
+              WB_ENGINE_NATIVE_FORCE, native_params,
+              "Featherstone multibody, Bullet's contact with stiffness and damping from the law");
 
 } // extern "C"

@@ -43,8 +43,8 @@ enum { MAX_CONTACTS = 4 }; /* per foot: a flat box foot touches at 4 corners */
 
 typedef struct ode_eng {
     const wb_desc *d;
-    const wb_roles *roles;
     int mode, quick;
+    int stepped;            /* at least one step taken */
     double dt, t;
     dWorldID world;
     dBodyID body[2];
@@ -56,7 +56,7 @@ typedef struct ode_eng {
     double kp0, kd0;        /* native-fixed constants [N/m, N s/m] */
     double theta[2];        /* last leg angles, for unwrapping [rad] */
     wb_foot_force applied[2];
-    double contact_pos[2][3]; /* native: the deepest contact point of the step */
+    double contact_pos[2][MAX_CONTACTS][3]; /* native: the step's contact points */
     double contact_arm[2][3]; /* ... relative to the body's centre of mass then */
     double rate_after[2];     /* native: the penetration rate there after it */
 } ode_eng;
@@ -179,9 +179,29 @@ static void ode_destroy(void *content)
     free(E);
 }
 
-static int ode_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles *roles,
-                      void **content, wb_error *err, int mode, const char *name,
-                      double default_dt)
+/* The parameters of every ODE mode; native-fixed adds its spring and damper. */
+enum { P_DT, P_STEPPER, P_ITERATIONS, P_KP, P_KD, NPARAMS_FIXED, NPARAMS = P_KP };
+static const char *const ode_steppers[] = {"world", "quick", NULL};
+#define ODE_COMMON_PARAMS(DT)                                                                     \
+    [P_DT] = {.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = DT, .lo = 1e-7, .hi = 0.05,  \
+              .help = "fixed time step"},                                                          \
+    [P_STEPPER] = {.name = "stepper", .unit = "-", .type = WB_PARAM_CHOICE, .def = 0,              \
+                   .choices = ode_steppers,                                                        \
+                   .help = "world: dWorldStep (direct LCP); quick: dWorldQuickStep (iterative)"},  \
+    [P_ITERATIONS] = {.name = "iterations", .unit = "-", .type = WB_PARAM_INT, .def = 100, .lo = 1, \
+                      .hi = 100000, .help = "dWorldQuickStep's iterations (stepper = quick)"}
+static const wb_param_def ode_forced_params[NPARAMS] = {ODE_COMMON_PARAMS(WB_ODE_FORCED_DT)};
+static const wb_param_def ode_native_params[NPARAMS] = {ODE_COMMON_PARAMS(WB_ODE_NATIVE_DT)};
+static const wb_param_def ode_fixed_params[NPARAMS_FIXED] = {
+    ODE_COMMON_PARAMS(WB_ODE_NATIVE_DT),
+    [P_KP] = {.name = "kp", .unit = "N/m", .type = WB_PARAM_REAL, .def = NAN, .lo = 1.0, .hi = 1e12,
+              .help = "contact spring; default k delta0^1/2 at the static penetration delta0 of the whole weight"},
+    [P_KD] = {.name = "kd", .unit = "N s/m", .type = WB_PARAM_REAL, .def = NAN, .lo = 0.0, .hi = 1e12,
+              .help = "contact damper; default c delta0^3/2"},
+};
+
+static int ode_create(const wb_desc *d, const wb_params *prm, void **content, wb_error *err, int mode,
+                      const char *name)
 {
     pthread_once(&ode_once, ode_init_once);
     if (!ode_double_ok)
@@ -197,10 +217,9 @@ static int ode_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles 
     ode_eng *E = calloc(1, sizeof *E);
     if (!E) return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", name);
     E->d = d;
-    E->roles = roles;
     E->mode = mode;
-    E->quick = o->variant == 1;
-    E->dt = o->dt > 0 ? o->dt : default_dt;
+    E->quick = prm->v[P_STEPPER] == 1;
+    E->dt = prm->v[P_DT];
 
     jmp_buf here;
     ode_jump = &here;
@@ -216,7 +235,7 @@ static int ode_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles 
     /* The law is the only compliance: no global softness or correction. */
     dWorldSetERP(E->world, 0.2);
     dWorldSetCFM(E->world, 1e-10);
-    dWorldSetQuickStepNumIterations(E->world, o->iterations > 0 ? o->iterations : 100);
+    dWorldSetQuickStepNumIterations(E->world, (int)prm->v[P_ITERATIONS]);
     E->ground = dCreatePlane(0, 0.0, 1.0, 0.0, 0.0);
     E->contacts = dJointGroupCreate(0);
     for (int i = 0; i < 2; ++i) {
@@ -261,6 +280,8 @@ static int ode_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles 
     const double delta0 = pow(W / d->contact.k, 2.0 / 3.0);
     E->kp0 = d->contact.k * sqrt(delta0);
     E->kd0 = d->contact.c * delta0 * sqrt(delta0);
+    if (mode == MODE_NATIVE_FIXED && !isnan(prm->v[P_KP])) E->kp0 = prm->v[P_KP];
+    if (mode == MODE_NATIVE_FIXED && !isnan(prm->v[P_KD])) E->kd0 = prm->v[P_KD];
     ode_jump = NULL;
     *content = E;
     return WB_OK;
@@ -298,44 +319,62 @@ static wb_foot_force free_foot(ode_eng *E, int i)
     const double delta = wb_foot_penetration(E->d, i, q, &x);
     dVector3 v;
     dBodyGetPointVel(E->body[i], x, -delta, 0.0, v);
-    return (wb_foot_force){0.0, 0.0, delta, -v[1], v[0]};
+    return (wb_foot_force){.delta = delta, .delta_dot = -v[1], .vt = v[0], .cop = {x, -delta}};
 }
 
-static void apply_forced(ode_eng *E)
+/* The law at foot i now; *cg receives the contact when the foot is loaded
+ * and in the ground (returns 1 then). */
+static int forced_law(ode_eng *E, const wb_roles *roles, int i, wb_foot_force *ff, dContactGeom *cg)
+{
+    *ff = free_foot(E, i);
+    if (!E->d->contact.enabled || !wb_roles_loaded(roles, i) || !foot_contact(E, i, cg)) return 0;
+    dVector3 v;
+    dBodyGetPointVel(E->body[i], cg->pos[0], cg->pos[1], cg->pos[2], v);
+    /* normal n points out of the ground; the tangent is +X */
+    const double rate = -(v[0] * cg->normal[0] + v[1] * cg->normal[1] + v[2] * cg->normal[2]);
+    const double N = wb_law_normal(&E->d->contact, cg->depth, rate, NULL, NULL);
+    const double f = wb_law_friction_coef(&E->d->contact, v[0], NULL) * N;
+    *ff = (wb_foot_force){.N = N, .f = f, .delta = cg->depth, .delta_dot = rate, .vt = v[0],
+                          .contacts = N > 0, .cop = {cg->pos[0], cg->pos[1]}};
+    return 1;
+}
+
+static void apply_forced(ode_eng *E, const wb_roles *roles)
 {
     for (int i = 0; i < 2; ++i) {
         dContactGeom cg;
-        E->applied[i] = free_foot(E, i);
-        if (!E->d->contact.enabled || !wb_roles_loaded(E->roles, i) || !foot_contact(E, i, &cg))
-            continue;
-        dVector3 v;
-        dBodyGetPointVel(E->body[i], cg.pos[0], cg.pos[1], cg.pos[2], v);
-        /* normal n points out of the ground; the tangent is +X */
-        const double rate = -(v[0] * cg.normal[0] + v[1] * cg.normal[1] + v[2] * cg.normal[2]);
-        const double N = wb_law_normal(&E->d->contact, cg.depth, rate, NULL, NULL);
-        const double f = wb_law_friction_coef(&E->d->contact, v[0], NULL) * N;
+        if (!forced_law(E, roles, i, &E->applied[i], &cg)) continue;
+        const double N = E->applied[i].N, f = E->applied[i].f;
         dBodyAddForceAtPos(E->body[i], N * cg.normal[0] + f, N * cg.normal[1], N * cg.normal[2],
                            cg.pos[0], cg.pos[1], cg.pos[2]);
-        E->applied[i] = (wb_foot_force){N, f, cg.depth, rate, v[0]};
     }
 }
 
-static void make_native_contacts(ode_eng *E, double h)
+/* The spring and damper of a native contact at depth [N/m, N s/m]. */
+static void native_spring(const ode_eng *E, double depth, double *kp, double *kd)
+{
+    const wb_contact *c = &E->d->contact;
+    *kp = E->kp0;
+    *kd = E->kd0;
+    if (E->mode == MODE_NATIVE) { /* the law linearized at this depth */
+        *kp = c->k * sqrt(depth);
+        *kd = c->c * depth * sqrt(depth);
+    }
+}
+
+static void make_native_contacts(ode_eng *E, const wb_roles *roles, double h)
 {
     dJointGroupEmpty(E->contacts);
     for (int i = 0; i < 2; ++i) {
         dContactGeom cg[MAX_CONTACTS];
         E->ncontacts[i] = 0;
         E->applied[i] = free_foot(E, i);
-        if (!E->d->contact.enabled || !wb_roles_loaded(E->roles, i)) continue;
+        if (!E->d->contact.enabled || !wb_roles_loaded(roles, i)) continue;
         const int n = dCollide(E->foot[i], E->ground, MAX_CONTACTS, cg, sizeof cg[0]);
         const wb_contact *c = &E->d->contact;
         for (int k = 0; k < n; ++k) {
-            double kp = E->kp0, kd = E->kd0;
-            if (E->mode == MODE_NATIVE) { /* the law linearized at this depth */
-                kp = c->k * sqrt(cg[k].depth);
-                kd = c->c * cg[k].depth * sqrt(cg[k].depth);
-            }
+            double kp, kd;
+            native_spring(E, cg[k].depth, &kp, &kd);
             if (!(h * kp + kd > 0)) continue;
             dContact ct;
             memset(&ct, 0, sizeof ct);
@@ -346,7 +385,8 @@ static void make_native_contacts(ode_eng *E, double h)
             ct.surface.soft_cfm = 1.0 / (h * kp + kd);
             dJointID j = dJointCreateContact(E->world, E->contacts, &ct);
             dJointAttach(j, E->body[i], 0);
-            dJointSetFeedback(j, &E->fb[i][k]);
+            dJointSetFeedback(j, &E->fb[i][E->ncontacts[i]]);
+            for (int a = 0; a < 3; ++a) E->contact_pos[i][E->ncontacts[i]][a] = cg[k].pos[a];
             E->ncontacts[i]++;
         }
         if (n > 0) { /* the geometry the law would see: the deepest point */
@@ -356,10 +396,7 @@ static void make_native_contacts(ode_eng *E, double h)
             dVector3 v;
             dBodyGetPointVel(E->body[i], cg[deep].pos[0], cg[deep].pos[1], cg[deep].pos[2], v);
             const dReal *com = dBodyGetPosition(E->body[i]);
-            for (int k = 0; k < 3; ++k) {
-                E->contact_pos[i][k] = cg[deep].pos[k];
-                E->contact_arm[i][k] = cg[deep].pos[k] - com[k];
-            }
+            for (int k = 0; k < 3; ++k) E->contact_arm[i][k] = cg[deep].pos[k] - com[k];
             E->applied[i].delta = cg[deep].depth;
             E->applied[i].delta_dot = -v[1];
             E->applied[i].vt = v[0];
@@ -367,7 +404,7 @@ static void make_native_contacts(ode_eng *E, double h)
     }
 }
 
-static int ode_advance(void *content, double t_stop, wb_located *ev, wb_error *err)
+static int ode_advance(void *content, const wb_roles *roles, double t_stop, wb_located *ev, wb_error *err)
 {
     ode_eng *E = content;
     ev->n = 0;
@@ -379,19 +416,28 @@ static int ode_advance(void *content, double t_stop, wb_located *ev, wb_error *e
         return wb_fail(err, WB_ERR_SOLVER, "%s", ode_msg);
     }
     if (E->mode == MODE_FORCED)
-        apply_forced(E);
+        apply_forced(E, roles);
     else
-        make_native_contacts(E, h);
+        make_native_contacts(E, roles, h);
     if (E->quick)
         dWorldQuickStep(E->world, h);
     else
         dWorldStep(E->world, h);
     if (E->mode != MODE_FORCED) /* what the contact joints applied */
         for (int i = 0; i < 2; ++i) {
-            E->applied[i].N = E->applied[i].f = 0.0;
+            wb_foot_force *a = &E->applied[i];
+            a->N = a->f = 0.0;
+            double wx = 0, wy = 0;
             for (int k = 0; k < E->ncontacts[i]; ++k) {
-                E->applied[i].N += E->fb[i][k].f1[1];
-                E->applied[i].f += E->fb[i][k].f1[0];
+                a->N += E->fb[i][k].f1[1];
+                a->f += E->fb[i][k].f1[0];
+                wx += E->fb[i][k].f1[1] * E->contact_pos[i][k][0];
+                wy += E->fb[i][k].f1[1] * E->contact_pos[i][k][1];
+            }
+            a->contacts = E->ncontacts[i];
+            if (a->N > 0) {
+                a->cop[0] = wx / a->N;
+                a->cop[1] = wy / a->N;
             }
             if (E->ncontacts[i]) {
                 /* the constraint's own measure: the new velocities through
@@ -404,6 +450,7 @@ static int ode_advance(void *content, double t_stop, wb_located *ev, wb_error *e
     for (int i = 0; i < 2; ++i) E->theta[i] = leg_angle(E, i);
     ode_jump = NULL;
     E->t += h;
+    E->stepped = 1;
     return WB_OK;
 }
 
@@ -425,11 +472,24 @@ static void ode_state(const void *content, double *t, double q[4], double qd[4])
     }
 }
 
-static void ode_forces(const void *content, wb_foot_force out[2])
+static void ode_forces(const void *content, const wb_roles *roles, wb_foot_force out[2])
 {
-    const ode_eng *E = content;
-    out[0] = E->applied[0];
-    out[1] = E->applied[1];
+    ode_eng *E = (ode_eng *)content; /* ODE's queries take non-const handles; nothing changes */
+    for (int i = 0; i < 2; ++i) {
+        dContactGeom cg;
+        if (E->mode == MODE_FORCED) {
+            forced_law(E, roles, i, &out[i], &cg);
+        } else if (E->stepped) {
+            out[i] = E->applied[i];
+        } else if (forced_law(E, roles, i, &out[i], &cg)) {
+            /* before the first step: ODE's spring and damper at the state */
+            double kp, kd;
+            native_spring(E, out[i].delta, &kp, &kd);
+            out[i].N = fmax(0.0, kp * out[i].delta + kd * out[i].delta_dot);
+            out[i].f = 0.0;
+            out[i].contacts = out[i].N > 0;
+        }
+    }
 }
 
 static int ode_stats(const void *content, wb_stat *out, int max)
@@ -441,24 +501,24 @@ static int ode_stats(const void *content, wb_stat *out, int max)
     return 2;
 }
 
-#define ODE_ENGINE(var, cname, MODE, DT, SUMMARY)                                       \
-    static int var##_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles *r, \
-                            void **c, wb_error *e)                                      \
-    {                                                                                   \
-        return ode_create(d, o, r, c, e, MODE, cname, DT);                              \
-    }                                                                                   \
-    const wb_engine_ops var = {                                                         \
-        .name = cname, .summary = SUMMARY, .default_dt = DT, .locates_events = 0,       \
-        .variants = ode_variants, .create = var##_create, .advance = ode_advance,       \
-        .state = ode_state, .forces = ode_forces, .roles_changed = NULL,                \
-        .stats = ode_stats, .destroy = ode_destroy,                                     \
+#define ODE_ENGINE(var, cname, MODE, WBMODE, FLAGS, PARAMS, SUMMARY)                         \
+    static int var##_create(const wb_desc *d, const wb_params *p, void **c, wb_error *e) \
+    {                                                                                    \
+        return ode_create(d, p, c, e, MODE, cname);                                      \
+    }                                                                                    \
+    const wb_engine_ops var = {                                                          \
+        .name = cname, .summary = SUMMARY, .mode = WBMODE, .library = "ODE",             \
+        .version = WB_ODE_VERSION, .flags = WB_ENGINE_THREAD_BOUND | (FLAGS),            \
+        .locates_events = 0, .params = PARAMS,                                           \
+        .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]), .create = var##_create,      \
+        .advance = ode_advance, .state = ode_state, .forces = ode_forces,                \
+        .stats = ode_stats, .destroy = ode_destroy,                                      \
     }
 
-static const char *const ode_variants[] = {"world", "quick", NULL};
-
-ODE_ENGINE(wb_engine_ode_forced, "ode-forced", MODE_FORCED, WB_ODE_FORCED_DT,
-           "ODE 0.16, the paper's law applied as forces at ODE's contact points");
-ODE_ENGINE(wb_engine_ode_native, "ode-native", MODE_NATIVE, WB_ODE_NATIVE_DT,
-           "ODE 0.16, its soft contact with ERP/CFM re-derived from the law each step");
-ODE_ENGINE(wb_engine_ode_native_fixed, "ode-native-fixed", MODE_NATIVE_FIXED, WB_ODE_NATIVE_DT,
-           "ODE 0.16, its soft contact with ERP/CFM fixed at the static penetration");
+ODE_ENGINE(wb_engine_ode_forced, "ode-forced", MODE_FORCED, WB_MODE_FORCED, 0, ode_forced_params,
+           "the paper's law applied as forces at ODE's contact points");
+ODE_ENGINE(wb_engine_ode_native, "ode-native", MODE_NATIVE, WB_MODE_NATIVE, WB_ENGINE_NATIVE_FORCE,
+           ode_native_params, "ODE's soft contact, ERP/CFM re-derived from the law each step");
+ODE_ENGINE(wb_engine_ode_native_fixed, "ode-native-fixed", MODE_NATIVE_FIXED, WB_MODE_NATIVE_FIXED,
+           WB_ENGINE_NATIVE_FORCE, ode_fixed_params,
+           "ODE's soft contact, ERP/CFM fixed once (default: at the static penetration)");

@@ -27,7 +27,8 @@ enum { NY = 8 };
 
 typedef struct ref {
     const wb_desc *d;
-    const wb_roles *roles;
+    const wb_roles *roles;  /* the run loop's, during an advance */
+    wb_roles roles0;        /* the initial roles, before the first advance */
     SUNContext ctx;
     void *cvode;
     N_Vector y;
@@ -283,10 +284,20 @@ static int ok(ref *R, int flag, const char *what, wb_error *err)
     return 0;
 }
 
-static int ref_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles *roles,
-                      void **content, wb_error *err)
+/* The reference's parameters: CVODE's tolerances and largest step, chosen by
+ * the convergence study of docs/convergence.md. */
+enum { P_RTOL, P_ATOL, P_MAX_STEP, NPARAMS };
+static const wb_param_def ref_params[NPARAMS] = {
+    [P_RTOL] = {.name = "rtol", .unit = "-", .type = WB_PARAM_REAL, .def = 1e-6, .lo = 1e-14, .hi = 0.1,
+                .help = "CVODE's relative tolerance (docs/convergence.md)"},
+    [P_ATOL] = {.name = "atol", .unit = "SI", .type = WB_PARAM_REAL, .def = 1e-9, .lo = 1e-16, .hi = 1.0,
+                .help = "CVODE's absolute tolerance, every component of (q, qdot) in its unit"},
+    [P_MAX_STEP] = {.name = "max_step", .unit = "s", .type = WB_PARAM_REAL, .def = 0.01, .lo = 1e-9, .hi = 1.0,
+                    .help = "largest step; below the shortest time a swing foot is out of the ground"},
+};
+
+static int ref_create(const wb_desc *d, const wb_params *prm, void **content, wb_error *err)
 {
-    (void)o;
     if (d->foot.shape != WB_FOOT_SPHERE)
         return wb_fail(err, WB_ERR_INPUT,
                        "reference: the reference core integrates the paper's round foot only "
@@ -295,7 +306,8 @@ static int ref_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles 
     ref *R = calloc(1, sizeof *R);
     if (!R) return wb_fail(err, WB_ERR_NOMEM, "reference: out of memory");
     R->d = d;
-    R->roles = roles;
+    wb_roles_init(&R->roles0, d, (const double[4]){d->init.x0, d->init.y0, d->init.theta1, d->init.theta2});
+    R->roles = &R->roles0;
     static const double q_origin[4] = {0.0, 0.0, 0.0, 0.0};
     R->pose = wb_walker_pose(d, q_origin); /* slope terms; q set per call */
     int good = SUNContext_Create(NULL, &R->ctx) == 0;
@@ -315,10 +327,10 @@ static int ref_create(const wb_desc *d, const wb_engine_opts *o, const wb_roles 
     CVodeSetErrHandlerFn(R->cvode, f_err, R);
     good = ok(R, CVodeInit(R->cvode, f_rhs, 0.0, R->y), "CVodeInit", err) &&
            ok(R, CVodeSetUserData(R->cvode, R), "CVodeSetUserData", err) &&
-           ok(R, CVodeSStolerances(R->cvode, d->run.rtol, d->run.atol), "CVodeSStolerances", err) &&
+           ok(R, CVodeSStolerances(R->cvode, prm->v[P_RTOL], prm->v[P_ATOL]), "CVodeSStolerances", err) &&
            ok(R, CVodeRootInit(R->cvode, WB_NGUARDS, f_roots), "CVodeRootInit", err) &&
            ok(R, CVodeSetNoInactiveRootWarn(R->cvode), "CVodeSetNoInactiveRootWarn", err) &&
-           ok(R, CVodeSetMaxStep(R->cvode, d->run.max_step), "CVodeSetMaxStep", err);
+           ok(R, CVodeSetMaxStep(R->cvode, prm->v[P_MAX_STEP]), "CVodeSetMaxStep", err);
     if (good)
         good = ok(R, CVodeSetNonlinConvCoef(R->cvode, WB_REFERENCE_NEWTON_COEF),
                   "CVodeSetNonlinConvCoef", err);
@@ -366,9 +378,10 @@ static int restart_here(ref *R, wb_error *err)
     return ok(R, CVodeReInit(R->cvode, R->t, R->y), "CVodeReInit", err);
 }
 
-static int ref_advance(void *content, double t_stop, wb_located *ev, wb_error *err)
+static int ref_advance(void *content, const wb_roles *roles, double t_stop, wb_located *ev, wb_error *err)
 {
     ref *R = content;
+    R->roles = roles; /* read by the right-hand side during this call */
     ev->n = 0;
     if (!ok(R, CVodeSetStopTime(R->cvode, t_stop), "CVodeSetStopTime", err)) return WB_ERR_SOLVER;
     double t = R->t;
@@ -405,7 +418,7 @@ static void ref_state(const void *content, double *t, double q[4], double qd[4])
     memcpy(qd, y + 4, 4 * sizeof *qd);
 }
 
-static void ref_forces(const void *content, wb_foot_force out[2])
+static void ref_forces(const void *content, const wb_roles *roles, wb_foot_force out[2])
 {
     const ref *R = content;
     const double *y = N_VGetArrayPointer(R->y);
@@ -414,9 +427,10 @@ static void ref_forces(const void *content, wb_foot_force out[2])
     for (int i = 0; i < 2; ++i) {
         const wb_foot ft = wb_walker_foot(R->d, &p, i, y + 4);
         contact_eval ce = {0};
-        if (R->d->contact.enabled && wb_roles_loaded(R->roles, i))
+        if (R->d->contact.enabled && wb_roles_loaded(roles, i))
             contact_at(R->d, &p, i, y + 4, &ce, 0);
-        out[i] = (wb_foot_force){ce.N, ce.f, ft.delta, ft.delta_dot, ft.vt};
+        out[i] = (wb_foot_force){.N = ce.N, .f = ce.f, .delta = ft.delta, .delta_dot = ft.delta_dot,
+                                 .vt = ft.vt, .contacts = ce.N > 0, .cop = {ft.x, ft.y}};
     }
 }
 
@@ -437,14 +451,17 @@ static int ref_stats(const void *content, wb_stat *out, int max)
 const wb_engine_ops wb_engine_reference = {
     .name = "reference",
     .summary = "the paper's equations, SUNDIALS CVODE (BDF, Newton, dense, analytic Jacobian), events by root-finding",
-    .default_dt = 0.0,
+    .mode = WB_MODE_REFERENCE,
+    .library = "SUNDIALS CVODE",
+    .version = SUNDIALS_VERSION,
+    .flags = WB_ENGINE_ADAPTIVE,
     .locates_events = 1,
-    .variants = NULL,
+    .params = ref_params,
+    .nparams = NPARAMS,
     .create = ref_create,
     .advance = ref_advance,
     .state = ref_state,
     .forces = ref_forces,
-    .roles_changed = NULL, /* the law never jumps at a role change: see roles.h */
     .stats = ref_stats,
     .destroy = ref_destroy,
 };

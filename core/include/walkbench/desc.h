@@ -58,14 +58,6 @@ typedef struct wb_initial {
 typedef struct wb_run_settings {
     double time;      /**< simulated time limit [s]; > 0.  Default 20 */
     int steps;        /**< stop after this many heel strikes; 0 = no limit */
-    double rtol;      /**< integrator relative tolerance [-] (reference core);
-                           default from docs/convergence.md */
-    double atol;      /**< integrator absolute tolerance, every component of
-                           (q, qdot) in its SI unit; default ditto */
-    double max_step;  /**< largest internal step of the reference core [s];
-                           must stay below the shortest time a swing foot
-                           spends out of the ground before touch-down
-                           (docs/convergence.md).  Default 0.01 */
     double output_dt; /**< spacing of trajectory samples [s]; 0 = every
                            engine step.  Default 1e-3 */
     double period_tol; /**< relative tolerance of the period-n test on step
@@ -93,6 +85,21 @@ typedef struct wb_foot_def {
     double width;        /**< box width out of the plane [m]; > 0 */
 } wb_foot_def;
 
+/** One engine setting, ENGINE.KEY = VALUE, from a scenario's
+ *  [engine.ENGINE] section, an older file's [run] rtol/atol/max_step (the
+ *  reference's), or a command-line option.  The value is kept as written
+ *  and checked against the engine's parameter table (engine.h) when the
+ *  engine is resolved; `where` names its origin for messages. */
+typedef struct wb_setting {
+    char engine[48]; /**< engine name, e.g. "ode-forced" */
+    char key[48];    /**< parameter name, e.g. "stepper" */
+    char value[64];  /**< as written, e.g. "quick" */
+    char where[192]; /**< "file:line" or "--param" */
+} wb_setting;
+
+/** Most engine settings a description holds. */
+#define WB_MAX_SETTINGS 32
+
 /** The whole, immutable description of a run. */
 typedef struct wb_desc {
     wb_leg leg[2];   /**< leg 1 and leg 2 ([model], overridden by [leg2]) */
@@ -103,6 +110,9 @@ typedef struct wb_desc {
     wb_foot_def foot;
     wb_initial init;
     wb_run_settings run;
+    int nsettings;   /**< engine settings, applied in order (a later one of
+                          the same ENGINE.KEY wins) */
+    wb_setting settings[WB_MAX_SETTINGS];
     char name[256];  /**< scenario path it came from, for messages ("" if none) */
 } wb_desc;
 
@@ -116,6 +126,16 @@ wb_desc wb_desc_default(void);
  *  loader can attach a line number. */
 int wb_desc_validate(const wb_desc *d, wb_error *err, const char **section,
                      const char **key);
+
+/** Appends the setting engine.key = value (where: its origin, for messages).
+ *  Returns WB_OK, or WB_ERR_INPUT when a name or value is too long or the
+ *  description holds WB_MAX_SETTINGS already. */
+int wb_desc_add_setting(wb_desc *d, const char *engine, const char *key, const char *value,
+                        const char *where, wb_error *err);
+
+/** The same with a number, written so that it reads back exactly. */
+int wb_desc_set_param(wb_desc *d, const char *engine, const char *key, double value, const char *where,
+                      wb_error *err);
 
 /** Total mass of the walker, m1 + m2 + M [kg]. */
 double wb_desc_total_mass(const wb_desc *d);

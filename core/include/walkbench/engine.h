@@ -1,10 +1,14 @@
 /* walkbench — the engine interface.
  *
- * Every engine (the reference core, and later ODE and Bullet) is one
- * `static const wb_engine_ops` table of function pointers plus opaque
- * content, in its own folder under engines/.  The run loop, the role machine
- * and the gait analysis live in core/ and drive every engine the same way.
- * Nothing outside an engine's folder sees that engine's headers.
+ * Every engine mode (the reference core, each ODE, Bullet, ... mode) is one
+ * `static const wb_engine_ops` table, written with designated initializers,
+ * plus opaque content, in its own folder under engines/.  The table says
+ * what the mode is (its kind of contact, its library and version, its
+ * flags) and which parameters it takes (name, unit, default, range, help):
+ * the harness, the studies and the CLI read all of it as data and never
+ * guess from a name.  The run loop, the role machine and the gait analysis
+ * live in core/ and drive every engine the same way; nothing outside an
+ * engine's folder sees that engine's headers.
  */
 #ifndef WALKBENCH_ENGINE_H
 #define WALKBENCH_ENGINE_H
@@ -18,23 +22,79 @@
 extern "C" {
 #endif
 
-/** Engine options beyond the description. */
-typedef struct wb_engine_opts {
-    double dt;   /**< fixed time step [s]; 0 = the engine's default (for an
-                      adaptive engine: unused) */
-    int variant; /**< index into the engine's variants (e.g. ODE's stepper);
-                      0 = the default */
-    int iterations; /**< an iterative constraint solver's iterations
-                         (Bullet, ODE's QuickStep); 0 = the engine's default */
-} wb_engine_opts;
+/** How a mode makes its contact forces. */
+typedef enum wb_engine_mode {
+    WB_MODE_REFERENCE = 0, /**< the paper's equations, integrated to tolerance */
+    WB_MODE_FORCED,        /**< the law applied as explicit forces through the
+                                engine's force hooks */
+    WB_MODE_IMPLICIT,      /**< the law put into the engine's contact rows,
+                                solved with the dynamics */
+    WB_MODE_NATIVE,        /**< the engine's own contact, its parameters
+                                re-derived from the law at every step */
+    WB_MODE_NATIVE_FIXED,  /**< the engine's own contact, its parameters set
+                                once (as a stock-simulator user sets them) */
+    WB_MODE_DEFAULT,       /**< the engine's contact exactly as a new user gets
+                                it, only the role machine added */
+    WB_NMODES
+} wb_engine_mode;
+
+/** Name of a mode ("reference", "forced", "implicit", "native",
+ *  "native-fixed", "default"). */
+const char *wb_engine_mode_name(wb_engine_mode m);
+
+/** Flags of a mode. */
+enum {
+    WB_ENGINE_ADAPTIVE = 1u << 0,       /**< adaptive steps: no `dt` parameter */
+    WB_ENGINE_THREAD_BOUND = 1u << 1,   /**< content must be used on the thread
+                                             that created it */
+    WB_ENGINE_PROCESS_GLOBAL = 1u << 2, /**< the library keeps process-wide
+                                             state (callbacks, globals): one
+                                             instance per process at a time */
+    WB_ENGINE_NATIVE_FORCE = 1u << 3    /**< forces() reads the engine's own
+                                             contact (joint feedback): its
+                                             fidelity to the law is measured */
+};
+
+/** Types of an engine parameter. */
+typedef enum wb_param_type {
+    WB_PARAM_REAL = 0, /**< a real number in [lo, hi] */
+    WB_PARAM_INT,      /**< a whole number in [lo, hi] */
+    WB_PARAM_CHOICE    /**< one of `choices`; the value is its index */
+} wb_param_type;
+
+/** One parameter of an engine mode. */
+typedef struct wb_param_def {
+    const char *name;   /**< key, as in ENGINE.KEY (e.g. "dt", "stepper") */
+    const char *unit;   /**< SI unit ("s", "N/m", "-") */
+    wb_param_type type;
+    double def;         /**< default (a choice: its index); NaN: derived from
+                             the description when the engine is created (the
+                             help says how) */
+    double lo, hi;      /**< inclusive range (REAL and INT) */
+    const char *const *choices; /**< CHOICE: NULL-terminated names */
+    const char *help;   /**< one line */
+} wb_param_def;
+
+/** Most parameters a mode may have. */
+#define WB_MAX_PARAMS 16
+
+/** A mode's parameter values, index for index with its table; every value
+ *  checked against the table (wb_params_resolve). */
+typedef struct wb_params {
+    double v[WB_MAX_PARAMS];
+    int given[WB_MAX_PARAMS]; /**< 1 where a setting gave the value */
+} wb_params;
 
 /** The force an engine applied at one foot, and the geometry it saw. */
 typedef struct wb_foot_force {
     double N;         /**< normal force on the foot, along +Y [N] */
     double f;         /**< friction force on the foot, along +X [N] */
-    double delta;     /**< penetration the engine saw [m] */
-    double delta_dot; /**< its rate [m/s] */
-    double vt;        /**< slip velocity the engine saw [m/s] */
+    double delta;     /**< penetration the engine saw [m] (< 0: clearance) */
+    double delta_dot; /**< its rate [m/s] (> 0: going deeper) */
+    double vt;        /**< slip velocity the engine saw, along +X [m/s] */
+    int contacts;     /**< contact points carrying the force (0: none) */
+    double cop[2];    /**< centre of pressure, (x, y) in the world [m]; the
+                           foot's lowest point when contacts == 0 */
 } wb_foot_force;
 
 /** Events an engine located itself during one advance (root-finding). */
@@ -51,35 +111,66 @@ typedef struct wb_stat {
 } wb_stat;
 
 typedef struct wb_engine_ops {
-    const char *name;     /**< as given to --engine */
-    const char *summary;  /**< one line for `walkbench engines` */
-    double default_dt;    /**< [s]; 0 for an adaptive engine */
-    int locates_events;   /**< 1: advance() stops at every guard crossing and
-                               reports it; 0: the run loop detects crossings
-                               between steps and interpolates */
-    const char *const *variants; /**< names of wb_engine_opts.variant 0, 1, ...
-                                      (NULL-terminated; NULL: none), e.g. ODE's
-                                      steppers "world", "quick" */
+    const char *name;      /**< as given to --engine, e.g. "ode-native" */
+    const char *summary;   /**< one line for `walkbench engines` */
+    wb_engine_mode mode;
+    const char *library;   /**< "CVODE", "ODE", "Bullet", ... */
+    const char *version;   /**< the library's version, as built against */
+    unsigned flags;        /**< WB_ENGINE_* */
+    int locates_events;    /**< 1: advance() stops at every guard crossing and
+                                reports it; 0: the run loop detects crossings
+                                between steps and interpolates */
+    const wb_param_def *params; /**< the parameter table ... */
+    int nparams;                /**< ... and its length (<= WB_MAX_PARAMS) */
 
     /** Builds the walker from d (which outlives the engine) in its initial
-     *  state; roles (owned by the run loop, outlives the engine) say which
-     *  legs are in stance.  Nonzero return: *err says why. */
-    int (*create)(const wb_desc *d, const wb_engine_opts *o, const wb_roles *roles,
-                  void **content, wb_error *err);
-    /** Advances by one step, not past t_stop [s].  An engine that locates
-     *  events fills *ev when it stopped at crossings.  Nonzero return: the
-     *  engine failed (the run's verdict becomes "diverged"), *err says why. */
-    int (*advance)(void *content, double t_stop, wb_located *ev, wb_error *err);
+     *  state, with parameters p (resolved and checked against the table).
+     *  Nonzero return: *err says why (WB_ERR_INPUT for a description the
+     *  engine cannot build, naming the key). */
+    int (*create)(const wb_desc *d, const wb_params *p, void **content, wb_error *err);
+    /** Advances by one step, not past t_stop [s], with the legs' roles as
+     *  given (owned by the run loop; they change only between advances).
+     *  An engine that locates events fills *ev when it stopped at
+     *  crossings.  Nonzero return: the engine failed (the run's verdict
+     *  becomes "diverged"), *err says why. */
+    int (*advance)(void *content, const wb_roles *roles, double t_stop, wb_located *ev,
+                   wb_error *err);
     /** Current time [s] and state as the paper's q and qd. */
     void (*state)(const void *content, double *t, double q[4], double qd[4]);
-    /** The contact forces applied at each foot during the last step. */
-    void (*forces)(const void *content, wb_foot_force out[2]);
-    /** The roles changed (nullable: the engine reads them each step). */
-    void (*roles_changed)(void *content);
+    /** The contact force at each foot now, for the roles given, defined at
+     *  every time including t = 0.  Reference, forced and implicit modes:
+     *  the law at the current state (forced: the force the next step
+     *  applies; implicit: the force the last step's rows carried, which is
+     *  the law at the step's end).  Native modes: what the engine's contact
+     *  applied over the last step, read back through its joint feedback;
+     *  before the first step, the engine's own contact model at the
+     *  initial state.  Unloaded feet carry no force. */
+    void (*forces)(const void *content, const wb_roles *roles, wb_foot_force out[2]);
     /** Writes up to max statistics; returns how many (nullable). */
     int (*stats)(const void *content, wb_stat *out, int max);
     void (*destroy)(void *content);
 } wb_engine_ops;
+
+/** Index of parameter `name` in e's table, or -1. */
+int wb_param_index(const wb_engine_ops *e, const char *name);
+
+/** e's default fixed time step [s] (its `dt` parameter's default), or 0 for
+ *  an adaptive engine. */
+double wb_engine_default_dt(const wb_engine_ops *e);
+
+/** Parses text as a value of parameter def (a CHOICE by name) and checks its
+ *  range.  Returns WB_OK, or WB_ERR_INPUT with the reason in err (no
+ *  location: the caller adds it). */
+int wb_param_parse(const wb_param_def *def, const char *text, double *value, wb_error *err);
+
+/** Formats value of def as text ("quick", "1e-4", "20"). */
+void wb_param_format(const wb_param_def *def, double value, char *buf, size_t len);
+
+/** e's parameters for a run of d: the table's defaults, then every setting
+ *  of d addressed to e (d->settings with engine == e->name) in order.
+ *  Returns WB_OK, or WB_ERR_INPUT with "<where>: <engine>.<key> = <value>:
+ *  <why>" in err. */
+int wb_params_resolve(const wb_engine_ops *e, const wb_desc *d, wb_params *out, wb_error *err);
 
 #ifdef __cplusplus
 }

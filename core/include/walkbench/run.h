@@ -63,14 +63,19 @@ typedef struct wb_result {
     double final_q[4], final_qd[4]; /**< the state where the run ended */
     int nstats;
     wb_stat stats[16];        /**< the engine's statistics at the end */
+    int nparams;              /**< the engine's parameters as run: */
+    char param_name[WB_MAX_PARAMS][24];  /**< name, */
+    char param_value[WB_MAX_PARAMS][32]; /**< value as text ("derived": from d) */
 } wb_result;
 
 wb_run_opts wb_run_opts_default(void);
 
-/** Runs d on engine e.  Returns WB_OK with the verdict in *res (to be freed
- *  by wb_result_free), or an error code if the engine could not be built. */
-int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_engine_opts *eo,
-           const wb_run_opts *ro, wb_result *res, wb_error *err);
+/** Runs d on engine e, with e's parameters from d's settings (engine.h's
+ *  wb_params_resolve).  Returns WB_OK with the verdict in *res (to be freed
+ *  by wb_result_free), or an error code if a parameter is bad (WB_ERR_INPUT,
+ *  naming it) or the engine could not be built. */
+int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_run_opts *ro, wb_result *res,
+           wb_error *err);
 
 void wb_result_free(wb_result *res);
 
