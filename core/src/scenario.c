@@ -298,6 +298,12 @@ static int apply_override(parser *p, const char *assignment)
 {
     const char *eq = strchr(assignment, '=');
     const char *dot = strchr(assignment, '.');
+    /* [engine.NAME] is a section with a dot: its key follows the second one */
+    if (dot && eq && dot < eq && (size_t)(dot - assignment) == strlen(ENGINE_SECTION) - 1 &&
+        strncmp(assignment, ENGINE_SECTION, strlen(ENGINE_SECTION)) == 0) {
+        const char *second = strchr(dot + 1, '.');
+        if (second && second < eq) dot = second;
+    }
     if (!eq || !dot || dot > eq)
         return wb_fail(p->err, WB_ERR_INPUT,
                        "--set %s: expected section.key=value", assignment);
