@@ -235,7 +235,9 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
     wb_desc *desc = calloc((size_t)plan->nscenarios, sizeof *desc);
     if (!desc) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
     for (int s = 0; s < plan->nscenarios; ++s)
-        if (wb_scenario_load(plan->scenarios[s], NULL, 0, &desc[s], err) != WB_OK) {
+        if (plan->descs)
+            desc[s] = plan->descs[s];
+        else if (wb_scenario_load(plan->scenarios[s], NULL, 0, &desc[s], err) != WB_OK) {
             free(desc);
             return WB_ERR_INPUT;
         }

@@ -65,6 +65,9 @@ typedef struct wb_bench_row {
 typedef struct wb_bench_plan {
     const char *const *scenarios; /**< paths */
     int nscenarios;
+    const wb_desc *descs;   /**< the scenarios loaded, with any overrides and
+                                 engine settings (nullable: loaded from the
+                                 paths as they are) */
     const wb_engine_ops *const *engines; /**< must include the reference */
     int nengines;
     const double *dts;      /**< explicit dt list (NULL: the ladder) */

@@ -46,6 +46,22 @@ int wb_sweep_under_mpi(void)
     return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
 }
 
+void wb_sweep_mpi_begin(wb_sweep_plan *p)
+{
+    p->mpi_rank = 0;
+    p->mpi_size = 1;
+    if (!wb_sweep_under_mpi()) return;
+    MPI_Init(NULL, NULL);
+    MPI_Comm_rank(MPI_COMM_WORLD, &p->mpi_rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &p->mpi_size);
+    p->progress = 0; /* the ranks' bars would overwrite each other */
+}
+
+void wb_sweep_mpi_end(void)
+{
+    if (wb_sweep_under_mpi()) MPI_Finalize();
+}
+
 int wb_sweep_size(const wb_sweep_plan *p)
 {
     int n = 1;

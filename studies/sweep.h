@@ -65,6 +65,13 @@ typedef struct wb_sweep_plan {
  *  then `walkbench sweep` initialises MPI and splits the grid. */
 int wb_sweep_under_mpi(void);
 
+/** Under an MPI launcher: initialises MPI and sets p's rank and size (and
+ *  turns its progress bar off); otherwise rank 0 of 1. */
+void wb_sweep_mpi_begin(wb_sweep_plan *p);
+
+/** Finalises MPI if wb_sweep_mpi_begin initialised it. */
+void wb_sweep_mpi_end(void);
+
 /** Number of grid points. */
 int wb_sweep_size(const wb_sweep_plan *p);
 

@@ -1,5 +1,6 @@
 /* walkbench tests — shared helpers (test_util.h). */
 #include "test_util.h"
+#include "walkbench/report.h"
 
 #include "reference/reference.h"
 
@@ -129,21 +130,7 @@ void agrees_with_reference(const wb_engine_ops *e)
 
 char *slurp(const char *path, size_t *len)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    fseek(f, 0, SEEK_END);
-    const long n = ftell(f);
-    rewind(f);
-    char *buf = n >= 0 ? malloc((size_t)n + 1) : NULL;
-    if (!buf) {
-        fclose(f);
-        return NULL;
-    }
-    const size_t got = fread(buf, 1, (size_t)n, f);
-    buf[got] = '\0';
-    fclose(f);
-    if (len) *len = got;
-    return buf;
+    return wb_read_file(path, len);
 }
 
 void *create_engine(const wb_desc *d, const wb_engine_ops *e, double dt, const char *const *params, int n)

@@ -39,6 +39,10 @@ void wb_atomic_abort(wb_atomic *a);
 /** Writes text to path atomically (wb_atomic). */
 int wb_write_text(const char *path, const char *text, wb_error *err);
 
+/** The whole of the file at path, NUL-terminated (caller frees); *len
+ *  (nullable) its length.  NULL if it cannot be read. */
+char *wb_read_file(const char *path, size_t *len);
+
 /** Writes j, printed by cJSON and ended by a newline, to path atomically. */
 int wb_write_json(const char *path, const struct cJSON *j, wb_error *err);
 

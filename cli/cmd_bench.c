@@ -1,0 +1,89 @@
+/* walkbench bench — every engine and mode against the reference. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "engines.h"
+#include "harness.h"
+#include "options.h"
+#include "walkbench/report.h"
+
+static int run(const cli_command *c, cli_args *a)
+{
+    static const char *const default_scenarios[] = {"scenarios/table1.ini", "scenarios/table2.ini"};
+    const char *const *scen = default_scenarios;
+    int nscen = 2;
+    if (a->npositional > 0) {
+        scen = (const char *const *)a->positional;
+        nscen = a->npositional;
+    }
+    const wb_engine_ops *engines[CLI_MAX_LIST + 1];
+    int ne = 0;
+    engines[ne++] = wb_engine_find("reference");
+    if (a->nengines) {
+        for (int i = 0; i < a->nengines; ++i) {
+            const wb_engine_ops *e = wb_engine_find(a->engines[i]);
+            if (!e) {
+                fprintf(stderr, "walkbench bench: --engines: unknown engine '%s'; 'walkbench engines' lists them\n",
+                        a->engines[i]);
+                return EXIT_INPUT;
+            }
+            int dup = 0;
+            for (int k = 0; k < ne; ++k) dup |= engines[k] == e;
+            if (!dup) engines[ne++] = e;
+        }
+    } else {
+        for (int i = 0; wb_engine_at(i) && ne <= CLI_MAX_LIST; ++i)
+            if (wb_engine_at(i) != engines[0]) engines[ne++] = wb_engine_at(i);
+    }
+    wb_desc *descs = calloc((size_t)nscen, sizeof *descs);
+    if (!descs) return EXIT_FAIL;
+    for (int s = 0; s < nscen; ++s) {
+        const int rc = cli_load(c, a, scen[s], &descs[s]);
+        if (rc) {
+            free(descs);
+            return rc;
+        }
+    }
+    const char *out = a->out ? a->out : "bench-out";
+    wb_bench_plan plan = {.scenarios = scen, .nscenarios = nscen, .descs = descs, .engines = engines,
+                          .nengines = ne, .dts = a->ndt ? a->dt : NULL, .ndts = a->ndt,
+                          .time = (a->given & O_TIME) ? a->time : 20.0, .jobs = cli_jobs(a), .out = out,
+                          .progress = isatty(STDERR_FILENO)};
+    wb_error err = {{0}};
+    const int rc = wb_bench_run(&plan, &err);
+    free(descs);
+    if (rc != WB_OK) {
+        fprintf(stderr, "walkbench bench: %s\n", err.msg);
+        return cli_exit(rc);
+    }
+    if (a->json) {
+        char path[4096];
+        snprintf(path, sizeof path, "%s/results.json", out);
+        char *text = wb_read_file(path, NULL);
+        if (text) fputs(text, stdout);
+        free(text);
+    }
+    fprintf(stderr, "walkbench bench: wrote %s/report.html, report.md, results.csv, results.json\n", out);
+    return 0;
+}
+
+const cli_command cli_cmd_bench = {
+    .name = "bench",
+    .synopsis = "[SCENARIO...]",
+    .about = "Runs each scenario (default: scenarios/table1.ini and scenarios/table2.ini) on every engine and\n"
+             "mode, each fixed-step engine at its documented dt and at 0.25, 0.5, 2, 5, 10 and 20 times it\n"
+             "(or at the --dt list), for --time seconds (default 20), and compares every run with the\n"
+             "reference core on the same scenario.  --set and --param apply to every scenario.\n"
+             "Writes DIR/results.csv and DIR/results.json (one row per run: verdict, gait period, step\n"
+             "length, period, speed, peak forces, double support, slip, each one's relative error from the\n"
+             "reference, the native contacts' RMS distance from the law, wall time and real-time factor),\n"
+             "plots as PNG and SVG, and DIR/report.md and a self-contained DIR/report.html ending in a\n"
+             "recommendation (DIR: --out, default bench-out).  --json prints results.json.\n"
+             "Exit status 0 when the harness ran, whatever the walkers did; 2 for bad arguments or a bad\n"
+             "scenario; 1 when an output cannot be written.\n",
+    .options = O_ENGINES | O_SET | O_PARAM | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON,
+    .list_dt = 1,
+    .run = run,
+};

@@ -1,0 +1,109 @@
+/* walkbench engines, walkbench keys — what is built in, and what a scenario holds. */
+#include <cjson/cJSON.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "engines.h"
+#include "options.h"
+#include "walkbench/scenario.h"
+
+static void range_text(const wb_param_def *p, char *buf, size_t len)
+{
+    if (p->type != WB_PARAM_CHOICE) {
+        snprintf(buf, len, "%g..%g", p->lo, p->hi);
+        return;
+    }
+    buf[0] = '\0';
+    for (int c = 0; p->choices[c]; ++c) {
+        const size_t n = strlen(buf);
+        snprintf(buf + n, len - n, "%s%s", c ? "|" : "", p->choices[c]);
+    }
+}
+
+static cJSON *engines_json(void)
+{
+    cJSON *arr = cJSON_CreateArray();
+    for (int i = 0; wb_engine_at(i); ++i) {
+        const wb_engine_ops *e = wb_engine_at(i);
+        cJSON *o = cJSON_CreateObject();
+        cJSON_AddStringToObject(o, "name", e->name);
+        cJSON_AddStringToObject(o, "mode", wb_engine_mode_name(e->mode));
+        cJSON_AddStringToObject(o, "library", e->library);
+        cJSON_AddStringToObject(o, "version", e->version);
+        cJSON_AddStringToObject(o, "summary", e->summary);
+        cJSON_AddBoolToObject(o, "adaptive", (e->flags & WB_ENGINE_ADAPTIVE) != 0);
+        cJSON_AddBoolToObject(o, "thread_bound", (e->flags & WB_ENGINE_THREAD_BOUND) != 0);
+        cJSON_AddBoolToObject(o, "process_global", (e->flags & WB_ENGINE_PROCESS_GLOBAL) != 0);
+        cJSON *ps = cJSON_AddArrayToObject(o, "params");
+        for (int k = 0; k < e->nparams; ++k) {
+            const wb_param_def *p = &e->params[k];
+            char def[32], range[128];
+            wb_param_format(p, p->def, def, sizeof def);
+            range_text(p, range, sizeof range);
+            cJSON *pj = cJSON_CreateObject();
+            cJSON_AddStringToObject(pj, "name", p->name);
+            cJSON_AddStringToObject(pj, "unit", p->unit);
+            cJSON_AddStringToObject(pj, "default", def);
+            cJSON_AddStringToObject(pj, "range", range);
+            cJSON_AddStringToObject(pj, "help", p->help);
+            cJSON_AddItemToArray(ps, pj);
+        }
+        cJSON_AddItemToArray(arr, o);
+    }
+    return arr;
+}
+
+static int run_engines(const cli_command *c, cli_args *a)
+{
+    (void)c;
+    if (a->json) {
+        cJSON *j = engines_json();
+        char *text = cJSON_Print(j);
+        if (text) puts(text);
+        free(text);
+        cJSON_Delete(j);
+        return 0;
+    }
+    for (int i = 0; wb_engine_at(i); ++i) {
+        const wb_engine_ops *e = wb_engine_at(i);
+        printf("%s — %s (%s %s): %s\n", e->name, wb_engine_mode_name(e->mode), e->library, e->version, e->summary);
+        for (int k = 0; k < e->nparams; ++k) {
+            const wb_param_def *p = &e->params[k];
+            char def[32], range[128], key[64];
+            wb_param_format(p, p->def, def, sizeof def);
+            range_text(p, range, sizeof range);
+            snprintf(key, sizeof key, "%s.%s", e->name, p->name);
+            printf("    %-30s [%s] default %s, %s: %s\n", key, p->unit, def, range, p->help);
+        }
+    }
+    printf("\nSet a parameter with --param ENGINE.KEY=VALUE, or in a scenario file:\n"
+           "  [engine.ENGINE]\n  KEY = VALUE\n");
+    return 0;
+}
+
+static int run_keys(const cli_command *c, cli_args *a)
+{
+    (void)c;
+    (void)a;
+    wb_scenario_print_keys(stdout);
+    return 0;
+}
+
+const cli_command cli_cmd_engines = {
+    .name = "engines",
+    .synopsis = "",
+    .about = "Lists every engine and mode built into this binary: its kind of contact (reference, forced,\n"
+             "implicit, native, native-fixed, default), its library and version, and its parameters with\n"
+             "unit, default, range and meaning.  --json prints the same as JSON.\n",
+    .options = O_JSON,
+    .run = run_engines,
+};
+
+const cli_command cli_cmd_keys = {
+    .name = "keys",
+    .synopsis = "",
+    .about = "Lists every scenario section and key with its unit.\n",
+    .options = 0,
+    .run = run_keys,
+};

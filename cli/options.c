@@ -1,0 +1,315 @@
+/* walkbench — the command line's one option grammar (options.h). */
+#include "options.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "engines.h"
+#include "walkbench/scenario.h"
+
+typedef enum { K_FLAG, K_TEXT, K_REPEAT, K_LIST, K_REAL, K_REALS, K_WHOLE } kind;
+
+typedef struct opt_def {
+    unsigned bit;
+    const char *name, *arg;
+    kind k;
+    double lo, hi;     /* K_REAL, K_REALS, K_WHOLE */
+    const char *help;
+} opt_def;
+
+/* Every option of every subcommand: one range, one message each. */
+static const opt_def OPTS[O_NOPT] = {
+    {O_ENGINE, "engine", "NAME", K_TEXT, 0, 0, "the engine and mode (default: reference); 'walkbench engines'"},
+    {O_ENGINES, "engines", "LIST", K_LIST, 0, 0,
+     "comma-separated engines (default: all; the reference always runs, as the yardstick)"},
+    {O_SET, "set", "S.K=V", K_REPEAT, 0, 0,
+     "override one scenario key, e.g. model.gamma=0.015 (repeatable; validated as the file is)"},
+    {O_PARAM, "param", "E.K=V", K_REPEAT, 0, 0,
+     "set parameter K of engine E, e.g. ode-forced.stepper=quick (repeatable); the same as\n"
+     "                     a scenario's [engine.E] K = V; 'walkbench engines' lists them"},
+    {O_DT, "dt", "H", K_REALS, 1e-7, 0.05, "fixed time step [s] of a fixed-step engine (default: its documented one)"},
+    {O_TIME, "time", "T", K_REAL, 1e-6, 1e7, "simulated time [s] (default: the scenario's [run] time)"},
+    {O_STEPS, "steps", "N", K_WHOLE, 1, 1e9, "heel strikes to run"},
+    {O_JOBS, "jobs", "J", K_WHOLE, 1, 256, "worker processes (default: the number of cores)"},
+    {O_OUT, "out", "DIR", K_TEXT, 0, 0, "output directory (created if missing; files written atomically)"},
+    {O_JSON, "json", NULL, K_FLAG, 0, 0, "print the result as JSON on stdout"},
+    {O_VARY, "vary", "S.K=A:B:H", K_REPEAT, 0, 0, "vary a scenario key from A to B (inclusive) in steps of H"},
+    {O_DISCARD, "discard", "M", K_WHOLE, 0, 1e9, "heel strikes discarded as transient"},
+    {O_CONTINUE, "continue", NULL, K_FLAG, 0, 0,
+     "start each point from the previous point's settled state (continuation)"},
+    {O_PERIOD, "period", "N", K_WHOLE, 1, 16, "the period (in steps) of the gait sought"},
+};
+
+void cli_usage(const cli_command *c, FILE *f)
+{
+    fprintf(f, "usage: walkbench %s%s%s [options]\n\noptions:\n", c->name, c->synopsis[0] ? " " : "", c->synopsis);
+    for (int i = 0; i < O_NOPT; ++i) {
+        const opt_def *o = &OPTS[i];
+        if (!(c->options & o->bit)) continue;
+        char head[48];
+        const char *arg = o->bit == O_DT && c->list_dt ? "LIST" : o->arg;
+        snprintf(head, sizeof head, "--%s%s%s", o->name, arg ? " " : "", arg ? arg : "");
+        fprintf(f, "  %-18s %s", head, o->help);
+        if (o->bit == O_DT && c->list_dt) fprintf(f, " (a comma-separated list)");
+        if (o->k == K_REAL || o->k == K_REALS || o->k == K_WHOLE) fprintf(f, "; %g to %g", o->lo, o->hi);
+        fprintf(f, "\n");
+    }
+    fprintf(f, "  %-18s this text\n\n%s", "--help", c->about);
+}
+
+static int bad(const cli_command *c, const opt_def *o, const char *v)
+{
+    const char *what = o->k == K_WHOLE ? "a whole number" : "a number";
+    fprintf(stderr, "walkbench %s: --%s %s: expected %s from %g to %g\n", c->name, o->name, v, what, o->lo, o->hi);
+    return EXIT_INPUT;
+}
+
+static int parse_real(const opt_def *o, const char *v, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    const double x = strtod(v, &end);
+    if (*v == '\0' || *end || errno == ERANGE || !isfinite(x) || x < o->lo || x > o->hi) return -1;
+    *out = x;
+    return 0;
+}
+
+static char *own(cli_args *a, const char *s)
+{
+    if (a->nbuffers == CLI_MAX_LIST) return NULL;
+    char *copy = strdup(s);
+    if (copy) a->buffers[a->nbuffers++] = copy;
+    return copy;
+}
+
+/* Splits a comma-separated list of v into out (max CLI_MAX_LIST). */
+static int split(cli_args *a, const char *v, const char **out, int *n)
+{
+    char *s = own(a, v);
+    if (!s) return -1;
+    for (char *save = NULL, *t = strtok_r(s, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+        if (*n == CLI_MAX_LIST) return -1;
+        out[(*n)++] = t;
+    }
+    return 0;
+}
+
+static int take(const cli_command *c, const opt_def *o, const char *v, cli_args *a)
+{
+    switch (o->bit) {
+    case O_ENGINE: a->engine = v; return 0;
+    case O_OUT: a->out = v; return 0;
+    case O_JSON: a->json = 1; return 0;
+    case O_CONTINUE: a->cont = 1; return 0;
+    case O_ENGINES:
+        if (split(a, v, a->engines, &a->nengines)) {
+            fprintf(stderr, "walkbench %s: --engines: at most %d engines\n", c->name, CLI_MAX_LIST);
+            return EXIT_INPUT;
+        }
+        return 0;
+    case O_SET:
+    case O_PARAM:
+    case O_VARY: {
+        const char **list = o->bit == O_SET ? a->sets : o->bit == O_PARAM ? a->params : a->vary;
+        int *n = o->bit == O_SET ? &a->nsets : o->bit == O_PARAM ? &a->nparams : &a->nvary;
+        if (*n == CLI_MAX_LIST) {
+            fprintf(stderr, "walkbench %s: at most %d --%s\n", c->name, CLI_MAX_LIST, o->name);
+            return EXIT_INPUT;
+        }
+        list[(*n)++] = v;
+        return 0;
+    }
+    case O_DT: {
+        const char *items[CLI_MAX_LIST];
+        int n = 0;
+        if (split(a, v, items, &n) || n == 0) return bad(c, o, v);
+        if (!c->list_dt && (n != 1 || a->ndt)) {
+            fprintf(stderr, "walkbench %s: --dt takes one time step here (a list is for 'walkbench bench')\n",
+                    c->name);
+            return EXIT_INPUT;
+        }
+        for (int i = 0; i < n; ++i) {
+            if (a->ndt == CLI_MAX_LIST || parse_real(o, items[i], &a->dt[a->ndt])) return bad(c, o, items[i]);
+            a->ndt++;
+        }
+        return 0;
+    }
+    case O_TIME:
+        return parse_real(o, v, &a->time) ? bad(c, o, v) : 0;
+    default: { /* the whole numbers */
+        char *end = NULL;
+        errno = 0;
+        const long long x = strtoll(v, &end, 10);
+        if (*v == '\0' || *end || errno == ERANGE || (double)x < o->lo || (double)x > o->hi) return bad(c, o, v);
+        long *dst = o->bit == O_STEPS ? &a->steps : o->bit == O_JOBS ? &a->jobs
+                  : o->bit == O_DISCARD ? &a->discard : &a->period;
+        *dst = (long)x;
+        return 0;
+    }
+    }
+}
+
+int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->time = NAN;
+    a->steps = a->jobs = a->discard = a->period = -1;
+    struct option lopts[O_NOPT + 2];
+    int n = 0;
+    for (int i = 0; i < O_NOPT; ++i)
+        lopts[n++] = (struct option){OPTS[i].name, OPTS[i].arg ? required_argument : no_argument, NULL, i};
+    lopts[n++] = (struct option){"help", no_argument, NULL, 'h'};
+    lopts[n] = (struct option){0, 0, 0, 0};
+    optind = 1;
+    opterr = 0;
+    int ch;
+    while ((ch = getopt_long(argc, argv, "", lopts, NULL)) != -1) {
+        if (ch == 'h') {
+            cli_usage(c, stdout);
+            return -1;
+        }
+        if (ch == '?' || ch == ':') {
+            const char *what = argv[optind - 1];
+            if (optopt >= 0 && optopt < O_NOPT)
+                fprintf(stderr, "walkbench %s: --%s needs a value (%s)\n", c->name, OPTS[optopt].name,
+                        OPTS[optopt].arg);
+            else
+                fprintf(stderr, "walkbench %s: unknown option %s (see 'walkbench %s --help')\n", c->name, what,
+                        c->name);
+            return EXIT_INPUT;
+        }
+        const opt_def *o = &OPTS[ch];
+        if (!(c->options & o->bit)) {
+            fprintf(stderr, "walkbench %s: --%s is not an option of %s (see 'walkbench %s --help')\n", c->name,
+                    o->name, c->name, c->name);
+            return EXIT_INPUT;
+        }
+        if (!(o->bit & (O_SET | O_PARAM | O_VARY | O_DT)) && (a->given & o->bit)) {
+            fprintf(stderr, "walkbench %s: --%s given twice\n", c->name, o->name);
+            return EXIT_INPUT;
+        }
+        a->given |= o->bit;
+        const int rc = take(c, o, optarg, a);
+        if (rc) return rc;
+    }
+    for (; optind < argc; ++optind) {
+        if (a->npositional == CLI_MAX_LIST) {
+            fprintf(stderr, "walkbench %s: too many arguments\n", c->name);
+            return EXIT_INPUT;
+        }
+        a->positional[a->npositional++] = argv[optind];
+    }
+    if ((a->given & O_TIME) && (a->given & O_STEPS)) {
+        fprintf(stderr, "walkbench %s: give --time or --steps, not both\n", c->name);
+        return EXIT_INPUT;
+    }
+    return 0;
+}
+
+void cli_free(cli_args *a)
+{
+    for (int i = 0; i < a->nbuffers; ++i) free(a->buffers[i]);
+    a->nbuffers = 0;
+}
+
+/* Checks every engine setting of d against the registry. */
+static int check_settings(const cli_command *c, const wb_desc *d)
+{
+    for (int i = 0; i < d->nsettings; ++i) {
+        const wb_setting *s = &d->settings[i];
+        const wb_engine_ops *e = wb_engine_find(s->engine);
+        if (!e) {
+            fprintf(stderr, "%s: %s.%s: unknown engine %s; 'walkbench engines' lists them\n", s->where, s->engine,
+                    s->key, s->engine);
+            return EXIT_INPUT;
+        }
+        wb_params p;
+        wb_error err = {{0}};
+        if (wb_params_resolve(e, d, &p, &err) != WB_OK) {
+            fprintf(stderr, "%s\n", err.msg);
+            return EXIT_INPUT;
+        }
+    }
+    (void)c;
+    return 0;
+}
+
+int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc *d)
+{
+    wb_error err = {{0}};
+    if (wb_scenario_load(path, a->sets, a->nsets, d, &err) != WB_OK) {
+        fprintf(stderr, "%s\n", err.msg);
+        return EXIT_INPUT;
+    }
+    for (int i = 0; i < a->nparams; ++i) {
+        const char *v = a->params[i], *eq = strchr(v, '='), *dot = strchr(v, '.');
+        char where[160], engine[64], key[64];
+        snprintf(where, sizeof where, "--param %.140s", v);
+        const size_t ne = dot ? (size_t)(dot - v) : 0, nk = dot && eq ? (size_t)(eq - dot - 1) : 0;
+        if (!eq || !dot || dot > eq || ne == 0 || nk == 0 || ne >= sizeof engine || nk >= sizeof key) {
+            fprintf(stderr, "walkbench %s: --param %s: expected ENGINE.KEY=VALUE\n", c->name, v);
+            return EXIT_INPUT;
+        }
+        memcpy(engine, v, ne);
+        engine[ne] = '\0';
+        memcpy(key, dot + 1, nk);
+        key[nk] = '\0';
+        if (wb_desc_add_setting(d, engine, key, eq + 1, where, &err) != WB_OK) {
+            fprintf(stderr, "walkbench %s: %s\n", c->name, err.msg);
+            return EXIT_INPUT;
+        }
+    }
+    return check_settings(c, d);
+}
+
+const wb_engine_ops *cli_engine(const cli_command *c, const cli_args *a)
+{
+    const char *name = a->engine ? a->engine : "reference";
+    const wb_engine_ops *e = wb_engine_find(name);
+    if (!e)
+        fprintf(stderr, "walkbench %s: --engine %s: unknown engine; 'walkbench engines' lists them\n", c->name,
+                name);
+    return e;
+}
+
+int cli_apply_dt(const cli_command *c, const cli_args *a, const wb_engine_ops *e, wb_desc *d)
+{
+    if (!a->ndt) return 0;
+    if (wb_param_index(e, "dt") < 0) {
+        fprintf(stderr, "walkbench %s: --dt: engine %s is adaptive and takes no fixed step\n", c->name, e->name);
+        return EXIT_INPUT;
+    }
+    wb_error err = {{0}};
+    if (wb_desc_set_param(d, e->name, "dt", a->dt[0], "--dt", &err) != WB_OK) {
+        fprintf(stderr, "walkbench %s: %s\n", c->name, err.msg);
+        return EXIT_INPUT;
+    }
+    return 0;
+}
+
+int cli_jobs(const cli_args *a)
+{
+    if (a->jobs > 0) return (int)a->jobs;
+    const long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n < 1 ? 1 : n > 256 ? 256 : (int)n;
+}
+
+void cli_progress(void *user, double frac)
+{
+    (void)user;
+    const int width = 40, n = (int)(frac * width + 0.5);
+    fprintf(stderr, "\r[");
+    for (int i = 0; i < width; ++i) fputc(i < n ? '#' : ' ', stderr);
+    fprintf(stderr, "] %3.0f%%", 100.0 * frac);
+    if (frac >= 1.0) fprintf(stderr, "\n");
+    fflush(stderr);
+}
+
+int cli_exit(int rc)
+{
+    return rc == WB_OK ? 0 : rc == WB_ERR_INPUT ? EXIT_INPUT : EXIT_FAIL;
+}

@@ -1,0 +1,111 @@
+/* walkbench — the command line's one option grammar.
+ *
+ * Every option of every subcommand is one row of one table (options.c):
+ * its name, its argument, its kind, its range and its help.  A subcommand
+ * names the options it takes; the parser accepts those, refuses any other
+ * known option by name ("--dt is not an option of paper"), checks every
+ * value against the option's one range with the option's one message, and
+ * generates the usage text from the same rows.
+ */
+#ifndef WALKBENCH_CLI_OPTIONS_H
+#define WALKBENCH_CLI_OPTIONS_H
+
+#include <stdio.h>
+
+#include "walkbench/desc.h"
+#include "walkbench/engine.h"
+
+#define EXIT_INPUT 2 /* bad arguments or scenario */
+#define EXIT_FAIL 1  /* the tool itself failed (I/O, a solver) */
+
+/** The options, one bit each (a subcommand's set is their OR). */
+enum {
+    O_ENGINE = 1 << 0,   /* --engine NAME */
+    O_ENGINES = 1 << 1,  /* --engines LIST */
+    O_SET = 1 << 2,      /* --set SECTION.KEY=VALUE (repeatable) */
+    O_PARAM = 1 << 3,    /* --param ENGINE.KEY=VALUE (repeatable) */
+    O_DT = 1 << 4,       /* --dt H (bench: a list) */
+    O_TIME = 1 << 5,     /* --time T */
+    O_STEPS = 1 << 6,    /* --steps N */
+    O_JOBS = 1 << 7,     /* --jobs J */
+    O_OUT = 1 << 8,      /* --out DIR */
+    O_JSON = 1 << 9,     /* --json */
+    O_VARY = 1 << 10,    /* --vary SECTION.KEY=FROM:TO:STEP (repeatable) */
+    O_DISCARD = 1 << 11, /* --discard M */
+    O_CONTINUE = 1 << 12, /* --continue */
+    O_PERIOD = 1 << 13,  /* --period N */
+    O_NOPT = 14
+};
+
+/** Most values of a repeatable or list option. */
+#define CLI_MAX_LIST 64
+
+/** What the parser found.  Unset numbers are NaN (reals) or -1 (whole). */
+typedef struct cli_args {
+    unsigned given;                 /**< options present (O_*) */
+    const char *engine;             /**< --engine */
+    const char *engines[CLI_MAX_LIST]; /**< --engines, split */
+    int nengines;
+    const char *sets[CLI_MAX_LIST];    /**< --set, in order */
+    int nsets;
+    const char *params[CLI_MAX_LIST];  /**< --param, in order */
+    int nparams;
+    double dt[CLI_MAX_LIST];        /**< --dt, one or (bench) a list [s] */
+    int ndt;
+    double time;                    /**< --time [s] */
+    long steps, jobs, discard, period;
+    const char *out;
+    int json, cont;
+    const char *vary[CLI_MAX_LIST];    /**< --vary, in order */
+    int nvary;
+    char *positional[CLI_MAX_LIST];    /**< the other arguments */
+    int npositional;
+    char *buffers[CLI_MAX_LIST];       /**< owned copies (freed by cli_free) */
+    int nbuffers;
+} cli_args;
+
+/** A subcommand: its name, its arguments, what it does, its options. */
+typedef struct cli_command {
+    const char *name;
+    const char *synopsis;  /**< positional arguments, e.g. "SCENARIO" */
+    const char *about;     /**< paragraphs printed after the options */
+    unsigned options;      /**< O_* it takes */
+    int list_dt;           /**< --dt takes a comma-separated list */
+    int (*run)(const struct cli_command *c, cli_args *a);
+} cli_command;
+
+/** Parses argv[1..argc-1] (argv[0]: the subcommand) for c.  Returns 0, or
+ *  EXIT_INPUT after printing the message (for --help: prints the usage and
+ *  returns -1, meaning "done, exit 0"). */
+int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a);
+
+/** The usage text of c, generated from the option table. */
+void cli_usage(const cli_command *c, FILE *f);
+
+void cli_free(cli_args *a);
+
+/** Loads SCENARIO with --set, adds --param, and checks every engine setting
+ *  against the registry (an unknown engine or key, a bad value: named with
+ *  its origin).  Returns 0 or EXIT_INPUT after printing the message. */
+int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc *d);
+
+/** The --engine (default: the reference), or NULL after printing why. */
+const wb_engine_ops *cli_engine(const cli_command *c, const cli_args *a);
+
+/** Applies --dt (one value) to engine e in d.  0 or EXIT_INPUT. */
+int cli_apply_dt(const cli_command *c, const cli_args *a, const wb_engine_ops *e, wb_desc *d);
+
+/** --jobs, or the number of cores. */
+int cli_jobs(const cli_args *a);
+
+/** A progress bar on stderr (a wb_progress_fn). */
+void cli_progress(void *user, double fraction);
+
+/** Exit status for a library return code. */
+int cli_exit(int rc);
+
+/* The subcommands (cli/cmd_*.c). */
+extern const cli_command cli_cmd_run, cli_cmd_bench, cli_cmd_sweep, cli_cmd_fixedpoint,
+    cli_cmd_paper, cli_cmd_engines, cli_cmd_keys;
+
+#endif
