@@ -1,6 +1,6 @@
 /* walkbench — error reporting.
  *
- * Errors come in three tiers (docs/design.md):
+ * Errors come in three tiers:
  *   - misuse of an API: an assert that always fires (WB_ASSERT);
  *   - numerical trouble during a run (divergence, a fall): recorded in the
  *     run's result, never an abort;

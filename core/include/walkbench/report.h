@@ -13,7 +13,7 @@ extern "C" {
 struct cJSON;
 
 /** The result as a JSON object (caller frees with cJSON_Delete), with the
- *  keys of docs/output.md; NULL when out of memory.  last_steps: how many
+ *  keys the README lists under "Use" (run --json); NULL when out of memory.  last_steps: how many
  *  of the final steps to list in "last_steps". */
 struct cJSON *wb_result_json(const wb_desc *d, const wb_result *r, int last_steps);
 
