@@ -116,6 +116,15 @@ static void overrides_and_leg2(void **state)
     const wb_desc f = load_scenario("table1.ini", pf, 3);
     assert_near(f.leg[1].r, 0.0, 0.0);
     free(text);
+    /* an engine's parameter: the key is what follows the last dot */
+    const char *eng[] = {"engine.ode-forced.dt=2e-5", "run.rtol=1e-9"};
+    const wb_desc g = load_scenario("table1.ini", eng, 2);
+    assert_int_equal(g.nsettings, 2);
+    assert_string_equal(g.settings[0].engine, "ode-forced");
+    assert_string_equal(g.settings[0].key, "dt");
+    assert_string_equal(g.settings[0].value, "2e-5");
+    assert_string_equal(g.settings[0].where, "--set engine.ode-forced.dt=2e-5");
+    assert_string_equal(g.settings[1].engine, "reference");
 }
 
 static void bad_files(void **state)

@@ -297,8 +297,11 @@ static int prescan(const parser *p, wb_error *err)
 static int apply_override(parser *p, const char *assignment)
 {
     const char *eq = strchr(assignment, '=');
-    const char *dot = strchr(assignment, '.');
-    if (!eq || !dot || dot > eq)
+    /* The key follows the last dot: engine.NAME.KEY=V is [engine.NAME] KEY. */
+    const char *dot = NULL;
+    for (const char *c = assignment; eq && c < eq; ++c)
+        if (*c == '.') dot = c;
+    if (!eq || !dot)
         return wb_fail(p->err, WB_ERR_INPUT,
                        "--set %s: expected section.key=value", assignment);
     char section[64], key[64];
