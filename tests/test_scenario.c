@@ -3,6 +3,11 @@
  * status 2, and nothing written. */
 #include "test_util.h"
 
+#include "walkbench/fields.h"
+#include "walkbench/report.h"
+
+#include <cjson/cJSON.h>
+#include <dirent.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -231,6 +236,221 @@ static void bad_files(void **state)
     assert_non_null(strstr(err.msg, "s.ini:2: line longer than"));
 }
 
+/* ---- the field table: loader, dump, JSON ------------------------------------- */
+
+/* Every byte of wb_desc before the engine settings is a field's, or the
+ * padding after an int-sized one: a member added without a row fails here. */
+static void table_covers_the_description(void **state)
+{
+    (void)state;
+    const size_t end = offsetof(wb_desc, nsettings);
+    unsigned char owner[sizeof(wb_desc)] = {0};
+    for (int i = 0; i < WB_NFIELDS; ++i) {
+        const wb_field *f = &wb_desc_fields[i];
+        assert_non_null(f->section);
+        assert_non_null(f->key);
+        assert_non_null(f->unit);
+        assert_non_null(f->json);
+        assert_non_null(f->help);
+        assert_true(f->offset + wb_field_size(f) <= end);
+        assert_ptr_equal(wb_field_find(f->section, f->key), f);
+        assert_ptr_equal(wb_field_at(f->offset), f);
+        assert_false(f->required && f->inherit);
+        if (f->bounds) assert_non_null(f->what);
+        for (size_t b = f->offset; b < f->offset + wb_field_size(f); ++b) {
+            assert_int_equal(owner[b], 0); /* no two rows share a byte */
+            owner[b] = 1;
+        }
+        for (int j = 0; j < i; ++j) assert_string_not_equal(wb_desc_fields[j].json, f->json);
+    }
+    for (size_t b = 0; b < end; ++b) {
+        if (owner[b]) continue;
+        int padding = 0;
+        for (int i = 0; i < WB_NFIELDS; ++i) {
+            const wb_field *f = &wb_desc_fields[i];
+            const size_t after = f->offset + wb_field_size(f);
+            padding |= wb_field_size(f) < sizeof(double) && b >= after && b < after + sizeof(double) - wb_field_size(f);
+        }
+        if (!padding) fail_msg("byte %zu of wb_desc belongs to no field of the table", b);
+    }
+    /* the defaults are valid and are the table's */
+    const wb_desc d = wb_desc_default();
+    wb_error err = {{0}};
+    assert_int_equal(wb_desc_validate(&d, &err, NULL, NULL), WB_OK);
+    assert_near(d.leg[1].J, wb_field_find("model", "J")->def, 0.0);
+    assert_near(d.run.quiet, WB_QUIET_LIMIT, 0.0);
+}
+
+/* a and b are the same description: every field's bytes (driven by the
+ * table) and every engine setting's engine, key and value. */
+static void assert_same_desc(const wb_desc *a, const wb_desc *b)
+{
+    for (int i = 0; i < WB_NFIELDS; ++i) {
+        const wb_field *f = &wb_desc_fields[i];
+        if (memcmp((const char *)a + f->offset, (const char *)b + f->offset, wb_field_size(f)) != 0)
+            fail_msg("%s.%s: %.17g != %.17g", f->section, f->key, wb_field_get(f, a), wb_field_get(f, b));
+    }
+    assert_int_equal(a->nsettings, b->nsettings);
+    for (int i = 0; i < a->nsettings; ++i) {
+        assert_string_equal(a->settings[i].engine, b->settings[i].engine);
+        assert_string_equal(a->settings[i].key, b->settings[i].key);
+        assert_string_equal(a->settings[i].value, b->settings[i].value);
+    }
+}
+
+/* The dump of d as text (caller frees). */
+static char *dump_text(const wb_desc *d)
+{
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    assert_non_null(f);
+    assert_int_equal(wb_scenario_dump(f, d), WB_OK);
+    fclose(f);
+    return text;
+}
+
+/* dump -> load gives d again, and dumping that gives the same text. */
+static wb_desc round_trip(const wb_desc *d, const char *const *sets, int n)
+{
+    char *text = dump_text(d);
+    wb_desc back;
+    wb_error err = {{0}};
+    if (wb_scenario_parse("dump.ini", text, strlen(text), sets, n, &back, &err) != WB_OK)
+        fail_msg("the dump of %s does not load: %s\n%s", d->name, err.msg, text);
+    if (n == 0) {
+        assert_same_desc(d, &back);
+        snprintf(back.name, sizeof back.name, "%s", d->name);
+        char *again = dump_text(&back);
+        assert_string_equal(text, again);
+        free(again);
+    }
+    free(text);
+    return back;
+}
+
+static void dump_loads_back_identical(void **state)
+{
+    (void)state;
+    /* every scenario shipped, as it is and with overrides */
+    DIR *dir = opendir(WB_SCENARIO_DIR);
+    assert_non_null(dir);
+    int n = 0;
+    const char *sets[] = {"model.gamma=0.015", "contact.k=1.5e6", "initial.theta1=0.30000000000000004",
+                          "run.steps=7", "foot.shape=box", "contact.enabled=false", "leg2.m=0.3333333333333333",
+                          "engine.ode-forced.dt=2e-5", "run.rtol=1e-9", "engine.bullet-forced.iterations=40",
+                          "engine.ode-forced.stepper=quick"};
+    for (struct dirent *e; (e = readdir(dir));) {
+        const size_t len = strlen(e->d_name);
+        if (len < 5 || strcmp(e->d_name + len - 4, ".ini") != 0) continue;
+        const wb_desc d = load_scenario(e->d_name, NULL, 0);
+        round_trip(&d, NULL, 0);
+        const wb_desc v = load_scenario(e->d_name, sets, sizeof sets / sizeof sets[0]);
+        assert_int_equal(v.nsettings, 4);
+        round_trip(&v, NULL, 0);
+        ++n;
+    }
+    closedir(dir);
+    assert_true(n >= 3);
+
+    /* a [leg2] section, [engine.NAME] sections, [run] aliases, every foot
+     * key, numbers that need 17 digits and a negative zero */
+    char *text = scenario_text(0, NULL,
+                               "[leg2]\nm = 1.5\nJ = 0\n"
+                               "[engine.ode-native]\ndt = 1e-4\n"
+                               "[run]\nrtol = 1e-11\nsteps = 40\nquiet = 5\noutput_dt = 0\n"
+                               "[engine.ode-native]\nstepper = quick\n"
+                               "[foot]\nshape = capsule\nradius = 0.05\nlength = 0.1234567890123456789\n"
+                               "height = 0.01\nwidth = 0.2\n");
+    const char *more[] = {"model.gamma=0.1", "initial.x0=-0", "contact.vs=1e-4", "contact.vd=0.00030000000000000003"};
+    wb_desc d;
+    wb_error err = {{0}};
+    assert_int_equal(wb_scenario_parse("leg2.ini", text, strlen(text), more, 4, &d, &err), WB_OK);
+    assert_int_equal(d.nsettings, 3);
+    assert_true(signbit(d.init.x0));
+    round_trip(&d, NULL, 0);
+    free(text);
+
+    /* a [leg2] key equal to [model]'s stays inherited: --set on the dump
+     * moves both legs, as on the file it came from */
+    const wb_desc t1 = load_scenario("table1.ini", NULL, 0);
+    const char *heavier[] = {"model.m=2"};
+    const wb_desc h = round_trip(&t1, heavier, 1);
+    assert_near(h.leg[0].m, 2.0, 0.0);
+    assert_near(h.leg[1].m, 2.0, 0.0);
+}
+
+/* The JSON description has every key of the table at its path, with its
+ * value, and the engine settings. */
+static const cJSON *json_at(const cJSON *o, const char *path)
+{
+    char part[64];
+    while (o && *path) {
+        const size_t n = strcspn(path, ".");
+        snprintf(part, sizeof part, "%.*s", (int)n, path);
+        o = cJSON_IsArray(o) ? cJSON_GetArrayItem(o, atoi(part)) : cJSON_GetObjectItemCaseSensitive(o, part);
+        path += n + (path[n] == '.');
+    }
+    return o;
+}
+
+static void json_has_every_key(void **state)
+{
+    (void)state;
+    const char *sets[] = {"leg2.m=1.25", "foot.shape=capsule", "run.steps=9", "contact.enabled=off",
+                          "engine.ode-forced.dt=2e-5", "run.atol=1e-12"};
+    const wb_desc d = load_scenario("table2.ini", sets, 6);
+    cJSON *j = wb_desc_json(&d);
+    assert_non_null(j);
+    for (int i = 0; i < WB_NFIELDS; ++i) {
+        const wb_field *f = &wb_desc_fields[i];
+        const cJSON *v = json_at(j, f->json);
+        if (!v) fail_msg("%s.%s: no \"%s\" in the JSON description", f->section, f->key, f->json);
+        char text[48];
+        wb_field_text(f, wb_field_get(f, &d), text, sizeof text);
+        if (f->type == WB_FIELD_BOOL)
+            assert_int_equal(cJSON_IsTrue(v), wb_field_get(f, &d) != 0);
+        else if (f->type == WB_FIELD_CHOICE)
+            assert_string_equal(cJSON_GetStringValue(v), text);
+        else
+            assert_near(cJSON_GetNumberValue(v), wb_field_get(f, &d), 0.0);
+    }
+    /* the names the harness and older readers know */
+    const char *old[] = {"scenario", "legs.0.m_kg", "legs.1.J_kgm2", "M_kg", "gamma_rad", "g_mps2",
+                         "contact.k", "contact.vs_mps", "contact.enabled", "foot.shape", "foot.radius_m"};
+    for (size_t i = 0; i < sizeof old / sizeof old[0]; ++i) assert_non_null(json_at(j, old[i]));
+    assert_near(cJSON_GetNumberValue(json_at(j, "legs.1.m_kg")), 1.25, 0.0);
+    const cJSON *st = cJSON_GetObjectItem(j, "engine_settings");
+    assert_int_equal(cJSON_GetArraySize(st), 2);
+    assert_string_equal(cJSON_GetStringValue(json_at(st, "0.engine")), "ode-forced");
+    assert_string_equal(cJSON_GetStringValue(json_at(st, "1.engine")), "reference");
+    assert_string_equal(cJSON_GetStringValue(json_at(st, "1.key")), "atol");
+    assert_string_equal(cJSON_GetStringValue(json_at(st, "1.value")), "1e-12");
+    cJSON_Delete(j);
+}
+
+/* --help's key list: every row, with its unit, range and default. */
+static void key_list_from_the_table(void **state)
+{
+    (void)state;
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    wb_scenario_print_keys(f);
+    fclose(f);
+    for (int i = 0; i < WB_NFIELDS; ++i) {
+        char line[64];
+        snprintf(line, sizeof line, "    %-11s %.8s", wb_desc_fields[i].key, wb_desc_fields[i].help);
+        assert_non_null(strstr(text, line));
+    }
+    assert_non_null(strstr(text, "gravity [m/s^2]; > 0  (default 9.8)"));
+    assert_non_null(strstr(text, "ramp slope [rad]; |gamma| < pi/2  (required)"));
+    assert_non_null(strstr(text, "(default: model.m)"));
+    assert_non_null(strstr(text, "0 to 2147483647  (default 0)"));
+    assert_non_null(strstr(text, "[engine.NAME]"));
+    free(text);
+}
+
 /* ---- the CLI: exit status 2 and nothing written ------------------------------ */
 
 static void cli_rejects_bad_input(void **state)
@@ -284,6 +504,10 @@ int main(void)
         cmocka_unit_test(table1_loads_exactly),
         cmocka_unit_test(overrides_and_leg2),
         cmocka_unit_test(bad_files),
+        cmocka_unit_test(table_covers_the_description),
+        cmocka_unit_test(dump_loads_back_identical),
+        cmocka_unit_test(json_has_every_key),
+        cmocka_unit_test(key_list_from_the_table),
         cmocka_unit_test(cli_rejects_bad_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

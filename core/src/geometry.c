@@ -1,6 +1,8 @@
 /* walkbench — foot contact geometry (geometry.h), with libccd. */
 #include "walkbench/geometry.h"
 
+#include "walkbench/fields.h"
+
 #include <ccd/ccd.h>
 #include <ccd/vec3.h>
 #include <math.h>
@@ -78,12 +80,7 @@ static void centre_ground(const void *obj, ccd_vec3_t *c)
 
 const char *wb_foot_shape_name(wb_foot_shape s)
 {
-    switch (s) {
-    case WB_FOOT_SPHERE: return "sphere";
-    case WB_FOOT_CAPSULE: return "capsule";
-    case WB_FOOT_BOX: return "box";
-    }
-    return "?";
+    return wb_field_choice(WB_FIELD(foot.shape), (int)s);
 }
 
 void wb_foot_centre_local(const wb_desc *d, int leg, double p[3])

@@ -1,8 +1,9 @@
 /* walkbench — results as JSON and CSV, atomic files (report.h). */
 #include "walkbench/report.h"
 
-#include "walkbench/geometry.h"
+#include "walkbench/fields.h"
 #include <cjson/cJSON.h>
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -42,42 +43,49 @@ static cJSON *step_json(const wb_step *s)
     return o;
 }
 
-static cJSON *desc_json(const wb_desc *d)
+/* The object holding path's last name, made as needed: "contact.vs_mps" is
+ * o.contact, "legs.0.m_kg" o.legs[0] (a number names an array's item).
+ * *leaf: the last name.  NULL when out of memory. */
+static cJSON *json_parent(cJSON *o, const char *path, const char **leaf)
+{
+    const char *name = path;
+    for (const char *dot; o && (dot = strchr(name, '.')); name = dot + 1) {
+        char part[32];
+        snprintf(part, sizeof part, "%.*s", (int)(dot - name), name);
+        cJSON *next;
+        if (cJSON_IsArray(o)) {
+            const int i = atoi(part);
+            while (cJSON_GetArraySize(o) <= i && cJSON_AddItemToArray(o, cJSON_CreateObject())) {}
+            next = cJSON_GetArrayItem(o, i);
+        } else if (!(next = cJSON_GetObjectItemCaseSensitive(o, part))) {
+            next = isdigit((unsigned char)dot[1]) ? cJSON_AddArrayToObject(o, part)
+                                                  : cJSON_AddObjectToObject(o, part);
+        }
+        o = next;
+    }
+    *leaf = name;
+    return o;
+}
+
+cJSON *wb_desc_json(const wb_desc *d)
 {
     cJSON *o = cJSON_CreateObject();
     if (!o) return NULL;
     cJSON_AddStringToObject(o, "scenario", d->name);
-    cJSON *legs = cJSON_AddArrayToObject(o, "legs");
-    for (int i = 0; i < 2 && legs; ++i) {
-        cJSON *L = cJSON_CreateObject();
-        cJSON_AddNumberToObject(L, "m_kg", d->leg[i].m);
-        cJSON_AddNumberToObject(L, "l_m", d->leg[i].l);
-        cJSON_AddNumberToObject(L, "c_m", d->leg[i].c);
-        cJSON_AddNumberToObject(L, "r_m", d->leg[i].r);
-        cJSON_AddNumberToObject(L, "J_kgm2", d->leg[i].J);
-        cJSON_AddItemToArray(legs, L);
-    }
-    cJSON_AddNumberToObject(o, "M_kg", d->M);
-    cJSON_AddNumberToObject(o, "gamma_rad", d->gamma);
-    cJSON_AddNumberToObject(o, "g_mps2", d->g);
-    cJSON *c = cJSON_AddObjectToObject(o, "contact");
-    if (c) {
-        cJSON_AddNumberToObject(c, "k", d->contact.k);
-        cJSON_AddNumberToObject(c, "c", d->contact.c);
-        cJSON_AddNumberToObject(c, "vs_mps", d->contact.vs);
-        cJSON_AddNumberToObject(c, "vd_mps", d->contact.vd);
-        cJSON_AddNumberToObject(c, "mus", d->contact.mus);
-        cJSON_AddNumberToObject(c, "mud", d->contact.mud);
-        cJSON_AddBoolToObject(c, "enabled", d->contact.enabled);
-    }
-    cJSON *ft = cJSON_AddObjectToObject(o, "foot");
-    if (ft) {
-        cJSON_AddStringToObject(ft, "shape", wb_foot_shape_name(d->foot.shape));
-        if (d->foot.shape != WB_FOOT_SPHERE) {
-            cJSON_AddNumberToObject(ft, "radius_m", d->foot.radius);
-            cJSON_AddNumberToObject(ft, "length_m", d->foot.length);
-            cJSON_AddNumberToObject(ft, "height_m", d->foot.height);
-            cJSON_AddNumberToObject(ft, "width_m", d->foot.width);
+    for (int i = 0; i < WB_NFIELDS; ++i) {
+        const wb_field *f = &wb_desc_fields[i];
+        const char *leaf;
+        cJSON *parent = json_parent(o, f->json, &leaf);
+        const double v = wb_field_get(f, d);
+        char text[48];
+        if (!parent) break;
+        if (f->type == WB_FIELD_BOOL) {
+            cJSON_AddBoolToObject(parent, leaf, v != 0);
+        } else if (f->type == WB_FIELD_CHOICE) {
+            wb_field_text(f, v, text, sizeof text);
+            cJSON_AddStringToObject(parent, leaf, text);
+        } else {
+            add_num(parent, leaf, v);
         }
     }
     cJSON *st = cJSON_AddArrayToObject(o, "engine_settings");
@@ -133,7 +141,7 @@ cJSON *wb_result_json(const wb_desc *d, const wb_result *r, int last_steps)
     const int n = r->gait.nsteps, first = n > last_steps ? n - last_steps : 0;
     for (int j = first; j < n && arr; ++j)
         cJSON_AddItemToArray(arr, step_json(&r->gait.steps[j]));
-    cJSON_AddItemToObject(o, "description", desc_json(d));
+    cJSON_AddItemToObject(o, "description", wb_desc_json(d));
     return o;
 }
 

@@ -7,73 +7,16 @@
  */
 #include "walkbench/scenario.h"
 
+#include "walkbench/fields.h"
+
 #include <errno.h>
 #include <ini.h>
-#include <math.h>
-#include <stddef.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 
-typedef enum { T_DOUBLE, T_INT, T_BOOL, T_SHAPE } key_type;
-
-typedef struct key_def {
-    const char *section;
-    const char *key;
-    key_type type;
-    size_t offset;  /* into wb_desc */
-    int required;
-    const char *help;
-} key_def;
-
-#define D(f) offsetof(wb_desc, f)
-/* Leg keys of [model] set leg[0] and, unless [leg2] sets them, leg[1]. */
-static const key_def KEYS[] = {
-    {"model", "m", T_DOUBLE, D(leg[0].m), 1, "leg mass [kg]"},
-    {"model", "l", T_DOUBLE, D(leg[0].l), 1, "leg length, hip to foot bottom [m]"},
-    {"model", "c", T_DOUBLE, D(leg[0].c), 1, "hip to leg centre of mass [m]"},
-    {"model", "r", T_DOUBLE, D(leg[0].r), 1, "foot radius [m] (0: point foot)"},
-    {"model", "J", T_DOUBLE, D(leg[0].J), 1, "leg inertia about its centre of mass [kg m^2]"},
-    {"model", "gamma", T_DOUBLE, D(gamma), 1, "ramp slope [rad]"},
-    {"model", "g", T_DOUBLE, D(g), 0, "gravity [m/s^2] (9.8)"},
-    {"model", "M", T_DOUBLE, D(M), 0, "hip point mass [kg] (0)"},
-    {"leg2", "m", T_DOUBLE, D(leg[1].m), 0, "leg 2 mass [kg]"},
-    {"leg2", "l", T_DOUBLE, D(leg[1].l), 0, "leg 2 length [m]"},
-    {"leg2", "c", T_DOUBLE, D(leg[1].c), 0, "leg 2 hip to centre of mass [m]"},
-    {"leg2", "r", T_DOUBLE, D(leg[1].r), 0, "leg 2 foot radius [m]"},
-    {"leg2", "J", T_DOUBLE, D(leg[1].J), 0, "leg 2 inertia [kg m^2]"},
-    {"contact", "k", T_DOUBLE, D(contact.k), 1, "Hertz stiffness [kg m^-1/2 s^-2]"},
-    {"contact", "c", T_DOUBLE, D(contact.c), 1, "Hertz damping [kg m^-3/2 s^-1]"},
-    {"contact", "vs", T_DOUBLE, D(contact.vs), 1, "slip speed of the static peak [m/s]"},
-    {"contact", "vd", T_DOUBLE, D(contact.vd), 1, "slip speed of full kinetic friction [m/s]"},
-    {"contact", "mus", T_DOUBLE, D(contact.mus), 1, "static peak friction coefficient"},
-    {"contact", "mud", T_DOUBLE, D(contact.mud), 1, "kinetic friction coefficient"},
-    {"contact", "enabled", T_BOOL, D(contact.enabled), 0, "contact forces on (true)"},
-    {"foot", "shape", T_SHAPE, D(foot.shape), 0, "sphere (the paper's, radius model.r), capsule or box"},
-    {"foot", "radius", T_DOUBLE, D(foot.radius), 0, "capsule radius [m]"},
-    {"foot", "length", T_DOUBLE, D(foot.length), 0, "capsule or box length along the walk [m]"},
-    {"foot", "height", T_DOUBLE, D(foot.height), 0, "box height along the leg [m]"},
-    {"foot", "width", T_DOUBLE, D(foot.width), 0, "box width out of the plane [m]"},
-    {"initial", "theta1", T_DOUBLE, D(init.theta1), 1, "leg 1 angle [rad]"},
-    {"initial", "theta2", T_DOUBLE, D(init.theta2), 1, "leg 2 angle [rad]"},
-    {"initial", "x0", T_DOUBLE, D(init.x0), 1, "hip x [m]"},
-    {"initial", "y0", T_DOUBLE, D(init.y0), 1, "hip y [m]"},
-    {"initial", "omega1", T_DOUBLE, D(init.omega1), 1, "leg 1 rate [rad/s]"},
-    {"initial", "omega2", T_DOUBLE, D(init.omega2), 1, "leg 2 rate [rad/s]"},
-    {"initial", "vx0", T_DOUBLE, D(init.vx0), 1, "hip x velocity [m/s]"},
-    {"initial", "vy0", T_DOUBLE, D(init.vy0), 1, "hip y velocity [m/s]"},
-    {"run", "time", T_DOUBLE, D(run.time), 0, "simulated time limit [s] (20)"},
-    {"run", "steps", T_INT, D(run.steps), 0, "stop after N heel strikes (0: no limit)"},
-    {"run", "output_dt", T_DOUBLE, D(run.output_dt), 0, "trajectory sample spacing [s] (0: every step)"},
-    {"run", "period_tol", T_DOUBLE, D(run.period_tol), 0, "relative tolerance of the period-n test"},
-    {"run", "quiet", T_DOUBLE, D(run.quiet), 0, "fallen after this long without a heel strike [s] (3)"},
-};
-#undef D
-enum { NKEYS = sizeof KEYS / sizeof KEYS[0] };
-
-/* Where each key got its value: a line of the file, an override, or none. */
+/* Where each key got its value: a line of the file, an override, or none;
+ * parser.where is index for index with the rows of wb_desc_fields. */
 typedef struct origin {
     int line;          /* > 0: file line; 0: not set; -1: override */
     const char *text;  /* the override's text when line == -1 */
@@ -85,20 +28,18 @@ typedef struct parser {
     size_t len, pos;
     int line;              /* lines handed to inih so far */
     wb_desc desc;
-    origin where[NKEYS];
+    origin where[WB_NFIELDS];
     int failed;            /* the handler recorded an error in err */
     int fail_line;         /* ... at this line */
     wb_error *err;
 } parser;
 
-static const key_def *find_key(const char *section, const char *key, int *index)
+/* The field [section] key and its index, or NULL. */
+static const wb_field *find_key(const char *section, const char *key, int *index)
 {
-    for (int i = 0; i < NKEYS; ++i)
-        if (strcmp(KEYS[i].section, section) == 0 && strcmp(KEYS[i].key, key) == 0) {
-            if (index) *index = i;
-            return &KEYS[i];
-        }
-    return NULL;
+    const wb_field *f = wb_field_find(section, key);
+    if (f && index) *index = (int)(f - wb_desc_fields);
+    return f;
 }
 
 /* An engine's section: [engine.NAME]. */
@@ -126,61 +67,28 @@ static int add_engine_setting(wb_desc *d, const char *section, const char *key,
     return wb_desc_add_setting(d, engine, key, value, where, err);
 }
 
-static int known_section(const char *section)
+/* Whether row i starts a new section of the table. */
+static int section_starts(int i)
 {
-    if (engine_section(section)) return 1;
-    for (int i = 0; i < NKEYS; ++i)
-        if (strcmp(KEYS[i].section, section) == 0) return 1;
-    return 0;
+    return i == 0 || strcmp(wb_desc_fields[i].section, wb_desc_fields[i - 1].section) != 0;
 }
 
-/* Parses value into the field of key k.  Returns NULL or the reason. */
-static const char *set_value(wb_desc *d, const key_def *k, const char *value)
+/* A key's help with its unit: "leg mass [kg]", "foot radius [m] (0: point
+ * foot)" (before a closing remark in parentheses). */
+static void describe(const wb_field *f, char *buf, size_t len)
 {
-    char *field = (char *)d + k->offset;
-    char *end = NULL;
-    errno = 0;
-    switch (k->type) {
-    case T_DOUBLE: {
-        double v = strtod(value, &end);
-        if (end == value || *end != '\0') return "is not a number";
-        if (!isfinite(v)) return "must be a finite number (not NaN or infinity)";
-        if (errno == ERANGE && fabs(v) > 1.0) return "is out of the range of a double";
-        memcpy(field, &v, sizeof v);
-        return NULL;
-    }
-    case T_INT: {
-        long v = strtol(value, &end, 10);
-        if (end == value || *end != '\0') return "is not a whole number";
-        if (errno == ERANGE || v < 0 || v > INT32_MAX) return "must be a whole number from 0 to 2147483647";
-        int iv = (int)v;
-        memcpy(field, &iv, sizeof iv);
-        return NULL;
-    }
-    case T_SHAPE: {
-        wb_foot_shape sh;
-        if (!strcmp(value, "sphere")) sh = WB_FOOT_SPHERE;
-        else if (!strcmp(value, "capsule")) sh = WB_FOOT_CAPSULE;
-        else if (!strcmp(value, "box")) sh = WB_FOOT_BOX;
-        else return "must be sphere, capsule or box";
-        memcpy(field, &sh, sizeof sh);
-        return NULL;
-    }
-    case T_BOOL: {
-        int b;
-        if (!strcasecmp(value, "true") || !strcasecmp(value, "yes") ||
-            !strcasecmp(value, "on") || !strcmp(value, "1"))
-            b = 1;
-        else if (!strcasecmp(value, "false") || !strcasecmp(value, "no") ||
-                 !strcasecmp(value, "off") || !strcmp(value, "0"))
-            b = 0;
-        else
-            return "must be true or false";
-        memcpy(field, &b, sizeof b);
-        return NULL;
-    }
-    }
-    return "has an unknown type";
+    const size_t n = strlen(f->help);
+    const char *remark = n && f->help[n - 1] == ')' ? strstr(f->help, " (") : NULL;
+    const int head = remark ? (int)(remark - f->help) : (int)n;
+    if (strcmp(f->unit, "-") != 0)
+        snprintf(buf, len, "%.*s [%s]%s", head, f->help, f->unit, f->help + head);
+    else
+        snprintf(buf, len, "%s", f->help);
+}
+
+static int known_section(const char *section)
+{
+    return engine_section(section) || wb_field_section_known(section);
 }
 
 static int handler(void *user, const char *section, const char *key, const char *value)
@@ -198,7 +106,7 @@ static int handler(void *user, const char *section, const char *key, const char 
         return 1;
     }
     int i = -1;
-    const key_def *k = find_key(section, key, &i);
+    const wb_field *k = find_key(section, key, &i);
     if (!k) {
         p->failed = 1;
         if (!known_section(section))
@@ -216,8 +124,8 @@ static int handler(void *user, const char *section, const char *key, const char 
                 section, key, p->where[i].line);
         return 0;
     }
-    const char *why = set_value(&p->desc, k, value);
-    if (why) {
+    char why[128];
+    if (!wb_field_parse(k, value, &p->desc, why, sizeof why)) {
         p->failed = 1;
         wb_fail(p->err, WB_ERR_INPUT, "%s:%d: %s.%s = '%s' %s", p->name,
                 p->line, section, key, value, why);
@@ -247,11 +155,15 @@ static void check_section_line(parser *p, const char *line)
     memcpy(name, line + 1, n);
     name[n] = '\0';
     if (!known_section(name)) {
+        char list[160] = "";
+        for (int i = 0; i < WB_NFIELDS; ++i)
+            if (section_starts(i)) {
+                const size_t at = strlen(list);
+                snprintf(list + at, sizeof list - at, "%s, ", wb_desc_fields[i].section);
+            }
         p->failed = 1;
-        wb_fail(p->err, WB_ERR_INPUT,
-                "%s:%d: unknown section [%s] (sections: model, leg2, contact, foot, initial, run, "
-                "engine.NAME)",
-                p->name, p->line, name);
+        wb_fail(p->err, WB_ERR_INPUT, "%s:%d: unknown section [%s] (sections: %s" ENGINE_SECTION "NAME)",
+                p->name, p->line, name, list);
     }
 }
 
@@ -319,14 +231,14 @@ static int apply_override(parser *p, const char *assignment)
         return add_engine_setting(&p->desc, section, key, eq + 1, where, p->err);
     }
     int i = -1;
-    const key_def *k = find_key(section, key, &i);
+    const wb_field *k = find_key(section, key, &i);
     if (!k)
         return wb_fail(p->err, WB_ERR_INPUT, "--set %s: unknown %s %s%s%s",
                        assignment, known_section(section) ? "key" : "section",
                        section, known_section(section) ? "." : "",
                        known_section(section) ? key : "");
-    const char *why = set_value(&p->desc, k, eq + 1);
-    if (why)
+    char why[128];
+    if (!wb_field_parse(k, eq + 1, &p->desc, why, sizeof why))
         return wb_fail(p->err, WB_ERR_INPUT, "--set %s: %s.%s = '%s' %s",
                        assignment, section, key, eq + 1, why);
     p->where[i].line = -1;
@@ -334,34 +246,37 @@ static int apply_override(parser *p, const char *assignment)
     return WB_OK;
 }
 
-/* Leg 2 takes leg 1's value for every leg key [leg2] did not set. */
-static void copy_leg_defaults(parser *p)
+/* A key that inherits (leg 2's from [model]) takes its source's value
+ * unless it was set itself. */
+static void copy_inherited(parser *p)
 {
-    for (int i = 0; i < NKEYS; ++i) {
-        if (strcmp(KEYS[i].section, "model") != 0) continue;
-        int j = -1;
-        if (!find_key("leg2", KEYS[i].key, &j) || p->where[j].line != 0) continue;
-        memcpy((char *)&p->desc + KEYS[j].offset,
-               (const char *)&p->desc + KEYS[i].offset, sizeof(double));
+    for (int i = 0; i < WB_NFIELDS; ++i) {
+        const wb_field *f = &wb_desc_fields[i], *from = wb_field_source(f);
+        if (from && p->where[i].line == 0) wb_field_put(f, &p->desc, wb_field_get(from, &p->desc));
     }
 }
 
 static int finish(parser *p, wb_desc *out)
 {
-    for (int i = 0; i < NKEYS; ++i)
-        if (KEYS[i].required && p->where[i].line == 0)
-            return wb_fail(p->err, WB_ERR_INPUT, "%s:%d: missing required key %s.%s (%s)",
-                           p->name, p->line, KEYS[i].section, KEYS[i].key, KEYS[i].help);
-    copy_leg_defaults(p);
+    for (int i = 0; i < WB_NFIELDS; ++i) {
+        const wb_field *f = &wb_desc_fields[i];
+        if (f->required && p->where[i].line == 0) {
+            char what[160];
+            describe(f, what, sizeof what);
+            return wb_fail(p->err, WB_ERR_INPUT, "%s:%d: missing required key %s.%s (%s)", p->name,
+                           p->line, f->section, f->key, what);
+        }
+    }
+    copy_inherited(p);
     const char *sec = NULL, *key = NULL;
     wb_error why;
     why.msg[0] = '\0';
     if (wb_desc_validate(&p->desc, &why, &sec, &key) != WB_OK) {
         int i = -1;
         find_key(sec, key, &i);
-        /* A derived leg-2 value inherits the origin of its [model] key. */
-        if (i >= 0 && p->where[i].line == 0 && strcmp(sec, "leg2") == 0)
-            find_key("model", key, &i);
+        /* An inherited value has the origin of its source's key. */
+        const wb_field *from = i >= 0 ? wb_field_source(&wb_desc_fields[i]) : NULL;
+        if (from && p->where[i].line == 0) find_key(from->section, from->key, &i);
         const origin *o = i >= 0 ? &p->where[i] : NULL;
         if (o && o->line > 0)
             return wb_fail(p->err, WB_ERR_INPUT, "%s:%d: %s", p->name, o->line, why.msg);
@@ -443,13 +358,12 @@ int wb_scenario_override(wb_desc *d, const char *assignment, wb_error *err)
     if (rc == WB_OK) {
         /* A [model] leg key moves both legs while they are alike, as it
          * does in a file without a [leg2] section. */
-        int same = memcmp(&d->leg[0], &d->leg[1], sizeof d->leg[0]) == 0;
-        for (int i = 0; i < NKEYS; ++i) {
+        const int same = memcmp(&d->leg[0], &d->leg[1], sizeof d->leg[0]) == 0;
+        for (int i = 0; same && i < WB_NFIELDS; ++i) {
+            const wb_field *f = &wb_desc_fields[i], *from = wb_field_source(f);
             int j = -1;
-            if (p->where[i].line != -1 || strcmp(KEYS[i].section, "model") != 0) continue;
-            if (same && find_key("leg2", KEYS[i].key, &j))
-                memcpy((char *)&p->desc + KEYS[j].offset,
-                       (const char *)&p->desc + KEYS[i].offset, sizeof(double));
+            if (from && find_key(from->section, from->key, &j) && p->where[j].line == -1)
+                wb_field_put(f, &p->desc, wb_field_get(from, &p->desc));
         }
         const char *sec = NULL, *key = NULL;
         wb_error why;
@@ -462,15 +376,54 @@ int wb_scenario_override(wb_desc *d, const char *assignment, wb_error *err)
     return rc;
 }
 
-void wb_scenario_print_keys(FILE *f)
+void wb_scenario_print_keys(FILE *out)
 {
-    const char *last = "";
-    for (int i = 0; i < NKEYS; ++i) {
-        if (strcmp(last, KEYS[i].section) != 0) {
-            fprintf(f, "  [%s]\n", KEYS[i].section);
-            last = KEYS[i].section;
-        }
-        fprintf(f, "    %-11s %s%s\n", KEYS[i].key, KEYS[i].help,
-                KEYS[i].required ? "  (required)" : "");
+    for (int i = 0; i < WB_NFIELDS; ++i) {
+        const wb_field *f = &wb_desc_fields[i], *from = wb_field_source(f);
+        if (section_starts(i)) fprintf(out, "  [%s]\n", f->section);
+        char what[160], range[96], def[48];
+        describe(f, what, sizeof what);
+        wb_field_range(f, range, sizeof range);
+        wb_field_text(f, f->def, def, sizeof def);
+        fprintf(out, "    %-11s %s%s%s  (", f->key, what, range[0] ? "; " : "", range);
+        if (f->required)
+            fprintf(out, "required)\n");
+        else if (from)
+            fprintf(out, "default: %s.%s)\n", from->section, from->key);
+        else
+            fprintf(out, "default %s)\n", def);
     }
+    fprintf(out, "  [" ENGINE_SECTION "NAME]\n"
+                 "    KEY         a parameter of engine NAME, as 'walkbench engines' lists them;\n"
+                 "                [run] rtol, atol and max_step are the reference's\n");
+}
+
+int wb_scenario_dump(FILE *out, const wb_desc *d)
+{
+    fprintf(out, "; walkbench scenario: every key of the description");
+    if (d->name[0]) {
+        fprintf(out, " loaded from ");
+        for (const char *c = d->name; *c; ++c) fputc((unsigned char)*c < ' ' ? '?' : *c, out);
+    }
+    fprintf(out, "\n");
+    for (int i = 0; i < WB_NFIELDS; ++i) {
+        const wb_field *f = &wb_desc_fields[i], *from = wb_field_source(f);
+        const double v = wb_field_get(f, d);
+        char text[48];
+        wb_field_text(f, v, text, sizeof text);
+        if (section_starts(i)) fprintf(out, "\n[%s]\n", f->section);
+        /* A key equal to the one it inherits from stays inherited (so that
+         * --set on its source moves both, as in the file it came from). */
+        if (from && !memcmp((const char *)d + f->offset, (const char *)d + from->offset, wb_field_size(f)))
+            fprintf(out, "; %s = %s  (as %s.%s)\n", f->key, text, from->section, from->key);
+        else
+            fprintf(out, "%s = %s\n", f->key, text);
+    }
+    for (int i = 0; i < d->nsettings; ++i) {
+        const wb_setting *s = &d->settings[i];
+        if (i == 0 || strcmp(s->engine, d->settings[i - 1].engine) != 0)
+            fprintf(out, "\n[" ENGINE_SECTION "%s]\n", s->engine);
+        fprintf(out, "%s = %s\n", s->key, s->value);
+    }
+    return ferror(out) ? WB_ERR_IO : WB_OK;
 }

@@ -17,6 +17,13 @@ struct cJSON;
  *  of the final steps to list in "last_steps". */
 struct cJSON *wb_result_json(const wb_desc *d, const wb_result *r, int last_steps);
 
+/** The description as a JSON object (caller frees with cJSON_Delete):
+ *  "scenario", every key of wb_desc_fields at its `json` path (legs[0] and
+ *  legs[1], "M_kg", "gamma_rad", "g_mps2", "contact", "foot", "initial",
+ *  "run") and "engine_settings"; NULL when out of memory.  It is the
+ *  result's "description". */
+struct cJSON *wb_desc_json(const wb_desc *d);
+
 /** Writes the step records as CSV (header line first). */
 int wb_steps_csv(FILE *f, const wb_result *r);
 

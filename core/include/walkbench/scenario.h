@@ -1,23 +1,22 @@
 /* walkbench — scenario files.
  *
- * A scenario is an INI file (parsed by inih) with the sections
- *
- *   [model]   m l c r J gamma   (required)   g M   (optional)
- *   [leg2]    m l c r J         (optional: overrides leg 2 only)
- *   [contact] k c vs vd mus mud (required)   enabled (optional)
- *   [initial] theta1 theta2 x0 y0 omega1 omega2 vx0 vy0 (required)
- *   [run]     time steps rtol atol output_dt period_tol (optional)
- *
- * in SI units (see desc.h for each field).  Every failure — an unknown
- * section or key, a key given twice, a missing required key, text where a
- * number belongs, NaN or infinity, a non-physical value — is reported as
- * "FILE:LINE: message" naming the key, with WB_ERR_INPUT.  A value that came
- * from an override is reported as "--set section.key=value: message".
+ * A scenario is an INI file (parsed by inih) with the sections [model],
+ * [leg2] (optional: leg 2's keys where it differs from [model]), [contact],
+ * [foot], [initial] and [run], whose keys, units, defaults and ranges are the
+ * rows of wb_desc_fields (fields.h; `walkbench keys` lists them), and any
+ * number of [engine.NAME] sections of engine parameters (older files' [run]
+ * rtol, atol and max_step are the reference engine's).  Every failure — an
+ * unknown section or key, a key given twice, a missing required key, text
+ * where a number belongs, NaN or infinity, a non-physical value — is
+ * reported as "FILE:LINE: message" naming the key, with WB_ERR_INPUT.  A
+ * value that came from an override is reported as "--set section.key=value:
+ * message".
  */
 #ifndef WALKBENCH_SCENARIO_H
 #define WALKBENCH_SCENARIO_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "walkbench/desc.h"
 
@@ -41,8 +40,17 @@ int wb_scenario_parse(const char *name, const char *text, size_t len,
  *  and validates the result (used by sweeps).  *d is unchanged on failure. */
 int wb_scenario_override(wb_desc *d, const char *assignment, wb_error *err);
 
-/** Prints every section and key with its unit and meaning, for --help. */
+/** Prints every section and key with its meaning, unit, range and default,
+ *  for --help. */
 void wb_scenario_print_keys(FILE *f);
+
+/** Writes d as a scenario file: every key of every section (a [leg2] key
+ *  equal to its [model] key as a comment, so that it stays inherited), each
+ *  value in the shortest text that reads back as the same number, and the
+ *  engine settings as [engine.NAME] sections in their order.  Loading it
+ *  gives d again (but for its name and the settings' `where`).  Returns
+ *  WB_OK or WB_ERR_IO. */
+int wb_scenario_dump(FILE *f, const wb_desc *d);
 
 #ifdef __cplusplus
 }
