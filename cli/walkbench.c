@@ -41,6 +41,8 @@ static void usage_main(FILE *f)
             "                           (bifurcation diagrams); 'sweep --help'\n"
             "  engines                  list the engines with their default time step\n"
             "  keys                     list every scenario section and key with its unit\n"
+            "  dump SCENARIO [--set S.K=V]...\n"
+            "                           print the description as a scenario file, every key\n"
             "  help                     this text\n"
             "\n"
             "Exit status: 0 when the simulation ran (whether the walker walked, fell or\n"
@@ -898,6 +900,25 @@ static int cmd_engines(void)
     return 0;
 }
 
+/* walkbench dump SCENARIO [--set S.K=V]...: the description, every key, as a
+ * scenario file on stdout (wb_scenario_dump). */
+static int cmd_dump(int argc, char **argv)
+{
+    const char **sets = calloc((size_t)argc + 1, sizeof *sets);
+    int nsets = 0, rc = argc < 1 || argc % 2 == 0 ? EXIT_INPUT : 0;
+    for (int i = 1; !rc && i < argc; i += 2)
+        if (strcmp(argv[i], "--set") == 0) sets[nsets++] = argv[i + 1];
+        else rc = EXIT_INPUT;
+    wb_desc d;
+    wb_error err = {{0}};
+    if (rc) fprintf(stderr, "usage: walkbench dump SCENARIO [--set SECTION.KEY=VALUE]...\n");
+    else if (wb_scenario_load(argv[0], sets, nsets, &d, &err) != WB_OK) rc = EXIT_INPUT;
+    else if (wb_scenario_dump(stdout, &d) != WB_OK || fflush(stdout) != 0) rc = EXIT_FAIL;
+    if (err.msg[0]) fprintf(stderr, "walkbench dump: %s\n", err.msg);
+    free(sets);
+    return rc;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -911,6 +932,7 @@ int main(int argc, char **argv)
     if (!strcmp(cmd, "sweep")) return cmd_sweep(argc - 1, argv + 1);
     if (!strcmp(cmd, "fixedpoint")) return cmd_fixedpoint(argc - 1, argv + 1);
     if (!strcmp(cmd, "paper")) return cmd_paper(argc - 1, argv + 1);
+    if (!strcmp(cmd, "dump")) return cmd_dump(argc - 2, argv + 2);
     if (!strcmp(cmd, "keys")) {
         wb_scenario_print_keys(stdout);
         return 0;

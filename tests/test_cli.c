@@ -39,6 +39,10 @@ static void json_and_files_agree(void **state)
     assert_true(cJSON_IsFalse(cJSON_GetObjectItem(j, "fell")));
     assert_true(cJSON_IsNull(cJSON_GetObjectItem(j, "fall_reason")));
     assert_int_equal(cJSON_GetObjectItem(j, "steps")->valueint, 12);
+    /* the description is complete: [initial] and [run] too (test_scenario checks every key) */
+    const cJSON *desc = cJSON_GetObjectItem(j, "description");
+    assert_true(cJSON_IsNumber(cJSON_GetObjectItem(cJSON_GetObjectItem(desc, "initial"), "theta1_rad")));
+    assert_true(cJSON_IsNumber(cJSON_GetObjectItem(cJSON_GetObjectItem(desc, "run"), "period_tol")));
     const cJSON *last = cJSON_GetObjectItem(j, "last_steps");
     assert_true(cJSON_GetArraySize(last) > 0);
     const char *skeys[] = {"leg", "t_s", "length_m", "period_s", "peak_normal_N",
@@ -101,10 +105,41 @@ static void json_and_files_agree(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+/* walkbench dump: a scenario file that loads back to the description, and
+ * walkbench keys: the key list with units and defaults. */
+static void dump_and_keys(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/wb_test_dump_XXXXXX";
+    const int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    const char *argv[] = {"walkbench", "dump", WB_SCENARIO_DIR "/garcia.ini", "--set", "model.gamma=0.015",
+                          "--set", "engine.ode-forced.dt=2e-5", NULL};
+    assert_int_equal(run_cli(argv, path, NULL, 0), 0);
+    const char *sets[] = {"model.gamma=0.015"};
+    const wb_desc want = load_scenario("garcia.ini", sets, 1);
+    wb_desc got;
+    wb_error err = {{0}};
+    assert_int_equal(wb_scenario_load(path, NULL, 0, &got, &err), WB_OK);
+    assert_memory_equal(&got, &want, offsetof(wb_desc, run) + sizeof want.run);
+    assert_int_equal(got.nsettings, 1);
+    assert_string_equal(got.settings[0].value, "2e-5");
+    const char *bad[] = {"walkbench", "dump", WB_SCENARIO_DIR "/garcia.ini", "--sett", "x", NULL};
+    assert_int_equal(run_cli(bad, NULL, NULL, 0), 2);
+    const char *keys[] = {"walkbench", "keys", NULL};
+    assert_int_equal(run_cli(keys, path, NULL, 0), 0);
+    char *text = slurp(path, NULL);
+    assert_non_null(strstr(text, "    g           gravity [m/s^2]; > 0  (default 9.8)"));
+    free(text);
+    unlink(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(json_and_files_agree),
+        cmocka_unit_test(dump_and_keys),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
