@@ -107,3 +107,29 @@ const cli_command cli_cmd_keys = {
     .options = 0,
     .run = run_keys,
 };
+
+static int run_dump(const cli_command *c, cli_args *a)
+{
+    if (a->npositional != 1) {
+        fprintf(stderr, "walkbench dump: expected one SCENARIO (see 'walkbench dump --help')\n");
+        return EXIT_INPUT;
+    }
+    wb_desc d;
+    const int rc = cli_load(c, a, a->positional[0], &d);
+    if (rc) return rc;
+    if (wb_scenario_dump(stdout, &d) != WB_OK || fflush(stdout) != 0) {
+        fprintf(stderr, "walkbench dump: cannot write the scenario\n");
+        return EXIT_FAIL;
+    }
+    return 0;
+}
+
+const cli_command cli_cmd_dump = {
+    .name = "dump",
+    .synopsis = "SCENARIO",
+    .about = "Prints the full description SCENARIO gives (with --set and --param applied) as a scenario file:\n"
+             "every section and key, engine settings as [engine.NAME] sections.  It loads back to the same\n"
+             "description.\n",
+    .options = O_SET | O_PARAM,
+    .run = run_dump,
+};

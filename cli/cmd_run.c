@@ -86,12 +86,13 @@ static int run(const cli_command *c, cli_args *a)
         k.open = 1;
         wb_sample_csv_header(k.traj.f);
     }
-    wb_run_opts ro = wb_run_opts_default();
-    if (a->given & O_TIME) ro.time = a->time;
+    /* --time and --steps into the description, so that its JSON is what ran */
+    if (a->given & O_TIME) d.run.time = a->time;
     if (a->given & O_STEPS) {
-        ro.steps = (int)a->steps;
-        ro.time = 1e9; /* until the steps are done or it falls */
+        d.run.steps = (int)a->steps;
+        d.run.time = 1e9; /* until the steps are done or it falls */
     }
+    wb_run_opts ro = wb_run_opts_default();
     ro.on_sample = on_sample;
     ro.user = &k;
     if (isatty(STDERR_FILENO)) ro.on_progress = cli_progress;

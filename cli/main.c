@@ -5,7 +5,7 @@
 #include "options.h"
 
 static const cli_command *const COMMANDS[] = {&cli_cmd_run,   &cli_cmd_bench,   &cli_cmd_paper, &cli_cmd_fixedpoint,
-                                              &cli_cmd_sweep, &cli_cmd_engines, &cli_cmd_keys};
+                                              &cli_cmd_sweep, &cli_cmd_engines, &cli_cmd_keys, &cli_cmd_dump};
 enum { NCOMMANDS = sizeof COMMANDS / sizeof COMMANDS[0] };
 
 static void usage_main(FILE *f)
@@ -25,6 +25,7 @@ static void usage_main(FILE *f)
                "                      a grid of variants, the settled steps (bifurcation diagrams)\n"
                "  engines             the engines and modes, with their parameters\n"
                "  keys                every scenario section and key with its unit\n"
+               "  dump SCENARIO       the full description, every key, as a scenario file\n"
                "  help                this text\n"
                "'walkbench COMMAND --help' lists a command's options.\n"
                "\n"

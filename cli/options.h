@@ -106,6 +106,6 @@ int cli_exit(int rc);
 
 /* The subcommands (cli/cmd_*.c). */
 extern const cli_command cli_cmd_run, cli_cmd_bench, cli_cmd_sweep, cli_cmd_fixedpoint,
-    cli_cmd_paper, cli_cmd_engines, cli_cmd_keys;
+    cli_cmd_paper, cli_cmd_engines, cli_cmd_keys, cli_cmd_dump;
 
 #endif
