@@ -45,3 +45,6 @@ walkbench_test(test_fixedpoint)
 walkbench_test(test_garcia)
 walkbench_test(test_paper)
 add_dependencies(test_paper walkbench)
+# The run loop's crossing logic, on a scripted fake engine (test-only).
+walkbench_test(test_runloop)
+target_sources(test_runloop PRIVATE fake_engine.c)

@@ -30,14 +30,22 @@ typedef void (*wb_progress_fn)(void *user, double fraction);
 /** How to run: limits and observers.  Start from wb_run_opts_default(). */
 typedef struct wb_run_opts {
     double time;            /**< time limit [s]; <= 0: the description's */
-    int steps;              /**< heel-strike limit; < 0: the description's, 0: none */
+    int steps;              /**< heel-strike limit; < 0: the description's, 0: none.
+                                 The run ends with the engine step in which
+                                 that strike was found (at the strike for an
+                                 engine that locates events); the crossings
+                                 after it in that step are not applied */
     wb_sample_fn on_sample; /**< nullable: every output_dt and at every event */
     wb_progress_fn on_progress; /**< nullable: now and then, fraction of time */
     int past_falls;         /**< 1: carry on after a fall (for studies of
                                  the equations); 0 (default): stop there */
     int stop_strike;        /**< > 0: stop stop_delay after this heel strike
                                  (exactly: the last step is shortened to end
-                                 there), for return maps and continuation */
+                                 there), for return maps and continuation.
+                                 A fixed-step engine has already stepped past
+                                 the strike when it is found: a delay shorter
+                                 than the rest of that step ends the run at
+                                 that step's end instead */
     double stop_delay;      /**< [s], with stop_strike */
     void *user;
 } wb_run_opts;

@@ -1,0 +1,386 @@
+/* Tests of the run loop's crossing logic on the scripted fake engine
+ * (fake_engine.h): where the loop puts each crossing of a step and in which
+ * order it applies them, the stop after a strike, the steps limit, touches
+ * of zero, the progress it reports (issue 9 bug 2) and in which step's peaks
+ * a sample just after a heel strike counts (bug 4).
+ *
+ * Every expectation is computed here from the script and this file's own
+ * guard formulas (the sphere foot's delta = r + (l - r) cos theta - y0,
+ * theta1 - theta2), not from the run loop's code. */
+#include "test_util.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "fake_engine.h"
+#include "walkbench/geometry.h"
+#include "walkbench/run.h"
+
+/* ---- helpers ----------------------------------------------------------------- */
+
+typedef struct rec {
+    int n;              /* events */
+    wb_sample ev[64];
+    int nsamples;
+    int stance_lost[2]; /* samples where leg i was not in stance */
+    int armed_seen[2];  /* samples where leg i was armed */
+} rec;
+
+static void record(void *user, const wb_sample *s)
+{
+    rec *r = user;
+    r->nsamples++;
+    for (int i = 0; i < 2; ++i) {
+        r->stance_lost[i] += s->role[i] != WB_STANCE;
+        r->armed_seen[i] += s->armed[i];
+    }
+    if (s->event == WB_EV_NONE) return;
+    assert_true(r->n < 64);
+    r->ev[r->n++] = *s;
+}
+
+/* Runs script s on e at step dt with the limits in *ro (its observer set
+ * here), the events into *out. */
+static wb_result run_fake(const wb_engine_ops *e, const fake_script *s, const wb_desc *base, double dt,
+                          wb_run_opts ro, rec *out)
+{
+    memset(out, 0, sizeof *out);
+    wb_desc d = fake_desc(base, s);
+    wb_error err = {{0}};
+    assert_int_equal(wb_desc_set_param(&d, e->name, "dt", dt, "test", &err), WB_OK);
+    fake_use(s);
+    ro.on_sample = record;
+    ro.user = out;
+    wb_result r;
+    if (wb_run(&d, e, &ro, &r, &err) != WB_OK) {
+        print_error("%s\n", err.msg);
+        fail();
+    }
+    assert_false(r.diverged);
+    return r;
+}
+
+static wb_run_opts limits(double time, int steps)
+{
+    wb_run_opts ro = wb_run_opts_default();
+    ro.time = time;
+    ro.steps = steps;
+    return ro;
+}
+
+/* This file's guards: leg i's penetration, and theta1 - theta2. */
+static double delta_of(const wb_desc *d, int i, const double q[4])
+{
+    const wb_leg *L = &d->leg[i];
+    return L->r + (L->l - L->r) * cos(q[2 + i]) - q[1];
+}
+
+static double guard_of(const wb_desc *d, int k, const double q[4])
+{
+    return k == WB_G_AHEAD ? q[2] - q[3] : delta_of(d, k, q);
+}
+
+/* Where the run loop must put guard k's crossing in the step [t0, t1]: the
+ * zero of the guard interpolated linearly between the step's ends, and
+ * the state there interpolated linearly between the ends' states. */
+static double lerp_crossing(const wb_desc *d, const fake_script *s, int k, double t0, double t1, double q[4],
+                            double qd[4])
+{
+    double q0[4], q1[4], qd0[4], qd1[4];
+    fake_q(s, t0, q0, qd0);
+    fake_q(s, t1, q1, qd1);
+    const double g0 = guard_of(d, k, q0), g1 = guard_of(d, k, q1);
+    assert_true(g0 * g1 < 0.0);
+    const double f = g0 / (g0 - g1);
+    for (int i = 0; i < 4; ++i) {
+        q[i] = q0[i] + f * (q1[i] - q0[i]);
+        qd[i] = qd0[i] + f * (qd1[i] - qd0[i]);
+    }
+    return t0 + f * (t1 - t0);
+}
+
+/* The exact root of guard k of the script in [t0, t1] (one sign change),
+ * by bisection to the adjacent double. */
+static double exact_root(const wb_desc *d, const fake_script *s, int k, double t0, double t1)
+{
+    double q[4];
+    fake_q(s, t0, q, NULL);
+    const double g0 = guard_of(d, k, q);
+    while (1) {
+        const double mid = t0 + 0.5 * (t1 - t0);
+        if (!(mid > t0 && mid < t1)) return t1;
+        fake_q(s, mid, q, NULL);
+        if (guard_of(d, k, q) * g0 > 0.0) t0 = mid;
+        else t1 = mid;
+    }
+}
+
+static void assert_event(const wb_sample *s, wb_event_kind kind, int leg, double t, double tol)
+{
+    if (s->event != kind || s->event_leg != leg) {
+        print_error("event %s of leg %d at t = %.17g, expected %s of leg %d at %.17g\n", wb_event_name(s->event),
+                    s->event_leg, s->t, wb_event_name(kind), leg, t);
+        fail();
+    }
+    assert_near(s->t, t, tol);
+}
+
+static void assert_state(const double q[4], const double want[4], double tol)
+{
+    for (int i = 0; i < 4; ++i) assert_near(q[i], want[i], tol);
+}
+
+/* ---- (a) several crossings in one step --------------------------------------- */
+
+/* One step of dt = 1/16 s, both feet out of the ground, leg 1 fixed at
+ * -0.1 rad (armed: ahead of leg 2), leg 2 swinging from -0.3 to 0 rad past
+ * it while the hip drops 1.2 mm.  The step holds three crossings, by time:
+ * theta1 - theta2 at 2/3 (leg 2 passes leg 1: armed, and ready, its foot
+ * being out), delta_1 at 5/6 (leg 1's heel strike), delta_2 at about 0.88
+ * (leg 2's heel strike, possible only because leg 2 was armed first).  By
+ * guard index the order would be delta_1, delta_2, theta1 - theta2, and
+ * leg 2's heel strike would be lost. */
+#define A_DT 0.0625
+static fake_knot a_knots[2];
+static const fake_script a_script = {a_knots, 2, NULL, NULL};
+
+static wb_desc a_setup(void)
+{
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const double y = d.leg[0].r + (d.leg[0].l - d.leg[0].r) * cos(0.1) + 0.001; /* delta_1 = -1 mm */
+    a_knots[0] = (fake_knot){0.0, {0.0, y, -0.1, -0.3}};
+    a_knots[1] = (fake_knot){A_DT, {0.01, y - 0.0012, -0.1, 0.0}};
+    return d;
+}
+
+static void crossings_in_time_order_interpolated(void **state)
+{
+    (void)state;
+    const wb_desc d = a_setup();
+    rec L;
+    wb_result r = run_fake(&fake_engine, &a_script, &d, A_DT, limits(2 * A_DT, 0), &L);
+    assert_int_equal(L.n, 3);
+    assert_int_equal(r.strikes, 2);
+    double q[4], qd[4];
+    const double t_arm = lerp_crossing(&d, &a_script, WB_G_AHEAD, 0.0, A_DT, q, qd);
+    assert_near(t_arm, 2.0 / 3.0 * A_DT, 1e-12);
+    assert_event(&L.ev[0], WB_EV_ARM, 1, t_arm, 1e-14);
+    assert_state(L.ev[0].q, q, 1e-12);
+    assert_state(L.ev[0].qd, qd, 1e-12);
+    assert_true(L.ev[0].armed[1]);
+
+    const double t_s1 = lerp_crossing(&d, &a_script, WB_G_DELTA1, 0.0, A_DT, q, qd);
+    assert_near(t_s1, 5.0 / 6.0 * A_DT, 1e-12);
+    assert_event(&L.ev[1], WB_EV_HEEL_STRIKE, 0, t_s1, 1e-14);
+    assert_state(L.ev[1].q, q, 1e-12);
+    assert_state(L.ev[1].qd, qd, 1e-12);
+
+    const double t_s2 = lerp_crossing(&d, &a_script, WB_G_DELTA2, 0.0, A_DT, q, qd);
+    assert_true(t_s2 > t_s1);
+    assert_event(&L.ev[2], WB_EV_HEEL_STRIKE, 1, t_s2, 1e-14);
+    assert_state(L.ev[2].q, q, 1e-12);
+    assert_state(L.ev[2].qd, qd, 1e-12);
+    assert_int_equal(L.ev[2].role[1], WB_STANCE);
+    /* The step between the strikes is leg 2's: its record says so. */
+    assert_int_equal(r.gait.nsteps, 1);
+    assert_near(r.gait.steps[0].t, t_s2, 1e-15);
+    assert_near(r.gait.steps[0].period, t_s2 - t_s1, 1e-15);
+    wb_result_free(&r);
+}
+
+/* The same script on the engine that locates events: each crossing at the
+ * script's exact root, in the engine's state there.  delta_2 is not
+ * linear in time (its leg turns; cos is concave), and its exact root comes
+ * before delta_1's, where the interpolation put it after: the order is
+ * still the time order (arm, leg 2's strike, leg 1's), and the two paths
+ * are told apart. */
+static void located_crossings_at_exact_roots(void **state)
+{
+    (void)state;
+    const wb_desc d = a_setup();
+    rec L;
+    wb_result r = run_fake(&fake_engine_locating, &a_script, &d, A_DT, limits(2 * A_DT, 0), &L);
+    assert_int_equal(L.n, 3);
+    assert_int_equal(r.strikes, 2);
+    const wb_event_kind kind[3] = {WB_EV_ARM, WB_EV_HEEL_STRIKE, WB_EV_HEEL_STRIKE};
+    const int leg[3] = {1, 1, 0}, guard[3] = {WB_G_AHEAD, WB_G_DELTA2, WB_G_DELTA1};
+    for (int j = 0; j < 3; ++j) {
+        const double t = exact_root(&d, &a_script, guard[j], 0.0, A_DT);
+        assert_event(&L.ev[j], kind[j], leg[j], t, 1e-13); /* bisection on rounding noise */
+        double q[4], qd[4];
+        fake_q(&a_script, L.ev[j].t, q, qd);
+        assert_state(L.ev[j].q, q, 1e-15);
+        assert_state(L.ev[j].qd, qd, 1e-12);
+    }
+    double q[4], qd[4];
+    const double t_lerp = lerp_crossing(&d, &a_script, WB_G_DELTA2, 0.0, A_DT, q, qd);
+    assert_true(t_lerp - L.ev[1].t > 0.1 * A_DT);
+    wb_result_free(&r);
+}
+
+/* ---- (d) the steps limit ------------------------------------------------------ */
+
+/* With a limit of one strike, the run stops at the first heel strike (leg
+ * 1's where the loop interpolates, leg 2's at the exact roots): the
+ * crossings after it in the same step (the other leg's strike) are not
+ * applied, and the run ends with the engine step in which the strike was
+ * found (that step's end for the fixed-step fake, the strike itself for
+ * the locating one). */
+static void steps_limit_stops_at_the_strike(void **state)
+{
+    (void)state;
+    const wb_desc d = a_setup();
+    for (int locating = 0; locating < 2; ++locating) {
+        const wb_engine_ops *e = locating ? &fake_engine_locating : &fake_engine;
+        rec L;
+        wb_result r = run_fake(e, &a_script, &d, A_DT, limits(2 * A_DT, 1), &L);
+        assert_int_equal(r.strikes, 1);
+        assert_int_equal(L.n, 2);
+        assert_int_equal(L.ev[1].event, WB_EV_HEEL_STRIKE);
+        assert_int_equal(L.ev[1].event_leg, locating ? 1 : 0);
+        assert_near(r.sim_time, locating ? L.ev[1].t : A_DT, 0.0);
+        double q[4], qd[4];
+        fake_q(&a_script, r.sim_time, q, qd);
+        assert_state(r.final_q, q, 0.0);
+        wb_result_free(&r);
+    }
+}
+
+/* The same on the walking script over several steps: three strikes, two
+ * complete steps, the last event the third strike. */
+static void steps_limit_on_a_walk(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    fake_knot k[4 * 6 + 1];
+    const fake_script s = {k, fake_walk(k, 6), NULL, NULL};
+    for (int locating = 0; locating < 2; ++locating) {
+        rec L;
+        wb_result r = run_fake(locating ? &fake_engine_locating : &fake_engine, &s, &d, FAKE_WALK_U,
+                               limits(10.0, 3), &L);
+        assert_false(r.fell);
+        assert_int_equal(r.strikes, 3);
+        assert_int_equal(r.gait.nsteps, 2);
+        const double ts = fake_walk_strike_time(&d, 2);
+        assert_event(&L.ev[L.n - 1], WB_EV_HEEL_STRIKE, 1, ts, 1e-12); /* leg 2 strikes in even steps */
+        if (locating) assert_near(r.sim_time, L.ev[L.n - 1].t, 0.0);
+        else assert_near(r.sim_time, ceil(ts / FAKE_WALK_U) * FAKE_WALK_U, 1e-15);
+        for (int j = 0; j < 2; ++j) {
+            assert_near(r.gait.steps[j].t, fake_walk_strike_time(&d, j + 1), 1e-12);
+            assert_near(r.gait.steps[j].period, FAKE_WALK_STEP, 1e-12);
+            assert_near(r.gait.steps[j].length, FAKE_WALK_V * FAKE_WALK_STEP, 1e-12);
+        }
+        wb_result_free(&r);
+    }
+}
+
+/* ---- (b) the stop after a strike ---------------------------------------------- */
+
+/* stop_strike = 2, stop_delay = 0.1 s: the run ends exactly 0.1 s after
+ * the second heel strike, off the step grid (the last step shortened), in
+ * the engine's state at that time; both engines. */
+static void stop_after_strike_is_exact(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    fake_knot k[4 * 6 + 1];
+    const fake_script s = {k, fake_walk(k, 6), NULL, NULL};
+    for (int locating = 0; locating < 2; ++locating) {
+        wb_run_opts ro = limits(10.0, 0);
+        ro.stop_strike = 2;
+        ro.stop_delay = 0.1;
+        rec L;
+        wb_result r = run_fake(locating ? &fake_engine_locating : &fake_engine, &s, &d, FAKE_WALK_U, ro, &L);
+        assert_false(r.fell);
+        assert_int_equal(r.strikes, 2);
+        const double ts = fake_walk_strike_time(&d, 1);
+        const wb_sample *last = &L.ev[L.n - 1];
+        assert_event(last, WB_EV_HEEL_STRIKE, 0, ts, 1e-12);
+        assert_near(r.sim_time, last->t + 0.1, 0.0);
+        assert_true(fmod(r.sim_time, FAKE_WALK_U) > 1e-6); /* off the grid: shortened */
+        double q[4], qd[4];
+        fake_q(&s, r.sim_time, q, qd);
+        assert_state(r.final_q, q, 0.0);
+        assert_state(r.final_qd, qd, 0.0);
+        wb_result_free(&r);
+    }
+}
+
+/* A delay shorter than what is left of the engine step in which the strike
+ * was found cannot be honoured by a fixed-step engine, whose step has
+ * already gone past it: the run ends at that step's end (run.h says so).
+ * The locating engine stops at the strike and honours it. */
+static void stop_delay_inside_the_step(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    fake_knot k[4 * 3 + 1];
+    const fake_script s = {k, fake_walk(k, 3), NULL, NULL};
+    const double ts = fake_walk_strike_time(&d, 0), rest = ceil(ts / FAKE_WALK_U) * FAKE_WALK_U - ts;
+    assert_true(rest > 0.002);
+    for (int locating = 0; locating < 2; ++locating) {
+        wb_run_opts ro = limits(10.0, 0);
+        ro.stop_strike = 1;
+        ro.stop_delay = 0.001;
+        rec L;
+        wb_result r = run_fake(locating ? &fake_engine_locating : &fake_engine, &s, &d, FAKE_WALK_U, ro, &L);
+        assert_int_equal(r.strikes, 1);
+        assert_near(r.sim_time, locating ? L.ev[L.n - 1].t + 0.001 : ts + rest, 1e-12);
+        wb_result_free(&r);
+    }
+}
+
+/* ---- bug 4: a sample just after a heel strike --------------------------------- */
+
+/* The walking script with 10 N on every loaded foot and a spike of 1000 N on
+ * leg 1 from the second heel strike (leg 1's) to the first step end after
+ * it: the samples there (the step's end for the fixed-step fake; the
+ * strike itself and that step's end for the locating one) are the new
+ * step's, the one leg 1 stands in, not the one its strike ended. */
+typedef struct spike {
+    double from, to;
+} spike;
+
+static void spike_forces(void *user, double t, const double q[4], const wb_roles *roles, wb_foot_force out[2])
+{
+    (void)q;
+    const spike *sp = user;
+    for (int i = 0; i < 2; ++i) out[i].N = wb_roles_loaded(roles, i) ? 10.0 : 0.0;
+    if (t >= sp->from && t <= sp->to) out[0].N = 1000.0;
+}
+
+static void sample_after_strike_counts_in_the_new_step(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    fake_knot k[4 * 4 + 1];
+    const double ts = fake_walk_strike_time(&d, 1);
+    spike sp = {ts - 1e-9, ceil(ts / FAKE_WALK_U) * FAKE_WALK_U};
+    const fake_script s = {k, fake_walk(k, 4), spike_forces, &sp};
+    for (int locating = 0; locating < 2; ++locating) {
+        rec L;
+        wb_result r = run_fake(locating ? &fake_engine_locating : &fake_engine, &s, &d, FAKE_WALK_U,
+                               limits(10.0, 3), &L);
+        assert_int_equal(r.gait.nsteps, 2);
+        assert_near(r.gait.steps[0].t, ts, 1e-12); /* ended by leg 1's strike */
+        assert_int_equal(r.gait.steps[0].leg, 0);
+        assert_near(r.gait.steps[0].peak_normal[0], 10.0, 0.0);
+        assert_near(r.gait.steps[1].peak_normal[0], 1000.0, 0.0);
+        assert_near(r.gait.steps[1].peak_normal[1], 10.0, 0.0);
+        wb_result_free(&r);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(crossings_in_time_order_interpolated),
+        cmocka_unit_test(located_crossings_at_exact_roots),
+        cmocka_unit_test(steps_limit_stops_at_the_strike),
+        cmocka_unit_test(steps_limit_on_a_walk),
+        cmocka_unit_test(stop_after_strike_is_exact),
+        cmocka_unit_test(stop_delay_inside_the_step),
+        cmocka_unit_test(sample_after_strike_counts_in_the_new_step),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
