@@ -330,6 +330,65 @@ static void stop_delay_inside_the_step(void **state)
     }
 }
 
+/* ---- bug 2: progress with a steps limit ---------------------------------------- */
+
+typedef struct progress_log {
+    int n;
+    double f[512];
+} progress_log;
+
+static void log_progress(void *user, double f)
+{
+    progress_log *p = user;
+    assert_true(p->n < 512);
+    p->f[p->n++] = f;
+}
+
+/* The fractions reported: in [0, 1], never decreasing, 1 once and last,
+ * and at least 0.9 before the end. */
+static void check_progress(const progress_log *p)
+{
+    assert_true(p->n >= 2);
+    for (int j = 0; j < p->n; ++j) {
+        assert_true(p->f[j] >= 0.0 && p->f[j] <= 1.0);
+        if (j) assert_true(p->f[j] >= p->f[j - 1]);
+    }
+    assert_true(p->f[p->n - 1] == 1.0);
+    assert_true(p->f[p->n - 2] < 1.0);
+    print_message("progress: %d reports, the last before the end %.3f\n", p->n, p->f[p->n - 2]);
+    assert_true(p->f[p->n - 2] >= 0.9);
+}
+
+/* `walkbench run --steps 10` sets the time limit to 1e9 s: the progress
+ * must follow the strikes.  And a run limited by time alone follows the
+ * time. */
+static void progress_follows_the_steps_limit(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    fake_knot k[4 * 12 + 1];
+    const fake_script s = {k, fake_walk(k, 12), NULL, NULL};
+    const double time[2] = {1e9, 4.0};
+    const int steps[2] = {10, 0};
+    for (int c = 0; c < 2; ++c) {
+        progress_log p = {0};
+        wb_run_opts ro = limits(time[c], steps[c]);
+        ro.on_progress = log_progress;
+        fake_use(&s);
+        wb_desc dd = fake_desc(&d, &s);
+        wb_result r;
+        wb_error err = {{0}};
+        ro.user = &p;
+        assert_int_equal(wb_run(&dd, &fake_engine, &ro, &r, &err), WB_OK);
+        assert_false(r.fell);
+        if (steps[c]) assert_int_equal(r.strikes, steps[c]);
+        else assert_near(r.sim_time, time[c], 1e-9);
+        check_progress(&p);
+        assert_true(p.n <= 102); /* now and then, not every step */
+        wb_result_free(&r);
+    }
+}
+
 /* ---- bug 4: a sample just after a heel strike --------------------------------- */
 
 /* The walking script with 10 N on every loaded foot and a spike of 1000 N on
@@ -380,6 +439,7 @@ int main(void)
         cmocka_unit_test(steps_limit_on_a_walk),
         cmocka_unit_test(stop_after_strike_is_exact),
         cmocka_unit_test(stop_delay_inside_the_step),
+        cmocka_unit_test(progress_follows_the_steps_limit),
         cmocka_unit_test(sample_after_strike_counts_in_the_new_step),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

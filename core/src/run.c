@@ -159,6 +159,17 @@ static void stance_of(const wb_roles *r, int st[2])
     st[1] = r->role[1] == WB_STANCE;
 }
 
+/* The fraction of the run done at time t: of the time limit, or of a
+ * heel-strike limit when there is one (a run limited by strikes alone has
+ * a time limit far away: the CLI's --steps sets 1e9 s). */
+static double progress_of(const loop *L, double t)
+{
+    double f = t / L->t_end;
+    if (L->max_steps > 0) f = fmax(f, (double)L->res->strikes / L->max_steps);
+    if (L->ro->stop_strike > 0) f = fmax(f, (double)L->res->strikes / L->ro->stop_strike);
+    return fmin(f, 1.0);
+}
+
 static void loop_body(loop *L)
 {
     const wb_desc *d = L->d;
@@ -248,9 +259,13 @@ static void loop_body(loop *L)
             if (wb_total_energy(d, &L->roles, q1, qd1) - L->E0 > runaway_margin(d))
                 diverge(L, "runaway energy: the walker gained more than m g l", t1);
         }
-        if (L->ro->on_progress && t1 >= next_progress) {
-            L->ro->on_progress(L->ro->user, t1 / L->t_end);
-            next_progress = t1 + 0.01 * L->t_end;
+        if (L->ro->on_progress) {
+            /* every 1 % at most; 1 is reported once, at the end */
+            const double f = progress_of(L, t1);
+            if (f < 1.0 && f >= next_progress) {
+                L->ro->on_progress(L->ro->user, f);
+                next_progress = f + 0.01;
+            }
         }
         t0 = t1;
         memcpy(q0, q1, sizeof q0);

@@ -36,7 +36,11 @@ typedef struct wb_run_opts {
                                  engine that locates events); the crossings
                                  after it in that step are not applied */
     wb_sample_fn on_sample; /**< nullable: every output_dt and at every event */
-    wb_progress_fn on_progress; /**< nullable: now and then, fraction of time */
+    wb_progress_fn on_progress; /**< nullable: now and then (every 1 % at
+                                     most), the fraction done: the larger of
+                                     the time's and the strikes' (steps,
+                                     stop_strike), never decreasing, 1 once at
+                                     the end */
     int past_falls;         /**< 1: carry on after a fall (for studies of
                                  the equations); 0 (default): stop there */
     int stop_strike;        /**< > 0: stop stop_delay after this heel strike
