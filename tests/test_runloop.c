@@ -330,6 +330,93 @@ static void stop_delay_inside_the_step(void **state)
     }
 }
 
+/* ---- (c) touching zero -------------------------------------------------------- */
+
+/* Legs with l = 0.5, r = 0.125, so that delta is exactly 0.0 at
+ * theta = 0, y0 = 0.5.  Leg 1 stands at theta1 = 0 with delta_1 = 1 mm;
+ * leg 2 hangs behind, unarmed, its foot out.  Steps of dt:
+ *   [dt, 2 dt]  delta_1 dips to -1 mm and back inside the step (two real
+ *               crossings the step's ends cannot see);
+ *   3 dt        delta_1 touches exactly 0.0 at a step's end and turns back;
+ *   6 dt        theta2 reaches exactly theta1 at a step's end and turns
+ *               back (leg 2 never passes leg 1).
+ * What the loop does: none of these is a crossing.  A dip inside one step
+ * is invisible to a fixed-step loop and to an engine that brackets roots
+ * by its step's ends; a touch of exactly zero keeps the guard on its side
+ * (its last nonzero sign), so it is not a crossing either.  Leg 1 stays in
+ * stance and leg 2 is never armed: no event at all. */
+#define C_DT 0.0625
+static wb_desc c_desc(void)
+{
+    wb_desc d = load_scenario("table1.ini", NULL, 0);
+    for (int i = 0; i < 2; ++i) {
+        d.leg[i].l = 0.5;
+        d.leg[i].r = 0.125;
+    }
+    return d;
+}
+
+static void touching_zero_is_no_crossing(void **state)
+{
+    (void)state;
+    const wb_desc d = c_desc();
+    const double in = 0.499, out = 0.501, zero = 0.5;
+    const fake_knot k[] = {
+        {0 * C_DT, {0.0, in, 0.0, -0.3}},   {1 * C_DT, {0.0, in, 0.0, -0.3}},
+        {1.5 * C_DT, {0.0, out, 0.0, -0.3}}, {2 * C_DT, {0.0, in, 0.0, -0.3}},
+        {3 * C_DT, {0.0, zero, 0.0, -0.3}},  {4 * C_DT, {0.0, in, 0.0, -0.3}},
+        {5 * C_DT, {0.0, in, 0.0, -0.3}},    {6 * C_DT, {0.0, in, 0.0, 0.0}},
+        {7 * C_DT, {0.0, in, 0.0, -0.3}},
+    };
+    const fake_script s = {k, (int)(sizeof k / sizeof k[0]), NULL, NULL};
+    double q[4];
+    fake_q(&s, 3 * C_DT, q, NULL);
+    assert_true(wb_foot_penetration(&d, 0, q, NULL) == 0.0); /* the touch is exact */
+    fake_q(&s, 6 * C_DT, q, NULL);
+    assert_true(q[2] - q[3] == 0.0);
+    for (int locating = 0; locating < 2; ++locating) {
+        wb_run_opts ro = limits(8 * C_DT, 0);
+        rec L;
+        wb_result r = run_fake(locating ? &fake_engine_locating : &fake_engine, &s, &d, C_DT, ro, &L);
+        for (int j = 0; j < L.n; ++j)
+            print_error("unexpected %s of leg %d at t = %.17g\n", wb_event_name(L.ev[j].event), L.ev[j].event_leg,
+                        L.ev[j].t);
+        assert_int_equal(L.n, 0);
+        assert_int_equal(L.stance_lost[0], 0);
+        assert_int_equal(L.armed_seen[1], 0);
+        wb_result_free(&r);
+    }
+}
+
+/* A guard that starts at exactly zero crosses when it leaves it: legs
+ * together at t = 0 (theta1 = theta2 = 0, both feet out, neither leg
+ * armed), leg 1 swinging ahead: leg 1 is armed at t = 0, in the state of
+ * t = 0, and its foot's entry in the next step is a heel strike. */
+static void leaving_zero_is_a_crossing(void **state)
+{
+    (void)state;
+    const wb_desc d = c_desc();
+    const fake_knot k[] = {
+        {0 * C_DT, {0.0, 0.51, 0.0, 0.0}},
+        {1 * C_DT, {0.01, 0.51, 0.2, 0.0}},
+        {2 * C_DT, {0.02, 0.49, 0.2, 0.0}},
+    };
+    const fake_script s = {k, 3, NULL, NULL};
+    for (int locating = 0; locating < 2; ++locating) {
+        rec L;
+        wb_result r = run_fake(locating ? &fake_engine_locating : &fake_engine, &s, &d, C_DT, limits(3 * C_DT, 0), &L);
+        assert_int_equal(L.n, 2);
+        assert_event(&L.ev[0], WB_EV_ARM, 0, 0.0, 0.0);
+        assert_state(L.ev[0].q, k[0].q, 0.0);
+        double q[4], qd[4];
+        const double ts = locating ? exact_root(&d, &s, WB_G_DELTA1, C_DT, 2 * C_DT)
+                                   : lerp_crossing(&d, &s, WB_G_DELTA1, C_DT, 2 * C_DT, q, qd);
+        assert_event(&L.ev[1], WB_EV_HEEL_STRIKE, 0, ts, 1e-15);
+        assert_int_equal(r.strikes, 1);
+        wb_result_free(&r);
+    }
+}
+
 /* ---- bug 2: progress with a steps limit ---------------------------------------- */
 
 typedef struct progress_log {
@@ -439,6 +526,8 @@ int main(void)
         cmocka_unit_test(steps_limit_on_a_walk),
         cmocka_unit_test(stop_after_strike_is_exact),
         cmocka_unit_test(stop_delay_inside_the_step),
+        cmocka_unit_test(touching_zero_is_no_crossing),
+        cmocka_unit_test(leaving_zero_is_a_crossing),
         cmocka_unit_test(progress_follows_the_steps_limit),
         cmocka_unit_test(sample_after_strike_counts_in_the_new_step),
     };

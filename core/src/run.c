@@ -68,6 +68,7 @@ typedef struct loop {
     wb_roles roles;
     double t_end;
     int max_steps;
+    int side[WB_NGUARDS]; /* sign of each guard's last nonzero value (0: none yet) */
     double last_emit, last_energy;
     double E0;
 } loop;
@@ -159,6 +160,40 @@ static void stance_of(const wb_roles *r, int st[2])
     st[1] = r->role[1] == WB_STANCE;
 }
 
+static int sign_of(double x)
+{
+    return (x > 0.0) - (x < 0.0);
+}
+
+/* Keeps each guard's side: the sign of its last nonzero value.  A guard
+ * that lands on exactly zero at a step's end keeps its side until it
+ * leaves zero, so that touching zero and turning back is no crossing
+ * wherever the touch falls: inside a step (where the step's ends cannot
+ * see it) or on a step's end. */
+static void update_sides(loop *L, const double g[WB_NGUARDS])
+{
+    for (int k = 0; k < WB_NGUARDS; ++k)
+        if (g[k] != 0.0) L->side[k] = sign_of(g[k]);
+}
+
+/* The crossings of the step from (t0, g0) to (t1, g1), unsorted: every
+ * guard nonzero at t1 on the other side of its last nonzero value, at the
+ * zero of the guard interpolated linearly between the step's ends (at t0
+ * if it was exactly zero there).  A guard exactly zero since the start
+ * crosses when it leaves zero, in the direction it leaves. */
+static int find_crossings(const loop *L, double t0, double t1, const double g0[WB_NGUARDS],
+                          const double g1[WB_NGUARDS], crossing cx[WB_NGUARDS])
+{
+    int nc = 0;
+    for (int k = 0; k < WB_NGUARDS; ++k) {
+        const int now = sign_of(g1[k]);
+        if (now == 0 || now == L->side[k]) continue;
+        const double s = g0[k] != 0.0 ? g0[k] / (g0[k] - g1[k]) : 0.0;
+        cx[nc++] = (crossing){t0 + s * (t1 - t0), s, k, now};
+    }
+    return nc;
+}
+
 /* The fraction of the run done at time t: of the time limit, or of a
  * heel-strike limit when there is one (a run limited by strikes alone has
  * a time limit far away: the CLI's --steps sets 1e9 s). */
@@ -178,6 +213,7 @@ static void loop_body(loop *L)
     L->e->state(L->ctx, &t0, q0, qd0);
     L->e->forces(L->ctx, &L->roles, F);
     wb_guards(d, &L->roles, t0, q0, g0);
+    update_sides(L, g0);
     emit(L, t0, q0, qd0, F, WB_EV_NONE, -1);
     L->E0 = wb_total_energy(d, &L->roles, q0, qd0);
     double next_progress = 0.0;
@@ -207,13 +243,7 @@ static void loop_body(loop *L)
         } else {
             double g1[WB_NGUARDS];
             wb_guards(d, &L->roles, t1, q1, g1);
-            for (int k = 0; k < WB_NGUARDS; ++k) {
-                int dir = (g0[k] < 0.0 && g1[k] >= 0.0) ? 1
-                        : (g0[k] > 0.0 && g1[k] <= 0.0) ? -1 : 0;
-                if (!dir) continue;
-                const double s = g0[k] / (g0[k] - g1[k]);
-                cx[nc++] = (crossing){t0 + s * (t1 - t0), s, k, dir};
-            }
+            nc = find_crossings(L, t0, t1, g0, g1, cx);
             qsort(cx, (size_t)nc, sizeof cx[0], cmp_crossing);
         }
 
@@ -270,7 +300,10 @@ static void loop_body(loop *L)
         t0 = t1;
         memcpy(q0, q1, sizeof q0);
         memcpy(qd0, qd1, sizeof qd0);
-        if (!L->e->locates_events) wb_guards(d, &L->roles, t1, q1, g0);
+        if (!L->e->locates_events) {
+            wb_guards(d, &L->roles, t1, q1, g0); /* for the roles now */
+            update_sides(L, g0);
+        }
         L->res->sim_time = t1;
         memcpy(L->res->final_q, q1, sizeof q1);
         memcpy(L->res->final_qd, qd1, sizeof qd1);
