@@ -48,3 +48,5 @@ add_dependencies(test_paper walkbench)
 # The run loop's crossing logic, on a scripted fake engine (test-only).
 walkbench_test(test_runloop)
 target_sources(test_runloop PRIVATE fake_engine.c)
+# Issue 9 bug 3: the forced engines' forces at t = 0 are the reference's.
+walkbench_test(test_forces_t0)
