@@ -182,39 +182,23 @@ static void fake_destroy(void *content)
     free(content);
 }
 
-const wb_engine_ops fake_engine = {
-    .name = "fake",
-    .summary = "test-only: q(t) read from a script, fixed dt; the run loop finds the crossings",
-    .mode = WB_MODE_FORCED,
-    .library = "none (tests/fake_engine.c)",
-    .version = "1",
-    .flags = WB_ENGINE_PROCESS_GLOBAL,
-    .locates_events = 0,
-    .params = fake_params,
-    .nparams = NPARAMS,
-    .create = fake_create,
-    .advance = fake_advance,
-    .state = fake_state,
-    .forces = fake_forces,
-    .destroy = fake_destroy,
-};
+/* The two modes differ in their name, summary, locates_events and create. */
+#define FAKE_OPS(NAME, SUMMARY, LOCATES, CREATE)                                     \
+    {                                                                                \
+        .name = NAME, .summary = SUMMARY, .mode = WB_MODE_FORCED,                    \
+        .library = "none (tests/fake_engine.c)", .version = "1",                     \
+        .flags = WB_ENGINE_PROCESS_GLOBAL, .locates_events = LOCATES,                \
+        .params = fake_params, .nparams = NPARAMS, .create = CREATE,                 \
+        .advance = fake_advance, .state = fake_state, .forces = fake_forces,         \
+        .destroy = fake_destroy,                                                     \
+    }
 
-const wb_engine_ops fake_engine_locating = {
-    .name = "fake-locating",
-    .summary = "test-only: q(t) read from a script, fixed dt; advance() stops at the guards' roots",
-    .mode = WB_MODE_FORCED,
-    .library = "none (tests/fake_engine.c)",
-    .version = "1",
-    .flags = WB_ENGINE_PROCESS_GLOBAL,
-    .locates_events = 1,
-    .params = fake_params,
-    .nparams = NPARAMS,
-    .create = fake_create_locating,
-    .advance = fake_advance,
-    .state = fake_state,
-    .forces = fake_forces,
-    .destroy = fake_destroy,
-};
+const wb_engine_ops fake_engine =
+    FAKE_OPS("fake", "test-only: q(t) read from a script, fixed dt; the run loop finds the crossings", 0,
+             fake_create);
+const wb_engine_ops fake_engine_locating =
+    FAKE_OPS("fake-locating", "test-only: q(t) read from a script, fixed dt; advance() stops at the guards' roots", 1,
+             fake_create_locating);
 
 /* ---- the walking script ---------------------------------------------------- */
 

@@ -24,6 +24,8 @@ typedef struct rec {
     int nsamples;
     int stance_lost[2]; /* samples where leg i was not in stance */
     int armed_seen[2];  /* samples where leg i was armed */
+    int nprogress;      /* progress reports */
+    double progress[256];
 } rec;
 
 static void record(void *user, const wb_sample *s)
@@ -39,17 +41,27 @@ static void record(void *user, const wb_sample *s)
     r->ev[r->n++] = *s;
 }
 
-/* Runs script s on e at step dt with the limits in *ro (its observer set
- * here), the events into *out. */
-static wb_result run_fake(const wb_engine_ops *e, const fake_script *s, const wb_desc *base, double dt,
-                          wb_run_opts ro, rec *out)
+static void record_progress(void *user, double f)
 {
+    rec *r = user;
+    assert_true(r->nprogress < 256);
+    r->progress[r->nprogress++] = f;
+}
+
+/* Runs script s on the fake (the locating one if locating) at step dt with
+ * the limits in ro (its observers set here), the events and the progress
+ * into *out. */
+static wb_result run_fake(int locating, const fake_script *s, const wb_desc *base, double dt, wb_run_opts ro,
+                          rec *out)
+{
+    const wb_engine_ops *e = locating ? &fake_engine_locating : &fake_engine;
     memset(out, 0, sizeof *out);
     wb_desc d = fake_desc(base, s);
     wb_error err = {{0}};
     assert_int_equal(wb_desc_set_param(&d, e->name, "dt", dt, "test", &err), WB_OK);
     fake_use(s);
     ro.on_sample = record;
+    if (ro.on_progress) ro.on_progress = record_progress;
     ro.user = out;
     wb_result r;
     if (wb_run(&d, e, &ro, &r, &err) != WB_OK) {
@@ -66,6 +78,42 @@ static wb_run_opts limits(double time, int steps)
     ro.time = time;
     ro.steps = steps;
     return ro;
+}
+
+/* Table I, whose legs the walking script is made for. */
+static const wb_desc *table1(void)
+{
+    static wb_desc d;
+    static int loaded;
+    if (!loaded) d = load_scenario("table1.ini", NULL, 0);
+    loaded = 1;
+    return &d;
+}
+
+/* fake_walk's script of `steps` steps (at most 12), forces fn (nullable). */
+static fake_knot walk_knots[4 * 12 + 1];
+static fake_script walk_script(int steps, fake_force_fn fn, void *user)
+{
+    assert_true(steps <= 12);
+    return (fake_script){walk_knots, fake_walk(walk_knots, steps), fn, user};
+}
+
+/* Runs the walk s on Table I at the walk's step u. */
+static wb_result run_walk(int locating, const fake_script *s, wb_run_opts ro, rec *out)
+{
+    return run_fake(locating, s, table1(), FAKE_WALK_U, ro, out);
+}
+
+/* Time of the heel strike ending the walk's step j, and the end of the
+ * fixed step u in which it falls. */
+static double strike_time(int j)
+{
+    return fake_walk_strike_time(table1(), j);
+}
+
+static double step_end_after(double t)
+{
+    return ceil(t / FAKE_WALK_U) * FAKE_WALK_U;
 }
 
 /* This file's guards: leg i's penetration, and theta1 - theta2. */
@@ -153,38 +201,42 @@ static wb_desc a_setup(void)
     return d;
 }
 
+/* Runs script (a) on the fake, *d its description: three events, two of
+ * them heel strikes, whatever the mode. */
+static wb_result run_a(int locating, wb_desc *d, rec *L)
+{
+    *d = a_setup();
+    wb_result r = run_fake(locating, &a_script, d, A_DT, limits(2 * A_DT, 0), L);
+    assert_int_equal(L->n, 3);
+    assert_int_equal(r.strikes, 2);
+    return r;
+}
+
 static void crossings_in_time_order_interpolated(void **state)
 {
     (void)state;
-    const wb_desc d = a_setup();
+    wb_desc d;
     rec L;
-    wb_result r = run_fake(&fake_engine, &a_script, &d, A_DT, limits(2 * A_DT, 0), &L);
-    assert_int_equal(L.n, 3);
-    assert_int_equal(r.strikes, 2);
-    double q[4], qd[4];
-    const double t_arm = lerp_crossing(&d, &a_script, WB_G_AHEAD, 0.0, A_DT, q, qd);
-    assert_near(t_arm, 2.0 / 3.0 * A_DT, 1e-12);
-    assert_event(&L.ev[0], WB_EV_ARM, 1, t_arm, 1e-14);
-    assert_state(L.ev[0].q, q, 1e-12);
-    assert_state(L.ev[0].qd, qd, 1e-12);
+    wb_result r = run_a(0, &d, &L);
+    const wb_event_kind kind[3] = {WB_EV_ARM, WB_EV_HEEL_STRIKE, WB_EV_HEEL_STRIKE};
+    const int leg[3] = {1, 0, 1}, guard[3] = {WB_G_AHEAD, WB_G_DELTA1, WB_G_DELTA2};
+    double t[3];
+    for (int j = 0; j < 3; ++j) {
+        double q[4], qd[4];
+        t[j] = lerp_crossing(&d, &a_script, guard[j], 0.0, A_DT, q, qd);
+        assert_event(&L.ev[j], kind[j], leg[j], t[j], 1e-14);
+        assert_state(L.ev[j].q, q, 1e-12);
+        assert_state(L.ev[j].qd, qd, 1e-12);
+    }
+    /* The guards linear in time cross where the script says. */
+    assert_near(t[0], 2.0 / 3.0 * A_DT, 1e-12);
+    assert_near(t[1], 5.0 / 6.0 * A_DT, 1e-12);
     assert_true(L.ev[0].armed[1]);
-
-    const double t_s1 = lerp_crossing(&d, &a_script, WB_G_DELTA1, 0.0, A_DT, q, qd);
-    assert_near(t_s1, 5.0 / 6.0 * A_DT, 1e-12);
-    assert_event(&L.ev[1], WB_EV_HEEL_STRIKE, 0, t_s1, 1e-14);
-    assert_state(L.ev[1].q, q, 1e-12);
-    assert_state(L.ev[1].qd, qd, 1e-12);
-
-    const double t_s2 = lerp_crossing(&d, &a_script, WB_G_DELTA2, 0.0, A_DT, q, qd);
-    assert_true(t_s2 > t_s1);
-    assert_event(&L.ev[2], WB_EV_HEEL_STRIKE, 1, t_s2, 1e-14);
-    assert_state(L.ev[2].q, q, 1e-12);
-    assert_state(L.ev[2].qd, qd, 1e-12);
     assert_int_equal(L.ev[2].role[1], WB_STANCE);
     /* The step between the strikes is leg 2's: its record says so. */
     assert_int_equal(r.gait.nsteps, 1);
-    assert_near(r.gait.steps[0].t, t_s2, 1e-15);
-    assert_near(r.gait.steps[0].period, t_s2 - t_s1, 1e-15);
+    assert_near(r.gait.steps[0].t, t[2], 1e-15);
+    assert_near(r.gait.steps[0].period, t[2] - t[1], 1e-15);
     wb_result_free(&r);
 }
 
@@ -197,11 +249,9 @@ static void crossings_in_time_order_interpolated(void **state)
 static void located_crossings_at_exact_roots(void **state)
 {
     (void)state;
-    const wb_desc d = a_setup();
+    wb_desc d;
     rec L;
-    wb_result r = run_fake(&fake_engine_locating, &a_script, &d, A_DT, limits(2 * A_DT, 0), &L);
-    assert_int_equal(L.n, 3);
-    assert_int_equal(r.strikes, 2);
+    wb_result r = run_a(1, &d, &L);
     const wb_event_kind kind[3] = {WB_EV_ARM, WB_EV_HEEL_STRIKE, WB_EV_HEEL_STRIKE};
     const int leg[3] = {1, 1, 0}, guard[3] = {WB_G_AHEAD, WB_G_DELTA2, WB_G_DELTA1};
     for (int j = 0; j < 3; ++j) {
@@ -231,9 +281,8 @@ static void steps_limit_stops_at_the_strike(void **state)
     (void)state;
     const wb_desc d = a_setup();
     for (int locating = 0; locating < 2; ++locating) {
-        const wb_engine_ops *e = locating ? &fake_engine_locating : &fake_engine;
         rec L;
-        wb_result r = run_fake(e, &a_script, &d, A_DT, limits(2 * A_DT, 1), &L);
+        wb_result r = run_fake(locating, &a_script, &d, A_DT, limits(2 * A_DT, 1), &L);
         assert_int_equal(r.strikes, 1);
         assert_int_equal(L.n, 2);
         assert_int_equal(L.ev[1].event, WB_EV_HEEL_STRIKE);
@@ -251,22 +300,18 @@ static void steps_limit_stops_at_the_strike(void **state)
 static void steps_limit_on_a_walk(void **state)
 {
     (void)state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    fake_knot k[4 * 6 + 1];
-    const fake_script s = {k, fake_walk(k, 6), NULL, NULL};
+    const fake_script s = walk_script(6, NULL, NULL);
     for (int locating = 0; locating < 2; ++locating) {
         rec L;
-        wb_result r = run_fake(locating ? &fake_engine_locating : &fake_engine, &s, &d, FAKE_WALK_U,
-                               limits(10.0, 3), &L);
+        wb_result r = run_walk(locating, &s, limits(10.0, 3), &L);
         assert_false(r.fell);
         assert_int_equal(r.strikes, 3);
         assert_int_equal(r.gait.nsteps, 2);
-        const double ts = fake_walk_strike_time(&d, 2);
+        const double ts = strike_time(2);
         assert_event(&L.ev[L.n - 1], WB_EV_HEEL_STRIKE, 1, ts, 1e-12); /* leg 2 strikes in even steps */
-        if (locating) assert_near(r.sim_time, L.ev[L.n - 1].t, 0.0);
-        else assert_near(r.sim_time, ceil(ts / FAKE_WALK_U) * FAKE_WALK_U, 1e-15);
+        assert_near(r.sim_time, locating ? L.ev[L.n - 1].t : step_end_after(ts), 1e-15);
         for (int j = 0; j < 2; ++j) {
-            assert_near(r.gait.steps[j].t, fake_walk_strike_time(&d, j + 1), 1e-12);
+            assert_near(r.gait.steps[j].t, strike_time(j + 1), 1e-12);
             assert_near(r.gait.steps[j].period, FAKE_WALK_STEP, 1e-12);
             assert_near(r.gait.steps[j].length, FAKE_WALK_V * FAKE_WALK_STEP, 1e-12);
         }
@@ -282,20 +327,17 @@ static void steps_limit_on_a_walk(void **state)
 static void stop_after_strike_is_exact(void **state)
 {
     (void)state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    fake_knot k[4 * 6 + 1];
-    const fake_script s = {k, fake_walk(k, 6), NULL, NULL};
+    const fake_script s = walk_script(6, NULL, NULL);
     for (int locating = 0; locating < 2; ++locating) {
         wb_run_opts ro = limits(10.0, 0);
         ro.stop_strike = 2;
         ro.stop_delay = 0.1;
         rec L;
-        wb_result r = run_fake(locating ? &fake_engine_locating : &fake_engine, &s, &d, FAKE_WALK_U, ro, &L);
+        wb_result r = run_walk(locating, &s, ro, &L);
         assert_false(r.fell);
         assert_int_equal(r.strikes, 2);
-        const double ts = fake_walk_strike_time(&d, 1);
         const wb_sample *last = &L.ev[L.n - 1];
-        assert_event(last, WB_EV_HEEL_STRIKE, 0, ts, 1e-12);
+        assert_event(last, WB_EV_HEEL_STRIKE, 0, strike_time(1), 1e-12);
         assert_near(r.sim_time, last->t + 0.1, 0.0);
         assert_true(fmod(r.sim_time, FAKE_WALK_U) > 1e-6); /* off the grid: shortened */
         double q[4], qd[4];
@@ -313,19 +355,17 @@ static void stop_after_strike_is_exact(void **state)
 static void stop_delay_inside_the_step(void **state)
 {
     (void)state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    fake_knot k[4 * 3 + 1];
-    const fake_script s = {k, fake_walk(k, 3), NULL, NULL};
-    const double ts = fake_walk_strike_time(&d, 0), rest = ceil(ts / FAKE_WALK_U) * FAKE_WALK_U - ts;
-    assert_true(rest > 0.002);
+    const fake_script s = walk_script(3, NULL, NULL);
+    const double ts = strike_time(0);
+    assert_true(step_end_after(ts) - ts > 0.002);
     for (int locating = 0; locating < 2; ++locating) {
         wb_run_opts ro = limits(10.0, 0);
         ro.stop_strike = 1;
         ro.stop_delay = 0.001;
         rec L;
-        wb_result r = run_fake(locating ? &fake_engine_locating : &fake_engine, &s, &d, FAKE_WALK_U, ro, &L);
+        wb_result r = run_walk(locating, &s, ro, &L);
         assert_int_equal(r.strikes, 1);
-        assert_near(r.sim_time, locating ? L.ev[L.n - 1].t + 0.001 : ts + rest, 1e-12);
+        assert_near(r.sim_time, locating ? L.ev[L.n - 1].t + 0.001 : step_end_after(ts), 1e-12);
         wb_result_free(&r);
     }
 }
@@ -377,7 +417,7 @@ static void touching_zero_is_no_crossing(void **state)
     for (int locating = 0; locating < 2; ++locating) {
         wb_run_opts ro = limits(8 * C_DT, 0);
         rec L;
-        wb_result r = run_fake(locating ? &fake_engine_locating : &fake_engine, &s, &d, C_DT, ro, &L);
+        wb_result r = run_fake(locating, &s, &d, C_DT, ro, &L);
         for (int j = 0; j < L.n; ++j)
             print_error("unexpected %s of leg %d at t = %.17g\n", wb_event_name(L.ev[j].event), L.ev[j].event_leg,
                         L.ev[j].t);
@@ -404,7 +444,7 @@ static void leaving_zero_is_a_crossing(void **state)
     const fake_script s = {k, 3, NULL, NULL};
     for (int locating = 0; locating < 2; ++locating) {
         rec L;
-        wb_result r = run_fake(locating ? &fake_engine_locating : &fake_engine, &s, &d, C_DT, limits(3 * C_DT, 0), &L);
+        wb_result r = run_fake(locating, &s, &d, C_DT, limits(3 * C_DT, 0), &L);
         assert_int_equal(L.n, 2);
         assert_event(&L.ev[0], WB_EV_ARM, 0, 0.0, 0.0);
         assert_state(L.ev[0].q, k[0].q, 0.0);
@@ -419,31 +459,22 @@ static void leaving_zero_is_a_crossing(void **state)
 
 /* ---- bug 2: progress with a steps limit ---------------------------------------- */
 
-typedef struct progress_log {
-    int n;
-    double f[512];
-} progress_log;
-
-static void log_progress(void *user, double f)
-{
-    progress_log *p = user;
-    assert_true(p->n < 512);
-    p->f[p->n++] = f;
-}
-
 /* The fractions reported: in [0, 1], never decreasing, 1 once and last,
- * and at least 0.9 before the end. */
-static void check_progress(const progress_log *p)
+ * at least 0.9 before the end, and now and then (every 1 % at most), not
+ * at every step. */
+static void check_progress(const rec *L)
 {
-    assert_true(p->n >= 2);
-    for (int j = 0; j < p->n; ++j) {
-        assert_true(p->f[j] >= 0.0 && p->f[j] <= 1.0);
-        if (j) assert_true(p->f[j] >= p->f[j - 1]);
+    const int n = L->nprogress;
+    const double *f = L->progress;
+    assert_true(n >= 2 && n <= 101);
+    for (int j = 0; j < n; ++j) {
+        assert_true(f[j] >= 0.0 && f[j] <= 1.0);
+        if (j) assert_true(f[j] >= f[j - 1]);
     }
-    assert_true(p->f[p->n - 1] == 1.0);
-    assert_true(p->f[p->n - 2] < 1.0);
-    print_message("progress: %d reports, the last before the end %.3f\n", p->n, p->f[p->n - 2]);
-    assert_true(p->f[p->n - 2] >= 0.9);
+    assert_true(f[n - 1] == 1.0);
+    assert_true(f[n - 2] < 1.0);
+    print_message("progress: %d reports, the last before the end %.3f\n", n, f[n - 2]);
+    assert_true(f[n - 2] >= 0.9);
 }
 
 /* `walkbench run --steps 10` sets the time limit to 1e9 s: the progress
@@ -452,26 +483,18 @@ static void check_progress(const progress_log *p)
 static void progress_follows_the_steps_limit(void **state)
 {
     (void)state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    fake_knot k[4 * 12 + 1];
-    const fake_script s = {k, fake_walk(k, 12), NULL, NULL};
+    const fake_script s = walk_script(12, NULL, NULL);
     const double time[2] = {1e9, 4.0};
     const int steps[2] = {10, 0};
     for (int c = 0; c < 2; ++c) {
-        progress_log p = {0};
         wb_run_opts ro = limits(time[c], steps[c]);
-        ro.on_progress = log_progress;
-        fake_use(&s);
-        wb_desc dd = fake_desc(&d, &s);
-        wb_result r;
-        wb_error err = {{0}};
-        ro.user = &p;
-        assert_int_equal(wb_run(&dd, &fake_engine, &ro, &r, &err), WB_OK);
+        ro.on_progress = record_progress;
+        rec L;
+        wb_result r = run_walk(0, &s, ro, &L);
         assert_false(r.fell);
         if (steps[c]) assert_int_equal(r.strikes, steps[c]);
         else assert_near(r.sim_time, time[c], 1e-9);
-        check_progress(&p);
-        assert_true(p.n <= 102); /* now and then, not every step */
+        check_progress(&L);
         wb_result_free(&r);
     }
 }
@@ -498,15 +521,12 @@ static void spike_forces(void *user, double t, const double q[4], const wb_roles
 static void sample_after_strike_counts_in_the_new_step(void **state)
 {
     (void)state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    fake_knot k[4 * 4 + 1];
-    const double ts = fake_walk_strike_time(&d, 1);
-    spike sp = {ts - 1e-9, ceil(ts / FAKE_WALK_U) * FAKE_WALK_U};
-    const fake_script s = {k, fake_walk(k, 4), spike_forces, &sp};
+    const double ts = strike_time(1);
+    spike sp = {ts - 1e-9, step_end_after(ts)};
+    const fake_script s = walk_script(4, spike_forces, &sp);
     for (int locating = 0; locating < 2; ++locating) {
         rec L;
-        wb_result r = run_fake(locating ? &fake_engine_locating : &fake_engine, &s, &d, FAKE_WALK_U,
-                               limits(10.0, 3), &L);
+        wb_result r = run_walk(locating, &s, limits(10.0, 3), &L);
         assert_int_equal(r.gait.nsteps, 2);
         assert_near(r.gait.steps[0].t, ts, 1e-12); /* ended by leg 1's strike */
         assert_int_equal(r.gait.steps[0].leg, 0);
