@@ -257,8 +257,9 @@ static void loop_body(loop *L)
             tp = cx[c].t;
             double qe[4], qde[4];
             for (int i = 0; i < 4; ++i) {
-                qe[i] = q0[i] + cx[c].s * (q1[i] - q0[i]);
-                qde[i] = qd0[i] + cx[c].s * (qd1[i] - qd0[i]);
+                /* at the step's end (a located event) the state itself */
+                qe[i] = cx[c].s == 1.0 ? q1[i] : q0[i] + cx[c].s * (q1[i] - q0[i]);
+                qde[i] = cx[c].s == 1.0 ? qd1[i] : qd0[i] + cx[c].s * (qd1[i] - qd0[i]);
             }
             const int before = L->res->strikes;
             apply_crossing(L, cx[c].guard, cx[c].dir, cx[c].t, qe, qde, F);
