@@ -128,7 +128,7 @@ static void overrides_and_leg2(void **state)
     assert_string_equal(g.settings[0].engine, "ode-forced");
     assert_string_equal(g.settings[0].key, "dt");
     assert_string_equal(g.settings[0].value, "2e-5");
-    assert_string_equal(g.settings[0].where, "--set engine.ode-forced.dt=2e-5");
+    assert_string_equal(g.settings[0].where, "override engine.ode-forced.dt=2e-5");
     assert_string_equal(g.settings[1].engine, "reference");
 }
 
@@ -216,10 +216,10 @@ static void bad_files(void **state)
     const char *bad[] = {"model.m=-2"};
     t = scenario_text(0, NULL, NULL);
     assert_int_equal(wb_scenario_parse("s.ini", t, strlen(t), bad, 1, &d, &err), WB_ERR_INPUT);
-    assert_non_null(strstr(err.msg, "--set model.m=-2: model.m = -2: a leg's mass must be > 0"));
+    assert_non_null(strstr(err.msg, "override model.m=-2: model.m = -2: a leg's mass must be > 0"));
     const char *bad2[] = {"model.mass=1"};
     assert_int_equal(wb_scenario_parse("s.ini", t, strlen(t), bad2, 1, &d, &err), WB_ERR_INPUT);
-    assert_non_null(strstr(err.msg, "--set model.mass=1: unknown key model.mass"));
+    assert_non_null(strstr(err.msg, "override model.mass=1: unknown key model.mass"));
     const char *bad3[] = {"gamma=1"};
     assert_int_equal(wb_scenario_parse("s.ini", t, strlen(t), bad3, 1, &d, &err), WB_ERR_INPUT);
     assert_non_null(strstr(err.msg, "expected section.key=value"));

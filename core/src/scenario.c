@@ -215,31 +215,31 @@ static int apply_override(parser *p, const char *assignment)
         if (*c == '.') dot = c;
     if (!eq || !dot)
         return wb_fail(p->err, WB_ERR_INPUT,
-                       "--set %s: expected section.key=value", assignment);
+                       "override %s: expected section.key=value", assignment);
     char section[64], key[64];
     size_t ns = (size_t)(dot - assignment), nk = (size_t)(eq - dot - 1);
     if (ns == 0 || nk == 0 || ns >= sizeof section || nk >= sizeof key)
         return wb_fail(p->err, WB_ERR_INPUT,
-                       "--set %s: expected section.key=value", assignment);
+                       "override %s: expected section.key=value", assignment);
     memcpy(section, assignment, ns);
     section[ns] = '\0';
     memcpy(key, dot + 1, nk);
     key[nk] = '\0';
     if (engine_section(section) || reference_alias(section, key)) {
         char where[WB_ERROR_LEN / 2];
-        snprintf(where, sizeof where, "--set %.200s", assignment);
+        snprintf(where, sizeof where, "override %.200s", assignment);
         return add_engine_setting(&p->desc, section, key, eq + 1, where, p->err);
     }
     int i = -1;
     const wb_field *k = find_key(section, key, &i);
     if (!k)
-        return wb_fail(p->err, WB_ERR_INPUT, "--set %s: unknown %s %s%s%s",
+        return wb_fail(p->err, WB_ERR_INPUT, "override %s: unknown %s %s%s%s",
                        assignment, known_section(section) ? "key" : "section",
                        section, known_section(section) ? "." : "",
                        known_section(section) ? key : "");
     char why[128];
     if (!wb_field_parse(k, eq + 1, &p->desc, why, sizeof why))
-        return wb_fail(p->err, WB_ERR_INPUT, "--set %s: %s.%s = '%s' %s",
+        return wb_fail(p->err, WB_ERR_INPUT, "override %s: %s.%s = '%s' %s",
                        assignment, section, key, eq + 1, why);
     p->where[i].line = -1;
     p->where[i].text = assignment;
@@ -281,7 +281,7 @@ static int finish(parser *p, wb_desc *out)
         if (o && o->line > 0)
             return wb_fail(p->err, WB_ERR_INPUT, "%s:%d: %s", p->name, o->line, why.msg);
         if (o && o->line < 0)
-            return wb_fail(p->err, WB_ERR_INPUT, "--set %s: %s", o->text, why.msg);
+            return wb_fail(p->err, WB_ERR_INPUT, "override %s: %s", o->text, why.msg);
         return wb_fail(p->err, WB_ERR_INPUT, "%s: %s (default value)", p->name, why.msg);
     }
     snprintf(p->desc.name, sizeof p->desc.name, "%s", p->name);
@@ -368,7 +368,7 @@ int wb_scenario_override(wb_desc *d, const char *assignment, wb_error *err)
         const char *sec = NULL, *key = NULL;
         wb_error why;
         if (wb_desc_validate(&p->desc, &why, &sec, &key) != WB_OK)
-            rc = wb_fail(err, WB_ERR_INPUT, "--set %s: %s", assignment, why.msg);
+            rc = wb_fail(err, WB_ERR_INPUT, "override %s: %s", assignment, why.msg);
         else
             *d = p->desc;
     }

@@ -9,7 +9,7 @@
  * unknown section or key, a key given twice, a missing required key, text
  * where a number belongs, NaN or infinity, a non-physical value — is
  * reported as "FILE:LINE: message" naming the key, with WB_ERR_INPUT.  A
- * value that came from an override is reported as "--set section.key=value:
+ * value that came from an override is reported as "override section.key=value:
  * message".
  */
 #ifndef WALKBENCH_SCENARIO_H
