@@ -427,14 +427,18 @@ static int ode_advance(void *content, const wb_roles *roles, double t_stop, wb_l
         for (int i = 0; i < 2; ++i) {
             wb_foot_force *a = &E->applied[i];
             a->N = a->f = 0.0;
+            a->contacts = 0;
             double wx = 0, wy = 0;
             for (int k = 0; k < E->ncontacts[i]; ++k) {
                 a->N += E->fb[i][k].f1[1];
                 a->f += E->fb[i][k].f1[0];
                 wx += E->fb[i][k].f1[1] * E->contact_pos[i][k][0];
                 wy += E->fb[i][k].f1[1] * E->contact_pos[i][k][1];
+                /* the points carrying force (engine.h), as Bullet's adapter
+                 * counts them: a joint whose row ended at zero, as in the
+                 * step of a lift-off, carried none */
+                a->contacts += E->fb[i][k].f1[1] != 0;
             }
-            a->contacts = E->ncontacts[i];
             if (a->N > 0) {
                 a->cop[0] = wx / a->N;
                 a->cop[1] = wy / a->N;
