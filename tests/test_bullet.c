@@ -190,50 +190,6 @@ static void bullet_native_iterations_converged(void **state)
     }
 }
 
-/* ---- planarity and energy ------------------------------------------------- */
-
-static void planarity_over_10s(void **state)
-{
-    (void)state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    const wb_engine_ops *engines[] = {&wb_engine_bullet_forced, &wb_engine_bullet_mb_forced,
-                                      &wb_engine_bullet_native, &wb_engine_bullet_mb_native};
-    for (int e = 0; e < 4; ++e) {
-        wb_roles roles;
-        void *ctx = make(engines[e], &d, &roles, 0);
-        double worst = 0.0, t = 0.0, q[4], qd[4];
-        while (t < 10.0) {
-            wb_located ev;
-            wb_error err = {{0}};
-            assert_int_equal(engines[e]->advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
-            engines[e]->state(ctx, &t, q, qd);
-            worst = fmax(worst, wb_bullet_planarity(ctx));
-        }
-        engines[e]->destroy(ctx);
-        print_message("%s: out-of-plane %.3g over 10 s\n", engines[e]->name, worst);
-        assert_true(worst < 1e-9);
-    }
-}
-
-/* With c = 0 and mu = 0 the forced walker's energy drift shrinks as dt
- * shrinks (Bullet's step is first order), for both builds. */
-static void bullet_forced_energy_drift_shrinks(void **state)
-{
-    (void)state;
-    const char *sets[] = {"contact.c=0", "contact.mus=0", "contact.mud=0"};
-    const wb_desc d = load_scenario("table1.ini", sets, 3);
-    const wb_engine_ops *engines[] = {&wb_engine_bullet_forced, &wb_engine_bullet_mb_forced};
-    const double dts[3] = {4e-5, 2e-5, 1e-5};
-    for (int e = 0; e < 2; ++e) {
-        double drift[3];
-        for (int k = 0; k < 3; ++k) drift[k] = energy_excursion(&d, engines[e], dts[k], 2.0, NULL);
-        print_message("%s energy drift [J] at dt 4e-5, 2e-5, 1e-5: %.3g %.3g %.3g\n", engines[e]->name,
-                      drift[0], drift[1], drift[2]);
-        assert_true(drift[1] < 0.6 * drift[0]);
-        assert_true(drift[2] < 0.6 * drift[1]);
-    }
-}
-
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -243,8 +199,6 @@ int main(void)
         cmocka_unit_test(bullet_mb_forced_impulse_is_F_h),
         cmocka_unit_test(bullet_native_walks_and_follows_the_law),
         cmocka_unit_test(bullet_native_iterations_converged),
-        cmocka_unit_test(planarity_over_10s),
-        cmocka_unit_test(bullet_forced_energy_drift_shrinks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -148,49 +148,6 @@ static void ode_native_fixed_documented_failure(void **state)
     wb_result_free(&fx);
 }
 
-/* ---- planarity and energy ------------------------------------------------- */
-
-static void planarity_over_10s(void **state)
-{
-    (void)state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    const wb_engine_ops *engines[] = {&wb_engine_ode_forced, &wb_engine_ode_native};
-    for (int e = 0; e < 2; ++e) {
-        wb_roles roles;
-        const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
-        wb_roles_init(&roles, &d, q0);
-        roles.role[1] = WB_STANCE;
-        void *ctx = NULL;
-        wb_error err = {{0}};
-        ctx = create_engine(&d, engines[e], 0, NULL, 0);
-        double worst = 0.0, t = 0.0, q[4], qd[4];
-        while (t < 10.0) {
-            wb_located ev;
-            assert_int_equal(engines[e]->advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
-            engines[e]->state(ctx, &t, q, qd);
-            worst = fmax(worst, wb_ode_planarity(ctx));
-        }
-        engines[e]->destroy(ctx);
-        assert_true(worst < 1e-9);
-    }
-}
-
-/* With c = 0 and mu = 0 the forced walker's energy drift shrinks as dt
- * shrinks: ODE's step is first order, so halving dt should about halve it. */
-static void ode_forced_energy_drift_shrinks(void **state)
-{
-    (void)state;
-    const char *sets[] = {"contact.c=0", "contact.mus=0", "contact.mud=0"};
-    const wb_desc d = load_scenario("table1.ini", sets, 3);
-    const double dts[3] = {4e-5, 2e-5, 1e-5};
-    double drift[3];
-    for (int k = 0; k < 3; ++k) drift[k] = energy_excursion(&d, &wb_engine_ode_forced, dts[k], 2.0, NULL);
-    print_message("energy drift [J] at dt 4e-5, 2e-5, 1e-5: %.3g %.3g %.3g\n", drift[0], drift[1], drift[2]);
-    /* at least first order: each halving removes at least 40 % */
-    assert_true(drift[1] < 0.6 * drift[0]);
-    assert_true(drift[2] < 0.6 * drift[1]);
-}
-
 /* A capsule foot runs without error (it walks or falls: a result). */
 static void capsule_foot_runs(void **state)
 {
@@ -210,8 +167,6 @@ int main(void)
         cmocka_unit_test(ode_forced_agrees_with_reference),
         cmocka_unit_test(ode_native_walks_and_follows_the_law),
         cmocka_unit_test(ode_native_fixed_documented_failure),
-        cmocka_unit_test(planarity_over_10s),
-        cmocka_unit_test(ode_forced_energy_drift_shrinks),
         cmocka_unit_test(capsule_foot_runs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

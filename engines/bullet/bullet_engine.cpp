@@ -584,7 +584,9 @@ void wb_bullet_momentum(const void *content, double P[2], double W[2], double F[
     F[1] = E->applied[0].N + E->applied[1].N;
 }
 
-double wb_bullet_planarity(const void *content)
+// The ops' planarity hook: the largest |z| [m] and out-of-plane tilt [rad]
+// of the two legs now.
+static double bt_planarity(const void *content)
 {
     const Engine *E = static_cast<const Engine *>(content);
     double worst = 0;
@@ -608,7 +610,8 @@ double wb_bullet_planarity(const void *content)
                                .library = "Bullet", .version = WB_BULLET_VERSION, .flags = FLAGS,  \
                                .locates_events = 0, .params = PARAMS, .nparams = NPARAMS,          \
                                .create = var##_create, .advance = bt_advance, .state = bt_state,   \
-                               .forces = bt_forces, .stats = bt_stats, .destroy = bt_destroy}
+                               .forces = bt_forces, .stats = bt_stats,                             \
+                               .planarity = bt_planarity, .destroy = bt_destroy}
 
 BULLET_ENGINE(wb_engine_bullet_forced, "bullet-forced", false, Mode::Forced, WB_MODE_FORCED, 0u, forced_params,
               "rigid bodies and a hinge, the paper's law applied as forces each substep");

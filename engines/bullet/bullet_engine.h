@@ -33,10 +33,6 @@ extern const wb_engine_ops wb_engine_bullet_mb_native;
  *  during the last step [N] (x, y). */
 void wb_bullet_momentum(const void *content, double P[2], double W[2], double F[2]);
 
-/** For tests: the largest |z| [m] and out-of-plane tilt [rad] of the two
- *  legs now. */
-double wb_bullet_planarity(const void *content);
-
 #ifdef __cplusplus
 }
 #endif

@@ -20,8 +20,8 @@
  * exit() or abort(): an ODE error is reported as the engine's failure.
  *
  * Plane2D alone holds the bodies in the plane: every force and velocity
- * here lies in it, and the planarity test measures z and tilt exactly 0
- * over 10 s, so no re-projection is done.
+ * here lies in it, and the conformance suite measures z and tilt exactly 0
+ * along a walk (tests/test_conformance.c), so no re-projection is done.
  */
 #include "ode_engine.h"
 
@@ -152,8 +152,8 @@ void wb_ode_probe_foot(void *content, int leg, wb_ode_probe *p)
     p->rate_after = E->rate_after[leg];
 }
 
-/* Out-of-plane drift of the bodies (for the planarity test). */
-double wb_ode_planarity(const void *content)
+/* Out-of-plane drift of the bodies (the ops' planarity hook). */
+static double ode_planarity(const void *content)
 {
     const ode_eng *E = content;
     double worst = 0.0;
@@ -516,7 +516,7 @@ static int ode_stats(const void *content, wb_stat *out, int max)
         .locates_events = 0, .params = PARAMS,                                           \
         .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]), .create = var##_create,      \
         .advance = ode_advance, .state = ode_state, .forces = ode_forces,                \
-        .stats = ode_stats, .destroy = ode_destroy,                                      \
+        .stats = ode_stats, .planarity = ode_planarity, .destroy = ode_destroy,          \
     }
 
 ODE_ENGINE(wb_engine_ode_forced, "ode-forced", MODE_FORCED, WB_MODE_FORCED, 0, ode_forced_params,

@@ -38,10 +38,6 @@ typedef struct wb_ode_probe {
 /** Fills *p for leg `leg` of an ODE engine's content, now. */
 void wb_ode_probe_foot(void *content, int leg, wb_ode_probe *p);
 
-/** Largest out-of-plane excursion of the two bodies now: |z| [m] and the
- *  tilt of their Z axes [rad].  For tests. */
-double wb_ode_planarity(const void *content);
-
 #ifdef __cplusplus
 }
 #endif

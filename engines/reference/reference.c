@@ -463,5 +463,6 @@ const wb_engine_ops wb_engine_reference = {
     .state = ref_state,
     .forces = ref_forces,
     .stats = ref_stats,
+    .planarity = NULL, /* its state is the paper's planar q: nothing can leave the plane */
     .destroy = ref_destroy,
 };

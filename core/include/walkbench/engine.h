@@ -148,6 +148,12 @@ typedef struct wb_engine_ops {
     void (*forces)(const void *content, const wb_roles *roles, wb_foot_force out[2]);
     /** Writes up to max statistics; returns how many (nullable). */
     int (*stats)(const void *content, wb_stat *out, int max);
+    /** The largest out-of-plane excursion of the walker's bodies now: |z|
+     *  [m] and the out-of-plane tilt of their Z axes [rad], whichever is
+     *  larger; exactly 0 for a faithful planar build.  NULL for an engine
+     *  with no 3-D state (the reference), planar by construction.  For the
+     *  conformance suite (tests/test_conformance.c). */
+    double (*planarity)(const void *content);
     void (*destroy)(void *content);
 } wb_engine_ops;
 

@@ -1,0 +1,676 @@
+/* The conformance suite: every property an engine mode promises, checked on
+ * every engine in the registry (engines.h's wb_engine_at), selected by the
+ * mode and flags its wb_engine_ops table declares.  A new engine is covered
+ * as soon as it is registered: there is no line of test code per engine.
+ *
+ * One cmocka test per (engine, property), named "ENGINE: property".  A
+ * property that does not apply to a mode is still listed, as a skipped test
+ * that prints why (the reasons are in `excluded_*` below), never dropped
+ * silently.  `test_conformance PATTERN` runs only the tests whose name
+ * matches cmocka's glob PATTERN (e.g. "ode-*", "*: energy drift").
+ *
+ * Everything runs Table I (scenarios/table1.ini) for a few simulated
+ * seconds, so the suite stays short (docs/testing.md gives its time).
+ */
+#include "test_util.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "engines.h"
+#include "reference/reference.h"
+#include "walkbench/geometry.h"
+#include "walkbench/law.h"
+
+/* Simulated time of the walks [s]: Table I's steps last ~0.45 s, so every
+ * walk holds several heel strikes, lift-offs and double supports. */
+#define WALK_T 3.0    /* planarity, the forces() contract */
+#define ENERGY_T 1.0  /* energy drift (see energy_drift) */
+#define AGREE_T 5.0   /* agreement with the reference */
+#define DETERM_T 2.0  /* determinism */
+
+/* How closely an engine's reported contact geometry (centre of pressure,
+ * penetration) must match the state's [m].  A rigid-body engine's legs are
+ * two bodies held by a hinge, and q is read from them (the hip from leg 1's
+ * body), so the hinge's error separates leg 2's foot computed from its own
+ * body from the one computed from q: measured up to 1.7e-8 m in the forced
+ * modes and 4.3e-7 m in the native ones (the contact rows load the hinge in
+ * the same solve), round-off in the reduced-coordinate multibody.  1e-6 m
+ * is 1e-5 of the foot radius and a tenth of how far a rolling foot's
+ * contact point moves in one forced step: geometry from the wrong state
+ * shows. */
+#define GEOMETRY_TOL 1e-6
+
+static int is_law_mode(const wb_engine_ops *e)
+{
+    /* the modes whose forces() is the paper's law at the current state */
+    return e->mode == WB_MODE_REFERENCE || e->mode == WB_MODE_FORCED || e->mode == WB_MODE_IMPLICIT;
+}
+
+static int has_own_contact(const wb_engine_ops *e)
+{
+    /* modes whose contact is the engine's own, not the law */
+    return e->mode == WB_MODE_NATIVE_FIXED || e->mode == WB_MODE_DEFAULT;
+}
+
+/* ---- a walk driven by hand, to see the engine's content ------------------- */
+
+typedef void (*walk_fn)(void *user, const wb_engine_ops *e, void *ctx, const wb_roles *roles, double t,
+                        const double q[4]);
+
+/* Walks d on e at its default parameters for T seconds with the role
+ * machine, calling fn at t = 0 and after every step's crossings (applied at
+ * the step's end: the roles, not the event times, matter here).  Checks the
+ * state() contract on the way: time increases and never passes t_stop, q
+ * and qd are finite.  Returns the number of heel strikes. */
+static int walk(const wb_desc *d, const wb_engine_ops *e, double T, walk_fn fn, void *user)
+{
+    void *ctx = create_engine(d, e, 0, NULL, 0);
+    double t, q[4], qd[4], g0[WB_NGUARDS], g1[WB_NGUARDS];
+    e->state(ctx, &t, q, qd);
+    assert_true(t == 0.0);
+    wb_roles roles;
+    wb_roles_init(&roles, d, q);
+    wb_guards(d, &roles, t, q, g0);
+    fn(user, e, ctx, &roles, t, q);
+    int strikes = 0;
+    while (t < T) {
+        wb_located ev = {0};
+        wb_error err = {{0}};
+        const double t0 = t;
+        if (e->advance(ctx, &roles, T, &ev, &err) != WB_OK) {
+            print_error("%s at t = %g: %s\n", e->name, t, err.msg);
+            fail();
+        }
+        e->state(ctx, &t, q, qd);
+        assert_true(t > t0 && t <= T + 1e-12);
+        for (int k = 0; k < 4; ++k) assert_true(isfinite(q[k]) && isfinite(qd[k]));
+        wb_guards(d, &roles, t, q, g1);
+        for (int k = 0; k < WB_NGUARDS; ++k) {
+            int dir = 0;
+            if (e->locates_events) {
+                for (int j = 0; j < ev.n; ++j)
+                    if (ev.guard[j] == k) dir = ev.dir[j];
+            } else {
+                dir = (g0[k] < 0.0 && g1[k] >= 0.0) ? 1 : (g0[k] > 0.0 && g1[k] <= 0.0) ? -1 : 0;
+            }
+            if (dir) strikes += wb_roles_cross(d, &roles, k, dir, t, q, NULL) == WB_EV_HEEL_STRIKE;
+        }
+        wb_guards(d, &roles, t, q, g0);
+        fn(user, e, ctx, &roles, t, q);
+    }
+    e->destroy(ctx);
+    return strikes;
+}
+
+/* ---- planarity ------------------------------------------------------------ */
+
+static void watch_planarity(void *user, const wb_engine_ops *e, void *ctx, const wb_roles *roles, double t,
+                            const double q[4])
+{
+    (void)roles, (void)t, (void)q;
+    double *worst = user;
+    if (e->planarity) *worst = fmax(*worst, e->planarity(ctx));
+}
+
+/* The walk stays in the plane.  An engine with 3-D bodies reports their
+ * largest |z| and out-of-plane tilt (its `planarity` hook); nothing in the
+ * walker's loads or constraints leaves the plane, so only round-off may:
+ * below 1e-9 (m or rad) over the walk.  An engine with no 3-D state (no
+ * hook) is planar by construction; its contract is a finite planar q,
+ * which walk() checks at every step. */
+static void planarity(void **state)
+{
+    const wb_engine_ops *e = *state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    double worst = 0.0;
+    const int strikes = walk(&d, e, WALK_T, watch_planarity, &worst);
+    print_message("%s: %d heel strikes, out-of-plane %s %.3g\n", e->name, strikes,
+                  e->planarity ? "excursion" : "(no 3-D state)", worst);
+    assert_true(strikes >= 4);
+    assert_true(worst < 1e-9);
+}
+
+/* ---- the forces() contract ------------------------------------------------ */
+
+typedef struct contract {
+    const wb_desc *d;
+    int samples, loaded;
+    double worst_cop, worst_cone, worst_delta;
+    double q_prev[4]; /* the state at the last step's start */
+} contract;
+
+/* How far the engine's centre of pressure and penetration of foot i lie
+ * from those of state q (0 where they are within the foot's reach). */
+static void foot_offsets(const wb_desc *d, int i, const double q[4], const wb_foot_force *f, double *cop,
+                         double *delta)
+{
+    double x_low;
+    const double dq = wb_foot_penetration(d, i, q, &x_low);
+    /* on the part of the round foot that is in the ground, whose chord
+     * reaches sqrt(2 r delta) either side of the lowest point */
+    const double reach = f->contacts ? sqrt(2 * d->leg[i].r * fmax(0.0, fmax(dq, f->delta))) : 0.0;
+    *cop = fmax(0.0, fabs(f->cop[0] - x_low) - reach);
+    *delta = fabs(f->delta - dq);
+}
+
+static void watch_forces(void *user, const wb_engine_ops *e, void *ctx, const wb_roles *roles, double t,
+                         const double q[4])
+{
+    contract *C = user;
+    wb_foot_force F[2];
+    e->forces(ctx, roles, F);
+    if (C->samples++ == 0) memcpy(C->q_prev, q, sizeof C->q_prev);
+    for (int i = 0; i < 2; ++i) {
+        const wb_foot_force *f = &F[i];
+        if (!(isfinite(f->N) && isfinite(f->f) && isfinite(f->delta) && isfinite(f->delta_dot) &&
+              isfinite(f->vt) && isfinite(f->cop[0]) && isfinite(f->cop[1]))) {
+            print_error("%s, t = %.6f, leg %d: a non-finite force or geometry\n", e->name, t, i + 1);
+            fail();
+        }
+        /* the ground pushes and never pulls */
+        if (!(f->N >= 0.0)) {
+            print_error("%s, t = %.6f, leg %d: N = %.17g < 0\n", e->name, t, i + 1, f->N);
+            fail();
+        }
+        /* an unloaded foot (a swing leg not yet ready) carries nothing */
+        if (!wb_roles_loaded(roles, i) && (f->N != 0.0 || f->f != 0.0 || f->contacts != 0)) {
+            print_error("%s, t = %.6f, leg %d unloaded (swing, not ready): N = %.6g, f = %.6g, contacts = %d\n",
+                        e->name, t, i + 1, f->N, f->f, f->contacts);
+            fail();
+        }
+        /* a force needs a contact point; in the law's modes a contact point
+         * carries force (the law's N > 0 is what makes it a contact) */
+        if ((f->N > 0.0 && f->contacts < 1) || (is_law_mode(e) && (f->contacts > 0) != (f->N > 0.0))) {
+            print_error("%s, t = %.6f, leg %d: N = %.6g with %d contacts\n", e->name, t, i + 1, f->N, f->contacts);
+            fail();
+        }
+        /* friction within the law's cone, |f| <= mus N (the law's |mu(v)|
+         * peaks at mus); asserted by forces_contract() in the law's modes */
+        C->worst_cone = fmax(C->worst_cone, fabs(f->f) - C->d->contact.mus * f->N);
+        /* the geometry is the state's: the law modes' of the state now; a
+         * native mode reads back the last step, whose contact the engine
+         * built from the step's start (engine.h), so that state's */
+        double cop, delta;
+        foot_offsets(C->d, i, (e->flags & WB_ENGINE_NATIVE_FORCE) ? C->q_prev : q, f, &cop, &delta);
+        C->worst_cop = fmax(C->worst_cop, cop);
+        C->worst_delta = fmax(C->worst_delta, delta);
+        if (cop > GEOMETRY_TOL || delta > GEOMETRY_TOL) {
+            print_error("%s, t = %.6f, leg %d: cop %.3g m beyond the foot's reach, penetration %.3g m off the "
+                        "state's (%d contacts)\n", e->name, t, i + 1, cop, delta, f->contacts);
+            fail();
+        }
+        C->loaded += f->N > 0.0;
+    }
+    memcpy(C->q_prev, q, sizeof C->q_prev);
+}
+
+/* For every engine, along a walk, with the roles of the walk: N >= 0;
+ * unloaded feet carry zero force and no contact; N > 0 only with a contact
+ * point (in the law's modes: contacts > 0 iff N > 0); |f| <= mus N; the
+ * centre of pressure within the foot's reach of its lowest point, and the
+ * penetration the state's, both to GEOMETRY_TOL. */
+static void forces_contract(void **state)
+{
+    const wb_engine_ops *e = *state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    contract C = {.d = &d, .worst_cone = -INFINITY};
+    walk(&d, e, WALK_T, watch_forces, &C);
+    print_message("%s: %d samples, %d loaded feet; worst cop beyond reach %.3g m, penetration off %.3g m, "
+                  "|f| - mus N %.3g N\n", e->name, C.samples, C.loaded, C.worst_cop, C.worst_delta, C.worst_cone);
+    assert_true(C.loaded > C.samples / 2); /* the stance phases were seen */
+    /* The law's modes meet the cone by construction (f = mu(v) N): to
+     * round-off, 1e-9 N on forces of order 10 N.  A native mode's friction
+     * is its solver's own Coulomb model, given mud = 0.4, and is only
+     * reported: both libraries bound a friction row by a normal force that
+     * is not the final one.  ODE's Dantzig LCP sets a friction row's
+     * bound from the normal force when the row enters, and later pivots
+     * still move that force: at a toe-off ode-native reads back |f| =
+     * 0.59 N with N = 0.84 N.  Bullet's sequential impulses skip a
+     * friction row in an iteration whose normal impulse is zero, keeping its
+     * earlier impulse: at the first step of a heel strike bullet-native
+     * reads back N = 0 with 0.27 N of friction.  (Measured at the default
+     * dt; impulses below 3e-4 N s, invisible in the gait.) */
+    if (is_law_mode(e)) assert_true(C.worst_cone <= 1e-9);
+}
+
+/* The forces at t = 0, before any step, for the roles of t = 0.  Every
+ * engine is built in the description's initial state, so it sees the
+ * reference's geometry (penetration, its rate, the slip velocity) to the
+ * round-off of building bodies from q: 1e-9 (m, m/s).  A law mode's forces
+ * are then the law's (bug 3 of issue 9): N and f within 1 % of the
+ * reference's.  A native mode's contract before the first step is its own
+ * contact model at that state (engine.h), which the law need not be
+ * (native-fixed's spring gives 20.4 N where the law gives 18.5 N), so only
+ * the geometry and the contract of forces_contract() are asked of it. */
+static void forces_at_t0(void **state)
+{
+    const wb_engine_ops *e = *state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const double q[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
+    wb_roles roles;
+    wb_roles_init(&roles, &d, q);
+    void *ref = create_engine(&d, &wb_engine_reference, 0, NULL, 0);
+    void *ctx = create_engine(&d, e, 0, NULL, 0);
+    wb_foot_force R[2], F[2];
+    wb_engine_reference.forces(ref, &roles, R);
+    e->forces(ctx, &roles, F);
+    int loaded = 0;
+    for (int i = 0; i < 2; ++i) {
+        print_message("%s leg %d at t = 0: N %.6g (reference %.6g), f %.6g (%.6g), delta %.6g (%.6g)\n", e->name,
+                      i + 1, F[i].N, R[i].N, F[i].f, R[i].f, F[i].delta, R[i].delta);
+        if (!wb_roles_loaded(&roles, i)) continue;
+        loaded++;
+        assert_near(F[i].delta, R[i].delta, 1e-9);
+        assert_near(F[i].delta_dot, R[i].delta_dot, 1e-9);
+        assert_near(F[i].vt, R[i].vt, 1e-9);
+        if (is_law_mode(e)) {
+            assert_near(F[i].N, R[i].N, 0.01 * R[i].N);
+            assert_near(F[i].f, R[i].f, 0.01 * fabs(R[i].f));
+            assert_int_equal(F[i].contacts, R[i].contacts);
+        }
+    }
+    assert_true(loaded > 0); /* Table I starts in single support */
+    e->destroy(ctx);
+    wb_engine_reference.destroy(ref);
+}
+
+/* ---- energy with c = 0 and mu = 0 ----------------------------------------- */
+
+/* With no damping and no friction the law is conservative: the total energy
+ * (kinetic, gravity, and the feet's elastic (2/5) k delta^5/2) is an
+ * invariant of the model, and what an engine loses or gains is its
+ * integrator's error.  No fixed bound says how large that may be, but it
+ * must vanish as the engine refines: a fixed-step engine's excursion must
+ * shrink at each halving of dt at least like a first-order method (to
+ * below 0.6 of the coarser one's, 0.5 being exactly first order), from half
+ * its default dt; an adaptive engine's when its tolerances are made 100
+ * times tighter (at least tenfold smaller: its error follows the tolerance
+ * about linearly).
+ *
+ * Over ENERGY_T = 1 s: the frictionless walker slips and falls at 0.26 s (a
+ * verdict, not an end: energy_excursion carries on), and 0.74 s of sliding
+ * contact follow.  Over 2 s that sliding gets sensitive enough to the step
+ * that runs at different dt part ways: a native mode makes 3 heel strikes
+ * from its default dt to an eighth of it, 2 below, and its excursion does
+ * not shrink across that range (1.08, 1.32, 1.38 J at dt/2, /4, /8). */
+static void energy_drift(void **state)
+{
+    const wb_engine_ops *e = *state;
+    const char *sets[] = {"contact.c=0", "contact.mus=0", "contact.mud=0"};
+    const wb_desc d = load_scenario("table1.ini", sets, 3);
+    double E0, drift[3];
+    if (e->flags & WB_ENGINE_ADAPTIVE) {
+        drift[0] = energy_excursion(&d, e, 0, ENERGY_T, &E0);
+        wb_desc tight = d;
+        wb_error err = {{0}};
+        const char *tols[] = {"rtol", "atol"};
+        for (int k = 0; k < 2; ++k) {
+            const int i = wb_param_index(e, tols[k]);
+            assert_int_equal(wb_desc_set_param(&tight, e->name, tols[k], e->params[i].def / 100, "test", &err),
+                             WB_OK);
+        }
+        drift[1] = energy_excursion(&tight, e, 0, ENERGY_T, NULL);
+        print_message("%s: energy excursion over %g s (E0 = %.6g J) at the default tolerances %.3g J, "
+                      "100 times tighter %.3g J\n", e->name, ENERGY_T, E0, drift[0], drift[1]);
+        assert_true(drift[1] < 0.1 * drift[0]);
+        return;
+    }
+    const double dt = wb_engine_default_dt(e) / 2;
+    for (int k = 0; k < 3; ++k) drift[k] = energy_excursion(&d, e, dt / (1 << k), ENERGY_T, &E0);
+    print_message("%s: energy excursion over %g s (E0 = %.6g J) at dt %.3g, %.3g, %.3g: %.3g %.3g %.3g J\n",
+                  e->name, ENERGY_T, E0, dt, dt / 2, dt / 4, drift[0], drift[1], drift[2]);
+    assert_true(drift[1] < 0.6 * drift[0]);
+    assert_true(drift[2] < 0.6 * drift[1]);
+}
+
+/* ---- agreement with the reference at a fine dt ---------------------------- */
+
+/* The worst relative differences, step by step, of run r's step lengths,
+ * periods and peak normal forces from ref's, over the steps both have. */
+typedef struct step_errors {
+    int n;
+    double L, T, N;
+} step_errors;
+
+static step_errors against(const wb_result *r, const wb_result *ref)
+{
+    step_errors w = {r->gait.nsteps < ref->gait.nsteps ? r->gait.nsteps : ref->gait.nsteps, 0, 0, 0};
+    for (int k = 0; k < w.n; ++k) {
+        const wb_step *a = &r->gait.steps[k], *b = &ref->gait.steps[k];
+        w.L = fmax(w.L, rel_diff(a->length, b->length));
+        w.T = fmax(w.T, rel_diff(a->period, b->period));
+        w.N = fmax(w.N, rel_diff(fmax(a->peak_normal[0], a->peak_normal[1]),
+                                 fmax(b->peak_normal[0], b->peak_normal[1])));
+    }
+    return w;
+}
+
+/* At a quarter of its default dt a law-following engine must walk the
+ * reference's gait: every complete step's length and period within 1 % and
+ * its peak normal force within 5 % (the bars of issues 3 and 4, met at the
+ * default dt already), and the same number of heel strikes.  Step by step
+ * rather than a steady-gait summary, so the walk's transient is compared
+ * too and no steady state need be reached in the few seconds.  And the
+ * refinement must be a convergence: each worst error at dt/4 below half the
+ * one at the default dt (a first-order engine divides it by 4; half leaves
+ * room for the reference's own error and the sampling of the peaks).  An
+ * adaptive engine other than the reference is held to the bars at its
+ * default tolerances. */
+static void agrees_at_fine_dt(void **state)
+{
+    const wb_engine_ops *e = *state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_result ref = run_engine(&d, &wb_engine_reference, 0, AGREE_T, NULL, NULL);
+    /* an adaptive engine has no dt: it is run to its tolerances, once */
+    const double dt = wb_engine_default_dt(e);
+    wb_result fine = run_engine(&d, e, dt / 4, AGREE_T, NULL, NULL);
+    assert_false(fine.fell || fine.diverged);
+    const step_errors f = against(&fine, &ref);
+    print_message("%s against the reference over %d steps, worst L, T, peak N: %.3f %%, %.3f %%, %.3f %% at dt %.3g\n",
+                  e->name, f.n, 100 * f.L, 100 * f.T, 100 * f.N, dt / 4);
+    assert_int_equal(fine.strikes, ref.strikes);
+    assert_true(f.n >= 8);
+    assert_true(f.L < 0.01 && f.T < 0.01 && f.N < 0.05);
+    if (dt > 0) {
+        wb_result coarse = run_engine(&d, e, dt, AGREE_T, NULL, NULL);
+        const step_errors c = against(&coarse, &ref);
+        print_message("%s at its default dt %.3g: %.3f %%, %.3f %%, %.3f %%\n", e->name, dt, 100 * c.L, 100 * c.T,
+                      100 * c.N);
+        assert_true(f.L < 0.5 * c.L && f.T < 0.5 * c.T && f.N < 0.5 * c.N);
+        wb_result_free(&coarse);
+    }
+    wb_result_free(&ref);
+    wb_result_free(&fine);
+}
+
+/* ---- determinism ---------------------------------------------------------- */
+
+static int same_bits(double a, double b)
+{
+    return memcmp(&a, &b, sizeof a) == 0;
+}
+
+/* Two runs of the same description give the same results bit for bit:
+ * nothing may depend on addresses, uninitialised memory, the clock or state
+ * left by an earlier instance.  The second run follows the first in the same
+ * process, as in a sweep. */
+static void deterministic(void **state)
+{
+    const wb_engine_ops *e = *state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_result a = run_engine(&d, e, 0, DETERM_T, NULL, NULL);
+    wb_result b = run_engine(&d, e, 0, DETERM_T, NULL, NULL);
+    assert_int_equal(a.strikes, b.strikes);
+    assert_int_equal(a.gait.nsteps, b.gait.nsteps);
+    assert_int_equal(a.engine_steps, b.engine_steps);
+    assert_true(a.strikes >= 4);
+    for (int k = 0; k < a.gait.nsteps; ++k) {
+        const wb_step *x = &a.gait.steps[k], *y = &b.gait.steps[k];
+        const int same = x->leg == y->leg && x->slipped == y->slipped && same_bits(x->t, y->t) &&
+                         same_bits(x->length, y->length) && same_bits(x->period, y->period) &&
+                         same_bits(x->double_support, y->double_support) &&
+                         same_bits(x->peak_normal[0], y->peak_normal[0]) &&
+                         same_bits(x->peak_normal[1], y->peak_normal[1]) &&
+                         same_bits(x->peak_friction[0], y->peak_friction[0]) &&
+                         same_bits(x->peak_friction[1], y->peak_friction[1]);
+        if (!same) {
+            print_error("%s: step %d differs between two runs: L %.17g / %.17g, T %.17g / %.17g\n", e->name, k,
+                        x->length, y->length, x->period, y->period);
+            fail();
+        }
+    }
+    for (int k = 0; k < 4; ++k)
+        assert_true(same_bits(a.final_q[k], b.final_q[k]) && same_bits(a.final_qd[k], b.final_qd[k]));
+    wb_result_free(&a);
+    wb_result_free(&b);
+}
+
+/* Steps ctx (of engine e) to time T with roles held, stepping `other`
+ * (nullable) once between each two of its steps; *t, q, qd: where it ends. */
+static void step_beside(const wb_engine_ops *e, void *ctx, void *other, const wb_roles *roles, double T, double *t,
+                        double q[4], double qd[4])
+{
+    wb_error err = {{0}};
+    double to, qo[4], qdo[4];
+    *t = 0.0;
+    while (*t < T) {
+        wb_located ev;
+        assert_int_equal(e->advance(ctx, roles, T, &ev, &err), WB_OK);
+        e->state(ctx, t, q, qd);
+        if (!other) continue;
+        assert_int_equal(e->advance(other, roles, 10 * T, &ev, &err), WB_OK);
+        e->state(other, &to, qo, qdo);
+    }
+}
+
+/* Two instances of an engine alive at once do not see each other: a run
+ * stepped in turn with a neighbour on another slope ends bit for bit where
+ * it ends alone (no state kept in the library or the adapter outside the
+ * content, engine.h).  Half a second with the roles of t = 0 held: the
+ * arithmetic is compared, not the walk.  Selected out for engines flagged
+ * WB_ENGINE_PROCESS_GLOBAL, which promise one instance at a time. */
+static void independent_instances(void **state)
+{
+    const wb_engine_ops *e = *state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const char *steeper[] = {"model.gamma=0.03"};
+    const wb_desc d2 = load_scenario("table1.ini", steeper, 1);
+    const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
+    wb_roles roles;
+    wb_roles_init(&roles, &d, q0);
+    double t[2], q[2][4], qd[2][4];
+    void *alone = create_engine(&d, e, 0, NULL, 0);
+    step_beside(e, alone, NULL, &roles, 0.5, &t[0], q[0], qd[0]);
+    e->destroy(alone);
+    void *neighbour = create_engine(&d2, e, 0, NULL, 0);
+    void *beside = create_engine(&d, e, 0, NULL, 0);
+    step_beside(e, beside, neighbour, &roles, 0.5, &t[1], q[1], qd[1]);
+    e->destroy(beside);
+    e->destroy(neighbour);
+    assert_true(same_bits(t[0], t[1]));
+    for (int k = 0; k < 4; ++k) {
+        if (!same_bits(q[0][k], q[1][k]) || !same_bits(qd[0][k], qd[1][k])) {
+            print_error("%s: q[%d] %.17g alone, %.17g beside another instance\n", e->name, k, q[0][k], q[1][k]);
+            fail();
+        }
+    }
+}
+
+/* ---- the parameter table and the metadata --------------------------------- */
+
+/* A description with the one setting engine.key = value, resolved: it must
+ * be refused with a message naming ENGINE.KEY and the setting's origin. */
+static void refused(const wb_engine_ops *e, const char *key, const char *value)
+{
+    wb_desc d = wb_desc_default();
+    wb_error err = {{0}};
+    assert_int_equal(wb_desc_add_setting(&d, e->name, key, value, "conformance.ini:7", &err), WB_OK);
+    wb_params p;
+    if (wb_params_resolve(e, &d, &p, &err) != WB_ERR_INPUT) {
+        print_error("%s: %s.%s = %s was accepted\n", e->name, e->name, key, value);
+        fail();
+    }
+    char named[128];
+    snprintf(named, sizeof named, "%s.%s", e->name, key);
+    if (!strstr(err.msg, named) || !strstr(err.msg, "conformance.ini:7")) {
+        print_error("%s: the message for %s = %s does not name the key and its origin: %s\n", e->name, named, value,
+                    err.msg);
+        fail();
+    }
+}
+
+/* Every parameter has a name (unique), a unit and a help line; its default
+ * lies in its range, or is NaN, derived from the description, when the
+ * help says how ("default ..."); a `dt` (seconds, > 0) exactly when the
+ * engine is not adaptive; the defaults resolve as they are; an unknown key,
+ * a value past either end of a range and an unknown choice are refused,
+ * naming the key and the origin. */
+static void parameter_table(void **state)
+{
+    const wb_engine_ops *e = *state;
+    assert_true(e->nparams >= 0 && e->nparams <= WB_MAX_PARAMS);
+    assert_true(e->nparams == 0 || e->params);
+    for (int i = 0; i < e->nparams; ++i) {
+        const wb_param_def *p = &e->params[i];
+        assert_true(p->name && p->name[0] && p->unit && p->unit[0] && p->help && p->help[0]);
+        for (int j = 0; j < i; ++j) assert_string_not_equal(p->name, e->params[j].name);
+        if (p->type == WB_PARAM_CHOICE) {
+            int n = 0;
+            assert_non_null(p->choices);
+            while (p->choices[n]) n++;
+            assert_true(n >= 1 && p->def >= 0 && p->def < n && p->def == floor(p->def));
+            refused(e, p->name, "no-such-choice");
+            continue;
+        }
+        assert_true(p->type == WB_PARAM_REAL || p->type == WB_PARAM_INT);
+        assert_true(p->lo <= p->hi);
+        if (isnan(p->def)) {
+            if (!strstr(p->help, "default")) {
+                print_error("%s.%s: a derived default whose help does not say how: \"%s\"\n", e->name, p->name,
+                            p->help);
+                fail();
+            }
+        } else {
+            assert_true(p->def >= p->lo && p->def <= p->hi);
+            if (p->type == WB_PARAM_INT) assert_true(p->def == floor(p->def));
+        }
+        char v[64];
+        snprintf(v, sizeof v, "%.17g", p->hi + fmax(1.0, fabs(p->hi)));
+        refused(e, p->name, v);
+        snprintf(v, sizeof v, "%.17g", p->lo - fmax(1.0, fabs(p->lo)));
+        refused(e, p->name, v);
+    }
+    refused(e, "no_such_parameter", "1");
+    const int dt = wb_param_index(e, "dt");
+    if (e->flags & WB_ENGINE_ADAPTIVE) {
+        assert_int_equal(dt, -1);
+        assert_true(wb_engine_default_dt(e) == 0.0);
+    } else {
+        assert_true(dt >= 0);
+        assert_string_equal(e->params[dt].unit, "s");
+        assert_true(e->params[dt].type == WB_PARAM_REAL && e->params[dt].lo > 0 && e->params[dt].def > 0);
+    }
+    const wb_desc d = wb_desc_default();
+    wb_params p;
+    wb_error err = {{0}};
+    assert_int_equal(wb_params_resolve(e, &d, &p, &err), WB_OK);
+    for (int i = 0; i < e->nparams; ++i) {
+        assert_true(same_bits(p.v[i], e->params[i].def));
+        assert_false(p.given[i]);
+    }
+}
+
+/* The ops table is complete and says what it is: a unique name the registry
+ * finds, a summary, a known mode, a library and its version, known flags, the
+ * hooks every mode must have. */
+static void metadata(void **state)
+{
+    const wb_engine_ops *e = *state;
+    assert_true(e->name && e->name[0] && e->summary && e->summary[0]);
+    assert_true(e->library && e->library[0] && e->version && e->version[0]);
+    assert_true((unsigned)e->mode < WB_NMODES);
+    assert_true(strcmp(wb_engine_mode_name(e->mode), "?") != 0);
+    const unsigned known =
+        WB_ENGINE_ADAPTIVE | WB_ENGINE_THREAD_BOUND | WB_ENGINE_PROCESS_GLOBAL | WB_ENGINE_NATIVE_FORCE;
+    assert_int_equal(e->flags & ~known, 0);
+    assert_true(e->locates_events == 0 || e->locates_events == 1);
+    assert_true(e->create && e->advance && e->state && e->forces && e->destroy);
+    assert_ptr_equal(wb_engine_find(e->name), e);
+    int same = 0;
+    for (int i = 0; wb_engine_at(i); ++i) same += strcmp(wb_engine_at(i)->name, e->name) == 0;
+    assert_int_equal(same, 1);
+    /* a forces() read from the engine's own contact is what native modes do */
+    if (e->flags & WB_ENGINE_NATIVE_FORCE) assert_true(e->mode >= WB_MODE_NATIVE);
+}
+
+/* ---- selection ------------------------------------------------------------ */
+
+/* Each returns NULL when the property applies to e, else why it does not. */
+static const char *applies(const wb_engine_ops *e)
+{
+    (void)e;
+    return NULL;
+}
+
+static const char *excluded_energy(const wb_engine_ops *e)
+{
+    if (has_own_contact(e))
+        return "its contact is not the law (a linear spring set once, or the engine's default): the law's "
+               "elastic energy is not its invariant, so the excursion does not vanish as it refines";
+    if ((e->flags & WB_ENGINE_ADAPTIVE) && (wb_param_index(e, "rtol") < 0 || wb_param_index(e, "atol") < 0))
+        return "adaptive, with no rtol/atol parameters to tighten";
+    return NULL;
+}
+
+static const char *excluded_neighbours(const wb_engine_ops *e)
+{
+    if (e->flags & WB_ENGINE_PROCESS_GLOBAL)
+        return "its library keeps process-wide state: one instance per process at a time (engine.h)";
+    return NULL;
+}
+
+static const char *excluded_agreement(const wb_engine_ops *e)
+{
+    if (e == &wb_engine_reference) return "it is the reference the others are compared with";
+    if (has_own_contact(e))
+        return "its contact is not the law: it walks another gait by design (test_ode's documented failure "
+               "of ode-native-fixed: peak N below 70 % of the law's)";
+    return NULL;
+}
+
+static const struct {
+    const char *name;
+    CMUnitTestFunction fn;
+    const char *(*excluded)(const wb_engine_ops *e);
+} PROPERTIES[] = {
+    {"metadata", metadata, applies},
+    {"parameter table", parameter_table, applies},
+    {"planarity", planarity, applies},
+    {"forces at t = 0", forces_at_t0, applies},
+    {"forces contract", forces_contract, applies},
+    {"energy drift", energy_drift, excluded_energy},
+    {"agreement at dt/4", agrees_at_fine_dt, excluded_agreement},
+    {"determinism", deterministic, applies},
+    {"independent instances", independent_instances, excluded_neighbours},
+};
+#define NPROPERTIES (int)(sizeof PROPERTIES / sizeof PROPERTIES[0])
+
+/* A property selected out for an engine: listed, skipped, with its reason. */
+typedef struct excluded_case {
+    const wb_engine_ops *e;
+    const char *why;
+} excluded_case;
+
+static void not_applicable(void **state)
+{
+    const excluded_case *x = *state;
+    print_message("%s: not applicable: %s\n", x->e->name, x->why);
+    skip();
+}
+
+int main(int argc, char **argv)
+{
+    if (argc > 1) cmocka_set_test_filter(argv[1]);
+    int nengines = 0;
+    while (wb_engine_at(nengines)) nengines++;
+    struct CMUnitTest *tests = calloc((size_t)(nengines * NPROPERTIES), sizeof *tests);
+    excluded_case *why = calloc((size_t)(nengines * NPROPERTIES), sizeof *why);
+    char (*names)[96] = calloc((size_t)(nengines * NPROPERTIES), sizeof *names);
+    if (!tests || !why || !names) return 1;
+    int n = 0;
+    for (int p = 0; p < NPROPERTIES; ++p)
+        for (int i = 0; i < nengines; ++i, ++n) {
+            const wb_engine_ops *e = wb_engine_at(i);
+            snprintf(names[n], sizeof names[n], "%s: %s", e->name, PROPERTIES[p].name);
+            why[n] = (excluded_case){e, PROPERTIES[p].excluded(e)};
+            tests[n] = (struct CMUnitTest){.name = names[n],
+                                           .test_func = why[n].why ? not_applicable : PROPERTIES[p].fn,
+                                           .initial_state = why[n].why ? (void *)&why[n] : (void *)e};
+        }
+    const int rc = _cmocka_run_group_tests("conformance", tests, (size_t)n, NULL, NULL);
+    free(tests);
+    free(why);
+    free(names);
+    return rc;
+}
