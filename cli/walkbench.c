@@ -1,5 +1,6 @@
 /* walkbench — the command-line tool. */
 #include <cjson/cJSON.h>
+#include <errno.h>
 #include <getopt.h>
 #include <mpi.h>
 #include <math.h>
@@ -697,13 +698,16 @@ static int cmd_fixedpoint(int argc, char **argv)
     while ((c = getopt_long(argc, argv, "", opts, NULL)) != -1) {
         char *end = NULL;
         switch (c) {
-        case 'p':
-            n = (int)strtol(optarg, &end, 10);
-            if (*optarg == '\0' || *end || n < 1 || n > 16) {
+        case 'p': {
+            errno = 0;
+            const long v = strtol(optarg, &end, 10); /* checked as a long: a cast first wraps 2^32 + 1 to 1 */
+            if (*optarg == '\0' || *end || errno == ERANGE || v < 1 || v > 16) {
                 fprintf(stderr, "walkbench fixedpoint: --period %s: expected 1 to 16\n", optarg);
                 return EXIT_INPUT;
             }
+            n = (int)v;
             break;
+        }
         case 'e': engine = optarg; break;
         case 'v':
             if (wb_vary_parse(optarg, &vary, &err) != WB_OK) {

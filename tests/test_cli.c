@@ -101,10 +101,26 @@ static void json_and_files_agree(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+/* --period beyond int is refused by name with exit 2 (bug 1: it was cast
+ * to int first, 2^32 + 1 became 1 and period one ran with exit 0). */
+static void fixedpoint_period_out_of_range(void **state)
+{
+    (void)state;
+    const char *const bad[] = {"4294967297", "99999999999999999999", "-4294967295", "17", "0", "2x"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        const char *argv[] = {"walkbench", "fixedpoint", WB_SCENARIO_DIR "/table1.ini", "--period", bad[i], NULL};
+        char err[512];
+        assert_int_equal(run_cli(argv, NULL, err, sizeof err), 2);
+        assert_non_null(strstr(err, "--period"));
+        assert_non_null(strstr(err, bad[i]));
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(json_and_files_agree),
+        cmocka_unit_test(fixedpoint_period_out_of_range),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
