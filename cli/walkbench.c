@@ -637,7 +637,8 @@ static void usage_fixedpoint(FILE *f)
 static cJSON *fp_json(const wb_fixedpoint *fp, int n)
 {
     cJSON *o = cJSON_CreateObject();
-    cJSON_AddNumberToObject(o, "period", n);
+    cJSON_AddNumberToObject(o, "period", fp->period);
+    cJSON_AddNumberToObject(o, "requested_period", n);
     cJSON_AddBoolToObject(o, "converged", fp->converged);
     if (!fp->converged) cJSON_AddStringToObject(o, "why", fp->why);
     cJSON_AddNumberToObject(o, "iterations", fp->iterations);
@@ -737,9 +738,10 @@ static int cmd_fixedpoint(int argc, char **argv)
     }
     if (!have_vary) {
         wb_fixedpoint fp;
-        if (wb_fp_solve(&d, e, n, NULL, &fp, &err) != WB_OK) {
+        const int rc = wb_fp_solve(&d, e, n, NULL, &fp, &err);
+        if (rc != WB_OK) { /* bad input (2), or the engine failed (1) */
             fprintf(stderr, "walkbench fixedpoint: %s\n", err.msg);
-            return EXIT_INPUT;
+            return rc == WB_ERR_INPUT ? EXIT_INPUT : EXIT_FAIL;
         }
         if (json) {
             cJSON *j = fp_json(&fp, n);
@@ -750,13 +752,16 @@ static int cmd_fixedpoint(int argc, char **argv)
         } else if (!fp.converged) {
             printf("no period-%d fixed point: %s\n", n, fp.why);
         } else {
-            printf("period-%d fixed point after %d Newton iterations, residual %.2e\n", n, fp.iterations, fp.residual);
+            printf("period-%d fixed point after %d Newton iterations, residual %.2e\n", fp.period, fp.iterations,
+                   fp.residual);
+            if (fp.period != n)
+                printf("  (solved as a period-%d orbit: its least period is %d)\n", n, fp.period);
             printf("  step length %.9f m, step period %.9f s\n", fp.step_length, fp.step_period);
             printf("  Floquet multipliers:");
             for (int i = 0; i < WB_FP_DIM; ++i) printf(" %.5f%+.5fi", fp.mult_re[i], fp.mult_im[i]);
             printf("\n  %s (largest |multiplier| %.5f)\n", fp.stable ? "stable" : "unstable", fp.max_mult);
         }
-        return 0;
+        return fp.converged ? 0 : EXIT_FAIL; /* no fixed point found: the solver failed */
     }
     /* continuation along the key */
     cJSON *out = cJSON_CreateObject(), *pts = cJSON_AddArrayToObject(out, "points"),
@@ -767,10 +772,11 @@ static int cmd_fixedpoint(int argc, char **argv)
     double vprev = 0;
     for (int i = 0; i < vary.n; ++i) {
         const double v = vary.from + i * vary.step;
-        if (solve_at(&d, vary.key, v, e, n, have_prev ? prev.s : NULL, &cur, &err) != WB_OK) {
+        const int rc = solve_at(&d, vary.key, v, e, n, have_prev ? prev.s : NULL, &cur, &err);
+        if (rc != WB_OK) {
             fprintf(stderr, "walkbench fixedpoint: --vary %s at %g: %s\n", vary.key, v, err.msg);
             cJSON_Delete(out);
-            return EXIT_INPUT;
+            return rc == WB_ERR_INPUT ? EXIT_INPUT : EXIT_FAIL;
         }
         cJSON *pj = fp_json(&cur, n);
         cJSON_AddNumberToObject(pj, vary.key, v);

@@ -17,6 +17,12 @@
 #define FD_STEP 1e-6
 #define NEWTON_TOL 1e-10
 #define NEWTON_MAX 30
+/* A period-n fixed point is of least period m | n when P^m(s) = s to this:
+ * at a fixed point solved to NEWTON_TOL, |P^m(s) - s| is of the order of the
+ * residual (times the conditioning of dP^n - I), while the points of a
+ * genuine period-n orbit are apart by far more (even just past a doubling,
+ * by the square root of the distance to it). */
+#define PERIOD_TOL (100 * NEWTON_TOL)
 
 void wb_fp_section_of(const wb_initial *init, double s[WB_FP_DIM])
 {
@@ -58,9 +64,12 @@ static void watch_strike(void *user, const wb_sample *smp)
  * strike, relabelled (for the symmetric walker) so that the striking leg is
  * leg 1 again.  *period receives the step's period (from strike to strike:
  * the strike's time plus the delay the step began with), *length the hip's
- * advance over the step, which on a periodic gait is the step length. */
+ * advance over the step, which on a periodic gait is the step length.
+ * Returns 0; -1 if the walker fell, diverged or did not strike; or the
+ * engine's error code (err filled) if it could not run at all -- bad input
+ * for that engine or a failure of it, not a result of the state. */
 static int one_step(const wb_desc *base, const wb_engine_ops *e, const double s[WB_FP_DIM], double out[WB_FP_DIM],
-                    double *period, double *length)
+                    double *period, double *length, wb_error *err)
 {
     wb_desc d = *base;
     d.init = initial_of(s);
@@ -78,8 +87,8 @@ static int one_step(const wb_desc *base, const wb_engine_ops *e, const double s[
     ro.user = &w;
     wb_engine_opts eo = {0};
     wb_result r;
-    wb_error err = {{0}};
-    if (wb_run(&d, e, &eo, &ro, &r, &err) != WB_OK) return -1;
+    const int rc = wb_run(&d, e, &eo, &ro, &r, err);
+    if (rc != WB_OK) return rc;
     const int ok = !r.fell && !r.diverged && r.strikes == 1 && w.leg >= 0;
     if (ok) {
         const double *q = r.final_q, *qd = r.final_qd;
@@ -98,14 +107,16 @@ static int one_step(const wb_desc *base, const wb_engine_ops *e, const double s[
     return ok ? 0 : -1;
 }
 
-int wb_fp_map(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM],
-              double out[WB_FP_DIM], double *length, double *period)
+/* P^n; returns as one_step. */
+static int map_n(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM], double out[WB_FP_DIM],
+                 double *length, double *period, wb_error *err)
 {
     double cur[WB_FP_DIM], nxt[WB_FP_DIM], T = 0, L = 0;
     memcpy(cur, s, sizeof cur);
     for (int k = 0; k < n; ++k) {
         double t, x;
-        if (one_step(d, e, cur, nxt, &t, &x) != 0) return -1;
+        const int rc = one_step(d, e, cur, nxt, &t, &x, err);
+        if (rc != 0) return rc;
         T += t;
         L += x;
         memcpy(cur, nxt, sizeof cur);
@@ -116,9 +127,17 @@ int wb_fp_map(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB
     return 0;
 }
 
-/* dP^n/ds by central differences, column-major for LAPACK. */
+int wb_fp_map(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM],
+              double out[WB_FP_DIM], double *length, double *period)
+{
+    wb_error err = {{0}};
+    return map_n(d, e, n, s, out, length, period, &err) == 0 ? 0 : -1;
+}
+
+/* dP^n/ds by central differences, column-major for LAPACK; returns as
+ * one_step. */
 static int jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM],
-                    double J[WB_FP_DIM * WB_FP_DIM])
+                    double J[WB_FP_DIM * WB_FP_DIM], wb_error *err)
 {
     for (int c = 0; c < WB_FP_DIM; ++c) {
         double sp[WB_FP_DIM], sm[WB_FP_DIM], fp[WB_FP_DIM], fm[WB_FP_DIM];
@@ -126,7 +145,9 @@ static int jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const doubl
         memcpy(sm, s, sizeof sm);
         sp[c] += FD_STEP;
         sm[c] -= FD_STEP;
-        if (wb_fp_map(d, e, n, sp, fp, NULL, NULL) || wb_fp_map(d, e, n, sm, fm, NULL, NULL)) return -1;
+        int rc = map_n(d, e, n, sp, fp, NULL, NULL, err);
+        if (rc == 0) rc = map_n(d, e, n, sm, fm, NULL, NULL, err);
+        if (rc != 0) return rc;
         for (int r = 0; r < WB_FP_DIM; ++r) J[c * WB_FP_DIM + r] = (fp[r] - fm[r]) / (2 * FD_STEP);
     }
     return 0;
@@ -139,10 +160,47 @@ static double max_abs(const double *v, int n)
     return m;
 }
 
+/* *period = the least divisor m of n with P^m(s) = s to PERIOD_TOL (n if
+ * none), and for m < n *residual = |P^m(s) - s|.  Returns 0, or an engine
+ * error code. */
+static int least_period(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM], double *residual,
+                        int *period, wb_error *err)
+{
+    *period = n;
+    for (int m = 1; m < n; ++m) {
+        if (n % m) continue;
+        double Pm[WB_FP_DIM], F[WB_FP_DIM];
+        const int rc = map_n(d, e, m, s, Pm, NULL, NULL, err);
+        if (rc > 0) return rc;
+        if (rc < 0) continue; /* P^n(s) exists, so P^m(s) does: not reached */
+        for (int i = 0; i < WB_FP_DIM; ++i) F[i] = Pm[i] - s[i];
+        const double r = max_abs(F, WB_FP_DIM);
+        if (r < PERIOD_TOL) {
+            *period = m;
+            *residual = r;
+            break;
+        }
+    }
+    return 0;
+}
+
+/* A run that could not be made (rc > 0) is an error of the solve; a fall
+ * (rc < 0) is recorded in fp->why, and the solve ends without a fixed point. */
+#define FP_RUN(call, why_text)                                                 \
+    do {                                                                       \
+        const int rc_ = (call);                                                \
+        if (rc_ > 0) return rc_;                                               \
+        if (rc_ < 0) {                                                         \
+            snprintf(fp->why, sizeof fp->why, "%s", why_text);                 \
+            return WB_OK;                                                      \
+        }                                                                      \
+    } while (0)
+
 int wb_fp_solve(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fixedpoint *fp,
                 wb_error *err)
 {
     memset(fp, 0, sizeof *fp);
+    fp->period = n;
     if (n < 1 || n > 16) return wb_fail(err, WB_ERR_INPUT, "--period %d: expected 1 to 16", n);
     if (!symmetric(d) && n % 2)
         return wb_fail(err, WB_ERR_INPUT, "--period %d: the legs differ, so a gait's period is even "
@@ -154,19 +212,13 @@ int wb_fp_solve(const wb_desc *d, const wb_engine_ops *e, int n, const double *g
         wb_fp_section_of(&d->init, s);
         for (int k = 0; k < 40; ++k) {
             double nx[WB_FP_DIM];
-            if (one_step(d, e, s, nx, NULL, NULL) != 0) {
-                snprintf(fp->why, sizeof fp->why, "the walker fell while settling from the scenario's state");
-                return WB_OK;
-            }
+            FP_RUN(one_step(d, e, s, nx, NULL, NULL, err), "the walker fell while settling from the scenario's state");
             memcpy(s, nx, sizeof s);
         }
     }
     double F[WB_FP_DIM], Ps[WB_FP_DIM];
     for (fp->iterations = 0; fp->iterations <= NEWTON_MAX; ++fp->iterations) {
-        if (wb_fp_map(d, e, n, s, Ps, NULL, NULL) != 0) {
-            snprintf(fp->why, sizeof fp->why, "the walker fell from a Newton iterate");
-            return WB_OK;
-        }
+        FP_RUN(map_n(d, e, n, s, Ps, NULL, NULL, err), "the walker fell from a Newton iterate");
         for (int i = 0; i < WB_FP_DIM; ++i) F[i] = Ps[i] - s[i];
         fp->residual = max_abs(F, WB_FP_DIM);
         if (fp->residual < NEWTON_TOL) {
@@ -176,10 +228,7 @@ int wb_fp_solve(const wb_desc *d, const wb_engine_ops *e, int n, const double *g
         if (fp->iterations == NEWTON_MAX) break;
         double A[WB_FP_DIM * WB_FP_DIM], b[WB_FP_DIM];
         lapack_int piv[WB_FP_DIM];
-        if (jacobian(d, e, n, s, A) != 0) {
-            snprintf(fp->why, sizeof fp->why, "the walker fell near a Newton iterate");
-            return WB_OK;
-        }
+        FP_RUN(jacobian(d, e, n, s, A, err), "the walker fell near a Newton iterate");
         for (int i = 0; i < WB_FP_DIM; ++i) {
             A[i * WB_FP_DIM + i] -= 1.0; /* dP - I */
             b[i] = -F[i];
@@ -193,7 +242,9 @@ int wb_fp_solve(const wb_desc *d, const wb_engine_ops *e, int n, const double *g
         for (int tries = 0; tries < 8; ++tries, lambda *= 0.5) {
             double st[WB_FP_DIM], pt[WB_FP_DIM];
             for (int i = 0; i < WB_FP_DIM; ++i) st[i] = s[i] + lambda * b[i];
-            if (wb_fp_map(d, e, n, st, pt, NULL, NULL) != 0) continue;
+            const int rc = map_n(d, e, n, st, pt, NULL, NULL, err);
+            if (rc > 0) return rc;
+            if (rc < 0) continue;
             double r = 0;
             for (int i = 0; i < WB_FP_DIM; ++i) r = fmax(r, fabs(pt[i] - st[i]));
             if (r < fp->residual || tries == 7) {
@@ -208,14 +259,20 @@ int wb_fp_solve(const wb_desc *d, const wb_engine_ops *e, int n, const double *g
                  NEWTON_MAX, fp->residual);
         return WB_OK;
     }
-    wb_fp_map(d, e, n, s, Ps, &fp->step_length, &fp->step_period);
+    /* the orbit's least period: what is reported, means and multipliers its own */
+    const int rc = least_period(d, e, n, s, &fp->residual, &fp->period, err);
+    if (rc != 0) return rc;
+    const int m = fp->period;
+    fp->converged = 0; /* until the multipliers are known */
+    FP_RUN(map_n(d, e, m, s, Ps, &fp->step_length, &fp->step_period, err), "the walker fell from the fixed point");
     double J[WB_FP_DIM * WB_FP_DIM], vl[1], vr[1];
-    if (jacobian(d, e, n, s, J) != 0) return WB_OK;
+    FP_RUN(jacobian(d, e, m, s, J, err), "the walker fell near the fixed point");
     double wr[WB_FP_DIM], wi[WB_FP_DIM];
     if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', WB_FP_DIM, J, WB_FP_DIM, wr, wi, vl, 1, vr, 1) != 0) {
         snprintf(fp->why, sizeof fp->why, "the eigenvalue solver failed");
         return WB_OK;
     }
+    fp->converged = 1;
     /* sort by modulus, descending */
     int idx[WB_FP_DIM];
     for (int i = 0; i < WB_FP_DIM; ++i) idx[i] = i;

@@ -30,12 +30,15 @@ enum { WB_FP_DIM = 7 };
 #define WB_FP_DELAY 0.05
 
 typedef struct wb_fixedpoint {
-    int converged;
+    int converged;              /**< a fixed point and its multipliers were found */
+    int period;                 /**< the orbit's least period: the least m dividing the n
+                                     asked with P^m(s) = s (so --period 3 on a period-one
+                                     gait gives 1); the fields below are P^m's */
     int iterations;
-    double residual;            /**< |P^n(s) - s|, max norm, SI */
+    double residual;            /**< |P^m(s) - s|, max norm, SI */
     double s[WB_FP_DIM];        /**< the fixed point on the section */
-    double step_length;         /**< mean over the n steps [m] */
-    double step_period;         /**< mean over the n steps [s] */
+    double step_length;         /**< mean over the orbit's steps [m] */
+    double step_period;         /**< mean over the orbit's steps [s] */
     double mult_re[WB_FP_DIM], mult_im[WB_FP_DIM]; /**< multipliers, by |.| descending */
     double max_mult;            /**< the largest modulus, the zero one aside */
     int stable;                 /**< every multiplier inside the unit circle */
@@ -52,7 +55,12 @@ int wb_fp_map(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB
               double out[WB_FP_DIM], double *length, double *period);
 
 /** Newton's method for P^n(s) = s from *guess (the section state; NULL:
- *  the description's initial state walked for 40 steps first). */
+ *  the description's initial state walked for 40 steps first), then the
+ *  orbit's least period and its multipliers.  Returns WB_OK with
+ *  fp->converged = 0 and fp->why when no fixed point was found (the walker
+ *  fell, Newton did not converge: a result of the solve); an error code
+ *  (WB_ERR_INPUT for a bad n or a description the engine cannot build,
+ *  the engine's code otherwise) when it could not be attempted. */
 int wb_fp_solve(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fixedpoint *fp,
                 wb_error *err);
 

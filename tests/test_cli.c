@@ -116,11 +116,85 @@ static void fixedpoint_period_out_of_range(void **state)
     }
 }
 
+/* Table I with `what` appended or `from` replaced by `to`, in dir/name. */
+static void variant(const char *dir, const char *name, const char *from, const char *to, const char *what,
+                    char *path, size_t len)
+{
+    char *text = slurp(WB_SCENARIO_DIR "/table1.ini", NULL);
+    assert_non_null(text);
+    snprintf(path, len, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    char *at = from ? strstr(text, from) : NULL;
+    if (from) assert_non_null(at);
+    if (at) {
+        fwrite(text, 1, (size_t)(at - text), f);
+        fputs(to, f);
+        fputs(at + strlen(from), f);
+    } else {
+        fputs(text, f);
+    }
+    if (what) fputs(what, f);
+    assert_int_equal(fclose(f), 0);
+    free(text);
+}
+
+/* fixedpoint's exit status (bug 7): 1 when the solver finds no fixed point
+ * (a walker that falls on a slope of 0.3), 2 only for bad input (a box foot,
+ * which the reference core cannot build; it was reported as a fall). */
+static void fixedpoint_exit_status(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_fp_XXXXXX", steep[600], box[600];
+    assert_non_null(mkdtemp(dir));
+    variant(dir, "steep.ini", "\ngamma = 0.02", "\ngamma = 0.3", NULL, steep, sizeof steep);
+    variant(dir, "box.ini", NULL, NULL, "\n[foot]\nshape = box\n", box, sizeof box);
+    char err[512];
+    const char *a1[] = {"walkbench", "fixedpoint", steep, NULL};
+    assert_int_equal(run_cli(a1, NULL, err, sizeof err), 1);
+    const char *a2[] = {"walkbench", "fixedpoint", steep, "--json", NULL};
+    assert_int_equal(run_cli(a2, NULL, err, sizeof err), 1);
+    const char *a3[] = {"walkbench", "fixedpoint", box, NULL};
+    assert_int_equal(run_cli(a3, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "box"));
+    /* along a key, a value without a fixed point is a result of the continuation */
+    const char *a4[] = {"walkbench", "fixedpoint", steep, "--vary", "model.gamma=0.3:0.3:0.1", NULL};
+    assert_int_equal(run_cli(a4, NULL, err, sizeof err), 0);
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+/* --period 3 on Table I finds the period-one gait and says so: "period" 1
+ * in the JSON, the period asked beside it. */
+static void fixedpoint_reports_least_period(void **state)
+{
+    (void)state;
+    char out[] = "/tmp/wb_test_fp_json_XXXXXX";
+    const int fd = mkstemp(out);
+    assert_true(fd >= 0);
+    close(fd);
+    const char *argv[] = {"walkbench", "fixedpoint", WB_SCENARIO_DIR "/table1.ini", "--period", "3", "--json", NULL};
+    assert_int_equal(run_cli(argv, out, NULL, 0), 0);
+    char *text = slurp(out, NULL);
+    unlink(out);
+    cJSON *j = cJSON_Parse(text);
+    assert_non_null(j);
+    assert_true(cJSON_IsTrue(cJSON_GetObjectItem(j, "converged")));
+    assert_int_equal(cJSON_GetObjectItem(j, "period")->valueint, 1);
+    assert_int_equal(cJSON_GetObjectItem(j, "requested_period")->valueint, 3);
+    assert_near(cJSON_GetObjectItem(j, "step_length_m")->valuedouble, 0.1927404906, 2e-9);
+    cJSON_Delete(j);
+    free(text);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(json_and_files_agree),
         cmocka_unit_test(fixedpoint_period_out_of_range),
+        cmocka_unit_test(fixedpoint_exit_status),
+        cmocka_unit_test(fixedpoint_reports_least_period),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -92,6 +92,7 @@ static void table2_period_two(void **state)
     wb_error err = {{0}};
     assert_int_equal(wb_fp_solve(&d, &wb_engine_reference, 2, NULL, &p2, &err), WB_OK);
     assert_true(p2.converged);
+    assert_int_equal(p2.period, 2);
     assert_true(p2.stable);
     assert_int_equal(wb_fp_solve(&d, &wb_engine_reference, 1, NULL, &p1, &err), WB_OK);
     assert_true(p1.converged);
@@ -100,12 +101,32 @@ static void table2_period_two(void **state)
     assert_true(p1.mult_re[0] < -1.0 && fabs(p1.mult_im[0]) < 1e-9);
 }
 
+/* Solved as a period-3 orbit, Table I's gait is reported as what it is:
+ * the period-one orbit (least period 1), with P's own multipliers, not
+ * their cubes. */
+static void least_period_is_reported(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const wb_fixedpoint p1 = table1_fixed_point();
+    wb_fixedpoint p3;
+    wb_error err = {{0}};
+    assert_int_equal(wb_fp_solve(&d, &wb_engine_reference, 3, NULL, &p3, &err), WB_OK);
+    assert_true(p3.converged);
+    assert_int_equal(p3.period, 1);
+    assert_true(p3.residual < 1e-8);
+    assert_near(p3.step_length, p1.step_length, 1e-9);
+    assert_near(p3.max_mult, p1.max_mult, 1e-4);
+    assert_near(p3.mult_re[0], p1.mult_re[0], 1e-4);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(newton_converges_on_table1),
         cmocka_unit_test(multipliers_match_perturbation_decay),
         cmocka_unit_test(table2_period_two),
+        cmocka_unit_test(least_period_is_reported),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
