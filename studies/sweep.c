@@ -2,6 +2,7 @@
 #include "sweep.h"
 
 #include <cjson/cJSON.h>
+#include <limits.h>
 #include <math.h>
 #include <plplot.h>
 #include <stdio.h>
@@ -210,6 +211,21 @@ static void sweep_collect(void *user, int chain, const char *path, int ok, int s
     if (f) fclose(f);
 }
 
+int wb_sweep_gather_layout(int nchains, int len, int size, int counts[], int displs[], wb_error *err)
+{
+    long long total = 0;
+    for (int r = 0; r < size; ++r) {
+        const long long mine = r < nchains ? (nchains - r + (long long)size - 1) / size : 0, n = mine * len;
+        if (n > INT_MAX || total + n > INT_MAX)
+            return wb_fail(err, WB_ERR_INPUT, "the sweep's %lld points exceed what one MPI gather takes (%d)",
+                           (long long)nchains * len, INT_MAX);
+        counts[r] = (int)n;
+        displs[r] = (int)total;
+        total += n;
+    }
+    return WB_OK;
+}
+
 /* Under MPI: rank r runs chains r, r + size, ... in its own process and
  * rank 0 gathers every chain's points.  The chains are the same as in a
  * serial run and each is computed the same way, so the gathered result is
@@ -224,36 +240,47 @@ static int run_mpi(sweep_ctx *c, wb_error *err)
     if (!local) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
     int k = 0;
     for (int ch = p->mpi_rank; ch < c->nchains; ch += p->mpi_size, ++k) run_chain(c, ch, local + (size_t)k * len);
-    const int bytes = mine * len * (int)sizeof *local;
+    /* counts in points of one datatype, not bytes: a point is 7 kB */
+    MPI_Datatype point;
+    MPI_Type_contiguous((int)sizeof *local, MPI_BYTE, &point);
+    MPI_Type_commit(&point);
+    const int npts = mine * len; /* within the CLI's 1e6 points */
     int *counts = NULL, *displs = NULL;
-    char *all = NULL;
+    wb_sweep_point *all = NULL;
+    int rc = WB_OK;
     if (p->mpi_rank == 0) {
         counts = calloc((size_t)p->mpi_size, sizeof *counts);
         displs = calloc((size_t)p->mpi_size, sizeof *displs);
-    }
-    MPI_Gather(&bytes, 1, MPI_INT, counts, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    int total = 0;
-    if (p->mpi_rank == 0) {
-        for (int r = 0; r < p->mpi_size; ++r) {
-            displs[r] = total;
-            total += counts[r];
-        }
-        all = malloc((size_t)total + 1);
-    }
-    MPI_Gatherv(local, bytes, MPI_BYTE, all, counts, displs, MPI_BYTE, 0, MPI_COMM_WORLD);
-    if (p->mpi_rank == 0) {
-        for (int r = 0; r < p->mpi_size; ++r) {
-            const wb_sweep_point *from = (const wb_sweep_point *)(all + displs[r]);
-            int j = 0;
-            for (int ch = r; ch < c->nchains; ch += p->mpi_size, ++j)
-                for (int i = 0; i < len; ++i) c->points[chain_point(c, ch, i)] = from[(size_t)j * len + i];
+        rc = counts && displs ? wb_sweep_gather_layout(c->nchains, len, p->mpi_size, counts, displs, err)
+                              : wb_fail(err, WB_ERR_NOMEM, "out of memory");
+        if (rc == WB_OK) {
+            const size_t total = (size_t)displs[p->mpi_size - 1] + (size_t)counts[p->mpi_size - 1];
+            all = malloc((total + 1) * sizeof *all);
+            if (!all) rc = wb_fail(err, WB_ERR_NOMEM, "out of memory");
         }
     }
+    /* every rank learns whether rank 0 can take the gather (the layout is the
+     * chains' split, which every rank knows: no counts to gather) */
+    MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (rc == WB_OK) {
+        MPI_Gatherv(local, npts, point, all, counts, displs, point, 0, MPI_COMM_WORLD);
+        if (p->mpi_rank == 0) {
+            for (int r = 0; r < p->mpi_size; ++r) {
+                const wb_sweep_point *from = all + displs[r];
+                int j = 0;
+                for (int ch = r; ch < c->nchains; ch += p->mpi_size, ++j)
+                    for (int i = 0; i < len; ++i) c->points[chain_point(c, ch, i)] = from[(size_t)j * len + i];
+            }
+        }
+    } else if (p->mpi_rank != 0) {
+        wb_fail(err, rc, "rank 0 could not take the gather");
+    }
+    MPI_Type_free(&point);
     free(all);
     free(counts);
     free(displs);
     free(local);
-    return WB_OK;
+    return rc;
 }
 
 int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)

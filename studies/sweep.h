@@ -65,6 +65,14 @@ typedef struct wb_sweep_plan {
  *  then `walkbench sweep` initialises MPI and splits the grid. */
 int wb_sweep_under_mpi(void);
 
+/** The gather on rank 0 under MPI: rank r (of size) holds chains r,
+ *  r + size, ... of len points each; counts[r] and displs[r] (size entries
+ *  each) receive its number of points and where they start in the gathered
+ *  array, in points -- the gather sends one MPI datatype per point, so no
+ *  count is in bytes (a point is 7 kB: 300,000 of them overflow an int of
+ *  bytes).  WB_ERR_INPUT if the points exceed INT_MAX. */
+int wb_sweep_gather_layout(int nchains, int len, int size, int counts[], int displs[], wb_error *err);
+
 /** Number of grid points. */
 int wb_sweep_size(const wb_sweep_plan *p);
 
