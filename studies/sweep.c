@@ -49,9 +49,12 @@ int wb_sweep_under_mpi(void)
 
 int wb_sweep_size(const wb_sweep_plan *p)
 {
-    int n = 1;
-    for (int k = 0; k < p->nvary; ++k) n *= p->vary[k].n;
-    return n;
+    long long n = 1; /* each factor is at most 100000: no overflow before the check */
+    for (int k = 0; k < p->nvary; ++k) {
+        n *= p->vary[k].n;
+        if (n > INT_MAX) return INT_MAX;
+    }
+    return (int)n;
 }
 
 static void point_values(const wb_sweep_plan *p, int idx, double v[WB_SWEEP_MAX_VARY])

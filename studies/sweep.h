@@ -73,7 +73,7 @@ int wb_sweep_under_mpi(void);
  *  bytes).  WB_ERR_INPUT if the points exceed INT_MAX. */
 int wb_sweep_gather_layout(int nchains, int len, int size, int counts[], int displs[], wb_error *err);
 
-/** Number of grid points. */
+/** Number of grid points; INT_MAX when there are more. */
 int wb_sweep_size(const wb_sweep_plan *p);
 
 /** Runs the grid into points[wb_sweep_size(p)], in grid order (the first

@@ -151,6 +151,23 @@ static void gather_layout_in_points(void **state)
     assert_int_equal(wb_sweep_gather_layout(INT_MAX / 2, 4, 1, counts, displs, &err), WB_ERR_INPUT);
 }
 
+/* A grid of 65536 x 65536 points is 2^32 of them, not 0: the product
+ * wrapped in int, passed the CLI's 1e6 cap and ran an empty sweep, exit 0. */
+static void grid_size_does_not_wrap(void **state)
+{
+    (void)state;
+    wb_sweep_plan p;
+    memset(&p, 0, sizeof p);
+    p.nvary = 2;
+    p.vary[0].n = p.vary[1].n = 65536;
+    assert_int_equal(wb_sweep_size(&p), INT_MAX);
+    char err[4096];
+    const char *a[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary", "model.gamma=0.01:0.010065535:1e-9",
+                       "--vary", "model.m=1:1.065535:1e-6", "--steps", "2", "--discard", "0", NULL};
+    assert_int_equal(run_cli(a, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "grid points"));
+}
+
 static void bad_arguments(void **state)
 {
     (void)state;
@@ -172,6 +189,7 @@ int main(void)
         cmocka_unit_test(jobs_do_not_change_results),
         cmocka_unit_test(mpi_equals_serial),
         cmocka_unit_test(gather_layout_in_points),
+        cmocka_unit_test(grid_size_does_not_wrap),
         cmocka_unit_test(bad_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
