@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "continuation.h"
 #include "engines.h"
 #include "harness.h"
 #include "fixedpoint.h"
@@ -624,13 +625,18 @@ static void usage_fixedpoint(FILE *f)
             "direction).  The gait is stable when every multiplier is inside the unit\n"
             "circle.\n"
             "\n"
+            "The orbit found is reported with its least period (a period-1 gait solved\n"
+            "with --period 3 is reported as period 1).  Exit status 1 when no fixed\n"
+            "point is found, 2 for bad input.\n"
+            "\n"
             "  --vary S.K=FROM:TO:STEP  continue the fixed point along the key, each\n"
             "               value from the last one's fixed point, and report every period\n"
-            "               doubling (a multiplier through -1) and fold (through +1), its\n"
-            "               parameter value located by bisection\n"
-            "  --json       print a JSON object: step_length_m, step_period_s, multipliers\n"
-            "               ([re, im] each), stable, residual, iterations (an array of them,\n"
-            "               and the events, with --vary)\n",
+            "               doubling (a multiplier through -1), fold (through +1) and\n"
+            "               Neimark-Sacker bifurcation (a complex pair through the unit\n"
+            "               circle), its parameter value located by bisection\n"
+            "  --json       print a JSON object: period, step_length_m, step_period_s,\n"
+            "               multipliers ([re, im] each), stable, residual, iterations (an\n"
+            "               array of them, and the events, with --vary)\n",
             WB_FP_DELAY);
 }
 
@@ -664,25 +670,51 @@ static cJSON *fp_json(const wb_fixedpoint *fp, int n)
     return o;
 }
 
-/* The number of real multipliers beyond -1 and beyond +1. */
-static void crossings(const wb_fixedpoint *fp, int *below_m1, int *above_p1)
+/* The continuation's points and events, printed as they come (text) or
+ * collected (JSON). */
+typedef struct fp_cont_out {
+    const char *key;
+    int n, json;
+    cJSON *pts, *evs;
+} fp_cont_out;
+
+static void fp_cont_point(void *user, double v, const wb_fixedpoint *fp)
 {
-    *below_m1 = *above_p1 = 0;
-    for (int i = 0; i < WB_FP_DIM; ++i) {
-        if (fabs(fp->mult_im[i]) > 1e-9) continue;
-        if (fp->mult_re[i] < -1.0) (*below_m1)++;
-        if (fp->mult_re[i] > 1.0) (*above_p1)++;
-    }
+    fp_cont_out *o = user;
+    cJSON *pj = fp_json(fp, o->n);
+    cJSON_AddNumberToObject(pj, o->key, v);
+    cJSON_AddItemToArray(o->pts, pj);
+    if (o->json) return;
+    char per[32] = "";
+    if (fp->converged && fp->period != o->n) snprintf(per, sizeof per, "  (period %d)", fp->period);
+    printf("%s = %-10.6g %s  L %.6f m  T %.6f s  |mult| %.5f  %s%s\n", o->key, v,
+           fp->converged ? "converged" : "no fixed point", fp->converged ? fp->step_length : NAN,
+           fp->converged ? fp->step_period : NAN, fp->converged ? fp->max_mult : NAN,
+           fp->converged ? (fp->stable ? "stable" : "unstable") : fp->why, per);
 }
 
-static int solve_at(const wb_desc *base, const char *key, double v, const wb_engine_ops *e, int n,
-                    const double *guess, wb_fixedpoint *fp, wb_error *err)
+static void fp_cont_event(void *user, const wb_bifurcation *b)
 {
-    wb_desc d = *base;
-    char set[128];
-    snprintf(set, sizeof set, "%s=%.17g", key, v);
-    if (wb_scenario_override(&d, set, err) != WB_OK) return WB_ERR_INPUT;
-    return wb_fp_solve(&d, e, n, guess, fp, err);
+    fp_cont_out *o = user;
+    cJSON *ev = cJSON_CreateObject();
+    cJSON_AddStringToObject(ev, "kind", wb_bif_name(b->kind));
+    cJSON_AddNumberToObject(ev, o->key, b->value);
+    cJSON_AddNumberToObject(ev, "bracket", b->hi - b->lo);
+    cJSON_AddNumberToObject(ev, "bisections", b->bisections);
+    for (int k = 0; k < 2; ++k) {
+        const double m[2] = {b->re[k], b->im[k]};
+        cJSON_AddItemToObject(ev, k ? "multiplier_after" : "multiplier_before", cJSON_CreateDoubleArray(m, 2));
+    }
+    static const char *const jump[] = {NULL, "multiplier", "orbit"};
+    if (b->jump == WB_JUMP_NONE) cJSON_AddNullToObject(ev, "jump");
+    else cJSON_AddStringToObject(ev, "jump", jump[b->jump]);
+    cJSON_AddItemToArray(o->evs, ev);
+    if (o->json) return;
+    static const char *const what[] = {"period doubling", "fold", "Neimark-Sacker bifurcation"};
+    static const char *const how[] = {"", ": it jumps across the circle (the map is not smooth there)",
+                                      ": not a bifurcation, Newton reached another orbit there"};
+    printf("  %s at %s = %.6g (bracket %.2g), multiplier %.5f%+.5fi -> %.5f%+.5fi%s\n", what[b->kind], o->key,
+           b->value, b->hi - b->lo, b->re[0], b->im[0], b->re[1], b->im[1], how[b->jump]);
 }
 
 static int cmd_fixedpoint(int argc, char **argv)
@@ -763,69 +795,18 @@ static int cmd_fixedpoint(int argc, char **argv)
         }
         return fp.converged ? 0 : EXIT_FAIL; /* no fixed point found: the solver failed */
     }
-    /* continuation along the key */
-    cJSON *out = cJSON_CreateObject(), *pts = cJSON_AddArrayToObject(out, "points"),
-          *evs = cJSON_AddArrayToObject(out, "events");
+    /* continuation along the key (studies/continuation.h) */
+    cJSON *out = cJSON_CreateObject();
     cJSON_AddStringToObject(out, "key", vary.key);
-    wb_fixedpoint prev, cur;
-    int have_prev = 0;
-    double vprev = 0;
-    for (int i = 0; i < vary.n; ++i) {
-        const double v = vary.from + i * vary.step;
-        const int rc = solve_at(&d, vary.key, v, e, n, have_prev ? prev.s : NULL, &cur, &err);
-        if (rc != WB_OK) {
-            fprintf(stderr, "walkbench fixedpoint: --vary %s at %g: %s\n", vary.key, v, err.msg);
-            cJSON_Delete(out);
-            return rc == WB_ERR_INPUT ? EXIT_INPUT : EXIT_FAIL;
-        }
-        cJSON *pj = fp_json(&cur, n);
-        cJSON_AddNumberToObject(pj, vary.key, v);
-        cJSON_AddItemToArray(pts, pj);
-        if (!json)
-            printf("%s = %-10.6g %s  L %.6f m  T %.6f s  |mult| %.5f  %s\n", vary.key, v,
-                   cur.converged ? "converged" : "no fixed point", cur.converged ? cur.step_length : NAN,
-                   cur.converged ? cur.step_period : NAN, cur.converged ? cur.max_mult : NAN,
-                   cur.converged ? (cur.stable ? "stable" : "unstable") : cur.why);
-        if (!cur.converged) {
-            have_prev = 0;
-            continue;
-        }
-        if (have_prev) {
-            int a_m1, a_p1, b_m1, b_p1;
-            crossings(&prev, &a_m1, &a_p1);
-            crossings(&cur, &b_m1, &b_p1);
-            for (int kind = 0; kind < 2; ++kind) {
-                if ((kind == 0 && a_m1 == b_m1) || (kind == 1 && a_p1 == b_p1)) continue;
-                /* bisection between vprev and v for the change of that count */
-                double lo = vprev, hi = v;
-                wb_fixedpoint flo = prev, mid;
-                for (int it = 0; it < 12; ++it) {
-                    const double m = 0.5 * (lo + hi);
-                    if (solve_at(&d, vary.key, m, e, n, flo.s, &mid, &err) != WB_OK || !mid.converged) break;
-                    int m_m1, m_p1;
-                    crossings(&mid, &m_m1, &m_p1);
-                    const int same = kind == 0 ? m_m1 == a_m1 : m_p1 == a_p1;
-                    if (same) {
-                        lo = m;
-                        flo = mid;
-                    } else {
-                        hi = m;
-                    }
-                }
-                const char *what = kind == 0 ? "period_doubling" : "fold";
-                cJSON *ev = cJSON_CreateObject();
-                cJSON_AddStringToObject(ev, "kind", what);
-                cJSON_AddNumberToObject(ev, vary.key, 0.5 * (lo + hi));
-                cJSON_AddNumberToObject(ev, "bracket", hi - lo);
-                cJSON_AddItemToArray(evs, ev);
-                if (!json)
-                    printf("  %s at %s = %.6g (bracket %.2g)\n", kind == 0 ? "period doubling" : "fold", vary.key,
-                           0.5 * (lo + hi), hi - lo);
-            }
-        }
-        prev = cur;
-        vprev = v;
-        have_prev = 1;
+    fp_cont_out co = {vary.key, n, json, cJSON_AddArrayToObject(out, "points"), cJSON_AddArrayToObject(out, "events")};
+    const wb_cont_plan cp = {.base = &d, .engine = e, .period = n, .vary = vary,
+                             .on_point = fp_cont_point, .on_event = fp_cont_event, .user = &co};
+    wb_cont_result cr;
+    const int rc = wb_continue(&cp, &cr, &err);
+    if (rc != WB_OK) {
+        fprintf(stderr, "walkbench fixedpoint: --vary %s\n", err.msg);
+        cJSON_Delete(out);
+        return rc == WB_ERR_INPUT ? EXIT_INPUT : EXIT_FAIL;
     }
     if (json) {
         char *text = cJSON_Print(out);

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "continuation.h"
 #include "engines.h"
 #include "fixedpoint.h"
 #include "textbuf.h"
@@ -70,37 +71,20 @@ static wb_fixedpoint fixed(const wb_desc *d, int n, const double *guess)
     return fp;
 }
 
-/* The slope where d's period-one gait doubles: continuation from gamma =
- * 0.02 in steps of 0.005, then bisection.  NaN if it is lost otherwise. */
+/* The slope where d's period-one gait doubles: continuation from d's slope
+ * in steps of 0.005, then bisection (studies/continuation.h).  NaN if it is
+ * lost otherwise. */
 static double doubling_slope(const wb_desc *d, double *lost_at)
 {
-    wb_fixedpoint prev = fixed(d, 1, NULL), cur;
-    *lost_at = NAN;
-    if (!prev.converged) return NAN;
-    double g = d->gamma;
-    for (; g < 0.2; g += 0.005) {
-        const wb_desc e = with(d, "model.gamma", g + 0.005);
-        cur = fixed(&e, 1, prev.s);
-        if (!cur.converged) {
-            *lost_at = g + 0.005;
-            return NAN;
-        }
-        if (cur.mult_re[0] < -1.0 && fabs(cur.mult_im[0]) < 1e-9) break;
-        prev = cur;
-    }
-    double lo = g, hi = g + 0.005;
-    for (int it = 0; it < 14; ++it) {
-        const double m = 0.5 * (lo + hi);
-        const wb_desc e = with(d, "model.gamma", m);
-        const wb_fixedpoint f = fixed(&e, 1, prev.s);
-        if (!f.converged) break;
-        if (f.mult_re[0] < -1.0 && fabs(f.mult_im[0]) < 1e-9) hi = m;
-        else {
-            lo = m;
-            prev = f;
-        }
-    }
-    return 0.5 * (lo + hi);
+    wb_cont_plan cp = {.base = d, .engine = &wb_engine_reference, .period = 1,
+                       .stop = WB_CONT_STOP_LOST | WB_CONT_STOP_DOUBLING};
+    wb_cont_result r = {0, 0, NAN, NAN};
+    wb_error err = {{0}};
+    char vary[96];
+    snprintf(vary, sizeof vary, "model.gamma=%.17g:0.2:0.005", d->gamma);
+    if (wb_vary_parse(vary, &cp.vary, &err) == WB_OK) wb_continue(&cp, &r, &err);
+    *lost_at = r.lost_at;
+    return r.first_doubling;
 }
 
 /* A slope diagram by continuation: gamma from 0.01 by 0.0025. */

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "continuation.h"
 #include "fixedpoint.h"
 #include "reference/reference.h"
 
@@ -120,6 +121,111 @@ static void least_period_is_reported(void **state)
     assert_near(p3.mult_re[0], p1.mult_re[0], 1e-4);
 }
 
+/* A fixed point set up with the given multipliers (the rest 0). */
+static wb_fixedpoint with_multipliers(const double (*m)[2], int n)
+{
+    wb_fixedpoint fp;
+    memset(&fp, 0, sizeof fp);
+    for (int i = 0; i < n; ++i) fp.mult_re[i] = m[i][0], fp.mult_im[i] = m[i][1];
+    return fp;
+}
+
+static int crossed(const double (*a)[2], int na, const double (*b)[2], int nb, wb_bif_kind *kind)
+{
+    const wb_fixedpoint fa = with_multipliers(a, na), fb = with_multipliers(b, nb);
+    const wb_unstable ua = wb_cont_unstable(&fa), ub = wb_cont_unstable(&fb);
+    return wb_cont_crossed(&ua, &ub, kind);
+}
+
+/* The criterion: the number of multipliers outside the unit circle, and
+ * what crossed from the class whose count changed. */
+static void crossing_criterion(void **state)
+{
+    (void)state;
+    wb_bif_kind k;
+    /* a real multiplier through -1, and through +1 */
+    const double pd_a[][2] = {{-0.99, 0}, {0.3, 0.2}, {0.3, -0.2}}, pd_b[][2] = {{-1.01, 0}, {0.3, 0.2}, {0.3, -0.2}};
+    assert_true(crossed(pd_a, 3, pd_b, 3, &k));
+    assert_int_equal(k, WB_BIF_PERIOD_DOUBLING);
+    const double f_a[][2] = {{0.99, 0}}, f_b[][2] = {{1.01, 0}};
+    assert_true(crossed(f_a, 1, f_b, 1, &k));
+    assert_int_equal(k, WB_BIF_FOLD);
+    /* a complex pair leaving the circle: Neimark-Sacker, no real multiplier moved */
+    const double ns_a[][2] = {{0.6, 0.79}, {0.6, -0.79}, {-0.5, 0}}, ns_b[][2] = {{0.6, 0.81}, {0.6, -0.81}, {-0.5, 0}};
+    assert_true(crossed(ns_a, 3, ns_b, 3, &k));
+    assert_int_equal(k, WB_BIF_NEIMARK_SACKER);
+    /* a complex pair outside the circle meeting on the real axis and parting
+     * into two reals below -1: nothing crossed (counting the real ones below
+     * -1 alone saw two more, a "doubling") */
+    const double co_a[][2] = {{-1.3, 0.1}, {-1.3, -0.1}}, co_b[][2] = {{-1.2, 0}, {-1.4, 0}};
+    assert_false(crossed(co_a, 2, co_b, 2, &k));
+    /* a doubling behind a larger unstable pair (the dominant multiplier alone
+     * did not show it) */
+    const double bh_a[][2] = {{0.1, 1.5}, {0.1, -1.5}, {-0.98, 0}}, bh_b[][2] = {{0.1, 1.5}, {0.1, -1.5}, {-1.02, 0}};
+    assert_true(crossed(bh_a, 3, bh_b, 3, &k));
+    assert_int_equal(k, WB_BIF_PERIOD_DOUBLING);
+    /* and back inside: a crossing too */
+    assert_true(crossed(pd_b, 3, pd_a, 3, &k));
+    assert_int_equal(k, WB_BIF_PERIOD_DOUBLING);
+}
+
+typedef struct events {
+    int n, points;
+    double T[8];
+    wb_bifurcation b[4];
+} events;
+
+static void count_point(void *user, double v, const wb_fixedpoint *fp)
+{
+    (void)v;
+    events *E = user;
+    if (fp->converged && E->points < 8) E->T[E->points++] = fp->step_period;
+}
+
+static void record_event(void *user, const wb_bifurcation *b)
+{
+    events *E = user;
+    if (E->n < 4) E->b[E->n] = *b;
+    E->n++;
+}
+
+/* Table I's period-one gait continued up the slope by 0.04 from 0.02.  At
+ * 0.06 Newton, started from 0.02's fixed point, reaches another orbit, an
+ * unstable one (step period 0.378 s, a multiplier 3.8): the bisection
+ * shows the branch going on unchanged to within a bracket of 0.06, so the
+ * value is solved again from there -- no "fold" is reported, and the point
+ * is the branch's (0.4686 s).  Between 0.06 and 0.1 the gait doubles:
+ * located by WB_CONT_BISECTIONS halvings to a bracket of 0.04 / 2^14, the
+ * multiplier at its ends straddling -1 closely (a smooth crossing), where
+ * steps of 0.005 put it too (0.098413, within the multipliers' noise, which
+ * is +-2.5e-6 in gamma), and the continuation stops there as asked. */
+static void continuation_locates_the_doubling(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    events E = {0};
+    wb_cont_plan p = {.base = &d, .engine = &wb_engine_reference, .period = 1,
+                      .stop = WB_CONT_STOP_DOUBLING | WB_CONT_STOP_LOST,
+                      .on_point = count_point, .on_event = record_event, .user = &E};
+    wb_error err = {{0}};
+    assert_int_equal(wb_vary_parse("model.gamma=0.02:0.14:0.04", &p.vary, &err), WB_OK);
+    wb_cont_result r;
+    assert_int_equal(wb_continue(&p, &r, &err), WB_OK);
+    assert_int_equal(E.n, 1);
+    assert_int_equal(r.events, 1);
+    assert_int_equal(r.points, 3); /* 0.02, 0.06, 0.1: stopped at the doubling, before 0.14 */
+    assert_int_equal(E.points, 3);
+    assert_near(E.T[1], 0.468586, 1e-6);
+    assert_int_equal(E.b[0].kind, WB_BIF_PERIOD_DOUBLING);
+    assert_int_equal(E.b[0].bisections, WB_CONT_BISECTIONS);
+    assert_near(E.b[0].hi - E.b[0].lo, 0.04 / (1 << WB_CONT_BISECTIONS), 1e-12);
+    assert_true(E.b[0].re[0] > -1.0 && E.b[0].re[0] < -0.999 && E.b[0].im[0] == 0.0);
+    assert_true(E.b[0].re[1] < -1.0 && E.b[0].re[1] > -1.001 && E.b[0].im[1] == 0.0);
+    assert_int_equal(E.b[0].jump, WB_JUMP_NONE);
+    assert_near(r.first_doubling, 0.098413, 4e-6);
+    assert_true(isnan(r.lost_at));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -127,6 +233,8 @@ int main(void)
         cmocka_unit_test(multipliers_match_perturbation_decay),
         cmocka_unit_test(table2_period_two),
         cmocka_unit_test(least_period_is_reported),
+        cmocka_unit_test(crossing_criterion),
+        cmocka_unit_test(continuation_locates_the_doubling),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,119 @@
+/* walkbench — continuation of a periodic gait along one scenario key, and
+ * the bifurcations met on the way (`walkbench fixedpoint --vary`, the
+ * doubling slopes of `walkbench paper`).
+ *
+ * Natural-parameter continuation: the key takes the values of a wb_vary in
+ * turn, each fixed point solved by Newton (wb_fp_solve) from the previous
+ * value's one.  The criterion for a bifurcation between two values is one
+ * number: how many Floquet multipliers lie outside the unit circle.  It
+ * changes by one when a real multiplier crosses -1 (a period doubling) or
+ * +1 (a fold), by two when a complex pair crosses (a Neimark-Sacker
+ * bifurcation), and not at all when two multipliers meet on the real axis
+ * and part again (inside the circle or outside it) -- which a count of the
+ * real multipliers beyond -1 alone would take for two doublings, and a look
+ * at the dominant multiplier alone would miss behind a larger one.  The
+ * change is located by bisection on the key, WB_CONT_BISECTIONS halvings of
+ * the interval, each midpoint a Newton solve from the lower side's fixed
+ * point; what crossed is read off which class of multiplier (real below
+ * -1, real above +1, complex) changed its count across the final bracket.
+ */
+#ifndef WALKBENCH_CONTINUATION_H
+#define WALKBENCH_CONTINUATION_H
+
+#include "fixedpoint.h"
+#include "sweep.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Halvings of the interval between two values: the paper's slope step of
+ *  0.005 gives a bracket of 3.1e-7 (the doubling slopes are printed to
+ *  1e-5, the README's to 1e-6), `--vary ...:0.02` one of 1.2e-6. */
+enum { WB_CONT_BISECTIONS = 14 };
+
+typedef enum wb_bif_kind {
+    WB_BIF_PERIOD_DOUBLING, /**< a real multiplier through -1 */
+    WB_BIF_FOLD,            /**< a real multiplier through +1 */
+    WB_BIF_NEIMARK_SACKER   /**< a complex pair through the unit circle */
+} wb_bif_kind;
+
+/** "period_doubling", "fold", "neimark_sacker". */
+const char *wb_bif_name(wb_bif_kind kind);
+
+/** The multipliers outside the unit circle, by class. */
+typedef struct wb_unstable {
+    int below_m1; /**< real, below -1 */
+    int above_p1; /**< real, above +1 */
+    int complex;  /**< complex, modulus above 1 (pairs count two) */
+} wb_unstable;
+
+wb_unstable wb_cont_unstable(const wb_fixedpoint *fp);
+
+/** Whether the count outside the unit circle differs between a and b, and
+ *  if so (*kind) what crossed: an odd change below -1 a doubling, else an
+ *  odd change above +1 a fold, else a change among the complex ones a
+ *  Neimark-Sacker bifurcation. */
+int wb_cont_crossed(const wb_unstable *a, const wb_unstable *b, wb_bif_kind *kind);
+
+/** What else happened across a located change of the count. */
+typedef enum wb_bif_jump {
+    WB_JUMP_NONE,       /**< a crossing: the multiplier near the unit circle on both sides */
+    WB_JUMP_MULTIPLIER, /**< the fixed point moves on continuously but the multiplier jumps
+                             across the circle (off it by more than 0.05 on a side): the
+                             map is not smooth there (a slip or a bounce starting) */
+    WB_JUMP_ORBIT       /**< the fixed point itself jumps (by more than 1e-3): Newton
+                             reached another orbit, not a bifurcation of this one */
+} wb_bif_jump;
+
+/** One bifurcation, located. */
+typedef struct wb_bifurcation {
+    wb_bif_kind kind;
+    double value;       /**< the key's value: the bracket's midpoint */
+    double lo, hi;      /**< the bracket: the lower side's count at lo, changed at hi */
+    int bisections;     /**< WB_CONT_BISECTIONS, fewer if a midpoint had no fixed point */
+    double re[2], im[2]; /**< the multiplier nearest the crossing (-1, +1, the circle) at lo and hi */
+    wb_bif_jump jump;   /**< judged only after every bisection (else NONE) */
+} wb_bifurcation;
+
+enum {
+    WB_CONT_STOP_LOST = 1,     /**< stop at the first value without a fixed point */
+    WB_CONT_STOP_DOUBLING = 2  /**< stop at the first period doubling */
+};
+
+typedef struct wb_cont_plan {
+    const wb_desc *base;
+    const wb_engine_ops *engine;
+    int period;             /**< the n of P^n */
+    wb_vary vary;           /**< the key and its values */
+    int stop;               /**< WB_CONT_STOP_* flags; 0: every value */
+    /** each value's fixed point (converged or not), in order (nullable) */
+    void (*on_point)(void *user, double value, const wb_fixedpoint *fp);
+    /** each bifurcation as it is located (nullable) */
+    void (*on_event)(void *user, const wb_bifurcation *b);
+    void *user;
+} wb_cont_plan;
+
+typedef struct wb_cont_result {
+    int points;             /**< values with a fixed point */
+    int events;             /**< bifurcations located */
+    double first_doubling;  /**< the first period doubling's value (not an orbit jump), NaN if none */
+    double lost_at;         /**< the first value without a fixed point, NaN if none */
+} wb_cont_result;
+
+/** Continues p's fixed point along p->vary.  The bifurcations between two
+ *  values are reported (on_event) before the second value's point
+ *  (on_point): when the bisection shows that Newton reached another orbit
+ *  at that value, the value is solved again from the bracket's near side,
+ *  which keeps the continuation on its branch.  After a value without a
+ *  fixed point the next starts again from the description's state (walked
+ *  40 steps); no bifurcation is looked for across such a gap, nor between
+ *  two values whose orbits differ in least period.  Returns WB_OK, or
+ *  wb_fp_solve's error (a value that makes the description invalid:
+ *  WB_ERR_INPUT, naming it). */
+int wb_continue(const wb_cont_plan *p, wb_cont_result *r, wb_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
