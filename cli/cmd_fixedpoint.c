@@ -102,7 +102,7 @@ static int run(const cli_command *c, cli_args *a)
     wb_vary vary;
     wb_error err = {{0}};
     if (have_vary && wb_vary_parse(a->vary[0], &vary, &err) != WB_OK) {
-        fprintf(stderr, "walkbench fixedpoint: %s\n", err.msg);
+        fprintf(stderr, "walkbench fixedpoint: --vary %s\n", err.msg);
         return EXIT_INPUT;
     }
     const wb_engine_ops *e = cli_engine(c, a);

@@ -73,7 +73,7 @@ static int run(const cli_command *c, cli_args *a)
     wb_error err = {{0}};
     for (int i = 0; i < a->nvary; ++i)
         if (wb_vary_parse(a->vary[i], &plan.vary[plan.nvary++], &err) != WB_OK) {
-            fprintf(stderr, "walkbench sweep: %s\n", err.msg);
+            fprintf(stderr, "walkbench sweep: --vary %s\n", err.msg);
             return EXIT_INPUT;
         }
     plan.steps = a->steps > 0 ? (int)a->steps : 60;

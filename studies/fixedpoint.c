@@ -200,9 +200,9 @@ int wb_fp_solve(const wb_desc *d, const wb_engine_ops *e, int n, const double *g
 {
     memset(fp, 0, sizeof *fp);
     fp->period = n;
-    if (n < 1 || n > 16) return wb_fail(err, WB_ERR_INPUT, "--period %d: expected 1 to 16", n);
+    if (n < 1 || n > 16) return wb_fail(err, WB_ERR_INPUT, "a period of %d steps: expected 1 to 16", n);
     if (!symmetric(d) && n % 2)
-        return wb_fail(err, WB_ERR_INPUT, "--period %d: the legs differ, so a gait's period is even "
+        return wb_fail(err, WB_ERR_INPUT, "a period of %d steps: the legs differ, so a gait's period is even "
                                           "(the legs are relabelled only for the symmetric walker)", n);
     double s[WB_FP_DIM];
     if (guess) {

@@ -21,22 +21,22 @@ int wb_vary_parse(const char *text, wb_vary *v, wb_error *err)
     memset(v, 0, sizeof *v);
     const char *eq = strchr(text, '=');
     if (!eq || eq == text || (size_t)(eq - text) >= sizeof v->key || !strchr(text, '.'))
-        return wb_fail(err, WB_ERR_INPUT, "--vary %s: expected section.key=FROM:TO:STEP", text);
+        return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
     memcpy(v->key, text, (size_t)(eq - text));
     char *end = NULL;
     v->from = strtod(eq + 1, &end);
-    if (*end != ':') return wb_fail(err, WB_ERR_INPUT, "--vary %s: expected section.key=FROM:TO:STEP", text);
+    if (*end != ':') return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
     v->to = strtod(end + 1, &end);
-    if (*end != ':') return wb_fail(err, WB_ERR_INPUT, "--vary %s: expected section.key=FROM:TO:STEP", text);
+    if (*end != ':') return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
     const char *st = end + 1;
     v->step = strtod(st, &end);
     if (*end || end == st || !isfinite(v->from) || !isfinite(v->to) || !isfinite(v->step))
-        return wb_fail(err, WB_ERR_INPUT, "--vary %s: FROM, TO and STEP must be finite numbers", text);
-    if (!(v->step > 0)) return wb_fail(err, WB_ERR_INPUT, "--vary %s: STEP must be > 0", text);
-    if (v->to < v->from) return wb_fail(err, WB_ERR_INPUT, "--vary %s: TO must not be below FROM", text);
+        return wb_fail(err, WB_ERR_INPUT, "%s: FROM, TO and STEP must be finite numbers", text);
+    if (!(v->step > 0)) return wb_fail(err, WB_ERR_INPUT, "%s: STEP must be > 0", text);
+    if (v->to < v->from) return wb_fail(err, WB_ERR_INPUT, "%s: TO must not be below FROM", text);
     /* inclusive of TO up to rounding */
     const double n = floor((v->to - v->from) / v->step + 1e-9) + 1;
-    if (n > 100000) return wb_fail(err, WB_ERR_INPUT, "--vary %s: more than 100000 values", text);
+    if (n > 100000) return wb_fail(err, WB_ERR_INPUT, "%s: more than 100000 values", text);
     v->n = (int)n;
     return WB_OK;
 }
@@ -310,7 +310,7 @@ int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
         if (point_desc(p, idx, &d, &why) != WB_OK) {
             double v[WB_SWEEP_MAX_VARY];
             point_values(p, idx, v);
-            return wb_fail(err, WB_ERR_INPUT, "--vary %s reaches %.6g: %.400s", p->vary[0].key, v[0], why.msg);
+            return wb_fail(err, WB_ERR_INPUT, "%s reaches %.6g: %.400s", p->vary[0].key, v[0], why.msg);
         }
     }
     sweep_ctx c = {p, p->vary[0].n, p->cont ? n / p->vary[0].n : n, points};
