@@ -70,9 +70,10 @@ target_link_libraries(walkbench_engines PUBLIC walkbench_core
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
           PkgConfig::ODE PkgConfig::BULLET Threads::Threads)
 
-# ---- benchmarks and the harness (walkbench bench) ----------------------------------
-add_subdirectory(bench)
+# ---- the support layer, then the studies and the harness (walkbench bench) -------
+add_subdirectory(support)
 add_subdirectory(studies)
+add_subdirectory(bench)
 
 # ---- the command-line tool ------------------------------------------------------
 add_executable(walkbench cli/walkbench.c)

@@ -1,9 +1,9 @@
 # The benchmark harness (walkbench bench) and the timing programs: timings
 # live here, never in the tests.
-add_library(walkbench_bench harness.c report.c plot.c pool.c textbuf.c)
+add_library(walkbench_bench harness.c report.c plot.c)
 target_include_directories(walkbench_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(walkbench_bench PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(walkbench_bench PUBLIC walkbench_engines PRIVATE PkgConfig::CJSON PkgConfig::PLPLOT)
+target_link_libraries(walkbench_bench PUBLIC walkbench_engines PRIVATE walkbench_support PkgConfig::CJSON PkgConfig::PLPLOT)
 
 add_executable(bench_engines bench_engines.c)
 target_compile_options(bench_engines PRIVATE ${WALKBENCH_WARNINGS})

@@ -438,7 +438,7 @@ static quick quick_run(const wb_desc *d, const wb_engine_ops *e, double T)
 
 /* The expensive studies -- slope diagrams, doubling slopes, the forced
  * engines' headline runs -- are independent jobs on the worker pool
- * (bench/pool.h): each in its own process, so the report is the same
+ * (support/pool.h): each in its own process, so the report is the same
  * whatever --jobs is. */
 typedef enum { JOB_NONE, JOB_DIAGRAM, JOB_DOUBLING, JOB_ENGINE } job_kind;
 
