@@ -1,7 +1,7 @@
 /* walkbench — the benchmark's plots, drawn by PLplot (harness.h).
  *
- * Every plot is drawn twice, once to PNG and once to SVG, through PLplot's
- * cairo drivers.  Per scenario: the leg angles over two strides and the
+ * Every plot is a page of support/plot.h, written as PNG and SVG.  Per
+ * scenario: the leg angles over two strides and the
  * phase portrait of leg 1, each engine at its documented dt over the
  * reference; the normal and friction force of leg 1's foot over one step
  * (the paper's Figs. 5-6); the error against dt; and the error against
@@ -14,23 +14,7 @@
 #include <string.h>
 
 #include "harness.h"
-
-/* colour map 0: 0 background, 1 axes and the reference, then the engines */
-static const int PALETTE[][3] = {{255, 255, 255}, {0, 0, 0},      {214, 39, 40},  {31, 119, 180},
-                                 {44, 160, 44},   {148, 103, 189}, {255, 127, 14}, {140, 86, 75},
-                                 {227, 119, 194}, {127, 127, 127}, {188, 189, 34}, {23, 190, 207}};
-enum { NCOL = sizeof PALETTE / sizeof PALETTE[0] };
-
-static void palette(void)
-{
-    PLINT r[NCOL], g[NCOL], b[NCOL];
-    for (int i = 0; i < NCOL; ++i) {
-        r[i] = PALETTE[i][0];
-        g[i] = PALETTE[i][1];
-        b[i] = PALETTE[i][2];
-    }
-    plscmap0(r, g, b, NCOL);
-}
+#include "plot.h"
 
 typedef struct plot_ctx {
     const wb_bench_plan *plan;
@@ -43,27 +27,20 @@ typedef struct plot_ctx {
 
 typedef void (*draw_fn)(const plot_ctx *c);
 
-/* Draws with fn into dir/name.png and dir/name.svg. */
-static int draw_both(const plot_ctx *c, const char *name, int width, int height, int nx, int ny, draw_fn fn)
+/* A page's drawing: fn on the scenario's context. */
+typedef struct page {
+    const plot_ctx *c;
+    draw_fn fn;
+} page;
+
+static void draw_page(void *user)
 {
-    static const char *const dev[2] = {"pngcairo", "svgcairo"}, *const ext[2] = {"png", "svg"};
-    for (int k = 0; k < 2; ++k) {
-        char path[4200], tmp[4300];
-        snprintf(path, sizeof path, "%s/%s.%s", c->plan->out, name, ext[k]);
-        snprintf(tmp, sizeof tmp, "%s.tmp", path); /* renamed when complete */
-        plsdev(dev[k]);
-        plsfnam(tmp);
-        plspage(0, 0, width, height, 0, 0);
-        palette();
-        plssub(nx, ny);
-        plinit();
-        plfontld(1);
-        fn(c);
-        plend();
-        if (rename(tmp, path) != 0) return -1;
-    }
-    return 0;
+    const page *pg = user;
+    pg->fn(pg->c);
 }
+
+/* The colour of engine e's curves. */
+static int colour(int e) { return 2 + e % (WB_PLOT_NCOLOURS - 2); }
 
 /* The window of two strides: from the latest heel strike of leg 1 that
  * leaves two strides (four steps) inside the kept trajectory. */
@@ -114,7 +91,7 @@ static void against_reference(int nr, const PLFLT *xr, const PLFLT *yr, int n, c
     plcol0(1);
     plline(nr, xr, yr);
     plwidth(1.2);
-    plcol0(2 + e % (NCOL - 2));
+    plcol0(colour(e));
     plline(n, x, y);
 }
 
@@ -255,7 +232,7 @@ static void draw_error(const plot_ctx *c, int against_wall)
             y[n++] = log10(fmax(err, 1e-5));
         }
         /* ladder order is by dt; against the wall time it is also sorted */
-        plcol0(2 + e % (NCOL - 2));
+        plcol0(colour(e));
         plwidth(2);
         plline(n, x, y);
         plpoin(n, x, y, 17);
@@ -292,12 +269,12 @@ int wb_bench_plots(const wb_bench_plan *plan, const wb_bench_row *rows, int nrow
         {"error_dt", draw_error_dt, 0}, {"error_wall", draw_error_wall, 0}};
     for (size_t p = 0; p < sizeof plots / sizeof plots[0]; ++p) {
         snprintf(names[*nnames], 64, "%.40s_%s", base, plots[p].suffix);
-        if (plots[p].grid)
-            draw_both(&c, names[*nnames], 360 * nx, 280 * ny, nx, ny, plots[p].fn);
-        else
-            draw_both(&c, names[*nnames], 900, 560, 1, 1, plots[p].fn);
+        page pg = {&c, plots[p].fn};
+        const int rc = plots[p].grid
+                           ? wb_plot_page(plan->out, names[*nnames], 360 * nx, 280 * ny, nx, ny, draw_page, &pg, err)
+                           : wb_plot_page(plan->out, names[*nnames], 900, 560, 1, 1, draw_page, &pg, err);
+        if (rc != WB_OK) return rc;
         (*nnames)++;
     }
-    (void)err;
     return WB_OK;
 }

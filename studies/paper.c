@@ -14,6 +14,7 @@
 #include "fixedpoint.h"
 #include "textbuf.h"
 #include "reference/reference.h"
+#include "plot.h"
 #include "pool.h"
 #include "sweep.h"
 #include "walkbench/report.h"
@@ -168,27 +169,8 @@ static double last_walking(const wb_sweep_point *pts, int n)
 
 /* ---- plots ------------------------------------------------------------------------- */
 
-static const PLINT PR[] = {255, 0, 214, 31, 44, 148, 255}, PG[] = {255, 0, 39, 119, 160, 103, 127},
-                   PB[] = {255, 0, 40, 180, 44, 189, 14};
-
-static void begin(const char *dir, const char *name, int k, int nx, char *tmp, char *final, size_t len)
-{
-    static const char *const dev[2] = {"pngcairo", "svgcairo"}, *const ext[2] = {"png", "svg"};
-    snprintf(final, len, "%s/%s.%s", dir, name, ext[k]);
-    snprintf(tmp, len, "%.4000s.tmp", final);
-    plsdev(dev[k]);
-    plsfnam(tmp);
-    plspage(0, 0, 450 * nx, 380, 0, 0);
-    plscmap0(PR, PG, PB, 7);
-    plssub(nx, 1);
-    plinit();
-}
-
-static void finish(const char *tmp, const char *final)
-{
-    plend();
-    rename(tmp, final);
-}
+/* The paper's pages: panels 450 by 380 pixels, side by side. */
+enum { PANEL_W = 450, PANEL_H = 380 };
 
 /* One panel: y against x, line and points, its limits from the data. */
 static void trend_panel(const char *xlabel, const char *ylabel, const double *x, const double *y, int n)
@@ -206,6 +188,21 @@ static void trend_panel(const char *xlabel, const char *ylabel, const double *x,
     plwidth(1);
 }
 
+/* Quantities against one parameter, a panel each. */
+typedef struct trend {
+    const char *xlabel;
+    const double *x;
+    const double *const *y;
+    const char *const *ylabel;
+    int n, npanels;
+} trend;
+
+static void draw_trend(void *user)
+{
+    const trend *t = user;
+    for (int p = 0; p < t->npanels; ++p) trend_panel(t->xlabel, t->ylabel[p], t->x, t->y[p], t->n);
+}
+
 /* Step length, period and speed against a parameter (Figs. 8-9). */
 static void plot_trend(const char *dir, const char *name, const char *xlabel, const double *x, const double *L,
                        const double *T, int n)
@@ -214,24 +211,16 @@ static void plot_trend(const char *dir, const char *name, const char *xlabel, co
     for (int i = 0; i < n; ++i) v[i] = L[i] / T[i];
     const double *ys[3] = {L, T, v};
     const char *yl[3] = {"step length [m]", "step period [s]", "speed [m/s]"};
-    for (int k = 0; k < 2; ++k) {
-        char tmp[4200], fin[4200];
-        begin(dir, name, k, 3, tmp, fin, sizeof tmp);
-        for (int p = 0; p < 3; ++p) trend_panel(xlabel, yl[p], x, ys[p], n);
-        finish(tmp, fin);
-    }
+    trend t = {xlabel, x, ys, yl, n, 3};
+    wb_plot_page(dir, name, 3 * PANEL_W, PANEL_H, 3, 1, draw_trend, &t, NULL);
 }
 
 /* One quantity against a parameter (Figs. 10-11). */
 static void plot_one(const char *dir, const char *name, const char *xlabel, const char *ylabel, const double *x,
                      const double *y, int n)
 {
-    for (int k = 0; k < 2; ++k) {
-        char tmp[4200], fin[4200];
-        begin(dir, name, k, 1, tmp, fin, sizeof tmp);
-        trend_panel(xlabel, ylabel, x, y, n);
-        finish(tmp, fin);
-    }
+    trend t = {xlabel, x, &y, &ylabel, n, 1};
+    wb_plot_page(dir, name, PANEL_W, PANEL_H, 1, 1, draw_trend, &t, NULL);
 }
 
 /* Fig. 12: the gait with slipping -- the leg angles over the last second,
@@ -268,6 +257,64 @@ static void trace_sample(void *user, const wb_sample *s)
     }
 }
 
+/* Fig. 12's page: the trace, and its samples a..a+m-1 around the strike,
+ * at times ms [ms] from it. */
+typedef struct slip_page {
+    const trace *tr;
+    int a, m;
+    const double *ms;
+    double vd;           /* the contact's slip threshold [m/s] */
+} slip_page;
+
+static void draw_slip(void *user)
+{
+    const slip_page *sp = user;
+    const trace *tr = sp->tr;
+    const int a = sp->a, m = sp->m;
+    const double *ms = sp->ms;
+    double lo = tr->th1[0], hi = tr->th1[0];
+    for (int i = 0; i < tr->n; ++i)
+        lo = fmin(lo, fmin(tr->th1[i], tr->th2[i])), hi = fmax(hi, fmax(tr->th1[i], tr->th2[i]));
+    plcol0(1);
+    plenv(tr->t[0], tr->t[tr->n - 1], lo - 0.02, hi + 0.02, 0, 0);
+    pllab("t [s]", "leg angle [rad]", "mus/mud = 0.3/0.2: the gait");
+    plwidth(2);
+    plcol0(3);
+    plline(tr->n, tr->t, tr->th1);
+    plcol0(4);
+    plline(tr->n, tr->t, tr->th2);
+    plwidth(1);
+    const double *Nl = tr->N[tr->leg] + a;
+    double *vl = malloc((size_t)m * sizeof *vl); /* [mm/s] */
+    if (!vl) return;
+    for (int i = 0; i < m; ++i) vl[i] = 1e3 * tr->vt[tr->leg][a + i];
+    const double vd = 1e3 * sp->vd;
+    double nhi = 1e-9, vlo = -vd, vhi = vd;
+    for (int i = 0; i < m; ++i) nhi = fmax(nhi, Nl[i]), vlo = fmin(vlo, vl[i]), vhi = fmax(vhi, vl[i]);
+    plcol0(1);
+    plenv(ms[0], ms[m - 1], 0, 1.1 * nhi, 0, 0);
+    pllab("t - heel strike [ms]", "N [N]", "the striking foot");
+    plcol0(2);
+    plwidth(2);
+    plline(m, ms, Nl);
+    plwidth(1);
+    plcol0(1);
+    const double pad = 0.1 * (vhi - vlo);
+    plenv(ms[0], ms[m - 1], vlo - pad, vhi + pad, 0, 0);
+    pllab("t - heel strike [ms]", "tangential speed vt [mm/s]", "slip: |vt| > vd (dashed)");
+    plcol0(2);
+    plwidth(2);
+    plline(m, ms, vl);
+    plwidth(1);
+    plcol0(6);
+    pllsty(2);
+    const double xs[2] = {ms[0], ms[m - 1]}, up[2] = {vd, vd}, dn[2] = {-vd, -vd};
+    plline(2, xs, up);
+    plline(2, xs, dn);
+    pllsty(1);
+    free(vl);
+}
+
 static void plot_slip(const char *dir, const wb_desc *slip)
 {
     wb_desc d = *slip;
@@ -289,51 +336,8 @@ static void plot_slip(const char *dir, const wb_desc *slip)
         const int m = b - a;
         double *ms = malloc((size_t)(m > 0 ? m : 1) * sizeof *ms);
         for (int i = 0; i < m; ++i) ms[i] = 1e3 * (tr.t[a + i] - tr.t_strike);
-        for (int k = 0; k < 2 && m > 1; ++k) {
-            char tmp[4200], fin[4200];
-            begin(dir, "fig12_slip", k, 3, tmp, fin, sizeof tmp);
-            double lo = tr.th1[0], hi = tr.th1[0];
-            for (int i = 0; i < tr.n; ++i)
-                lo = fmin(lo, fmin(tr.th1[i], tr.th2[i])), hi = fmax(hi, fmax(tr.th1[i], tr.th2[i]));
-            plcol0(1);
-            plenv(tr.t[0], tr.t[tr.n - 1], lo - 0.02, hi + 0.02, 0, 0);
-            pllab("t [s]", "leg angle [rad]", "mus/mud = 0.3/0.2: the gait");
-            plwidth(2);
-            plcol0(3);
-            plline(tr.n, tr.t, tr.th1);
-            plcol0(4);
-            plline(tr.n, tr.t, tr.th2);
-            plwidth(1);
-            const double *Nl = tr.N[tr.leg] + a;
-            double *vl = malloc((size_t)m * sizeof *vl); /* [mm/s] */
-            for (int i = 0; i < m; ++i) vl[i] = 1e3 * tr.vt[tr.leg][a + i];
-            const double vd = 1e3 * d.contact.vd;
-            double nhi = 1e-9, vlo = -vd, vhi = vd;
-            for (int i = 0; i < m; ++i) nhi = fmax(nhi, Nl[i]), vlo = fmin(vlo, vl[i]), vhi = fmax(vhi, vl[i]);
-            plcol0(1);
-            plenv(ms[0], ms[m - 1], 0, 1.1 * nhi, 0, 0);
-            pllab("t - heel strike [ms]", "N [N]", "the striking foot");
-            plcol0(2);
-            plwidth(2);
-            plline(m, ms, Nl);
-            plwidth(1);
-            plcol0(1);
-            const double pad = 0.1 * (vhi - vlo);
-            plenv(ms[0], ms[m - 1], vlo - pad, vhi + pad, 0, 0);
-            pllab("t - heel strike [ms]", "tangential speed vt [mm/s]", "slip: |vt| > vd (dashed)");
-            plcol0(2);
-            plwidth(2);
-            plline(m, ms, vl);
-            plwidth(1);
-            plcol0(6);
-            pllsty(2);
-            const double xs[2] = {ms[0], ms[m - 1]}, up[2] = {vd, vd}, dn[2] = {-vd, -vd};
-            plline(2, xs, up);
-            plline(2, xs, dn);
-            pllsty(1);
-            free(vl);
-            finish(tmp, fin);
-        }
+        slip_page sp = {&tr, a, m, ms, d.contact.vd};
+        if (m > 1) wb_plot_page(dir, "fig12_slip", 3 * PANEL_W, PANEL_H, 3, 1, draw_slip, &sp, NULL);
         free(ms);
     }
     free(tr.t), free(tr.th1), free(tr.th2);
@@ -341,34 +345,43 @@ static void plot_slip(const char *dir, const wb_desc *slip)
 }
 
 /* Slope diagrams for several values of a parameter (Figs. 13-15). */
+typedef struct diagrams {
+    const char *title;
+    wb_sweep_point *const *pts;
+    const int *npts;
+    const char *const *labels;
+    int nser;
+} diagrams;
+
+static void draw_diagrams(void *user)
+{
+    const diagrams *g = user;
+    const int nser = g->nser;
+    plcol0(1);
+    plenv(0.005, 0.125, 0.1, 0.42, 0, 0);
+    pllab("slope gamma [rad]", "step length at heel strike [m]", g->title);
+    for (int s = 0; s < nser; ++s) {
+        plcol0(2 + s % 5);
+        plssym(0, 0.6);
+        for (int i = 0; i < g->npts[s]; ++i) {
+            PLFLT x[WB_SWEEP_MAX_RECORD], y[WB_SWEEP_MAX_RECORD];
+            const wb_sweep_point *pt = &g->pts[s][i];
+            for (int r = 0; r < pt->nrec; ++r) {
+                /* the series side by side, so they do not hide each other */
+                x[r] = pt->value[0] + 0.0004 * (s - 0.5 * (nser - 1));
+                y[r] = pt->rec_length[r];
+            }
+            plpoin(pt->nrec, x, y, 17);
+        }
+        plptex(0.01, 0.40 - 0.022 * s, 1, 0, 0, g->labels[s]);
+    }
+}
+
 static void plot_diagrams(const char *dir, const char *name, const char *title, wb_sweep_point *const *pts,
                           const int *npts, const char *const *labels, int nser)
 {
-    for (int k = 0; k < 2; ++k) {
-        char tmp[4200], fin[4200];
-        begin(dir, name, k, 2, tmp, fin, sizeof tmp);
-        plscol0(0, 255, 255, 255);
-        plcol0(1);
-        plssub(1, 1);
-        plenv(0.005, 0.125, 0.1, 0.42, 0, 0);
-        pllab("slope gamma [rad]", "step length at heel strike [m]", title);
-        for (int s = 0; s < nser; ++s) {
-            plcol0(2 + s % 5);
-            plssym(0, 0.6);
-            for (int i = 0; i < npts[s]; ++i) {
-                PLFLT x[WB_SWEEP_MAX_RECORD], y[WB_SWEEP_MAX_RECORD];
-                const wb_sweep_point *pt = &pts[s][i];
-                for (int r = 0; r < pt->nrec; ++r) {
-                    /* the series side by side, so they do not hide each other */
-                    x[r] = pt->value[0] + 0.0004 * (s - 0.5 * (nser - 1));
-                    y[r] = pt->rec_length[r];
-                }
-                plpoin(pt->nrec, x, y, 17);
-            }
-            plptex(0.01, 0.40 - 0.022 * s, 1, 0, 0, labels[s]);
-        }
-        finish(tmp, fin);
-    }
+    diagrams g = {title, pts, npts, labels, nser};
+    wb_plot_page(dir, name, 2 * PANEL_W, PANEL_H, 1, 1, draw_diagrams, &g, NULL);
 }
 
 /* ---- the claims --------------------------------------------------------------------- */

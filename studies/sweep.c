@@ -10,6 +10,7 @@
 
 #include <mpi.h>
 
+#include "plot.h"
 #include "pool.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
@@ -356,9 +357,16 @@ static int write_csv(const wb_sweep_plan *p, const wb_sweep_point *points, const
 
 /* The diagram: every recorded step length against the first varied key
  * (one colour per value of the second, if any). */
-static void plot(const wb_sweep_plan *p, const wb_sweep_point *points, const char *dir, wb_error *err)
+typedef struct diagram {
+    const wb_sweep_plan *p;
+    const wb_sweep_point *points;
+} diagram;
+
+static void draw_diagram(void *user)
 {
-    static const char *const dev[2] = {"pngcairo", "svgcairo"}, *const ext[2] = {"png", "svg"};
+    const diagram *dg = user;
+    const wb_sweep_plan *p = dg->p;
+    const wb_sweep_point *points = dg->points;
     const int n = wb_sweep_size(p);
     double lo = INFINITY, hi = -INFINITY;
     for (int i = 0; i < n; ++i)
@@ -369,35 +377,21 @@ static void plot(const wb_sweep_plan *p, const wb_sweep_point *points, const cha
     if (!(hi > lo)) lo = 0, hi = 0.5;
     const double pad = 0.05 * (hi - lo);
     const wb_vary *v0 = &p->vary[0];
-    for (int k = 0; k < 2; ++k) {
-        char path[4200], tmp[4300];
-        snprintf(path, sizeof path, "%s/sweep.%s", dir, ext[k]);
-        snprintf(tmp, sizeof tmp, "%s.tmp", path);
-        plsdev(dev[k]);
-        plsfnam(tmp);
-        plspage(0, 0, 900, 600, 0, 0);
-        PLINT rr[8] = {255, 0, 214, 31, 44, 148, 255, 140}, gg[8] = {255, 0, 39, 119, 160, 103, 127, 86},
-              bb[8] = {255, 0, 40, 180, 44, 189, 14, 75};
-        plscmap0(rr, gg, bb, 8);
-        plinit();
-        plcol0(1);
-        plenv(v0->from - 0.5 * v0->step, v0->to + 0.5 * v0->step, lo - pad, hi + pad, 0, 0);
-        char title[200];
-        snprintf(title, sizeof title, "%.120s on %s: steps %d-%d", p->base->name, p->engine->name, p->discard + 1, p->steps);
-        pllab(v0->key, "step length at heel strike [m]", title);
-        for (int i = 0; i < n; ++i) {
-            PLFLT x[WB_SWEEP_MAX_RECORD], y[WB_SWEEP_MAX_RECORD];
-            for (int r = 0; r < points[i].nrec; ++r) {
-                x[r] = points[i].value[0];
-                y[r] = points[i].rec_length[r];
-            }
-            const int series = p->nvary > 1 ? (i / v0->n) % 6 : 0;
-            plcol0(2 + series);
-            plssym(0, 0.7);
-            plpoin(points[i].nrec, x, y, 17);
+    plcol0(1);
+    plenv(v0->from - 0.5 * v0->step, v0->to + 0.5 * v0->step, lo - pad, hi + pad, 0, 0);
+    char title[200];
+    snprintf(title, sizeof title, "%.120s on %s: steps %d-%d", p->base->name, p->engine->name, p->discard + 1, p->steps);
+    pllab(v0->key, "step length at heel strike [m]", title);
+    for (int i = 0; i < n; ++i) {
+        PLFLT x[WB_SWEEP_MAX_RECORD], y[WB_SWEEP_MAX_RECORD];
+        for (int r = 0; r < points[i].nrec; ++r) {
+            x[r] = points[i].value[0];
+            y[r] = points[i].rec_length[r];
         }
-        plend();
-        if (rename(tmp, path) != 0) wb_fail(err, WB_ERR_IO, "%s: cannot rename into place", path);
+        const int series = p->nvary > 1 ? (i / v0->n) % 6 : 0;
+        plcol0(2 + series);
+        plssym(0, 0.7);
+        plpoin(points[i].nrec, x, y, 17);
     }
 }
 
@@ -412,7 +406,6 @@ int wb_sweep_write(const wb_sweep_plan *p, const wb_sweep_point *points, const c
     const int rc = wb_write_json(path, j, err);
     cJSON_Delete(j);
     if (rc != WB_OK) return rc;
-    err->msg[0] = '\0';
-    plot(p, points, dir, err);
-    return err->msg[0] ? WB_ERR_IO : WB_OK;
+    diagram dg = {p, points};
+    return wb_plot_page(dir, "sweep", 900, 600, 1, 1, draw_diagram, &dg, err);
 }

@@ -3,9 +3,9 @@
 # the text buffer, the PNG+SVG plot pages and the Markdown+HTML documents.
 # It sits between engines and studies/bench: core -> engines -> support ->
 # studies, bench -> cli, with no arrow up.
-add_library(walkbench_support pool.c textbuf.c)
+add_library(walkbench_support pool.c textbuf.c plot.c)
 add_library(walkbench::support ALIAS walkbench_support)
 target_include_directories(walkbench_support PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_compile_options(walkbench_support PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(walkbench_support PUBLIC walkbench_core)
+target_link_libraries(walkbench_support PUBLIC walkbench_core PRIVATE PkgConfig::PLPLOT)
