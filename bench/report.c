@@ -1,13 +1,12 @@
 /* walkbench — the benchmark's outputs: CSV, JSON, Markdown, HTML (harness.h). */
 #include <cjson/cJSON.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "harness.h"
-#include "textbuf.h"
+#include "doc.h"
 #include "walkbench/report.h"
 
 static const char *verdict_name(wb_verdict v)
@@ -204,7 +203,7 @@ static cJSON *rows_json(const wb_bench_row *rows, int n, const engine_summary *e
     return o;
 }
 
-/* ---- Markdown and HTML ------------------------------------------------------------ */
+/* ---- the report, as Markdown and HTML (support/doc.h) ------------------------------- */
 
 static void pct(char *buf, size_t n, double v)
 {
@@ -218,25 +217,15 @@ static void num(char *buf, size_t n, const char *fmt, double v)
     else snprintf(buf, n, "–");
 }
 
-/* The comparison table of one scenario (documented dt rows), as Markdown
- * (html = 0) or HTML. */
-static void table(wb_text *t, const wb_bench_row *rows, int n, const char *scenario, int html)
+/* The comparison table of one scenario (documented dt rows), the
+ * reference on top. */
+static void table(wb_doc *d, const wb_bench_row *rows, int n, const char *scenario)
 {
     static const char *const head[] = {"engine", "dt [s]", "verdict", "gait", "step length [m]",
                                        "step period [s]", "speed [m/s]", "peak N [N]", "peak |f| [N]",
                                        "err L", "err T", "err N", "err f", "law fidelity", "RTF"};
     enum { NH = sizeof head / sizeof head[0] };
-    if (html) {
-        wb_tprintf(t, "<table>\n<tr>");
-        for (int i = 0; i < NH; ++i) wb_tprintf(t, "<th>%s</th>", head[i]);
-        wb_tprintf(t, "</tr>\n");
-    } else {
-        wb_tprintf(t, "|");
-        for (int i = 0; i < NH; ++i) wb_tprintf(t, " %s |", head[i]);
-        wb_tprintf(t, "\n|");
-        for (int i = 0; i < NH; ++i) wb_tprintf(t, "---|");
-        wb_tprintf(t, "\n");
-    }
+    wb_doc_table(d, NH, head);
     for (int pass = 0; pass < 2; ++pass) /* the reference on top */
         for (int k = 0; k < n; ++k) {
             const wb_bench_row *r = &rows[k];
@@ -262,26 +251,18 @@ static void table(wb_text *t, const wb_bench_row *rows, int n, const char *scena
             if (isfinite(r->fidelity)) snprintf(c[13], 64, "%.1f %% RMS", 100 * r->fidelity);
             else snprintf(c[13], 64, "–");
             num(c[14], 64, "%.0f×", rtf(r));
-            if (html) {
-                wb_tprintf(t, "<tr%s>", pass == 0 ? " class=\"ref\"" : "");
-                for (int i = 0; i < NH; ++i) wb_tprintf(t, "<td>%s</td>", c[i]);
-                wb_tprintf(t, "</tr>\n");
-            } else {
-                wb_tprintf(t, "|");
-                for (int i = 0; i < NH; ++i) wb_tprintf(t, " %s |", c[i]);
-                wb_tprintf(t, "\n");
-            }
+            const char *cell[NH];
+            for (int i = 0; i < NH; ++i) cell[i] = c[i];
+            wb_doc_row(d, pass == 0 ? "ref" : NULL, cell);
         }
-    if (html) wb_tprintf(t, "</table>\n");
+    wb_doc_table_end(d);
 }
 
-static void engines_table(wb_text *t, const engine_summary *es, int ne, int html)
+static void engines_table(wb_doc *d, const engine_summary *es, int ne)
 {
-    if (html)
-        wb_tprintf(t, "<table>\n<tr><th>engine</th><th>documented dt [s]</th><th>largest dt that walks [s]</th>"
-                   "<th>largest dt within 1 %% [s]</th><th>law fidelity at the documented dt</th></tr>\n");
-    else
-        wb_tprintf(t, "| engine | documented dt [s] | largest dt that walks [s] | largest dt within 1 %% [s] | law fidelity at the documented dt |\n|---|---|---|---|---|\n");
+    static const char *const head[] = {"engine", "documented dt [s]", "largest dt that walks [s]",
+                                       "largest dt within 1 % [s]", "law fidelity at the documented dt"};
+    wb_doc_table(d, 5, head);
     for (int e = 0; e < ne; ++e) {
         char a[32], b[32], c[32], f[32];
         if (es[e].default_dt > 0) snprintf(a, sizeof a, "%g", es[e].default_dt);
@@ -291,28 +272,26 @@ static void engines_table(wb_text *t, const engine_summary *es, int ne, int html
         if (es[e].default_dt <= 0) snprintf(b, sizeof b, "–"), snprintf(c, sizeof c, "–");
         if (isfinite(es[e].fidelity)) snprintf(f, sizeof f, "%.1f %% RMS", 100 * es[e].fidelity);
         else snprintf(f, sizeof f, "–");
-        if (html) wb_tprintf(t, "<tr><td>%s</td><td>%s</td><td>%s</td><td>%s</td><td>%s</td></tr>\n", es[e].engine, a, b, c, f);
-        else wb_tprintf(t, "| %s | %s | %s | %s | %s |\n", es[e].engine, a, b, c, f);
+        const char *cell[5] = {es[e].engine, a, b, c, f};
+        wb_doc_row(d, NULL, cell);
     }
-    if (html) wb_tprintf(t, "</table>\n");
+    wb_doc_table_end(d);
 }
 
-static void recommendation(wb_text *t, const wb_bench_row *rows, int n, const engine_summary *es, int ne, int html)
+static void recommendation(wb_doc *d, const wb_bench_row *rows, int n, const engine_summary *es, int ne)
 {
-    const char *p0 = html ? "<p>" : "", *p1 = html ? "</p>\n" : "\n\n";
-    const char *b0 = html ? "<b>" : "**", *b1 = html ? "</b>" : "**";
     const double targets[2] = {0.01, 0.05};
     for (int i = 0; i < 2; ++i) {
         char engine[32];
         double dt, cost, error;
         if (cheapest(rows, n, targets[i], engine, &dt, &cost, &error))
-            wb_tprintf(t, "%sFor a %.0f %% accuracy target (step length and period, on every scenario): "
-                       "%s%s%s at dt = %g s is the cheapest of the 3-D engines, %.0f× real time, "
-                       "worst error %.2f %%.%s",
-                    p0, 100 * targets[i], b0, engine, b1, dt, 1.0 / cost, 100 * error, p1);
+            wb_doc_para(d, "For a %.0f %% accuracy target (step length and period, on every scenario): "
+                        "**%s** at dt = %g s is the cheapest of the 3-D engines, %.0f× real time, "
+                        "worst error %.2f %%.",
+                        100 * targets[i], engine, dt, 1.0 / cost, 100 * error);
         else
-            wb_tprintf(t, "%sFor a %.0f %% accuracy target no 3-D engine and dt of this run qualifies.%s", p0,
-                    100 * targets[i], p1);
+            wb_doc_para(d, "For a %.0f %% accuracy target no 3-D engine and dt of this run qualifies.",
+                        100 * targets[i]);
     }
     /* among the native contacts that walk every scenario at their dt */
     int best = -1;
@@ -321,13 +300,13 @@ static void recommendation(wb_text *t, const wb_bench_row *rows, int n, const en
             (best < 0 || es[e].fidelity < es[best].fidelity))
             best = e;
     if (best >= 0)
-        wb_tprintf(t, "%sThe native contact closest to the paper's law, of those that walk every scenario at "
-                   "their documented dt: %s%s%s, its normal force within "
-                   "%.1f %% RMS of the law at its own penetration and rate.%s",
-                p0, b0, es[best].engine, b1, 100 * es[best].fidelity, p1);
-    wb_tprintf(t, "%sThe reference core, which integrates the paper's own equations, is both exact and the "
-               "fastest here, but it exists only for this walker; the recommendation is among the "
-               "engines that build any robot.%s", p0, p1);
+        wb_doc_para(d, "The native contact closest to the paper's law, of those that walk every scenario at "
+                    "their documented dt: **%s**, its normal force within "
+                    "%.1f %% RMS of the law at its own penetration and rate.",
+                    es[best].engine, 100 * es[best].fidelity);
+    wb_doc_para(d, "The reference core, which integrates the paper's own equations, is both exact and the "
+                "fastest here, but it exists only for this walker; the recommendation is among the "
+                "engines that build any robot.");
 }
 
 int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_error *err)
@@ -343,59 +322,34 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
     cJSON_Delete(j);
     if (jrc != WB_OK) return WB_ERR_IO;
 
-    wb_text md = {0}, html = {0};
-    wb_tprintf(&md, "# walkbench: the engines against the reference\n\n"
-                 "%d runs, %.1f simulated seconds each, every engine at its documented dt and on a "
-                 "ladder of dt around it. Errors are relative to the reference core on the same "
-                 "scenario; law fidelity is the RMS relative difference between a native contact's "
-                 "normal force and the paper's law at the engine's own penetration and rate; RTF is "
-                 "the real-time factor on one core.\n\n", nrows, plan->time);
-    wb_tprintf(&html, "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>walkbench report</title>\n"
-                   "<style>body{font-family:sans-serif;max-width:1500px;margin:auto;padding:1em}"
-                   "table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #bbb;padding:3px 6px;"
-                   "text-align:right}th{background:#eee}td:first-child{text-align:left}tr.ref{background:#f4f4d0}"
-                   "svg{max-width:100%%;height:auto}</style></head><body>\n"
-                   "<h1>walkbench: the engines against the reference</h1>\n<p>%d runs, %.1f simulated seconds each, "
-                   "every engine at its documented dt and on a ladder of dt around it. Errors are relative to the "
-                   "reference core on the same scenario; law fidelity is the RMS relative difference between a "
-                   "native contact's normal force and the paper's law at the engine's own penetration and rate; "
-                   "RTF is the real-time factor on one core.</p>\n", nrows, plan->time);
+    wb_doc d;
+    wb_doc_begin(&d, "walkbench report",
+                 "td,th{text-align:right}td:first-child{text-align:left}tr.ref{background:#f4f4d0}");
+    wb_doc_heading(&d, 1, "walkbench: the engines against the reference");
+    wb_doc_para(&d, "%d runs, %.1f simulated seconds each, every engine at its documented dt and on a "
+                "ladder of dt around it. Errors are relative to the reference core on the same "
+                "scenario; law fidelity is the RMS relative difference between a native contact's "
+                "normal force and the paper's law at the engine's own penetration and rate; RTF is "
+                "the real-time factor on one core.", nrows, plan->time);
+    static const char *const caption[] = {
+        "Leg angles over two strides (reference black, thick; leg 2 dashed)",
+        "Phase portrait of leg 1 over two strides (reference black)",
+        "Normal (solid) and friction (dashed) force of foot 1 over one step (reference black): the paper's Figs. 5-6",
+        "Gait error against dt (dotted: 1 % and 5 %)", "Gait error against cost"};
     for (int s = 0; s < plan->nscenarios; ++s) {
-        wb_tprintf(&md, "## %s\n\n", plan->scenarios[s]);
-        wb_tprintf(&html, "<h2>%s</h2>\n", plan->scenarios[s]);
-        table(&md, rows, nrows, plan->scenarios[s], 0);
-        table(&html, rows, nrows, plan->scenarios[s], 1);
+        wb_doc_heading(&d, 2, "%s", plan->scenarios[s]);
+        table(&d, rows, nrows, plan->scenarios[s]);
         char names[8][64];
         int nn = 0;
-        if (wb_bench_plots(plan, rows, nrows, s, names, &nn, err) != WB_OK) return WB_ERR_IO;
-        static const char *const caption[] = {
-            "Leg angles over two strides (reference black, thick; leg 2 dashed)",
-            "Phase portrait of leg 1 over two strides (reference black)",
-            "Normal (solid) and friction (dashed) force of foot 1 over one step (reference black): the paper's Figs. 5-6",
-            "Gait error against dt (dotted: 1 % and 5 %)", "Gait error against cost"};
-        wb_tprintf(&md, "\n");
-        for (int p = 0; p < nn; ++p) {
-            wb_tprintf(&md, "%s:\n\n![%s](%s.png)\n\n", caption[p % 5], names[p], names[p]);
-            wb_tprintf(&html, "<h3>%s</h3>\n", caption[p % 5]);
-            char svg[4300];
-            snprintf(svg, sizeof svg, "%s/%s.svg", plan->out, names[p]);
-            wb_text_inline_svg(&html, svg);
+        if (wb_bench_plots(plan, rows, nrows, s, names, &nn, err) != WB_OK) {
+            wb_doc_free(&d);
+            return WB_ERR_IO;
         }
+        for (int p = 0; p < nn; ++p) wb_doc_figure(&d, plan->out, names[p], caption[p % 5]);
     }
-    wb_tprintf(&md, "## Per engine\n\n");
-    wb_tprintf(&html, "<h2>Per engine</h2>\n");
-    engines_table(&md, es, ne, 0);
-    engines_table(&html, es, ne, 1);
-    wb_tprintf(&md, "\n## Recommendation\n\n");
-    wb_tprintf(&html, "<h2>Recommendation</h2>\n");
-    recommendation(&md, rows, nrows, es, ne, 0);
-    recommendation(&html, rows, nrows, es, ne, 1);
-    wb_tprintf(&html, "</body></html>\n");
-    snprintf(path, sizeof path, "%s/report.md", plan->out);
-    int rc = md.s ? wb_write_text(path, md.s, err) : WB_ERR_NOMEM;
-    snprintf(path, sizeof path, "%s/report.html", plan->out);
-    if (rc == WB_OK) rc = html.s ? wb_write_text(path, html.s, err) : WB_ERR_NOMEM;
-    free(md.s);
-    free(html.s);
-    return rc;
+    wb_doc_heading(&d, 2, "Per engine");
+    engines_table(&d, es, ne);
+    wb_doc_heading(&d, 2, "Recommendation");
+    recommendation(&d, rows, nrows, es, ne);
+    return wb_doc_write(&d, plan->out, "report", err);
 }

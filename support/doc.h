@@ -1,0 +1,72 @@
+/* walkbench — a report written once, as Markdown and as HTML.
+ *
+ * `walkbench bench` and `walkbench paper` each write their report as a
+ * .md (readable as text, rendered by any forge) and a self-contained .html
+ * (the plots' SVGs inline).  Each call below appends the same content to
+ * both: headings, paragraphs, tables and figures.  Text is given in
+ * Markdown's inline markup -- **bold**, *italic*, `code` -- written as is
+ * to the .md and rendered in the .html, where &, < and > are escaped.
+ * A marker without its closing partner is literal text.
+ */
+#ifndef WALKBENCH_DOC_H
+#define WALKBENCH_DOC_H
+
+#include "textbuf.h"
+#include "walkbench/error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct wb_doc {
+    wb_text md, html;
+    int ncols;          /**< columns of the table being written, 0 outside one */
+} wb_doc;
+
+/** Starts a document: zeroes d and opens the HTML page with its title and
+ *  the common stylesheet, then css (nullable) -- the report's own rules
+ *  (row classes, alignment). */
+void wb_doc_begin(wb_doc *d, const char *title, const char *css);
+
+/** A heading of level 1 to 6. */
+void wb_doc_heading(wb_doc *d, int level, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/** A paragraph. */
+void wb_doc_para(wb_doc *d, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/** Opens a table of ncols columns with their heads. */
+void wb_doc_table(wb_doc *d, int ncols, const char *const *head);
+
+/** A row of the open table: ncols cells; cls (nullable) is the HTML row's
+ *  class, for the stylesheet of wb_doc_begin. */
+void wb_doc_row(wb_doc *d, const char *cls, const char *const *cells);
+
+/** Closes the open table. */
+void wb_doc_table_end(wb_doc *d);
+
+/** A figure drawn by wb_plot_page into dir as name.png and name.svg: the
+ *  caption, then the PNG by reference (Markdown) or the SVG inline (HTML,
+ *  read from dir now). */
+void wb_doc_figure(wb_doc *d, const char *dir, const char *name, const char *caption);
+
+/** Closes the document and writes dir/base.md and dir/base.html, each
+ *  atomically; frees d's text whatever the outcome.  Returns WB_OK,
+ *  WB_ERR_IO (message in err) or WB_ERR_NOMEM. */
+int wb_doc_write(wb_doc *d, const char *dir, const char *base, wb_error *err);
+
+/** Frees d's text without writing it (d may be written again after
+ *  wb_doc_begin). */
+void wb_doc_free(wb_doc *d);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
