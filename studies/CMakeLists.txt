@@ -1,5 +1,6 @@
 # The paper's studies and beyond: sweeps (walkbench sweep).
-add_library(walkbench_studies sweep.c fixedpoint.c paper.c rigid.c)
+add_library(walkbench_studies sweep.c fixedpoint.c rigid.c
+  paper.c paper_jobs.c paper_claims.c paper_plots.c paper_report.c)
 target_include_directories(walkbench_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(walkbench_studies PRIVATE ${WALKBENCH_WARNINGS})
 target_link_libraries(walkbench_studies PUBLIC walkbench_engines

@@ -6,7 +6,8 @@
  * of change — measures each claim of MODEL.md §9 with fixed points and
  * sweeps, checks the headline claims on every forced engine, and writes
  * paper.md and paper.html with the plots, claim by claim: holds or does not
- * hold, with the numbers.  Nothing in the model is adjusted to agree.
+ * hold, with the numbers, and paper.json.  Nothing in the model is adjusted
+ * to agree.  The parts: studies/paper_internal.h.
  */
 #ifndef WALKBENCH_PAPER_H
 #define WALKBENCH_PAPER_H
@@ -25,7 +26,8 @@ typedef struct wb_paper_plan {
     int progress;             /**< progress lines on stderr */
 } wb_paper_plan;
 
-/** Runs the studies and writes out/paper.md, out/paper.html and the plots.
+/** Runs the studies and writes out/paper.md, out/paper.html, out/paper.json
+ *  and the plots.
  *  Returns WB_OK when it ran (whatever the claims), or an error. */
 int wb_paper_run(const wb_paper_plan *plan, wb_error *err);
 

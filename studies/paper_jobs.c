@@ -1,0 +1,283 @@
+/* walkbench — `walkbench paper`'s expensive studies, on the worker pool
+ * (paper_internal.h).
+ *
+ * Slope diagrams, doubling slopes, the forced engines' headline runs are
+ * independent jobs on the worker pool (support/pool.h): each in its own
+ * process, so the report is the same whatever --jobs is.  The fixed
+ * points, the continuation to the period doubling and what is read off
+ * the diagrams live here too: the jobs are made of them.
+ */
+#include "paper_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "engines.h"
+#include "pool.h"
+#include "reference/reference.h"
+#include "walkbench/run.h"
+
+/* The period-one fixed point of d, from guess (NULL: d walked 40 steps). */
+wb_fixedpoint paper_fixed(const wb_desc *d, int n, const double *guess)
+{
+    wb_fixedpoint fp;
+    wb_error err = {{0}};
+    wb_fp_solve(d, &wb_engine_reference, n, guess, &fp, &err);
+    return fp;
+}
+
+/* The slope where d's period-one gait doubles: continuation from gamma =
+ * 0.02 in steps of 0.005, then bisection.  NaN if it is lost otherwise. */
+static double doubling_slope(const wb_desc *d, double *lost_at)
+{
+    wb_fixedpoint prev = paper_fixed(d, 1, NULL), cur;
+    *lost_at = NAN;
+    if (!prev.converged) return NAN;
+    double g = d->gamma;
+    for (; g < 0.2; g += 0.005) {
+        const wb_desc e = paper_with(d, "model.gamma", g + 0.005);
+        cur = paper_fixed(&e, 1, prev.s);
+        if (!cur.converged) {
+            *lost_at = g + 0.005;
+            return NAN;
+        }
+        if (cur.mult_re[0] < -1.0 && fabs(cur.mult_im[0]) < 1e-9) break;
+        prev = cur;
+    }
+    double lo = g, hi = g + 0.005;
+    for (int it = 0; it < 14; ++it) {
+        const double m = 0.5 * (lo + hi);
+        const wb_desc e = paper_with(d, "model.gamma", m);
+        const wb_fixedpoint f = paper_fixed(&e, 1, prev.s);
+        if (!f.converged) break;
+        if (f.mult_re[0] < -1.0 && fabs(f.mult_im[0]) < 1e-9) hi = m;
+        else {
+            lo = m;
+            prev = f;
+        }
+    }
+    return 0.5 * (lo + hi);
+}
+
+/* A slope diagram by continuation: gamma from 0.01 by 0.0025. */
+static wb_sweep_point *diagram(const wb_paper_plan *p, const wb_desc *d, int *n)
+{
+    wb_sweep_plan sp;
+    memset(&sp, 0, sizeof sp);
+    wb_error err = {{0}};
+    sp.base = d;
+    sp.engine = &wb_engine_reference;
+    wb_vary_parse("model.gamma=0.01:0.12:0.0025", &sp.vary[0], &err);
+    sp.nvary = 1;
+    sp.steps = 60;
+    sp.discard = 44;
+    sp.cont = 1;
+    sp.jobs = 1;
+    sp.workdir = p->out;
+    sp.mpi_size = 1;
+    *n = wb_sweep_size(&sp);
+    wb_sweep_point *pts = calloc((size_t)*n, sizeof *pts);
+    if (pts && wb_sweep_run(&sp, pts, &err) != WB_OK) {
+        free(pts);
+        return NULL;
+    }
+    return pts;
+}
+
+/* A point whose recorded "steps" include re-entries of a bouncing heel:
+ * some far shorter than the others. */
+static int bounces(const wb_sweep_point *pt)
+{
+    double lo = INFINITY, hi = 0;
+    for (int r = 0; r < pt->nrec; ++r) lo = fmin(lo, pt->rec_length[r]), hi = fmax(hi, pt->rec_length[r]);
+    return pt->nrec > 0 && lo < 0.3 * hi;
+}
+
+/* The first slope of a diagram whose recorded steps alternate by more
+ * than 0.1 % without bouncing (a doubled gait), NaN if none; *bounce_at
+ * receives the first slope where the heel bounces instead, NaN if none. */
+double paper_diagram_doubling(const wb_sweep_point *pts, int n, double *bounce_at)
+{
+    *bounce_at = NAN;
+    for (int i = 0; i < n; ++i) {
+        const wb_sweep_point *pt = &pts[i];
+        if (pt->fell || pt->diverged || pt->nrec < 4) continue;
+        if (bounces(pt)) {
+            if (!isfinite(*bounce_at)) *bounce_at = pt->value[0];
+            return NAN;
+        }
+        double worst = 0;
+        for (int r = 1; r < pt->nrec; ++r) worst = fmax(worst, fabs(pt->rec_length[r] - pt->rec_length[r - 1]));
+        if (worst > 1e-3 * pt->rec_length[0]) return pt->value[0];
+    }
+    return NAN;
+}
+
+/* The largest slope of a diagram at which the walker still walks. */
+double paper_last_walking(const wb_sweep_point *pts, int n)
+{
+    double g = NAN;
+    for (int i = 0; i < n; ++i)
+        if (!pts[i].fell && !pts[i].diverged && pts[i].nrec) g = pts[i].value[0];
+    return g;
+}
+
+paper_quick paper_quick_run(const wb_desc *d, const wb_engine_ops *e, double T)
+{
+    paper_quick q = {0};
+    wb_run_opts ro = wb_run_opts_default();
+    ro.time = T;
+    wb_result r;
+    wb_error err = {{0}};
+    if (wb_run(d, e, NULL, &ro, &r, &err) != WB_OK) {
+        q.fell = 1;
+        return q;
+    }
+    q.fell = r.fell || r.diverged;
+    q.period = r.summary.period;
+    q.slipped = r.summary.slipped;
+    q.L = r.summary.step_length;
+    q.T = r.summary.step_period;
+    const int n = r.gait.nsteps;
+    if (n >= 2) q.alternation = fabs(r.gait.steps[n - 1].length - r.gait.steps[n - 2].length) / q.L;
+    wb_result_free(&r);
+    return q;
+}
+
+/* ---- the jobs ----------------------------------------------------------------------- */
+
+typedef enum { JOB_NONE, JOB_DIAGRAM, JOB_DOUBLING, JOB_ENGINE } job_kind;
+
+typedef struct job {
+    job_kind kind;
+    wb_desc d;                 /* the scenario (JOB_DIAGRAM, JOB_DOUBLING) */
+    const wb_engine_ops *e;    /* JOB_ENGINE */
+    const wb_desc *runs[PAPER_NQUICK]; /* JOB_ENGINE: the scenarios it runs */
+    /* results */
+    wb_sweep_point *pts;       /* JOB_DIAGRAM, owned */
+    int npts;
+    double slope, lost;        /* JOB_DOUBLING; NaN when not found */
+    paper_quick q[PAPER_NQUICK]; /* JOB_ENGINE; all fell when the job failed */
+} job;
+
+typedef struct jobs {
+    const wb_paper_plan *p;
+    job *j;
+} jobs;
+
+static int job_work(void *user, int k, const char *path)
+{
+    jobs *J = user;
+    job *j = &J->j[k];
+    FILE *f = fopen(path, "wb");
+    if (!f) return -1;
+    int ok = j->kind == JOB_NONE;
+    if (j->kind == JOB_DIAGRAM) {
+        int n = 0;
+        wb_sweep_point *pts = diagram(J->p, &j->d, &n);
+        ok = pts && fwrite(&n, sizeof n, 1, f) == 1 && fwrite(pts, sizeof *pts, (size_t)n, f) == (size_t)n;
+        free(pts);
+    } else if (j->kind == JOB_DOUBLING) {
+        double v[2];
+        v[0] = doubling_slope(&j->d, &v[1]);
+        ok = fwrite(v, sizeof v[0], 2, f) == 2;
+    } else if (j->kind == JOB_ENGINE) {
+        paper_quick q[PAPER_NQUICK];
+        for (int i = 0; i < PAPER_NQUICK; ++i) q[i] = paper_quick_run(j->runs[i], j->e, 20);
+        ok = fwrite(q, sizeof q[0], PAPER_NQUICK, f) == PAPER_NQUICK;
+    }
+    return fclose(f) == 0 && ok ? 0 : -1;
+}
+
+static void job_collect(void *user, int k, const char *path, int ok, int signal)
+{
+    (void)signal;
+    job *j = &((jobs *)user)->j[k];
+    j->pts = NULL;
+    j->npts = 0;
+    j->slope = j->lost = NAN;
+    for (int i = 0; i < PAPER_NQUICK; ++i) j->q[i] = (paper_quick){.fell = 1};
+    FILE *f = ok ? fopen(path, "rb") : NULL;
+    if (!f) return;
+    if (j->kind == JOB_DIAGRAM) {
+        int n = 0;
+        if (fread(&n, sizeof n, 1, f) == 1 && n > 0 && n < 100000 && (j->pts = calloc((size_t)n, sizeof *j->pts))) {
+            if (fread(j->pts, sizeof *j->pts, (size_t)n, f) == (size_t)n) j->npts = n;
+            else free(j->pts), j->pts = NULL;
+        }
+    } else if (j->kind == JOB_DOUBLING) {
+        double v[2];
+        if (fread(v, sizeof v[0], 2, f) == 2) j->slope = v[0], j->lost = v[1];
+    } else if (j->kind == JOB_ENGINE) {
+        paper_quick q[PAPER_NQUICK];
+        if (fread(q, sizeof q[0], PAPER_NQUICK, f) == PAPER_NQUICK) memcpy(j->q, q, sizeof q);
+    }
+    fclose(f);
+}
+
+/* The job table: 10 doubling slopes, 10 diagrams, the forced engines'
+ * runs, the hip-mass walker's doubling. */
+enum { J_DK = 0, J_DC = J_DK + PAPER_NK, J_DM = J_DC + PAPER_NC, J_GK = J_DM + PAPER_NMU, J_GC = J_GK + PAPER_NK,
+       J_GM = J_GC + PAPER_NC, J_ENG = J_GM + PAPER_NMU, J_GARCIA = J_ENG + PAPER_NFORCED, NJOBS = J_GARCIA + 1 };
+
+int paper_jobs_run(const wb_paper_plan *p, const paper_scenarios *s, paper_jobs *out, wb_error *err)
+{
+    memset(out, 0, sizeof *out);
+    paper_progress(p, "Figs. 13-15: period doubling for four k, three c, three friction pairs");
+    job *J = calloc(NJOBS, sizeof *J);
+    if (!J) return wb_fail(err, WB_ERR_IO, "out of memory");
+    for (int i = 0; i < PAPER_NK; ++i) {
+        J[J_DK + i] = (job){.kind = JOB_DOUBLING, .d = paper_with(&s->t1, "contact.k", paper_k[i])};
+        J[J_GK + i] = (job){.kind = JOB_DIAGRAM, .d = J[J_DK + i].d};
+    }
+    for (int i = 0; i < PAPER_NC; ++i) {
+        J[J_DC + i] = (job){.kind = JOB_DOUBLING, .d = paper_with(&s->t1, "contact.c", paper_c[i])};
+        J[J_GC + i] = (job){.kind = JOB_DIAGRAM, .d = J[J_DC + i].d};
+    }
+    for (int i = 0; i < PAPER_NMU; ++i) {
+        J[J_DM + i] = (job){.kind = JOB_DOUBLING,
+                            .d = paper_with2(&s->t1, "contact.mus", paper_mu[i][0], "contact.mud", paper_mu[i][1])};
+        J[J_GM + i] = (job){.kind = JOB_DIAGRAM, .d = J[J_DM + i].d};
+    }
+    for (int i = 0; i < PAPER_NFORCED; ++i) {
+        const wb_engine_ops *e = wb_engine_find(paper_forced[i]);
+        J[J_ENG + i] = (job){.kind = e ? JOB_ENGINE : JOB_NONE, .e = e,
+                             .runs = {&s->t1, &s->t2, &s->klo, &s->khi, &s->slip, &s->low}};
+    }
+    J[J_GARCIA] = (job){.kind = JOB_DOUBLING, .d = s->garcia};
+    jobs JS = {p, J};
+    if (wb_pool_run(NJOBS, p->jobs > 0 ? p->jobs : 1, p->out, p->progress, "paper studies", job_work,
+                    job_collect, &JS, err) != WB_OK) {
+        free(J);
+        return WB_ERR_IO;
+    }
+    for (int i = 0; i < PAPER_NK; ++i) {
+        out->dk[i] = J[J_DK + i].slope, out->dk_lost[i] = J[J_DK + i].lost;
+        out->gk[i] = J[J_GK + i].pts, out->ngk[i] = J[J_GK + i].npts;
+    }
+    for (int i = 0; i < PAPER_NC; ++i) {
+        out->dc[i] = J[J_DC + i].slope, out->dc_lost[i] = J[J_DC + i].lost;
+        out->gc[i] = J[J_GC + i].pts, out->ngc[i] = J[J_GC + i].npts;
+    }
+    for (int i = 0; i < PAPER_NMU; ++i) {
+        out->dm[i] = J[J_DM + i].slope, out->dm_lost[i] = J[J_DM + i].lost;
+        out->gm[i] = J[J_GM + i].pts, out->ngm[i] = J[J_GM + i].npts;
+    }
+    for (int i = 0; i < PAPER_NFORCED; ++i) {
+        out->have[i] = J[J_ENG + i].kind == JOB_ENGINE;
+        memcpy(out->eng[i], J[J_ENG + i].q, sizeof out->eng[i]);
+    }
+    out->garcia = J[J_GARCIA].slope;
+    free(J);
+    return WB_OK;
+}
+
+void paper_jobs_free(paper_jobs *j)
+{
+    for (int i = 0; i < PAPER_NK; ++i) free(j->gk[i]);
+    for (int i = 0; i < PAPER_NC; ++i) free(j->gc[i]);
+    for (int i = 0; i < PAPER_NMU; ++i) free(j->gm[i]);
+    memset(j, 0, sizeof *j);
+}
