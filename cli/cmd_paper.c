@@ -9,13 +9,17 @@
 
 static int run(const cli_command *c, cli_args *a)
 {
-    (void)c;
     if (a->npositional != 0) {
         fprintf(stderr, "walkbench paper: takes no SCENARIO (it runs the paper's own)\n");
         return EXIT_INPUT;
     }
     const char *out = a->out ? a->out : "paper-out";
-    wb_paper_plan plan = {"scenarios", out, cli_jobs(a), isatty(STDERR_FILENO)};
+    /* --param: checked against the engines on the paper's own Table I */
+    wb_desc d;
+    const int lrc = cli_load(c, a, "scenarios/table1.ini", &d);
+    if (lrc) return lrc;
+    wb_paper_plan plan = {.scenario_dir = "scenarios", .out = out, .jobs = cli_jobs(a),
+                          .progress = isatty(STDERR_FILENO), .settings = d.settings, .nsettings = d.nsettings};
     wb_error err = {{0}};
     const int rc = wb_paper_run(&plan, &err);
     if (rc != WB_OK) {
@@ -45,7 +49,7 @@ const cli_command cli_cmd_paper = {
              "(--out, default paper-out) with the plots and, for each claim of MODEL.md section 9, the\n"
              "numbers and whether it holds.  Nothing in the model is adjusted to agree.  --jobs runs the\n"
              "independent studies in worker processes; the report is the same for any number.\n"
-             "--json prints paper.json.\n",
-    .options = O_JOBS | O_OUT | O_JSON,
+             "--param sets an engine parameter in every study (e.g. reference.rtol).  --json prints paper.json.\n",
+    .options = O_PARAM | O_JOBS | O_OUT | O_JSON,
     .run = run,
 };

@@ -51,3 +51,5 @@ target_sources(test_runloop PRIVATE fake_engine.c)
 # Issue 9 bug 3: the forced engines' forces at t = 0 are the reference's.
 walkbench_test(test_forces_t0)
 walkbench_test(test_conformance)
+walkbench_test(test_pool)
+target_link_libraries(test_pool PRIVATE walkbench_support)
