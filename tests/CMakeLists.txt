@@ -18,6 +18,7 @@ function(walkbench_test name)
 endfunction()
 
 walkbench_test(test_law)
+walkbench_test(test_adapter)
 walkbench_test(test_equations)
 walkbench_test(test_walking)
 walkbench_test(test_scenario)

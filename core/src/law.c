@@ -43,6 +43,16 @@ double wb_law_friction_coef(const wb_contact *c, double v, double *dmu)
     return wb_law_step(v, c->vs, -c->mus, c->vd, -c->mud, dmu);
 }
 
+void wb_law_eval_at(const wb_contact *c, double delta, double delta_dot, double vt, wb_law_eval *out)
+{
+    out->N = wb_law_normal(c, delta, delta_dot, &out->dN_ddelta, &out->dN_drate);
+    out->mu = wb_law_friction_coef(c, vt, &out->dmu_dvt);
+    out->f = out->mu * out->N;
+    out->df_ddelta = out->mu * out->dN_ddelta;
+    out->df_drate = out->mu * out->dN_drate;
+    out->df_dvt = out->dmu_dvt * out->N;
+}
+
 double wb_law_elastic_energy(const wb_contact *c, double delta)
 {
     return delta > 0.0 ? 0.4 * c->k * delta * delta * sqrt(delta) : 0.0;

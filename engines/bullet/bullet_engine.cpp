@@ -46,8 +46,7 @@
 #include <memory>
 #include <new>
 
-#include "walkbench/geometry.h"
-#include "walkbench/law.h"
+#include "walkbench/adapter.h"
 
 static_assert(sizeof(btScalar) == sizeof(double),
               "Bullet must be compiled with BT_USE_DOUBLE_PRECISION (pkg-config bullet-float64)");
@@ -62,6 +61,7 @@ struct Engine {
     bool multibody = false;
     Mode mode = Mode::Forced;
     double dt = 0, t = 0;
+    double deltaFloor = 0; // native: the spring's onset floor [m]
     bool stepped = false; // at least one step taken
     const char *name = "";
 
@@ -136,10 +136,7 @@ struct Engine {
     {
         double com[3], R[9], v[3], w;
         pose(i, com, R, v, w);
-        double th = std::atan2(R[3], R[0]);
-        while (th - theta[i] > M_PI) th -= 2 * M_PI;
-        while (th - theta[i] < -M_PI) th += 2 * M_PI;
-        return th;
+        return wb_unwrap_angle(std::atan2(R[3], R[0]), theta[i]);
     }
 
     // Velocity of leg i's material point at world position p.
@@ -150,26 +147,6 @@ struct Engine {
         out[0] = v[0] - w * (p[1] - com[1]);
         out[1] = v[1] + w * (p[0] - com[0]);
         out[2] = v[2];
-    }
-
-    // What the law sees at leg i's foot now; returns 1 when in contact.
-    int footContact(int i, wb_ground_contact &gc, wb_foot_force &ff) const
-    {
-        double com[3], R[9], v[3], w, q[4], x;
-        pose(i, com, R, v, w);
-        stateQ(q);
-        ff = wb_foot_force{};
-        ff.delta = wb_foot_penetration(d, i, q, &x);
-        const int in = wb_foot_ground_contact(d, i, com, R, 0, &gc) == 1;
-        const double at[3] = {in ? gc.point[0] : x, in ? gc.point[1] : -ff.delta, 0.0};
-        double pv[3];
-        pointVel(i, at, pv);
-        ff.delta_dot = -pv[1];
-        ff.vt = pv[0];
-        if (in) ff.delta = gc.depth;
-        ff.cop[0] = at[0];
-        ff.cop[1] = at[1];
-        return in;
     }
 
     void stateQ(double q[4]) const
@@ -197,28 +174,36 @@ struct Engine {
         }
     }
 
-    // The law at foot i now (for the roles given); gc receives the contact.
-    // Returns 1 when the foot is loaded and in the ground.
-    int forcedLaw(const wb_roles *r, int i, wb_ground_contact &gc, wb_foot_force &ff) const
+    // The probe's queries (adapter.h): the core's geometry module for the
+    // contact, the body's own velocity field.
+    static int probeContact(const void *engine, int i, wb_ground_contact *gc)
     {
-        const int in = footContact(i, gc, ff);
-        if (!d->contact.enabled || !wb_roles_loaded(r, i) || !in) return 0;
-        ff.N = wb_law_normal(&d->contact, gc.depth, ff.delta_dot, nullptr, nullptr);
-        ff.f = wb_law_friction_coef(&d->contact, ff.vt, nullptr) * ff.N;
-        ff.contacts = ff.N > 0;
-        ff.cop[0] = gc.point[0];
-        ff.cop[1] = gc.point[1];
-        return 1;
+        const Engine *E = static_cast<const Engine *>(engine);
+        double com[3], R[9], v[3], w;
+        E->pose(i, com, R, v, w);
+        return wb_foot_ground_contact(E->d, i, com, R, 0, gc) == 1;
     }
 
-    // A native contact's stiffness and damping at penetration delta: at the
-    // contact's onset delta ~ 0 gives no stiffness at all, so a floor of 1
-    // micrometre keeps the constraint well posed.
-    void nativeSpring(double delta, double &kp, double &kd) const
+    static void probePointVel(const void *engine, int i, const double p[3], double v[3])
     {
-        delta = std::fmax(delta, 1e-6);
-        kp = d->contact.k * std::sqrt(delta);
-        kd = d->contact.c * delta * std::sqrt(delta);
+        static_cast<const Engine *>(engine)->pointVel(i, p, v);
+    }
+
+    // The law at foot i now, for the roles given (wb_forced_law): 1 when it
+    // acts, with the world force F to apply at gc.point.
+    int forcedLaw(const wb_roles *r, int i, wb_foot_force &ff, wb_ground_contact *gc, double F[3]) const
+    {
+        double q[4];
+        stateQ(q);
+        const wb_leg_probe probe = {probeContact, probePointVel, this};
+        return wb_forced_law(d, r, i, q, &probe, &ff, gc, F);
+    }
+
+    // A native contact's stiffness and damping at penetration delta, with
+    // the onset floor (wb_native_spring); false: no spring.
+    bool nativeSpring(double delta, double &kp, double &kd) const
+    {
+        return wb_native_spring(&d->contact, delta, deltaFloor, &kp, &kd) != 0;
     }
 
     // Pre-tick (forced modes): clear what Bullet accumulated, gravity back,
@@ -237,28 +222,28 @@ struct Engine {
         }
         for (int i = 0; i < 2; ++i) {
             wb_ground_contact gc;
-            if (!forcedLaw(roles, i, gc, applied[i])) continue;
-            const double N = applied[i].N, f = applied[i].f;
-            const double F[3] = {N * gc.normal[0] + f, N * gc.normal[1], N * gc.normal[2]};
-            addForce(i, F, gc.point);
+            double F[3];
+            if (forcedLaw(roles, i, applied[i], &gc, F)) addForce(i, F, gc.point);
         }
     }
 
     // Before a native step: contact response for loaded feet only, with the
-    // law linearized at each foot's penetration.
+    // law linearized at each foot's penetration (the law's record of the
+    // foot: at its contact point when in the ground, else its clearance).
     void prepareNative(double h)
     {
         (void)h;
         for (int i = 0; i < 2; ++i) {
-            wb_ground_contact gc;
-            footContact(i, gc, applied[i]);
+            forcedLaw(roles, i, applied[i], nullptr, nullptr); // N, f: read back after the step
             btCollisionObject *o = legObject(i);
-            const bool loaded = d->contact.enabled && wb_roles_loaded(roles, i);
-            o->setCollisionFlags(loaded ? (o->getCollisionFlags() & ~btCollisionObject::CF_NO_CONTACT_RESPONSE)
-                                        : (o->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE));
             double kp, kd;
-            nativeSpring(applied[i].delta, kp, kd);
-            o->setContactStiffnessAndDamping(kp, kd);
+            const bool spring = nativeSpring(applied[i].delta, kp, kd);
+            const bool respond = spring && d->contact.enabled && wb_roles_loaded(roles, i);
+            o->setCollisionFlags(respond ? (o->getCollisionFlags() & ~btCollisionObject::CF_NO_CONTACT_RESPONSE)
+                                         : (o->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE));
+            // Bullet copies the stiffness into each manifold point it makes,
+            // responding or not
+            if (spring) o->setContactStiffnessAndDamping(kp, kd);
         }
     }
 
@@ -369,17 +354,17 @@ void configure_leg_object(Engine &E, btCollisionObject *o, int i)
 void build_rigid(Engine &E)
 {
     const wb_desc *d = E.d;
-    const double th[2] = {d->init.theta1, d->init.theta2}, w[2] = {d->init.omega1, d->init.omega2};
     for (int i = 0; i < 2; ++i) {
         const wb_leg &L = d->leg[i];
-        const double s = std::sin(th[i]), c = std::cos(th[i]);
+        wb_body_state st;
+        wb_leg_initial_body(d, i, &st);
         btRigidBody::btRigidBodyConstructionInfo ci(L.m, nullptr, E.legShape[i].get(), btVector3(L.J, L.J, L.J));
         E.body[i] = std::make_unique<btRigidBody>(ci);
         btRigidBody *b = E.body[i].get();
-        b->setCenterOfMassTransform(btTransform(btQuaternion(btVector3(0, 0, 1), th[i]),
-                                                btVector3(d->init.x0 + L.c * s, d->init.y0 - L.c * c, 0)));
-        b->setLinearVelocity(btVector3(d->init.vx0 + L.c * w[i] * c, d->init.vy0 + L.c * w[i] * s, 0));
-        b->setAngularVelocity(btVector3(0, 0, w[i]));
+        b->setCenterOfMassTransform(btTransform(btQuaternion(btVector3(0, 0, 1), st.theta),
+                                                btVector3(st.com[0], st.com[1], st.com[2])));
+        b->setLinearVelocity(btVector3(st.v[0], st.v[1], st.v[2]));
+        b->setAngularVelocity(btVector3(0, 0, st.omega));
         b->setLinearFactor(btVector3(1, 1, 0));
         b->setAngularFactor(btVector3(0, 0, 1));
         b->setDamping(0, 0);
@@ -387,7 +372,7 @@ void build_rigid(Engine &E)
         b->setFlags(0); // no gyroscopic term: the rotation is about a principal axis
         configure_leg_object(E, b, i);
         E.world->addRigidBody(b);
-        E.theta[i] = th[i];
+        E.theta[i] = st.theta;
     }
     E.hinge = std::make_unique<btHingeConstraint>(*E.body[0], *E.body[1], btVector3(0, d->leg[0].c, 0),
                                                   btVector3(0, d->leg[1].c, 0), btVector3(0, 0, 1),
@@ -416,16 +401,17 @@ void build_multibody(Engine &E)
     mb->setCanSleep(false);
     mb->setHasSelfCollision(false);
     mb->setUseGyroTerm(false);
-    const double th1 = d->init.theta1, w1 = d->init.omega1;
-    const double s = std::sin(th1), c = std::cos(th1);
-    const double vx = d->init.vx0 + L1.c * w1 * c, vy = d->init.vy0 + L1.c * w1 * s;
-    const double q1[3] = {th1, d->init.y0 - L1.c * c, d->init.x0 + L1.c * s};
+    wb_body_state b1, b2;
+    wb_leg_initial_body(d, 0, &b1);
+    wb_leg_initial_body(d, 1, &b2);
+    const double s = std::sin(b1.theta), c = std::cos(b1.theta);
+    const double q1[3] = {b1.theta, b1.com[1], b1.com[0]};
     // the planar joint's rates are in the leg's own (rotated) frame
-    const double qd1[3] = {w1, -s * vx + c * vy, c * vx + s * vy};
+    const double qd1[3] = {b1.omega, -s * b1.v[0] + c * b1.v[1], c * b1.v[0] + s * b1.v[1]};
     mb->setJointPosMultiDof(0, q1);
     mb->setJointVelMultiDof(0, qd1);
-    mb->setJointPos(1, d->init.theta2 - th1);
-    mb->setJointVel(1, d->init.omega2 - w1);
+    mb->setJointPos(1, b2.theta - b1.theta);
+    mb->setJointVel(1, b2.omega - b1.omega);
     E.mbworld->addMultiBody(mb);
     btAlignedObjectArray<btQuaternion> rot;
     btAlignedObjectArray<btVector3> org;
@@ -439,8 +425,8 @@ void build_multibody(Engine &E)
         mb->getLink(i).m_collider = col;
     }
     mb->updateCollisionObjectWorldTransforms(rot, org);
-    E.theta[0] = th1;
-    E.theta[1] = d->init.theta2;
+    E.theta[0] = b1.theta;
+    E.theta[1] = b2.theta;
 }
 
 int fail(wb_error *err, int code, const char *name, const char *what)
@@ -448,15 +434,19 @@ int fail(wb_error *err, int code, const char *name, const char *what)
     return wb_fail(err, code, "%s: %s", name, what);
 }
 
-// The parameters of every Bullet mode.
-enum { P_DT, P_ITERATIONS, NPARAMS };
+// The parameters of every Bullet mode; native adds its spring's onset floor.
+enum { P_DT, P_ITERATIONS, NPARAMS, P_FLOOR = NPARAMS, NPARAMS_NATIVE };
 #define BULLET_PARAMS(DT)                                                                              \
-    {{.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = DT, .lo = 1e-7, .hi = 0.05, .choices = nullptr, \
-      .help = "fixed time step (one substep per step)"},                                                  \
-     {.name = "iterations", .unit = "-", .type = WB_PARAM_INT, .def = WB_BULLET_SOLVER_ITERATIONS, .lo = 1,  \
-      .hi = 100000, .choices = nullptr, .help = "the constraint solver's iterations"}}
-const wb_param_def forced_params[NPARAMS] = BULLET_PARAMS(WB_BULLET_FORCED_DT);
-const wb_param_def native_params[NPARAMS] = BULLET_PARAMS(WB_BULLET_NATIVE_DT);
+    {.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = DT, .lo = 1e-7, .hi = 0.05, .choices = nullptr, \
+     .help = "fixed time step (one substep per step)"},                                                   \
+    {.name = "iterations", .unit = "-", .type = WB_PARAM_INT, .def = WB_BULLET_SOLVER_ITERATIONS, .lo = 1,   \
+     .hi = 100000, .choices = nullptr, .help = "the constraint solver's iterations"}
+const wb_param_def forced_params[NPARAMS] = {BULLET_PARAMS(WB_BULLET_FORCED_DT)};
+const wb_param_def native_params[NPARAMS_NATIVE] = {
+    BULLET_PARAMS(WB_BULLET_NATIVE_DT),
+    {.name = "delta_floor", .unit = "m", .type = WB_PARAM_REAL, .def = WB_BULLET_DELTA_FLOOR, .lo = 0.0,
+     .hi = 1e-3, .choices = nullptr,
+     .help = "kp, kd are the law's at max(delta, delta_floor); 0: no contact response at or above zero depth"}};
 
 int create(const wb_desc *d, const wb_params *p, void **content, wb_error *err, bool multibody, Mode mode,
            const char *name) noexcept
@@ -474,6 +464,7 @@ int create(const wb_desc *d, const wb_params *p, void **content, wb_error *err, 
         E->mode = mode;
         E->name = name;
         E->dt = p->v[P_DT];
+        if (mode == Mode::Native) E->deltaFloor = p->v[P_FLOOR];
         build_world(*E, (int)p->v[P_ITERATIONS]);
         if (multibody)
             build_multibody(*E);
@@ -500,7 +491,7 @@ static int bt_advance(void *content, const wb_roles *roles, double t_stop, wb_lo
     E->roles = roles; // read by the pre-tick callback during this step
     ev->n = 0;
     try {
-        const double h = (t_stop - E->t < E->dt && t_stop - E->t > 1e-12) ? t_stop - E->t : E->dt;
+        const double h = wb_step_size(E->t, E->dt, t_stop);
         if (E->mode == Mode::Native) E->prepareNative(h);
         // one substep of exactly h (maxSubSteps = 0: a variable step)
         E->world->stepSimulation(h, 0);
@@ -536,18 +527,15 @@ static void bt_forces(const void *content, const wb_roles *roles, wb_foot_force 
 {
     const Engine *E = static_cast<const Engine *>(content);
     for (int i = 0; i < 2; ++i) {
-        wb_ground_contact gc;
         if (E->mode == Mode::Forced) {
-            E->forcedLaw(roles, i, gc, out[i]);
+            E->forcedLaw(roles, i, out[i], nullptr, nullptr);
         } else if (E->stepped) {
             out[i] = E->applied[i];
-        } else if (E->forcedLaw(roles, i, gc, out[i])) {
+        } else if (E->forcedLaw(roles, i, out[i], nullptr, nullptr)) {
             // before the first step: Bullet's spring and damper at the state
             double kp, kd;
             E->nativeSpring(out[i].delta, kp, kd);
-            out[i].N = std::fmax(0.0, kp * out[i].delta + kd * out[i].delta_dot);
-            out[i].f = 0.0;
-            out[i].contacts = out[i].N > 0;
+            wb_native_force(kp, kd, &out[i]);
         }
     }
 }
@@ -606,7 +594,8 @@ double wb_bullet_planarity(const void *content)
     }                                                                                              \
     const wb_engine_ops var = {.name = cname, .summary = SUMMARY, .mode = WBMODE,                  \
                                .library = "Bullet", .version = WB_BULLET_VERSION, .flags = FLAGS,  \
-                               .locates_events = 0, .params = PARAMS, .nparams = NPARAMS,          \
+                               .locates_events = 0, .params = PARAMS,                             \
+                               .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]),                 \
                                .create = var##_create, .advance = bt_advance, .state = bt_state,   \
                                .forces = bt_forces, .stats = bt_stats, .destroy = bt_destroy}
 

@@ -6,6 +6,7 @@
 #ifndef WALKBENCH_BULLET_ENGINE_H
 #define WALKBENCH_BULLET_ENGINE_H
 
+#include "walkbench/adapter.h"
 #include "walkbench/engine.h"
 
 #ifdef __cplusplus
@@ -16,6 +17,11 @@ extern "C" {
  *  agrees with the reference core to 1 % on Table I (docs/engines.md). */
 #define WB_BULLET_FORCED_DT 1e-4
 #define WB_BULLET_NATIVE_DT 5e-4
+
+/** bullet-native's and bullet-mb-native's delta_floor [m] (adapter.h,
+ *  wb_native_spring): a contact that begins within a step (Bullet makes
+ *  its manifold point before the foot is in the ground) has a stiffness. */
+#define WB_BULLET_DELTA_FLOOR WB_NATIVE_DELTA_FLOOR
 
 /** Constraint solver iterations (Bullet's default is 10).  Measured on
  *  Table I, 20 s, bullet-native at its default dt (docs/engines.md): 20,

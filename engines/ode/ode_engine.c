@@ -34,9 +34,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "walkbench/adapter.h"
 #include "walkbench/geometry.h"
-#include "walkbench/law.h"
-#include "walkbench/walker.h"
 
 enum { MODE_FORCED, MODE_NATIVE, MODE_NATIVE_FIXED };
 enum { MAX_CONTACTS = 4 }; /* per foot: a flat box foot touches at 4 corners */
@@ -54,6 +53,7 @@ typedef struct ode_eng {
     dJointFeedback fb[2][MAX_CONTACTS];
     int ncontacts[2];       /* contact joints this step (native) */
     double kp0, kd0;        /* native-fixed constants [N/m, N s/m] */
+    double delta_floor;     /* native: the spring's onset floor [m] */
     double theta[2];        /* last leg angles, for unwrapping [rad] */
     wb_foot_force applied[2];
     double contact_pos[2][MAX_CONTACTS][3]; /* native: the step's contact points */
@@ -99,28 +99,21 @@ static void ode_init_once(void)
 /* Puts leg i's body at MODEL.md §8's initial state. */
 static void place_leg(ode_eng *E, int i)
 {
-    const wb_desc *d = E->d;
-    const wb_leg *L = &d->leg[i];
-    const double th = i ? d->init.theta2 : d->init.theta1;
-    const double w = i ? d->init.omega2 : d->init.omega1;
-    const double s = sin(th), c = cos(th);
-    dBodySetPosition(E->body[i], d->init.x0 + L->c * s, d->init.y0 - L->c * c, 0.0);
+    wb_body_state b;
+    wb_leg_initial_body(E->d, i, &b);
+    dBodySetPosition(E->body[i], b.com[0], b.com[1], b.com[2]);
     dMatrix3 R;
-    dRFromAxisAndAngle(R, 0, 0, 1, th);
+    dRFromAxisAndAngle(R, 0, 0, 1, b.theta);
     dBodySetRotation(E->body[i], R);
-    dBodySetLinearVel(E->body[i], d->init.vx0 + L->c * w * c, d->init.vy0 + L->c * w * s, 0.0);
-    dBodySetAngularVel(E->body[i], 0.0, 0.0, w);
-    E->theta[i] = th;
+    dBodySetLinearVel(E->body[i], b.v[0], b.v[1], b.v[2]);
+    dBodySetAngularVel(E->body[i], 0.0, 0.0, b.omega);
+    E->theta[i] = b.theta;
 }
 
 static double leg_angle(ode_eng *E, int i)
 {
-    const dReal *R = dBodyGetRotation(E->body[i]);
-    double th = atan2(R[4], R[0]);
-    /* continuous across +-pi */
-    while (th - E->theta[i] > M_PI) th -= 2 * M_PI;
-    while (th - E->theta[i] < -M_PI) th += 2 * M_PI;
-    return th;
+    const dReal *R = dBodyGetRotation(E->body[i]); /* 3 x 4, row-major */
+    return wb_unwrap_angle(atan2(R[4], R[0]), E->theta[i]);
 }
 
 void wb_ode_probe_foot(void *content, int leg, wb_ode_probe *p)
@@ -179,8 +172,10 @@ static void ode_destroy(void *content)
     free(E);
 }
 
-/* The parameters of every ODE mode; native-fixed adds its spring and damper. */
-enum { P_DT, P_STEPPER, P_ITERATIONS, P_KP, P_KD, NPARAMS_FIXED, NPARAMS = P_KP };
+/* The parameters of every ODE mode; native adds its spring's onset floor,
+ * native-fixed its spring and damper. */
+enum { P_DT, P_STEPPER, P_ITERATIONS, NPARAMS, P_FLOOR = NPARAMS, NPARAMS_NATIVE,
+       P_KP = NPARAMS, P_KD, NPARAMS_FIXED };
 static const char *const ode_steppers[] = {"world", "quick", NULL};
 #define ODE_COMMON_PARAMS(DT)                                                                     \
     [P_DT] = {.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = DT, .lo = 1e-7, .hi = 0.05,  \
@@ -191,7 +186,12 @@ static const char *const ode_steppers[] = {"world", "quick", NULL};
     [P_ITERATIONS] = {.name = "iterations", .unit = "-", .type = WB_PARAM_INT, .def = 100, .lo = 1, \
                       .hi = 100000, .help = "dWorldQuickStep's iterations (stepper = quick)"}
 static const wb_param_def ode_forced_params[NPARAMS] = {ODE_COMMON_PARAMS(WB_ODE_FORCED_DT)};
-static const wb_param_def ode_native_params[NPARAMS] = {ODE_COMMON_PARAMS(WB_ODE_NATIVE_DT)};
+static const wb_param_def ode_native_params[NPARAMS_NATIVE] = {
+    ODE_COMMON_PARAMS(WB_ODE_NATIVE_DT),
+    [P_FLOOR] = {.name = "delta_floor", .unit = "m", .type = WB_PARAM_REAL, .def = WB_ODE_DELTA_FLOOR,
+                 .lo = 0.0, .hi = 1e-3,
+                 .help = "kp, kd are the law's at max(delta, delta_floor); 0: a contact at zero depth is left out"},
+};
 static const wb_param_def ode_fixed_params[NPARAMS_FIXED] = {
     ODE_COMMON_PARAMS(WB_ODE_NATIVE_DT),
     [P_KP] = {.name = "kp", .unit = "N/m", .type = WB_PARAM_REAL, .def = NAN, .lo = 1.0, .hi = 1e12,
@@ -275,13 +275,11 @@ static int ode_create(const wb_desc *d, const wb_params *prm, void **content, wb
     dJointSetHingeAnchor(E->hinge, d->init.x0, d->init.y0, 0.0);
     dJointSetHingeAxis(E->hinge, 0, 0, 1);
     /* native-fixed: the linearized law at the static penetration under the
-     * walker's whole weight, delta0 = (m g cos(gamma) / k)^(2/3) */
-    const double W = (d->leg[0].m + d->leg[1].m) * d->g * cos(d->gamma);
-    const double delta0 = pow(W / d->contact.k, 2.0 / 3.0);
-    E->kp0 = d->contact.k * sqrt(delta0);
-    E->kd0 = d->contact.c * delta0 * sqrt(delta0);
+     * walker's whole weight (adapter.h) unless set */
+    wb_native_fixed_spring(d, &E->kp0, &E->kd0);
     if (mode == MODE_NATIVE_FIXED && !isnan(prm->v[P_KP])) E->kp0 = prm->v[P_KP];
     if (mode == MODE_NATIVE_FIXED && !isnan(prm->v[P_KD])) E->kd0 = prm->v[P_KD];
+    if (mode == MODE_NATIVE) E->delta_floor = prm->v[P_FLOOR];
     ode_jump = NULL;
     *content = E;
     return WB_OK;
@@ -289,98 +287,94 @@ static int ode_create(const wb_desc *d, const wb_params *prm, void **content, wb
 
 static void ode_state(const void *content, double *t, double q[4], double qd[4]);
 
-/* Foot i's contact with the ground for the forced law: ODE's own collision
- * for the round foot, the core's geometry module (libccd) for other shapes.
- * Returns 1 and the contact if the foot is in the ground. */
-static int foot_contact(ode_eng *E, int i, dContactGeom *cg)
+/* Foot i's contact with the ground as the law sees it (the probe's query,
+ * adapter.h): the native modes' and the round foot's from ODE's own
+ * collision (dCollide; the deepest of a box's corners), a forced capsule's
+ * or box's from the core's geometry module (libccd). */
+static int ode_contact(const void *engine, int i, wb_ground_contact *gc)
 {
-    if (E->d->foot.shape == WB_FOOT_SPHERE)
-        return dCollide(E->foot[i], E->ground, 1, cg, sizeof *cg) > 0;
-    const dReal *p = dBodyGetPosition(E->body[i]), *R = dBodyGetRotation(E->body[i]);
-    const double com[3] = {p[0], p[1], p[2]};
-    const double R3[9] = {R[0], R[1], R[2], R[4], R[5], R[6], R[8], R[9], R[10]};
-    wb_ground_contact gc;
-    if (wb_foot_ground_contact(E->d, i, com, R3, 0, &gc) != 1) return 0;
-    memset(cg, 0, sizeof *cg);
-    cg->depth = gc.depth;
-    for (int k = 0; k < 3; ++k) {
-        cg->pos[k] = gc.point[k];
-        cg->normal[k] = gc.normal[k];
+    const ode_eng *E = engine;
+    if (E->mode == MODE_FORCED && E->d->foot.shape != WB_FOOT_SPHERE) {
+        const dReal *p = dBodyGetPosition(E->body[i]), *R = dBodyGetRotation(E->body[i]);
+        const double com[3] = {p[0], p[1], p[2]};
+        const double R3[9] = {R[0], R[1], R[2], R[4], R[5], R[6], R[8], R[9], R[10]};
+        return wb_foot_ground_contact(E->d, i, com, R3, 0, gc) == 1;
     }
-    return 1;
+    dContactGeom cg[MAX_CONTACTS];
+    const int n = dCollide(E->foot[i], E->ground, MAX_CONTACTS, cg, sizeof cg[0]);
+    int deep = 0;
+    for (int k = 1; k < n; ++k)
+        if (cg[k].depth > cg[deep].depth) deep = k;
+    if (n > 0) {
+        gc->depth = cg[deep].depth;
+        for (int k = 0; k < 3; ++k) {
+            gc->point[k] = cg[deep].pos[k];
+            gc->normal[k] = cg[deep].normal[k];
+        }
+    }
+    return n > 0;
 }
 
-/* What the engine reports with no contact: the foot's clearance from the
- * body's own state (negative penetration), its lowest point's velocity. */
-static wb_foot_force free_foot(ode_eng *E, int i)
+static void ode_point_vel(const void *engine, int i, const double p[3], double v[3])
 {
-    double t, q[4], qd[4], x;
+    const ode_eng *E = engine;
+    dVector3 w;
+    dBodyGetPointVel(E->body[i], p[0], p[1], p[2], w);
+    for (int k = 0; k < 3; ++k) v[k] = w[k];
+}
+
+/* The law at foot i now (adapter.h's wb_forced_law): 1 when it acts, with
+ * the world force F to apply at gc->point. */
+static int forced_law(const ode_eng *E, const wb_roles *roles, int i, wb_foot_force *ff,
+                      wb_ground_contact *gc, double F[3])
+{
+    double t, q[4], qd[4];
     ode_state(E, &t, q, qd);
-    const double delta = wb_foot_penetration(E->d, i, q, &x);
-    dVector3 v;
-    dBodyGetPointVel(E->body[i], x, -delta, 0.0, v);
-    return (wb_foot_force){.delta = delta, .delta_dot = -v[1], .vt = v[0], .cop = {x, -delta}};
-}
-
-/* The law at foot i now; *cg receives the contact when the foot is loaded
- * and in the ground (returns 1 then). */
-static int forced_law(ode_eng *E, const wb_roles *roles, int i, wb_foot_force *ff, dContactGeom *cg)
-{
-    *ff = free_foot(E, i);
-    if (!E->d->contact.enabled || !wb_roles_loaded(roles, i) || !foot_contact(E, i, cg)) return 0;
-    dVector3 v;
-    dBodyGetPointVel(E->body[i], cg->pos[0], cg->pos[1], cg->pos[2], v);
-    /* normal n points out of the ground; the tangent is +X */
-    const double rate = -(v[0] * cg->normal[0] + v[1] * cg->normal[1] + v[2] * cg->normal[2]);
-    const double N = wb_law_normal(&E->d->contact, cg->depth, rate, NULL, NULL);
-    const double f = wb_law_friction_coef(&E->d->contact, v[0], NULL) * N;
-    *ff = (wb_foot_force){.N = N, .f = f, .delta = cg->depth, .delta_dot = rate, .vt = v[0],
-                          .contacts = N > 0, .cop = {cg->pos[0], cg->pos[1]}};
-    return 1;
+    const wb_leg_probe probe = {.contact = ode_contact, .point_vel = ode_point_vel, .engine = E};
+    return wb_forced_law(E->d, roles, i, q, &probe, ff, gc, F);
 }
 
 static void apply_forced(ode_eng *E, const wb_roles *roles)
 {
     for (int i = 0; i < 2; ++i) {
-        dContactGeom cg;
-        if (!forced_law(E, roles, i, &E->applied[i], &cg)) continue;
-        const double N = E->applied[i].N, f = E->applied[i].f;
-        dBodyAddForceAtPos(E->body[i], N * cg.normal[0] + f, N * cg.normal[1], N * cg.normal[2],
-                           cg.pos[0], cg.pos[1], cg.pos[2]);
+        wb_ground_contact gc;
+        double F[3];
+        if (forced_law(E, roles, i, &E->applied[i], &gc, F))
+            dBodyAddForceAtPos(E->body[i], F[0], F[1], F[2], gc.point[0], gc.point[1], gc.point[2]);
     }
 }
 
-/* The spring and damper of a native contact at depth [N/m, N s/m]. */
-static void native_spring(const ode_eng *E, double depth, double *kp, double *kd)
+/* The spring and damper of a native contact at depth [N/m, N s/m]; 0: none. */
+static int native_spring(const ode_eng *E, double depth, double *kp, double *kd)
 {
-    const wb_contact *c = &E->d->contact;
     *kp = E->kp0;
     *kd = E->kd0;
-    if (E->mode == MODE_NATIVE) { /* the law linearized at this depth */
-        *kp = c->k * sqrt(depth);
-        *kd = c->c * depth * sqrt(depth);
-    }
+    if (E->mode == MODE_NATIVE) /* the law linearized at this depth */
+        return wb_native_spring(&E->d->contact, depth, E->delta_floor, kp, kd);
+    return 1;
 }
 
 static void make_native_contacts(ode_eng *E, const wb_roles *roles, double h)
 {
     dJointGroupEmpty(E->contacts);
     for (int i = 0; i < 2; ++i) {
-        dContactGeom cg[MAX_CONTACTS];
         E->ncontacts[i] = 0;
-        E->applied[i] = free_foot(E, i);
-        if (!E->d->contact.enabled || !wb_roles_loaded(roles, i)) continue;
+        /* the geometry the law would see, at the deepest point (N and f are
+         * read back after the step) */
+        wb_ground_contact gc;
+        if (!forced_law(E, roles, i, &E->applied[i], &gc, NULL)) continue;
+        const dReal *com = dBodyGetPosition(E->body[i]);
+        for (int k = 0; k < 3; ++k) E->contact_arm[i][k] = gc.point[k] - com[k];
+        dContactGeom cg[MAX_CONTACTS];
         const int n = dCollide(E->foot[i], E->ground, MAX_CONTACTS, cg, sizeof cg[0]);
-        const wb_contact *c = &E->d->contact;
         for (int k = 0; k < n; ++k) {
             double kp, kd;
-            native_spring(E, cg[k].depth, &kp, &kd);
-            if (!(h * kp + kd > 0)) continue;
+            if (!native_spring(E, cg[k].depth, &kp, &kd) || !(h * kp + kd > 0)) continue;
             dContact ct;
             memset(&ct, 0, sizeof ct);
             ct.geom = cg[k];
             ct.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
-            ct.surface.mu = c->mud;
+            ct.surface.mu = E->d->contact.mud;
             ct.surface.soft_erp = h * kp / (h * kp + kd);
             ct.surface.soft_cfm = 1.0 / (h * kp + kd);
             dJointID j = dJointCreateContact(E->world, E->contacts, &ct);
@@ -389,18 +383,6 @@ static void make_native_contacts(ode_eng *E, const wb_roles *roles, double h)
             for (int a = 0; a < 3; ++a) E->contact_pos[i][E->ncontacts[i]][a] = cg[k].pos[a];
             E->ncontacts[i]++;
         }
-        if (n > 0) { /* the geometry the law would see: the deepest point */
-            int deep = 0;
-            for (int k = 1; k < n; ++k)
-                if (cg[k].depth > cg[deep].depth) deep = k;
-            dVector3 v;
-            dBodyGetPointVel(E->body[i], cg[deep].pos[0], cg[deep].pos[1], cg[deep].pos[2], v);
-            const dReal *com = dBodyGetPosition(E->body[i]);
-            for (int k = 0; k < 3; ++k) E->contact_arm[i][k] = cg[deep].pos[k] - com[k];
-            E->applied[i].delta = cg[deep].depth;
-            E->applied[i].delta_dot = -v[1];
-            E->applied[i].vt = v[0];
-        }
     }
 }
 
@@ -408,7 +390,7 @@ static int ode_advance(void *content, const wb_roles *roles, double t_stop, wb_l
 {
     ode_eng *E = content;
     ev->n = 0;
-    const double h = (t_stop - E->t < E->dt && t_stop - E->t > 1e-12) ? t_stop - E->t : E->dt;
+    const double h = wb_step_size(E->t, E->dt, t_stop);
     jmp_buf here;
     ode_jump = &here;
     if (setjmp(here)) {
@@ -474,20 +456,17 @@ static void ode_state(const void *content, double *t, double q[4], double qd[4])
 
 static void ode_forces(const void *content, const wb_roles *roles, wb_foot_force out[2])
 {
-    ode_eng *E = (ode_eng *)content; /* ODE's queries take non-const handles; nothing changes */
+    const ode_eng *E = content;
     for (int i = 0; i < 2; ++i) {
-        dContactGeom cg;
         if (E->mode == MODE_FORCED) {
-            forced_law(E, roles, i, &out[i], &cg);
+            forced_law(E, roles, i, &out[i], NULL, NULL);
         } else if (E->stepped) {
             out[i] = E->applied[i];
-        } else if (forced_law(E, roles, i, &out[i], &cg)) {
+        } else if (forced_law(E, roles, i, &out[i], NULL, NULL)) {
             /* before the first step: ODE's spring and damper at the state */
             double kp, kd;
             native_spring(E, out[i].delta, &kp, &kd);
-            out[i].N = fmax(0.0, kp * out[i].delta + kd * out[i].delta_dot);
-            out[i].f = 0.0;
-            out[i].contacts = out[i].N > 0;
+            wb_native_force(kp, kd, &out[i]);
         }
     }
 }

@@ -16,6 +16,10 @@ extern "C" {
 #define WB_ODE_FORCED_DT 1e-4
 #define WB_ODE_NATIVE_DT 5e-4
 
+/** ode-native's delta_floor [m] (adapter.h, wb_native_spring): 0, a contact
+ *  at zero depth gets no row (ODE's collision reports no negative depth). */
+#define WB_ODE_DELTA_FLOOR 0.0
+
 extern const wb_engine_ops wb_engine_ode_forced;
 extern const wb_engine_ops wb_engine_ode_native;
 extern const wb_engine_ops wb_engine_ode_native_fixed;

@@ -56,10 +56,10 @@ static void contact_at(const wb_desc *d, const wb_pose *p, int i, const double *
                        contact_eval *ce, int want_partials)
 {
     const wb_foot ft = wb_walker_foot(d, p, i, qd);
-    double Nd = 0, Nr = 0, dmu = 0;
-    ce->N = wb_law_normal(&d->contact, ft.delta, ft.delta_dot, &Nd, &Nr);
-    const double mu = wb_law_friction_coef(&d->contact, ft.vt, &dmu);
-    ce->f = mu * ce->N;
+    wb_law_eval law;
+    wb_law_eval_at(&d->contact, ft.delta, ft.delta_dot, ft.vt, &law);
+    ce->N = law.N;
+    ce->f = law.f;
     if (!want_partials) return;
     const wb_leg *L = &d->leg[i];
     const double a = L->l - L->r, w = qd[WB_TH1 + i], s = p->s[i], c = p->c[i];
@@ -67,9 +67,12 @@ static void contact_at(const wb_desc *d, const wb_pose *p, int i, const double *
     const double ddel[NZ] = {-1.0, -a * s, 0.0, 0.0, 0.0};
     const double drate[NZ] = {0.0, -a * c * w, 0.0, -1.0, -a * s};
     const double dvt[NZ] = {0.0, -a * w * s, 1.0, 0.0, a * c + L->r};
+    /* the chain rule through MODEL.md §3; df/dz grouped as
+     * dmu/dvt dvt/dz N + mu dN/dz, which is df_dvt dvt/dz + df_ddelta
+     * ddelta/dz + df_drate drate/dz rounded as this Jacobian always was */
     for (int z = 0; z < NZ; ++z) {
-        ce->dN[z] = Nd * ddel[z] + Nr * drate[z];
-        ce->df[z] = dmu * dvt[z] * ce->N + mu * ce->dN[z];
+        ce->dN[z] = law.dN_ddelta * ddel[z] + law.dN_drate * drate[z];
+        ce->df[z] = law.dmu_dvt * dvt[z] * law.N + law.mu * ce->dN[z];
     }
 }
 

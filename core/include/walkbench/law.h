@@ -31,6 +31,27 @@ double wb_law_normal(const wb_contact *c, double delta, double delta_dot,
  *  is f = mu(v) N.  *dmu (nullable) receives dmu/dv [s/m].  Pure. */
 double wb_law_friction_coef(const wb_contact *c, double v, double *dmu);
 
+/** The law and its Jacobian at one contact state, in one evaluation. */
+typedef struct wb_law_eval {
+    double N;         /**< normal force, wb_law_normal [N] */
+    double mu;        /**< friction coefficient mu(vt), wb_law_friction_coef [-] */
+    double f;         /**< friction force mu N [N] */
+    double dN_ddelta; /**< dN/d(delta) [N/m] */
+    double dN_drate;  /**< dN/d(delta_dot) [N s/m] */
+    double dmu_dvt;   /**< dmu/d(vt) [s/m] */
+    double df_ddelta; /**< df/d(delta) = mu dN/d(delta) [N/m] */
+    double df_drate;  /**< df/d(delta_dot) = mu dN/d(delta_dot) [N s/m] */
+    double df_dvt;    /**< df/d(vt) = N dmu/d(vt) [N s/m] */
+} wb_law_eval;
+
+/** N, f and their partials with respect to the penetration delta [m], its
+ *  rate delta_dot [m/s] and the slip velocity vt [m/s], at one state: what
+ *  an implicit mode needs to put the law into its constraint rows, and what
+ *  the reference core's Jacobian chains through the contact kinematics.
+ *  Every partial is 0 where N is clamped (out of the ground, or pulling).
+ *  Pure. */
+void wb_law_eval_at(const wb_contact *c, double delta, double delta_dot, double vt, wb_law_eval *out);
+
 /** Potential energy stored by the elastic part of the normal force,
  *  (2/5) k delta^5/2 for delta > 0 [J].  Pure. */
 double wb_law_elastic_energy(const wb_contact *c, double delta);

@@ -1,0 +1,150 @@
+/* walkbench — the glue every engine adapter needs, written once.
+ *
+ * An adapter builds MODEL.md §8's walker in its engine, makes the contact
+ * forces (the law applied as forces, or the engine's own contact set from
+ * the law) and reads the state back.  What does not depend on the engine
+ * is here, so that a new adapter writes only its engine's calls:
+ *
+ *   - the legs' initial body states from the description's [initial]
+ *     (wb_leg_initial_body);
+ *   - a leg's angle kept continuous across +-pi (wb_unwrap_angle), and
+ *     the size of a fixed step that must not pass the run loop's stop
+ *     time (wb_step_size);
+ *   - the forced law at a foot: the roles, the contact the engine's
+ *     collision reports, the velocity of the foot's material point there,
+ *     giving the wb_foot_force that forces() reports and the world force
+ *     to apply (wb_forced_law, and wb_law_at_contact below it);
+ *   - the law linearized into a native spring-damper, with one onset
+ *     policy (wb_native_spring), the constants of a native-fixed mode
+ *     (wb_native_fixed_spring), and the force such a contact carries at a
+ *     state (wb_native_force);
+ *   - the law with its Jacobian in one call, for implicit modes: that one
+ *     is the law's own, wb_law_eval_at in law.h.
+ *
+ * Units are SI throughout: m, s, kg, N, rad.  World frame = the ramp frame
+ * of MODEL.md §1: X down the ramp, Y out of it, Z out of the walking plane;
+ * the ground is Y = 0 and its normal points out of the ground.  All
+ * functions are pure except for the calls they make through a wb_leg_probe.
+ */
+#ifndef WALKBENCH_ADAPTER_H
+#define WALKBENCH_ADAPTER_H
+
+#include "walkbench/desc.h"
+#include "walkbench/engine.h"
+#include "walkbench/geometry.h"
+#include "walkbench/law.h"
+#include "walkbench/roles.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- initial state and angles ---------------------------------------------- */
+
+/** A leg's rigid body in the plane (MODEL.md §8: origin at its centre of
+ *  mass, rotation about +Z). */
+typedef struct wb_body_state {
+    double com[3];  /**< centre of mass in the world [m]; z = 0 */
+    double theta;   /**< rotation about +Z from the body frame to the world
+                         [rad]: the leg angle theta_i */
+    double v[3];    /**< velocity of the centre of mass [m/s]; z = 0 */
+    double omega;   /**< angular velocity about +Z [rad/s] */
+} wb_body_state;
+
+/** Leg `leg`'s (0 or 1) body at the description's [initial] state:
+ *  com = (x0 + c sin th, y0 - c cos th, 0), v = (vx0 + c w cos th,
+ *  vy0 + c w sin th, 0), theta = th, omega = w (MODEL.md §8).  Pure. */
+void wb_leg_initial_body(const wb_desc *d, int leg, wb_body_state *b);
+
+/** The angle raw [rad] (e.g. an atan2 of the body's rotation, in
+ *  [-pi, pi]) moved by whole turns to within pi of prev [rad], the leg's
+ *  angle at the last step: the leg angle stays continuous across +-pi.
+ *  Pure. */
+double wb_unwrap_angle(double raw, double prev);
+
+/** The step [s] a fixed-step engine at time t [s] with time step dt [s]
+ *  takes towards t_stop [s]: dt, or what is left to t_stop when that is
+ *  shorter (and more than 1e-12 s, so that rounding never makes a step of
+ *  nothing).  Pure. */
+double wb_step_size(double t, double dt, double t_stop);
+
+/* ---- the forced law ----------------------------------------------------------- */
+
+/** The law at one contact point, no roles: gc is the foot's contact (depth
+ *  [m], deepest point [m], unit normal out of the ground), v the velocity
+ *  [m/s] of the foot's material point at gc->point.  Fills *ff with
+ *  N = wb_law_normal(depth, delta_dot) [N], f = mu(vt) N [N],
+ *  delta = depth, delta_dot = -v . n (> 0: going deeper), vt = v_x (the
+ *  slip along the ground), contacts = (N > 0), cop = the point's (x, y);
+ *  and F (nullable) with the world force on the foot, F = N n + f X [N],
+ *  to be applied at gc->point.  Pure. */
+void wb_law_at_contact(const wb_contact *c, const wb_ground_contact *gc, const double v[3],
+                       wb_foot_force *ff, double F[3]);
+
+/** How the core reads one engine's legs: two queries the adapter answers
+ *  from its engine. */
+typedef struct wb_leg_probe {
+    /** The foot of leg `leg` against the ground now, as the engine's (or
+     *  the core geometry module's) collision sees it: 1 and *gc when the
+     *  foot is in the ground (its deepest point), 0 when it is not. */
+    int (*contact)(const void *engine, int leg, wb_ground_contact *gc);
+    /** Velocity [m/s], in the world, of leg `leg`'s material point that is
+     *  at world position p [m] now. */
+    void (*point_vel)(const void *engine, int leg, const double p[3], double v[3]);
+    const void *engine; /**< passed to both */
+} wb_leg_probe;
+
+/** The forced law at leg `leg`'s foot now, for the roles given, with the
+ *  walker at the paper's coordinates q (the adapter's state()).
+ *
+ *  The law acts when contact is enabled, the leg is loaded
+ *  (wb_roles_loaded) and probe->contact finds the foot in the ground: then
+ *  *ff and F are wb_law_at_contact's at that contact, *gc (nullable)
+ *  receives it, and the return is 1; apply F at gc->point.
+ *  Otherwise the return is 0, F (nullable) is zero and *ff reports the
+ *  foot with no force: delta = its penetration at q (negative clearance,
+ *  wb_foot_penetration), delta_dot and vt from the velocity of the
+ *  material point at its lowest point, cop = that point, N = f = 0,
+ *  contacts = 0.  A foot the law does not act on is not collided at all. */
+int wb_forced_law(const wb_desc *d, const wb_roles *roles, int leg, const double q[4],
+                  const wb_leg_probe *probe, wb_foot_force *ff, wb_ground_contact *gc, double F[3]);
+
+/* ---- the native spring-damper ------------------------------------------------- */
+
+/** The default onset floor of a native contact's spring [m]: the smallest
+ *  penetration its stiffness and damping are evaluated at (see
+ *  wb_native_spring).  One micrometre: about 1/50 of the depth a heel
+ *  strike reaches in one default native step (h dδ/dt, 5e-4 s x 0.1 m/s). */
+#define WB_NATIVE_DELTA_FLOOR 1e-6
+
+/** The law's spring and damper at penetration delta [m], the law
+ *  linearized as MODEL.md §4 reads it: kp = k δe^1/2 [N/m],
+ *  kd = c δe^3/2 [N s/m], so that kp δ + kd δ̇ is the law's N at δe = δ.
+ *
+ *  The onset policy: δe = max(delta, floor) [m].  At a contact's onset the
+ *  law has no stiffness (k δ^1/2 -> 0), which an engine's contact row
+ *  cannot carry; the floor gives every contact at least the stiffness of a
+ *  penetration of `floor`.  With floor = 0 a contact at zero (or negative)
+ *  penetration gets no spring at all.  Returns 1 when there is a spring
+ *  (δe > 0), 0 when there is none (kp = kd = 0): the adapter then creates
+ *  no contact there.  Every native mode uses this, with its `delta_floor`
+ *  parameter (default WB_NATIVE_DELTA_FLOOR).  Pure. */
+int wb_native_spring(const wb_contact *c, double delta, double floor, double *kp, double *kd);
+
+/** A native-fixed mode's constants, set once as a stock-simulator user
+ *  sets them: the law's spring and damper (floor 0) at the static
+ *  penetration of the walker's whole weight on one foot,
+ *  δ0 = (W/k)^(2/3) [m] with W = total mass x g cos γ [N]; kp0 = k δ0^1/2
+ *  [N/m], kd0 = c δ0^3/2 [N s/m].  Returns δ0.  Pure. */
+double wb_native_fixed_spring(const wb_desc *d, double *kp, double *kd);
+
+/** The force a native spring-damper (kp [N/m], kd [N s/m]) carries at the
+ *  state *ff reports (its delta and delta_dot): N = max(0, kp δ + kd δ̇),
+ *  f = 0, contacts = (N > 0) — what forces() reports before a native
+ *  engine's first step, when no contact has been solved yet. */
+void wb_native_force(double kp, double kd, wb_foot_force *ff);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

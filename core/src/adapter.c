@@ -1,0 +1,100 @@
+/* walkbench — the engine adapters' shared glue (adapter.h). */
+#include "walkbench/adapter.h"
+
+#include <math.h>
+#include <string.h>
+
+void wb_leg_initial_body(const wb_desc *d, int leg, wb_body_state *b)
+{
+    const wb_leg *L = &d->leg[leg];
+    const double th = leg ? d->init.theta2 : d->init.theta1;
+    const double w = leg ? d->init.omega2 : d->init.omega1;
+    const double s = sin(th), c = cos(th);
+    b->com[0] = d->init.x0 + L->c * s;
+    b->com[1] = d->init.y0 - L->c * c;
+    b->com[2] = 0.0;
+    b->theta = th;
+    b->v[0] = d->init.vx0 + L->c * w * c;
+    b->v[1] = d->init.vy0 + L->c * w * s;
+    b->v[2] = 0.0;
+    b->omega = w;
+}
+
+double wb_unwrap_angle(double raw, double prev)
+{
+    while (raw - prev > M_PI) raw -= 2 * M_PI;
+    while (raw - prev < -M_PI) raw += 2 * M_PI;
+    return raw;
+}
+
+double wb_step_size(double t, double dt, double t_stop)
+{
+    return (t_stop - t < dt && t_stop - t > 1e-12) ? t_stop - t : dt;
+}
+
+void wb_law_at_contact(const wb_contact *c, const wb_ground_contact *gc, const double v[3],
+                       wb_foot_force *ff, double F[3])
+{
+    const double *n = gc->normal;
+    /* the penetration rate along the normal (out of the ground); the slip
+     * along the ground's +X */
+    const double rate = -(v[0] * n[0] + v[1] * n[1] + v[2] * n[2]);
+    const double N = wb_law_normal(c, gc->depth, rate, NULL, NULL);
+    const double f = wb_law_friction_coef(c, v[0], NULL) * N;
+    *ff = (wb_foot_force){.N = N, .f = f, .delta = gc->depth, .delta_dot = rate, .vt = v[0],
+                          .contacts = N > 0, .cop = {gc->point[0], gc->point[1]}};
+    if (F) {
+        F[0] = N * n[0] + f;
+        F[1] = N * n[1];
+        F[2] = N * n[2];
+    }
+}
+
+int wb_forced_law(const wb_desc *d, const wb_roles *roles, int leg, const double q[4],
+                  const wb_leg_probe *probe, wb_foot_force *ff, wb_ground_contact *gc, double F[3])
+{
+    wb_ground_contact here;
+    if (!gc) gc = &here;
+    if (d->contact.enabled && wb_roles_loaded(roles, leg) && probe->contact(probe->engine, leg, gc)) {
+        double v[3];
+        probe->point_vel(probe->engine, leg, gc->point, v);
+        wb_law_at_contact(&d->contact, gc, v, ff, F);
+        return 1;
+    }
+    /* no force: the foot's lowest point at q, and its material point's
+     * velocity there */
+    double x, v[3];
+    const double delta = wb_foot_penetration(d, leg, q, &x);
+    const double p[3] = {x, -delta, 0.0};
+    probe->point_vel(probe->engine, leg, p, v);
+    *ff = (wb_foot_force){.delta = delta, .delta_dot = -v[1], .vt = v[0], .cop = {x, -delta}};
+    if (F) F[0] = F[1] = F[2] = 0.0;
+    return 0;
+}
+
+int wb_native_spring(const wb_contact *c, double delta, double floor, double *kp, double *kd)
+{
+    const double de = fmax(delta, floor);
+    if (!(de > 0.0)) {
+        *kp = *kd = 0.0;
+        return 0;
+    }
+    *kp = c->k * sqrt(de);
+    *kd = c->c * de * sqrt(de);
+    return 1;
+}
+
+double wb_native_fixed_spring(const wb_desc *d, double *kp, double *kd)
+{
+    const double W = wb_desc_total_mass(d) * d->g * cos(d->gamma);
+    const double delta0 = pow(W / d->contact.k, 2.0 / 3.0);
+    wb_native_spring(&d->contact, delta0, 0.0, kp, kd);
+    return delta0;
+}
+
+void wb_native_force(double kp, double kd, wb_foot_force *ff)
+{
+    ff->N = fmax(0.0, kp * ff->delta + kd * ff->delta_dot);
+    ff->f = 0.0;
+    ff->contacts = ff->N > 0;
+}
