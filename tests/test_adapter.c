@@ -133,6 +133,61 @@ static void native_spring_is_the_law_linearized(void **state)
     assert_int_equal(ff.contacts, 1);
 }
 
+/* One foot's spring shared among its contact points: the foot carries the
+ * spring of its deepest point once, whatever the number of points; one
+ * point is left alone; a point that just touches takes almost nothing. */
+static void native_share_carries_the_foot_once(void **state)
+{
+    (void)state;
+    const wb_contact c = wb_desc_default().contact;
+    double kp[4], kd[4], kp1, kd1;
+    const double d1[1] = {4e-4};
+    wb_native_spring(&c, d1[0], 0.0, &kp1, &kd1);
+    kp[0] = kp1;
+    kd[0] = kd1;
+    wb_native_share(1, d1, kp, kd);
+    assert_true(kp[0] == kp1 && kd[0] == kd1); /* bit for bit */
+    /* a box's edge: two corners at one depth get half each */
+    const double d2[2] = {4e-4, 4e-4};
+    for (int k = 0; k < 2; ++k) wb_native_spring(&c, d2[k], 0.0, &kp[k], &kd[k]);
+    wb_native_share(2, d2, kp, kd);
+    for (int k = 0; k < 2; ++k) {
+        assert_near(kp[k], kp1 / 2, 1e-12 * kp1);
+        assert_near(kd[k], kd1 / 2, 1e-12 * kd1);
+    }
+    /* a flat foot, heel deeper than toe: the elastic force and the damping
+     * of the deepest point, split in proportion to each corner's own */
+    const double d4[4] = {9e-4, 9e-4, 1e-4, 1e-4};
+    double own[4];
+    for (int k = 0; k < 4; ++k) {
+        wb_native_spring(&c, d4[k], 0.0, &kp[k], &kd[k]);
+        own[k] = kp[k] * d4[k];
+    }
+    const double F = own[0], kdm = kd[0];
+    wb_native_share(4, d4, kp, kd);
+    double sumF = 0, sumkd = 0;
+    for (int k = 0; k < 4; ++k) {
+        sumF += kp[k] * d4[k];
+        sumkd += kd[k];
+    }
+    assert_near(sumF, F, 1e-12 * F);
+    assert_near(sumkd, kdm, 1e-12 * kdm);
+    assert_near(kp[0] * d4[0] / (kp[2] * d4[2]), own[0] / own[2], 1e-9 * own[0] / own[2]);
+    /* the toe's corners just touching: the heel's edge carries it all */
+    const double d5[4] = {9e-4, 9e-4, 1e-12, 1e-12};
+    for (int k = 0; k < 4; ++k) wb_native_spring(&c, d5[k], 0.0, &kp[k], &kd[k]);
+    const double kph = kp[0];
+    wb_native_share(4, d5, kp, kd);
+    assert_near(kp[0], kph / 2, 1e-6 * kph);
+    assert_true(kp[2] * d5[2] < 1e-9 * kp[0] * d5[0]);
+    /* nothing in the ground: equal shares of what there is */
+    const double d0[2] = {0.0, 0.0};
+    kp[0] = kp[1] = 10.0;
+    kd[0] = kd[1] = 2.0;
+    wb_native_share(2, d0, kp, kd);
+    assert_true(kp[0] == 5.0 && kp[1] == 5.0 && kd[0] == 1.0 && kd[1] == 1.0);
+}
+
 /* A probe over the paper's own kinematics: leg i a rigid body whose angle
  * is theta_i, hip at (x0, y0) — what a perfect engine would report. */
 typedef struct paper_engine {
@@ -218,6 +273,7 @@ int main(void)
         cmocka_unit_test(angles_unwrap_across_pi),
         cmocka_unit_test(steps_stop_at_t_stop),
         cmocka_unit_test(native_spring_is_the_law_linearized),
+        cmocka_unit_test(native_share_carries_the_foot_once),
         cmocka_unit_test(forced_law_is_the_reference),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

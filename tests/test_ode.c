@@ -203,6 +203,54 @@ static void capsule_foot_runs(void **state)
     wb_result_free(&r);
 }
 
+/* A box foot's edge is two of ODE's contact points at one depth, a flat
+ * foot four.  ode-native shares the foot's spring among them
+ * (wb_native_share), so that it carries the law of its deepest point once,
+ * as ode-forced does: on a 5 cm box foot, which walks, the read-back normal
+ * force is the law at the deepest point (RMS within 15 %, like the round
+ * foot's), not twice it, and the gait is ode-forced's to 1 %.  Giving every
+ * point the whole foot's spring doubled the force and made this walker fall
+ * at 1.2 s. */
+typedef struct box_watch {
+    const wb_desc *d;
+    double sum_ratio, sum_sq;
+    int n, multi;
+} box_watch;
+
+static void watch_box(void *user, const wb_sample *s)
+{
+    box_watch *B = user;
+    for (int i = 0; i < 2; ++i) {
+        const double law = wb_law_normal(&B->d->contact, s->foot[i].delta, s->foot[i].delta_dot, NULL, NULL);
+        if (s->role[i] != WB_STANCE || !(law > 1.0) || s->foot[i].contacts < 2) continue;
+        B->sum_ratio += s->foot[i].N / law;
+        B->sum_sq += (s->foot[i].N - law) * (s->foot[i].N - law) / (law * law);
+        B->n++;
+    }
+}
+
+static void box_foot_native_carries_the_law_once(void **state)
+{
+    (void)state;
+    const char *sets[] = {"foot.shape=box", "foot.length=0.05", "foot.height=0.04", "foot.width=0.05",
+                          "run.output_dt=0"};
+    const wb_desc d = load_scenario("table1.ini", sets, 5);
+    box_watch B = {.d = &d};
+    wb_result nat = run_engine(&d, &wb_engine_ode_native, 0, 10.0, watch_box, &B);
+    wb_result frc = run_engine(&d, &wb_engine_ode_forced, 0, 10.0, NULL, NULL);
+    print_message("box foot: ode-native N / law at the deepest point %.3f mean, %.3f RMS difference over %d "
+                  "samples with 2+ contacts; step length %.6f against ode-forced's %.6f\n",
+                  B.sum_ratio / B.n, sqrt(B.sum_sq / B.n), B.n, nat.summary.step_length, frc.summary.step_length);
+    assert_false(nat.fell);
+    assert_false(frc.fell);
+    assert_true(B.n > 1000);
+    assert_true(fabs(B.sum_ratio / B.n - 1.0) < 0.1);
+    assert_true(sqrt(B.sum_sq / B.n) < 0.15);
+    assert_true(rel_diff(nat.summary.step_length, frc.summary.step_length) < 0.01);
+    wb_result_free(&nat);
+    wb_result_free(&frc);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -213,6 +261,7 @@ int main(void)
         cmocka_unit_test(planarity_over_10s),
         cmocka_unit_test(ode_forced_energy_drift_shrinks),
         cmocka_unit_test(capsule_foot_runs),
+        cmocka_unit_test(box_foot_native_carries_the_law_once),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

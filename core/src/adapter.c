@@ -92,6 +92,28 @@ double wb_native_fixed_spring(const wb_desc *d, double *kp, double *kd)
     return delta0;
 }
 
+void wb_native_share(int n, const double depth[], double kp[], double kd[])
+{
+    if (n <= 1) return;
+    int deep = 0;
+    double S = 0.0;
+    for (int k = 0; k < n; ++k) {
+        if (depth[k] > depth[deep]) deep = k;
+        S += kp[k] * depth[k];
+    }
+    const double kpm = kp[deep], kdm = kd[deep], Fm = kpm * depth[deep];
+    for (int k = 0; k < n; ++k) {
+        if (!(S > 0.0)) { /* nothing in the ground yet: equal shares */
+            kp[k] /= n;
+            kd[k] /= n;
+            continue;
+        }
+        const double w = kp[k] * depth[k] / S;
+        kp[k] = Fm * kp[k] / S; /* = kp_max depth_max w / depth[k] */
+        kd[k] = kdm * w;
+    }
+}
+
 void wb_native_force(double kp, double kd, wb_foot_force *ff)
 {
     ff->N = fmax(0.0, kp * ff->delta + kd * ff->delta_dot);

@@ -367,9 +367,17 @@ static void make_native_contacts(ode_eng *E, const wb_roles *roles, double h)
         for (int k = 0; k < 3; ++k) E->contact_arm[i][k] = gc.point[k] - com[k];
         dContactGeom cg[MAX_CONTACTS];
         const int n = dCollide(E->foot[i], E->ground, MAX_CONTACTS, cg, sizeof cg[0]);
+        /* each point's spring, then the foot's shared among them (a box's
+         * corners: the foot carries the law of its deepest point once) */
+        double kps[MAX_CONTACTS], kds[MAX_CONTACTS], at[MAX_CONTACTS];
         for (int k = 0; k < n; ++k) {
-            double kp, kd;
-            if (!native_spring(E, cg[k].depth, &kp, &kd) || !(h * kp + kd > 0)) continue;
+            at[k] = E->mode == MODE_NATIVE ? fmax(cg[k].depth, E->delta_floor) : cg[k].depth;
+            native_spring(E, cg[k].depth, &kps[k], &kds[k]);
+        }
+        wb_native_share(n, at, kps, kds);
+        for (int k = 0; k < n; ++k) {
+            const double kp = kps[k], kd = kds[k];
+            if (!(h * kp + kd > 0)) continue;
             dContact ct;
             memset(&ct, 0, sizeof ct);
             ct.geom = cg[k];

@@ -16,8 +16,9 @@
  *     to apply (wb_forced_law, and wb_law_at_contact below it);
  *   - the law linearized into a native spring-damper, with one onset
  *     policy (wb_native_spring), the constants of a native-fixed mode
- *     (wb_native_fixed_spring), and the force such a contact carries at a
- *     state (wb_native_force);
+ *     (wb_native_fixed_spring), one foot's spring shared among the points
+ *     its collision reports (wb_native_share), and the force such a
+ *     contact carries at a state (wb_native_force);
  *   - the law with its Jacobian in one call, for implicit modes: that one
  *     is the law's own, wb_law_eval_at in law.h.
  *
@@ -137,6 +138,28 @@ int wb_native_spring(const wb_contact *c, double delta, double floor, double *kp
  *  δ0 = (W/k)^(2/3) [m] with W = total mass x g cos γ [N]; kp0 = k δ0^1/2
  *  [N/m], kd0 = c δ0^3/2 [N s/m].  Returns δ0.  Pure. */
 double wb_native_fixed_spring(const wb_desc *d, double *kp, double *kd);
+
+/** One foot's native spring-damper shared among the n contact points an
+ *  engine's collision reports for it (a box foot's corners; a round foot
+ *  has one).  On entry kp[k] [N/m] and kd[k] [N s/m] are what point k
+ *  would have alone (wb_native_spring at its depth, or a native-fixed
+ *  mode's constants) and depth[k] [m] is the depth that spring was
+ *  evaluated at; on return they are point k's share.
+ *
+ *  Giving every point the spring of a whole foot would make the foot n
+ *  times as stiff as the law (a box foot's edge is two corners at the same
+ *  depth: twice the law).  The forced modes apply the law once, at the
+ *  foot's deepest point; so the foot as a whole carries the spring-damper
+ *  of its deepest point, kp_max at depth_max, split in proportion to each
+ *  point's own spring force kp[k] depth[k]: with
+ *  w_k = kp[k] depth[k] / sum_j kp[j] depth[j],
+ *    kp[k] <- kp_max depth_max w_k / depth[k],   kd[k] <- kd_max w_k,
+ *  so that sum_k kp[k] depth[k] = kp_max depth_max (the law's elastic force
+ *  at the deepest point) and sum_k kd[k] = kd_max.  n points at one depth
+ *  get kp/n and kd/n each; a point that just touches (depth -> 0) takes a
+ *  share -> 0, so the total is continuous as points come and go.  n = 1:
+ *  unchanged.  With all depths 0 the n points share equally.  Pure. */
+void wb_native_share(int n, const double depth[], double kp[], double kd[]);
 
 /** The force a native spring-damper (kp [N/m], kd [N s/m]) carries at the
  *  state *ff reports (its delta and delta_dot): N = max(0, kp δ + kd δ̇),
