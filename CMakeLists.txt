@@ -6,11 +6,16 @@ include(GNUInstallDirs)
 option(WALKBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WALKBENCH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(WALKBENCH_TESTS "Build the test suite" ON)
+# The engine families besides the reference core (always built): each one
+# its target (engines/CMakeLists.txt), its library needed only when it is on.
+option(WALKBENCH_WITH_ODE "Build the ODE engines (ode-forced, ode-native, ode-native-fixed)" ON)
+option(WALKBENCH_WITH_BULLET "Build the Bullet engines (bullet-forced, bullet-native, bullet-mb-*)" ON)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
-# C++ only inside the Bullet adapter (engines/bullet), behind a C interface.
+# C++ only inside the Bullet adapter (engines/bullet), behind a C interface
+# (the project is declared C and CXX either way: a C++ engine may be on).
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -22,11 +27,15 @@ find_package(PkgConfig REQUIRED)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
-pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
-# Bullet in double precision: its Cflags carry -DBT_USE_DOUBLE_PRECISION,
-# which must reach every file that includes a Bullet header.
-pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+if(WALKBENCH_WITH_ODE)
+  pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+endif()
+if(WALKBENCH_WITH_BULLET)
+  # Bullet in double precision: its Cflags carry -DBT_USE_DOUBLE_PRECISION,
+  # which must reach every file that includes a Bullet header.
+  pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+endif()
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 find_package(MPI REQUIRED COMPONENTS C)
@@ -59,19 +68,8 @@ target_compile_definitions(walkbench_core PUBLIC _DEFAULT_SOURCE _POSIX_C_SOURCE
 target_compile_options(walkbench_core PRIVATE ${WALKBENCH_WARNINGS})
 target_link_libraries(walkbench_core PRIVATE PkgConfig::INIH PkgConfig::CJSON PkgConfig::CCD PUBLIC m)
 
-# ---- engines: one folder each, behind core's engine interface ------------------
-add_library(walkbench_engines engines/engines.c engines/reference/reference.c
-  engines/ode/ode_engine.c engines/bullet/bullet_engine.cpp)
-add_library(walkbench::engines ALIAS walkbench_engines)
-target_include_directories(walkbench_engines PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engines>)
-target_compile_options(walkbench_engines PRIVATE ${WALKBENCH_WARNINGS})
-# The libraries' versions as built against, for the engines' metadata.
-target_compile_definitions(walkbench_engines PRIVATE WB_ODE_VERSION="${ODE_VERSION}"
-  WB_BULLET_VERSION="${BULLET_VERSION}")
-target_link_libraries(walkbench_engines PUBLIC walkbench_core
-  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense
-          PkgConfig::ODE PkgConfig::BULLET Threads::Threads)
+# ---- engines: one folder and one target each, and the registry of those built --
+add_subdirectory(engines)
 
 # ---- benchmarks and the harness (walkbench bench) ----------------------------------
 add_subdirectory(bench)

@@ -1,22 +1,12 @@
-/* walkbench — the engine registry (engines.h). */
+/* walkbench — the engine registry (engines.h): the modes compiled in, as
+ * listed by the generated registry.inc (engines/CMakeLists.txt). */
 #include "engines.h"
 
 #include <string.h>
 
-#include "bullet/bullet_engine.h"
-#include "ode/ode_engine.h"
-#include "reference/reference.h"
+#include "registry.inc"
 
-static const wb_engine_ops *const ENGINES[] = {
-    &wb_engine_reference,
-    &wb_engine_ode_forced,
-    &wb_engine_ode_native,
-    &wb_engine_ode_native_fixed,
-    &wb_engine_bullet_forced,
-    &wb_engine_bullet_native,
-    &wb_engine_bullet_mb_forced,
-    &wb_engine_bullet_mb_native,
-};
+static const wb_engine_ops *const ENGINES[] = {WB_ENGINE_REGISTRY};
 
 const wb_engine_ops *wb_engine_at(int i)
 {

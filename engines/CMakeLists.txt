@@ -1,0 +1,74 @@
+# The engines: one static library target per engine family, each behind the
+# core's engine interface (core/include/walkbench/engine.h), and the
+# registry (walkbench_engines) built from the ones compiled in.
+#
+# An engine family is added with walkbench_engine(): its target, its
+# sources, the wb_engine_ops tables it defines (in the order `walkbench
+# engines` lists them) and the libraries it alone links.  The reference
+# core is always built; every other family has an option
+# WALKBENCH_WITH_<FAMILY> (top-level CMakeLists.txt).  The registry's list is
+# generated from the calls below (registry.inc.in), and walkbench_engines
+# carries WALKBENCH_WITH_<FAMILY>=1 for each family compiled in.
+
+set_property(GLOBAL PROPERTY WALKBENCH_ENGINE_OPS "")
+
+# walkbench_engine(<family> SOURCES <files...> OPS <tables...>
+#                  [LIBS <libraries...>] [DEFINITIONS <definitions...>])
+# makes the target walkbench_engine_<family>.
+function(walkbench_engine family)
+  cmake_parse_arguments(E "" "" "SOURCES;OPS;LIBS;DEFINITIONS" ${ARGN})
+  set(target walkbench_engine_${family})
+  add_library(${target} STATIC ${E_SOURCES})
+  add_library(walkbench::engine_${family} ALIAS ${target})
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+  target_compile_options(${target} PRIVATE ${WALKBENCH_WARNINGS})
+  target_compile_definitions(${target} PRIVATE ${E_DEFINITIONS})
+  target_link_libraries(${target} PUBLIC walkbench_core PRIVATE ${E_LIBS})
+  string(TOUPPER ${family} FAMILY)
+  set_property(GLOBAL APPEND PROPERTY WALKBENCH_ENGINE_TARGETS ${target})
+  set_property(GLOBAL APPEND PROPERTY WALKBENCH_ENGINE_FAMILIES WALKBENCH_WITH_${FAMILY}=1)
+  set_property(GLOBAL APPEND PROPERTY WALKBENCH_ENGINE_OPS ${E_OPS})
+endfunction()
+
+walkbench_engine(reference SOURCES reference/reference.c
+  OPS wb_engine_reference
+  LIBS SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
+
+if(WALKBENCH_WITH_ODE)
+  walkbench_engine(ode SOURCES ode/ode_engine.c
+    OPS wb_engine_ode_forced wb_engine_ode_native wb_engine_ode_native_fixed
+    LIBS PkgConfig::ODE Threads::Threads
+    DEFINITIONS WB_ODE_VERSION="${ODE_VERSION}")
+endif()
+
+if(WALKBENCH_WITH_BULLET)
+  # Bullet's Cflags carry -DBT_USE_DOUBLE_PRECISION for its headers; they
+  # stay inside this target.
+  walkbench_engine(bullet SOURCES bullet/bullet_engine.cpp
+    OPS wb_engine_bullet_forced wb_engine_bullet_native wb_engine_bullet_mb_forced
+        wb_engine_bullet_mb_native
+    LIBS PkgConfig::BULLET
+    DEFINITIONS WB_BULLET_VERSION="${BULLET_VERSION}")
+endif()
+
+# ---- the registry ------------------------------------------------------------
+get_property(ops GLOBAL PROPERTY WALKBENCH_ENGINE_OPS)
+get_property(targets GLOBAL PROPERTY WALKBENCH_ENGINE_TARGETS)
+get_property(families GLOBAL PROPERTY WALKBENCH_ENGINE_FAMILIES)
+set(WB_REGISTRY_DECLS "")
+set(WB_REGISTRY_LIST "")
+foreach(op IN LISTS ops)
+  string(APPEND WB_REGISTRY_DECLS "extern const wb_engine_ops ${op};\n")
+  string(APPEND WB_REGISTRY_LIST "    &${op}, \\\n")
+endforeach()
+configure_file(registry.inc.in ${CMAKE_CURRENT_BINARY_DIR}/registry.inc @ONLY)
+
+add_library(walkbench_engines STATIC engines.c)
+add_library(walkbench::engines ALIAS walkbench_engines)
+target_include_directories(walkbench_engines PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_compile_options(walkbench_engines PRIVATE ${WALKBENCH_WARNINGS})
+target_compile_definitions(walkbench_engines PUBLIC ${families})
+target_link_libraries(walkbench_engines PUBLIC walkbench_core ${targets})
+list(JOIN ops ", " ops_text)
+message(STATUS "walkbench engines compiled in: ${ops_text}")
