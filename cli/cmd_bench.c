@@ -58,13 +58,7 @@ static int run(const cli_command *c, cli_args *a)
         fprintf(stderr, "walkbench bench: %s\n", err.msg);
         return cli_exit(rc);
     }
-    if (a->json) {
-        char path[4096];
-        snprintf(path, sizeof path, "%s/results.json", out);
-        char *text = wb_read_file(path, NULL);
-        if (text) fputs(text, stdout);
-        free(text);
-    }
+    if (a->json && cli_print_file(out, "results.json")) return EXIT_FAIL;
     fprintf(stderr, "walkbench bench: wrote %s/report.html, report.md, results.csv, results.json\n", out);
     return 0;
 }

@@ -26,13 +26,7 @@ static int run(const cli_command *c, cli_args *a)
         fprintf(stderr, "walkbench paper: %s\n", err.msg);
         return cli_exit(rc);
     }
-    if (a->json) {
-        char path[4096];
-        snprintf(path, sizeof path, "%s/paper.json", out);
-        char *text = wb_read_file(path, NULL);
-        if (text) fputs(text, stdout);
-        free(text);
-    }
+    if (a->json && cli_print_file(out, "paper.json")) return EXIT_FAIL;
     fprintf(stderr, "walkbench paper: wrote %s/paper.md, paper.html and paper.json\n", out);
     return 0;
 }

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "engines.h"
+#include "walkbench/report.h"
 #include "walkbench/scenario.h"
 
 typedef enum { K_FLAG, K_TEXT, K_REPEAT, K_LIST, K_REAL, K_REALS, K_WHOLE } kind;
@@ -307,6 +308,20 @@ void cli_progress(void *user, double frac)
     fprintf(stderr, "] %3.0f%%", 100.0 * frac);
     if (frac >= 1.0) fprintf(stderr, "\n");
     fflush(stderr);
+}
+
+int cli_print_file(const char *dir, const char *name)
+{
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    char *text = wb_read_file(path, NULL);
+    if (!text) {
+        fprintf(stderr, "walkbench: cannot read %s\n", path);
+        return -1;
+    }
+    fputs(text, stdout);
+    free(text);
+    return 0;
 }
 
 int cli_exit(int rc)
