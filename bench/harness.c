@@ -94,6 +94,7 @@ static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, w
     row->default_dt = j->default_dt;
     row->fidelity = NAN;
     row->fall_time = NAN;
+    row->cycle_spread = row->friction_tv = row->tv_ratio = NAN;
     observer o;
     memset(&o, 0, sizeof o);
     o.d = d;
@@ -113,7 +114,17 @@ static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, w
         free(o.traj);
         return;
     }
+    /* an engine's gait is classified at the bench's tolerance, the
+     * reference's at its own */
+    row->period_tol = d->run.period_tol;
+    if (j->engine->mode != WB_MODE_REFERENCE) {
+        row->period_tol = plan->period_tol > 0 ? plan->period_tol : WB_BENCH_PERIOD_TOL;
+        r.summary = wb_gait_summarize(&r.gait, row->period_tol);
+    }
     const wb_gait_summary *s = &r.summary;
+    row->cycle_spread = s->cycle_spread;
+    row->spread_period = s->spread_period;
+    row->friction_tv = s->friction_tv;
     row->verdict = r.diverged ? WB_DIVERGED : r.fell ? WB_FELL : WB_WALKS;
     if (r.diverged) snprintf(row->why, sizeof row->why, "%.250s", r.diverge_reason);
     else if (r.fell) snprintf(row->why, sizeof row->why, "%s", r.fall_reason);
@@ -183,12 +194,14 @@ static void compare(wb_bench_row *rows, int n)
             if (!strcmp(rows[m].engine, "reference") && !strcmp(rows[m].scenario, rows[k].scenario)) ref = &rows[m];
         wb_bench_row *r = &rows[k];
         r->err_length = r->err_period = r->err_speed = r->err_normal = r->err_friction = NAN;
+        r->tv_ratio = NAN;
         if (!ref || ref->verdict != WB_WALKS || r->verdict != WB_WALKS) continue;
         r->err_length = rel_err(r->step_length, ref->step_length);
         r->err_period = rel_err(r->step_period, ref->step_period);
         r->err_speed = rel_err(r->speed, ref->speed);
         r->err_normal = rel_err(r->peak_normal, ref->peak_normal);
         r->err_friction = rel_err(r->peak_friction, ref->peak_friction);
+        if (isfinite(r->friction_tv) && ref->friction_tv > 0) r->tv_ratio = r->friction_tv / ref->friction_tv;
     }
 }
 
@@ -223,6 +236,7 @@ static void bench_collect(void *user, int k, const char *path, int ok, int sig)
     row->default_dt = j->default_dt;
     row->verdict = WB_ERROR;
     row->fidelity = row->fall_time = NAN;
+    row->cycle_spread = row->friction_tv = row->tv_ratio = NAN;
     if (sig)
         snprintf(row->why, sizeof row->why, "the run crashed (signal %d)", sig);
     else

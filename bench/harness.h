@@ -21,6 +21,15 @@ extern "C" {
 #define WB_BENCH_NLADDER 7
 extern const double wb_bench_ladder[WB_BENCH_NLADDER];
 
+/** Relative tolerance of the period-n test for the engines' runs (the
+ *  reference keeps its scenario's period_tol, 1e-4).  A fixed step aliases
+ *  the heel strike: on Table I, whose reference gait is period-1 with a
+ *  cycle spread of 4e-6, the engines' runs at 1e-4 and 5e-4 s spread by up
+ *  to 7.9e-4 (docs/engines.md), so 1e-4 called most of them aperiodic;
+ *  the chattering forced modes at 5e-4 spread by 5e-3 to 7e-3 and stay
+ *  aperiodic at 1e-3. */
+#define WB_BENCH_PERIOD_TOL 1e-3
+
 /** Seconds of trajectory kept at the end of a run for the plots [s]. */
 #define WB_BENCH_TRAJ_SPAN 3.0
 enum { WB_TRAJ_T, WB_TRAJ_TH1, WB_TRAJ_TH2, WB_TRAJ_W1, WB_TRAJ_W2, WB_TRAJ_N1, WB_TRAJ_F1,
@@ -42,9 +51,15 @@ typedef struct wb_bench_row {
     char why[256];          /**< fall reason, divergence or error message */
     double fall_time;       /**< [s] */
     int strikes, period;
+    double period_tol;      /**< the tolerance the run was classified at */
+    double cycle_spread;    /**< its cycle spread (wb_gait_summary) */
+    int spread_period;      /**< ... measured at this period */
     double step_length, step_period, speed;  /**< [m], [s], [m/s] */
     double peak_normal, peak_friction;       /**< [N] */
     double double_support;                   /**< [s] */
+    double friction_tv;     /**< mean total variation of the friction per
+                                 step over the last cycle [N] */
+    double tv_ratio;        /**< friction_tv over the reference's */
     int slipped;
     double sim_time, wall_time, cpu_time;    /**< [s] */
     double fidelity;        /**< native modes: RMS relative difference of the
@@ -76,6 +91,8 @@ typedef struct wb_bench_plan {
     int jobs;               /**< parallel worker processes */
     const char *out;        /**< output directory */
     int progress;           /**< draw a progress bar on stderr */
+    double period_tol;      /**< the engines' period tolerance (<= 0:
+                                 WB_BENCH_PERIOD_TOL) */
 } wb_bench_plan;
 
 /** Runs the plan and writes its outputs.  Returns WB_OK when the harness

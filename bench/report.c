@@ -35,15 +35,18 @@ typedef struct column {
 GET(dt) GET(fall_time) GET(strikes) GET(period) GET(step_length) GET(step_period) GET(speed)
 GET(peak_normal) GET(peak_friction) GET(double_support) GET(slipped) GET(sim_time) GET(wall_time)
 GET(cpu_time) GET(fidelity) GET(err_length) GET(err_period) GET(err_speed) GET(err_normal)
-GET(err_friction) GET(default_dt)
+GET(err_friction) GET(default_dt) GET(period_tol) GET(cycle_spread) GET(spread_period) GET(friction_tv)
+GET(tv_ratio)
 #undef GET
 
 static const column COLUMNS[] = {
     {"dt_s", get_dt}, {"default_dt", get_default_dt}, {"fall_time_s", get_fall_time},
-    {"heel_strikes", get_strikes}, {"gait_period", get_period}, {"step_length_m", get_step_length},
+    {"heel_strikes", get_strikes}, {"gait_period", get_period}, {"period_tol", get_period_tol},
+    {"cycle_spread", get_cycle_spread}, {"spread_period", get_spread_period}, {"step_length_m", get_step_length},
     {"step_period_s", get_step_period}, {"speed_mps", get_speed}, {"peak_normal_N", get_peak_normal},
     {"peak_friction_N", get_peak_friction}, {"double_support_s", get_double_support},
-    {"slipped", get_slipped}, {"rel_err_step_length", get_err_length},
+    {"slipped", get_slipped}, {"friction_tv_N", get_friction_tv}, {"friction_tv_ratio", get_tv_ratio},
+    {"rel_err_step_length", get_err_length},
     {"rel_err_step_period", get_err_period}, {"rel_err_speed", get_err_speed},
     {"rel_err_peak_normal", get_err_normal}, {"rel_err_peak_friction", get_err_friction},
     {"law_fidelity_rms", get_fidelity}, {"sim_s", get_sim_time}, {"wall_s", get_wall_time},
@@ -223,7 +226,8 @@ static void table(wb_doc *d, const wb_bench_row *rows, int n, const char *scenar
 {
     static const char *const head[] = {"engine", "dt [s]", "verdict", "gait", "step length [m]",
                                        "step period [s]", "speed [m/s]", "peak N [N]", "peak |f| [N]",
-                                       "err L", "err T", "err N", "err f", "law fidelity", "RTF"};
+                                       "err L", "err T", "err N", "err f", "f TV / ref", "law fidelity",
+                                       "RTF"};
     enum { NH = sizeof head / sizeof head[0] };
     wb_doc_table(d, NH, head);
     for (int pass = 0; pass < 2; ++pass) /* the reference on top */
@@ -237,7 +241,11 @@ static void table(wb_doc *d, const wb_bench_row *rows, int n, const char *scenar
             else snprintf(c[1], 64, "adaptive");
             if (r->verdict == WB_WALKS) snprintf(c[2], 64, "walks");
             else snprintf(c[2], 64, "%s: %.40s", verdict_name(r->verdict), r->why);
-            if (r->period) snprintf(c[3], 64, "period-%d", r->period);
+            /* the class with its cycle spread (aperiodic: the smallest, at
+             * the period it was measured at) */
+            if (r->period) snprintf(c[3], 64, "period-%d (%.1e)", r->period, r->cycle_spread);
+            else if (isfinite(r->cycle_spread))
+                snprintf(c[3], 64, "aperiodic (%.1e at %d)", r->cycle_spread, r->spread_period);
             else snprintf(c[3], 64, "aperiodic");
             num(c[4], 64, "%.6f", r->step_length);
             num(c[5], 64, "%.6f", r->step_period);
@@ -248,9 +256,10 @@ static void table(wb_doc *d, const wb_bench_row *rows, int n, const char *scenar
             pct(c[10], 64, r->err_period);
             pct(c[11], 64, r->err_normal);
             pct(c[12], 64, r->err_friction);
-            if (isfinite(r->fidelity)) snprintf(c[13], 64, "%.1f %% RMS", 100 * r->fidelity);
-            else snprintf(c[13], 64, "–");
-            num(c[14], 64, "%.0f×", rtf(r));
+            num(c[13], 64, "%.2f", r->tv_ratio);
+            if (isfinite(r->fidelity)) snprintf(c[14], 64, "%.1f %% RMS", 100 * r->fidelity);
+            else snprintf(c[14], 64, "–");
+            num(c[15], 64, "%.0f×", rtf(r));
             const char *cell[NH];
             for (int i = 0; i < NH; ++i) cell[i] = c[i];
             wb_doc_row(d, pass == 0 ? "ref" : NULL, cell);
@@ -309,6 +318,33 @@ static void recommendation(wb_doc *d, const wb_bench_row *rows, int n, const eng
                 "engines that build any robot.");
 }
 
+static double engine_tol(const wb_bench_plan *plan)
+{
+    return plan->period_tol > 0 ? plan->period_tol : WB_BENCH_PERIOD_TOL;
+}
+
+/* The reference's tolerances, as text ("1e-4", or one per scenario when
+ * they differ). */
+static const char *ref_tols(const wb_bench_plan *plan, const wb_bench_row *rows, int n)
+{
+    static char buf[256];
+    buf[0] = '\0';
+    double seen[16];
+    int ns = 0;
+    for (int k = 0; k < n; ++k) {
+        if (strcmp(rows[k].engine, "reference") || !(rows[k].period_tol > 0)) continue;
+        int dup = 0;
+        for (int i = 0; i < ns; ++i) dup |= seen[i] == rows[k].period_tol;
+        if (dup || ns == 16) continue;
+        seen[ns++] = rows[k].period_tol;
+        const size_t l = strlen(buf);
+        snprintf(buf + l, sizeof buf - l, "%s%g", l ? ", " : "", rows[k].period_tol);
+    }
+    (void)plan;
+    if (!buf[0]) snprintf(buf, sizeof buf, "–");
+    return buf;
+}
+
 int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_error *err)
 {
     char path[4200];
@@ -331,6 +367,12 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
                 "scenario; law fidelity is the RMS relative difference between a native contact's "
                 "normal force and the paper's law at the engine's own penetration and rate; RTF is "
                 "the real-time factor on one core.", nrows, plan->time);
+    wb_doc_para(&d, "Gaits: an engine's run is classified at a relative tolerance of %g, the reference at "
+                "its scenario's own (%s); beside each class its cycle spread, the largest relative "
+                "difference of step length or period between steps one period apart over the test's "
+                "window (for an aperiodic run the smallest over periods 1-8, and that period). "
+                "f TV / ref is the friction's total variation per step over the reference's: "
+                "chatter inflates it.", engine_tol(plan), ref_tols(plan, rows, nrows));
     static const char *const caption[] = {
         "Leg angles over two strides (reference black, thick; leg 2 dashed)",
         "Phase portrait of leg 1 over two strides (reference black)",

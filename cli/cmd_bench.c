@@ -50,7 +50,8 @@ static int run(const cli_command *c, cli_args *a)
     wb_bench_plan plan = {.scenarios = scen, .nscenarios = nscen, .descs = descs, .engines = engines,
                           .nengines = ne, .dts = a->ndt ? a->dt : NULL, .ndts = a->ndt,
                           .time = (a->given & O_TIME) ? a->time : 20.0, .jobs = cli_jobs(a), .out = out,
-                          .progress = isatty(STDERR_FILENO)};
+                          .progress = isatty(STDERR_FILENO),
+                          .period_tol = (a->given & O_PERIOD_TOL) ? a->period_tol : 0.0};
     wb_error err = {{0}};
     const int rc = wb_bench_run(&plan, &err);
     free(descs);
@@ -78,12 +79,15 @@ const cli_command cli_cmd_bench = {
              "reference core on the same scenario.  --set and --param apply to every scenario.\n"
              "Writes DIR/results.csv and DIR/results.json (one row per run: verdict, gait period, step\n"
              "length, period, speed, peak forces, double support, slip, each one's relative error from the\n"
-             "reference, the native contacts' RMS distance from the law, wall time and real-time factor),\n"
+             "reference, the native contacts' RMS distance from the law, the friction's total variation\n"
+             "per step and its ratio to the reference's, wall time and real-time factor),\n"
              "plots as PNG and SVG, and DIR/report.md and a self-contained DIR/report.html ending in a\n"
              "recommendation (DIR: --out, default bench-out).  --json prints results.json.\n"
+             "Engine runs are classified at --period-tol (default 1e-3), the reference at its scenario's\n"
+             "period_tol; each class is reported with its cycle spread.\n"
              "Exit status 0 when the harness ran, whatever the walkers did; 2 for bad arguments or a bad\n"
              "scenario; 1 when an output cannot be written.\n",
-    .options = O_ENGINES | O_SET | O_PARAM | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON,
+    .options = O_ENGINES | O_SET | O_PARAM | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_PERIOD_TOL,
     .list_dt = 1,
     .run = run,
 };

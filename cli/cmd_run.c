@@ -31,15 +31,20 @@ static void print_summary(const wb_desc *d, const wb_result *r)
     if (r->fell) printf("  FELL at t = %.4f s: %s\n", r->fall_time, r->fall_reason);
     printf("  simulated %.3f s: %d heel strikes, %d complete steps, ", r->sim_time, r->strikes, r->gait.nsteps);
     if (s->period)
-        printf("period-%d gait\n", s->period);
+        printf("period-%d gait (cycle spread %.2g, tolerance %g)\n", s->period, s->cycle_spread,
+               d->run.period_tol);
+    else if (isfinite(s->cycle_spread))
+        printf("no periodic gait found (tolerance %g; smallest cycle spread %.2g, at period %d)\n",
+               d->run.period_tol, s->cycle_spread, s->spread_period);
     else
-        printf("no periodic gait found (tolerance %g)\n", d->run.period_tol);
+        printf("no periodic gait found (tolerance %g; too few steps)\n", d->run.period_tol);
     if (s->cycle_steps > 0) {
         printf("  over the last %d step%s:\n", s->cycle_steps, s->cycle_steps > 1 ? "s" : "");
         printf("    step length    %.6f m      step period  %.6f s\n", s->step_length, s->step_period);
         printf("    speed          %.6f m/s    hip speed    %.6f m/s\n", s->speed, s->hip_speed);
         printf("    peak normal    %.3f N      peak friction %.3f N\n", s->peak_normal, s->peak_friction);
         printf("    double support %.6f s      slip: %s\n", s->double_support, s->slipped ? "yes" : "no");
+        printf("    friction total variation %.3f N per step\n", s->friction_tv);
     }
     printf("  wall %.4f s (%.0fx real time)", r->wall_time, r->wall_time > 0 ? r->sim_time / r->wall_time : 0.0);
     for (int i = 0; i < r->nstats; ++i) printf("%s%s %g", i ? ", " : "; ", r->stats[i].name, r->stats[i].value);

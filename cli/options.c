@@ -42,6 +42,9 @@ static const opt_def OPTS[O_NOPT] = {
     {O_CONTINUE, "continue", NULL, K_FLAG, 0, 0,
      "start each point from the previous point's settled state (continuation)"},
     {O_PERIOD, "period", "N", K_WHOLE, 1, 16, "the period (in steps) of the gait sought"},
+    {O_PERIOD_TOL, "period-tol", "X", K_REAL, 1e-12, 0.5,
+     "relative tolerance of the engines' period-n test (default 1e-3: a fixed step aliases\n"
+     "                     the heel strike); the reference keeps its scenario's period_tol"},
 };
 
 void cli_usage(const cli_command *c, FILE *f)
@@ -140,6 +143,8 @@ static int take(const cli_command *c, const opt_def *o, const char *v, cli_args 
     }
     case O_TIME:
         return parse_real(o, v, &a->time) ? bad(c, o, v) : 0;
+    case O_PERIOD_TOL:
+        return parse_real(o, v, &a->period_tol) ? bad(c, o, v) : 0;
     default: { /* the whole numbers */
         char *end = NULL;
         errno = 0;
@@ -156,7 +161,7 @@ static int take(const cli_command *c, const opt_def *o, const char *v, cli_args 
 int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a)
 {
     memset(a, 0, sizeof *a);
-    a->time = NAN;
+    a->time = a->period_tol = NAN;
     a->steps = a->jobs = a->discard = a->period = -1;
     struct option lopts[O_NOPT + 2];
     int n = 0;

@@ -34,7 +34,8 @@ enum {
     O_DISCARD = 1 << 11, /* --discard M */
     O_CONTINUE = 1 << 12, /* --continue */
     O_PERIOD = 1 << 13,  /* --period N */
-    O_NOPT = 14
+    O_PERIOD_TOL = 1 << 14, /* --period-tol X */
+    O_NOPT = 15
 };
 
 /** Most values of a repeatable or list option. */
@@ -53,6 +54,7 @@ typedef struct cli_args {
     double dt[CLI_MAX_LIST];        /**< --dt, one or (bench) a list [s] */
     int ndt;
     double time;                    /**< --time [s] */
+    double period_tol;              /**< --period-tol */
     long steps, jobs, discard, period;
     const char *out;
     int json, cont;

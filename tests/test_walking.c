@@ -161,6 +161,99 @@ static void classify_periods(void **state)
     assert_int_equal(wb_gait_classify(s, 7, tol), 0);
 }
 
+/* Every period from 1 to 8: steps j whose length cycles through p distinct
+ * values are period-p, with zero spread; a period-p sequence with enough
+ * steps for p but not for 2p still classifies. */
+static void classify_every_period(void **state)
+{
+    (void)state;
+    enum { N = 64 };
+    wb_step s[N];
+    for (int p = 1; p <= WB_GAIT_MAX_PERIOD; ++p) {
+        for (int j = 0; j < N; ++j)
+            s[j] = (wb_step){.length = 0.2 + 0.003 * (j % p), .period = 0.45 + 0.002 * ((j * 7) % p)};
+        assert_int_equal(wb_gait_classify(s, N, 1e-4), p);
+        assert_near(wb_gait_spread(s, N, p), 0.0, 0.0);
+        /* one period shorter is clearly not it */
+        if (p > 1) assert_true(wb_gait_spread(s, N, p - 1) > 1e-3);
+        /* the fewest steps that can show period p: 2 p m + p with m = 3 */
+        assert_int_equal(wb_gait_classify(s, 7 * p, 1e-4), p);
+        assert_true(isnan(wb_gait_spread(s, 7 * p - 1, p)));
+    }
+    /* nine distinct values: beyond the longest period tried */
+    for (int j = 0; j < N; ++j) s[j] = (wb_step){.length = 0.2 + 0.003 * (j % 9), .period = 0.45};
+    assert_int_equal(wb_gait_classify(s, N, 1e-4), 0);
+}
+
+/* A period-1 gait seen by a fixed-step engine: the heel strike, located by
+ * interpolation between steps, carries an error that depends on where it
+ * falls in the time grid.  With T/dt = 907 + 1/3 the phase repeats every
+ * 3 steps: at 1e-4 the steps repeat every 3 (the old 1-2-4-8 test called
+ * this aperiodic), at the bench's 1e-3 it is period-1.  With an irrational
+ * T/dt it is aperiodic at 1e-4 (smallest spread ~ the alias) and period-1
+ * at 1e-3. */
+static void classify_aliased(void **state)
+{
+    (void)state;
+    enum { N = 60 };
+    const double eps = 1.5e-4, T = 0.4537, L = 0.1927;
+    const double ratios[2] = {907.0 + 1.0 / 3.0, 907.0 + (sqrt(5.0) - 1.0) / 2.0};
+    for (int r = 0; r < 2; ++r) {
+        const double dt = T / ratios[r];
+        wb_step s[N];
+        double t_prev = 0.0, x_prev = 0.0;
+        for (int k = 0; k <= N; ++k) {
+            const double t = k * T, phase = t / dt - floor(t / dt);
+            /* the located strike lags by up to eps T with the grid's phase */
+            const double te = t + eps * T * phase, xe = k * L + eps * L * phase;
+            if (k > 0) s[k - 1] = (wb_step){.length = xe - x_prev, .period = te - t_prev};
+            t_prev = te;
+            x_prev = xe;
+        }
+        const double spread1 = wb_gait_spread(s, N, 1);
+        print_message("aliased (T/dt = %.4f): spread at period 1 %.2e, class at 1e-4: %d, at 1e-3: %d\n",
+                      ratios[r], spread1, wb_gait_classify(s, N, 1e-4), wb_gait_classify(s, N, 1e-3));
+        assert_true(spread1 > 1e-4 && spread1 < 1e-3);
+        assert_int_equal(wb_gait_classify(s, N, 1e-4), r == 0 ? 3 : 0);
+        assert_int_equal(wb_gait_classify(s, N, 1e-3), 1);
+        if (r == 0) assert_true(wb_gait_spread(s, N, 3) < 1e-12);
+    }
+}
+
+/* The friction's total variation per step: the sum of |f - f_prev| over
+ * the samples of both feet, counted in the step the sample belongs to;
+ * the summary reports the cycle's mean and the cycle spread. */
+static void friction_total_variation(void **state)
+{
+    (void)state;
+    wb_desc d = wb_desc_default();
+    wb_gait g;
+    wb_gait_init(&g, &d);
+    const double N[2] = {10, 10}, vt[2] = {0, 0};
+    double t = 0.1, x = 0.0;
+    for (int k = 0; k < 12; ++k) {
+        /* foot 1: 0 -> 3 -> -1 -> 0 (variation 8), foot 2: a chatter of
+         * +-2 over four samples when k is odd (variation 2 + 4 + 4 + 2) */
+        const double f1[4] = {3, -1, 0, 0}, f2[4] = {2, -2, 2, 0};
+        for (int m = 0; m < 4; ++m) {
+            const double f[2] = {f1[m], k % 2 ? f2[m] : 0.0};
+            wb_gait_sample(&g, N, f, vt);
+        }
+        int oom;
+        wb_gait_strike(&g, k % 2, t, x, x, 0.2, -0.2, &oom);
+        t += 0.45;
+        x += 0.2;
+    }
+    assert_near(g.steps[0].friction_tv, 8.0 + 12.0, 1e-12); /* strike 1 closes step 1 (k = 1) */
+    assert_near(g.steps[1].friction_tv, 8.0, 1e-12);
+    const wb_gait_summary s = wb_gait_summarize(&g, 1e-4);
+    assert_int_equal(s.period, 1);
+    assert_near(s.cycle_spread, 0.0, 1e-12);
+    assert_int_equal(s.spread_period, 1);
+    assert_near(s.friction_tv, g.steps[g.nsteps - 1].friction_tv, 1e-12);
+    wb_gait_free(&g);
+}
+
 static void summary_over_last_cycle(void **state)
 {
     (void)state;
@@ -196,6 +289,9 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(classify_periods),
+        cmocka_unit_test(classify_every_period),
+        cmocka_unit_test(classify_aliased),
+        cmocka_unit_test(friction_total_variation),
         cmocka_unit_test(summary_over_last_cycle),
         cmocka_unit_test(table1_walks_30_steps),
         cmocka_unit_test(events_alternate_and_are_located),

@@ -33,10 +33,13 @@ void wb_gait_interval(wb_gait *g, double t0, double t1, const int stance[2])
 void wb_gait_sample(wb_gait *g, const double N[2], const double f[2], const double vt[2])
 {
     for (int i = 0; i < 2; ++i) {
+        if (g->sampled) g->open.friction_tv += fabs(f[i] - g->last_f[i]);
+        g->last_f[i] = f[i];
         if (N[i] > g->open.peak_normal[i]) g->open.peak_normal[i] = N[i];
         if (fabs(f[i]) > g->open.peak_friction[i]) g->open.peak_friction[i] = fabs(f[i]);
         if (N[i] > 0.0 && fabs(vt[i]) > g->vd) g->open.slipped = 1;
     }
+    g->sampled = 1;
 }
 
 const wb_step *wb_gait_strike(wb_gait *g, int leg, double t, double x_contact,
@@ -80,22 +83,31 @@ const wb_step *wb_gait_strike(wb_gait *g, int leg, double t, double x_contact,
     return &g->steps[g->nsteps - 1];
 }
 
-static int close_rel(double a, double b, double tol)
+static double rel_gap(double a, double b)
 {
-    return fabs(a - b) <= tol * fmax(fabs(a), fabs(b));
+    const double m = fmax(fabs(a), fabs(b));
+    return m > 0.0 ? fabs(a - b) / m : 0.0;
+}
+
+enum { CLASSIFY_M = 3 }; /* cycles each period's window spans, twice over */
+
+double wb_gait_spread(const wb_step *steps, int n, int p)
+{
+    const int window = 2 * p * CLASSIFY_M;
+    if (p < 1 || n < window + p) return NAN; /* each compared step needs its partner */
+    double worst = 0.0;
+    for (int j = n - window; j < n; ++j)
+        worst = fmax(worst, fmax(rel_gap(steps[j].length, steps[j - p].length),
+                                 rel_gap(steps[j].period, steps[j - p].period)));
+    return worst;
 }
 
 int wb_gait_classify(const wb_step *steps, int n, double tol)
 {
-    enum { M = 3 };
-    for (int p = 1; p <= 8; p *= 2) {
-        const int window = 2 * p * M;
-        if (n < window + p) break; /* each compared step needs its partner */
-        int ok = 1;
-        for (int j = n - window; j < n && ok; ++j)
-            ok = close_rel(steps[j].length, steps[j - p].length, tol) &&
-                 close_rel(steps[j].period, steps[j - p].period, tol);
-        if (ok) return p;
+    for (int p = 1; p <= WB_GAIT_MAX_PERIOD; ++p) {
+        const double s = wb_gait_spread(steps, n, p);
+        if (isnan(s)) break; /* longer periods need more steps still */
+        if (s <= tol) return p;
     }
     return 0;
 }
@@ -105,21 +117,36 @@ wb_gait_summary wb_gait_summarize(const wb_gait *g, double tol)
     wb_gait_summary s;
     memset(&s, 0, sizeof s);
     s.period = wb_gait_classify(g->steps, g->nsteps, tol);
+    s.cycle_spread = NAN;
+    if (s.period) {
+        s.spread_period = s.period;
+        s.cycle_spread = wb_gait_spread(g->steps, g->nsteps, s.period);
+    } else {
+        for (int p = 1; p <= WB_GAIT_MAX_PERIOD; ++p) {
+            const double sp = wb_gait_spread(g->steps, g->nsteps, p);
+            if (isnan(sp)) break;
+            if (!(sp >= s.cycle_spread)) {
+                s.cycle_spread = sp;
+                s.spread_period = p;
+            }
+        }
+    }
     int n = s.period ? s.period : 2;
     if (n > g->nsteps) n = g->nsteps;
     s.cycle_steps = n;
     if (n == 0) {
         s.step_length = s.step_period = s.speed = s.hip_speed = NAN;
-        s.peak_normal = s.peak_friction = s.double_support = NAN;
+        s.peak_normal = s.peak_friction = s.double_support = s.friction_tv = NAN;
         return s;
     }
-    double L = 0, T = 0, ds = 0;
+    double L = 0, T = 0, ds = 0, tv = 0;
     const wb_step *first = &g->steps[g->nsteps - n];
     for (int j = g->nsteps - n; j < g->nsteps; ++j) {
         const wb_step *st = &g->steps[j];
         L += st->length;
         T += st->period;
         ds += st->double_support;
+        tv += st->friction_tv;
         for (int i = 0; i < 2; ++i) {
             s.peak_normal = fmax(s.peak_normal, st->peak_normal[i]);
             s.peak_friction = fmax(s.peak_friction, st->peak_friction[i]);
@@ -131,5 +158,6 @@ wb_gait_summary wb_gait_summarize(const wb_gait *g, double tol)
     s.speed = L / T;
     s.hip_speed = (g->steps[g->nsteps - 1].hip_x - first->hip_x_start) / T;
     s.double_support = ds / n;
+    s.friction_tv = tv / n;
     return s;
 }

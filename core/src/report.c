@@ -37,6 +37,7 @@ static cJSON *step_json(const wb_step *s)
         cJSON_AddItemToArray(pf, cJSON_CreateNumber(s->peak_friction[i]));
     }
     add_num(o, "double_support_s", s->double_support);
+    add_num(o, "friction_tv_N", s->friction_tv);
     cJSON_AddBoolToObject(o, "slipped", s->slipped);
     add_num(o, "theta_stance_rad", s->theta_stance);
     add_num(o, "theta_trail_rad", s->theta_trail);
@@ -122,6 +123,9 @@ cJSON *wb_result_json(const wb_desc *d, const wb_result *r, int last_steps)
     cJSON_AddNumberToObject(o, "steps", r->strikes);
     cJSON_AddNumberToObject(o, "gait_period", s->period);
     cJSON_AddNumberToObject(o, "cycle_steps", s->cycle_steps);
+    add_num(o, "period_tol", d->run.period_tol);
+    add_num(o, "cycle_spread", s->cycle_spread);
+    cJSON_AddNumberToObject(o, "spread_period", s->spread_period);
     add_num(o, "step_length_m", s->step_length);
     add_num(o, "step_period_s", s->step_period);
     add_num(o, "speed_mps", s->speed);
@@ -129,6 +133,7 @@ cJSON *wb_result_json(const wb_desc *d, const wb_result *r, int last_steps)
     add_num(o, "peak_normal_N", s->peak_normal);
     add_num(o, "peak_friction_N", s->peak_friction);
     add_num(o, "double_support_s", s->double_support);
+    add_num(o, "friction_tv_N", s->friction_tv);
     cJSON_AddBoolToObject(o, "slipped", s->slipped);
     add_num(o, "sim_s", r->sim_time);
     add_num(o, "wall_s", r->wall_time);

@@ -29,6 +29,9 @@ typedef struct wb_step {
     double peak_normal[2];    /**< peak N of each foot during the step [N] */
     double peak_friction[2];  /**< peak |f| of each foot during the step [N] */
     double double_support;    /**< time with both legs in stance [s] */
+    double friction_tv;       /**< total variation of the friction over the
+                                   step, sum over samples of |f - f_prev|,
+                                   both feet [N]: chatter inflates it */
     int slipped;              /**< a foot slipped: |vt| > vd while N > 0 */
 } wb_step;
 
@@ -40,11 +43,22 @@ typedef struct wb_gait {
                                the first has happened) */
     wb_step open;         /**< the step in progress */
     double vd;            /**< slip threshold [m/s] */
+    double last_f[2];     /**< each foot's friction at the last sample [N] */
+    int sampled;          /**< a sample has been seen */
 } wb_gait;
+
+/** Longest gait cycle the classifier tries. */
+#define WB_GAIT_MAX_PERIOD 8
 
 /** Steady-gait summary over the last full gait cycle. */
 typedef struct wb_gait_summary {
-    int period;           /**< 1, 2, 4, 8; 0 = aperiodic (or too few steps) */
+    int period;           /**< 1 to 8; 0 = aperiodic (or too few steps) */
+    double cycle_spread;  /**< the largest relative difference between steps
+                               one period apart over the test's window
+                               (wb_gait_spread) at `period`; aperiodic: the
+                               smallest over the periods 1-8 that have
+                               enough steps (NaN if none has) */
+    int spread_period;    /**< the period cycle_spread was measured at */
     int cycle_steps;      /**< steps averaged: period, or 2 when aperiodic */
     double step_length;   /**< mean over the cycle [m] (NaN: no step) */
     double step_period;   /**< mean over the cycle [s] */
@@ -53,6 +67,7 @@ typedef struct wb_gait_summary {
     double peak_normal;   /**< largest N of either foot in the cycle [N] */
     double peak_friction; /**< largest |f| in the cycle [N] */
     double double_support;/**< mean double-support time per step [s] */
+    double friction_tv;   /**< mean total variation of friction per step [N] */
     int slipped;          /**< any slip in the cycle */
 } wb_gait_summary;
 
@@ -74,9 +89,16 @@ const wb_step *wb_gait_strike(wb_gait *g, int leg, double t, double x_contact,
                               double hip_x, double theta_stance, double theta_trail,
                               int *oom);
 
-/** The smallest n in {1, 2, 4, 8} such that the last 2 n m steps (m = 3)
- *  repeat with period n: |L_j - L_{j-n}| <= tol |L_j| and the same for the
- *  period.  0 if none (aperiodic, or too few steps).  Pure. */
+/** The spread of the last 2 p m steps (m = 3) at period p: the largest of
+ *  |L_j - L_{j-p}| / max(|L_j|, |L_{j-p}|) and the same for the step period
+ *  T, over those steps.  NaN when there are fewer than 2 p m + p steps.
+ *  Pure. */
+double wb_gait_spread(const wb_step *steps, int n, int p);
+
+/** The smallest p in 1..WB_GAIT_MAX_PERIOD whose spread is <= tol: the last
+ *  2 p m steps repeat with period p.  0 if none (aperiodic, or too few
+ *  steps).  Every period is tried, not only powers of two: a fixed time
+ *  grid that aliases the heel strike can make steps repeat every 3.  Pure. */
 int wb_gait_classify(const wb_step *steps, int n, double tol);
 
 /** The summary of the analysis so far, with tolerance tol for the period. */
