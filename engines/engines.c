@@ -12,6 +12,7 @@ static const wb_engine_ops *const ENGINES[] = {
     &wb_engine_ode_forced,
     &wb_engine_ode_native,
     &wb_engine_ode_native_fixed,
+    &wb_engine_ode_implicit,
     &wb_engine_bullet_forced,
     &wb_engine_bullet_native,
     &wb_engine_bullet_mb_forced,

@@ -148,16 +148,283 @@ static void ode_native_fixed_documented_failure(void **state)
     wb_result_free(&fx);
 }
 
+/* ---- ode-implicit: the law in the rows --------------------------------------- */
+
+/* The friction row's slope as docs/engines.md states it: the tangent
+ * mu'(v) Nf while it is at least half as steep as the secant mu(v)/v Nf,
+ * the secant elsewhere (near |v| = vs, on the Stribeck branch, past vd). */
+static double row_slope(const wb_contact *c, double v, double Nf)
+{
+    double dmu;
+    const double mu = wb_law_friction_coef(c, v, &dmu);
+    if (v == 0.0) return dmu * Nf;
+    return (dmu < 0.0 && dmu <= 0.5 * mu / v) ? dmu * Nf : mu / v * Nf;
+}
+
+typedef struct algebra {
+    int rows, at_bound, unloaded;
+    double worst_N, worst_f; /* relative to the row's force */
+} algebra;
+
+/* Steps ode-implicit (one solve per step) by hand for T seconds with both
+ * feet loaded, and holds every read-back force (dJointFeedback) to the
+ * linearized law at the step's state, computed here from the core's law
+ * and ODE's own collision before the step and its velocities after it:
+ *   N = N0 + theta [Kt h r' + Ct (r' - r)],
+ *   f = f0 + F' (v' - v),  f0 = mu(v) Nf,  F' = row_slope(v, Nf),
+ *   Nf = N0 + theta Kt h r,
+ * r', v' the end velocities at the step-start contact point (the step's
+ * Jacobian).  Where |f| would pass mus N the force sits on that bound
+ * (ODE's Approx1); where the normal formula is negative N is 0. */
+static algebra implicit_algebra(const wb_desc *d, double dt, const char *theta, double T)
+{
+    const wb_engine_ops *e = &wb_engine_ode_implicit;
+    const char *prm[] = {"theta", theta};
+    void *ctx = create_engine(d, e, dt, prm, 1);
+    const double th = atof(theta);
+    wb_roles roles;
+    const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
+    wb_roles_init(&roles, d, q0);
+    roles.role[0] = roles.role[1] = WB_STANCE;
+    algebra a = {0};
+    double t = 0.0;
+    while (t < T) {
+        wb_ode_probe p0[2];
+        for (int i = 0; i < 2; ++i) wb_ode_probe_foot(ctx, i, &p0[i]);
+        wb_located ev;
+        wb_error err = {{0}};
+        assert_int_equal(e->advance(ctx, &roles, 100.0, &ev, &err), WB_OK);
+        double q[4], qd[4];
+        e->state(ctx, &t, q, qd);
+        wb_foot_force F[2];
+        e->forces(ctx, &roles, F);
+        for (int i = 0; i < 2; ++i) {
+            const wb_ode_probe *p = &p0[i];
+            double Kt, Ct;
+            const double r = -p->point_vel[1], v = p->point_vel[0];
+            const double N0 = p->in_contact ? wb_law_normal(&d->contact, p->depth, r, &Kt, &Ct) : 0.0;
+            if (!(N0 > 0.0)) {
+                assert_true(F[i].N == 0.0 && F[i].f == 0.0 && F[i].contacts == 0);
+                continue;
+            }
+            wb_ode_probe p1;
+            wb_ode_probe_foot(ctx, i, &p1);
+            const double arm[2] = {p->point[0] - p->com[0], p->point[1] - p->com[1]};
+            const double v1 = p1.com_vel[0] - p1.omega * arm[1], r1 = -(p1.com_vel[1] + p1.omega * arm[0]);
+            assert_near(p1.rate_after, r1, 1e-15);
+            const double Nlin = N0 + th * (Kt * dt * r1 + Ct * (r1 - r));
+            if (F[i].N == 0.0) { /* the clamp: the formula says pull */
+                assert_true(Nlin <= 1e-9 * N0);
+                a.unloaded++;
+                continue;
+            }
+            a.rows++;
+            a.worst_N = fmax(a.worst_N, fabs(F[i].N - Nlin) / F[i].N);
+            const double Nf = fmax(0.0, N0 + th * Kt * dt * r);
+            const double flin = wb_law_friction_coef(&d->contact, v, NULL) * Nf + row_slope(&d->contact, v, Nf) * (v1 - v);
+            /* Coulomb at the solved N: the row's force clamped to +-mus N;
+             * the error relative to the contact force N */
+            const double bound = d->contact.mus * F[i].N;
+            if (fabs(flin) > bound) a.at_bound++;
+            a.worst_f = fmax(a.worst_f, fabs(F[i].f - fmin(fmax(flin, -bound), bound)) / F[i].N);
+        }
+    }
+    e->destroy(ctx);
+    return a;
+}
+
+static void ode_implicit_row_algebra(void **state)
+{
+    (void)state;
+    const char *scen[2] = {"table1.ini", "table2.ini"};
+    const char *thetas[2] = {"0.5", "1"};
+    const double dts[2] = {1e-4, 5e-4};
+    for (int s = 0; s < 2; ++s)
+        for (int k = 0; k < 2; ++k)
+            for (int m = 0; m < 2; ++m) {
+                const wb_desc d = load_scenario(scen[s], NULL, 0);
+                const algebra a = implicit_algebra(&d, dts[m], thetas[k], 1.0);
+                print_message("%s theta %s dt %g: %d rows, worst relative N %.1e, f %.1e; %d at mus N, "
+                              "%d unloaded by the clamp\n",
+                              scen[s], thetas[k], dts[m], a.rows, a.worst_N, a.worst_f, a.at_bound, a.unloaded);
+                assert_true(a.rows > 1000);
+                assert_true(a.worst_N < 1e-9);
+                assert_true(a.worst_f < 1e-9);
+            }
+}
+
+/* Every sample of a walk: |f| <= mus N, N the force the rows carried (the
+ * LCP bounds the friction by the step's own normal force), to round-off.
+ * At lift-off the last step's rows still carry a little force while the
+ * law at the step's end, out of the ground, is 0: that overshoot is
+ * measured and bounded here (docs/engines.md states it). */
+typedef struct bound_obs {
+    const wb_desc *d;
+    double worst_ratio;      /* max |f| / (mus N) */
+    double over_law, over_law_N, over_law_law; /* max |f| - mus N_law(end state), N and N_law there */
+    int over_law_sample, over_law_samples; /* its sample, and how many exceed by > 1e-9 */
+    double liftoff_f, liftoff_N; /* largest |f|, N carried into a lift-off */
+    int samples, liftoffs;
+    wb_foot_force last[2];
+    wb_role last_role[2];
+} bound_obs;
+
+static void watch_bound(void *user, const wb_sample *s)
+{
+    bound_obs *o = user;
+    for (int i = 0; i < 2; ++i) {
+        const wb_foot_force *F = &s->foot[i];
+        if (F->N > 0) {
+            o->worst_ratio = fmax(o->worst_ratio, fabs(F->f) / (o->d->contact.mus * F->N));
+            o->samples++;
+            /* against the law's own bound at the engine's end-of-step state */
+            const double law = wb_law_normal(&o->d->contact, F->delta, F->delta_dot, NULL, NULL);
+            const double over = fabs(F->f) - o->d->contact.mus * law;
+            if (over > 1e-9) o->over_law_samples++;
+            if (over > o->over_law) {
+                o->over_law = over;
+                o->over_law_N = F->N;
+                o->over_law_law = law;
+            }
+        } else {
+            assert_true(F->f == 0.0);
+        }
+        if (o->last_role[i] == WB_STANCE && s->role[i] == WB_SWING) { /* lift-off */
+            o->liftoffs++;
+            o->liftoff_f = fmax(o->liftoff_f, fabs(F->f));
+            o->liftoff_N = fmax(o->liftoff_N, F->N);
+        }
+        o->last[i] = *F;
+        o->last_role[i] = s->role[i];
+    }
+}
+
+static void ode_implicit_friction_bound(void **state)
+{
+    (void)state;
+    const char *scen[2] = {"table1.ini", "table2.ini"};
+    const char *out0[] = {"run.output_dt=0"};
+    for (int s = 0; s < 2; ++s) {
+        const wb_desc d = load_scenario(scen[s], out0, 1);
+        bound_obs o = {.d = &d};
+        wb_result r = run_engine(&d, &wb_engine_ode_implicit, 0, 10.0, watch_bound, &o);
+        print_message("%s: |f|/(mus N) at most 1 + %.2g over %d samples; |f| - mus N_law(end) > 0 at %d, "
+                      "at most %.3g N (carried N %.3g N, the law's %.3g N); at %d lift-offs at most "
+                      "|f| = %.3g N, N = %.3g N\n",
+                      scen[s], o.worst_ratio - 1.0, o.samples, o.over_law_samples, o.over_law, o.over_law_N,
+                      o.over_law_law, o.liftoffs, o.liftoff_f, o.liftoff_N);
+        assert_false(r.fell);
+        assert_true(o.samples > 10000 && o.liftoffs > 10);
+        assert_true(o.worst_ratio <= 1.0 + 1e-9);
+        /* the damping's clamp unloads a foot before it leaves the ground:
+         * nothing is carried into a lift-off */
+        assert_true(o.liftoff_N < 0.05 && o.liftoff_f < 0.02);
+        /* against the law at the step's end the friction overshoots while
+         * a foot unloads: the rows carry (1 - theta) N0 + theta N(end),
+         * above the end's law by half the step's fall (measured 0.66 N on
+         * Table I, 1.2 N on Table II, at 5e-4) */
+        assert_true(o.over_law < 2.0 && o.over_law_law < o.over_law_N);
+        wb_result_free(&r);
+    }
+}
+
+/* passes > 1 with theta = 1: Newton on the step until the rows carry the
+ * law at the step's end, N = N(delta, rate) and f = mu(vt) N at the state
+ * forces() reports (ODE's collision and point velocity after the step). */
+static void ode_implicit_passes_reach_the_law(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const wb_engine_ops *e = &wb_engine_ode_implicit;
+    const char *prm[] = {"theta", "1", "passes", "30", "pass_tol", "1e-10"};
+    void *ctx = create_engine(&d, e, 5e-4, prm, 3);
+    wb_roles roles;
+    const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
+    wb_roles_init(&roles, &d, q0);
+    roles.role[0] = roles.role[1] = WB_STANCE;
+    int n = 0, met = 0;
+    double t = 0.0;
+    while (t < 1.0) {
+        wb_located ev;
+        wb_error err = {{0}};
+        assert_int_equal(e->advance(ctx, &roles, 100.0, &ev, &err), WB_OK);
+        double q[4], qd[4];
+        e->state(ctx, &t, q, qd);
+        wb_foot_force F[2];
+        e->forces(ctx, &roles, F);
+        for (int i = 0; i < 2; ++i) {
+            if (!(F[i].N > 0)) continue;
+            const double law = wb_law_normal(&d.contact, F[i].delta, F[i].delta_dot, NULL, NULL);
+            const double fl = wb_law_friction_coef(&d.contact, F[i].vt, NULL) * F[i].N;
+            n++;
+            met += fabs(F[i].N - law) <= 1e-9 * F[i].N && fabs(F[i].f - fl) <= 1e-9 * F[i].N;
+        }
+    }
+    wb_stat st[8];
+    const int ns = e->stats(ctx, st, 8);
+    double solves = 0, unconverged = 0;
+    for (int k = 0; k < ns; ++k) {
+        if (!strcmp(st[k].name, "solves_per_contact_step")) solves = st[k].value;
+        if (!strcmp(st[k].name, "unconverged_steps")) unconverged = st[k].value;
+    }
+    e->destroy(ctx);
+    print_message("theta 1, passes <= 30: %d of %d contact samples carry the law at the step's end to "
+                  "1e-9 N; %.2f solves per contact step, %.0f steps short of 1e-10\n",
+                  met, n, solves, unconverged);
+    assert_true(n > 2000);
+    assert_true(met >= 0.97 * n);
+}
+
+/* The bars of issue 10 on Table I over 20 s: at dt = 1e-4 step length and
+ * period within 0.5 %, peak N and |f| within 3 %, period-1 at the bench's
+ * tolerance; at the default 5e-4 within 1 % and 5 %, the friction's total
+ * variation per step within 1.5 times the reference's (no chatter); and
+ * Table II walks its 20 s at 5e-4. */
+static void ode_implicit_meets_the_bars(void **state)
+{
+    (void)state;
+    const wb_desc d1 = load_scenario("table1.ini", NULL, 0);
+    wb_result ref = run_engine(&d1, &wb_engine_reference, 0, 20.0, NULL, NULL);
+    const double dts[2] = {1e-4, WB_ODE_IMPLICIT_DT}, gait_tol[2] = {0.005, 0.01}, force_tol[2] = {0.03, 0.05};
+    for (int k = 0; k < 2; ++k) {
+        wb_result r = run_engine(&d1, &wb_engine_ode_implicit, dts[k], 20.0, NULL, NULL);
+        const wb_gait_summary s = wb_gait_summarize(&r.gait, 1e-3);
+        const wb_gait_summary *f = &ref.summary;
+        print_message("ode-implicit dt %g: L %+.2f %% T %+.2f %% N %+.2f %% f %+.2f %%, period-%d (spread %.1e), "
+                      "friction TV %.2f x the reference's\n",
+                      dts[k], 100 * (s.step_length / f->step_length - 1), 100 * (s.step_period / f->step_period - 1),
+                      100 * (s.peak_normal / f->peak_normal - 1), 100 * (s.peak_friction / f->peak_friction - 1),
+                      s.period, s.cycle_spread, s.friction_tv / f->friction_tv);
+        assert_false(r.fell || r.diverged);
+        assert_int_equal(s.period, 1);
+        assert_true(rel_diff(s.step_length, f->step_length) < gait_tol[k]);
+        assert_true(rel_diff(s.step_period, f->step_period) < gait_tol[k]);
+        assert_true(rel_diff(s.peak_normal, f->peak_normal) < force_tol[k]);
+        assert_true(rel_diff(s.peak_friction, f->peak_friction) < force_tol[k]);
+        assert_true(s.friction_tv < 1.5 * f->friction_tv);
+        wb_result_free(&r);
+    }
+    wb_result_free(&ref);
+    const wb_desc d2 = load_scenario("table2.ini", NULL, 0);
+    wb_result r2 = run_engine(&d2, &wb_engine_ode_implicit, 0, 20.0, NULL, NULL);
+    assert_false(r2.fell || r2.diverged);
+    assert_true(r2.sim_time >= 20.0 - 1e-9);
+    wb_result_free(&r2);
+}
+
 /* A capsule foot runs without error (it walks or falls: a result). */
 static void capsule_foot_runs(void **state)
 {
     (void)state;
     const char *sets[] = {"foot.shape=capsule", "foot.radius=0.08", "foot.length=0.02"};
     const wb_desc d = load_scenario("table1.ini", sets, 3);
-    wb_result r = run_engine(&d, &wb_engine_ode_forced, 0, 5.0, NULL, NULL);
-    assert_false(r.diverged);
-    assert_true(r.fell || r.strikes > 5);
-    wb_result_free(&r);
+    const wb_engine_ops *engines[] = {&wb_engine_ode_forced, &wb_engine_ode_implicit};
+    for (int e = 0; e < 2; ++e) {
+        wb_result r = run_engine(&d, engines[e], 0, 5.0, NULL, NULL);
+        assert_false(r.diverged);
+        assert_true(r.fell || r.strikes > 5);
+        wb_result_free(&r);
+    }
 }
 
 int main(void)
@@ -167,6 +434,10 @@ int main(void)
         cmocka_unit_test(ode_forced_agrees_with_reference),
         cmocka_unit_test(ode_native_walks_and_follows_the_law),
         cmocka_unit_test(ode_native_fixed_documented_failure),
+        cmocka_unit_test(ode_implicit_row_algebra),
+        cmocka_unit_test(ode_implicit_friction_bound),
+        cmocka_unit_test(ode_implicit_passes_reach_the_law),
+        cmocka_unit_test(ode_implicit_meets_the_bars),
         cmocka_unit_test(capsule_foot_runs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

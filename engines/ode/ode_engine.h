@@ -15,10 +15,15 @@ extern "C" {
  *  agrees with the reference core to 1 % on Table I (docs/engines.md). */
 #define WB_ODE_FORCED_DT 1e-4
 #define WB_ODE_NATIVE_DT 5e-4
+#define WB_ODE_IMPLICIT_DT 5e-4
+/** ode-implicit's defaults of theta and passes (docs/engines.md: why). */
+#define WB_ODE_IMPLICIT_THETA 0.5
+#define WB_ODE_IMPLICIT_PASSES 1
 
 extern const wb_engine_ops wb_engine_ode_forced;
 extern const wb_engine_ops wb_engine_ode_native;
 extern const wb_engine_ops wb_engine_ode_native_fixed;
+extern const wb_engine_ops wb_engine_ode_implicit;
 
 /** What ODE itself says of one foot, for tests: its collision with the
  *  ground, the velocity of the body's material point there, and the leg's
@@ -31,8 +36,10 @@ typedef struct wb_ode_probe {
     double point_vel[3];   /**< dBodyGetPointVel at the point [m/s] */
     double hip[3], hip_vel[3]; /**< the leg body's hip point [m, m/s] */
     double theta, omega;   /**< the leg's angle [rad] and rate [rad/s] */
-    double rate_after;     /**< native modes: the penetration rate at the last
-                                step's contact point after the step [m/s] */
+    double com[3], com_vel[3]; /**< the body's centre of mass and its velocity */
+    double rate_after;     /**< native and implicit modes: the penetration rate
+                                at the last step's contact point after the
+                                step, through the step's Jacobian [m/s] */
 } wb_ode_probe;
 
 /** Fills *p for leg `leg` of an ODE engine's content, now. */

@@ -140,8 +140,10 @@ typedef struct wb_engine_ops {
     /** The contact force at each foot now, for the roles given, defined at
      *  every time including t = 0.  Reference, forced and implicit modes:
      *  the law at the current state (forced: the force the next step
-     *  applies; implicit: the force the last step's rows carried, which is
-     *  the law at the step's end).  Native modes: what the engine's contact
+     *  applies; implicit: the force the last step's rows carried, read
+     *  back through joint feedback — the law linearized over the step,
+     *  which the engine's docs relate to the law at the step's end — with
+     *  the geometry of the step's end).  Native modes: what the engine's contact
      *  applied over the last step, read back through its joint feedback;
      *  before the first step, the engine's own contact model at the
      *  initial state.  Unloaded feet carry no force. */
