@@ -26,8 +26,8 @@ extern const double wb_bench_ladder[WB_BENCH_NLADDER];
  *  the heel strike: on Table I, whose reference gait is period-1 with a
  *  cycle spread of 4e-6, the engines' runs at 1e-4 and 5e-4 s spread by up
  *  to 7.9e-4 (docs/engines.md), so 1e-4 called most of them aperiodic;
- *  the chattering forced modes at 5e-4 spread by 5e-3 to 7e-3 and stay
- *  aperiodic at 1e-3. */
+ *  the hardest-chattering forced runs (ode-forced at 1e-4: 1.1e-3, every
+ *  forced mode at 5e-4: 5e-3 to 7e-3) stay aperiodic at 1e-3. */
 #define WB_BENCH_PERIOD_TOL 1e-3
 
 /** Seconds of trajectory kept at the end of a run for the plots [s]. */
