@@ -792,10 +792,13 @@ static void implicit_readback(ode_eng *E, const wb_roles *roles)
         wb_foot_force *a = &E->applied[i];
         double Kt, Ct;
         law_now(E, i, &a->delta, &a->delta_dot, &a->vt, &Kt, &Ct);
-        a->N = R->on ? R->lamN : 0.0;
-        a->f = R->on ? R->lamf : 0.0;
-        a->contacts = R->on;
-        if (R->on) {
+        /* a row the clamp left at 0 (the linearized law would pull) is no
+         * contact: the law's N > 0 is what makes one */
+        const int carried = R->on && R->lamN > 0.0;
+        a->N = carried ? R->lamN : 0.0;
+        a->f = carried ? R->lamf : 0.0;
+        a->contacts = carried;
+        if (carried) {
             a->cop[0] = R->cg.pos[0];
             a->cop[1] = R->cg.pos[1];
         } else {
