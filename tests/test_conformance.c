@@ -188,11 +188,13 @@ static void watch_forces(void *user, const wb_engine_ops *e, void *ctx, const wb
         /* friction within the law's cone, |f| <= mus N (the law's |mu(v)|
          * peaks at mus); asserted by forces_contract() in the law's modes */
         C->worst_cone = fmax(C->worst_cone, fabs(f->f) - C->d->contact.mus * f->N);
-        /* the geometry is the state's: the law modes' of the state now; a
-         * native mode reads back the last step, whose contact the engine
-         * built from the step's start (engine.h), so that state's */
+        /* the geometry is the state's: the law modes' of the state now (an
+         * implicit mode reads back the last step's force with the step's
+         * end geometry); a native mode reads back the last step, whose
+         * contact the engine built from the step's start (engine.h), so
+         * that state's */
         double cop, delta;
-        foot_offsets(C->d, i, (e->flags & WB_ENGINE_NATIVE_FORCE) ? C->q_prev : q, f, &cop, &delta);
+        foot_offsets(C->d, i, is_law_mode(e) ? q : C->q_prev, f, &cop, &delta);
         C->worst_cop = fmax(C->worst_cop, cop);
         C->worst_delta = fmax(C->worst_delta, delta);
         if (cop > GEOMETRY_TOL || delta > GEOMETRY_TOL) {
@@ -580,8 +582,9 @@ static void metadata(void **state)
     int same = 0;
     for (int i = 0; wb_engine_at(i); ++i) same += strcmp(wb_engine_at(i)->name, e->name) == 0;
     assert_int_equal(same, 1);
-    /* a forces() read from the engine's own contact is what native modes do */
-    if (e->flags & WB_ENGINE_NATIVE_FORCE) assert_true(e->mode >= WB_MODE_NATIVE);
+    /* a forces() read from the engine's own contact (joint feedback) is what
+     * native modes do, and implicit ones, whose rows carry the law */
+    if (e->flags & WB_ENGINE_NATIVE_FORCE) assert_true(e->mode >= WB_MODE_NATIVE || e->mode == WB_MODE_IMPLICIT);
 }
 
 /* ---- selection ------------------------------------------------------------ */
