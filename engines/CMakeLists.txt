@@ -36,7 +36,7 @@ walkbench_engine(reference SOURCES reference/reference.c
 
 if(WALKBENCH_WITH_ODE)
   walkbench_engine(ode SOURCES ode/ode_engine.c
-    OPS wb_engine_ode_forced wb_engine_ode_native wb_engine_ode_native_fixed
+    OPS wb_engine_ode_forced wb_engine_ode_native wb_engine_ode_native_fixed wb_engine_ode_implicit
     LIBS PkgConfig::ODE Threads::Threads
     DEFINITIONS WB_ODE_VERSION="${ODE_VERSION}")
 endif()
