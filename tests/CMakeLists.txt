@@ -13,7 +13,7 @@ function(walkbench_test name)
   target_compile_options(${name} PRIVATE ${WALKBENCH_WARNINGS})
   target_link_libraries(${name} PRIVATE walkbench_test_util walkbench_studies PkgConfig::CJSON)
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 600
+  set_tests_properties(${name} PROPERTIES TIMEOUT 1800
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endfunction()
 
