@@ -17,6 +17,13 @@ extern "C" {
  *  agrees with the reference core to 1 % on Table I (docs/engines.md). */
 #define WB_BULLET_FORCED_DT 1e-4
 #define WB_BULLET_NATIVE_DT 5e-4
+#define WB_BULLET_IMPLICIT_DT 5e-4
+
+/** The implicit modes' defaults (docs/engines.md): the normal force's theta,
+ *  the most solves per step and when the passes stop. */
+#define WB_BULLET_IMPLICIT_THETA 0.5
+#define WB_BULLET_IMPLICIT_PASSES 1
+#define WB_BULLET_IMPLICIT_PASS_TOL 1e-3
 
 /** bullet-native's and bullet-mb-native's delta_floor [m] (adapter.h,
  *  wb_native_spring): a contact that begins within a step (Bullet makes
@@ -33,11 +40,29 @@ extern const wb_engine_ops wb_engine_bullet_forced;
 extern const wb_engine_ops wb_engine_bullet_native;
 extern const wb_engine_ops wb_engine_bullet_mb_forced;
 extern const wb_engine_ops wb_engine_bullet_mb_native;
+extern const wb_engine_ops wb_engine_bullet_implicit;
+extern const wb_engine_ops wb_engine_bullet_mb_implicit;
 
 /** For tests: the walker's linear momentum now [kg m/s] (x, y), its total
  *  mass times gravity [N] (x, y), and the sum of the contact forces applied
  *  during the last step [N] (x, y). */
 void wb_bullet_momentum(const void *content, double P[2], double W[2], double F[2]);
+
+/** For tests, the implicit modes: what a foot's rows saw in the last step. */
+typedef struct wb_bullet_row {
+    int on;           /**< the foot had contact rows in the last step */
+    double delta;     /**< its penetration at the step's start [m] */
+    double rate;      /**< its penetration rate at the step's start [m/s] */
+    double vt;        /**< its slip velocity at the step's start [m/s] */
+    double rate1;     /**< the normal row's velocity at the solution: the
+                           penetration rate of the foot's material point at
+                           the step's start pose, with the end-of-step
+                           velocities [m/s] */
+    double vt1;       /**< the friction row's: that point's slip [m/s] */
+} wb_bullet_row;
+
+/** For tests: the rows of the last step (implicit modes; zeros otherwise). */
+void wb_bullet_rows(const void *content, wb_bullet_row out[2]);
 
 #ifdef __cplusplus
 }
