@@ -353,11 +353,15 @@ static void bullet_implicit_passes_reach_the_law(void **state)
  * normal row is swept before the friction rows, so the bound holds for the
  * solved N itself (ODE's, bounded by the step's start N, overshoots at
  * lift-off).  Measured: no sample exceeds it at all; the sample before
- * each lift-off is at the bound (with passes, at mu_d N: the law's kinetic
- * friction at the end of the step). */
+ * each lift-off is at the bound.  Against the law's N at the state the
+ * sample reports (the step's end), a foot that unloads carries more: the
+ * rows carry (1 - theta) N0 + theta N(end), so |f| passes mu_s N_law(end)
+ * by up to the amount printed (measured, not asserted). */
 typedef struct bound_watch {
+    const wb_contact *c;
     double mus, worst_excess, worst_ratio, liftoff_ratio, last_ratio[2];
-    int n, liftoffs;
+    double worst_over_law; /* |f| - mu_s N(law at the sample's state) */
+    int n, liftoffs, over_law;
 } bound_watch;
 
 static void watch_bound(void *user, const wb_sample *s)
@@ -374,6 +378,9 @@ static void watch_bound(void *user, const wb_sample *s)
         w->worst_excess = fmax(w->worst_excess, f - w->mus * N);
         w->last_ratio[i] = N > 0 ? f / (w->mus * N) : INFINITY;
         w->worst_ratio = fmax(w->worst_ratio, w->last_ratio[i]);
+        const double over = f - w->mus * wb_law_normal(w->c, s->foot[i].delta, s->foot[i].delta_dot, NULL, NULL);
+        w->worst_over_law = fmax(w->worst_over_law, over);
+        w->over_law += over > 1e-9;
     }
 }
 
@@ -388,14 +395,16 @@ static void bullet_implicit_friction_bound(void **state)
         for (int e = 0; e < 2; ++e)
             for (int k = 0; k < 2; ++k) {
                 const double dt = k ? 1e-4 : 0;
-                bound_watch w = {.mus = d.contact.mus};
+                bound_watch w = {.c = &d.contact, .mus = d.contact.mus};
                 wb_result r = run_engine(&d, engines[e], dt, k ? 5.0 : 20.0, watch_bound, &w);
                 assert_false(r.fell);
                 wb_result_free(&r);
                 print_message("%s %s dt %g: %d contact samples, largest |f| - mu_s N %.3g N, "
-                              "|f| / (mu_s N) at most %.6f, %.6f before a lift-off (%d)\n",
+                              "|f| / (mu_s N) at most %.6f, %.6f before a lift-off (%d); against the law's N "
+                              "at the step's end, |f| - mu_s N_law up to %.3g N at %d samples\n",
                               tables[t], engines[e]->name, dt ? dt : wb_engine_default_dt(engines[e]), w.n,
-                              w.worst_excess, w.worst_ratio, w.liftoff_ratio, w.liftoffs);
+                              w.worst_excess, w.worst_ratio, w.liftoff_ratio, w.liftoffs, w.worst_over_law,
+                              w.over_law);
                 assert_true(w.n > 1000);
                 assert_true(w.liftoffs >= 10);
                 assert_true(w.worst_excess <= 1e-12 * 500); /* round-off of N ~ 500 N */
