@@ -179,8 +179,10 @@ typedef struct algebra {
 static algebra implicit_algebra(const wb_desc *d, double dt, const char *theta, double T)
 {
     const wb_engine_ops *e = &wb_engine_ode_implicit;
-    const char *prm[] = {"theta", theta};
-    void *ctx = create_engine(d, e, dt, prm, 1);
+    /* one pass: the rows linearize at the step's start (passes > 1
+     * re-linearize at the end-of-step state: ode_implicit_passes_reach_the_law) */
+    const char *prm[] = {"theta", theta, "passes", "1"};
+    void *ctx = create_engine(d, e, dt, prm, 2);
     const double th = atof(theta);
     wb_roles roles;
     const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};

@@ -22,7 +22,7 @@ extern "C" {
 /** The implicit modes' defaults (docs/engines.md): the normal force's theta,
  *  the most solves per step and when the passes stop. */
 #define WB_BULLET_IMPLICIT_THETA 0.5
-#define WB_BULLET_IMPLICIT_PASSES 1
+#define WB_BULLET_IMPLICIT_PASSES 4
 #define WB_BULLET_IMPLICIT_PASS_TOL 1e-3
 
 /** bullet-native's and bullet-mb-native's delta_floor [m] (adapter.h,

@@ -18,7 +18,7 @@ extern "C" {
 #define WB_ODE_IMPLICIT_DT 5e-4
 /** ode-implicit's defaults of theta and passes (docs/engines.md: why). */
 #define WB_ODE_IMPLICIT_THETA 0.5
-#define WB_ODE_IMPLICIT_PASSES 1
+#define WB_ODE_IMPLICIT_PASSES 4
 
 /** ode-native's delta_floor [m] (adapter.h, wb_native_spring): 0, a contact
  *  at zero depth gets no row (ODE's collision reports no negative depth). */
