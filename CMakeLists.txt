@@ -80,7 +80,8 @@ add_subdirectory(bench)
 add_executable(walkbench cli/main.c cli/options.c cli/cmd_run.c cli/cmd_bench.c cli/cmd_sweep.c
   cli/cmd_fixedpoint.c cli/cmd_paper.c cli/cmd_engines.c)
 target_compile_options(walkbench PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(walkbench PRIVATE walkbench_studies walkbench_bench walkbench_engines PkgConfig::CJSON MPI::MPI_C)
+target_link_libraries(walkbench PRIVATE walkbench_studies walkbench_bench walkbench_support walkbench_engines
+  PkgConfig::CJSON MPI::MPI_C)
 install(TARGETS walkbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(WALKBENCH_TESTS)

@@ -83,6 +83,8 @@ static void observe(void *user, const wb_sample *s)
     r[WB_TRAJ_F1] = s->foot[0].f;
     r[WB_TRAJ_N2] = s->foot[1].N;
     r[WB_TRAJ_F2] = s->foot[1].f;
+    r[WB_TRAJ_X0] = s->q[0];
+    r[WB_TRAJ_Y0] = s->q[1];
 }
 
 static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, wb_bench_row *row)
@@ -275,7 +277,9 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
         return rc;
     }
     compare(rows, njobs);
-    rc = wb_bench_write(plan, rows, njobs, err);
+    wb_bench_plan as_run = *plan;
+    as_run.descs = desc;
+    rc = wb_bench_write(&as_run, rows, njobs, err);
     for (int k = 0; k < njobs; ++k) free(rows[k].traj);
     free(rows);
     free(jobs);

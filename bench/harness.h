@@ -24,7 +24,7 @@ extern const double wb_bench_ladder[WB_BENCH_NLADDER];
 /** Seconds of trajectory kept at the end of a run for the plots [s]. */
 #define WB_BENCH_TRAJ_SPAN 3.0
 enum { WB_TRAJ_T, WB_TRAJ_TH1, WB_TRAJ_TH2, WB_TRAJ_W1, WB_TRAJ_W2, WB_TRAJ_N1, WB_TRAJ_F1,
-       WB_TRAJ_N2, WB_TRAJ_F2, WB_TRAJ_COLS };
+       WB_TRAJ_N2, WB_TRAJ_F2, WB_TRAJ_X0, WB_TRAJ_Y0, WB_TRAJ_COLS };
 enum { WB_BENCH_MAX_STRIKES = 16 };
 
 /** Verdicts of one run. */
@@ -86,7 +86,8 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err);
 /* ---- the report (bench/report.c, bench/plot.c) ------------------------- */
 
 /** Writes results.csv, results.json, the plots, report.md and report.html
- *  into dir, each atomically. */
+ *  (with the walker animated: support/anim.h) into dir, each atomically;
+ *  plan->descs must hold the scenarios as run. */
 int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_error *err);
 
 /** Draws the plots of scenario index s into dir as NAME.png and NAME.svg;

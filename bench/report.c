@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "anim.h"
 #include "harness.h"
 #include "doc.h"
 #include "walkbench/report.h"
@@ -309,6 +310,42 @@ static void recommendation(wb_doc *d, const wb_bench_row *rows, int n, const eng
                 "engines that build any robot.");
 }
 
+/* Scenario s's walker animated: the reference and each engine at its
+ * documented dt, side by side, from the runs' kept trajectories. */
+static void animation(wb_doc *d, const wb_bench_plan *plan, const wb_bench_row *rows, int n, int s)
+{
+    wb_anim_track *tracks = calloc((size_t)n, sizeof *tracks);
+    if (!tracks) return;
+    int nt = 0;
+    for (int pass = 0; pass < 2; ++pass) /* the reference first */
+        for (int k = 0; k < n; ++k) {
+            const wb_bench_row *r = &rows[k];
+            if (strcmp(r->scenario, plan->scenarios[s]) || !r->default_dt) continue;
+            if ((pass == 0) != (strcmp(r->engine, "reference") == 0)) continue;
+            wb_anim_track *t = &tracks[nt++];
+            wb_anim_track_init(t, r->engine, 0);
+            for (int i = 0; i < r->ntraj; ++i) {
+                const double *v = r->traj + (size_t)i * WB_TRAJ_COLS;
+                const double frame[WB_ANIM_COLS] = {v[WB_TRAJ_T],   v[WB_TRAJ_X0], v[WB_TRAJ_Y0], v[WB_TRAJ_TH1],
+                                                    v[WB_TRAJ_TH2], v[WB_TRAJ_N1], v[WB_TRAJ_F1], v[WB_TRAJ_N2],
+                                                    v[WB_TRAJ_F2]};
+                wb_anim_track_add(t, frame);
+            }
+        }
+    if (nt) {
+        wb_text html = {0};
+        wb_anim_html(&html, &plan->descs[s], tracks, nt, 0);
+        char md[200];
+        snprintf(md, sizeof md, "The walker animated, each engine at its documented dt beside the reference "
+                                "over the last %g s of its run: in report.html.", WB_BENCH_TRAJ_SPAN);
+        wb_doc_heading(d, 3, "The walker, animated");
+        wb_doc_raw(d, md, html.s);
+        free(html.s);
+    }
+    for (int i = 0; i < nt; ++i) wb_anim_track_free(&tracks[i]);
+    free(tracks);
+}
+
 int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_error *err)
 {
     char path[4200];
@@ -339,6 +376,7 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
     for (int s = 0; s < plan->nscenarios; ++s) {
         wb_doc_heading(&d, 2, "%s", plan->scenarios[s]);
         table(&d, rows, nrows, plan->scenarios[s]);
+        animation(&d, plan, rows, nrows, s);
         char names[8][64];
         int nn = 0;
         if (wb_bench_plots(plan, rows, nrows, s, names, &nn, err) != WB_OK) {

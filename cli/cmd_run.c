@@ -5,20 +5,27 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include "anim.h"
 #include "options.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"
 
+/* Seconds of the run that walker.html animates: its end. */
+#define RUN_ANIM_SPAN 60.0
+
 typedef struct sink {
     wb_atomic traj;
     int open;
+    wb_anim_track anim; /* the frames of walker.html */
 } sink;
 
 static void on_sample(void *user, const wb_sample *s)
 {
     sink *k = user;
-    if (k->open) wb_sample_csv_row(k->traj.f, s);
+    if (!k->open) return;
+    wb_sample_csv_row(k->traj.f, s);
+    wb_anim_track_sample(&k->anim, s);
 }
 
 static void print_summary(const wb_desc *d, const wb_result *r)
@@ -46,8 +53,10 @@ static void print_summary(const wb_desc *d, const wb_result *r)
     printf("\n");
 }
 
-/* Writes steps.csv and summary.json beside the committed trajectory. */
-static int write_outputs(const char *out, sink *k, const wb_result *r, const cJSON *j, wb_error *err)
+/* Writes steps.csv, summary.json and walker.html beside the committed
+ * trajectory. */
+static int write_outputs(const char *out, sink *k, const wb_desc *d, const wb_result *r, const cJSON *j,
+                         wb_error *err)
 {
     char path[4096];
     if (wb_atomic_commit(&k->traj, err) != WB_OK) return WB_ERR_IO;
@@ -58,7 +67,11 @@ static int write_outputs(const char *out, sink *k, const wb_result *r, const cJS
     wb_steps_csv(steps.f, r);
     if (wb_atomic_commit(&steps, err) != WB_OK) return WB_ERR_IO;
     snprintf(path, sizeof path, "%s/summary.json", out);
-    return wb_write_json(path, j, err);
+    if (wb_write_json(path, j, err) != WB_OK) return WB_ERR_IO;
+    snprintf(path, sizeof path, "%s/walker.html", out);
+    char title[400];
+    snprintf(title, sizeof title, "%.250s on %s", d->name, r->engine);
+    return wb_anim_page(path, title, d, &k->anim, 1, err);
 }
 
 static int run(const cli_command *c, cli_args *a)
@@ -85,6 +98,7 @@ static int run(const cli_command *c, cli_args *a)
         }
         k.open = 1;
         wb_sample_csv_header(k.traj.f);
+        wb_anim_track_init(&k.anim, e->name, RUN_ANIM_SPAN);
     }
     /* --time and --steps into the description, so that its JSON is what ran */
     if (a->given & O_TIME) d.run.time = a->time;
@@ -101,6 +115,7 @@ static int run(const cli_command *c, cli_args *a)
     if (rc != WB_OK) {
         fprintf(stderr, "walkbench run: %s\n", err.msg);
         if (k.open) wb_atomic_abort(&k.traj);
+        wb_anim_track_free(&k.anim);
         if (a->out) rmdir(a->out); /* only if we made it and it is empty */
         return cli_exit(rc);
     }
@@ -109,7 +124,7 @@ static int run(const cli_command *c, cli_args *a)
     if (!j) {
         fprintf(stderr, "walkbench run: out of memory\n");
         rc = EXIT_FAIL;
-    } else if (a->out && write_outputs(a->out, &k, &r, j, &err) != WB_OK) {
+    } else if (a->out && write_outputs(a->out, &k, &d, &r, j, &err) != WB_OK) {
         fprintf(stderr, "walkbench run: %s\n", err.msg);
         rc = EXIT_FAIL;
     }
@@ -123,6 +138,7 @@ static int run(const cli_command *c, cli_args *a)
     }
     cJSON_Delete(j);
     wb_result_free(&r);
+    wb_anim_track_free(&k.anim);
     return rc;
 }
 
@@ -134,7 +150,9 @@ const cli_command cli_cmd_run = {
              "length [m], step period [s], speed [m/s], peak normal and friction force [N], double-support\n"
              "time [s] and slip; with the wall time, the engine's parameters and its statistics.  --out DIR\n"
              "writes DIR/trajectory.csv (t, q, qdot, N and f per foot, roles, events), DIR/steps.csv and\n"
-             "DIR/summary.json.  A progress bar is drawn on stderr when it is a terminal.\n"
+             "DIR/summary.json, and DIR/walker.html: the walker animated on its ramp (legs, feet, contact\n"
+             "forces; the run's last 60 s at 50 frames a second; self-contained, no network).  A progress\n"
+             "bar is drawn on stderr when it is a terminal.\n"
              "'walkbench keys' lists every scenario key with its unit.\n",
     .options = O_ENGINE | O_SET | O_PARAM | O_DT | O_TIME | O_STEPS | O_OUT | O_JSON,
     .run = run,

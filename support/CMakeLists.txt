@@ -3,7 +3,7 @@
 # the text buffer, the PNG+SVG plot pages and the Markdown+HTML documents.
 # It sits between engines and studies/bench: core -> engines -> support ->
 # studies, bench -> cli, with no arrow up.
-add_library(walkbench_support pool.c textbuf.c plot.c doc.c)
+add_library(walkbench_support pool.c textbuf.c plot.c doc.c anim.c)
 add_library(walkbench::support ALIAS walkbench_support)
 target_include_directories(walkbench_support PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)

@@ -164,6 +164,12 @@ void wb_doc_figure(wb_doc *d, const char *dir, const char *name, const char *cap
     wb_text_inline_svg(&d->html, svg);
 }
 
+void wb_doc_raw(wb_doc *d, const char *md, const char *html)
+{
+    if (md) wb_tprintf(&d->md, "%s\n\n", md);
+    if (html) wb_tprintf(&d->html, "%s", html);
+}
+
 int wb_doc_write(wb_doc *d, const char *dir, const char *base, wb_error *err)
 {
     wb_tprintf(&d->html, "</body></html>\n");

@@ -57,6 +57,10 @@ void wb_doc_table_end(wb_doc *d);
  *  read from dir now). */
 void wb_doc_figure(wb_doc *d, const char *dir, const char *name, const char *caption);
 
+/** A piece of the HTML only, written as is (an animation: anim.h); the
+ *  Markdown gets the paragraph md (nullable: nothing) in its place. */
+void wb_doc_raw(wb_doc *d, const char *md, const char *html);
+
 /** Closes the document and writes dir/base.md and dir/base.html, each
  *  atomically; frees d's text whatever the outcome.  Returns WB_OK,
  *  WB_ERR_IO (message in err) or WB_ERR_NOMEM. */

@@ -6,7 +6,7 @@ target_compile_options(walkbench_test_util PRIVATE ${WALKBENCH_WARNINGS})
 target_compile_definitions(walkbench_test_util PUBLIC
   WB_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
   WB_CLI_PATH="$<TARGET_FILE:walkbench>")
-target_link_libraries(walkbench_test_util PUBLIC walkbench_engines PkgConfig::CMOCKA)
+target_link_libraries(walkbench_test_util PUBLIC walkbench_engines PkgConfig::CMOCKA PkgConfig::CJSON)
 
 function(walkbench_test name)
   add_executable(${name} ${name}.c)
@@ -62,3 +62,6 @@ walkbench_test(test_forces_t0)
 walkbench_test(test_conformance)
 walkbench_test(test_pool)
 target_link_libraries(test_pool PRIVATE walkbench_support)
+walkbench_test(test_anim)
+target_link_libraries(test_anim PRIVATE walkbench_support)
+add_dependencies(test_anim walkbench)

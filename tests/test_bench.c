@@ -107,10 +107,27 @@ static void files_agree(void **state)
     assert_true(cJSON_IsNumber(cJSON_GetObjectItem(good, "rel_err_step_length")));
 
     /* the reference row is walkbench run's result for the same scenario */
-    char out[1100];
+    char out[1100], runs_dir[1100];
     snprintf(out, sizeof out, "%s/run.json", dir);
-    const char *argv[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--time", "2", "--json", NULL};
+    snprintf(runs_dir, sizeof runs_dir, "%s/run-reference", dir);
+    const char *argv[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--time", "2", "--json",
+                          "--out", runs_dir, NULL};
     assert_int_equal(run_cli(argv, out, NULL, 0), 0);
+    /* and the animation in report.html shows the reference and the engine
+     * at its documented dt (ode-forced's is not in this --dt list), each
+     * its run's trajectory: walkbench run's trajectory.csv */
+    cJSON *anim = anim_data(html, 0);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(anim, "tracks")), 2);
+    char csv_path[1200];
+    snprintf(csv_path, sizeof csv_path, "%s/trajectory.csv", runs_dir);
+    assert_true(anim_matches_csv(anim, "reference", csv_path) > 90);
+    snprintf(runs_dir, sizeof runs_dir, "%s/run-ode-native", dir);
+    const char *argv_native[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--time", "2", "--engine",
+                                 "ode-native", "--out", runs_dir, NULL};
+    assert_int_equal(run_cli(argv_native, NULL, NULL, 0), 0);
+    snprintf(csv_path, sizeof csv_path, "%s/trajectory.csv", runs_dir);
+    assert_true(anim_matches_csv(anim, "ode-native", csv_path) > 90);
+    cJSON_Delete(anim);
     char *rt = slurp(out, NULL);
     cJSON *run = cJSON_Parse(rt);
     const cJSON *ref = find_run(runs, "reference", 0.0);

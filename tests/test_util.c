@@ -2,6 +2,9 @@
 #include "test_util.h"
 #include "walkbench/report.h"
 
+#include <cjson/cJSON.h>
+#include <string.h>
+
 #include "reference/reference.h"
 
 #include <fcntl.h>
@@ -158,4 +161,71 @@ double ref_param(const char *name)
     const int i = wb_param_index(&wb_engine_reference, name);
     assert_true(i >= 0);
     return wb_engine_reference.params[i].def;
+}
+
+cJSON *anim_data(const char *html, int nth)
+{
+    static const char open[] = "<script type=\"application/json\" class=\"wb-anim-data\">";
+    const char *p = html;
+    for (int i = 0; p && i <= nth; ++i) {
+        p = strstr(p, open);
+        if (p) p += strlen(open);
+    }
+    if (!p) fail_msg("animation %d not found", nth);
+    const char *end = strstr(p, "</script>");
+    assert_non_null(end);
+    cJSON *j = cJSON_ParseWithLength(p, (size_t)(end - p));
+    assert_non_null(j);
+    return j;
+}
+
+/* Column `key` of track t at frame i. */
+static double frame_value(const cJSON *t, const char *key, int i)
+{
+    const cJSON *v = cJSON_GetArrayItem(cJSON_GetObjectItem(t, key), i);
+    if (!cJSON_IsNumber(v)) fail_msg("%s[%d] is not a number", key, i);
+    return v->valuedouble;
+}
+
+int anim_matches_csv(const cJSON *anim, const char *name, const char *csv_path)
+{
+    const cJSON *t = NULL, *it;
+    cJSON_ArrayForEach(it, cJSON_GetObjectItem(anim, "tracks"))
+        if (!strcmp(cJSON_GetObjectItem(it, "name")->valuestring, name)) t = it;
+    if (!t) fail_msg("no track %s", name);
+    const int fps = cJSON_GetObjectItem(anim, "fps")->valueint, n = cJSON_GetArraySize(cJSON_GetObjectItem(t, "t"));
+    /* the frame's keys, the CSV's columns, the decimals printed */
+    static const struct { const char *key; int col, decimals; } COLS[] = {
+        {"t", 0, 6}, {"x0", 1, 5}, {"y0", 2, 5}, {"th1", 3, 5}, {"th2", 4, 5},
+        {"N1", 9, 3}, {"f1", 10, 3}, {"N2", 11, 3}, {"f2", 12, 3}};
+    FILE *f = fopen(csv_path, "r");
+    assert_non_null(f);
+    static char line[4096];
+    assert_non_null(fgets(line, sizeof line, f)); /* the header */
+    int i = 0;
+    double last = -INFINITY;
+    while (fgets(line, sizeof line, f)) {
+        double v[13];
+        char *p = line;
+        for (int c = 0; c < 13; ++c) {
+            v[c] = strtod(p, &p);
+            p++; /* the comma */
+        }
+        if (!strstr(line, ",none,")) continue; /* an event's sample */
+        const double k = floor(v[0] * fps + 1e-6);
+        if (k <= last) continue; /* not the first of its frame */
+        last = k;
+        if (i == n) fail_msg("%s: the row at t = %.9g has no frame", name, v[0]);
+        for (size_t c = 0; c < sizeof COLS / sizeof COLS[0]; ++c) {
+            const double tol = 0.5 * pow(10, -COLS[c].decimals) * (1 + 1e-9) + 1e-12 * fabs(v[COLS[c].col]);
+            const double got = frame_value(t, COLS[c].key, i);
+            if (!(fabs(got - v[COLS[c].col]) <= tol))
+                fail_msg("%s frame %d (t = %.9g): %s = %.9g, trajectory.csv %.17g", name, i, v[0], COLS[c].key,
+                         got, v[COLS[c].col]);
+        }
+        i++;
+    }
+    fclose(f);
+    if (i != n) fail_msg("%s: %d frames, %d in trajectory.csv", name, n, i);
+    return n;
 }

@@ -64,4 +64,17 @@ void agrees_with_reference(const wb_engine_ops *e);
  * its exit status (-1 if it did not exit). */
 int run_cli(const char *const argv[], const char *stdout_path, char *errbuf, size_t errlen);
 
+struct cJSON;
+
+/* The data of the nth animation (support/anim.h) embedded in the HTML
+ * text html, parsed (caller frees with cJSON_Delete); fails the test if
+ * there is none. */
+struct cJSON *anim_data(const char *html, int nth);
+
+/* The frames of the track named name in anim (anim_data) are the rows of
+ * the trajectory.csv at csv_path decimated as anim.h says -- the first
+ * sample that is not an event in each frame, every such row -- with the
+ * same values to the precision printed.  Returns the number of frames. */
+int anim_matches_csv(const struct cJSON *anim, const char *name, const char *csv_path);
+
 #endif
