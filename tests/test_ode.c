@@ -208,6 +208,24 @@ static void box_foot_native_carries_the_law_once(void **state)
     wb_result_free(&frc);
 }
 
+/* dWorldQuickStep draws on ODE's process-wide random numbers: a run after
+ * another in the same process (a sweep's chain, an MPI rank's chains, a
+ * chain resumed in a new process) must still be the same run, bit for bit
+ * -- as conformance's determinism asks of the default stepper. */
+static void quickstep_runs_do_not_depend_on_earlier_ones(void **state)
+{
+    (void)state;
+    const char *const set[] = {"engine.ode-forced.stepper=quick"};
+    const wb_desc d = load_scenario("table1.ini", set, 1);
+    wb_result a = run_engine(&d, &wb_engine_ode_forced, 0, 1.0, NULL, NULL);
+    wb_result b = run_engine(&d, &wb_engine_ode_forced, 0, 1.0, NULL, NULL);
+    assert_true(a.strikes >= 2);
+    assert_memory_equal(a.final_q, b.final_q, sizeof a.final_q);
+    assert_memory_equal(a.final_qd, b.final_qd, sizeof a.final_qd);
+    wb_result_free(&a);
+    wb_result_free(&b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -217,6 +235,7 @@ int main(void)
         cmocka_unit_test(ode_native_fixed_documented_failure),
         cmocka_unit_test(capsule_foot_runs),
         cmocka_unit_test(box_foot_native_carries_the_law_once),
+        cmocka_unit_test(quickstep_runs_do_not_depend_on_earlier_ones),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -230,6 +230,11 @@ static int ode_create(const wb_desc *d, const wb_params *prm, void **content, wb
         return WB_ERR_SOLVER;
     }
     dAllocateODEDataForThread(dAllocateMaskAll);
+    /* dWorldQuickStep reorders its constraints with ODE's process-wide
+     * random numbers: each run starts them afresh, so that a run does not
+     * depend on the runs before it in the process (a sweep resumed
+     * mid-chain, an MPI rank's earlier chains) */
+    dRandSetSeed(0);
     E->world = dWorldCreate();
     dWorldSetGravity(E->world, d->g * sin(d->gamma), -d->g * cos(d->gamma), 0.0);
     /* The law is the only compliance: no global softness or correction. */
