@@ -92,7 +92,7 @@ static void json_and_files_agree(void **state)
         files++;
     }
     closedir(dd);
-    assert_int_equal(files, 3);
+    assert_int_equal(files, 4); /* trajectory.csv, steps.csv, summary.json, walker.html */
 
     cJSON_Delete(j);
     cJSON_Delete(sj);
