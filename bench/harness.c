@@ -14,7 +14,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cjson/cJSON.h>
+#include <stddef.h>
+
+#include "journal.h"
 #include "pool.h"
+#include "stop.h"
 #include "walkbench/law.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
@@ -170,6 +175,65 @@ static int load_row(const char *path, wb_bench_row *row)
     return ok ? 0 : -1;
 }
 
+/* ---- a row in the journal, exactly (journal.h) -------------------------------- */
+
+/* Every number of a row but the errors, which compare() derives. */
+static const struct { const char *name; size_t off; int real; } ROW_FIELDS[] = {
+#define R(f) {#f, offsetof(wb_bench_row, f), 1}
+#define I(f) {#f, offsetof(wb_bench_row, f), 0}
+    R(dt), I(default_dt), I(verdict), R(fall_time), I(strikes), I(period), R(step_length), R(step_period),
+    R(speed), R(peak_normal), R(peak_friction), R(double_support), I(slipped), R(sim_time), R(wall_time),
+    R(cpu_time), R(fidelity), I(fidelity_samples),
+#undef R
+#undef I
+};
+
+static cJSON *row_json(const wb_bench_row *r)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "scenario", r->scenario);
+    cJSON_AddStringToObject(o, "engine", r->engine);
+    cJSON_AddStringToObject(o, "why", r->why);
+    for (size_t i = 0; i < sizeof ROW_FIELDS / sizeof ROW_FIELDS[0]; ++i) {
+        const char *at = (const char *)r + ROW_FIELDS[i].off;
+        if (ROW_FIELDS[i].real) wb_json_put(o, ROW_FIELDS[i].name, *(const double *)at);
+        else cJSON_AddNumberToObject(o, ROW_FIELDS[i].name, *(const int *)at);
+    }
+    wb_json_put_array(o, "strike_t", r->strike_t, r->nstrikes);
+    wb_json_put_ints(o, "strike_leg", r->strike_leg, r->nstrikes);
+    wb_json_put_array(o, "traj", r->traj, r->ntraj * WB_TRAJ_COLS);
+    return o;
+}
+
+/* The row of o into *r (its trajectory owned); -1 if o is not one. */
+static int row_read(const cJSON *o, wb_bench_row *r)
+{
+    memset(r, 0, sizeof *r);
+    wb_json_get_text(o, "scenario", r->scenario, sizeof r->scenario);
+    wb_json_get_text(o, "engine", r->engine, sizeof r->engine);
+    wb_json_get_text(o, "why", r->why, sizeof r->why);
+    for (size_t i = 0; i < sizeof ROW_FIELDS / sizeof ROW_FIELDS[0]; ++i) {
+        char *at = (char *)r + ROW_FIELDS[i].off;
+        if (!cJSON_GetObjectItemCaseSensitive(o, ROW_FIELDS[i].name)) return -1;
+        if (ROW_FIELDS[i].real) *(double *)at = wb_json_get(o, ROW_FIELDS[i].name);
+        else *(int *)at = wb_json_get_int(o, ROW_FIELDS[i].name, 0);
+    }
+    r->nstrikes = wb_json_get_array(o, "strike_t", r->strike_t, WB_BENCH_MAX_STRIKES);
+    if (wb_json_get_ints(o, "strike_leg", r->strike_leg, WB_BENCH_MAX_STRIKES) != r->nstrikes) return -1;
+    const int n = cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(o, "traj"));
+    if (n % WB_TRAJ_COLS) return -1;
+    if (n) {
+        r->traj = malloc((size_t)n * sizeof *r->traj);
+        if (!r->traj || wb_json_get_array(o, "traj", r->traj, n) != n) {
+            free(r->traj);
+            r->traj = NULL;
+            return -1;
+        }
+        r->ntraj = n / WB_TRAJ_COLS;
+    }
+    return 0;
+}
+
 /* ---- comparison ------------------------------------------------------------ */
 
 static double rel_err(double x, double ref)
@@ -201,22 +265,42 @@ typedef struct bench_ctx {
     const wb_desc *desc;
     const job *jobs;
     wb_bench_row *rows;
+    const int *todo;   /* the pool's job k is jobs[todo[k]] */
+    wb_journal *journal;
+    int journal_failed;
+    wb_error journal_err;
 } bench_ctx;
 
 static int bench_work(void *user, int k, const char *path)
 {
     const bench_ctx *c = user;
+    const job *j = &c->jobs[c->todo[k]];
     wb_bench_row row;
-    run_job(c->plan, &c->desc[c->jobs[k].scenario], &c->jobs[k], &row);
+    run_job(c->plan, &c->desc[j->scenario], j, &row);
     return save_row(path, &row);
+}
+
+/* Row k into the journal (a failure to is reported once the pool ends). */
+static void journal_row(bench_ctx *c, int k)
+{
+    if (c->journal_failed) return;
+    cJSON *u = cJSON_CreateObject();
+    cJSON_AddNumberToObject(u, "run", k);
+    cJSON_AddItemToObject(u, "row", row_json(&c->rows[k]));
+    if (wb_journal_append(c->journal, u, &c->journal_err) != WB_OK) c->journal_failed = 1;
+    cJSON_Delete(u);
 }
 
 static void bench_collect(void *user, int k, const char *path, int ok, int sig)
 {
     bench_ctx *c = user;
+    k = c->todo[k];
     const job *j = &c->jobs[k];
     wb_bench_row *row = &c->rows[k];
-    if (ok && load_row(path, row) == 0) return;
+    if (ok && load_row(path, row) == 0) {
+        journal_row(c, k);
+        return;
+    }
     /* the engine took its worker down: that is this run's verdict */
     memset(row, 0, sizeof *row);
     snprintf(row->scenario, sizeof row->scenario, "%s", c->plan->scenarios[j->scenario]);
@@ -229,6 +313,56 @@ static void bench_collect(void *user, int k, const char *path, int ok, int sig)
         snprintf(row->why, sizeof row->why, "the run crashed (signal %d)", sig);
     else
         snprintf(row->why, sizeof row->why, "the run's worker failed");
+    journal_row(c, k);
+}
+
+/* The plan as the journal records it: each scenario with the engines'
+ * parameters on it, the simulated time, every run. */
+static cJSON *plan_json(const wb_bench_plan *plan, const wb_desc *desc, const job *jobs, int njobs)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "command", "bench");
+    cJSON *sc = cJSON_AddArrayToObject(o, "scenarios");
+    for (int s = 0; s < plan->nscenarios; ++s) {
+        cJSON *x = wb_journal_scenario(&desc[s]);
+        cJSON_AddStringToObject(x, "path", plan->scenarios[s]);
+        cJSON *eng = cJSON_AddArrayToObject(x, "engines");
+        for (int e = 0; e < plan->nengines; ++e) cJSON_AddItemToArray(eng, wb_journal_engine(plan->engines[e], &desc[s]));
+        cJSON_AddItemToArray(sc, x);
+    }
+    wb_json_put(o, "time", plan->time);
+    cJSON *runs = cJSON_AddArrayToObject(o, "runs");
+    for (int k = 0; k < njobs; ++k) {
+        cJSON *r = cJSON_CreateObject();
+        cJSON_AddNumberToObject(r, "scenario", jobs[k].scenario);
+        cJSON_AddStringToObject(r, "engine", jobs[k].engine->name);
+        wb_json_put(r, "dt", jobs[k].dt);
+        cJSON_AddItemToArray(runs, r);
+    }
+    return o;
+}
+
+/* The rows the journal holds into rows[], done[k] set for each. */
+static int load_journal(const wb_journal *jn, const job *jobs, int njobs, wb_bench_row *rows, int *done,
+                        const wb_bench_plan *plan, wb_error *err)
+{
+    const cJSON *u;
+    int line = 0;
+    cJSON_ArrayForEach(u, jn->done)
+    {
+        line++;
+        const int k = wb_json_get_int(u, "run", -1);
+        wb_bench_row r;
+        if (k < 0 || k >= njobs || done[k] || row_read(cJSON_GetObjectItem(u, "row"), &r) != 0 ||
+            strcmp(r.engine, jobs[k].engine->name) || strcmp(r.scenario, plan->scenarios[jobs[k].scenario]) ||
+            r.dt != jobs[k].dt) {
+            if (k >= 0 && k < njobs && !done[k]) free(r.traj);
+            return wb_fail(err, WB_ERR_INPUT, "%s/journal.jsonl: line %d is not a run of this bench", jn->dir, line);
+        }
+        rows[k] = r;
+        done[k] = 1;
+    }
+    return WB_OK;
 }
 
 int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
@@ -267,10 +401,29 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
             }
         }
     wb_bench_row *rows = calloc((size_t)njobs, sizeof *rows);
-    bench_ctx ctx = {plan, desc, jobs, rows};
-    int rc = wb_pool_run(njobs, plan->jobs, plan->out, plan->progress, "runs", bench_work, bench_collect,
-                         &ctx, err);
+    int *todo = calloc((size_t)njobs, sizeof *todo), *done = calloc((size_t)njobs, sizeof *done), ntodo = 0;
+    /* each run journaled as it is done; with --resume, those done before are not run again */
+    wb_journal jn;
+    int rc = rows && todo && done ? wb_journal_open(&jn, plan->out, plan_json(plan, desc, jobs, njobs), plan->resume, err)
+                                  : wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    const int opened = rc == WB_OK;
+    if (rc == WB_OK) rc = load_journal(&jn, jobs, njobs, rows, done, plan, err);
+    for (int k = 0; k < njobs; ++k)
+        if (!done || !done[k]) todo[ntodo++] = k;
+    bench_ctx ctx = {plan, desc, jobs, rows, todo, &jn, 0, {{0}}};
+    const wb_pool_spec spec = {.n = ntodo, .workers = plan->jobs, .tmpdir_parent = plan->out,
+                               .progress = plan->progress, .what = "runs", .work = bench_work,
+                               .collect = bench_collect, .user = &ctx};
+    if (rc == WB_OK && ntodo) rc = wb_pool_run(&spec, err);
+    if (ctx.journal_failed) rc = wb_fail(err, WB_ERR_IO, "%s", ctx.journal_err.msg);
+    else if (rc == WB_ERR_STOPPED)
+        wb_fail(err, rc, "stopped by %s: %d of %d runs are kept in %s", wb_stop_name(wb_stop_requested()),
+                wb_journal_kept(&jn), njobs, jn.dir);
+    if (opened) wb_journal_close(&jn);
+    free(todo);
+    free(done);
     if (rc != WB_OK) {
+        for (int k = 0; rows && k < njobs; ++k) free(rows[k].traj);
         free(rows);
         free(jobs);
         free(desc);

@@ -76,11 +76,15 @@ typedef struct wb_bench_plan {
     int jobs;               /**< parallel worker processes */
     const char *out;        /**< output directory */
     int progress;           /**< draw a progress bar on stderr */
+    int resume;             /**< skip the runs out/progress journals as done */
 } wb_bench_plan;
 
-/** Runs the plan and writes its outputs.  Returns WB_OK when the harness
- *  ran (whatever the walkers did), or an error (bad scenario: WB_ERR_INPUT;
- *  unwritable output: WB_ERR_IO) with the message in err. */
+/** Runs the plan and writes its outputs, journaling each run in
+ *  out/progress as it is done (support/journal.h).  Returns WB_OK when
+ *  the harness ran (whatever the walkers did), or an error (bad scenario,
+ *  or --resume against another plan: WB_ERR_INPUT; unwritable output:
+ *  WB_ERR_IO; a stop request: WB_ERR_STOPPED, saying what is kept) with
+ *  the message in err. */
 int wb_bench_run(const wb_bench_plan *plan, wb_error *err);
 
 /* ---- the report (bench/report.c, bench/plot.c) ------------------------- */

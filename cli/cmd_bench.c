@@ -50,14 +50,14 @@ static int run(const cli_command *c, cli_args *a)
     wb_bench_plan plan = {.scenarios = scen, .nscenarios = nscen, .descs = descs, .engines = engines,
                           .nengines = ne, .dts = a->ndt ? a->dt : NULL, .ndts = a->ndt,
                           .time = (a->given & O_TIME) ? a->time : 20.0, .jobs = cli_jobs(a), .out = out,
-                          .progress = isatty(STDERR_FILENO)};
+                          .progress = isatty(STDERR_FILENO), .resume = a->resume};
     wb_error err = {{0}};
+    cli_stoppable();
     const int rc = wb_bench_run(&plan, &err);
     free(descs);
-    if (rc != WB_OK) {
-        fprintf(stderr, "walkbench bench: %s\n", err.msg);
-        return cli_exit(rc);
-    }
+    if (rc == WB_ERR_STOPPED) cli_stopped(c, a, err.msg);
+    else if (rc != WB_OK) fprintf(stderr, "walkbench bench: %s\n", err.msg);
+    if (rc != WB_OK) return cli_exit(rc);
     if (a->json && cli_print_file(out, "results.json")) return EXIT_FAIL;
     fprintf(stderr, "walkbench bench: wrote %s/report.html, report.md, results.csv, results.json\n", out);
     return 0;
@@ -75,9 +75,11 @@ const cli_command cli_cmd_bench = {
              "reference, the native contacts' RMS distance from the law, wall time and real-time factor),\n"
              "plots as PNG and SVG, and DIR/report.md and a self-contained DIR/report.html ending in a\n"
              "recommendation (DIR: --out, default bench-out).  --json prints results.json.\n"
+             "Each run is journaled in DIR/progress as it finishes; SIGINT or SIGTERM stops the bench with\n"
+             "them kept, and --resume then runs only the others (README: work that survives).\n"
              "Exit status 0 when the harness ran, whatever the walkers did; 2 for bad arguments or a bad\n"
-             "scenario; 1 when an output cannot be written.\n",
-    .options = O_ENGINES | O_SET | O_PARAM | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON,
+             "scenario; 1 when an output cannot be written; 128 + the signal when stopped.\n",
+    .options = O_ENGINES | O_SET | O_PARAM | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_RESUME,
     .list_dt = 1,
     .run = run,
 };

@@ -19,13 +19,14 @@ static int run(const cli_command *c, cli_args *a)
     const int lrc = cli_load(c, a, "scenarios/table1.ini", &d);
     if (lrc) return lrc;
     wb_paper_plan plan = {.scenario_dir = "scenarios", .out = out, .jobs = cli_jobs(a),
-                          .progress = isatty(STDERR_FILENO), .settings = d.settings, .nsettings = d.nsettings};
+                          .progress = isatty(STDERR_FILENO), .settings = d.settings, .nsettings = d.nsettings,
+                          .resume = a->resume};
     wb_error err = {{0}};
+    cli_stoppable();
     const int rc = wb_paper_run(&plan, &err);
-    if (rc != WB_OK) {
-        fprintf(stderr, "walkbench paper: %s\n", err.msg);
-        return cli_exit(rc);
-    }
+    if (rc == WB_ERR_STOPPED) cli_stopped(c, a, err.msg);
+    else if (rc != WB_OK) fprintf(stderr, "walkbench paper: %s\n", err.msg);
+    if (rc != WB_OK) return cli_exit(rc);
     if (a->json && cli_print_file(out, "paper.json")) return EXIT_FAIL;
     fprintf(stderr, "walkbench paper: wrote %s/paper.md, paper.html and paper.json\n", out);
     return 0;
@@ -43,7 +44,9 @@ const cli_command cli_cmd_paper = {
              "(--out, default paper-out) with the plots and, for each claim of MODEL.md section 9, the\n"
              "numbers and whether it holds.  Nothing in the model is adjusted to agree.  --jobs runs the\n"
              "independent studies in worker processes; the report is the same for any number.\n"
-             "--param sets an engine parameter in every study (e.g. reference.rtol).  --json prints paper.json.\n",
-    .options = O_PARAM | O_JOBS | O_OUT | O_JSON,
+             "--param sets an engine parameter in every study (e.g. reference.rtol).  --json prints paper.json.\n"
+             "Each expensive study is journaled in DIR/progress as it finishes; SIGINT or SIGTERM stops the\n"
+             "paper with them kept, and --resume then runs only the others (README: work that survives).\n",
+    .options = O_PARAM | O_JOBS | O_OUT | O_JSON | O_RESUME,
     .run = run,
 };

@@ -22,7 +22,8 @@ static void print_table(const wb_sweep_plan *plan, const wb_sweep_point *points,
     }
 }
 
-static int sweep_and_report(wb_sweep_plan *plan_in, const char *out, int json)
+static int sweep_and_report(const cli_command *c, const cli_args *a, wb_sweep_plan *plan_in, const char *out,
+                            int json)
 {
     wb_sweep_plan plan = *plan_in;
     wb_error err = {{0}};
@@ -38,7 +39,13 @@ static int sweep_and_report(wb_sweep_plan *plan_in, const char *out, int json)
     rmdir(work);
     if (plan.mpi_rank != 0) { /* rank 0 has the result and reports it */
         free(points);
-        return rc == WB_OK ? 0 : EXIT_FAIL;
+        return rc == WB_OK ? 0 : cli_exit(rc);
+    }
+    if (rc == WB_ERR_STOPPED) {
+        if (a->out) cli_stopped(c, a, err.msg);
+        else fprintf(stderr, "walkbench sweep: %s\n", err.msg);
+        free(points);
+        return cli_exit(rc);
     }
     if (rc == WB_OK && out) rc = wb_sweep_write(&plan, points, out, &err);
     if (rc != WB_OK) {
@@ -98,10 +105,17 @@ static int run(const cli_command *c, cli_args *a)
     int rc = cli_load(c, a, a->positional[0], &d);
     if (!rc) rc = cli_apply_dt(c, a, plan.engine, &d);
     if (rc) return rc;
+    if (a->resume && !a->out) {
+        fprintf(stderr, "walkbench sweep: --resume needs --out DIR, the folder whose progress/ it goes on from\n");
+        return EXIT_INPUT;
+    }
     plan.base = &d;
     plan.progress = isatty(STDERR_FILENO);
+    plan.out = a->out;
+    plan.resume = a->resume;
+    cli_stoppable();
     wb_sweep_mpi_begin(&plan);
-    rc = sweep_and_report(&plan, a->out, a->json);
+    rc = sweep_and_report(c, a, &plan, a->out, a->json);
     wb_sweep_mpi_end();
     return rc;
 }
@@ -122,8 +136,13 @@ const cli_command cli_cmd_sweep = {
              "  DIR/sweep.json and the diagram DIR/sweep.png and .svg (step length at heel strike against\n"
              "  the first varied key: the paper's Figs. 13-15); --json prints sweep.json instead of a table.\n"
              "Under MPI (mpirun -n N walkbench sweep ...) the chains (or points) are split across the ranks,\n"
-             "and rank 0 gathers one result set identical to a serial run's and writes it.\n",
+             "each point goes to rank 0 as it is done, and rank 0 writes one result set identical to a serial\n"
+             "run's.\n"
+             "  With --out, each point is journaled in DIR/progress as it finishes (rank 0 writes); SIGINT or\n"
+             "  SIGTERM stops the sweep with them kept, and --resume then computes only the others, a chain\n"
+             "  going on from its last journaled point's settled state: the result is the uninterrupted\n"
+             "  one's (README: work that survives).\n",
     .options = O_ENGINE | O_SET | O_PARAM | O_DT | O_VARY | O_STEPS | O_DISCARD | O_CONTINUE | O_JOBS | O_OUT |
-               O_JSON,
+               O_JSON | O_RESUME,
     .run = run,
 };

@@ -8,7 +8,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <signal.h>
+
 #include "engines.h"
+#include "stop.h"
 #include "walkbench/report.h"
 #include "walkbench/scenario.h"
 
@@ -43,6 +46,9 @@ static const opt_def OPTS[O_NOPT] = {
     {O_CONTINUE, "continue", NULL, K_FLAG, 0, 0,
      "start each point from the previous point's settled state (continuation)"},
     {O_PERIOD, "period", "N", K_WHOLE, 1, 16, "the period (in steps) of the gait sought"},
+    {O_RESUME, "resume", NULL, K_FLAG, 0, 0,
+     "go on from what the output folder's progress/ journal holds, computing only the rest; refused\n"
+     "                     if the plan recorded there differs (scenario, engine, parameters, grid, version)"},
 };
 
 void cli_usage(const cli_command *c, FILE *f)
@@ -106,6 +112,7 @@ static int take(const cli_command *c, const opt_def *o, const char *v, cli_args 
     case O_OUT: a->out = v; return 0;
     case O_JSON: a->json = 1; return 0;
     case O_CONTINUE: a->cont = 1; return 0;
+    case O_RESUME: a->resume = 1; return 0;
     case O_ENGINES:
         if (split(a, v, a->engines, &a->nengines)) {
             fprintf(stderr, "walkbench %s: --engines: at most %d engines\n", c->name, CLI_MAX_LIST);
@@ -157,6 +164,8 @@ static int take(const cli_command *c, const opt_def *o, const char *v, cli_args 
 int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a)
 {
     memset(a, 0, sizeof *a);
+    a->argc = argc;
+    a->argv = argv;
     a->time = NAN;
     a->steps = a->jobs = a->discard = a->period = -1;
     struct option lopts[O_NOPT + 2];
@@ -326,5 +335,33 @@ int cli_print_file(const char *dir, const char *name)
 
 int cli_exit(int rc)
 {
+    if (rc == WB_ERR_STOPPED) return 128 + (wb_stop_requested() ? wb_stop_requested() : SIGINT);
     return rc == WB_OK ? 0 : rc == WB_ERR_INPUT ? EXIT_INPUT : EXIT_FAIL;
+}
+
+void cli_stoppable(void) { wb_stop_install(); }
+
+/* s quoted for a POSIX shell where it needs to be. */
+static void shell_word(const char *s, FILE *f)
+{
+    if (*s && strspn(s, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:,+@%") == strlen(s)) {
+        fputs(s, f);
+        return;
+    }
+    fputc('\'', f);
+    for (; *s; ++s) {
+        if (*s == '\'') fputs("'\\''", f);
+        else fputc(*s, f);
+    }
+    fputc('\'', f);
+}
+
+void cli_stopped(const cli_command *c, const cli_args *a, const char *msg)
+{
+    fprintf(stderr, "walkbench %s: %s\nwalkbench %s: to resume: walkbench", c->name, msg, c->name);
+    for (int i = 0; i < a->argc; ++i) {
+        fputc(' ', stderr);
+        shell_word(a->argv[i], stderr);
+    }
+    fprintf(stderr, "%s\n", a->resume ? "" : " --resume");
 }

@@ -34,7 +34,8 @@ enum {
     O_DISCARD = 1 << 11, /* --discard M */
     O_CONTINUE = 1 << 12, /* --continue */
     O_PERIOD = 1 << 13,  /* --period N */
-    O_NOPT = 14
+    O_RESUME = 1 << 14,  /* --resume */
+    O_NOPT = 15
 };
 
 /** Most values of a repeatable or list option. */
@@ -55,13 +56,15 @@ typedef struct cli_args {
     double time;                    /**< --time [s] */
     long steps, jobs, discard, period;
     const char *out;
-    int json, cont;
+    int json, cont, resume;
     const char *vary[CLI_MAX_LIST];    /**< --vary, in order */
     int nvary;
     char *positional[CLI_MAX_LIST];    /**< the other arguments */
     int npositional;
     char *buffers[CLI_MAX_LIST];       /**< owned copies (freed by cli_free) */
     int nbuffers;
+    int argc;                       /**< the command line as given (the */
+    char **argv;                    /**< subcommand first), for messages */
 } cli_args;
 
 /** A subcommand: its name, its arguments, what it does, its options. */
@@ -105,8 +108,15 @@ void cli_progress(void *user, double fraction);
  *  -1 after printing why. */
 int cli_print_file(const char *dir, const char *name);
 
-/** Exit status for a library return code. */
+/** Exit status for a library return code (a stop: 128 + the signal). */
 int cli_exit(int rc);
+
+/** Makes SIGINT and SIGTERM stop a long command cleanly (support/stop.h). */
+void cli_stoppable(void);
+
+/** After a command stopped (WB_ERR_STOPPED, err.msg saying what is kept):
+ *  prints it and the command line that resumes it. */
+void cli_stopped(const cli_command *c, const cli_args *a, const char *msg);
 
 /* The subcommands (cli/cmd_*.c). */
 extern const cli_command cli_cmd_run, cli_cmd_bench, cli_cmd_sweep, cli_cmd_fixedpoint,

@@ -4,9 +4,12 @@
 
 #include "engines.h"
 
+#include <cjson/cJSON.h>
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "journal.h"
+#include "stop.h"
 #include "walkbench/report.h"
 #include "walkbench/scenario.h"
 
@@ -81,11 +84,30 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
     s.klo = paper_with(&s.t1, "contact.k", 0.5e6);
     s.khi = paper_with(&s.t1, "contact.k", 1.5e6);
 
+    /* the plan: the scenarios, the engines of the headline claims, the version */
+    cJSON *plan = cJSON_CreateObject();
+    cJSON_AddStringToObject(plan, "command", "paper");
+    cJSON *sc = cJSON_AddObjectToObject(plan, "scenarios");
+    cJSON_AddItemToObject(sc, "table1", wb_journal_scenario(&s.t1));
+    cJSON_AddItemToObject(sc, "table2", wb_journal_scenario(&s.t2));
+    cJSON_AddItemToObject(sc, "garcia", wb_journal_scenario(&s.garcia));
+    cJSON *eng = cJSON_AddArrayToObject(plan, "engines");
+    const wb_engine_ops *forced[PAPER_NFORCED];
+    for (int i = 0, n = paper_forced(forced); i < n; ++i) cJSON_AddItemToArray(eng, wb_journal_engine(forced[i], &s.t1));
+    wb_journal journal;
+    const int jrc = wb_journal_open(&journal, p->out, plan, p->resume, err);
+    if (jrc != WB_OK) return jrc;
+
     paper_measures *m = calloc(1, sizeof *m);
-    if (!m) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
-    int rc = paper_measure(p, &s, m, err);
+    int rc = m ? paper_measure(p, &s, m, err) : wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    /* the cheap measurements are not journaled: a stop during them keeps
+     * the studies journaled before */
+    if (rc == WB_OK && wb_stop_requested())
+        rc = wb_fail(err, WB_ERR_STOPPED, "stopped by %s: %d studies are kept in %s",
+                     wb_stop_name(wb_stop_requested()), wb_journal_kept(&journal), journal.dir);
     paper_jobs j;
-    if (rc == WB_OK) rc = paper_jobs_run(p, &s, &j, err);
+    if (rc == WB_OK) rc = paper_jobs_run(p, &s, &journal, &j, err);
+    wb_journal_close(&journal);
     if (rc != WB_OK) {
         free(m);
         return rc;

@@ -28,11 +28,16 @@ typedef struct wb_paper_plan {
     const wb_setting *settings; /**< engine settings added to every scenario
                                      (e.g. the reference's tolerances) */
     int nsettings;
+    int resume;               /**< skip the studies out/progress journals as
+                                   done (journal.h) */
 } wb_paper_plan;
 
 /** Runs the studies and writes out/paper.md, out/paper.html, out/paper.json
- *  and the plots.
- *  Returns WB_OK when it ran (whatever the claims), or an error. */
+ *  and the plots; journals each expensive study (a slope diagram, a
+ *  doubling slope, an engine's headline runs) in out/progress as it is
+ *  done.  Returns WB_OK when it ran (whatever the claims), WB_ERR_STOPPED
+ *  on a stop request (saying what is kept), WB_ERR_INPUT when --resume
+ *  meets another plan, or an error. */
 int wb_paper_run(const wb_paper_plan *plan, wb_error *err);
 
 #ifdef __cplusplus

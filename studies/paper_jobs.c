@@ -15,9 +15,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <cjson/cJSON.h>
+
 #include "engines.h"
+#include "journal.h"
 #include "pool.h"
 #include "reference/reference.h"
+#include "stop.h"
 #include "walkbench/run.h"
 
 /* The period-one fixed point of d, from guess (NULL: d walked 40 steps). */
@@ -44,8 +48,9 @@ static double doubling_slope(const wb_desc *d, double *lost_at)
     return r.first_doubling;
 }
 
-/* A slope diagram by continuation: gamma from 0.01 by 0.0025. */
-static wb_sweep_point *diagram(const wb_paper_plan *p, const wb_desc *d, int *n)
+/* A slope diagram by continuation: gamma from 0.01 by 0.0025, its workers'
+ * files in workdir. */
+static wb_sweep_point *diagram(const char *workdir, const wb_desc *d, int *n)
 {
     wb_sweep_plan sp;
     memset(&sp, 0, sizeof sp);
@@ -58,7 +63,7 @@ static wb_sweep_point *diagram(const wb_paper_plan *p, const wb_desc *d, int *n)
     sp.discard = 44;
     sp.cont = 1;
     sp.jobs = 1;
-    sp.workdir = p->out;
+    sp.workdir = workdir;
     sp.mpi_size = 1;
     *n = wb_sweep_size(&sp);
     wb_sweep_point *pts = calloc((size_t)*n, sizeof *pts);
@@ -148,18 +153,28 @@ typedef struct job {
 typedef struct jobs {
     const wb_paper_plan *p;
     job *j;
+    const int *todo;      /* the pool's job k is j[todo[k]] */
+    wb_journal *journal;
+    int journal_failed;
+    wb_error journal_err;
 } jobs;
 
 static int job_work(void *user, int k, const char *path)
 {
     jobs *J = user;
-    job *j = &J->j[k];
+    job *j = &J->j[J->todo[k]];
     FILE *f = fopen(path, "wb");
     if (!f) return -1;
     int ok = j->kind == JOB_NONE;
     if (j->kind == JOB_DIAGRAM) {
+        /* the diagram's own workers beside this job's file, in the pool's
+         * directory (removed with it, whatever happens) */
+        char dir[4200];
+        snprintf(dir, sizeof dir, "%s", path);
+        char *slash = strrchr(dir, '/');
+        if (slash) *slash = '\0';
         int n = 0;
-        wb_sweep_point *pts = diagram(J->p, &j->d, &n);
+        wb_sweep_point *pts = diagram(dir, &j->d, &n);
         ok = pts && fwrite(&n, sizeof n, 1, f) == 1 && fwrite(pts, sizeof *pts, (size_t)n, f) == (size_t)n;
         free(pts);
     } else if (j->kind == JOB_DOUBLING) {
@@ -174,30 +189,101 @@ static int job_work(void *user, int k, const char *path)
     return fclose(f) == 0 && ok ? 0 : -1;
 }
 
-static void job_collect(void *user, int k, const char *path, int ok, int signal)
+/* A job's results as when it failed. */
+static void job_failed(job *j)
 {
-    (void)signal;
-    job *j = &((jobs *)user)->j[k];
     j->pts = NULL;
     j->npts = 0;
     j->slope = j->lost = NAN;
     for (int i = 0; i < PAPER_NQUICK; ++i) j->q[i] = (paper_quick){.fell = 1};
-    FILE *f = ok ? fopen(path, "rb") : NULL;
-    if (!f) return;
+}
+
+/* Job k's results as the journal records them. */
+static cJSON *job_json(const job *j, int k)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "job", k);
     if (j->kind == JOB_DIAGRAM) {
+        cJSON *pts = j->pts ? cJSON_AddArrayToObject(o, "points") : NULL;
+        for (int i = 0; pts && i < j->npts; ++i) cJSON_AddItemToArray(pts, wb_sweep_point_json(&j->pts[i]));
+    } else if (j->kind == JOB_DOUBLING) {
+        wb_json_put(o, "slope", j->slope);
+        wb_json_put(o, "lost", j->lost);
+    } else if (j->kind == JOB_ENGINE) {
+        cJSON *runs = cJSON_AddArrayToObject(o, "runs");
+        for (int i = 0; runs && i < PAPER_NQUICK; ++i) {
+            const paper_quick *q = &j->q[i];
+            cJSON *r = cJSON_CreateObject();
+            const int flags[3] = {q->fell, q->period, q->slipped};
+            const double v[3] = {q->L, q->T, q->alternation};
+            wb_json_put_ints(r, "flags", flags, 3);
+            wb_json_put_array(r, "L_T_alternation", v, 3);
+            cJSON_AddItemToArray(runs, r);
+        }
+    }
+    return o;
+}
+
+/* The results of job j from its journal line u; -1 if u is not one. */
+static int job_restore(job *j, const cJSON *u)
+{
+    job_failed(j);
+    if (j->kind == JOB_DIAGRAM) {
+        const cJSON *pts = cJSON_GetObjectItem(u, "points");
+        const int n = cJSON_GetArraySize(pts);
+        if (!pts) return 0; /* the job had failed */
+        if (n <= 0 || !(j->pts = calloc((size_t)n, sizeof *j->pts))) return -1;
+        for (int i = 0; i < n; ++i)
+            if (wb_sweep_point_read(cJSON_GetArrayItem(pts, i), &j->pts[i]) != 0) {
+                free(j->pts);
+                j->pts = NULL;
+                return -1;
+            }
+        j->npts = n;
+    } else if (j->kind == JOB_DOUBLING) {
+        j->slope = wb_json_get(u, "slope");
+        j->lost = wb_json_get(u, "lost");
+    } else if (j->kind == JOB_ENGINE) {
+        const cJSON *runs = cJSON_GetObjectItem(u, "runs");
+        if (cJSON_GetArraySize(runs) != PAPER_NQUICK) return -1;
+        for (int i = 0; i < PAPER_NQUICK; ++i) {
+            const cJSON *r = cJSON_GetArrayItem(runs, i);
+            int flags[3];
+            double v[3];
+            if (wb_json_get_ints(r, "flags", flags, 3) != 3 || wb_json_get_array(r, "L_T_alternation", v, 3) != 3)
+                return -1;
+            j->q[i] = (paper_quick){.fell = flags[0], .period = flags[1], .slipped = flags[2], .L = v[0], .T = v[1],
+                                    .alternation = v[2]};
+        }
+    }
+    return 0;
+}
+
+static void job_collect(void *user, int k, const char *path, int ok, int signal)
+{
+    (void)signal;
+    jobs *J = user;
+    job *j = &J->j[J->todo[k]];
+    job_failed(j);
+    FILE *f = ok ? fopen(path, "rb") : NULL;
+    if (f && j->kind == JOB_DIAGRAM) {
         int n = 0;
         if (fread(&n, sizeof n, 1, f) == 1 && n > 0 && n < 100000 && (j->pts = calloc((size_t)n, sizeof *j->pts))) {
             if (fread(j->pts, sizeof *j->pts, (size_t)n, f) == (size_t)n) j->npts = n;
             else free(j->pts), j->pts = NULL;
         }
-    } else if (j->kind == JOB_DOUBLING) {
+    } else if (f && j->kind == JOB_DOUBLING) {
         double v[2];
         if (fread(v, sizeof v[0], 2, f) == 2) j->slope = v[0], j->lost = v[1];
-    } else if (j->kind == JOB_ENGINE) {
+    } else if (f && j->kind == JOB_ENGINE) {
         paper_quick q[PAPER_NQUICK];
         if (fread(q, sizeof q[0], PAPER_NQUICK, f) == PAPER_NQUICK) memcpy(j->q, q, sizeof q);
     }
-    fclose(f);
+    if (f) fclose(f);
+    /* journaled at once; a failure to is reported when the pool is done */
+    cJSON *u = job_json(j, J->todo[k]);
+    if (!J->journal_failed && wb_journal_append(J->journal, u, &J->journal_err) != WB_OK) J->journal_failed = 1;
+    cJSON_Delete(u);
 }
 
 /* The job table: 10 doubling slopes, 10 diagrams, the forced engines'
@@ -205,7 +291,8 @@ static void job_collect(void *user, int k, const char *path, int ok, int signal)
 enum { J_DK = 0, J_DC = J_DK + PAPER_NK, J_DM = J_DC + PAPER_NC, J_GK = J_DM + PAPER_NMU, J_GC = J_GK + PAPER_NK,
        J_GM = J_GC + PAPER_NC, J_ENG = J_GM + PAPER_NMU, J_GARCIA = J_ENG + PAPER_NFORCED, NJOBS = J_GARCIA + 1 };
 
-int paper_jobs_run(const wb_paper_plan *p, const paper_scenarios *s, paper_jobs *out, wb_error *err)
+int paper_jobs_run(const wb_paper_plan *p, const paper_scenarios *s, wb_journal *journal, paper_jobs *out,
+                   wb_error *err)
 {
     memset(out, 0, sizeof *out);
     paper_progress(p, "Figs. 13-15: period doubling for four k, three c, three friction pairs");
@@ -232,11 +319,39 @@ int paper_jobs_run(const wb_paper_plan *p, const paper_scenarios *s, paper_jobs 
                              .runs = {&s->t1, &s->t2, &s->klo, &s->khi, &s->slip, &s->low}};
     }
     J[J_GARCIA] = (job){.kind = JOB_DOUBLING, .d = s->garcia};
-    jobs JS = {p, J};
-    if (wb_pool_run(NJOBS, p->jobs > 0 ? p->jobs : 1, p->out, p->progress, "paper studies", job_work,
-                    job_collect, &JS, err) != WB_OK) {
+    /* the jobs journaled before are done; the others go to the pool */
+    int done[NJOBS] = {0}, todo[NJOBS], ntodo = 0, line = 0;
+    const cJSON *u;
+    cJSON_ArrayForEach(u, journal->done)
+    {
+        line++;
+        const int k = wb_json_get_int(u, "job", -1);
+        if (k < 0 || k >= NJOBS || done[k] || J[k].kind == JOB_NONE || job_restore(&J[k], u) != 0) {
+            for (int i = 0; i < NJOBS; ++i) free(J[i].pts);
+            free(J);
+            return wb_fail(err, WB_ERR_INPUT, "%s/journal.jsonl: line %d is not a study of this paper", journal->dir,
+                           line);
+        }
+        done[k] = 1;
+    }
+    int nstudies = 0;
+    for (int k = 0; k < NJOBS; ++k) {
+        nstudies += J[k].kind != JOB_NONE;
+        if (!done[k] && J[k].kind != JOB_NONE) todo[ntodo++] = k;
+    }
+    jobs JS = {.p = p, .j = J, .todo = todo, .journal = journal};
+    const wb_pool_spec spec = {.n = ntodo, .workers = p->jobs > 0 ? p->jobs : 1, .tmpdir_parent = p->out,
+                               .progress = p->progress, .what = "paper studies", .work = job_work,
+                               .collect = job_collect, .user = &JS};
+    int rc = ntodo ? wb_pool_run(&spec, err) : WB_OK;
+    if (JS.journal_failed) rc = wb_fail(err, WB_ERR_IO, "%s", JS.journal_err.msg);
+    else if (rc == WB_ERR_STOPPED)
+        wb_fail(err, rc, "stopped by %s: %d of %d studies are kept in %s", wb_stop_name(wb_stop_requested()),
+                wb_journal_kept(journal), nstudies, journal->dir);
+    if (rc != WB_OK) {
+        for (int i = 0; i < NJOBS; ++i) free(J[i].pts);
         free(J);
-        return WB_ERR_IO;
+        return rc == WB_ERR_STOPPED ? rc : WB_ERR_IO;
     }
     for (int i = 0; i < PAPER_NK; ++i) {
         out->dk[i] = J[J_DK + i].slope, out->dk_lost[i] = J[J_DK + i].lost;

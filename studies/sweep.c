@@ -10,9 +10,12 @@
 #include <string.h>
 
 #include <mpi.h>
+#include <signal.h>
 
+#include "journal.h"
 #include "plot.h"
 #include "pool.h"
+#include "stop.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"
@@ -156,12 +159,111 @@ static void run_point(const wb_sweep_plan *p, const wb_desc *d, wb_sweep_point *
     wb_result_free(&r);
 }
 
-/* ---- chains on the pool ------------------------------------------------------------- */
+/* ---- points as JSON, exactly (journal.h) ------------------------------------------------ */
+
+static cJSON *initial_json(const wb_initial *s)
+{
+    cJSON *o = cJSON_CreateObject();
+    const double v[8] = {s->theta1, s->theta2, s->x0, s->y0, s->omega1, s->omega2, s->vx0, s->vy0};
+    wb_json_put_array(o, "state", v, 8);
+    return o;
+}
+
+static wb_initial initial_read(const cJSON *o)
+{
+    double v[8] = {0};
+    wb_json_get_array(o, "state", v, 8);
+    return (wb_initial){v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]};
+}
+
+cJSON *wb_sweep_point_json(const wb_sweep_point *pt)
+{
+    cJSON *o = cJSON_CreateObject();
+    wb_json_put_array(o, "value", pt->value, WB_SWEEP_MAX_VARY);
+    const int flags[5] = {pt->fell, pt->diverged, pt->strikes, pt->period, pt->continued};
+    wb_json_put_ints(o, "flags", flags, 5);
+    cJSON_AddStringToObject(o, "why", pt->why);
+    const double fig[5] = {pt->step_length, pt->step_period, pt->speed, pt->peak_normal, pt->peak_friction};
+    wb_json_put_array(o, "figures", fig, 5);
+    wb_json_put_array(o, "rec_length", pt->rec_length, pt->nrec);
+    wb_json_put_array(o, "rec_angle", pt->rec_angle, pt->nrec);
+    wb_json_put_array(o, "rec_period", pt->rec_period, pt->nrec);
+    wb_json_put_ints(o, "rec_leg", pt->rec_leg, pt->nrec);
+    return o;
+}
+
+int wb_sweep_point_read(const cJSON *o, wb_sweep_point *pt)
+{
+    memset(pt, 0, sizeof *pt);
+    int flags[5] = {0};
+    double fig[5];
+    if (wb_json_get_array(o, "value", pt->value, WB_SWEEP_MAX_VARY) != WB_SWEEP_MAX_VARY ||
+        wb_json_get_ints(o, "flags", flags, 5) != 5 || wb_json_get_array(o, "figures", fig, 5) != 5)
+        return -1;
+    pt->fell = flags[0], pt->diverged = flags[1], pt->strikes = flags[2], pt->period = flags[3];
+    pt->continued = flags[4];
+    wb_json_get_text(o, "why", pt->why, sizeof pt->why);
+    pt->step_length = fig[0], pt->step_period = fig[1], pt->speed = fig[2];
+    pt->peak_normal = fig[3], pt->peak_friction = fig[4];
+    pt->nrec = wb_json_get_array(o, "rec_length", pt->rec_length, WB_SWEEP_MAX_RECORD);
+    if (wb_json_get_array(o, "rec_angle", pt->rec_angle, WB_SWEEP_MAX_RECORD) != pt->nrec ||
+        wb_json_get_array(o, "rec_period", pt->rec_period, WB_SWEEP_MAX_RECORD) != pt->nrec ||
+        wb_json_get_ints(o, "rec_leg", pt->rec_leg, WB_SWEEP_MAX_RECORD) != pt->nrec)
+        return -1;
+    return 0;
+}
+
+cJSON *wb_sweep_plan_json(const wb_sweep_plan *p)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "command", "sweep");
+    cJSON_AddItemToObject(o, "scenario", wb_journal_scenario(p->base));
+    cJSON_AddItemToObject(o, "engine", wb_journal_engine(p->engine, p->base));
+    cJSON *g = cJSON_AddObjectToObject(o, "grid");
+    cJSON *vary = cJSON_AddArrayToObject(g, "vary");
+    for (int k = 0; k < p->nvary; ++k) {
+        cJSON *v = cJSON_CreateObject();
+        cJSON_AddStringToObject(v, "key", p->vary[k].key);
+        wb_json_put(v, "from", p->vary[k].from);
+        wb_json_put(v, "to", p->vary[k].to);
+        wb_json_put(v, "step", p->vary[k].step);
+        cJSON_AddNumberToObject(v, "values", p->vary[k].n);
+        cJSON_AddItemToArray(vary, v);
+    }
+    cJSON_AddNumberToObject(g, "steps", p->steps);
+    cJSON_AddNumberToObject(g, "discard", p->discard);
+    cJSON_AddBoolToObject(g, "continue", p->cont);
+    return o;
+}
+
+/* ---- chains, on the pool or the MPI ranks ------------------------------------------------- */
+
+/* Where a chain resumes: its points done, and the state the next one
+ * starts from (have: a settled state, else the scenario's). */
+typedef struct chain_start {
+    int done, have;
+    wb_initial last;
+} chain_start;
+
+/* A finished point as a worker or a rank hands it over: point i of chain
+ * `chain`, and what the chain's next point starts from. */
+typedef struct point_msg {
+    int chain, i, have;
+    wb_initial last;
+    wb_sweep_point pt;
+} point_msg;
 
 typedef struct sweep_ctx {
     const wb_sweep_plan *p;
     int chain_len, nchains;
     wb_sweep_point *points;
+    chain_start *start; /* per chain */
+    int *got;           /* per chain: its points in hand */
+    int kept;           /* points in hand */
+    wb_journal *journal; /* nullable; this process writes it */
+    int journal_failed;
+    wb_error journal_err;
+    int ranks_done, stopped_by; /* under MPI, on rank 0 */
 } sweep_ctx;
 
 static int chain_point(const sweep_ctx *c, int chain, int i)
@@ -170,136 +272,251 @@ static int chain_point(const sweep_ctx *c, int chain, int i)
     return c->p->cont ? chain * c->chain_len + i : chain;
 }
 
-/* Runs chain `chain` into out[0..len): its points in continuation order. */
-static void run_chain(const sweep_ctx *c, int chain, wb_sweep_point *out)
+static int chain_length(const sweep_ctx *c) { return c->p->cont ? c->chain_len : 1; }
+
+/* A finished point in the process that holds the result: kept and
+ * journaled at once. */
+static void record(sweep_ctx *c, const point_msg *m)
+{
+    const int idx = chain_point(c, m->chain, m->i);
+    c->points[idx] = m->pt;
+    c->got[m->chain] = m->i + 1;
+    c->kept++;
+    if (!c->journal || c->journal_failed) return;
+    cJSON *u = cJSON_CreateObject();
+    cJSON_AddNumberToObject(u, "point", idx);
+    cJSON_AddNumberToObject(u, "chain", m->chain);
+    cJSON_AddNumberToObject(u, "i", m->i);
+    if (m->have) cJSON_AddItemToObject(u, "next_from", initial_json(&m->last));
+    else cJSON_AddNullToObject(u, "next_from");
+    cJSON_AddItemToObject(u, "result", wb_sweep_point_json(&m->pt));
+    if (wb_journal_append(c->journal, u, &c->journal_err) != WB_OK) c->journal_failed = 1;
+    cJSON_Delete(u);
+}
+
+/* The journaled points of a resumed sweep into c, and where each chain
+ * picks up. */
+static int load_journal(sweep_ctx *c, wb_error *err)
+{
+    const int n = wb_sweep_size(c->p);
+    const cJSON *u;
+    int line = 0;
+    cJSON_ArrayForEach(u, c->journal->done)
+    {
+        line++;
+        const int idx = wb_json_get_int(u, "point", -1), chain = wb_json_get_int(u, "chain", -1),
+                  i = wb_json_get_int(u, "i", -1);
+        wb_sweep_point pt;
+        double v[WB_SWEEP_MAX_VARY] = {0};
+        point_values(c->p, idx, v);
+        if (idx < 0 || idx >= n || chain < 0 || chain >= c->nchains || i != c->got[chain] ||
+            chain_point(c, chain, i) != idx || wb_sweep_point_read(cJSON_GetObjectItem(u, "result"), &pt) != 0 ||
+            memcmp(v, pt.value, sizeof v) != 0)
+            return wb_fail(err, WB_ERR_INPUT, "%s/journal.jsonl: line %d is not a point of this sweep in its order",
+                           c->journal->dir, line);
+        const cJSON *next = cJSON_GetObjectItem(u, "next_from");
+        point_msg m = {.chain = chain, .i = i, .have = cJSON_IsObject(next), .pt = pt};
+        if (m.have) m.last = initial_read(next);
+        c->points[idx] = pt;
+        c->got[chain] = i + 1;
+        c->kept++;
+        c->start[chain] = (chain_start){i + 1, m.have, m.last};
+    }
+    return WB_OK;
+}
+
+typedef void (*finished_fn)(void *user, const point_msg *m);
+
+/* Runs chain `chain` from where it starts, handing each point to
+ * finished as it is done; returns early on a stop request. */
+static void run_chain(const sweep_ctx *c, int chain, finished_fn finished, void *user)
 {
     const wb_sweep_plan *p = c->p;
-    const int len = p->cont ? c->chain_len : 1;
-    int have = 0, got = 0;
-    wb_initial last, settled;
-    for (int i = 0; i < len; ++i) {
+    const chain_start *st = &c->start[chain];
+    int have = st->have, got = 0;
+    wb_initial last = st->last, settled;
+    point_msg *m = malloc(sizeof *m);
+    if (!m) return;
+    for (int i = st->done; i < chain_length(c) && !wb_stop_requested(); ++i) {
         const int idx = chain_point(c, chain, i);
-        wb_sweep_point *pt = &out[i];
-        memset(pt, 0, sizeof *pt);
+        memset(m, 0, sizeof *m);
+        m->chain = chain;
+        m->i = i;
+        wb_sweep_point *pt = &m->pt;
         point_values(p, idx, pt->value);
         wb_desc d;
         wb_error err = {{0}};
         if (point_desc(p, idx, &d, &err) != WB_OK) { /* checked before running: unreachable */
             pt->diverged = 1;
             snprintf(pt->why, sizeof pt->why, "%.120s", err.msg);
-            continue;
+        } else {
+            if (p->cont && have) {
+                d.init = last;
+                pt->continued = 1;
+            }
+            run_point(p, &d, pt, &settled, &got);
+            /* a point that did not settle hands the next one the scenario's state */
+            have = p->cont && got;
+            if (have) last = settled;
         }
-        if (p->cont && have) {
-            d.init = last;
-            pt->continued = 1;
-        }
-        run_point(p, &d, pt, &settled, &got);
-        /* a point that did not settle hands the next one the scenario's state */
-        have = p->cont && got;
-        if (have) last = settled;
+        m->have = have;
+        if (have) m->last = last;
+        finished(user, m);
+    }
+    free(m);
+}
+
+/* The points a chain's worker left undone when it crashed. */
+static void chain_crashed(sweep_ctx *c, int chain, int sig)
+{
+    point_msg m;
+    for (int i = c->got[chain]; i < chain_length(c); ++i) {
+        memset(&m, 0, sizeof m);
+        m.chain = chain;
+        m.i = i;
+        point_values(c->p, chain_point(c, chain, i), m.pt.value);
+        m.pt.diverged = 1;
+        snprintf(m.pt.why, sizeof m.pt.why, sig ? "the run crashed (signal %d)" : "the worker failed", sig);
+        record(c, &m);
     }
 }
 
-static int sweep_work(void *user, int chain, const char *path)
+/* ---- on the pool: each chain a worker, each point a message to the parent ----------------- */
+
+typedef struct pool_ctx {
+    sweep_ctx *c;
+    const int *todo; /* job k is chain todo[k] */
+    int send_failed;
+} pool_ctx;
+
+static void send_point(void *user, const point_msg *m)
 {
-    const sweep_ctx *c = user;
-    const int len = c->p->cont ? c->chain_len : 1;
-    wb_sweep_point *pts = calloc((size_t)len, sizeof *pts);
-    if (!pts) return -1;
-    run_chain(c, chain, pts);
-    FILE *f = fopen(path, "wb");
-    int ok = f && fwrite(pts, sizeof *pts, (size_t)len, f) == (size_t)len;
-    if (f) ok &= fclose(f) == 0;
-    free(pts);
-    return ok ? 0 : -1;
+    pool_ctx *pc = user;
+    if (wb_pool_send(m, sizeof *m) != 0) pc->send_failed = 1;
 }
 
-static void sweep_collect(void *user, int chain, const char *path, int ok, int sig)
+static int sweep_work(void *user, int k, const char *path)
 {
-    sweep_ctx *c = user;
-    const int len = c->p->cont ? c->chain_len : 1;
-    FILE *f = ok ? fopen(path, "rb") : NULL;
-    for (int i = 0; i < len; ++i) {
-        wb_sweep_point *pt = &c->points[chain_point(c, chain, i)];
-        if (f && fread(pt, sizeof *pt, 1, f) == 1) continue;
-        memset(pt, 0, sizeof *pt);
-        point_values(c->p, chain_point(c, chain, i), pt->value);
-        pt->diverged = 1;
-        snprintf(pt->why, sizeof pt->why, sig ? "the run crashed (signal %d)" : "the worker failed", sig);
+    pool_ctx *pc = user;
+    (void)path; /* the points went as messages */
+    run_chain(pc->c, pc->todo[k], send_point, pc);
+    return pc->send_failed ? -1 : 0;
+}
+
+static void sweep_message(void *user, int k, const void *msg, size_t n)
+{
+    pool_ctx *pc = user;
+    point_msg m;
+    if (n != sizeof m) return;
+    memcpy(&m, msg, sizeof m);
+    if (m.chain == pc->todo[k] && m.i == pc->c->got[m.chain]) record(pc->c, &m);
+}
+
+static void sweep_collect(void *user, int k, const char *path, int ok, int sig)
+{
+    pool_ctx *pc = user;
+    (void)path, (void)ok;
+    chain_crashed(pc->c, pc->todo[k], sig); /* none if every point came */
+}
+
+static int run_pool(sweep_ctx *c, wb_error *err)
+{
+    int *todo = malloc((size_t)c->nchains * sizeof *todo), ntodo = 0;
+    if (!todo) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    for (int ch = 0; ch < c->nchains; ++ch)
+        if (c->start[ch].done < chain_length(c)) todo[ntodo++] = ch;
+    pool_ctx pc = {c, todo, 0};
+    const wb_pool_spec spec = {.n = ntodo, .workers = c->p->jobs, .tmpdir_parent = c->p->workdir,
+                               .progress = c->p->progress, .what = c->p->cont ? "chains" : "points",
+                               .work = sweep_work, .collect = sweep_collect, .message = sweep_message, .user = &pc};
+    const int rc = ntodo ? wb_pool_run(&spec, err) : WB_OK;
+    free(todo);
+    return rc;
+}
+
+/* ---- under MPI: rank r runs chains r, r + size, ...; rank 0 receives each point ---------- */
+
+enum { TAG_POINT = 1, TAG_DONE = 2, NSLOTS = 64 };
+
+typedef struct mpi_sender {
+    MPI_Datatype type;
+    point_msg *slot;        /* NSLOTS messages in flight, at most */
+    MPI_Request req[NSLOTS];
+    int next;
+} mpi_sender;
+
+static void mpi_send_point(void *user, const point_msg *m)
+{
+    mpi_sender *s = user;
+    const int k = s->next++ % NSLOTS;
+    MPI_Wait(&s->req[k], MPI_STATUS_IGNORE); /* the slot's last message has gone */
+    s->slot[k] = *m;
+    MPI_Isend(&s->slot[k], 1, s->type, 0, TAG_POINT, MPI_COMM_WORLD, &s->req[k]);
+}
+
+/* On rank 0: receives one message (blocking or, with poll, only if one
+ * is there); returns 1 if it took one. */
+static int mpi_take(sweep_ctx *c, MPI_Datatype type, int poll)
+{
+    MPI_Status st;
+    int flag = 1;
+    if (poll) MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+    else MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+    if (!flag) return 0;
+    if (st.MPI_TAG == TAG_POINT) {
+        point_msg m;
+        MPI_Recv(&m, 1, type, st.MPI_SOURCE, TAG_POINT, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        record(c, &m);
+    } else {
+        int sig = 0;
+        MPI_Recv(&sig, 1, MPI_INT, st.MPI_SOURCE, TAG_DONE, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        if (sig && !c->stopped_by) c->stopped_by = sig;
+        c->ranks_done++;
     }
-    if (f) fclose(f);
+    return 1;
 }
 
-int wb_sweep_gather_layout(int nchains, int len, int size, int counts[], int displs[], wb_error *err)
+typedef struct rank0 {
+    sweep_ctx *c;
+    MPI_Datatype type;
+} rank0;
+
+/* Rank 0's own point, then whatever the others have sent meanwhile. */
+static void rank0_point(void *user, const point_msg *m)
 {
-    long long total = 0;
-    for (int r = 0; r < size; ++r) {
-        const long long mine = r < nchains ? (nchains - r + (long long)size - 1) / size : 0, n = mine * len;
-        if (n > INT_MAX || total + n > INT_MAX)
-            return wb_fail(err, WB_ERR_INPUT, "the sweep's %lld points exceed what one MPI gather takes (%d)",
-                           (long long)nchains * len, INT_MAX);
-        counts[r] = (int)n;
-        displs[r] = (int)total;
-        total += n;
-    }
-    return WB_OK;
+    rank0 *r = user;
+    record(r->c, m);
+    while (mpi_take(r->c, r->type, 1)) {}
 }
 
-/* Under MPI: rank r runs chains r, r + size, ... in its own process and
- * rank 0 gathers every chain's points.  The chains are the same as in a
- * serial run and each is computed the same way, so the gathered result is
- * identical to it (test_mpi_sweep). */
+/* Each rank runs its chains; every point travels to rank 0 as soon as it
+ * is done (one MPI datatype each), where it is journaled; each rank ends
+ * with a message saying whether a stop cut it short.  The chains are the
+ * same as in a serial run and each is computed the same way, so rank 0's
+ * result is identical to it (test_mpi_sweep). */
 static int run_mpi(sweep_ctx *c, wb_error *err)
 {
     const wb_sweep_plan *p = c->p;
-    const int len = p->cont ? c->chain_len : 1;
-    int mine = 0;
-    for (int ch = p->mpi_rank; ch < c->nchains; ch += p->mpi_size) mine++;
-    wb_sweep_point *local = calloc((size_t)(mine * len + 1), sizeof *local);
-    if (!local) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
-    int k = 0;
-    for (int ch = p->mpi_rank; ch < c->nchains; ch += p->mpi_size, ++k) run_chain(c, ch, local + (size_t)k * len);
-    /* counts in points of one datatype, not bytes: a point is 7 kB */
-    MPI_Datatype point;
-    MPI_Type_contiguous((int)sizeof *local, MPI_BYTE, &point);
-    MPI_Type_commit(&point);
-    const int npts = mine * len; /* within the CLI's 1e6 points */
-    int *counts = NULL, *displs = NULL;
-    wb_sweep_point *all = NULL;
-    int rc = WB_OK;
+    MPI_Datatype type;
+    MPI_Type_contiguous((int)sizeof(point_msg), MPI_BYTE, &type);
+    MPI_Type_commit(&type);
     if (p->mpi_rank == 0) {
-        counts = calloc((size_t)p->mpi_size, sizeof *counts);
-        displs = calloc((size_t)p->mpi_size, sizeof *displs);
-        rc = counts && displs ? wb_sweep_gather_layout(c->nchains, len, p->mpi_size, counts, displs, err)
-                              : wb_fail(err, WB_ERR_NOMEM, "out of memory");
-        if (rc == WB_OK) {
-            const size_t total = (size_t)displs[p->mpi_size - 1] + (size_t)counts[p->mpi_size - 1];
-            all = malloc((total + 1) * sizeof *all);
-            if (!all) rc = wb_fail(err, WB_ERR_NOMEM, "out of memory");
-        }
+        rank0 r = {c, type};
+        for (int ch = 0; ch < c->nchains && !wb_stop_requested(); ch += p->mpi_size) run_chain(c, ch, rank0_point, &r);
+        while (c->ranks_done < p->mpi_size - 1) mpi_take(c, type, 0);
+    } else {
+        mpi_sender s = {type, calloc(NSLOTS, sizeof(point_msg)), {0}, 0};
+        for (int k = 0; k < NSLOTS; ++k) s.req[k] = MPI_REQUEST_NULL;
+        for (int ch = p->mpi_rank; s.slot && ch < c->nchains && !wb_stop_requested(); ch += p->mpi_size)
+            run_chain(c, ch, mpi_send_point, &s);
+        MPI_Waitall(NSLOTS, s.req, MPI_STATUSES_IGNORE);
+        int sig = s.slot ? wb_stop_requested() : SIGTERM;
+        MPI_Send(&sig, 1, MPI_INT, 0, TAG_DONE, MPI_COMM_WORLD);
+        free(s.slot);
     }
-    /* every rank learns whether rank 0 can take the gather (the layout is the
-     * chains' split, which every rank knows: no counts to gather) */
-    MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    if (rc == WB_OK) {
-        MPI_Gatherv(local, npts, point, all, counts, displs, point, 0, MPI_COMM_WORLD);
-        if (p->mpi_rank == 0) {
-            for (int r = 0; r < p->mpi_size; ++r) {
-                const wb_sweep_point *from = all + displs[r];
-                int j = 0;
-                for (int ch = r; ch < c->nchains; ch += p->mpi_size, ++j)
-                    for (int i = 0; i < len; ++i) c->points[chain_point(c, ch, i)] = from[(size_t)j * len + i];
-            }
-        }
-    } else if (p->mpi_rank != 0) {
-        wb_fail(err, rc, "rank 0 could not take the gather");
-    }
-    MPI_Type_free(&point);
-    free(all);
-    free(counts);
-    free(displs);
-    free(local);
-    return rc;
+    MPI_Type_free(&type);
+    (void)err;
+    return WB_OK;
 }
 
 int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
@@ -314,9 +531,47 @@ int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
             return wb_fail(err, WB_ERR_INPUT, "%s reaches %.6g: %.400s", p->vary[0].key, v[0], why.msg);
         }
     }
-    sweep_ctx c = {p, p->vary[0].n, p->cont ? n / p->vary[0].n : n, points};
-    if (p->mpi_size > 1) return run_mpi(&c, err);
-    return wb_pool_run(c.nchains, p->jobs, p->workdir, p->progress, "points", sweep_work, sweep_collect, &c, err);
+    sweep_ctx c = {.p = p, .chain_len = p->vary[0].n, .nchains = p->cont ? n / p->vary[0].n : n, .points = points};
+    c.start = calloc((size_t)c.nchains, sizeof *c.start);
+    c.got = calloc((size_t)c.nchains, sizeof *c.got);
+    int rc = c.start && c.got ? WB_OK : wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    wb_journal journal;
+    if (rc == WB_OK && p->mpi_rank == 0 && p->out) {
+        rc = wb_journal_open(&journal, p->out, wb_sweep_plan_json(p), p->resume, err);
+        if (rc == WB_OK) {
+            c.journal = &journal;
+            rc = load_journal(&c, err);
+        }
+    }
+    const int mpi = p->mpi_size > 1;
+    if (mpi) { /* every rank learns whether rank 0 can go, and where each chain starts */
+        MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
+        if (rc != WB_OK && p->mpi_rank != 0) wb_fail(err, rc, "rank 0 could not start the sweep");
+        MPI_Datatype st;
+        MPI_Type_contiguous((int)sizeof(chain_start), MPI_BYTE, &st);
+        MPI_Type_commit(&st);
+        if (rc == WB_OK) MPI_Bcast(c.start, c.nchains, st, 0, MPI_COMM_WORLD);
+        MPI_Type_free(&st);
+    }
+    if (rc == WB_OK) rc = mpi ? run_mpi(&c, err) : run_pool(&c, err);
+    if (p->mpi_rank == 0 && (rc == WB_OK || rc == WB_ERR_STOPPED)) {
+        const int sig = wb_stop_requested() ? wb_stop_requested() : c.stopped_by;
+        if (c.journal_failed) rc = wb_fail(err, WB_ERR_IO, "%s", c.journal_err.msg);
+        else if (c.kept == n) rc = WB_OK; /* a stop that came as the last point did */
+        else if (sig && c.journal)
+            rc = wb_fail(err, WB_ERR_STOPPED, "stopped by %s: %d of %d points are kept in %s", wb_stop_name(sig),
+                         c.kept, n, journal.dir);
+        else if (sig)
+            rc = wb_fail(err, WB_ERR_STOPPED, "stopped by %s: %d of %d points were done, none kept (no --out)",
+                         wb_stop_name(sig), c.kept, n);
+        else
+            rc = wb_fail(err, WB_ERR_IO, "%d of %d points are missing", n - c.kept, n);
+    }
+    if (mpi) MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    if (c.journal) wb_journal_close(&journal);
+    free(c.start);
+    free(c.got);
+    return rc;
 }
 
 /* ---- outputs --------------------------------------------------------------------------- */

@@ -18,6 +18,8 @@
 extern "C" {
 #endif
 
+struct cJSON;
+
 enum { WB_SWEEP_MAX_VARY = 4, WB_SWEEP_MAX_RECORD = 256 };
 
 /** One varied key: section.key from `from` to `to` by `step`. */
@@ -57,8 +59,16 @@ typedef struct wb_sweep_plan {
     const char *workdir;           /**< for the workers' files (exists) */
     int progress;
     int mpi_rank, mpi_size;        /**< under MPI (size > 1): the chains are
-                                        split across the ranks and gathered on
-                                        rank 0, which alone has the result */
+                                        split across the ranks and each point
+                                        sent to rank 0 as it is done, which
+                                        alone has the result */
+    const char *out;               /**< nullable: the output folder, where
+                                        out/progress journals every point as
+                                        it is done (journal.h; the parent of
+                                        the workers, or rank 0, writes it) */
+    int resume;                    /**< with out: skip the journaled points
+                                        (a chain goes on from its last
+                                        journaled point's settled state) */
 } wb_sweep_plan;
 
 /** Whether this process was started by an MPI launcher (mpirun, srun):
@@ -72,22 +82,27 @@ void wb_sweep_mpi_begin(wb_sweep_plan *p);
 /** Finalises MPI if wb_sweep_mpi_begin initialised it. */
 void wb_sweep_mpi_end(void);
 
-/** Number of grid points. */
-/** The gather on rank 0 under MPI: rank r (of size) holds chains r,
- *  r + size, ... of len points each; counts[r] and displs[r] (size entries
- *  each) receive its number of points and where they start in the gathered
- *  array, in points -- the gather sends one MPI datatype per point, so no
- *  count is in bytes (a point is 7 kB: 300,000 of them overflow an int of
- *  bytes).  WB_ERR_INPUT if the points exceed INT_MAX. */
-int wb_sweep_gather_layout(int nchains, int len, int size, int counts[], int displs[], wb_error *err);
-
 /** Number of grid points; INT_MAX when there are more. */
 int wb_sweep_size(const wb_sweep_plan *p);
 
 /** Runs the grid into points[wb_sweep_size(p)], in grid order (the first
  *  varied key fastest).  Returns WB_OK, or an error (a varied value that
- *  makes the scenario invalid: WB_ERR_INPUT, naming it). */
+ *  makes the scenario invalid: WB_ERR_INPUT, naming it; --resume against
+ *  another plan: WB_ERR_INPUT, naming what differs; a stop request before
+ *  the end: WB_ERR_STOPPED, saying what is kept).  A continuation chain
+ *  resumed from its last journaled point's settled state is computed as
+ *  it would have been uninterrupted: the result does not depend on
+ *  interruptions (tests/test_resume.c). */
 int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err);
+
+/** The plan as the journal records it: the scenario (its description and
+ *  its file), the engine with its parameters, the grid. */
+struct cJSON *wb_sweep_plan_json(const wb_sweep_plan *p);
+
+/** A point as JSON that reads back exactly, and back (0, or -1 when j is
+ *  not one). */
+struct cJSON *wb_sweep_point_json(const wb_sweep_point *pt);
+int wb_sweep_point_read(const struct cJSON *j, wb_sweep_point *pt);
 
 /** Writes sweep.csv, sweep.json and the diagram (sweep.png, sweep.svg)
  *  into dir, atomically. */

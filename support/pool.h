@@ -3,11 +3,18 @@
  * Each job runs in its own forked process and leaves its result in a file
  * of a temporary directory; the parent collects the files as the workers
  * exit.  Independent processes make the results the same whatever the
- * number of workers, and an engine that crashes costs one job only.
+ * number of workers, and an engine that crashes costs one job only.  A
+ * worker may also send messages to the parent while it runs (a chain of
+ * points, each as it is done), which the parent receives in order.
+ * The pool stops on a stop request (stop.h): it starts no more jobs, ends
+ * the running workers and returns WB_ERR_STOPPED, having collected every
+ * job that had finished.
  * Below bench/ and studies/ (support/): it knows nothing of either.
  */
 #ifndef WALKBENCH_POOL_H
 #define WALKBENCH_POOL_H
+
+#include <stddef.h>
 
 #include "walkbench/error.h"
 
@@ -22,16 +29,40 @@ typedef int (*wb_pool_work)(void *user, int k, const char *path);
  *  0 and the worker exited normally, and then path holds its result;
  *  signal is the signal that ended a crashed worker, 0 otherwise.  */
 typedef void (*wb_pool_collect)(void *user, int k, const char *path, int ok, int signal);
+/** In the parent: a message of n bytes that job k's worker sent with
+ *  wb_pool_send, in the order sent, all before job k's collect. */
+typedef void (*wb_pool_message)(void *user, int k, const void *msg, size_t n);
 
-/** Runs jobs 0..n-1 on up to `workers` processes (less than 1: one), with
- *  a progress bar on stderr if progress is set.  tmpdir_parent receives the
- *  temporary directory, removed at the end.  Waits for its own workers
- *  only (by pid), never for the caller's other children.  A job that forks
- *  a process which outlives it without exec'ing holds the pool until that
- *  process ends.  Returns WB_OK; WB_ERR_IO when no worker could be started
- *  or a worker was reaped elsewhere (SIGCHLD ignored); WB_ERR_NOMEM. */
-int wb_pool_run(int n, int workers, const char *tmpdir_parent, int progress, const char *what,
-                wb_pool_work work, wb_pool_collect collect, void *user, wb_error *err);
+/** What to run. */
+typedef struct wb_pool_spec {
+    int n;                     /**< jobs 0..n-1 */
+    int workers;               /**< processes at a time (less than 1: one) */
+    const char *tmpdir_parent; /**< receives the temporary directory, removed
+                                    at the end with whatever it holds */
+    int progress;              /**< a progress bar on stderr */
+    const char *what;          /**< the bar's unit, e.g. "runs" */
+    wb_pool_work work;
+    wb_pool_collect collect;
+    wb_pool_message message;   /**< nullable: messages are dropped */
+    void *user;
+} wb_pool_spec;
+
+/** Runs the jobs.  Waits for its own workers only (by pid), never for the
+ *  caller's other children.  A job that forks a process which outlives it
+ *  without exec'ing holds the pool until that process ends.  Under
+ *  wb_stop_install each worker is the leader of its own process group
+ *  (a terminal's Ctrl-C reaches the parent alone), and a stop ends each
+ *  running worker's group with SIGTERM; a worker ended by SIGINT, SIGTERM
+ *  or SIGHUP from elsewhere is an interruption too, not a result.  Returns
+ *  WB_OK; WB_ERR_STOPPED (message in err); WB_ERR_IO when no worker could
+ *  be started or a worker was reaped elsewhere (SIGCHLD ignored);
+ *  WB_ERR_NOMEM. */
+int wb_pool_run(const wb_pool_spec *spec, wb_error *err);
+
+/** In a worker: sends n bytes to the parent's message callback (blocking
+ *  while the parent is busy).  Returns 0, or -1 outside a worker or when
+ *  the parent is gone. */
+int wb_pool_send(const void *msg, size_t n);
 
 #ifdef __cplusplus
 }

@@ -4,6 +4,7 @@
  * the same report with one worker as with two. */
 #include "test_util.h"
 
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -88,11 +89,22 @@ static void paper_reports_every_claim(void **state)
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "rigid_limit"), "compliant")), 3);
     cJSON_Delete(j);
     free(js);
-    /* one worker gives the same report, byte for byte (issue 6 §5) */
+    /* one worker gives the same report, byte for byte (issue 6 §5), also
+     * when stopped after five studies and resumed (issue 11: each study is
+     * journaled as it is done and not run again) */
     char dir1[] = "/tmp/wb_test_paper1_XXXXXX";
     assert_non_null(mkdtemp(dir1));
-    const char *argv1[] = {"walkbench", "paper", "--out", dir1, "--jobs", "1", NULL};
+    const char *argv1[] = {"walkbench", "paper", "--out", dir1, "--jobs", "1", NULL, NULL};
+    setenv("WALKBENCH_STOP_AFTER", "5", 1); /* as if by Ctrl-C after the fifth */
+    assert_int_equal(run_cli(argv1, NULL, err, sizeof err), 128 + SIGINT);
+    unsetenv("WALKBENCH_STOP_AFTER");
+    assert_non_null(strstr(err, "stopped by SIGINT: 5 of "));
+    assert_non_null(strstr(err, "to resume: walkbench paper"));
+    snprintf(path, sizeof path, "%s/paper.md", dir1);
+    assert_null(slurp(path, NULL));
+    argv1[6] = "--resume";
     assert_int_equal(run_cli(argv1, NULL, err, sizeof err), 0);
+    assert_non_null(strstr(err, "5 done"));
     snprintf(path, sizeof path, "%s/paper.md", dir1);
     char *md1 = slurp(path, NULL);
     assert_non_null(md1);

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "pool.h"
+#include "stop.h"
 
 enum { NJOBS = 5 };
 
@@ -38,6 +39,13 @@ static int work(void *user, int k, const char *path)
     return fclose(f) == 0 ? 0 : -1;
 }
 
+/* Job 0 at once, the others 20 s. */
+static int slow_but_first(void *user, int k, const char *path)
+{
+    if (k > 0) sleep(20);
+    return work(user, k, path);
+}
+
 static void collect(void *user, int k, const char *path, int ok, int signal)
 {
     seen *s = user;
@@ -57,7 +65,9 @@ static void run_pool(seen *s, int workers)
     char dir[] = "/tmp/wb_test_pool_XXXXXX";
     assert_non_null(mkdtemp(dir));
     wb_error err = {{0}};
-    assert_int_equal(wb_pool_run(NJOBS, workers, dir, 0, "jobs", work, collect, s, &err), WB_OK);
+    const wb_pool_spec spec = {.n = NJOBS, .workers = workers, .tmpdir_parent = dir, .what = "jobs", .work = work,
+                               .collect = collect, .user = s};
+    assert_int_equal(wb_pool_run(&spec, &err), WB_OK);
     assert_int_equal(rmdir(dir), 0); /* the pool removed its own directory */
 }
 
@@ -113,12 +123,101 @@ static void other_children_left_alone(void **state)
     assert_int_equal(WEXITSTATUS(status), 42);
 }
 
+/* Each job sends three messages while it runs; the parent receives them
+ * in order, all before the job's collect. */
+typedef struct chat {
+    int got[NJOBS], collected[NJOBS], bad;
+} chat;
+
+static int chatty(void *user, int k, const char *path)
+{
+    (void)user, (void)path;
+    for (int i = 0; i < 3; ++i) {
+        int v[2000] = {k, i}; /* 8 kB: more than a pipe's atomic write */
+        if (wb_pool_send(v, sizeof v) != 0) return -1;
+    }
+    return 0;
+}
+
+static void heard(void *user, int k, const void *msg, size_t n)
+{
+    chat *c = user;
+    int v[2];
+    memcpy(v, msg, sizeof v);
+    if (n != 2000 * sizeof(int) || v[0] != k || v[1] != c->got[k] || c->collected[k]) c->bad = 1;
+    c->got[k]++;
+}
+
+static void chat_collect(void *user, int k, const char *path, int ok, int signal)
+{
+    chat *c = user;
+    (void)path, (void)signal;
+    if (!ok) c->bad = 1;
+    c->collected[k]++;
+}
+
+static void messages_in_order(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_pool_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    chat c;
+    memset(&c, 0, sizeof c);
+    wb_error err = {{0}};
+    const wb_pool_spec spec = {.n = NJOBS, .workers = 2, .tmpdir_parent = dir, .what = "jobs", .work = chatty,
+                               .collect = chat_collect, .message = heard, .user = &c};
+    assert_int_equal(wb_pool_run(&spec, &err), WB_OK);
+    assert_false(c.bad);
+    for (int k = 0; k < NJOBS; ++k) {
+        assert_int_equal(c.got[k], 3);
+        assert_int_equal(c.collected[k], 1);
+    }
+    assert_int_equal(wb_pool_send("x", 1), -1); /* not in a worker */
+    assert_int_equal(rmdir(dir), 0);
+}
+
+static void stop_soon(int sig)
+{
+    (void)sig;
+    wb_stop_request(SIGTERM);
+}
+
+/* A stop request (here from an alarm, as a signal handler would make it):
+ * the pool starts no more jobs, ends the running ones at once and returns
+ * WB_ERR_STOPPED, having collected the job that had finished; its
+ * temporary directory is gone. */
+static void stop_request_ends_the_pool(void **state)
+{
+    (void)state;
+    seen s = {.crash = -1, .sleep_ms = 0};
+    char dir[] = "/tmp/wb_test_pool_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    signal(SIGALRM, stop_soon);
+    alarm(1);
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    wb_error err = {{0}};
+    const wb_pool_spec spec = {.n = NJOBS, .workers = 2, .tmpdir_parent = dir, .what = "jobs", .work = slow_but_first,
+                               .collect = collect, .user = &s};
+    assert_int_equal(wb_pool_run(&spec, &err), WB_ERR_STOPPED);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    assert_non_null(strstr(err.msg, "SIGTERM"));
+    assert_true(t1.tv_sec - t0.tv_sec < 5); /* the 20 s jobs were ended */
+    assert_int_equal(s.collected[0], 1);
+    assert_int_equal(s.value[0], 0);
+    for (int k = 1; k < NJOBS; ++k) assert_int_equal(s.collected[k], 0);
+    assert_int_equal(rmdir(dir), 0);
+    signal(SIGALRM, SIG_DFL);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(every_job_collected_once),
         cmocka_unit_test(crashed_worker_reported),
         cmocka_unit_test(other_children_left_alone),
+        cmocka_unit_test(messages_in_order),
+        cmocka_unit_test(stop_request_ends_the_pool), /* last: the request stays */
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -85,8 +85,8 @@ static void jobs_do_not_change_results(void **state)
     cJSON_Delete(y);
 }
 
-/* Under MPI the grid is split across ranks and gathered on rank 0: the
- * result set equals the serial run's, continuation chains included. */
+/* Under MPI the grid is split across ranks and each point sent to rank 0:
+ * the result set equals the serial run's, continuation chains included. */
 static void mpi_equals_serial(void **state)
 {
     (void)state;
@@ -119,36 +119,6 @@ static void mpi_equals_serial(void **state)
     assert_true(cJSON_Compare(cJSON_GetObjectItem(a, "points"), cJSON_GetObjectItem(b, "points"), 1));
     cJSON_Delete(a);
     cJSON_Delete(b);
-}
-
-/* The MPI gather's counts and displacements are in points (bug 5: in
- * bytes, as int, they overflowed above ~290,000 points per rank, and the CLI
- * allows 1e6): 300,000 points on each of two ranks, 1e6 continuation points
- * on three, and more points than an int holds refused. */
-static void gather_layout_in_points(void **state)
-{
-    (void)state;
-    wb_error err = {{0}};
-    int counts[3], displs[3];
-    assert_int_equal(wb_sweep_gather_layout(600000, 1, 2, counts, displs, &err), WB_OK);
-    assert_true((long long)counts[0] * (long long)sizeof(wb_sweep_point) > INT_MAX); /* as bytes it would not fit */
-    assert_int_equal(counts[0], 300000);
-    assert_int_equal(counts[1], 300000);
-    assert_int_equal(displs[0], 0);
-    assert_int_equal(displs[1], 300000);
-    assert_int_equal(wb_sweep_gather_layout(10000, 100, 3, counts, displs, &err), WB_OK);
-    assert_int_equal(counts[0], 3334 * 100);
-    assert_int_equal(counts[1], 3333 * 100);
-    assert_int_equal(counts[2], 3333 * 100);
-    assert_int_equal(displs[1], 3334 * 100);
-    assert_int_equal(displs[2], 6667 * 100);
-    assert_int_equal(displs[2] + counts[2], 1000000);
-    /* fewer chains than ranks: the idle ranks send nothing */
-    assert_int_equal(wb_sweep_gather_layout(1, 5, 3, counts, displs, &err), WB_OK);
-    assert_int_equal(counts[0], 5);
-    assert_int_equal(counts[1] + counts[2], 0);
-    assert_int_equal(displs[2], 5);
-    assert_int_equal(wb_sweep_gather_layout(INT_MAX / 2, 4, 1, counts, displs, &err), WB_ERR_INPUT);
 }
 
 /* A grid of 65536 x 65536 points is 2^32 of them, not 0: the product
@@ -188,7 +158,6 @@ int main(void)
         cmocka_unit_test(continuation_matches_separate_runs),
         cmocka_unit_test(jobs_do_not_change_results),
         cmocka_unit_test(mpi_equals_serial),
-        cmocka_unit_test(gather_layout_in_points),
         cmocka_unit_test(grid_size_does_not_wrap),
         cmocka_unit_test(bad_arguments),
     };

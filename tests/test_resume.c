@@ -1,0 +1,316 @@
+/* Work that survives (support/journal.h, support/stop.h): a sweep stopped
+ * by SIGINT keeps its finished points and, resumed, gives the
+ * uninterrupted sweep's sweep.csv row for row -- continuation chains
+ * resumed mid-chain included, also under MPI; a torn last line of the
+ * journal is redone; --resume against another plan is refused naming what
+ * differs, and writes nothing; a bench stopped and resumed gives the same
+ * runs. */
+#include "test_util.h"
+
+#include <cjson/cJSON.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+/* Two continuation chains of seven points. */
+#define SWEEP_ARGS                                                                                             \
+    "walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary", "model.gamma=0.015:0.03:0.0025", "--vary", \
+        "contact.k=0.8e6:1e6:0.2e6", "--steps", "60", "--discard", "40", "--continue", "--jobs", "2"
+enum { NPOINTS = 14, CHAIN = 7 };
+
+static char *read_in(const char *dir, const char *name)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    return slurp(path, NULL);
+}
+
+static int lines_in(const char *dir, const char *name)
+{
+    char *t = read_in(dir, name);
+    int n = 0;
+    for (char *p = t; p && *p; ++p) n += *p == '\n';
+    free(t);
+    return n;
+}
+
+static void sweep_into(const char *dir, int resume, int want_status, char *err, size_t errlen)
+{
+    const char *argv[] = {SWEEP_ARGS, "--out", dir, resume ? "--resume" : NULL, NULL};
+    const int st = run_cli(argv, NULL, err, errlen);
+    if (st != want_status) fail_msg("walkbench sweep exited %d: %s", st, err);
+}
+
+/* The uninterrupted sweep, once for the tests. */
+static char ref_dir[] = "/tmp/wb_test_resume_ref_XXXXXX";
+
+static int setup(void **state)
+{
+    (void)state;
+    if (!mkdtemp(ref_dir)) return -1;
+    char err[4096];
+    sweep_into(ref_dir, 0, 0, err, sizeof err);
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    char cmd[200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", ref_dir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+static void assert_same_file(const char *a_dir, const char *b_dir, const char *name)
+{
+    char *a = read_in(a_dir, name), *b = read_in(b_dir, name);
+    if (!a || !b) fail_msg("%s missing", name);
+    if (strcmp(a, b)) fail_msg("%s/%s differs from the uninterrupted %s/%s", b_dir, name, a_dir, name);
+    free(a);
+    free(b);
+}
+
+/* Starts the sweep into dir, waits until at least k points are journaled
+ * and sends it SIGINT; returns its exit status, its stderr in err. */
+static int interrupt_sweep(const char *dir, int k, char *err, size_t errlen)
+{
+    char errpath[] = "/tmp/wb_test_resume_err_XXXXXX";
+    const int fd = mkstemp(errpath);
+    assert_true(fd >= 0);
+    const char *argv[] = {SWEEP_ARGS, "--out", dir, NULL};
+    const pid_t pid = fork();
+    if (pid == 0) {
+        dup2(fd, 2);
+        const int out = open("/dev/null", O_WRONLY);
+        dup2(out, 1);
+        signal(SIGINT, SIG_DFL); /* as from a terminal */
+        execv(WB_CLI_PATH, (char *const *)argv);
+        _exit(127);
+    }
+    const struct timespec tick = {0, 2000000};
+    while (lines_in(dir, "progress/journal.jsonl") < k) nanosleep(&tick, NULL);
+    kill(pid, SIGINT);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    const ssize_t n = pread(fd, err, errlen - 1, 0);
+    err[n > 0 ? n : 0] = '\0';
+    close(fd);
+    unlink(errpath);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/* Whether some chain of the journal in dir is partly done. */
+static int stopped_mid_chain(const char *dir)
+{
+    char *t = read_in(dir, "progress/journal.jsonl");
+    int done[2] = {0, 0};
+    for (char *line = t; line && *line;) {
+        char *nl = strchr(line, '\n');
+        cJSON *u = cJSON_ParseWithLength(line, (size_t)(nl - line));
+        const int chain = cJSON_GetObjectItem(u, "chain")->valueint;
+        if (chain >= 0 && chain < 2) done[chain]++;
+        cJSON_Delete(u);
+        line = nl + 1;
+    }
+    free(t);
+    return (done[0] > 0 && done[0] < CHAIN) || (done[1] > 0 && done[1] < CHAIN);
+}
+
+static void interrupted_sweep_resumes_to_the_same_result(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_resume_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char err[8192];
+    assert_int_equal(interrupt_sweep(dir, 3, err, sizeof err), 128 + SIGINT);
+    const int kept = lines_in(dir, "progress/journal.jsonl");
+    print_message("stopped with %d of %d points journaled: %s", kept, NPOINTS, err);
+    assert_true(kept >= 3 && kept < NPOINTS);
+    assert_non_null(strstr(err, "points are kept in"));
+    assert_non_null(strstr(err, "to resume: walkbench sweep"));
+    assert_non_null(strstr(err, "--resume"));
+    assert_true(stopped_mid_chain(dir)); /* the case that needs the settled state */
+    char *csv = read_in(dir, "sweep.csv");
+    assert_null(csv); /* no partial result */
+    char plan[1200];
+    snprintf(plan, sizeof plan, "%s/progress/plan.json", dir);
+    assert_non_null(strstr(slurp(plan, NULL), "\"walkbench_version\""));
+    sweep_into(dir, 1, 0, err, sizeof err);
+    assert_non_null(strstr(err, "resuming"));
+    assert_same_file(ref_dir, dir, "sweep.csv");
+    assert_same_file(ref_dir, dir, "sweep.json");
+    assert_int_equal(lines_in(dir, "progress/journal.jsonl"), NPOINTS);
+    /* resuming a finished sweep computes nothing and writes the same */
+    sweep_into(dir, 1, 0, err, sizeof err);
+    assert_same_file(ref_dir, dir, "sweep.csv");
+    char cmd[200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+/* The journal's last line cut short, as when the process is killed while
+ * writing it: detected, cut off, and its point computed again. */
+static void torn_last_line_is_redone(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_resume_torn_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char cmd[600], err[8192];
+    /* the first five points, then half of the sixth's line */
+    snprintf(cmd, sizeof cmd,
+             "mkdir -p '%s/progress' && cp '%s/progress/plan.json' '%s/progress/' && "
+             "head -n 5 '%s/progress/journal.jsonl' > '%s/progress/journal.jsonl' && "
+             "sed -n 6p '%s/progress/journal.jsonl' | head -c 300 >> '%s/progress/journal.jsonl'",
+             dir, ref_dir, dir, ref_dir, dir, ref_dir, dir);
+    assert_int_equal(system(cmd), 0);
+    sweep_into(dir, 1, 0, err, sizeof err);
+    assert_non_null(strstr(err, "5 done"));
+    assert_non_null(strstr(err, "torn"));
+    assert_same_file(ref_dir, dir, "sweep.csv");
+    assert_int_equal(lines_in(dir, "progress/journal.jsonl"), NPOINTS);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+/* Another plan in the same folder: refused with exit status 2, naming what
+ * differs, and nothing written. */
+static void another_plan_is_refused(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_resume_plan_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char cmd[600], err[8192];
+    snprintf(cmd, sizeof cmd, "cp -r '%s/progress' '%s/'", ref_dir, dir);
+    assert_int_equal(system(cmd), 0);
+    char *before = read_in(dir, "progress/journal.jsonl");
+    /* another grid */
+    const char *grid[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary", "model.gamma=0.015:0.0275:0.0025",
+                          "--vary", "contact.k=0.8e6:1e6:0.2e6", "--steps", "60", "--discard", "40", "--continue",
+                          "--out", dir, "--resume", NULL};
+    assert_int_equal(run_cli(grid, NULL, err, sizeof err), 2);
+    print_message("%s", err);
+    assert_non_null(strstr(err, "--resume refused"));
+    assert_non_null(strstr(err, "grid.vary[0].to is 0.0275 now, 0.03 in the recorded plan"));
+    /* another engine parameter */
+    const char *param[] = {SWEEP_ARGS, "--param", "reference.rtol=1e-7", "--out", dir, "--resume", NULL};
+    assert_int_equal(run_cli(param, NULL, err, sizeof err), 2);
+    print_message("%s", err);
+    assert_non_null(strstr(err, "engine.params.rtol is \"1e-07\" now, \"1e-06\" in the recorded plan"));
+    /* another scenario key */
+    const char *key[] = {SWEEP_ARGS, "--set", "model.m=1.1", "--out", dir, "--resume", NULL};
+    assert_int_equal(run_cli(key, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "scenario.description.legs[0].m_kg is 1.1 now, 1 in the recorded plan"));
+    /* nothing written */
+    char *after = read_in(dir, "progress/journal.jsonl");
+    assert_string_equal(before, after);
+    assert_null(read_in(dir, "sweep.csv"));
+    /* and --resume needs the folder */
+    const char *no_out[] = {SWEEP_ARGS, "--resume", NULL};
+    assert_int_equal(run_cli(no_out, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "--resume needs --out"));
+    free(before);
+    free(after);
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+/* Under MPI rank 0 journals every rank's points as they come: stopped
+ * after three (WALKBENCH_STOP_AFTER, as if by Ctrl-C on rank 0) and
+ * resumed on two ranks, the sweep is the serial one. */
+static void mpi_sweep_resumes_to_the_serial_result(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_resume_mpi_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char cmd[2048];
+    /* leak checking off for the ranks only: see test_sweep's mpi_equals_serial */
+    const char *mpirun = "ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS";
+    const char *args = "sweep '" WB_SCENARIO_DIR "/table1.ini' --vary model.gamma=0.015:0.03:0.0025 --vary "
+                       "contact.k=0.8e6:1e6:0.2e6 --steps 60 --discard 40 --continue";
+    snprintf(cmd, sizeof cmd, "WALKBENCH_STOP_AFTER=3 %s -x WALKBENCH_STOP_AFTER -np 2 '%s' %s --out '%s' "
+             ">/dev/null 2>&1", mpirun, WB_CLI_PATH, args, dir);
+    assert_int_not_equal(system(cmd), 0);
+    const int kept = lines_in(dir, "progress/journal.jsonl");
+    print_message("MPI: stopped with %d of %d points journaled\n", kept, NPOINTS);
+    assert_true(kept >= 3 && kept < NPOINTS);
+    assert_null(read_in(dir, "sweep.csv"));
+    snprintf(cmd, sizeof cmd, "%s -np 2 '%s' %s --out '%s' --resume >/dev/null 2>&1", mpirun, WB_CLI_PATH, args,
+             dir);
+    assert_int_equal(system(cmd), 0);
+    assert_same_file(ref_dir, dir, "sweep.csv");
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
+/* results.json without the timings, which are the runs' own */
+static cJSON *runs_without_timings(const char *dir)
+{
+    char *text = read_in(dir, "results.json");
+    assert_non_null(text);
+    cJSON *j = cJSON_Parse(text);
+    free(text);
+    cJSON *runs = cJSON_DetachItemFromObject(j, "runs"), *r;
+    cJSON_Delete(j);
+    cJSON_ArrayForEach(r, runs)
+    {
+        cJSON_DeleteItemFromObject(r, "wall_s");
+        cJSON_DeleteItemFromObject(r, "cpu_s");
+        cJSON_DeleteItemFromObject(r, "real_time_factor");
+    }
+    return runs;
+}
+
+/* A bench stopped after two runs (the test hook) and resumed gives the
+ * uninterrupted bench's runs and animation. */
+static void bench_resumes_to_the_same_result(void **state)
+{
+    (void)state;
+    char a[] = "/tmp/wb_test_resume_bench_a_XXXXXX", b[] = "/tmp/wb_test_resume_bench_b_XXXXXX";
+    assert_non_null(mkdtemp(a));
+    assert_non_null(mkdtemp(b));
+    char err[8192];
+    const char *argv_a[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", "--engines", "ode-native", "--dt",
+                            "5e-4,1e-3", "--time", "2", "--jobs", "1", "--out", a, NULL};
+    assert_int_equal(run_cli(argv_a, NULL, err, sizeof err), 0);
+    const char *argv_b[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", "--engines", "ode-native", "--dt",
+                            "5e-4,1e-3", "--time", "2", "--jobs", "1", "--out", b, NULL, NULL};
+    setenv("WALKBENCH_STOP_AFTER", "2", 1);
+    assert_int_equal(run_cli(argv_b, NULL, err, sizeof err), 128 + SIGINT);
+    unsetenv("WALKBENCH_STOP_AFTER");
+    assert_non_null(strstr(err, "2 of 3 runs are kept"));
+    assert_null(read_in(b, "results.json"));
+    argv_b[13] = "--resume";
+    assert_int_equal(run_cli(argv_b, NULL, err, sizeof err), 0);
+    assert_non_null(strstr(err, "2 done"));
+    cJSON *ra = runs_without_timings(a), *rb = runs_without_timings(b);
+    assert_true(cJSON_Compare(ra, rb, 1));
+    char *ha = read_in(a, "report.html"), *hb = read_in(b, "report.html");
+    cJSON *aa = anim_data(ha, 0), *ab = anim_data(hb, 0);
+    assert_true(cJSON_Compare(aa, ab, 1)); /* the journaled trajectories, exactly */
+    cJSON_Delete(ra);
+    cJSON_Delete(rb);
+    cJSON_Delete(aa);
+    cJSON_Delete(ab);
+    free(ha);
+    free(hb);
+    char cmd[200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s' '%s'", a, b);
+    assert_int_equal(system(cmd), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(interrupted_sweep_resumes_to_the_same_result),
+        cmocka_unit_test(torn_last_line_is_redone),
+        cmocka_unit_test(another_plan_is_refused),
+        cmocka_unit_test(mpi_sweep_resumes_to_the_serial_result),
+        cmocka_unit_test(bench_resumes_to_the_same_result),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
