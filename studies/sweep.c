@@ -213,6 +213,25 @@ int wb_sweep_point_read(const cJSON *o, wb_sweep_point *pt)
     return 0;
 }
 
+/* o.vary: each varied key with its range; exact (journal.h) with the
+ * number of values for a plan, cJSON's numbers for sweep.json. */
+static void add_vary(cJSON *o, const wb_sweep_plan *p, int exact)
+{
+    cJSON *vary = cJSON_AddArrayToObject(o, "vary");
+    for (int k = 0; k < p->nvary; ++k) {
+        cJSON *v = cJSON_CreateObject();
+        cJSON_AddStringToObject(v, "key", p->vary[k].key);
+        const double x[3] = {p->vary[k].from, p->vary[k].to, p->vary[k].step};
+        const char *name[3] = {"from", "to", "step"};
+        for (int i = 0; i < 3; ++i) {
+            if (exact) wb_json_put(v, name[i], x[i]);
+            else cJSON_AddNumberToObject(v, name[i], x[i]);
+        }
+        if (exact) cJSON_AddNumberToObject(v, "values", p->vary[k].n);
+        cJSON_AddItemToArray(vary, v);
+    }
+}
+
 cJSON *wb_sweep_plan_json(const wb_sweep_plan *p)
 {
     cJSON *o = cJSON_CreateObject();
@@ -220,16 +239,7 @@ cJSON *wb_sweep_plan_json(const wb_sweep_plan *p)
     cJSON_AddItemToObject(o, "scenario", wb_journal_scenario(p->base));
     cJSON_AddItemToObject(o, "engine", wb_journal_engine(p->engine, p->base));
     cJSON *g = cJSON_AddObjectToObject(o, "grid");
-    cJSON *vary = cJSON_AddArrayToObject(g, "vary");
-    for (int k = 0; k < p->nvary; ++k) {
-        cJSON *v = cJSON_CreateObject();
-        cJSON_AddStringToObject(v, "key", p->vary[k].key);
-        wb_json_put(v, "from", p->vary[k].from);
-        wb_json_put(v, "to", p->vary[k].to);
-        wb_json_put(v, "step", p->vary[k].step);
-        cJSON_AddNumberToObject(v, "values", p->vary[k].n);
-        cJSON_AddItemToArray(vary, v);
-    }
+    add_vary(g, p, 1);
     cJSON_AddNumberToObject(g, "steps", p->steps);
     cJSON_AddNumberToObject(g, "discard", p->discard);
     cJSON_AddBoolToObject(g, "continue", p->cont);
@@ -584,15 +594,7 @@ cJSON *wb_sweep_json(const wb_sweep_plan *p, const wb_sweep_point *points)
     cJSON_AddNumberToObject(o, "steps", p->steps);
     cJSON_AddNumberToObject(o, "discard", p->discard);
     cJSON_AddBoolToObject(o, "continue", p->cont);
-    cJSON *vary = cJSON_AddArrayToObject(o, "vary");
-    for (int k = 0; k < p->nvary; ++k) {
-        cJSON *v = cJSON_CreateObject();
-        cJSON_AddStringToObject(v, "key", p->vary[k].key);
-        cJSON_AddNumberToObject(v, "from", p->vary[k].from);
-        cJSON_AddNumberToObject(v, "to", p->vary[k].to);
-        cJSON_AddNumberToObject(v, "step", p->vary[k].step);
-        cJSON_AddItemToArray(vary, v);
-    }
+    add_vary(o, p, 0);
     cJSON *arr = cJSON_AddArrayToObject(o, "points");
     const int n = wb_sweep_size(p);
     for (int i = 0; i < n; ++i) {

@@ -41,9 +41,7 @@ static void walker_html_is_the_trajectory(void **state)
     print_message("walker.html: %d frames, %zu bytes\n", frames, strlen(html));
     cJSON_Delete(a);
     free(html);
-    char cmd[1200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    assert_int_equal(system(cmd), 0);
+    remove_tree(dir);
 }
 
 /* A track that keeps the last 10 s of a 100 s run: its page starts 10 s

@@ -61,9 +61,8 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     (void)state;
-    char cmd[200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", ref_dir);
-    return system(cmd) == 0 ? 0 : -1;
+    remove_tree(ref_dir);
+    return 0;
 }
 
 static void assert_same_file(const char *a_dir, const char *b_dir, const char *name)
@@ -137,9 +136,9 @@ static void interrupted_sweep_resumes_to_the_same_result(void **state)
     assert_true(stopped_mid_chain(dir)); /* the case that needs the settled state */
     char *csv = read_in(dir, "sweep.csv");
     assert_null(csv); /* no partial result */
-    char plan[1200];
-    snprintf(plan, sizeof plan, "%s/progress/plan.json", dir);
-    assert_non_null(strstr(slurp(plan, NULL), "\"walkbench_version\""));
+    char *plan = read_in(dir, "progress/plan.json");
+    assert_non_null(strstr(plan, "\"walkbench_version\""));
+    free(plan);
     sweep_into(dir, 1, 0, err, sizeof err);
     assert_non_null(strstr(err, "resuming"));
     assert_same_file(ref_dir, dir, "sweep.csv");
@@ -148,9 +147,7 @@ static void interrupted_sweep_resumes_to_the_same_result(void **state)
     /* resuming a finished sweep computes nothing and writes the same */
     sweep_into(dir, 1, 0, err, sizeof err);
     assert_same_file(ref_dir, dir, "sweep.csv");
-    char cmd[200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    assert_int_equal(system(cmd), 0);
+    remove_tree(dir);
 }
 
 /* The journal's last line cut short, as when the process is killed while
@@ -173,8 +170,7 @@ static void torn_last_line_is_redone(void **state)
     assert_non_null(strstr(err, "torn"));
     assert_same_file(ref_dir, dir, "sweep.csv");
     assert_int_equal(lines_in(dir, "progress/journal.jsonl"), NPOINTS);
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    assert_int_equal(system(cmd), 0);
+    remove_tree(dir);
 }
 
 /* Another plan in the same folder: refused with exit status 2, naming what
@@ -215,8 +211,7 @@ static void another_plan_is_refused(void **state)
     assert_non_null(strstr(err, "--resume needs --out"));
     free(before);
     free(after);
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    assert_int_equal(system(cmd), 0);
+    remove_tree(dir);
 }
 
 /* Under MPI rank 0 journals every rank's points as they come: stopped
@@ -243,8 +238,7 @@ static void mpi_sweep_resumes_to_the_serial_result(void **state)
              dir);
     assert_int_equal(system(cmd), 0);
     assert_same_file(ref_dir, dir, "sweep.csv");
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-    assert_int_equal(system(cmd), 0);
+    remove_tree(dir);
 }
 
 /* results.json without the timings, which are the runs' own */
@@ -298,9 +292,8 @@ static void bench_resumes_to_the_same_result(void **state)
     cJSON_Delete(ab);
     free(ha);
     free(hb);
-    char cmd[200];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s' '%s'", a, b);
-    assert_int_equal(system(cmd), 0);
+    remove_tree(a);
+    remove_tree(b);
 }
 
 int main(void)

@@ -163,6 +163,13 @@ double ref_param(const char *name)
     return wb_engine_reference.params[i].def;
 }
 
+void remove_tree(const char *dir)
+{
+    char cmd[4200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 cJSON *anim_data(const char *html, int nth)
 {
     static const char open[] = "<script type=\"application/json\" class=\"wb-anim-data\">";

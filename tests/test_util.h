@@ -64,6 +64,9 @@ void agrees_with_reference(const wb_engine_ops *e);
  * its exit status (-1 if it did not exit). */
 int run_cli(const char *const argv[], const char *stdout_path, char *errbuf, size_t errlen);
 
+/* Removes the directory dir and all it holds; fails the test if it cannot. */
+void remove_tree(const char *dir);
+
 struct cJSON;
 
 /* The data of the nth animation (support/anim.h) embedded in the HTML
