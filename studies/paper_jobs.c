@@ -336,6 +336,7 @@ int paper_jobs_run(const wb_paper_plan *p, const paper_scenarios *s, wb_journal 
     }
     int nstudies = 0;
     for (int k = 0; k < NJOBS; ++k) {
+        if (J[k].kind == JOB_NONE) job_failed(&J[k]); /* no engine: no results, as ever */
         nstudies += J[k].kind != JOB_NONE;
         if (!done[k] && J[k].kind != JOB_NONE) todo[ntodo++] = k;
     }
