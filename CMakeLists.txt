@@ -37,6 +37,8 @@ if(WALKBENCH_WITH_BULLET)
   pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 endif()
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+# The reports' HTML, rendered from their Markdown (GitHub's flavour, tables).
+pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 find_package(MPI REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)

@@ -1,6 +1,7 @@
 # The support layer: utilities that the harness (bench/) and the studies
 # (studies/) both use and that know nothing of either -- the worker pool,
-# the text buffer, the PNG+SVG plot pages and the Markdown+HTML documents.
+# the text buffer, the PNG+SVG plot pages and the Markdown documents with
+# their HTML (rendered by cmark-gfm).
 # It sits between engines and studies/bench: core -> engines -> support ->
 # studies, bench -> cli, with no arrow up.
 add_library(walkbench_support pool.c textbuf.c plot.c doc.c)
@@ -8,4 +9,4 @@ add_library(walkbench::support ALIAS walkbench_support)
 target_include_directories(walkbench_support PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_compile_options(walkbench_support PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(walkbench_support PUBLIC walkbench_core PRIVATE PkgConfig::PLPLOT)
+target_link_libraries(walkbench_support PUBLIC walkbench_core PRIVATE PkgConfig::PLPLOT PkgConfig::CMARK)

@@ -1,6 +1,8 @@
-/* walkbench — reports as Markdown and HTML (doc.h). */
+/* walkbench — reports as Markdown, rendered as HTML by cmark-gfm (doc.h). */
 #include "doc.h"
 
+#include <cmark-gfm-core-extensions.h>
+#include <cmark-gfm.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,56 +23,18 @@ static void escaped(wb_text *t, const char *s, size_t n)
     }
 }
 
-/* Where the span opened by marker m at s[0] (after it) closes within n,
- * or NULL: its content may not be empty nor start with a space. */
-static const char *closer(const char *s, size_t n, const char *m)
-{
-    const size_t k = strlen(m);
-    if (n <= k || s[k] == ' ' || !strncmp(s + k, m, k)) return NULL;
-    for (size_t i = k + 1; i + k <= n; ++i)
-        if (!strncmp(s + i, m, k)) return s + i;
-    return NULL;
-}
-
-/* Appends the Markdown inline text s[0..n) to t as HTML. */
-static void inline_html(wb_text *t, const char *s, size_t n)
-{
-    static const struct { const char *mark, *open, *close; int nested; } SPANS[] = {
-        {"`", "<code>", "</code>", 0}, {"**", "<b>", "</b>", 1}, {"*", "<i>", "</i>", 1}};
-    size_t lit = 0; /* start of the pending literal text */
-    for (size_t i = 0; i < n; ++i) {
-        for (size_t k = 0; k < sizeof SPANS / sizeof SPANS[0]; ++k) {
-            const size_t m = strlen(SPANS[k].mark);
-            if (strncmp(s + i, SPANS[k].mark, m)) continue;
-            const char *end = closer(s + i, n - i, SPANS[k].mark);
-            if (!end) break; /* literal */
-            escaped(t, s + lit, i - lit);
-            wb_tprintf(t, "%s", SPANS[k].open);
-            if (SPANS[k].nested) inline_html(t, s + i + m, (size_t)(end - (s + i + m)));
-            else escaped(t, s + i + m, (size_t)(end - (s + i + m)));
-            wb_tprintf(t, "%s", SPANS[k].close);
-            i = (size_t)(end - s) + m - 1;
-            lit = i + 1;
-            break;
-        }
-    }
-    escaped(t, s + lit, n - lit);
-}
-
-static void render(wb_text *t, const char *s) { inline_html(t, s, strlen(s)); }
-
 /* The common stylesheet of every report. */
 static const char CSS[] =
     "body{font-family:sans-serif;max-width:1500px;margin:auto;padding:1em}"
-    "table{border-collapse:collapse;font-size:13px}td,th{border:1px solid #bbb;padding:3px 6px;vertical-align:top}"
-    "th{background:#eee}svg{max-width:100%;height:auto}";
+    "table{border-collapse:collapse;font-size:13px;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 6px;"
+    "vertical-align:top}th{background:#eee}svg{max-width:100%;height:auto}";
 
 void wb_doc_begin(wb_doc *d, const char *title, const char *css)
 {
     memset(d, 0, sizeof *d);
-    wb_tprintf(&d->html, "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>");
-    render(&d->html, title);
-    wb_tprintf(&d->html, "</title>\n<style>%s%s</style></head><body>\n", CSS, css ? css : "");
+    wb_tprintf(&d->head, "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>");
+    escaped(&d->head, title, strlen(title));
+    wb_tprintf(&d->head, "</title>\n<style>%s%s</style></head><body>\n", CSS, css ? css : "");
 }
 
 /* The formatted text of fmt and ap (caller frees), NULL without memory. */
@@ -95,9 +59,6 @@ void wb_doc_heading(wb_doc *d, int level, const char *fmt, ...)
     if (level < 1) level = 1;
     if (level > 6) level = 6;
     wb_tprintf(&d->md, "%.*s %s\n\n", level, "######", s);
-    wb_tprintf(&d->html, "<h%d>", level);
-    render(&d->html, s);
-    wb_tprintf(&d->html, "</h%d>\n", level);
     free(s);
 }
 
@@ -109,69 +70,187 @@ void wb_doc_para(wb_doc *d, const char *fmt, ...)
     va_end(ap);
     if (!s) return;
     wb_tprintf(&d->md, "%s\n\n", s);
-    wb_tprintf(&d->html, "<p>");
-    render(&d->html, s);
-    wb_tprintf(&d->html, "</p>\n");
     free(s);
 }
 
-/* One row of cells, <th> or <td>; an empty cell is "| |" in Markdown. */
-static void cells(wb_doc *d, const char *cls, const char *tag, const char *const *c)
+/* One row of cells; an empty cell is "| |", a '|' in a cell "\|" (GFM
+ * reads it as text, inside code too), a newline a space. */
+static void cells(wb_doc *d, const char *const *c)
 {
     wb_tprintf(&d->md, "|");
     for (int i = 0; i < d->ncols; ++i) {
-        if (c[i][0]) wb_tprintf(&d->md, " %s |", c[i]);
-        else wb_tprintf(&d->md, " |");
+        wb_tprintf(&d->md, " ");
+        for (const char *s = c[i]; *s; ++s) {
+            const size_t n = strcspn(s, "|\n");
+            wb_tprintf(&d->md, "%.*s", (int)n, s);
+            s += n;
+            if (!*s) break;
+            wb_tprintf(&d->md, "%s", *s == '|' ? "\\|" : " ");
+        }
+        wb_tprintf(&d->md, "%s|", c[i][0] ? " " : "");
     }
     wb_tprintf(&d->md, "\n");
-    if (cls) wb_tprintf(&d->html, "<tr class=\"%s\">", cls);
-    else wb_tprintf(&d->html, "<tr>");
-    for (int i = 0; i < d->ncols; ++i) {
-        wb_tprintf(&d->html, "<%s>", tag);
-        render(&d->html, c[i]);
-        wb_tprintf(&d->html, "</%s>", tag);
-    }
-    wb_tprintf(&d->html, "</tr>\n");
 }
 
 void wb_doc_table(wb_doc *d, int ncols, const char *const *head)
 {
     d->ncols = ncols;
-    wb_tprintf(&d->html, "<table>\n");
-    cells(d, NULL, "th", head);
+    cells(d, head);
     wb_tprintf(&d->md, "|");
     for (int i = 0; i < ncols; ++i) wb_tprintf(&d->md, "---|");
     wb_tprintf(&d->md, "\n");
 }
 
-void wb_doc_row(wb_doc *d, const char *cls, const char *const *c) { cells(d, cls, "td", c); }
+void wb_doc_row(wb_doc *d, const char *cls, const char *const *c)
+{
+    cells(d, c);
+    wb_tprintf(&d->rows, "%s\n", cls ? cls : "");
+}
 
 void wb_doc_table_end(wb_doc *d)
 {
     d->ncols = 0;
     wb_tprintf(&d->md, "\n");
-    wb_tprintf(&d->html, "</table>\n");
 }
 
 void wb_doc_figure(wb_doc *d, const char *dir, const char *name, const char *caption)
 {
     wb_tprintf(&d->md, "%s:\n\n![%s](%s.png)\n\n", caption, name, name);
-    wb_tprintf(&d->html, "<h3>");
-    render(&d->html, caption);
-    wb_tprintf(&d->html, "</h3>\n");
-    char svg[4300];
-    snprintf(svg, sizeof svg, "%s/%s.svg", dir, name);
-    wb_text_inline_svg(&d->html, svg);
+    wb_tprintf(&d->figs, "%s.png\t%s/%s.svg\n", name, dir, name);
+}
+
+/* ---- the HTML ------------------------------------------------------------------ */
+
+/* The SVG file listed in figs for the image url, NULL if none (caller frees). */
+static char *figure_svg(const char *figs, const char *url)
+{
+    const size_t n = strlen(url);
+    for (const char *l = figs; l && *l;) {
+        const char *tab = strchr(l, '\t'), *end = strchr(l, '\n');
+        if (!tab || !end) break;
+        if ((size_t)(tab - l) == n && !strncmp(l, url, n)) {
+            char path[4400];
+            snprintf(path, sizeof path, "%.*s", (int)(end - tab - 1), tab + 1);
+            return wb_read_file(path, NULL);
+        }
+        l = end + 1;
+    }
+    return NULL;
+}
+
+/* Appends the <svg> element of svg (what precedes it, the XML declaration,
+ * dropped) with every id and every reference to one -- id="X",
+ * href="#X" (xlink:href too) and url(#X) -- prefixed by ns. */
+static void namespaced_svg(wb_text *t, const char *svg, const char *ns)
+{
+    static const char *const MARKS[] = {" id=\"", "\tid=\"", "\nid=\"", "href=\"#", "url(#", "url('#", "url(\"#"};
+    const char *s = strstr(svg, "<svg");
+    if (!s) return;
+    const char *lit = s;
+    while (*s) {
+        size_t m = 0;
+        for (size_t k = 0; k < sizeof MARKS / sizeof MARKS[0] && !m; ++k)
+            if (!strncmp(s, MARKS[k], strlen(MARKS[k]))) m = strlen(MARKS[k]);
+        if (!m) {
+            ++s;
+            continue;
+        }
+        wb_tprintf(t, "%.*s%s", (int)(s + m - lit), lit, ns);
+        s += m;
+        lit = s;
+    }
+    wb_tprintf(t, "%s", lit);
+}
+
+/* Appends html to t, the k-th <tr> inside a <tbody> given the k-th line of
+ * rows as its class (if not empty).  cmark-gfm writes the head row in
+ * <thead>, the others in <tbody>, and escapes '<' in text: every such tag
+ * is a table's. */
+static void with_row_classes(wb_text *t, const char *html, const char *rows)
+{
+    const char *lit = html, *s = html, *row = rows ? rows : "";
+    int body = 0;
+    while ((s = strchr(s, '<'))) {
+        if (!strncmp(s, "<tbody>", 7)) body = 1;
+        else if (!strncmp(s, "</tbody>", 8)) body = 0;
+        else if (body && !strncmp(s, "<tr>", 4) && *row) {
+            const size_t n = strcspn(row, "\n");
+            if (n) wb_tprintf(t, "%.*s<tr class=\"%.*s\">", (int)(s - lit), lit, (int)n, row), lit = s + 4;
+            row += n + (row[n] == '\n');
+        }
+        ++s;
+    }
+    wb_tprintf(t, "%s", lit);
+}
+
+/* The HTML page of d (caller frees; NULL without memory): the head, the
+ * Markdown rendered by cmark-gfm with its table extension, each listed
+ * figure's image replaced by its SVG in a namespace of its own ("f1-",
+ * "f2-", ...), each table body row with its class. */
+static char *render_html(const wb_doc *d)
+{
+    cmark_gfm_core_extensions_ensure_registered();
+    cmark_parser *p = cmark_parser_new(CMARK_OPT_DEFAULT);
+    cmark_syntax_extension *table = cmark_find_syntax_extension("table");
+    if (!p || !table || !cmark_parser_attach_syntax_extension(p, table)) {
+        if (p) cmark_parser_free(p);
+        return NULL;
+    }
+    cmark_parser_feed(p, d->md.s ? d->md.s : "", d->md.n);
+    cmark_node *doc = cmark_parser_finish(p);
+    /* the images first, then their replacement: not while iterating */
+    int nimg = 0, cap = 0;
+    cmark_node **img = NULL;
+    cmark_iter *it = doc ? cmark_iter_new(doc) : NULL;
+    for (cmark_event_type ev; it && (ev = cmark_iter_next(it)) != CMARK_EVENT_DONE;) {
+        cmark_node *n = cmark_iter_get_node(it);
+        if (ev != CMARK_EVENT_ENTER || cmark_node_get_type(n) != CMARK_NODE_IMAGE) continue;
+        if (nimg == cap) {
+            cap = cap ? 2 * cap : 16;
+            cmark_node **grown = realloc(img, (size_t)cap * sizeof *img);
+            if (!grown) break;
+            img = grown;
+        }
+        img[nimg++] = n;
+    }
+    if (it) cmark_iter_free(it);
+    for (int i = 0, fig = 0; i < nimg; ++i) {
+        char *svg = figure_svg(d->figs.s, cmark_node_get_url(img[i]));
+        if (!svg) continue;
+        wb_text inl = {0};
+        char ns[32];
+        snprintf(ns, sizeof ns, "f%d-", ++fig);
+        namespaced_svg(&inl, svg, ns);
+        free(svg);
+        cmark_node *raw = cmark_node_new(CMARK_NODE_HTML_INLINE);
+        if (raw && inl.s && cmark_node_set_literal(raw, inl.s) && cmark_node_replace(img[i], raw))
+            cmark_node_free(img[i]);
+        else if (raw)
+            cmark_node_free(raw);
+        free(inl.s);
+    }
+    free(img);
+    char *body = doc ? cmark_render_html(doc, CMARK_OPT_UNSAFE, cmark_parser_get_syntax_extensions(p)) : NULL;
+    if (doc) cmark_node_free(doc);
+    cmark_parser_free(p);
+    if (!body) return NULL;
+    wb_text page = {0};
+    wb_tprintf(&page, "%s", d->head.s ? d->head.s : "");
+    with_row_classes(&page, body, d->rows.s);
+    wb_tprintf(&page, "</body></html>\n");
+    free(body);
+    return page.s;
 }
 
 int wb_doc_write(wb_doc *d, const char *dir, const char *base, wb_error *err)
 {
-    wb_tprintf(&d->html, "</body></html>\n");
     char path[4200];
     snprintf(path, sizeof path, "%s/%s.md", dir, base);
     int rc = d->md.s ? wb_write_text(path, d->md.s, err) : wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    char *html = rc == WB_OK ? render_html(d) : NULL;
     snprintf(path, sizeof path, "%s/%s.html", dir, base);
-    if (rc == WB_OK) rc = d->html.s ? wb_write_text(path, d->html.s, err) : wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    if (rc == WB_OK) rc = html ? wb_write_text(path, html, err) : wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    free(html);
     wb_doc_free(d);
     return rc;
 }
@@ -179,6 +258,8 @@ int wb_doc_write(wb_doc *d, const char *dir, const char *base, wb_error *err)
 void wb_doc_free(wb_doc *d)
 {
     free(d->md.s);
-    free(d->html.s);
+    free(d->head.s);
+    free(d->rows.s);
+    free(d->figs.s);
     memset(d, 0, sizeof *d);
 }

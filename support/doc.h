@@ -1,12 +1,15 @@
-/* walkbench — a report written once, as Markdown and as HTML.
+/* walkbench — a report written once, as Markdown, and rendered as HTML.
  *
  * `walkbench bench` and `walkbench paper` each write their report as a
- * .md (readable as text, rendered by any forge) and a self-contained .html
- * (the plots' SVGs inline).  Each call below appends the same content to
- * both: headings, paragraphs, tables and figures.  Text is given in
- * Markdown's inline markup -- **bold**, *italic*, `code` -- written as is
- * to the .md and rendered in the .html, where &, < and > are escaped.
- * A marker without its closing partner is literal text.
+ * .md (readable as text, rendered by any forge) and a self-contained .html.
+ * The calls below write the Markdown -- headings, paragraphs, tables and
+ * figures, text in Markdown's inline markup (**bold**, *italic*, `code`)
+ * -- and wb_doc_write renders it into the .html with cmark-gfm, GitHub's
+ * flavour with its tables, so the two show the same content and every table
+ * is a table.  In the .html each figure is its SVG inline, each SVG's ids
+ * (PLplot's glyphs and clip paths) prefixed with the figure's own
+ * namespace, so that no two figures share one; raw HTML in the text is
+ * passed through, as in GitHub's Markdown.
  */
 #ifndef WALKBENCH_DOC_H
 #define WALKBENCH_DOC_H
@@ -19,7 +22,10 @@ extern "C" {
 #endif
 
 typedef struct wb_doc {
-    wb_text md, html;
+    wb_text md;         /**< the document */
+    wb_text head;       /**< the HTML page up to its <body> */
+    wb_text rows;       /**< each table body row's HTML class, one a line ("" for none) */
+    wb_text figs;       /**< each figure: "NAME.png\tDIR/NAME.svg", one a line */
     int ncols;          /**< columns of the table being written, 0 outside one */
 } wb_doc;
 
@@ -42,7 +48,8 @@ void wb_doc_para(wb_doc *d, const char *fmt, ...)
 #endif
     ;
 
-/** Opens a table of ncols columns with their heads. */
+/** Opens a table of ncols columns with their heads.  In heads and cells a
+ *  '|' is text (escaped in the Markdown), a newline a space. */
 void wb_doc_table(wb_doc *d, int ncols, const char *const *head);
 
 /** A row of the open table: ncols cells; cls (nullable) is the HTML row's
@@ -54,7 +61,7 @@ void wb_doc_table_end(wb_doc *d);
 
 /** A figure drawn by wb_plot_page into dir as name.png and name.svg: the
  *  caption, then the PNG by reference (Markdown) or the SVG inline (HTML,
- *  read from dir now). */
+ *  read from dir by wb_doc_write; the PNG's reference if it is missing). */
 void wb_doc_figure(wb_doc *d, const char *dir, const char *name, const char *caption);
 
 /** Closes the document and writes dir/base.md and dir/base.html, each

@@ -20,9 +20,6 @@ void wb_tprintf(wb_text *t, const char *fmt, ...)
 #endif
     ;
 
-/** Appends an SVG file's <svg> element (the XML declaration dropped). */
-void wb_text_inline_svg(wb_text *t, const char *path);
-
 #ifdef __cplusplus
 }
 #endif

@@ -62,3 +62,6 @@ walkbench_test(test_forces_t0)
 walkbench_test(test_conformance)
 walkbench_test(test_pool)
 target_link_libraries(test_pool PRIVATE walkbench_support)
+# The reports' HTML: rendered tables, one id namespace per inline SVG.
+walkbench_test(test_doc)
+target_link_libraries(test_doc PRIVATE walkbench_support PkgConfig::PLPLOT)

@@ -94,6 +94,10 @@ static void files_agree(void **state)
     char *html = slurp(path, NULL);
     assert_non_null(strstr(html, "<svg"));
     assert_non_null(strstr(html, want));
+    /* it shows in a browser: real tables, each figure's ids its own (issue 11) */
+    assert_html_renders(path);
+    assert_non_null(strstr(html, "<table>"));
+    assert_non_null(strstr(html, "<td>ode-native</td>"));
     /* nothing half-written is left behind */
     snprintf(path, sizeof path, "ls -A '%s' | grep -c tmp > /dev/null", dir);
     assert_int_not_equal(system(path), 0);

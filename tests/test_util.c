@@ -6,6 +6,7 @@
 
 #include <fcntl.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -158,4 +159,84 @@ double ref_param(const char *name)
     const int i = wb_param_index(&wb_engine_reference, name);
     assert_true(i >= 0);
     return wb_engine_reference.params[i].def;
+}
+
+/* The value of the attribute or reference whose text starts at s, up to
+ * its closing quote or parenthesis. */
+static size_t token_len(const char *s)
+{
+    return strcspn(s, "\"')");
+}
+
+static int by_string(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* Whether line [s, e) starts (after blanks) with '|'. */
+static int pipe_line(const char *s, const char *e)
+{
+    while (s < e && (*s == ' ' || *s == '\t')) ++s;
+    return s < e && *s == '|';
+}
+
+int html_problems(const char *html, char *why, size_t n)
+{
+    int problems = 0;
+    why[0] = '\0';
+#define PROBLEM(...)                                                                   \
+    do {                                                                               \
+        if (!problems++) snprintf(why, n, __VA_ARGS__);                                \
+    } while (0)
+    /* every id="X", then every reference href="#X" or url(#X) */
+    size_t nid = 0, cap = 0;
+    char **ids = NULL;
+    for (const char *s = html; (s = strstr(s, "id=\"")); s += 4) {
+        if (s == html || !strchr(" \t\n", s[-1])) continue;
+        if (nid == cap) {
+            cap = cap ? 2 * cap : 256;
+            ids = realloc(ids, cap * sizeof *ids);
+        }
+        ids[nid++] = strndup(s + 4, token_len(s + 4));
+    }
+    qsort(ids, nid, sizeof *ids, by_string);
+    for (size_t i = 1; i < nid; ++i)
+        if (!strcmp(ids[i], ids[i - 1])) PROBLEM("id \"%s\" defined more than once", ids[i]);
+    static const char *const refs[] = {"href=\"#", "url(#"};
+    for (size_t r = 0; r < 2; ++r)
+        for (const char *s = html; (s = strstr(s, refs[r])); s += strlen(refs[r])) {
+            char *id = strndup(s + strlen(refs[r]), token_len(s + strlen(refs[r])));
+            if (!bsearch(&id, ids, nid, sizeof *ids, by_string)) PROBLEM("reference to no id: #%s", id);
+            free(id);
+        }
+    for (size_t i = 0; i < nid; ++i) free(ids[i]);
+    free(ids);
+    /* no Markdown table left as text: no line starting with '|' outside
+     * <pre> and <code> */
+    int pre = 0, code = 0;
+    for (const char *s = html; *s;) {
+        const char *e = strchr(s, '\n');
+        if (!e) e = s + strlen(s);
+        if (!pre && !code && pipe_line(s, e)) PROBLEM("unrendered table line: %.60s", s);
+        for (const char *t = s; t < e; ++t) {
+            if (*t != '<') continue;
+            if (!strncmp(t, "<pre", 4)) pre++;
+            else if (!strncmp(t, "</pre>", 6)) pre--;
+            else if (!strncmp(t, "<code", 5)) code++;
+            else if (!strncmp(t, "</code>", 7)) code--;
+        }
+        s = *e ? e + 1 : e;
+    }
+#undef PROBLEM
+    return problems;
+}
+
+void assert_html_renders(const char *path)
+{
+    char *html = slurp(path, NULL);
+    if (!html) fail_msg("%s: cannot read", path);
+    char why[300];
+    const int n = html_problems(html, why, sizeof why);
+    free(html);
+    if (n) fail_msg("%s: %d problem(s), the first: %s", path, n, why);
 }

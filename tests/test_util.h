@@ -64,4 +64,14 @@ void agrees_with_reference(const wb_engine_ops *e);
  * its exit status (-1 if it did not exit). */
 int run_cli(const char *const argv[], const char *stdout_path, char *errbuf, size_t errlen);
 
+/* What keeps an HTML report from showing right in a browser: an id
+ * defined twice (inline SVGs sharing PLplot's glyph ids scramble every
+ * figure after the first), a reference (href="#X", url(#X)) to no id, a
+ * line starting with '|' outside <pre> and <code> (a Markdown table left
+ * unrendered).  Returns how many, the first described in why. */
+int html_problems(const char *html, char *why, size_t n);
+
+/* Fails the test, naming the first problem, if the HTML file at path has any. */
+void assert_html_renders(const char *path);
+
 #endif

@@ -26,6 +26,7 @@ packages=(build-essential cmake pkg-config dpkg-dev xz-utils
           libsundials-dev libinih-dev libcjson-dev libcmocka-dev clang
           libode-dev libccd-dev libbullet-dev g++
           libplplot-dev plplot-driver-cairo fonts-dejavu-core liblapacke-dev
+          libcmark-gfm-dev libcmark-gfm-extensions-dev
           libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${packages[@]}"; do
