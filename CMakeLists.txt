@@ -65,8 +65,9 @@ add_library(walkbench::core ALIAS walkbench_core)
 target_include_directories(walkbench_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# POSIX calls (mkstemp, fsync, clock_gettime) and M_PI under -std=c11.
-target_compile_definitions(walkbench_core PUBLIC _DEFAULT_SOURCE _POSIX_C_SOURCE=200809L)
+# POSIX calls (mkstemp, fsync, clock_gettime) and M_PI under -std=c11, for
+# the project's own code: the installed headers need neither.
+target_compile_definitions(walkbench_core PUBLIC $<BUILD_INTERFACE:_DEFAULT_SOURCE _POSIX_C_SOURCE=200809L>)
 target_compile_options(walkbench_core PRIVATE ${WALKBENCH_WARNINGS})
 target_link_libraries(walkbench_core PRIVATE PkgConfig::INIH PkgConfig::CJSON PkgConfig::CCD PUBLIC m)
 
@@ -79,11 +80,19 @@ add_subdirectory(studies)
 add_subdirectory(bench)
 
 # ---- the command-line tool ------------------------------------------------------
-add_executable(walkbench cli/main.c cli/options.c cli/cmd_run.c cli/cmd_bench.c cli/cmd_sweep.c
+add_executable(walkbench cli/main.c cli/options.c cli/scenarios.c cli/cmd_run.c cli/cmd_bench.c cli/cmd_sweep.c
   cli/cmd_fixedpoint.c cli/cmd_paper.c cli/cmd_engines.c)
 target_compile_options(walkbench PRIVATE ${WALKBENCH_WARNINGS})
 target_link_libraries(walkbench PRIVATE walkbench_studies walkbench_bench walkbench_engines PkgConfig::CJSON MPI::MPI_C)
-install(TARGETS walkbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Where the scenarios are (cli/scenarios.c): the installed data directory
+# relative to the executable (bin/../share/walkbench), else this source
+# tree's, for a binary run from its build tree.
+cmake_path(RELATIVE_PATH CMAKE_INSTALL_FULL_DATADIR BASE_DIRECTORY "${CMAKE_INSTALL_FULL_BINDIR}"
+  OUTPUT_VARIABLE wb_bin_to_data)
+target_compile_definitions(walkbench PRIVATE WB_DATA_FROM_BIN="${wb_bin_to_data}/walkbench"
+  WB_SOURCE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+
+include(cmake/install.cmake)
 
 if(WALKBENCH_TESTS)
   enable_testing()

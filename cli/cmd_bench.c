@@ -11,7 +11,8 @@
 
 static int run(const cli_command *c, cli_args *a)
 {
-    static const char *const default_scenarios[] = {"scenarios/table1.ini", "scenarios/table2.ini"};
+    /* the installed Tables I and II, by name (cli_scenario_path) */
+    static const char *const default_scenarios[] = {"table1", "table2"};
     const char *const *scen = default_scenarios;
     int nscen = 2;
     if (a->npositional > 0) {
@@ -66,10 +67,11 @@ static int run(const cli_command *c, cli_args *a)
 const cli_command cli_cmd_bench = {
     .name = "bench",
     .synopsis = "[SCENARIO...]",
-    .about = "Runs each scenario (default: scenarios/table1.ini and scenarios/table2.ini) on every engine and\n"
-             "mode, each fixed-step engine at its documented dt and at 0.25, 0.5, 2, 5, 10 and 20 times it\n"
-             "(or at the --dt list), for --time seconds (default 20), and compares every run with the\n"
-             "reference core on the same scenario.  --set and --param apply to every scenario.\n"
+    .about = "Runs each scenario (a file, or an installed one by name; default: table1 and table2, the\n"
+             "paper's Tables I and II, 'walkbench scenarios') on every engine and mode, each fixed-step\n"
+             "engine at its documented dt and at 0.25, 0.5, 2, 5, 10 and 20 times it (or at the --dt list),\n"
+             "for --time seconds (default 20), and compares every run with the reference core on the same\n"
+             "scenario.  --set and --param apply to every scenario.\n"
              "Writes DIR/results.csv and DIR/results.json (one row per run: verdict, gait period, step\n"
              "length, period, speed, peak forces, double support, slip, each one's relative error from the\n"
              "reference, the native contacts' RMS distance from the law, wall time and real-time factor),\n"

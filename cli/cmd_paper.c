@@ -1,6 +1,7 @@
 /* walkbench paper — every study of the paper, claim by claim. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 #include "options.h"
@@ -14,12 +15,22 @@ static int run(const cli_command *c, cli_args *a)
         return EXIT_INPUT;
     }
     const char *out = a->out ? a->out : "paper-out";
+    /* the paper's own scenarios, installed (cli_scenario_dir), from any directory */
+    const char *dir = cli_scenario_dir();
+    if (!dir) {
+        fprintf(stderr, "walkbench paper: no installed scenarios were found (it runs table1, table2 and garcia)\n");
+        return EXIT_INPUT;
+    }
     /* --param: checked against the engines on the paper's own Table I */
+    char table1[4200];
+    snprintf(table1, sizeof table1, "%s/table1.ini", dir);
     wb_desc d;
-    const int lrc = cli_load(c, a, "scenarios/table1.ini", &d);
+    const int lrc = cli_load(c, a, table1, &d);
     if (lrc) return lrc;
-    wb_paper_plan plan = {.scenario_dir = "scenarios", .out = out, .jobs = cli_jobs(a),
+    wb_paper_plan plan = {.scenario_dir = dir, .out = out, .jobs = cli_jobs(a),
                           .progress = isatty(STDERR_FILENO), .settings = d.settings, .nsettings = d.nsettings};
+    const char *quick = getenv("WALKBENCH_PAPER_QUICK");
+    plan.quick = quick && *quick && strcmp(quick, "0") != 0;
     wb_error err = {{0}};
     const int rc = wb_paper_run(&plan, &err);
     if (rc != WB_OK) {
@@ -34,16 +45,20 @@ static int run(const cli_command *c, cli_args *a)
 const cli_command cli_cmd_paper = {
     .name = "paper",
     .synopsis = "",
-    .about = "Runs every study of Qi, Wang & Li (2010) on the reference core from the scenarios in\n"
-             "scenarios/ -- stiffness and damping (Figs. 8-11), friction pairs (Fig. 12), slope diagrams\n"
-             "for four k, three c and three friction pairs (Figs. 13-15), Table IV -- with fixed points,\n"
-             "Floquet multipliers and continuation sweeps; checks the headline claims on every forced\n"
-             "engine; compares the stiff-contact limit with Garcia et al.'s rigid simplest walker\n"
-             "(scenarios/garcia.ini); and writes DIR/paper.md, DIR/paper.html and DIR/paper.json\n"
-             "(--out, default paper-out) with the plots and, for each claim of MODEL.md section 9, the\n"
-             "numbers and whether it holds.  Nothing in the model is adjusted to agree.  --jobs runs the\n"
-             "independent studies in worker processes; the report is the same for any number.\n"
-             "--param sets an engine parameter in every study (e.g. reference.rtol).  --json prints paper.json.\n",
+    .about = "Runs every study of Qi, Wang & Li (2010) on the reference core from the installed scenarios\n"
+             "table1, table2 and garcia ('walkbench scenarios') -- stiffness and damping (Figs. 8-11),\n"
+             "friction pairs (Fig. 12), slope diagrams for four k, three c and three friction pairs\n"
+             "(Figs. 13-15), Table IV -- with fixed points, Floquet multipliers and continuation sweeps;\n"
+             "checks the headline claims on every forced engine; compares the stiff-contact limit with\n"
+             "Garcia et al.'s rigid simplest walker; and writes DIR/paper.md, DIR/paper.html and\n"
+             "DIR/paper.json (--out, default paper-out) with the plots and, for each claim of MODEL.md\n"
+             "section 9, the numbers and whether it holds.  Nothing in the model is adjusted to agree.\n"
+             "--jobs runs the independent studies in worker processes; the report is the same for any\n"
+             "number.  --param sets an engine parameter in every study (e.g. reference.rtol).  --json\n"
+             "prints paper.json.\n"
+             "With WALKBENCH_PAPER_QUICK=1 in the environment it is a smoke test of a few seconds (for\n"
+             "tests): of the pooled studies only the first stiffness's slope diagram and the reference's\n"
+             "headline runs; the claims that need the others are not measured, and the report says so.\n",
     .options = O_PARAM | O_JOBS | O_OUT | O_JSON,
     .run = run,
 };

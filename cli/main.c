@@ -5,7 +5,8 @@
 #include "options.h"
 
 static const cli_command *const COMMANDS[] = {&cli_cmd_run,   &cli_cmd_bench,   &cli_cmd_paper, &cli_cmd_fixedpoint,
-                                              &cli_cmd_sweep, &cli_cmd_engines, &cli_cmd_keys, &cli_cmd_dump};
+                                              &cli_cmd_sweep, &cli_cmd_engines, &cli_cmd_keys, &cli_cmd_dump,
+                                              &cli_cmd_scenarios};
 enum { NCOMMANDS = sizeof COMMANDS / sizeof COMMANDS[0] };
 
 static void usage_main(FILE *f)
@@ -16,7 +17,8 @@ static void usage_main(FILE *f)
                "several physics engines, its foot contact forced to the paper's law.\n"
                "\n"
                "commands:\n"
-               "  run SCENARIO        simulate one scenario on one engine\n"
+               "  run SCENARIO        simulate one scenario on one engine (a file, or an installed\n"
+               "                      scenario by name: table1)\n"
                "  bench [SCENARIO...] every engine and mode against the reference, and a report\n"
                "  paper               every study of the paper, claim by claim\n"
                "  fixedpoint SCENARIO the periodic gait as a fixed point of the step-to-step map,\n"
@@ -26,6 +28,7 @@ static void usage_main(FILE *f)
                "  engines             the engines and modes, with their parameters\n"
                "  keys                every scenario section and key with its unit\n"
                "  dump SCENARIO       the full description, every key, as a scenario file\n"
+               "  scenarios           the installed scenarios, by name, with their files\n"
                "  help                this text\n"
                "'walkbench COMMAND --help' lists a command's options.\n"
                "\n"

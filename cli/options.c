@@ -242,7 +242,10 @@ static int check_settings(const cli_command *c, const wb_desc *d)
 int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc *d)
 {
     wb_error err = {{0}};
-    if (wb_scenario_load(path, a->sets, a->nsets, d, &err) != WB_OK) {
+    char file[4096];
+    const int frc = cli_scenario_path(c->name, path, file, sizeof file);
+    if (frc) return frc;
+    if (wb_scenario_load(file, a->sets, a->nsets, d, &err) != WB_OK) {
         fprintf(stderr, "%s\n", err.msg);
         return EXIT_INPUT;
     }

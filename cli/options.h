@@ -84,7 +84,19 @@ void cli_usage(const cli_command *c, FILE *f);
 
 void cli_free(cli_args *a);
 
-/** Loads SCENARIO with --set, adds --param, and checks every engine setting
+/** The data directory's scenarios (cli/scenarios.c): DIR/share/walkbench/
+ *  scenarios for DIR/bin/walkbench, else the source tree's scenarios/ (a
+ *  binary in its build tree); NULL if neither exists. */
+const char *cli_scenario_dir(void);
+
+/** Where the scenario argument arg is, into buf: arg itself if it is a file
+ *  or a path (with a '/'), else NAME or NAME.ini in cli_scenario_dir().
+ *  Returns 0, or EXIT_INPUT after printing (as command c) that no such
+ *  scenario exists. */
+int cli_scenario_path(const char *c, const char *arg, char *buf, size_t n);
+
+/** Loads SCENARIO (a file, or an installed scenario by name: cli_scenario_path)
+ *  with --set, adds --param, and checks every engine setting
  *  against the registry (an unknown engine or key, a bad value: named with
  *  its origin).  Returns 0 or EXIT_INPUT after printing the message. */
 int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc *d);
@@ -110,6 +122,6 @@ int cli_exit(int rc);
 
 /* The subcommands (cli/cmd_*.c). */
 extern const cli_command cli_cmd_run, cli_cmd_bench, cli_cmd_sweep, cli_cmd_fixedpoint,
-    cli_cmd_paper, cli_cmd_engines, cli_cmd_keys, cli_cmd_dump;
+    cli_cmd_paper, cli_cmd_engines, cli_cmd_keys, cli_cmd_dump, cli_cmd_scenarios;
 
 #endif

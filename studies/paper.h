@@ -28,6 +28,11 @@ typedef struct wb_paper_plan {
     const wb_setting *settings; /**< engine settings added to every scenario
                                      (e.g. the reference's tolerances) */
     int nsettings;
+    int quick;                /**< a smoke test, in seconds: of the pooled
+                                   studies only the first stiffness's slope
+                                   diagram and the reference's headline runs;
+                                   the claims that need the others are not
+                                   measured, and the report says so */
 } wb_paper_plan;
 
 /** Runs the studies and writes out/paper.md, out/paper.html, out/paper.json

@@ -232,6 +232,9 @@ int paper_jobs_run(const wb_paper_plan *p, const paper_scenarios *s, paper_jobs 
                              .runs = {&s->t1, &s->t2, &s->klo, &s->khi, &s->slip, &s->low}};
     }
     J[J_GARCIA] = (job){.kind = JOB_DOUBLING, .d = s->garcia};
+    if (p->quick) /* the plan's smoke test: one diagram, the reference's runs */
+        for (int i = 0; i < NJOBS; ++i)
+            if (i != J_GK && i != J_ENG) J[i].kind = JOB_NONE;
     jobs JS = {p, J};
     if (wb_pool_run(NJOBS, p->jobs > 0 ? p->jobs : 1, p->out, p->progress, "paper studies", job_work,
                     job_collect, &JS, err) != WB_OK) {

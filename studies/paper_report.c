@@ -109,12 +109,16 @@ int paper_report(const wb_paper_plan *p, const paper_scenarios *s, const paper_m
     wb_doc_heading(&d, 1, "The paper's claims, measured");
     wb_doc_para(&d,
                 "Qi, Wang & Li, *The elastic contact influences on passive walking gaits* (Robotica 2010), "
-                "MODEL.md §9, on the reference core (the paper's equations, CVODE), from "
-                "`%s/table1.ini` and `table2.ini`. Periodic gaits are exact fixed points of the step-to-step "
+                "MODEL.md §9, on the reference core (the paper's equations, CVODE), from the scenarios "
+                "`table1.ini` and `table2.ini` (`walkbench scenarios`). Periodic gaits are exact fixed points of the step-to-step "
                 "map (`walkbench fixedpoint`), with their Floquet multipliers; slope diagrams are continuation "
                 "sweeps (`walkbench sweep --continue`, steps 45-60 recorded). Nothing in the model was adjusted "
                 "to agree. **%d of %d claims hold**, %d could not be measured by these methods (see each).",
-                p->scenario_dir, held, PAPER_NCLAIMS, unmeasured);
+                held, PAPER_NCLAIMS, unmeasured);
+    if (p->quick)
+        wb_doc_para(&d, "**A reduced run** (`WALKBENCH_PAPER_QUICK`), a smoke test: of the pooled studies only the "
+                    "first stiffness's slope diagram and the reference's headline runs were run; the claims "
+                    "that need the others are not measured here.");
     static const char *const head[] = {"claim", "verdict", "measured"};
     wb_doc_table(&d, 3, head);
     for (int i = 0; i < PAPER_NCLAIMS; ++i) {
@@ -130,13 +134,13 @@ int paper_report(const wb_paper_plan *p, const paper_scenarios *s, const paper_m
 
     wb_doc_heading(&d, 2, "Beyond the paper: the rigid-impact limit");
     wb_doc_para(&d,
-                "`%s/garcia.ini` is the simplest walker of Garcia, Chatterjee, Ruina & Coleman (1998) -- hip mass "
+                "`garcia.ini` is the simplest walker of Garcia, Chatterjee, Ruina & Coleman (1998) -- hip mass "
                 "dominant (m/M = 1e-4), point feet, each leg's mass at its foot, g = l = 1 -- with the paper's "
                 "contact made stiff at c/k = 1e4 s/m (restitution ~0) and friction 2/1.5, at gamma = %g. "
                 "Garcia et al.'s rigid, plastic-impact walker has at gamma = 0.009 the stance angle 0.20031 rad "
                 "and the step time 3.882; their equations integrated here (studies/rigid.c) give %.7f rad, "
                 "%.6f and the step length 2 sin theta = %.6f, and the errors below are against those.",
-                p->scenario_dir, s->garcia.gamma, m->rigid_theta, m->rigid_tau, 2 * sin(m->rigid_theta));
+                s->garcia.gamma, m->rigid_theta, m->rigid_tau, 2 * sin(m->rigid_theta));
     rigid_table(&d, m);
     wb_doc_para(&d,
                 "Continuing the period-one fixed point up the slope, it doubles at gamma = %.5f (Garcia et al.: "

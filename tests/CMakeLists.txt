@@ -65,3 +65,12 @@ target_link_libraries(test_pool PRIVATE walkbench_support)
 # The reports' HTML: rendered tables, one id namespace per inline SVG.
 walkbench_test(test_doc)
 target_link_libraries(test_doc PRIVATE walkbench_support PkgConfig::PLPLOT)
+# Issue 11: install into a temporary prefix, run the installed command from
+# an empty directory, build the example against the installed package.
+add_executable(check_html check_html.c)
+target_compile_options(check_html PRIVATE ${WALKBENCH_WARNINGS})
+target_link_libraries(check_html PRIVATE walkbench_test_util)
+add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND} $<TARGET_FILE:check_html>)
+set_tests_properties(test_install PROPERTIES TIMEOUT 900
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")

@@ -21,8 +21,8 @@ static void paper_reports_every_claim(void **state)
     assert_non_null(mkdtemp(dir));
     const char *argv[] = {"walkbench", "paper", "--out", dir, "--jobs", "2", NULL};
     char err[4096];
-    /* the paper's scenarios are found relative to the working directory */
-    assert_int_equal(chdir(WB_SCENARIO_DIR "/.."), 0);
+    /* the paper's scenarios are the installed ones, from any directory */
+    assert_int_equal(chdir("/"), 0);
     assert_int_equal(run_cli(argv, NULL, err, sizeof err), 0);
     char path[1100];
     snprintf(path, sizeof path, "%s/paper.md", dir);
@@ -67,6 +67,12 @@ static void paper_reports_every_claim(void **state)
     snprintf(path, sizeof path, "%s/paper.html", dir);
     char *html = slurp(path, NULL);
     assert_non_null(strstr(html, "<svg"));
+    /* it shows in a browser: the claims, engines and rigid-limit tables are
+     * tables, each figure's ids its own (issue 11) */
+    assert_html_renders(path);
+    int tables = 0;
+    for (const char *t = html; (t = strstr(t, "<table>")); ++t) tables++;
+    assert_int_equal(tables, 3);
     /* paper.json: the same claims and verdicts as paper.md */
     snprintf(path, sizeof path, "%s/paper.json", dir);
     char *js = slurp(path, NULL);

@@ -1,0 +1,105 @@
+# What `cmake --install build --prefix P` puts where (included by the
+# top-level CMakeLists.txt once every target exists):
+#
+#   P/bin/walkbench                          the command
+#   P/share/walkbench/scenarios/*.ini        the scenarios (found by name: `walkbench run table1`)
+#   P/share/doc/walkbench/                   README.md, docs/, examples/
+#   P/include/walkbench/*.h                  the core's public headers, and reference.h
+#   P/lib/libwalkbench_core.a                walkbench::core: the law, the walker description,
+#                                            scenario loading, the run loop, gait analysis
+#   P/lib/libwalkbench_reference.a           walkbench::reference: the reference core (CVODE)
+#   P/lib/cmake/walkbench/                   find_package(walkbench [COMPONENTS reference])
+#   P/lib/pkgconfig/walkbench.pc             pkg-config walkbench (the core)
+#   P/lib/pkgconfig/walkbench-reference.pc   pkg-config walkbench-reference (the core too)
+#
+# The reference core is its own library so that code wanting only the law
+# and the description does not need SUNDIALS.  Both libraries are static
+# (position-independent, so that they link into a shared plugin too): their
+# dependencies -- inih, cJSON, libccd, and for the reference CVODE, the one
+# walkbench was built with (tools/setup.sh builds it statically into .deps)
+# -- are found again by the package and listed by the .pc files.
+# Every path is relative to the prefix, which is known only at install time.
+
+include(CMakePackageConfigHelpers)
+
+set(WB_DATA_INSTALL_DIR "${CMAKE_INSTALL_DATADIR}/walkbench")
+set(WB_SCENARIO_INSTALL_DIR "${WB_DATA_INSTALL_DIR}/scenarios")
+set(WB_CMAKE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/walkbench")
+
+install(TARGETS walkbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scenarios/ DESTINATION ${WB_SCENARIO_INSTALL_DIR} FILES_MATCHING PATTERN "*.ini")
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
+
+# ---- the libraries and their headers --------------------------------------------
+set_target_properties(walkbench_core PROPERTIES EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
+set_target_properties(walkbench_engine_reference PROPERTIES EXPORT_NAME reference
+  OUTPUT_NAME walkbench_reference POSITION_INDEPENDENT_CODE ON)
+# A sanitized build's libraries need the sanitizers' runtime in whatever
+# links them (WALKBENCH_SANITIZE, WALKBENCH_FUZZ: top-level CMakeLists.txt).
+set(WB_PC_SANITIZE "")
+if(WALKBENCH_SANITIZE OR WALKBENCH_FUZZ)
+  set(WB_PC_SANITIZE "-fsanitize=address,undefined")
+  target_link_options(walkbench_core INTERFACE $<INSTALL_INTERFACE:${WB_PC_SANITIZE}>)
+endif()
+install(TARGETS walkbench_core EXPORT walkbench-core ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS walkbench_engine_reference EXPORT walkbench-reference ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY core/include/walkbench DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES engines/reference/reference.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/walkbench)
+
+# ---- the CMake package -----------------------------------------------------------
+install(EXPORT walkbench-core NAMESPACE walkbench:: FILE walkbench-core-targets.cmake
+  DESTINATION ${WB_CMAKE_INSTALL_DIR})
+install(EXPORT walkbench-reference NAMESPACE walkbench:: FILE walkbench-reference-targets.cmake
+  DESTINATION ${WB_CMAKE_INSTALL_DIR})
+configure_package_config_file(cmake/walkbenchConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/walkbenchConfig.cmake
+  INSTALL_DESTINATION ${WB_CMAKE_INSTALL_DIR} PATH_VARS WB_SCENARIO_INSTALL_DIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/walkbenchConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/walkbenchConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/walkbenchConfigVersion.cmake
+  DESTINATION ${WB_CMAKE_INSTALL_DIR})
+
+# ---- pkg-config --------------------------------------------------------------------
+# The prefix relative to the .pc file (${pcfiledir}), the library's own
+# dependencies public since the library is static, and CVODE by its
+# directory and names (SUNDIALS has no .pc file).
+file(RELATIVE_PATH WB_PC_TO_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
+string(REGEX REPLACE "/$" "" WB_PC_TO_PREFIX "${WB_PC_TO_PREFIX}")
+get_target_property(wb_core_type walkbench_core TYPE)
+if(wb_core_type STREQUAL "STATIC_LIBRARY")
+  set(WB_PC_REQUIRES "Requires")
+else()
+  set(WB_PC_REQUIRES "Requires.private")
+endif()
+# CVODE's libraries: SUNDIALS::<name> is an interface target naming
+# SUNDIALS::<name>_static or _shared, whose file gives the directory.
+set(WB_PC_SUNDIALS_LIBS "")
+foreach(lib cvode nvecserial sunlinsoldense sunmatrixdense)
+  set(t SUNDIALS::${lib})
+  get_target_property(type ${t} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    get_target_property(t ${t} INTERFACE_LINK_LIBRARIES)
+  endif()
+  get_target_property(configs ${t} IMPORTED_CONFIGURATIONS)
+  set(loc "")
+  foreach(c IN LISTS configs)
+    get_target_property(loc ${t} IMPORTED_LOCATION_${c})
+    if(loc)
+      break()
+    endif()
+  endforeach()
+  if(NOT loc)
+    get_target_property(loc ${t} IMPORTED_LOCATION)
+  endif()
+  get_filename_component(dir "${loc}" DIRECTORY)
+  if(NOT WB_PC_SUNDIALS_LIBS)
+    set(WB_PC_SUNDIALS_LIBS "-L${dir}")
+  endif()
+  string(APPEND WB_PC_SUNDIALS_LIBS " -lsundials_${lib}")
+endforeach()
+foreach(pc walkbench walkbench-reference)
+  configure_file(cmake/${pc}.pc.in ${CMAKE_CURRENT_BINARY_DIR}/${pc}.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()

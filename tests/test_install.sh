@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# test_install: `cmake --install` into a temporary prefix P, then, from an
+# empty temporary directory, the installed P/bin/walkbench finds its
+# scenarios by name (run table1, scenarios), runs a reduced bench and a
+# reduced paper (WALKBENCH_PAPER_QUICK) whose HTML reports render
+# (check_html), and the example (examples/) builds against the installed
+# package with find_package and with pkg-config, and runs.
+#
+# usage: test_install.sh BUILD_DIR SOURCE_DIR LIBDIR CMAKE CHECK_HTML
+set -euo pipefail
+build=$1 src=$2 libdir=$3 cmake=$4 check_html=$5
+tmp=$(mktemp -d /tmp/wb_test_install_XXXXXX)
+trap 'rm -rf "$tmp"' EXIT
+P=$tmp/prefix
+fail() { echo "test_install: $*" >&2; exit 1; }
+
+"$cmake" --install "$build" --prefix "$P" >/dev/null
+for f in bin/walkbench share/walkbench/scenarios/table1.ini share/walkbench/scenarios/table2.ini \
+         share/walkbench/scenarios/garcia.ini share/doc/walkbench/README.md share/doc/walkbench/docs/model.md \
+         include/walkbench/law.h include/walkbench/desc.h include/walkbench/reference.h \
+         "$libdir/libwalkbench_core.a" "$libdir/libwalkbench_reference.a" \
+         "$libdir/cmake/walkbench/walkbenchConfig.cmake" "$libdir/pkgconfig/walkbench.pc" \
+         "$libdir/pkgconfig/walkbench-reference.pc"; do
+  [ -e "$P/$f" ] || fail "$f not installed"
+done
+
+# ---- the installed command, from an empty directory ----------------------------
+mkdir "$tmp/cwd"
+cd "$tmp/cwd"
+wb=$P/bin/walkbench
+"$wb" scenarios > scenarios.txt
+grep -q "^table1 .*$P/share/walkbench/scenarios/table1.ini" scenarios.txt || fail "scenarios: $(cat scenarios.txt)"
+grep -q "Table I of Qi, Wang & Li" scenarios.txt || fail "scenarios: no description"
+"$wb" run table1 --time 1 --json > run.json
+grep -q '"steps":	2' run.json || fail "run table1: $(head -c 300 run.json)"
+"$wb" run table1.ini --time 0.2 > /dev/null
+if "$wb" run table9 2> err.txt; then fail "run table9 succeeded"; fi
+grep -q "no scenario 'table9'" err.txt || fail "run table9: $(cat err.txt)"
+# a reduced bench: 2 s, one engine besides the reference
+engines=reference
+if "$wb" engines | grep -q '^ode-forced '; then engines=ode-forced; fi
+"$wb" bench --time 2 --engines "$engines" --jobs 2 2> bench.err || fail "bench: $(cat bench.err)"
+[ -s bench-out/report.html ] && [ -s bench-out/report.md ] || fail "bench wrote no report"
+grep -q '^## table2' bench-out/report.md || fail "bench: no table2 in its report"
+# a reduced paper
+WALKBENCH_PAPER_QUICK=1 "$wb" paper --jobs 2 2> paper.err || fail "paper: $(cat paper.err)"
+[ -s paper-out/paper.html ] && [ -s paper-out/paper.json ] || fail "paper wrote no report"
+"$check_html" bench-out/report.html paper-out/paper.html
+
+# ---- the example against the installed package ---------------------------------
+"$cmake" -S "$src/examples" -B "$tmp/ex-cmake" -DCMAKE_PREFIX_PATH="$P" -DCMAKE_BUILD_TYPE=Release >/dev/null
+"$cmake" --build "$tmp/ex-cmake" >/dev/null
+"$tmp/ex-cmake/walkbench_example" > ex-cmake.txt
+mkdir "$tmp/ex-pc"
+PKG_CONFIG_PATH="$P/$libdir/pkgconfig" make -s -C "$tmp/ex-pc" -f "$src/examples/Makefile" >/dev/null
+"$tmp/ex-pc/walkbench_example" > ex-pc.txt
+grep -q '^reference: 1.000 s simulated, 2 heel strikes, walking' ex-cmake.txt || fail "example: $(cat ex-cmake.txt)"
+cmp -s ex-cmake.txt ex-pc.txt || fail "the example differs by pkg-config: $(cat ex-pc.txt)"
+echo "test_install: installed into $P, ran from $tmp/cwd, built the example both ways: passed"
