@@ -59,9 +59,7 @@ static int run_engines(const cli_command *c, cli_args *a)
     (void)c;
     if (a->json) {
         cJSON *j = engines_json();
-        char *text = cJSON_Print(j);
-        if (text) puts(text);
-        free(text);
+        cli_print_json(j);
         cJSON_Delete(j);
         return 0;
     }

@@ -120,9 +120,7 @@ static int run(const cli_command *c, cli_args *a)
         }
         if (json) {
             cJSON *j = fp_json(&fp, n);
-            char *text = cJSON_Print(j);
-            puts(text);
-            free(text);
+            cli_print_json(j);
             cJSON_Delete(j);
         } else if (!fp.converged) {
             printf("no period-%d fixed point: %s\n", n, fp.why);
@@ -151,11 +149,7 @@ static int run(const cli_command *c, cli_args *a)
         cJSON_Delete(out);
         return cli_exit(rc);
     }
-    if (json) {
-        char *text = cJSON_Print(out);
-        puts(text);
-        free(text);
-    }
+    if (json) cli_print_json(out);
     cJSON_Delete(out);
     return 0;
 }

@@ -115,9 +115,7 @@ static int run(const cli_command *c, cli_args *a)
     }
     if (k.open) wb_atomic_abort(&k.traj);
     if (rc == 0 && a->json) {
-        char *text = cJSON_Print(j);
-        if (text) puts(text);
-        free(text);
+        cli_print_json(j);
     } else if (rc == 0) {
         print_summary(&d, &r);
     }

@@ -1,6 +1,7 @@
 /* walkbench — the command line's one option grammar (options.h). */
 #include "options.h"
 
+#include <cjson/cJSON.h>
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -311,6 +312,13 @@ void cli_progress(void *user, double frac)
     fprintf(stderr, "] %3.0f%%", 100.0 * frac);
     if (frac >= 1.0) fprintf(stderr, "\n");
     fflush(stderr);
+}
+
+void cli_print_json(const cJSON *j)
+{
+    char *text = j ? cJSON_Print(j) : NULL;
+    if (text) puts(text);
+    free(text);
 }
 
 int cli_print_file(const char *dir, const char *name)

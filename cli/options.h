@@ -113,6 +113,10 @@ int cli_jobs(const cli_args *a);
 /** A progress bar on stderr (a wb_progress_fn). */
 void cli_progress(void *user, double fraction);
 
+struct cJSON;
+/** Prints j as cJSON prints it, and a newline, on stdout (--json). */
+void cli_print_json(const struct cJSON *j);
+
 /** Copies dir/name to stdout (--json of a command that wrote it).  0, or
  *  -1 after printing why. */
 int cli_print_file(const char *dir, const char *name);

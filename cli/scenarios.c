@@ -133,12 +133,8 @@ static int run_scenarios(const cli_command *c, cli_args *a)
         free(list[i]);
     }
     free(list);
-    if (arr) {
-        char *text = cJSON_Print(arr);
-        if (text) puts(text);
-        free(text);
-        cJSON_Delete(arr);
-    }
+    cli_print_json(arr);
+    cJSON_Delete(arr);
     return 0;
 }
 
