@@ -199,14 +199,14 @@ int html_problems(const char *html, char *why, size_t n)
         }
         ids[nid++] = strndup(s + 4, token_len(s + 4));
     }
-    qsort(ids, nid, sizeof *ids, by_string);
+    if (nid) qsort(ids, nid, sizeof *ids, by_string);
     for (size_t i = 1; i < nid; ++i)
         if (!strcmp(ids[i], ids[i - 1])) PROBLEM("id \"%s\" defined more than once", ids[i]);
     static const char *const refs[] = {"href=\"#", "url(#"};
     for (size_t r = 0; r < 2; ++r)
         for (const char *s = html; (s = strstr(s, refs[r])); s += strlen(refs[r])) {
             char *id = strndup(s + strlen(refs[r]), token_len(s + strlen(refs[r])));
-            if (!bsearch(&id, ids, nid, sizeof *ids, by_string)) PROBLEM("reference to no id: #%s", id);
+            if (!nid || !bsearch(&id, ids, nid, sizeof *ids, by_string)) PROBLEM("reference to no id: #%s", id);
             free(id);
         }
     for (size_t i = 0; i < nid; ++i) free(ids[i]);
