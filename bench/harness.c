@@ -194,7 +194,8 @@ static const struct { const char *name; size_t off; int real; } ROW_FIELDS[] = {
 #define I(f) {#f, offsetof(wb_bench_row, f), 0}
     R(dt), I(default_dt), I(verdict), R(fall_time), I(strikes), I(period), R(step_length), R(step_period),
     R(speed), R(peak_normal), R(peak_friction), R(double_support), I(slipped), R(sim_time), R(wall_time),
-    R(cpu_time), R(fidelity), I(fidelity_samples),
+    R(cpu_time), R(fidelity), I(fidelity_samples), R(period_tol), R(cycle_spread), I(spread_period),
+    R(friction_tv),
 #undef R
 #undef I
 };

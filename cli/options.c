@@ -1,6 +1,7 @@
 /* walkbench — the command line's one option grammar (options.h). */
 #include "options.h"
 
+#include <cjson/cJSON.h>
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -256,7 +257,10 @@ static int check_settings(const cli_command *c, const wb_desc *d)
 int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc *d)
 {
     wb_error err = {{0}};
-    if (wb_scenario_load(path, a->sets, a->nsets, d, &err) != WB_OK) {
+    char file[4096];
+    const int frc = cli_scenario_path(c->name, path, file, sizeof file);
+    if (frc) return frc;
+    if (wb_scenario_load(file, a->sets, a->nsets, d, &err) != WB_OK) {
         fprintf(stderr, "%s\n", err.msg);
         return EXIT_INPUT;
     }
@@ -322,6 +326,13 @@ void cli_progress(void *user, double frac)
     fprintf(stderr, "] %3.0f%%", 100.0 * frac);
     if (frac >= 1.0) fprintf(stderr, "\n");
     fflush(stderr);
+}
+
+void cli_print_json(const cJSON *j)
+{
+    char *text = j ? cJSON_Print(j) : NULL;
+    if (text) puts(text);
+    free(text);
 }
 
 int cli_print_file(const char *dir, const char *name)

@@ -30,6 +30,11 @@ typedef struct wb_paper_plan {
     int nsettings;
     int resume;               /**< skip the studies out/progress journals as
                                    done (journal.h) */
+    int quick;                /**< a smoke test, in seconds: of the pooled
+                                   studies only the first stiffness's slope
+                                   diagram and the reference's headline runs;
+                                   the claims that need the others are not
+                                   measured, and the report says so */
 } wb_paper_plan;
 
 /** Runs the studies and writes out/paper.md, out/paper.html, out/paper.json

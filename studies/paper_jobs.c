@@ -319,6 +319,9 @@ int paper_jobs_run(const wb_paper_plan *p, const paper_scenarios *s, wb_journal 
                              .runs = {&s->t1, &s->t2, &s->klo, &s->khi, &s->slip, &s->low}};
     }
     J[J_GARCIA] = (job){.kind = JOB_DOUBLING, .d = s->garcia};
+    if (p->quick) /* the plan's smoke test: one diagram, the reference's runs */
+        for (int i = 0; i < NJOBS; ++i)
+            if (i != J_GK && i != J_ENG) J[i].kind = JOB_NONE;
     /* the jobs journaled before are done; the others go to the pool */
     int done[NJOBS] = {0}, todo[NJOBS], ntodo = 0, line = 0;
     const cJSON *u;

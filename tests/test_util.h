@@ -79,5 +79,14 @@ struct cJSON *anim_data(const char *html, int nth);
  * sample that is not an event in each frame, every such row -- with the
  * same values to the precision printed.  Returns the number of frames. */
 int anim_matches_csv(const struct cJSON *anim, const char *name, const char *csv_path);
+/* What keeps an HTML report from showing right in a browser: an id
+ * defined twice (inline SVGs sharing PLplot's glyph ids scramble every
+ * figure after the first), a reference (href="#X", url(#X)) to no id, a
+ * line starting with '|' outside <pre> and <code> (a Markdown table left
+ * unrendered).  Returns how many, the first described in why. */
+int html_problems(const char *html, char *why, size_t n);
+
+/* Fails the test, naming the first problem, if the HTML file at path has any. */
+void assert_html_renders(const char *path);
 
 #endif
