@@ -56,12 +56,17 @@ static void forced_engines_agree_at_t0(void **state)
     assert_true(ref.foot[0].delta > 0.0 && ref.foot[0].N > 10.0);
     assert_true(ref.foot[1].delta < 0.0 && ref.foot[1].N == 0.0);
     int checked = 0, bad = 0;
-    const char *const must[] = {"ode-forced", "bullet-forced", "bullet-mb-forced"};
-    int seen[3] = {0, 0, 0};
+    const char *const must[] = {"ode-forced", "bullet-forced", "bullet-mb-forced",
+#ifdef WALKBENCH_WITH_MUJOCO
+                                "mujoco-forced",
+#endif
+    };
+    enum { NMUST = sizeof must / sizeof must[0] };
+    int seen[NMUST] = {0};
     for (int i = 0; wb_engine_at(i); ++i) {
         const wb_engine_ops *e = wb_engine_at(i);
         if (e->mode != WB_MODE_FORCED) continue;
-        for (int m = 0; m < 3; ++m) seen[m] |= strcmp(e->name, must[m]) == 0;
+        for (int m = 0; m < NMUST; ++m) seen[m] |= strcmp(e->name, must[m]) == 0;
         const wb_sample s = first_sample(&d, e);
         for (int leg = 0; leg < 2; ++leg) {
             const wb_foot_force *a = &s.foot[leg], *b = &ref.foot[leg];
@@ -71,11 +76,11 @@ static void forced_engines_agree_at_t0(void **state)
         }
         checked++;
     }
-    for (int m = 0; m < 3; ++m) {
+    for (int m = 0; m < NMUST; ++m) {
         if (!seen[m]) print_error("%s is not registered as a forced engine\n", must[m]);
         assert_true(seen[m]);
     }
-    assert_true(checked >= 3);
+    assert_true(checked >= NMUST);
     assert_int_equal(bad, 0);
 }
 
