@@ -501,6 +501,22 @@ static const wb_param_def mj_fixed_params[] = {
      .help = "contact spring; default k delta0^1/2 at the static penetration delta0 of the whole weight"},
     {.name = "kd", .unit = "N s/m", .type = WB_PARAM_REAL, .def = NAN, .lo = 0.0, .hi = 1e12,
      .help = "contact damper; default c delta0^3/2"},
+    /* MuJoCo's own contact parameters, for a calibration or a user's values */
+    {.name = "solref0", .unit = "-", .type = WB_PARAM_REAL, .def = NAN, .lo = -1e15, .hi = 1e15,
+     .help = "MuJoCo's solref[0] as is (< 0: -stiffness, direct; > 0: time constant [s]); "
+             "default from kp (-kp times the contact row's normalisation)"},
+    {.name = "solref1", .unit = "-", .type = WB_PARAM_REAL, .def = NAN, .lo = -1e15, .hi = 1e15,
+     .help = "MuJoCo's solref[1] as is (< 0: -damping, direct; > 0: damping ratio); default from kd"},
+    {.name = "dmin", .unit = "-", .type = WB_PARAM_REAL, .def = IMP_FLOOR, .lo = IMP_FLOOR, .hi = 0.9999,
+     .help = "solimp[0], the impedance at zero penetration (default MuJoCo's floor, 1e-4)"},
+    {.name = "dmax", .unit = "-", .type = WB_PARAM_REAL, .def = IMP_FLOOR, .lo = IMP_FLOOR, .hi = 0.9999,
+     .help = "solimp[1], the impedance at penetration >= width (default 1e-4: a flat impedance)"},
+    {.name = "width", .unit = "m", .type = WB_PARAM_REAL, .def = 0.001, .lo = 0.0, .hi = 1.0,
+     .help = "solimp[2], the penetration over which the impedance goes from dmin to dmax"},
+    {.name = "midpoint", .unit = "-", .type = WB_PARAM_REAL, .def = 0.5, .lo = IMP_FLOOR, .hi = 0.9999,
+     .help = "solimp[3]"},
+    {.name = "power", .unit = "-", .type = WB_PARAM_REAL, .def = 2, .lo = 1, .hi = 1000,
+     .help = "solimp[4] (MuJoCo clamps it to >= 1)"},
 };
 static const wb_param_def mj_default_params[] = {
     P_DT(WB_MUJOCO_DEFAULT_DT),
@@ -548,6 +564,13 @@ static int mj_create(const wb_desc *d, const wb_params *prm, void **content, wb_
     if (mj_version() != mjVERSION_HEADER)
         return wb_fail(err, WB_ERR_SOLVER, "%s: libmujoco is version %d, its headers %d", name, mj_version(),
                        mjVERSION_HEADER);
+    const double s0 = param(ops, prm, "solref0", NAN), s1 = param(ops, prm, "solref1", NAN);
+    if (isnan(s0) != isnan(s1) || (!isnan(s0) && (s0 > 0) != (s1 > 0)))
+        /* MuJoCo would replace a mixed pair by its default, with a warning */
+        return wb_fail(err, WB_ERR_INPUT,
+                       "%s: solref0 = %g, solref1 = %g: give both, both negative (direct: -stiffness, -damping) "
+                       "or both positive (time constant, damping ratio)",
+                       name, s0, s1);
     mj_eng *E = calloc(1, sizeof *E);
     if (!E) return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", name);
     E->d = d;
@@ -614,13 +637,17 @@ static int mj_create(const wb_desc *d, const wb_params *prm, void **content, wb_
     E->kp0 = d->contact.k * sqrt(delta0);
     E->kd0 = d->contact.c * delta0 * sqrt(delta0);
     if (mode == MODE_NATIVE_FIXED) {
+        /* kp and kd in N/m and N s/m, or MuJoCo's own solref and solimp */
         const double kp = param(ops, prm, "kp", NAN), kd = param(ops, prm, "kd", NAN);
         if (!isnan(kp)) E->kp0 = kp;
         if (!isnan(kd)) E->kd0 = kd;
+        const char *const imp[5] = {"dmin", "dmax", "width", "midpoint", "power"};
         for (int i = 0; i < 2; ++i) {
             mjtNum *sr = E->m->geom_solref + mjNREF * E->foot_geom[i];
-            sr[0] = -E->kp0 * E->norm[i];
-            sr[1] = -E->kd0 * E->norm[i];
+            sr[0] = isnan(s0) ? -E->kp0 * E->norm[i] : s0;
+            sr[1] = isnan(s1) ? -E->kd0 * E->norm[i] : s1;
+            for (int k = 0; k < 5; ++k)
+                E->m->geom_solimp[mjNIMP * E->foot_geom[i] + k] = param(ops, prm, imp[k], 0);
         }
     }
     initial_state(d, E->data);
