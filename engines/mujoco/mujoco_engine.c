@@ -22,7 +22,11 @@
  *                        foot's lowest point, its velocity from mj_jac and
  *                        qvel.  The callback runs at every stage of every
  *                        integrator: Euler (semi-implicit, MuJoCo's
- *                        default) or RK4 (parameter `integrator`).
+ *                        default), RK4 or implicit (parameter
+ *                        `integrator`; implicit applies the callback's
+ *                        force too, but its velocity derivative, which
+ *                        makes it implicit, knows only MuJoCo's own
+ *                        damping).
  *   mujoco-native        MuJoCo's soft contact for loaded feet, its
  *                        direct-form solref (-stiffness, -damping)
  *                        re-derived in mjcb_contactfilter before every
@@ -56,8 +60,11 @@
  *     solmix: the feet have priority 1, so theirs (and their friction) are
  *     the contact's.
  *   - solimp is clamped to [1e-4, 0.9999] and its power to >= 1.
- *   - mj_step2 integrates RK4 as Euler: only mj_step is used.  The
- *     implicit integrator is not offered (it ignores callback forces).
+ *   - mj_step2 integrates RK4 as Euler: only mj_step is used.
+ *   - The implicit integrator does apply callback forces (qfrc_smooth
+ *     holds qfrc_passive), explicitly: its qDeriv (mjd_smooth_vel) does not
+ *     know them.  Measured: forced Table I walks, L within 0.04 % of
+ *     Euler's.
  *   - After mj_step the kinematics, contacts and constraint forces describe
  *     the state at the step's start (Euler), which is what the native
  *     read-back wants.
@@ -185,7 +192,7 @@ static void tx(text *t, const char *fmt, ...)
 typedef struct build_opts {
     int mode;
     double dt;
-    int rk4, elliptic, noslip;
+    int integrator, elliptic, noslip; /* integrator: index in mj_integrators */
     double impratio;
 } build_opts;
 
@@ -207,6 +214,8 @@ static void foot_geom(text *t, const wb_desc *d, int i)
     tx(t, " pos=\"%.17g %.17g %.17g\"", pos[0], pos[1], pos[2]);
 }
 
+static const char *const mjcf_integrators[] = {"Euler", "RK4", "implicit"};
+
 static char *walker_xml(const wb_desc *d, const build_opts *o)
 {
     text t = {0};
@@ -218,7 +227,7 @@ static char *walker_xml(const wb_desc *d, const build_opts *o)
            "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
            "  <size njmax=\"64\" nconmax=\"16\"/>\n");
     tx(&t, "  <option timestep=\"%.17g\" gravity=\"%.17g %.17g 0\" integrator=\"%s\"", o->dt,
-       d->g * sin(d->gamma), -d->g * cos(d->gamma), o->rk4 ? "RK4" : "Euler");
+       d->g * sin(d->gamma), -d->g * cos(d->gamma), mjcf_integrators[o->integrator]);
     if (o->mode != MODE_FORCED)
         tx(&t, " cone=\"%s\" noslip_iterations=\"%d\" impratio=\"%.17g\"", o->elliptic ? "elliptic" : "pyramidal",
            o->noslip, o->impratio);
@@ -465,7 +474,7 @@ static double normalisation(const mjModel *m, int body, double mu, int elliptic,
 
 /* ---- parameters ---------------------------------------------------------------- */
 
-static const char *const mj_integrators[] = {"euler", "rk4", NULL};
+static const char *const mj_integrators[] = {"euler", "rk4", "implicit", NULL};
 static const char *const mj_cones[] = {"pyramidal", "elliptic", NULL};
 
 #define P_DT(DT)                                                                                   \
@@ -484,7 +493,8 @@ static const char *const mj_cones[] = {"pyramidal", "elliptic", NULL};
 static const wb_param_def mj_forced_params[] = {
     P_DT(WB_MUJOCO_FORCED_DT),
     {.name = "integrator", .unit = "-", .type = WB_PARAM_CHOICE, .def = 0, .choices = mj_integrators,
-     .help = "euler: MuJoCo's semi-implicit Euler; rk4: its 4th-order Runge-Kutta (the law at every stage)"},
+     .help = "euler: MuJoCo's semi-implicit Euler; rk4: its 4th-order Runge-Kutta (the law at every stage); "
+             "implicit: implicit in velocity, the law explicit (its derivative does not see callbacks)"},
 };
 static const wb_param_def mj_native_params[] = {
     P_DT(WB_MUJOCO_NATIVE_DT),
@@ -580,7 +590,7 @@ static int mj_create(const wb_desc *d, const wb_params *prm, void **content, wb_
     const build_opts o = {
         .mode = mode,
         .dt = E->dt,
-        .rk4 = param(ops, prm, "integrator", 0) == 1,
+        .integrator = (int)param(ops, prm, "integrator", 0),
         .elliptic = param(ops, prm, "cone", 1) == 1,
         .noslip = (int)param(ops, prm, "noslip_iterations", 0),
         .impratio = param(ops, prm, "impratio", 1),
