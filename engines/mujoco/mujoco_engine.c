@@ -85,6 +85,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "walkbench/adapter.h"
 #include "walkbench/geometry.h"
 #include "walkbench/law.h"
 #include "walkbench/walker.h"
@@ -101,16 +102,18 @@ typedef struct mj_eng {
     const wb_desc *d;
     const char *name;
     int mode;
-    double dt;
+    double dt, h;            /* the time step, and the last step's [s] */
     mjModel *m;
     mjData *data;  /* the simulation */
     mjData *probe; /* scratch: forces() and tests evaluate states here */
     int foot_geom[2], leg_body[2], ground_geom;
     double norm[2];          /* native: the contact row's normalisation [1/kg] */
     double kp0, kd0;         /* native-fixed spring and damper [N/m, N s/m] */
+    double delta_floor;      /* native: the spring's onset floor [m] */
     int stepped;
     double q0[NV], qd0[NV];  /* the last step's start */
     wb_foot_force applied[2];/* native modes: what the last step's contact applied */
+    wb_foot_force unloaded[2];/* ... and the feet with no force, at that step's start */
     int warnings[mjNWARNING];/* MuJoCo's warning counters after the last step */
 } mj_eng;
 
@@ -356,36 +359,47 @@ static void point_velocity(const mj_eng *E, const mjData *d, int i, const double
     }
 }
 
-/* What the engine reports with no contact: the foot's clearance at q (the
- * core's exact lowest point), that point's velocity. */
-static wb_foot_force free_foot(const mj_eng *E, const mjData *d, int i, const double *q, const double *qd)
+/* The core's two queries (adapter.h's wb_leg_probe) on one mjData: its
+ * kinematics, and the velocities qvel (the state's, or a step's start). */
+typedef struct mj_probe {
+    const mj_eng *E;
+    const mjData *d;
+    const double *qvel;
+} mj_probe;
+
+static int probe_contact(const void *engine, int leg, wb_ground_contact *gc)
 {
-    double x;
-    const double delta = wb_foot_penetration(E->d, i, q, &x);
-    const double p[3] = {x, -delta, 0.0};
-    double v[3];
-    point_velocity(E, d, i, p, qd, v);
-    return (wb_foot_force){.delta = delta, .delta_dot = -v[1], .vt = v[0], .cop = {x, -delta}};
+    const mj_probe *P = engine;
+    return foot_contact(P->E, P->d, leg, gc);
 }
 
-/* The law at foot i in d's kinematics (qpos, qvel): 1 and *p the point of
- * application when the foot is loaded and in the ground. */
-static int forced_law(const mj_eng *E, const mjData *d, const wb_roles *roles, int i, wb_foot_force *ff,
-                      double p[3], double n[3])
+static void probe_point_vel(const void *engine, int leg, const double p[3], double v[3])
 {
-    *ff = free_foot(E, d, i, d->qpos, d->qvel);
-    wb_ground_contact gc;
-    if (!E->d->contact.enabled || !wb_roles_loaded(roles, i) || !foot_contact(E, d, i, &gc)) return 0;
-    double v[3];
-    point_velocity(E, d, i, gc.point, d->qvel, v);
-    const double rate = -(v[0] * gc.normal[0] + v[1] * gc.normal[1] + v[2] * gc.normal[2]);
-    const double N = wb_law_normal(&E->d->contact, gc.depth, rate, NULL, NULL);
-    const double f = wb_law_friction_coef(&E->d->contact, v[0], NULL) * N;
-    *ff = (wb_foot_force){.N = N, .f = f, .delta = gc.depth, .delta_dot = rate, .vt = v[0],
-                          .contacts = N > 0, .cop = {gc.point[0], gc.point[1]}};
-    memcpy(p, gc.point, sizeof gc.point);
-    memcpy(n, gc.normal, sizeof gc.normal);
-    return 1;
+    const mj_probe *P = engine;
+    point_velocity(P->E, P->d, leg, p, P->qvel, v);
+}
+
+/* The law at foot i in d's kinematics and state (adapter.h's
+ * wb_forced_law): 1 when it acts, with gc its contact and F the world force
+ * to apply at gc->point. */
+static int forced_law(const mj_eng *E, const mjData *d, const wb_roles *roles, int i, wb_foot_force *ff,
+                      wb_ground_contact *gc, double F[3])
+{
+    const mj_probe P = {E, d, d->qvel};
+    const wb_leg_probe probe = {probe_contact, probe_point_vel, &P};
+    return wb_forced_law(E->d, roles, i, d->qpos, &probe, ff, gc, F);
+}
+
+/* What the engine reports of a foot with no contact force: its clearance
+ * at q, its lowest point's velocity with qd (in d's kinematics). */
+static wb_foot_force free_foot(const mj_eng *E, const mjData *d, int i, const double *q, const double *qd)
+{
+    const mj_probe P = {E, d, qd};
+    const wb_leg_probe probe = {probe_contact, probe_point_vel, &P};
+    const wb_roles none = {.role = {WB_SWING, WB_SWING}}; /* not loaded: the law does not act */
+    wb_foot_force ff;
+    wb_forced_law(E->d, &none, i, q, &probe, &ff, NULL, NULL);
+    return ff;
 }
 
 /* ---- the callbacks ------------------------------------------------------------ */
@@ -402,11 +416,10 @@ static void cb_passive(const mjModel *m, mjData *d)
     if (!E || E->mode != MODE_FORCED) return;
     for (int i = 0; i < 2; ++i) {
         wb_foot_force ff;
-        double p[3], n[3];
-        if (!forced_law(E, d, tl_bind.roles, i, &ff, p, n) || !(ff.N > 0)) continue;
-        /* N along the ground's normal (+Y), the friction along +X */
-        const double F[3] = {ff.N * n[0] + ff.f, ff.N * n[1], ff.N * n[2]};
-        mj_applyFT(m, d, F, NULL, p, E->leg_body[i], d->qfrc_passive);
+        wb_ground_contact gc;
+        double F[3]; /* N along the ground's normal, the friction along +X */
+        if (forced_law(E, d, tl_bind.roles, i, &ff, &gc, F) && ff.N > 0)
+            mj_applyFT(m, d, F, NULL, gc.point, E->leg_body[i], d->qfrc_passive);
     }
 }
 
@@ -429,14 +442,15 @@ static int cb_filter(const mjModel *m, mjData *d, int g1, int g2)
     if (i < 0 || other != E->ground_geom) return 1;
     if (!E->d->contact.enabled || !wb_roles_loaded(tl_bind.roles, i)) return 1;
     if (E->mode == MODE_NATIVE) {
-        const double delta = foot_depth(E, d, i);
-        if (!(delta > 0.0)) return 1; /* MuJoCo would find no contact either */
-        const wb_contact *c = &E->d->contact;
+        /* the law's spring and damper at this penetration (adapter.h's
+         * onset policy); no spring, no contact */
+        double kp, kd;
+        if (!wb_native_spring(&E->d->contact, foot_depth(E, d, i), E->delta_floor, &kp, &kd)) return 1;
         /* direct form: K = -solref[0] / dmax^2, B = -solref[1] / dmax;
          * normalisation() turns them into force per metre and per m/s */
         mjtNum *sr = E->m->geom_solref + mjNREF * E->foot_geom[i];
-        sr[0] = -c->k * sqrt(delta) * E->norm[i];
-        sr[1] = -c->c * delta * sqrt(delta) * E->norm[i];
+        sr[0] = -kp * E->norm[i];
+        sr[1] = -kd * E->norm[i];
     }
     return 0;
 }
@@ -501,6 +515,8 @@ static const wb_param_def mj_native_params[] = {
     P_CONE(0),
     P_NOSLIP(10),
     P_IMPRATIO,
+    {.name = "delta_floor", .unit = "m", .type = WB_PARAM_REAL, .def = WB_NATIVE_DELTA_FLOOR, .lo = 0.0,
+     .hi = 1e-3, .help = "the spring and damper are the law's at max(delta, delta_floor) (adapter.h)"},
 };
 static const wb_param_def mj_fixed_params[] = {
     P_DT(WB_MUJOCO_NATIVE_DT),
@@ -642,10 +658,8 @@ static int mj_create(const wb_desc *d, const wb_params *prm, void **content, wb_
     }
     /* native-fixed: the linearized law at the static penetration under the
      * walker's whole weight, delta0 = (m g cos(gamma) / k)^(2/3) */
-    const double W = wb_desc_total_mass(d) * d->g * cos(d->gamma);
-    const double delta0 = pow(W / d->contact.k, 2.0 / 3.0);
-    E->kp0 = d->contact.k * sqrt(delta0);
-    E->kd0 = d->contact.c * delta0 * sqrt(delta0);
+    wb_native_fixed_spring(d, &E->kp0, &E->kd0);
+    E->delta_floor = param(ops, prm, "delta_floor", 0.0);
     if (mode == MODE_NATIVE_FIXED) {
         /* kp and kd in N/m and N s/m, or MuJoCo's own solref and solimp */
         const double kp = param(ops, prm, "kp", NAN), kd = param(ops, prm, "kd", NAN);
@@ -675,10 +689,12 @@ static int mj_create(const wb_desc *d, const wb_params *prm, void **content, wb_
 /* The native contact's force on each foot in d (after mj_step: the step
  * just taken, in the step's start kinematics), with qvel the velocities
  * the contact saw and (q, qd) for the feet without contact. */
-static void read_native(const mj_eng *E, const mjData *d, const double *q, const double *qd, wb_foot_force out[2])
+static void read_native(const mj_eng *E, const mjData *d, const double *q, const double *qd, wb_foot_force out[2],
+                        wb_foot_force *unloaded)
 {
     double deepest[2] = {-INFINITY, -INFINITY}, wx[2] = {0, 0}, wy[2] = {0, 0};
     for (int i = 0; i < 2; ++i) out[i] = free_foot(E, d, i, q, qd);
+    if (unloaded) memcpy(unloaded, out, 2 * sizeof out[0]);
     for (int k = 0; k < d->ncon; ++k) {
         const mjContact *con = d->contact + k;
         if (con->exclude || con->efc_address < 0) continue;
@@ -692,16 +708,23 @@ static void read_native(const mj_eng *E, const mjData *d, const double *q, const
             for (int a = 0; a < 3; ++a) F[a] += sign * res[r] * con->frame[3 * r + a];
         out[i].N += F[1];
         out[i].f += F[0];
-        out[i].contacts++;
+        out[i].contacts += res[0] > 0; /* points that carried force (engine.h) */
         wx[i] += F[1] * con->pos[0];
         wy[i] += F[1] * con->pos[1];
         const double depth = -con->dist;
-        if (depth > deepest[i]) { /* the geometry the law would see: the deepest point */
+        if (depth > deepest[i]) {
+            /* the geometry the law would see: the deepest contact, and the
+             * velocity of the foot's material point at its deepest point,
+             * dist/2 along the normal from the contact's position (MuJoCo
+             * puts it midway between the surfaces) */
             deepest[i] = depth;
+            const double p[3] = {con->pos[0] + 0.5 * con->dist * con->frame[0],
+                                 con->pos[1] + 0.5 * con->dist * con->frame[1],
+                                 con->pos[2] + 0.5 * con->dist * con->frame[2]};
             double v[3];
-            point_velocity(E, d, i, con->pos, qd, v);
+            point_velocity(E, d, i, p, qd, v);
             out[i].delta = depth;
-            out[i].delta_dot = -v[1];
+            out[i].delta_dot = -(v[0] * con->frame[0] + v[1] * con->frame[1] + v[2] * con->frame[2]);
             out[i].vt = v[0];
         }
     }
@@ -723,8 +746,12 @@ static int mj_advance(void *content, const wb_roles *roles, double t_stop, wb_lo
     mj_eng *E = content;
     ev->n = 0;
     mjData *d = E->data;
-    const double t = d->time;
-    const double h = (t_stop - t < E->dt && t_stop - t > 1e-12) ? t_stop - t : E->dt;
+    /* never past t_stop: what is left after the sum of the steps' rounding
+     * (2.9999999999999996 after 1500 steps of 2e-3 towards 3) is stepped
+     * as it is, not as a whole dt (wb_step_size leaves steps below 1e-12 s
+     * to the engine) */
+    const double left = t_stop - d->time;
+    E->h = (left > 0.0 && left <= 1e-12) ? left : wb_step_size(d->time, E->dt, t_stop);
     jmp_buf here;
     mj_jump = &here;
     if (setjmp(here)) {
@@ -736,10 +763,10 @@ static int mj_advance(void *content, const wb_roles *roles, double t_stop, wb_lo
     tl_bind = (binding){E, roles};
     memcpy(E->q0, d->qpos, sizeof E->q0);
     memcpy(E->qd0, d->qvel, sizeof E->qd0);
-    E->m->opt.timestep = h;
+    E->m->opt.timestep = E->h;
     mj_step(E->m, d);
     E->m->opt.timestep = E->dt;
-    if (E->mode != MODE_FORCED) read_native(E, d, E->q0, E->qd0, E->applied);
+    if (E->mode != MODE_FORCED) read_native(E, d, E->q0, E->qd0, E->applied, E->unloaded);
     tl_bind = (binding){0};
     mj_jump = NULL;
     E->stepped = 1;
@@ -784,7 +811,11 @@ static void mj_forces(const void *content, const wb_roles *roles, wb_foot_force 
     const mj_eng *E = content;
     memset(out, 0, 2 * sizeof out[0]);
     if (E->mode != MODE_FORCED && E->stepped) {
-        memcpy(out, E->applied, sizeof E->applied);
+        /* what the last step's contact applied; a foot the roles given no
+         * longer load (a lift-off found at that step's end, where the
+         * explicit contact still carried k delta^3/2 + c delta^3/2 delta_dot
+         * of a tiny delta) carries nothing (engine.h) */
+        for (int i = 0; i < 2; ++i) out[i] = wb_roles_loaded(roles, i) ? E->applied[i] : E->unloaded[i];
         return;
     }
     jmp_buf here;
@@ -797,12 +828,11 @@ static void mj_forces(const void *content, const wb_roles *roles, wb_foot_force 
     if (E->mode == MODE_FORCED) { /* the law at the state now: the force the next step applies */
         probe_now(E, roles, 0);
         for (int i = 0; i < 2; ++i) {
-            double p[3], n[3];
-            forced_law(E, E->probe, roles, i, &out[i], p, n);
+            forced_law(E, E->probe, roles, i, &out[i], NULL, NULL);
         }
     } else { /* before the first step: MuJoCo's contact at the initial state */
         probe_now(E, roles, 1);
-        read_native(E, E->probe, E->probe->qpos, E->probe->qvel, out);
+        read_native(E, E->probe, E->probe->qpos, E->probe->qvel, out, NULL);
     }
     mj_jump = NULL;
 }
@@ -933,15 +963,17 @@ int wb_mujoco_try_xml(const char *xml, int steps, wb_error *err)
         .locates_events = 0, .params = PARAMS,                                               \
         .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]), .create = var##_create,          \
         .advance = mj_advance, .state = mj_state, .forces = mj_forces, .stats = mj_stats,    \
-        .destroy = mj_destroy,                                                               \
+        .planarity = wb_mujoco_planarity, .destroy = mj_destroy,                             \
     }
 
 MJ_ENGINE(wb_engine_mujoco_forced, "mujoco-forced", MODE_FORCED, WB_MODE_FORCED, 0, mj_forced_params,
           "the paper's law applied in mjcb_passive (mj_applyFT at the foot's lowest point)");
-MJ_ENGINE(wb_engine_mujoco_native, "mujoco-native", MODE_NATIVE, WB_MODE_NATIVE, WB_ENGINE_NATIVE_FORCE,
+MJ_ENGINE(wb_engine_mujoco_native, "mujoco-native", MODE_NATIVE, WB_MODE_NATIVE,
+          WB_ENGINE_NATIVE_FORCE | WB_ENGINE_SOFT_FRICTION,
           mj_native_params, "MuJoCo's soft contact, direct solref re-derived from the law each collision");
 MJ_ENGINE(wb_engine_mujoco_native_fixed, "mujoco-native-fixed", MODE_NATIVE_FIXED, WB_MODE_NATIVE_FIXED,
-          WB_ENGINE_NATIVE_FORCE, mj_fixed_params,
+          WB_ENGINE_NATIVE_FORCE | WB_ENGINE_SOFT_FRICTION, mj_fixed_params,
           "MuJoCo's soft contact, one spring and damper (default: at the static penetration)");
-MJ_ENGINE(wb_engine_mujoco_default, "mujoco-default", MODE_DEFAULT, WB_MODE_DEFAULT, WB_ENGINE_NATIVE_FORCE,
+MJ_ENGINE(wb_engine_mujoco_default, "mujoco-default", MODE_DEFAULT, WB_MODE_DEFAULT,
+          WB_ENGINE_NATIVE_FORCE | WB_ENGINE_SOFT_FRICTION,
           mj_default_params, "MuJoCo's contact as a new user gets it: default solref/solimp, elliptic cone");
