@@ -33,14 +33,22 @@
  *                        collision from the foot's penetration, scaled by
  *                        MuJoCo's own normalisation of the contact row (see
  *                        normalisation()) so that the contact force is
- *                        k delta^3/2 + c delta^3/2 delta_dot; solimp at its
- *                        floor (1e-4, flat) so that the impedance does not
- *                        reshape it.  Parameters `cone`, `noslip_iterations`
- *                        and `impratio`.
+ *                        k delta^3/2 + c delta^3/2 delta_dot (the core's
+ *                        wb_native_spring, with its onset floor
+ *                        `delta_floor`); solimp at its floor (1e-4, flat)
+ *                        so that the impedance does not reshape it.
+ *                        Parameters `cone`, `noslip_iterations`,
+ *                        `impratio`.  The contact is explicit: the force of
+ *                        a step is the law at the step's start.
  *   mujoco-native-fixed  the same contact with one spring kp and damper kd
  *                        for the whole run (default: the law linearized at
- *                        the static penetration of the whole weight), in
- *                        its table so that a calibration can set them.
+ *                        the static penetration of the whole weight), or
+ *                        MuJoCo's own solref and solimp, in its table so
+ *                        that a calibration can set them.
+ *
+ * The native modes carry WB_ENGINE_SOFT_FRICTION: MuJoCo's friction is its
+ * soft cone, coupled to the normal force (docs/engines.md, "The friction
+ * cone").
  *   mujoco-default       MuJoCo's contact as a new user gets it: default
  *                        solref (0.02, 1) and solimp (0.9, 0.95, 0.001,
  *                        0.5, 2), friction mu_d, the elliptic cone; only
