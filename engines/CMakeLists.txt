@@ -51,6 +51,25 @@ if(WALKBENCH_WITH_BULLET)
     DEFINITIONS WB_BULLET_VERSION="${BULLET_VERSION}")
 endif()
 
+if(WALKBENCH_WITH_SIMBODY)
+  walkbench_engine(simbody SOURCES simbody/simbody_engine.cpp
+    OPS wb_engine_simbody_forced wb_engine_simbody_native
+    LIBS SimTKsimbody SimTKmath SimTKcommon
+    DEFINITIONS WB_SIMBODY_VERSION="${Simbody_VERSION}")
+  # Simbody's libSimTKmath carries its own copy of SUNDIALS 2.x (for
+  # CPodes) and exports its generic vector and dense-matrix functions
+  # (N_VSpace, N_VScale, DenseGETRF, ...) under the same names as SUNDIALS
+  # 6, calling them through its PLT.  In an executable that also links
+  # CVODE, the executable's definitions would be exported and interpose
+  # Simbody's (measured: CPodes's first N_VSpace landed in SUNDIALS 6's and
+  # aborted on a failed assertion).  So every archive's symbols are kept out
+  # of the dynamic symbol table of every executable that links the engines
+  # (--exclude-libs,ALL: nothing here is meant to be exported).  With
+  # Debian's shared libsundials the two copies would meet in the global
+  # scope; the top-level CMakeLists.txt switches Simbody off then.
+  target_link_options(walkbench_engine_simbody INTERFACE "LINKER:--exclude-libs,ALL")
+endif()
+
 # ---- the registry ------------------------------------------------------------
 get_property(ops GLOBAL PROPERTY WALKBENCH_ENGINE_OPS)
 get_property(targets GLOBAL PROPERTY WALKBENCH_ENGINE_TARGETS)
