@@ -62,3 +62,8 @@ walkbench_test(test_forces_t0)
 walkbench_test(test_conformance)
 walkbench_test(test_pool)
 target_link_libraries(test_pool PRIVATE walkbench_support)
+# The Simbody engines (WALKBENCH_WITH_SIMBODY).
+if(WALKBENCH_WITH_SIMBODY)
+  walkbench_test(test_simbody)
+  target_link_libraries(test_simbody PRIVATE walkbench_engine_simbody)
+endif()

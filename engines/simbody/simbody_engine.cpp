@@ -47,12 +47,18 @@
 // Integrator: CPodes (BDF, Newton, dense finite-difference Jacobian), one
 // internal step per advance, accuracy a parameter (CPodes's relative
 // tolerance; Simbody sets its absolute tolerance to a tenth of it), the
-// largest step a parameter as in the reference.  Events: the core's guard
-// functions are Simbody event triggers (TriggeredEventHandler witnesses), so
-// CPodes's root-finding stops the integration at every crossing and advance
-// reports it (locates_events); the role machine stays the core's.  The
-// *_interpolated tables leave the triggers out and let the run loop
-// interpolate between steps instead, for the comparison in docs/engines.md.
+// largest step a parameter as in the reference.  Events: the run loop
+// detects the core's guards' crossings between CPodes's steps and
+// interpolates them linearly (locates_events = 0).  The *_located tables
+// (not registered) make the guards Simbody event triggers instead
+// (TriggeredEventHandler witnesses), so that CPodes's root-finding stops at
+// every crossing and advance reports it: exact to CPodes's root tolerance,
+// but 1.6 times the cost, since CPodes realizes the whole dynamics for every
+// evaluation of its root functions, at every step; the interpolation's
+// error, of order h^2 |qdd| / 8 for the step h that straddles a heel strike
+// (3e-5 s on average at the default accuracy: the stance foot's stiff
+// contact keeps the steps short), is below the integrator's own at every
+// accuracy measured (docs/engines.md, test simbody_events_located_vs_interpolated).
 
 #include "simbody_engine.h"
 
@@ -590,15 +596,15 @@ void wb_simbody_inject_fault(void *content, int kind)
                                .forces = sb_forces, .stats = sb_stats, .planarity = sb_planarity,            \
                                .destroy = sb_destroy}
 
-SIMBODY_ENGINE(wb_engine_simbody_forced, "simbody-forced", Mode::Forced, 1, WB_MODE_FORCED, 0u, forced_params,
-               "Planar + Pin mobilizers, the law as a Force::Custom per foot, CPodes, events by its root-finding");
-SIMBODY_ENGINE(wb_engine_simbody_native, "simbody-native", Mode::Native, 1, WB_MODE_NATIVE,
+SIMBODY_ENGINE(wb_engine_simbody_forced, "simbody-forced", Mode::Forced, 0, WB_MODE_FORCED, 0u, forced_params,
+               "Planar + Pin mobilizers, the law as a Force::Custom per foot, CPodes (BDF, Newton)");
+SIMBODY_ENGINE(wb_engine_simbody_native, "simbody-native", Mode::Native, 0, WB_MODE_NATIVE,
                WB_ENGINE_NATIVE_FORCE, native_params,
                "Simbody's own Hertz / Hunt-Crossley contact (Hollars friction), parameters mapped from the law");
-SIMBODY_ENGINE(wb_engine_simbody_forced_interpolated, "simbody-forced-interpolated", Mode::Forced, 0,
-               WB_MODE_FORCED, 0u, forced_params, "simbody-forced, events interpolated by the run loop");
-SIMBODY_ENGINE(wb_engine_simbody_native_interpolated, "simbody-native-interpolated", Mode::Native, 0,
-               WB_MODE_NATIVE, WB_ENGINE_NATIVE_FORCE, native_params,
-               "simbody-native, events interpolated by the run loop");
+SIMBODY_ENGINE(wb_engine_simbody_forced_located, "simbody-forced-located", Mode::Forced, 1, WB_MODE_FORCED, 0u,
+               forced_params, "simbody-forced, events located by Simbody's triggers (CPodes root-finding)");
+SIMBODY_ENGINE(wb_engine_simbody_native_located, "simbody-native-located", Mode::Native, 1, WB_MODE_NATIVE,
+               WB_ENGINE_NATIVE_FORCE, native_params,
+               "simbody-native, events located by Simbody's triggers (CPodes root-finding)");
 
 } // extern "C"

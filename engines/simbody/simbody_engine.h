@@ -29,12 +29,13 @@ extern "C" {
 extern const wb_engine_ops wb_engine_simbody_forced;
 extern const wb_engine_ops wb_engine_simbody_native;
 
-/** The same two modes without Simbody's event location (no triggers; the
- *  run loop interpolates the guards between CPodes's steps): not
- *  registered, kept for the measurement in docs/engines.md and its test
- *  (simbody_events_located_vs_interpolated). */
-extern const wb_engine_ops wb_engine_simbody_forced_interpolated;
-extern const wb_engine_ops wb_engine_simbody_native_interpolated;
+/** The same two modes with the events located by Simbody (the guards as
+ *  event triggers, CPodes's root-finding; locates_events = 1) instead of
+ *  interpolated by the run loop: not registered, kept for the measurement
+ *  in docs/engines.md and its test (simbody_events_located_vs_interpolated)
+ *  and for studies that need a run to stop exactly at a heel strike. */
+extern const wb_engine_ops wb_engine_simbody_forced_located;
+extern const wb_engine_ops wb_engine_simbody_native_located;
 
 /** For tests: the mass matrix of the paper's coordinates (x0, y0, theta1,
  *  theta2) at the engine's current state, from Simbody's own (calcM in its
