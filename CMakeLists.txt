@@ -11,11 +11,12 @@ option(WALKBENCH_TESTS "Build the test suite" ON)
 option(WALKBENCH_WITH_ODE "Build the ODE engines (ode-forced, ode-native, ode-native-fixed)" ON)
 option(WALKBENCH_WITH_BULLET "Build the Bullet engines (bullet-forced, bullet-native, bullet-mb-*)" ON)
 option(WALKBENCH_WITH_SIMBODY "Build the Simbody engines (simbody-forced, simbody-native; libsimbody-dev 3.7)" ON)
+option(WALKBENCH_WITH_DART "Build the DART engines (dart-forced, dart-rigid; libdart-dev 6.12)" ON)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
-# C++ only inside the engine adapters (engines/bullet, engines/simbody),
+# C++ only inside the engine adapters (engines/bullet, simbody, dart),
 # behind a C interface (the project is declared C and CXX either way: a C++
 # engine may be on).
 set(CMAKE_CXX_STANDARD 17)
@@ -53,6 +54,11 @@ if(WALKBENCH_WITH_SIMBODY)
   else()
     find_package(Simbody 3.7 CONFIG REQUIRED)
   endif()
+endif()
+# DART through its CMake package too: its target asks for C++17, while its
+# pkg-config file pulls in fcl's, which forces -std=c++11.
+if(WALKBENCH_WITH_DART)
+  find_package(DART 6.12 CONFIG REQUIRED COMPONENTS dart)
 endif()
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)

@@ -70,6 +70,15 @@ if(WALKBENCH_WITH_SIMBODY)
   target_link_options(walkbench_engine_simbody INTERFACE "LINKER:--exclude-libs,ALL")
 endif()
 
+if(WALKBENCH_WITH_DART)
+  # Debian 12's dart/dart.hpp does not compile (a missing IkFast header):
+  # the adapter includes DART's headers one by one.
+  walkbench_engine(dart SOURCES dart/dart_engine.cpp
+    OPS wb_engine_dart_forced wb_engine_dart_rigid
+    LIBS dart
+    DEFINITIONS WB_DART_VERSION="${DART_VERSION}")
+endif()
+
 # ---- the registry ------------------------------------------------------------
 get_property(ops GLOBAL PROPERTY WALKBENCH_ENGINE_OPS)
 get_property(targets GLOBAL PROPERTY WALKBENCH_ENGINE_TARGETS)

@@ -67,3 +67,8 @@ if(WALKBENCH_WITH_SIMBODY)
   walkbench_test(test_simbody)
   target_link_libraries(test_simbody PRIVATE walkbench_engine_simbody)
 endif()
+# The DART engines (WALKBENCH_WITH_DART).
+if(WALKBENCH_WITH_DART)
+  walkbench_test(test_dart)
+  target_link_libraries(test_dart PRIVATE walkbench_engine_dart)
+endif()
