@@ -43,10 +43,9 @@ endif()
 # system one, so its headers' warnings stay out of ours; its pkg-config file
 # would force -std=c++11).  Its libSimTKmath carries its own SUNDIALS 2.x,
 # whose symbols clash with SUNDIALS 6's (engines/CMakeLists.txt): that is
-# safe only with a static CVODE, which tools/setup.sh builds.
+# solved only with a static CVODE, which tools/setup.sh builds.
 if(WALKBENCH_WITH_SIMBODY)
-  get_target_property(_wb_nvec_type SUNDIALS::nvecserial TYPE)
-  if(_wb_nvec_type STREQUAL "SHARED_LIBRARY")
+  if(NOT TARGET SUNDIALS::cvode_static OR NOT TARGET SUNDIALS::generic_static)
     message(WARNING "WALKBENCH_WITH_SIMBODY needs a static CVODE (tools/setup.sh builds one): "
       "Simbody's libSimTKmath exports SUNDIALS 2.x symbols that clash with a shared SUNDIALS 6. "
       "The Simbody engines are left out.")
