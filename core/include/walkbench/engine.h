@@ -62,6 +62,16 @@ typedef enum wb_param_type {
     WB_PARAM_CHOICE    /**< one of `choices`; the value is its index */
 } wb_param_type;
 
+/** Flags of a parameter. */
+enum {
+    WB_PARAM_FIT = 1u << 0, /**< a contact setting `walkbench calibrate` fits
+                                 (a native-fixed mode's), searched within
+                                 [fit_lo, fit_hi] */
+    WB_PARAM_LOG = 1u << 1  /**< searched in the log domain (fit_lo > 0):
+                                 a stiffness or a damping, whose plausible
+                                 values span decades */
+};
+
 /** One parameter of an engine mode. */
 typedef struct wb_param_def {
     const char *name;   /**< key, as in ENGINE.KEY (e.g. "dt", "stepper") */
@@ -73,6 +83,10 @@ typedef struct wb_param_def {
     double lo, hi;      /**< inclusive range (REAL and INT) */
     const char *const *choices; /**< CHOICE: NULL-terminated names */
     const char *help;   /**< one line */
+    unsigned flags;     /**< WB_PARAM_* (0: an ordinary setting) */
+    double fit_lo, fit_hi; /**< WB_PARAM_FIT: the physical search bounds
+                                [unit], inside [lo, hi]; a calibration may
+                                narrow them (`calibrate --bounds`) */
 } wb_param_def;
 
 /** Most parameters a mode may have. */
