@@ -9,7 +9,7 @@ option(WALKBENCH_TESTS "Build the test suite" ON)
 # The engine families besides the reference core (always built): each one
 # its target (engines/CMakeLists.txt), its library needed only when it is on.
 option(WALKBENCH_WITH_ODE "Build the ODE engines (ode-forced, ode-native, ode-native-fixed)" ON)
-option(WALKBENCH_WITH_BULLET "Build the Bullet engines (bullet-forced, bullet-native, bullet-mb-*)" ON)
+option(WALKBENCH_WITH_BULLET "Build the Bullet engines (bullet-forced, bullet-native, bullet-native-fixed, bullet-mb-*)" ON)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)

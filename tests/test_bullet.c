@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "bullet/bullet_engine.h"
+#include "reference/reference.h"
 #include "walkbench/law.h"
 
 static void bullet_forced_agrees_with_reference(void **state)
@@ -190,6 +191,52 @@ static void bullet_native_iterations_converged(void **state)
     }
 }
 
+/* bullet-native-fixed and bullet-mb-native-fixed, Bullet's contact as a
+ * stock user sets it: one stiffness and damping, set once.  Before the
+ * first step forces() is that spring at the initial state -- the static
+ * penetration's constants by default (wb_native_fixed_spring), kp and kd
+ * when they are given -- and the walk is the documented failure of a fixed
+ * linear spring (as ode-native-fixed's, docs/engines.md): it walks, the
+ * impacts too soft (peak N below 70 % of the law's), the step off by more
+ * than 1 %. */
+static void bullet_native_fixed_is_one_spring(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    double kp0, kd0;
+    wb_native_fixed_spring(&d, &kp0, &kd0);
+    wb_result ref = run_engine(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
+    const wb_engine_ops *const es[] = {&wb_engine_bullet_native_fixed, &wb_engine_bullet_mb_native_fixed};
+    const char *const given[] = {"kp", "5e4", "kd", "300"};
+    for (int k = 0; k < 2; ++k) {
+        const wb_engine_ops *e = es[k];
+        assert_int_equal(e->mode, WB_MODE_NATIVE_FIXED);
+        for (int set = 0; set < 2; ++set) {
+            const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
+            wb_roles roles;
+            wb_roles_init(&roles, &d, q0);
+            void *c = create_engine(&d, e, 0, given, set ? 2 : 0);
+            wb_foot_force ff[2];
+            e->forces(c, &roles, ff);
+            const double kp = set ? 5e4 : kp0, kd = set ? 300 : kd0;
+            const double N = fmax(0.0, kp * ff[0].delta + kd * ff[0].delta_dot);
+            assert_true(N > 1.0); /* Table I starts on leg 1, 0.63 mm deep */
+            assert_near(ff[0].N, N, 1e-12 * N);
+            e->destroy(c);
+        }
+        wb_result fx = run_engine(&d, e, 0, 10.0, NULL, NULL);
+        print_message("%s: L %.6f T %.6f N %.2f (reference %.6f %.6f %.2f)\n", e->name, fx.summary.step_length,
+                      fx.summary.step_period, fx.summary.peak_normal, ref.summary.step_length,
+                      ref.summary.step_period, ref.summary.peak_normal);
+        assert_false(fx.fell);
+        assert_false(fx.diverged);
+        assert_true(fx.summary.peak_normal < 0.7 * ref.summary.peak_normal);
+        assert_true(rel_diff(fx.summary.step_length, ref.summary.step_length) > 0.01);
+        wb_result_free(&fx);
+    }
+    wb_result_free(&ref);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -199,6 +246,7 @@ int main(void)
         cmocka_unit_test(bullet_mb_forced_impulse_is_F_h),
         cmocka_unit_test(bullet_native_walks_and_follows_the_law),
         cmocka_unit_test(bullet_native_iterations_converged),
+        cmocka_unit_test(bullet_native_fixed_is_one_spring),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
