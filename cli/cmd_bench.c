@@ -77,7 +77,7 @@ const cli_command cli_cmd_bench = {
              "recommendation (DIR: --out, default bench-out).  --json prints results.json.\n"
              "Exit status 0 when the harness ran, whatever the walkers did; 2 for bad arguments or a bad\n"
              "scenario; 1 when an output cannot be written.\n",
-    .options = O_ENGINES | O_SET | O_PARAM | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON,
+    .options = O_ENGINES | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON,
     .list_dt = 1,
     .run = run,
 };

@@ -130,6 +130,6 @@ const cli_command cli_cmd_dump = {
     .about = "Prints the full description SCENARIO gives (with --set and --param applied) as a scenario file:\n"
              "every section and key, engine settings as [engine.NAME] sections.  It loads back to the same\n"
              "description.\n",
-    .options = O_SET | O_PARAM,
+    .options = O_SET | O_PARAM | O_SETTINGS,
     .run = run_dump,
 };

@@ -44,6 +44,6 @@ const cli_command cli_cmd_paper = {
              "numbers and whether it holds.  Nothing in the model is adjusted to agree.  --jobs runs the\n"
              "independent studies in worker processes; the report is the same for any number.\n"
              "--param sets an engine parameter in every study (e.g. reference.rtol).  --json prints paper.json.\n",
-    .options = O_PARAM | O_JOBS | O_OUT | O_JSON,
+    .options = O_PARAM | O_SETTINGS | O_JOBS | O_OUT | O_JSON,
     .run = run,
 };

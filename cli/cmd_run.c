@@ -136,6 +136,6 @@ const cli_command cli_cmd_run = {
              "writes DIR/trajectory.csv (t, q, qdot, N and f per foot, roles, events), DIR/steps.csv and\n"
              "DIR/summary.json.  A progress bar is drawn on stderr when it is a terminal.\n"
              "'walkbench keys' lists every scenario key with its unit.\n",
-    .options = O_ENGINE | O_SET | O_PARAM | O_DT | O_TIME | O_STEPS | O_OUT | O_JSON,
+    .options = O_ENGINE | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_STEPS | O_OUT | O_JSON,
     .run = run,
 };

@@ -123,7 +123,7 @@ const cli_command cli_cmd_sweep = {
              "  the first varied key: the paper's Figs. 13-15); --json prints sweep.json instead of a table.\n"
              "Under MPI (mpirun -n N walkbench sweep ...) the chains (or points) are split across the ranks,\n"
              "and rank 0 gathers one result set identical to a serial run's and writes it.\n",
-    .options = O_ENGINE | O_SET | O_PARAM | O_DT | O_VARY | O_STEPS | O_DISCARD | O_CONTINUE | O_JOBS | O_OUT |
+    .options = O_ENGINE | O_SET | O_PARAM | O_SETTINGS | O_DT | O_VARY | O_STEPS | O_DISCARD | O_CONTINUE | O_JOBS | O_OUT |
                O_JSON,
     .run = run,
 };

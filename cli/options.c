@@ -43,6 +43,18 @@ static const opt_def OPTS[O_NOPT] = {
     {O_CONTINUE, "continue", NULL, K_FLAG, 0, 0,
      "start each point from the previous point's settled state (continuation)"},
     {O_PERIOD, "period", "N", K_WHOLE, 1, 16, "the period (in steps) of the gait sought"},
+    {O_SETTINGS, "settings", "FILE", K_REPEAT, 0, 0,
+     "add every ENGINE.KEY of FILE's \"settings\" (e.g. calibrate.json) as engine settings,\n"
+     "                     after the scenario's and before --param (repeatable)"},
+    {O_WEIGHTS, "weights", "K=W,...", K_TEXT, 0, 0,
+     "the objective's weights: length, period, normal, friction (default 1 each) and fall,\n"
+     "                     the score of a scenario that falls (default 10), e.g. normal=2,fall=100"},
+    {O_BOUNDS, "bounds", "KEY=LO:HI", K_REPEAT, 0, 0,
+     "search parameter KEY within [LO, HI] in its unit (default: its table's physical bounds;\n"
+     "                     'walkbench engines' lists them) (repeatable)"},
+    {O_EVALS, "max-evals", "N", K_WHOLE, 1, 100000, "most objective evaluations (default 120)"},
+    {O_OPTIMIZER, "optimizer", "NAME", K_TEXT, 0, 0,
+     "NLopt's derivative-free local method: neldermead (default), bobyqa, cobyla, sbplx"},
 };
 
 void cli_usage(const cli_command *c, FILE *f)
@@ -103,6 +115,8 @@ static int take(const cli_command *c, const opt_def *o, const char *v, cli_args 
 {
     switch (o->bit) {
     case O_ENGINE: a->engine = v; return 0;
+    case O_WEIGHTS: a->weights = v; return 0;
+    case O_OPTIMIZER: a->optimizer = v; return 0;
     case O_OUT: a->out = v; return 0;
     case O_JSON: a->json = 1; return 0;
     case O_CONTINUE: a->cont = 1; return 0;
@@ -114,9 +128,13 @@ static int take(const cli_command *c, const opt_def *o, const char *v, cli_args 
         return 0;
     case O_SET:
     case O_PARAM:
-    case O_VARY: {
-        const char **list = o->bit == O_SET ? a->sets : o->bit == O_PARAM ? a->params : a->vary;
-        int *n = o->bit == O_SET ? &a->nsets : o->bit == O_PARAM ? &a->nparams : &a->nvary;
+    case O_VARY:
+    case O_SETTINGS:
+    case O_BOUNDS: {
+        const char **list = o->bit == O_SET ? a->sets : o->bit == O_PARAM ? a->params
+                          : o->bit == O_VARY ? a->vary : o->bit == O_SETTINGS ? a->settings : a->bounds;
+        int *n = o->bit == O_SET ? &a->nsets : o->bit == O_PARAM ? &a->nparams
+               : o->bit == O_VARY ? &a->nvary : o->bit == O_SETTINGS ? &a->nsettings : &a->nbounds;
         if (*n == CLI_MAX_LIST) {
             fprintf(stderr, "walkbench %s: at most %d --%s\n", c->name, CLI_MAX_LIST, o->name);
             return EXIT_INPUT;
@@ -147,7 +165,7 @@ static int take(const cli_command *c, const opt_def *o, const char *v, cli_args 
         const long long x = strtoll(v, &end, 10);
         if (*v == '\0' || *end || errno == ERANGE || (double)x < o->lo || (double)x > o->hi) return bad(c, o, v);
         long *dst = o->bit == O_STEPS ? &a->steps : o->bit == O_JOBS ? &a->jobs
-                  : o->bit == O_DISCARD ? &a->discard : &a->period;
+                  : o->bit == O_DISCARD ? &a->discard : o->bit == O_EVALS ? &a->max_evals : &a->period;
         *dst = (long)x;
         return 0;
     }
@@ -158,7 +176,7 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a)
 {
     memset(a, 0, sizeof *a);
     a->time = NAN;
-    a->steps = a->jobs = a->discard = a->period = -1;
+    a->steps = a->jobs = a->discard = a->period = a->max_evals = -1;
     struct option lopts[O_NOPT + 2];
     int n = 0;
     for (int i = 0; i < O_NOPT; ++i)
@@ -189,7 +207,7 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a)
                     o->name, c->name, c->name);
             return EXIT_INPUT;
         }
-        if (!(o->bit & (O_SET | O_PARAM | O_VARY | O_DT)) && (a->given & o->bit)) {
+        if (!(o->bit & (O_SET | O_PARAM | O_VARY | O_DT | O_SETTINGS | O_BOUNDS)) && (a->given & o->bit)) {
             fprintf(stderr, "walkbench %s: --%s given twice\n", c->name, o->name);
             return EXIT_INPUT;
         }
@@ -246,6 +264,11 @@ int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc 
         fprintf(stderr, "%s\n", err.msg);
         return EXIT_INPUT;
     }
+    for (int i = 0; i < a->nsettings; ++i)
+        if (wb_settings_load(a->settings[i], d, &err) != WB_OK) {
+            fprintf(stderr, "walkbench %s: --settings %s\n", c->name, err.msg);
+            return EXIT_INPUT;
+        }
     for (int i = 0; i < a->nparams; ++i) {
         const char *v = a->params[i], *eq = strchr(v, '='), *dot = strchr(v, '.');
         char where[160], engine[64], key[64];

@@ -34,7 +34,12 @@ enum {
     O_DISCARD = 1 << 11, /* --discard M */
     O_CONTINUE = 1 << 12, /* --continue */
     O_PERIOD = 1 << 13,  /* --period N */
-    O_NOPT = 14
+    O_SETTINGS = 1 << 14, /* --settings FILE (repeatable) */
+    O_WEIGHTS = 1 << 15, /* --weights K=W,... */
+    O_BOUNDS = 1 << 16,  /* --bounds KEY=LO:HI (repeatable) */
+    O_EVALS = 1 << 17,   /* --max-evals N */
+    O_OPTIMIZER = 1 << 18, /* --optimizer NAME */
+    O_NOPT = 19
 };
 
 /** Most values of a repeatable or list option. */
@@ -58,6 +63,13 @@ typedef struct cli_args {
     int json, cont;
     const char *vary[CLI_MAX_LIST];    /**< --vary, in order */
     int nvary;
+    const char *settings[CLI_MAX_LIST]; /**< --settings files, in order */
+    int nsettings;
+    const char *bounds[CLI_MAX_LIST];  /**< --bounds, in order */
+    int nbounds;
+    const char *weights;            /**< --weights */
+    const char *optimizer;          /**< --optimizer */
+    long max_evals;                 /**< --max-evals */
     char *positional[CLI_MAX_LIST];    /**< the other arguments */
     int npositional;
     char *buffers[CLI_MAX_LIST];       /**< owned copies (freed by cli_free) */
@@ -84,7 +96,8 @@ void cli_usage(const cli_command *c, FILE *f);
 
 void cli_free(cli_args *a);
 
-/** Loads SCENARIO with --set, adds --param, and checks every engine setting
+/** Loads SCENARIO with --set, adds the --settings files' settings and then
+ *  --param (a later one wins), and checks every engine setting
  *  against the registry (an unknown engine or key, a bad value: named with
  *  its origin).  Returns 0 or EXIT_INPUT after printing the message. */
 int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc *d);
@@ -110,6 +123,6 @@ int cli_exit(int rc);
 
 /* The subcommands (cli/cmd_*.c). */
 extern const cli_command cli_cmd_run, cli_cmd_bench, cli_cmd_sweep, cli_cmd_fixedpoint,
-    cli_cmd_paper, cli_cmd_engines, cli_cmd_keys, cli_cmd_dump;
+    cli_cmd_paper, cli_cmd_engines, cli_cmd_keys, cli_cmd_dump, cli_cmd_calibrate;
 
 #endif
