@@ -38,6 +38,8 @@ if(WALKBENCH_WITH_BULLET)
 endif()
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+# Derivative-free optimizers for `walkbench calibrate` (Debian's libnlopt-dev).
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 find_package(MPI REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)
 
@@ -78,7 +80,7 @@ add_subdirectory(bench)
 
 # ---- the command-line tool ------------------------------------------------------
 add_executable(walkbench cli/main.c cli/options.c cli/cmd_run.c cli/cmd_bench.c cli/cmd_sweep.c
-  cli/cmd_fixedpoint.c cli/cmd_paper.c cli/cmd_engines.c)
+  cli/cmd_fixedpoint.c cli/cmd_paper.c cli/cmd_engines.c cli/cmd_calibrate.c)
 target_compile_options(walkbench PRIVATE ${WALKBENCH_WARNINGS})
 target_link_libraries(walkbench PRIVATE walkbench_studies walkbench_bench walkbench_engines PkgConfig::CJSON MPI::MPI_C)
 install(TARGETS walkbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -47,6 +47,12 @@ static cJSON *engines_json(void)
             cJSON_AddStringToObject(pj, "default", def);
             cJSON_AddStringToObject(pj, "range", range);
             cJSON_AddStringToObject(pj, "help", p->help);
+            if (p->flags & WB_PARAM_FIT) {
+                cJSON *fit = cJSON_AddObjectToObject(pj, "calibrated");
+                cJSON_AddNumberToObject(fit, "lo", p->fit_lo);
+                cJSON_AddNumberToObject(fit, "hi", p->fit_hi);
+                cJSON_AddBoolToObject(fit, "log_domain", (p->flags & WB_PARAM_LOG) != 0);
+            }
             cJSON_AddItemToArray(ps, pj);
         }
         cJSON_AddItemToArray(arr, o);
@@ -74,7 +80,10 @@ static int run_engines(const cli_command *c, cli_args *a)
             wb_param_format(p, p->def, def, sizeof def);
             range_text(p, range, sizeof range);
             snprintf(key, sizeof key, "%s.%s", e->name, p->name);
-            printf("    %-30s [%s] default %s, %s: %s\n", key, p->unit, def, range, p->help);
+            printf("    %-30s [%s] default %s, %s: %s", key, p->unit, def, range, p->help);
+            if (p->flags & WB_PARAM_FIT)
+                printf(" (calibrated within %g..%g%s)", p->fit_lo, p->fit_hi, p->flags & WB_PARAM_LOG ? ", log" : "");
+            printf("\n");
         }
     }
     printf("\nSet a parameter with --param ENGINE.KEY=VALUE, or in a scenario file:\n"

@@ -55,6 +55,10 @@ static const opt_def OPTS[O_NOPT] = {
     {O_EVALS, "max-evals", "N", K_WHOLE, 1, 100000, "most objective evaluations (default 120)"},
     {O_OPTIMIZER, "optimizer", "NAME", K_TEXT, 0, 0,
      "NLopt's derivative-free local method: neldermead (default), bobyqa, cobyla, sbplx"},
+    {O_HELDOUT, "heldout", "S.K=V", K_REPEAT, 0, 0,
+     "a held-out variant of the first scenario, from a settled state (repeatable; 'none':\n"
+     "                     no held-out validation; default model.gamma=0.01, model.gamma=0.04,\n"
+     "                     contact.k=0.5e6, contact.k=1.5e6)"},
 };
 
 void cli_usage(const cli_command *c, FILE *f)
@@ -111,6 +115,19 @@ static int split(cli_args *a, const char *v, const char **out, int *n)
     return 0;
 }
 
+/* The list that a repeatable option's values go to, and its length. */
+static void repeated(cli_args *a, unsigned bit, const char ***list, int **n)
+{
+    switch (bit) {
+    case O_SET: *list = a->sets, *n = &a->nsets; return;
+    case O_PARAM: *list = a->params, *n = &a->nparams; return;
+    case O_VARY: *list = a->vary, *n = &a->nvary; return;
+    case O_SETTINGS: *list = a->settings, *n = &a->nsettings; return;
+    case O_BOUNDS: *list = a->bounds, *n = &a->nbounds; return;
+    default: *list = a->heldout, *n = &a->nheldout; return;
+    }
+}
+
 static int take(const cli_command *c, const opt_def *o, const char *v, cli_args *a)
 {
     switch (o->bit) {
@@ -130,11 +147,11 @@ static int take(const cli_command *c, const opt_def *o, const char *v, cli_args 
     case O_PARAM:
     case O_VARY:
     case O_SETTINGS:
-    case O_BOUNDS: {
-        const char **list = o->bit == O_SET ? a->sets : o->bit == O_PARAM ? a->params
-                          : o->bit == O_VARY ? a->vary : o->bit == O_SETTINGS ? a->settings : a->bounds;
-        int *n = o->bit == O_SET ? &a->nsets : o->bit == O_PARAM ? &a->nparams
-               : o->bit == O_VARY ? &a->nvary : o->bit == O_SETTINGS ? &a->nsettings : &a->nbounds;
+    case O_BOUNDS:
+    case O_HELDOUT: {
+        const char **list;
+        int *n;
+        repeated(a, o->bit, &list, &n);
         if (*n == CLI_MAX_LIST) {
             fprintf(stderr, "walkbench %s: at most %d --%s\n", c->name, CLI_MAX_LIST, o->name);
             return EXIT_INPUT;
@@ -207,7 +224,7 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a)
                     o->name, c->name, c->name);
             return EXIT_INPUT;
         }
-        if (!(o->bit & (O_SET | O_PARAM | O_VARY | O_DT | O_SETTINGS | O_BOUNDS)) && (a->given & o->bit)) {
+        if (!(o->bit & (O_SET | O_PARAM | O_VARY | O_DT | O_SETTINGS | O_BOUNDS | O_HELDOUT)) && (a->given & o->bit)) {
             fprintf(stderr, "walkbench %s: --%s given twice\n", c->name, o->name);
             return EXIT_INPUT;
         }

@@ -39,7 +39,8 @@ enum {
     O_BOUNDS = 1 << 16,  /* --bounds KEY=LO:HI (repeatable) */
     O_EVALS = 1 << 17,   /* --max-evals N */
     O_OPTIMIZER = 1 << 18, /* --optimizer NAME */
-    O_NOPT = 19
+    O_HELDOUT = 1 << 19, /* --heldout S.K=V (repeatable) */
+    O_NOPT = 20
 };
 
 /** Most values of a repeatable or list option. */
@@ -67,6 +68,8 @@ typedef struct cli_args {
     int nsettings;
     const char *bounds[CLI_MAX_LIST];  /**< --bounds, in order */
     int nbounds;
+    const char *heldout[CLI_MAX_LIST]; /**< --heldout, in order */
+    int nheldout;
     const char *weights;            /**< --weights */
     const char *optimizer;          /**< --optimizer */
     long max_evals;                 /**< --max-evals */

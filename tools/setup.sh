@@ -26,7 +26,7 @@ packages=(build-essential cmake pkg-config dpkg-dev xz-utils
           libsundials-dev libinih-dev libcjson-dev libcmocka-dev clang
           libode-dev libccd-dev libbullet-dev g++
           libplplot-dev plplot-driver-cairo fonts-dejavu-core liblapacke-dev
-          libopenmpi-dev openmpi-bin)
+          libopenmpi-dev openmpi-bin libnlopt-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

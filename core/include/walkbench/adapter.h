@@ -139,6 +139,12 @@ int wb_native_spring(const wb_contact *c, double delta, double floor, double *kp
  *  [N/m], kd0 = c δ0^3/2 [N s/m].  Returns δ0.  Pure. */
 double wb_native_fixed_spring(const wb_desc *d, double *kp, double *kd);
 
+/** The default of a native-fixed mode's parameter `name` for d: "kp" and
+ *  "kd" are wb_native_fixed_spring's; NaN for any other name.  What a
+ *  calibration starts from and compares with (the static-penetration
+ *  settings).  Pure. */
+double wb_native_fixed_default(const wb_desc *d, const char *name);
+
 /** A native-fixed mode's two parameter rows (engine.h's wb_param_def, in
  *  declaration order so that C++ accepts them): kp [N/m] and kd [N s/m],
  *  default NaN (wb_native_fixed_spring's at the description), fitted by
