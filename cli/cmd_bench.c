@@ -11,13 +11,8 @@
 
 static int run(const cli_command *c, cli_args *a)
 {
-    static const char *const default_scenarios[] = {"scenarios/table1.ini", "scenarios/table2.ini"};
-    const char *const *scen = default_scenarios;
-    int nscen = 2;
-    if (a->npositional > 0) {
-        scen = (const char *const *)a->positional;
-        nscen = a->npositional;
-    }
+    const char *const *scen;
+    const int nscen = cli_scenarios(a, &scen);
     const wb_engine_ops *engines[CLI_MAX_LIST + 1];
     int ne = 0;
     engines[ne++] = wb_engine_find("reference");

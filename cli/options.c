@@ -332,6 +332,17 @@ int cli_apply_dt(const cli_command *c, const cli_args *a, const wb_engine_ops *e
     return 0;
 }
 
+int cli_scenarios(const cli_args *a, const char *const **paths)
+{
+    static const char *const tables[] = {"scenarios/table1.ini", "scenarios/table2.ini"};
+    if (a->npositional == 0) {
+        *paths = tables;
+        return 2;
+    }
+    *paths = (const char *const *)a->positional;
+    return a->npositional;
+}
+
 int cli_jobs(const cli_args *a)
 {
     if (a->jobs > 0) return (int)a->jobs;

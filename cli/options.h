@@ -111,6 +111,11 @@ const wb_engine_ops *cli_engine(const cli_command *c, const cli_args *a);
 /** Applies --dt (one value) to engine e in d.  0 or EXIT_INPUT. */
 int cli_apply_dt(const cli_command *c, const cli_args *a, const wb_engine_ops *e, wb_desc *d);
 
+/** The SCENARIO arguments into *paths, or the paper's Tables I and II
+ *  (scenarios/table1.ini, scenarios/table2.ini) when there are none;
+ *  returns how many. */
+int cli_scenarios(const cli_args *a, const char *const **paths);
+
 /** --jobs, or the number of cores. */
 int cli_jobs(const cli_args *a);
 

@@ -41,6 +41,17 @@ static void add_num(cJSON *o, const char *k, double v)
     else cJSON_AddNullToObject(o, k);
 }
 
+/* The four figures of the comparison, each name with its suffix. */
+static void four(cJSON *o, const char *const suffix[4], const double v[4])
+{
+    static const char *const names[4] = {"step_length", "step_period", "peak_normal", "peak_friction"};
+    for (int m = 0; m < 4; ++m) {
+        char key[48];
+        snprintf(key, sizeof key, "%s%s", names[m], suffix[m]);
+        add_num(o, key, v[m]);
+    }
+}
+
 static cJSON *figures_json(const wb_calib_figures *f, const wb_calib_errors *e)
 {
     cJSON *o = cJSON_CreateObject();
@@ -50,16 +61,12 @@ static cJSON *figures_json(const wb_calib_figures *f, const wb_calib_errors *e)
     cJSON_AddNumberToObject(o, "strikes", f->strikes);
     cJSON_AddNumberToObject(o, "gait_period", f->period);
     cJSON_AddNumberToObject(o, "steps_averaged", f->steps);
-    add_num(o, "step_length_m", f->L);
-    add_num(o, "step_period_s", f->T);
-    add_num(o, "peak_normal_N", f->N);
-    add_num(o, "peak_friction_N", f->F);
+    static const char *const units[4] = {"_m", "_s", "_N", "_N"}, *const none[4] = {"", "", "", ""};
+    const double x[4] = {f->L, f->T, f->N, f->F};
+    four(o, units, x);
     if (e) {
-        cJSON *r = cJSON_AddObjectToObject(o, "relative_error");
-        add_num(r, "step_length", e->L);
-        add_num(r, "step_period", e->T);
-        add_num(r, "peak_normal", e->N);
-        add_num(r, "peak_friction", e->F);
+        const double rel[4] = {e->L, e->T, e->N, e->F};
+        four(cJSON_AddObjectToObject(o, "relative_error"), none, rel);
         add_num(o, "score", e->score);
     }
     return o;
@@ -71,9 +78,7 @@ static cJSON *result_json(const wb_calib_plan *p, const wb_calib_result *r)
     const wb_engine_ops *e = s->engine;
     cJSON *j = cJSON_CreateObject();
     cJSON_AddStringToObject(j, "engine", e->name);
-    cJSON_AddStringToObject(j, "mode", wb_engine_mode_name(e->mode));
-    cJSON_AddStringToObject(j, "library", e->library);
-    cJSON_AddStringToObject(j, "version", e->version);
+    cJSON_AddItemToObject(j, "engine_table", wb_engine_json(e)); /* as `walkbench engines --json` lists it */
     add_num(j, "dt_s", r->dt);
     cJSON_AddStringToObject(j, "reference", p->reference ? p->reference->name : wb_engine_reference.name);
     cJSON *sc = cJSON_AddArrayToObject(j, "scenarios");
@@ -83,11 +88,10 @@ static cJSON *result_json(const wb_calib_plan *p, const wb_calib_result *r)
     cJSON *ob = cJSON_AddObjectToObject(j, "objective");
     cJSON_AddStringToObject(ob, "definition", objective_text(&p->weights, text, sizeof text));
     cJSON *w = cJSON_AddObjectToObject(ob, "weights");
-    cJSON_AddNumberToObject(w, "length", p->weights.length);
-    cJSON_AddNumberToObject(w, "period", p->weights.period);
-    cJSON_AddNumberToObject(w, "normal", p->weights.normal);
-    cJSON_AddNumberToObject(w, "friction", p->weights.friction);
-    cJSON_AddNumberToObject(w, "fall", p->weights.fall);
+    const wb_calib_weights *pw = &p->weights;
+    const char *const wk[] = {"length", "period", "normal", "friction", "fall"};
+    const double wv[] = {pw->length, pw->period, pw->normal, pw->friction, pw->fall};
+    for (int k = 0; k < 5; ++k) cJSON_AddNumberToObject(w, wk[k], wv[k]);
     add_num(ob, "fitted_before", r->J_before);
     add_num(ob, "fitted_after", r->J_after);
     add_num(ob, "heldout_before", r->J_held_before);

@@ -58,6 +58,14 @@ static const char *num(double v)
     return b;
 }
 
+/* An SDF <surface> whose <contact><ode> holds the elements ode (each line
+ * indented by 6), then rest (nullable) inside <surface>, after a comment. */
+static void sdf_surface(char *buf, size_t len, const char *comment, const char *ode, const char *rest)
+{
+    snprintf(buf, len, "<!-- %s -->\n<surface>\n  <contact>\n    <ode>\n%s    </ode>\n  </contact>\n%s</surface>\n",
+             comment, ode, rest ? rest : "");
+}
+
 static wb_calib_snippet *add(wb_calib_snippet out[], int *n, int max, int kind, const char *lang)
 {
     if (*n >= max) return NULL;
@@ -121,21 +129,17 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
         }
         if ((sn = add(out, &n, max, SNIP_GAZEBO_KPKD, "xml"))) {
             snprintf(sn->title, sizeof sn->title, "Gazebo classic (ODE): SDF <surface> of the foot's <collision>, kp/kd");
-            snprintf(sn->text, sizeof sn->text,
-                     "<!-- <physics type=\"ode\"><max_step_size>%s</max_step_size>: the foot's collision -->\n"
-                     "<surface>\n"
-                     "  <contact>\n"
-                     "    <ode>\n"
-                     "      <kp>%s</kp>\n"
-                     "      <kd>%s</kd>\n"
-                     "      <max_vel>100</max_vel>\n"
-                     "      <min_depth>0</min_depth>\n"
-                     "    </ode>\n"
-                     "  </contact>\n"
-                     "  <friction><ode><mu>%s</mu><mu2>%s</mu2></ode></friction>\n"
-                     "</surface>\n"
-                     "<!-- the ground's <surface><contact><ode>: <kp>1e15</kp> <kd>0</kd> -->\n",
-                     num(dt), num(kp), num(kd), num(mu), num(mu));
+            char comment[128], ode[256], rest[128];
+            snprintf(comment, sizeof comment, "<physics type=\"ode\"><max_step_size>%s</max_step_size>: the foot's "
+                     "collision", num(dt));
+            snprintf(ode, sizeof ode, "      <kp>%s</kp>\n      <kd>%s</kd>\n      <max_vel>100</max_vel>\n"
+                     "      <min_depth>0</min_depth>\n", num(kp), num(kd));
+            snprintf(rest, sizeof rest, "  <friction><ode><mu>%s</mu><mu2>%s</mu2></ode></friction>\n", num(mu),
+                     num(mu));
+            sdf_surface(sn->text, sizeof sn->text, comment, ode, rest);
+            const size_t at = strlen(sn->text);
+            snprintf(sn->text + at, sizeof sn->text - at,
+                     "<!-- the ground's <surface><contact><ode>: <kp>1e15</kp> <kd>0</kd> -->\n");
             snprintf(sn->note, sizeof sn->note,
                      "Gazebo classic's ODEPhysics::Collide computes soft_erp and soft_cfm from kp and kd at "
                      "max_step_size, the two surfaces' kp in series and their kd added: hence the ground's kp "
@@ -144,17 +148,11 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
         }
         if ((sn = add(out, &n, max, SNIP_GAZEBO_ERPCFM, "xml"))) {
             snprintf(sn->title, sizeof sn->title, "SDF <surface> with soft_erp/soft_cfm");
-            snprintf(sn->text, sizeof sn->text,
-                     "<!-- at <max_step_size>%s</max_step_size> -->\n"
-                     "<surface>\n"
-                     "  <contact>\n"
-                     "    <ode>\n"
-                     "      <soft_erp>%s</soft_erp>\n"
-                     "      <soft_cfm>%s</soft_cfm>\n"
-                     "    </ode>\n"
-                     "  </contact>\n"
-                     "</surface>\n",
-                     num(dt), num(erp), num(cfm));
+            char comment[96], ode[160];
+            snprintf(comment, sizeof comment, "at <max_step_size>%s</max_step_size>", num(dt));
+            snprintf(ode, sizeof ode, "      <soft_erp>%s</soft_erp>\n      <soft_cfm>%s</soft_cfm>\n", num(erp),
+                     num(cfm));
+            sdf_surface(sn->text, sizeof sn->text, comment, ode, NULL);
             snprintf(sn->note, sizeof sn->note,
                      "The same contact as ERP and CFM at this step, for an SDF consumer that reads "
                      "soft_erp/soft_cfm; Gazebo classic derives them from kp/kd (the snippet above).");

@@ -6,7 +6,6 @@
 #include <string.h>
 
 #include "bullet/bullet_engine.h"
-#include "reference/reference.h"
 #include "walkbench/law.h"
 
 static void bullet_forced_agrees_with_reference(void **state)
@@ -205,7 +204,6 @@ static void bullet_native_fixed_is_one_spring(void **state)
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
     double kp0, kd0;
     wb_native_fixed_spring(&d, &kp0, &kd0);
-    wb_result ref = run_engine(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
     const wb_engine_ops *const es[] = {&wb_engine_bullet_native_fixed, &wb_engine_bullet_mb_native_fixed};
     const char *const given[] = {"kp", "5e4", "kd", "300"};
     for (int k = 0; k < 2; ++k) {
@@ -224,17 +222,8 @@ static void bullet_native_fixed_is_one_spring(void **state)
             assert_near(ff[0].N, N, 1e-12 * N);
             e->destroy(c);
         }
-        wb_result fx = run_engine(&d, e, 0, 10.0, NULL, NULL);
-        print_message("%s: L %.6f T %.6f N %.2f (reference %.6f %.6f %.2f)\n", e->name, fx.summary.step_length,
-                      fx.summary.step_period, fx.summary.peak_normal, ref.summary.step_length,
-                      ref.summary.step_period, ref.summary.peak_normal);
-        assert_false(fx.fell);
-        assert_false(fx.diverged);
-        assert_true(fx.summary.peak_normal < 0.7 * ref.summary.peak_normal);
-        assert_true(rel_diff(fx.summary.step_length, ref.summary.step_length) > 0.01);
-        wb_result_free(&fx);
+        fixed_spring_documented_failure(e);
     }
-    wb_result_free(&ref);
 }
 
 int main(void)

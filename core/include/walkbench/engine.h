@@ -186,6 +186,9 @@ int wb_param_parse(const wb_param_def *def, const char *text, double *value, wb_
 /** Formats value of def as text ("quick", "1e-4", "20"). */
 void wb_param_format(const wb_param_def *def, double value, char *buf, size_t len);
 
+/** def's range as text: "LO..HI", or a CHOICE's "a|b|c". */
+void wb_param_range_text(const wb_param_def *def, char *buf, size_t len);
+
 /** e's parameters for a run of d: the table's defaults, then every setting
  *  of d addressed to e (d->settings with engine == e->name) in order.
  *  Returns WB_OK, or WB_ERR_INPUT with "<where>: <engine>.<key> = <value>:
