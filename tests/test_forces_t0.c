@@ -71,11 +71,14 @@ static void forced_engines_agree_at_t0(void **state)
         }
         checked++;
     }
+    int built = 0; /* of the three, those compiled in (WALKBENCH_WITH_ODE, _BULLET) */
     for (int m = 0; m < 3; ++m) {
+        if (!wb_engine_find(must[m])) continue;
+        built++;
         if (!seen[m]) print_error("%s is not registered as a forced engine\n", must[m]);
         assert_true(seen[m]);
     }
-    assert_true(checked >= 3);
+    assert_true(checked >= built);
     assert_int_equal(bad, 0);
 }
 
