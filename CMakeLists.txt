@@ -10,6 +10,7 @@ option(WALKBENCH_TESTS "Build the test suite" ON)
 # its target (engines/CMakeLists.txt), its library needed only when it is on.
 option(WALKBENCH_WITH_ODE "Build the ODE engines (ode-forced, ode-native, ode-native-fixed)" ON)
 option(WALKBENCH_WITH_BULLET "Build the Bullet engines (bullet-forced, bullet-native, bullet-mb-*)" ON)
+option(WALKBENCH_WITH_MUJOCO "Build the MuJoCo engines (mujoco-forced, mujoco-native, mujoco-native-fixed, mujoco-default)" ON)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -40,6 +41,10 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 # The reports' HTML, rendered from their Markdown (GitHub's flavour, tables).
 pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+if(WALKBENCH_WITH_MUJOCO)
+  # Debian 12's libmujoco-dev 2.2.2 installs a CMake package: mujoco::mujoco.
+  find_package(mujoco 2.2 REQUIRED)
+endif()
 find_package(MPI REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)
 

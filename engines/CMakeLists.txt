@@ -51,6 +51,15 @@ if(WALKBENCH_WITH_BULLET)
     DEFINITIONS WB_BULLET_VERSION="${BULLET_VERSION}")
 endif()
 
+if(WALKBENCH_WITH_MUJOCO)
+  # C, against Debian 12's libmujoco-dev 2.2.2 (its CMake package).
+  walkbench_engine(mujoco SOURCES mujoco/mujoco_engine.c
+    OPS wb_engine_mujoco_forced wb_engine_mujoco_native wb_engine_mujoco_native_fixed
+        wb_engine_mujoco_default
+    LIBS mujoco::mujoco Threads::Threads
+    DEFINITIONS WB_MUJOCO_VERSION="${mujoco_VERSION}")
+endif()
+
 # ---- the registry ------------------------------------------------------------
 get_property(ops GLOBAL PROPERTY WALKBENCH_ENGINE_OPS)
 get_property(targets GLOBAL PROPERTY WALKBENCH_ENGINE_TARGETS)

@@ -574,7 +574,8 @@ static void metadata(void **state)
     assert_true((unsigned)e->mode < WB_NMODES);
     assert_true(strcmp(wb_engine_mode_name(e->mode), "?") != 0);
     const unsigned known =
-        WB_ENGINE_ADAPTIVE | WB_ENGINE_THREAD_BOUND | WB_ENGINE_PROCESS_GLOBAL | WB_ENGINE_NATIVE_FORCE;
+        WB_ENGINE_ADAPTIVE | WB_ENGINE_THREAD_BOUND | WB_ENGINE_PROCESS_GLOBAL | WB_ENGINE_NATIVE_FORCE |
+        WB_ENGINE_SOFT_FRICTION;
     assert_int_equal(e->flags & ~known, 0);
     assert_true(e->locates_events == 0 || e->locates_events == 1);
     assert_true(e->create && e->advance && e->state && e->forces && e->destroy);
@@ -619,6 +620,10 @@ static const char *excluded_agreement(const wb_engine_ops *e)
     if (has_own_contact(e))
         return "its contact is not the law: it walks another gait by design (test_ode's documented failure "
                "of ode-native-fixed: peak N below 70 % of the law's)";
+    if (e->flags & WB_ENGINE_SOFT_FRICTION)
+        return "its friction is the engine's soft cone, not the law's: where a foot slides or creeps it "
+               "walks that model's gait (mujoco-native at dt/4: Table I's second step 2.4 % long in period, "
+               "its peak N 13 % low, while the normal force follows the law to 0.1 %; docs/engines.md)";
     return NULL;
 }
 

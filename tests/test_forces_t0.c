@@ -56,12 +56,13 @@ static void forced_engines_agree_at_t0(void **state)
     assert_true(ref.foot[0].delta > 0.0 && ref.foot[0].N > 10.0);
     assert_true(ref.foot[1].delta < 0.0 && ref.foot[1].N == 0.0);
     int checked = 0, bad = 0;
-    const char *const must[] = {"ode-forced", "bullet-forced", "bullet-mb-forced"};
-    int seen[3] = {0, 0, 0};
+    const char *const must[] = {"ode-forced", "bullet-forced", "bullet-mb-forced", "mujoco-forced"};
+    enum { NMUST = sizeof must / sizeof must[0] };
+    int seen[NMUST] = {0};
     for (int i = 0; wb_engine_at(i); ++i) {
         const wb_engine_ops *e = wb_engine_at(i);
         if (e->mode != WB_MODE_FORCED) continue;
-        for (int m = 0; m < 3; ++m) seen[m] |= strcmp(e->name, must[m]) == 0;
+        for (int m = 0; m < NMUST; ++m) seen[m] |= strcmp(e->name, must[m]) == 0;
         const wb_sample s = first_sample(&d, e);
         for (int leg = 0; leg < 2; ++leg) {
             const wb_foot_force *a = &s.foot[leg], *b = &ref.foot[leg];
@@ -71,8 +72,8 @@ static void forced_engines_agree_at_t0(void **state)
         }
         checked++;
     }
-    int built = 0; /* of the three, those compiled in (WALKBENCH_WITH_ODE, _BULLET) */
-    for (int m = 0; m < 3; ++m) {
+    int built = 0; /* of the named ones, those compiled in (WALKBENCH_WITH_<FAMILY>) */
+    for (int m = 0; m < NMUST; ++m) {
         if (!wb_engine_find(must[m])) continue;
         built++;
         if (!seen[m]) print_error("%s is not registered as a forced engine\n", must[m]);

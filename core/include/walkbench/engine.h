@@ -50,9 +50,16 @@ enum {
     WB_ENGINE_PROCESS_GLOBAL = 1u << 2, /**< the library keeps process-wide
                                              state (callbacks, globals): one
                                              instance per process at a time */
-    WB_ENGINE_NATIVE_FORCE = 1u << 3    /**< forces() reads the engine's own
+    WB_ENGINE_NATIVE_FORCE = 1u << 3,   /**< forces() reads the engine's own
                                              contact (joint feedback): its
                                              fidelity to the law is measured */
+    WB_ENGINE_SOFT_FRICTION = 1u << 4   /**< the engine's friction is its own
+                                             regularized (soft) cone, coupled
+                                             to its normal force: a sliding
+                                             or sticking foot follows that
+                                             model, not the law's, so the
+                                             gait need not converge to the
+                                             reference's as dt shrinks */
 };
 
 /** Types of an engine parameter. */

@@ -1,0 +1,449 @@
+/* Tests of the MuJoCo engines (engines/mujoco) against the paper's model,
+ * its law and the reference core. */
+#include "test_util.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "mujoco/mujoco_engine.h"
+#include "reference/reference.h"
+#include "walkbench/law.h"
+#include "walkbench/run.h"
+#include "walkbench/walker.h"
+
+/* Roles at Table I's start, with both feet loaded when both_loaded is set
+ * (more contact samples for the force tests). */
+static wb_roles start_roles(const wb_desc *d, int both_loaded)
+{
+    wb_roles roles;
+    const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
+    wb_roles_init(&roles, d, q0);
+    if (both_loaded) roles.role[1] = WB_STANCE;
+    return roles;
+}
+
+static void step(const wb_engine_ops *e, void *ctx, const wb_roles *roles)
+{
+    wb_located ev;
+    wb_error err = {{0}};
+    if (e->advance(ctx, roles, 1e9, &ev, &err) != WB_OK) fail_msg("%s: %s", e->name, err.msg);
+}
+
+/* ---- the model: coordinates, mass matrix, geometry, planarity -------------- */
+
+/* qpos is the paper's q from the start, and MuJoCo's mass matrix (mj_fullM)
+ * is the paper's M(q) at states along a walk: the only difference is the
+ * hip's 1e-9 kg on the diagonal of x0 and y0. */
+static void mass_matrix_is_the_papers(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    void *ctx = create_engine(&d, &wb_engine_mujoco_forced, 1e-4, NULL, 0);
+    double t, q[4], qd[4];
+    wb_engine_mujoco_forced.state(ctx, &t, q, qd);
+    const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
+    const double qd0[4] = {d.init.vx0, d.init.vy0, d.init.omega1, d.init.omega2};
+    for (int k = 0; k < 4; ++k) {
+        assert_true(q[k] == q0[k]);
+        assert_true(qd[k] == qd0[k]);
+    }
+    wb_roles roles = start_roles(&d, 0);
+    double worst = 0.0;
+    for (int n = 0; n < 20; ++n) {
+        double M[4][4], P[4][4];
+        wb_engine_mujoco_forced.state(ctx, &t, q, qd);
+        wb_mujoco_mass_matrix(ctx, M);
+        const wb_pose pose = wb_walker_pose(&d, q);
+        wb_walker_mass_matrix(&d, &pose, P);
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) worst = fmax(worst, fabs(M[r][c] - P[r][c]));
+        for (int k = 0; k < 500; ++k) step(&wb_engine_mujoco_forced, ctx, &roles);
+    }
+    print_message("mj_fullM against the paper's M(q): worst %.3g\n", worst);
+    assert_true(worst < 2e-9); /* the hip's 1e-9 kg, and round-off */
+    wb_engine_mujoco_forced.destroy(ctx);
+}
+
+/* The forced law sees, through MuJoCo's kinematics (the foot geom's centre)
+ * and mj_jac, exactly MODEL.md §3's penetration, rate and slip velocity. */
+static void geometry_is_the_model(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    void *ctx = create_engine(&d, &wb_engine_mujoco_forced, 1e-4, NULL, 0);
+    wb_roles roles = start_roles(&d, 1);
+    int checked = 0;
+    for (int k = 0; k < 3000; ++k) {
+        step(&wb_engine_mujoco_forced, ctx, &roles);
+        double t, q[4], qd[4];
+        wb_engine_mujoco_forced.state(ctx, &t, q, qd);
+        wb_foot_force F[2];
+        wb_engine_mujoco_forced.forces(ctx, &roles, F);
+        const wb_pose pose = wb_walker_pose(&d, q);
+        for (int i = 0; i < 2; ++i) {
+            const wb_foot ft = wb_walker_foot(&d, &pose, i, qd);
+            assert_near(F[i].delta, ft.delta, 1e-12);
+            assert_near(F[i].delta_dot, ft.delta_dot, 1e-12);
+            assert_near(F[i].vt, ft.vt, 1e-12);
+            assert_near(F[i].cop[0], ft.x, 1e-12);
+            if (F[i].delta > 0) {
+                assert_near(F[i].N, wb_law_normal(&d.contact, ft.delta, ft.delta_dot, NULL, NULL), 1e-9);
+                checked++;
+            }
+        }
+    }
+    assert_true(checked > 2000);
+    wb_engine_mujoco_forced.destroy(ctx);
+}
+
+/* No degree of freedom leaves the plane: z and the tilt are exactly 0. */
+static void planarity_over_10s(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const wb_engine_ops *engines[] = {&wb_engine_mujoco_forced, &wb_engine_mujoco_native};
+    for (int e = 0; e < 2; ++e) {
+        wb_roles roles = start_roles(&d, 0);
+        void *ctx = create_engine(&d, engines[e], 0, NULL, 0);
+        double worst = 0.0, t = 0.0, q[4], qd[4];
+        int n = 0;
+        while (t < 10.0) {
+            step(engines[e], ctx, &roles);
+            engines[e]->state(ctx, &t, q, qd);
+            if (n++ % 100 == 0) worst = fmax(worst, wb_mujoco_planarity(ctx));
+        }
+        engines[e]->destroy(ctx);
+        print_message("%s: out of plane %g\n", engines[e]->name, worst);
+        assert_true(worst == 0.0);
+    }
+}
+
+/* ---- mujoco-forced ------------------------------------------------------------- */
+
+static void forced_agrees_with_reference(void **state)
+{
+    (void)state;
+    agrees_with_reference(&wb_engine_mujoco_forced);
+}
+
+/* The walker's linear momentum from the paper's coordinates. */
+static void momentum(const wb_desc *d, const double q[4], const double qd[4], double P[2])
+{
+    const double mt = wb_desc_total_mass(d);
+    P[0] = mt * qd[0];
+    P[1] = mt * qd[1];
+    for (int i = 0; i < 2; ++i) {
+        const double mc = d->leg[i].m * d->leg[i].c;
+        P[0] += mc * qd[2 + i] * cos(q[2 + i]);
+        P[1] += mc * qd[2 + i] * sin(q[2 + i]);
+    }
+}
+
+/* Over one Euler step the momentum changes by (F + W) h, F the contact
+ * forces forces() reported before the step (the force the step applies), to
+ * first order in h: the momentum is nonlinear in the reduced coordinates.
+ * Returns the worst residual over the steps with contact, relative to
+ * |F h|. */
+static double momentum_residual(double h)
+{
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    void *ctx = create_engine(&d, &wb_engine_mujoco_forced, h, NULL, 0);
+    wb_roles roles = start_roles(&d, 1);
+    const double mt = wb_desc_total_mass(&d);
+    const double W[2] = {mt * d.g * sin(d.gamma), -mt * d.g * cos(d.gamma)};
+    double worst = 0.0, t = 0.0;
+    while (t < 0.3) {
+        double q0[4], qd0[4], q1[4], qd1[4], P0[2], P1[2];
+        wb_foot_force F[2];
+        wb_engine_mujoco_forced.state(ctx, &t, q0, qd0);
+        wb_engine_mujoco_forced.forces(ctx, &roles, F);
+        step(&wb_engine_mujoco_forced, ctx, &roles);
+        wb_engine_mujoco_forced.state(ctx, &t, q1, qd1);
+        momentum(&d, q0, qd0, P0);
+        momentum(&d, q1, qd1, P1);
+        const double Fx = F[0].f + F[1].f, Fy = F[0].N + F[1].N;
+        if (!(Fy > 1.0)) continue;
+        const double rx = P1[0] - P0[0] - (Fx + W[0]) * h, ry = P1[1] - P0[1] - (Fy + W[1]) * h;
+        worst = fmax(worst, hypot(rx, ry) / (hypot(Fx, Fy) * h));
+    }
+    wb_engine_mujoco_forced.destroy(ctx);
+    return worst;
+}
+
+static void forced_momentum_balance(void **state)
+{
+    (void)state;
+    const double r1 = momentum_residual(1e-4), r2 = momentum_residual(5e-5);
+    print_message("momentum residual / |F h|: %.3g at h = 1e-4, %.3g at 5e-5\n", r1, r2);
+    assert_true(r1 < 0.05);
+    assert_true(r2 < 0.6 * r1); /* first order */
+}
+
+/* What MuJoCo applied is what the engine reports: after an Euler step,
+ * qfrc_passive (still the step's start) equals the generalized force of the
+ * forces() reported before the step, applied at the foot's lowest point. */
+static void forced_readback_is_imposed(void **state)
+{
+    (void)state;
+    const char *const integrators[] = {"euler", "rk4"};
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    for (int k = 0; k < 2; ++k) {
+        const char *params[] = {"integrator", integrators[k]};
+        void *ctx = create_engine(&d, &wb_engine_mujoco_forced, 1e-4, params, 1);
+        wb_roles roles = start_roles(&d, 1);
+        double worst = 0.0;
+        int n = 0;
+        for (int s = 0; s < 3000; ++s) {
+            wb_foot_force F[2];
+            double t, q[4], qd[4];
+            wb_engine_mujoco_forced.state(ctx, &t, q, qd);
+            wb_engine_mujoco_forced.forces(ctx, &roles, F);
+            step(&wb_engine_mujoco_forced, ctx, &roles);
+            if (k == 1) continue; /* RK4's qfrc_passive is its last stage's */
+            double passive[4], constraint[4], q0[4], qd0[4], Q[4] = {0, 0, 0, 0};
+            wb_mujoco_last_step(ctx, passive, constraint, q0, qd0);
+            const wb_pose pose = wb_walker_pose(&d, q0);
+            for (int i = 0; i < 2; ++i) wb_walker_add_contact(&d, &pose, i, F[i].N, F[i].f, Q);
+            for (int j = 0; j < 4; ++j) {
+                assert_true(q0[j] == q[j]);
+                worst = fmax(worst, fabs(passive[j] - Q[j]));
+                assert_true(constraint[j] == 0.0);
+            }
+            n += F[0].N > 0 || F[1].N > 0;
+        }
+        if (k == 0) {
+            print_message("forced: |qfrc_passive - J' F| worst %.3g N over %d loaded steps\n", worst, n);
+            assert_true(n > 2000);
+            assert_true(worst < 1e-10);
+        }
+        wb_engine_mujoco_forced.destroy(ctx);
+    }
+}
+
+/* With c = 0 and mu = 0 the forced walker's energy drift shrinks with dt. */
+static void forced_energy_drift_shrinks(void **state)
+{
+    (void)state;
+    const char *sets[] = {"contact.c=0", "contact.mus=0", "contact.mud=0"};
+    const wb_desc d = load_scenario("table1.ini", sets, 3);
+    const double dts[3] = {4e-5, 2e-5, 1e-5};
+    double drift[3];
+    for (int k = 0; k < 3; ++k) drift[k] = energy_excursion(&d, &wb_engine_mujoco_forced, dts[k], 2.0, NULL);
+    print_message("energy drift [J] at dt 4e-5, 2e-5, 1e-5: %.3g %.3g %.3g\n", drift[0], drift[1], drift[2]);
+    assert_true(drift[1] < 0.6 * drift[0]);
+    assert_true(drift[2] < 0.6 * drift[1]);
+}
+
+/* ---- the native modes ---------------------------------------------------------- */
+
+/* Steps a native mode by hand for T s, with both feet loaded when
+ * both_loaded is set, else with the roles of the start; over the
+ * samples where the law carries more than 1 N, the RMS relative difference
+ * of the read-back normal force from the law at the engine's own
+ * penetration and rate, and the worst difference between qfrc_constraint
+ * and the generalized force of the read-back force at its contact point. */
+static void native_samples(const wb_desc *d, const wb_engine_ops *e, const char *const *params, int np,
+                           double T, int both_loaded, double *rms, double *worst_readback, int *n)
+{
+    wb_roles roles = start_roles(d, both_loaded);
+    void *ctx = create_engine(d, e, 1e-4, params, np);
+    double sum_sq = 0.0, t = 0.0;
+    *worst_readback = 0.0;
+    *n = 0;
+    while (t < T) {
+        double q[4], qd[4];
+        step(e, ctx, &roles);
+        e->state(ctx, &t, q, qd);
+        wb_foot_force F[2];
+        e->forces(ctx, &roles, F);
+        double passive[4], constraint[4], q0[4], qd0[4], Q[4] = {0, 0, 0, 0};
+        wb_mujoco_last_step(ctx, passive, constraint, q0, qd0);
+        for (int i = 0; i < 2; ++i) {
+            if (F[i].contacts == 0) continue;
+            assert_int_equal(F[i].contacts, 1);
+            /* at the contact point (the centre of pressure of one contact) */
+            Q[0] += F[i].f;
+            Q[1] += F[i].N;
+            Q[2 + i] += (F[i].cop[0] - q0[0]) * F[i].N - (F[i].cop[1] - q0[1]) * F[i].f;
+            const double law = wb_law_normal(&d->contact, F[i].delta, F[i].delta_dot, NULL, NULL);
+            if (law > 1.0) {
+                sum_sq += (F[i].N - law) * (F[i].N - law) / (law * law);
+                (*n)++;
+            }
+        }
+        for (int j = 0; j < 4; ++j) *worst_readback = fmax(*worst_readback, fabs(constraint[j] - Q[j]));
+    }
+    e->destroy(ctx);
+    *rms = *n ? sqrt(sum_sq / *n) : NAN;
+}
+
+/* The harness's law fidelity (bench/harness.c) over a run. */
+typedef struct fidelity {
+    const wb_desc *d;
+    double sum_sq;
+    int n;
+} fidelity;
+
+static void observe_fidelity(void *user, const wb_sample *s)
+{
+    fidelity *f = user;
+    for (int i = 0; i < 2; ++i) {
+        const double law = wb_law_normal(&f->d->contact, s->foot[i].delta, s->foot[i].delta_dot, NULL, NULL);
+        if (s->role[i] != WB_STANCE || !(law > 1.0)) continue;
+        f->sum_sq += (s->foot[i].N - law) * (s->foot[i].N - law) / (law * law);
+        f->n++;
+    }
+}
+
+static double run_fidelity(const wb_desc *d, const wb_engine_ops *e, double T)
+{
+    fidelity f = {d, 0.0, 0};
+    wb_result r = run_engine(d, e, 0, T, observe_fidelity, &f);
+    assert_false(r.fell);
+    wb_result_free(&r);
+    assert_true(f.n > 1000);
+    return sqrt(f.sum_sq / f.n);
+}
+
+/* The read-back force (mj_contactForce, turned into the world by the
+ * contact frame) is what the constraint applied, and it is the law: to
+ * MuJoCo's own approximations when frictionless (the a0 imp / diagApprox
+ * term, about 1e-3 N, and imp (A - diagApprox)); within 2 % RMS with the
+ * default pyramidal cone and no-slip solver at dt = 1e-4 while the stance
+ * foot holds.  A sliding foot breaks it: two of the pyramid's four edges
+ * (the out-of-plane pair) keep their share of the normal force and carry
+ * no friction in X, the X pair's edges carry the slip's damping term
+ * B mu |v_t| (both feet loaded from the start: the swing foot scuffs). */
+static void native_force_is_the_law(void **state)
+{
+    (void)state;
+    const char *sets[] = {"contact.mus=0", "contact.mud=0"};
+    const wb_desc nofric = load_scenario("table1.ini", sets, 2);
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    double rms, worst;
+    int n;
+    native_samples(&nofric, &wb_engine_mujoco_native, NULL, 0, 0.5, 1, &rms, &worst, &n);
+    print_message("frictionless, both feet: RMS %.3g over %d steps, |qfrc_constraint - J' F| %.3g\n", rms, n,
+                  worst);
+    assert_true(n > 1000);
+    assert_true(rms < 1e-3);
+    assert_true(worst < 1e-9);
+    native_samples(&d, &wb_engine_mujoco_native, NULL, 0, 0.4, 0, &rms, &worst, &n);
+    print_message("pyramidal, noslip, first stance: RMS %.3g over %d steps, |qfrc_constraint - J' F| %.3g\n",
+                  rms, n, worst);
+    assert_true(n > 1000);
+    assert_true(rms < 0.02);
+    assert_true(worst < 1e-9);
+    native_samples(&d, &wb_engine_mujoco_native, NULL, 0, 1.0, 1, &rms, &worst, &n);
+    print_message("pyramidal, noslip, both feet (the swing foot slides): RMS %.3g over %d steps\n", rms, n);
+    assert_true(worst < 1e-9);
+    assert_true(rms > 0.1);
+    const char *ell[] = {"cone", "elliptic", "impratio", "5"};
+    native_samples(&d, &wb_engine_mujoco_native, ell, 2, 0.4, 0, &rms, &worst, &n);
+    print_message("elliptic, impratio 5, first stance: RMS %.3g over %d steps, |qfrc_constraint - J' F| %.3g\n",
+                  rms, n, worst);
+    assert_true(worst < 1e-9);
+    /* native-fixed: the read-back is right; the law is followed near the
+     * static penetration it was fitted at, not through the impacts */
+    native_samples(&d, &wb_engine_mujoco_native_fixed, NULL, 0, 0.4, 0, &rms, &worst, &n);
+    print_message("native-fixed, first stance: RMS %.3g over %d steps\n", rms, n);
+    assert_true(worst < 1e-9);
+    /* the harness's measure over a 10 s walk, at the default dt */
+    const double fid = run_fidelity(&d, &wb_engine_mujoco_native, 10.0);
+    const double fid_fixed = run_fidelity(&d, &wb_engine_mujoco_native_fixed, 10.0);
+    print_message("over 10 s of Table I: mujoco-native %.4f RMS, mujoco-native-fixed %.4f RMS\n", fid, fid_fixed);
+    assert_true(fid < 0.02);
+    assert_true(fid_fixed > 0.1);
+}
+
+static void native_agrees_with_reference(void **state)
+{
+    (void)state;
+    agrees_with_reference(&wb_engine_mujoco_native);
+}
+
+/* mujoco-native-fixed, one spring and damper from the static penetration:
+ * it walks, with the impacts deeper and softer than Hertz (peak normal
+ * force far below the reference's) and the step more than 1 % short. */
+static void native_fixed_documented_failure(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_result ref = run_engine(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
+    wb_result fx = run_engine(&d, &wb_engine_mujoco_native_fixed, 0, 10.0, NULL, NULL);
+    assert_false(fx.fell);
+    assert_false(fx.diverged);
+    assert_true(fx.summary.peak_normal < 0.7 * ref.summary.peak_normal);
+    assert_true(rel_diff(fx.summary.step_length, ref.summary.step_length) > 0.01);
+    wb_result_free(&ref);
+    wb_result_free(&fx);
+}
+
+/* mujoco-default walks Table I (its verdict, whatever its figures). */
+static void default_walks_table1(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_result r = run_engine(&d, &wb_engine_mujoco_default, 0, 10.0, NULL, NULL);
+    assert_false(r.fell);
+    assert_false(r.diverged);
+    assert_true(r.strikes >= 20);
+    wb_result_free(&r);
+}
+
+/* ---- errors: MuJoCo's messages, never an exit -------------------------------------- */
+
+static void bad_model_is_an_error_not_an_exit(void **state)
+{
+    (void)state;
+    /* an impossible foot: a point foot is a sphere of size 0 to MuJoCo */
+    const char *sets[] = {"model.r=0"};
+    const wb_desc d = load_scenario("table1.ini", sets, 1);
+    wb_params p;
+    wb_error err = {{0}};
+    void *ctx = NULL;
+    assert_int_equal(wb_params_resolve(&wb_engine_mujoco_native, &d, &p, &err), WB_OK);
+    assert_int_equal(wb_engine_mujoco_native.create(&d, &p, &ctx, &err), WB_ERR_INPUT);
+    print_message("%s\n", err.msg);
+    assert_non_null(strstr(err.msg, "mujoco-native: MuJoCo cannot build this walker"));
+    assert_non_null(strstr(err.msg, "sizes must be positive in object 'foot1'"));
+    assert_null(strchr(err.msg, '\n'));
+    /* not MJCF at all: the parser's message */
+    assert_int_equal(wb_mujoco_try_xml("<mujoco><worldbody><body>", 1, &err), WB_ERR_INPUT);
+    assert_non_null(strstr(err.msg, "XML"));
+    /* an error inside MuJoCo's step (mju_error) comes back too */
+    assert_int_equal(wb_mujoco_raise("a test error", &err), WB_ERR_SOLVER);
+    assert_string_equal(err.msg, "MuJoCo error: a test error");
+    /* MuJoCo resets a state it finds bad (and only warns): a failure */
+    const char *fast[] = {"initial.omega1=1e11"};
+    const wb_desc df = load_scenario("table1.ini", fast, 1);
+    wb_result r = run_engine(&df, &wb_engine_mujoco_forced, 0, 0.01, NULL, NULL);
+    assert_true(r.diverged);
+    assert_non_null(strstr(r.diverge_reason, "bad qvel"));
+    wb_result_free(&r);
+    /* and the engine still works after all of this */
+    const wb_desc t1 = load_scenario("table1.ini", NULL, 0);
+    wb_result ok = run_engine(&t1, &wb_engine_mujoco_native, 0, 1.0, NULL, NULL);
+    assert_false(ok.diverged);
+    assert_true(ok.strikes >= 2);
+    wb_result_free(&ok);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(mass_matrix_is_the_papers),
+        cmocka_unit_test(geometry_is_the_model),
+        cmocka_unit_test(planarity_over_10s),
+        cmocka_unit_test(forced_agrees_with_reference),
+        cmocka_unit_test(forced_momentum_balance),
+        cmocka_unit_test(forced_readback_is_imposed),
+        cmocka_unit_test(forced_energy_drift_shrinks),
+        cmocka_unit_test(native_force_is_the_law),
+        cmocka_unit_test(native_agrees_with_reference),
+        cmocka_unit_test(native_fixed_documented_failure),
+        cmocka_unit_test(default_walks_table1),
+        cmocka_unit_test(bad_model_is_an_error_not_an_exit),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
