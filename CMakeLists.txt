@@ -11,12 +11,15 @@ option(WALKBENCH_TESTS "Build the test suite" ON)
 option(WALKBENCH_WITH_ODE "Build the ODE engines (ode-forced, ode-native, ode-native-fixed)" ON)
 option(WALKBENCH_WITH_BULLET "Build the Bullet engines (bullet-forced, bullet-native, bullet-mb-*)" ON)
 option(WALKBENCH_WITH_MUJOCO "Build the MuJoCo engines (mujoco-forced, mujoco-native, mujoco-native-fixed, mujoco-default)" ON)
+option(WALKBENCH_WITH_SIMBODY "Build the Simbody engines (simbody-forced, simbody-native; libsimbody-dev 3.7)" ON)
+option(WALKBENCH_WITH_DART "Build the DART engines (dart-forced, dart-rigid; libdart-dev 6.12)" ON)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
-# C++ only inside the Bullet adapter (engines/bullet), behind a C interface
-# (the project is declared C and CXX either way: a C++ engine may be on).
+# C++ only inside the engine adapters (engines/bullet, simbody, dart),
+# behind a C interface (the project is declared C and CXX either way: a C++
+# engine may be on).
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -36,6 +39,26 @@ if(WALKBENCH_WITH_BULLET)
   # Bullet in double precision: its Cflags carry -DBT_USE_DOUBLE_PRECISION,
   # which must reach every file that includes a Bullet header.
   pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+endif()
+# Simbody through its CMake package (its targets' include directory is a
+# system one, so its headers' warnings stay out of ours; its pkg-config file
+# would force -std=c++11).  Its libSimTKmath carries its own SUNDIALS 2.x,
+# whose symbols clash with SUNDIALS 6's (engines/CMakeLists.txt): that is
+# solved only with a static CVODE, which tools/setup.sh builds.
+if(WALKBENCH_WITH_SIMBODY)
+  if(NOT TARGET SUNDIALS::cvode_static OR NOT TARGET SUNDIALS::generic_static)
+    message(WARNING "WALKBENCH_WITH_SIMBODY needs a static CVODE (tools/setup.sh builds one): "
+      "Simbody's libSimTKmath exports SUNDIALS 2.x symbols that clash with a shared SUNDIALS 6. "
+      "The Simbody engines are left out.")
+    set(WALKBENCH_WITH_SIMBODY OFF)
+  else()
+    find_package(Simbody 3.7 CONFIG REQUIRED)
+  endif()
+endif()
+# DART through its CMake package too: its target asks for C++17, while its
+# pkg-config file pulls in fcl's, which forces -std=c++11.
+if(WALKBENCH_WITH_DART)
+  find_package(DART 6.12 CONFIG REQUIRED COMPONENTS dart)
 endif()
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 # The reports' HTML, rendered from their Markdown (GitHub's flavour, tables).

@@ -151,6 +151,15 @@ static int summarize(const wb_bench_row *rows, int n, engine_summary *out, int m
     return ne;
 }
 
+/* A law fidelity as text: "4.9 % RMS", or for a native contact that is
+ * the law to rounding (simbody-native's) "1.4e-15 RMS"; "–" if none. */
+static void fidelity_text(char *buf, size_t len, double fidelity)
+{
+    if (!isfinite(fidelity)) snprintf(buf, len, "–");
+    else if (fidelity < 1e-4) snprintf(buf, len, "%.1e RMS", fidelity);
+    else snprintf(buf, len, "%.1f %% RMS", 100 * fidelity);
+}
+
 /* The cheapest (3-D engine, dt) whose gait is within target everywhere. */
 static int cheapest(const wb_bench_row *rows, int n, double target, char *engine, double *dt, double *cost,
                     double *error)
@@ -258,8 +267,7 @@ static void table(wb_doc *d, const wb_bench_row *rows, int n, const char *scenar
             pct(c[11], 64, r->err_normal);
             pct(c[12], 64, r->err_friction);
             num(c[13], 64, "%.2f", r->tv_ratio);
-            if (isfinite(r->fidelity)) snprintf(c[14], 64, "%.1f %% RMS", 100 * r->fidelity);
-            else snprintf(c[14], 64, "–");
+            fidelity_text(c[14], 64, r->fidelity);
             num(c[15], 64, "%.0f×", rtf(r));
             const char *cell[NH];
             for (int i = 0; i < NH; ++i) cell[i] = c[i];
@@ -280,8 +288,7 @@ static void engines_table(wb_doc *d, const engine_summary *es, int ne)
         num(b, sizeof b, "%g", es[e].largest_walking);
         num(c, sizeof c, "%g", es[e].largest_1pct);
         if (es[e].default_dt <= 0) snprintf(b, sizeof b, "–"), snprintf(c, sizeof c, "–");
-        if (isfinite(es[e].fidelity)) snprintf(f, sizeof f, "%.1f %% RMS", 100 * es[e].fidelity);
-        else snprintf(f, sizeof f, "–");
+        fidelity_text(f, sizeof f, es[e].fidelity);
         const char *cell[5] = {es[e].engine, a, b, c, f};
         wb_doc_row(d, NULL, cell);
     }
@@ -294,11 +301,15 @@ static void recommendation(wb_doc *d, const wb_bench_row *rows, int n, const eng
     for (int i = 0; i < 2; ++i) {
         char engine[32];
         double dt, cost, error;
-        if (cheapest(rows, n, targets[i], engine, &dt, &cost, &error))
+        if (cheapest(rows, n, targets[i], engine, &dt, &cost, &error)) {
+            char at[48]; /* an adaptive engine runs at its own tolerance */
+            if (dt > 0) snprintf(at, sizeof at, "at dt = %g s", dt);
+            else snprintf(at, sizeof at, "at its default tolerance");
             wb_doc_para(d, "For a %.0f %% accuracy target (step length and period, on every scenario): "
-                        "**%s** at dt = %g s is the cheapest of the 3-D engines, %.0f× real time, "
+                        "**%s** %s is the cheapest of the 3-D engines, %.0f× real time, "
                         "worst error %.2f %%.",
-                        100 * targets[i], engine, dt, 1.0 / cost, 100 * error);
+                        100 * targets[i], engine, at, 1.0 / cost, 100 * error);
+        }
         else
             wb_doc_para(d, "For a %.0f %% accuracy target no 3-D engine and dt of this run qualifies.",
                         100 * targets[i]);
@@ -309,11 +320,14 @@ static void recommendation(wb_doc *d, const wb_bench_row *rows, int n, const eng
         if (isfinite(es[e].fidelity) && walks_everywhere(rows, n, es[e].engine, es[e].default_dt) &&
             (best < 0 || es[e].fidelity < es[best].fidelity))
             best = e;
-    if (best >= 0)
+    if (best >= 0) {
+        char f[32];
+        fidelity_text(f, sizeof f, es[best].fidelity);
         wb_doc_para(d, "The native contact closest to the paper's law, of those that walk every scenario at "
                     "their documented dt: **%s**, its normal force within "
-                    "%.1f %% RMS of the law at its own penetration and rate.",
-                    es[best].engine, 100 * es[best].fidelity);
+                    "%s of the law at its own penetration and rate.",
+                    es[best].engine, f);
+    }
     wb_doc_para(d, "The reference core, which integrates the paper's own equations, is both exact and the "
                 "fastest here, but it exists only for this walker; the recommendation is among the "
                 "engines that build any robot.");

@@ -30,9 +30,50 @@ function(walkbench_engine family)
   set_property(GLOBAL APPEND PROPERTY WALKBENCH_ENGINE_OPS ${E_OPS})
 endfunction()
 
-walkbench_engine(reference SOURCES reference/reference.c
+set(wb_reference_sources reference/reference.c)
+set(wb_reference_libs SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
+if(WALKBENCH_WITH_SIMBODY)
+  # Simbody's libSimTKmath carries its own copy of SUNDIALS 2.x (for CPodes)
+  # and exports its generic vector and dense-matrix functions (N_VSpace,
+  # N_VNew_Serial, DenseGETRF, ... 115 names) under the same names as
+  # SUNDIALS 6, calling them through its PLT.  Linked side by side, the two
+  # copies meet: the executable's CVODE symbols, exported because a shared
+  # library references them, interposed Simbody's (CPodes's first N_VSpace
+  # landed in SUNDIALS 6's and aborted on an assertion), and on a link line
+  # that named libSimTKmath before CVODE's archives the reference core's
+  # own calls bound to SimTKmath's (N_VNew_Serial: a crash).  So with
+  # Simbody on, the reference core and the CVODE archive members it uses
+  # are linked into one relocatable object whose globals, except the
+  # reference's API (reference.h), are made local: CVODE is then invisible
+  # to every other object and library, whatever the link order.  A function
+  # added to reference.h must be added to reference_api.txt (the link fails
+  # until it is).
+  add_library(walkbench_reference_objects OBJECT reference/reference.c)
+  target_compile_options(walkbench_reference_objects PRIVATE ${WALKBENCH_WARNINGS})
+  target_include_directories(walkbench_reference_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(walkbench_reference_objects PRIVATE walkbench_core ${wb_reference_libs})
+  set(archives "")
+  foreach(c cvode nvecserial sunlinsoldense sunmatrixdense sunnonlinsolnewton sunnonlinsolfixedpoint generic)
+    list(APPEND archives $<TARGET_FILE:SUNDIALS::${c}_static>)
+  endforeach()
+  set(bound ${CMAKE_CURRENT_BINARY_DIR}/reference_bound.o)
+  set(api ${CMAKE_CURRENT_BINARY_DIR}/reference_api.txt)
+  file(WRITE ${api} "wb_engine_reference\nwb_reference_rhs\nwb_reference_jacobian\n")
+  add_custom_command(OUTPUT ${bound}
+    COMMAND ${CMAKE_LINKER} -r -o ${bound}.all $<TARGET_OBJECTS:walkbench_reference_objects>
+            --start-group ${archives} --end-group
+    COMMAND ${CMAKE_OBJCOPY} --keep-global-symbols=${api} ${bound}.all ${bound}
+    DEPENDS walkbench_reference_objects $<TARGET_OBJECTS:walkbench_reference_objects> ${archives} ${api}
+    COMMENT "Binding CVODE into the reference core (its symbols local)"
+    COMMAND_EXPAND_LISTS VERBATIM)
+  set_source_files_properties(${bound} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
+  set(wb_reference_sources ${bound})
+  set(wb_reference_libs "")
+endif()
+walkbench_engine(reference SOURCES ${wb_reference_sources}
   OPS wb_engine_reference
-  LIBS SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
+  LIBS ${wb_reference_libs})
+set_target_properties(walkbench_engine_reference PROPERTIES LINKER_LANGUAGE C) # (its source may be an object)
 
 if(WALKBENCH_WITH_ODE)
   walkbench_engine(ode SOURCES ode/ode_engine.c
@@ -58,6 +99,24 @@ if(WALKBENCH_WITH_MUJOCO)
         wb_engine_mujoco_default
     LIBS mujoco::mujoco Threads::Threads
     DEFINITIONS WB_MUJOCO_VERSION="${mujoco_VERSION}")
+endif()
+
+if(WALKBENCH_WITH_SIMBODY)
+  walkbench_engine(simbody SOURCES simbody/simbody_engine.cpp
+    OPS wb_engine_simbody_forced wb_engine_simbody_native
+    LIBS SimTKsimbody SimTKmath SimTKcommon
+    DEFINITIONS WB_SIMBODY_VERSION="${Simbody_VERSION}")
+  # (CVODE's symbols are bound into the reference core, above: Simbody's
+  # copy of SUNDIALS 2.x cannot meet them.)
+endif()
+
+if(WALKBENCH_WITH_DART)
+  # Debian 12's dart/dart.hpp does not compile (a missing IkFast header):
+  # the adapter includes DART's headers one by one.
+  walkbench_engine(dart SOURCES dart/dart_engine.cpp
+    OPS wb_engine_dart_forced wb_engine_dart_rigid
+    LIBS dart
+    DEFINITIONS WB_DART_VERSION="${DART_VERSION}")
 endif()
 
 # ---- the registry ------------------------------------------------------------

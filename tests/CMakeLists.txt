@@ -83,3 +83,13 @@ add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install
   ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND} $<TARGET_FILE:check_html>)
 set_tests_properties(test_install PROPERTIES TIMEOUT 900
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+# The Simbody engines (WALKBENCH_WITH_SIMBODY).
+if(WALKBENCH_WITH_SIMBODY)
+  walkbench_test(test_simbody)
+  target_link_libraries(test_simbody PRIVATE walkbench_engine_simbody)
+endif()
+# The DART engines (WALKBENCH_WITH_DART).
+if(WALKBENCH_WITH_DART)
+  walkbench_test(test_dart)
+  target_link_libraries(test_dart PRIVATE walkbench_engine_dart)
+endif()

@@ -190,11 +190,14 @@ static void watch_forces(void *user, const wb_engine_ops *e, void *ctx, const wb
         C->worst_cone = fmax(C->worst_cone, fabs(f->f) - C->d->contact.mus * f->N);
         /* the geometry is the state's: the law modes' of the state now (an
          * implicit mode reads back the last step's force with the step's
-         * end geometry); a native mode reads back the last step, whose
-         * contact the engine built from the step's start (engine.h), so
-         * that state's */
+         * end geometry); a fixed-step native mode reads back the last
+         * step, whose contact the engine built from the step's start
+         * (engine.h), so that state's; an adaptive engine's contact is a
+         * force of its state, like the law, so the state now's
+         * (simbody-native) */
         double cop, delta;
-        foot_offsets(C->d, i, is_law_mode(e) ? q : C->q_prev, f, &cop, &delta);
+        const int now = is_law_mode(e) || (e->flags & WB_ENGINE_ADAPTIVE);
+        foot_offsets(C->d, i, now ? q : C->q_prev, f, &cop, &delta);
         C->worst_cop = fmax(C->worst_cop, cop);
         C->worst_delta = fmax(C->worst_delta, delta);
         if (cop > GEOMETRY_TOL || delta > GEOMETRY_TOL) {

@@ -1,6 +1,8 @@
 /* Tests of the contact law (core/src/law.c) against MODEL.md §4–§5. */
 #include "test_util.h"
 
+#include <string.h>
+
 #include "walkbench/law.h"
 
 static wb_contact table1(void)
@@ -100,6 +102,104 @@ static void friction_continuous_at_joints(void **state)
     }
 }
 
+/* ---- Hollars' curve ([contact] friction = hollars) ----------------------- */
+
+/* Simbody 3.7's expression (HuntCrossleyForceImpl::calcForce), transcribed
+ * with its names: the friction magnitude per unit normal force, against the
+ * slip, with the transition velocity vt and the viscous coefficient uv. */
+static double simbody_mu(double us, double ud, double uv, double vt, double v)
+{
+    const double vslip = fabs(v);
+    if (vslip == 0) return 0.0;
+    const double vrel = vslip / vt;
+    const double mag = fmin(vrel, 1.0) * (ud + 2 * (us - ud) / (1 + vrel * vrel)) + uv * vslip;
+    return v > 0 ? -mag : mag;
+}
+
+static wb_contact hollars_table1(void)
+{
+    wb_contact c = table1();
+    c.friction = WB_FRICTION_HOLLARS;
+    return c;
+}
+
+/* The curve is Simbody's with vt = vs and uv = 0, at points on both sides
+ * of the transition and far out; MODEL.md §5's figures; vd plays no part. */
+static void hollars_is_simbodys_formula(void **state)
+{
+    (void)state;
+    wb_contact c = hollars_table1();
+    const double pts[] = {0.0, 1e-7, 3e-5, 9.99e-5, 1e-4, 1.01e-4, 2e-4, 3e-4, 1e-3, 5e-3, 0.1, 10.0};
+    for (size_t i = 0; i < sizeof pts / sizeof pts[0]; ++i)
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+            const double v = sgn * pts[i];
+            assert_near(wb_law_friction_coef(&c, v, NULL), simbody_mu(c.mus, c.mud, 0.0, c.vs, v), 1e-15);
+        }
+    /* the peak mus at vs, 0.42 at 3 vs for 0.5 / 0.4 (ADAMS: 0.49), -> mud */
+    assert_near(wb_law_friction_coef(&c, c.vs, NULL), -c.mus, 1e-15);
+    assert_near(wb_law_friction_coef(&c, -c.vs, NULL), c.mus, 1e-15);
+    assert_near(wb_law_friction_coef(&c, 3 * c.vs, NULL), -0.42, 1e-15);
+    wb_contact a = table1();
+    assert_near(wb_law_friction_coef(&a, 3 * a.vs, NULL), -0.488, 1e-3);
+    assert_near(wb_law_friction_coef(&c, 1e3, NULL), -c.mud, 1e-12);
+    /* vd is not part of it */
+    const double before = wb_law_friction_coef(&c, 5e-4, NULL);
+    c.vd = 7 * c.vd;
+    assert_near(wb_law_friction_coef(&c, 5e-4, NULL), before, 0.0);
+    /* other coefficients and transition speeds too */
+    c.mus = 0.3;
+    c.mud = 0.2;
+    c.vs = 0.01;
+    for (double v = -0.05; v <= 0.05; v += 0.0013)
+        assert_near(wb_law_friction_coef(&c, v, NULL), simbody_mu(0.3, 0.2, 0.0, 0.01, v), 1e-15);
+}
+
+/* Odd; its derivative the finite difference of the curve away from the
+ * kink at |v| = vs, and there the one-sided slopes mud / vs below and
+ * -(mus - mud) / vs above. */
+static void hollars_odd_and_derivative(void **state)
+{
+    (void)state;
+    const wb_contact c = hollars_table1();
+    for (double v = -3e-3; v <= 3e-3; v += 1.37e-5) {
+        double d1, d2;
+        const double a = wb_law_friction_coef(&c, v, &d1);
+        const double b = wb_law_friction_coef(&c, -v, &d2);
+        assert_near(a, -b, 1e-15);
+        assert_near(d1, d2, 1e-9);
+        if (fabs(fabs(v) - c.vs) < 1e-7) continue;
+        const double h = 1e-10;
+        const double fd = (wb_law_friction_coef(&c, v + h, NULL) - wb_law_friction_coef(&c, v - h, NULL)) / (2 * h);
+        assert_near(fd, d1, 1e-4 * (1.0 + fabs(d1)));
+    }
+    double below, above, at0;
+    wb_law_friction_coef(&c, c.vs * (1 - 1e-12), &below);
+    wb_law_friction_coef(&c, c.vs * (1 + 1e-12), &above);
+    wb_law_friction_coef(&c, 0.0, &at0);
+    assert_near(below, -c.mud / c.vs, 1e-6 * c.mud / c.vs);
+    assert_near(above, (c.mus - c.mud) / c.vs, 1e-6 * c.mus / c.vs);
+    /* at 0: -(mud + 2 (mus - mud)) / vs, the slope of both sides */
+    assert_near(at0, -(c.mud + 2 * (c.mus - c.mud)) / c.vs, 1e-9 / c.vs);
+}
+
+/* The scenario key: adams by default, hollars by name, anything else refused. */
+static void friction_key(void **state)
+{
+    (void)state;
+    assert_int_equal(wb_desc_default().contact.friction, WB_FRICTION_ADAMS);
+    const char *sets[] = {"contact.friction=hollars"};
+    const wb_desc d = load_scenario("table1.ini", sets, 1);
+    assert_int_equal(d.contact.friction, WB_FRICTION_HOLLARS);
+    const char *bad[] = {"contact.friction=coulomb"};
+    wb_desc e;
+    wb_error err = {{0}};
+    char path[1024];
+    snprintf(path, sizeof path, "%s/table1.ini", WB_SCENARIO_DIR);
+    assert_int_not_equal(wb_scenario_load(path, bad, 1, &e, &err), WB_OK);
+    print_message("refused: %s\n", err.msg);
+    assert_non_null(strstr(err.msg, "friction"));
+}
+
 static void normal_force(void **state)
 {
     (void)state;
@@ -181,6 +281,9 @@ int main(void)
         cmocka_unit_test(friction_pieces),
         cmocka_unit_test(friction_odd_and_derivative),
         cmocka_unit_test(friction_continuous_at_joints),
+        cmocka_unit_test(hollars_is_simbodys_formula),
+        cmocka_unit_test(hollars_odd_and_derivative),
+        cmocka_unit_test(friction_key),
         cmocka_unit_test(normal_force),
         cmocka_unit_test(damping_dissipates),
     };

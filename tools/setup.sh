@@ -24,7 +24,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
 # ---- 1. Debian packages ------------------------------------------------------
 packages=(build-essential cmake pkg-config dpkg-dev xz-utils
           libsundials-dev libinih-dev libcjson-dev libcmocka-dev clang
-          libode-dev libccd-dev libbullet-dev g++ libmujoco-dev
+          libode-dev libccd-dev libbullet-dev g++ libmujoco-dev libsimbody-dev libdart-dev
           libplplot-dev plplot-driver-cairo fonts-dejavu-core liblapacke-dev
           libcmark-gfm-dev libcmark-gfm-extensions-dev
           libopenmpi-dev openmpi-bin)

@@ -14,8 +14,10 @@
 
 /* INT, BOOL and CHOICE values are stored as int. */
 _Static_assert(sizeof(wb_foot_shape) == sizeof(int), "an enum field must be int-sized");
+_Static_assert(sizeof(wb_friction_curve) == sizeof(int), "an enum field must be int-sized");
 
 static const char *const FOOT_SHAPES[] = {"sphere", "capsule", "box", NULL};
+static const char *const FRICTION_CURVES[] = {"adams", "hollars", NULL};
 
 #define AT(member) offsetof(wb_desc, member)
 #define ABOVE(x) .lo = (x), .bounds = WB_LO_OPEN
@@ -74,6 +76,9 @@ static const wb_field FIELDS[] = {
     {.section = "contact", .key = "mud", .type = WB_FIELD_REAL, .offset = AT(contact.mud), .unit = "-",
      .required = 1, .def = 0.4, FROM(0), .range = "0 <= mud <= mus", .what = "a friction coefficient",
      .json = "contact.mud", .help = "kinetic friction coefficient"},
+    {.section = "contact", .key = "friction", .type = WB_FIELD_CHOICE, .offset = AT(contact.friction),
+     .unit = "-", .def = WB_FRICTION_ADAMS, .choices = FRICTION_CURVES, .json = "contact.friction",
+     .help = "friction curve: adams (the paper's) or hollars (Simbody's; transition velocity vs, no vd)"},
     {.section = "contact", .key = "enabled", .type = WB_FIELD_BOOL, .offset = AT(contact.enabled),
      .unit = "-", .def = 1, .json = "contact.enabled", .help = "contact forces on (false: free flight)"},
 

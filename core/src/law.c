@@ -32,8 +32,32 @@ double wb_law_normal(const wb_contact *c, double delta, double delta_dot,
     return N;
 }
 
+/* Hollars' curve as Simbody 3.7's HuntCrossleyForceImpl::calcForce has it
+ * (Simbody/src/HuntCrossleyForce.cpp): with u = |v| / vt,
+ *   |mu| = min(u, 1) (mud + 2 (mus - mud) / (1 + u^2)) + muv |v|,
+ * against the slip.  Here vt = vs (both curves peak at mus there) and
+ * muv = 0 (the paper's law has no viscous friction; simbody-native sets
+ * Simbody's to 0).  Continuous, odd, zero at 0, with a kink at |v| = vs
+ * (slope mud from below, -(mus - mud) from above, per vs). */
+static double hollars(const wb_contact *c, double v, double *dmu)
+{
+    const double u = fabs(v) / c->vs, D = c->mus - c->mud, q = 1.0 + u * u;
+    const double sgn = (v > 0.0) - (v < 0.0);
+    double g, dg;
+    if (u < 1.0) {
+        g = u * (c->mud + 2.0 * D / q);
+        dg = c->mud + 2.0 * D * (1.0 - u * u) / (q * q);
+    } else {
+        g = c->mud + 2.0 * D / q;
+        dg = -4.0 * D * u / (q * q);
+    }
+    if (dmu) *dmu = -dg / c->vs; /* d|v|/dv = sgn, and -sgn * sgn = -1 (also at v = 0) */
+    return -sgn * g;
+}
+
 double wb_law_friction_coef(const wb_contact *c, double v, double *dmu)
 {
+    if (c->friction == WB_FRICTION_HOLLARS) return hollars(c, v, dmu);
     /* The five pieces of MODEL.md §5; each STEP is flat outside its interval,
      * so choosing the piece by v is exact at the joints. */
     if (v <= -c->vs)

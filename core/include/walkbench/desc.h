@@ -32,6 +32,17 @@ typedef struct wb_leg {
                    m c^2 + J > 0.  Table I: 0.0096 */
 } wb_leg;
 
+/** The friction curve mu(v) of the law ([contact] friction). */
+typedef enum wb_friction_curve {
+    WB_FRICTION_ADAMS = 0, /**< the paper's: ADAMS' cubic steps through
+                                (vs, mus) to (vd, mud) (MODEL.md §5) */
+    WB_FRICTION_HOLLARS    /**< Simbody's and OpenSim's, after Hollars, with
+                                the transition velocity vs and no viscous
+                                term (MODEL.md §5's second curve): for
+                                comparing an engine whose native friction is
+                                Hollars' with the same law in the reference */
+} wb_friction_curve;
+
 /** The contact law's parameters (MODEL.md §4–§5). */
 typedef struct wb_contact {
     double k;   /**< Hertz stiffness [kg m^-1/2 s^-2]; > 0.  Table I: 1e6 */
@@ -42,6 +53,8 @@ typedef struct wb_contact {
                      Table I: 1e-3 */
     double mus; /**< static peak friction coefficient [-]; >= mud.  0.5 */
     double mud; /**< kinetic friction coefficient [-]; >= 0.  0.4 */
+    wb_friction_curve friction; /**< the curve mu(v); default adams, the
+                                     paper's (hollars ignores vd) */
     int enabled; /**< 0 switches every contact force off (a free-flight
                       check of the equations); 1 by default */
 } wb_contact;

@@ -67,7 +67,7 @@ typedef struct wb_field {
 } wb_field;
 
 /** Number of scenario keys. */
-#define WB_NFIELDS 38
+#define WB_NFIELDS 39
 
 /** The table (WB_NFIELDS rows), in the order of a scenario file's sections
  *  and keys. */

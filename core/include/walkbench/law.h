@@ -26,9 +26,16 @@ double wb_law_step(double x, double x0, double h0, double x1, double h1, double 
 double wb_law_normal(const wb_contact *c, double delta, double delta_dot,
                      double *dN_ddelta, double *dN_drate);
 
-/** Friction coefficient mu(v) [-] at slip velocity v [m/s]: odd, C^1, zero
- *  at 0, -mus at v = vs, -mud for v >= vd (it opposes the slip).  The force
- *  is f = mu(v) N.  *dmu (nullable) receives dmu/dv [s/m].  Pure. */
+/** Friction coefficient mu(v) [-] at slip velocity v [m/s], by the curve
+ *  c->friction; the force is f = mu(v) N, and *dmu (nullable) receives
+ *  dmu/dv [s/m].  Pure.
+ *  - adams (the paper's, MODEL.md §5): odd, C^1, zero at 0, -mus at v = vs,
+ *    -mud for v >= vd (it opposes the slip).
+ *  - hollars (Simbody 3.7's HuntCrossleyForce, MODEL.md §5's second curve):
+ *    with u = |v| / vs, mu = -sign(v) min(u, 1) (mud + 2 (mus - mud) /
+ *    (1 + u^2)); odd, continuous, zero at 0, -mus at v = vs, tending to -mud
+ *    as |v| grows, vd unused; Simbody's transition velocity is vs and its
+ *    viscous coefficient 0.  At |v| = vs exactly *dmu is the slope above. */
 double wb_law_friction_coef(const wb_contact *c, double v, double *dmu);
 
 /** The law and its Jacobian at one contact state, in one evaluation. */

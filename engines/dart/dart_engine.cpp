@@ -1,0 +1,563 @@
+// walkbench — the walker in DART 6.12 (Debian 12's libdart-dev), as a
+// Gazebo user meets it.
+//
+// C++ behind the core's C engine interface (extern "C"), like the Bullet and
+// Simbody adapters: every exception is caught at that boundary and becomes
+// an engine error, and no other file sees a DART type.  Debian 12's
+// dart/dart.hpp does not compile (it includes an IkFast header the package
+// lacks) and its pkg-config file pulls in fcl's, which forces -std=c++11:
+// the headers are included one by one, through DART's CMake package.
+//
+// The walker: one Skeleton, a PlanarJoint (XY plane) from the world for
+// leg 1 (its coordinates x0, y0, theta1: the body frame's origin is the
+// hip, its -Y axis the leg) and a RevoluteJoint about Z at the hip for leg 2
+// (theta2 - theta1); each leg's centre of mass c below the hip with inertia
+// J about it, a hip point mass (model.M) merged into leg 1; tilted gravity.
+// World::step is DART's semi-implicit Euler: velocities from the forces and
+// the constraint impulses, then positions from the new velocities.
+//
+//   dart-forced   no contact in DART at all; before each World::step the
+//       core's geometry and law at each loaded foot give (f, N), applied at
+//       the foot's lowest point with BodyNode::addExtForce (World::step
+//       clears external forces after the step, so each acts for one step).
+//   dart-rigid    DART's own contact as a Gazebo user gets it: the World's
+//       defaults (FCL collision with DART's default of meshes for
+//       primitive shapes, the boxed LCP solver, Dantzig), a sphere per foot
+//       and a box for the ground, friction mud on both (DART takes the
+//       smaller), restitution 0, and DART's contact softening at its
+//       defaults.  A collision filter lets only loaded feet touch the
+//       ground.  DART holds a stance foot at a penetration near 0 that
+//       jitters about it, which the role machine would read as lift-offs
+//       and touch-downs; so the engine's ground lies `liftoff` below the
+//       role machine's, Y = 0 (WB_DART_LIFTOFF).  The force is read back
+//       from the last collision result's contacts (their impulses over h).
+//
+// No native-law mode: DART 6.12's only contact softening is process-wide
+// (ContactConstraint's static error reduction parameter, its cap on the
+// error-correcting velocity, its constraint force mixing, which scales the
+// LCP's diagonal by 1 + CFM, and its error allowance), one value for every
+// contact of every world in the process, while the law's stiffness and
+// damping differ per foot and per step (docs/engines.md: a prototype
+// with the law linearised into them fell after 3-4 steps).  dart-rigid
+// never writes them: the first live DART instance of the process sets them
+// to DART's own defaults (what a Gazebo user runs), and every step checks
+// that nothing else changed them, so instances can run side by side.
+
+#include "dart_engine.h"
+
+#include <dart/collision/CollisionFilter.hpp>
+#include <dart/collision/CollisionObject.hpp>
+#include <dart/collision/CollisionResult.hpp>
+#include <dart/collision/fcl/FCLCollisionDetector.hpp>
+#include <dart/constraint/ConstraintSolver.hpp>
+#include <dart/constraint/ContactConstraint.hpp>
+#include <dart/dynamics/BodyNode.hpp>
+#include <dart/dynamics/BoxShape.hpp>
+#include <dart/dynamics/PlanarJoint.hpp>
+#include <dart/dynamics/RevoluteJoint.hpp>
+#include <dart/dynamics/ShapeNode.hpp>
+#include <dart/dynamics/Skeleton.hpp>
+#include <dart/dynamics/SphereShape.hpp>
+#include <dart/dynamics/WeldJoint.hpp>
+#include <dart/simulation/World.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <new>
+#include <stdexcept>
+
+#include "walkbench/geometry.h"
+#include "walkbench/law.h"
+#include "walkbench/roles.h"
+#include "walkbench/walker.h"
+
+#ifndef WB_DART_VERSION
+#define WB_DART_VERSION "6.12"
+#endif
+
+namespace {
+
+enum class Mode { Forced, Rigid };
+
+// ---- DART's process-wide contact parameters ----------------------------------
+
+// DART 6.12's defaults (dart/constraint/ContactConstraint.cpp: DART_ERP,
+// DART_MAX_ERV, DART_CFM, DART_ERROR_ALLOWANCE).
+constexpr double DART_ERP = 0.01, DART_MAX_ERV = 1e-3, DART_CFM = 1e-5, DART_ALLOWANCE = 0.0;
+
+std::mutex globals_mutex;
+int globals_users = 0;
+
+void claim_globals()
+{
+    std::lock_guard<std::mutex> lock(globals_mutex);
+    if (globals_users++ == 0) {
+        using C = dart::constraint::ContactConstraint;
+        C::setErrorReductionParameter(DART_ERP);
+        C::setMaxErrorReductionVelocity(DART_MAX_ERV);
+        C::setConstraintForceMixing(DART_CFM);
+        C::setErrorAllowance(DART_ALLOWANCE);
+    }
+}
+
+void release_globals()
+{
+    std::lock_guard<std::mutex> lock(globals_mutex);
+    globals_users--;
+}
+
+void check_globals()
+{
+    using C = dart::constraint::ContactConstraint;
+    if (C::getErrorReductionParameter() != DART_ERP || C::getMaxErrorReductionVelocity() != DART_MAX_ERV ||
+        C::getConstraintForceMixing() != DART_CFM || C::getErrorAllowance() != DART_ALLOWANCE)
+        throw std::runtime_error("DART's process-wide contact parameters (ERP, CFM, maximum error-reduction "
+                                 "velocity, error allowance) were changed by other code in this process");
+}
+
+struct Engine;
+
+// Only a loaded foot and the ground collide.
+class FootFilter : public dart::collision::CollisionFilter {
+public:
+    explicit FootFilter(const Engine *e) : E(e) {}
+    bool ignoresCollision(const dart::collision::CollisionObject *a,
+                          const dart::collision::CollisionObject *b) const override;
+
+private:
+    const Engine *E;
+};
+
+struct Engine {
+    const wb_desc *d = nullptr;
+    Mode mode = Mode::Forced;
+    const char *name = "";
+    double dt = 0, liftoff = 0;
+    bool stepped = false, owns_globals = false;
+    long steps = 0;
+
+    dart::simulation::WorldPtr world;
+    dart::dynamics::SkeletonPtr walker, ground;
+    dart::dynamics::BodyNode *leg[2] = {nullptr, nullptr};
+    const dart::dynamics::ShapeFrame *foot[2] = {nullptr, nullptr};
+    const dart::dynamics::ShapeFrame *floor = nullptr;
+    std::shared_ptr<FootFilter> filter;
+    bool loaded[2] = {false, false};
+    wb_foot_force applied[2] = {};
+    int contacts_max = 0;
+
+    ~Engine()
+    {
+        if (owns_globals) release_globals();
+    }
+
+    void paper(double q[4], double qd[4]) const
+    {
+        const Eigen::VectorXd p = walker->getPositions(), v = walker->getVelocities();
+        q[WB_X0] = p[0];
+        q[WB_Y0] = p[1];
+        q[WB_TH1] = p[2];
+        q[WB_TH2] = p[2] + p[3];
+        qd[WB_X0] = v[0];
+        qd[WB_Y0] = v[1];
+        qd[WB_TH1] = v[2];
+        qd[WB_TH2] = v[2] + v[3];
+    }
+
+    // Foot i's contact with the role machine's ground (Y = 0) by the core's
+    // geometry; returns 1 when the foot is in it.
+    int footContact(int i, const double q[4], const double qd[4], wb_ground_contact &gc, wb_foot_force &ff) const
+    {
+        const double th = q[WB_TH1 + i], c = std::cos(th), s = std::sin(th), ci = d->leg[i].c;
+        const double R[9] = {c, -s, 0, s, c, 0, 0, 0, 1};
+        const double com[3] = {q[WB_X0] + ci * s, q[WB_Y0] - ci * c, 0.0};
+        double x;
+        ff = wb_foot_force{};
+        ff.delta = wb_foot_penetration(d, i, q, &x);
+        const int in = wb_foot_ground_contact(d, i, com, R, 0, &gc) == 1;
+        const double at[2] = {in ? gc.point[0] : x, in ? gc.point[1] : -ff.delta};
+        const double w = qd[WB_TH1 + i];
+        const double vx = qd[WB_X0] - w * (at[1] - q[WB_Y0]), vy = qd[WB_Y0] + w * (at[0] - q[WB_X0]);
+        ff.delta_dot = -vy;
+        ff.vt = vx;
+        if (in) ff.delta = gc.depth;
+        ff.cop[0] = at[0];
+        ff.cop[1] = at[1];
+        return in;
+    }
+
+    int law(int i, const double q[4], const double qd[4], wb_ground_contact &gc, wb_foot_force &ff) const
+    {
+        if (!footContact(i, q, qd, gc, ff) || !d->contact.enabled) return 0;
+        ff.N = wb_law_normal(&d->contact, gc.depth, ff.delta_dot, nullptr, nullptr);
+        ff.f = wb_law_friction_coef(&d->contact, ff.vt, nullptr) * ff.N;
+        ff.contacts = ff.N > 0;
+        return 1;
+    }
+
+    // Before a forced step: the law's force at each loaded foot.
+    void applyLaw(const wb_roles *roles)
+    {
+        double q[4], qd[4];
+        paper(q, qd);
+        for (int i = 0; i < 2; ++i) {
+            wb_ground_contact gc;
+            wb_foot_force ff;
+            if (!wb_roles_loaded(roles, i) || !law(i, q, qd, gc, ff) || !(ff.N > 0)) continue;
+            const double F[2] = {ff.N * gc.normal[0] + ff.f, ff.N * gc.normal[1]};
+            const double th = q[WB_TH1 + i], c = std::cos(th), s = std::sin(th);
+            const double rx = gc.point[0] - q[WB_X0], ry = gc.point[1] - q[WB_Y0];
+            // the force in the world, its point in the leg's frame (origin the hip)
+            leg[i]->addExtForce(Eigen::Vector3d(F[0], F[1], 0), Eigen::Vector3d(c * rx + s * ry, -s * rx + c * ry, 0),
+                                false, true);
+        }
+    }
+
+    // Before a rigid step: each foot's geometry at the step's start, where
+    // DART detects the contacts the step's impulses act at.
+    void prepareContacts()
+    {
+        double q[4], qd[4];
+        paper(q, qd);
+        for (int i = 0; i < 2; ++i) {
+            wb_ground_contact gc;
+            footContact(i, q, qd, gc, applied[i]);
+        }
+    }
+
+    // After a rigid step: the forces DART's contacts applied to each foot.
+    void readContacts()
+    {
+        double F[2][2] = {{0, 0}, {0, 0}}, W[2][2] = {{0, 0}, {0, 0}};
+        int n[2] = {0, 0};
+        const dart::collision::CollisionResult &res = world->getLastCollisionResult();
+        for (std::size_t k = 0; k < res.getNumContacts(); ++k) {
+            const dart::collision::Contact &c = res.getContact(k);
+            for (int i = 0; i < 2; ++i) {
+                // the stored force acts on the contact's first object
+                double sign = 0;
+                if (c.collisionObject1->getShapeFrame() == foot[i]) sign = 1;
+                if (c.collisionObject2->getShapeFrame() == foot[i]) sign = -1;
+                if (sign == 0) continue;
+                const double fx = sign * c.force[0], fy = sign * c.force[1];
+                F[i][0] += fx;
+                F[i][1] += fy;
+                W[i][0] += fy * c.point[0];
+                W[i][1] += fy * c.point[1];
+                n[i] += fy != 0;
+            }
+        }
+        for (int i = 0; i < 2; ++i) {
+            applied[i].f = F[i][0];
+            applied[i].N = F[i][1];
+            applied[i].contacts = n[i];
+            contacts_max = std::max(contacts_max, n[i]);
+            if (F[i][1] > 0) {
+                applied[i].cop[0] = W[i][0] / F[i][1];
+                applied[i].cop[1] = W[i][1] / F[i][1];
+            }
+        }
+    }
+};
+
+bool FootFilter::ignoresCollision(const dart::collision::CollisionObject *a,
+                                  const dart::collision::CollisionObject *b) const
+{
+    const dart::dynamics::ShapeFrame *fa = a->getShapeFrame(), *fb = b->getShapeFrame();
+    for (int i = 0; i < 2; ++i)
+        if ((fa == E->foot[i] && fb == E->floor) || (fb == E->foot[i] && fa == E->floor)) return !E->loaded[i];
+    return true; // nothing else collides (the legs pass through each other)
+}
+
+// A leg as a body: mass, centre of mass c below the hip (the body origin),
+// inertia J about it; a hip point mass merged in.
+void set_inertia(dart::dynamics::BodyNode *b, const wb_leg &L, double hip_mass)
+{
+    const double m = L.m + hip_mass, c = L.m * L.c / m;
+    // about the combined centre of mass: J + m_leg c_leg^2 about the hip,
+    // less m c^2 (the hip mass at the origin adds nothing about the hip)
+    const double I = L.J + L.m * L.c * L.c - m * c * c;
+    b->setMass(m);
+    b->setLocalCOM(Eigen::Vector3d(0, -c, 0));
+    b->setMomentOfInertia(I, I, I);
+}
+
+void build(Engine &E, int primitive)
+{
+    const wb_desc *d = E.d;
+    E.world = dart::simulation::World::create("walkbench");
+    E.world->setGravity(Eigen::Vector3d(d->g * std::sin(d->gamma), -d->g * std::cos(d->gamma), 0));
+    E.world->setTimeStep(E.dt);
+    E.walker = dart::dynamics::Skeleton::create("walker");
+    // every joint and body named: DART prints a message on stdout for each
+    // name it has to make unique
+    dart::dynamics::PlanarJoint::Properties pp;
+    pp.mName = "leg1_planar";
+    auto p1 = E.walker->createJointAndBodyNodePair<dart::dynamics::PlanarJoint>(
+        nullptr, pp, dart::dynamics::BodyNode::AspectProperties("leg1"));
+    p1.first->setXYPlane();
+    E.leg[0] = p1.second;
+    dart::dynamics::RevoluteJoint::Properties rp;
+    rp.mName = "hip";
+    rp.mAxis = Eigen::Vector3d::UnitZ();
+    auto p2 = E.walker->createJointAndBodyNodePair<dart::dynamics::RevoluteJoint>(
+        E.leg[0], rp, dart::dynamics::BodyNode::AspectProperties("leg2"));
+    E.leg[1] = p2.second;
+    set_inertia(E.leg[0], d->leg[0], d->M);
+    set_inertia(E.leg[1], d->leg[1], 0.0);
+    for (int i = 0; i < 2; ++i) E.leg[i]->setGravityMode(true);
+    const wb_initial &in = d->init;
+    Eigen::VectorXd q(4), v(4);
+    q << in.x0, in.y0, in.theta1, in.theta2 - in.theta1;
+    v << in.vx0, in.vy0, in.omega1, in.omega2 - in.omega1;
+    E.walker->setPositions(q);
+    E.walker->setVelocities(v);
+    E.world->addSkeleton(E.walker);
+    if (E.mode == Mode::Forced) return;
+
+    // dart-rigid: feet, ground, filter
+    for (int i = 0; i < 2; ++i) {
+        const wb_leg &L = d->leg[i];
+        auto sn = E.leg[i]->createShapeNodeWith<dart::dynamics::CollisionAspect, dart::dynamics::DynamicsAspect>(
+            std::make_shared<dart::dynamics::SphereShape>(L.r));
+        sn->setRelativeTranslation(Eigen::Vector3d(0, -(L.l - L.r), 0));
+        sn->getDynamicsAspect()->setFrictionCoeff(d->contact.mud);
+        sn->getDynamicsAspect()->setRestitutionCoeff(0.0);
+        E.foot[i] = sn;
+    }
+    E.ground = dart::dynamics::Skeleton::create("ground");
+    dart::dynamics::WeldJoint::Properties wp;
+    wp.mName = "ground_weld";
+    auto g = E.ground->createJointAndBodyNodePair<dart::dynamics::WeldJoint>(
+        nullptr, wp, dart::dynamics::BodyNode::AspectProperties("ground"));
+    const double depth = 1.0, half = 500.0;
+    auto gs = g.second->createShapeNodeWith<dart::dynamics::CollisionAspect, dart::dynamics::DynamicsAspect>(
+        std::make_shared<dart::dynamics::BoxShape>(Eigen::Vector3d(2 * half, depth, 2 * half)));
+    gs->setRelativeTranslation(Eigen::Vector3d(0, -E.liftoff - depth / 2, 0));
+    gs->getDynamicsAspect()->setFrictionCoeff(d->contact.mud);
+    gs->getDynamicsAspect()->setRestitutionCoeff(0.0);
+    E.floor = gs;
+    E.world->addSkeleton(E.ground);
+    if (primitive) {
+        auto fcl = dart::collision::FCLCollisionDetector::create();
+        fcl->setPrimitiveShapeType(dart::collision::FCLCollisionDetector::PRIMITIVE);
+        E.world->getConstraintSolver()->setCollisionDetector(fcl);
+    }
+    E.filter = std::make_shared<FootFilter>(&E);
+    E.world->getConstraintSolver()->getCollisionOption().collisionFilter = E.filter;
+    claim_globals();
+    E.owns_globals = true;
+}
+
+enum { P_DT, P_LIFTOFF, P_COLLISION, NPARAMS_RIGID };
+enum { NPARAMS_FORCED = 1 };
+const char *const COLLISION[] = {"mesh", "primitive", nullptr};
+const wb_param_def forced_params[NPARAMS_FORCED] = {
+    {.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = WB_DART_FORCED_DT, .lo = 1e-7, .hi = 0.05,
+     .choices = nullptr, .help = "fixed time step (World::setTimeStep)"}};
+const wb_param_def rigid_params[NPARAMS_RIGID] = {
+    {.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = WB_DART_RIGID_DT, .lo = 1e-7, .hi = 0.05,
+     .choices = nullptr, .help = "fixed time step (World::setTimeStep; DART's and Gazebo's default is 1e-3)"},
+    {.name = "liftoff", .unit = "m", .type = WB_PARAM_REAL, .def = WB_DART_LIFTOFF, .lo = 0, .hi = 0.01,
+     .choices = nullptr, .help = "the engine's ground this far below the role machine's (lift-off threshold)"},
+    {.name = "collision", .unit = "-", .type = WB_PARAM_CHOICE, .def = 0, .lo = 0, .hi = 0, .choices = COLLISION,
+     .help = "FCL's shapes: mesh (DART's default) or primitive (FCL's analytic sphere and box)"}};
+
+int create(const wb_desc *d, const wb_params *p, void **content, wb_error *err, Mode mode, const char *name) noexcept
+{
+    if (mode == Mode::Rigid) {
+        if (d->foot.shape != WB_FOOT_SPHERE)
+            return wb_fail(err, WB_ERR_INPUT, "%s: built for the paper's round foot only ([foot] shape = sphere)",
+                           name);
+        for (int i = 0; i < 2; ++i)
+            if (!(d->leg[i].r > 0))
+                return wb_fail(err, WB_ERR_INPUT, "%s: a point foot (r = 0) has no sphere to collide", name);
+    }
+    try {
+        auto E = std::make_unique<Engine>();
+        E->d = d;
+        E->mode = mode;
+        E->name = name;
+        E->dt = p->v[P_DT];
+        if (mode == Mode::Rigid) E->liftoff = p->v[P_LIFTOFF];
+        build(*E, mode == Mode::Rigid ? (int)p->v[P_COLLISION] : 0);
+        wb_roles r;
+        const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
+        wb_roles_init(&r, d, q0);
+        for (int i = 0; i < 2; ++i) E->loaded[i] = d->contact.enabled && wb_roles_loaded(&r, i);
+        *content = E.release();
+        return WB_OK;
+    } catch (const std::bad_alloc &) {
+        return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", name);
+    } catch (const std::exception &e) {
+        return wb_fail(err, WB_ERR_SOLVER, "%s: %s", name, e.what());
+    } catch (...) {
+        return wb_fail(err, WB_ERR_SOLVER, "%s: unknown C++ exception", name);
+    }
+}
+
+} // namespace
+
+extern "C" {
+
+static int dart_advance(void *content, const wb_roles *roles, double t_stop, wb_located *ev, wb_error *err)
+{
+    Engine *E = static_cast<Engine *>(content);
+    ev->n = 0;
+    try {
+        // dt, or the rest to t_stop when that is shorter -- or longer by no
+        // more than rounding: a step never leaves a sliver of 1e-13 s for
+        // the next, whose contact impulses would be reported over it
+        const double t = E->world->getTime();
+        const double h = t_stop - t <= E->dt * (1 + 1e-9) ? t_stop - t : E->dt;
+        E->world->setTimeStep(h);
+        if (E->mode == Mode::Forced) {
+            if (E->d->contact.enabled) E->applyLaw(roles);
+        } else {
+            check_globals();
+            for (int i = 0; i < 2; ++i) E->loaded[i] = E->d->contact.enabled && wb_roles_loaded(roles, i);
+            E->prepareContacts();
+        }
+        E->world->step(); // clears the external forces after the step
+        if (E->mode == Mode::Rigid) E->readContacts();
+        E->world->setTimeStep(E->dt);
+        E->stepped = true;
+        E->steps++;
+        return WB_OK;
+    } catch (const std::exception &e) {
+        return wb_fail(err, WB_ERR_SOLVER, "%s: DART: %s", E->name, e.what());
+    } catch (...) {
+        return wb_fail(err, WB_ERR_SOLVER, "%s: unknown C++ exception", E->name);
+    }
+}
+
+static void dart_state(const void *content, double *t, double q[4], double qd[4])
+{
+    const Engine *E = static_cast<const Engine *>(content);
+    *t = E->world->getTime();
+    E->paper(q, qd);
+}
+
+static void dart_forces(const void *content, const wb_roles *roles, wb_foot_force out[2])
+{
+    const Engine *E = static_cast<const Engine *>(content);
+    double q[4], qd[4];
+    E->paper(q, qd);
+    for (int i = 0; i < 2; ++i) {
+        wb_ground_contact gc;
+        const bool loaded = E->d->contact.enabled && wb_roles_loaded(roles, i);
+        if (E->mode == Mode::Forced) {
+            E->law(i, q, qd, gc, out[i]);
+        } else if (E->stepped) {
+            out[i] = E->applied[i];
+        } else {
+            // before the first step: a rigid contact has no force law
+            // without its LCP, so no force, only the geometry
+            E->footContact(i, q, qd, gc, out[i]);
+        }
+        if (!loaded) {
+            out[i].N = out[i].f = 0;
+            out[i].contacts = 0;
+        }
+    }
+}
+
+static int dart_stats(const void *content, wb_stat *out, int max)
+{
+    const Engine *E = static_cast<const Engine *>(content);
+    const wb_stat all[] = {{"dt_s", E->dt}, {"steps", (double)E->steps}, {"contacts_per_foot_max", (double)E->contacts_max}};
+    int n = 0;
+    for (; n < (int)(sizeof all / sizeof all[0]) && n < max; ++n) out[n] = all[n];
+    return n;
+}
+
+// The ops' planarity hook: the largest |z| [m] of the legs' frames and
+// out-of-plane tilt of their Z axes [rad] (exactly 0: a PlanarJoint and a
+// RevoluteJoint about Z move only in the plane).
+static double dart_planarity(const void *content)
+{
+    const Engine *E = static_cast<const Engine *>(content);
+    double worst = 0;
+    for (int i = 0; i < 2; ++i) {
+        const Eigen::Isometry3d &X = E->leg[i]->getWorldTransform();
+        worst = std::fmax(worst, std::fabs(X.translation()[2]));
+        worst = std::fmax(worst, std::fmax(std::fabs(X.linear()(0, 2)), std::fabs(X.linear()(1, 2))));
+    }
+    return worst;
+}
+
+static void dart_destroy(void *content)
+{
+    delete static_cast<Engine *>(content);
+}
+
+void wb_dart_mass_matrix(const void *content, double M[4][4])
+{
+    const Engine *E = static_cast<const Engine *>(content);
+    const Eigen::MatrixXd Md = E->walker->getMassMatrix();
+    // dart's rates u = (vx0, vy0, w1, w2 - w1) = T qd_paper
+    double T[4][4] = {{0}};
+    T[0][WB_X0] = 1;
+    T[1][WB_Y0] = 1;
+    T[2][WB_TH1] = 1;
+    T[3][WB_TH1] = -1;
+    T[3][WB_TH2] = 1;
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) {
+            double s = 0;
+            for (int a = 0; a < 4; ++a)
+                for (int b = 0; b < 4; ++b) s += T[a][r] * Md(a, b) * T[b][c];
+            M[r][c] = s;
+        }
+}
+
+int wb_dart_set_state(void *content, const double q[4], const double qd[4], wb_error *err)
+{
+    Engine *E = static_cast<Engine *>(content);
+    try {
+        Eigen::VectorXd p(4), v(4);
+        p << q[WB_X0], q[WB_Y0], q[WB_TH1], q[WB_TH2] - q[WB_TH1];
+        v << qd[WB_X0], qd[WB_Y0], qd[WB_TH1], qd[WB_TH2] - qd[WB_TH1];
+        E->walker->setPositions(p);
+        E->walker->setVelocities(v);
+        return WB_OK;
+    } catch (const std::exception &e) {
+        return wb_fail(err, WB_ERR_SOLVER, "%s: DART: %s", E->name, e.what());
+    }
+}
+
+void wb_dart_set_global_erp(double erp)
+{
+    dart::constraint::ContactConstraint::setErrorReductionParameter(erp);
+}
+
+static int dart_forced_create(const wb_desc *d, const wb_params *p, void **c, wb_error *e)
+{
+    return create(d, p, c, e, Mode::Forced, "dart-forced");
+}
+
+static int dart_rigid_create(const wb_desc *d, const wb_params *p, void **c, wb_error *e)
+{
+    return create(d, p, c, e, Mode::Rigid, "dart-rigid");
+}
+
+// Designated initializers, in declaration order.
+const wb_engine_ops wb_engine_dart_forced = {
+    .name = "dart-forced", .summary = "PlanarJoint + RevoluteJoint skeleton, the law by addExtForce before each step",
+    .mode = WB_MODE_FORCED, .library = "DART", .version = WB_DART_VERSION, .flags = 0u, .locates_events = 0,
+    .params = forced_params, .nparams = NPARAMS_FORCED, .create = dart_forced_create, .advance = dart_advance,
+    .state = dart_state, .forces = dart_forces, .stats = dart_stats, .planarity = dart_planarity,
+    .destroy = dart_destroy};
+const wb_engine_ops wb_engine_dart_rigid = {
+    .name = "dart-rigid",
+    .summary = "DART's rigid LCP contact as a Gazebo user gets it (friction mud), feet switched by a collision filter",
+    .mode = WB_MODE_DEFAULT, .library = "DART", .version = WB_DART_VERSION,
+    .flags = WB_ENGINE_PROCESS_GLOBAL | WB_ENGINE_NATIVE_FORCE, .locates_events = 0, .params = rigid_params,
+    .nparams = NPARAMS_RIGID, .create = dart_rigid_create, .advance = dart_advance, .state = dart_state,
+    .forces = dart_forces, .stats = dart_stats, .planarity = dart_planarity, .destroy = dart_destroy};
+
+} // extern "C"
