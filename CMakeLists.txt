@@ -9,7 +9,7 @@ option(WALKBENCH_TESTS "Build the test suite" ON)
 # The engine families besides the reference core (always built): each one
 # its target (engines/CMakeLists.txt), its library needed only when it is on.
 option(WALKBENCH_WITH_ODE "Build the ODE engines (ode-forced, ode-native, ode-native-fixed)" ON)
-option(WALKBENCH_WITH_BULLET "Build the Bullet engines (bullet-forced, bullet-native, bullet-mb-*)" ON)
+option(WALKBENCH_WITH_BULLET "Build the Bullet engines (bullet-forced, bullet-native, bullet-native-fixed, bullet-mb-*)" ON)
 option(WALKBENCH_WITH_MUJOCO "Build the MuJoCo engines (mujoco-forced, mujoco-native, mujoco-native-fixed, mujoco-default)" ON)
 option(WALKBENCH_WITH_SIMBODY "Build the Simbody engines (simbody-forced, simbody-native; libsimbody-dev 3.7)" ON)
 option(WALKBENCH_WITH_DART "Build the DART engines (dart-forced, dart-rigid; libdart-dev 6.12)" ON)
@@ -68,6 +68,8 @@ if(WALKBENCH_WITH_MUJOCO)
   # Debian 12's libmujoco-dev 2.2.2 installs a CMake package: mujoco::mujoco.
   find_package(mujoco 2.2 REQUIRED)
 endif()
+# Derivative-free optimizers for `walkbench calibrate` (Debian's libnlopt-dev).
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 find_package(MPI REQUIRED COMPONENTS C)
 find_package(Threads REQUIRED)
 
@@ -109,7 +111,7 @@ add_subdirectory(bench)
 
 # ---- the command-line tool ------------------------------------------------------
 add_executable(walkbench cli/main.c cli/options.c cli/scenarios.c cli/cmd_run.c cli/cmd_bench.c cli/cmd_sweep.c
-  cli/cmd_fixedpoint.c cli/cmd_paper.c cli/cmd_engines.c)
+  cli/cmd_fixedpoint.c cli/cmd_paper.c cli/cmd_engines.c cli/cmd_calibrate.c)
 target_compile_options(walkbench PRIVATE ${WALKBENCH_WARNINGS})
 target_link_libraries(walkbench PRIVATE walkbench_studies walkbench_bench walkbench_support walkbench_engines PkgConfig::CJSON MPI::MPI_C)
 # Where the scenarios are (cli/scenarios.c): the installed data directory

@@ -16,3 +16,7 @@ target_link_libraries(convergence_study PRIVATE walkbench_engines)
 add_executable(bench_sweep bench_sweep.c)
 target_compile_options(bench_sweep PRIVATE ${WALKBENCH_WARNINGS})
 target_link_libraries(bench_sweep PRIVATE walkbench_studies walkbench_engines)
+
+add_executable(bench_calibrate bench_calibrate.c)
+target_compile_options(bench_calibrate PRIVATE ${WALKBENCH_WARNINGS})
+target_link_libraries(bench_calibrate PRIVATE walkbench_studies walkbench_engines)

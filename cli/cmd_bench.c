@@ -11,14 +11,8 @@
 
 static int run(const cli_command *c, cli_args *a)
 {
-    /* the installed Tables I and II, by name (cli_scenario_path) */
-    static const char *const default_scenarios[] = {"table1", "table2"};
-    const char *const *scen = default_scenarios;
-    int nscen = 2;
-    if (a->npositional > 0) {
-        scen = (const char *const *)a->positional;
-        nscen = a->npositional;
-    }
+    const char *const *scen;
+    const int nscen = cli_scenarios(a, &scen);
     const wb_engine_ops *engines[CLI_MAX_LIST + 1];
     int ne = 0;
     engines[ne++] = wb_engine_find("reference");
@@ -85,7 +79,7 @@ const cli_command cli_cmd_bench = {
              "them kept, and --resume then runs only the others (README: work that survives).\n"
              "Exit status 0 when the harness ran, whatever the walkers did; 2 for bad arguments or a bad\n"
              "scenario; 1 when an output cannot be written; 128 + the signal when stopped.\n",
-    .options = O_ENGINES | O_SET | O_PARAM | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_PERIOD_TOL | O_RESUME,
+    .options = O_ENGINES | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_PERIOD_TOL | O_RESUME,
     .list_dt = 1,
     .run = run,
 };

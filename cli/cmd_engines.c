@@ -6,52 +6,13 @@
 
 #include "engines.h"
 #include "options.h"
+#include "walkbench/report.h"
 #include "walkbench/scenario.h"
-
-static void range_text(const wb_param_def *p, char *buf, size_t len)
-{
-    if (p->type != WB_PARAM_CHOICE) {
-        snprintf(buf, len, "%g..%g", p->lo, p->hi);
-        return;
-    }
-    buf[0] = '\0';
-    for (int c = 0; p->choices[c]; ++c) {
-        const size_t n = strlen(buf);
-        snprintf(buf + n, len - n, "%s%s", c ? "|" : "", p->choices[c]);
-    }
-}
 
 static cJSON *engines_json(void)
 {
     cJSON *arr = cJSON_CreateArray();
-    for (int i = 0; wb_engine_at(i); ++i) {
-        const wb_engine_ops *e = wb_engine_at(i);
-        cJSON *o = cJSON_CreateObject();
-        cJSON_AddStringToObject(o, "name", e->name);
-        cJSON_AddStringToObject(o, "mode", wb_engine_mode_name(e->mode));
-        cJSON_AddStringToObject(o, "library", e->library);
-        cJSON_AddStringToObject(o, "version", e->version);
-        cJSON_AddStringToObject(o, "summary", e->summary);
-        cJSON_AddBoolToObject(o, "adaptive", (e->flags & WB_ENGINE_ADAPTIVE) != 0);
-        cJSON_AddBoolToObject(o, "thread_bound", (e->flags & WB_ENGINE_THREAD_BOUND) != 0);
-        cJSON_AddBoolToObject(o, "process_global", (e->flags & WB_ENGINE_PROCESS_GLOBAL) != 0);
-        cJSON_AddBoolToObject(o, "soft_friction", (e->flags & WB_ENGINE_SOFT_FRICTION) != 0);
-        cJSON *ps = cJSON_AddArrayToObject(o, "params");
-        for (int k = 0; k < e->nparams; ++k) {
-            const wb_param_def *p = &e->params[k];
-            char def[32], range[128];
-            wb_param_format(p, p->def, def, sizeof def);
-            range_text(p, range, sizeof range);
-            cJSON *pj = cJSON_CreateObject();
-            cJSON_AddStringToObject(pj, "name", p->name);
-            cJSON_AddStringToObject(pj, "unit", p->unit);
-            cJSON_AddStringToObject(pj, "default", def);
-            cJSON_AddStringToObject(pj, "range", range);
-            cJSON_AddStringToObject(pj, "help", p->help);
-            cJSON_AddItemToArray(ps, pj);
-        }
-        cJSON_AddItemToArray(arr, o);
-    }
+    for (int i = 0; wb_engine_at(i); ++i) cJSON_AddItemToArray(arr, wb_engine_json(wb_engine_at(i)));
     return arr;
 }
 
@@ -71,9 +32,12 @@ static int run_engines(const cli_command *c, cli_args *a)
             const wb_param_def *p = &e->params[k];
             char def[32], range[128], key[64];
             wb_param_format(p, p->def, def, sizeof def);
-            range_text(p, range, sizeof range);
+            wb_param_range_text(p, range, sizeof range);
             snprintf(key, sizeof key, "%s.%s", e->name, p->name);
-            printf("    %-30s [%s] default %s, %s: %s\n", key, p->unit, def, range, p->help);
+            printf("    %-30s [%s] default %s, %s: %s", key, p->unit, def, range, p->help);
+            if (p->flags & WB_PARAM_FIT)
+                printf(" (calibrated within %g..%g%s)", p->fit_lo, p->fit_hi, p->flags & WB_PARAM_LOG ? ", log" : "");
+            printf("\n");
         }
     }
     printf("\nSet a parameter with --param ENGINE.KEY=VALUE, or in a scenario file:\n"
@@ -129,6 +93,6 @@ const cli_command cli_cmd_dump = {
     .about = "Prints the full description SCENARIO gives (with --set and --param applied) as a scenario file:\n"
              "every section and key, engine settings as [engine.NAME] sections.  It loads back to the same\n"
              "description.\n",
-    .options = O_SET | O_PARAM,
+    .options = O_SET | O_PARAM | O_SETTINGS,
     .run = run_dump,
 };

@@ -170,6 +170,6 @@ const cli_command cli_cmd_fixedpoint = {
              "  --json prints a JSON object: step_length_m, step_period_s, multipliers ([re, im] each),\n"
              "  stable, residual, iterations (an array of them, and the events, with --vary).\n"
              "Exit status 2 for bad input, 1 when a solver fails.\n",
-    .options = O_ENGINE | O_SET | O_PARAM | O_DT | O_PERIOD | O_VARY | O_JSON,
+    .options = O_ENGINE | O_SET | O_PARAM | O_SETTINGS | O_DT | O_PERIOD | O_VARY | O_JSON,
     .run = run,
 };

@@ -61,6 +61,6 @@ const cli_command cli_cmd_paper = {
              "With WALKBENCH_PAPER_QUICK=1 in the environment it is a smoke test of a few seconds (for\n"
              "tests): of the pooled studies only the first stiffness's slope diagram and the reference's\n"
              "headline runs; the claims that need the others are not measured, and the report says so.\n",
-    .options = O_PARAM | O_JOBS | O_OUT | O_JSON | O_RESUME,
+    .options = O_PARAM | O_SETTINGS | O_JOBS | O_OUT | O_JSON | O_RESUME,
     .run = run,
 };

@@ -157,6 +157,6 @@ const cli_command cli_cmd_run = {
              "forces; the run's last 60 s at 50 frames a second; self-contained, no network).  A progress\n"
              "bar is drawn on stderr when it is a terminal.\n"
              "'walkbench keys' lists every scenario key with its unit.\n",
-    .options = O_ENGINE | O_SET | O_PARAM | O_DT | O_TIME | O_STEPS | O_OUT | O_JSON,
+    .options = O_ENGINE | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_STEPS | O_OUT | O_JSON,
     .run = run,
 };

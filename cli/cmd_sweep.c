@@ -142,7 +142,7 @@ const cli_command cli_cmd_sweep = {
              "  SIGTERM stops the sweep with them kept, and --resume then computes only the others, a chain\n"
              "  going on from its last journaled point's settled state: the result is the uninterrupted\n"
              "  one's (README: work that survives).\n",
-    .options = O_ENGINE | O_SET | O_PARAM | O_DT | O_VARY | O_STEPS | O_DISCARD | O_CONTINUE | O_JOBS | O_OUT |
+    .options = O_ENGINE | O_SET | O_PARAM | O_SETTINGS | O_DT | O_VARY | O_STEPS | O_DISCARD | O_CONTINUE | O_JOBS | O_OUT |
                O_JSON | O_RESUME,
     .run = run,
 };

@@ -53,6 +53,22 @@ static const opt_def OPTS[O_NOPT] = {
     {O_RESUME, "resume", NULL, K_FLAG, 0, 0,
      "go on from what the output folder's progress/ journal holds, computing only the rest; refused\n"
      "                     if the plan recorded there differs (scenario, engine, parameters, grid, version)"},
+    {O_SETTINGS, "settings", "FILE", K_REPEAT, 0, 0,
+     "add every ENGINE.KEY of FILE's \"settings\" (e.g. calibrate.json) as engine settings,\n"
+     "                     after the scenario's and before --param (repeatable)"},
+    {O_WEIGHTS, "weights", "K=W,...", K_TEXT, 0, 0,
+     "the objective's weights: length, period, normal, friction (default 1 each) and fall,\n"
+     "                     the score of a scenario that falls (default 10), e.g. normal=2,fall=100"},
+    {O_BOUNDS, "bounds", "KEY=LO:HI", K_REPEAT, 0, 0,
+     "search parameter KEY within [LO, HI] in its unit (default: its table's physical bounds;\n"
+     "                     'walkbench engines' lists them) (repeatable)"},
+    {O_EVALS, "max-evals", "N", K_WHOLE, 1, 100000, "most objective evaluations (default 120)"},
+    {O_OPTIMIZER, "optimizer", "NAME", K_TEXT, 0, 0,
+     "NLopt's derivative-free local method: neldermead (default), bobyqa, cobyla, sbplx"},
+    {O_HELDOUT, "heldout", "S.K=V", K_REPEAT, 0, 0,
+     "a held-out variant of the first scenario, from a settled state (repeatable; 'none':\n"
+     "                     no held-out validation; default model.gamma=0.01, model.gamma=0.04,\n"
+     "                     contact.k=0.5e6, contact.k=1.5e6)"},
 };
 
 void cli_usage(const cli_command *c, FILE *f)
@@ -109,10 +125,25 @@ static int split(cli_args *a, const char *v, const char **out, int *n)
     return 0;
 }
 
+/* The list that a repeatable option's values go to, and its length. */
+static void repeated(cli_args *a, unsigned bit, const char ***list, int **n)
+{
+    switch (bit) {
+    case O_SET: *list = a->sets, *n = &a->nsets; return;
+    case O_PARAM: *list = a->params, *n = &a->nparams; return;
+    case O_VARY: *list = a->vary, *n = &a->nvary; return;
+    case O_SETTINGS: *list = a->settings, *n = &a->nsettings; return;
+    case O_BOUNDS: *list = a->bounds, *n = &a->nbounds; return;
+    default: *list = a->heldout, *n = &a->nheldout; return;
+    }
+}
+
 static int take(const cli_command *c, const opt_def *o, const char *v, cli_args *a)
 {
     switch (o->bit) {
     case O_ENGINE: a->engine = v; return 0;
+    case O_WEIGHTS: a->weights = v; return 0;
+    case O_OPTIMIZER: a->optimizer = v; return 0;
     case O_OUT: a->out = v; return 0;
     case O_JSON: a->json = 1; return 0;
     case O_CONTINUE: a->cont = 1; return 0;
@@ -125,9 +156,13 @@ static int take(const cli_command *c, const opt_def *o, const char *v, cli_args 
         return 0;
     case O_SET:
     case O_PARAM:
-    case O_VARY: {
-        const char **list = o->bit == O_SET ? a->sets : o->bit == O_PARAM ? a->params : a->vary;
-        int *n = o->bit == O_SET ? &a->nsets : o->bit == O_PARAM ? &a->nparams : &a->nvary;
+    case O_VARY:
+    case O_SETTINGS:
+    case O_BOUNDS:
+    case O_HELDOUT: {
+        const char **list;
+        int *n;
+        repeated(a, o->bit, &list, &n);
         if (*n == CLI_MAX_LIST) {
             fprintf(stderr, "walkbench %s: at most %d --%s\n", c->name, CLI_MAX_LIST, o->name);
             return EXIT_INPUT;
@@ -160,7 +195,7 @@ static int take(const cli_command *c, const opt_def *o, const char *v, cli_args 
         const long long x = strtoll(v, &end, 10);
         if (*v == '\0' || *end || errno == ERANGE || (double)x < o->lo || (double)x > o->hi) return bad(c, o, v);
         long *dst = o->bit == O_STEPS ? &a->steps : o->bit == O_JOBS ? &a->jobs
-                  : o->bit == O_DISCARD ? &a->discard : &a->period;
+                  : o->bit == O_DISCARD ? &a->discard : o->bit == O_EVALS ? &a->max_evals : &a->period;
         *dst = (long)x;
         return 0;
     }
@@ -173,7 +208,7 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a)
     a->argc = argc;
     a->argv = argv;
     a->time = a->period_tol = NAN;
-    a->steps = a->jobs = a->discard = a->period = -1;
+    a->steps = a->jobs = a->discard = a->period = a->max_evals = -1;
     struct option lopts[O_NOPT + 2];
     int n = 0;
     for (int i = 0; i < O_NOPT; ++i)
@@ -204,7 +239,7 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a)
                     o->name, c->name, c->name);
             return EXIT_INPUT;
         }
-        if (!(o->bit & (O_SET | O_PARAM | O_VARY | O_DT)) && (a->given & o->bit)) {
+        if (!(o->bit & (O_SET | O_PARAM | O_VARY | O_DT | O_SETTINGS | O_BOUNDS | O_HELDOUT)) && (a->given & o->bit)) {
             fprintf(stderr, "walkbench %s: --%s given twice\n", c->name, o->name);
             return EXIT_INPUT;
         }
@@ -264,6 +299,11 @@ int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc 
         fprintf(stderr, "%s\n", err.msg);
         return EXIT_INPUT;
     }
+    for (int i = 0; i < a->nsettings; ++i)
+        if (wb_settings_load(a->settings[i], d, &err) != WB_OK) {
+            fprintf(stderr, "walkbench %s: --settings %s\n", c->name, err.msg);
+            return EXIT_INPUT;
+        }
     for (int i = 0; i < a->nparams; ++i) {
         const char *v = a->params[i], *eq = strchr(v, '='), *dot = strchr(v, '.');
         char where[160], engine[64], key[64];
@@ -308,6 +348,17 @@ int cli_apply_dt(const cli_command *c, const cli_args *a, const wb_engine_ops *e
         return EXIT_INPUT;
     }
     return 0;
+}
+
+int cli_scenarios(const cli_args *a, const char *const **paths)
+{
+    static const char *const tables[] = {"table1", "table2"}; /* by name: cli_scenario_path */
+    if (a->npositional == 0) {
+        *paths = tables;
+        return 2;
+    }
+    *paths = (const char *const *)a->positional;
+    return a->npositional;
 }
 
 int cli_jobs(const cli_args *a)

@@ -36,7 +36,13 @@ enum {
     O_PERIOD = 1 << 13,  /* --period N */
     O_PERIOD_TOL = 1 << 14, /* --period-tol X */
     O_RESUME = 1 << 15,  /* --resume */
-    O_NOPT = 16
+    O_SETTINGS = 1 << 16, /* --settings FILE (repeatable) */
+    O_WEIGHTS = 1 << 17, /* --weights K=W,... */
+    O_BOUNDS = 1 << 18,  /* --bounds KEY=LO:HI (repeatable) */
+    O_EVALS = 1 << 19,   /* --max-evals N */
+    O_OPTIMIZER = 1 << 20, /* --optimizer NAME */
+    O_HELDOUT = 1 << 21, /* --heldout S.K=V (repeatable) */
+    O_NOPT = 22
 };
 
 /** Most values of a repeatable or list option. */
@@ -61,6 +67,15 @@ typedef struct cli_args {
     int json, cont, resume;
     const char *vary[CLI_MAX_LIST];    /**< --vary, in order */
     int nvary;
+    const char *settings[CLI_MAX_LIST]; /**< --settings files, in order */
+    int nsettings;
+    const char *bounds[CLI_MAX_LIST];  /**< --bounds, in order */
+    int nbounds;
+    const char *heldout[CLI_MAX_LIST]; /**< --heldout, in order */
+    int nheldout;
+    const char *weights;            /**< --weights */
+    const char *optimizer;          /**< --optimizer */
+    long max_evals;                 /**< --max-evals */
     char *positional[CLI_MAX_LIST];    /**< the other arguments */
     int npositional;
     char *buffers[CLI_MAX_LIST];       /**< owned copies (freed by cli_free) */
@@ -101,7 +116,8 @@ const char *cli_scenario_dir(void);
 int cli_scenario_path(const char *c, const char *arg, char *buf, size_t n);
 
 /** Loads SCENARIO (a file, or an installed scenario by name: cli_scenario_path)
- *  with --set, adds --param, and checks every engine setting
+ *  with --set, adds the --settings files' settings and then --param (a later
+ *  one wins), and checks every engine setting
  *  against the registry (an unknown engine or key, a bad value: named with
  *  its origin).  Returns 0 or EXIT_INPUT after printing the message. */
 int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc *d);
@@ -111,6 +127,11 @@ const wb_engine_ops *cli_engine(const cli_command *c, const cli_args *a);
 
 /** Applies --dt (one value) to engine e in d.  0 or EXIT_INPUT. */
 int cli_apply_dt(const cli_command *c, const cli_args *a, const wb_engine_ops *e, wb_desc *d);
+
+/** The SCENARIO arguments into *paths, or the paper's Tables I and II (the
+ *  installed scenarios table1 and table2, by name) when there are none;
+ *  returns how many. */
+int cli_scenarios(const cli_args *a, const char *const **paths);
 
 /** --jobs, or the number of cores. */
 int cli_jobs(const cli_args *a);
@@ -138,6 +159,6 @@ void cli_stopped(const cli_command *c, const cli_args *a, const char *msg);
 
 /* The subcommands (cli/cmd_*.c). */
 extern const cli_command cli_cmd_run, cli_cmd_bench, cli_cmd_sweep, cli_cmd_fixedpoint,
-    cli_cmd_paper, cli_cmd_engines, cli_cmd_keys, cli_cmd_dump, cli_cmd_scenarios;
+    cli_cmd_paper, cli_cmd_engines, cli_cmd_keys, cli_cmd_dump, cli_cmd_scenarios, cli_cmd_calibrate;
 
 #endif

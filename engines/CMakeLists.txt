@@ -88,6 +88,7 @@ if(WALKBENCH_WITH_BULLET)
   walkbench_engine(bullet SOURCES bullet/bullet_engine.cpp
     OPS wb_engine_bullet_forced wb_engine_bullet_native wb_engine_bullet_mb_forced
         wb_engine_bullet_mb_native wb_engine_bullet_implicit wb_engine_bullet_mb_implicit
+        wb_engine_bullet_native_fixed wb_engine_bullet_mb_native_fixed
     LIBS PkgConfig::BULLET
     DEFINITIONS WB_BULLET_VERSION="${BULLET_VERSION}")
 endif()

@@ -113,6 +113,16 @@ void wb_doc_table_end(wb_doc *d)
     wb_tprintf(&d->md, "\n");
 }
 
+void wb_doc_code(wb_doc *d, const char *lang, const char *text)
+{
+    const size_t n = strlen(text);
+    const int nl = n > 0 && text[n - 1] == '\n';
+    wb_tprintf(&d->md, "```%s\n%s%s```\n\n", lang ? lang : "", text, nl ? "" : "\n");
+    wb_tprintf(&d->html, "<pre><code>");
+    escaped(&d->html, text, n);
+    wb_tprintf(&d->html, "</code></pre>\n");
+}
+
 void wb_doc_figure(wb_doc *d, const char *dir, const char *name, const char *caption)
 {
     wb_tprintf(&d->md, "%s:\n\n![%s](%s.png)\n\n", caption, name, name);

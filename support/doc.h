@@ -61,6 +61,11 @@ void wb_doc_row(wb_doc *d, const char *cls, const char *const *cells);
 /** Closes the open table. */
 void wb_doc_table_end(wb_doc *d);
 
+/** A block of code or configuration text, shown verbatim: a fenced block
+ *  (```lang) in the .md, <pre><code> (escaped) in the .html.  lang
+ *  (nullable) names its language for the .md's highlighting. */
+void wb_doc_code(wb_doc *d, const char *lang, const char *text);
+
 /** A figure drawn by wb_plot_page into dir as name.png and name.svg: the
  *  caption, then the PNG by reference (Markdown) or the SVG inline (HTML,
  *  read from dir by wb_doc_write; the PNG's reference if it is missing). */

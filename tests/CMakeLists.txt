@@ -64,6 +64,8 @@ target_sources(test_runloop PRIVATE fake_engine.c)
 # Issue 9 bug 3: the forced engines' forces at t = 0 are the reference's.
 walkbench_test(test_forces_t0)
 walkbench_test(test_conformance)
+walkbench_test(test_calibrate)
+add_dependencies(test_calibrate walkbench)
 walkbench_test(test_pool)
 target_link_libraries(test_pool PRIVATE walkbench_support)
 walkbench_test(test_resume)

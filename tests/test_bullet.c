@@ -523,6 +523,42 @@ static void bullet_implicit_planar_exactly(void **state)
     }
 }
 
+/* bullet-native-fixed and bullet-mb-native-fixed, Bullet's contact as a
+ * stock user sets it: one stiffness and damping, set once.  Before the
+ * first step forces() is that spring at the initial state -- the static
+ * penetration's constants by default (wb_native_fixed_spring), kp and kd
+ * when they are given -- and the walk is the documented failure of a fixed
+ * linear spring (as ode-native-fixed's, docs/engines.md): it walks, the
+ * impacts too soft (peak N below 70 % of the law's), the step off by more
+ * than 1 %. */
+static void bullet_native_fixed_is_one_spring(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    double kp0, kd0;
+    wb_native_fixed_spring(&d, &kp0, &kd0);
+    const wb_engine_ops *const es[] = {&wb_engine_bullet_native_fixed, &wb_engine_bullet_mb_native_fixed};
+    const char *const given[] = {"kp", "5e4", "kd", "300"};
+    for (int k = 0; k < 2; ++k) {
+        const wb_engine_ops *e = es[k];
+        assert_int_equal(e->mode, WB_MODE_NATIVE_FIXED);
+        for (int set = 0; set < 2; ++set) {
+            const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
+            wb_roles roles;
+            wb_roles_init(&roles, &d, q0);
+            void *c = create_engine(&d, e, 0, given, set ? 2 : 0);
+            wb_foot_force ff[2];
+            e->forces(c, &roles, ff);
+            const double kp = set ? 5e4 : kp0, kd = set ? 300 : kd0;
+            const double N = fmax(0.0, kp * ff[0].delta + kd * ff[0].delta_dot);
+            assert_true(N > 1.0); /* Table I starts on leg 1, 0.63 mm deep */
+            assert_near(ff[0].N, N, 1e-12 * N);
+            e->destroy(c);
+        }
+        fixed_spring_documented_failure(e);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -538,6 +574,7 @@ int main(void)
         cmocka_unit_test(bullet_implicit_friction_bound),
         cmocka_unit_test(bullet_implicit_friction_is_smooth),
         cmocka_unit_test(bullet_implicit_planar_exactly),
+        cmocka_unit_test(bullet_native_fixed_is_one_spring),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

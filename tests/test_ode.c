@@ -137,15 +137,7 @@ static void ode_native_walks_and_follows_the_law(void **state)
 static void ode_native_fixed_documented_failure(void **state)
 {
     (void)state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    wb_result ref = run_engine(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
-    wb_result fx = run_engine(&d, &wb_engine_ode_native_fixed, 0, 10.0, NULL, NULL);
-    assert_false(fx.fell);
-    assert_false(fx.diverged);
-    assert_true(fx.summary.peak_normal < 0.7 * ref.summary.peak_normal);
-    assert_true(rel_diff(fx.summary.step_length, ref.summary.step_length) > 0.01);
-    wb_result_free(&ref);
-    wb_result_free(&fx);
+    fixed_spring_documented_failure(&wb_engine_ode_native_fixed);
 }
 
 /* ---- ode-implicit: the law in the rows --------------------------------------- */

@@ -3,6 +3,7 @@
  * status 2, and nothing written. */
 #include "test_util.h"
 
+#include "engines.h"
 #include "walkbench/fields.h"
 #include "walkbench/report.h"
 
@@ -451,6 +452,62 @@ static void key_list_from_the_table(void **state)
     free(text);
 }
 
+/* ---- a settings file (--settings) ----------------------------------------------- */
+
+/* Writes text to a fresh file under /tmp; returns its path (static). */
+static const char *settings_file(const char *text)
+{
+    static char path[64];
+    snprintf(path, sizeof path, "/tmp/wb_test_settings_XXXXXX");
+    const int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    fputs(text, f);
+    fclose(f);
+    return path;
+}
+
+/* wb_settings_load adds every ENGINE.KEY of "settings" after the
+ * description's own, numbers exactly, choices by name, each with the file
+ * as its origin; a file without "settings", with a value that is neither
+ * number nor string, or not JSON, is refused naming the file, and leaves
+ * the description as it was. */
+static void settings_file_adds_engine_settings(void **state)
+{
+    (void)state;
+    wb_desc d = wb_desc_default();
+    wb_error err = {{0}};
+    assert_int_equal(wb_desc_add_setting(&d, "ode-native-fixed", "kp", "1", "test", &err), WB_OK);
+    const char *p = settings_file("{\"engine\": \"x\", \"settings\": {\"ode-native-fixed\": "
+                                  "{\"kp\": 31622.776601683792, \"kd\": 0.1, \"stepper\": \"quick\"}}}");
+    assert_int_equal(wb_settings_load(p, &d, &err), WB_OK);
+    unlink(p);
+    assert_int_equal(d.nsettings, 4);
+    assert_string_equal(d.settings[1].key, "kp");
+    assert_non_null(strstr(d.settings[1].where, ": settings.ode-native-fixed.kp"));
+    wb_params prm;
+    const wb_engine_ops *e = wb_engine_find("ode-native-fixed");
+    assert_non_null(e);
+    assert_int_equal(wb_params_resolve(e, &d, &prm, &err), WB_OK);
+    assert_true(prm.v[wb_param_index(e, "kp")] == 31622.776601683792); /* the file's, read back exactly */
+    assert_true(prm.v[wb_param_index(e, "kd")] == 0.1);
+    assert_true(prm.v[wb_param_index(e, "stepper")] == 1);
+    const char *bad[] = {"{\"results\": []}", "{\"settings\": {\"ode-native-fixed\": {\"kp\": [1]}}}",
+                         "{\"settings\": {\"ode-native-fixed\": 3}}", "not json"};
+    const char *why[] = {"no \"settings\" object", "settings.ode-native-fixed.kp: expected a number or a string",
+                         "expected an object", "not a JSON file"};
+    for (int i = 0; i < 4; ++i) {
+        const wb_desc before = d;
+        p = settings_file(bad[i]);
+        assert_int_equal(wb_settings_load(p, &d, &err), WB_ERR_INPUT);
+        unlink(p);
+        assert_non_null(strstr(err.msg, p));
+        assert_non_null(strstr(err.msg, why[i]));
+        assert_int_equal(d.nsettings, before.nsettings);
+    }
+    assert_int_equal(wb_settings_load("/nonexistent.json", &d, &err), WB_ERR_IO);
+}
+
 /* ---- the CLI: exit status 2 and nothing written ------------------------------ */
 
 static void cli_rejects_bad_input(void **state)
@@ -509,6 +566,7 @@ int main(void)
         cmocka_unit_test(json_has_every_key),
         cmocka_unit_test(key_list_from_the_table),
         cmocka_unit_test(cli_rejects_bad_input),
+        cmocka_unit_test(settings_file_adds_engine_settings),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

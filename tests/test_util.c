@@ -132,6 +132,22 @@ void agrees_with_reference(const wb_engine_ops *e)
     wb_result_free(&r);
 }
 
+void fixed_spring_documented_failure(const wb_engine_ops *e)
+{
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_result ref = run_engine(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
+    wb_result fx = run_engine(&d, e, 0, 10.0, NULL, NULL);
+    print_message("%s: L %.6f T %.6f N %.2f (reference %.6f %.6f %.2f)\n", e->name, fx.summary.step_length,
+                  fx.summary.step_period, fx.summary.peak_normal, ref.summary.step_length, ref.summary.step_period,
+                  ref.summary.peak_normal);
+    assert_false(fx.fell);
+    assert_false(fx.diverged);
+    assert_true(fx.summary.peak_normal < 0.7 * ref.summary.peak_normal);
+    assert_true(rel_diff(fx.summary.step_length, ref.summary.step_length) > 0.01);
+    wb_result_free(&ref);
+    wb_result_free(&fx);
+}
+
 char *slurp(const char *path, size_t *len)
 {
     return wb_read_file(path, len);

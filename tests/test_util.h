@@ -59,6 +59,12 @@ double rel_diff(double a, double b);
  * peak normal force within 5 % (the bars of issues 3 and 4). */
 void agrees_with_reference(const wb_engine_ops *e);
 
+/* Engine e, a native-fixed mode at its defaults (the spring of the static
+ * penetration), on Table I for 10 s: the documented failure of a fixed
+ * linear spring (docs/engines.md) -- it walks, its peak normal force below
+ * 70 % of the reference's, its step length off by more than 1 %. */
+void fixed_spring_documented_failure(const wb_engine_ops *e);
+
 /* Runs the walkbench CLI with argv (argv[0] ignored), stdout into
  * stdout_path (NULL: discarded) and stderr into errbuf (nullable); returns
  * its exit status (-1 if it did not exit). */

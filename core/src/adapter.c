@@ -92,6 +92,13 @@ double wb_native_fixed_spring(const wb_desc *d, double *kp, double *kd)
     return delta0;
 }
 
+double wb_native_fixed_default(const wb_desc *d, const char *name)
+{
+    double kp, kd;
+    wb_native_fixed_spring(d, &kp, &kd);
+    return !strcmp(name, "kp") ? kp : !strcmp(name, "kd") ? kd : NAN;
+}
+
 void wb_native_share(int n, const double depth[], double kp[], double kd[])
 {
     if (n <= 1) return;

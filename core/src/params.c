@@ -74,6 +74,19 @@ void wb_param_format(const wb_param_def *def, double value, char *buf, size_t le
         snprintf(buf, len, "%.10g", value);
 }
 
+void wb_param_range_text(const wb_param_def *p, char *buf, size_t len)
+{
+    if (p->type != WB_PARAM_CHOICE) {
+        snprintf(buf, len, "%g..%g", p->lo, p->hi);
+        return;
+    }
+    buf[0] = '\0';
+    for (int c = 0; p->choices[c]; ++c) {
+        const size_t n = strlen(buf);
+        snprintf(buf + n, len - n, "%s%s", c ? "|" : "", p->choices[c]);
+    }
+}
+
 int wb_params_resolve(const wb_engine_ops *e, const wb_desc *d, wb_params *out, wb_error *err)
 {
     WB_ASSERT(e->nparams >= 0 && e->nparams <= WB_MAX_PARAMS);

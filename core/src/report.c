@@ -296,3 +296,38 @@ char *wb_read_file(const char *path, size_t *len)
     if (len) *len = n;
     return buf;
 }
+
+cJSON *wb_engine_json(const wb_engine_ops *e)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "name", e->name);
+    cJSON_AddStringToObject(o, "mode", wb_engine_mode_name(e->mode));
+    cJSON_AddStringToObject(o, "library", e->library);
+    cJSON_AddStringToObject(o, "version", e->version);
+    cJSON_AddStringToObject(o, "summary", e->summary);
+    cJSON_AddBoolToObject(o, "adaptive", (e->flags & WB_ENGINE_ADAPTIVE) != 0);
+    cJSON_AddBoolToObject(o, "thread_bound", (e->flags & WB_ENGINE_THREAD_BOUND) != 0);
+    cJSON_AddBoolToObject(o, "process_global", (e->flags & WB_ENGINE_PROCESS_GLOBAL) != 0);
+    cJSON_AddBoolToObject(o, "soft_friction", (e->flags & WB_ENGINE_SOFT_FRICTION) != 0);
+    cJSON *ps = cJSON_AddArrayToObject(o, "params");
+    for (int k = 0; k < e->nparams; ++k) {
+        const wb_param_def *p = &e->params[k];
+        char def[32], range[128];
+        wb_param_format(p, p->def, def, sizeof def);
+        wb_param_range_text(p, range, sizeof range);
+        cJSON *pj = cJSON_CreateObject();
+        cJSON_AddStringToObject(pj, "name", p->name);
+        cJSON_AddStringToObject(pj, "unit", p->unit);
+        cJSON_AddStringToObject(pj, "default", def);
+        cJSON_AddStringToObject(pj, "range", range);
+        cJSON_AddStringToObject(pj, "help", p->help);
+        if (p->flags & WB_PARAM_FIT) {
+            cJSON *fit = cJSON_AddObjectToObject(pj, "calibrated");
+            cJSON_AddNumberToObject(fit, "lo", p->fit_lo);
+            cJSON_AddNumberToObject(fit, "hi", p->fit_hi);
+            cJSON_AddBoolToObject(fit, "log_domain", (p->flags & WB_PARAM_LOG) != 0);
+        }
+        cJSON_AddItemToArray(ps, pj);
+    }
+    return o;
+}

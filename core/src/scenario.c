@@ -8,7 +8,9 @@
 #include "walkbench/scenario.h"
 
 #include "walkbench/fields.h"
+#include "walkbench/report.h"
 
+#include <cjson/cJSON.h>
 #include <errno.h>
 #include <ini.h>
 #include <stdio.h>
@@ -426,4 +428,45 @@ int wb_scenario_dump(FILE *out, const wb_desc *d)
         fprintf(out, "%s = %s\n", s->key, s->value);
     }
     return ferror(out) ? WB_ERR_IO : WB_OK;
+}
+
+int wb_settings_load(const char *path, wb_desc *d, wb_error *err)
+{
+    size_t len = 0;
+    char *text = wb_read_file(path, &len);
+    if (!text) return wb_fail(err, WB_ERR_IO, "%s: cannot read the settings file", path);
+    cJSON *j = cJSON_ParseWithLength(text, len);
+    free(text);
+    if (!j) return wb_fail(err, WB_ERR_INPUT, "%s: not a JSON file", path);
+    const cJSON *all = cJSON_GetObjectItemCaseSensitive(j, "settings");
+    int rc = WB_OK;
+    wb_desc out = *d;
+    if (!cJSON_IsObject(all))
+        rc = wb_fail(err, WB_ERR_INPUT, "%s: no \"settings\" object ({\"ENGINE\": {\"KEY\": VALUE}}, as calibrate.json has)",
+                     path);
+    const cJSON *eng = NULL;
+    if (rc == WB_OK) cJSON_ArrayForEach(eng, all) {
+        const cJSON *kv = NULL;
+        if (!cJSON_IsObject(eng)) {
+            rc = wb_fail(err, WB_ERR_INPUT, "%s: settings.%s: expected an object of KEY: VALUE", path, eng->string);
+            break;
+        }
+        cJSON_ArrayForEach(kv, eng) {
+            char where[192], number[48];
+            snprintf(where, sizeof where, "%.118s: settings.%.30s.%.30s", path, eng->string, kv->string);
+            const char *value = kv->valuestring;
+            if (cJSON_IsNumber(kv)) {
+                wb_format_number(kv->valuedouble, number, sizeof number);
+                value = number;
+            } else if (!cJSON_IsString(kv)) {
+                rc = wb_fail(err, WB_ERR_INPUT, "%s: expected a number or a string", where);
+                break;
+            }
+            if ((rc = wb_desc_add_setting(&out, eng->string, kv->string, value, where, err)) != WB_OK) break;
+        }
+        if (rc != WB_OK) break;
+    }
+    cJSON_Delete(j);
+    if (rc == WB_OK) *d = out;
+    return rc;
 }

@@ -14,7 +14,12 @@
 //   bullet-mb-implicit
 //       btMultiBodyDynamicsWorld, a fixed massless base, a planar joint for
 //       leg 1 and a revolute joint for leg 2, damping zero (Bullet's
-//       default is 0.04).
+//       default is 0.04);
+//   bullet-native-fixed, bullet-mb-native-fixed   the native contact of
+//       either build with its stiffness and damping set once, when the
+//       engine is made, as a stock Bullet user sets them (parameters kp,
+//       kd; default: the law linearized at the static penetration,
+//       wb_native_fixed_spring).
 //
 // Forced: the feet have no contact response (CF_NO_CONTACT_RESPONSE keeps
 // Bullet's collision detection); in the pre-tick callback each loaded
@@ -37,6 +42,10 @@
 // friction), solved by its constraint solver with the dynamics, read back as
 // the native modes' are: the derivation, with the Bullet source lines it
 // rests on, is the comment block "implicit modes" in Engine.
+//
+// Native-fixed: the native contact, setContactStiffnessAndDamping(kp, kd)
+// called once on each leg at creation (Bullet copies the values into every
+// manifold point it makes); only the response switch follows the roles.
 
 #include "bullet_engine.h"
 
@@ -61,7 +70,7 @@ static_assert(sizeof(btScalar) == sizeof(double),
 
 namespace {
 
-enum class Mode { Forced, Native, Implicit };
+enum class Mode { Forced, Native, NativeFixed, Implicit };
 
 // A leg's centre of mass [m], rotation (row-major), velocity [m/s] and
 // angular velocity about Z [rad/s], in the world.
@@ -97,6 +106,7 @@ struct Engine {
     Mode mode = Mode::Forced;
     double dt = 0, t = 0;
     double deltaFloor = 0; // native: the spring's onset floor [m]
+    double kp0 = 0, kd0 = 0; // native-fixed: the contact's stiffness [N/m] and damping [N s/m]
     bool stepped = false; // at least one step taken
     const char *name = "";
 
@@ -265,6 +275,11 @@ struct Engine {
     // the onset floor (wb_native_spring); false: no spring.
     bool nativeSpring(double delta, double &kp, double &kd) const
     {
+        if (mode == Mode::NativeFixed) { // the constants, at every depth
+            kp = kp0;
+            kd = kd0;
+            return true;
+        }
         return wb_native_spring(&d->contact, delta, deltaFloor, &kp, &kd) != 0;
     }
 
@@ -304,8 +319,8 @@ struct Engine {
             o->setCollisionFlags(respond ? (o->getCollisionFlags() & ~btCollisionObject::CF_NO_CONTACT_RESPONSE)
                                          : (o->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE));
             // Bullet copies the stiffness into each manifold point it makes,
-            // responding or not
-            if (spring) o->setContactStiffnessAndDamping(kp, kd);
+            // responding or not (native-fixed: set once, at creation)
+            if (spring && mode != Mode::NativeFixed) o->setContactStiffnessAndDamping(kp, kd);
         }
     }
 
@@ -923,6 +938,7 @@ void configure_leg_object(Engine &E, btCollisionObject *o, int i)
     o->setActivationState(DISABLE_DEACTIVATION);
     if (E.mode == Mode::Forced)
         o->setCollisionFlags(o->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+    if (E.mode == Mode::NativeFixed) o->setContactStiffnessAndDamping(E.kp0, E.kd0); // once
     (void)i;
 }
 
@@ -1009,13 +1025,15 @@ int fail(wb_error *err, int code, const char *name, const char *what)
     return wb_fail(err, code, "%s: %s", name, what);
 }
 
-// The parameters of every Bullet mode; native adds its spring's onset floor.
-enum { P_DT, P_ITERATIONS, NPARAMS, P_FLOOR = NPARAMS, NPARAMS_NATIVE };
-#define BULLET_PARAMS(DT)                                                                              \
+// The parameters of every Bullet mode; native adds its spring's onset floor,
+// native-fixed its spring and damper.
+enum { P_DT, P_ITERATIONS, NPARAMS, P_FLOOR = NPARAMS, NPARAMS_NATIVE, P_KP = NPARAMS, P_KD, NPARAMS_FIXED };
+#define BULLET_PARAMS(DT)                                                                                \
     {.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = DT, .lo = 1e-7, .hi = 0.05, .choices = nullptr, \
-     .help = "fixed time step (one substep per step)"},                                                   \
-    {.name = "iterations", .unit = "-", .type = WB_PARAM_INT, .def = WB_BULLET_SOLVER_ITERATIONS, .lo = 1,   \
-     .hi = 100000, .choices = nullptr, .help = "the constraint solver's iterations"}
+     .help = "fixed time step (one substep per step)", .flags = 0, .fit_lo = 0, .fit_hi = 0},              \
+    {.name = "iterations", .unit = "-", .type = WB_PARAM_INT, .def = WB_BULLET_SOLVER_ITERATIONS, .lo = 1,     \
+     .hi = 100000, .choices = nullptr, .help = "the constraint solver's iterations", .flags = 0, .fit_lo = 0,  \
+     .fit_hi = 0}
 const wb_param_def forced_params[NPARAMS] = {BULLET_PARAMS(WB_BULLET_FORCED_DT)};
 enum { P_THETA = NPARAMS, P_PASSES, P_PASS_TOL };
 const wb_param_def implicit_params[] = {
@@ -1035,7 +1053,10 @@ const wb_param_def native_params[NPARAMS_NATIVE] = {
     BULLET_PARAMS(WB_BULLET_NATIVE_DT),
     {.name = "delta_floor", .unit = "m", .type = WB_PARAM_REAL, .def = WB_BULLET_DELTA_FLOOR, .lo = 0.0,
      .hi = 1e-3, .choices = nullptr,
-     .help = "kp, kd are the law's at max(delta, delta_floor); 0: no contact response at or above zero depth"}};
+     .help = "kp, kd are the law's at max(delta, delta_floor); 0: no contact response at or above zero depth",
+     .flags = 0, .fit_lo = 0, .fit_hi = 0}};
+const wb_param_def native_fixed_params[NPARAMS_FIXED] = {BULLET_PARAMS(WB_BULLET_NATIVE_DT),
+                                                         WB_NATIVE_FIXED_KP_PARAM, WB_NATIVE_FIXED_KD_PARAM};
 
 int create(const wb_desc *d, const wb_params *p, void **content, wb_error *err, bool multibody, Mode mode,
            const char *name) noexcept
@@ -1058,6 +1079,11 @@ int create(const wb_desc *d, const wb_params *p, void **content, wb_error *err, 
             E->lawTheta = p->v[P_THETA];
             E->passes = (int)p->v[P_PASSES];
             E->passTol = p->v[P_PASS_TOL];
+        }
+        if (mode == Mode::NativeFixed) { // the law at the static penetration, unless set
+            wb_native_fixed_spring(d, &E->kp0, &E->kd0);
+            if (!std::isnan(p->v[P_KP])) E->kp0 = p->v[P_KP];
+            if (!std::isnan(p->v[P_KD])) E->kd0 = p->v[P_KD];
         }
         build_world(*E, (int)p->v[P_ITERATIONS]);
         if (multibody)
@@ -1086,10 +1112,10 @@ static int bt_advance(void *content, const wb_roles *roles, double t_stop, wb_lo
     ev->n = 0;
     try {
         const double h = wb_step_size(E->t, E->dt, t_stop);
-        if (E->mode == Mode::Native) E->prepareNative(h);
+        if (E->mode != Mode::Forced) E->prepareNative(h);
         // one substep of exactly h (maxSubSteps = 0: a variable step)
         E->world->stepSimulation(h, 0);
-        if (E->mode == Mode::Native) E->readNative(h);
+        if (E->mode != Mode::Forced) E->readNative(h);
         for (int i = 0; i < 2; ++i) E->theta[i] = E->angle(i);
         if (E->mode == Mode::Implicit) E->readImplicit(h); // the state now: after the angles
         E->t += h;
@@ -1235,5 +1261,11 @@ BULLET_ENGINE(wb_engine_bullet_mb_native, "bullet-mb-native", true, Mode::Native
 BULLET_ENGINE(wb_engine_bullet_mb_implicit, "bullet-mb-implicit", true, Mode::Implicit, WB_MODE_IMPLICIT,
               WB_ENGINE_NATIVE_FORCE, implicit_params,
               "Featherstone multibody, the law linearized into Bullet's contact rows (friction rows completed)");
+BULLET_ENGINE(wb_engine_bullet_native_fixed, "bullet-native-fixed", false, Mode::NativeFixed,
+              WB_MODE_NATIVE_FIXED, WB_ENGINE_NATIVE_FORCE, native_fixed_params,
+              "rigid bodies, Bullet's contact stiffness and damping set once (default: at the static penetration)");
+BULLET_ENGINE(wb_engine_bullet_mb_native_fixed, "bullet-mb-native-fixed", true, Mode::NativeFixed,
+              WB_MODE_NATIVE_FIXED, WB_ENGINE_NATIVE_FORCE, native_fixed_params,
+              "Featherstone multibody, Bullet's contact stiffness and damping set once (default: static penetration)");
 
 } // extern "C"

@@ -42,6 +42,8 @@ extern const wb_engine_ops wb_engine_bullet_mb_forced;
 extern const wb_engine_ops wb_engine_bullet_mb_native;
 extern const wb_engine_ops wb_engine_bullet_implicit;
 extern const wb_engine_ops wb_engine_bullet_mb_implicit;
+extern const wb_engine_ops wb_engine_bullet_native_fixed;
+extern const wb_engine_ops wb_engine_bullet_mb_native_fixed;
 
 /** For tests: the walker's linear momentum now [kg m/s] (x, y), its total
  *  mass times gravity [N] (x, y), and the sum of the contact forces applied

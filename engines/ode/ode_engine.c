@@ -239,10 +239,8 @@ static const wb_param_def ode_implicit_params[NPARAMS_IMPLICIT] = {
 };
 static const wb_param_def ode_fixed_params[NPARAMS_FIXED] = {
     ODE_COMMON_PARAMS(WB_ODE_NATIVE_DT),
-    [P_KP] = {.name = "kp", .unit = "N/m", .type = WB_PARAM_REAL, .def = NAN, .lo = 1.0, .hi = 1e12,
-              .help = "contact spring; default k delta0^1/2 at the static penetration delta0 of the whole weight"},
-    [P_KD] = {.name = "kd", .unit = "N s/m", .type = WB_PARAM_REAL, .def = NAN, .lo = 0.0, .hi = 1e12,
-              .help = "contact damper; default c delta0^3/2"},
+    [P_KP] = WB_NATIVE_FIXED_KP_PARAM,
+    [P_KD] = WB_NATIVE_FIXED_KD_PARAM,
 };
 
 static int ode_create(const wb_desc *d, const wb_params *prm, void **content, wb_error *err, int mode,

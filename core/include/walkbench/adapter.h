@@ -139,6 +139,33 @@ int wb_native_spring(const wb_contact *c, double delta, double floor, double *kp
  *  [N/m], kd0 = c δ0^3/2 [N s/m].  Returns δ0.  Pure. */
 double wb_native_fixed_spring(const wb_desc *d, double *kp, double *kd);
 
+/** The default of a native-fixed mode's parameter `name` for d: "kp" and
+ *  "kd" are wb_native_fixed_spring's; NaN for any other name.  What a
+ *  calibration starts from and compares with (the static-penetration
+ *  settings).  Pure. */
+double wb_native_fixed_default(const wb_desc *d, const char *name);
+
+/** A native-fixed mode's two parameter rows (engine.h's wb_param_def, in
+ *  declaration order so that C++ accepts them): kp [N/m] and kd [N s/m],
+ *  default NaN (wb_native_fixed_spring's at the description), fitted by
+ *  `walkbench calibrate` in the log domain within physical bounds.  For a
+ *  walker of a few kg (Table I's weighs 19.6 N): kp from 1e2 N/m (the
+ *  weight would sink the foot by 0.2 m, half a leg) to 1e8 N/m (0.2 um,
+ *  stiffer than Hertz's k delta^1/2 at any depth a step reaches); kd from
+ *  0.1 N s/m (a damping ratio ~1e-4 at kp0) to 1e5 N s/m (an impact
+ *  stopped within one step at any dt of the ladder).  An engine maps them
+ *  to its own knobs (ODE's soft_erp/soft_cfm at dt, Bullet's contact
+ *  stiffness and damping, MuJoCo's direct solref). */
+#define WB_NATIVE_FIXED_KP_PARAM                                                                    \
+    {.name = "kp", .unit = "N/m", .type = WB_PARAM_REAL, .def = NAN, .lo = 0.0, .hi = 1e12,          \
+     .choices = NULL,                                                                               \
+     .help = "contact spring; default k delta0^1/2 at the static penetration delta0 of the whole weight", \
+     .flags = WB_PARAM_FIT | WB_PARAM_LOG, .fit_lo = 1e2, .fit_hi = 1e8}
+#define WB_NATIVE_FIXED_KD_PARAM                                                                    \
+    {.name = "kd", .unit = "N s/m", .type = WB_PARAM_REAL, .def = NAN, .lo = 0.0, .hi = 1e12,        \
+     .choices = NULL, .help = "contact damper; default c delta0^3/2",                               \
+     .flags = WB_PARAM_FIT | WB_PARAM_LOG, .fit_lo = 1e-1, .fit_hi = 1e5}
+
 /** One foot's native spring-damper shared among the n contact points an
  *  engine's collision reports for it (a box foot's corners; a round foot
  *  has one).  On entry kp[k] [N/m] and kd[k] [N s/m] are what point k

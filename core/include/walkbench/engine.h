@@ -69,6 +69,16 @@ typedef enum wb_param_type {
     WB_PARAM_CHOICE    /**< one of `choices`; the value is its index */
 } wb_param_type;
 
+/** Flags of a parameter. */
+enum {
+    WB_PARAM_FIT = 1u << 0, /**< a contact setting `walkbench calibrate` fits
+                                 (a native-fixed mode's), searched within
+                                 [fit_lo, fit_hi] */
+    WB_PARAM_LOG = 1u << 1  /**< searched in the log domain (fit_lo > 0):
+                                 a stiffness or a damping, whose plausible
+                                 values span decades */
+};
+
 /** One parameter of an engine mode. */
 typedef struct wb_param_def {
     const char *name;   /**< key, as in ENGINE.KEY (e.g. "dt", "stepper") */
@@ -80,6 +90,10 @@ typedef struct wb_param_def {
     double lo, hi;      /**< inclusive range (REAL and INT) */
     const char *const *choices; /**< CHOICE: NULL-terminated names */
     const char *help;   /**< one line */
+    unsigned flags;     /**< WB_PARAM_* (0: an ordinary setting) */
+    double fit_lo, fit_hi; /**< WB_PARAM_FIT: the physical search bounds
+                                [unit], inside [lo, hi]; a calibration may
+                                narrow them (`calibrate --bounds`) */
 } wb_param_def;
 
 /** Most parameters a mode may have. */
@@ -180,6 +194,9 @@ int wb_param_parse(const wb_param_def *def, const char *text, double *value, wb_
 
 /** Formats value of def as text ("quick", "1e-4", "20"). */
 void wb_param_format(const wb_param_def *def, double value, char *buf, size_t len);
+
+/** def's range as text: "LO..HI", or a CHOICE's "a|b|c". */
+void wb_param_range_text(const wb_param_def *def, char *buf, size_t len);
 
 /** e's parameters for a run of d: the table's defaults, then every setting
  *  of d addressed to e (d->settings with engine == e->name) in order.

@@ -24,6 +24,12 @@ struct cJSON *wb_result_json(const wb_desc *d, const wb_result *r, int last_step
  *  result's "description". */
 struct cJSON *wb_desc_json(const wb_desc *d);
 
+/** Engine mode e as a JSON object (caller frees with cJSON_Delete): its
+ *  name, mode, library, version, summary, flags and parameter table (each
+ *  parameter's name, unit, default, range, help and, for a calibrated one,
+ *  its search bounds) -- an entry of `walkbench engines --json`. */
+struct cJSON *wb_engine_json(const wb_engine_ops *e);
+
 /** Writes the step records as CSV (header line first). */
 int wb_steps_csv(FILE *f, const wb_result *r);
 

@@ -52,6 +52,19 @@ void wb_scenario_print_keys(FILE *f);
  *  WB_OK or WB_ERR_IO. */
 int wb_scenario_dump(FILE *f, const wb_desc *d);
 
+/** Adds to d every engine setting of the JSON file at path, after d's own:
+ *  its top-level "settings" object, {"ENGINE": {"KEY": VALUE, ...}, ...},
+ *  each VALUE a number (written so that it reads back exactly) or a string
+ *  (a choice by name) -- what `walkbench calibrate` writes in
+ *  calibrate.json.  Each setting's origin (`where`) is
+ *  "PATH: settings.ENGINE.KEY"; engine, key and value are checked when an
+ *  engine resolves them (wb_params_resolve), as a scenario's are.  Returns
+ *  WB_OK; WB_ERR_IO when the file cannot be read; WB_ERR_INPUT when it is
+ *  not JSON, has no "settings" object, holds a value that is neither a
+ *  number nor a string, or more settings than d can hold.  *d is unchanged
+ *  on failure. */
+int wb_settings_load(const char *path, wb_desc *d, wb_error *err);
+
 #ifdef __cplusplus
 }
 #endif

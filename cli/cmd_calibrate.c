@@ -1,0 +1,129 @@
+/* walkbench calibrate — the fixed contact settings of a native-fixed mode
+ * that best reproduce the reference (studies/calibrate.h). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "calibrate.h"
+#include "options.h"
+#include "walkbench/report.h"
+
+static int run(const cli_command *c, cli_args *a)
+{
+    const char *const *scen;
+    const int nscen = cli_scenarios(a, &scen);
+    if (nscen > WB_CALIB_MAX_SCEN) {
+        fprintf(stderr, "walkbench calibrate: at most %d scenarios\n", WB_CALIB_MAX_SCEN);
+        return EXIT_INPUT;
+    }
+    if (!a->engine) {
+        fprintf(stderr, "walkbench calibrate: --engine is required: a native-fixed mode ('walkbench engines')\n");
+        return EXIT_INPUT;
+    }
+    const wb_engine_ops *e = cli_engine(c, a);
+    if (!e) return EXIT_INPUT;
+    wb_error err = {{0}};
+    wb_calib_space space;
+    if (wb_calib_space_init(&space, e, a->bounds, a->nbounds, &err) != WB_OK) {
+        fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
+        return EXIT_INPUT;
+    }
+    wb_calib_plan plan = {.engine = e, .fit_names = scen, .nfit = nscen, .weights = wb_calib_weights_default(),
+                          .bounds = a->bounds, .nbounds = a->nbounds, .opts = wb_calib_opts_default(),
+                          .jobs = cli_jobs(a), .time = (a->given & O_TIME) ? a->time : 0.0,
+                          .progress = isatty(STDERR_FILENO) ? 2 : 1};
+    if (a->weights && wb_calib_weights_parse(a->weights, &plan.weights, &err) != WB_OK) {
+        fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
+        return EXIT_INPUT;
+    }
+    if (a->optimizer && wb_calib_method_parse(a->optimizer, &plan.opts.method, &err) != WB_OK) {
+        fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
+        return EXIT_INPUT;
+    }
+    if (a->max_evals > 0) plan.opts.max_evals = (int)a->max_evals;
+    if (a->nheldout == 1 && !strcmp(a->heldout[0], "none")) plan.no_heldout = 1;
+    else {
+        plan.heldout = a->heldout;
+        plan.nheldout = a->nheldout;
+    }
+    wb_desc *descs = calloc((size_t)nscen, sizeof *descs);
+    if (!descs) return EXIT_FAIL;
+    for (int s = 0; s < nscen; ++s) {
+        int rc = cli_load(c, a, scen[s], &descs[s]);
+        if (!rc) rc = cli_apply_dt(c, a, e, &descs[s]);
+        if (rc) {
+            free(descs);
+            return rc;
+        }
+    }
+    plan.fit = descs;
+    const char *out = a->out ? a->out : "calibrate-out";
+    if (wb_mkdirs(out, &err) != WB_OK) {
+        fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
+        free(descs);
+        return EXIT_FAIL;
+    }
+    plan.workdir = out;
+    wb_calib_result r;
+    int rc = wb_calib_run(&plan, &r, &err);
+    if (rc != WB_OK) {
+        fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
+        free(descs);
+        return cli_exit(rc);
+    }
+    rc = wb_calib_write(&plan, &r, out, &err);
+    free(descs);
+    if (rc != WB_OK) {
+        fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
+        wb_calib_result_free(&r);
+        return EXIT_FAIL;
+    }
+    if (a->json) {
+        rc = cli_print_file(out, "calibrate.json") ? EXIT_FAIL : 0;
+    } else {
+        printf("walkbench calibrate: %s at dt %g s, %d evaluations (%s) in %.0f s\n", e->name, r.dt, r.min.evals,
+               r.min.stop, r.wall);
+        for (int k = 0; k < r.space.n; ++k) {
+            const wb_param_def *p = &e->params[r.space.index[k]];
+            printf("  %-4s %.7g %s (static penetration %.4g)\n", p->name, r.fitted[k], p->unit, r.before[k]);
+        }
+        printf("  objective on the fitted scenarios %.4g -> %.4g", r.J_before, r.J_after);
+        if (isfinite(r.J_held_before)) printf(", held out %.4g -> %.4g", r.J_held_before, r.J_held_after);
+        printf("\n");
+        for (int i = 0; i < r.ncases; ++i) {
+            const wb_calib_case *k = &r.cases[i];
+            printf("  %-8s %s: L %+.2f%% -> %+.2f%%, N %+.2f%% -> %+.2f%%%s\n", k->heldout ? "held out" : "fitted",
+                   k->name, 100 * k->e_before.L, 100 * k->e_after.L, 100 * k->e_before.N, 100 * k->e_after.N,
+                   k->after.verdict != WB_CAL_WALKS ? " (after: does not walk)" : "");
+        }
+    }
+    fprintf(stderr, "walkbench calibrate: wrote %s/calibrate.md, calibrate.html, calibrate.json\n", out);
+    wb_calib_result_free(&r);
+    return rc;
+}
+
+const cli_command cli_cmd_calibrate = {
+    .name = "calibrate",
+    .synopsis = "[SCENARIO...] --engine E",
+    .about =
+        "Finds the fixed contact settings of a native-fixed mode (E: ode-native-fixed, bullet-native-fixed,\n"
+        "bullet-mb-native-fixed, any mode of that kind built in) that best reproduce the reference on the\n"
+        "scenarios (default scenarios/table1.ini and scenarios/table2.ini) at the engine's dt (--dt): the\n"
+        "parameters its table marks for calibration ('walkbench engines' lists them and their bounds),\n"
+        "searched in the log domain within --bounds by NLopt's derivative-free --optimizer, each evaluation\n"
+        "a whole run of every scenario in parallel on --jobs workers.  The objective: the mean over the\n"
+        "scenarios of the weighted mean square of the relative errors of step length, step period, peak\n"
+        "normal force and peak |friction| against the reference (--weights); a run that falls scores the\n"
+        "fall weight.  Then the static-penetration settings and the fitted ones on the fitted scenarios and\n"
+        "on held-out variants of the first (--heldout), side by side, and the fitted values as snippets (ODE\n"
+        "dSurfaceParameters, Gazebo SDF, Bullet setContactStiffnessAndDamping, a scenario section,\n"
+        "calibrate.json), each read back.  Writes DIR/calibrate.json (its \"settings\" for --settings),\n"
+        "DIR/calibrate.md, DIR/calibrate.html and the convergence plot (DIR: --out, default calibrate-out).\n"
+        "A progress line per evaluation on stderr.  Exit status 0 when the calibration ran; 2 for bad\n"
+        "arguments (an engine without a fixed native mode, bad bounds); 1 when it failed.\n",
+    .options = O_ENGINE | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_WEIGHTS |
+               O_BOUNDS | O_EVALS | O_OPTIMIZER | O_HELDOUT,
+    .run = run,
+};

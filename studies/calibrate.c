@@ -1,0 +1,771 @@
+/* walkbench — calibration of a fixed native contact (calibrate.h): the
+ * search space, the optimizer, the objective's runs on the pool, the
+ * held-out scenarios and the validation. */
+#include "calibrate.h"
+
+#include <errno.h>
+#include <math.h>
+#include <nlopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "engines.h"
+#include "pool.h"
+#include "reference/reference.h"
+#include "walkbench/adapter.h"
+#include "walkbench/fields.h"
+#include "walkbench/run.h"
+#include "walkbench/scenario.h"
+
+const char *const wb_calib_default_heldout[4] = {"model.gamma=0.01", "model.gamma=0.04", "contact.k=0.5e6",
+                                                 "contact.k=1.5e6"};
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* ---- weights -------------------------------------------------------------------- */
+
+wb_calib_weights wb_calib_weights_default(void)
+{
+    return (wb_calib_weights){.length = 1, .period = 1, .normal = 1, .friction = 1, .fall = 10};
+}
+
+int wb_calib_weights_parse(const char *text, wb_calib_weights *w, wb_error *err)
+{
+    static const char *const keys[] = {"length", "period", "normal", "friction", "fall"};
+    wb_calib_weights out = *w;
+    double *dst[] = {&out.length, &out.period, &out.normal, &out.friction, &out.fall};
+    const char *p = text;
+    while (*p) {
+        const char *end = strchr(p, ',');
+        const size_t n = end ? (size_t)(end - p) : strlen(p);
+        char item[64];
+        if (n == 0 || n >= sizeof item)
+            return wb_fail(err, WB_ERR_INPUT, "--weights %s: expected KEY=W,... (keys length, period, normal, "
+                                              "friction, fall)", text);
+        memcpy(item, p, n);
+        item[n] = '\0';
+        char *eq = strchr(item, '=');
+        int k = -1;
+        if (eq) {
+            *eq = '\0';
+            for (int i = 0; i < 5; ++i)
+                if (!strcmp(item, keys[i])) k = i;
+        }
+        char *num_end = NULL;
+        const double v = eq ? strtod(eq + 1, &num_end) : NAN;
+        if (k < 0 || !eq || num_end == eq + 1 || *num_end || !isfinite(v) || v < 0 || (k == 4 && !(v > 0)))
+            return wb_fail(err, WB_ERR_INPUT,
+                           "--weights: '%.*s': expected KEY=W with KEY one of length, period, normal, friction "
+                           "(W >= 0) or fall (W > 0)", (int)n, p);
+        *dst[k] = v;
+        p += n + (end ? 1 : 0);
+    }
+    if (!(out.length + out.period + out.normal + out.friction > 0))
+        return wb_fail(err, WB_ERR_INPUT, "--weights %s: the four figures' weights are all zero", text);
+    *w = out;
+    return WB_OK;
+}
+
+/* ---- the space ---------------------------------------------------------------------- */
+
+static int fitted_count(const wb_engine_ops *e)
+{
+    int n = 0;
+    for (int i = 0; i < e->nparams; ++i) n += (e->params[i].flags & WB_PARAM_FIT) != 0;
+    return n;
+}
+
+int wb_calib_check_engine(const wb_engine_ops *e, wb_error *err)
+{
+    if (e->mode == WB_MODE_NATIVE_FIXED && fitted_count(e) > 0) return WB_OK;
+    char list[512] = "";
+    for (int i = 0; wb_engine_at(i); ++i) {
+        const wb_engine_ops *o = wb_engine_at(i);
+        if (o->mode != WB_MODE_NATIVE_FIXED || fitted_count(o) == 0) continue;
+        const size_t n = strlen(list);
+        snprintf(list + n, sizeof list - n, "%s%s", n ? ", " : "", o->name);
+    }
+    if (e->mode != WB_MODE_NATIVE_FIXED)
+        return wb_fail(err, WB_ERR_INPUT,
+                       "engine %s is a %s mode: calibrate fits the fixed contact settings of a native-fixed mode "
+                       "(built in: %s)", e->name, wb_engine_mode_name(e->mode), list[0] ? list : "none");
+    return wb_fail(err, WB_ERR_INPUT, "engine %s has no parameter marked for calibration (WB_PARAM_FIT) "
+                                      "(calibrated modes built in: %s)", e->name, list[0] ? list : "none");
+}
+
+/* Checks one parameter's search bounds. */
+static int check_bounds(const wb_engine_ops *e, const wb_param_def *p, double lo, double hi, int log_domain,
+                        const char *origin, wb_error *err)
+{
+    if (!(lo < hi) || !isfinite(lo) || !isfinite(hi))
+        return wb_fail(err, WB_ERR_INPUT, "%s: %s.%s: bounds %g:%g: expected LO < HI, both finite", origin,
+                       e->name, p->name, lo, hi);
+    if (lo < p->lo || hi > p->hi)
+        return wb_fail(err, WB_ERR_INPUT, "%s: %s.%s: bounds %g:%g outside the parameter's range %g..%g %s",
+                       origin, e->name, p->name, lo, hi, p->lo, p->hi, p->unit);
+    if (log_domain && !(lo > 0))
+        return wb_fail(err, WB_ERR_INPUT, "%s: %s.%s: bounds %g:%g: a log-domain search needs LO > 0", origin,
+                       e->name, p->name, lo, hi);
+    return WB_OK;
+}
+
+int wb_calib_space_init(wb_calib_space *s, const wb_engine_ops *e, const char *const *bounds, int nbounds,
+                        wb_error *err)
+{
+    memset(s, 0, sizeof *s);
+    if (wb_calib_check_engine(e, err) != WB_OK) return WB_ERR_INPUT;
+    s->engine = e;
+    for (int i = 0; i < e->nparams; ++i) {
+        const wb_param_def *p = &e->params[i];
+        if (!(p->flags & WB_PARAM_FIT)) continue;
+        if (s->n == WB_CALIB_MAX_PARAMS)
+            return wb_fail(err, WB_ERR_INPUT, "%s: more than %d fitted parameters", e->name, WB_CALIB_MAX_PARAMS);
+        if (p->type != WB_PARAM_REAL)
+            return wb_fail(err, WB_ERR_INPUT, "%s.%s: only real parameters can be fitted", e->name, p->name);
+        s->index[s->n] = i;
+        s->lo[s->n] = p->fit_lo;
+        s->hi[s->n] = p->fit_hi;
+        s->log[s->n] = (p->flags & WB_PARAM_LOG) != 0;
+        if (check_bounds(e, p, p->fit_lo, p->fit_hi, s->log[s->n], "the parameter table", err) != WB_OK)
+            return WB_ERR_INPUT;
+        s->n++;
+    }
+    for (int b = 0; b < nbounds; ++b) {
+        const char *t = bounds[b], *eq = strchr(t, '=');
+        char key[48];
+        const size_t nk = eq ? (size_t)(eq - t) : 0;
+        char *mid = NULL, *end = NULL;
+        const double lo = eq ? strtod(eq + 1, &mid) : NAN;
+        const double hi = mid && *mid == ':' ? strtod(mid + 1, &end) : NAN;
+        if (!eq || nk == 0 || nk >= sizeof key || mid == eq + 1 || !end || end == mid + 1 || *end)
+            return wb_fail(err, WB_ERR_INPUT, "--bounds %s: expected KEY=LO:HI", t);
+        memcpy(key, t, nk);
+        key[nk] = '\0';
+        int k = -1;
+        for (int i = 0; i < s->n; ++i)
+            if (!strcmp(e->params[s->index[i]].name, key)) k = i;
+        if (k < 0) {
+            char list[256] = "";
+            for (int i = 0; i < s->n; ++i) {
+                const size_t n = strlen(list);
+                snprintf(list + n, sizeof list - n, "%s%s", i ? ", " : "", e->params[s->index[i]].name);
+            }
+            return wb_fail(err, WB_ERR_INPUT, "--bounds %s: %s has no fitted parameter %s (it fits: %s)", t,
+                           e->name, key, list);
+        }
+        char origin[96];
+        snprintf(origin, sizeof origin, "--bounds %.80s", t);
+        if (check_bounds(e, &e->params[s->index[k]], lo, hi, s->log[k], origin, err) != WB_OK)
+            return WB_ERR_INPUT;
+        s->lo[k] = lo;
+        s->hi[k] = hi;
+    }
+    return WB_OK;
+}
+
+/* ---- the optimizer -------------------------------------------------------------------- */
+
+static const char *const METHOD_NAMES[WB_CALIB_NMETHODS] = {"neldermead", "bobyqa", "cobyla", "sbplx"};
+static const nlopt_algorithm METHOD_ALG[WB_CALIB_NMETHODS] = {NLOPT_LN_NELDERMEAD, NLOPT_LN_BOBYQA,
+                                                              NLOPT_LN_COBYLA, NLOPT_LN_SBPLX};
+static const char *const METHOD_NLOPT[WB_CALIB_NMETHODS] = {"LN_NELDERMEAD", "LN_BOBYQA", "LN_COBYLA",
+                                                            "LN_SBPLX"};
+
+const char *wb_calib_method_name(wb_calib_method m)
+{
+    return (unsigned)m < WB_CALIB_NMETHODS ? METHOD_NAMES[m] : "?";
+}
+
+int wb_calib_method_parse(const char *name, wb_calib_method *m, wb_error *err)
+{
+    for (int i = 0; i < WB_CALIB_NMETHODS; ++i)
+        if (!strcmp(name, METHOD_NAMES[i])) {
+            *m = (wb_calib_method)i;
+            return WB_OK;
+        }
+    return wb_fail(err, WB_ERR_INPUT, "--optimizer %s: expected neldermead, bobyqa, cobyla or sbplx", name);
+}
+
+wb_calib_opts wb_calib_opts_default(void)
+{
+    return (wb_calib_opts){.method = WB_CALIB_NELDERMEAD, .max_evals = 120, .xtol = 1e-3, .ftol = 1e-8,
+                           .step = 0.3, .restarts = 2};
+}
+
+void wb_calib_stopping_rule(const wb_calib_space *s, const wb_calib_opts *o, char *buf, size_t len)
+{
+    int nlog = 0;
+    for (int i = 0; i < s->n; ++i) nlog += s->log[i];
+    snprintf(buf, len,
+             "NLopt %s%s within the bounds, from the start with an initial step of %g %s; a run of it stops when "
+             "a step moves every coordinate by less than %g %s (xtol_abs) or changes the objective by less than "
+             "%g (ftol_abs); it is restarted from its best point with a fresh initial step, at most %d times, "
+             "while the last run improved the objective by more than that and 1 %%; at most %d evaluations in all "
+             "(maxeval); the result is the best point evaluated",
+             METHOD_NLOPT[o->method], nlog == s->n ? " in log10 of every parameter" : nlog ? " (log10 where marked)" : "",
+             o->step, nlog ? "decades" : "of the range", o->xtol, nlog ? "decades" : "of the range", o->ftol,
+             o->restarts, o->max_evals);
+}
+
+#define RESTART_GAIN 0.01 /* the relative improvement that earns another restart */
+
+typedef struct min_ctx {
+    const wb_calib_space *s;
+    wb_calib_fn f;
+    void *user;
+    wb_calib_min *m;
+    int cap, failed, max_evals;
+    nlopt_opt opt;
+} min_ctx;
+
+static void to_units(const wb_calib_space *s, const double *x, double *p)
+{
+    for (int i = 0; i < s->n; ++i) p[i] = s->log[i] ? pow(10.0, x[i]) : x[i];
+}
+
+static double nlopt_objective(unsigned n, const double *x, double *grad, void *data)
+{
+    (void)grad; /* derivative-free methods only */
+    min_ctx *c = data;
+    wb_calib_min *m = c->m;
+    double p[WB_CALIB_MAX_PARAMS];
+    to_units(c->s, x, p);
+    for (unsigned i = 0; i < n; ++i) p[i] = fmin(fmax(p[i], c->s->lo[i]), c->s->hi[i]); /* pow's round-off */
+    if (m->evals == c->cap) {
+        const int cap = c->cap ? 2 * c->cap : 128;
+        double *f = realloc(m->f, (size_t)cap * sizeof *f);
+        if (f) m->f = f;
+        double *pp = f ? realloc(m->p, (size_t)cap * n * sizeof *pp) : NULL;
+        if (pp) m->p = pp;
+        if (!f || !pp) {
+            c->failed = WB_ERR_NOMEM;
+            nlopt_force_stop(c->opt);
+            return HUGE_VAL;
+        }
+        c->cap = cap;
+    }
+    for (int k = m->evals - 1; k >= 0; --k) { /* a restart begins where the last run ended: known */
+        int same = 1;
+        for (unsigned i = 0; i < n; ++i) same &= fabs(m->p[(size_t)k * n + i] - p[i]) <= 1e-12 * fabs(p[i]);
+        if (same) return m->f[k];
+    }
+    if (m->evals >= c->max_evals) { /* NLopt's budget is per run; ours is for all */
+        nlopt_force_stop(c->opt);
+        return m->fbest;
+    }
+    const double J = c->f(c->user, p, m->evals + 1);
+    if (isnan(J)) {
+        c->failed = WB_ERR_SOLVER;
+        nlopt_force_stop(c->opt);
+        return HUGE_VAL;
+    }
+    m->f[m->evals] = J;
+    memcpy(m->p + (size_t)m->evals * n, p, n * sizeof *p);
+    m->evals++;
+    if (m->evals == 1 || J < m->fbest) {
+        m->fbest = J;
+        m->best_eval = m->evals;
+        memcpy(m->best, p, n * sizeof *p);
+    }
+    return J;
+}
+
+int wb_calib_minimize(const wb_calib_space *s, const wb_calib_opts *o, const double start[], wb_calib_fn f,
+                      void *user, wb_calib_min *m, wb_error *err)
+{
+    memset(m, 0, sizeof *m);
+    m->fbest = HUGE_VAL;
+    const unsigned n = (unsigned)s->n;
+    double lo[WB_CALIB_MAX_PARAMS], hi[WB_CALIB_MAX_PARAMS], x[WB_CALIB_MAX_PARAMS], dx[WB_CALIB_MAX_PARAMS],
+        xtol[WB_CALIB_MAX_PARAMS];
+    for (unsigned i = 0; i < n; ++i) {
+        const double p = fmin(fmax(start[i], s->lo[i]), s->hi[i]);
+        lo[i] = s->log[i] ? log10(s->lo[i]) : s->lo[i];
+        hi[i] = s->log[i] ? log10(s->hi[i]) : s->hi[i];
+        x[i] = s->log[i] ? log10(p) : p;
+        const double scale = s->log[i] ? 1.0 : hi[i] - lo[i];
+        dx[i] = fmin(o->step * scale, 0.5 * (hi[i] - lo[i]));
+        xtol[i] = o->xtol * scale;
+    }
+    min_ctx c = {.s = s, .f = f, .user = user, .m = m, .max_evals = o->max_evals};
+    nlopt_result res = NLOPT_SUCCESS;
+    double last = HUGE_VAL;
+    /* Nelder-Mead's simplex (and the others' trust regions) may collapse
+     * on a ridge or at a jump of the objective: restart from the best
+     * point while that pays */
+    for (int run = 0; run <= o->restarts && m->evals < o->max_evals; ++run) {
+        nlopt_opt opt = nlopt_create(METHOD_ALG[o->method], n);
+        if (!opt) return wb_fail(err, WB_ERR_NOMEM, "NLopt: cannot create the optimizer");
+        c.opt = opt;
+        nlopt_set_lower_bounds(opt, lo);
+        nlopt_set_upper_bounds(opt, hi);
+        nlopt_set_min_objective(opt, nlopt_objective, &c);
+        nlopt_set_xtol_abs(opt, xtol);
+        nlopt_set_ftol_abs(opt, o->ftol);
+        nlopt_set_maxeval(opt, o->max_evals - m->evals + 1); /* the restart's first point is known */
+        nlopt_set_initial_step(opt, dx);
+        if (run > 0)
+            for (unsigned i = 0; i < n; ++i) x[i] = s->log[i] ? log10(m->best[i]) : m->best[i];
+        double fx = 0;
+        res = nlopt_optimize(opt, x, &fx);
+        nlopt_destroy(opt);
+        m->runs++;
+        /* another run only after one that paid: by more than ftol and 1 % (the
+         * objective of a fixed-step run is noisy at that level) */
+        if (c.failed || res < 0 || !(m->fbest < last - o->ftol && m->fbest < (1 - RESTART_GAIN) * last)) break;
+        last = m->fbest;
+    }
+    if (m->evals >= o->max_evals && !c.failed) res = NLOPT_MAXEVAL_REACHED; /* our budget, across the runs */
+    m->result = (int)res;
+    snprintf(m->stop, sizeof m->stop, "%s", nlopt_result_to_string(res));
+    if (c.failed == WB_ERR_NOMEM) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    if (c.failed) return WB_ERR_SOLVER; /* the objective's caller has the message */
+    if (m->evals == 0)
+        return wb_fail(err, WB_ERR_SOLVER, "NLopt %s refused the problem: %s", METHOD_NLOPT[o->method], m->stop);
+    return WB_OK;
+}
+
+void wb_calib_min_free(wb_calib_min *m)
+{
+    free(m->f);
+    free(m->p);
+    m->f = m->p = NULL;
+}
+
+/* ---- runs ------------------------------------------------------------------------------- */
+
+wb_calib_errors wb_calib_score(const wb_calib_figures *ref, const wb_calib_figures *x, const wb_calib_weights *w)
+{
+    wb_calib_errors e = {NAN, NAN, NAN, NAN, w->fall};
+    if (ref->verdict != WB_CAL_WALKS || x->verdict != WB_CAL_WALKS) return e;
+    e.L = (x->L - ref->L) / ref->L;
+    e.T = (x->T - ref->T) / ref->T;
+    e.N = (x->N - ref->N) / ref->N;
+    e.F = (x->F - ref->F) / ref->F;
+    const double sum = w->length * e.L * e.L + w->period * e.T * e.T + w->normal * e.N * e.N +
+                       w->friction * e.F * e.F;
+    const double score = sum / (w->length + w->period + w->normal + w->friction);
+    /* a walk without a figure (no complete step) is no gait */
+    e.score = isfinite(score) ? score : w->fall;
+    return e;
+}
+
+/* One whole run of d on e (for time [s], <= 0: d's) into *f. */
+static void run_figures(const wb_desc *d, const wb_engine_ops *e, double time, wb_calib_figures *f)
+{
+    memset(f, 0, sizeof *f);
+    f->fall_time = f->L = f->T = f->N = f->F = NAN;
+    wb_run_opts ro = wb_run_opts_default();
+    if (time > 0) ro.time = time;
+    wb_result r;
+    wb_error err = {{0}};
+    if (wb_run(d, e, &ro, &r, &err) != WB_OK) {
+        f->verdict = WB_CAL_ERROR;
+        snprintf(f->why, sizeof f->why, "%.95s", err.msg);
+        return;
+    }
+    f->verdict = r.diverged ? WB_CAL_DIVERGED : r.fell ? WB_CAL_FELL : WB_CAL_WALKS;
+    if (r.diverged) snprintf(f->why, sizeof f->why, "%.95s", r.diverge_reason);
+    else if (r.fell) snprintf(f->why, sizeof f->why, "%s", r.fall_reason);
+    f->fall_time = r.fall_time;
+    f->strikes = r.strikes;
+    f->period = r.summary.period;
+    /* the steady steps: the last WB_CALIB_STEPS, or the last half of fewer */
+    const int n = r.gait.nsteps < 2 * WB_CALIB_STEPS ? r.gait.nsteps / 2 : WB_CALIB_STEPS;
+    double L = 0, T = 0, N = 0, F = 0;
+    for (int k = r.gait.nsteps - n; k < r.gait.nsteps; ++k) {
+        const wb_step *st = &r.gait.steps[k];
+        L += st->length;
+        T += st->period;
+        N += fmax(st->peak_normal[0], st->peak_normal[1]);
+        F += fmax(st->peak_friction[0], st->peak_friction[1]);
+    }
+    f->steps = n;
+    if (n > 0) f->L = L / n, f->T = T / n, f->N = N / n, f->F = F / n;
+    if (f->verdict == WB_CAL_WALKS && !(isfinite(f->L) && isfinite(f->T) && isfinite(f->N) && isfinite(f->F))) {
+        f->verdict = WB_CAL_FELL; /* walked no complete step: no gait to compare */
+        snprintf(f->why, sizeof f->why, "fewer than 2 complete steps");
+    }
+    wb_result_free(&r);
+}
+
+/* A batch of runs on the pool: descs[k] on engines[k]. */
+typedef struct batch {
+    const wb_desc *descs;
+    const wb_engine_ops *const *engines;
+    double time;
+    wb_calib_figures *out;
+} batch;
+
+static int batch_work(void *user, int k, const char *path)
+{
+    const batch *b = user;
+    wb_calib_figures f;
+    run_figures(&b->descs[k], b->engines[k], b->time, &f);
+    FILE *fp = fopen(path, "wb");
+    if (!fp) return -1;
+    const int ok = fwrite(&f, sizeof f, 1, fp) == 1;
+    return (fclose(fp) == 0 && ok) ? 0 : -1;
+}
+
+static void batch_collect(void *user, int k, const char *path, int ok, int sig)
+{
+    batch *b = user;
+    wb_calib_figures *f = &b->out[k];
+    FILE *fp = ok ? fopen(path, "rb") : NULL;
+    if (fp && fread(f, sizeof *f, 1, fp) == 1) {
+        fclose(fp);
+        return;
+    }
+    if (fp) fclose(fp);
+    memset(f, 0, sizeof *f);
+    f->L = f->T = f->N = f->F = f->fall_time = NAN;
+    f->verdict = WB_CAL_ERROR; /* the engine took its worker down: a verdict, not a crash of ours */
+    if (sig) snprintf(f->why, sizeof f->why, "the run crashed (signal %d)", sig);
+    else snprintf(f->why, sizeof f->why, "the run's worker failed");
+}
+
+static int run_batch(const wb_calib_plan *p, const wb_desc *descs, const wb_engine_ops *const *engines, int n,
+                     wb_calib_figures *out, wb_error *err)
+{
+    batch b = {descs, engines, p->time, out};
+    const int workers = p->jobs < n ? p->jobs : n;
+    return wb_pool_run(n, workers, p->workdir, 0, "runs", batch_work, batch_collect, &b, err);
+}
+
+/* d with the fitted parameters at values (the static penetration's, i.e.
+ * the mode's defaults, when values is NULL): any setting of theirs in d is
+ * dropped first. */
+static int with_values(const wb_calib_space *s, const wb_desc *d, const double *values, wb_desc *out, wb_error *err)
+{
+    *out = *d;
+    const wb_engine_ops *e = s->engine;
+    int n = 0;
+    for (int i = 0; i < d->nsettings; ++i) {
+        const wb_setting *st = &d->settings[i];
+        int fitted = 0;
+        for (int k = 0; k < s->n; ++k)
+            fitted |= !strcmp(st->engine, e->name) && !strcmp(st->key, e->params[s->index[k]].name);
+        if (!fitted) out->settings[n++] = *st;
+    }
+    out->nsettings = n;
+    for (int k = 0; values && k < s->n; ++k)
+        if (wb_desc_set_param(out, e->name, e->params[s->index[k]].name, values[k], "calibrate", err) != WB_OK)
+            return WB_ERR_INPUT;
+    return WB_OK;
+}
+
+/* ---- held-out scenarios ---------------------------------------------------------------- */
+
+enum { SETTLE_STRIKES = 40 };
+#define SETTLE_AFTER 0.05 /* [s] after a heel strike: past the impact and the trailing leg's lift-off */
+#define SETTLE_STEP 0.25  /* the largest relative change of the key between two settled states */
+
+/* d walked SETTLE_STRIKES heel strikes on the reference, its state
+ * SETTLE_AFTER after the last one (x0 back to 0) into d->init.  0, or -1
+ * when it falls (why). */
+static int settle(const wb_engine_ops *ref, wb_desc *d, char *why, size_t len)
+{
+    wb_run_opts ro = wb_run_opts_default();
+    ro.steps = 0;
+    ro.time = 1e9;
+    ro.stop_strike = SETTLE_STRIKES;
+    ro.stop_delay = SETTLE_AFTER;
+    wb_result r;
+    wb_error err = {{0}};
+    if (wb_run(d, ref, &ro, &r, &err) != WB_OK) {
+        snprintf(why, len, "%.200s", err.msg);
+        return -1;
+    }
+    const int ok = !r.fell && !r.diverged && r.strikes >= SETTLE_STRIKES;
+    if (!ok) snprintf(why, len, "the reference %s", r.diverged ? "diverged" : "falls");
+    else
+        d->init = (wb_initial){.theta1 = r.final_q[2], .theta2 = r.final_q[3], .x0 = 0.0, .y0 = r.final_q[1],
+                               .omega1 = r.final_qd[2], .omega2 = r.final_qd[3], .vx0 = r.final_qd[0],
+                               .vy0 = r.final_qd[1]};
+    wb_result_free(&r);
+    return ok ? 0 : -1;
+}
+
+/* The variant "section.key=value" of base from a settled state: the
+ * reference's gait on base, continued to the value in steps of at most
+ * SETTLE_STEP of the key's change relative to its base value, settled at
+ * each.  0, or -1 with why (an invalid variant, or the reference falls on
+ * the way). */
+static int heldout_desc(const wb_engine_ops *ref, const wb_desc *base, const char *variant, wb_desc *out, char *why,
+                        size_t len)
+{
+    char section[64], key[64];
+    const char *dot = strchr(variant, '.'), *eq = strchr(variant, '=');
+    const wb_field *f = NULL;
+    char *end = NULL;
+    const double target = eq ? strtod(eq + 1, &end) : NAN;
+    if (dot && eq && dot < eq && (size_t)(dot - variant) < sizeof section && (size_t)(eq - dot - 1) < sizeof key) {
+        snprintf(section, sizeof section, "%.*s", (int)(dot - variant), variant);
+        snprintf(key, sizeof key, "%.*s", (int)(eq - dot - 1), dot + 1);
+        f = wb_field_find(section, key);
+    }
+    if (!f || !end || *end || !isfinite(target)) {
+        snprintf(why, len, "%s: expected SECTION.KEY=NUMBER of a scenario key", variant);
+        return -1;
+    }
+    wb_desc d = *base;
+    const double from = wb_field_get(f, base);
+    const double rel = from != 0 ? fabs(target - from) / fabs(from) : 1.0;
+    int steps = (int)ceil(rel / SETTLE_STEP - 1e-9);
+    if (steps < 1) steps = 1;
+    char w[208];
+    if (settle(ref, &d, w, sizeof w) != 0) {
+        snprintf(why, len, "%.40s: %.180s on the base scenario", variant, w);
+        return -1;
+    }
+    for (int i = 1; i <= steps; ++i) {
+        char set[160];
+        const double v = i == steps ? target : from + (target - from) * i / steps;
+        snprintf(set, sizeof set, "%s.%s=%.17g", section, key, v);
+        wb_error err = {{0}};
+        if (wb_scenario_override(&d, set, &err) != WB_OK) {
+            snprintf(why, len, "%.200s", err.msg);
+            return -1;
+        }
+        if (settle(ref, &d, w, sizeof w) != 0) {
+            snprintf(why, len, "%.40s: %.150s at %.40s = %.6g", variant, w, key, v);
+            return -1;
+        }
+    }
+    *out = d;
+    return 0;
+}
+
+/* ---- the calibration ------------------------------------------------------------------------- */
+
+typedef struct calib_ctx {
+    const wb_calib_plan *p;
+    wb_calib_result *r;
+    const wb_engine_ops *engines[WB_CALIB_MAX_SCEN]; /* the engine, once per scenario */
+    wb_desc descs[WB_CALIB_MAX_SCEN];
+    wb_calib_figures ref[WB_CALIB_MAX_SCEN], got[WB_CALIB_MAX_SCEN];
+    double t0;
+    wb_error *err;
+} calib_ctx;
+
+static void progress(const calib_ctx *c, const double p[], int eval, double J)
+{
+    const wb_calib_plan *pl = c->p;
+    const wb_calib_space *s = &c->r->space;
+    if (!pl->progress) return;
+    const double best = eval == 1 || J < c->r->min.fbest ? J : c->r->min.fbest;
+    fprintf(stderr, "%scalibrate %s: eval %d/%d", pl->progress == 2 ? "\r" : "", s->engine->name, eval,
+            pl->opts.max_evals);
+    for (int k = 0; k < s->n; ++k) fprintf(stderr, " %s %.4g", s->engine->params[s->index[k]].name, p[k]);
+    fprintf(stderr, ": J %.4g, best %.4g, %.0f s%s", J, best, now() - c->t0, pl->progress == 2 ? "   " : "\n");
+    fflush(stderr);
+}
+
+static double objective(void *user, const double p[], int eval)
+{
+    calib_ctx *c = user;
+    const wb_calib_plan *pl = c->p;
+    for (int s = 0; s < pl->nfit; ++s)
+        if (with_values(&c->r->space, &pl->fit[s], p, &c->descs[s], c->err) != WB_OK) return NAN;
+    if (run_batch(pl, c->descs, c->engines, pl->nfit, c->got, c->err) != WB_OK) return NAN;
+    c->r->evals_runs += pl->nfit;
+    double J = 0;
+    for (int s = 0; s < pl->nfit; ++s) J += wb_calib_score(&c->ref[s], &c->got[s], &pl->weights).score;
+    J /= pl->nfit;
+    progress(c, p, eval, J);
+    return J;
+}
+
+static double round_digits(double x, int digits)
+{
+    char buf[48];
+    snprintf(buf, sizeof buf, "%.*e", digits - 1, x);
+    return strtod(buf, NULL);
+}
+
+static double mean_score(const wb_calib_result *r, int heldout, int after)
+{
+    double sum = 0;
+    int n = 0;
+    for (int i = 0; i < r->ncases; ++i) {
+        if (r->cases[i].heldout != heldout) continue;
+        sum += after ? r->cases[i].e_after.score : r->cases[i].e_before.score;
+        n++;
+    }
+    return n ? sum / n : NAN;
+}
+
+#define NUDGE 1e-12 /* the relative change of the fitted values that shows the objective's resolution */
+
+/* The validation: before and after on every case, the held-out cases'
+ * reference, each snippet read back and run on the first scenario, and the
+ * fitted values nudged by NUDGE there. */
+static int validate(const wb_calib_plan *p, wb_calib_result *r, const wb_desc *held, int nheld,
+                    const wb_calib_figures *ref_fit, wb_error *err)
+{
+    const wb_calib_space *s = &r->space;
+    const int ncase = p->nfit + nheld;
+    const int n = 3 * ncase + r->nsnippets + 1; /* and the fitted values nudged by round-off */
+    wb_desc *descs = calloc((size_t)n, sizeof *descs);
+    const wb_engine_ops **engines = calloc((size_t)n, sizeof *engines);
+    wb_calib_figures *out = calloc((size_t)n, sizeof *out);
+    int rc = descs && engines && out ? WB_OK : wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    const wb_engine_ops *ref = p->reference ? p->reference : &wb_engine_reference;
+    for (int i = 0; rc == WB_OK && i < ncase; ++i) {
+        const wb_desc *d = i < p->nfit ? &p->fit[i] : &held[i - p->nfit];
+        descs[3 * i] = *d;
+        engines[3 * i] = ref;
+        engines[3 * i + 1] = engines[3 * i + 2] = s->engine;
+        rc = with_values(s, d, NULL, &descs[3 * i + 1], err);
+        if (rc == WB_OK) rc = with_values(s, d, r->fitted, &descs[3 * i + 2], err);
+    }
+    for (int k = 0; rc == WB_OK && k < r->nsnippets; ++k) {
+        engines[3 * ncase + k] = s->engine;
+        rc = with_values(s, &p->fit[0], r->snippets[k].value, &descs[3 * ncase + k], err);
+    }
+    double nudged[WB_CALIB_MAX_PARAMS];
+    for (int k = 0; k < s->n; ++k) nudged[k] = r->fitted[k] * (1 + NUDGE);
+    engines[n - 1] = s->engine;
+    if (rc == WB_OK) rc = with_values(s, &p->fit[0], nudged, &descs[n - 1], err);
+    if (rc == WB_OK) rc = run_batch(p, descs, engines, n, out, err);
+    if (rc == WB_OK) r->nudged_score = wb_calib_score(&ref_fit[0], &out[n - 1], &p->weights).score;
+    for (int i = 0; rc == WB_OK && i < ncase; ++i) {
+        wb_calib_case *c = &r->cases[r->ncases++];
+        snprintf(c->name, sizeof c->name, "%s", i < p->nfit ? p->fit_names[i] : held[i - p->nfit].name);
+        c->heldout = i >= p->nfit;
+        /* the fitted scenarios' reference ran before the search, on the same description */
+        c->ref = i < p->nfit ? ref_fit[i] : out[3 * i];
+        c->before = out[3 * i + 1];
+        c->after = out[3 * i + 2];
+        c->e_before = wb_calib_score(&c->ref, &c->before, &p->weights);
+        c->e_after = wb_calib_score(&c->ref, &c->after, &p->weights);
+    }
+    for (int k = 0; rc == WB_OK && k < r->nsnippets; ++k) {
+        wb_calib_snippet *sn = &r->snippets[k];
+        sn->score = wb_calib_score(&ref_fit[0], &out[3 * ncase + k], &p->weights).score;
+        /* the same parameters run the same, to the bit; parameters off by
+         * round-off (ERP and CFM back to kp and kd) run within the walk's
+         * sensitivity to round-off, which the report shows */
+        const double fitted = r->cases[0].e_after.score;
+        sn->same = sn->loaded && sn->max_rel <= 1e-12 && (sn->max_rel > 0 || sn->score == fitted);
+    }
+    free(descs);
+    free(engines);
+    free(out);
+    return rc;
+}
+
+int wb_calib_run(const wb_calib_plan *p, wb_calib_result *r, wb_error *err)
+{
+    memset(r, 0, sizeof *r);
+    const double t0 = now();
+    wb_error scratch = {{0}};
+    if (!err) err = &scratch;
+    if (p->nfit < 1 || p->nfit > WB_CALIB_MAX_SCEN)
+        return wb_fail(err, WB_ERR_INPUT, "calibrate: 1 to %d scenarios, not %d", WB_CALIB_MAX_SCEN, p->nfit);
+    if (wb_calib_space_init(&r->space, p->engine, p->bounds, p->nbounds, err) != WB_OK) return WB_ERR_INPUT;
+    const wb_calib_space *s = &r->space;
+    const wb_engine_ops *e = p->engine, *ref = p->reference ? p->reference : &wb_engine_reference;
+    wb_calib_weights w = p->weights;
+    if (!(w.fall > 0) || !(w.length + w.period + w.normal + w.friction > 0) || w.length < 0 || w.period < 0 ||
+        w.normal < 0 || w.friction < 0)
+        return wb_fail(err, WB_ERR_INPUT, "calibrate: weights must be >= 0, not all zero, and a fall's > 0");
+    if (p->opts.max_evals < 1 || !(p->opts.xtol > 0) || !(p->opts.step > 0) || !(p->opts.ftol >= 0) ||
+        (unsigned)p->opts.method >= WB_CALIB_NMETHODS)
+        return wb_fail(err, WB_ERR_INPUT, "calibrate: bad optimizer options");
+    /* every scenario resolves for the engine (its settings checked); the
+     * start: a setting of fit[0] where given, else the static penetration's */
+    for (int i = 0; i < p->nfit; ++i) {
+        wb_params prm;
+        if (wb_params_resolve(e, &p->fit[i], &prm, err) != WB_OK) return WB_ERR_INPUT;
+        if (i > 0) continue;
+        const int idt = wb_param_index(e, "dt");
+        r->dt = idt >= 0 ? prm.v[idt] : 0.0;
+        for (int k = 0; k < s->n; ++k) {
+            const wb_param_def *def = &e->params[s->index[k]];
+            double v = wb_native_fixed_default(&p->fit[0], def->name);
+            if (isnan(v)) v = def->def;
+            if (isnan(v)) v = s->log[k] ? sqrt(s->lo[k] * s->hi[k]) : 0.5 * (s->lo[k] + s->hi[k]);
+            r->before[k] = v;
+            r->start_given[k] = prm.given[s->index[k]] && !isnan(prm.v[s->index[k]]);
+            r->start[k] = r->start_given[k] ? prm.v[s->index[k]] : v;
+        }
+    }
+    calib_ctx c = {.p = p, .r = r, .t0 = t0, .err = err};
+    for (int i = 0; i < p->nfit; ++i) {
+        c.engines[i] = ref;
+        c.descs[i] = p->fit[i];
+    }
+    /* the reference on every fitted scenario, once */
+    int rc = run_batch(p, c.descs, c.engines, p->nfit, c.ref, err);
+    for (int i = 0; rc == WB_OK && i < p->nfit; ++i)
+        if (c.ref[i].verdict != WB_CAL_WALKS)
+            rc = wb_fail(err, WB_ERR_INPUT, "%s: the reference (%s) does not walk it (%s): nothing to calibrate to",
+                         p->fit_names[i], ref->name, c.ref[i].why);
+    if (rc != WB_OK) return rc;
+    for (int i = 0; i < p->nfit; ++i) c.engines[i] = e;
+    /* the search */
+    err->msg[0] = '\0';
+    rc = wb_calib_minimize(s, &p->opts, r->start, objective, &c, &r->min, err);
+    if (p->progress == 2) fputc('\n', stderr);
+    if (rc != WB_OK) {
+        if (!err->msg[0]) wb_fail(err, rc, "calibrate: the search stopped");
+        wb_calib_min_free(&r->min);
+        return rc;
+    }
+    for (int k = 0; k < s->n; ++k)
+        r->fitted[k] = fmin(fmax(round_digits(r->min.best[k], 7), s->lo[k]), s->hi[k]);
+    /* the held-out scenarios, from settled states */
+    wb_desc held[WB_CALIB_MAX_SCEN];
+    int nheld = 0;
+    const char *const *variants = p->nheldout ? p->heldout : wb_calib_default_heldout;
+    const int nvar = p->no_heldout ? 0 : p->nheldout ? p->nheldout : 4;
+    for (int i = 0; i < nvar && nheld < WB_CALIB_MAX_SCEN; ++i) {
+        char why[256];
+        if (heldout_desc(ref, &p->fit[0], variants[i], &held[nheld], why, sizeof why) == 0) {
+            snprintf(held[nheld].name, sizeof held[nheld].name, "%s, %s", p->fit_names[0], variants[i]);
+            nheld++;
+        } else if (r->nnotes < WB_CALIB_MAX_SCEN) {
+            snprintf(r->notes[r->nnotes++], sizeof r->notes[0], "%s", why);
+        }
+    }
+    /* the snippets, each read back */
+    r->nsnippets = wb_calib_snippets(s, &p->fit[0], r->dt, r->fitted, r->snippets, WB_CALIB_MAX_SNIPPETS);
+    for (int k = 0; k < r->nsnippets; ++k) {
+        wb_calib_snippet *sn = &r->snippets[k];
+        wb_error why = {{0}};
+        if (wb_calib_snippet_load(s, &p->fit[0], sn, &why) != WB_OK) {
+            snprintf(sn->note + strlen(sn->note), sizeof sn->note - strlen(sn->note), " NOT READ BACK: %s",
+                     why.msg);
+            memcpy(sn->value, r->fitted, sizeof sn->value);
+            continue;
+        }
+        sn->max_rel = 0;
+        for (int j = 0; j < s->n; ++j)
+            sn->max_rel = fmax(sn->max_rel, fabs(sn->value[j] - r->fitted[j]) / fmax(fabs(r->fitted[j]), 1e-300));
+    }
+    rc = validate(p, r, held, nheld, c.ref, err);
+    if (rc != WB_OK) {
+        wb_calib_min_free(&r->min);
+        return rc;
+    }
+    r->J_before = mean_score(r, 0, 0);
+    r->J_after = mean_score(r, 0, 1);
+    r->J_held_before = mean_score(r, 1, 0);
+    r->J_held_after = mean_score(r, 1, 1);
+    r->wall = now() - t0;
+    return WB_OK;
+}
+
+void wb_calib_result_free(wb_calib_result *r)
+{
+    wb_calib_min_free(&r->min);
+}

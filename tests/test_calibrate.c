@@ -1,0 +1,310 @@
+/* Tests of the calibration (studies/calibrate.h): the optimizer on
+ * synthetic objectives, a calibration that starts at its optimum, the
+ * snippets read back, and the errors a user can make. */
+#include "test_util.h"
+
+#include <cjson/cJSON.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "calibrate.h"
+#include "engines.h"
+#include "walkbench/report.h"
+
+/* ---- the optimizer ------------------------------------------------------------------ */
+
+/* A smooth valley in (log10 p0, p1) with its minimum at (opt0, opt1), the
+ * two coupled. */
+typedef struct valley {
+    double opt0, opt1;
+    int calls;
+} valley;
+
+static double valley_fn(void *user, const double p[], int eval)
+{
+    valley *v = user;
+    v->calls++;
+    assert_int_equal(eval, v->calls); /* one call per evaluation, numbered from 1 */
+    const double a = log10(p[0]) - log10(v->opt0), b = (p[1] - v->opt1) / 100.0;
+    return 1e-3 + a * a + 2 * b * b + a * b;
+}
+
+/* Every method finds the known optimum of a synthetic objective, one
+ * coordinate in the log domain and one linear, from a start a factor 3 and
+ * a third of the range away: within 1e-2 decades and 1 of the linear one,
+ * with the best value the function's minimum to 1e-5. */
+static void optimizer_finds_known_optimum(void **state)
+{
+    (void)state;
+    const wb_calib_space s = {.n = 2, .lo = {1e2, 0.0}, .hi = {1e8, 1000.0}, .log = {1, 0}};
+    for (int m = 0; m < WB_CALIB_NMETHODS; ++m) {
+        valley v = {.opt0 = 4.2e4, .opt1 = 150.0};
+        wb_calib_opts o = wb_calib_opts_default();
+        o.method = (wb_calib_method)m;
+        o.max_evals = 1000; /* COBYLA, the slowest, takes ~830 */
+        o.xtol = 1e-5;
+        o.ftol = 1e-12;
+        const double start[2] = {1.4e4, 450.0};
+        wb_calib_min r;
+        wb_error err = {{0}};
+        assert_int_equal(wb_calib_minimize(&s, &o, start, valley_fn, &v, &r, &err), WB_OK);
+        print_message("%-10s %3d evaluations (%s): %.6g %.6g, f %.3g\n", wb_calib_method_name(o.method), r.evals,
+                      r.stop, r.best[0], r.best[1], r.fbest);
+        assert_true(r.evals <= o.max_evals);
+        assert_near(log10(r.best[0]), log10(v.opt0), 1e-2);
+        assert_near(r.best[1], v.opt1, 1.0);
+        assert_near(r.fbest, 1e-3, 1e-5);
+        /* the history holds every evaluation, the best among them */
+        double best = HUGE_VAL;
+        for (int i = 0; i < r.evals; ++i) best = fmin(best, r.f[i]);
+        assert_true(best == r.fbest);
+        assert_true(r.f[r.best_eval - 1] == r.fbest);
+        wb_calib_min_free(&r);
+    }
+}
+
+/* An optimum outside the bounds ends on the bound; a start outside them
+ * is moved in. */
+static void optimizer_stays_in_bounds(void **state)
+{
+    (void)state;
+    const wb_calib_space s = {.n = 2, .lo = {1e2, 0.0}, .hi = {1e5, 1000.0}, .log = {1, 0}};
+    valley v = {.opt0 = 1e7, .opt1 = 150.0};
+    wb_calib_opts o = wb_calib_opts_default();
+    o.max_evals = 300;
+    const double start[2] = {1e9, -5.0};
+    wb_calib_min r;
+    wb_error err = {{0}};
+    assert_int_equal(wb_calib_minimize(&s, &o, start, valley_fn, &v, &r, &err), WB_OK);
+    for (int i = 0; i < r.evals; ++i) {
+        assert_true(r.p[2 * i] >= 1e2 && r.p[2 * i] <= 1e5);
+        assert_true(r.p[2 * i + 1] >= 0.0 && r.p[2 * i + 1] <= 1000.0);
+    }
+    assert_near(log10(r.best[0]), 5.0, 1e-2);
+    wb_calib_min_free(&r);
+}
+
+/* ---- a calibration that starts at its optimum -------------------------------------- */
+
+/* The reference is ode-native-fixed itself at kp*, kd* (the fitted
+ * scenario's settings, which are the start too): the objective is 0 there
+ * and nowhere less, so the search must end where it began -- the fitted
+ * values are the start's, to every digit, with J = 0 after and the
+ * static-penetration settings' J before above it. */
+static void calibration_from_optimum_stays(void **state)
+{
+    (void)state;
+    const wb_engine_ops *e = wb_engine_find("ode-native-fixed");
+    assert_non_null(e);
+    wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_error err = {{0}};
+    assert_int_equal(wb_desc_add_setting(&d, e->name, "kp", "52000", "test", &err), WB_OK);
+    assert_int_equal(wb_desc_add_setting(&d, e->name, "kd", "190", "test", &err), WB_OK);
+    char dir[] = "/tmp/wb_test_calib_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    const char *names[] = {"table1.ini"};
+    wb_calib_plan p = {.engine = e, .fit = &d, .fit_names = names, .nfit = 1, .no_heldout = 1, .reference = e,
+                       .time = 4.0, .weights = wb_calib_weights_default(), .opts = wb_calib_opts_default(),
+                       .jobs = 2, .workdir = dir};
+    p.opts.max_evals = 15;
+    wb_calib_result r;
+    assert_int_equal(wb_calib_run(&p, &r, &err), WB_OK);
+    print_message("%d evaluations (%s), best at %d: kp %.9g kd %.9g, J %g -> %g\n", r.min.evals, r.min.stop,
+                  r.min.best_eval, r.fitted[0], r.fitted[1], r.J_before, r.J_after);
+    assert_true(r.start_given[0] && r.start_given[1]);
+    assert_true(r.start[0] == 52000 && r.start[1] == 190);
+    assert_int_equal(r.min.best_eval, 1);
+    assert_true(r.min.evals > 1); /* it looked around */
+    assert_true(r.fitted[0] == 52000 && r.fitted[1] == 190);
+    assert_true(r.J_after == 0.0);
+    assert_true(r.J_before > 1e-4);
+    assert_int_equal(r.ncases, 1);
+    assert_true(r.cases[0].after.verdict == WB_CAL_WALKS);
+    /* and the outputs are written */
+    assert_int_equal(wb_calib_write(&p, &r, dir, &err), WB_OK);
+    const char *files[] = {"calibrate.json", "calibrate.md", "calibrate.html", "calibrate_history.png",
+                           "calibrate_history.svg"};
+    for (int i = 0; i < 5; ++i) {
+        char path[256];
+        snprintf(path, sizeof path, "%s/%s", dir, files[i]);
+        struct stat st;
+        assert_int_equal(stat(path, &st), 0);
+        assert_true(st.st_size > 0);
+        unlink(path);
+    }
+    rmdir(dir);
+    wb_calib_result_free(&r);
+}
+
+/* ---- snippets ---------------------------------------------------------------------------- */
+
+/* Every snippet of ODE's and Bullet's native-fixed modes reads back from
+ * its text to the values written (the direct kp/kd ones exactly, the
+ * ERP/CFM ones to round-off), and a snippet with a number missing is
+ * refused. */
+static void snippets_load_back(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const char *engines[] = {"ode-native-fixed", "bullet-native-fixed", "bullet-mb-native-fixed"};
+    const int want[] = {5, 3, 3};
+    const char *must[] = {"c.surface.soft_erp = ", "setContactStiffnessAndDamping(31415.93, 171.8282)",
+                          "setContactStiffnessAndDamping(31415.93, 171.8282)"};
+    for (int i = 0; i < 3; ++i) {
+        const wb_engine_ops *e = wb_engine_find(engines[i]);
+        assert_non_null(e);
+        wb_calib_space s;
+        wb_error err = {{0}};
+        assert_int_equal(wb_calib_space_init(&s, e, NULL, 0, &err), WB_OK);
+        assert_int_equal(s.n, 2);
+        const double values[2] = {31415.93, 171.8282};
+        wb_calib_snippet sn[WB_CALIB_MAX_SNIPPETS];
+        const int n = wb_calib_snippets(&s, &d, 5e-4, values, sn, WB_CALIB_MAX_SNIPPETS);
+        assert_int_equal(n, want[i]);
+        int found = 0;
+        for (int k = 0; k < n; ++k) {
+            found |= strstr(sn[k].text, must[i]) != NULL;
+            assert_int_equal(wb_calib_snippet_load(&s, &d, &sn[k], &err), WB_OK);
+            assert_true(sn[k].loaded);
+            const int direct = !strstr(sn[k].text, "soft_erp");
+            for (int j = 0; j < 2; ++j) {
+                if (direct) assert_true(sn[k].value[j] == values[j]);
+                else assert_near(sn[k].value[j], values[j], 1e-12 * values[j]);
+            }
+            /* a number gone: refused */
+            wb_calib_snippet bad = sn[k];
+            char *at = direct ? strstr(bad.text, "171.8282") : strstr(bad.text, "soft_cfm");
+            assert_non_null(at);
+            memcpy(at, direct ? "gone-bad" : "soft_xxx", 8);
+            assert_int_equal(wb_calib_snippet_load(&s, &d, &bad, &err), WB_ERR_INPUT);
+        }
+        assert_true(found);
+    }
+}
+
+/* ---- errors --------------------------------------------------------------------------------- */
+
+static void expect_space_error(const char *engine, const char *bound, const char *want)
+{
+    const wb_engine_ops *e = wb_engine_find(engine);
+    assert_non_null(e);
+    wb_calib_space s;
+    wb_error err = {{0}};
+    const char *b[] = {bound};
+    assert_int_equal(wb_calib_space_init(&s, e, bound ? b : NULL, bound ? 1 : 0, &err), WB_ERR_INPUT);
+    if (!strstr(err.msg, want)) print_error("'%s' lacks '%s'\n", err.msg, want);
+    assert_non_null(strstr(err.msg, want));
+}
+
+/* An engine without a fixed native mode, and bad bounds, are refused with
+ * messages that say what is wrong; bad weights and optimizers too. */
+static void bad_input_is_a_clear_error(void **state)
+{
+    (void)state;
+    expect_space_error("ode-native", NULL, "ode-native is a native mode: calibrate fits the fixed contact");
+    expect_space_error("ode-native", NULL, "ode-native-fixed");
+    expect_space_error("reference", NULL, "reference mode");
+    expect_space_error("ode-native-fixed", "kp=1e5:1e4", "expected LO < HI");
+    expect_space_error("ode-native-fixed", "kd=0:10", "a log-domain search needs LO > 0");
+    expect_space_error("ode-native-fixed", "kp=10:1e13", "outside the parameter's range");
+    expect_space_error("ode-native-fixed", "kq=1:2", "has no fitted parameter kq (it fits: kp, kd)");
+    expect_space_error("ode-native-fixed", "dt=1e-4:1e-3", "no fitted parameter dt");
+    expect_space_error("bullet-native-fixed", "kp", "expected KEY=LO:HI");
+    expect_space_error("bullet-native-fixed", "kp=1:", "expected KEY=LO:HI");
+    wb_calib_space s;
+    wb_error err = {{0}};
+    const char *ok[] = {"kp=1e3:1e6", "kd=1:1e3"};
+    assert_int_equal(wb_calib_space_init(&s, wb_engine_find("ode-native-fixed"), ok, 2, &err), WB_OK);
+    assert_true(s.lo[0] == 1e3 && s.hi[0] == 1e6 && s.lo[1] == 1 && s.hi[1] == 1e3 && s.log[0] && s.log[1]);
+
+    wb_calib_weights w = wb_calib_weights_default();
+    assert_int_equal(wb_calib_weights_parse("normal=2,fall=100", &w, &err), WB_OK);
+    assert_true(w.normal == 2 && w.fall == 100 && w.length == 1);
+    const char *bad_w[] = {"foo=1", "fall=0", "length=0,period=0,normal=0,friction=0", "normal=-1", "normal",
+                           "normal=2x", ""};
+    for (int i = 0; i < 7; ++i) {
+        wb_calib_weights v = wb_calib_weights_default();
+        const int rc = wb_calib_weights_parse(bad_w[i], &v, &err);
+        if (bad_w[i][0]) assert_int_equal(rc, WB_ERR_INPUT);
+    }
+    wb_calib_method m;
+    assert_int_equal(wb_calib_method_parse("bobyqa", &m, &err), WB_OK);
+    assert_int_equal(m, WB_CALIB_BOBYQA);
+    assert_int_equal(wb_calib_method_parse("newton", &m, &err), WB_ERR_INPUT);
+
+    /* the CLI: exit status 2, the message on stderr */
+    char buf[4096];
+    const char *a1[] = {"walkbench", "calibrate", "--engine", "bullet-native", NULL};
+    assert_int_equal(run_cli(a1, NULL, buf, sizeof buf), 2);
+    assert_non_null(strstr(buf, "bullet-native is a native mode"));
+    const char *a2[] = {"walkbench", "calibrate", "--engine", "ode-native-fixed", "--bounds", "kd=5:1", NULL};
+    assert_int_equal(run_cli(a2, NULL, buf, sizeof buf), 2);
+    assert_non_null(strstr(buf, "expected LO < HI"));
+    const char *a3[] = {"walkbench", "calibrate", NULL};
+    assert_int_equal(run_cli(a3, NULL, buf, sizeof buf), 2);
+    assert_non_null(strstr(buf, "--engine is required"));
+}
+
+/* ---- the CLI end to end ------------------------------------------------------------------- */
+
+/* A short calibration writes calibrate.json, whose settings `run
+ * --settings` loads: the run's parameters are the fitted ones. */
+static void cli_calibrate_then_run_with_settings(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_calib_cli_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char table1[512], out[600], json[700], buf[8192];
+    snprintf(table1, sizeof table1, "%s/table1.ini", WB_SCENARIO_DIR);
+    snprintf(out, sizeof out, "%s/out", dir);
+    const char *a1[] = {"walkbench", "calibrate", table1, "--engine", "ode-native-fixed", "--time", "2",
+                        "--max-evals", "4", "--heldout", "none", "--jobs", "2", "--out", out, NULL};
+    assert_int_equal(run_cli(a1, NULL, buf, sizeof buf), 0);
+    assert_non_null(strstr(buf, "calibrate ode-native-fixed: eval 4/4")); /* the progress line */
+    snprintf(json, sizeof json, "%s/calibrate.json", out);
+    char *text = slurp(json, NULL);
+    assert_non_null(text);
+    cJSON *j = cJSON_Parse(text);
+    free(text);
+    const cJSON *st = cJSON_GetObjectItem(cJSON_GetObjectItem(j, "settings"), "ode-native-fixed");
+    assert_non_null(st);
+    const double kp = cJSON_GetObjectItem(st, "kp")->valuedouble, kd = cJSON_GetObjectItem(st, "kd")->valuedouble;
+    cJSON_Delete(j);
+    char res[700];
+    snprintf(res, sizeof res, "%s/run.json", dir);
+    const char *a2[] = {"walkbench", "run", table1, "--engine", "ode-native-fixed", "--settings", json, "--time",
+                        "1", "--json", NULL};
+    assert_int_equal(run_cli(a2, res, buf, sizeof buf), 0);
+    text = slurp(res, NULL);
+    j = cJSON_Parse(text);
+    free(text);
+    const cJSON *ep = cJSON_GetObjectItem(j, "engine_params");
+    assert_true(strtod(cJSON_GetObjectItem(ep, "kp")->valuestring, NULL) == kp);
+    assert_true(strtod(cJSON_GetObjectItem(ep, "kd")->valuestring, NULL) == kd);
+    cJSON_Delete(j);
+    const char *rm[] = {"calibrate.json", "calibrate.md", "calibrate.html", "calibrate_history.png",
+                        "calibrate_history.svg"};
+    for (int i = 0; i < 5; ++i) {
+        char path[800];
+        snprintf(path, sizeof path, "%s/%s", out, rm[i]);
+        unlink(path);
+    }
+    rmdir(out);
+    unlink(res);
+    rmdir(dir);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(optimizer_finds_known_optimum),
+        cmocka_unit_test(optimizer_stays_in_bounds),
+        cmocka_unit_test(calibration_from_optimum_stays),
+        cmocka_unit_test(snippets_load_back),
+        cmocka_unit_test(bad_input_is_a_clear_error),
+        cmocka_unit_test(cli_calibrate_then_run_with_settings),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
