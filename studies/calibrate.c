@@ -437,7 +437,9 @@ static int run_batch(const wb_calib_plan *p, const wb_desc *descs, const wb_engi
 {
     batch b = {descs, engines, p->time, out};
     const int workers = p->jobs < n ? p->jobs : n;
-    return wb_pool_run(n, workers, p->workdir, 0, "runs", batch_work, batch_collect, &b, err);
+    const wb_pool_spec spec = {.n = n, .workers = workers, .tmpdir_parent = p->workdir, .progress = 0,
+                               .what = "runs", .work = batch_work, .collect = batch_collect, .user = &b};
+    return wb_pool_run(&spec, err);
 }
 
 /* d with the fitted parameters at values (the static penetration's, i.e.

@@ -117,10 +117,8 @@ void wb_doc_code(wb_doc *d, const char *lang, const char *text)
 {
     const size_t n = strlen(text);
     const int nl = n > 0 && text[n - 1] == '\n';
+    /* cmark renders the fenced block as <pre><code>, escaped */
     wb_tprintf(&d->md, "```%s\n%s%s```\n\n", lang ? lang : "", text, nl ? "" : "\n");
-    wb_tprintf(&d->html, "<pre><code>");
-    escaped(&d->html, text, n);
-    wb_tprintf(&d->html, "</code></pre>\n");
 }
 
 void wb_doc_figure(wb_doc *d, const char *dir, const char *name, const char *caption)

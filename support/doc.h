@@ -62,7 +62,7 @@ void wb_doc_row(wb_doc *d, const char *cls, const char *const *cells);
 void wb_doc_table_end(wb_doc *d);
 
 /** A block of code or configuration text, shown verbatim: a fenced block
- *  (```lang) in the .md, <pre><code> (escaped) in the .html.  lang
+ *  (```lang) in the .md, which the .html renders as <pre><code>.  lang
  *  (nullable) names its language for the .md's highlighting. */
 void wb_doc_code(wb_doc *d, const char *lang, const char *text);
 

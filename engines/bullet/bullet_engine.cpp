@@ -1040,15 +1040,15 @@ const wb_param_def implicit_params[] = {
     BULLET_PARAMS(WB_BULLET_IMPLICIT_DT),
     {.name = "theta", .unit = "-", .type = WB_PARAM_REAL, .def = WB_BULLET_IMPLICIT_THETA, .lo = 0.05, .hi = 1,
      .choices = nullptr,
-     .help = "weight of the end of the step in the normal force (1: backward Euler, 0.5: trapezoidal)"},
+     .help = "weight of the end of the step in the normal force (1: backward Euler, 0.5: trapezoidal)", .flags = 0, .fit_lo = 0, .fit_hi = 0},
     {.name = "passes", .unit = "-", .type = WB_PARAM_INT, .def = WB_BULLET_IMPLICIT_PASSES, .lo = 1, .hi = 50,
      .choices = nullptr,
      .help = "most solves per step: 1 linearizes the law at the step's start, more re-linearize it at the "
-             "end-of-step state until the forces equal it"},
+             "end-of-step state until the forces equal it", .flags = 0, .fit_lo = 0, .fit_hi = 0},
     {.name = "pass_tol", .unit = "-", .type = WB_PARAM_REAL, .def = WB_BULLET_IMPLICIT_PASS_TOL, .lo = 0, .hi = 1,
      .choices = nullptr,
      .help = "the passes stop when the solved forces are this close to the law at the end of the step "
-             "(relative to max(N, 1 N))"}};
+             "(relative to max(N, 1 N))", .flags = 0, .fit_lo = 0, .fit_hi = 0}};
 const wb_param_def native_params[NPARAMS_NATIVE] = {
     BULLET_PARAMS(WB_BULLET_NATIVE_DT),
     {.name = "delta_floor", .unit = "m", .type = WB_PARAM_REAL, .def = WB_BULLET_DELTA_FLOOR, .lo = 0.0,

@@ -358,14 +358,14 @@ enum { NPARAMS_FORCED = 1 };
 const char *const COLLISION[] = {"mesh", "primitive", nullptr};
 const wb_param_def forced_params[NPARAMS_FORCED] = {
     {.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = WB_DART_FORCED_DT, .lo = 1e-7, .hi = 0.05,
-     .choices = nullptr, .help = "fixed time step (World::setTimeStep)"}};
+     .choices = nullptr, .help = "fixed time step (World::setTimeStep)", .flags = 0, .fit_lo = 0, .fit_hi = 0}};
 const wb_param_def rigid_params[NPARAMS_RIGID] = {
     {.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = WB_DART_RIGID_DT, .lo = 1e-7, .hi = 0.05,
-     .choices = nullptr, .help = "fixed time step (World::setTimeStep; DART's and Gazebo's default is 1e-3)"},
+     .choices = nullptr, .help = "fixed time step (World::setTimeStep; DART's and Gazebo's default is 1e-3)", .flags = 0, .fit_lo = 0, .fit_hi = 0},
     {.name = "liftoff", .unit = "m", .type = WB_PARAM_REAL, .def = WB_DART_LIFTOFF, .lo = 0, .hi = 0.01,
-     .choices = nullptr, .help = "the engine's ground this far below the role machine's (lift-off threshold)"},
+     .choices = nullptr, .help = "the engine's ground this far below the role machine's (lift-off threshold)", .flags = 0, .fit_lo = 0, .fit_hi = 0},
     {.name = "collision", .unit = "-", .type = WB_PARAM_CHOICE, .def = 0, .lo = 0, .hi = 0, .choices = COLLISION,
-     .help = "FCL's shapes: mesh (DART's default) or primitive (FCL's analytic sphere and box)"}};
+     .help = "FCL's shapes: mesh (DART's default) or primitive (FCL's analytic sphere and box)", .flags = 0, .fit_lo = 0, .fit_hi = 0}};
 
 int create(const wb_desc *d, const wb_params *p, void **content, wb_error *err, Mode mode, const char *name) noexcept
 {
