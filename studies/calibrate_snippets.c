@@ -108,6 +108,11 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
     const double kp = values[ikp], kd = values[ikd], mu = d->contact.mud;
     if (!strcmp(e->library, "ODE")) {
         const double erp = dt * kp / (dt * kp + kd), cfm = 1.0 / (dt * kp + kd);
+        /* the mode's surface layer as set (not fitted: docs/studies.md) */
+        wb_params prm;
+        wb_error perr = {{0}};
+        const int imd = wb_param_index(e, "min_depth");
+        const double md = imd >= 0 && wb_params_resolve(e, d, &prm, &perr) == WB_OK ? prm.v[imd] : 0.0;
         if ((sn = add(out, &n, max, SNIP_ODE_SURFACE, "c"))) {
             snprintf(sn->title, sizeof sn->title, "ODE: each foot contact's dSurfaceParameters");
             snprintf(sn->text, sizeof sn->text,
@@ -120,8 +125,9 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
             const size_t at = strlen(sn->text);
             snprintf(sn->text + at, sizeof sn->text - at,
                      "c.surface.soft_erp = %s; /* dt kp / (dt kp + kd) */\n"
-                     "c.surface.soft_cfm = %s; /* 1 / (dt kp + kd) */\n",
-                     num(erp), num(cfm));
+                     "c.surface.soft_cfm = %s; /* 1 / (dt kp + kd) */\n"
+                     "dWorldSetContactSurfaceLayer(world, %s); /* the spring acts beyond this depth [m] */\n",
+                     num(erp), num(cfm), num(md));
             snprintf(sn->note, sizeof sn->note,
                      "ERP and CFM hold for this dt only: at another step recompute them from kp and kd. A foot "
                      "that touches at several points (a box) shares kp and kd among them. The world's own "
@@ -133,7 +139,7 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
             snprintf(comment, sizeof comment, "<physics type=\"ode\"><max_step_size>%s</max_step_size>: the foot's "
                      "collision", num(dt));
             snprintf(ode, sizeof ode, "      <kp>%s</kp>\n      <kd>%s</kd>\n      <max_vel>100</max_vel>\n"
-                     "      <min_depth>0</min_depth>\n", num(kp), num(kd));
+                     "      <min_depth>%s</min_depth>\n", num(kp), num(kd), num(md));
             snprintf(rest, sizeof rest, "  <friction><ode><mu>%s</mu><mu2>%s</mu2></ode></friction>\n", num(mu),
                      num(mu));
             sdf_surface(sn->text, sizeof sn->text, comment, ode, rest);

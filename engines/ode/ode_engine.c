@@ -59,6 +59,7 @@ typedef struct ode_eng {
     dJointFeedback fb[2][MAX_CONTACTS];
     int ncontacts[2];       /* contact joints this step (native) */
     double kp0, kd0;        /* native-fixed constants [N/m, N s/m] */
+    double min_depth;       /* native-fixed: ODE's surface layer [m] (0 otherwise) */
     double delta_floor;     /* native: the spring's onset floor [m] */
     double theta[2];        /* last leg angles, for unwrapping [rad] */
     wb_foot_force applied[2];
@@ -205,7 +206,7 @@ static void ode_destroy(void *content)
 /* The parameters of every ODE mode; native adds its spring's onset floor,
  * native-fixed its spring and damper. */
 enum { P_DT, P_STEPPER, P_ITERATIONS, NPARAMS, P_FLOOR = NPARAMS, NPARAMS_NATIVE,
-       P_KP = NPARAMS, P_KD, NPARAMS_FIXED };
+       P_KP = NPARAMS, P_KD, P_MIN_DEPTH, NPARAMS_FIXED };
 static const char *const ode_steppers[] = {"world", "quick", NULL};
 #define ODE_COMMON_PARAMS(DT)                                                                     \
     [P_DT] = {.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = DT, .lo = 1e-7, .hi = 0.05,  \
@@ -241,6 +242,15 @@ static const wb_param_def ode_fixed_params[NPARAMS_FIXED] = {
     ODE_COMMON_PARAMS(WB_ODE_NATIVE_DT),
     [P_KP] = WB_NATIVE_FIXED_KP_PARAM,
     [P_KD] = WB_NATIVE_FIXED_KD_PARAM,
+    /* ODE's own third knob of a contact (Gazebo's <min_depth>; Gazebo's
+     * world default contact_surface_layer is 1 mm): the spring acts on the
+     * depth beyond it, kp (depth - min_depth)+, the damper on the whole
+     * rate (contact.cpp 142-148).  Not fitted by calibrate: on Table I every
+     * layer > 0 lengthens the error at every kp, kd scanned (docs/studies.md) */
+    [P_MIN_DEPTH] = {.name = "min_depth", .unit = "m", .type = WB_PARAM_REAL, .def = 0.0, .lo = 0.0, .hi = 0.01,
+                     .help = "ODE's contact surface layer (dWorldSetContactSurfaceLayer, SDF <min_depth>): the "
+                             "spring acts on the penetration beyond it",
+                     .flags = 0, .fit_lo = 0.0, .fit_hi = 0.0},
 };
 
 static int ode_create(const wb_desc *d, const wb_params *prm, void **content, wb_error *err, int mode,
@@ -337,6 +347,10 @@ static int ode_create(const wb_desc *d, const wb_params *prm, void **content, wb
     wb_native_fixed_spring(d, &E->kp0, &E->kd0);
     if (mode == MODE_NATIVE_FIXED && !isnan(prm->v[P_KP])) E->kp0 = prm->v[P_KP];
     if (mode == MODE_NATIVE_FIXED && !isnan(prm->v[P_KD])) E->kd0 = prm->v[P_KD];
+    if (mode == MODE_NATIVE_FIXED) {
+        E->min_depth = prm->v[P_MIN_DEPTH];
+        dWorldSetContactSurfaceLayer(E->world, E->min_depth);
+    }
     if (mode == MODE_NATIVE) E->delta_floor = prm->v[P_FLOOR];
     ode_jump = NULL;
     *content = E;
@@ -893,7 +907,10 @@ static void ode_forces(const void *content, const wb_roles *roles, wb_foot_force
             /* before the first step: ODE's spring and damper at the state */
             double kp, kd;
             native_spring(E, out[i].delta, &kp, &kd);
+            const double depth = out[i].delta;
+            out[i].delta = fmax(0.0, depth - E->min_depth); /* the spring's depth (surface layer) */
             wb_native_force(kp, kd, &out[i]);
+            out[i].delta = depth;
         }
     }
 }
