@@ -34,6 +34,7 @@ typedef struct job {
     const wb_engine_ops *engine;
     double dt;
     int default_dt;
+    int calib; /* 1 + the calibration it runs (plan->calibrations), 0: none */
 } job;
 
 typedef struct observer {
@@ -92,6 +93,21 @@ static void observe(void *user, const wb_sample *s)
     r[WB_TRAJ_Y0] = s->q[1];
 }
 
+/* The engine's settings in d other than dt, as "kp = 5.2e+04, kd = 192",
+ * and the file they came from. */
+static void settings_text(const wb_desc *d, const wb_engine_ops *e, const char *path, char *buf, size_t len)
+{
+    size_t at = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < d->nsettings && at < len; ++i) {
+        const wb_setting *st = &d->settings[i];
+        if (strcmp(st->engine, e->name) || !strcmp(st->key, "dt")) continue;
+        at += (size_t)snprintf(buf + at, len - at, "%s%s = %s", at ? ", " : "", st->key, st->value);
+    }
+    const char *base = strrchr(path, '/');
+    if (at < len) snprintf(buf + at, len - at, " (%s)", base ? base + 1 : path);
+}
+
 static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, wb_bench_row *row)
 {
     memset(row, 0, sizeof *row);
@@ -99,6 +115,8 @@ static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, w
     snprintf(row->engine, sizeof row->engine, "%s", j->engine->name);
     row->dt = j->dt;
     row->default_dt = j->default_dt;
+    row->calibrated = j->calib > 0;
+    if (j->calib) settings_text(d, j->engine, plan->calibrations[j->calib - 1], row->settings, sizeof row->settings);
     row->fidelity = NAN;
     row->fall_time = NAN;
     row->cycle_spread = row->friction_tv = row->tv_ratio = NAN;
@@ -195,7 +213,7 @@ static const struct { const char *name; size_t off; int real; } ROW_FIELDS[] = {
     R(dt), I(default_dt), I(verdict), R(fall_time), I(strikes), I(period), R(step_length), R(step_period),
     R(speed), R(peak_normal), R(peak_friction), R(double_support), I(slipped), R(sim_time), R(wall_time),
     R(cpu_time), R(fidelity), I(fidelity_samples), R(period_tol), R(cycle_spread), I(spread_period),
-    R(friction_tv),
+    R(friction_tv), I(calibrated),
 #undef R
 #undef I
 };
@@ -206,6 +224,7 @@ static cJSON *row_json(const wb_bench_row *r)
     cJSON_AddStringToObject(o, "scenario", r->scenario);
     cJSON_AddStringToObject(o, "engine", r->engine);
     cJSON_AddStringToObject(o, "why", r->why);
+    cJSON_AddStringToObject(o, "settings", r->settings);
     for (size_t i = 0; i < sizeof ROW_FIELDS / sizeof ROW_FIELDS[0]; ++i) {
         const char *at = (const char *)r + ROW_FIELDS[i].off;
         if (ROW_FIELDS[i].real) wb_json_put(o, ROW_FIELDS[i].name, *(const double *)at);
@@ -224,6 +243,7 @@ static int row_read(const cJSON *o, wb_bench_row *r)
     wb_json_get_text(o, "scenario", r->scenario, sizeof r->scenario);
     wb_json_get_text(o, "engine", r->engine, sizeof r->engine);
     wb_json_get_text(o, "why", r->why, sizeof r->why);
+    wb_json_get_text(o, "settings", r->settings, sizeof r->settings);
     for (size_t i = 0; i < sizeof ROW_FIELDS / sizeof ROW_FIELDS[0]; ++i) {
         char *at = (char *)r + ROW_FIELDS[i].off;
         if (!cJSON_GetObjectItemCaseSensitive(o, ROW_FIELDS[i].name)) return -1;
@@ -277,6 +297,7 @@ static void compare(wb_bench_row *rows, int n)
 typedef struct bench_ctx {
     const wb_bench_plan *plan;
     const wb_desc *desc;
+    const wb_desc *cdesc; /* calibration c on scenario s: cdesc[c * nscenarios + s] */
     const job *jobs;
     wb_bench_row *rows;
     const int *todo;   /* the pool's job k is jobs[todo[k]] */
@@ -290,7 +311,8 @@ static int bench_work(void *user, int k, const char *path)
     const bench_ctx *c = user;
     const job *j = &c->jobs[c->todo[k]];
     wb_bench_row row;
-    run_job(c->plan, &c->desc[j->scenario], j, &row);
+    const wb_desc *d = j->calib ? &c->cdesc[(j->calib - 1) * c->plan->nscenarios + j->scenario] : &c->desc[j->scenario];
+    run_job(c->plan, d, j, &row);
     return save_row(path, &row);
 }
 
@@ -321,6 +343,7 @@ static void bench_collect(void *user, int k, const char *path, int ok, int sig)
     snprintf(row->engine, sizeof row->engine, "%s", j->engine->name);
     row->dt = j->dt;
     row->default_dt = j->default_dt;
+    row->calibrated = j->calib > 0;
     row->verdict = WB_ERROR;
     row->fidelity = row->fall_time = NAN;
     row->cycle_spread = row->friction_tv = row->tv_ratio = NAN;
@@ -333,7 +356,8 @@ static void bench_collect(void *user, int k, const char *path, int ok, int sig)
 
 /* The plan as the journal records it: each scenario with the engines'
  * parameters on it, the simulated time, every run. */
-static cJSON *plan_json(const wb_bench_plan *plan, const wb_desc *desc, const job *jobs, int njobs)
+static cJSON *plan_json(const wb_bench_plan *plan, const wb_desc *desc, const wb_desc *cdesc, const job *jobs,
+                        int njobs)
 {
     cJSON *o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "command", "bench");
@@ -352,6 +376,18 @@ static cJSON *plan_json(const wb_bench_plan *plan, const wb_desc *desc, const jo
         cJSON_AddNumberToObject(r, "scenario", jobs[k].scenario);
         cJSON_AddStringToObject(r, "engine", jobs[k].engine->name);
         wb_json_put(r, "dt", jobs[k].dt);
+        if (jobs[k].calib) {
+            cJSON_AddStringToObject(r, "calibration", plan->calibrations[jobs[k].calib - 1]);
+            /* the settings themselves: a changed file is another plan */
+            cJSON *st = cJSON_AddArrayToObject(r, "settings");
+            const wb_desc *cd = &cdesc[(jobs[k].calib - 1) * plan->nscenarios + jobs[k].scenario];
+            for (int i = 0; i < cd->nsettings; ++i)
+                if (!strcmp(cd->settings[i].engine, jobs[k].engine->name)) {
+                    char kv[160];
+                    snprintf(kv, sizeof kv, "%s=%s", cd->settings[i].key, cd->settings[i].value);
+                    cJSON_AddItemToArray(st, cJSON_CreateString(kv));
+                }
+        }
         cJSON_AddItemToArray(runs, r);
     }
     return o;
@@ -370,7 +406,7 @@ static int load_journal(const wb_journal *jn, const job *jobs, int njobs, wb_ben
         wb_bench_row r;
         if (k < 0 || k >= njobs || done[k] || row_read(cJSON_GetObjectItem(u, "row"), &r) != 0 ||
             strcmp(r.engine, jobs[k].engine->name) || strcmp(r.scenario, plan->scenarios[jobs[k].scenario]) ||
-            r.dt != jobs[k].dt) {
+            r.dt != jobs[k].dt || r.calibrated != (jobs[k].calib > 0)) {
             if (k >= 0 && k < njobs && !done[k]) free(r.traj);
             return wb_fail(err, WB_ERR_INPUT, "%s/journal.jsonl: line %d is not a run of this bench", jn->dir, line);
         }
@@ -380,9 +416,33 @@ static int load_journal(const wb_journal *jn, const job *jobs, int njobs, wb_ben
     return WB_OK;
 }
 
+/* The engine a calibrate.json's "settings" names (exactly one), or NULL
+ * when it is not one of the plan's engines. */
+static int calibration_engine(const wb_bench_plan *plan, const char *path, const wb_engine_ops **out, wb_error *err)
+{
+    *out = NULL;
+    size_t len = 0;
+    char *text = wb_read_file(path, &len);
+    if (!text) return wb_fail(err, WB_ERR_IO, "%s: cannot read the calibration", path);
+    cJSON *j = cJSON_ParseWithLength(text, len);
+    free(text);
+    const cJSON *all = cJSON_GetObjectItemCaseSensitive(j, "settings");
+    const int n = cJSON_IsObject(all) ? cJSON_GetArraySize(all) : 0;
+    const char *name = n == 1 ? all->child->string : NULL;
+    int rc = WB_OK;
+    if (!name)
+        rc = wb_fail(err, WB_ERR_INPUT, "%s: a calibration's \"settings\" names one engine (calibrate.json)", path);
+    else
+        for (int e = 0; e < plan->nengines; ++e)
+            if (!strcmp(plan->engines[e]->name, name)) *out = plan->engines[e];
+    cJSON_Delete(j);
+    return rc;
+}
+
 int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
 {
-    /* every scenario loads, and the output directory exists, before any run */
+    /* every scenario and calibration loads, and the output directory
+     * exists, before any run */
     wb_desc *desc = calloc((size_t)plan->nscenarios, sizeof *desc);
     if (!desc) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
     for (int s = 0; s < plan->nscenarios; ++s)
@@ -392,40 +452,81 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
             free(desc);
             return WB_ERR_INPUT;
         }
+    /* each calibration on every scenario: the scenario with the file's settings */
+    wb_desc *cdesc = calloc((size_t)(plan->ncalibrations * plan->nscenarios) + 1, sizeof *cdesc);
+    const wb_engine_ops **cengine = calloc((size_t)plan->ncalibrations + 1, sizeof *cengine);
+    if (!cdesc || !cengine) {
+        free(cdesc);
+        free(cengine);
+        free(desc);
+        return wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    }
+    for (int c = 0; c < plan->ncalibrations; ++c) {
+        if (calibration_engine(plan, plan->calibrations[c], &cengine[c], err) != WB_OK) {
+            free(cdesc);
+            free(cengine);
+            free(desc);
+            return WB_ERR_INPUT;
+        }
+        for (int s = 0; s < plan->nscenarios; ++s) {
+            wb_desc *cd = &cdesc[c * plan->nscenarios + s];
+            *cd = desc[s];
+            wb_params prm;
+            if (wb_settings_load(plan->calibrations[c], cd, err) != WB_OK ||
+                (cengine[c] && wb_params_resolve(cengine[c], cd, &prm, err) != WB_OK)) {
+                free(cdesc);
+                free(cengine);
+                free(desc);
+                return WB_ERR_INPUT;
+            }
+        }
+    }
     if (wb_mkdirs(plan->out, err) != WB_OK) {
+        free(cdesc);
+        free(cengine);
         free(desc);
         return WB_ERR_IO;
     }
-    /* the jobs: each engine at its documented dt and the ladder (or --dt) */
-    int cap = plan->nscenarios * plan->nengines * (WB_BENCH_NLADDER + plan->ndts + 1), njobs = 0;
+    /* the jobs: each engine at its documented dt and the ladder (or --dt),
+     * then each calibration at its file's dt */
+    int cap = plan->nscenarios * plan->nengines * (WB_BENCH_NLADDER + plan->ndts + 1) +
+              plan->nscenarios * plan->ncalibrations, njobs = 0;
     job *jobs = calloc((size_t)cap, sizeof *jobs);
     for (int s = 0; s < plan->nscenarios; ++s)
         for (int e = 0; e < plan->nengines; ++e) {
             const wb_engine_ops *eng = plan->engines[e];
             const double dt0 = wb_engine_default_dt(eng);
             if (dt0 <= 0) {
-                jobs[njobs++] = (job){s, eng, 0.0, 1};
+                jobs[njobs++] = (job){s, eng, 0.0, 1, 0};
                 continue;
             }
             if (plan->dts) {
                 for (int k = 0; k < plan->ndts; ++k)
-                    jobs[njobs++] = (job){s, eng, plan->dts[k], plan->dts[k] == dt0};
+                    jobs[njobs++] = (job){s, eng, plan->dts[k], plan->dts[k] == dt0, 0};
             } else {
                 for (int k = 0; k < WB_BENCH_NLADDER; ++k)
-                    jobs[njobs++] = (job){s, eng, dt0 * wb_bench_ladder[k], wb_bench_ladder[k] == 1.0};
+                    jobs[njobs++] = (job){s, eng, dt0 * wb_bench_ladder[k], wb_bench_ladder[k] == 1.0, 0};
             }
         }
+    for (int c = 0; c < plan->ncalibrations; ++c)
+        for (int s = 0; cengine[c] && s < plan->nscenarios; ++s) {
+            wb_params prm;
+            wb_error ignored = {{0}};
+            wb_params_resolve(cengine[c], &cdesc[c * plan->nscenarios + s], &prm, &ignored); /* checked above */
+            jobs[njobs++] = (job){s, cengine[c], prm.v[wb_param_index(cengine[c], "dt")], 1, c + 1};
+        }
+    free(cengine);
     wb_bench_row *rows = calloc((size_t)njobs, sizeof *rows);
     int *todo = calloc((size_t)njobs, sizeof *todo), *done = calloc((size_t)njobs, sizeof *done), ntodo = 0;
     /* each run journaled as it is done; with --resume, those done before are not run again */
     wb_journal jn;
-    int rc = rows && todo && done ? wb_journal_open(&jn, plan->out, plan_json(plan, desc, jobs, njobs), plan->resume, err)
+    int rc = rows && todo && done ? wb_journal_open(&jn, plan->out, plan_json(plan, desc, cdesc, jobs, njobs), plan->resume, err)
                                   : wb_fail(err, WB_ERR_NOMEM, "out of memory");
     const int opened = rc == WB_OK;
     if (rc == WB_OK) rc = load_journal(&jn, jobs, njobs, rows, done, plan, err);
     for (int k = 0; k < njobs; ++k)
         if (!done || !done[k]) todo[ntodo++] = k;
-    bench_ctx ctx = {plan, desc, jobs, rows, todo, &jn, 0, {{0}}};
+    bench_ctx ctx = {plan, desc, cdesc, jobs, rows, todo, &jn, 0, {{0}}};
     const wb_pool_spec spec = {.n = ntodo, .workers = plan->jobs, .tmpdir_parent = plan->out,
                                .progress = plan->progress, .what = "runs", .work = bench_work,
                                .collect = bench_collect, .user = &ctx};
@@ -442,6 +543,7 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
         free(rows);
         free(jobs);
         free(desc);
+        free(cdesc);
         return rc;
     }
     compare(rows, njobs);
@@ -452,5 +554,6 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
     free(rows);
     free(jobs);
     free(desc);
+    free(cdesc);
     return rc;
 }

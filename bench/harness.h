@@ -68,6 +68,10 @@ typedef struct wb_bench_row {
                                  contact phases; NaN otherwise */
     int fidelity_samples;
     double err_length, err_period, err_speed, err_normal, err_friction;
+    int calibrated;         /**< 1: a run with a calibration's settings
+                                 (wb_bench_plan.calibrations), not a row of
+                                 the engine tables */
+    char settings[192];     /**< calibrated: the settings, "kp = ..., kd = ..." */
     /* for the plots: the last strikes and the trajectory's last seconds */
     int nstrikes;
     double strike_t[WB_BENCH_MAX_STRIKES];
@@ -94,6 +98,13 @@ typedef struct wb_bench_plan {
     double period_tol;      /**< the engines' period tolerance (<= 0:
                                  WB_BENCH_PERIOD_TOL) */
     int resume;             /**< skip the runs out/progress journals as done */
+    const char *const *calibrations; /**< calibrate.json files (`walkbench
+                                 calibrate`): each engine's fitted fixed
+                                 settings, run on every scenario at the dt
+                                 the file gives, for the report's section
+                                 "Settings that reproduce the law"; a file
+                                 for an engine not in the plan is left out */
+    int ncalibrations;
 } wb_bench_plan;
 
 /** Runs the plan and writes its outputs, journaling each run in

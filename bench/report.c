@@ -37,7 +37,7 @@ GET(dt) GET(fall_time) GET(strikes) GET(period) GET(step_length) GET(step_period
 GET(peak_normal) GET(peak_friction) GET(double_support) GET(slipped) GET(sim_time) GET(wall_time)
 GET(cpu_time) GET(fidelity) GET(err_length) GET(err_period) GET(err_speed) GET(err_normal)
 GET(err_friction) GET(default_dt) GET(period_tol) GET(cycle_spread) GET(spread_period) GET(friction_tv)
-GET(tv_ratio)
+GET(tv_ratio) GET(calibrated)
 #undef GET
 
 static const column COLUMNS[] = {
@@ -51,7 +51,7 @@ static const column COLUMNS[] = {
     {"rel_err_step_period", get_err_period}, {"rel_err_speed", get_err_speed},
     {"rel_err_peak_normal", get_err_normal}, {"rel_err_peak_friction", get_err_friction},
     {"law_fidelity_rms", get_fidelity}, {"sim_s", get_sim_time}, {"wall_s", get_wall_time},
-    {"cpu_s", get_cpu_time}, {"real_time_factor", rtf},
+    {"cpu_s", get_cpu_time}, {"real_time_factor", rtf}, {"calibrated", get_calibrated},
 };
 enum { NCOLUMNS = sizeof COLUMNS / sizeof COLUMNS[0] };
 
@@ -59,7 +59,7 @@ static int write_csv(const char *path, const wb_bench_row *rows, int n, wb_error
 {
     wb_atomic a;
     if (wb_atomic_open(&a, path, err) != WB_OK) return WB_ERR_IO;
-    fprintf(a.f, "scenario,engine,verdict,why");
+    fprintf(a.f, "scenario,engine,verdict,why,settings");
     for (int c = 0; c < NCOLUMNS; ++c) fprintf(a.f, ",%s", COLUMNS[c].name);
     fputc('\n', a.f);
     for (int k = 0; k < n; ++k) {
@@ -68,7 +68,11 @@ static int write_csv(const char *path, const wb_bench_row *rows, int n, wb_error
         snprintf(why, sizeof why, "%s", r->why);
         for (char *p = why; *p; ++p)
             if (*p == ',' || *p == '"' || *p == '\n') *p = ';';
-        fprintf(a.f, "%s,%s,%s,%s", r->scenario, r->engine, verdict_name(r->verdict), why);
+        char settings[sizeof r->settings];
+        snprintf(settings, sizeof settings, "%s", r->settings);
+        for (char *p = settings; *p; ++p)
+            if (*p == ',') *p = ';';
+        fprintf(a.f, "%s,%s,%s,%s,%s", r->scenario, r->engine, verdict_name(r->verdict), why, settings);
         for (int c = 0; c < NCOLUMNS; ++c) {
             const double v = COLUMNS[c].get(r);
             if (isfinite(v)) fprintf(a.f, ",%.17g", v);
@@ -194,6 +198,7 @@ static cJSON *rows_json(const wb_bench_row *rows, int n, const engine_summary *e
         cJSON_AddStringToObject(j, "engine", r->engine);
         cJSON_AddStringToObject(j, "verdict", verdict_name(r->verdict));
         cJSON_AddStringToObject(j, "why", r->why);
+        cJSON_AddStringToObject(j, "settings", r->settings);
         for (int c = 0; c < NCOLUMNS; ++c) {
             const double v = COLUMNS[c].get(r);
             if (isfinite(v)) cJSON_AddNumberToObject(j, COLUMNS[c].name, v);
@@ -333,6 +338,115 @@ static void recommendation(wb_doc *d, const wb_bench_row *rows, int n, const eng
                 "engines that build any robot.");
 }
 
+/* The engine's documented-dt row on scenario (not calibrated), or NULL. */
+static const wb_bench_row *documented(const wb_bench_row *rows, int n, const char *engine, const char *scenario)
+{
+    for (int k = 0; k < n; ++k)
+        if (!rows[k].calibrated && rows[k].default_dt && !strcmp(rows[k].engine, engine) &&
+            !strcmp(rows[k].scenario, scenario))
+            return &rows[k];
+    return NULL;
+}
+
+static void verdict_cell(char *buf, size_t len, const wb_bench_row *r)
+{
+    if (!r) snprintf(buf, len, "–");
+    else if (r->verdict == WB_WALKS) snprintf(buf, len, "walks");
+    else snprintf(buf, len, "%s", verdict_name(r->verdict));
+}
+
+/* "Settings that reproduce the law": each calibration's run against the
+ * same mode at its defaults (the static penetration's settings). */
+static void calibrated_section(wb_doc *d, const wb_bench_plan *plan, const wb_bench_row *rows, int n)
+{
+    int nc = 0;
+    for (int k = 0; k < n; ++k) nc += rows[k].calibrated;
+    wb_doc_heading(d, 2, "Settings that reproduce the law");
+    if (!nc) {
+        wb_doc_para(d, "No calibration was given (`--calibrated FILE`, or the installed `calibrated/` "
+                    "files): run `walkbench calibrate --engine E` for a native-fixed mode and pass its "
+                    "calibrate.json.");
+        return;
+    }
+    wb_doc_para(d, "A native-fixed mode is the engine's own contact with one spring and damper set once, "
+                "as a user of a stock simulator (Gazebo's SDF, an MJCF, a Bullet or ODE program) sets it. "
+                "*default*: the mode's static-penetration settings (the law linearized at the walker's "
+                "weight); *calibrated*: the settings `walkbench calibrate` fitted to the reference at the "
+                "engine's default dt (NLopt, the objective and its fit scenarios in each calibration's "
+                "calibrate.md; the snippets to paste there too), run here on every scenario of this "
+                "bench. Errors against the reference, as in the tables above.");
+    static const char *const head[] = {"scenario", "engine", "settings", "default: verdict", "err L", "err T",
+                                       "err N", "err f", "calibrated: verdict", "err L", "err T", "err N",
+                                       "err f"};
+    enum { NH = sizeof head / sizeof head[0] };
+    wb_doc_table(d, NH, head);
+    for (int s = 0; s < plan->nscenarios; ++s)
+        for (int k = 0; k < n; ++k) {
+            const wb_bench_row *r = &rows[k];
+            if (!r->calibrated || strcmp(r->scenario, plan->scenarios[s])) continue;
+            const wb_bench_row *b = documented(rows, n, r->engine, r->scenario);
+            char c[NH][200];
+            snprintf(c[0], sizeof c[0], "%s", r->scenario);
+            snprintf(c[1], sizeof c[1], "%s", r->engine);
+            snprintf(c[2], sizeof c[2], "%s", r->settings);
+            verdict_cell(c[3], sizeof c[3], b);
+            pct(c[4], 64, b ? b->err_length : NAN);
+            pct(c[5], 64, b ? b->err_period : NAN);
+            pct(c[6], 64, b ? b->err_normal : NAN);
+            pct(c[7], 64, b ? b->err_friction : NAN);
+            verdict_cell(c[8], sizeof c[8], r);
+            pct(c[9], 64, r->err_length);
+            pct(c[10], 64, r->err_period);
+            pct(c[11], 64, r->err_normal);
+            pct(c[12], 64, r->err_friction);
+            const char *cell[NH];
+            for (int i = 0; i < NH; ++i) cell[i] = c[i];
+            wb_doc_row(d, NULL, cell);
+        }
+    wb_doc_table_end(d);
+}
+
+/* The recommendation's line on fixed settings: the calibrated mode with the
+ * smallest worst gait error that walks every scenario, beside the per-step
+ * native modes' best at their documented dt. */
+static void calibrated_recommendation(wb_doc *d, const wb_bench_row *rows, int n, int nmain)
+{
+    const char *best = NULL;
+    double best_err = INFINITY, best_n = NAN;
+    for (int k = nmain; k < n; ++k) {
+        if (!rows[k].calibrated) continue;
+        double worst = 0, worst_n = 0;
+        for (int m = nmain; m < n; ++m) {
+            const wb_bench_row *r = &rows[m];
+            if (!r->calibrated || strcmp(r->engine, rows[k].engine)) continue;
+            if (r->verdict != WB_WALKS || !isfinite(r->err_length) || !isfinite(r->err_period)) worst = NAN;
+            else {
+                worst = fmax(worst, fmax(fabs(r->err_length), fabs(r->err_period)));
+                worst_n = fmax(worst_n, fabs(r->err_normal));
+            }
+        }
+        if (worst < best_err) {
+            best = rows[k].engine;
+            best_err = worst;
+            best_n = worst_n;
+        }
+    }
+    if (!best) {
+        int any = 0;
+        for (int k = nmain; k < n; ++k) any |= rows[k].calibrated;
+        if (any)
+            wb_doc_para(d, "With fixed contact settings (what a stock simulator's user sets): no calibrated "
+                        "native-fixed mode walks every scenario of this bench; the per-step native modes "
+                        "remain the option.");
+        return;
+    }
+    wb_doc_para(d, "With fixed contact settings (what a stock simulator's user sets): the best calibrated "
+                "mode is **%s**, worst step-length or period error %.2f %% on every scenario and peak N "
+                "within %.1f %% (section \"Settings that reproduce the law\"); a per-step native mode "
+                "or the implicit law above does better where the engine allows it.",
+                best, 100 * best_err, 100 * best_n);
+}
+
 static double engine_tol(const wb_bench_plan *plan)
 {
     return plan->period_tol > 0 ? plan->period_tol : WB_BENCH_PERIOD_TOL;
@@ -398,12 +512,16 @@ static void animation(wb_doc *d, const wb_bench_plan *plan, const wb_bench_row *
 
 int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_error *err)
 {
+    /* the calibrated runs come last (wb_bench_run): the engine tables,
+     * plots and recommendation are the other rows' */
+    const int nall = nrows;
+    while (nrows > 0 && rows[nrows - 1].calibrated) nrows--;
     char path[4200];
     snprintf(path, sizeof path, "%s/results.csv", plan->out);
-    if (write_csv(path, rows, nrows, err) != WB_OK) return WB_ERR_IO;
+    if (write_csv(path, rows, nall, err) != WB_OK) return WB_ERR_IO;
     engine_summary es[32];
     const int ne = summarize(rows, nrows, es, 32);
-    cJSON *j = rows_json(rows, nrows, es, ne);
+    cJSON *j = rows_json(rows, nall, es, ne);
     snprintf(path, sizeof path, "%s/results.json", plan->out);
     const int jrc = wb_write_json(path, j, err);
     cJSON_Delete(j);
@@ -417,7 +535,7 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
                 "ladder of dt around it. Errors are relative to the reference core on the same "
                 "scenario; law fidelity is the RMS relative difference between a native contact's "
                 "normal force and the paper's law at the engine's own penetration and rate; RTF is "
-                "the real-time factor on one core.", nrows, plan->time);
+                "the real-time factor on one core.", nall, plan->time);
     wb_doc_para(&d, "Gaits: an engine's run is classified at a relative tolerance of %g, the reference at "
                 "its scenario's own (%s); beside each class its cycle spread, the largest relative "
                 "difference of step length or period between steps one period apart over the test's "
@@ -443,7 +561,9 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
     }
     wb_doc_heading(&d, 2, "Per engine");
     engines_table(&d, es, ne);
+    calibrated_section(&d, plan, rows, nall);
     wb_doc_heading(&d, 2, "Recommendation");
     recommendation(&d, rows, nrows, es, ne);
+    calibrated_recommendation(&d, rows, nall, nrows);
     return wb_doc_write(&d, plan->out, "report", err);
 }

@@ -41,12 +41,15 @@ static int run(const cli_command *c, cli_args *a)
             return rc;
         }
     }
+    const char *calib[CLI_MAX_LIST];
+    const int ncalib = cli_calibrations(a, calib, CLI_MAX_LIST);
     const char *out = a->out ? a->out : "bench-out";
     wb_bench_plan plan = {.scenarios = scen, .nscenarios = nscen, .descs = descs, .engines = engines,
                           .nengines = ne, .dts = a->ndt ? a->dt : NULL, .ndts = a->ndt,
                           .time = (a->given & O_TIME) ? a->time : 20.0, .jobs = cli_jobs(a), .out = out,
                           .progress = isatty(STDERR_FILENO), .resume = a->resume,
-                          .period_tol = (a->given & O_PERIOD_TOL) ? a->period_tol : 0.0};
+                          .period_tol = (a->given & O_PERIOD_TOL) ? a->period_tol : 0.0,
+                          .calibrations = calib, .ncalibrations = ncalib};
     wb_error err = {{0}};
     cli_stoppable();
     const int rc = wb_bench_run(&plan, &err);
@@ -73,13 +76,18 @@ const cli_command cli_cmd_bench = {
              "per step and its ratio to the reference's, wall time and real-time factor),\n"
              "plots as PNG and SVG, and DIR/report.md and a self-contained DIR/report.html ending in a\n"
              "recommendation (DIR: --out, default bench-out).  --json prints results.json.\n"
+             "Each --calibrated calibrate.json (default: the installed calibrated/*.json, from `walkbench\n"
+             "calibrate` at each native-fixed mode's default dt) also runs on every scenario, for the\n"
+             "report's section \"Settings that reproduce the law\" and the recommendation's line on fixed\n"
+             "settings; an engine not in the bench is left out.\n"
              "Engine runs are classified at --period-tol (default 1e-3), the reference at its scenario's\n"
              "period_tol; each class is reported with its cycle spread.\n"
              "Each run is journaled in DIR/progress as it finishes; SIGINT or SIGTERM stops the bench with\n"
              "them kept, and --resume then runs only the others (README: work that survives).\n"
              "Exit status 0 when the harness ran, whatever the walkers did; 2 for bad arguments or a bad\n"
              "scenario; 1 when an output cannot be written; 128 + the signal when stopped.\n",
-    .options = O_ENGINES | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_PERIOD_TOL | O_RESUME,
+    .options = O_ENGINES | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_PERIOD_TOL | O_RESUME |
+               O_CALIBRATED,
     .list_dt = 1,
     .run = run,
 };

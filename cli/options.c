@@ -56,6 +56,10 @@ static const opt_def OPTS[O_NOPT] = {
     {O_SETTINGS, "settings", "FILE", K_REPEAT, 0, 0,
      "add every ENGINE.KEY of FILE's \"settings\" (e.g. calibrate.json) as engine settings,\n"
      "                     after the scenario's and before --param (repeatable)"},
+    {O_CALIBRATED, "calibrated", "FILE", K_REPEAT, 0, 0,
+     "a calibrate.json whose fitted settings the bench also runs, for its section \"settings that\n"
+     "                     reproduce the law\" (repeatable; default: the installed calibrated/*.json; 'none': no\n"
+     "                     calibrations)"},
     {O_WEIGHTS, "weights", "K=W,...", K_TEXT, 0, 0,
      "the objective's weights: length, period, normal, friction (default 1 each) and fall,\n"
      "                     the score of a scenario that falls (default 10), e.g. normal=2,fall=100"},
@@ -134,6 +138,7 @@ static void repeated(cli_args *a, unsigned bit, const char ***list, int **n)
     case O_VARY: *list = a->vary, *n = &a->nvary; return;
     case O_SETTINGS: *list = a->settings, *n = &a->nsettings; return;
     case O_BOUNDS: *list = a->bounds, *n = &a->nbounds; return;
+    case O_CALIBRATED: *list = a->calibrated, *n = &a->ncalibrated; return;
     default: *list = a->heldout, *n = &a->nheldout; return;
     }
 }
@@ -159,6 +164,7 @@ static int take(const cli_command *c, const opt_def *o, const char *v, cli_args 
     case O_VARY:
     case O_SETTINGS:
     case O_BOUNDS:
+    case O_CALIBRATED:
     case O_HELDOUT: {
         const char **list;
         int *n;
@@ -239,7 +245,8 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a)
                     o->name, c->name, c->name);
             return EXIT_INPUT;
         }
-        if (!(o->bit & (O_SET | O_PARAM | O_VARY | O_DT | O_SETTINGS | O_BOUNDS | O_HELDOUT)) && (a->given & o->bit)) {
+        if (!(o->bit & (O_SET | O_PARAM | O_VARY | O_DT | O_SETTINGS | O_BOUNDS | O_HELDOUT | O_CALIBRATED)) &&
+            (a->given & o->bit)) {
             fprintf(stderr, "walkbench %s: --%s given twice\n", c->name, o->name);
             return EXIT_INPUT;
         }

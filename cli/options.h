@@ -42,7 +42,8 @@ enum {
     O_EVALS = 1 << 19,   /* --max-evals N */
     O_OPTIMIZER = 1 << 20, /* --optimizer NAME */
     O_HELDOUT = 1 << 21, /* --heldout S.K=V (repeatable) */
-    O_NOPT = 22
+    O_CALIBRATED = 1 << 22, /* --calibrated FILE|none (repeatable) */
+    O_NOPT = 23
 };
 
 /** Most values of a repeatable or list option. */
@@ -73,6 +74,8 @@ typedef struct cli_args {
     int nbounds;
     const char *heldout[CLI_MAX_LIST]; /**< --heldout, in order */
     int nheldout;
+    const char *calibrated[CLI_MAX_LIST]; /**< --calibrated files, in order */
+    int ncalibrated;
     const char *weights;            /**< --weights */
     const char *optimizer;          /**< --optimizer */
     long max_evals;                 /**< --max-evals */
@@ -132,6 +135,12 @@ int cli_apply_dt(const cli_command *c, const cli_args *a, const wb_engine_ops *e
  *  installed scenarios table1 and table2, by name) when there are none;
  *  returns how many. */
 int cli_scenarios(const cli_args *a, const char *const **paths);
+
+/** The calibrations a bench runs (calibrate.json files) into paths (at most
+ *  max): --calibrated's files, none for `--calibrated none`, else every
+ *  *.json of the data directory's calibrated/ folder (cli_scenario_dir()),
+ *  in name order.  Returns how many. */
+int cli_calibrations(const cli_args *a, const char **paths, int max);
 
 /** --jobs, or the number of cores. */
 int cli_jobs(const cli_args *a);

@@ -101,6 +101,40 @@ static int ini_file(const struct dirent *e)
     return n > 4 && !strcmp(e->d_name + n - 4, ".ini");
 }
 
+static int json_file(const struct dirent *e)
+{
+    const size_t n = strlen(e->d_name);
+    return n > 5 && !strcmp(e->d_name + n - 5, ".json");
+}
+
+int cli_calibrations(const cli_args *a, const char **paths, int max)
+{
+    if (a->ncalibrated) {
+        int n = 0;
+        for (int i = 0; i < a->ncalibrated && n < max; ++i)
+            if (strcmp(a->calibrated[i], "none") != 0) paths[n++] = a->calibrated[i];
+        return n;
+    }
+    static char found[CLI_MAX_LIST][2 * PATH_MAX + 64];
+    const char *dir = cli_scenario_dir();
+    if (!dir) return 0;
+    char sub[PATH_MAX + 128];
+    snprintf(sub, sizeof sub, "%s/calibrated", dir);
+    struct dirent **list = NULL;
+    const int m = scandir(sub, &list, json_file, alphasort);
+    int n = 0;
+    for (int i = 0; i < m; ++i) {
+        if (n < max && n < CLI_MAX_LIST) {
+            snprintf(found[n], sizeof found[n], "%s/%s", sub, list[i]->d_name);
+            paths[n] = found[n];
+            n++;
+        }
+        free(list[i]);
+    }
+    free(list);
+    return n;
+}
+
 static int run_scenarios(const cli_command *c, cli_args *a)
 {
     (void)c;

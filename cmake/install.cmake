@@ -3,6 +3,7 @@
 #
 #   P/bin/walkbench                          the command
 #   P/share/walkbench/scenarios/*.ini        the scenarios (found by name: `walkbench run table1`)
+#   P/share/walkbench/scenarios/calibrated/*.json  the calibrations the bench runs by default
 #   P/share/doc/walkbench/                   README.md, docs/, examples/
 #   P/include/walkbench/*.h                  the core's public headers, and reference.h
 #   P/lib/libwalkbench_core.a                walkbench::core: the law, the walker description,
@@ -27,7 +28,8 @@ set(WB_SCENARIO_INSTALL_DIR "${WB_DATA_INSTALL_DIR}/scenarios")
 set(WB_CMAKE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/walkbench")
 
 install(TARGETS walkbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY scenarios/ DESTINATION ${WB_SCENARIO_INSTALL_DIR} FILES_MATCHING PATTERN "*.ini")
+install(DIRECTORY scenarios/ DESTINATION ${WB_SCENARIO_INSTALL_DIR} FILES_MATCHING PATTERN "*.ini"
+        PATTERN "*.json")
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)

@@ -176,6 +176,67 @@ static void files_agree(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+/* A calibration runs as its own row on every scenario: its settings are
+ * the file's (the row equals `walkbench run --settings FILE` to the last
+ * bit, the same engine run twice) and differ from the mode's defaults. */
+static void calibrated_rows(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_bench_cal_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char cal[1100], out[1100], runjson[1100];
+    snprintf(cal, sizeof cal, "%s/cal.json", dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    snprintf(runjson, sizeof runjson, "%s/run.json", dir);
+    FILE *f = fopen(cal, "w");
+    assert_non_null(f);
+    fputs("{\"settings\": {\"ode-native-fixed\": {\"dt\": 0.0005, \"kp\": 50000, \"kd\": 250}}}\n", f);
+    fclose(f);
+    const char *argv[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", "--engines", "ode-native-fixed",
+                          "--dt", "5e-4", "--time", "3", "--calibrated", cal, "--out", out, NULL};
+    char err[4096];
+    assert_int_equal(run_cli(argv, NULL, err, sizeof err), 0);
+    cJSON *root;
+    const cJSON *runs = runs_of(out, &root);
+    assert_int_equal(cJSON_GetArraySize(runs), 3); /* reference, the mode at its defaults, calibrated */
+    const cJSON *r, *calibrated = NULL, *plain = NULL;
+    cJSON_ArrayForEach(r, runs)
+    {
+        if (strcmp(cJSON_GetObjectItem(r, "engine")->valuestring, "ode-native-fixed")) continue;
+        if (cJSON_GetObjectItem(r, "calibrated")->valuedouble == 1) calibrated = r;
+        else plain = r;
+    }
+    assert_non_null(calibrated);
+    assert_non_null(plain);
+    assert_non_null(strstr(cJSON_GetObjectItem(calibrated, "settings")->valuestring, "kp = 50000, kd = 250"));
+    const char *run[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--engine", "ode-native-fixed",
+                         "--settings", cal, "--time", "3", "--json", NULL};
+    assert_int_equal(run_cli(run, runjson, NULL, 0), 0);
+    char *rt = slurp(runjson, NULL);
+    cJSON *one = cJSON_Parse(rt);
+    assert_non_null(one);
+    const char *keys[] = {"step_length_m", "step_period_s", "peak_normal_N", "peak_friction_N"};
+    for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i) {
+        assert_true(cJSON_GetObjectItem(calibrated, keys[i])->valuedouble ==
+                    cJSON_GetObjectItem(one, keys[i])->valuedouble);
+        assert_true(cJSON_GetObjectItem(calibrated, keys[i])->valuedouble !=
+                    cJSON_GetObjectItem(plain, keys[i])->valuedouble);
+    }
+    char md_path[1200];
+    snprintf(md_path, sizeof md_path, "%s/report.md", out);
+    char *md = slurp(md_path, NULL);
+    assert_non_null(md);
+    assert_non_null(strstr(md, "## Settings that reproduce the law"));
+    assert_non_null(strstr(md, "| ode-native-fixed | kp = 50000, kd = 250 (cal.json) |"));
+    free(md);
+    free(rt);
+    cJSON_Delete(one);
+    cJSON_Delete(root);
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 /* Bad arguments exit 2 and write nothing. */
 static void bad_arguments(void **state)
 {
@@ -192,6 +253,9 @@ static void bad_arguments(void **state)
     const char *a3[] = {"walkbench", "bench", "/nonexistent.ini", "--out", out, NULL};
     assert_int_equal(run_cli(a3, NULL, err, sizeof err), 2);
     assert_non_null(strstr(err, "/nonexistent.ini: cannot open"));
+    const char *a4[] = {"walkbench", "bench", "--calibrated", "/nonexistent.json", "--out", out, NULL};
+    assert_int_equal(run_cli(a4, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "/nonexistent.json: cannot read"));
     struct stat st;
     assert_int_not_equal(stat(out, &st), 0);
     rmdir(dir);
@@ -201,6 +265,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(files_agree),
+        cmocka_unit_test(calibrated_rows),
         cmocka_unit_test(bad_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
