@@ -216,7 +216,8 @@ static void paper_point_vel(const void *engine, int i, const double p[3], double
 
 /* The forced law through a probe gives, at Table I's initial state, the
  * reference core's forces (N1 = 18.49 N at delta1 = 6.3e-4 m), the force
- * vector (f, N, 0), and the free foot's record for the unloaded leg. */
+ * vector (f, N, 0), and the free foot's record for the unloaded leg; so
+ * does the law from the paper's state (wb_law_at_state). */
 static void forced_law_is_the_reference(void **state)
 {
     (void)state;
@@ -251,6 +252,21 @@ static void forced_law_is_the_reference(void **state)
         assert_near(F[0], ff.f, 0.0);
         assert_near(F[1], ff.N, 0.0);
         assert_near(F[2], 0.0, 0.0);
+        /* the law from the paper's state itself (Simbody's and DART's way),
+         * whatever the role: the reference's record wherever the foot is in
+         * the ground, the free foot's otherwise */
+        wb_foot_force fs;
+        const int in = wb_law_at_state(&d, i, P.q, P.qd, &gc, &fs);
+        assert_int_equal(in, want[i].delta > 0);
+        assert_near(fs.N, want[i].N, 1e-12 * (1 + want[i].N));
+        assert_near(fs.f, want[i].f, 1e-12 * (1 + fabs(want[i].f)));
+        assert_near(fs.delta, want[i].delta, 1e-15);
+        assert_near(fs.delta_dot, want[i].delta_dot, 1e-14);
+        assert_near(fs.vt, want[i].vt, 1e-14);
+        assert_near(fs.cop[0], want[i].cop[0], 1e-15);
+        assert_near(fs.cop[1], want[i].cop[1], 1e-15);
+        assert_int_equal(wb_foot_contact_at(&d, i, P.q, P.qd, &gc, &fs), in);
+        assert_true(fs.N == 0 && fs.f == 0 && fs.contacts == 0);
     }
     /* leg 1 carries Table I's initial load; leg 2 is a swing leg */
     assert_near(want[0].N, 18.49, 0.01);

@@ -1,5 +1,6 @@
 /* walkbench — the engine adapters' shared glue (adapter.h). */
 #include "walkbench/adapter.h"
+#include "walkbench/walker.h"
 
 #include <math.h>
 #include <string.h>
@@ -70,6 +71,37 @@ int wb_forced_law(const wb_desc *d, const wb_roles *roles, int leg, const double
     *ff = (wb_foot_force){.delta = delta, .delta_dot = -v[1], .vt = v[0], .cop = {x, -delta}};
     if (F) F[0] = F[1] = F[2] = 0.0;
     return 0;
+}
+
+int wb_foot_contact_at(const wb_desc *d, int leg, const double q[4], const double qd[4], wb_ground_contact *gc,
+                       wb_foot_force *ff)
+{
+    const double th = q[WB_TH1 + leg], c = cos(th), s = sin(th), ci = d->leg[leg].c;
+    const double R[9] = {c, -s, 0, s, c, 0, 0, 0, 1};
+    const double com[3] = {q[WB_X0] + ci * s, q[WB_Y0] - ci * c, 0.0};
+    double x;
+    *ff = (wb_foot_force){.delta = wb_foot_penetration(d, leg, q, &x)};
+    const int in = wb_foot_ground_contact(d, leg, com, R, 0, gc) == 1;
+    const double at[2] = {in ? gc->point[0] : x, in ? gc->point[1] : -ff->delta};
+    /* the velocity of the leg's material point there */
+    const double w = qd[WB_TH1 + leg];
+    const double vx = qd[WB_X0] - w * (at[1] - q[WB_Y0]), vy = qd[WB_Y0] + w * (at[0] - q[WB_X0]);
+    ff->delta_dot = -vy;
+    ff->vt = vx;
+    if (in) ff->delta = gc->depth;
+    ff->cop[0] = at[0];
+    ff->cop[1] = at[1];
+    return in;
+}
+
+int wb_law_at_state(const wb_desc *d, int leg, const double q[4], const double qd[4], wb_ground_contact *gc,
+                    wb_foot_force *ff)
+{
+    if (!wb_foot_contact_at(d, leg, q, qd, gc, ff) || !d->contact.enabled) return 0;
+    ff->N = wb_law_normal(&d->contact, gc->depth, ff->delta_dot, NULL, NULL);
+    ff->f = wb_law_friction_coef(&d->contact, ff->vt, NULL) * ff->N;
+    ff->contacts = ff->N > 0;
+    return 1;
 }
 
 int wb_native_spring(const wb_contact *c, double delta, double floor, double *kp, double *kd)

@@ -70,6 +70,7 @@
 #include <new>
 #include <stdexcept>
 
+#include "walkbench/adapter.h"
 #include "walkbench/geometry.h"
 #include "walkbench/law.h"
 #include "walkbench/roles.h"
@@ -168,35 +169,18 @@ struct Engine {
         qd[WB_TH2] = v[2] + v[3];
     }
 
-    // Foot i's contact with the role machine's ground (Y = 0) by the core's
-    // geometry; returns 1 when the foot is in it.
+    // Foot i's contact with the ground at (q, qd) by the core's geometry
+    // (adapter.h); returns 1 when it is in the ground.
     int footContact(int i, const double q[4], const double qd[4], wb_ground_contact &gc, wb_foot_force &ff) const
     {
-        const double th = q[WB_TH1 + i], c = std::cos(th), s = std::sin(th), ci = d->leg[i].c;
-        const double R[9] = {c, -s, 0, s, c, 0, 0, 0, 1};
-        const double com[3] = {q[WB_X0] + ci * s, q[WB_Y0] - ci * c, 0.0};
-        double x;
-        ff = wb_foot_force{};
-        ff.delta = wb_foot_penetration(d, i, q, &x);
-        const int in = wb_foot_ground_contact(d, i, com, R, 0, &gc) == 1;
-        const double at[2] = {in ? gc.point[0] : x, in ? gc.point[1] : -ff.delta};
-        const double w = qd[WB_TH1 + i];
-        const double vx = qd[WB_X0] - w * (at[1] - q[WB_Y0]), vy = qd[WB_Y0] + w * (at[0] - q[WB_X0]);
-        ff.delta_dot = -vy;
-        ff.vt = vx;
-        if (in) ff.delta = gc.depth;
-        ff.cop[0] = at[0];
-        ff.cop[1] = at[1];
-        return in;
+        return wb_foot_contact_at(d, i, q, qd, &gc, &ff);
     }
 
+    // The core's law at foot i (whatever its role); returns 1 when the foot
+    // is in the ground, with (N, f) in ff.
     int law(int i, const double q[4], const double qd[4], wb_ground_contact &gc, wb_foot_force &ff) const
     {
-        if (!footContact(i, q, qd, gc, ff) || !d->contact.enabled) return 0;
-        ff.N = wb_law_normal(&d->contact, gc.depth, ff.delta_dot, nullptr, nullptr);
-        ff.f = wb_law_friction_coef(&d->contact, ff.vt, nullptr) * ff.N;
-        ff.contacts = ff.N > 0;
-        return 1;
+        return wb_law_at_state(d, i, q, qd, &gc, &ff);
     }
 
     // Before a forced step: the law's force at each loaded foot.

@@ -110,6 +110,24 @@ typedef struct wb_leg_probe {
 int wb_forced_law(const wb_desc *d, const wb_roles *roles, int leg, const double q[4],
                   const wb_leg_probe *probe, wb_foot_force *ff, wb_ground_contact *gc, double F[3]);
 
+/** For an engine whose state is the paper's (q, qd) itself (Simbody's and
+ *  DART's coordinates map onto it): foot `leg` against the ground Y = 0
+ *  by the core's geometry at q (wb_foot_ground_contact, the leg's centre
+ *  of mass c below the hip along the leg), with the velocity of the leg's
+ *  material point from qd.  In the ground: returns 1, *gc its contact,
+ *  ff->delta its depth [m], delta_dot [m/s] and vt [m/s] at gc->point,
+ *  cop that point.  Out of it: returns 0, ff->delta the clearance as a
+ *  negative penetration (wb_foot_penetration), the rates and cop at the
+ *  foot's lowest point.  N = f = 0, contacts = 0 either way.  Pure. */
+int wb_foot_contact_at(const wb_desc *d, int leg, const double q[4], const double qd[4], wb_ground_contact *gc,
+                       wb_foot_force *ff);
+
+/** wb_foot_contact_at with the law's N [N] and f [N] at that contact,
+ *  whatever the leg's role; returns 1 when the foot is in the ground and
+ *  contact is enabled, else 0 with no force.  Pure. */
+int wb_law_at_state(const wb_desc *d, int leg, const double q[4], const double qd[4], wb_ground_contact *gc,
+                    wb_foot_force *ff);
+
 /* ---- the native spring-damper ------------------------------------------------- */
 
 /** The default onset floor of a native contact's spring [m]: the smallest
