@@ -109,20 +109,21 @@ const cli_command cli_cmd_calibrate = {
     .synopsis = "[SCENARIO...] --engine E",
     .about =
         "Finds the fixed contact settings of a native-fixed mode (E: ode-native-fixed, bullet-native-fixed,\n"
-        "bullet-mb-native-fixed, any mode of that kind built in) that best reproduce the reference on the\n"
-        "scenarios (default scenarios/table1.ini and scenarios/table2.ini) at the engine's dt (--dt): the\n"
-        "parameters its table marks for calibration ('walkbench engines' lists them and their bounds),\n"
-        "searched in the log domain within --bounds by NLopt's derivative-free --optimizer, each evaluation\n"
-        "a whole run of every scenario in parallel on --jobs workers.  The objective: the mean over the\n"
-        "scenarios of the weighted mean square of the relative errors of step length, step period, peak\n"
-        "normal force and peak |friction| against the reference (--weights); a run that falls scores the\n"
+        "bullet-mb-native-fixed, mujoco-native-fixed, any mode of that kind built in) that best reproduce the\n"
+        "reference on the scenarios (default scenarios/table1.ini and scenarios/table2.ini) at the engine's\n"
+        "dt (--dt): the parameters its table marks for calibration ('walkbench engines' lists them and their\n"
+        "bounds), searched in the log domain within --bounds by NLopt's derivative-free --optimizer, each\n"
+        "evaluation a whole run of every scenario in parallel on --jobs workers.  The objective: the mean\n"
+        "over the scenarios of the weighted mean square of the relative errors of step length, step period,\n"
+        "peak normal force and peak |friction| against the reference (--weights); a run that falls scores the\n"
         "fall weight.  Then the static-penetration settings and the fitted ones on the fitted scenarios and\n"
         "on held-out variants of the first (--heldout), side by side, and the fitted values as snippets (ODE\n"
-        "dSurfaceParameters, Gazebo SDF, Bullet setContactStiffnessAndDamping, a scenario section,\n"
-        "calibrate.json), each read back.  Writes DIR/calibrate.json (its \"settings\" for --settings),\n"
-        "DIR/calibrate.md, DIR/calibrate.html and the convergence plot (DIR: --out, default calibrate-out).\n"
-        "A progress line per evaluation on stderr.  Exit status 0 when the calibration ran; 2 for bad\n"
-        "arguments (an engine without a fixed native mode, bad bounds); 1 when it failed.\n",
+        "dSurfaceParameters, Gazebo SDF, Bullet setContactStiffnessAndDamping, MuJoCo MJCF with solref in\n"
+        "direct and standard form, a scenario section, calibrate.json), each read back.  Writes\n"
+        "DIR/calibrate.json (its \"settings\" for --settings), DIR/calibrate.md, DIR/calibrate.html and the\n"
+        "convergence plot (DIR: --out, default calibrate-out).  A progress line per evaluation on stderr.\n"
+        "Exit status 0 when the calibration ran; 2 for bad arguments (an engine without a fixed native mode,\n"
+        "bad bounds); 1 when it failed.\n",
     .options = O_ENGINE | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_WEIGHTS |
                O_BOUNDS | O_EVALS | O_OPTIMIZER | O_HELDOUT,
     .run = run,

@@ -275,8 +275,10 @@ struct cJSON *wb_calib_settings_json(const wb_calib_space *s, double dt, const d
  *  d's walker (its friction): the walkbench scenario section, every mode;
  *  then by the engine's library: ODE's dSurfaceParameters fields and
  *  Gazebo's SDF <surface><contact><ode> (kp/kd, and soft_erp/soft_cfm);
- *  Bullet's setContactStiffnessAndDamping call.  Fills up to max; returns
- *  how many. */
+ *  Bullet's setContactStiffnessAndDamping call; MuJoCo's MJCF (the
+ *  <option> line and the foot geoms, solref in direct form and in
+ *  standard form), from the numbers the engine reports through its
+ *  native_constants hook (engine.h).  Fills up to max; returns how many. */
 int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, const double values[],
                       wb_calib_snippet out[], int max);
 

@@ -13,7 +13,20 @@
  *           soft_erp/soft_cfm;
  *   Bullet  setContactStiffnessAndDamping on the foot's collision object
  *           (the ground's effectively rigid and undamped, as the adapter
- *           sets it).
+ *           sets it);
+ *   MuJoCo  the foot geoms' MJCF (priority, condim, friction, solref,
+ *           solimp) and the <option> line, the solref in direct form
+ *           (-kp A, -kd A) and in MuJoCo's standard form (timeconst,
+ *           dampratio).  A, the contact row's normalisation [1/kg], and
+ *           every other number are what the engine itself set (its
+ *           native_constants hook, engine.h): nothing here knows MuJoCo's
+ *           model beyond its MJCF names.  MuJoCo 2.2.2's mj_makeImpedance
+ *           (engine_core_constraint.c) makes a row's K = -solref[0] / dmax^2,
+ *           B = -solref[1] / dmax (direct) or K = 1 / (dmax^2 tc^2 dr^2),
+ *           B = 2 / (dmax tc) (standard): so tc = -2 / solref[1] and
+ *           dr = 1 / (tc sqrt(-solref[0])).  Its getsolparam clamps a
+ *           standard timeconst to >= 2 timestep unless <flag
+ *           refsafe="disable"/>.
  * Numbers are printed in the shortest text that reads back as the same
  * double (the fitted values have 7 digits).
  */
@@ -29,7 +42,16 @@
 #include "walkbench/report.h"
 #include "walkbench/scenario.h"
 
-enum { SNIP_WALKBENCH, SNIP_JSON, SNIP_ODE_SURFACE, SNIP_GAZEBO_KPKD, SNIP_GAZEBO_ERPCFM, SNIP_BULLET };
+enum {
+    SNIP_WALKBENCH,
+    SNIP_JSON,
+    SNIP_ODE_SURFACE,
+    SNIP_GAZEBO_KPKD,
+    SNIP_GAZEBO_ERPCFM,
+    SNIP_BULLET,
+    SNIP_MJCF_DIRECT,
+    SNIP_MJCF_STANDARD
+};
 
 cJSON *wb_calib_settings_json(const wb_calib_space *s, double dt, const double values[])
 {
@@ -64,6 +86,120 @@ static void sdf_surface(char *buf, size_t len, const char *comment, const char *
 {
     snprintf(buf, len, "<!-- %s -->\n<surface>\n  <contact>\n    <ode>\n%s    </ode>\n  </contact>\n%s</surface>\n",
              comment, ode, rest ? rest : "");
+}
+
+/* ---- MuJoCo: the engine's own numbers ------------------------------------------------- */
+
+enum { MAX_CONSTS = 64 };
+
+/* The engine's own contact constants (engine.h's native_constants) for
+ * values [units, s's order] at time step dt [s] on d's walker: the engine
+ * created with d's parameters and these, asked and destroyed.  0 when it
+ * has no such hook or cannot be built (err says why). */
+static int engine_constants(const wb_calib_space *s, const wb_desc *d, double dt, const double values[],
+                            wb_native_const out[], int max, wb_error *err)
+{
+    const wb_engine_ops *e = s->engine;
+    if (!e->native_constants) return 0;
+    wb_params prm;
+    if (wb_params_resolve(e, d, &prm, err) != WB_OK) return 0;
+    for (int k = 0; k < s->n; ++k) {
+        prm.v[s->index[k]] = values[k];
+        prm.given[s->index[k]] = 1;
+    }
+    const int idt = wb_param_index(e, "dt");
+    if (idt >= 0 && dt > 0) prm.v[idt] = dt;
+    void *c = NULL;
+    if (e->create(d, &prm, &c, err) != WB_OK) return 0;
+    const int n = e->native_constants(c, out, max);
+    e->destroy(c);
+    return n;
+}
+
+/* The constant called name among c[0..n), or NaN. */
+static double constant(const wb_native_const *c, int n, const char *name)
+{
+    for (int i = 0; i < n; ++i)
+        if (!strcmp(c[i].name, name)) return c[i].value;
+    return NAN;
+}
+
+/* Foot i's (0, 1) constant "footN.KEY". */
+static double foot_constant(const wb_native_const *c, int n, int i, const char *key)
+{
+    char name[64];
+    snprintf(name, sizeof name, "foot%d.%s", i + 1, key);
+    return constant(c, n, name);
+}
+
+/* MuJoCo's standard solref (timeconst [s], dampratio) of the direct one
+ * (s0, s1) = (-stiffness [1/s^2], -damping [1/s]): mj_makeImpedance's
+ * K = 1 / (dmax^2 tc^2 dr^2) = -s0 / dmax^2 and B = 2 / (dmax tc) =
+ * -s1 / dmax. */
+static void mj_standard_solref(double s0, double s1, double *tc, double *dr)
+{
+    *tc = -2.0 / s1;
+    *dr = 1.0 / (*tc * sqrt(-s0));
+}
+
+/* The MJCF snippet of the MuJoCo engine's feet, the solref direct or
+ * standard, from its constants c[0..n) (engine_constants) for kp, kd.
+ * 0, or -1 when a constant is missing. */
+static int mjcf_snippet(wb_calib_snippet *sn, int standard, const wb_native_const *c, int n, double kp, double kd)
+{
+    const double dt = constant(c, n, "opt.timestep"), cone = constant(c, n, "opt.cone");
+    const double noslip = constant(c, n, "opt.noslip_iterations"), impratio = constant(c, n, "opt.impratio");
+    double A[2], sr[2][2], tc[2], dr[2];
+    for (int i = 0; i < 2; ++i) {
+        A[i] = foot_constant(c, n, i, "normalisation");
+        sr[i][0] = foot_constant(c, n, i, "solref[0]");
+        sr[i][1] = foot_constant(c, n, i, "solref[1]");
+        if (isnan(A[i]) || !(sr[i][0] < 0) || !(sr[i][1] < 0)) return -1;
+        mj_standard_solref(sr[i][0], sr[i][1], &tc[i], &dr[i]);
+    }
+    if (isnan(dt) || isnan(cone) || isnan(noslip) || isnan(impratio)) return -1;
+    /* getsolparam: a standard timeconst below 2 timestep is raised to it */
+    const int clamped = standard && fmin(tc[0], tc[1]) < 2 * dt;
+    size_t at = 0;
+#define OUT(...) at += (size_t)snprintf(sn->text + at, at < sizeof sn->text ? sizeof sn->text - at : 0, __VA_ARGS__)
+    OUT("<!-- MuJoCo 2.2.2 MJCF, Euler at a fixed timestep: kp = %s N/m, kd = %s N s/m as each foot's solref, "
+        "%s;\n     A = MuJoCo's normalisation of the foot's contact row [1/kg]: foot1 A = %s, foot2 A = %s -->\n",
+        num(kp), num(kd),
+        standard ? "standard (timeconst = 2 / (kd A) [s], dampratio = 1 / (timeconst sqrt(kp A)))"
+                 : "direct (-kp A [1/s^2], -kd A [1/s])",
+        num(A[0]), num(A[1]));
+    OUT("<option timestep=\"%s\" cone=\"%s\" noslip_iterations=\"%.0f\" impratio=\"%s\"%s\n", num(dt),
+        cone == 1 ? "elliptic" : "pyramidal", noslip, num(impratio),
+        clamped ? ">\n  <flag refsafe=\"disable\"/> <!-- timeconst < 2 timestep: else MuJoCo raises it -->\n"
+                  "</option>"
+                : "/>");
+    OUT("<!-- in each leg's <body>: its foot geom, with the walker's type, size and pos -->\n");
+    for (int i = 0; i < 2; ++i) {
+        OUT("<geom name=\"foot%d\" priority=\"%.0f\" condim=\"%.0f\" friction=\"%s 0 0\" solref=\"%s %s\"", i + 1,
+            foot_constant(c, n, i, "priority"), foot_constant(c, n, i, "condim"),
+            num(foot_constant(c, n, i, "friction[0]")), num(standard ? tc[i] : sr[i][0]),
+            num(standard ? dr[i] : sr[i][1]));
+        OUT(" solimp=\"%s %s %s %s %s\"/>\n", num(foot_constant(c, n, i, "solimp[0]")),
+            num(foot_constant(c, n, i, "solimp[1]")), num(foot_constant(c, n, i, "solimp[2]")),
+            num(foot_constant(c, n, i, "solimp[3]")), num(foot_constant(c, n, i, "solimp[4]")));
+    }
+#undef OUT
+    if (at >= sizeof sn->text) return -1;
+    if (standard)
+        snprintf(sn->note, sizeof sn->note,
+                 "The same K and B as the direct form (MuJoCo 2.2.2's mj_makeImpedance; dmax cancels). MuJoCo "
+                 "raises a standard timeconst below 2 timestep to it (refsafe, on by default): here timeconst "
+                 "= %s s %s 2 timestep = %s s, %s.",
+                 num(fmin(tc[0], tc[1])), clamped ? "<" : ">=", num(2 * dt),
+                 clamped ? "so the snippet disables refsafe (with it on, the contact is not this one)"
+                         : "so the clamp does not act");
+    else
+        snprintf(sn->note, sizeof sn->note,
+                 "priority 1 makes the foot's solref, solimp and friction the contact's (two direct solrefs "
+                 "would combine by min); condim 3 (1 when mu = 0). A is MuJoCo's own (body_invweight0 of the "
+                 "leg at qpos0; a pyramidal cone's edges share it): a model with other masses has another A, "
+                 "and then kp A, kd A must be recomputed.");
+    return 0;
 }
 
 static wb_calib_snippet *add(wb_calib_snippet out[], int *n, int max, int kind, const char *lang)
@@ -170,6 +306,20 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
         snprintf(sn->note, sizeof sn->note,
                  "foot: the btRigidBody (or a multibody's btMultiBodyLinkCollider) of the leg. Bullet makes "
                  "ERP and CFM from them at the solver's step exactly as ODE does.");
+    } else if (!strcmp(e->library, "MuJoCo")) {
+        wb_native_const c[MAX_CONSTS];
+        wb_error why = {{0}};
+        const int nc = engine_constants(s, d, dt, values, c, MAX_CONSTS, &why);
+        for (int standard = 0; standard < 2; ++standard) {
+            if (!(sn = add(out, &n, max, standard ? SNIP_MJCF_STANDARD : SNIP_MJCF_DIRECT, "xml"))) break;
+            snprintf(sn->title, sizeof sn->title, "MuJoCo: MJCF of the feet, solref in %s form",
+                     standard ? "standard (timeconst, dampratio)" : "direct (-stiffness, -damping)");
+            if (mjcf_snippet(sn, standard, c, nc, kp, kd) != 0) {
+                snprintf(sn->text, sizeof sn->text, "<!-- not available -->\n");
+                snprintf(sn->note, sizeof sn->note, "The engine did not report its contact constants%s%.400s",
+                         why.msg[0] ? ": " : ".", why.msg);
+            }
+        }
     }
     return n;
 }
@@ -232,6 +382,49 @@ static int load_json(const wb_calib_space *s, const wb_desc *d, wb_calib_snippet
     return rc;
 }
 
+/* The two numbers of attribute attr (e.g. "solref=\"") of the element
+ * that starts with tag (e.g. "<geom name=\"foot1\""), before its end. */
+static int two_numbers(const char *text, const char *tag, const char *attr, double v[2])
+{
+    const char *at = strstr(text, tag), *end = at ? strstr(at, "/>") : NULL;
+    const char *a = at ? strstr(at, attr) : NULL;
+    if (!a || !end || a > end) return -1;
+    char *e1 = NULL, *e2 = NULL;
+    v[0] = strtod(a + strlen(attr), &e1);
+    v[1] = strtod(e1, &e2);
+    return e1 == a + strlen(attr) || e2 == e1 || !isfinite(v[0]) || !isfinite(v[1]) ? -1 : 0;
+}
+
+/* A MuJoCo MJCF snippet read back: each foot's solref with its A from the
+ * comment, to kp and kd (direct: kp = -solref[0] / A, kd = -solref[1] / A;
+ * standard: kp = 1 / (tc^2 dr^2 A), kd = 2 / (tc A)); the two feet must
+ * give one kp and kd. */
+static int load_mjcf(wb_calib_snippet *sn, int ikp, int ikd, wb_error *err)
+{
+    double kp[2], kd[2];
+    for (int i = 0; i < 2; ++i) {
+        char tag[32], atag[32];
+        snprintf(tag, sizeof tag, "<geom name=\"foot%d\"", i + 1);
+        snprintf(atag, sizeof atag, "foot%d A = ", i + 1);
+        double A, sr[2];
+        if (number_after(sn->text, atag, &A) || two_numbers(sn->text, tag, "solref=\"", sr))
+            return wb_fail(err, WB_ERR_INPUT, "%s: foot%d's solref or A is missing", sn->title, i + 1);
+        const int standard = sn->kind == SNIP_MJCF_STANDARD;
+        if (!(A > 0) || (standard ? !(sr[0] > 0 && sr[1] > 0) : !(sr[0] < 0 && sr[1] < 0)))
+            return wb_fail(err, WB_ERR_INPUT, "%s: foot%d's solref \"%g %g\" with A = %g is not a %s one",
+                           sn->title, i + 1, sr[0], sr[1], A, standard ? "standard" : "direct");
+        kp[i] = standard ? 1.0 / (sr[0] * sr[0] * sr[1] * sr[1] * A) : -sr[0] / A;
+        kd[i] = standard ? 2.0 / (sr[0] * A) : -sr[1] / A;
+    }
+    if (fabs(kp[1] - kp[0]) > 1e-12 * kp[0] || fabs(kd[1] - kd[0]) > 1e-12 * kd[0])
+        return wb_fail(err, WB_ERR_INPUT, "%s: the feet's solrefs are two contacts (kp %g, %g; kd %g, %g)",
+                       sn->title, kp[0], kp[1], kd[0], kd[1]);
+    sn->value[ikp] = kp[0];
+    sn->value[ikd] = kd[0];
+    sn->loaded = 1;
+    return WB_OK;
+}
+
 int wb_calib_snippet_load(const wb_calib_space *s, const wb_desc *d, wb_calib_snippet *sn, wb_error *err)
 {
     sn->loaded = 0;
@@ -256,6 +449,9 @@ int wb_calib_snippet_load(const wb_calib_space *s, const wb_desc *d, wb_calib_sn
         bad = number_after(sn->text, "<max_step_size>", &dt) || number_after(sn->text, "<soft_erp>", &erp) ||
               number_after(sn->text, "<soft_cfm>", &cfm);
         break;
+    case SNIP_MJCF_DIRECT:
+    case SNIP_MJCF_STANDARD:
+        return load_mjcf(sn, ikp, ikd, err);
     case SNIP_BULLET: {
         const char *at = strstr(sn->text, "setContactStiffnessAndDamping(");
         bad = !at || sscanf(at + strlen("setContactStiffnessAndDamping("), "%lf , %lf", &kp, &kd) != 2;

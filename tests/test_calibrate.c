@@ -11,6 +11,7 @@
 
 #include "calibrate.h"
 #include "engines.h"
+#include "walkbench/fields.h"
 #include "walkbench/report.h"
 
 /* ---- the optimizer ------------------------------------------------------------------ */
@@ -184,6 +185,172 @@ static void snippets_load_back(void **state)
     }
 }
 
+/* The MuJoCo snippet of kind "direct" or "standard" among sn[0..n). */
+static const wb_calib_snippet *mjcf(const wb_calib_snippet *sn, int n, const char *form)
+{
+    for (int k = 0; k < n; ++k)
+        if (strstr(sn[k].title, "MuJoCo") && strstr(sn[k].title, form)) return &sn[k];
+    return NULL;
+}
+
+/* foot1's solref in a MuJoCo snippet's text. */
+static void foot1_solref(const wb_calib_snippet *sn, double v[2])
+{
+    if (!sn) {
+        fail();
+        return;
+    }
+    const char *at = strstr(sn->text, "<geom name=\"foot1\"");
+    assert_non_null(at);
+    at = strstr(at, "solref=\"");
+    assert_non_null(at);
+    assert_int_equal(sscanf(at + strlen("solref=\""), "%lf %lf", &v[0], &v[1]), 2);
+}
+
+/* mujoco-native-fixed's snippets: the two walkbench ones and the MJCF in
+ * direct and standard form, each read back to the values written (the
+ * direct form exactly or to the last bit of kp A / A, the standard one to
+ * round-off); a number gone is refused.  The standard form's timeconst is
+ * MuJoCo's 2 / (kd A): above 2 timestep at a plausible kd, so no refsafe
+ * flag; with kd = 1e5 N s/m at dt = 1e-3 it falls under the clamp and the
+ * snippet disables it. */
+static void mujoco_snippets_load_back(void **state)
+{
+    (void)state;
+    const wb_engine_ops *e = wb_engine_find("mujoco-native-fixed");
+    if (!e) skip();
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_calib_space s;
+    wb_error err = {{0}};
+    assert_int_equal(wb_calib_space_init(&s, e, NULL, 0, &err), WB_OK);
+    assert_int_equal(s.n, 2);
+    const double values[2] = {31415.93, 171.8282};
+    wb_calib_snippet sn[WB_CALIB_MAX_SNIPPETS];
+    const int n = wb_calib_snippets(&s, &d, 1e-4, values, sn, WB_CALIB_MAX_SNIPPETS);
+    assert_int_equal(n, 4);
+    const wb_calib_snippet *direct = mjcf(sn, n, "direct"), *standard = mjcf(sn, n, "standard");
+    if (!direct || !standard) {
+        fail();
+        return;
+    }
+    print_message("%s\n%s\n%s\n%s\n", direct->text, direct->note, standard->text, standard->note);
+    assert_non_null(strstr(direct->text, "<option timestep=\"0.0001\" cone=\"pyramidal\" noslip_iterations=\"10\""));
+    assert_non_null(strstr(direct->text, "solimp=\"0.0001 0.0001 0.001 0.5 2\""));
+    char fr[64];
+    snprintf(fr, sizeof fr, "friction=\"%g 0 0\"", d.contact.mud);
+    assert_non_null(strstr(direct->text, fr));
+    assert_null(strstr(standard->text, "refsafe"));
+    for (int k = 0; k < n; ++k) {
+        assert_int_equal(wb_calib_snippet_load(&s, &d, &sn[k], &err), WB_OK);
+        assert_true(sn[k].loaded);
+        for (int j = 0; j < 2; ++j) assert_near(sn[k].value[j], values[j], 1e-12 * values[j]);
+    }
+    for (int k = 2; k < 4; ++k) { /* a number gone: refused */
+        wb_calib_snippet bad = sn[k];
+        char *at = strstr(strstr(bad.text, "<geom name=\"foot2\""), "solref=\"");
+        memcpy(at, "solref=\"x", 9);
+        assert_int_equal(wb_calib_snippet_load(&s, &d, &bad, &err), WB_ERR_INPUT);
+        assert_non_null(strstr(err.msg, "foot2's solref or A is missing"));
+        bad = sn[k];
+        at = strstr(bad.text, "foot1 A = ");
+        at[strlen("foot1 A = ")] = '-';
+        assert_int_equal(wb_calib_snippet_load(&s, &d, &bad, &err), WB_ERR_INPUT);
+    }
+    /* the feet disagree: refused */
+    wb_calib_snippet two = *direct;
+    char *f2 = strstr(strstr(two.text, "<geom name=\"foot2\""), "solref=\"-") + strlen("solref=\"-");
+    *f2 = *f2 == '9' ? '8' : (char)(*f2 + 1);
+    assert_int_equal(wb_calib_snippet_load(&s, &d, &two, &err), WB_ERR_INPUT);
+    assert_non_null(strstr(err.msg, "the feet's solrefs are two contacts"));
+    /* kd = 1e5 N s/m (the top of its fit bounds) at dt = 1e-3: timeconst
+     * 2 / (kd A) < 2 timestep (A of the pyramidal cone, 0.039 1/kg) */
+    const double stiff[2] = {31415.93, 1e5};
+    const int m = wb_calib_snippets(&s, &d, 1e-3, stiff, sn, WB_CALIB_MAX_SNIPPETS);
+    standard = mjcf(sn, m, "standard");
+    if (!standard) {
+        fail();
+        return;
+    }
+    assert_non_null(strstr(standard->text, "<flag refsafe=\"disable\"/>"));
+    assert_non_null(strstr(standard->note, "disables refsafe"));
+    wb_calib_snippet back = *standard;
+    assert_int_equal(wb_calib_snippet_load(&s, &d, &back, &err), WB_OK);
+    for (int j = 0; j < 2; ++j) assert_near(back.value[j], stiff[j], 1e-12 * stiff[j]);
+}
+
+/* Table I on mujoco-native-fixed for T seconds at dt = 1e-4 with
+ * parameters k0 = v0, k1 = v1 (and extra = its value, nullable): the final
+ * state in q[8] (q, qd). */
+static void mj_fixed_run(const wb_engine_ops *e, double T, const char *k0, double v0, const char *k1, double v1,
+                         double q[8])
+{
+    wb_desc w = load_scenario("table1.ini", NULL, 0);
+    wb_error err = {{0}};
+    char a[40], b[40];
+    wb_format_number(v0, a, sizeof a);
+    wb_format_number(v1, b, sizeof b);
+    assert_int_equal(wb_desc_add_setting(&w, e->name, k0, a, "test", &err), WB_OK);
+    assert_int_equal(wb_desc_add_setting(&w, e->name, k1, b, "test", &err), WB_OK);
+    wb_result r = run_engine(&w, e, 1e-4, T, NULL, NULL);
+    assert_false(r.fell || r.diverged);
+    memcpy(q, r.final_q, 4 * sizeof q[0]);
+    memcpy(q + 4, r.final_qd, 4 * sizeof q[0]);
+    wb_result_free(&r);
+}
+
+static double max_diff(const double a[8], const double b[8])
+{
+    double worst = 0;
+    for (int k = 0; k < 8; ++k) worst = fmax(worst, fabs(a[k] - b[k]));
+    return worst;
+}
+
+/* The MJCF snippets' solrefs run the engine as kp and kd do, on Table I
+ * with mujoco-native-fixed: with solref0, solref1 the direct snippet's
+ * numbers the run is kp and kd's to the bit (the A it prints is the
+ * engine's); with the standard snippet's (timeconst, dampratio), which
+ * MuJoCo turns into K and B by its own formula (mj_makeImpedance), the
+ * state after 10 steps is the direct one's to round-off (1e-12), while a
+ * dampratio off by 1e-6 (K off by 2e-6) is not: an independent check of
+ * the conversion, able to see it wrong.  Over longer runs this walk
+ * amplifies round-off by ~1e10 within 100 steps (its velocities jitter
+ * with the soft contact's solver): a change of solref[0] by one ulp moves
+ * the state as much as the standard form does, which is printed for 0.5 s. */
+static void mujoco_standard_solref_runs_as_direct(void **state)
+{
+    (void)state;
+    const wb_engine_ops *e = wb_engine_find("mujoco-native-fixed");
+    if (!e) skip();
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_calib_space s;
+    wb_error err = {{0}};
+    assert_int_equal(wb_calib_space_init(&s, e, NULL, 0, &err), WB_OK);
+    const double values[2] = {31415.93, 171.8282};
+    wb_calib_snippet sn[WB_CALIB_MAX_SNIPPETS];
+    const int n = wb_calib_snippets(&s, &d, 1e-4, values, sn, WB_CALIB_MAX_SNIPPETS);
+    double dir[2], std[2];
+    foot1_solref(mjcf(sn, n, "direct"), dir);
+    foot1_solref(mjcf(sn, n, "standard"), std);
+    double kpkd[8], direct[8], standard[8], wrong[8];
+    const double T = 10 * 1e-4;
+    mj_fixed_run(e, T, "kp", values[0], "kd", values[1], kpkd);
+    mj_fixed_run(e, T, "solref0", dir[0], "solref1", dir[1], direct);
+    mj_fixed_run(e, T, "solref0", std[0], "solref1", std[1], standard);
+    mj_fixed_run(e, T, "solref0", std[0], "solref1", std[1] * (1 + 1e-6), wrong);
+    for (int k = 0; k < 8; ++k) assert_true(direct[k] == kpkd[k]);
+    print_message("direct (%.17g, %.17g), standard (%.17g, %.17g): after 10 steps the states differ by %.3g; "
+                  "with dampratio x (1 + 1e-6) by %.3g\n",
+                  dir[0], dir[1], std[0], std[1], max_diff(standard, direct), max_diff(wrong, direct));
+    assert_true(max_diff(standard, direct) < 1e-12);
+    assert_true(max_diff(wrong, direct) > 1e-10);
+    double nudged[8];
+    mj_fixed_run(e, 0.5, "solref0", dir[0], "solref1", dir[1], direct);
+    mj_fixed_run(e, 0.5, "solref0", std[0], "solref1", std[1], standard);
+    mj_fixed_run(e, 0.5, "solref0", nextafter(dir[0], 0), "solref1", dir[1], nudged);
+    print_message("after 0.5 s: standard against direct %.3g, solref[0] one ulp off %.3g\n",
+                  max_diff(standard, direct), max_diff(nudged, direct));
+}
+
 /* ---- errors --------------------------------------------------------------------------------- */
 
 static void expect_space_error(const char *engine, const char *bound, const char *want)
@@ -303,6 +470,8 @@ int main(void)
         cmocka_unit_test(optimizer_stays_in_bounds),
         cmocka_unit_test(calibration_from_optimum_stays),
         cmocka_unit_test(snippets_load_back),
+        cmocka_unit_test(mujoco_snippets_load_back),
+        cmocka_unit_test(mujoco_standard_solref_runs_as_direct),
         cmocka_unit_test(bad_input_is_a_clear_error),
         cmocka_unit_test(cli_calibrate_then_run_with_settings),
     };

@@ -379,6 +379,64 @@ static void native_fixed_documented_failure(void **state)
     wb_result_free(&fx);
 }
 
+/* The constant called name among c[0..n), or NaN. */
+static double constant(const wb_native_const *c, int n, const char *name)
+{
+    for (int i = 0; i < n; ++i)
+        if (!strcmp(c[i].name, name)) return c[i].value;
+    return NAN;
+}
+
+/* native_constants reports the contact as built: mujoco-native-fixed's
+ * foot solref is (-kp A, -kd A) with A wb_mujoco_normalisation's, solimp
+ * the mode's parameters, the options the mode's (elliptic, impratio 5 as
+ * given); a direct solref given as is is reported as is; mujoco-default's
+ * is MuJoCo's default (0.02, 1) (mjmodel.h); mujoco-forced reports none. */
+static void native_constants_are_the_models(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const wb_engine_ops *e = &wb_engine_mujoco_native_fixed;
+    const char *prm[] = {"kp", "31415.93", "kd", "171.8282", "cone", "elliptic", "impratio", "5", "dmin", "0.002"};
+    void *c = create_engine(&d, e, 2e-4, prm, 5);
+    wb_native_const k[64];
+    const int n = e->native_constants(c, k, 64);
+    assert_true(n >= 4 + 2 * 11);
+    assert_true(constant(k, n, "opt.timestep") == 2e-4);
+    assert_true(constant(k, n, "opt.cone") == 1 && constant(k, n, "opt.impratio") == 5);
+    assert_true(constant(k, n, "opt.noslip_iterations") == 10);
+    for (int i = 0; i < 2; ++i) {
+        char nm[32];
+        const double A = wb_mujoco_normalisation(c, i);
+        snprintf(nm, sizeof nm, "foot%d.normalisation", i + 1);
+        assert_true(constant(k, n, nm) == A);
+        snprintf(nm, sizeof nm, "foot%d.solref[0]", i + 1);
+        assert_true(constant(k, n, nm) == -31415.93 * A);
+        snprintf(nm, sizeof nm, "foot%d.solref[1]", i + 1);
+        assert_true(constant(k, n, nm) == -171.8282 * A);
+        snprintf(nm, sizeof nm, "foot%d.solimp[0]", i + 1);
+        assert_true(constant(k, n, nm) == 0.002);
+        snprintf(nm, sizeof nm, "foot%d.priority", i + 1);
+        assert_true(constant(k, n, nm) == 1);
+        snprintf(nm, sizeof nm, "foot%d.friction[0]", i + 1);
+        assert_true(constant(k, n, nm) == d.contact.mud);
+    }
+    e->destroy(c);
+    const char *raw[] = {"solref0", "-1234.5", "solref1", "-6.75"};
+    c = create_engine(&d, e, 0, raw, 2);
+    const int m = e->native_constants(c, k, 64);
+    assert_true(constant(k, m, "foot2.solref[0]") == -1234.5 && constant(k, m, "foot2.solref[1]") == -6.75);
+    e->destroy(c);
+    c = create_engine(&d, &wb_engine_mujoco_default, 0, NULL, 0);
+    const int nd = wb_engine_mujoco_default.native_constants(c, k, 64);
+    assert_true(constant(k, nd, "foot1.solref[0]") == 0.02 && constant(k, nd, "foot1.solref[1]") == 1);
+    assert_true(isnan(constant(k, nd, "foot1.normalisation")));
+    wb_engine_mujoco_default.destroy(c);
+    c = create_engine(&d, &wb_engine_mujoco_forced, 0, NULL, 0);
+    assert_int_equal(wb_engine_mujoco_forced.native_constants(c, k, 64), 0);
+    wb_engine_mujoco_forced.destroy(c);
+}
+
 /* mujoco-default walks Table I (its verdict, whatever its figures). */
 static void default_walks_table1(void **state)
 {
@@ -442,6 +500,7 @@ int main(void)
         cmocka_unit_test(native_force_is_the_law),
         cmocka_unit_test(native_agrees_with_reference),
         cmocka_unit_test(native_fixed_documented_failure),
+        cmocka_unit_test(native_constants_are_the_models),
         cmocka_unit_test(default_walks_table1),
         cmocka_unit_test(bad_model_is_an_error_not_an_exit),
     };

@@ -1243,7 +1243,8 @@ static double bt_planarity(const void *content)
                                .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]),                 \
                                .create = var##_create, .advance = bt_advance, .state = bt_state,   \
                                .forces = bt_forces, .stats = bt_stats,                             \
-                               .planarity = bt_planarity, .destroy = bt_destroy}
+                               .planarity = bt_planarity, .destroy = bt_destroy,  \
+                               .native_constants = nullptr}
 
 BULLET_ENGINE(wb_engine_bullet_forced, "bullet-forced", false, Mode::Forced, WB_MODE_FORCED, 0u, forced_params,
               "rigid bodies and a hinge, the paper's law applied as forces each substep");

@@ -551,13 +551,14 @@ const wb_engine_ops wb_engine_dart_forced = {
     .mode = WB_MODE_FORCED, .library = "DART", .version = WB_DART_VERSION, .flags = 0u, .locates_events = 0,
     .params = forced_params, .nparams = NPARAMS_FORCED, .create = dart_forced_create, .advance = dart_advance,
     .state = dart_state, .forces = dart_forces, .stats = dart_stats, .planarity = dart_planarity,
-    .destroy = dart_destroy};
+    .destroy = dart_destroy, .native_constants = nullptr};
 const wb_engine_ops wb_engine_dart_rigid = {
     .name = "dart-rigid",
     .summary = "DART's rigid LCP contact as a Gazebo user gets it (friction mud), feet switched by a collision filter",
     .mode = WB_MODE_DEFAULT, .library = "DART", .version = WB_DART_VERSION,
     .flags = WB_ENGINE_PROCESS_GLOBAL | WB_ENGINE_NATIVE_FORCE, .locates_events = 0, .params = rigid_params,
     .nparams = NPARAMS_RIGID, .create = dart_rigid_create, .advance = dart_advance, .state = dart_state,
-    .forces = dart_forces, .stats = dart_stats, .planarity = dart_planarity, .destroy = dart_destroy};
+    .forces = dart_forces, .stats = dart_stats, .planarity = dart_planarity, .destroy = dart_destroy,
+    .native_constants = nullptr};
 
 } // extern "C"

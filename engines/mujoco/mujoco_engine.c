@@ -44,7 +44,12 @@
  *                        for the whole run (default: the law linearized at
  *                        the static penetration of the whole weight), or
  *                        MuJoCo's own solref and solimp, in its table so
- *                        that a calibration can set them.
+ *                        that a calibration can set them; kp and kd are
+ *                        adapter.h's fitted rows (`walkbench calibrate`).
+ *
+ * Every mode but mujoco-forced reports the contact it gave MuJoCo through
+ * native_constants (engine.h; the names in mujoco_engine.h): the
+ * calibration's MJCF snippets are written from it.
  *
  * The native modes carry WB_ENGINE_SOFT_FRICTION: MuJoCo's friction is its
  * soft cone, coupled to the normal force (docs/engines.md, "The friction
@@ -531,10 +536,10 @@ static const wb_param_def mj_fixed_params[] = {
     P_CONE(0),
     P_NOSLIP(10),
     P_IMPRATIO,
-    {.name = "kp", .unit = "N/m", .type = WB_PARAM_REAL, .def = NAN, .lo = 0.0, .hi = 1e12,
-     .help = "contact spring; default k delta0^1/2 at the static penetration delta0 of the whole weight"},
-    {.name = "kd", .unit = "N s/m", .type = WB_PARAM_REAL, .def = NAN, .lo = 0.0, .hi = 1e12,
-     .help = "contact damper; default c delta0^3/2"},
+    /* fitted by `walkbench calibrate` (adapter.h); the solref is (-kp, -kd)
+     * times the contact row's normalisation */
+    WB_NATIVE_FIXED_KP_PARAM,
+    WB_NATIVE_FIXED_KD_PARAM,
     /* MuJoCo's own contact parameters, for a calibration or a user's values */
     {.name = "solref0", .unit = "-", .type = WB_PARAM_REAL, .def = NAN, .lo = -1e15, .hi = 1e15,
      .help = "MuJoCo's solref[0] as is (< 0: -stiffness, direct; > 0: time constant [s]); "
@@ -957,6 +962,50 @@ int wb_mujoco_try_xml(const char *xml, int steps, wb_error *err)
     return WB_OK;
 }
 
+/* ---- the contact as set, in MuJoCo's names (wb_native_const; mujoco_engine.h) ------------ */
+
+static const char *const foot_const_names[2][11] = {
+    {"foot1.priority", "foot1.condim", "foot1.friction[0]", "foot1.normalisation", "foot1.solref[0]",
+     "foot1.solref[1]", "foot1.solimp[0]", "foot1.solimp[1]", "foot1.solimp[2]", "foot1.solimp[3]",
+     "foot1.solimp[4]"},
+    {"foot2.priority", "foot2.condim", "foot2.friction[0]", "foot2.normalisation", "foot2.solref[0]",
+     "foot2.solref[1]", "foot2.solimp[0]", "foot2.solimp[1]", "foot2.solimp[2]", "foot2.solimp[3]",
+     "foot2.solimp[4]"},
+};
+
+static int mj_native_constants(const void *content, wb_native_const *out, int max)
+{
+    const mj_eng *E = content;
+    if (E->mode == MODE_FORCED) return 0; /* the feet collide with nothing */
+    const mjModel *m = E->m;
+    int n = 0;
+#define PUT(NAME, UNIT, VALUE)                                           \
+    do {                                                                 \
+        if (n < max) out[n++] = (wb_native_const){NAME, UNIT, (VALUE)}; \
+    } while (0)
+    PUT("opt.timestep", "s", E->dt); /* m->opt.timestep is E->dt between steps */
+    PUT("opt.cone", "-", m->opt.cone);
+    PUT("opt.noslip_iterations", "-", m->opt.noslip_iterations);
+    PUT("opt.impratio", "-", m->opt.impratio);
+    for (int i = 0; i < 2; ++i) {
+        const int g = E->foot_geom[i];
+        const char *const *nm = foot_const_names[i];
+        const mjtNum *sr = m->geom_solref + mjNREF * g, *si = m->geom_solimp + mjNIMP * g;
+        PUT(nm[0], "-", m->geom_priority[g]);
+        PUT(nm[1], "-", m->geom_condim[g]);
+        PUT(nm[2], "-", m->geom_friction[3 * g]);
+        if (E->mode == MODE_NATIVE || E->mode == MODE_NATIVE_FIXED) PUT(nm[3], "1/kg", E->norm[i]);
+        if (E->mode != MODE_NATIVE) { /* mujoco-native re-derives it at every collision */
+            const int direct = sr[0] <= 0;
+            PUT(nm[4], direct ? "1/s^2" : "s", sr[0]);
+            PUT(nm[5], direct ? "1/s" : "-", sr[1]);
+        }
+        for (int k = 0; k < 5; ++k) PUT(nm[6 + k], k == 2 ? "m" : "-", si[k]);
+    }
+#undef PUT
+    return n;
+}
+
 /* ---- the modes ------------------------------------------------------------------------ */
 
 #define MJ_ENGINE(var, cname, MODE, WBMODE, FLAGS, PARAMS, SUMMARY)                          \
@@ -972,6 +1021,7 @@ int wb_mujoco_try_xml(const char *xml, int steps, wb_error *err)
         .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]), .create = var##_create,          \
         .advance = mj_advance, .state = mj_state, .forces = mj_forces, .stats = mj_stats,    \
         .planarity = wb_mujoco_planarity, .destroy = mj_destroy,                             \
+        .native_constants = mj_native_constants,                                             \
     }
 
 MJ_ENGINE(wb_engine_mujoco_forced, "mujoco-forced", MODE_FORCED, WB_MODE_FORCED, 0, mj_forced_params,

@@ -19,6 +19,23 @@ extern "C" {
 #define WB_MUJOCO_NATIVE_DT 1e-4
 #define WB_MUJOCO_DEFAULT_DT 2e-3
 
+/* The modes' native_constants (engine.h's wb_native_const), MuJoCo's
+ * numbers as this adapter set them, in MJCF's names (none for
+ * mujoco-forced, whose feet collide with nothing):
+ *   opt.timestep [s]; opt.cone (0 pyramidal, 1 elliptic: mjtCone);
+ *   opt.noslip_iterations; opt.impratio;
+ * and for each foot geom N = 1, 2:
+ *   footN.priority, footN.condim, footN.friction[0] (the sliding
+ *   friction; the foot's priority makes its friction the contact's);
+ *   footN.normalisation [1/kg] (native modes): A, MuJoCo's normalisation
+ *   of the foot's contact row, so that a direct solref (-kp A, -kd A)
+ *   gives a spring kp [N/m] and a damper kd [N s/m] (docs/engines.md,
+ *   "What MuJoCo's soft contact computes");
+ *   footN.solref[0], footN.solref[1] (not mujoco-native, which re-derives
+ *   them at each collision): direct form (<= 0) -stiffness [1/s^2] and
+ *   -damping [1/s], i.e. (-kp A, -kd A) for mujoco-native-fixed; standard
+ *   form (> 0) timeconst [s] and dampratio [-];
+ *   footN.solimp[0..4]: dmin, dmax, width [m], midpoint, power. */
 extern const wb_engine_ops wb_engine_mujoco_forced;
 extern const wb_engine_ops wb_engine_mujoco_native;
 extern const wb_engine_ops wb_engine_mujoco_native_fixed;

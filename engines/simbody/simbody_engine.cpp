@@ -594,7 +594,7 @@ void wb_simbody_inject_fault(void *content, int kind)
                                .locates_events = LOCATE, .params = PARAMS, .nparams = NPARAMS,              \
                                .create = var##_create, .advance = sb_advance, .state = sb_state,            \
                                .forces = sb_forces, .stats = sb_stats, .planarity = sb_planarity,            \
-                               .destroy = sb_destroy}
+                               .destroy = sb_destroy, .native_constants = nullptr}
 
 SIMBODY_ENGINE(wb_engine_simbody_forced, "simbody-forced", Mode::Forced, 0, WB_MODE_FORCED, 0u, forced_params,
                "Planar + Pin mobilizers, the law as a Force::Custom per foot, CPodes (BDF, Newton)");

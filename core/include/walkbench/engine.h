@@ -131,6 +131,17 @@ typedef struct wb_stat {
     double value;
 } wb_stat;
 
+/** One of an engine's own contact constants, as the engine set it in its
+ *  library: the number a user of that library writes to get the same
+ *  contact (e.g. MuJoCo's solref of a foot geom, which includes the
+ *  contact row's normalisation).  For snippets of a setup outside
+ *  walkbench (`walkbench calibrate`). */
+typedef struct wb_native_const {
+    const char *name;  /**< the library's own name, e.g. "foot1.solref[0]" (static) */
+    const char *unit;  /**< SI unit, "-" when none (static) */
+    double value;
+} wb_native_const;
+
 typedef struct wb_engine_ops {
     const char *name;      /**< as given to --engine, e.g. "ode-native" */
     const char *summary;   /**< one line for `walkbench engines` */
@@ -178,6 +189,12 @@ typedef struct wb_engine_ops {
      *  conformance suite (tests/test_conformance.c). */
     double (*planarity)(const void *content);
     void (*destroy)(void *content);
+    /** The engine's own contact constants as created (nullable: none to
+     *  report): writes up to max of them, in the library's names and
+     *  units, and returns how many.  Their names and meaning are the
+     *  engine's (its header documents them); they depend only on the
+     *  description and parameters the content was created with. */
+    int (*native_constants)(const void *content, wb_native_const *out, int max);
 } wb_engine_ops;
 
 /** Index of parameter `name` in e's table, or -1. */
