@@ -118,6 +118,14 @@ if(WALKBENCH_WITH_DART)
     OPS wb_engine_dart_forced wb_engine_dart_rigid
     LIBS dart
     DEFINITIONS WB_DART_VERSION="${DART_VERSION}")
+  if(WALKBENCH_SANITIZE)
+    # Eigen assumes glibc's malloc aligned unless __SANITIZE_ADDRESS__
+    # (Eigen/src/Core/util/Memory.h), so under ASan this adapter would free
+    # with Eigen's hand-made aligned free the vectors libdart (built without
+    # ASan) allocated with plain malloc -- a heap-buffer-overflow in every
+    # getPositions().  Keep libdart's choice; ASan's malloc is 16-aligned.
+    target_compile_definitions(walkbench_engine_dart PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
 endif()
 
 # ---- the registry ------------------------------------------------------------
