@@ -42,6 +42,14 @@ if "$wb" engines | grep -q '^ode-forced '; then engines=ode-forced; fi
 "$wb" bench --time 2 --engines "$engines" --jobs 2 2> bench.err || fail "bench: $(cat bench.err)"
 [ -s bench-out/report.html ] && [ -s bench-out/report.md ] || fail "bench wrote no report"
 grep -q '^## table2' bench-out/report.md || fail "bench: no table2 in its report"
+# the installed calibrations, run by default when their engine is in the bench
+if "$wb" engines | grep -q '^ode-native-fixed '; then
+  [ -s "$P/share/walkbench/scenarios/calibrated/ode-native-fixed.json" ] || fail "no installed calibration"
+  "$wb" bench table1 --time 2 --engines ode-native-fixed --dt 5e-4 --jobs 2 --out cal-out 2> cal.err ||
+    fail "bench with calibrations: $(cat cal.err)"
+  grep -q '^| table1 | ode-native-fixed | kp = .*(ode-native-fixed.json) |' cal-out/report.md ||
+    fail "bench: the installed calibration is not in its report"
+fi
 # a reduced paper
 WALKBENCH_PAPER_QUICK=1 "$wb" paper --jobs 2 2> paper.err || fail "paper: $(cat paper.err)"
 [ -s paper-out/paper.html ] && [ -s paper-out/paper.json ] || fail "paper wrote no report"
