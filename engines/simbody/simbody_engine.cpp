@@ -62,7 +62,14 @@
 
 #include "simbody_engine.h"
 
+// GCC 12 at -O2 with the sanitizers' instrumentation sees SimTK's Rotation
+// (a Mat33 viewed as rows) read "partly outside" itself in Row<3>::operator[]
+// (Row.h:450) where it inlines into build(): a false positive in Simbody's
+// headers (the Release build does not warn), silenced there only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Warray-bounds"
 #include <Simbody.h>
+#pragma GCC diagnostic pop
 
 #include <cmath>
 #include <cstdio>
