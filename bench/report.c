@@ -374,7 +374,10 @@ static void calibrated_section(wb_doc *d, const wb_bench_plan *plan, const wb_be
                 "weight); *calibrated*: the settings `walkbench calibrate` fitted to the reference at the "
                 "engine's default dt (NLopt, the objective and its fit scenarios in each calibration's "
                 "calibrate.md; the snippets to paste there too), run here on every scenario of this "
-                "bench. Errors against the reference, as in the tables above.");
+                "bench. Errors against the reference, as in the tables above: the last gait cycle's "
+                "figures, where the calibration's objective averages the last 20 steps, which counts a "
+                "heel-strike bounce (a step of almost no length) that the last cycle may not hold, so "
+                "the two can differ by percents.");
     static const char *const head[] = {"scenario", "engine", "settings", "default: verdict", "err L", "err T",
                                        "err N", "err f", "calibrated: verdict", "err L", "err T", "err N",
                                        "err f"};
