@@ -232,13 +232,19 @@ static void plot_diagrams(const char *dir, const char *name, const char *title, 
 
 void paper_plots(const wb_paper_plan *p, const paper_scenarios *s, const paper_measures *m, const paper_jobs *j)
 {
-    plot_trend(p->out, "fig08_09_stiffness", "contact stiffness k", paper_trend_k, m->kL, m->kT, PAPER_NTREND);
+    /* k and c in units of 1e6, so that PLplot draws no axis exponent (it
+     * sat on the axis label) */
+    double kx[PAPER_NTREND];
+    for (int i = 0; i < PAPER_NTREND; ++i) kx[i] = 1e-6 * paper_trend_k[i];
+    plot_trend(p->out, "fig08_09_stiffness", "contact stiffness k [10#u6#d N/m#u1.5#d]", kx, m->kL, m->kT,
+               PAPER_NTREND);
     /* the hip's speed where the runs walked */
     double x[PAPER_NTREND], v[PAPER_NTREND];
     int n = 0;
     for (int i = 0; i < PAPER_NTREND; ++i)
-        if (isfinite(m->cV[i])) x[n] = paper_trend_c[i], v[n++] = m->cV[i];
-    if (n >= 2) plot_one(p->out, "fig10_11_damping", "contact damping c", "hip speed [m/s]", x, v, n);
+        if (isfinite(m->cV[i])) x[n] = 1e-6 * paper_trend_c[i], v[n++] = m->cV[i];
+    if (n >= 2)
+        plot_one(p->out, "fig10_11_damping", "contact damping c [10#u6#d N s/m#u2.5#d]", "hip speed [m/s]", x, v, n);
     plot_slip(p->out, &s->slip);
 
     char labk[PAPER_NK][32], labc[PAPER_NC][32], labm[PAPER_NMU][32];
