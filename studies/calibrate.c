@@ -151,14 +151,26 @@ int wb_calib_space_init(wb_calib_space *s, const wb_engine_ops *e, const char *c
         int k = -1;
         for (int i = 0; i < s->n; ++i)
             if (!strcmp(e->params[s->index[i]].name, key)) k = i;
+        /* another real parameter of the mode joins the fit, searched in
+         * the log domain when its bounds are positive */
+        const int other = k < 0 ? wb_param_index(e, key) : -1;
+        if (other >= 0 && e->params[other].type == WB_PARAM_REAL && strcmp(key, "dt") != 0) {
+            if (s->n == WB_CALIB_MAX_PARAMS)
+                return wb_fail(err, WB_ERR_INPUT, "--bounds %s: more than %d fitted parameters", t,
+                               WB_CALIB_MAX_PARAMS);
+            k = s->n++;
+            s->index[k] = other;
+            s->log[k] = lo > 0;
+        }
         if (k < 0) {
             char list[256] = "";
             for (int i = 0; i < s->n; ++i) {
                 const size_t n = strlen(list);
                 snprintf(list + n, sizeof list - n, "%s%s", i ? ", " : "", e->params[s->index[i]].name);
             }
-            return wb_fail(err, WB_ERR_INPUT, "--bounds %s: %s has no fitted parameter %s (it fits: %s)", t,
-                           e->name, key, list);
+            return wb_fail(err, WB_ERR_INPUT,
+                           "--bounds %s: %s has no real parameter %s to fit besides dt (it fits: %s)", t, e->name,
+                           key, list);
         }
         char origin[96];
         snprintf(origin, sizeof origin, "--bounds %.80s", t);

@@ -90,6 +90,16 @@ static void sdf_surface(char *buf, size_t len, const char *comment, const char *
 
 /* ---- MuJoCo: the engine's own numbers ------------------------------------------------- */
 
+/* The position in MJCF's solimp of a mode parameter (the MuJoCo modes'
+ * table names them so), or -1. */
+static int solimp_slot(const char *name)
+{
+    static const char *const slots[5] = {"dmin", "dmax", "width", "midpoint", "power"};
+    for (int i = 0; i < 5; ++i)
+        if (!strcmp(name, slots[i])) return i;
+    return -1;
+}
+
 enum { MAX_CONSTS = 64 };
 
 /* The engine's own contact constants (engine.h's native_constants) for
@@ -240,7 +250,12 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
                  "--param or --dt wins).");
     }
     const int ikp = fitted_index(s, "kp"), ikd = fitted_index(s, "kd");
-    if (ikp < 0 || ikd < 0 || s->n != 2 || !(dt > 0)) return n;
+    if (ikp < 0 || ikd < 0 || !(dt > 0)) return n;
+    /* MuJoCo's MJCF carries kp, kd and solimp; the other tools' snippets kp
+     * and kd alone */
+    const int mujoco = !strcmp(e->library, "MuJoCo");
+    for (int k = 0; k < s->n; ++k)
+        if (k != ikp && k != ikd && !(mujoco && solimp_slot(e->params[s->index[k]].name) >= 0)) return n;
     const double kp = values[ikp], kd = values[ikd], mu = d->contact.mud;
     if (!strcmp(e->library, "ODE")) {
         const double erp = dt * kp / (dt * kp + kd), cfm = 1.0 / (dt * kp + kd);
@@ -390,31 +405,38 @@ static int load_json(const wb_calib_space *s, const wb_desc *d, wb_calib_snippet
 
 /* The two numbers of attribute attr (e.g. "solref=\"") of the element
  * that starts with tag (e.g. "<geom name=\"foot1\""), before its end. */
-static int two_numbers(const char *text, const char *tag, const char *attr, double v[2])
+/* The n numbers of attribute attr (e.g. "solref=\"") of the element that
+ * starts with tag; -1 if it has not that many. */
+static int numbers(const char *text, const char *tag, const char *attr, double v[], int n)
 {
     const char *at = strstr(text, tag), *end = at ? strstr(at, "/>") : NULL;
     const char *a = at ? strstr(at, attr) : NULL;
     if (!a || !end || a > end) return -1;
-    char *e1 = NULL, *e2 = NULL;
-    v[0] = strtod(a + strlen(attr), &e1);
-    v[1] = strtod(e1, &e2);
-    return e1 == a + strlen(attr) || e2 == e1 || !isfinite(v[0]) || !isfinite(v[1]) ? -1 : 0;
+    const char *from = a + strlen(attr);
+    for (int i = 0; i < n; ++i) {
+        char *to = NULL;
+        v[i] = strtod(from, &to);
+        if (to == from || !isfinite(v[i])) return -1;
+        from = to;
+    }
+    return 0;
 }
 
 /* A MuJoCo MJCF snippet read back: each foot's solref with its A from the
  * comment, to kp and kd (direct: kp = -solref[0] / A, kd = -solref[1] / A;
  * standard: kp = 1 / (tc^2 dr^2 A), kd = 2 / (tc A)); the two feet must
  * give one kp and kd. */
-static int load_mjcf(wb_calib_snippet *sn, int ikp, int ikd, wb_error *err)
+static int load_mjcf(const wb_calib_space *s, wb_calib_snippet *sn, int ikp, int ikd, wb_error *err)
 {
-    double kp[2], kd[2];
+    double kp[2], kd[2], imp[2][5];
     for (int i = 0; i < 2; ++i) {
         char tag[32], atag[32];
         snprintf(tag, sizeof tag, "<geom name=\"foot%d\"", i + 1);
         snprintf(atag, sizeof atag, "foot%d A = ", i + 1);
         double A, sr[2];
-        if (number_after(sn->text, atag, &A) || two_numbers(sn->text, tag, "solref=\"", sr))
-            return wb_fail(err, WB_ERR_INPUT, "%s: foot%d's solref or A is missing", sn->title, i + 1);
+        if (number_after(sn->text, atag, &A) || numbers(sn->text, tag, "solref=\"", sr, 2) ||
+            numbers(sn->text, tag, "solimp=\"", imp[i], 5))
+            return wb_fail(err, WB_ERR_INPUT, "%s: foot%d's solref, solimp or A is missing", sn->title, i + 1);
         const int standard = sn->kind == SNIP_MJCF_STANDARD;
         if (!(A > 0) || (standard ? !(sr[0] > 0 && sr[1] > 0) : !(sr[0] < 0 && sr[1] < 0)))
             return wb_fail(err, WB_ERR_INPUT, "%s: foot%d's solref \"%g %g\" with A = %g is not a %s one",
@@ -425,6 +447,15 @@ static int load_mjcf(wb_calib_snippet *sn, int ikp, int ikd, wb_error *err)
     if (fabs(kp[1] - kp[0]) > 1e-12 * kp[0] || fabs(kd[1] - kd[0]) > 1e-12 * kd[0])
         return wb_fail(err, WB_ERR_INPUT, "%s: the feet's solrefs are two contacts (kp %g, %g; kd %g, %g)",
                        sn->title, kp[0], kp[1], kd[0], kd[1]);
+    if (memcmp(imp[0], imp[1], sizeof imp[0]) != 0)
+        return wb_fail(err, WB_ERR_INPUT, "%s: the feet's solimps differ", sn->title);
+    for (int k = 0; k < s->n; ++k) {
+        const int slot = solimp_slot(s->engine->params[s->index[k]].name);
+        if (k == ikp || k == ikd) continue;
+        if (slot < 0)
+            return wb_fail(err, WB_ERR_INPUT, "%s: carries no %s", sn->title, s->engine->params[s->index[k]].name);
+        sn->value[k] = imp[0][slot];
+    }
     sn->value[ikp] = kp[0];
     sn->value[ikd] = kd[0];
     sn->loaded = 1;
@@ -457,7 +488,7 @@ int wb_calib_snippet_load(const wb_calib_space *s, const wb_desc *d, wb_calib_sn
         break;
     case SNIP_MJCF_DIRECT:
     case SNIP_MJCF_STANDARD:
-        return load_mjcf(sn, ikp, ikd, err);
+        return load_mjcf(s, sn, ikp, ikd, err);
     case SNIP_BULLET: {
         const char *at = strstr(sn->text, "setContactStiffnessAndDamping(");
         bad = !at || sscanf(at + strlen("setContactStiffnessAndDamping("), "%lf , %lf", &kp, &kd) != 2;

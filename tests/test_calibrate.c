@@ -250,7 +250,7 @@ static void mujoco_snippets_load_back(void **state)
         char *at = strstr(strstr(bad.text, "<geom name=\"foot2\""), "solref=\"");
         memcpy(at, "solref=\"x", 9);
         assert_int_equal(wb_calib_snippet_load(&s, &d, &bad, &err), WB_ERR_INPUT);
-        assert_non_null(strstr(err.msg, "foot2's solref or A is missing"));
+        assert_non_null(strstr(err.msg, "foot2's solref, solimp or A is missing"));
         bad = sn[k];
         at = strstr(bad.text, "foot1 A = ");
         at[strlen("foot1 A = ")] = '-';
@@ -365,6 +365,45 @@ static void expect_space_error(const char *engine, const char *bound, const char
     assert_non_null(strstr(err.msg, want));
 }
 
+/* Bounds on solimp's numbers add them to mujoco-native-fixed's fit; its
+ * MJCF snippets then carry the fitted solimp (the engine's own, through
+ * native_constants) and read back to every fitted value; ODE's snippets,
+ * which carry kp and kd alone, are not offered when min_depth is fitted. */
+static void fitted_solimp_loads_back(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_error err = {{0}};
+    wb_calib_space s;
+    const wb_engine_ops *o = wb_engine_find("ode-native-fixed");
+    if (o) {
+        const char *md[] = {"min_depth=0:1e-3"};
+        assert_int_equal(wb_calib_space_init(&s, o, md, 1, &err), WB_OK);
+        const double v3[3] = {5e4, 200, 1e-4};
+        wb_calib_snippet sn[WB_CALIB_MAX_SNIPPETS];
+        assert_int_equal(wb_calib_snippets(&s, &d, 5e-4, v3, sn, WB_CALIB_MAX_SNIPPETS), 2); /* ini, json */
+    }
+    const wb_engine_ops *e = wb_engine_find("mujoco-native-fixed");
+    if (!e) skip();
+    const char *b[] = {"dmax=1e-4:0.9", "width=1e-5:0.1", "power=1:50"};
+    assert_int_equal(wb_calib_space_init(&s, e, b, 3, &err), WB_OK);
+    assert_int_equal(s.n, 5);
+    const double values[5] = {31415.93, 171.8282, 0.0123, 0.0042, 3.25};
+    wb_calib_snippet sn[WB_CALIB_MAX_SNIPPETS];
+    const int n = wb_calib_snippets(&s, &d, 1e-4, values, sn, WB_CALIB_MAX_SNIPPETS);
+    assert_int_equal(n, 4);
+    const wb_calib_snippet *direct = mjcf(sn, n, "direct");
+    if (!direct) {
+        fail();
+        return;
+    }
+    assert_non_null(strstr(direct->text, "solimp=\"0.0001 0.0123 0.0042 0.5 3.25\""));
+    for (int k = 0; k < n; ++k) {
+        assert_int_equal(wb_calib_snippet_load(&s, &d, &sn[k], &err), WB_OK);
+        for (int j = 0; j < 5; ++j) assert_near(sn[k].value[j], values[j], 1e-12 * values[j]);
+    }
+}
+
 /* An engine without a fixed native mode, and bad bounds, are refused with
  * messages that say what is wrong; bad weights and optimizers too. */
 static void bad_input_is_a_clear_error(void **state)
@@ -376,8 +415,10 @@ static void bad_input_is_a_clear_error(void **state)
     expect_space_error("ode-native-fixed", "kp=1e5:1e4", "expected LO < HI");
     expect_space_error("ode-native-fixed", "kd=0:10", "a log-domain search needs LO > 0");
     expect_space_error("ode-native-fixed", "kp=10:1e13", "outside the parameter's range");
-    expect_space_error("ode-native-fixed", "kq=1:2", "has no fitted parameter kq (it fits: kp, kd)");
-    expect_space_error("ode-native-fixed", "dt=1e-4:1e-3", "no fitted parameter dt");
+    expect_space_error("ode-native-fixed", "kq=1:2", "has no real parameter kq to fit besides dt (it fits: kp, kd)");
+    expect_space_error("ode-native-fixed", "dt=1e-4:1e-3", "no real parameter dt");
+    expect_space_error("ode-native-fixed", "stepper=0:1", "no real parameter stepper");
+    expect_space_error("ode-native-fixed", "min_depth=0:0.02", "outside the parameter's range");
     expect_space_error("bullet-native-fixed", "kp", "expected KEY=LO:HI");
     expect_space_error("bullet-native-fixed", "kp=1:", "expected KEY=LO:HI");
     wb_calib_space s;
@@ -385,6 +426,13 @@ static void bad_input_is_a_clear_error(void **state)
     const char *ok[] = {"kp=1e3:1e6", "kd=1:1e3"};
     assert_int_equal(wb_calib_space_init(&s, wb_engine_find("ode-native-fixed"), ok, 2, &err), WB_OK);
     assert_true(s.lo[0] == 1e3 && s.hi[0] == 1e6 && s.lo[1] == 1 && s.hi[1] == 1e3 && s.log[0] && s.log[1]);
+    /* bounds on another real parameter add it to the fit: linear from 0,
+     * log from a positive bound */
+    const char *more[] = {"min_depth=0:1e-3"};
+    assert_int_equal(wb_calib_space_init(&s, wb_engine_find("ode-native-fixed"), more, 1, &err), WB_OK);
+    assert_int_equal(s.n, 3);
+    assert_string_equal(wb_engine_find("ode-native-fixed")->params[s.index[2]].name, "min_depth");
+    assert_true(s.lo[2] == 0 && s.hi[2] == 1e-3 && !s.log[2]);
 
     wb_calib_weights w = wb_calib_weights_default();
     assert_int_equal(wb_calib_weights_parse("normal=2,fall=100", &w, &err), WB_OK);
@@ -472,6 +520,7 @@ int main(void)
         cmocka_unit_test(snippets_load_back),
         cmocka_unit_test(mujoco_snippets_load_back),
         cmocka_unit_test(mujoco_standard_solref_runs_as_direct),
+        cmocka_unit_test(fitted_solimp_loads_back),
         cmocka_unit_test(bad_input_is_a_clear_error),
         cmocka_unit_test(cli_calibrate_then_run_with_settings),
     };
