@@ -95,3 +95,14 @@ double wb_walker_potential(const wb_desc *d, const wb_pose *p)
     }
     return V;
 }
+
+void wb_mass_to_paper(const double T[4][4], const double Mu[4][4], double M[4][4])
+{
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) {
+            double sum = 0;
+            for (int a = 0; a < 4; ++a)
+                for (int b = 0; b < 4; ++b) sum += T[a][r] * Mu[a][b] * T[b][c];
+            M[r][c] = sum;
+        }
+}

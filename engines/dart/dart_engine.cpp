@@ -490,13 +490,10 @@ void wb_dart_mass_matrix(const void *content, double M[4][4])
     T[2][WB_TH1] = 1;
     T[3][WB_TH1] = -1;
     T[3][WB_TH2] = 1;
-    for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) {
-            double s = 0;
-            for (int a = 0; a < 4; ++a)
-                for (int b = 0; b < 4; ++b) s += T[a][r] * Md(a, b) * T[b][c];
-            M[r][c] = s;
-        }
+    double Mu[4][4];
+    for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) Mu[a][b] = Md(a, b);
+    wb_mass_to_paper(T, Mu, M);
 }
 
 int wb_dart_set_state(void *content, const double q[4], const double qd[4], wb_error *err)

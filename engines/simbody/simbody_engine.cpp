@@ -542,13 +542,10 @@ void wb_simbody_mass_matrix(const void *content, double M[4][4])
     T[u1 + 2][WB_Y0] = 1;
     T[u2][WB_TH1] = -1;
     T[u2][WB_TH2] = 1;
-    for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) {
-            double sum = 0;
-            for (int a = 0; a < 4; ++a)
-                for (int b = 0; b < 4; ++b) sum += T[a][r] * Mu(a, b) * T[b][c];
-            M[r][c] = sum;
-        }
+    double Mm[4][4];
+    for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) Mm[a][b] = Mu(a, b);
+    wb_mass_to_paper(T, Mm, M);
 }
 
 int wb_simbody_set_state(void *content, const double q[4], const double qd[4], wb_error *err)

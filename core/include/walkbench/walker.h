@@ -46,6 +46,12 @@ wb_foot wb_walker_foot(const wb_desc *d, const wb_pose *p, int i, const double q
 /** The symmetric positive-definite mass matrix M(q) [kg, kg m, kg m^2]. */
 void wb_walker_mass_matrix(const wb_desc *d, const wb_pose *p, double M[4][4]);
 
+/** An engine's mass matrix Mu in its own rates u = T qd (qd the paper's
+ *  rates, T constant) in the paper's coordinates: M = T^T Mu T, in the
+ *  units of wb_walker_mass_matrix (kg, kg m, kg m^2).  For the adapters'
+ *  checks against wb_walker_mass_matrix.  Pure. */
+void wb_mass_to_paper(const double T[4][4], const double Mu[4][4], double M[4][4]);
+
 /** The right-hand side without contact: gravity and the velocity-squared
  *  terms, so that M qdd = b + Q_contact [N, N, N m, N m]. */
 void wb_walker_bias(const wb_desc *d, const wb_pose *p, const double qd[4], double b[4]);
