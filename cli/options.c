@@ -65,7 +65,8 @@ static const opt_def OPTS[O_NOPT] = {
      "                     the score of a scenario that falls (default 10), e.g. normal=2,fall=100"},
     {O_BOUNDS, "bounds", "KEY=LO:HI", K_REPEAT, 0, 0,
      "search parameter KEY within [LO, HI] in its unit (default: its table's physical bounds;\n"
-     "                     'walkbench engines' lists them) (repeatable)"},
+     "                     'walkbench engines' lists them); a real parameter the mode does not fit\n"
+     "                     joins the fit (e.g. MuJoCo's dmax, width, power) (repeatable)"},
     {O_EVALS, "max-evals", "N", K_WHOLE, 1, 100000, "most objective evaluations (default 120)"},
     {O_OPTIMIZER, "optimizer", "NAME", K_TEXT, 0, 0,
      "NLopt's derivative-free local method: neldermead (default), bobyqa, cobyla, sbplx"},
