@@ -416,27 +416,41 @@ static int load_journal(const wb_journal *jn, const job *jobs, int njobs, wb_ben
     return WB_OK;
 }
 
-/* The engine a calibrate.json's "settings" names (exactly one), or NULL
- * when it is not one of the plan's engines. */
-static int calibration_engine(const wb_bench_plan *plan, const char *path, const wb_engine_ops **out, wb_error *err)
+/* Calibration c on every scenario: cdesc[c * nscenarios + s] is desc[s]
+ * with the file's settings (read once, onto the first scenario, and copied
+ * onto the others), *engine the one engine they name (NULL when it is not
+ * in the plan: the calibration is left out), cdt[...] its dt there. */
+static int load_calibration(const wb_bench_plan *plan, int c, const wb_desc *desc, wb_desc *cdesc, double *cdt,
+                            const wb_engine_ops **engine, wb_error *err)
 {
-    *out = NULL;
-    size_t len = 0;
-    char *text = wb_read_file(path, &len);
-    if (!text) return wb_fail(err, WB_ERR_IO, "%s: cannot read the calibration", path);
-    cJSON *j = cJSON_ParseWithLength(text, len);
-    free(text);
-    const cJSON *all = cJSON_GetObjectItemCaseSensitive(j, "settings");
-    const int n = cJSON_IsObject(all) ? cJSON_GetArraySize(all) : 0;
-    const char *name = n == 1 ? all->child->string : NULL;
-    int rc = WB_OK;
+    const char *path = plan->calibrations[c];
+    wb_desc *first = &cdesc[c * plan->nscenarios];
+    *first = desc[0];
+    if (wb_settings_load(path, first, err) != WB_OK) return WB_ERR_INPUT;
+    const int from = desc[0].nsettings;
+    const char *name = from < first->nsettings ? first->settings[from].engine : NULL;
+    for (int i = from; i < first->nsettings; ++i)
+        if (strcmp(first->settings[i].engine, name) != 0) name = NULL;
     if (!name)
-        rc = wb_fail(err, WB_ERR_INPUT, "%s: a calibration's \"settings\" names one engine (calibrate.json)", path);
-    else
-        for (int e = 0; e < plan->nengines; ++e)
-            if (!strcmp(plan->engines[e]->name, name)) *out = plan->engines[e];
-    cJSON_Delete(j);
-    return rc;
+        return wb_fail(err, WB_ERR_INPUT, "%s: a calibration's \"settings\" names one engine (calibrate.json)", path);
+    *engine = NULL;
+    for (int e = 0; e < plan->nengines; ++e)
+        if (!strcmp(plan->engines[e]->name, name)) *engine = plan->engines[e];
+    for (int s = 0; s < plan->nscenarios; ++s) {
+        wb_desc *cd = &cdesc[c * plan->nscenarios + s];
+        if (s > 0) {
+            *cd = desc[s];
+            for (int i = from; i < first->nsettings; ++i) {
+                const wb_setting *st = &first->settings[i];
+                if (wb_desc_add_setting(cd, st->engine, st->key, st->value, st->where, err) != WB_OK)
+                    return WB_ERR_INPUT;
+            }
+        }
+        wb_params prm;
+        if (*engine && wb_params_resolve(*engine, cd, &prm, err) != WB_OK) return WB_ERR_INPUT;
+        if (*engine) cdt[c * plan->nscenarios + s] = prm.v[wb_param_index(*engine, "dt")];
+    }
+    return WB_OK;
 }
 
 int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
@@ -453,39 +467,20 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
             return WB_ERR_INPUT;
         }
     /* each calibration on every scenario: the scenario with the file's settings */
-    wb_desc *cdesc = calloc((size_t)(plan->ncalibrations * plan->nscenarios) + 1, sizeof *cdesc);
+    const int ncd = plan->ncalibrations * plan->nscenarios;
+    wb_desc *cdesc = calloc((size_t)ncd + 1, sizeof *cdesc);
+    double *cdt = calloc((size_t)ncd + 1, sizeof *cdt);
     const wb_engine_ops **cengine = calloc((size_t)plan->ncalibrations + 1, sizeof *cengine);
-    if (!cdesc || !cengine) {
+    int rc0 = cdesc && cdt && cengine ? WB_OK : wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    for (int c = 0; rc0 == WB_OK && c < plan->ncalibrations; ++c)
+        rc0 = load_calibration(plan, c, desc, cdesc, cdt, &cengine[c], err);
+    if (rc0 == WB_OK && wb_mkdirs(plan->out, err) != WB_OK) rc0 = WB_ERR_IO;
+    if (rc0 != WB_OK) {
         free(cdesc);
+        free(cdt);
         free(cengine);
         free(desc);
-        return wb_fail(err, WB_ERR_NOMEM, "out of memory");
-    }
-    for (int c = 0; c < plan->ncalibrations; ++c) {
-        if (calibration_engine(plan, plan->calibrations[c], &cengine[c], err) != WB_OK) {
-            free(cdesc);
-            free(cengine);
-            free(desc);
-            return WB_ERR_INPUT;
-        }
-        for (int s = 0; s < plan->nscenarios; ++s) {
-            wb_desc *cd = &cdesc[c * plan->nscenarios + s];
-            *cd = desc[s];
-            wb_params prm;
-            if (wb_settings_load(plan->calibrations[c], cd, err) != WB_OK ||
-                (cengine[c] && wb_params_resolve(cengine[c], cd, &prm, err) != WB_OK)) {
-                free(cdesc);
-                free(cengine);
-                free(desc);
-                return WB_ERR_INPUT;
-            }
-        }
-    }
-    if (wb_mkdirs(plan->out, err) != WB_OK) {
-        free(cdesc);
-        free(cengine);
-        free(desc);
-        return WB_ERR_IO;
+        return rc0;
     }
     /* the jobs: each engine at its documented dt and the ladder (or --dt),
      * then each calibration at its file's dt */
@@ -509,13 +504,10 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
             }
         }
     for (int c = 0; c < plan->ncalibrations; ++c)
-        for (int s = 0; cengine[c] && s < plan->nscenarios; ++s) {
-            wb_params prm;
-            wb_error ignored = {{0}};
-            wb_params_resolve(cengine[c], &cdesc[c * plan->nscenarios + s], &prm, &ignored); /* checked above */
-            jobs[njobs++] = (job){s, cengine[c], prm.v[wb_param_index(cengine[c], "dt")], 1, c + 1};
-        }
+        for (int s = 0; cengine[c] && s < plan->nscenarios; ++s)
+            jobs[njobs++] = (job){s, cengine[c], cdt[c * plan->nscenarios + s], 1, c + 1};
     free(cengine);
+    free(cdt);
     wb_bench_row *rows = calloc((size_t)njobs, sizeof *rows);
     int *todo = calloc((size_t)njobs, sizeof *todo), *done = calloc((size_t)njobs, sizeof *done), ntodo = 0;
     /* each run journaled as it is done; with --resume, those done before are not run again */

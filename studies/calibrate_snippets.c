@@ -450,8 +450,8 @@ static int load_mjcf(const wb_calib_space *s, wb_calib_snippet *sn, int ikp, int
     if (memcmp(imp[0], imp[1], sizeof imp[0]) != 0)
         return wb_fail(err, WB_ERR_INPUT, "%s: the feet's solimps differ", sn->title);
     for (int k = 0; k < s->n; ++k) {
-        const int slot = solimp_slot(s->engine->params[s->index[k]].name);
         if (k == ikp || k == ikd) continue;
+        const int slot = solimp_slot(s->engine->params[s->index[k]].name);
         if (slot < 0)
             return wb_fail(err, WB_ERR_INPUT, "%s: carries no %s", sn->title, s->engine->params[s->index[k]].name);
         sn->value[k] = imp[0][slot];
