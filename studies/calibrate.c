@@ -705,12 +705,16 @@ int wb_calib_run(const wb_calib_plan *p, wb_calib_result *r, wb_error *err)
         r->dt = idt >= 0 ? prm.v[idt] : 0.0;
         for (int k = 0; k < s->n; ++k) {
             const wb_param_def *def = &e->params[s->index[k]];
+            const double mid = s->log[k] ? sqrt(s->lo[k] * s->hi[k]) : 0.5 * (s->lo[k] + s->hi[k]);
             double v = wb_native_fixed_default(&p->fit[0], def->name);
             if (isnan(v)) v = def->def;
-            if (isnan(v)) v = s->log[k] ? sqrt(s->lo[k] * s->hi[k]) : 0.5 * (s->lo[k] + s->hi[k]);
+            if (isnan(v)) v = mid;
             r->before[k] = v;
             r->start_given[k] = prm.given[s->index[k]] && !isnan(prm.v[s->index[k]]);
-            r->start[k] = r->start_given[k] ? prm.v[s->index[k]] : v;
+            /* a default outside the search bounds (ODE's max_vel: a cap
+             * that does not bind) starts the search at their middle: at
+             * the nearest edge the objective may not yet feel the knob */
+            r->start[k] = r->start_given[k] ? prm.v[s->index[k]] : v >= s->lo[k] && v <= s->hi[k] ? v : mid;
         }
     }
     calib_ctx c = {.p = p, .r = r, .t0 = t0, .err = err};

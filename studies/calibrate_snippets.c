@@ -69,6 +69,25 @@ static int fitted_index(const wb_calib_space *s, const char *name)
     return -1;
 }
 
+/* ODE's contact knobs besides kp and kd that its snippets carry: 0 the
+ * surface layer, 1 the correcting-velocity cap; -1 another name. */
+static int ode_knob_slot(const char *name)
+{
+    return !strcmp(name, "min_depth") ? 0 : !strcmp(name, "max_vel") ? 1 : -1;
+}
+
+/* ODE knob name as fitted, else as the description sets it (its default). */
+static double ode_knob(const wb_calib_space *s, const wb_desc *d, const double values[], const char *name)
+{
+    const int k = fitted_index(s, name);
+    if (k >= 0) return values[k];
+    wb_params prm;
+    wb_error perr = {{0}};
+    const int i = wb_param_index(s->engine, name);
+    if (i < 0) return 0.0;
+    return wb_params_resolve(s->engine, d, &prm, &perr) == WB_OK ? prm.v[i] : s->engine->params[i].def;
+}
+
 /* v in the shortest text that reads back exactly: one of 8 static
  * buffers in turn, enough for every argument of one snprintf. */
 static const char *num(double v)
@@ -251,19 +270,17 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
     }
     const int ikp = fitted_index(s, "kp"), ikd = fitted_index(s, "kd");
     if (ikp < 0 || ikd < 0 || !(dt > 0)) return n;
-    /* MuJoCo's MJCF carries kp, kd and solimp; the other tools' snippets kp
-     * and kd alone */
-    const int mujoco = !strcmp(e->library, "MuJoCo");
+    /* MuJoCo's MJCF carries kp, kd and solimp; ODE's and Gazebo's kp, kd,
+     * the surface layer and the correcting-velocity cap; Bullet's kp and kd */
+    const int mujoco = !strcmp(e->library, "MuJoCo"), is_ode = !strcmp(e->library, "ODE");
     for (int k = 0; k < s->n; ++k)
-        if (k != ikp && k != ikd && !(mujoco && solimp_slot(e->params[s->index[k]].name) >= 0)) return n;
+        if (k != ikp && k != ikd && !(mujoco && solimp_slot(e->params[s->index[k]].name) >= 0) &&
+            !(is_ode && ode_knob_slot(e->params[s->index[k]].name) >= 0))
+            return n;
     const double kp = values[ikp], kd = values[ikd], mu = d->contact.mud;
-    if (!strcmp(e->library, "ODE")) {
+    if (is_ode) {
         const double erp = dt * kp / (dt * kp + kd), cfm = 1.0 / (dt * kp + kd);
-        /* the mode's surface layer as set (not fitted: docs/studies.md) */
-        wb_params prm;
-        wb_error perr = {{0}};
-        const int imd = wb_param_index(e, "min_depth");
-        const double md = imd >= 0 && wb_params_resolve(e, d, &prm, &perr) == WB_OK ? prm.v[imd] : 0.0;
+        const double md = ode_knob(s, d, values, "min_depth"), mv = ode_knob(s, d, values, "max_vel");
         if ((sn = add(out, &n, max, SNIP_ODE_SURFACE, "c"))) {
             snprintf(sn->title, sizeof sn->title, "ODE: each foot contact's dSurfaceParameters");
             snprintf(sn->text, sizeof sn->text,
@@ -277,38 +294,43 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
             snprintf(sn->text + at, sizeof sn->text - at,
                      "c.surface.soft_erp = %s; /* dt kp / (dt kp + kd) */\n"
                      "c.surface.soft_cfm = %s; /* 1 / (dt kp + kd) */\n"
-                     "dWorldSetContactSurfaceLayer(world, %s); /* the spring acts beyond this depth [m] */\n",
-                     num(erp), num(cfm), num(md));
+                     "dWorldSetContactSurfaceLayer(world, %s); /* the spring acts beyond this depth [m] */\n"
+                     "dWorldSetContactMaxCorrectingVel(world, %s); /* the spring's push-out cap [m/s] */\n",
+                     num(erp), num(cfm), num(md), num(mv));
             snprintf(sn->note, sizeof sn->note,
                      "ERP and CFM hold for this dt only: at another step recompute them from kp and kd. A foot "
                      "that touches at several points (a box) shares kp and kd among them. The world's own "
-                     "ERP/CFM (dWorldSetERP/CFM) act on the other joints only.");
+                     "ERP/CFM (dWorldSetERP/CFM) act on the other joints only. The cap cuts the spring's force "
+                     "to (dt kp + kd) max_vel = %.4g N.", (dt * kp + kd) * mv);
         }
         if ((sn = add(out, &n, max, SNIP_GAZEBO_KPKD, "xml"))) {
             snprintf(sn->title, sizeof sn->title, "Gazebo classic (ODE): SDF <surface> of the foot's <collision>, kp/kd");
             char comment[128], ode[256], rest[128];
             snprintf(comment, sizeof comment, "<physics type=\"ode\"><max_step_size>%s</max_step_size>: the foot's "
                      "collision", num(dt));
-            snprintf(ode, sizeof ode, "      <kp>%s</kp>\n      <kd>%s</kd>\n      <max_vel>100</max_vel>\n"
-                     "      <min_depth>%s</min_depth>\n", num(kp), num(kd), num(md));
+            snprintf(ode, sizeof ode, "      <kp>%s</kp>\n      <kd>%s</kd>\n      <max_vel>%s</max_vel>\n"
+                     "      <min_depth>%s</min_depth>\n", num(kp), num(kd), num(mv), num(md));
             snprintf(rest, sizeof rest, "  <friction><ode><mu>%s</mu><mu2>%s</mu2></ode></friction>\n", num(mu),
                      num(mu));
             sdf_surface(sn->text, sizeof sn->text, comment, ode, rest);
             const size_t at = strlen(sn->text);
             snprintf(sn->text + at, sizeof sn->text - at,
-                     "<!-- the ground's <surface><contact><ode>: <kp>1e15</kp> <kd>0</kd> -->\n");
+                     "<!-- the ground's <surface><contact><ode>: <kp>1e15</kp> <kd>0</kd> <max_vel>100</max_vel> -->\n");
             snprintf(sn->note, sizeof sn->note,
                      "Gazebo classic's ODEPhysics::Collide computes soft_erp and soft_cfm from kp and kd at "
                      "max_step_size, the two surfaces' kp in series and their kd added: hence the ground's kp "
-                     "of 1e15 and kd of 0 (Gazebo's defaults are 1e12 and 1). max_vel (SDF default 0.01 m/s) "
-                     "caps the contact's correcting velocity: raised here so that the spring alone acts.");
+                     "of 1e15 and kd of 0 (Gazebo's defaults are 1e12 and 1). A contact's max_vel is the smaller "
+                     "of the two surfaces' (SDF default 0.01 m/s), cut to the world's "
+                     "<contact_max_correcting_vel> (default 100): hence the ground's 100.");
         }
         if ((sn = add(out, &n, max, SNIP_GAZEBO_ERPCFM, "xml"))) {
             snprintf(sn->title, sizeof sn->title, "SDF <surface> with soft_erp/soft_cfm");
-            char comment[96], ode[160];
+            char comment[96], ode[256];
             snprintf(comment, sizeof comment, "at <max_step_size>%s</max_step_size>", num(dt));
-            snprintf(ode, sizeof ode, "      <soft_erp>%s</soft_erp>\n      <soft_cfm>%s</soft_cfm>\n", num(erp),
-                     num(cfm));
+            snprintf(ode, sizeof ode,
+                     "      <soft_erp>%s</soft_erp>\n      <soft_cfm>%s</soft_cfm>\n      <max_vel>%s</max_vel>\n"
+                     "      <min_depth>%s</min_depth>\n",
+                     num(erp), num(cfm), num(mv), num(md));
             sdf_surface(sn->text, sizeof sn->text, comment, ode, NULL);
             snprintf(sn->note, sizeof sn->note,
                      "The same contact as ERP and CFM at this step, for an SDF consumer that reads "
@@ -353,6 +375,18 @@ static int number_after(const char *text, const char *tag, double *v)
     char *end = NULL;
     *v = strtod(at + strlen(tag), &end);
     return end == at + strlen(tag) || !isfinite(*v) ? -1 : 0;
+}
+
+/* An ODE snippet's surface layer and cap (after tags md and mv) read back
+ * into the fitted ones; -1 if a fitted one is missing. */
+static int ode_knobs_back(const wb_calib_space *s, wb_calib_snippet *sn, const char *md, const char *mv)
+{
+    const char *tags[2] = {md, mv};
+    for (int k = 0; k < s->n; ++k) {
+        const int slot = ode_knob_slot(s->engine->params[s->index[k]].name);
+        if (slot >= 0 && number_after(sn->text, tags[slot], &sn->value[k])) return -1;
+    }
+    return 0;
 }
 
 /* A scenario section read back through the scenario loader: d's
@@ -477,14 +511,16 @@ int wb_calib_snippet_load(const wb_calib_space *s, const wb_desc *d, wb_calib_sn
     switch (sn->kind) {
     case SNIP_ODE_SURFACE:
         bad = number_after(sn->text, "dt = ", &dt) || number_after(sn->text, "soft_erp = ", &erp) ||
-              number_after(sn->text, "soft_cfm = ", &cfm);
+              number_after(sn->text, "soft_cfm = ", &cfm) ||
+              ode_knobs_back(s, sn, "dWorldSetContactSurfaceLayer(world, ", "dWorldSetContactMaxCorrectingVel(world, ");
         break;
     case SNIP_GAZEBO_KPKD:
-        bad = number_after(sn->text, "<kp>", &kp) || number_after(sn->text, "<kd>", &kd);
+        bad = number_after(sn->text, "<kp>", &kp) || number_after(sn->text, "<kd>", &kd) ||
+              ode_knobs_back(s, sn, "<min_depth>", "<max_vel>");
         break;
     case SNIP_GAZEBO_ERPCFM:
         bad = number_after(sn->text, "<max_step_size>", &dt) || number_after(sn->text, "<soft_erp>", &erp) ||
-              number_after(sn->text, "<soft_cfm>", &cfm);
+              number_after(sn->text, "<soft_cfm>", &cfm) || ode_knobs_back(s, sn, "<min_depth>", "<max_vel>");
         break;
     case SNIP_MJCF_DIRECT:
     case SNIP_MJCF_STANDARD:

@@ -89,10 +89,10 @@ static void optimizer_stays_in_bounds(void **state)
 
 /* ---- a calibration that starts at its optimum -------------------------------------- */
 
-/* The reference is ode-native-fixed itself at kp*, kd* (the fitted
- * scenario's settings, which are the start too): the objective is 0 there
- * and nowhere less, so the search must end where it began -- the fitted
- * values are the start's, to every digit, with J = 0 after and the
+/* The reference is ode-native-fixed itself at kp*, kd*, max_vel* (the
+ * fitted scenario's settings, which are the start too): the objective is 0
+ * there and nowhere less, so the search must end where it began -- the
+ * fitted values are the start's, to every digit, with J = 0 after and the
  * static-penetration settings' J before above it. */
 static void calibration_from_optimum_stays(void **state)
 {
@@ -103,6 +103,7 @@ static void calibration_from_optimum_stays(void **state)
     wb_error err = {{0}};
     assert_int_equal(wb_desc_add_setting(&d, e->name, "kp", "52000", "test", &err), WB_OK);
     assert_int_equal(wb_desc_add_setting(&d, e->name, "kd", "190", "test", &err), WB_OK);
+    assert_int_equal(wb_desc_add_setting(&d, e->name, "max_vel", "0.5", "test", &err), WB_OK);
     char dir[] = "/tmp/wb_test_calib_XXXXXX";
     assert_non_null(mkdtemp(dir));
     const char *names[] = {"table1.ini"};
@@ -114,11 +115,12 @@ static void calibration_from_optimum_stays(void **state)
     assert_int_equal(wb_calib_run(&p, &r, &err), WB_OK);
     print_message("%d evaluations (%s), best at %d: kp %.9g kd %.9g, J %g -> %g\n", r.min.evals, r.min.stop,
                   r.min.best_eval, r.fitted[0], r.fitted[1], r.J_before, r.J_after);
-    assert_true(r.start_given[0] && r.start_given[1]);
-    assert_true(r.start[0] == 52000 && r.start[1] == 190);
+    assert_int_equal(r.space.n, 3);
+    assert_true(r.start_given[0] && r.start_given[1] && r.start_given[2]);
+    assert_true(r.start[0] == 52000 && r.start[1] == 190 && r.start[2] == 0.5);
     assert_int_equal(r.min.best_eval, 1);
     assert_true(r.min.evals > 1); /* it looked around */
-    assert_true(r.fitted[0] == 52000 && r.fitted[1] == 190);
+    assert_true(r.fitted[0] == 52000 && r.fitted[1] == 190 && r.fitted[2] == 0.5);
     assert_true(r.J_after == 0.0);
     assert_true(r.J_before > 1e-4);
     assert_int_equal(r.ncases, 1);
@@ -135,6 +137,35 @@ static void calibration_from_optimum_stays(void **state)
         assert_true(st.st_size > 0);
         unlink(path);
     }
+    rmdir(dir);
+    wb_calib_result_free(&r);
+}
+
+/* ODE's max_vel defaults to 100 m/s, outside its search bounds (0.01 to 1
+ * m/s: above 1 the cap does not bind and the search would be flat): the
+ * before-run keeps the default, the search starts at the bounds' geometric
+ * middle, 0.1 m/s; kp and kd, whose defaults lie inside, start there. */
+static void default_outside_bounds_starts_in_middle(void **state)
+{
+    (void)state;
+    const wb_engine_ops *e = wb_engine_find("ode-native-fixed");
+    assert_non_null(e);
+    wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_error err = {{0}};
+    char dir[] = "/tmp/wb_test_calib_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    const char *names[] = {"table1.ini"};
+    wb_calib_plan p = {.engine = e, .fit = &d, .fit_names = names, .nfit = 1, .no_heldout = 1, .reference = e,
+                       .time = 4.0, .weights = wb_calib_weights_default(), .opts = wb_calib_opts_default(),
+                       .jobs = 1, .workdir = dir};
+    p.opts.max_evals = 1;
+    wb_calib_result r;
+    assert_int_equal(wb_calib_run(&p, &r, &err), WB_OK);
+    assert_int_equal(r.space.n, 3);
+    assert_string_equal(e->params[r.space.index[2]].name, "max_vel");
+    assert_true(r.before[2] == 100.0 && !r.start_given[2]);
+    assert_near(r.start[2], 0.1, 1e-15);
+    for (int k = 0; k < 2; ++k) assert_true(r.start[k] == r.before[k]);
     rmdir(dir);
     wb_calib_result_free(&r);
 }
@@ -159,8 +190,8 @@ static void snippets_load_back(void **state)
         wb_calib_space s;
         wb_error err = {{0}};
         assert_int_equal(wb_calib_space_init(&s, e, NULL, 0, &err), WB_OK);
-        assert_int_equal(s.n, 2);
-        const double values[2] = {31415.93, 171.8282};
+        assert_int_equal(s.n, i == 0 ? 3 : 2); /* kp, kd (and ODE's max_vel) */
+        const double values[3] = {31415.93, 171.8282, 0.0625};
         wb_calib_snippet sn[WB_CALIB_MAX_SNIPPETS];
         const int n = wb_calib_snippets(&s, &d, 5e-4, values, sn, WB_CALIB_MAX_SNIPPETS);
         assert_int_equal(n, want[i]);
@@ -170,8 +201,8 @@ static void snippets_load_back(void **state)
             assert_int_equal(wb_calib_snippet_load(&s, &d, &sn[k], &err), WB_OK);
             assert_true(sn[k].loaded);
             const int direct = !strstr(sn[k].text, "soft_erp");
-            for (int j = 0; j < 2; ++j) {
-                if (direct) assert_true(sn[k].value[j] == values[j]);
+            for (int j = 0; j < s.n; ++j) {
+                if (direct || j == 2) assert_true(sn[k].value[j] == values[j]);
                 else assert_near(sn[k].value[j], values[j], 1e-12 * values[j]);
             }
             /* a number gone: refused */
@@ -179,6 +210,12 @@ static void snippets_load_back(void **state)
             char *at = direct ? strstr(bad.text, "171.8282") : strstr(bad.text, "soft_cfm");
             assert_non_null(at);
             memcpy(at, direct ? "gone-bad" : "soft_xxx", 8);
+            assert_int_equal(wb_calib_snippet_load(&s, &d, &bad, &err), WB_ERR_INPUT);
+            if (s.n < 3) continue;
+            bad = sn[k]; /* ODE's cap gone */
+            at = strstr(bad.text, "0.0625");
+            assert_non_null(at);
+            memcpy(at, "x.xxxx", 6);
             assert_int_equal(wb_calib_snippet_load(&s, &d, &bad, &err), WB_ERR_INPUT);
         }
         assert_true(found);
@@ -367,8 +404,8 @@ static void expect_space_error(const char *engine, const char *bound, const char
 
 /* Bounds on solimp's numbers add them to mujoco-native-fixed's fit; its
  * MJCF snippets then carry the fitted solimp (the engine's own, through
- * native_constants) and read back to every fitted value; ODE's snippets,
- * which carry kp and kd alone, are not offered when min_depth is fitted. */
+ * native_constants) and read back to every fitted value; so do ODE's,
+ * which carry kp, kd, the fitted cap max_vel and the surface layer. */
 static void fitted_solimp_loads_back(void **state)
 {
     (void)state;
@@ -379,9 +416,20 @@ static void fitted_solimp_loads_back(void **state)
     if (o) {
         const char *md[] = {"min_depth=0:1e-3"};
         assert_int_equal(wb_calib_space_init(&s, o, md, 1, &err), WB_OK);
-        const double v3[3] = {5e4, 200, 1e-4};
+        assert_int_equal(s.n, 4); /* kp, kd, max_vel; min_depth */
+        double v[4];
+        for (int k = 0; k < 4; ++k) {
+            const char *name = o->params[s.index[k]].name;
+            v[k] = !strcmp(name, "kp") ? 5e4 : !strcmp(name, "kd") ? 200 : !strcmp(name, "max_vel") ? 0.0625 : 1e-4;
+        }
         wb_calib_snippet sn[WB_CALIB_MAX_SNIPPETS];
-        assert_int_equal(wb_calib_snippets(&s, &d, 5e-4, v3, sn, WB_CALIB_MAX_SNIPPETS), 2); /* ini, json */
+        const int n = wb_calib_snippets(&s, &d, 5e-4, v, sn, WB_CALIB_MAX_SNIPPETS);
+        assert_int_equal(n, 5); /* ini, json, dSurfaceParameters, SDF kp/kd, SDF ERP/CFM */
+        for (int k = 0; k < n; ++k) {
+            assert_int_equal(wb_calib_snippet_load(&s, &d, &sn[k], &err), WB_OK);
+            /* ERP and CFM back to kp and kd: round-off */
+            for (int j = 0; j < 4; ++j) assert_near(sn[k].value[j], v[j], 1e-12 * v[j]);
+        }
     }
     const wb_engine_ops *e = wb_engine_find("mujoco-native-fixed");
     if (!e) skip();
@@ -415,7 +463,7 @@ static void bad_input_is_a_clear_error(void **state)
     expect_space_error("ode-native-fixed", "kp=1e5:1e4", "expected LO < HI");
     expect_space_error("ode-native-fixed", "kd=0:10", "a log-domain search needs LO > 0");
     expect_space_error("ode-native-fixed", "kp=10:1e13", "outside the parameter's range");
-    expect_space_error("ode-native-fixed", "kq=1:2", "has no real parameter kq to fit besides dt (it fits: kp, kd)");
+    expect_space_error("ode-native-fixed", "kq=1:2", "has no real parameter kq to fit besides dt (it fits: kp, kd, max_vel)");
     expect_space_error("ode-native-fixed", "dt=1e-4:1e-3", "no real parameter dt");
     expect_space_error("ode-native-fixed", "stepper=0:1", "no real parameter stepper");
     expect_space_error("ode-native-fixed", "min_depth=0:0.02", "outside the parameter's range");
@@ -430,9 +478,9 @@ static void bad_input_is_a_clear_error(void **state)
      * log from a positive bound */
     const char *more[] = {"min_depth=0:1e-3"};
     assert_int_equal(wb_calib_space_init(&s, wb_engine_find("ode-native-fixed"), more, 1, &err), WB_OK);
-    assert_int_equal(s.n, 3);
-    assert_string_equal(wb_engine_find("ode-native-fixed")->params[s.index[2]].name, "min_depth");
-    assert_true(s.lo[2] == 0 && s.hi[2] == 1e-3 && !s.log[2]);
+    assert_int_equal(s.n, 4); /* kp, kd, max_vel, then the added one */
+    assert_string_equal(wb_engine_find("ode-native-fixed")->params[s.index[3]].name, "min_depth");
+    assert_true(s.lo[3] == 0 && s.hi[3] == 1e-3 && !s.log[3]);
 
     wb_calib_weights w = wb_calib_weights_default();
     assert_int_equal(wb_calib_weights_parse("normal=2,fall=100", &w, &err), WB_OK);
@@ -517,6 +565,7 @@ int main(void)
         cmocka_unit_test(optimizer_finds_known_optimum),
         cmocka_unit_test(optimizer_stays_in_bounds),
         cmocka_unit_test(calibration_from_optimum_stays),
+        cmocka_unit_test(default_outside_bounds_starts_in_middle),
         cmocka_unit_test(snippets_load_back),
         cmocka_unit_test(mujoco_snippets_load_back),
         cmocka_unit_test(mujoco_standard_solref_runs_as_direct),

@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
 # Regenerates the calibrations `walkbench bench` runs by default
 # (scenarios/calibrated/ENGINE.json): `walkbench calibrate` on Tables I and
-# II at each native-fixed mode's default dt, default objective, for every
-# native-fixed mode the build has (or the ones named).
+# II at each native-fixed mode's default dt, for every native-fixed mode the
+# build has (or the ones named).  The default objective, except for
+# ode-native-fixed: there the step length and the peak normal force alone,
+# each relative to its error at the static-penetration settings on Table I
+# (-3.20 % and -43.73 %: weights 1/e0^2, 187 to 1) -- issue 14's measure.
+# From the same start the default objective's local search stops at a worse
+# point of its own objective (Table I S 0.0200 against this fit's 0.0142;
+# docs/studies.md), so this is also the better fit by the default measure.
 #
 #   tools/calibrate.sh [ENGINE...]      (after tools/setup.sh build)
 #
@@ -22,6 +28,8 @@ trap 'rm -rf "$work"' EXIT
 mkdir -p "$here/scenarios/calibrated"
 for e in "${engines[@]}"; do
   echo "calibrate.sh: $e" >&2
-  "$wb" calibrate --engine "$e" --jobs "${JOBS:-$(nproc)}" --out "$work/$e"
+  extra=()
+  [ "$e" = ode-native-fixed ] && extra=(--weights length=187,normal=1,period=0,friction=0)
+  "$wb" calibrate --engine "$e" "${extra[@]}" --jobs "${JOBS:-$(nproc)}" --out "$work/$e"
   cp "$work/$e/calibrate.json" "$here/scenarios/calibrated/$e.json"
 done

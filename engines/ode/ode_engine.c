@@ -60,6 +60,7 @@ typedef struct ode_eng {
     int ncontacts[2];       /* contact joints this step (native) */
     double kp0, kd0;        /* native-fixed constants [N/m, N s/m] */
     double min_depth;       /* native-fixed: ODE's surface layer [m] (0 otherwise) */
+    double max_vel;         /* native-fixed: ODE's cap on the correcting velocity [m/s] */
     double delta_floor;     /* native: the spring's onset floor [m] */
     double theta[2];        /* last leg angles, for unwrapping [rad] */
     wb_foot_force applied[2];
@@ -206,7 +207,7 @@ static void ode_destroy(void *content)
 /* The parameters of every ODE mode; native adds its spring's onset floor,
  * native-fixed its spring and damper. */
 enum { P_DT, P_STEPPER, P_ITERATIONS, NPARAMS, P_FLOOR = NPARAMS, NPARAMS_NATIVE,
-       P_KP = NPARAMS, P_KD, P_MIN_DEPTH, NPARAMS_FIXED };
+       P_KP = NPARAMS, P_KD, P_MIN_DEPTH, P_MAX_VEL, NPARAMS_FIXED };
 static const char *const ode_steppers[] = {"world", "quick", NULL};
 #define ODE_COMMON_PARAMS(DT)                                                                     \
     [P_DT] = {.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = DT, .lo = 1e-7, .hi = 0.05,  \
@@ -251,6 +252,20 @@ static const wb_param_def ode_fixed_params[NPARAMS_FIXED] = {
                      .help = "ODE's contact surface layer (dWorldSetContactSurfaceLayer, SDF <min_depth>): the "
                              "spring acts on the penetration beyond it",
                      .flags = 0, .fit_lo = 0.0, .fit_hi = 0.0},
+    /* ODE's cap on a contact's correcting velocity (contact.cpp 150-155:
+     * the normal row's push-out worldFPS soft_erp depth is cut to it), so
+     * the spring's force kp depth to (dt kp + kd) max_vel: a fixed spring
+     * that saturates and then yields.  The default, Gazebo's world default,
+     * never binds on these walkers (the push-out stays below 1 m/s), so it
+     * is ODE's own infinite one to the bit.  Fitted between 0.01 m/s (SDF's
+     * default <max_vel>; below it the cap holds the walker's weight only
+     * with dt kp + kd > 2000 N s/m) and 1 m/s (above it the cap never binds
+     * here: the search would be flat); the default lies outside, so a
+     * calibration starts at the bounds' middle (docs/studies.md) */
+    [P_MAX_VEL] = {.name = "max_vel", .unit = "m/s", .type = WB_PARAM_REAL, .def = 100.0, .lo = 0.0, .hi = 1e6,
+                   .help = "ODE's cap on a contact's correcting velocity (dWorldSetContactMaxCorrectingVel, SDF "
+                           "<max_vel>): the spring's force is cut to (dt kp + kd) max_vel",
+                   .flags = WB_PARAM_FIT | WB_PARAM_LOG, .fit_lo = 0.01, .fit_hi = 1.0},
 };
 
 static int ode_create(const wb_desc *d, const wb_params *prm, void **content, wb_error *err, int mode,
@@ -350,6 +365,8 @@ static int ode_create(const wb_desc *d, const wb_params *prm, void **content, wb
     if (mode == MODE_NATIVE_FIXED) {
         E->min_depth = prm->v[P_MIN_DEPTH];
         dWorldSetContactSurfaceLayer(E->world, E->min_depth);
+        E->max_vel = prm->v[P_MAX_VEL];
+        dWorldSetContactMaxCorrectingVel(E->world, E->max_vel);
     }
     if (mode == MODE_NATIVE) E->delta_floor = prm->v[P_FLOOR];
     ode_jump = NULL;
@@ -908,7 +925,11 @@ static void ode_forces(const void *content, const wb_roles *roles, wb_foot_force
             double kp, kd;
             native_spring(E, out[i].delta, &kp, &kd);
             const double depth = out[i].delta;
-            out[i].delta = fmax(0.0, depth - E->min_depth); /* the spring's depth (surface layer) */
+            /* the spring's depth: beyond the surface layer, and no deeper
+             * than where its force meets the cap (dt kp + kd) max_vel */
+            out[i].delta = fmax(0.0, depth - E->min_depth);
+            if (E->mode == MODE_NATIVE_FIXED && kp > 0)
+                out[i].delta = fmin(out[i].delta, (E->dt * kp + kd) * E->max_vel / kp);
             wb_native_force(kp, kd, &out[i]);
             out[i].delta = depth;
         }
