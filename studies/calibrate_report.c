@@ -203,7 +203,8 @@ static void draw_history(void *user)
             hi = fmax(hi, v);
         }
     plcol0(1);
-    plenv(0.5, n + 0.5, lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo), 0, 0);
+    /* headroom above the lines for the names, one line of text each */
+    plenv(0.5, n + 0.5, lo - 0.05 * (hi - lo), hi + (0.1 + 0.09 * s->n) * (hi - lo), 0, 0);
     pllab("evaluation", "log10(parameter / start)", "the parameters evaluated");
     for (int k = 0; k < s->n; ++k) {
         for (int i = 0; i < n; ++i) y[i] = log10(r->min.p[(size_t)i * s->n + k] / r->start[k]);
