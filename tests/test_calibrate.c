@@ -170,6 +170,44 @@ static void default_outside_bounds_starts_in_middle(void **state)
     wb_calib_result_free(&r);
 }
 
+/* Issue 14's bar on the shipped calibration: scenarios/calibrated/
+ * ode-native-fixed.json's settings, run on Table I at the mode's dt
+ * against the reference (the CVODE core, the law itself), cut the
+ * step-length and the peak-N error each at least in half against the
+ * static-penetration settings, by the calibration's own measure (means of
+ * the last 20 steps).  The halving is the issue's requirement, not a
+ * number from a run: a regenerated file that loses it fails here. */
+static void shipped_ode_calibration_halves_both_errors(void **state)
+{
+    (void)state;
+    const wb_engine_ops *e = wb_engine_find("ode-native-fixed");
+    assert_non_null(e);
+    wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_error err = {{0}};
+    char path[512];
+    snprintf(path, sizeof path, "%s/calibrated/ode-native-fixed.json", WB_SCENARIO_DIR);
+    if (wb_settings_load(path, &d, &err) != WB_OK) print_error("%s\n", err.msg);
+    assert_int_equal(err.msg[0], '\0');
+    char dir[] = "/tmp/wb_test_calib_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    const char *names[] = {"table1.ini"};
+    wb_calib_plan p = {.engine = e, .fit = &d, .fit_names = names, .nfit = 1, .no_heldout = 1,
+                       .weights = wb_calib_weights_default(), .opts = wb_calib_opts_default(), .jobs = 2,
+                       .workdir = dir};
+    p.opts.max_evals = 1; /* the file's settings, evaluated once */
+    wb_calib_result r;
+    assert_int_equal(wb_calib_run(&p, &r, &err), WB_OK);
+    for (int k = 0; k < r.space.n; ++k) assert_true(r.start_given[k]);
+    const wb_calib_errors *b0 = &r.cases[0].e_before, *b1 = &r.cases[0].e_after;
+    print_message("L %+.2f%% -> %+.2f%%, N %+.2f%% -> %+.2f%%\n", 100 * b0->L, 100 * b1->L, 100 * b0->N,
+                  100 * b1->N);
+    assert_true(r.cases[0].after.verdict == WB_CAL_WALKS);
+    assert_true(fabs(b1->L) <= 0.5 * fabs(b0->L));
+    assert_true(fabs(b1->N) <= 0.5 * fabs(b0->N));
+    rmdir(dir);
+    wb_calib_result_free(&r);
+}
+
 /* ---- snippets ---------------------------------------------------------------------------- */
 
 /* Every snippet of ODE's and Bullet's native-fixed modes reads back from
@@ -566,6 +604,7 @@ int main(void)
         cmocka_unit_test(optimizer_stays_in_bounds),
         cmocka_unit_test(calibration_from_optimum_stays),
         cmocka_unit_test(default_outside_bounds_starts_in_middle),
+        cmocka_unit_test(shipped_ode_calibration_halves_both_errors),
         cmocka_unit_test(snippets_load_back),
         cmocka_unit_test(mujoco_snippets_load_back),
         cmocka_unit_test(mujoco_standard_solref_runs_as_direct),
