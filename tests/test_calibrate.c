@@ -89,6 +89,25 @@ static void optimizer_stays_in_bounds(void **state)
 
 /* ---- a calibration that starts at its optimum -------------------------------------- */
 
+/* A calibration of ode-native-fixed on d alone (Table I), no held-out
+ * variants, in a fresh directory (*dir, removed by the caller), against
+ * ref (NULL: the reference core) over time seconds (0: the scenario's),
+ * at most max_evals evaluations. */
+static void calibrate_table1(wb_desc *d, const wb_engine_ops *ref, double time, int max_evals, char *dir,
+                             wb_calib_plan *p, wb_calib_result *r)
+{
+    static const char *names[] = {"table1.ini"};
+    assert_non_null(mkdtemp(dir));
+    *p = (wb_calib_plan){.engine = wb_engine_find("ode-native-fixed"), .fit = d, .fit_names = names, .nfit = 1,
+                         .no_heldout = 1, .reference = ref, .time = time, .weights = wb_calib_weights_default(),
+                         .opts = wb_calib_opts_default(), .jobs = 2, .workdir = dir};
+    assert_non_null(p->engine);
+    p->opts.max_evals = max_evals;
+    wb_error err = {{0}};
+    if (wb_calib_run(p, r, &err) != WB_OK) print_error("%s\n", err.msg);
+    assert_int_equal(err.msg[0], '\0');
+}
+
 /* The reference is ode-native-fixed itself at kp*, kd*, max_vel* (the
  * fitted scenario's settings, which are the start too): the objective is 0
  * there and nowhere less, so the search must end where it began -- the
@@ -105,14 +124,9 @@ static void calibration_from_optimum_stays(void **state)
     assert_int_equal(wb_desc_add_setting(&d, e->name, "kd", "190", "test", &err), WB_OK);
     assert_int_equal(wb_desc_add_setting(&d, e->name, "max_vel", "0.5", "test", &err), WB_OK);
     char dir[] = "/tmp/wb_test_calib_XXXXXX";
-    assert_non_null(mkdtemp(dir));
-    const char *names[] = {"table1.ini"};
-    wb_calib_plan p = {.engine = e, .fit = &d, .fit_names = names, .nfit = 1, .no_heldout = 1, .reference = e,
-                       .time = 4.0, .weights = wb_calib_weights_default(), .opts = wb_calib_opts_default(),
-                       .jobs = 2, .workdir = dir};
-    p.opts.max_evals = 15;
+    wb_calib_plan p;
     wb_calib_result r;
-    assert_int_equal(wb_calib_run(&p, &r, &err), WB_OK);
+    calibrate_table1(&d, e, 4.0, 15, dir, &p, &r);
     print_message("%d evaluations (%s), best at %d: kp %.9g kd %.9g, J %g -> %g\n", r.min.evals, r.min.stop,
                   r.min.best_eval, r.fitted[0], r.fitted[1], r.J_before, r.J_after);
     assert_int_equal(r.space.n, 3);
@@ -151,16 +165,10 @@ static void default_outside_bounds_starts_in_middle(void **state)
     const wb_engine_ops *e = wb_engine_find("ode-native-fixed");
     assert_non_null(e);
     wb_desc d = load_scenario("table1.ini", NULL, 0);
-    wb_error err = {{0}};
     char dir[] = "/tmp/wb_test_calib_XXXXXX";
-    assert_non_null(mkdtemp(dir));
-    const char *names[] = {"table1.ini"};
-    wb_calib_plan p = {.engine = e, .fit = &d, .fit_names = names, .nfit = 1, .no_heldout = 1, .reference = e,
-                       .time = 4.0, .weights = wb_calib_weights_default(), .opts = wb_calib_opts_default(),
-                       .jobs = 1, .workdir = dir};
-    p.opts.max_evals = 1;
+    wb_calib_plan p;
     wb_calib_result r;
-    assert_int_equal(wb_calib_run(&p, &r, &err), WB_OK);
+    calibrate_table1(&d, e, 4.0, 1, dir, &p, &r);
     assert_int_equal(r.space.n, 3);
     assert_string_equal(e->params[r.space.index[2]].name, "max_vel");
     assert_true(r.before[2] == 100.0 && !r.start_given[2]);
@@ -189,14 +197,9 @@ static void shipped_ode_calibration_halves_both_errors(void **state)
     if (wb_settings_load(path, &d, &err) != WB_OK) print_error("%s\n", err.msg);
     assert_int_equal(err.msg[0], '\0');
     char dir[] = "/tmp/wb_test_calib_XXXXXX";
-    assert_non_null(mkdtemp(dir));
-    const char *names[] = {"table1.ini"};
-    wb_calib_plan p = {.engine = e, .fit = &d, .fit_names = names, .nfit = 1, .no_heldout = 1,
-                       .weights = wb_calib_weights_default(), .opts = wb_calib_opts_default(), .jobs = 2,
-                       .workdir = dir};
-    p.opts.max_evals = 1; /* the file's settings, evaluated once */
+    wb_calib_plan p;
     wb_calib_result r;
-    assert_int_equal(wb_calib_run(&p, &r, &err), WB_OK);
+    calibrate_table1(&d, NULL, 0.0, 1, dir, &p, &r); /* the file's settings, evaluated once */
     for (int k = 0; k < r.space.n; ++k) assert_true(r.start_given[k]);
     const wb_calib_errors *b0 = &r.cases[0].e_before, *b1 = &r.cases[0].e_after;
     print_message("L %+.2f%% -> %+.2f%%, N %+.2f%% -> %+.2f%%\n", 100 * b0->L, 100 * b1->L, 100 * b0->N,
