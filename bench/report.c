@@ -409,6 +409,44 @@ static void calibrated_section(wb_doc *d, const wb_bench_plan *plan, const wb_be
     wb_doc_table_end(d);
 }
 
+/* " Scenario by scenario: S1 M1 (...), S2 M2 (...)." -- on each scenario the
+ * calibrated mode with the smallest worst of the step-length and period
+ * errors among those that walk it; "" when there is one scenario or none
+ * walks.  A static buffer, valid until the next call. */
+static const char *per_scenario_picks(const wb_bench_row *rows, int n, int nmain)
+{
+    static char out[1024];
+    int at = snprintf(out, sizeof out, " Scenario by scenario, the closest calibrated mode:");
+    int nscen = 0, npicked = 0;
+    for (int k = nmain; k < n; ++k) {
+        if (!rows[k].calibrated) continue;
+        int seen = 0; /* the scenario's first calibrated row */
+        for (int m = nmain; m < k && !seen; ++m)
+            seen = rows[m].calibrated && !strcmp(rows[m].scenario, rows[k].scenario);
+        if (seen) continue;
+        ++nscen;
+        const wb_bench_row *pick = NULL;
+        double pick_err = INFINITY;
+        for (int m = k; m < n; ++m) {
+            const wb_bench_row *r = &rows[m];
+            if (!r->calibrated || strcmp(r->scenario, rows[k].scenario) || r->verdict != WB_WALKS) continue;
+            const double e = fmax(fabs(r->err_length), fabs(r->err_period));
+            if (e < pick_err) {
+                pick = r;
+                pick_err = e;
+            }
+        }
+        if (!pick || at >= (int)sizeof out) continue;
+        at += snprintf(out + at, sizeof out - (size_t)at, "%s %s **%s** (worst L or T error %.2f %%, peak N %+.1f %%)",
+                       npicked ? ";" : "", pick->scenario, pick->engine, 100 * pick_err,
+                       100 * pick->err_normal);
+        ++npicked;
+    }
+    if (nscen < 2 || !npicked || at >= (int)sizeof out - 1) return "";
+    snprintf(out + at, sizeof out - (size_t)at, ".");
+    return out;
+}
+
 /* The recommendation's line on fixed settings: the calibrated mode with the
  * smallest worst gait error that walks every scenario, beside the per-step
  * native modes' best at their documented dt. */
@@ -440,14 +478,15 @@ static void calibrated_recommendation(wb_doc *d, const wb_bench_row *rows, int n
         if (any)
             wb_doc_para(d, "With fixed contact settings (what a stock simulator's user sets): no calibrated "
                         "native-fixed mode walks every scenario of this bench; the per-step native modes "
-                        "remain the option.");
+                        "remain the option.%s",
+                        per_scenario_picks(rows, n, nmain));
         return;
     }
     wb_doc_para(d, "With fixed contact settings (what a stock simulator's user sets): the best calibrated "
                 "mode is **%s**, worst step-length or period error %.2f %% on every scenario and peak N "
                 "within %.1f %% (section \"Settings that reproduce the law\"); a per-step native mode "
-                "or the implicit law above does better where the engine allows it.",
-                best, 100 * best_err, 100 * best_n);
+                "or the implicit law above does better where the engine allows it.%s",
+                best, 100 * best_err, 100 * best_n, per_scenario_picks(rows, n, nmain));
 }
 
 static double engine_tol(const wb_bench_plan *plan)

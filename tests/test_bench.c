@@ -237,6 +237,53 @@ static void calibrated_rows(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+/* The recommendation names, scenario by scenario, the calibrated mode
+ * closest to the reference among those that walk it: with one calibrated
+ * mode over Tables I and II, a scenario is named exactly when that mode's
+ * calibrated row walks it (Table II at these settings may fall: then it is
+ * left out, and no mode walks every scenario). */
+static void calibrated_pick_per_scenario(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_bench_pick_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char cal[1100], out[1100], md_path[1200];
+    snprintf(cal, sizeof cal, "%s/cal.json", dir);
+    snprintf(out, sizeof out, "%s/out", dir);
+    snprintf(md_path, sizeof md_path, "%s/report.md", out);
+    FILE *f = fopen(cal, "w");
+    assert_non_null(f);
+    fputs("{\"settings\": {\"ode-native-fixed\": {\"dt\": 0.0005, \"kp\": 50000, \"kd\": 250}}}\n", f);
+    fclose(f);
+    const char *argv[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", WB_SCENARIO_DIR "/table2.ini",
+                          "--engines", "ode-native-fixed", "--dt", "5e-4", "--time", "3", "--calibrated", cal,
+                          "--out", out, NULL};
+    assert_int_equal(run_cli(argv, NULL, NULL, 0), 0);
+    cJSON *root;
+    const cJSON *runs = runs_of(out, &root), *r;
+    char *md = slurp(md_path, NULL);
+    assert_non_null(md);
+    const char *picks = strstr(md, "Scenario by scenario, the closest calibrated mode:");
+    int walks = 0;
+    cJSON_ArrayForEach(r, runs)
+    {
+        if (cJSON_GetObjectItem(r, "calibrated")->valuedouble != 1) continue;
+        const char *scen = cJSON_GetObjectItem(r, "scenario")->valuestring;
+        const int w = !strcmp(cJSON_GetObjectItem(r, "verdict")->valuestring, "walks");
+        walks += w;
+        char want[64];
+        snprintf(want, sizeof want, " %s **ode-native-fixed** (worst L or T error", scen);
+        const char *at = picks ? strstr(picks, want) : NULL;
+        assert_true(w ? at != NULL : at == NULL);
+    }
+    assert_true(walks == 0 ? picks == NULL : picks != NULL);
+    free(md);
+    cJSON_Delete(root);
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 /* Bad arguments exit 2 and write nothing. */
 static void bad_arguments(void **state)
 {
@@ -266,6 +313,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(files_agree),
         cmocka_unit_test(calibrated_rows),
+        cmocka_unit_test(calibrated_pick_per_scenario),
         cmocka_unit_test(bad_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
