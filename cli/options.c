@@ -69,7 +69,7 @@ static const opt_def OPTS[O_NOPT] = {
      "                     joins the fit (e.g. MuJoCo's dmax, width, power) (repeatable)"},
     {O_EVALS, "max-evals", "N", K_WHOLE, 1, 100000, "most objective evaluations (default 120)"},
     {O_OPTIMIZER, "optimizer", "NAME", K_TEXT, 0, 0,
-     "NLopt's derivative-free local method: neldermead (default), bobyqa, cobyla, sbplx"},
+     "NLopt's derivative-free method: neldermead (default), bobyqa, cobyla, sbplx (local), crs2 (global)"},
     {O_HELDOUT, "heldout", "S.K=V", K_REPEAT, 0, 0,
      "a held-out variant of the first scenario, from a settled state (repeatable; 'none':\n"
      "                     no held-out validation; default model.gamma=0.01, model.gamma=0.04,\n"

@@ -184,11 +184,13 @@ int wb_calib_space_init(wb_calib_space *s, const wb_engine_ops *e, const char *c
 
 /* ---- the optimizer -------------------------------------------------------------------- */
 
-static const char *const METHOD_NAMES[WB_CALIB_NMETHODS] = {"neldermead", "bobyqa", "cobyla", "sbplx"};
+static const char *const METHOD_NAMES[WB_CALIB_NMETHODS] = {"neldermead", "bobyqa", "cobyla", "sbplx",
+                                                            "crs2"};
 static const nlopt_algorithm METHOD_ALG[WB_CALIB_NMETHODS] = {NLOPT_LN_NELDERMEAD, NLOPT_LN_BOBYQA,
-                                                              NLOPT_LN_COBYLA, NLOPT_LN_SBPLX};
+                                                              NLOPT_LN_COBYLA, NLOPT_LN_SBPLX,
+                                                              NLOPT_GN_CRS2_LM};
 static const char *const METHOD_NLOPT[WB_CALIB_NMETHODS] = {"LN_NELDERMEAD", "LN_BOBYQA", "LN_COBYLA",
-                                                            "LN_SBPLX"};
+                                                            "LN_SBPLX", "GN_CRS2_LM"};
 
 const char *wb_calib_method_name(wb_calib_method m)
 {
@@ -202,7 +204,7 @@ int wb_calib_method_parse(const char *name, wb_calib_method *m, wb_error *err)
             *m = (wb_calib_method)i;
             return WB_OK;
         }
-    return wb_fail(err, WB_ERR_INPUT, "--optimizer %s: expected neldermead, bobyqa, cobyla or sbplx", name);
+    return wb_fail(err, WB_ERR_INPUT, "--optimizer %s: expected neldermead, bobyqa, cobyla, sbplx or crs2", name);
 }
 
 wb_calib_opts wb_calib_opts_default(void)
@@ -215,6 +217,19 @@ void wb_calib_stopping_rule(const wb_calib_space *s, const wb_calib_opts *o, cha
 {
     int nlog = 0;
     for (int i = 0; i < s->n; ++i) nlog += s->log[i];
+    if (o->method == WB_CALIB_CRS2) {
+        snprintf(buf, len,
+                 "NLopt GN_CRS2_LM%s, a global search within the bounds: a population of %d points drawn "
+                 "uniformly in them (NLopt's random numbers seeded with %d, so that a calibration repeats "
+                 "exactly) and the start, evolved by reflecting a point through the centroid of others and by "
+                 "local mutation; it stops when a step moves every coordinate by less than %g %s (xtol_abs) or "
+                 "changes the objective by less than %g (ftol_abs), or after %d evaluations (maxeval); the "
+                 "result is the best point evaluated",
+                 nlog == s->n ? " in log10 of every parameter" : nlog ? " (log10 where marked)" : "",
+                 10 * (s->n + 1), WB_CALIB_SEED, o->xtol, nlog ? "decades" : "of the range", o->ftol,
+                 o->max_evals);
+        return;
+    }
     snprintf(buf, len,
              "NLopt %s%s within the bounds, from the start with an initial step of %g %s; a run of it stops when "
              "a step moves every coordinate by less than %g %s (xtol_abs) or changes the objective by less than "
@@ -312,7 +327,8 @@ int wb_calib_minimize(const wb_calib_space *s, const wb_calib_opts *o, const dou
     /* Nelder-Mead's simplex (and the others' trust regions) may collapse
      * on a ridge or at a jump of the objective: restart from the best
      * point while that pays */
-    for (int run = 0; run <= o->restarts && m->evals < o->max_evals; ++run) {
+    const int restarts = o->method == WB_CALIB_CRS2 ? 0 : o->restarts; /* a global search: one run */
+    for (int run = 0; run <= restarts && m->evals < o->max_evals; ++run) {
         nlopt_opt opt = nlopt_create(METHOD_ALG[o->method], n);
         if (!opt) return wb_fail(err, WB_ERR_NOMEM, "NLopt: cannot create the optimizer");
         c.opt = opt;
@@ -323,6 +339,10 @@ int wb_calib_minimize(const wb_calib_space *s, const wb_calib_opts *o, const dou
         nlopt_set_ftol_abs(opt, o->ftol);
         nlopt_set_maxeval(opt, o->max_evals - m->evals + 1); /* the restart's first point is known */
         nlopt_set_initial_step(opt, dx);
+        if (o->method == WB_CALIB_CRS2) {
+            nlopt_srand(WB_CALIB_SEED);
+            nlopt_set_population(opt, 10 * (n + 1)); /* NLopt's own default, made explicit */
+        }
         if (run > 0)
             for (unsigned i = 0; i < n; ++i) x[i] = s->log[i] ? log10(m->best[i]) : m->best[i];
         double fx = 0;

@@ -96,10 +96,16 @@ typedef enum wb_calib_method {
     WB_CALIB_BOBYQA,         /**< NLopt LN_BOBYQA (quadratic models; for smooth objectives) */
     WB_CALIB_COBYLA,         /**< NLopt LN_COBYLA (linear models) */
     WB_CALIB_SBPLX,          /**< NLopt LN_SBPLX (Nelder-Mead on subspaces) */
+    WB_CALIB_CRS2,           /**< NLopt GN_CRS2_LM (controlled random search: global within the
+                                  bounds, its random numbers seeded with WB_CALIB_SEED) */
     WB_CALIB_NMETHODS
 } wb_calib_method;
 
-/** "neldermead", "bobyqa", "cobyla", "sbplx". */
+/** The seed of NLopt's random numbers for the global method (a calibration
+ *  repeats exactly). */
+#define WB_CALIB_SEED 1
+
+/** "neldermead", "bobyqa", "cobyla", "sbplx", "crs2". */
 const char *wb_calib_method_name(wb_calib_method m);
 int wb_calib_method_parse(const char *name, wb_calib_method *m, wb_error *err);
 

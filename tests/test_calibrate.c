@@ -66,6 +66,27 @@ static void optimizer_finds_known_optimum(void **state)
     }
 }
 
+/* The global method's random numbers are seeded: two runs evaluate the
+ * same points in the same order. */
+static void global_search_repeats(void **state)
+{
+    (void)state;
+    const wb_calib_space s = {.n = 2, .lo = {1e2, 0.0}, .hi = {1e8, 1000.0}, .log = {1, 0}};
+    wb_calib_min r[2];
+    for (int k = 0; k < 2; ++k) {
+        valley v = {.opt0 = 4.2e4, .opt1 = 150.0};
+        wb_calib_opts o = wb_calib_opts_default();
+        o.method = WB_CALIB_CRS2;
+        o.max_evals = 200;
+        const double start[2] = {1.4e4, 450.0};
+        wb_error err = {{0}};
+        assert_int_equal(wb_calib_minimize(&s, &o, start, valley_fn, &v, &r[k], &err), WB_OK);
+    }
+    assert_int_equal(r[0].evals, r[1].evals);
+    assert_memory_equal(r[0].p, r[1].p, (size_t)r[0].evals * 2 * sizeof r[0].p[0]);
+    for (int k = 0; k < 2; ++k) wb_calib_min_free(&r[k]);
+}
+
 /* An optimum outside the bounds ends on the bound; a start outside them
  * is moved in. */
 static void optimizer_stays_in_bounds(void **state)
@@ -605,6 +626,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(optimizer_finds_known_optimum),
         cmocka_unit_test(optimizer_stays_in_bounds),
+        cmocka_unit_test(global_search_repeats),
         cmocka_unit_test(calibration_from_optimum_stays),
         cmocka_unit_test(default_outside_bounds_starts_in_middle),
         cmocka_unit_test(shipped_ode_calibration_halves_both_errors),
