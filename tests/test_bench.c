@@ -176,6 +176,19 @@ static void files_agree(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+/* A fresh directory *dir with a calibration file cal.json (ode-native-fixed
+ * at dt 5e-4, kp 50000, kd 250) and the path of an output directory in it. */
+static void calibration_fixture(char *dir, char *cal, size_t ncal, char *out, size_t nout)
+{
+    assert_non_null(mkdtemp(dir));
+    snprintf(cal, ncal, "%s/cal.json", dir);
+    snprintf(out, nout, "%s/out", dir);
+    FILE *f = fopen(cal, "w");
+    assert_non_null(f);
+    fputs("{\"settings\": {\"ode-native-fixed\": {\"dt\": 0.0005, \"kp\": 50000, \"kd\": 250}}}\n", f);
+    fclose(f);
+}
+
 /* A calibration runs as its own row on every scenario: its settings are
  * the file's (the row equals `walkbench run --settings FILE` to the last
  * bit, the same engine run twice) and differ from the mode's defaults. */
@@ -183,15 +196,9 @@ static void calibrated_rows(void **state)
 {
     (void)state;
     char dir[] = "/tmp/wb_test_bench_cal_XXXXXX";
-    assert_non_null(mkdtemp(dir));
     char cal[1100], out[1100], runjson[1100];
-    snprintf(cal, sizeof cal, "%s/cal.json", dir);
-    snprintf(out, sizeof out, "%s/out", dir);
+    calibration_fixture(dir, cal, sizeof cal, out, sizeof out);
     snprintf(runjson, sizeof runjson, "%s/run.json", dir);
-    FILE *f = fopen(cal, "w");
-    assert_non_null(f);
-    fputs("{\"settings\": {\"ode-native-fixed\": {\"dt\": 0.0005, \"kp\": 50000, \"kd\": 250}}}\n", f);
-    fclose(f);
     const char *argv[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", "--engines", "ode-native-fixed",
                           "--dt", "5e-4", "--time", "3", "--calibrated", cal, "--out", out, NULL};
     char err[4096];
@@ -246,15 +253,9 @@ static void calibrated_pick_per_scenario(void **state)
 {
     (void)state;
     char dir[] = "/tmp/wb_test_bench_pick_XXXXXX";
-    assert_non_null(mkdtemp(dir));
     char cal[1100], out[1100], md_path[1200];
-    snprintf(cal, sizeof cal, "%s/cal.json", dir);
-    snprintf(out, sizeof out, "%s/out", dir);
+    calibration_fixture(dir, cal, sizeof cal, out, sizeof out);
     snprintf(md_path, sizeof md_path, "%s/report.md", out);
-    FILE *f = fopen(cal, "w");
-    assert_non_null(f);
-    fputs("{\"settings\": {\"ode-native-fixed\": {\"dt\": 0.0005, \"kp\": 50000, \"kd\": 250}}}\n", f);
-    fclose(f);
     const char *argv[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", WB_SCENARIO_DIR "/table2.ini",
                           "--engines", "ode-native-fixed", "--dt", "5e-4", "--time", "3", "--calibrated", cal,
                           "--out", out, NULL};
