@@ -315,13 +315,15 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
             sdf_surface(sn->text, sizeof sn->text, comment, ode, rest);
             const size_t at = strlen(sn->text);
             snprintf(sn->text + at, sizeof sn->text - at,
-                     "<!-- the ground's <surface><contact><ode>: <kp>1e15</kp> <kd>0</kd> <max_vel>100</max_vel> -->\n");
+                     "<!-- the ground's <surface><contact><ode>: <kp>1e15</kp> <kd>0</kd> <max_vel>100</max_vel> "
+                     "<min_depth>%s</min_depth> -->\n",
+                     num(md));
             snprintf(sn->note, sizeof sn->note,
-                     "Gazebo classic's ODEPhysics::Collide computes soft_erp and soft_cfm from kp and kd at "
-                     "max_step_size, the two surfaces' kp in series and their kd added: hence the ground's kp "
-                     "of 1e15 and kd of 0 (Gazebo's defaults are 1e12 and 1). A contact's max_vel is the smaller "
-                     "of the two surfaces' (SDF default 0.01 m/s), cut to the world's "
-                     "<contact_max_correcting_vel> (default 100): hence the ground's 100.");
+                     "Gazebo classic's ODEPhysics::Collide makes soft_erp and soft_cfm from kp and kd at "
+                     "max_step_size, the surfaces' kp in series and kd added: hence the ground's kp 1e15, kd 0 "
+                     "(defaults 1e12, 1). A contact's max_vel and min_depth are the smaller of the two "
+                     "surfaces' (SDF defaults 0.01 m/s, 0), cut to the world's <contact_max_correcting_vel> "
+                     "(100) and <contact_surface_layer> (0.001 m): hence the ground's.");
         }
         if ((sn = add(out, &n, max, SNIP_GAZEBO_ERPCFM, "xml"))) {
             snprintf(sn->title, sizeof sn->title, "SDF <surface> with soft_erp/soft_cfm");
