@@ -71,21 +71,25 @@ static int fitted_index(const wb_calib_space *s, const char *name)
 
 /* ODE's contact knobs besides kp and kd that its snippets carry: 0 the
  * surface layer, 1 the correcting-velocity cap; -1 another name. */
+static const char *const ODE_KNOBS[2] = {"min_depth", "max_vel"};
 static int ode_knob_slot(const char *name)
 {
-    return !strcmp(name, "min_depth") ? 0 : !strcmp(name, "max_vel") ? 1 : -1;
+    for (int j = 0; j < 2; ++j)
+        if (!strcmp(name, ODE_KNOBS[j])) return j;
+    return -1;
 }
 
-/* ODE knob name as fitted, else as the description sets it (its default). */
-static double ode_knob(const wb_calib_space *s, const wb_desc *d, const double values[], const char *name)
+/* ODE's knobs by slot (ode_knob_slot) as fitted, else as the description
+ * sets them (their defaults). */
+static void ode_knobs(const wb_calib_space *s, const wb_desc *d, const double values[], double knob[2])
 {
-    const int k = fitted_index(s, name);
-    if (k >= 0) return values[k];
     wb_params prm;
     wb_error perr = {{0}};
-    const int i = wb_param_index(s->engine, name);
-    if (i < 0) return 0.0;
-    return wb_params_resolve(s->engine, d, &prm, &perr) == WB_OK ? prm.v[i] : s->engine->params[i].def;
+    const int resolved = wb_params_resolve(s->engine, d, &prm, &perr) == WB_OK;
+    for (int j = 0; j < 2; ++j) {
+        const int k = fitted_index(s, ODE_KNOBS[j]), i = wb_param_index(s->engine, ODE_KNOBS[j]);
+        knob[j] = k >= 0 ? values[k] : i < 0 ? 0.0 : resolved ? prm.v[i] : s->engine->params[i].def;
+    }
 }
 
 /* v in the shortest text that reads back exactly: one of 8 static
@@ -280,7 +284,9 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
     const double kp = values[ikp], kd = values[ikd], mu = d->contact.mud;
     if (is_ode) {
         const double erp = dt * kp / (dt * kp + kd), cfm = 1.0 / (dt * kp + kd);
-        const double md = ode_knob(s, d, values, "min_depth"), mv = ode_knob(s, d, values, "max_vel");
+        double knob[2];
+        ode_knobs(s, d, values, knob);
+        const double md = knob[0], mv = knob[1];
         if ((sn = add(out, &n, max, SNIP_ODE_SURFACE, "c"))) {
             snprintf(sn->title, sizeof sn->title, "ODE: each foot contact's dSurfaceParameters");
             snprintf(sn->text, sizeof sn->text,
