@@ -90,7 +90,7 @@ endif()
 add_library(walkbench_core
   core/src/error.c core/src/desc.c core/src/scenario.c core/src/law.c
   core/src/walker.c core/src/roles.c core/src/gait.c core/src/run.c
-  core/src/report.c core/src/geometry.c core/src/params.c core/src/fields.c core/src/adapter.c)
+  core/src/report.c core/src/geometry.c core/src/params.c core/src/fields.c core/src/adapter.c core/src/engine.c)
 add_library(walkbench::core ALIAS walkbench_core)
 target_include_directories(walkbench_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/core/include>

@@ -76,7 +76,7 @@ walkbench_engine(reference SOURCES ${wb_reference_sources}
 set_target_properties(walkbench_engine_reference PROPERTIES LINKER_LANGUAGE C) # (its source may be an object)
 
 if(WALKBENCH_WITH_ODE)
-  walkbench_engine(ode SOURCES ode/ode_engine.c
+  walkbench_engine(ode SOURCES ode/ode_engine.c ode/ode_implicit.c ode/ode_snippets.c
     OPS wb_engine_ode_forced wb_engine_ode_native wb_engine_ode_native_fixed wb_engine_ode_implicit
     LIBS PkgConfig::ODE Threads::Threads
     DEFINITIONS WB_ODE_VERSION="${ODE_VERSION}")

@@ -3,6 +3,7 @@
 #include "walkbench/walker.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 void wb_leg_initial_body(const wb_desc *d, int leg, wb_body_state *b)
@@ -158,4 +159,28 @@ void wb_native_force(double kp, double kd, wb_foot_force *ff)
     ff->N = fmax(0.0, kp * ff->delta + kd * ff->delta_dot);
     ff->f = 0.0;
     ff->contacts = ff->N > 0;
+}
+
+int wb_text_number_after(const char *text, const char *tag, double *v)
+{
+    const char *at = strstr(text, tag);
+    if (!at) return -1;
+    char *end = NULL;
+    *v = strtod(at + strlen(tag), &end);
+    return end == at + strlen(tag) || !isfinite(*v) ? -1 : 0;
+}
+
+int wb_text_attr_numbers(const char *text, const char *tag, const char *attr, double v[], int n)
+{
+    const char *at = strstr(text, tag), *end = at ? strstr(at, "/>") : NULL;
+    const char *a = at ? strstr(at, attr) : NULL;
+    if (!a || !end || a > end) return -1;
+    const char *from = a + strlen(attr);
+    for (int i = 0; i < n; ++i) {
+        char *to = NULL;
+        v[i] = strtod(from, &to);
+        if (to == from || !isfinite(v[i])) return -1;
+        from = to;
+    }
+    return 0;
 }

@@ -277,6 +277,15 @@ void wb_format_number(double v, char *buf, size_t len)
     }
 }
 
+const char *wb_number_text(double v)
+{
+    static _Thread_local char buf[8][40];
+    static _Thread_local int next;
+    char *b = buf[next++ % 8];
+    wb_format_number(v, b, sizeof buf[0]);
+    return b;
+}
+
 void wb_field_text(const wb_field *f, double v, char *buf, size_t len)
 {
     switch (f->type) {

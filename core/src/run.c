@@ -61,8 +61,7 @@ typedef struct crossing {
 
 typedef struct loop {
     const wb_desc *d;
-    const wb_engine_ops *e;
-    void *ctx;
+    wb_engine *e;
     const wb_run_opts *ro;
     wb_result *res;
     wb_roles roles;
@@ -210,34 +209,46 @@ static void loop_body(loop *L)
     const wb_desc *d = L->d;
     double t0, q0[4], qd0[4], g0[WB_NGUARDS];
     wb_foot_force F[2];
-    L->e->state(L->ctx, &t0, q0, qd0);
-    L->e->forces(L->ctx, &L->roles, F);
+    wb_error err0 = {{0}};
+    if (wb_engine_state(L->e, &t0, q0, qd0, &err0) != WB_OK ||
+        wb_engine_forces(L->e, &L->roles, F, &err0) != WB_OK) {
+        diverge(L, err0.msg[0] ? err0.msg : "the engine failed", 0.0);
+        if (L->ro->on_progress) L->ro->on_progress(L->ro->user, 1.0);
+        return;
+    }
     wb_guards(d, &L->roles, t0, q0, g0);
     update_sides(L, g0);
     emit(L, t0, q0, qd0, F, WB_EV_NONE, -1);
     L->E0 = wb_total_energy(d, &L->roles, q0, qd0);
     double next_progress = 0.0;
+    const int locates = (L->e->ops->flags & WB_ENGINE_LOCATES_EVENTS) != 0;
 
     while (t0 < L->t_end && !(L->res->fell && !L->ro->past_falls) && !L->res->diverged) {
         wb_located ev = {0};
         wb_error err = {{0}};
-        if (L->e->advance(L->ctx, &L->roles, L->t_end, &ev, &err) != WB_OK) {
+        if (wb_engine_advance(L->e, &L->roles, L->t_end, &ev, &err) != WB_OK) {
             diverge(L, err.msg[0] ? err.msg : "the engine failed", t0);
             break;
         }
         L->res->engine_steps++;
         double t1, q1[4], qd1[4];
-        L->e->state(L->ctx, &t1, q1, qd1);
+        if (wb_engine_state(L->e, &t1, q1, qd1, &err) != WB_OK) {
+            diverge(L, err.msg[0] ? err.msg : "the engine failed reading its state", t0);
+            break;
+        }
         if (!finite_state(q1, qd1) || !isfinite(t1)) {
             diverge(L, "non-finite state", t1);
             break;
         }
-        L->e->forces(L->ctx, &L->roles, F);
+        if (wb_engine_forces(L->e, &L->roles, F, &err) != WB_OK) {
+            diverge(L, err.msg[0] ? err.msg : "the engine failed reading its forces", t1);
+            break;
+        }
 
         /* The crossings of this step, in time order. */
         crossing cx[WB_NGUARDS];
         int nc = 0;
-        if (L->e->locates_events) {
+        if (locates) {
             for (int i = 0; i < ev.n; ++i)
                 cx[nc++] = (crossing){t1, 1.0, ev.guard[i], ev.dir[i]};
         } else {
@@ -276,7 +287,10 @@ static void loop_body(loop *L)
         /* The forces at t1 for the roles after this step's events, counted
          * in the step they belong to (a sample just after a heel strike is
          * the new step's). */
-        if (L->roles.revision != rev) L->e->forces(L->ctx, &L->roles, F);
+        if (L->roles.revision != rev && wb_engine_forces(L->e, &L->roles, F, &err) != WB_OK) {
+            diverge(L, err.msg[0] ? err.msg : "the engine failed reading its forces", t1);
+            break;
+        }
         sample_forces(L, F);
 
         /* Samples every output_dt; the energy check every 10 ms (a runaway
@@ -301,7 +315,7 @@ static void loop_body(loop *L)
         t0 = t1;
         memcpy(q0, q1, sizeof q0);
         memcpy(qd0, qd1, sizeof qd0);
-        if (!L->e->locates_events) {
+        if (!locates) {
             wb_guards(d, &L->roles, t1, q1, g0); /* for the roles now */
             update_sides(L, g0);
         }
@@ -312,15 +326,19 @@ static void loop_body(loop *L)
     if (L->ro->on_progress) L->ro->on_progress(L->ro->user, 1.0);
 }
 
-int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_run_opts *ro, wb_result *res,
-           wb_error *err)
+int wb_run_engine(wb_engine *e, const wb_desc *d, const wb_run_opts *ro, wb_result *res)
 {
     wb_run_opts dflt = wb_run_opts_default();
     if (!ro) ro = &dflt;
     memset(res, 0, sizeof *res);
-    snprintf(res->engine, sizeof res->engine, "%s", e->name);
+    snprintf(res->engine, sizeof res->engine, "%s", e->ops->name);
     res->fall_time = NAN;
     wb_gait_init(&res->gait, d);
+    res->nparams = e->ops->nparams;
+    for (int i = 0; i < e->ops->nparams; ++i) {
+        snprintf(res->param_name[i], sizeof res->param_name[i], "%s", e->ops->params[i].name);
+        wb_param_format(&e->ops->params[i], e->params.v[i], res->param_value[i], sizeof res->param_value[i]);
+    }
 
     loop L;
     memset(&L, 0, sizeof L);
@@ -334,28 +352,27 @@ int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_run_opts *ro, wb_r
     const double q[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
     wb_roles_init(&L.roles, d, q);
 
-    wb_params prm;
-    int rc = wb_params_resolve(e, d, &prm, err);
-    if (rc != WB_OK) {
-        wb_gait_free(&res->gait);
-        return rc;
-    }
-    res->nparams = e->nparams;
-    for (int i = 0; i < e->nparams; ++i) {
-        snprintf(res->param_name[i], sizeof res->param_name[i], "%s", e->params[i].name);
-        wb_param_format(&e->params[i], prm.v[i], res->param_value[i], sizeof res->param_value[i]);
-    }
     const double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_THREAD_CPUTIME_ID);
-    rc = e->create(d, &prm, &L.ctx, err);
-    if (rc != WB_OK) {
-        wb_gait_free(&res->gait);
-        return rc;
-    }
     loop_body(&L);
     res->wall_time = clock_s(CLOCK_MONOTONIC) - w0;
     res->cpu_time = clock_s(CLOCK_THREAD_CPUTIME_ID) - c0;
     res->summary = wb_gait_summarize(&res->gait, d->run.period_tol);
-    if (e->stats) res->nstats = e->stats(L.ctx, res->stats, 16);
-    e->destroy(L.ctx);
+    res->nstats = wb_engine_stats(e, res->stats, 16);
+    return WB_OK;
+}
+
+int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_run_opts *ro, wb_result *res, wb_error *err)
+{
+    memset(res, 0, sizeof *res);
+    wb_engine eng;
+    const double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_THREAD_CPUTIME_ID);
+    const int rc = wb_engine_create(e, d, NULL, &eng, err);
+    if (rc != WB_OK) return rc;
+    const double w1 = clock_s(CLOCK_MONOTONIC), c1 = clock_s(CLOCK_THREAD_CPUTIME_ID);
+    wb_run_engine(&eng, d, ro, res);
+    /* the engine's build is part of the run's cost */
+    res->wall_time += w1 - w0;
+    res->cpu_time += c1 - c0;
+    wb_engine_destroy(&eng);
     return WB_OK;
 }

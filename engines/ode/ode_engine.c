@@ -1,5 +1,5 @@
 /* walkbench — the walker in the Open Dynamics Engine (Debian's ODE 0.16,
- * double precision), MODEL.md §8.
+ * double precision), docs/model.md §8.
  *
  * Two rigid bodies with their origin at their centre of mass, a hinge about
  * Z at the hip, a Plane2D joint on each body holding the motion in the XY
@@ -17,76 +17,28 @@
  *                     penetration, as users normally set them;
  *   ode-implicit      the paper's law linearized over the step and put into
  *                     a contact joint's normal and friction rows, solved by
- *                     ODE's LCP with the dynamics (the derivation is in the
- *                     block above implicit_rows() below), read back through
- *                     dJointFeedback; optionally iterated to the law at the
- *                     step's end.
+ *                     ODE's LCP with the dynamics (ode_implicit.c, where
+ *                     the derivation is), read back through dJointFeedback;
+ *                     optionally iterated to the law at the step's end.
  *
  * ODE's error handler jumps back into this file instead of letting ODE
- * exit() or abort(): an ODE error is reported as the engine's failure.
+ * exit() or abort(): every hook that calls ODE runs under ode_guarded(),
+ * and an ODE error is reported as the engine's failure with ODE's message.
  *
  * Plane2D alone holds the bodies in the plane: every force and velocity
  * here lies in it, and the conformance suite measures z and tilt exactly 0
  * along a walk (tests/test_conformance.c), so no re-projection is done.
  */
-#include "ode_engine.h"
-
 #include <math.h>
-#include <ode/ode.h>
 #include <pthread.h>
-#include <setjmp.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "walkbench/adapter.h"
+#include "ode_internal.h"
+#include "ode_probe.h"
 #include "walkbench/geometry.h"
-
-enum { MODE_FORCED, MODE_NATIVE, MODE_NATIVE_FIXED, MODE_IMPLICIT };
-enum { MAX_CONTACTS = 4 }; /* per foot: a flat box foot touches at 4 corners */
-
-typedef struct ode_eng {
-    const wb_desc *d;
-    int mode, quick;
-    int stepped;            /* at least one step taken */
-    double dt, t;
-    dWorldID world;
-    dBodyID body[2];
-    dJointID hinge, plane[2];
-    dGeomID foot[2], ground;
-    dJointGroupID contacts;
-    dJointFeedback fb[2][MAX_CONTACTS];
-    int ncontacts[2];       /* contact joints this step (native) */
-    double kp0, kd0;        /* native-fixed constants [N/m, N s/m] */
-    double min_depth;       /* native-fixed: ODE's surface layer [m] (0 otherwise) */
-    double max_vel;         /* native-fixed: ODE's cap on the correcting velocity [m/s] */
-    double delta_floor;     /* native: the spring's onset floor [m] */
-    double theta[2];        /* last leg angles, for unwrapping [rad] */
-    wb_foot_force applied[2];
-    double contact_pos[2][MAX_CONTACTS][3]; /* native: the step's contact points */
-    double contact_arm[2][3]; /* ... relative to the body's centre of mass then */
-    double rate_after[2];     /* native: the penetration rate there after it */
-    /* implicit */
-    double th_w;              /* theta: weight of the step's end in the normal row */
-    int passes;               /* most solves per step */
-    double pass_tol;          /* relative residual that ends the passes */
-    struct irow {             /* one foot's rows this step */
-        int on;               /* a contact joint this pass */
-        wb_ground_contact cg; /* the step-start contact */
-        double arm[3];        /* its point relative to the centre of mass */
-        double N0;            /* the law at the step's start [N] */
-        double a, b;          /* normal row: lambda = a + b r', r' = -J_n v' */
-        double f0, fs, vlin;  /* friction row: lambda = f0 + fs (J_t v' - vlin) */
-        double S;             /* dN_end/dr' of the last linearization [N s/m] */
-        double kp;            /* theta Kt: the spring of ODE's soft-contact form [N/m] */
-        double lamN, lamf;    /* what the pass's rows carried [N] */
-        double r_row, v_row;  /* -J_n v', J_t v' after the pass [m/s] */
-    } row[2];
-    long implicit_steps, implicit_solves, unconverged;
-    long repairs, bound_unrepaired; /* re-solves for the friction bound */
-    double residual_max;      /* largest accepted relative residual (passes > 1) */
-} ode_eng;
 
 /* ---- errors: ODE's handlers jump back here -------------------------------- */
 
@@ -109,6 +61,23 @@ static void on_message(int num, const char *msg, va_list ap)
     (void)ap; /* warnings (e.g. LCP iterations) carry no verdict */
 }
 
+/* Runs body(arg) with ODE's error handler jumping back here: an ODE error
+ * inside it (from any depth of ODE) returns WB_ERR_SOLVER with ODE's
+ * message, "NAME: ODE error N: ...".  body is a function of its own, so
+ * that nothing it changes lives in a frame setjmp returns to. */
+static int ode_guarded(const char *name, void (*body)(void *arg), void *arg, wb_error *err)
+{
+    jmp_buf here, *outer = ode_jump;
+    ode_jump = &here;
+    if (setjmp(here)) {
+        ode_jump = outer;
+        return wb_fail(err, WB_ERR_SOLVER, "%s: %s", name, ode_msg);
+    }
+    body(arg);
+    ode_jump = outer;
+    return WB_OK;
+}
+
 static pthread_once_t ode_once = PTHREAD_ONCE_INIT;
 static int ode_double_ok;
 
@@ -127,7 +96,7 @@ static void ode_init_once(void)
 static void place_leg(ode_eng *E, int i)
 {
     wb_body_state b;
-    wb_leg_initial_body(E->d, i, &b);
+    wb_leg_initial_body(&E->d, i, &b);
     dBodySetPosition(E->body[i], b.com[0], b.com[1], b.com[2]);
     dMatrix3 R;
     dRFromAxisAndAngle(R, 0, 0, 1, b.theta);
@@ -137,7 +106,7 @@ static void place_leg(ode_eng *E, int i)
     E->theta[i] = b.theta;
 }
 
-static double leg_angle(ode_eng *E, int i)
+double ode_leg_angle(const ode_eng *E, int i)
 {
     const dReal *R = dBodyGetRotation(E->body[i]); /* 3 x 4, row-major */
     return wb_unwrap_angle(atan2(R[4], R[0]), E->theta[i]);
@@ -159,7 +128,7 @@ void wb_ode_probe_foot(void *content, int leg, wb_ode_probe *p)
             p->point_vel[k] = v[k];
         }
     }
-    const double c = E->d->leg[leg].c;
+    const double c = E->d.leg[leg].c;
     dVector3 h, hv;
     dBodyGetRelPointPos(E->body[leg], 0.0, c, 0.0, h);
     dBodyGetRelPointVel(E->body[leg], 0.0, c, 0.0, hv);
@@ -268,40 +237,18 @@ static const wb_param_def ode_fixed_params[NPARAMS_FIXED] = {
                    .flags = WB_PARAM_FIT | WB_PARAM_LOG, .fit_lo = 0.01, .fit_hi = 1.0},
 };
 
-static int ode_create(const wb_desc *d, const wb_params *prm, void **content, wb_error *err, int mode,
-                      const char *name)
-{
-    pthread_once(&ode_once, ode_init_once);
-    if (!ode_double_ok)
-        return wb_fail(err, WB_ERR_SOLVER, "%s: the installed ODE is not built in double precision", name);
-    for (int i = 0; i < 2; ++i) {
-        if (!(d->leg[i].J > 0))
-            return wb_fail(err, WB_ERR_INPUT, "%s: leg %d has J = 0; a rigid body needs J > 0", name, i + 1);
-        if (d->foot.shape == WB_FOOT_SPHERE && !(d->leg[i].r > 0))
-            return wb_fail(err, WB_ERR_INPUT, "%s: leg %d has a point foot (r = 0); ODE's sphere needs r > 0", name, i + 1);
-    }
-    if (d->M != 0)
-        return wb_fail(err, WB_ERR_INPUT, "%s: a hip point mass (model.M) is not built in the 3-D engines", name);
-    ode_eng *E = calloc(1, sizeof *E);
-    if (!E) return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", name);
-    E->d = d;
-    E->mode = mode;
-    E->quick = prm->v[P_STEPPER] == 1;
-    E->dt = prm->v[P_DT];
-    if (mode == MODE_IMPLICIT) {
-        E->th_w = prm->v[P_THETA];
-        E->passes = (int)prm->v[P_PASSES];
-        E->pass_tol = prm->v[P_PASS_TOL];
-    }
+/* The walker in a new world (ode_create's body, under ode_guarded). */
+typedef struct build {
+    ode_eng *E;
+    const wb_params *prm;
+} build;
 
-    jmp_buf here;
-    ode_jump = &here;
-    if (setjmp(here)) {
-        ode_jump = NULL;
-        wb_fail(err, WB_ERR_SOLVER, "%s: %s", name, ode_msg);
-        ode_destroy(E);
-        return WB_ERR_SOLVER;
-    }
+static void build_world(void *arg)
+{
+    const build *B = arg;
+    ode_eng *E = B->E;
+    const wb_desc *d = &E->d;
+    const wb_params *prm = B->prm;
     dAllocateODEDataForThread(dAllocateMaskAll);
     /* dWorldQuickStep reorders its constraints with ODE's process-wide
      * random numbers: each run starts them afresh, so that a run does not
@@ -314,7 +261,7 @@ static int ode_create(const wb_desc *d, const wb_params *prm, void **content, wb
     dWorldSetERP(E->world, 0.2);
     dWorldSetCFM(E->world, 1e-10);
     dWorldSetQuickStepNumIterations(E->world, (int)prm->v[P_ITERATIONS]);
-    /* the contact rows' right-hand sides exactly as set (implicit_rows()):
+    /* the contact rows' right-hand sides exactly as set (ode_implicit.c):
      * no surface layer subtracted from the depth, no cap on the correcting
      * velocity (ODE's defaults, made explicit) */
     dWorldSetContactSurfaceLayer(E->world, 0.0);
@@ -357,24 +304,60 @@ static int ode_create(const wb_desc *d, const wb_params *prm, void **content, wb
     dJointAttach(E->hinge, E->body[0], E->body[1]);
     dJointSetHingeAnchor(E->hinge, d->init.x0, d->init.y0, 0.0);
     dJointSetHingeAxis(E->hinge, 0, 0, 1);
+    if (E->mode == WB_MODE_NATIVE_FIXED) {
+        dWorldSetContactSurfaceLayer(E->world, E->min_depth);
+        dWorldSetContactMaxCorrectingVel(E->world, E->max_vel);
+    }
+}
+
+/* One create for every ODE mode: the mode is self's. */
+static int ode_create(const wb_engine_ops *self, const wb_desc *d, const wb_params *prm, void **content,
+                      wb_error *err)
+{
+    const char *name = self->name;
+    pthread_once(&ode_once, ode_init_once);
+    if (!ode_double_ok)
+        return wb_fail(err, WB_ERR_SOLVER, "%s: the installed ODE is not built in double precision", name);
+    for (int i = 0; i < 2; ++i) {
+        if (!(d->leg[i].J > 0))
+            return wb_fail(err, WB_ERR_INPUT, "%s: leg %d has J = 0; a rigid body needs J > 0", name, i + 1);
+        if (d->foot.shape == WB_FOOT_SPHERE && !(d->leg[i].r > 0))
+            return wb_fail(err, WB_ERR_INPUT, "%s: leg %d has a point foot (r = 0); ODE's sphere needs r > 0", name, i + 1);
+    }
+    if (d->M != 0)
+        return wb_fail(err, WB_ERR_INPUT, "%s: a hip point mass (model.M) is not built in the 3-D engines", name);
+    ode_eng *E = calloc(1, sizeof *E);
+    if (!E) return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", name);
+    E->d = *d;
+    E->name = name;
+    E->mode = self->mode;
+    E->quick = prm->v[P_STEPPER] == 1;
+    E->dt = prm->v[P_DT];
+    if (E->mode == WB_MODE_IMPLICIT) {
+        E->th_w = prm->v[P_THETA];
+        E->passes = (int)prm->v[P_PASSES];
+        E->pass_tol = prm->v[P_PASS_TOL];
+    }
     /* native-fixed: the linearized law at the static penetration under the
      * walker's whole weight (adapter.h) unless set */
     wb_native_fixed_spring(d, &E->kp0, &E->kd0);
-    if (mode == MODE_NATIVE_FIXED && !isnan(prm->v[P_KP])) E->kp0 = prm->v[P_KP];
-    if (mode == MODE_NATIVE_FIXED && !isnan(prm->v[P_KD])) E->kd0 = prm->v[P_KD];
-    if (mode == MODE_NATIVE_FIXED) {
+    if (E->mode == WB_MODE_NATIVE_FIXED) {
+        if (!isnan(prm->v[P_KP])) E->kp0 = prm->v[P_KP];
+        if (!isnan(prm->v[P_KD])) E->kd0 = prm->v[P_KD];
         E->min_depth = prm->v[P_MIN_DEPTH];
-        dWorldSetContactSurfaceLayer(E->world, E->min_depth);
         E->max_vel = prm->v[P_MAX_VEL];
-        dWorldSetContactMaxCorrectingVel(E->world, E->max_vel);
     }
-    if (mode == MODE_NATIVE) E->delta_floor = prm->v[P_FLOOR];
-    ode_jump = NULL;
+    if (E->mode == WB_MODE_NATIVE) E->delta_floor = prm->v[P_FLOOR];
+    build B = {E, prm};
+    if (ode_guarded(name, build_world, &B, err) != WB_OK) {
+        ode_destroy(E);
+        return WB_ERR_SOLVER;
+    }
     *content = E;
     return WB_OK;
 }
 
-static void ode_state(const void *content, double *t, double q[4], double qd[4]);
+static void ode_state_now(const ode_eng *E, double *t, double q[4], double qd[4]);
 
 /* Foot i's contact with the ground as the law sees it (the probe's query,
  * adapter.h): the native modes' and the round foot's from ODE's own
@@ -383,14 +366,14 @@ static void ode_state(const void *content, double *t, double q[4], double qd[4])
 static int ode_contact(const void *engine, int i, wb_ground_contact *gc)
 {
     const ode_eng *E = engine;
-    if (E->mode == MODE_FORCED && E->d->foot.shape != WB_FOOT_SPHERE) {
+    if (E->mode == WB_MODE_FORCED && E->d.foot.shape != WB_FOOT_SPHERE) {
         const dReal *p = dBodyGetPosition(E->body[i]), *R = dBodyGetRotation(E->body[i]);
         const double com[3] = {p[0], p[1], p[2]};
         const double R3[9] = {R[0], R[1], R[2], R[4], R[5], R[6], R[8], R[9], R[10]};
-        return wb_foot_ground_contact(E->d, i, com, R3, 0, gc) == 1;
+        return wb_foot_ground_contact(&E->d, i, com, R3, 0, gc) == 1;
     }
-    dContactGeom cg[MAX_CONTACTS];
-    const int n = dCollide(E->foot[i], E->ground, MAX_CONTACTS, cg, sizeof cg[0]);
+    dContactGeom cg[ODE_MAX_CONTACTS];
+    const int n = dCollide(E->foot[i], E->ground, ODE_MAX_CONTACTS, cg, sizeof cg[0]);
     int deep = 0;
     for (int k = 1; k < n; ++k)
         if (cg[k].depth > cg[deep].depth) deep = k;
@@ -412,15 +395,21 @@ static void ode_point_vel(const void *engine, int i, const double p[3], double v
     for (int k = 0; k < 3; ++k) v[k] = w[k];
 }
 
-/* The law at foot i now (adapter.h's wb_forced_law): 1 when it acts, with
- * the world force F to apply at gc->point. */
-static int forced_law(const ode_eng *E, const wb_roles *roles, int i, wb_foot_force *ff,
-                      wb_ground_contact *gc, double F[3])
+int ode_forced_law(const ode_eng *E, const wb_roles *roles, int i, wb_foot_force *ff, wb_ground_contact *gc,
+                   double F[3])
 {
     double t, q[4], qd[4];
-    ode_state(E, &t, q, qd);
+    ode_state_now(E, &t, q, qd);
     const wb_leg_probe probe = {.contact = ode_contact, .point_vel = ode_point_vel, .engine = E};
-    return wb_forced_law(E->d, roles, i, q, &probe, ff, gc, F);
+    return wb_forced_law(&E->d, roles, i, q, &probe, ff, gc, F);
+}
+
+void ode_world_step(ode_eng *E, double h)
+{
+    if (E->quick)
+        dWorldQuickStep(E->world, h);
+    else
+        dWorldStep(E->world, h);
 }
 
 static void apply_forced(ode_eng *E, const wb_roles *roles)
@@ -428,7 +417,7 @@ static void apply_forced(ode_eng *E, const wb_roles *roles)
     for (int i = 0; i < 2; ++i) {
         wb_ground_contact gc;
         double F[3];
-        if (forced_law(E, roles, i, &E->applied[i], &gc, F))
+        if (ode_forced_law(E, roles, i, &E->applied[i], &gc, F))
             dBodyAddForceAtPos(E->body[i], F[0], F[1], F[2], gc.point[0], gc.point[1], gc.point[2]);
     }
 }
@@ -438,8 +427,8 @@ static int native_spring(const ode_eng *E, double depth, double *kp, double *kd)
 {
     *kp = E->kp0;
     *kd = E->kd0;
-    if (E->mode == MODE_NATIVE) /* the law linearized at this depth */
-        return wb_native_spring(&E->d->contact, depth, E->delta_floor, kp, kd);
+    if (E->mode == WB_MODE_NATIVE) /* the law linearized at this depth */
+        return wb_native_spring(&E->d.contact, depth, E->delta_floor, kp, kd);
     return 1;
 }
 
@@ -451,16 +440,16 @@ static void make_native_contacts(ode_eng *E, const wb_roles *roles, double h)
         /* the geometry the law would see, at the deepest point (N and f are
          * read back after the step) */
         wb_ground_contact gc;
-        if (!forced_law(E, roles, i, &E->applied[i], &gc, NULL)) continue;
+        if (!ode_forced_law(E, roles, i, &E->applied[i], &gc, NULL)) continue;
         const dReal *com = dBodyGetPosition(E->body[i]);
         for (int k = 0; k < 3; ++k) E->contact_arm[i][k] = gc.point[k] - com[k];
-        dContactGeom cg[MAX_CONTACTS];
-        const int n = dCollide(E->foot[i], E->ground, MAX_CONTACTS, cg, sizeof cg[0]);
+        dContactGeom cg[ODE_MAX_CONTACTS];
+        const int n = dCollide(E->foot[i], E->ground, ODE_MAX_CONTACTS, cg, sizeof cg[0]);
         /* each point's spring, then the foot's shared among them (a box's
          * corners: the foot carries the law of its deepest point once) */
-        double kps[MAX_CONTACTS], kds[MAX_CONTACTS], at[MAX_CONTACTS];
+        double kps[ODE_MAX_CONTACTS], kds[ODE_MAX_CONTACTS], at[ODE_MAX_CONTACTS];
         for (int k = 0; k < n; ++k) {
-            at[k] = E->mode == MODE_NATIVE ? fmax(cg[k].depth, E->delta_floor) : cg[k].depth;
+            at[k] = E->mode == WB_MODE_NATIVE ? fmax(cg[k].depth, E->delta_floor) : cg[k].depth;
             native_spring(E, cg[k].depth, &kps[k], &kds[k]);
         }
         wb_native_share(n, at, kps, kds);
@@ -471,9 +460,8 @@ static void make_native_contacts(ode_eng *E, const wb_roles *roles, double h)
             memset(&ct, 0, sizeof ct);
             ct.geom = cg[k];
             ct.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
-            ct.surface.mu = E->d->contact.mud;
-            ct.surface.soft_erp = h * kp / (h * kp + kd);
-            ct.surface.soft_cfm = 1.0 / (h * kp + kd);
+            ct.surface.mu = E->d.contact.mud;
+            ode_soft_row(h, kp, kd, &ct.surface.soft_erp, &ct.surface.soft_cfm);
             dJointID j = dJointCreateContact(E->world, E->contacts, &ct);
             dJointAttach(j, E->body[i], 0);
             dJointSetFeedback(j, &E->fb[i][E->ncontacts[i]]);
@@ -483,421 +471,97 @@ static void make_native_contacts(ode_eng *E, const wb_roles *roles, double h)
     }
 }
 
-/* ---- ode-implicit: the law in the contact rows ------------------------------
- *
- * What ODE 0.16.2 does with a contact joint's rows (Debian's source package
- * ode_0.16.2-1, ode/src/; line numbers of that version):
- *
- *   joints/contact.cpp getInfo1 (56-71): with dContactMu2 (= dContactAxisDep)
- *       a friction row counts only if its mu > 0: mu2 = 0 gives one friction
- *       row.  Without the flag (101-105) mu > 0 makes two, and the second,
- *       along n x fdir1 = -Z, would fight Plane2D.
- *   getInfo2, normal row: 142-148  c = worldFPS soft_erp (depth - min_depth,
- *       clamped at 0) + motionN, capped at contactp.max_vel (154-155); 205-209
- *       rhs = c, cfm = soft_cfm; lo = 0, hi = inf.  Friction row 1 along
- *       fdir1 (dContactFDir1): 245 rhs = motion1, 249 cfm = slip1, lo = -mu,
- *       hi = mu, and 258 findex = the normal row with dContactApprox1_1.
- *   step.cpp (dWorldStep): 1101-1102 rhs and cfm both times stepsizeRecip;
- *       1168 cfm/h on A's diagonal; 1246-1248 and 433-455 rhs/h minus
- *       J (v/h + M^-1 fe); the LCP (J M^-1 J' + cfm/h) lambda = rhs/h -
- *       J (v/h + M^-1 fe) + w; 1562 v' = v + h M^-1 (fe + J' lambda).  For a
- *       row strictly inside its bounds (w = 0), times h:
- *                  J v' = c - cfm lambda,                              (1)
- *       lambda a force [N]; J' lambda is what dJointFeedback's f1 receives.
- *   quickstep.cpp: the same rows and the same 1/h scaling (1511-1512),
- *       solved by SOR: (1) to its iterations' convergence; the friction
- *       bound from the current normal lambda (2836).
- *   lcp.cpp (Dantzig): the findex rows are moved to the end (504-516) and
- *       their bounds set once, hi = |mu x_normal| (909-926), from the normal
- *       forces of the problem solved so far, i.e. without friction; the
- *       normal force moves on as the friction enters.  solve_rows() below
- *       repairs that.
- *
- * The normal row.  With n = +Y, J_n v' = -r', r' the penetration rate at the
- * step's end at the step-start contact point (the step's Jacobian).  The
- * law over the step, the end penetration predicted as delta + h r' and the
- * law linearized at the step's state (N0, Kt = dN/d delta, Ct = dN/d rate,
- * wb_law_normal's partials), weighted by theta:
- *     lambda = N0 + theta [Kt h r' + Ct (r' - r)] = a + b r',
- *     a = N0 - theta Ct r,   b = theta (h Kt + Ct).
- * (1) gives lambda = (c + r')/cfm: cfm = 1/b, c = a/b.  In ODE's own terms
- * that is its soft contact with kp = theta Kt, kd = theta Ct at an
- * effective depth:
- *     soft_cfm = 1/(h kp + kd),  soft_erp = h kp/(h kp + kd),  depth = a/kp,
- * as worldFPS soft_erp depth = (1/h)(h kp/(h kp + kd))(a/kp) = a/b.  With
- * surface layer 0 and no velocity cap (set in ode_create) nothing else
- * enters.  In the first solve a = delta^3/2 (k + (1 - theta) c r) > 0
- * whenever N0 > 0; a re-linearized solve can make a < 0, which ODE's depth
- * cannot carry (clamped at 0): then soft_erp = 0 and motionN = a/b.
- * lambda >= 0 is the law's clamp (no adhesion).  theta >= 1/2 keeps the
- * linearized spring stable at any h (amplification 1/(1 + theta W^2) per
- * step, W = h (Kt/m)^1/2; below 1/2 only while W^2 < 4/(1 - 2 theta)).
- *
- * The friction row.  Along fdir1 = +X, J_t v' = v', the slip at the step's
- * end through the step's Jacobian.  The law f = mu(v) N linearized about
- * the step's slip v:
- *     lambda = f0 + F' (v' - v),  f0 = mu(v) Nf,  F' = slope(v) Nf.
- * (1) with slip1 = -1/F' (> 0 for F' < 0) and motion1 = v + slip1 f0:
- *     lambda = (motion1 - v')/slip1 = f0 + F' (v' - v),
- * exactly.  The friction is fully implicit (no theta): its slope, up to
- * 1.5 mus N/vs, is the stiff part of the law, and a trapezoidal weight
- * would ring at -1 per step.  The slope is the tangent mu'(v) Nf while it
- * is at least half as steep as the secant mu(v)/v Nf; near |v| = vs, where
- * the tangent vanishes, on the Stribeck branch vs < |v| < vd, where it is
- * > 0 (a row that is not positive definite), and past vd, the secant,
- * which is dissipative and passes through 0.  mu = mus with
- * dContactApprox1_1 bounds |lambda_f| <= mus lambda_N by the step's own
- * normal force (the predicted N, not the step-start one, which would lag
- * a 2 ms impact).  Nf, the N scaling f0 and F', is the normal row at
- * unchanged velocity, a + b r = N0 + theta Kt h r: the same prediction.
- *
- * Passes (passes > 1).  After a solve, the law at the end-of-step state
- * (ODE's collision and point velocity after the step: delta_e, r_e, v_e)
- * is compared with what the rows carried; if they differ by more than
- * pass_tol N the bodies go back to the step's start and the rows are
- * re-linearized there — Newton's method on
- *     lambda_N = (1 - theta) N0 + theta N(delta_e, r_e),
- *     lambda_f = mu(v_e) lambda_N:
- *     a = (1 - theta) N0 + theta (N(e) - S r'_k),  b = theta S,
- *     S = h Kt(e) + Ct(e),  f0 = mu(v_e) lambda_N,k,  F' = slope(v_e) lambda_N,k,
- *     vlin = v'_k  (the previous solve's row velocities r'_k, v'_k).
- * With theta = 1 the converged force is the law at the step's end.  The end
- * state's slip v_e differs from the row's v'_k by the contact point's
- * motion over the step (h omega^2 times the lever arm, ~4e-5 m/s at 5e-4 s
- * in stance: of the order of vs), which is why the law is evaluated at
- * the end state and not through the step's Jacobian.
- *
- * Every number of the law comes from law.h. */
-
-/* The slope of the friction row [N s/m] at slip v with normal force Nf. */
-static double friction_slope(const wb_contact *c, double v, double Nf)
-{
-    double dmu;
-    const double mu = wb_law_friction_coef(c, v, &dmu);
-    if (v == 0.0) return dmu * Nf;
-    const double secant = mu / v;
-    return (dmu < 0.0 && dmu <= 0.5 * secant) ? dmu * Nf : secant * Nf;
-}
-
-/* The velocity of leg i's material point at arm from its centre of mass
- * (dBodyGetPointVel with the step-start lever arm): J v. */
-static void arm_vel(ode_eng *E, int i, const double arm[3], double v[3])
-{
-    const dReal *lv = dBodyGetLinearVel(E->body[i]), *w = dBodyGetAngularVel(E->body[i]);
-    v[0] = lv[0] + w[1] * arm[2] - w[2] * arm[1];
-    v[1] = lv[1] + w[2] * arm[0] - w[0] * arm[2];
-    v[2] = lv[2] + w[0] * arm[1] - w[1] * arm[0];
-}
-
-/* Builds foot i's contact joint from its row (see the block above). */
-static void implicit_joint(ode_eng *E, int i, double h, double bound)
-{
-    const struct irow *R = &E->row[i];
-    dContact ct;
-    memset(&ct, 0, sizeof ct);
-    ct.geom.depth = R->cg.depth;
-    for (int k = 0; k < 3; ++k) {
-        ct.geom.pos[k] = R->cg.point[k];
-        ct.geom.normal[k] = R->cg.normal[k];
-    }
-    ct.geom.g1 = E->foot[i];
-    ct.geom.g2 = E->ground;
-    ct.surface.mode = dContactSoftERP | dContactSoftCFM | dContactMu2 | dContactFDir1;
-    /* normal: cfm = 1/(h kp + kd), c = a cfm */
-    ct.surface.soft_cfm = 1.0 / R->b;
-    if (R->a >= 0.0 && R->kp > 0.0) {
-        ct.surface.soft_erp = h * R->kp / R->b;
-        ct.geom.depth = R->a / R->kp;
-    } else {
-        ct.surface.mode |= dContactMotionN;
-        ct.surface.soft_erp = 0.0;
-        ct.geom.depth = 0.0;
-        ct.surface.motionN = R->a / R->b;
-    }
-    /* friction along +X only */
-    ct.fdir1[0] = 1.0;
-    ct.surface.mu2 = 0.0;
-    if (R->fs < 0.0) {
-        ct.surface.mode |= dContactSlip1 | dContactMotion1;
-        if (bound < 0.0) { /* |lambda_f| <= mus lambda_N through findex */
-            ct.surface.mode |= dContactApprox1_1;
-            ct.surface.mu = E->d->contact.mus;
-        } else { /* a repair: the bound as a force [N] */
-            ct.surface.mu = bound;
-        }
-        ct.surface.slip1 = -1.0 / R->fs;
-        ct.surface.motion1 = R->vlin + ct.surface.slip1 * R->f0;
-    } else {
-        ct.surface.mu = 0.0; /* no slope, no friction row */
-    }
-    dJointID j = dJointCreateContact(E->world, E->contacts, &ct);
-    dJointAttach(j, E->body[i], 0);
-    memset(&E->fb[i][0], 0, sizeof E->fb[i][0]);
-    dJointSetFeedback(j, &E->fb[i][0]);
-}
-
-/* The bodies' state, to put back between passes. */
-typedef struct body_state {
-    dReal pos[2][3], quat[2][4], lvel[2][3], avel[2][3];
-    double theta[2];
-} body_state;
-
-static void save_bodies(const ode_eng *E, body_state *s)
+/* What the native contact joints applied over the step just taken
+ * (dJointFeedback), into E->applied, and the penetration rate after it. */
+static void native_readback(ode_eng *E)
 {
     for (int i = 0; i < 2; ++i) {
-        memcpy(s->pos[i], dBodyGetPosition(E->body[i]), sizeof s->pos[i]);
-        memcpy(s->quat[i], dBodyGetQuaternion(E->body[i]), sizeof s->quat[i]);
-        memcpy(s->lvel[i], dBodyGetLinearVel(E->body[i]), sizeof s->lvel[i]);
-        memcpy(s->avel[i], dBodyGetAngularVel(E->body[i]), sizeof s->avel[i]);
-        s->theta[i] = E->theta[i];
-    }
-}
-
-static void restore_bodies(ode_eng *E, const body_state *s)
-{
-    for (int i = 0; i < 2; ++i) {
-        dBodySetPosition(E->body[i], s->pos[i][0], s->pos[i][1], s->pos[i][2]);
-        dBodySetQuaternion(E->body[i], s->quat[i]);
-        dBodySetLinearVel(E->body[i], s->lvel[i][0], s->lvel[i][1], s->lvel[i][2]);
-        dBodySetAngularVel(E->body[i], s->avel[i][0], s->avel[i][1], s->avel[i][2]);
-        E->theta[i] = s->theta[i];
-    }
-}
-
-/* The law at foot i now (after a solve): penetration, rate, slip and the
- * normal force with its partials; 0 without contact. */
-static double law_now(ode_eng *E, int i, double *delta, double *rate, double *vt, double *Kt, double *Ct)
-{
-    static const wb_roles loaded = {.role = {WB_STANCE, WB_STANCE}};
-    wb_foot_force ff;
-    *Kt = *Ct = 0.0;
-    const int in = forced_law(E, &loaded, i, &ff, NULL, NULL);
-    *delta = ff.delta;
-    *rate = ff.delta_dot;
-    *vt = ff.vt;
-    return in ? wb_law_normal(&E->d->contact, *delta, *rate, Kt, Ct) : 0.0;
-}
-
-/* Most re-solves of one step that repair its friction bound. */
-enum { MAX_REPAIRS = 8 };
-
-/* Solves the step with the rows as they are, from the bodies' state s0,
- * and reads back what the rows carried.  ODE's Dantzig solver fixes the
- * Approx1 bound mus lambda_N when it first reaches a friction row, from
- * the normal forces of the problem solved so far without friction
- * (lcp.cpp, hit_first_friction_index), and the normal force moves on as
- * the friction enters: |lambda_f| can pass mus lambda_N (measured: 5x at
- * a foot unloading to 0.06 N) or stop short of it.  Where the friction is
- * not the row's force clamped to +-mus lambda_N, the step is solved again
- * from s0 with the bound given as a force, mus lambda_N of the last solve,
- * until they agree to 1e-10 mus lambda_N. */
-static void solve_rows(ode_eng *E, double h, const body_state *s0)
-{
-    double bound[2] = {-1.0, -1.0}; /* < 0: findex */
-    const double mus = E->d->contact.mus;
-    for (int rep = 0;; ++rep) {
-        dJointGroupEmpty(E->contacts);
-        for (int i = 0; i < 2; ++i)
-            if (E->row[i].on) implicit_joint(E, i, h, bound[i]);
-        if (E->quick) dWorldQuickStep(E->world, h);
-        else dWorldStep(E->world, h);
-        E->implicit_solves++;
-        int bad = 0;
-        for (int i = 0; i < 2; ++i) {
-            struct irow *R = &E->row[i];
-            if (!R->on) continue;
-            R->lamN = E->fb[i][0].f1[1];
-            R->lamf = E->fb[i][0].f1[0];
-            double v[3];
-            arm_vel(E, i, R->arm, v);
-            R->r_row = -v[1];
-            R->v_row = v[0];
-            /* Coulomb at the solved normal force: the row's force, clamped
-             * to +-mus lambda_N (no row: no friction) */
-            const double cap = fmax(mus * R->lamN, 0.0);
-            const double want = R->fs < 0.0 ? fmin(fmax(R->f0 + R->fs * (R->v_row - R->vlin), -cap), cap) : 0.0;
-            if (fabs(R->lamf - want) > 1e-10 * cap + 1e-12) {
-                bound[i] = cap;
-                bad = 1;
-            }
-        }
-        if (!bad || rep == MAX_REPAIRS) {
-            if (bad) E->bound_unrepaired++;
-            return;
-        }
-        E->repairs++;
-        restore_bodies(E, s0);
-    }
-}
-
-/* One step of ode-implicit: the rows, the solve(s), the read-back. */
-static void implicit_step(ode_eng *E, const wb_roles *roles, double h)
-{
-    const wb_contact *c = &E->d->contact;
-    const double th = E->th_w;
-    int any = 0;
-    for (int i = 0; i < 2; ++i) {
-        struct irow *R = &E->row[i];
-        memset(R, 0, sizeof *R);
-        wb_foot_force ff;
-        if (!forced_law(E, roles, i, &ff, &R->cg, NULL) || !(ff.N > 0.0)) continue;
-        double Kt, Ct;
-        R->N0 = wb_law_normal(c, ff.delta, ff.delta_dot, &Kt, &Ct);
-        const dReal *com = dBodyGetPosition(E->body[i]);
-        for (int k = 0; k < 3; ++k) R->arm[k] = R->cg.point[k] - com[k];
-        R->S = h * Kt + Ct;
-        R->kp = th * Kt;
-        R->b = th * R->S;
-        R->a = R->N0 - th * Ct * ff.delta_dot;
-        const double Nf = fmax(0.0, R->a + R->b * ff.delta_dot); /* N0 + theta Kt h r */
-        R->vlin = ff.vt;
-        R->f0 = wb_law_friction_coef(c, ff.vt, NULL) * Nf;
-        R->fs = friction_slope(c, ff.vt, Nf);
-        R->on = 1;
-        any = 1;
-    }
-    if (!any) { /* nothing to solve with the dynamics */
-        dJointGroupEmpty(E->contacts);
-        if (E->quick) dWorldQuickStep(E->world, h);
-        else dWorldStep(E->world, h);
-        return;
-    }
-    body_state s0;
-    save_bodies(E, &s0);
-    E->implicit_steps++;
-    for (int pass = 1;; ++pass) {
-        solve_rows(E, h, &s0);
-        if (E->passes == 1) break;
-        /* the law at the end of this solve, and Newton's next rows */
-        for (int i = 0; i < 2; ++i) E->theta[i] = leg_angle(E, i);
-        double resid = 0.0;
-        struct irow next[2];
-        for (int i = 0; i < 2; ++i) {
-            struct irow *R = &E->row[i];
-            next[i] = *R;
-            if (!R->on) continue;
-            double de, re, ve, Kt, Ct;
-            const double Ne = law_now(E, i, &de, &re, &ve, &Kt, &Ct);
-            const double tN = (1.0 - th) * R->N0 + th * Ne;
-            const double tf = wb_law_friction_coef(c, ve, NULL) * R->lamN;
-            const double scale = fmax(fmax(R->lamN, tN), 1e-12);
-            resid = fmax(resid, fmax(fabs(R->lamN - tN), fabs(R->lamf - tf)) / scale);
-            struct irow *X = &next[i];
-            if (Kt > 0.0 || Ct > 0.0) { /* else the law is 0 there: keep the last slopes */
-                X->S = h * Kt + Ct;
-                X->kp = th * Kt;
-            }
-            X->b = th * X->S;
-            X->a = (1.0 - th) * R->N0 + th * (Ne - X->S * R->r_row);
-            X->vlin = R->v_row;
-            X->f0 = tf;
-            X->fs = friction_slope(c, ve, R->lamN);
-        }
-        if (resid <= E->pass_tol || pass == E->passes) {
-            E->residual_max = fmax(E->residual_max, resid);
-            if (resid > E->pass_tol) E->unconverged++;
-            break;
-        }
-        restore_bodies(E, &s0);
-        E->row[0] = next[0];
-        E->row[1] = next[1];
-    }
-}
-
-/* What ode-implicit's rows carried (dJointFeedback), with the geometry of
- * the step's end. */
-static void implicit_readback(ode_eng *E, const wb_roles *roles)
-{
-    (void)roles;
-    for (int i = 0; i < 2; ++i) {
-        E->theta[i] = leg_angle(E, i);
-        const struct irow *R = &E->row[i];
         wb_foot_force *a = &E->applied[i];
-        double Kt, Ct;
-        law_now(E, i, &a->delta, &a->delta_dot, &a->vt, &Kt, &Ct);
-        /* a row the clamp left at 0 (the linearized law would pull) is no
-         * contact: the law's N > 0 is what makes one */
-        const int carried = R->on && R->lamN > 0.0;
-        a->N = carried ? R->lamN : 0.0;
-        a->f = carried ? R->lamf : 0.0;
-        a->contacts = carried;
-        if (carried) {
-            a->cop[0] = R->cg.point[0];
-            a->cop[1] = R->cg.point[1];
-        } else {
-            static const wb_roles unloaded = {.role = {WB_SWING, WB_SWING}};
-            wb_foot_force ff;
-            forced_law(E, &unloaded, i, &ff, NULL, NULL); /* the free foot's lowest point */
-            a->cop[0] = ff.cop[0];
-            a->cop[1] = ff.cop[1];
+        a->N = a->f = 0.0;
+        a->contacts = 0;
+        double wx = 0, wy = 0;
+        for (int k = 0; k < E->ncontacts[i]; ++k) {
+            a->N += E->fb[i][k].f1[1];
+            a->f += E->fb[i][k].f1[0];
+            wx += E->fb[i][k].f1[1] * E->contact_pos[i][k][0];
+            wy += E->fb[i][k].f1[1] * E->contact_pos[i][k][1];
+            /* the points carrying force (engine.h), as Bullet's adapter
+             * counts them: a joint whose row ended at zero, as in the
+             * step of a lift-off, carried none */
+            a->contacts += E->fb[i][k].f1[1] != 0;
         }
-        E->rate_after[i] = R->on ? R->r_row : 0.0;
+        if (a->N > 0) {
+            a->cop[0] = wx / a->N;
+            a->cop[1] = wy / a->N;
+        }
+        if (E->ncontacts[i]) {
+            /* the constraint's own measure: the new velocities through
+             * the Jacobian of the step's start, i.e. the old lever arm */
+            const dReal *v = dBodyGetLinearVel(E->body[i]), *w = dBodyGetAngularVel(E->body[i]);
+            const double *r = E->contact_arm[i];
+            E->rate_after[i] = -(v[1] + w[2] * r[0] - w[0] * r[2]);
+        }
     }
+}
+
+/* The hooks' bodies run under ode_guarded(): one call's arguments. */
+typedef struct ode_call {
+    ode_eng *E;             /* advance */
+    const ode_eng *cE;      /* state, forces */
+    const wb_roles *roles;
+    double t_stop;
+    double *t, *q, *qd;
+    wb_foot_force *out;
+} ode_call;
+
+/* The fault hook's failure at `call`: an ODE call with an argument ODE's
+ * own checks refuse, so that ODE's error handler fires from inside ODE
+ * (its message: "... in dWorldStep()", "... in dBodyGetLinearVel()",
+ * "no contacts requested in dCollide()"). */
+static void faulted(const ode_eng *E, wb_engine_call call)
+{
+    if (E->fault != 1 + (int)call) return;
+    dContactGeom cg;
+    switch (call) {
+    case WB_CALL_ADVANCE: dWorldStep(E->world, 0.0); break;
+    case WB_CALL_STATE: dBodyGetLinearVel(NULL); break;
+    case WB_CALL_FORCES: dCollide(E->foot[0], E->ground, 0, &cg, sizeof cg); break;
+    }
+}
+
+static void advance_body(void *arg)
+{
+    const ode_call *c = arg;
+    ode_eng *E = c->E;
+    faulted(E, WB_CALL_ADVANCE);
+    const double h = wb_step_size(E->t, E->dt, c->t_stop);
+    if (E->mode == WB_MODE_IMPLICIT) {
+        ode_implicit_step(E, c->roles, h);
+        ode_implicit_readback(E);
+    } else {
+        if (E->mode == WB_MODE_FORCED)
+            apply_forced(E, c->roles);
+        else
+            make_native_contacts(E, c->roles, h);
+        ode_world_step(E, h);
+        if (E->mode != WB_MODE_FORCED) native_readback(E);
+    }
+    for (int i = 0; i < 2; ++i) E->theta[i] = ode_leg_angle(E, i);
+    E->t += h;
 }
 
 static int ode_advance(void *content, const wb_roles *roles, double t_stop, wb_located *ev, wb_error *err)
 {
+    (void)ev; /* the run loop finds the crossings */
     ode_eng *E = content;
-    ev->n = 0;
-    const double h = wb_step_size(E->t, E->dt, t_stop);
-    jmp_buf here;
-    ode_jump = &here;
-    if (setjmp(here)) {
-        ode_jump = NULL;
-        return wb_fail(err, WB_ERR_SOLVER, "%s", ode_msg);
-    }
-    if (E->mode == MODE_IMPLICIT) {
-        implicit_step(E, roles, h);
-        implicit_readback(E, roles);
-    } else {
-        if (E->mode == MODE_FORCED)
-            apply_forced(E, roles);
-        else
-            make_native_contacts(E, roles, h);
-        if (E->quick)
-            dWorldQuickStep(E->world, h);
-        else
-            dWorldStep(E->world, h);
-    }
-    if (E->mode == MODE_NATIVE || E->mode == MODE_NATIVE_FIXED) /* what the contact joints applied */
-        for (int i = 0; i < 2; ++i) {
-            wb_foot_force *a = &E->applied[i];
-            a->N = a->f = 0.0;
-            a->contacts = 0;
-            double wx = 0, wy = 0;
-            for (int k = 0; k < E->ncontacts[i]; ++k) {
-                a->N += E->fb[i][k].f1[1];
-                a->f += E->fb[i][k].f1[0];
-                wx += E->fb[i][k].f1[1] * E->contact_pos[i][k][0];
-                wy += E->fb[i][k].f1[1] * E->contact_pos[i][k][1];
-                /* the points carrying force (engine.h), as Bullet's adapter
-                 * counts them: a joint whose row ended at zero, as in the
-                 * step of a lift-off, carried none */
-                a->contacts += E->fb[i][k].f1[1] != 0;
-            }
-            if (a->N > 0) {
-                a->cop[0] = wx / a->N;
-                a->cop[1] = wy / a->N;
-            }
-            if (E->ncontacts[i]) {
-                /* the constraint's own measure: the new velocities through
-                 * the Jacobian of the step's start, i.e. the old lever arm */
-                const dReal *v = dBodyGetLinearVel(E->body[i]), *w = dBodyGetAngularVel(E->body[i]);
-                const double *r = E->contact_arm[i];
-                E->rate_after[i] = -(v[1] + w[2] * r[0] - w[0] * r[2]);
-            }
-        }
-    for (int i = 0; i < 2; ++i) E->theta[i] = leg_angle(E, i);
-    ode_jump = NULL;
-    E->t += h;
-    E->stepped = 1;
-    return WB_OK;
+    ode_call c = {.E = E, .roles = roles, .t_stop = t_stop};
+    return ode_guarded(E->name, advance_body, &c, err);
 }
 
-static void ode_state(const void *content, double *t, double q[4], double qd[4])
+/* The paper's q and qd from the bodies: the hip from leg 1's body. */
+static void ode_state_now(const ode_eng *E, double *t, double q[4], double qd[4])
 {
-    const ode_eng *E = content;
-    const double c = E->d->leg[0].c;
+    const double c = E->d.leg[0].c;
     dVector3 hip, vhip;
     dBodyGetRelPointPos(E->body[0], 0.0, c, 0.0, hip);
     dBodyGetRelPointVel(E->body[0], 0.0, c, 0.0, vhip);
@@ -912,28 +576,76 @@ static void ode_state(const void *content, double *t, double q[4], double qd[4])
     }
 }
 
-static void ode_forces(const void *content, const wb_roles *roles, wb_foot_force out[2])
+static void state_body(void *arg)
+{
+    const ode_call *c = arg;
+    faulted(c->cE, WB_CALL_STATE);
+    ode_state_now(c->cE, c->t, c->q, c->qd);
+}
+
+static int ode_state(const void *content, double *t, double q[4], double qd[4], wb_error *err)
 {
     const ode_eng *E = content;
+    ode_call c = {.cE = E, .t = t, .q = q, .qd = qd};
+    return ode_guarded(E->name, state_body, &c, err);
+}
+
+/* forces(): ode-forced's law now; the other modes' read-back of the last
+ * step. */
+static void forces_body(void *arg)
+{
+    const ode_call *c = arg;
+    const ode_eng *E = c->cE;
+    faulted(E, WB_CALL_FORCES);
     for (int i = 0; i < 2; ++i) {
-        if (E->mode == MODE_FORCED || (E->mode == MODE_IMPLICIT && !E->stepped)) {
-            forced_law(E, roles, i, &out[i], NULL, NULL);
-        } else if (E->stepped) {
-            out[i] = E->applied[i];
-        } else if (forced_law(E, roles, i, &out[i], NULL, NULL)) {
-            /* before the first step: ODE's spring and damper at the state */
-            double kp, kd;
-            native_spring(E, out[i].delta, &kp, &kd);
-            const double depth = out[i].delta;
-            /* the spring's depth: beyond the surface layer, and no deeper
-             * than where its force meets the cap (dt kp + kd) max_vel */
-            out[i].delta = fmax(0.0, depth - E->min_depth);
-            if (E->mode == MODE_NATIVE_FIXED && kp > 0)
-                out[i].delta = fmin(out[i].delta, (E->dt * kp + kd) * E->max_vel / kp);
-            wb_native_force(kp, kd, &out[i]);
-            out[i].delta = depth;
-        }
+        if (E->mode == WB_MODE_FORCED)
+            ode_forced_law(E, c->roles, i, &c->out[i], NULL, NULL);
+        else
+            c->out[i] = E->applied[i];
     }
+}
+
+/* Before the first step: ode-implicit's law at the state, a native mode's
+ * ODE spring and damper there. */
+static void forces_at_start_body(void *arg)
+{
+    const ode_call *c = arg;
+    const ode_eng *E = c->cE;
+    faulted(E, WB_CALL_FORCES);
+    for (int i = 0; i < 2; ++i) {
+        wb_foot_force *o = &c->out[i];
+        if (!ode_forced_law(E, c->roles, i, o, NULL, NULL) || E->mode == WB_MODE_IMPLICIT) continue;
+        double kp, kd;
+        native_spring(E, o->delta, &kp, &kd);
+        const double depth = o->delta;
+        /* the spring's depth: beyond the surface layer, and no deeper than
+         * where its force meets the cap (dt kp + kd) max_vel */
+        o->delta = fmax(0.0, depth - E->min_depth);
+        if (E->mode == WB_MODE_NATIVE_FIXED && kp > 0) o->delta = fmin(o->delta, (E->dt * kp + kd) * E->max_vel / kp);
+        wb_native_force(kp, kd, o);
+        o->delta = depth;
+    }
+}
+
+static int ode_forces(const void *content, const wb_roles *roles, wb_foot_force out[2], wb_error *err)
+{
+    const ode_eng *E = content;
+    ode_call c = {.cE = E, .roles = roles, .out = out};
+    return ode_guarded(E->name, forces_body, &c, err);
+}
+
+static int ode_forces_at_start(const void *content, const wb_roles *roles, wb_foot_force out[2], wb_error *err)
+{
+    const ode_eng *E = content;
+    ode_call c = {.cE = E, .roles = roles, .out = out};
+    return ode_guarded(E->name, forces_at_start_body, &c, err);
+}
+
+static int ode_fault(void *content, wb_engine_call call, wb_error *err)
+{
+    (void)err;
+    ((ode_eng *)content)->fault = 1 + (int)call;
+    return WB_OK;
 }
 
 static int ode_stats(const void *content, wb_stat *out, int max)
@@ -942,7 +654,7 @@ static int ode_stats(const void *content, wb_stat *out, int max)
     if (max < 2) return 0;
     out[0] = (wb_stat){"dt_s", E->dt};
     out[1] = (wb_stat){"quickstep", E->quick};
-    if (E->mode != MODE_IMPLICIT || max < 7) return 2;
+    if (E->mode != WB_MODE_IMPLICIT || max < 7) return 2;
     /* solves per step with a contact, steps that ended at `passes` short of
      * pass_tol, and the largest accepted residual (passes > 1) */
     out[2] = (wb_stat){"solves_per_contact_step",
@@ -954,26 +666,22 @@ static int ode_stats(const void *content, wb_stat *out, int max)
     return 7;
 }
 
-#define ODE_ENGINE(var, cname, MODE, WBMODE, FLAGS, PARAMS, SUMMARY)                         \
-    static int var##_create(const wb_desc *d, const wb_params *p, void **c, wb_error *e) \
-    {                                                                                    \
-        return ode_create(d, p, c, e, MODE, cname);                                      \
-    }                                                                                    \
-    const wb_engine_ops var = {                                                          \
-        .name = cname, .summary = SUMMARY, .mode = WBMODE, .library = "ODE",             \
-        .version = WB_ODE_VERSION, .flags = WB_ENGINE_THREAD_BOUND | (FLAGS),            \
-        .locates_events = 0, .params = PARAMS,                                           \
-        .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]), .create = var##_create,      \
-        .advance = ode_advance, .state = ode_state, .forces = ode_forces,                \
-        .stats = ode_stats, .planarity = ode_planarity, .destroy = ode_destroy,          \
-    }
+/* Every ODE mode: one create, the mode as data. */
+#define ODE_ENGINE(var, cname, MODE, FLAGS, PARAMS, SUMMARY, ...)                              \
+    const wb_engine_ops var = {.name = cname, .summary = SUMMARY, .mode = MODE, .library = "ODE",  \
+                               .version = WB_ODE_VERSION, .flags = WB_ENGINE_THREAD_BOUND | (FLAGS), \
+                               .params = PARAMS, .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]), \
+                               .create = ode_create, .advance = ode_advance, .state = ode_state,    \
+                               .forces = ode_forces, .destroy = ode_destroy, .stats = ode_stats,    \
+                               .planarity = ode_planarity, .fault = ode_fault, __VA_ARGS__}
 
-ODE_ENGINE(wb_engine_ode_forced, "ode-forced", MODE_FORCED, WB_MODE_FORCED, 0, ode_forced_params,
-           "the paper's law applied as forces at ODE's contact points");
-ODE_ENGINE(wb_engine_ode_native, "ode-native", MODE_NATIVE, WB_MODE_NATIVE, WB_ENGINE_NATIVE_FORCE,
-           ode_native_params, "ODE's soft contact, ERP/CFM re-derived from the law each step");
-ODE_ENGINE(wb_engine_ode_native_fixed, "ode-native-fixed", MODE_NATIVE_FIXED, WB_MODE_NATIVE_FIXED,
-           WB_ENGINE_NATIVE_FORCE, ode_fixed_params,
-           "ODE's soft contact, ERP/CFM fixed once (default: at the static penetration)");
-ODE_ENGINE(wb_engine_ode_implicit, "ode-implicit", MODE_IMPLICIT, WB_MODE_IMPLICIT, WB_ENGINE_NATIVE_FORCE,
-           ode_implicit_params, "the paper's law linearized into ODE's contact rows, solved with the dynamics");
+ODE_ENGINE(wb_engine_ode_forced, "ode-forced", WB_MODE_FORCED, 0, ode_forced_params,
+           "the paper's law applied as forces at ODE's contact points", .forces_at_start = NULL);
+ODE_ENGINE(wb_engine_ode_native, "ode-native", WB_MODE_NATIVE, WB_ENGINE_NATIVE_FORCE, ode_native_params,
+           "ODE's soft contact, ERP/CFM re-derived from the law each step", .forces_at_start = ode_forces_at_start);
+ODE_ENGINE(wb_engine_ode_native_fixed, "ode-native-fixed", WB_MODE_NATIVE_FIXED, WB_ENGINE_NATIVE_FORCE,
+           ode_fixed_params, "ODE's soft contact, ERP/CFM fixed once (default: at the static penetration)",
+           .forces_at_start = ode_forces_at_start, .snippets = ode_snippets, .snippet_read = ode_snippet_read);
+ODE_ENGINE(wb_engine_ode_implicit, "ode-implicit", WB_MODE_IMPLICIT, WB_ENGINE_NATIVE_FORCE, ode_implicit_params,
+           "the paper's law linearized into ODE's contact rows, solved with the dynamics",
+           .forces_at_start = ode_forces_at_start);

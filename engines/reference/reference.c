@@ -26,7 +26,7 @@
 enum { NY = 8 };
 
 typedef struct ref {
-    const wb_desc *d;
+    wb_desc d;              /* the description, copied */
     const wb_roles *roles;  /* the run loop's, during an advance */
     wb_roles roles0;        /* the initial roles, before the first advance */
     SUNContext ctx;
@@ -233,7 +233,7 @@ static int f_rhs(sunrealtype t, N_Vector yv, N_Vector ydv, void *user)
     (void)t;
     ref *R = user;
     /* > 0 is recoverable: CVODE retries with a smaller step. */
-    return rhs_eval(R->d, R->roles, &R->pose, N_VGetArrayPointer(yv), N_VGetArrayPointer(ydv)) ? 1 : 0;
+    return rhs_eval(&R->d, R->roles, &R->pose, N_VGetArrayPointer(yv), N_VGetArrayPointer(ydv)) ? 1 : 0;
 }
 
 static int f_jac(sunrealtype t, N_Vector yv, N_Vector fy, SUNMatrix Jm, void *user,
@@ -243,7 +243,7 @@ static int f_jac(sunrealtype t, N_Vector yv, N_Vector fy, SUNMatrix Jm, void *us
     ref *R = user;
     double J[8][8];
     /* fy = F(t, y): its lower half is the accelerations at y. */
-    if (jac_eval(R->d, R->roles, &R->pose, N_VGetArrayPointer(yv), N_VGetArrayPointer(fy) + 4, J))
+    if (jac_eval(&R->d, R->roles, &R->pose, N_VGetArrayPointer(yv), N_VGetArrayPointer(fy) + 4, J))
         return 1;
     for (int r = 0; r < NY; ++r)
         for (int c = 0; c < NY; ++c) SM_ELEMENT_D(Jm, r, c) = J[r][c];
@@ -253,7 +253,7 @@ static int f_jac(sunrealtype t, N_Vector yv, N_Vector fy, SUNMatrix Jm, void *us
 static int f_roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
 {
     const ref *R = user;
-    wb_guards(R->d, R->roles, t, N_VGetArrayPointer(yv), g);
+    wb_guards(&R->d, R->roles, t, N_VGetArrayPointer(yv), g);
     return 0;
 }
 
@@ -299,8 +299,10 @@ static const wb_param_def ref_params[NPARAMS] = {
                     .help = "largest step; below the shortest time a swing foot is out of the ground"},
 };
 
-static int ref_create(const wb_desc *d, const wb_params *prm, void **content, wb_error *err)
+static int ref_create(const wb_engine_ops *self, const wb_desc *d, const wb_params *prm, void **content,
+                      wb_error *err)
 {
+    (void)self; /* one mode */
     if (d->foot.shape != WB_FOOT_SPHERE)
         return wb_fail(err, WB_ERR_INPUT,
                        "reference: the reference core integrates the paper's round foot only "
@@ -308,7 +310,7 @@ static int ref_create(const wb_desc *d, const wb_params *prm, void **content, wb
                        d->foot.shape == WB_FOOT_CAPSULE ? "capsule" : "box");
     ref *R = calloc(1, sizeof *R);
     if (!R) return wb_fail(err, WB_ERR_NOMEM, "reference: out of memory");
-    R->d = d;
+    R->d = *d;
     wb_roles_init(&R->roles0, d, (const double[4]){d->init.x0, d->init.y0, d->init.theta1, d->init.theta2});
     R->roles = &R->roles0;
     static const double q_origin[4] = {0.0, 0.0, 0.0, 0.0};
@@ -412,29 +414,45 @@ static int ref_advance(void *content, const wb_roles *roles, double t_stop, wb_l
     return WB_OK;
 }
 
-static void ref_state(const void *content, double *t, double q[4], double qd[4])
+static int ref_state(const void *content, double *t, double q[4], double qd[4], wb_error *err)
 {
+    (void)err; /* the state is CVODE's vector itself: nothing to fail */
     const ref *R = content;
     const double *y = N_VGetArrayPointer(R->y);
     *t = R->t;
     memcpy(q, y, 4 * sizeof *q);
     memcpy(qd, y + 4, 4 * sizeof *qd);
+    return WB_OK;
 }
 
-static void ref_forces(const void *content, const wb_roles *roles, wb_foot_force out[2])
+static int ref_forces(const void *content, const wb_roles *roles, wb_foot_force out[2], wb_error *err)
 {
+    (void)err; /* the law, evaluated here: nothing to fail */
     const ref *R = content;
     const double *y = N_VGetArrayPointer(R->y);
     wb_pose p = R->pose;
     wb_walker_pose_move(&p, y);
     for (int i = 0; i < 2; ++i) {
-        const wb_foot ft = wb_walker_foot(R->d, &p, i, y + 4);
+        const wb_foot ft = wb_walker_foot(&R->d, &p, i, y + 4);
         contact_eval ce = {0};
-        if (R->d->contact.enabled && wb_roles_loaded(roles, i))
-            contact_at(R->d, &p, i, y + 4, &ce, 0);
+        if (R->d.contact.enabled && wb_roles_loaded(roles, i))
+            contact_at(&R->d, &p, i, y + 4, &ce, 0);
         out[i] = (wb_foot_force){.N = ce.N, .f = ce.f, .delta = ft.delta, .delta_dot = ft.delta_dot,
                                  .vt = ft.vt, .contacts = ce.N > 0, .cop = {ft.x, ft.y}};
     }
+    return WB_OK;
+}
+
+/* A new start of the integration at (q, qd), the time kept: CVODE's
+ * history belongs to the old state (its counters carry on). */
+static int ref_set_state(void *content, const double q[4], const double qd[4], wb_error *err)
+{
+    ref *R = content;
+    double *y = N_VGetArrayPointer(R->y);
+    memcpy(y, q, 4 * sizeof *q);
+    memcpy(y + 4, qd, 4 * sizeof *qd);
+    R->at_root = 0;
+    return restart_here(R, err) ? WB_OK : WB_ERR_SOLVER;
 }
 
 static int ref_stats(const void *content, wb_stat *out, int max)
@@ -457,15 +475,15 @@ const wb_engine_ops wb_engine_reference = {
     .mode = WB_MODE_REFERENCE,
     .library = "SUNDIALS CVODE",
     .version = SUNDIALS_VERSION,
-    .flags = WB_ENGINE_ADAPTIVE,
-    .locates_events = 1,
+    .flags = WB_ENGINE_ADAPTIVE | WB_ENGINE_LOCATES_EVENTS,
     .params = ref_params,
     .nparams = NPARAMS,
     .create = ref_create,
     .advance = ref_advance,
     .state = ref_state,
     .forces = ref_forces,
-    .stats = ref_stats,
-    .planarity = NULL, /* its state is the paper's planar q: nothing can leave the plane */
     .destroy = ref_destroy,
+    /* no planarity: its state is the paper's planar q, nothing can leave the plane */
+    .stats = ref_stats,
+    .set_state = ref_set_state,
 };

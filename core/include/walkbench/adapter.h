@@ -212,6 +212,19 @@ void wb_native_share(int n, const double depth[], double kp[], double kd[]);
  *  engine's first step, when no contact has been solved yet. */
 void wb_native_force(double kp, double kd, wb_foot_force *ff);
 
+/* ---- snippets: numbers in a library's own text ------------------------------ */
+
+/** The number right after the first occurrence of tag in text, into *v.
+ *  Returns 0, or -1 when tag is missing or no finite number follows it.
+ *  Pure. */
+int wb_text_number_after(const char *text, const char *tag, double *v);
+
+/** The n numbers of the attribute attr (e.g. "solref=\"") of the XML
+ *  element that starts with tag (e.g. "<geom name=\"foot1\""), before the
+ *  element's end ("/>"), into v.  Returns 0, or -1 when the element, the
+ *  attribute or n finite numbers are missing.  Pure. */
+int wb_text_attr_numbers(const char *text, const char *tag, const char *attr, double v[], int n);
+
 #ifdef __cplusplus
 }
 #endif

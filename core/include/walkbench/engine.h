@@ -53,13 +53,18 @@ enum {
     WB_ENGINE_NATIVE_FORCE = 1u << 3,   /**< forces() reads the engine's own
                                              contact (joint feedback): its
                                              fidelity to the law is measured */
-    WB_ENGINE_SOFT_FRICTION = 1u << 4   /**< the engine's friction is its own
+    WB_ENGINE_SOFT_FRICTION = 1u << 4,  /**< the engine's friction is its own
                                              regularized (soft) cone, coupled
                                              to its normal force: a sliding
                                              or sticking foot follows that
                                              model, not the law's, so the
                                              gait need not converge to the
                                              reference's as dt shrinks */
+    WB_ENGINE_LOCATES_EVENTS = 1u << 5  /**< advance() stops at every guard
+                                             crossing and reports it (root-
+                                             finding); without it the run
+                                             loop detects crossings between
+                                             steps and interpolates */
 };
 
 /** Types of an engine parameter. */
@@ -142,60 +147,160 @@ typedef struct wb_native_const {
     double value;
 } wb_native_const;
 
-typedef struct wb_engine_ops {
+/** What a snippet is: the engine's contact settings written for a user's
+ *  own setup outside walkbench (`walkbench calibrate`'s snippets), in the
+ *  library's own terms, and read back from that text alone. */
+typedef struct wb_snippet {
+    char title[128];    /**< one line */
+    char lang[16];      /**< the text's language, for a report's code block
+                             ("c", "cpp", "xml", "ini") */
+    char text[2048];    /**< what the user pastes */
+    char note[512];     /**< what the user must know besides */
+} wb_snippet;
+
+/** The engine calls a fault hook can make the library fail in. */
+typedef enum wb_engine_call {
+    WB_CALL_ADVANCE = 0,
+    WB_CALL_STATE,
+    WB_CALL_FORCES
+} wb_engine_call;
+
+typedef struct wb_engine_ops wb_engine_ops;
+
+/** A mode's table: what it is, the parameters it takes, and its hooks.
+ *  Every hook but the five required ones is optional (NULL): the core's
+ *  wrappers (wb_engine_* below) give each a default, so no caller tests a
+ *  pointer.  A hook that fails returns a WB_ERR_* code with the reason in
+ *  *err -- the library's own message where the library failed -- and
+ *  never exits the process or lets a C++ exception out. */
+struct wb_engine_ops {
     const char *name;      /**< as given to --engine, e.g. "ode-native" */
     const char *summary;   /**< one line for `walkbench engines` */
     wb_engine_mode mode;
     const char *library;   /**< "CVODE", "ODE", "Bullet", ... */
     const char *version;   /**< the library's version, as built against */
     unsigned flags;        /**< WB_ENGINE_* */
-    int locates_events;    /**< 1: advance() stops at every guard crossing and
-                                reports it; 0: the run loop detects crossings
-                                between steps and interpolates */
+    int variant;           /**< which of its family's builds the mode uses, in
+                                the family's own numbering (e.g. Bullet's rigid
+                                bodies or multibody); 0 for a family of one
+                                build.  Data for create, like mode and flags */
     const wb_param_def *params; /**< the parameter table ... */
     int nparams;                /**< ... and its length (<= WB_MAX_PARAMS) */
 
-    /** Builds the walker from d (which outlives the engine) in its initial
-     *  state, with parameters p (resolved and checked against the table).
-     *  Nonzero return: *err says why (WB_ERR_INPUT for a description the
-     *  engine cannot build, naming the key). */
-    int (*create)(const wb_desc *d, const wb_params *p, void **content, wb_error *err);
+    /* ---- required ---- */
+
+    /** Builds the walker of d in its initial state, for the mode `self`
+     *  describes (its mode, variant and flags: one create serves every mode
+     *  of a family), with parameters p (resolved and checked against
+     *  self's table).  The content copies what it needs of d: d need not
+     *  outlive it.  Nonzero return: *err says why (WB_ERR_INPUT for a
+     *  description the engine cannot build, naming the key). */
+    int (*create)(const wb_engine_ops *self, const wb_desc *d, const wb_params *p, void **content,
+                  wb_error *err);
     /** Advances by one step, not past t_stop [s], with the legs' roles as
      *  given (owned by the run loop; they change only between advances).
-     *  An engine that locates events fills *ev when it stopped at
+     *  An engine with WB_ENGINE_LOCATES_EVENTS fills *ev when it stopped at
      *  crossings.  Nonzero return: the engine failed (the run's verdict
      *  becomes "diverged"), *err says why. */
-    int (*advance)(void *content, const wb_roles *roles, double t_stop, wb_located *ev,
-                   wb_error *err);
-    /** Current time [s] and state as the paper's q and qd. */
-    void (*state)(const void *content, double *t, double q[4], double qd[4]);
-    /** The contact force at each foot now, for the roles given, defined at
-     *  every time including t = 0.  Reference, forced and implicit modes:
-     *  the law at the current state (forced: the force the next step
-     *  applies; implicit: the force the last step's rows carried, read
-     *  back through joint feedback — the law linearized over the step,
-     *  which the engine's docs relate to the law at the step's end — with
-     *  the geometry of the step's end).  Native modes: what the engine's contact
-     *  applied over the last step, read back through its joint feedback;
-     *  before the first step, the engine's own contact model at the
-     *  initial state.  Unloaded feet carry no force. */
-    void (*forces)(const void *content, const wb_roles *roles, wb_foot_force out[2]);
-    /** Writes up to max statistics; returns how many (nullable). */
+    int (*advance)(void *content, const wb_roles *roles, double t_stop, wb_located *ev, wb_error *err);
+    /** Current time [s] and state as the paper's q and qd.  Nonzero
+     *  return: the library failed reading it (a divergence). */
+    int (*state)(const void *content, double *t, double q[4], double qd[4], wb_error *err);
+    /** The contact force at each foot now, for the roles given, on out[]
+     *  zeroed by the caller.  Forced (and reference) modes: the law at the
+     *  current state, the force the next step applies.  Implicit modes:
+     *  the force the last step's rows carried, read back through joint
+     *  feedback -- the law linearized over the step, which the engine's
+     *  docs relate to the law at the step's end -- with the geometry of the
+     *  step's end.  Native modes: what the engine's contact applied over
+     *  the last step, read back through its joint feedback.  A foot the
+     *  roles do not load carries no force whatever the hook reports (the
+     *  wrapper clears its N, f and contacts).  Nonzero return: the library
+     *  failed (a divergence). */
+    int (*forces)(const void *content, const wb_roles *roles, wb_foot_force out[2], wb_error *err);
+    void (*destroy)(void *content);
+
+    /* ---- optional ---- */
+
+    /** forces() before the first advance, for a mode whose forces() reads
+     *  back a step: the force its contact model makes at the initial state
+     *  (an implicit mode's: the law).  Default: forces(). */
+    int (*forces_at_start)(const void *content, const wb_roles *roles, wb_foot_force out[2], wb_error *err);
+    /** Writes up to max statistics; returns how many.  Default: none. */
     int (*stats)(const void *content, wb_stat *out, int max);
     /** The largest out-of-plane excursion of the walker's bodies now: |z|
      *  [m] and the out-of-plane tilt of their Z axes [rad], whichever is
-     *  larger; exactly 0 for a faithful planar build.  NULL for an engine
-     *  with no 3-D state (the reference), planar by construction.  For the
-     *  conformance suite (tests/test_conformance.c). */
+     *  larger; exactly 0 for a faithful planar build.  Default 0: an
+     *  engine with no 3-D state (the reference) is planar by construction.
+     *  For the conformance suite. */
     double (*planarity)(const void *content);
-    void (*destroy)(void *content);
-    /** The engine's own contact constants as created (nullable: none to
-     *  report): writes up to max of them, in the library's names and
-     *  units, and returns how many.  Their names and meaning are the
-     *  engine's (its header documents them); they depend only on the
-     *  description and parameters the content was created with. */
+    /** The engine's own contact constants as created: writes up to max of
+     *  them, in the library's names and units, and returns how many
+     *  (default: none).  Their names and meaning are the engine's (its
+     *  header documents them); they depend only on the description and
+     *  parameters the content was created with. */
     int (*native_constants)(const void *content, wb_native_const *out, int max);
-} wb_engine_ops;
+    /** The mass matrix of the paper's coordinates (x0, y0, theta1, theta2)
+     *  at the current state [kg, kg m, kg m^2], from the library's own
+     *  (its mass matrix in its coordinates, transformed by the map from the
+     *  paper's rates to them).  Default: WB_ERR_UNSUPPORTED (an engine in
+     *  maximal coordinates has none to give).  For the conformance suite. */
+    int (*mass_matrix)(const void *content, double M[4][4], wb_error *err);
+    /** Puts the walker in the state (q, qd) of the paper's coordinates
+     *  [m, rad, m/s, rad/s] at the current time, as if it had been created
+     *  there.  Default: WB_ERR_UNSUPPORTED. */
+    int (*set_state)(void *content, const double q[4], const double qd[4], wb_error *err);
+    /** The content's contact settings as snippets for a user's own setup,
+     *  in the library's terms (ODE's dSurfaceParameters, an SDF <surface>,
+     *  Bullet's calls, MJCF): writes up to max, returns how many.  Default:
+     *  none. */
+    int (*snippets)(const void *content, wb_snippet *out, int max);
+    /** Reads a snippet of this mode (snippets(), or a user's copy of one)
+     *  back from its text alone -- which of the engine's snippets it is
+     *  too -- into the parameters it carries: p->v[i] and p->given[i] = 1
+     *  for each (p is otherwise left as it is).  WB_ERR_INPUT with what
+     *  could not be read.  Default: WB_ERR_UNSUPPORTED. */
+    int (*snippet_read)(const wb_engine_ops *self, const wb_snippet *sn, wb_params *p, wb_error *err);
+    /** For the conformance suite: makes the library itself fail -- its
+     *  own error (ODE's error handler, MuJoCo's mju_error, a C++ library's
+     *  exception) -- in every call of `call` from now on, which must then
+     *  return it as a failure with the library's message.  Default:
+     *  WB_ERR_UNSUPPORTED. */
+    int (*fault)(void *content, wb_engine_call call, wb_error *err);
+};
+
+/** An engine: a mode's table bound to the content it made. */
+typedef struct wb_engine {
+    const wb_engine_ops *ops;
+    void *content;
+    wb_params params; /**< the parameters it was created with */
+    long advances;    /**< advance() calls that succeeded */
+} wb_engine;
+
+/** Creates an engine of table ops for d with parameters p (nullable: d's
+ *  settings for ops resolved, wb_params_resolve).  Returns WB_OK with *e
+ *  ready, or the error (a bad parameter: WB_ERR_INPUT naming it), *e then
+ *  empty (destroying it is a no-op). */
+int wb_engine_create(const wb_engine_ops *ops, const wb_desc *d, const wb_params *p, wb_engine *e,
+                     wb_error *err);
+
+/** Destroys e's content (NULL content: nothing) and empties e. */
+void wb_engine_destroy(wb_engine *e);
+
+/** The hooks, each with its default (engine.h's table says which). */
+int wb_engine_advance(wb_engine *e, const wb_roles *roles, double t_stop, wb_located *ev, wb_error *err);
+int wb_engine_state(const wb_engine *e, double *t, double q[4], double qd[4], wb_error *err);
+/** forces_at_start() before the first advance, forces() after; the feet
+ *  the roles do not load carry no force. */
+int wb_engine_forces(const wb_engine *e, const wb_roles *roles, wb_foot_force out[2], wb_error *err);
+int wb_engine_stats(const wb_engine *e, wb_stat *out, int max);
+double wb_engine_planarity(const wb_engine *e);
+int wb_engine_native_constants(const wb_engine *e, wb_native_const *out, int max);
+int wb_engine_mass_matrix(const wb_engine *e, double M[4][4], wb_error *err);
+int wb_engine_set_state(wb_engine *e, const double q[4], const double qd[4], wb_error *err);
+int wb_engine_snippets(const wb_engine *e, wb_snippet *out, int max);
+int wb_snippet_read(const wb_engine_ops *ops, const wb_snippet *sn, wb_params *p, wb_error *err);
+int wb_engine_fault(wb_engine *e, wb_engine_call call, wb_error *err);
 
 /** Index of parameter `name` in e's table, or -1. */
 int wb_param_index(const wb_engine_ops *e, const char *name);

@@ -32,8 +32,9 @@ enum {
     WB_ERR_SOLVER = 3, /**< an integrator or engine failed (a run verdict) */
     WB_ERR_IO = 4,     /**< a file could not be read or written */
     WB_ERR_NOMEM = 5,
-    WB_ERR_STOPPED = 6 /**< stopped on request (SIGINT, SIGTERM) before the
+    WB_ERR_STOPPED = 6, /**< stopped on request (SIGINT, SIGTERM) before the
                             work was done; what was finished is journaled */
+    WB_ERR_UNSUPPORTED = 7 /**< the engine has no such hook (engine.h) */
 };
 
 /** Formats a message into err (nullable: then nothing is written) and

@@ -121,6 +121,11 @@ int wb_field_check(const wb_field *f, double v, char *why, size_t len);
 /** The shortest text that reads back as v ("%.6g" up to "%.17g"). */
 void wb_format_number(double v, char *buf, size_t len);
 
+/** v as wb_format_number writes it, in the next of 8 thread-local buffers
+ *  used in turn: valid for the next 7 calls of the thread, enough for
+ *  every number of one printf. */
+const char *wb_number_text(double v);
+
 #ifdef __cplusplus
 }
 #endif

@@ -89,6 +89,15 @@ wb_run_opts wb_run_opts_default(void);
 int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_run_opts *ro, wb_result *res,
            wb_error *err);
 
+/** Runs engine e, created for d (wb_engine_create) and in its initial
+ *  state, under the role machine started from d's initial state: wb_run
+ *  with the engine in the caller's hands (a caller that needs the engine
+ *  before or after the run, e.g. to make its library fail).  Every failure
+ *  of the engine, in any hook, is the run's verdict ("diverged", with the
+ *  engine's message).  Fills *res (to be freed by wb_result_free); e stays
+ *  the caller's, to destroy. */
+int wb_run_engine(wb_engine *e, const wb_desc *d, const wb_run_opts *ro, wb_result *res);
+
 void wb_result_free(wb_result *res);
 
 /** Total energy [J]: kinetic, gravity, and the elastic energy of the feet

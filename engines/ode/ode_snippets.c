@@ -1,0 +1,153 @@
+/* walkbench — ode-native-fixed's contact as snippets for a user's own
+ * setup, and each read back from its text alone (the ops' snippets and
+ * snippet_read hooks).
+ *
+ *   - the dSurfaceParameters of each contact joint: soft_erp and soft_cfm
+ *     at the step, as ode-native-fixed makes them (ode_soft_row), and the
+ *     world's surface layer and correcting-velocity cap;
+ *   - Gazebo classic's SDF <surface><contact><ode> with kp/kd -- what its
+ *     ODEPhysics::Collide reads, combining the two surfaces' kp in series
+ *     and adding their kd, at <max_step_size> -- and with soft_erp/soft_cfm.
+ *
+ * Numbers are printed in the shortest text that reads back as the same
+ * double.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "ode_internal.h"
+#include "walkbench/fields.h"
+
+/* An SDF <surface> whose <contact><ode> holds the elements ode (each line
+ * indented by 6), then rest (nullable) inside <surface>, after a comment. */
+static void sdf_surface(char *buf, size_t len, const char *comment, const char *ode, const char *rest)
+{
+    snprintf(buf, len, "<!-- %s -->\n<surface>\n  <contact>\n    <ode>\n%s    </ode>\n  </contact>\n%s</surface>\n",
+             comment, ode, rest ? rest : "");
+}
+
+static wb_snippet *next(wb_snippet out[], int *n, int max, const char *lang)
+{
+    if (*n >= max) return NULL;
+    wb_snippet *sn = &out[(*n)++];
+    memset(sn, 0, sizeof *sn);
+    snprintf(sn->lang, sizeof sn->lang, "%s", lang);
+    return sn;
+}
+
+int ode_snippets(const void *content, wb_snippet *out, int max)
+{
+    const ode_eng *E = content;
+    const double dt = E->dt, kp = E->kp0, kd = E->kd0, mu = E->d.contact.mud, md = E->min_depth,
+                 mv = E->max_vel;
+    double erp, cfm;
+    ode_soft_row(dt, kp, kd, &erp, &cfm);
+    const char *(*num)(double) = wb_number_text;
+    int n = 0;
+    wb_snippet *sn;
+    if ((sn = next(out, &n, max, "c"))) {
+        snprintf(sn->title, sizeof sn->title, "ODE: each foot contact's dSurfaceParameters");
+        snprintf(sn->text, sizeof sn->text,
+                 "/* ODE, double precision, dWorldStep with a fixed step dt = %s s:\n"
+                 "   kp = %s N/m, kd = %s N s/m as ERP and CFM at that step */\n"
+                 "dContact c;\n"
+                 "c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;\n"
+                 "c.surface.mu = %s;\n",
+                 num(dt), num(kp), num(kd), num(mu));
+        const size_t at = strlen(sn->text);
+        snprintf(sn->text + at, sizeof sn->text - at,
+                 "c.surface.soft_erp = %s; /* dt kp / (dt kp + kd) */\n"
+                 "c.surface.soft_cfm = %s; /* 1 / (dt kp + kd) */\n"
+                 "dWorldSetContactSurfaceLayer(world, %s); /* the spring acts beyond this depth [m] */\n"
+                 "dWorldSetContactMaxCorrectingVel(world, %s); /* the spring's push-out cap [m/s] */\n",
+                 num(erp), num(cfm), num(md), num(mv));
+        snprintf(sn->note, sizeof sn->note,
+                 "ERP and CFM hold for this dt only: at another step recompute them from kp and kd. A foot "
+                 "that touches at several points (a box) shares kp and kd among them. The world's own "
+                 "ERP/CFM (dWorldSetERP/CFM) act on the other joints only. The cap cuts the spring's force "
+                 "to (dt kp + kd) max_vel = %.4g N.", (dt * kp + kd) * mv);
+    }
+    if ((sn = next(out, &n, max, "xml"))) {
+        snprintf(sn->title, sizeof sn->title, "Gazebo classic (ODE): SDF <surface> of the foot's <collision>, kp/kd");
+        char comment[128], ode[256], rest[128];
+        snprintf(comment, sizeof comment, "<physics type=\"ode\"><max_step_size>%s</max_step_size>: the foot's "
+                 "collision", num(dt));
+        snprintf(ode, sizeof ode, "      <kp>%s</kp>\n      <kd>%s</kd>\n      <max_vel>%s</max_vel>\n"
+                 "      <min_depth>%s</min_depth>\n", num(kp), num(kd), num(mv), num(md));
+        snprintf(rest, sizeof rest, "  <friction><ode><mu>%s</mu><mu2>%s</mu2></ode></friction>\n", num(mu),
+                 num(mu));
+        sdf_surface(sn->text, sizeof sn->text, comment, ode, rest);
+        const size_t at = strlen(sn->text);
+        snprintf(sn->text + at, sizeof sn->text - at,
+                 "<!-- the ground's <surface><contact><ode>: <kp>1e15</kp> <kd>0</kd> <max_vel>100</max_vel> "
+                 "<min_depth>%s</min_depth> -->\n",
+                 num(md));
+        snprintf(sn->note, sizeof sn->note,
+                 "Gazebo classic's ODEPhysics::Collide makes soft_erp and soft_cfm from kp and kd at "
+                 "max_step_size, the surfaces' kp in series and kd added: hence the ground's kp 1e15, kd 0 "
+                 "(defaults 1e12, 1). A contact's max_vel and min_depth are the smaller of the two "
+                 "surfaces' (SDF defaults 0.01 m/s, 0), cut to the world's <contact_max_correcting_vel> "
+                 "(100) and <contact_surface_layer> (0.001 m): hence the ground's.");
+    }
+    if ((sn = next(out, &n, max, "xml"))) {
+        snprintf(sn->title, sizeof sn->title, "SDF <surface> with soft_erp/soft_cfm");
+        char comment[96], ode[256];
+        snprintf(comment, sizeof comment, "at <max_step_size>%s</max_step_size>", num(dt));
+        snprintf(ode, sizeof ode,
+                 "      <soft_erp>%s</soft_erp>\n      <soft_cfm>%s</soft_cfm>\n      <max_vel>%s</max_vel>\n"
+                 "      <min_depth>%s</min_depth>\n",
+                 num(erp), num(cfm), num(mv), num(md));
+        sdf_surface(sn->text, sizeof sn->text, comment, ode, NULL);
+        snprintf(sn->note, sizeof sn->note,
+                 "The same contact as ERP and CFM at this step, for an SDF consumer that reads "
+                 "soft_erp/soft_cfm; Gazebo classic derives them from kp/kd (the snippet above).");
+    }
+    return n;
+}
+
+/* Parameter `name` of self's table := v, given. */
+static void put(const wb_engine_ops *self, wb_params *p, const char *name, double v)
+{
+    const int i = wb_param_index(self, name);
+    if (i < 0) return;
+    p->v[i] = v;
+    p->given[i] = 1;
+}
+
+int ode_snippet_read(const wb_engine_ops *self, const wb_snippet *sn, wb_params *p, wb_error *err)
+{
+    const char *text = sn->text;
+    const char *const(*tag)[5]; /* dt, ERP or kp, CFM or kd, surface layer, cap */
+    static const char *const surface[5] = {"dt = ", "soft_erp = ", "soft_cfm = ",
+                                           "dWorldSetContactSurfaceLayer(world, ",
+                                           "dWorldSetContactMaxCorrectingVel(world, "};
+    static const char *const sdf_kpkd[5] = {"<max_step_size>", "<kp>", "<kd>", "<min_depth>", "<max_vel>"};
+    static const char *const sdf_erpcfm[5] = {"<max_step_size>", "<soft_erp>", "<soft_cfm>", "<min_depth>",
+                                              "<max_vel>"};
+    /* which snippet, from the text alone */
+    if (strstr(text, "c.surface.soft_erp"))
+        tag = &surface;
+    else if (strstr(text, "<kp>"))
+        tag = &sdf_kpkd;
+    else if (strstr(text, "<soft_erp>"))
+        tag = &sdf_erpcfm;
+    else
+        return wb_fail(err, WB_ERR_INPUT, "%s: not one of ODE's snippets (no soft_erp, <kp> or <soft_erp>)",
+                       sn->title);
+    double v[5];
+    for (int k = 0; k < 5; ++k)
+        if (wb_text_number_after(text, (*tag)[k], &v[k]))
+            return wb_fail(err, WB_ERR_INPUT, "%s: a number is missing", sn->title);
+    double kp = v[1], kd = v[2];
+    if (tag != &sdf_kpkd) { /* ODE's soft row: ERP = h kp / (h kp + kd), CFM = 1 / (h kp + kd) */
+        kp = v[1] / (v[0] * v[2]);
+        kd = (1.0 - v[1]) / v[2];
+    }
+    put(self, p, "dt", v[0]);
+    put(self, p, "kp", kp);
+    put(self, p, "kd", kd);
+    put(self, p, "min_depth", v[3]);
+    put(self, p, "max_vel", v[4]);
+    return WB_OK;
+}
