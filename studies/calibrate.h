@@ -196,7 +196,8 @@ typedef struct wb_calib_case {
 
 /** The fitted values written for a user's own setup, and read back. */
 typedef struct wb_calib_snippet {
-    int kind;           /**< which writer (calibrate_snippets.c) */
+    int kind;           /**< walkbench's own (a scenario section, the JSON) or the engine's
+                             (calibrate_snippets.c) */
     char title[128];
     char lang[16];      /**< for the report's code block ("c", "cpp", "xml", "ini") */
     char text[2048];
@@ -278,21 +279,21 @@ struct cJSON *wb_calib_settings_json(const wb_calib_space *s, double dt, const d
 /* ---- snippets (calibrate_snippets.c) -------------------------------------------------- */
 
 /** The snippets of values [units] for s's engine at time step dt [s] on
- *  d's walker (its friction): the walkbench scenario section, every mode;
- *  then by the engine's library: ODE's dSurfaceParameters fields and
- *  Gazebo's SDF <surface><contact><ode> (kp/kd, and soft_erp/soft_cfm);
- *  Bullet's setContactStiffnessAndDamping call; MuJoCo's MJCF (the
- *  <option> line and the foot geoms, solref in direct form and in
- *  standard form), from the numbers the engine reports through its
- *  native_constants hook (engine.h).  Fills up to max; returns how many. */
+ *  d's walker: the walkbench scenario section and calibrate.json's
+ *  "settings", every mode; then the engine's own in its library's terms
+ *  (its snippets hook, engine.h: e.g. ODE's dSurfaceParameters and
+ *  Gazebo's SDF, Bullet's calls, MuJoCo's MJCF), written by the engine
+ *  created with these values, each that carries every fitted parameter.
+ *  Fills up to max; returns how many. */
 int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, const double values[],
                       wb_calib_snippet out[], int max);
 
 /** Reads sn's numbers back from its text (nothing else: the text as a
  *  user pastes it) as the engine's parameters into sn->value, sn->loaded;
  *  d is the walker the snippet is for (a scenario section is loaded onto
- *  it through the scenario loader).  Returns WB_OK or WB_ERR_INPUT (what
- *  could not be read). */
+ *  it through the scenario loader; the engine's own snippets are read by
+ *  its snippet_read hook).  Returns WB_OK or WB_ERR_INPUT (what could not
+ *  be read). */
 int wb_calib_snippet_load(const wb_calib_space *s, const wb_desc *d, wb_calib_snippet *sn, wb_error *err);
 
 #ifdef __cplusplus

@@ -48,7 +48,7 @@ wb_desc fake_desc(const wb_desc *d, const fake_script *s)
 /* ---- the engine ------------------------------------------------------------ */
 
 typedef struct fake {
-    const wb_desc *d;
+    wb_desc d;
     const fake_script *s;
     double dt, t;
     long k;                 /* the last grid time k dt reached */
@@ -62,7 +62,9 @@ static const wb_param_def fake_params[NPARAMS] = {
               .help = "the fixed step; steps end on the grid k dt (and at t_stop, and at located roots)"},
 };
 
-static int create_as(const wb_desc *d, const wb_params *p, void **content, wb_error *err, int locating)
+/* One create for both modes: the table says whether it locates events. */
+static int fake_create(const wb_engine_ops *self, const wb_desc *d, const wb_params *p, void **content,
+                       wb_error *err)
 {
     if (!current) return wb_fail(err, WB_ERR_INPUT, "fake: no script (fake_use)");
     double q[4];
@@ -73,26 +75,17 @@ static int create_as(const wb_desc *d, const wb_params *p, void **content, wb_er
             return wb_fail(err, WB_ERR_INPUT, "fake: [initial] differs from the script's q(0) (fake_desc)");
     fake *F = calloc(1, sizeof *F);
     if (!F) return wb_fail(err, WB_ERR_NOMEM, "fake: out of memory");
-    *F = (fake){.d = d, .s = current, .dt = p->v[P_DT], .locating = locating};
+    *F = (fake){.d = *d, .s = current, .dt = p->v[P_DT],
+                .locating = (self->flags & WB_ENGINE_LOCATES_EVENTS) != 0};
     *content = F;
     return WB_OK;
-}
-
-static int fake_create(const wb_desc *d, const wb_params *p, void **content, wb_error *err)
-{
-    return create_as(d, p, content, err, 0);
-}
-
-static int fake_create_locating(const wb_desc *d, const wb_params *p, void **content, wb_error *err)
-{
-    return create_as(d, p, content, err, 1);
 }
 
 static void guards_at(const fake *F, const wb_roles *roles, double t, double g[WB_NGUARDS])
 {
     double q[4];
     fake_q(F->s, t, q, NULL);
-    wb_guards(F->d, roles, t, q, g);
+    wb_guards(&F->d, roles, t, q, g);
 }
 
 static int sign_of(double x)
@@ -157,24 +150,28 @@ static int fake_advance(void *content, const wb_roles *roles, double t_stop, wb_
     return WB_OK;
 }
 
-static void fake_state(const void *content, double *t, double q[4], double qd[4])
+static int fake_state(const void *content, double *t, double q[4], double qd[4], wb_error *err)
 {
+    (void)err;
     const fake *F = content;
     *t = F->t;
     fake_q(F->s, F->t, q, qd);
+    return WB_OK;
 }
 
-static void fake_forces(const void *content, const wb_roles *roles, wb_foot_force out[2])
+static int fake_forces(const void *content, const wb_roles *roles, wb_foot_force out[2], wb_error *err)
 {
+    (void)err;
     const fake *F = content;
     double q[4], qd[4];
     fake_q(F->s, F->t, q, qd);
-    const wb_pose p = wb_walker_pose(F->d, q);
+    const wb_pose p = wb_walker_pose(&F->d, q);
     for (int i = 0; i < 2; ++i) {
-        const wb_foot ft = wb_walker_foot(F->d, &p, i, qd);
+        const wb_foot ft = wb_walker_foot(&F->d, &p, i, qd);
         out[i] = (wb_foot_force){.delta = ft.delta, .delta_dot = ft.delta_dot, .vt = ft.vt, .cop = {ft.x, ft.y}};
     }
     if (F->s->forces) F->s->forces(F->s->user, F->t, q, roles, out);
+    return WB_OK;
 }
 
 static void fake_destroy(void *content)
@@ -182,23 +179,20 @@ static void fake_destroy(void *content)
     free(content);
 }
 
-/* The two modes differ in their name, summary, locates_events and create. */
-#define FAKE_OPS(NAME, SUMMARY, LOCATES, CREATE)                                     \
-    {                                                                                \
-        .name = NAME, .summary = SUMMARY, .mode = WB_MODE_FORCED,                    \
-        .library = "none (tests/fake_engine.c)", .version = "1",                     \
-        .flags = WB_ENGINE_PROCESS_GLOBAL, .locates_events = LOCATES,                \
-        .params = fake_params, .nparams = NPARAMS, .create = CREATE,                 \
-        .advance = fake_advance, .state = fake_state, .forces = fake_forces,         \
-        .destroy = fake_destroy,                                                     \
+/* The two modes differ in their name, summary and flags. */
+#define FAKE_OPS(NAME, SUMMARY, FLAGS)                                                             \
+    {                                                                                              \
+        .name = NAME, .summary = SUMMARY, .mode = WB_MODE_FORCED, .library = "none (tests/fake_engine.c)", \
+        .version = "1", .flags = WB_ENGINE_PROCESS_GLOBAL | (FLAGS), .params = fake_params,           \
+        .nparams = NPARAMS, .create = fake_create, .advance = fake_advance, .state = fake_state,       \
+        .forces = fake_forces, .destroy = fake_destroy,                                             \
     }
 
 const wb_engine_ops fake_engine =
-    FAKE_OPS("fake", "test-only: q(t) read from a script, fixed dt; the run loop finds the crossings", 0,
-             fake_create);
+    FAKE_OPS("fake", "test-only: q(t) read from a script, fixed dt; the run loop finds the crossings", 0);
 const wb_engine_ops fake_engine_locating =
-    FAKE_OPS("fake-locating", "test-only: q(t) read from a script, fixed dt; advance() stops at the guards' roots", 1,
-             fake_create_locating);
+    FAKE_OPS("fake-locating", "test-only: q(t) read from a script, fixed dt; advance() stops at the guards' roots",
+             WB_ENGINE_LOCATES_EVENTS);
 
 /* ---- the walking script ---------------------------------------------------- */
 

@@ -10,9 +10,9 @@
  *
  * Two modes, both WB_MODE_FORCED (the contract they follow is the forced
  * one: forces() is defined at every time, the roles reach each call):
- *   fake_engine           locates_events = 0: the run loop detects the
+ *   fake_engine           no WB_ENGINE_LOCATES_EVENTS: the run loop detects the
  *                         crossings between steps and interpolates;
- *   fake_engine_locating  locates_events = 1: advance() stops at the first
+ *   fake_engine_locating  WB_ENGINE_LOCATES_EVENTS: advance() stops at the first
  *                         guard root inside the step (bisected to the
  *                         adjacent double on the script's exact q(t)) and
  *                         reports every guard that changed sign there.

@@ -227,14 +227,10 @@ static void forced_law_is_the_reference(void **state)
     wb_roles roles;
     wb_roles_init(&roles, &d, P.q);
     const wb_leg_probe probe = {.contact = paper_contact, .point_vel = paper_point_vel, .engine = &P};
-    wb_params prm;
-    wb_error err = {{0}};
-    assert_int_equal(wb_params_resolve(&wb_engine_reference, &d, &prm, &err), WB_OK);
-    void *ref = NULL;
-    assert_int_equal(wb_engine_reference.create(&d, &prm, &ref, &err), WB_OK);
+    wb_engine ref = create_engine(&d, &wb_engine_reference, 0, NULL, 0);
     wb_foot_force want[2];
-    wb_engine_reference.forces(ref, &roles, want);
-    wb_engine_reference.destroy(ref);
+    engine_forces(&ref, &roles, want);
+    wb_engine_destroy(&ref);
     for (int i = 0; i < 2; ++i) {
         wb_foot_force ff;
         wb_ground_contact gc;

@@ -21,6 +21,7 @@
 #include "reference/reference.h"
 #include "walkbench/geometry.h"
 #include "walkbench/law.h"
+#include "walkbench/walker.h"
 
 /* Simulated time of the walks [s]: Table I's steps last ~0.45 s, so every
  * walk holds several heel strikes, lift-offs and double supports. */
@@ -55,8 +56,7 @@ static int has_own_contact(const wb_engine_ops *e)
 
 /* ---- a walk driven by hand, to see the engine's content ------------------- */
 
-typedef void (*walk_fn)(void *user, const wb_engine_ops *e, void *ctx, const wb_roles *roles, double t,
-                        const double q[4]);
+typedef void (*walk_fn)(void *user, const wb_engine *e, const wb_roles *roles, double t, const double q[4]);
 
 /* Walks d on e at its default parameters for T seconds with the role
  * machine, calling fn at t = 0 and after every step's crossings (applied at
@@ -65,30 +65,26 @@ typedef void (*walk_fn)(void *user, const wb_engine_ops *e, void *ctx, const wb_
  * and qd are finite.  Returns the number of heel strikes. */
 static int walk(const wb_desc *d, const wb_engine_ops *e, double T, walk_fn fn, void *user)
 {
-    void *ctx = create_engine(d, e, 0, NULL, 0);
+    wb_engine eng = create_engine(d, e, 0, NULL, 0);
     double t, q[4], qd[4], g0[WB_NGUARDS], g1[WB_NGUARDS];
-    e->state(ctx, &t, q, qd);
+    engine_state(&eng, &t, q, qd);
     assert_true(t == 0.0);
     wb_roles roles;
     wb_roles_init(&roles, d, q);
     wb_guards(d, &roles, t, q, g0);
-    fn(user, e, ctx, &roles, t, q);
+    fn(user, &eng, &roles, t, q);
     int strikes = 0;
     while (t < T) {
         wb_located ev = {0};
-        wb_error err = {{0}};
         const double t0 = t;
-        if (e->advance(ctx, &roles, T, &ev, &err) != WB_OK) {
-            print_error("%s at t = %g: %s\n", e->name, t, err.msg);
-            fail();
-        }
-        e->state(ctx, &t, q, qd);
+        step_engine(&eng, &roles, T, &ev);
+        engine_state(&eng, &t, q, qd);
         assert_true(t > t0 && t <= T + 1e-12);
         for (int k = 0; k < 4; ++k) assert_true(isfinite(q[k]) && isfinite(qd[k]));
         wb_guards(d, &roles, t, q, g1);
         for (int k = 0; k < WB_NGUARDS; ++k) {
             int dir = 0;
-            if (e->locates_events) {
+            if (e->flags & WB_ENGINE_LOCATES_EVENTS) {
                 for (int j = 0; j < ev.n; ++j)
                     if (ev.guard[j] == k) dir = ev.dir[j];
             } else {
@@ -97,28 +93,27 @@ static int walk(const wb_desc *d, const wb_engine_ops *e, double T, walk_fn fn, 
             if (dir) strikes += wb_roles_cross(d, &roles, k, dir, t, q, NULL) == WB_EV_HEEL_STRIKE;
         }
         wb_guards(d, &roles, t, q, g0);
-        fn(user, e, ctx, &roles, t, q);
+        fn(user, &eng, &roles, t, q);
     }
-    e->destroy(ctx);
+    wb_engine_destroy(&eng);
     return strikes;
 }
 
 /* ---- planarity ------------------------------------------------------------ */
 
-static void watch_planarity(void *user, const wb_engine_ops *e, void *ctx, const wb_roles *roles, double t,
-                            const double q[4])
+static void watch_planarity(void *user, const wb_engine *e, const wb_roles *roles, double t, const double q[4])
 {
     (void)roles, (void)t, (void)q;
     double *worst = user;
-    if (e->planarity) *worst = fmax(*worst, e->planarity(ctx));
+    *worst = fmax(*worst, wb_engine_planarity(e));
 }
 
 /* The walk stays in the plane.  An engine with 3-D bodies reports their
  * largest |z| and out-of-plane tilt (its `planarity` hook); nothing in the
  * walker's loads or constraints leaves the plane, so only round-off may:
  * below 1e-9 (m or rad) over the walk.  An engine with no 3-D state (no
- * hook) is planar by construction; its contract is a finite planar q,
- * which walk() checks at every step. */
+ * hook: the wrapper's 0) is planar by construction; its contract is a
+ * finite planar q, which walk() checks at every step. */
 static void planarity(void **state)
 {
     const wb_engine_ops *e = *state;
@@ -154,12 +149,12 @@ static void foot_offsets(const wb_desc *d, int i, const double q[4], const wb_fo
     *delta = fabs(f->delta - dq);
 }
 
-static void watch_forces(void *user, const wb_engine_ops *e, void *ctx, const wb_roles *roles, double t,
-                         const double q[4])
+static void watch_forces(void *user, const wb_engine *eng, const wb_roles *roles, double t, const double q[4])
 {
     contract *C = user;
+    const wb_engine_ops *e = eng->ops;
     wb_foot_force F[2];
-    e->forces(ctx, roles, F);
+    engine_forces(eng, roles, F);
     if (C->samples++ == 0) memcpy(C->q_prev, q, sizeof C->q_prev);
     for (int i = 0; i < 2; ++i) {
         const wb_foot_force *f = &F[i];
@@ -243,8 +238,8 @@ static void forces_contract(void **state)
  * engine is built in the description's initial state, so it sees the
  * reference's geometry (penetration, its rate, the slip velocity) to the
  * round-off of building bodies from q: 1e-9 (m, m/s).  A law mode's forces
- * are then the law's (bug 3 of issue 9): N and f within 1 % of the
- * reference's.  A native mode's contract before the first step is its own
+ * are then the law's (a forced mode once reported zero force before its
+ * first step): N and f within 1 % of the reference's.  A native mode's contract before the first step is its own
  * contact model at that state (engine.h), which the law need not be
  * (native-fixed's spring gives 20.4 N where the law gives 18.5 N), so only
  * the geometry and the contract of forces_contract() are asked of it. */
@@ -255,11 +250,11 @@ static void forces_at_t0(void **state)
     const double q[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
     wb_roles roles;
     wb_roles_init(&roles, &d, q);
-    void *ref = create_engine(&d, &wb_engine_reference, 0, NULL, 0);
-    void *ctx = create_engine(&d, e, 0, NULL, 0);
+    wb_engine ref = create_engine(&d, &wb_engine_reference, 0, NULL, 0);
+    wb_engine eng = create_engine(&d, e, 0, NULL, 0);
     wb_foot_force R[2], F[2];
-    wb_engine_reference.forces(ref, &roles, R);
-    e->forces(ctx, &roles, F);
+    engine_forces(&ref, &roles, R);
+    engine_forces(&eng, &roles, F);
     int loaded = 0;
     for (int i = 0; i < 2; ++i) {
         print_message("%s leg %d at t = 0: N %.6g (reference %.6g), f %.6g (%.6g), delta %.6g (%.6g)\n", e->name,
@@ -276,8 +271,8 @@ static void forces_at_t0(void **state)
         }
     }
     assert_true(loaded > 0); /* Table I starts in single support */
-    e->destroy(ctx);
-    wb_engine_reference.destroy(ref);
+    wb_engine_destroy(&eng);
+    wb_engine_destroy(&ref);
 }
 
 /* ---- energy with c = 0 and mu = 0 ----------------------------------------- */
@@ -431,21 +426,19 @@ static void deterministic(void **state)
     wb_result_free(&b);
 }
 
-/* Steps ctx (of engine e) to time T with roles held, stepping `other`
+/* Steps eng to time T with roles held, stepping `other`
  * (nullable) once between each two of its steps; *t, q, qd: where it ends. */
-static void step_beside(const wb_engine_ops *e, void *ctx, void *other, const wb_roles *roles, double T, double *t,
-                        double q[4], double qd[4])
+static void step_beside(wb_engine *eng, wb_engine *other, const wb_roles *roles, double T, double *t, double q[4],
+                        double qd[4])
 {
-    wb_error err = {{0}};
     double to, qo[4], qdo[4];
     *t = 0.0;
     while (*t < T) {
-        wb_located ev;
-        assert_int_equal(e->advance(ctx, roles, T, &ev, &err), WB_OK);
-        e->state(ctx, t, q, qd);
+        step_engine(eng, roles, T, NULL);
+        engine_state(eng, t, q, qd);
         if (!other) continue;
-        assert_int_equal(e->advance(other, roles, 10 * T, &ev, &err), WB_OK);
-        e->state(other, &to, qo, qdo);
+        step_engine(other, roles, 10 * T, NULL);
+        engine_state(other, &to, qo, qdo);
     }
 }
 
@@ -465,14 +458,14 @@ static void independent_instances(void **state)
     wb_roles roles;
     wb_roles_init(&roles, &d, q0);
     double t[2], q[2][4], qd[2][4];
-    void *alone = create_engine(&d, e, 0, NULL, 0);
-    step_beside(e, alone, NULL, &roles, 0.5, &t[0], q[0], qd[0]);
-    e->destroy(alone);
-    void *neighbour = create_engine(&d2, e, 0, NULL, 0);
-    void *beside = create_engine(&d, e, 0, NULL, 0);
-    step_beside(e, beside, neighbour, &roles, 0.5, &t[1], q[1], qd[1]);
-    e->destroy(beside);
-    e->destroy(neighbour);
+    wb_engine alone = create_engine(&d, e, 0, NULL, 0);
+    step_beside(&alone, NULL, &roles, 0.5, &t[0], q[0], qd[0]);
+    wb_engine_destroy(&alone);
+    wb_engine neighbour = create_engine(&d2, e, 0, NULL, 0);
+    wb_engine beside = create_engine(&d, e, 0, NULL, 0);
+    step_beside(&beside, &neighbour, &roles, 0.5, &t[1], q[1], qd[1]);
+    wb_engine_destroy(&beside);
+    wb_engine_destroy(&neighbour);
     assert_true(same_bits(t[0], t[1]));
     for (int k = 0; k < 4; ++k) {
         if (!same_bits(q[0][k], q[1][k]) || !same_bits(qd[0][k], qd[1][k])) {
@@ -480,6 +473,168 @@ static void independent_instances(void **state)
             fail();
         }
     }
+}
+
+/* ---- the library's own failures -------------------------------------------- */
+
+typedef struct fault_at {
+    wb_engine *eng;
+    wb_engine_call call;
+    double t;       /* the fault is made at the first sample from here on [s] */
+    int made;
+    double t_made;
+} fault_at;
+
+static void make_fault(void *user, const wb_sample *s)
+{
+    fault_at *f = user;
+    if (f->made || s->t < f->t) return;
+    wb_error err = {{0}};
+    assert_int_equal(wb_engine_fault(f->eng, f->call, &err), WB_OK);
+    f->made = 1;
+    f->t_made = s->t;
+}
+
+/* The last word of a library's name ("SUNDIALS CVODE": "CVODE"), which
+ * its failures' messages carry. */
+static const char *library_word(const wb_engine_ops *e)
+{
+    const char *sp = strrchr(e->library, ' ');
+    return sp ? sp + 1 : e->library;
+}
+
+/* A failure of the engine's library in state(), forces() or advance() is
+ * the run's verdict, never a process exit or silent zeros: the engine's
+ * fault hook makes the library itself fail (its own error: ODE's error
+ * handler, MuJoCo's mju_error, a C++ library's exception) from 0.2 s on,
+ * mid-walk, and the run must end "diverged" there, with a message that
+ * names the library (the adapter reports the library's own), not the run
+ * loop's generic one.  Every engine makes its library fail in state()
+ * and forces() but the reference, whose state is CVODE's vector itself
+ * and whose forces are the law evaluated in walkbench: nothing of a
+ * library runs there (its hook says so), so only its advance() is
+ * faulted. */
+static void library_fault(void **state)
+{
+    const wb_engine_ops *e = *state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    static const wb_engine_call calls[3] = {WB_CALL_STATE, WB_CALL_FORCES, WB_CALL_ADVANCE};
+    static const char *const names[3] = {"state", "forces", "advance"};
+    int faulted = 0;
+    for (int c = 0; c < 3; ++c) {
+        wb_engine eng = create_engine(&d, e, 0, NULL, 0);
+        wb_error err = {{0}};
+        const int rc = wb_engine_fault(&eng, calls[c], &err);
+        if (rc == WB_ERR_UNSUPPORTED && e == &wb_engine_reference && calls[c] != WB_CALL_ADVANCE) {
+            print_message("%s: no library call in %s() to fail: %s\n", e->name, names[c], err.msg);
+            wb_engine_destroy(&eng);
+            continue;
+        }
+        assert_int_equal(rc, WB_OK);
+        wb_engine_destroy(&eng);
+        eng = create_engine(&d, e, 0, NULL, 0);
+        fault_at f = {.eng = &eng, .call = calls[c], .t = 0.2};
+        wb_run_opts ro = wb_run_opts_default();
+        ro.time = 1.0;
+        ro.on_sample = make_fault;
+        ro.user = &f;
+        wb_result r;
+        wb_run_engine(&eng, &d, &ro, &r);
+        print_message("%s: the library failing in %s() from t = %.4f s: %s at t = %.4f s: %s\n", e->name, names[c],
+                      f.t_made, r.diverged ? "diverged" : "NOT diverged", r.sim_time, r.diverge_reason);
+        assert_true(f.made);
+        assert_true(r.diverged);
+        assert_false(r.fell);
+        assert_true(r.sim_time >= f.t_made && r.sim_time < f.t_made + 0.05);
+        if (!strstr(r.diverge_reason, library_word(e)) || strstr(r.diverge_reason, "the engine failed")) {
+            print_error("%s: the reason does not carry %s's own message: %s\n", e->name, e->library,
+                        r.diverge_reason);
+            fail();
+        }
+        wb_result_free(&r);
+        wb_engine_destroy(&eng);
+        faulted++;
+    }
+    assert_true(faulted >= (e == &wb_engine_reference ? 1 : 3));
+}
+
+/* ---- the engine's own mass matrix and state --------------------------------- */
+
+/* States of the paper's coordinates far from a walk's (a leg swung past
+ * the horizontal, one upside down), and a velocity: a map from the
+ * library's coordinates that holds only near the gait shows there. */
+static const double Q_FAR[3][4] = {{0.0, 0.395, 0.1655, -0.2479}, {0.31, 0.37, -0.4, 0.52}, {-1.2, 0.41, 1.3, -2.9}};
+static const double QD_FAR[4] = {0.3, -0.1, 1.0, -2.0};
+
+/* The engine put in state (q, qd) by its set_state hook reads back that
+ * state (to 1e-12: a rigid-body engine computes q from its bodies, exact
+ * to round-off), and can step from there. */
+static void set_state_reads_back(void **state)
+{
+    const wb_engine_ops *e = *state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
+    wb_roles roles;
+    wb_roles_init(&roles, &d, q0);
+    double worst = 0;
+    for (int k = 0; k < 3; ++k) {
+        wb_engine eng = create_engine(&d, e, 0, NULL, 0);
+        wb_error err = {{0}};
+        if (wb_engine_set_state(&eng, Q_FAR[k], QD_FAR, &err) != WB_OK) fail_msg("%s: %s", e->name, err.msg);
+        double t, q[4], qd[4];
+        engine_state(&eng, &t, q, qd);
+        assert_true(t == 0.0);
+        for (int i = 0; i < 4; ++i) worst = fmax(worst, fmax(fabs(q[i] - Q_FAR[k][i]), fabs(qd[i] - QD_FAR[i])));
+        step_engine(&eng, &roles, 1.0, NULL);
+        engine_state(&eng, &t, q, qd);
+        assert_true(t > 0.0);
+        wb_engine_destroy(&eng);
+    }
+    print_message("%s: largest |state read back - state set| %.3g\n", e->name, worst);
+    assert_true(worst < 1e-12);
+}
+
+/* The engine's own mass matrix, mapped to the paper's coordinates (its
+ * mass_matrix hook), is the paper's M(q) (wb_walker_mass_matrix, docs/
+ * model.md §2) at states set far from the gait, with a hip point mass and
+ * with unequal legs where the engine builds them.  Both are the same
+ * rigid bodies' inertia computed two ways, so they agree to round-off:
+ * 1e-12 of the largest entry (the entries are of order 1 kg m^2). */
+static void mass_matrix_is_the_papers(void **state)
+{
+    const wb_engine_ops *e = *state;
+    const char *variants[3][3] = {{NULL}, {"model.M=0.7"}, {"leg2.m=1.7", "leg2.c=0.23", "leg2.J=0.02"}};
+    const int nv[3] = {0, 1, 3};
+    int built = 0;
+    for (int v = 0; v < 3; ++v) {
+        const wb_desc d = load_scenario("table1.ini", variants[v], nv[v]);
+        wb_engine eng;
+        wb_error err = {{0}};
+        if (wb_engine_create(e, &d, NULL, &eng, &err) != WB_OK) {
+            assert_true(v > 0); /* Table I itself is built by every engine */
+            print_message("%s: variant %d not built: %s\n", e->name, v, err.msg);
+            continue;
+        }
+        double worst = 0, largest = 0;
+        for (int k = 0; k < 3; ++k) {
+            if (wb_engine_set_state(&eng, Q_FAR[k], QD_FAR, &err) != WB_OK) fail_msg("%s: %s", e->name, err.msg);
+            double Me[4][4], Mc[4][4];
+            if (wb_engine_mass_matrix(&eng, Me, &err) != WB_OK) fail_msg("%s: %s", e->name, err.msg);
+            const wb_pose p = wb_walker_pose(&d, Q_FAR[k]);
+            wb_walker_mass_matrix(&d, &p, Mc);
+            for (int r = 0; r < 4; ++r)
+                for (int c = 0; c < 4; ++c) {
+                    worst = fmax(worst, fabs(Me[r][c] - Mc[r][c]));
+                    largest = fmax(largest, fabs(Mc[r][c]));
+                }
+        }
+        wb_engine_destroy(&eng);
+        print_message("%s: mass matrix, variant %d: largest |M_engine - M_paper| %.3g (largest entry %.3g)\n",
+                      e->name, v, worst, largest);
+        assert_true(worst <= 1e-12 * largest);
+        built++;
+    }
+    assert_true(built >= 1);
 }
 
 /* ---- the parameter table and the metadata --------------------------------- */
@@ -576,11 +731,9 @@ static void metadata(void **state)
     assert_true(e->library && e->library[0] && e->version && e->version[0]);
     assert_true((unsigned)e->mode < WB_NMODES);
     assert_true(strcmp(wb_engine_mode_name(e->mode), "?") != 0);
-    const unsigned known =
-        WB_ENGINE_ADAPTIVE | WB_ENGINE_THREAD_BOUND | WB_ENGINE_PROCESS_GLOBAL | WB_ENGINE_NATIVE_FORCE |
-        WB_ENGINE_SOFT_FRICTION;
+    const unsigned known = WB_ENGINE_ADAPTIVE | WB_ENGINE_THREAD_BOUND | WB_ENGINE_PROCESS_GLOBAL |
+                           WB_ENGINE_NATIVE_FORCE | WB_ENGINE_SOFT_FRICTION | WB_ENGINE_LOCATES_EVENTS;
     assert_int_equal(e->flags & ~known, 0);
-    assert_true(e->locates_events == 0 || e->locates_events == 1);
     assert_true(e->create && e->advance && e->state && e->forces && e->destroy);
     assert_ptr_equal(wb_engine_find(e->name), e);
     int same = 0;
@@ -607,6 +760,21 @@ static const char *excluded_energy(const wb_engine_ops *e)
                "elastic energy is not its invariant, so the excursion does not vanish as it refines";
     if ((e->flags & WB_ENGINE_ADAPTIVE) && (wb_param_index(e, "rtol") < 0 || wb_param_index(e, "atol") < 0))
         return "adaptive, with no rtol/atol parameters to tighten";
+    return NULL;
+}
+
+static const char *excluded_set_state(const wb_engine_ops *e)
+{
+    if (!e->set_state) return "it has no set_state hook";
+    return NULL;
+}
+
+static const char *excluded_mass_matrix(const wb_engine_ops *e)
+{
+    if (!e->mass_matrix)
+        return "its library gives no mass matrix of the walker's coordinates (maximal coordinates: bodies "
+               "held by joints), so it has no mass_matrix hook";
+    if (!e->set_state) return "it has no set_state hook to put it in the states compared";
     return NULL;
 }
 
@@ -644,6 +812,9 @@ static const struct {
     {"agreement at dt/4", agrees_at_fine_dt, excluded_agreement},
     {"determinism", deterministic, applies},
     {"independent instances", independent_instances, excluded_neighbours},
+    {"library fault", library_fault, applies},
+    {"set state", set_state_reads_back, excluded_set_state},
+    {"mass matrix", mass_matrix_is_the_papers, excluded_mass_matrix},
 };
 #define NPROPERTIES (int)(sizeof PROPERTIES / sizeof PROPERTIES[0])
 

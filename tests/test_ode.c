@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "ode/ode_engine.h"
+#include "ode/ode_probe.h"
 #include "reference/reference.h"
 #include "walkbench/law.h"
 #include "walkbench/run.h"
@@ -21,16 +22,13 @@ static void ode_geometry_is_the_model(void **state)
     wb_roles roles;
     const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
     wb_roles_init(&roles, &d, q0);
-    void *ctx = NULL;
-    wb_error err = {{0}};
-    ctx = create_engine(&d, &wb_engine_ode_forced, 1e-4, NULL, 0);
+    wb_engine eng = create_engine(&d, &wb_engine_ode_forced, 1e-4, NULL, 0);
     int checked = 0;
     for (int k = 0; k < 3000; ++k) {
-        wb_located ev;
-        assert_int_equal(wb_engine_ode_forced.advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
+        step_engine(&eng, &roles, 10.0, NULL);
         for (int i = 0; i < 2; ++i) {
             wb_ode_probe p;
-            wb_ode_probe_foot(ctx, i, &p);
+            wb_ode_probe_foot(eng.content, i, &p);
             if (!p.in_contact) continue;
             /* the leg's own coordinates, from its body */
             double q[4] = {p.hip[0], p.hip[1], 0, 0}, qd[4] = {p.hip_vel[0], p.hip_vel[1], 0, 0};
@@ -48,7 +46,7 @@ static void ode_geometry_is_the_model(void **state)
         }
     }
     assert_true(checked > 2000);
-    wb_engine_ode_forced.destroy(ctx);
+    wb_engine_destroy(&eng);
 }
 
 static void ode_forced_agrees_with_reference(void **state)
@@ -69,23 +67,20 @@ static void native_fidelity(const wb_desc *d, double dt, double *worst_implicit,
     const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
     wb_roles_init(&roles, d, q0);
     roles.role[1] = WB_STANCE; /* both feet loaded: more contact samples */
-    void *ctx = NULL;
-    wb_error err = {{0}};
-    ctx = create_engine(d, &wb_engine_ode_native, dt, NULL, 0);
+    wb_engine eng = create_engine(d, &wb_engine_ode_native, dt, NULL, 0);
     int n = 0;
     double sum_sq = 0.0, t = 0.0;
     *worst_implicit = 0.0;
     while (t < 1.0) {
-        wb_located ev;
         double q[4], qd[4];
-        assert_int_equal(wb_engine_ode_native.advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
-        wb_engine_ode_native.state(ctx, &t, q, qd);
+        step_engine(&eng, &roles, 10.0, NULL);
+        engine_state(&eng, &t, q, qd);
         wb_foot_force F[2];
-        wb_engine_ode_native.forces(ctx, &roles, F);
+        engine_forces(&eng, &roles, F);
         for (int i = 0; i < 2; ++i) {
             if (!(F[i].N > 1.0)) continue;
             wb_ode_probe p;
-            wb_ode_probe_foot(ctx, i, &p);
+            wb_ode_probe_foot(eng.content, i, &p);
             const double dn = F[i].delta;
             const double implicit = d->contact.k * sqrt(dn) * (dn + dt * p.rate_after) +
                                     d->contact.c * dn * sqrt(dn) * p.rate_after;
@@ -97,7 +92,7 @@ static void native_fidelity(const wb_desc *d, double dt, double *worst_implicit,
             }
         }
     }
-    wb_engine_ode_native.destroy(ctx);
+    wb_engine_destroy(&eng);
     assert_true(n > 500);
     *rms = sqrt(sum_sq / n);
 }
@@ -174,7 +169,7 @@ static algebra implicit_algebra(const wb_desc *d, double dt, const char *theta, 
     /* one pass: the rows linearize at the step's start (passes > 1
      * re-linearize at the end-of-step state: ode_implicit_passes_reach_the_law) */
     const char *prm[] = {"theta", theta, "passes", "1"};
-    void *ctx = create_engine(d, e, dt, prm, 2);
+    wb_engine eng = create_engine(d, e, dt, prm, 2);
     const double th = atof(theta);
     wb_roles roles;
     const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
@@ -184,14 +179,12 @@ static algebra implicit_algebra(const wb_desc *d, double dt, const char *theta, 
     double t = 0.0;
     while (t < T) {
         wb_ode_probe p0[2];
-        for (int i = 0; i < 2; ++i) wb_ode_probe_foot(ctx, i, &p0[i]);
-        wb_located ev;
-        wb_error err = {{0}};
-        assert_int_equal(e->advance(ctx, &roles, 100.0, &ev, &err), WB_OK);
+        for (int i = 0; i < 2; ++i) wb_ode_probe_foot(eng.content, i, &p0[i]);
+        step_engine(&eng, &roles, 100.0, NULL);
         double q[4], qd[4];
-        e->state(ctx, &t, q, qd);
+        engine_state(&eng, &t, q, qd);
         wb_foot_force F[2];
-        e->forces(ctx, &roles, F);
+        engine_forces(&eng, &roles, F);
         for (int i = 0; i < 2; ++i) {
             const wb_ode_probe *p = &p0[i];
             double Kt, Ct;
@@ -202,7 +195,7 @@ static algebra implicit_algebra(const wb_desc *d, double dt, const char *theta, 
                 continue;
             }
             wb_ode_probe p1;
-            wb_ode_probe_foot(ctx, i, &p1);
+            wb_ode_probe_foot(eng.content, i, &p1);
             const double arm[2] = {p->point[0] - p->com[0], p->point[1] - p->com[1]};
             const double v1 = p1.com_vel[0] - p1.omega * arm[1], r1 = -(p1.com_vel[1] + p1.omega * arm[0]);
             assert_near(p1.rate_after, r1, 1e-15);
@@ -223,7 +216,7 @@ static algebra implicit_algebra(const wb_desc *d, double dt, const char *theta, 
             a.worst_f = fmax(a.worst_f, fabs(F[i].f - fmin(fmax(flin, -bound), bound)) / F[i].N);
         }
     }
-    e->destroy(ctx);
+    wb_engine_destroy(&eng);
     return a;
 }
 
@@ -331,7 +324,7 @@ static void ode_implicit_passes_reach_the_law(void **state)
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
     const wb_engine_ops *e = &wb_engine_ode_implicit;
     const char *prm[] = {"theta", "1", "passes", "30", "pass_tol", "1e-10"};
-    void *ctx = create_engine(&d, e, 5e-4, prm, 3);
+    wb_engine eng = create_engine(&d, e, 5e-4, prm, 3);
     wb_roles roles;
     const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
     wb_roles_init(&roles, &d, q0);
@@ -339,13 +332,11 @@ static void ode_implicit_passes_reach_the_law(void **state)
     int n = 0, met = 0;
     double t = 0.0;
     while (t < 1.0) {
-        wb_located ev;
-        wb_error err = {{0}};
-        assert_int_equal(e->advance(ctx, &roles, 100.0, &ev, &err), WB_OK);
+        step_engine(&eng, &roles, 100.0, NULL);
         double q[4], qd[4];
-        e->state(ctx, &t, q, qd);
+        engine_state(&eng, &t, q, qd);
         wb_foot_force F[2];
-        e->forces(ctx, &roles, F);
+        engine_forces(&eng, &roles, F);
         for (int i = 0; i < 2; ++i) {
             if (!(F[i].N > 0)) continue;
             const double law = wb_law_normal(&d.contact, F[i].delta, F[i].delta_dot, NULL, NULL);
@@ -355,13 +346,13 @@ static void ode_implicit_passes_reach_the_law(void **state)
         }
     }
     wb_stat st[8];
-    const int ns = e->stats(ctx, st, 8);
+    const int ns = wb_engine_stats(&eng, st, 8);
     double solves = 0, unconverged = 0;
     for (int k = 0; k < ns; ++k) {
         if (!strcmp(st[k].name, "solves_per_contact_step")) solves = st[k].value;
         if (!strcmp(st[k].name, "unconverged_steps")) unconverged = st[k].value;
     }
-    e->destroy(ctx);
+    wb_engine_destroy(&eng);
     print_message("theta 1, passes <= 30: %d of %d contact samples carry the law at the step's end to "
                   "1e-9 N; %.2f solves per contact step, %.0f steps short of 1e-10\n",
                   met, n, solves, unconverged);
@@ -369,7 +360,7 @@ static void ode_implicit_passes_reach_the_law(void **state)
     assert_true(met >= 0.97 * n);
 }
 
-/* The bars of issue 10 on Table I over 20 s: at dt = 1e-4 step length and
+/* ode-implicit's bars on Table I over 20 s: at dt = 1e-4 step length and
  * period within 0.5 %, peak N and |f| within 3 %, period-1 at the bench's
  * tolerance; at the default 5e-4 within 1 % and 5 %, the friction's total
  * variation per step within 1.5 times the reference's (no chatter); and

@@ -153,24 +153,41 @@ char *slurp(const char *path, size_t *len)
     return wb_read_file(path, len);
 }
 
-void *create_engine(const wb_desc *d, const wb_engine_ops *e, double dt, const char *const *params, int n)
+wb_engine create_engine(const wb_desc *d, const wb_engine_ops *e, double dt, const char *const *params, int n)
 {
-    static _Thread_local wb_desc held[8];
-    static _Thread_local int next;
-    wb_desc *dd = &held[next++ % 8]; /* outlives the engine while fewer than 8 are alive */
-    *dd = *d;
+    wb_desc dd = *d; /* the engine copies what it needs */
     wb_error err = {{0}};
-    if (dt > 0 && wb_desc_set_param(dd, e->name, "dt", dt, "test", &err) != WB_OK) goto bad;
+    wb_engine eng;
+    memset(&eng, 0, sizeof eng);
+    if (dt > 0 && wb_desc_set_param(&dd, e->name, "dt", dt, "test", &err) != WB_OK) goto bad;
     for (int i = 0; i + 1 < 2 * n; i += 2)
-        if (wb_desc_add_setting(dd, e->name, params[i], params[i + 1], "test", &err) != WB_OK) goto bad;
-    wb_params p;
-    void *ctx = NULL;
-    if (wb_params_resolve(e, dd, &p, &err) != WB_OK || e->create(dd, &p, &ctx, &err) != WB_OK) goto bad;
-    return ctx;
+        if (wb_desc_add_setting(&dd, e->name, params[i], params[i + 1], "test", &err) != WB_OK) goto bad;
+    if (wb_engine_create(e, &dd, NULL, &eng, &err) != WB_OK) goto bad;
+    return eng;
 bad:
     print_error("%s: %s\n", e->name, err.msg);
     fail();
-    return NULL;
+    return eng;
+}
+
+void step_engine(wb_engine *eng, const wb_roles *roles, double t_stop, wb_located *ev)
+{
+    wb_located here;
+    wb_error err = {{0}};
+    if (wb_engine_advance(eng, roles, t_stop, ev ? ev : &here, &err) != WB_OK)
+        fail_msg("%s: advance failed: %s", eng->ops->name, err.msg);
+}
+
+void engine_state(const wb_engine *eng, double *t, double q[4], double qd[4])
+{
+    wb_error err = {{0}};
+    if (wb_engine_state(eng, t, q, qd, &err) != WB_OK) fail_msg("%s: state failed: %s", eng->ops->name, err.msg);
+}
+
+void engine_forces(const wb_engine *eng, const wb_roles *roles, wb_foot_force F[2])
+{
+    wb_error err = {{0}};
+    if (wb_engine_forces(eng, roles, F, &err) != WB_OK) fail_msg("%s: forces failed: %s", eng->ops->name, err.msg);
 }
 
 double ref_param(const char *name)

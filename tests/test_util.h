@@ -34,10 +34,17 @@ wb_desc load_scenario(const char *name, const char *const *sets, int n);
 wb_result run_engine(const wb_desc *d, const wb_engine_ops *e, double dt, double T,
                      wb_sample_fn fn, void *user);
 
-/* Creates engine e for d (copied; valid while fewer than 8 engines made
- * here are alive) at dt (0: its default) with n more parameter settings
- * params[2i] = params[2i + 1]; fails the test if it cannot. */
-void *create_engine(const wb_desc *d, const wb_engine_ops *e, double dt, const char *const *params, int n);
+/* Creates engine e for d at dt (0: its default) with n more parameter
+ * settings params[2i] = params[2i + 1]; fails the test if it cannot.  To
+ * be destroyed with wb_engine_destroy. */
+wb_engine create_engine(const wb_desc *d, const wb_engine_ops *e, double dt, const char *const *params, int n);
+
+/* The engine hooks (engine.h's wrappers), each failing the test, with the
+ * engine's message, when the hook fails: one advance towards t_stop (ev
+ * nullable), the state, the forces for the roles given. */
+void step_engine(wb_engine *eng, const wb_roles *roles, double t_stop, wb_located *ev);
+void engine_state(const wb_engine *eng, double *t, double q[4], double qd[4]);
+void engine_forces(const wb_engine *eng, const wb_roles *roles, wb_foot_force F[2]);
 
 /* The reference engine's default of parameter name (e.g. "rtol"). */
 double ref_param(const char *name);

@@ -6,20 +6,26 @@
 #include <stdlib.h>
 #include <string.h>
 
-void wb_leg_initial_body(const wb_desc *d, int leg, wb_body_state *b)
+void wb_leg_body(const wb_desc *d, int leg, const double q[4], const double qd[4], wb_body_state *b)
 {
     const wb_leg *L = &d->leg[leg];
-    const double th = leg ? d->init.theta2 : d->init.theta1;
-    const double w = leg ? d->init.omega2 : d->init.omega1;
+    const double th = q[WB_TH1 + leg], w = qd[WB_TH1 + leg];
     const double s = sin(th), c = cos(th);
-    b->com[0] = d->init.x0 + L->c * s;
-    b->com[1] = d->init.y0 - L->c * c;
+    b->com[0] = q[WB_X0] + L->c * s;
+    b->com[1] = q[WB_Y0] - L->c * c;
     b->com[2] = 0.0;
     b->theta = th;
-    b->v[0] = d->init.vx0 + L->c * w * c;
-    b->v[1] = d->init.vy0 + L->c * w * s;
+    b->v[0] = qd[WB_X0] + L->c * w * c;
+    b->v[1] = qd[WB_Y0] + L->c * w * s;
     b->v[2] = 0.0;
     b->omega = w;
+}
+
+void wb_leg_initial_body(const wb_desc *d, int leg, wb_body_state *b)
+{
+    const wb_initial *s = &d->init;
+    const double q[4] = {s->x0, s->y0, s->theta1, s->theta2}, qd[4] = {s->vx0, s->vy0, s->omega1, s->omega2};
+    wb_leg_body(d, leg, q, qd, b);
 }
 
 double wb_unwrap_angle(double raw, double prev)

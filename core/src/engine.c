@@ -85,7 +85,9 @@ int wb_engine_mass_matrix(const wb_engine *e, double M[4][4], wb_error *err)
 int wb_engine_set_state(wb_engine *e, const double q[4], const double qd[4], wb_error *err)
 {
     if (!e->ops->set_state) return unsupported(e->ops, "setting the state", err);
-    return e->ops->set_state(e->content, q, qd, err);
+    const int rc = e->ops->set_state(e->content, q, qd, err);
+    if (rc == WB_OK) e->advances = 0; /* as if created there: forces_at_start again */
+    return rc;
 }
 
 int wb_engine_snippets(const wb_engine *e, wb_snippet *out, int max)

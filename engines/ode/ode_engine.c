@@ -92,11 +92,10 @@ static void ode_init_once(void)
 
 /* ---- the walker ----------------------------------------------------------- */
 
-/* Puts leg i's body at MODEL.md §8's initial state. */
-static void place_leg(ode_eng *E, int i)
+/* Puts leg i's body at b (adapter.h's wb_leg_body). */
+static void place_leg(ode_eng *E, int i, const wb_body_state *bs)
 {
-    wb_body_state b;
-    wb_leg_initial_body(&E->d, i, &b);
+    const wb_body_state b = *bs;
     dBodySetPosition(E->body[i], b.com[0], b.com[1], b.com[2]);
     dMatrix3 R;
     dRFromAxisAndAngle(R, 0, 0, 1, b.theta);
@@ -278,7 +277,9 @@ static void build_world(void *arg)
         dBodySetAutoDisableFlag(E->body[i], 0);
         dBodySetDamping(E->body[i], 0.0, 0.0);
         dBodySetGyroscopicMode(E->body[i], 0); /* planar: no gyroscopic term */
-        place_leg(E, i);
+        wb_body_state b;
+        wb_leg_initial_body(d, i, &b);
+        place_leg(E, i, &b);
         const wb_foot_def *fd = &d->foot;
         if (fd->shape == WB_FOOT_CAPSULE)
             E->foot[i] = dCreateCapsule(0, fd->radius, fd->length);
@@ -641,6 +642,29 @@ static int ode_forces_at_start(const void *content, const wb_roles *roles, wb_fo
     return ode_guarded(E->name, forces_at_start_body, &c, err);
 }
 
+typedef struct ode_new_state {
+    ode_eng *E;
+    const double *q, *qd;
+} ode_new_state;
+
+static void set_state_body(void *arg)
+{
+    const ode_new_state *c = arg;
+    for (int i = 0; i < 2; ++i) {
+        wb_body_state b;
+        wb_leg_body(&c->E->d, i, c->q, c->qd, &b);
+        place_leg(c->E, i, &b);
+    }
+    memset(c->E->applied, 0, sizeof c->E->applied);
+}
+
+static int ode_set_state(void *content, const double q[4], const double qd[4], wb_error *err)
+{
+    ode_eng *E = content;
+    ode_new_state c = {E, q, qd};
+    return ode_guarded(E->name, set_state_body, &c, err);
+}
+
 static int ode_fault(void *content, wb_engine_call call, wb_error *err)
 {
     (void)err;
@@ -673,7 +697,8 @@ static int ode_stats(const void *content, wb_stat *out, int max)
                                .params = PARAMS, .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]), \
                                .create = ode_create, .advance = ode_advance, .state = ode_state,    \
                                .forces = ode_forces, .destroy = ode_destroy, .stats = ode_stats,    \
-                               .planarity = ode_planarity, .fault = ode_fault, __VA_ARGS__}
+                               .planarity = ode_planarity, .set_state = ode_set_state, .fault = ode_fault, \
+                               __VA_ARGS__}
 
 ODE_ENGINE(wb_engine_ode_forced, "ode-forced", WB_MODE_FORCED, 0, ode_forced_params,
            "the paper's law applied as forces at ODE's contact points", .forces_at_start = NULL);

@@ -38,6 +38,7 @@ typedef struct ref {
     char cv_msg[WB_ERROR_LEN]; /* CVODE's last error message */
     wb_pose pose;           /* scratch, with the slope's trigonometry set once */
     int at_root;            /* the last CVode call returned at a root */
+    int fault;              /* the fault hook's: the next advance asks CVODE for a stop time behind it */
     long base[7];           /* counters from before the last CVodeReInit */
 } ref;
 
@@ -389,6 +390,9 @@ static int ref_advance(void *content, const wb_roles *roles, double t_stop, wb_l
     R->roles = roles; /* read by the right-hand side during this call */
     ev->n = 0;
     if (!ok(R, CVodeSetStopTime(R->cvode, t_stop), "CVodeSetStopTime", err)) return WB_ERR_SOLVER;
+    if (R->fault && /* a stop time behind the solution: CVODE refuses it (CV_ILL_INPUT) */
+        !ok(R, CVodeSetStopTime(R->cvode, R->t - 1.0), "CVodeSetStopTime", err))
+        return WB_ERR_SOLVER;
     double t = R->t;
     int flag = CVode(R->cvode, t_stop, R->y, &t, CV_ONE_STEP);
     if (flag == CV_ILL_INPUT && R->at_root) {
@@ -469,6 +473,16 @@ static int ref_stats(const void *content, wb_stat *out, int max)
     return n;
 }
 
+static int ref_fault(void *content, wb_engine_call call, wb_error *err)
+{
+    ref *R = content;
+    if (call != WB_CALL_ADVANCE)
+        return wb_fail(err, WB_ERR_UNSUPPORTED, "reference: its state is CVODE's own vector and its forces the "
+                                                "law evaluated here: no library call there can fail");
+    R->fault = 1;
+    return WB_OK;
+}
+
 const wb_engine_ops wb_engine_reference = {
     .name = "reference",
     .summary = "the paper's equations, SUNDIALS CVODE (BDF, Newton, dense, analytic Jacobian), events by root-finding",
@@ -486,4 +500,5 @@ const wb_engine_ops wb_engine_reference = {
     /* no planarity: its state is the paper's planar q, nothing can leave the plane */
     .stats = ref_stats,
     .set_state = ref_set_state,
+    .fault = ref_fault,
 };

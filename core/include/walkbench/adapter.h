@@ -52,6 +52,12 @@ typedef struct wb_body_state {
     double omega;   /**< angular velocity about +Z [rad/s] */
 } wb_body_state;
 
+/** Leg `leg`'s (0 or 1) body at the paper's state (q, qd) [m, rad, m/s,
+ *  rad/s]: com = (x0 + c sin th, y0 - c cos th, 0), v = (vx0 + c w cos th,
+ *  vy0 + c w sin th, 0), theta = th, omega = w, with th and w the leg's
+ *  angle and rate (MODEL.md §8).  Pure. */
+void wb_leg_body(const wb_desc *d, int leg, const double q[4], const double qd[4], wb_body_state *b);
+
 /** Leg `leg`'s (0 or 1) body at the description's [initial] state:
  *  com = (x0 + c sin th, y0 - c cos th, 0), v = (vx0 + c w cos th,
  *  vy0 + c w sin th, 0), theta = th, omega = w (MODEL.md §8).  Pure. */
