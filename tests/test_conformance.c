@@ -771,6 +771,7 @@ static const char *excluded_set_state(const wb_engine_ops *e)
 
 static const char *excluded_mass_matrix(const wb_engine_ops *e)
 {
+    if (e == &wb_engine_reference) return "it integrates the paper's equations: its mass matrix is the one compared with";
     if (!e->mass_matrix)
         return "its library gives no mass matrix of the walker's coordinates (maximal coordinates: bodies "
                "held by joints), so it has no mass_matrix hook";
