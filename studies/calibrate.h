@@ -51,7 +51,7 @@ enum {
     WB_CALIB_MAX_SNIPPETS = 8
 };
 
-/* ---- the objective's weights ------------------------------------------------- */
+/* ---- the objective's weights (calibrate.c) ------------------------------------ */
 
 typedef struct wb_calib_weights {
     double length, period, normal, friction; /**< of each figure's squared relative error; >= 0, not all 0 */
@@ -65,7 +65,7 @@ wb_calib_weights wb_calib_weights_default(void);
  *  over *w; WB_ERR_INPUT naming the bad item. */
 int wb_calib_weights_parse(const char *text, wb_calib_weights *w, wb_error *err);
 
-/* ---- the search space ------------------------------------------------------------ */
+/* ---- the search space (calibrate_space.c) ------------------------------------------ */
 
 /** A mode's fitted parameters and where they are searched. */
 typedef struct wb_calib_space {
@@ -89,7 +89,15 @@ int wb_calib_check_engine(const wb_engine_ops *e, wb_error *err);
 int wb_calib_space_init(wb_calib_space *s, const wb_engine_ops *e, const char *const *bounds, int nbounds,
                         wb_error *err);
 
-/* ---- the optimizer ---------------------------------------------------------------- */
+/** The search's coordinate of s's parameter k at value [its unit]: log10
+ *  of it for a log-domain parameter, the value itself otherwise.  Pure. */
+double wb_calib_space_coord(const wb_calib_space *s, int k, double value);
+
+/** The value [unit] of s's parameter k at coordinate coord: the inverse of
+ *  wb_calib_space_coord (10^coord, or coord).  Pure. */
+double wb_calib_space_value(const wb_calib_space *s, int k, double coord);
+
+/* ---- the optimizer (calibrate_search.c) --------------------------------------------- */
 
 typedef enum wb_calib_method {
     WB_CALIB_NELDERMEAD = 0, /**< NLopt LN_NELDERMEAD (default: robust to the jumps of a fall or a bounce) */
