@@ -10,6 +10,56 @@
 #include "options.h"
 #include "walkbench/report.h"
 
+/* --weights' "KEY=W,KEY=W,..." over *w (keys length, period, normal,
+ * friction, fall).  WB_OK, or WB_ERR_INPUT naming the option and the bad
+ * item; *w is unchanged then. */
+static int parse_weights(const char *text, wb_calib_weights *w, wb_error *err)
+{
+    static const char *const keys[] = {"length", "period", "normal", "friction", "fall"};
+    wb_calib_weights out = *w;
+    double *dst[] = {&out.length, &out.period, &out.normal, &out.friction, &out.fall};
+    const char *p = text;
+    while (*p) {
+        const char *end = strchr(p, ',');
+        const size_t n = end ? (size_t)(end - p) : strlen(p);
+        char item[64];
+        if (n == 0 || n >= sizeof item)
+            return wb_fail(err, WB_ERR_INPUT, "--weights %s: expected KEY=W,... (keys length, period, normal, "
+                                              "friction, fall)", text);
+        memcpy(item, p, n);
+        item[n] = '\0';
+        char *eq = strchr(item, '=');
+        int k = -1;
+        if (eq) {
+            *eq = '\0';
+            for (int i = 0; i < 5; ++i)
+                if (!strcmp(item, keys[i])) k = i;
+        }
+        char *num_end = NULL;
+        const double v = eq ? strtod(eq + 1, &num_end) : NAN;
+        if (k < 0 || !eq || num_end == eq + 1 || *num_end || !isfinite(v) || v < 0 || (k == 4 && !(v > 0)))
+            return wb_fail(err, WB_ERR_INPUT,
+                           "--weights: '%.*s': expected KEY=W with KEY one of length, period, normal, friction "
+                           "(W >= 0) or fall (W > 0)", (int)n, p);
+        *dst[k] = v;
+        p += n + (end ? 1 : 0);
+    }
+    if (!(out.length + out.period + out.normal + out.friction > 0))
+        return wb_fail(err, WB_ERR_INPUT, "--weights %s: the four figures' weights are all zero", text);
+    *w = out;
+    return WB_OK;
+}
+
+/* Prints the message of a value's parser (which begins with the value)
+ * after the option that gave the value, as one wb_error holds it. */
+static int refuse(const char *option, const wb_error *err)
+{
+    wb_error full = {{0}};
+    wb_fail(&full, WB_ERR_INPUT, "%s %s", option, err->msg);
+    fprintf(stderr, "walkbench calibrate: %s\n", full.msg);
+    return EXIT_INPUT;
+}
+
 static int run(const cli_command *c, cli_args *a)
 {
     const char *const *scen;
@@ -26,22 +76,22 @@ static int run(const cli_command *c, cli_args *a)
     if (!e) return EXIT_INPUT;
     wb_error err = {{0}};
     wb_calib_space space;
-    if (wb_calib_space_init(&space, e, a->bounds, a->nbounds, &err) != WB_OK) {
+    if (wb_calib_space_init(&space, e, NULL, 0, &err) != WB_OK) {
         fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
         return EXIT_INPUT;
     }
+    for (int b = 0; b < a->nbounds; ++b)
+        if (wb_calib_space_bound(&space, a->bounds[b], &err) != WB_OK) return refuse("--bounds", &err);
     wb_calib_plan plan = {.engine = e, .fit_names = scen, .nfit = nscen, .weights = wb_calib_weights_default(),
                           .bounds = a->bounds, .nbounds = a->nbounds, .opts = wb_calib_opts_default(),
                           .jobs = cli_jobs(a), .time = (a->given & O_TIME) ? a->time : 0.0,
                           .progress = isatty(STDERR_FILENO) ? 2 : 1};
-    if (a->weights && wb_calib_weights_parse(a->weights, &plan.weights, &err) != WB_OK) {
+    if (a->weights && parse_weights(a->weights, &plan.weights, &err) != WB_OK) {
         fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
         return EXIT_INPUT;
     }
-    if (a->optimizer && wb_calib_method_parse(a->optimizer, &plan.opts.method, &err) != WB_OK) {
-        fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
-        return EXIT_INPUT;
-    }
+    if (a->optimizer && wb_calib_method_parse(a->optimizer, &plan.opts.method, &err) != WB_OK)
+        return refuse("--optimizer", &err);
     if (a->max_evals > 0) plan.opts.max_evals = (int)a->max_evals;
     if (a->nheldout == 1 && !strcmp(a->heldout[0], "none")) plan.no_heldout = 1;
     else {

@@ -34,43 +34,6 @@ wb_calib_weights wb_calib_weights_default(void)
     return (wb_calib_weights){.length = 1, .period = 1, .normal = 1, .friction = 1, .fall = 10};
 }
 
-int wb_calib_weights_parse(const char *text, wb_calib_weights *w, wb_error *err)
-{
-    static const char *const keys[] = {"length", "period", "normal", "friction", "fall"};
-    wb_calib_weights out = *w;
-    double *dst[] = {&out.length, &out.period, &out.normal, &out.friction, &out.fall};
-    const char *p = text;
-    while (*p) {
-        const char *end = strchr(p, ',');
-        const size_t n = end ? (size_t)(end - p) : strlen(p);
-        char item[64];
-        if (n == 0 || n >= sizeof item)
-            return wb_fail(err, WB_ERR_INPUT, "--weights %s: expected KEY=W,... (keys length, period, normal, "
-                                              "friction, fall)", text);
-        memcpy(item, p, n);
-        item[n] = '\0';
-        char *eq = strchr(item, '=');
-        int k = -1;
-        if (eq) {
-            *eq = '\0';
-            for (int i = 0; i < 5; ++i)
-                if (!strcmp(item, keys[i])) k = i;
-        }
-        char *num_end = NULL;
-        const double v = eq ? strtod(eq + 1, &num_end) : NAN;
-        if (k < 0 || !eq || num_end == eq + 1 || *num_end || !isfinite(v) || v < 0 || (k == 4 && !(v > 0)))
-            return wb_fail(err, WB_ERR_INPUT,
-                           "--weights: '%.*s': expected KEY=W with KEY one of length, period, normal, friction "
-                           "(W >= 0) or fall (W > 0)", (int)n, p);
-        *dst[k] = v;
-        p += n + (end ? 1 : 0);
-    }
-    if (!(out.length + out.period + out.normal + out.friction > 0))
-        return wb_fail(err, WB_ERR_INPUT, "--weights %s: the four figures' weights are all zero", text);
-    *w = out;
-    return WB_OK;
-}
-
 /* ---- runs ------------------------------------------------------------------------------- */
 
 wb_calib_errors wb_calib_score(const wb_calib_figures *ref, const wb_calib_figures *x, const wb_calib_weights *w)

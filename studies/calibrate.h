@@ -4,9 +4,9 @@
  * set once, as a stock-simulator user sets them) is fitted to the
  * reference on a set of scenarios: the parameters its table marks
  * WB_PARAM_FIT (kp and kd for ODE, Bullet and MuJoCo), within their
- * physical bounds (fit_lo, fit_hi, narrowed by `--bounds`), in the log
- * domain where the table says WB_PARAM_LOG, by a derivative-free local
- * method of NLopt.  Nothing here names an engine: any mode with
+ * physical bounds (fit_lo, fit_hi, narrowed by the caller's bounds), in
+ * the log domain where the table says WB_PARAM_LOG, by a derivative-free
+ * local method of NLopt.  Nothing here names an engine: any mode with
  * WB_MODE_NATIVE_FIXED and fitted parameters in the registry is
  * calibrated the same way.
  *
@@ -31,6 +31,10 @@
  * and 0.04 and at k = 0.5e6 and 1.5e6, each from a settled state of the
  * reference (continued there from the first scenario's gait) -- and the
  * fitted values as snippets for the user's own setup, each read back.
+ *
+ * The parsers here read values ("kp=1e3:1e6", "bobyqa"), not command
+ * lines: their messages begin with the value, and a caller that took it
+ * from an option puts the option's name before them.
  */
 #ifndef WALKBENCH_CALIBRATE_H
 #define WALKBENCH_CALIBRATE_H
@@ -61,10 +65,6 @@ typedef struct wb_calib_weights {
 /** 1, 1, 1, 1 and a fall 10. */
 wb_calib_weights wb_calib_weights_default(void);
 
-/** Parses "KEY=W,KEY=W,..." (keys length, period, normal, friction, fall)
- *  over *w; WB_ERR_INPUT naming the bad item. */
-int wb_calib_weights_parse(const char *text, wb_calib_weights *w, wb_error *err);
-
 /* ---- the search space (calibrate_space.c) ------------------------------------------ */
 
 /** A mode's fitted parameters and where they are searched. */
@@ -81,13 +81,23 @@ typedef struct wb_calib_space {
  *  modes of the registry that can. */
 int wb_calib_check_engine(const wb_engine_ops *e, wb_error *err);
 
-/** e's fitted parameters with their table's bounds, each narrowed by a
- *  bounds[i] "KEY=LO:HI" [unit].  WB_ERR_INPUT for an engine that cannot
- *  be calibrated, an unknown or unfitted KEY, LO >= HI, a bound outside the
- *  parameter's range [lo, hi], or LO <= 0 for a log-domain parameter --
- *  and for a table whose own fit bounds are so. */
+/** e's fitted parameters with their table's bounds, then
+ *  wb_calib_space_bound of each bounds[i] (nullable when nbounds is 0), in
+ *  order.  WB_ERR_INPUT for an engine that cannot be calibrated
+ *  (wb_calib_check_engine), a table whose own fit bounds fail a bound's
+ *  checks (the message beginning "the parameter table"), or a bad
+ *  bounds[i]. */
 int wb_calib_space_init(wb_calib_space *s, const wb_engine_ops *e, const char *const *bounds, int nbounds,
                         wb_error *err);
+
+/** Narrows the search of s's parameter KEY to [LO, HI] [its unit] by bound
+ *  "KEY=LO:HI"; a real parameter of the mode that s does not fit yet (dt
+ *  aside) joins the fit, in the log domain when LO > 0.  WB_ERR_INPUT (s
+ *  is then not to be searched) for a text not of that form, a KEY that is
+ *  no such parameter, a fit that would exceed WB_CALIB_MAX_PARAMS,
+ *  LO >= HI, a bound outside the parameter's range [lo, hi], or LO <= 0
+ *  for a log-domain parameter: the message begins with bound. */
+int wb_calib_space_bound(wb_calib_space *s, const char *bound, wb_error *err);
 
 /** The search's coordinate of s's parameter k at value [its unit]: log10
  *  of it for a log-domain parameter, the value itself otherwise.  Pure. */
@@ -113,8 +123,12 @@ typedef enum wb_calib_method {
  *  repeats exactly). */
 #define WB_CALIB_SEED 1
 
-/** "neldermead", "bobyqa", "cobyla", "sbplx", "crs2". */
+/** "neldermead", "bobyqa", "cobyla", "sbplx", "crs2" ("?" for no method). */
 const char *wb_calib_method_name(wb_calib_method m);
+
+/** The method named name (wb_calib_method_name) into *m.  WB_OK, or
+ *  WB_ERR_INPUT, *m unchanged, the message beginning with name and listing
+ *  the names. */
 int wb_calib_method_parse(const char *name, wb_calib_method *m, wb_error *err);
 
 /** The stopping rule and the start (in the search's coordinates: log10 of
@@ -280,7 +294,8 @@ void wb_calib_result_free(wb_calib_result *r);
 int wb_calib_write(const wb_calib_plan *p, const wb_calib_result *r, const char *dir, wb_error *err);
 
 /** The "settings" object of calibrate.json: {ENGINE: {dt, KEY: value...}}
- *  (cJSON, caller frees), what `--settings` loads. */
+ *  (cJSON, caller frees), what wb_settings_load (walkbench/scenario.h)
+ *  adds to a scenario. */
 struct cJSON *wb_calib_settings_json(const wb_calib_space *s, double dt, const double values[]);
 
 /* ---- snippets (calibrate_snippets.c) -------------------------------------------------- */

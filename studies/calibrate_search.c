@@ -29,7 +29,7 @@ int wb_calib_method_parse(const char *name, wb_calib_method *m, wb_error *err)
             *m = (wb_calib_method)i;
             return WB_OK;
         }
-    return wb_fail(err, WB_ERR_INPUT, "--optimizer %s: expected neldermead, bobyqa, cobyla, sbplx or crs2", name);
+    return wb_fail(err, WB_ERR_INPUT, "%s: expected neldermead, bobyqa, cobyla, sbplx or crs2", name);
 }
 
 wb_calib_opts wb_calib_opts_default(void)

@@ -35,7 +35,7 @@ int wb_calib_check_engine(const wb_engine_ops *e, wb_error *err)
                                       "(calibrated modes built in: %s)", e->name, list[0] ? list : "none");
 }
 
-/* Checks one parameter's search bounds. */
+/* Checks one parameter's search bounds; origin begins the message. */
 static int check_bounds(const wb_engine_ops *e, const wb_param_def *p, double lo, double hi, int log_domain,
                         const char *origin, wb_error *err)
 {
@@ -72,48 +72,51 @@ int wb_calib_space_init(wb_calib_space *s, const wb_engine_ops *e, const char *c
             return WB_ERR_INPUT;
         s->n++;
     }
-    for (int b = 0; b < nbounds; ++b) {
-        const char *t = bounds[b], *eq = strchr(t, '=');
-        char key[48];
-        const size_t nk = eq ? (size_t)(eq - t) : 0;
-        char *mid = NULL, *end = NULL;
-        const double lo = eq ? strtod(eq + 1, &mid) : NAN;
-        const double hi = mid && *mid == ':' ? strtod(mid + 1, &end) : NAN;
-        if (!eq || nk == 0 || nk >= sizeof key || mid == eq + 1 || !end || end == mid + 1 || *end)
-            return wb_fail(err, WB_ERR_INPUT, "--bounds %s: expected KEY=LO:HI", t);
-        memcpy(key, t, nk);
-        key[nk] = '\0';
-        int k = -1;
-        for (int i = 0; i < s->n; ++i)
-            if (!strcmp(e->params[s->index[i]].name, key)) k = i;
-        /* another real parameter of the mode joins the fit, searched in
-         * the log domain when its bounds are positive */
-        const int other = k < 0 ? wb_param_index(e, key) : -1;
-        if (other >= 0 && e->params[other].type == WB_PARAM_REAL && strcmp(key, "dt") != 0) {
-            if (s->n == WB_CALIB_MAX_PARAMS)
-                return wb_fail(err, WB_ERR_INPUT, "--bounds %s: more than %d fitted parameters", t,
-                               WB_CALIB_MAX_PARAMS);
-            k = s->n++;
-            s->index[k] = other;
-            s->log[k] = lo > 0;
-        }
-        if (k < 0) {
-            char list[256] = "";
-            for (int i = 0; i < s->n; ++i) {
-                const size_t n = strlen(list);
-                snprintf(list + n, sizeof list - n, "%s%s", i ? ", " : "", e->params[s->index[i]].name);
-            }
-            return wb_fail(err, WB_ERR_INPUT,
-                           "--bounds %s: %s has no real parameter %s to fit besides dt (it fits: %s)", t, e->name,
-                           key, list);
-        }
-        char origin[96];
-        snprintf(origin, sizeof origin, "--bounds %.80s", t);
-        if (check_bounds(e, &e->params[s->index[k]], lo, hi, s->log[k], origin, err) != WB_OK)
-            return WB_ERR_INPUT;
-        s->lo[k] = lo;
-        s->hi[k] = hi;
+    for (int b = 0; b < nbounds; ++b)
+        if (wb_calib_space_bound(s, bounds[b], err) != WB_OK) return WB_ERR_INPUT;
+    return WB_OK;
+}
+
+int wb_calib_space_bound(wb_calib_space *s, const char *bound, wb_error *err)
+{
+    const wb_engine_ops *e = s->engine;
+    const char *t = bound, *eq = strchr(t, '=');
+    char key[48];
+    const size_t nk = eq ? (size_t)(eq - t) : 0;
+    char *mid = NULL, *end = NULL;
+    const double lo = eq ? strtod(eq + 1, &mid) : NAN;
+    const double hi = mid && *mid == ':' ? strtod(mid + 1, &end) : NAN;
+    if (!eq || nk == 0 || nk >= sizeof key || mid == eq + 1 || !end || end == mid + 1 || *end)
+        return wb_fail(err, WB_ERR_INPUT, "%s: expected KEY=LO:HI", t);
+    memcpy(key, t, nk);
+    key[nk] = '\0';
+    int k = -1;
+    for (int i = 0; i < s->n; ++i)
+        if (!strcmp(e->params[s->index[i]].name, key)) k = i;
+    /* another real parameter of the mode joins the fit, searched in the
+     * log domain when its bounds are positive */
+    const int other = k < 0 ? wb_param_index(e, key) : -1;
+    if (other >= 0 && e->params[other].type == WB_PARAM_REAL && strcmp(key, "dt") != 0) {
+        if (s->n == WB_CALIB_MAX_PARAMS)
+            return wb_fail(err, WB_ERR_INPUT, "%s: more than %d fitted parameters", t, WB_CALIB_MAX_PARAMS);
+        k = s->n++;
+        s->index[k] = other;
+        s->log[k] = lo > 0;
     }
+    if (k < 0) {
+        char list[256] = "";
+        for (int i = 0; i < s->n; ++i) {
+            const size_t n = strlen(list);
+            snprintf(list + n, sizeof list - n, "%s%s", i ? ", " : "", e->params[s->index[i]].name);
+        }
+        return wb_fail(err, WB_ERR_INPUT, "%s: %s has no real parameter %s to fit besides dt (it fits: %s)", t,
+                       e->name, key, list);
+    }
+    char origin[96];
+    snprintf(origin, sizeof origin, "%.80s", t);
+    if (check_bounds(e, &e->params[s->index[k]], lo, hi, s->log[k], origin, err) != WB_OK) return WB_ERR_INPUT;
+    s->lo[k] = lo;
+    s->hi[k] = hi;
     return WB_OK;
 }
 

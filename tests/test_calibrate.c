@@ -199,13 +199,14 @@ static void default_outside_bounds_starts_in_middle(void **state)
     wb_calib_result_free(&r);
 }
 
-/* Issue 14's bar on the shipped calibration: scenarios/calibrated/
+/* The bar the shipped calibration must clear: scenarios/calibrated/
  * ode-native-fixed.json's settings, run on Table I at the mode's dt
  * against the reference (the CVODE core, the law itself), cut the
  * step-length and the peak-N error each at least in half against the
  * static-penetration settings, by the calibration's own measure (means of
- * the last 20 steps).  The halving is the issue's requirement, not a
- * number from a run: a regenerated file that loses it fails here. */
+ * the last 20 steps).  The halving is the bar the calibration was made
+ * for, not a number from a run: a regenerated file that loses it fails
+ * here. */
 static void shipped_ode_calibration_halves_both_errors(void **state)
 {
     (void)state;
@@ -515,7 +516,9 @@ static void fitted_solimp_loads_back(void **state)
 }
 
 /* An engine without a fixed native mode, and bad bounds, are refused with
- * messages that say what is wrong; bad weights and optimizers too. */
+ * messages that say what is wrong; bad weights and optimizers too.  The
+ * study's parsers name the value (a bound, a method), the CLI puts the
+ * option before it. */
 static void bad_input_is_a_clear_error(void **state)
 {
     (void)state;
@@ -543,39 +546,61 @@ static void bad_input_is_a_clear_error(void **state)
     assert_int_equal(s.n, 4); /* kp, kd, max_vel, then the added one */
     assert_string_equal(wb_engine_find("ode-native-fixed")->params[s.index[3]].name, "min_depth");
     assert_true(s.lo[3] == 0 && s.hi[3] == 1e-3 && !s.log[3]);
+    /* one bound at a time, the message beginning with it */
+    assert_int_equal(wb_calib_space_init(&s, wb_engine_find("ode-native-fixed"), NULL, 0, &err), WB_OK);
+    assert_int_equal(wb_calib_space_bound(&s, "kd=5:1", &err), WB_ERR_INPUT);
+    assert_string_equal(err.msg, "kd=5:1: ode-native-fixed.kd: bounds 5:1: expected LO < HI, both finite");
 
-    wb_calib_weights w = wb_calib_weights_default();
-    assert_int_equal(wb_calib_weights_parse("normal=2,fall=100", &w, &err), WB_OK);
-    assert_true(w.normal == 2 && w.fall == 100 && w.length == 1);
-    const char *bad_w[] = {"foo=1", "fall=0", "length=0,period=0,normal=0,friction=0", "normal=-1", "normal",
-                           "normal=2x", ""};
-    for (int i = 0; i < 7; ++i) {
-        wb_calib_weights v = wb_calib_weights_default();
-        const int rc = wb_calib_weights_parse(bad_w[i], &v, &err);
-        if (bad_w[i][0]) assert_int_equal(rc, WB_ERR_INPUT);
-    }
     wb_calib_method m;
     assert_int_equal(wb_calib_method_parse("bobyqa", &m, &err), WB_OK);
     assert_int_equal(m, WB_CALIB_BOBYQA);
     assert_int_equal(wb_calib_method_parse("newton", &m, &err), WB_ERR_INPUT);
+    assert_string_equal(err.msg, "newton: expected neldermead, bobyqa, cobyla, sbplx or crs2");
 
     /* the CLI: exit status 2, the message on stderr */
     char buf[4096];
     const char *a1[] = {"walkbench", "calibrate", "--engine", "bullet-native", NULL};
     assert_int_equal(run_cli(a1, NULL, buf, sizeof buf), 2);
     assert_non_null(strstr(buf, "bullet-native is a native mode"));
-    const char *a2[] = {"walkbench", "calibrate", "--engine", "ode-native-fixed", "--bounds", "kd=5:1", NULL};
-    assert_int_equal(run_cli(a2, NULL, buf, sizeof buf), 2);
-    assert_non_null(strstr(buf, "expected LO < HI"));
     const char *a3[] = {"walkbench", "calibrate", NULL};
     assert_int_equal(run_cli(a3, NULL, buf, sizeof buf), 2);
     assert_non_null(strstr(buf, "--engine is required"));
+    /* each bad value refused before any run, the whole message on stderr */
+    static const struct {
+        const char *option, *value, *msg;
+    } bad[] = {
+        {"--bounds", "kd=5:1", "--bounds kd=5:1: ode-native-fixed.kd: bounds 5:1: expected LO < HI, both finite"},
+        {"--bounds", "kp", "--bounds kp: expected KEY=LO:HI"},
+        {"--bounds", "kq=1:2", "--bounds kq=1:2: ode-native-fixed has no real parameter kq to fit besides dt "
+                               "(it fits: kp, kd, max_vel)"},
+        {"--optimizer", "newton", "--optimizer newton: expected neldermead, bobyqa, cobyla, sbplx or crs2"},
+        {"--weights", "foo=1", "--weights: 'foo=1': expected KEY=W with KEY one of length, period, normal, "
+                               "friction (W >= 0) or fall (W > 0)"},
+        {"--weights", "normal=2,fall=0", "--weights: 'fall=0': expected KEY=W"},
+        {"--weights", "normal=-1", "--weights: 'normal=-1': expected KEY=W"},
+        {"--weights", "normal", "--weights: 'normal': expected KEY=W"},
+        {"--weights", "normal=2x", "--weights: 'normal=2x': expected KEY=W"},
+        {"--weights", "normal=1,,fall=2", "--weights normal=1,,fall=2: expected KEY=W,... (keys length, period, "
+                                          "normal, friction, fall)"},
+        {"--weights", "length=0,period=0,normal=0,friction=0",
+         "--weights length=0,period=0,normal=0,friction=0: the four figures' weights are all zero"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        const char *a[] = {"walkbench", "calibrate", "--engine", "ode-native-fixed", bad[i].option, bad[i].value,
+                           NULL};
+        char want[512];
+        snprintf(want, sizeof want, "walkbench calibrate: %s", bad[i].msg);
+        assert_int_equal(run_cli(a, NULL, buf, sizeof buf), 2);
+        if (!strstr(buf, want)) print_error("'%s' lacks '%s'\n", buf, want);
+        assert_non_null(strstr(buf, want));
+    }
 }
 
 /* ---- the CLI end to end ------------------------------------------------------------------- */
 
-/* A short calibration writes calibrate.json, whose settings `run
- * --settings` loads: the run's parameters are the fitted ones. */
+/* A short calibration writes calibrate.json, with the objective's weights
+ * as --weights set them, and settings that `run --settings` loads: the
+ * run's parameters are the fitted ones. */
 static void cli_calibrate_then_run_with_settings(void **state)
 {
     (void)state;
@@ -585,7 +610,8 @@ static void cli_calibrate_then_run_with_settings(void **state)
     snprintf(table1, sizeof table1, "%s/table1.ini", WB_SCENARIO_DIR);
     snprintf(out, sizeof out, "%s/out", dir);
     const char *a1[] = {"walkbench", "calibrate", table1, "--engine", "ode-native-fixed", "--time", "2",
-                        "--max-evals", "4", "--heldout", "none", "--jobs", "2", "--out", out, NULL};
+                        "--max-evals", "4", "--heldout", "none", "--jobs", "2", "--weights", "normal=2,fall=100",
+                        "--out", out, NULL};
     assert_int_equal(run_cli(a1, NULL, buf, sizeof buf), 0);
     assert_non_null(strstr(buf, "calibrate ode-native-fixed: eval 4/4")); /* the progress line */
     snprintf(json, sizeof json, "%s/calibrate.json", out);
@@ -593,6 +619,11 @@ static void cli_calibrate_then_run_with_settings(void **state)
     assert_non_null(text);
     cJSON *j = cJSON_Parse(text);
     free(text);
+    /* --weights set the two it names, the others kept their defaults */
+    const cJSON *w = cJSON_GetObjectItem(cJSON_GetObjectItem(j, "objective"), "weights");
+    static const char *const wk[] = {"length", "period", "normal", "friction", "fall"};
+    static const double wv[] = {1, 1, 2, 1, 100};
+    for (int k = 0; k < 5; ++k) assert_true(cJSON_GetObjectItem(w, wk[k])->valuedouble == wv[k]);
     const cJSON *st = cJSON_GetObjectItem(cJSON_GetObjectItem(j, "settings"), "ode-native-fixed");
     assert_non_null(st);
     const double kp = cJSON_GetObjectItem(st, "kp")->valuedouble, kd = cJSON_GetObjectItem(st, "kd")->valuedouble;
