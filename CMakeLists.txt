@@ -110,8 +110,8 @@ add_subdirectory(studies)
 add_subdirectory(bench)
 
 # ---- the command-line tool ------------------------------------------------------
-add_executable(walkbench cli/main.c cli/options.c cli/scenarios.c cli/cmd_run.c cli/cmd_bench.c cli/cmd_sweep.c
-  cli/cmd_fixedpoint.c cli/cmd_paper.c cli/cmd_engines.c cli/cmd_calibrate.c)
+add_executable(walkbench cli/main.c cli/options.c cli/scenarios.c cli/cli_common.c cli/cmd_run.c cli/cmd_bench.c
+  cli/cmd_sweep.c cli/cmd_fixedpoint.c cli/cmd_paper.c cli/cmd_engines.c cli/cmd_calibrate.c cli/cmd_scenarios.c)
 target_compile_options(walkbench PRIVATE ${WALKBENCH_WARNINGS})
 target_link_libraries(walkbench PRIVATE walkbench_studies walkbench_bench walkbench_support walkbench_engines PkgConfig::CJSON MPI::MPI_C)
 # Where the scenarios are (cli/scenarios.c): the installed data directory

@@ -4,9 +4,11 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cli_common.h"
+#include "commands.h"
 #include "engines.h"
 #include "harness.h"
-#include "options.h"
+#include "scenarios.h"
 #include "walkbench/report.h"
 
 static int run(const cli_command *c, cli_args *a)

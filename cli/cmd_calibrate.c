@@ -7,7 +7,8 @@
 #include <unistd.h>
 
 #include "calibrate.h"
-#include "options.h"
+#include "cli_common.h"
+#include "commands.h"
 #include "walkbench/report.h"
 
 /* --weights' "KEY=W,KEY=W,..." over *w (keys length, period, normal,

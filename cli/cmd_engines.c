@@ -4,8 +4,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_common.h"
+#include "commands.h"
 #include "engines.h"
-#include "options.h"
 #include "walkbench/report.h"
 #include "walkbench/scenario.h"
 

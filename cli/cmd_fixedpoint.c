@@ -5,9 +5,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "cli_common.h"
+#include "commands.h"
 #include "continuation.h"
 #include "fixedpoint.h"
-#include "options.h"
 #include "sweep.h"
 #include "walkbench/scenario.h"
 

@@ -4,8 +4,10 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "options.h"
+#include "cli_common.h"
+#include "commands.h"
 #include "paper.h"
+#include "scenarios.h"
 #include "walkbench/report.h"
 
 static int run(const cli_command *c, cli_args *a)

@@ -6,7 +6,8 @@
 #include <unistd.h>
 
 #include "anim.h"
-#include "options.h"
+#include "cli_common.h"
+#include "commands.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"

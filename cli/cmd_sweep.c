@@ -5,7 +5,8 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-#include "options.h"
+#include "cli_common.h"
+#include "commands.h"
 #include "sweep.h"
 
 static void print_table(const wb_sweep_plan *plan, const wb_sweep_point *points, int n)

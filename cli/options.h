@@ -6,14 +6,16 @@
  * known option by name ("--dt is not an option of paper"), checks every
  * value against the option's one range with the option's one message, and
  * generates the usage text from the same rows.
+ *
+ * The grammar is the bottom of the command line: it knows no scenario,
+ * engine or study.  Above it, scenarios.h finds the scenarios,
+ * cli_common.h holds what the subcommands share, and commands.h lists
+ * them.
  */
 #ifndef WALKBENCH_CLI_OPTIONS_H
 #define WALKBENCH_CLI_OPTIONS_H
 
 #include <stdio.h>
-
-#include "walkbench/desc.h"
-#include "walkbench/engine.h"
 
 #define EXIT_INPUT 2 /* bad arguments or scenario */
 #define EXIT_FAIL 1  /* the tool itself failed (I/O, a solver) */
@@ -105,69 +107,8 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a);
 /** The usage text of c, generated from the option table. */
 void cli_usage(const cli_command *c, FILE *f);
 
+/** Frees the copies cli_parse made of list values (a's lists point into
+ *  them). */
 void cli_free(cli_args *a);
-
-/** The data directory's scenarios (cli/scenarios.c): DIR/share/walkbench/
- *  scenarios for DIR/bin/walkbench, else the source tree's scenarios/ (a
- *  binary in its build tree); NULL if neither exists. */
-const char *cli_scenario_dir(void);
-
-/** Where the scenario argument arg is, into buf: arg itself if it is a file
- *  or a path (with a '/'), else NAME or NAME.ini in cli_scenario_dir().
- *  Returns 0, or EXIT_INPUT after printing (as command c) that no such
- *  scenario exists. */
-int cli_scenario_path(const char *c, const char *arg, char *buf, size_t n);
-
-/** Loads SCENARIO (a file, or an installed scenario by name: cli_scenario_path)
- *  with --set, adds the --settings files' settings and then --param (a later
- *  one wins), and checks every engine setting
- *  against the registry (an unknown engine or key, a bad value: named with
- *  its origin).  Returns 0 or EXIT_INPUT after printing the message. */
-int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc *d);
-
-/** The --engine (default: the reference), or NULL after printing why. */
-const wb_engine_ops *cli_engine(const cli_command *c, const cli_args *a);
-
-/** Applies --dt (one value) to engine e in d.  0 or EXIT_INPUT. */
-int cli_apply_dt(const cli_command *c, const cli_args *a, const wb_engine_ops *e, wb_desc *d);
-
-/** The SCENARIO arguments into *paths, or the paper's Tables I and II (the
- *  installed scenarios table1 and table2, by name) when there are none;
- *  returns how many. */
-int cli_scenarios(const cli_args *a, const char *const **paths);
-
-/** The calibrations a bench runs (calibrate.json files) into paths (at most
- *  max): --calibrated's files, none for `--calibrated none`, else every
- *  *.json of the data directory's calibrated/ folder (cli_scenario_dir()),
- *  in name order.  Returns how many. */
-int cli_calibrations(const cli_args *a, const char **paths, int max);
-
-/** --jobs, or the number of cores. */
-int cli_jobs(const cli_args *a);
-
-/** A progress bar on stderr (a wb_progress_fn). */
-void cli_progress(void *user, double fraction);
-
-struct cJSON;
-/** Prints j as cJSON prints it, and a newline, on stdout (--json). */
-void cli_print_json(const struct cJSON *j);
-
-/** Copies dir/name to stdout (--json of a command that wrote it).  0, or
- *  -1 after printing why. */
-int cli_print_file(const char *dir, const char *name);
-
-/** Exit status for a library return code (a stop: 128 + the signal). */
-int cli_exit(int rc);
-
-/** Makes SIGINT and SIGTERM stop a long command cleanly (support/stop.h). */
-void cli_stoppable(void);
-
-/** After a command stopped (WB_ERR_STOPPED, err.msg saying what is kept):
- *  prints it and the command line that resumes it. */
-void cli_stopped(const cli_command *c, const cli_args *a, const char *msg);
-
-/* The subcommands (cli/cmd_*.c). */
-extern const cli_command cli_cmd_run, cli_cmd_bench, cli_cmd_sweep, cli_cmd_fixedpoint,
-    cli_cmd_paper, cli_cmd_engines, cli_cmd_keys, cli_cmd_dump, cli_cmd_scenarios, cli_cmd_calibrate;
 
 #endif
