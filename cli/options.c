@@ -14,7 +14,7 @@ typedef struct opt_def {
     const char *name, *arg;
     kind k;
     double lo, hi;     /* K_REAL, K_REALS, K_WHOLE */
-    const char *help;
+    const char *help;  /* its lines ('\n') are aligned by cli_usage */
 } opt_def;
 
 /* Every option of every subcommand: one range, one message each. */
@@ -26,7 +26,7 @@ static const opt_def OPTS[O_NOPT] = {
      "override one scenario key, e.g. model.gamma=0.015 (repeatable; validated as the file is)"},
     {O_PARAM, "param", "E.K=V", K_REPEAT, 0, 0,
      "set parameter K of engine E, e.g. ode-forced.stepper=quick (repeatable); the same as\n"
-     "                     a scenario's [engine.E] K = V; 'walkbench engines' lists them"},
+     "a scenario's [engine.E] K = V; 'walkbench engines' lists them"},
     {O_DT, "dt", "H", K_REALS, 1e-7, 0.05, "fixed time step [s] of a fixed-step engine (default: its documented one)"},
     {O_TIME, "time", "T", K_REAL, 1e-6, 1e7, "simulated time [s] (default: the scenario's [run] time)"},
     {O_STEPS, "steps", "N", K_WHOLE, 1, 1e9, "heel strikes to run"},
@@ -40,32 +40,36 @@ static const opt_def OPTS[O_NOPT] = {
     {O_PERIOD, "period", "N", K_WHOLE, 1, 16, "the period (in steps) of the gait sought"},
     {O_PERIOD_TOL, "period-tol", "X", K_REAL, 1e-12, 0.5,
      "relative tolerance of the engines' period-n test (default 1e-3: a fixed step aliases\n"
-     "                     the heel strike); the reference keeps its scenario's period_tol"},
+     "the heel strike); the reference keeps its scenario's period_tol"},
     {O_RESUME, "resume", NULL, K_FLAG, 0, 0,
      "go on from what the output folder's progress/ journal holds, computing only the rest; refused\n"
-     "                     if the plan recorded there differs (scenario, engine, parameters, grid, version)"},
+     "if the plan recorded there differs (scenario, engine, parameters, grid, version)"},
     {O_SETTINGS, "settings", "FILE", K_REPEAT, 0, 0,
      "add every ENGINE.KEY of FILE's \"settings\" (e.g. calibrate.json) as engine settings,\n"
-     "                     after the scenario's and before --param (repeatable)"},
+     "after the scenario's and before --param (repeatable)"},
     {O_CALIBRATED, "calibrated", "FILE", K_REPEAT, 0, 0,
      "a calibrate.json whose fitted settings the bench also runs, for its section \"settings that\n"
-     "                     reproduce the law\" (repeatable; default: the installed calibrated/*.json; 'none': no\n"
-     "                     calibrations)"},
+     "reproduce the law\" (repeatable; default: the installed calibrated/*.json; 'none': no\n"
+     "calibrations)"},
     {O_WEIGHTS, "weights", "K=W,...", K_TEXT, 0, 0,
      "the objective's weights: length, period, normal, friction (default 1 each) and fall,\n"
-     "                     the score of a scenario that falls (default 10), e.g. normal=2,fall=100"},
+     "the score of a scenario that falls (default 10), e.g. normal=2,fall=100"},
     {O_BOUNDS, "bounds", "KEY=LO:HI", K_REPEAT, 0, 0,
      "search parameter KEY within [LO, HI] in its unit (default: its table's physical bounds;\n"
-     "                     'walkbench engines' lists them); a real parameter the mode does not fit\n"
-     "                     joins the fit (e.g. MuJoCo's dmax, width, power) (repeatable)"},
+     "'walkbench engines' lists them); a real parameter the mode does not fit\n"
+     "joins the fit (e.g. MuJoCo's dmax, width, power) (repeatable)"},
     {O_EVALS, "max-evals", "N", K_WHOLE, 1, 100000, "most objective evaluations (default 120)"},
     {O_OPTIMIZER, "optimizer", "NAME", K_TEXT, 0, 0,
      "NLopt's derivative-free method: neldermead (default), bobyqa, cobyla, sbplx (local), crs2 (global)"},
     {O_HELDOUT, "heldout", "S.K=V", K_REPEAT, 0, 0,
      "a held-out variant of the first scenario, from a settled state (repeatable; 'none':\n"
-     "                     no held-out validation; default model.gamma=0.01, model.gamma=0.04,\n"
-     "                     contact.k=0.5e6, contact.k=1.5e6)"},
+     "no held-out validation; default model.gamma=0.01, model.gamma=0.04,\n"
+     "contact.k=0.5e6, contact.k=1.5e6)"},
 };
+
+/* A usage line is "  --name ARG  help", the option padded to HEAD_WIDTH:
+ * every line of a help starts at HELP_COLUMN. */
+enum { HEAD_WIDTH = 18, HELP_COLUMN = 2 + HEAD_WIDTH + 1 };
 
 void cli_usage(const cli_command *c, FILE *f)
 {
@@ -76,12 +80,16 @@ void cli_usage(const cli_command *c, FILE *f)
         char head[48];
         const char *arg = o->bit == O_DT && c->list_dt ? "LIST" : o->arg;
         snprintf(head, sizeof head, "--%s%s%s", o->name, arg ? " " : "", arg ? arg : "");
-        fprintf(f, "  %-18s %s", head, o->help);
+        fprintf(f, "  %-*s ", HEAD_WIDTH, head);
+        for (const char *h = o->help; *h; ++h) {
+            fputc(*h, f);
+            if (*h == '\n') fprintf(f, "%*s", HELP_COLUMN, "");
+        }
         if (o->bit == O_DT && c->list_dt) fprintf(f, " (a comma-separated list)");
         if (o->k == K_REAL || o->k == K_REALS || o->k == K_WHOLE) fprintf(f, "; %g to %g", o->lo, o->hi);
         fprintf(f, "\n");
     }
-    fprintf(f, "  %-18s this text\n\n%s", "--help", c->about);
+    fprintf(f, "  %-*s this text\n\n%s", HEAD_WIDTH, "--help", c->about);
 }
 
 static int bad(const cli_command *c, const opt_def *o, const char *v)
