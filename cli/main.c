@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "commands.h"
+#include "options.h"
 
 static const cli_command *const COMMANDS[] = {&cli_cmd_run,   &cli_cmd_bench,   &cli_cmd_paper, &cli_cmd_fixedpoint,
                                               &cli_cmd_sweep, &cli_cmd_calibrate, &cli_cmd_engines,
