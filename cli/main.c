@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "commands.h"
 #include "options.h"
 
 static const cli_command *const COMMANDS[] = {&cli_cmd_run,   &cli_cmd_bench,   &cli_cmd_paper, &cli_cmd_fixedpoint,

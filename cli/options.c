@@ -1,20 +1,11 @@
 /* walkbench — the command line's one option grammar (options.h). */
 #include "options.h"
 
-#include <cjson/cJSON.h>
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
-
-#include <signal.h>
-
-#include "engines.h"
-#include "stop.h"
-#include "walkbench/report.h"
-#include "walkbench/scenario.h"
 
 typedef enum { K_FLAG, K_TEXT, K_REPEAT, K_LIST, K_REAL, K_REALS, K_WHOLE } kind;
 
@@ -23,7 +14,7 @@ typedef struct opt_def {
     const char *name, *arg;
     kind k;
     double lo, hi;     /* K_REAL, K_REALS, K_WHOLE */
-    const char *help;
+    const char *help;  /* its lines ('\n') are aligned by cli_usage */
 } opt_def;
 
 /* Every option of every subcommand: one range, one message each. */
@@ -35,7 +26,7 @@ static const opt_def OPTS[O_NOPT] = {
      "override one scenario key, e.g. model.gamma=0.015 (repeatable; validated as the file is)"},
     {O_PARAM, "param", "E.K=V", K_REPEAT, 0, 0,
      "set parameter K of engine E, e.g. ode-forced.stepper=quick (repeatable); the same as\n"
-     "                     a scenario's [engine.E] K = V; 'walkbench engines' lists them"},
+     "a scenario's [engine.E] K = V; 'walkbench engines' lists them"},
     {O_DT, "dt", "H", K_REALS, 1e-7, 0.05, "fixed time step [s] of a fixed-step engine (default: its documented one)"},
     {O_TIME, "time", "T", K_REAL, 1e-6, 1e7, "simulated time [s] (default: the scenario's [run] time)"},
     {O_STEPS, "steps", "N", K_WHOLE, 1, 1e9, "heel strikes to run"},
@@ -49,32 +40,36 @@ static const opt_def OPTS[O_NOPT] = {
     {O_PERIOD, "period", "N", K_WHOLE, 1, 16, "the period (in steps) of the gait sought"},
     {O_PERIOD_TOL, "period-tol", "X", K_REAL, 1e-12, 0.5,
      "relative tolerance of the engines' period-n test (default 1e-3: a fixed step aliases\n"
-     "                     the heel strike); the reference keeps its scenario's period_tol"},
+     "the heel strike); the reference keeps its scenario's period_tol"},
     {O_RESUME, "resume", NULL, K_FLAG, 0, 0,
      "go on from what the output folder's progress/ journal holds, computing only the rest; refused\n"
-     "                     if the plan recorded there differs (scenario, engine, parameters, grid, version)"},
+     "if the plan recorded there differs (scenario, engine, parameters, grid, version)"},
     {O_SETTINGS, "settings", "FILE", K_REPEAT, 0, 0,
      "add every ENGINE.KEY of FILE's \"settings\" (e.g. calibrate.json) as engine settings,\n"
-     "                     after the scenario's and before --param (repeatable)"},
+     "after the scenario's and before --param (repeatable)"},
     {O_CALIBRATED, "calibrated", "FILE", K_REPEAT, 0, 0,
      "a calibrate.json whose fitted settings the bench also runs, for its section \"settings that\n"
-     "                     reproduce the law\" (repeatable; default: the installed calibrated/*.json; 'none': no\n"
-     "                     calibrations)"},
+     "reproduce the law\" (repeatable; default: the installed calibrated/*.json; 'none': no\n"
+     "calibrations)"},
     {O_WEIGHTS, "weights", "K=W,...", K_TEXT, 0, 0,
      "the objective's weights: length, period, normal, friction (default 1 each) and fall,\n"
-     "                     the score of a scenario that falls (default 10), e.g. normal=2,fall=100"},
+     "the score of a scenario that falls (default 10), e.g. normal=2,fall=100"},
     {O_BOUNDS, "bounds", "KEY=LO:HI", K_REPEAT, 0, 0,
      "search parameter KEY within [LO, HI] in its unit (default: its table's physical bounds;\n"
-     "                     'walkbench engines' lists them); a real parameter the mode does not fit\n"
-     "                     joins the fit (e.g. MuJoCo's dmax, width, power) (repeatable)"},
+     "'walkbench engines' lists them); a real parameter the mode does not fit\n"
+     "joins the fit (e.g. MuJoCo's dmax, width, power) (repeatable)"},
     {O_EVALS, "max-evals", "N", K_WHOLE, 1, 100000, "most objective evaluations (default 120)"},
     {O_OPTIMIZER, "optimizer", "NAME", K_TEXT, 0, 0,
      "NLopt's derivative-free method: neldermead (default), bobyqa, cobyla, sbplx (local), crs2 (global)"},
     {O_HELDOUT, "heldout", "S.K=V", K_REPEAT, 0, 0,
      "a held-out variant of the first scenario, from a settled state (repeatable; 'none':\n"
-     "                     no held-out validation; default model.gamma=0.01, model.gamma=0.04,\n"
-     "                     contact.k=0.5e6, contact.k=1.5e6)"},
+     "no held-out validation; default model.gamma=0.01, model.gamma=0.04,\n"
+     "contact.k=0.5e6, contact.k=1.5e6)"},
 };
+
+/* A usage line is "  --name ARG  help", the option padded to HEAD_WIDTH:
+ * every line of a help starts at HELP_COLUMN. */
+enum { HEAD_WIDTH = 18, HELP_COLUMN = 2 + HEAD_WIDTH + 1 };
 
 void cli_usage(const cli_command *c, FILE *f)
 {
@@ -85,12 +80,16 @@ void cli_usage(const cli_command *c, FILE *f)
         char head[48];
         const char *arg = o->bit == O_DT && c->list_dt ? "LIST" : o->arg;
         snprintf(head, sizeof head, "--%s%s%s", o->name, arg ? " " : "", arg ? arg : "");
-        fprintf(f, "  %-18s %s", head, o->help);
+        fprintf(f, "  %-*s ", HEAD_WIDTH, head);
+        for (const char *h = o->help; *h; ++h) {
+            fputc(*h, f);
+            if (*h == '\n') fprintf(f, "%*s", HELP_COLUMN, "");
+        }
         if (o->bit == O_DT && c->list_dt) fprintf(f, " (a comma-separated list)");
         if (o->k == K_REAL || o->k == K_REALS || o->k == K_WHOLE) fprintf(f, "; %g to %g", o->lo, o->hi);
         fprintf(f, "\n");
     }
-    fprintf(f, "  %-18s this text\n\n%s", "--help", c->about);
+    fprintf(f, "  %-*s this text\n\n%s", HEAD_WIDTH, "--help", c->about);
 }
 
 static int bad(const cli_command *c, const opt_def *o, const char *v)
@@ -273,170 +272,4 @@ void cli_free(cli_args *a)
 {
     for (int i = 0; i < a->nbuffers; ++i) free(a->buffers[i]);
     a->nbuffers = 0;
-}
-
-/* Checks every engine setting of d against the registry. */
-static int check_settings(const cli_command *c, const wb_desc *d)
-{
-    for (int i = 0; i < d->nsettings; ++i) {
-        const wb_setting *s = &d->settings[i];
-        const wb_engine_ops *e = wb_engine_find(s->engine);
-        if (!e) {
-            fprintf(stderr, "%s: %s.%s: unknown engine %s; 'walkbench engines' lists them\n", s->where, s->engine,
-                    s->key, s->engine);
-            return EXIT_INPUT;
-        }
-        wb_params p;
-        wb_error err = {{0}};
-        if (wb_params_resolve(e, d, &p, &err) != WB_OK) {
-            fprintf(stderr, "%s\n", err.msg);
-            return EXIT_INPUT;
-        }
-    }
-    (void)c;
-    return 0;
-}
-
-int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc *d)
-{
-    wb_error err = {{0}};
-    char file[4096];
-    const int frc = cli_scenario_path(c->name, path, file, sizeof file);
-    if (frc) return frc;
-    if (wb_scenario_load(file, a->sets, a->nsets, d, &err) != WB_OK) {
-        fprintf(stderr, "%s\n", err.msg);
-        return EXIT_INPUT;
-    }
-    for (int i = 0; i < a->nsettings; ++i)
-        if (wb_settings_load(a->settings[i], d, &err) != WB_OK) {
-            fprintf(stderr, "walkbench %s: --settings %s\n", c->name, err.msg);
-            return EXIT_INPUT;
-        }
-    for (int i = 0; i < a->nparams; ++i) {
-        const char *v = a->params[i], *eq = strchr(v, '='), *dot = strchr(v, '.');
-        char where[160], engine[64], key[64];
-        snprintf(where, sizeof where, "--param %.140s", v);
-        const size_t ne = dot ? (size_t)(dot - v) : 0, nk = dot && eq ? (size_t)(eq - dot - 1) : 0;
-        if (!eq || !dot || dot > eq || ne == 0 || nk == 0 || ne >= sizeof engine || nk >= sizeof key) {
-            fprintf(stderr, "walkbench %s: --param %s: expected ENGINE.KEY=VALUE\n", c->name, v);
-            return EXIT_INPUT;
-        }
-        memcpy(engine, v, ne);
-        engine[ne] = '\0';
-        memcpy(key, dot + 1, nk);
-        key[nk] = '\0';
-        if (wb_desc_add_setting(d, engine, key, eq + 1, where, &err) != WB_OK) {
-            fprintf(stderr, "walkbench %s: %s\n", c->name, err.msg);
-            return EXIT_INPUT;
-        }
-    }
-    return check_settings(c, d);
-}
-
-const wb_engine_ops *cli_engine(const cli_command *c, const cli_args *a)
-{
-    const char *name = a->engine ? a->engine : "reference";
-    const wb_engine_ops *e = wb_engine_find(name);
-    if (!e)
-        fprintf(stderr, "walkbench %s: --engine %s: unknown engine; 'walkbench engines' lists them\n", c->name,
-                name);
-    return e;
-}
-
-int cli_apply_dt(const cli_command *c, const cli_args *a, const wb_engine_ops *e, wb_desc *d)
-{
-    if (!a->ndt) return 0;
-    if (wb_param_index(e, "dt") < 0) {
-        fprintf(stderr, "walkbench %s: --dt: engine %s is adaptive and takes no fixed step\n", c->name, e->name);
-        return EXIT_INPUT;
-    }
-    wb_error err = {{0}};
-    if (wb_desc_set_param(d, e->name, "dt", a->dt[0], "--dt", &err) != WB_OK) {
-        fprintf(stderr, "walkbench %s: %s\n", c->name, err.msg);
-        return EXIT_INPUT;
-    }
-    return 0;
-}
-
-int cli_scenarios(const cli_args *a, const char *const **paths)
-{
-    static const char *const tables[] = {"table1", "table2"}; /* by name: cli_scenario_path */
-    if (a->npositional == 0) {
-        *paths = tables;
-        return 2;
-    }
-    *paths = (const char *const *)a->positional;
-    return a->npositional;
-}
-
-int cli_jobs(const cli_args *a)
-{
-    if (a->jobs > 0) return (int)a->jobs;
-    const long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n < 1 ? 1 : n > 256 ? 256 : (int)n;
-}
-
-void cli_progress(void *user, double frac)
-{
-    (void)user;
-    const int width = 40, n = (int)(frac * width + 0.5);
-    fprintf(stderr, "\r[");
-    for (int i = 0; i < width; ++i) fputc(i < n ? '#' : ' ', stderr);
-    fprintf(stderr, "] %3.0f%%", 100.0 * frac);
-    if (frac >= 1.0) fprintf(stderr, "\n");
-    fflush(stderr);
-}
-
-void cli_print_json(const cJSON *j)
-{
-    char *text = j ? cJSON_Print(j) : NULL;
-    if (text) puts(text);
-    free(text);
-}
-
-int cli_print_file(const char *dir, const char *name)
-{
-    char path[4096];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    char *text = wb_read_file(path, NULL);
-    if (!text) {
-        fprintf(stderr, "walkbench: cannot read %s\n", path);
-        return -1;
-    }
-    fputs(text, stdout);
-    free(text);
-    return 0;
-}
-
-int cli_exit(int rc)
-{
-    if (rc == WB_ERR_STOPPED) return 128 + (wb_stop_requested() ? wb_stop_requested() : SIGINT);
-    return rc == WB_OK ? 0 : rc == WB_ERR_INPUT ? EXIT_INPUT : EXIT_FAIL;
-}
-
-void cli_stoppable(void) { wb_stop_install(); }
-
-/* s quoted for a POSIX shell where it needs to be. */
-static void shell_word(const char *s, FILE *f)
-{
-    if (*s && strspn(s, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:,+@%") == strlen(s)) {
-        fputs(s, f);
-        return;
-    }
-    fputc('\'', f);
-    for (; *s; ++s) {
-        if (*s == '\'') fputs("'\\''", f);
-        else fputc(*s, f);
-    }
-    fputc('\'', f);
-}
-
-void cli_stopped(const cli_command *c, const cli_args *a, const char *msg)
-{
-    fprintf(stderr, "walkbench %s: %s\nwalkbench %s: to resume: walkbench", c->name, msg, c->name);
-    for (int i = 0; i < a->argc; ++i) {
-        fputc(' ', stderr);
-        shell_word(a->argv[i], stderr);
-    }
-    fprintf(stderr, "%s\n", a->resume ? "" : " --resume");
 }
