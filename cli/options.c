@@ -218,7 +218,8 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a)
     struct option lopts[O_NOPT + 2];
     int n = 0;
     for (int i = 0; i < O_NOPT; ++i)
-        lopts[n++] = (struct option){OPTS[i].name, OPTS[i].arg ? required_argument : no_argument, NULL, i};
+        /* val i + 1: getopt's optopt is 0 for an unknown long option */
+        lopts[n++] = (struct option){OPTS[i].name, OPTS[i].arg ? required_argument : no_argument, NULL, i + 1};
     lopts[n++] = (struct option){"help", no_argument, NULL, 'h'};
     lopts[n] = (struct option){0, 0, 0, 0};
     optind = 1;
@@ -231,15 +232,15 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a)
         }
         if (ch == '?' || ch == ':') {
             const char *what = argv[optind - 1];
-            if (optopt >= 0 && optopt < O_NOPT)
-                fprintf(stderr, "walkbench %s: --%s needs a value (%s)\n", c->name, OPTS[optopt].name,
-                        OPTS[optopt].arg);
+            if (optopt > 0 && optopt <= O_NOPT)
+                fprintf(stderr, "walkbench %s: --%s needs a value (%s)\n", c->name, OPTS[optopt - 1].name,
+                        OPTS[optopt - 1].arg);
             else
                 fprintf(stderr, "walkbench %s: unknown option %s (see 'walkbench %s --help')\n", c->name, what,
                         c->name);
             return EXIT_INPUT;
         }
-        const opt_def *o = &OPTS[ch];
+        const opt_def *o = &OPTS[ch - 1];
         if (!(c->options & o->bit)) {
             fprintf(stderr, "walkbench %s: --%s is not an option of %s (see 'walkbench %s --help')\n", c->name,
                     o->name, c->name, c->name);

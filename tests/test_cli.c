@@ -222,10 +222,30 @@ static void fixedpoint_reports_least_period(void **state)
     free(text);
 }
 
+/* An option the command line does not know is named as such, and an
+ * option given without its value is named with the value it wants: each
+ * with exit status 2.  (The option table's first row, --engine, once
+ * took the blame for every unknown option.) */
+static void unknown_and_valueless_options(void **state)
+{
+    (void)state;
+    char err[1024];
+    const char *unknown[] = {"walkbench", "run", "--bogus", NULL};
+    assert_int_equal(run_cli(unknown, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "unknown option --bogus"));
+    const char *valueless[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--time", NULL};
+    assert_int_equal(run_cli(valueless, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "--time needs a value"));
+    const char *first[] = {"walkbench", "run", "--engine", NULL};
+    assert_int_equal(run_cli(first, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "--engine needs a value"));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(json_and_files_agree),
+        cmocka_unit_test(unknown_and_valueless_options),
         cmocka_unit_test(dump_and_keys),
         cmocka_unit_test(fixedpoint_period_out_of_range),
         cmocka_unit_test(fixedpoint_exit_status),
