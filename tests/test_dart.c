@@ -1,46 +1,16 @@
-/* Tests of the DART engines (engines/dart): the model against the core's
- * equations, dart-forced against the reference, dart-rigid's documented
- * behaviour, and the guard of DART's process-wide contact parameters. */
+/* Tests of the DART engines (engines/dart): dart-forced against the
+ * reference, dart-rigid's documented behaviour, and the guard of DART's
+ * process-wide contact parameters.  DART's mass matrix against the core's
+ * equations and set_state are the conformance suite's
+ * (tests/test_conformance.c: "mass matrix", "set state"). */
 #include "test_util.h"
 
 #include <stdlib.h>
 #include <string.h>
 
 #include "dart/dart_engine.h"
+#include "dart/dart_probe.h"
 #include "reference/reference.h"
-#include "walkbench/walker.h"
-
-/* DART's mass matrix, mapped to the paper's coordinates, is
- * wb_walker_mass_matrix's at several states, with a hip mass and with
- * unequal legs. */
-static void dart_mass_matrix(void **state)
-{
-    (void)state;
-    static const double Q[3][4] = {{0.0, 0.395, 0.1655, -0.2479}, {0.31, 0.37, -0.4, 0.52}, {-1.2, 0.41, 1.3, -2.9}};
-    const char *variants[3][3] = {{NULL}, {"model.M=0.7"}, {"leg2.m=1.7", "leg2.c=0.23", "leg2.J=0.02"}};
-    const int nv[3] = {0, 1, 3};
-    const wb_engine_ops *es[2] = {&wb_engine_dart_forced, &wb_engine_dart_rigid};
-    for (int e = 0; e < 2; ++e)
-        for (int v = 0; v < 3; ++v) {
-            const wb_desc d = load_scenario("table1.ini", variants[v], nv[v]);
-            void *ctx = create_engine(&d, es[e], 0, NULL, 0);
-            double worst = 0;
-            for (int k = 0; k < 3; ++k) {
-                const double qd[4] = {0.3, -0.1, 1.0, -2.0};
-                wb_error err = {{0}};
-                assert_int_equal(wb_dart_set_state(ctx, Q[k], qd, &err), WB_OK);
-                double Md[4][4], Mc[4][4];
-                wb_dart_mass_matrix(ctx, Md);
-                const wb_pose p = wb_walker_pose(&d, Q[k]);
-                wb_walker_mass_matrix(&d, &p, Mc);
-                for (int r = 0; r < 4; ++r)
-                    for (int c = 0; c < 4; ++c) worst = fmax(worst, fabs(Md[r][c] - Mc[r][c]));
-            }
-            es[e]->destroy(ctx);
-            print_message("%s mass matrix, variant %d: largest |M_dart - M_core| %.3g\n", es[e]->name, v, worst);
-            assert_true(worst < 1e-13);
-        }
-}
 
 /* dart-forced at its default dt (1e-4 s) walks Table I within 1 % of the
  * reference on step length and period (the issue's bar), and Table II
@@ -115,35 +85,34 @@ static void dart_globals_guarded(void **state)
 {
     (void)state;
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    void *a = create_engine(&d, &wb_engine_dart_rigid, 0, NULL, 0);
-    void *b = create_engine(&d, &wb_engine_dart_rigid, 0, NULL, 0);
+    wb_engine a = create_engine(&d, &wb_engine_dart_rigid, 0, NULL, 0);
+    wb_engine b = create_engine(&d, &wb_engine_dart_rigid, 0, NULL, 0);
     wb_roles roles;
     const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
     wb_roles_init(&roles, &d, q0);
-    wb_located ev;
-    wb_error err = {{0}};
     for (int i = 0; i < 100; ++i) {
-        assert_int_equal(wb_engine_dart_rigid.advance(a, &roles, 10.0, &ev, &err), WB_OK);
-        assert_int_equal(wb_engine_dart_rigid.advance(b, &roles, 10.0, &ev, &err), WB_OK);
+        step_engine(&a, &roles, 10.0, NULL);
+        step_engine(&b, &roles, 10.0, NULL);
     }
     double t[2], q[2][4], qd[2][4];
-    wb_engine_dart_rigid.state(a, &t[0], q[0], qd[0]);
-    wb_engine_dart_rigid.state(b, &t[1], q[1], qd[1]);
+    engine_state(&a, &t[0], q[0], qd[0]);
+    engine_state(&b, &t[1], q[1], qd[1]);
     for (int i = 0; i < 4; ++i) assert_near(q[0][i], q[1][i], 0.0);
     wb_dart_set_global_erp(0.2);
-    assert_int_equal(wb_engine_dart_rigid.advance(a, &roles, 10.0, &ev, &err), WB_ERR_SOLVER);
+    wb_located ev;
+    wb_error err = {{0}};
+    assert_int_equal(wb_engine_advance(&a, &roles, 10.0, &ev, &err), WB_ERR_SOLVER);
     print_message("after a change of DART's ERP: %s\n", err.msg);
     assert_non_null(strstr(err.msg, "dart-rigid"));
     wb_dart_set_global_erp(0.01); /* DART's default back */
-    assert_int_equal(wb_engine_dart_rigid.advance(b, &roles, 10.0, &ev, &err), WB_OK);
-    wb_engine_dart_rigid.destroy(a);
-    wb_engine_dart_rigid.destroy(b);
+    step_engine(&b, &roles, 10.0, NULL);
+    wb_engine_destroy(&a);
+    wb_engine_destroy(&b);
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(dart_mass_matrix),
         cmocka_unit_test(dart_forced_agrees_with_reference),
         cmocka_unit_test(dart_rigid_documented_verdicts),
         cmocka_unit_test(dart_globals_guarded),

@@ -2,8 +2,9 @@
 // Gazebo user meets it.
 //
 // C++ behind the core's C engine interface (extern "C"), like the Bullet and
-// Simbody adapters: every exception is caught at that boundary and becomes
-// an engine error, and no other file sees a DART type.  Debian 12's
+// Simbody adapters: every hook runs its DART calls under wb::guarded()
+// (engines/cxx_guard.hpp), so that an exception out of DART becomes the
+// engine's failure with DART's message, and no other file sees a DART type.  Debian 12's
 // dart/dart.hpp does not compile (it includes an IkFast header the package
 // lacks) and its pkg-config file pulls in fcl's, which forces -std=c++11:
 // the headers are included one by one, through DART's CMake package.
@@ -44,6 +45,7 @@
 // that nothing else changed them, so instances can run side by side.
 
 #include "dart_engine.h"
+#include "dart_probe.h"
 
 #include <dart/collision/CollisionFilter.hpp>
 #include <dart/collision/CollisionObject.hpp>
@@ -61,15 +63,13 @@
 #include <dart/dynamics/WeldJoint.hpp>
 #include <dart/simulation/World.hpp>
 
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <exception>
 #include <memory>
 #include <mutex>
-#include <new>
 #include <stdexcept>
 
+#include "cxx_guard.hpp"
 #include "walkbench/adapter.h"
 #include "walkbench/geometry.h"
 #include "walkbench/law.h"
@@ -81,8 +81,6 @@
 #endif
 
 namespace {
-
-enum class Mode { Forced, Rigid };
 
 // ---- DART's process-wide contact parameters ----------------------------------
 
@@ -134,11 +132,11 @@ private:
 };
 
 struct Engine {
-    const wb_desc *d = nullptr;
-    Mode mode = Mode::Forced;
-    const char *name = "";
+    wb_desc d = {};                       // the description, copied
+    wb_engine_mode mode = WB_MODE_FORCED; // the table's: FORCED (dart-forced) or DEFAULT (dart-rigid)
+    const char *name = "", *library = ""; // the table's
     double dt = 0, liftoff = 0;
-    bool stepped = false, owns_globals = false;
+    bool owns_globals = false;
     long steps = 0;
 
     dart::simulation::WorldPtr world;
@@ -154,6 +152,13 @@ struct Engine {
     ~Engine()
     {
         if (owns_globals) release_globals();
+    }
+
+    // Runs body() under the C++ adapters' one boundary (cxx_guard.hpp):
+    // an exception out of DART is this engine's failure with its message.
+    template <class Body> int guarded(wb_error *err, Body &&body) const noexcept
+    {
+        return wb::guarded(name, library, err, body);
     }
 
     void paper(double q[4], double qd[4]) const
@@ -173,14 +178,14 @@ struct Engine {
     // (adapter.h); returns 1 when it is in the ground.
     int footContact(int i, const double q[4], const double qd[4], wb_ground_contact &gc, wb_foot_force &ff) const
     {
-        return wb_foot_contact_at(d, i, q, qd, &gc, &ff);
+        return wb_foot_contact_at(&d, i, q, qd, &gc, &ff);
     }
 
     // The core's law at foot i (whatever its role); returns 1 when the foot
     // is in the ground, with (N, f) in ff.
     int law(int i, const double q[4], const double qd[4], wb_ground_contact &gc, wb_foot_force &ff) const
     {
-        return wb_law_at_state(d, i, q, qd, &gc, &ff);
+        return wb_law_at_state(&d, i, q, qd, &gc, &ff);
     }
 
     // Before a forced step: the law's force at each loaded foot.
@@ -201,15 +206,17 @@ struct Engine {
         }
     }
 
-    // Before a rigid step: each foot's geometry at the step's start, where
-    // DART detects the contacts the step's impulses act at.
-    void prepareContacts()
+    // Each foot's geometry now, with no force: before a rigid step, where
+    // DART detects the contacts the step's impulses act at; and what
+    // dart-rigid reports before its first step (a rigid contact has no
+    // force law without its LCP).
+    void geometry(wb_foot_force out[2]) const
     {
         double q[4], qd[4];
         paper(q, qd);
         for (int i = 0; i < 2; ++i) {
             wb_ground_contact gc;
-            footContact(i, q, qd, gc, applied[i]);
+            footContact(i, q, qd, gc, out[i]);
         }
     }
 
@@ -270,9 +277,20 @@ void set_inertia(dart::dynamics::BodyNode *b, const wb_leg &L, double hip_mass)
     b->setMomentOfInertia(I, I, I);
 }
 
+// The skeleton's coordinates (x0, y0, theta1, theta2 - theta1) and rates
+// at the paper's (q, qd).
+void set_paper_state(Engine &E, const double q[4], const double qd[4])
+{
+    Eigen::VectorXd p(4), v(4);
+    p << q[WB_X0], q[WB_Y0], q[WB_TH1], q[WB_TH2] - q[WB_TH1];
+    v << qd[WB_X0], qd[WB_Y0], qd[WB_TH1], qd[WB_TH2] - qd[WB_TH1];
+    E.walker->setPositions(p);
+    E.walker->setVelocities(v);
+}
+
 void build(Engine &E, int primitive)
 {
-    const wb_desc *d = E.d;
+    const wb_desc *d = &E.d;
     E.world = dart::simulation::World::create("walkbench");
     E.world->setGravity(Eigen::Vector3d(d->g * std::sin(d->gamma), -d->g * std::cos(d->gamma), 0));
     E.world->setTimeStep(E.dt);
@@ -295,13 +313,10 @@ void build(Engine &E, int primitive)
     set_inertia(E.leg[1], d->leg[1], 0.0);
     for (int i = 0; i < 2; ++i) E.leg[i]->setGravityMode(true);
     const wb_initial &in = d->init;
-    Eigen::VectorXd q(4), v(4);
-    q << in.x0, in.y0, in.theta1, in.theta2 - in.theta1;
-    v << in.vx0, in.vy0, in.omega1, in.omega2 - in.omega1;
-    E.walker->setPositions(q);
-    E.walker->setVelocities(v);
+    const double q[4] = {in.x0, in.y0, in.theta1, in.theta2}, qd[4] = {in.vx0, in.vy0, in.omega1, in.omega2};
+    set_paper_state(E, q, qd);
     E.world->addSkeleton(E.walker);
-    if (E.mode == Mode::Forced) return;
+    if (E.mode == WB_MODE_FORCED) return;
 
     // dart-rigid: feet, ground, filter
     for (int i = 0; i < 2; ++i) {
@@ -351,106 +366,112 @@ const wb_param_def rigid_params[NPARAMS_RIGID] = {
     {.name = "collision", .unit = "-", .type = WB_PARAM_CHOICE, .def = 0, .lo = 0, .hi = 0, .choices = COLLISION,
      .help = "FCL's shapes: mesh (DART's default) or primitive (FCL's analytic sphere and box)", .flags = 0, .fit_lo = 0, .fit_hi = 0}};
 
-int create(const wb_desc *d, const wb_params *p, void **content, wb_error *err, Mode mode, const char *name) noexcept
+// ---- the hooks -----------------------------------------------------------------
+
+// One create for both modes: the mode is self's.
+int dart_create(const wb_engine_ops *self, const wb_desc *d, const wb_params *p, void **content, wb_error *err)
 {
-    if (mode == Mode::Rigid) {
+    const bool rigid = self->mode == WB_MODE_DEFAULT;
+    if (rigid) {
         if (d->foot.shape != WB_FOOT_SPHERE)
             return wb_fail(err, WB_ERR_INPUT, "%s: built for the paper's round foot only ([foot] shape = sphere)",
-                           name);
+                           self->name);
         for (int i = 0; i < 2; ++i)
             if (!(d->leg[i].r > 0))
-                return wb_fail(err, WB_ERR_INPUT, "%s: a point foot (r = 0) has no sphere to collide", name);
+                return wb_fail(err, WB_ERR_INPUT, "%s: a point foot (r = 0) has no sphere to collide", self->name);
     }
-    try {
+    return wb::guarded(self->name, self->library, err, [&] {
         auto E = std::make_unique<Engine>();
-        E->d = d;
-        E->mode = mode;
-        E->name = name;
+        E->d = *d;
+        E->mode = self->mode;
+        E->name = self->name;
+        E->library = self->library;
         E->dt = p->v[P_DT];
-        if (mode == Mode::Rigid) E->liftoff = p->v[P_LIFTOFF];
-        build(*E, mode == Mode::Rigid ? (int)p->v[P_COLLISION] : 0);
+        if (rigid) E->liftoff = p->v[P_LIFTOFF];
+        build(*E, rigid ? (int)p->v[P_COLLISION] : 0);
         wb_roles r;
         const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
         wb_roles_init(&r, d, q0);
         for (int i = 0; i < 2; ++i) E->loaded[i] = d->contact.enabled && wb_roles_loaded(&r, i);
         *content = E.release();
         return WB_OK;
-    } catch (const std::bad_alloc &) {
-        return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", name);
-    } catch (const std::exception &e) {
-        return wb_fail(err, WB_ERR_SOLVER, "%s: %s", name, e.what());
-    } catch (...) {
-        return wb_fail(err, WB_ERR_SOLVER, "%s: unknown C++ exception", name);
-    }
+    });
 }
 
-} // namespace
-
-extern "C" {
-
-static int dart_advance(void *content, const wb_roles *roles, double t_stop, wb_located *ev, wb_error *err)
+int dart_advance(void *content, const wb_roles *roles, double t_stop, wb_located *ev, wb_error *err)
 {
+    (void)ev; // the run loop finds the crossings
     Engine *E = static_cast<Engine *>(content);
-    ev->n = 0;
-    try {
+    return E->guarded(err, [&] {
         // dt, or the rest to t_stop when that is shorter -- or longer by no
         // more than rounding: a step never leaves a sliver of 1e-13 s for
         // the next, whose contact impulses would be reported over it
         const double t = E->world->getTime();
         const double h = t_stop - t <= E->dt * (1 + 1e-9) ? t_stop - t : E->dt;
         E->world->setTimeStep(h);
-        if (E->mode == Mode::Forced) {
-            if (E->d->contact.enabled) E->applyLaw(roles);
+        if (E->mode == WB_MODE_FORCED) {
+            if (E->d.contact.enabled) E->applyLaw(roles);
         } else {
             check_globals();
-            for (int i = 0; i < 2; ++i) E->loaded[i] = E->d->contact.enabled && wb_roles_loaded(roles, i);
-            E->prepareContacts();
+            for (int i = 0; i < 2; ++i) E->loaded[i] = E->d.contact.enabled && wb_roles_loaded(roles, i);
+            E->geometry(E->applied);
         }
         E->world->step(); // clears the external forces after the step
-        if (E->mode == Mode::Rigid) E->readContacts();
+        if (E->mode != WB_MODE_FORCED) E->readContacts();
         E->world->setTimeStep(E->dt);
-        E->stepped = true;
         E->steps++;
         return WB_OK;
-    } catch (const std::exception &e) {
-        return wb_fail(err, WB_ERR_SOLVER, "%s: DART: %s", E->name, e.what());
-    } catch (...) {
-        return wb_fail(err, WB_ERR_SOLVER, "%s: unknown C++ exception", E->name);
-    }
+    });
 }
 
-static void dart_state(const void *content, double *t, double q[4], double qd[4])
+int dart_state(const void *content, double *t, double q[4], double qd[4], wb_error *err)
 {
     const Engine *E = static_cast<const Engine *>(content);
-    *t = E->world->getTime();
-    E->paper(q, qd);
+    return E->guarded(err, [&] {
+        *t = E->world->getTime();
+        E->paper(q, qd);
+        return WB_OK;
+    });
 }
 
-static void dart_forces(const void *content, const wb_roles *roles, wb_foot_force out[2])
+// dart-forced: the law at the state now, the force the next step applies;
+// dart-rigid: what DART's contacts applied over the last step.
+int dart_forces(const void *content, const wb_roles *roles, wb_foot_force out[2], wb_error *err)
 {
+    (void)roles; // the feet it does not load: cleared by the caller (engine.h)
     const Engine *E = static_cast<const Engine *>(content);
-    double q[4], qd[4];
-    E->paper(q, qd);
-    for (int i = 0; i < 2; ++i) {
-        wb_ground_contact gc;
-        const bool loaded = E->d->contact.enabled && wb_roles_loaded(roles, i);
-        if (E->mode == Mode::Forced) {
+    return E->guarded(err, [&] {
+        if (E->mode != WB_MODE_FORCED) {
+            for (int i = 0; i < 2; ++i) out[i] = E->applied[i];
+            return WB_OK;
+        }
+        double q[4], qd[4];
+        E->paper(q, qd);
+        for (int i = 0; i < 2; ++i) {
+            wb_ground_contact gc;
             E->law(i, q, qd, gc, out[i]);
-        } else if (E->stepped) {
-            out[i] = E->applied[i];
-        } else {
-            // before the first step: a rigid contact has no force law
-            // without its LCP, so no force, only the geometry
-            E->footContact(i, q, qd, gc, out[i]);
         }
-        if (!loaded) {
-            out[i].N = out[i].f = 0;
-            out[i].contacts = 0;
-        }
-    }
+        return WB_OK;
+    });
 }
 
-static int dart_stats(const void *content, wb_stat *out, int max)
+// dart-rigid before its first step: the geometry, no force.
+int dart_forces_at_start(const void *content, const wb_roles *roles, wb_foot_force out[2], wb_error *err)
+{
+    (void)roles;
+    const Engine *E = static_cast<const Engine *>(content);
+    return E->guarded(err, [&] {
+        E->geometry(out);
+        return WB_OK;
+    });
+}
+
+void dart_destroy(void *content)
+{
+    delete static_cast<Engine *>(content);
+}
+
+int dart_stats(const void *content, wb_stat *out, int max)
 {
     const Engine *E = static_cast<const Engine *>(content);
     const wb_stat all[] = {{"dt_s", E->dt}, {"steps", (double)E->steps}, {"contacts_per_foot_max", (double)E->contacts_max}};
@@ -459,87 +480,82 @@ static int dart_stats(const void *content, wb_stat *out, int max)
     return n;
 }
 
-// The ops' planarity hook: the largest |z| [m] of the legs' frames and
-// out-of-plane tilt of their Z axes [rad] (exactly 0: a PlanarJoint and a
-// RevoluteJoint about Z move only in the plane).
-static double dart_planarity(const void *content)
+// The largest |z| [m] of the legs' frames and out-of-plane tilt of their Z
+// axes [rad] (exactly 0: a PlanarJoint and a RevoluteJoint about Z move
+// only in the plane); NaN if DART failed reading them.
+double dart_planarity(const void *content)
 {
     const Engine *E = static_cast<const Engine *>(content);
     double worst = 0;
-    for (int i = 0; i < 2; ++i) {
-        const Eigen::Isometry3d &X = E->leg[i]->getWorldTransform();
-        worst = std::fmax(worst, std::fabs(X.translation()[2]));
-        worst = std::fmax(worst, std::fmax(std::fabs(X.linear()(0, 2)), std::fabs(X.linear()(1, 2))));
-    }
-    return worst;
+    const int rc = E->guarded(nullptr, [&] {
+        for (int i = 0; i < 2; ++i) {
+            const Eigen::Isometry3d &X = E->leg[i]->getWorldTransform();
+            worst = std::fmax(worst, std::fabs(X.translation()[2]));
+            worst = std::fmax(worst, std::fmax(std::fabs(X.linear()(0, 2)), std::fabs(X.linear()(1, 2))));
+        }
+        return WB_OK;
+    });
+    return rc == WB_OK ? worst : NAN;
 }
 
-static void dart_destroy(void *content)
-{
-    delete static_cast<Engine *>(content);
-}
-
-void wb_dart_mass_matrix(const void *content, double M[4][4])
+// DART's own mass matrix (Skeleton::getMassMatrix, in its coordinates),
+// mapped to the paper's.
+int dart_mass_matrix(const void *content, double M[4][4], wb_error *err)
 {
     const Engine *E = static_cast<const Engine *>(content);
-    const Eigen::MatrixXd Md = E->walker->getMassMatrix();
-    // dart's rates u = (vx0, vy0, w1, w2 - w1) = T qd_paper
-    double T[4][4] = {{0}};
-    T[0][WB_X0] = 1;
-    T[1][WB_Y0] = 1;
-    T[2][WB_TH1] = 1;
-    T[3][WB_TH1] = -1;
-    T[3][WB_TH2] = 1;
-    double Mu[4][4];
-    for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b) Mu[a][b] = Md(a, b);
-    wb_mass_to_paper(T, Mu, M);
+    return E->guarded(err, [&] {
+        const Eigen::MatrixXd Md = E->walker->getMassMatrix();
+        // DART's rates u = (vx0, vy0, w1, w2 - w1) = T qd_paper
+        double T[4][4] = {{0}};
+        T[0][WB_X0] = 1;
+        T[1][WB_Y0] = 1;
+        T[2][WB_TH1] = 1;
+        T[3][WB_TH1] = -1;
+        T[3][WB_TH2] = 1;
+        double Mu[4][4];
+        for (int a = 0; a < 4; ++a)
+            for (int b = 0; b < 4; ++b) Mu[a][b] = Md(a, b);
+        wb_mass_to_paper(T, Mu, M);
+        return WB_OK;
+    });
 }
 
-int wb_dart_set_state(void *content, const double q[4], const double qd[4], wb_error *err)
+// The skeleton's coordinates are the paper's (up to theta2 - theta1): the
+// state is set exactly, the world's time kept.
+int dart_set_state(void *content, const double q[4], const double qd[4], wb_error *err)
 {
     Engine *E = static_cast<Engine *>(content);
-    try {
-        Eigen::VectorXd p(4), v(4);
-        p << q[WB_X0], q[WB_Y0], q[WB_TH1], q[WB_TH2] - q[WB_TH1];
-        v << qd[WB_X0], qd[WB_Y0], qd[WB_TH1], qd[WB_TH2] - qd[WB_TH1];
-        E->walker->setPositions(p);
-        E->walker->setVelocities(v);
+    return E->guarded(err, [&] {
+        set_paper_state(*E, q, qd);
         return WB_OK;
-    } catch (const std::exception &e) {
-        return wb_fail(err, WB_ERR_SOLVER, "%s: DART: %s", E->name, e.what());
-    }
+    });
 }
+
+} // namespace
+
+extern "C" {
 
 void wb_dart_set_global_erp(double erp)
 {
     dart::constraint::ContactConstraint::setErrorReductionParameter(erp);
 }
 
-static int dart_forced_create(const wb_desc *d, const wb_params *p, void **c, wb_error *e)
-{
-    return create(d, p, c, e, Mode::Forced, "dart-forced");
-}
+// Both modes' tables: the same hooks, one create reading the mode.
+// Designated initializers, in declaration order (C++).
+#define DART_ENGINE(var, NAME, MODE, FLAGS, PARAMS, AT_START, SUMMARY)                                           \
+    const wb_engine_ops var = {.name = NAME, .summary = SUMMARY, .mode = MODE, .library = "DART",                 \
+                               .version = WB_DART_VERSION, .flags = FLAGS, .variant = 0, .params = PARAMS,        \
+                               .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]), .create = dart_create,         \
+                               .advance = dart_advance, .state = dart_state, .forces = dart_forces,               \
+                               .destroy = dart_destroy, .forces_at_start = AT_START, .stats = dart_stats,         \
+                               .planarity = dart_planarity, .native_constants = nullptr,                          \
+                               .mass_matrix = dart_mass_matrix, .set_state = dart_set_state, .snippets = nullptr, \
+                               .snippet_read = nullptr, .fault = nullptr}
 
-static int dart_rigid_create(const wb_desc *d, const wb_params *p, void **c, wb_error *e)
-{
-    return create(d, p, c, e, Mode::Rigid, "dart-rigid");
-}
-
-// Designated initializers, in declaration order.
-const wb_engine_ops wb_engine_dart_forced = {
-    .name = "dart-forced", .summary = "PlanarJoint + RevoluteJoint skeleton, the law by addExtForce before each step",
-    .mode = WB_MODE_FORCED, .library = "DART", .version = WB_DART_VERSION, .flags = 0u, .locates_events = 0,
-    .params = forced_params, .nparams = NPARAMS_FORCED, .create = dart_forced_create, .advance = dart_advance,
-    .state = dart_state, .forces = dart_forces, .stats = dart_stats, .planarity = dart_planarity,
-    .destroy = dart_destroy, .native_constants = nullptr};
-const wb_engine_ops wb_engine_dart_rigid = {
-    .name = "dart-rigid",
-    .summary = "DART's rigid LCP contact as a Gazebo user gets it (friction mud), feet switched by a collision filter",
-    .mode = WB_MODE_DEFAULT, .library = "DART", .version = WB_DART_VERSION,
-    .flags = WB_ENGINE_PROCESS_GLOBAL | WB_ENGINE_NATIVE_FORCE, .locates_events = 0, .params = rigid_params,
-    .nparams = NPARAMS_RIGID, .create = dart_rigid_create, .advance = dart_advance, .state = dart_state,
-    .forces = dart_forces, .stats = dart_stats, .planarity = dart_planarity, .destroy = dart_destroy,
-    .native_constants = nullptr};
+DART_ENGINE(wb_engine_dart_forced, "dart-forced", WB_MODE_FORCED, 0u, forced_params, nullptr,
+            "PlanarJoint + RevoluteJoint skeleton, the law by addExtForce before each step");
+DART_ENGINE(wb_engine_dart_rigid, "dart-rigid", WB_MODE_DEFAULT, WB_ENGINE_PROCESS_GLOBAL | WB_ENGINE_NATIVE_FORCE,
+            rigid_params, dart_forces_at_start,
+            "DART's rigid LCP contact as a Gazebo user gets it (friction mud), feet switched by a collision filter");
 
 } // extern "C"

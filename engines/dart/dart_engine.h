@@ -1,8 +1,15 @@
 /* walkbench — the walker in DART 6.12 (engines/dart).
  *
  * A C interface to a C++ adapter: nothing outside this folder sees a DART
- * type, and no C++ exception crosses it (every one becomes an engine error,
- * WB_ERR_SOLVER).
+ * type, and no C++ exception crosses it (every hook runs its DART calls
+ * under engines/cxx_guard.hpp's wb::guarded: an exception out of DART
+ * becomes the hook's WB_ERR_SOLVER, "NAME: DART: what()").
+ *
+ * Both modes have one create (the mode is the table's) and the optional
+ * hooks planarity, mass_matrix (DART's Skeleton::getMassMatrix mapped to
+ * the paper's coordinates), set_state (the skeleton's coordinates are the
+ * paper's: exact); dart-rigid has forces_at_start (the feet's
+ * geometry with no force: a rigid contact has none before its LCP).
  */
 #ifndef WALKBENCH_DART_ENGINE_H
 #define WALKBENCH_DART_ENGINE_H
@@ -26,20 +33,6 @@ extern "C" {
 
 extern const wb_engine_ops wb_engine_dart_forced;
 extern const wb_engine_ops wb_engine_dart_rigid;
-
-/** For tests: the mass matrix of the paper's coordinates (x0, y0, theta1,
- *  theta2) at the engine's current state, from DART's own (the skeleton's
- *  getMassMatrix in its coordinates, transformed by the map from the
- *  paper's rates to them). */
-void wb_dart_mass_matrix(const void *content, double M[4][4]);
-
-/** For tests: puts the walker in the state (q, qd) of the paper's
- *  coordinates.  Returns WB_OK, or WB_ERR_SOLVER with the reason. */
-int wb_dart_set_state(void *content, const double q[4], const double qd[4], wb_error *err);
-
-/** For tests: writes DART's process-wide error reduction parameter, as other
- *  code in the process could (dart-rigid's next step then fails). */
-void wb_dart_set_global_erp(double erp);
 
 #ifdef __cplusplus
 }
