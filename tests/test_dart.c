@@ -1,8 +1,8 @@
 /* Tests of the DART engines (engines/dart): dart-forced against the
  * reference, dart-rigid's documented behaviour, and the guard of DART's
  * process-wide contact parameters.  DART's mass matrix against the core's
- * equations and set_state are the conformance suite's
- * (tests/test_conformance.c: "mass matrix", "set state"). */
+ * equations, set_state and DART's own failures are the conformance suite's
+ * (tests/test_conformance.c: "mass matrix", "set state", "library fault"). */
 #include "test_util.h"
 
 #include <stdlib.h>

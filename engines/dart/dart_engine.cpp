@@ -51,6 +51,8 @@
 #include <dart/collision/CollisionObject.hpp>
 #include <dart/collision/CollisionResult.hpp>
 #include <dart/collision/fcl/FCLCollisionDetector.hpp>
+#include <dart/common/LocalResourceRetriever.hpp>
+#include <dart/common/Uri.hpp>
 #include <dart/constraint/ConstraintSolver.hpp>
 #include <dart/constraint/ContactConstraint.hpp>
 #include <dart/dynamics/BodyNode.hpp>
@@ -138,6 +140,7 @@ struct Engine {
     double dt = 0, liftoff = 0;
     bool owns_globals = false;
     long steps = 0;
+    int fault = 0; // 1 + the wb_engine_call every one of which fails (0: none)
 
     dart::simulation::WorldPtr world;
     dart::dynamics::SkeletonPtr walker, ground;
@@ -252,6 +255,19 @@ struct Engine {
                 applied[i].cop[1] = W[i][1] / F[i][1];
             }
         }
+    }
+
+    // The fault hook's failure (dart_engine.h): DART's own exception, from
+    // the one check of DART 6.12's core that raises one --
+    // ResourceRetriever::readAll of a URI no retriever serves (here a
+    // scheme of its own, so nothing is looked up on disk) -- in every call
+    // of `call` once the fault is made.
+    void faulted(wb_engine_call call) const
+    {
+        if (fault != 1 + (int)call) return;
+        static const char *const what[] = {"walkbench-fault:advance", "walkbench-fault:state",
+                                           "walkbench-fault:forces"};
+        dart::common::LocalResourceRetriever().readAll(dart::common::Uri(what[call]));
     }
 };
 
@@ -403,6 +419,7 @@ int dart_advance(void *content, const wb_roles *roles, double t_stop, wb_located
     (void)ev; // the run loop finds the crossings
     Engine *E = static_cast<Engine *>(content);
     return E->guarded(err, [&] {
+        E->faulted(WB_CALL_ADVANCE);
         // dt, or the rest to t_stop when that is shorter -- or longer by no
         // more than rounding: a step never leaves a sliver of 1e-13 s for
         // the next, whose contact impulses would be reported over it
@@ -428,6 +445,7 @@ int dart_state(const void *content, double *t, double q[4], double qd[4], wb_err
 {
     const Engine *E = static_cast<const Engine *>(content);
     return E->guarded(err, [&] {
+        E->faulted(WB_CALL_STATE);
         *t = E->world->getTime();
         E->paper(q, qd);
         return WB_OK;
@@ -441,6 +459,7 @@ int dart_forces(const void *content, const wb_roles *roles, wb_foot_force out[2]
     (void)roles; // the feet it does not load: cleared by the caller (engine.h)
     const Engine *E = static_cast<const Engine *>(content);
     return E->guarded(err, [&] {
+        E->faulted(WB_CALL_FORCES);
         if (E->mode != WB_MODE_FORCED) {
             for (int i = 0; i < 2; ++i) out[i] = E->applied[i];
             return WB_OK;
@@ -461,6 +480,7 @@ int dart_forces_at_start(const void *content, const wb_roles *roles, wb_foot_for
     (void)roles;
     const Engine *E = static_cast<const Engine *>(content);
     return E->guarded(err, [&] {
+        E->faulted(WB_CALL_FORCES);
         E->geometry(out);
         return WB_OK;
     });
@@ -531,6 +551,13 @@ int dart_set_state(void *content, const double q[4], const double qd[4], wb_erro
     });
 }
 
+int dart_fault(void *content, wb_engine_call call, wb_error *err)
+{
+    (void)err;
+    static_cast<Engine *>(content)->fault = 1 + (int)call;
+    return WB_OK;
+}
+
 } // namespace
 
 extern "C" {
@@ -550,7 +577,7 @@ void wb_dart_set_global_erp(double erp)
                                .destroy = dart_destroy, .forces_at_start = AT_START, .stats = dart_stats,         \
                                .planarity = dart_planarity, .native_constants = nullptr,                          \
                                .mass_matrix = dart_mass_matrix, .set_state = dart_set_state, .snippets = nullptr, \
-                               .snippet_read = nullptr, .fault = nullptr}
+                               .snippet_read = nullptr, .fault = dart_fault}
 
 DART_ENGINE(wb_engine_dart_forced, "dart-forced", WB_MODE_FORCED, 0u, forced_params, nullptr,
             "PlanarJoint + RevoluteJoint skeleton, the law by addExtForce before each step");

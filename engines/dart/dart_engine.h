@@ -8,8 +8,18 @@
  * Both modes have one create (the mode is the table's) and the optional
  * hooks planarity, mass_matrix (DART's Skeleton::getMassMatrix mapped to
  * the paper's coordinates), set_state (the skeleton's coordinates are the
- * paper's: exact); dart-rigid has forces_at_start (the feet's
+ * paper's: exact) and fault; dart-rigid has forces_at_start (the feet's
  * geometry with no force: a rigid contact has none before its LCP).
+ *
+ * The fault hook makes DART itself raise an exception, from inside
+ * libdart, in every later call of the hook named: DART 6.12's core reports
+ * its checks on dterr and carries on, and raises in one place only,
+ * ResourceRetriever::readAll, when no resource is retrieved for the URI it
+ * is given.  So the faulted hook (advance, state or forces, and
+ * forces_at_start with forces) first asks DART's LocalResourceRetriever to
+ * read "walkbench-fault:<hook>" (a scheme it serves no file for, so nothing
+ * is looked up on disk), and DART's std::runtime_error ("Failed retrieving
+ * a resource from 'walkbench-fault:state'.") is the hook's failure.
  */
 #ifndef WALKBENCH_DART_ENGINE_H
 #define WALKBENCH_DART_ENGINE_H

@@ -13,7 +13,8 @@ extern "C" {
  *  (ContactConstraint::setErrorReductionParameter; DART's default 0.01),
  *  as other code in the process could: every live dart-rigid engine's next
  *  advance then fails, WB_ERR_SOLVER naming the engine, until it is put
- *  back. */
+ *  back.  Not the fault hook's failure: this one is the adapter's own
+ *  check of DART's settings, not DART raising. */
 void wb_dart_set_global_erp(double erp);
 
 #ifdef __cplusplus
