@@ -13,7 +13,8 @@
 #include "reference/reference.h"
 
 /* dart-forced at its default dt (1e-4 s) walks Table I within 1 % of the
- * reference on step length and period (the issue's bar), and Table II
+ * reference on step length and period and 5 % on the peak normal force
+ * (agrees_with_reference), and Table II
  * within 2 % (measured 0.5 % and 0.7 % over 10 s, 0.7 % and 1.0 % over
  * the bench's 20 s). */
 static void dart_forced_agrees_with_reference(void **state)
