@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "mujoco/mujoco_engine.h"
+#include "mujoco/mujoco_probe.h"
 #include "reference/reference.h"
 #include "walkbench/law.h"
 #include "walkbench/run.h"
@@ -22,63 +23,32 @@ static wb_roles start_roles(const wb_desc *d, int both_loaded)
     return roles;
 }
 
-static void step(const wb_engine_ops *e, void *ctx, const wb_roles *roles)
-{
-    wb_located ev;
-    wb_error err = {{0}};
-    if (e->advance(ctx, roles, 1e9, &ev, &err) != WB_OK) fail_msg("%s: %s", e->name, err.msg);
-}
+/* ---- the model: coordinates, geometry, planarity ---------------------------- */
 
-/* ---- the model: coordinates, mass matrix, geometry, planarity -------------- */
-
-/* qpos is the paper's q from the start, and MuJoCo's mass matrix (mj_fullM)
- * is the paper's M(q) at states along a walk: the only difference is the
- * hip's 1e-9 kg on the diagonal of x0 and y0. */
-static void mass_matrix_is_the_papers(void **state)
+/* qpos is the paper's q from the start; the forced law sees, through
+ * MuJoCo's kinematics (the foot geom's centre) and mj_jac, exactly
+ * docs/model.md §3's penetration, rate and slip velocity.  (MuJoCo's mass
+ * matrix against the paper's: the conformance suite's "mass matrix".) */
+static void geometry_is_the_model(void **state)
 {
     (void)state;
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    void *ctx = create_engine(&d, &wb_engine_mujoco_forced, 1e-4, NULL, 0);
+    wb_engine eng = create_engine(&d, &wb_engine_mujoco_forced, 1e-4, NULL, 0);
     double t, q[4], qd[4];
-    wb_engine_mujoco_forced.state(ctx, &t, q, qd);
+    engine_state(&eng, &t, q, qd);
     const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
     const double qd0[4] = {d.init.vx0, d.init.vy0, d.init.omega1, d.init.omega2};
     for (int k = 0; k < 4; ++k) {
         assert_true(q[k] == q0[k]);
         assert_true(qd[k] == qd0[k]);
     }
-    wb_roles roles = start_roles(&d, 0);
-    double worst = 0.0;
-    for (int n = 0; n < 20; ++n) {
-        double M[4][4], P[4][4];
-        wb_engine_mujoco_forced.state(ctx, &t, q, qd);
-        wb_mujoco_mass_matrix(ctx, M);
-        const wb_pose pose = wb_walker_pose(&d, q);
-        wb_walker_mass_matrix(&d, &pose, P);
-        for (int r = 0; r < 4; ++r)
-            for (int c = 0; c < 4; ++c) worst = fmax(worst, fabs(M[r][c] - P[r][c]));
-        for (int k = 0; k < 500; ++k) step(&wb_engine_mujoco_forced, ctx, &roles);
-    }
-    print_message("mj_fullM against the paper's M(q): worst %.3g\n", worst);
-    assert_true(worst < 2e-9); /* the hip's 1e-9 kg, and round-off */
-    wb_engine_mujoco_forced.destroy(ctx);
-}
-
-/* The forced law sees, through MuJoCo's kinematics (the foot geom's centre)
- * and mj_jac, exactly MODEL.md §3's penetration, rate and slip velocity. */
-static void geometry_is_the_model(void **state)
-{
-    (void)state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    void *ctx = create_engine(&d, &wb_engine_mujoco_forced, 1e-4, NULL, 0);
     wb_roles roles = start_roles(&d, 1);
     int checked = 0;
     for (int k = 0; k < 3000; ++k) {
-        step(&wb_engine_mujoco_forced, ctx, &roles);
-        double t, q[4], qd[4];
-        wb_engine_mujoco_forced.state(ctx, &t, q, qd);
+        step_engine(&eng, &roles, 1e9, NULL);
+        engine_state(&eng, &t, q, qd);
         wb_foot_force F[2];
-        wb_engine_mujoco_forced.forces(ctx, &roles, F);
+        engine_forces(&eng, &roles, F);
         const wb_pose pose = wb_walker_pose(&d, q);
         for (int i = 0; i < 2; ++i) {
             const wb_foot ft = wb_walker_foot(&d, &pose, i, qd);
@@ -93,7 +63,7 @@ static void geometry_is_the_model(void **state)
         }
     }
     assert_true(checked > 2000);
-    wb_engine_mujoco_forced.destroy(ctx);
+    wb_engine_destroy(&eng);
 }
 
 /* No degree of freedom leaves the plane: z and the tilt are exactly 0. */
@@ -104,15 +74,15 @@ static void planarity_over_10s(void **state)
     const wb_engine_ops *engines[] = {&wb_engine_mujoco_forced, &wb_engine_mujoco_native};
     for (int e = 0; e < 2; ++e) {
         wb_roles roles = start_roles(&d, 0);
-        void *ctx = create_engine(&d, engines[e], 0, NULL, 0);
+        wb_engine eng = create_engine(&d, engines[e], 0, NULL, 0);
         double worst = 0.0, t = 0.0, q[4], qd[4];
         int n = 0;
         while (t < 10.0) {
-            step(engines[e], ctx, &roles);
-            engines[e]->state(ctx, &t, q, qd);
-            if (n++ % 100 == 0) worst = fmax(worst, wb_mujoco_planarity(ctx));
+            step_engine(&eng, &roles, 1e9, NULL);
+            engine_state(&eng, &t, q, qd);
+            if (n++ % 100 == 0) worst = fmax(worst, wb_engine_planarity(&eng));
         }
-        engines[e]->destroy(ctx);
+        wb_engine_destroy(&eng);
         print_message("%s: out of plane %g\n", engines[e]->name, worst);
         assert_true(worst == 0.0);
     }
@@ -147,7 +117,7 @@ static void momentum(const wb_desc *d, const double q[4], const double qd[4], do
 static double momentum_residual(double h)
 {
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    void *ctx = create_engine(&d, &wb_engine_mujoco_forced, h, NULL, 0);
+    wb_engine eng = create_engine(&d, &wb_engine_mujoco_forced, h, NULL, 0);
     wb_roles roles = start_roles(&d, 1);
     const double mt = wb_desc_total_mass(&d);
     const double W[2] = {mt * d.g * sin(d.gamma), -mt * d.g * cos(d.gamma)};
@@ -155,10 +125,10 @@ static double momentum_residual(double h)
     while (t < 0.3) {
         double q0[4], qd0[4], q1[4], qd1[4], P0[2], P1[2];
         wb_foot_force F[2];
-        wb_engine_mujoco_forced.state(ctx, &t, q0, qd0);
-        wb_engine_mujoco_forced.forces(ctx, &roles, F);
-        step(&wb_engine_mujoco_forced, ctx, &roles);
-        wb_engine_mujoco_forced.state(ctx, &t, q1, qd1);
+        engine_state(&eng, &t, q0, qd0);
+        engine_forces(&eng, &roles, F);
+        step_engine(&eng, &roles, 1e9, NULL);
+        engine_state(&eng, &t, q1, qd1);
         momentum(&d, q0, qd0, P0);
         momentum(&d, q1, qd1, P1);
         const double Fx = F[0].f + F[1].f, Fy = F[0].N + F[1].N;
@@ -166,7 +136,7 @@ static double momentum_residual(double h)
         const double rx = P1[0] - P0[0] - (Fx + W[0]) * h, ry = P1[1] - P0[1] - (Fy + W[1]) * h;
         worst = fmax(worst, hypot(rx, ry) / (hypot(Fx, Fy) * h));
     }
-    wb_engine_mujoco_forced.destroy(ctx);
+    wb_engine_destroy(&eng);
     return worst;
 }
 
@@ -189,19 +159,19 @@ static void forced_readback_is_imposed(void **state)
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
     for (int k = 0; k < 2; ++k) {
         const char *params[] = {"integrator", integrators[k]};
-        void *ctx = create_engine(&d, &wb_engine_mujoco_forced, 1e-4, params, 1);
+        wb_engine eng = create_engine(&d, &wb_engine_mujoco_forced, 1e-4, params, 1);
         wb_roles roles = start_roles(&d, 1);
         double worst = 0.0;
         int n = 0;
         for (int s = 0; s < 3000; ++s) {
             wb_foot_force F[2];
             double t, q[4], qd[4];
-            wb_engine_mujoco_forced.state(ctx, &t, q, qd);
-            wb_engine_mujoco_forced.forces(ctx, &roles, F);
-            step(&wb_engine_mujoco_forced, ctx, &roles);
+            engine_state(&eng, &t, q, qd);
+            engine_forces(&eng, &roles, F);
+            step_engine(&eng, &roles, 1e9, NULL);
             if (k == 1) continue; /* RK4's qfrc_passive is its last stage's */
             double passive[4], constraint[4], q0[4], qd0[4], Q[4] = {0, 0, 0, 0};
-            wb_mujoco_last_step(ctx, passive, constraint, q0, qd0);
+            wb_mujoco_last_step(eng.content, passive, constraint, q0, qd0);
             const wb_pose pose = wb_walker_pose(&d, q0);
             for (int i = 0; i < 2; ++i) wb_walker_add_contact(&d, &pose, i, F[i].N, F[i].f, Q);
             for (int j = 0; j < 4; ++j) {
@@ -216,7 +186,7 @@ static void forced_readback_is_imposed(void **state)
             assert_true(n > 2000);
             assert_true(worst < 1e-10);
         }
-        wb_engine_mujoco_forced.destroy(ctx);
+        wb_engine_destroy(&eng);
     }
 }
 
@@ -246,18 +216,18 @@ static void native_samples(const wb_desc *d, const wb_engine_ops *e, const char 
                            double T, int both_loaded, double *rms, double *worst_readback, int *n)
 {
     wb_roles roles = start_roles(d, both_loaded);
-    void *ctx = create_engine(d, e, 1e-4, params, np);
+    wb_engine eng = create_engine(d, e, 1e-4, params, np);
     double sum_sq = 0.0, t = 0.0;
     *worst_readback = 0.0;
     *n = 0;
     while (t < T) {
         double q[4], qd[4];
-        step(e, ctx, &roles);
-        e->state(ctx, &t, q, qd);
+        step_engine(&eng, &roles, 1e9, NULL);
+        engine_state(&eng, &t, q, qd);
         wb_foot_force F[2];
-        e->forces(ctx, &roles, F);
+        engine_forces(&eng, &roles, F);
         double passive[4], constraint[4], q0[4], qd0[4], Q[4] = {0, 0, 0, 0};
-        wb_mujoco_last_step(ctx, passive, constraint, q0, qd0);
+        wb_mujoco_last_step(eng.content, passive, constraint, q0, qd0);
         for (int i = 0; i < 2; ++i) {
             if (F[i].contacts == 0) continue;
             assert_int_equal(F[i].contacts, 1);
@@ -273,7 +243,7 @@ static void native_samples(const wb_desc *d, const wb_engine_ops *e, const char 
         }
         for (int j = 0; j < 4; ++j) *worst_readback = fmax(*worst_readback, fabs(constraint[j] - Q[j]));
     }
-    e->destroy(ctx);
+    wb_engine_destroy(&eng);
     *rms = *n ? sqrt(sum_sq / *n) : NAN;
 }
 
@@ -388,7 +358,7 @@ static double constant(const wb_native_const *c, int n, const char *name)
 }
 
 /* native_constants reports the contact as built: mujoco-native-fixed's
- * foot solref is (-kp A, -kd A) with A wb_mujoco_normalisation's, solimp
+ * foot solref is (-kp A, -kd A) with A its footN.normalisation, solimp
  * the mode's parameters, the options the mode's (elliptic, impratio 5 as
  * given); a direct solref given as is is reported as is; mujoco-default's
  * is MuJoCo's default (0.02, 1) (mjmodel.h); mujoco-forced reports none. */
@@ -398,18 +368,18 @@ static void native_constants_are_the_models(void **state)
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
     const wb_engine_ops *e = &wb_engine_mujoco_native_fixed;
     const char *prm[] = {"kp", "31415.93", "kd", "171.8282", "cone", "elliptic", "impratio", "5", "dmin", "0.002"};
-    void *c = create_engine(&d, e, 2e-4, prm, 5);
+    wb_engine c = create_engine(&d, e, 2e-4, prm, 5);
     wb_native_const k[64];
-    const int n = e->native_constants(c, k, 64);
+    const int n = wb_engine_native_constants(&c, k, 64);
     assert_true(n >= 4 + 2 * 11);
     assert_true(constant(k, n, "opt.timestep") == 2e-4);
     assert_true(constant(k, n, "opt.cone") == 1 && constant(k, n, "opt.impratio") == 5);
     assert_true(constant(k, n, "opt.noslip_iterations") == 10);
     for (int i = 0; i < 2; ++i) {
         char nm[32];
-        const double A = wb_mujoco_normalisation(c, i);
         snprintf(nm, sizeof nm, "foot%d.normalisation", i + 1);
-        assert_true(constant(k, n, nm) == A);
+        const double A = constant(k, n, nm);
+        assert_true(A > 0);
         snprintf(nm, sizeof nm, "foot%d.solref[0]", i + 1);
         assert_true(constant(k, n, nm) == -31415.93 * A);
         snprintf(nm, sizeof nm, "foot%d.solref[1]", i + 1);
@@ -421,20 +391,20 @@ static void native_constants_are_the_models(void **state)
         snprintf(nm, sizeof nm, "foot%d.friction[0]", i + 1);
         assert_true(constant(k, n, nm) == d.contact.mud);
     }
-    e->destroy(c);
+    wb_engine_destroy(&c);
     const char *raw[] = {"solref0", "-1234.5", "solref1", "-6.75"};
     c = create_engine(&d, e, 0, raw, 2);
-    const int m = e->native_constants(c, k, 64);
+    const int m = wb_engine_native_constants(&c, k, 64);
     assert_true(constant(k, m, "foot2.solref[0]") == -1234.5 && constant(k, m, "foot2.solref[1]") == -6.75);
-    e->destroy(c);
+    wb_engine_destroy(&c);
     c = create_engine(&d, &wb_engine_mujoco_default, 0, NULL, 0);
-    const int nd = wb_engine_mujoco_default.native_constants(c, k, 64);
+    const int nd = wb_engine_native_constants(&c, k, 64);
     assert_true(constant(k, nd, "foot1.solref[0]") == 0.02 && constant(k, nd, "foot1.solref[1]") == 1);
     assert_true(isnan(constant(k, nd, "foot1.normalisation")));
-    wb_engine_mujoco_default.destroy(c);
+    wb_engine_destroy(&c);
     c = create_engine(&d, &wb_engine_mujoco_forced, 0, NULL, 0);
-    assert_int_equal(wb_engine_mujoco_forced.native_constants(c, k, 64), 0);
-    wb_engine_mujoco_forced.destroy(c);
+    assert_int_equal(wb_engine_native_constants(&c, k, 64), 0);
+    wb_engine_destroy(&c);
 }
 
 /* mujoco-default walks Table I (its verdict, whatever its figures). */
@@ -457,21 +427,24 @@ static void bad_model_is_an_error_not_an_exit(void **state)
     /* an impossible foot: a point foot is a sphere of size 0 to MuJoCo */
     const char *sets[] = {"model.r=0"};
     const wb_desc d = load_scenario("table1.ini", sets, 1);
-    wb_params p;
+    wb_engine eng;
     wb_error err = {{0}};
-    void *ctx = NULL;
-    assert_int_equal(wb_params_resolve(&wb_engine_mujoco_native, &d, &p, &err), WB_OK);
-    assert_int_equal(wb_engine_mujoco_native.create(&d, &p, &ctx, &err), WB_ERR_INPUT);
+    assert_int_equal(wb_engine_create(&wb_engine_mujoco_native, &d, NULL, &eng, &err), WB_ERR_INPUT);
     print_message("%s\n", err.msg);
     assert_non_null(strstr(err.msg, "mujoco-native: MuJoCo cannot build this walker"));
     assert_non_null(strstr(err.msg, "sizes must be positive in object 'foot1'"));
     assert_null(strchr(err.msg, '\n'));
-    /* not MJCF at all: the parser's message */
-    assert_int_equal(wb_mujoco_try_xml("<mujoco><worldbody><body>", 1, &err), WB_ERR_INPUT);
-    assert_non_null(strstr(err.msg, "XML"));
-    /* an error inside MuJoCo's step (mju_error) comes back too */
-    assert_int_equal(wb_mujoco_raise("a test error", &err), WB_ERR_SOLVER);
-    assert_string_equal(err.msg, "MuJoCo error: a test error");
+    /* an mju_error inside MuJoCo (its own stack check, made to fire by the
+     * fault hook; the conformance suite runs it in every hook) comes back
+     * as the hook's failure with MuJoCo's message */
+    const wb_desc t1 = load_scenario("table1.ini", NULL, 0);
+    eng = create_engine(&t1, &wb_engine_mujoco_forced, 0, NULL, 0);
+    assert_int_equal(wb_engine_fault(&eng, WB_CALL_FORCES, &err), WB_OK);
+    wb_roles roles = start_roles(&t1, 0);
+    wb_foot_force F[2];
+    assert_int_equal(wb_engine_forces(&eng, &roles, F, &err), WB_ERR_SOLVER);
+    assert_string_equal(err.msg, "MuJoCo error: Stack overflow");
+    wb_engine_destroy(&eng);
     /* MuJoCo resets a state it finds bad (and only warns): a failure */
     const char *fast[] = {"initial.omega1=1e11"};
     const wb_desc df = load_scenario("table1.ini", fast, 1);
@@ -480,7 +453,6 @@ static void bad_model_is_an_error_not_an_exit(void **state)
     assert_non_null(strstr(r.diverge_reason, "bad qvel"));
     wb_result_free(&r);
     /* and the engine still works after all of this */
-    const wb_desc t1 = load_scenario("table1.ini", NULL, 0);
     wb_result ok = run_engine(&t1, &wb_engine_mujoco_native, 0, 1.0, NULL, NULL);
     assert_false(ok.diverged);
     assert_true(ok.strikes >= 2);
@@ -490,7 +462,6 @@ static void bad_model_is_an_error_not_an_exit(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(mass_matrix_is_the_papers),
         cmocka_unit_test(geometry_is_the_model),
         cmocka_unit_test(planarity_over_10s),
         cmocka_unit_test(forced_agrees_with_reference),

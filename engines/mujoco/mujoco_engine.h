@@ -1,7 +1,10 @@
 /* walkbench — the walker in MuJoCo 2.2 (Debian 12's libmujoco-dev 2.2.2),
  * engines/mujoco.
  *
- * Nothing outside this folder includes MuJoCo's headers.
+ * Nothing outside this folder includes MuJoCo's headers.  The modes'
+ * tables, their documented defaults and the names of their native
+ * constants; mujoco_probe.h has what the MuJoCo tests read of MuJoCo
+ * itself.
  */
 #ifndef WALKBENCH_MUJOCO_ENGINE_H
 #define WALKBENCH_MUJOCO_ENGINE_H
@@ -36,44 +39,16 @@ extern "C" {
  *   -damping [1/s], i.e. (-kp A, -kd A) for mujoco-native-fixed; standard
  *   form (> 0) timeconst [s] and dampratio [-];
  *   footN.solimp[0..4]: dmin, dmax, width [m], midpoint, power. */
+/* Besides: every mode's planarity, mass_matrix (mj_fullM in qpos order,
+ * the paper's coordinates, without the hip's 1e-9 kg placeholder of a
+ * walker with no hip mass), set_state (qpos, qvel := q, qd) and fault
+ * (MuJoCo's own check of its data stack, mju_error "Stack overflow", in
+ * every later call of the one faulted) hooks; the contact modes'
+ * forces_at_start (MuJoCo's contact at the state, by mj_forward). */
 extern const wb_engine_ops wb_engine_mujoco_forced;
 extern const wb_engine_ops wb_engine_mujoco_native;
 extern const wb_engine_ops wb_engine_mujoco_native_fixed;
 extern const wb_engine_ops wb_engine_mujoco_default;
-
-/** For tests: MuJoCo's joint-space mass matrix now (mj_fullM), in qpos
- *  order, i.e. the paper's (x0, y0, theta1, theta2). */
-void wb_mujoco_mass_matrix(const void *content, double M[4][4]);
-
-/** For tests: the largest |z| [m] of the bodies' and feet's positions and
- *  the largest out-of-plane tilt of their frames (|R_xz|, |R_yz|) now. */
-double wb_mujoco_planarity(const void *content);
-
-/** For tests: what the last step put into the generalized forces, as
- *  MuJoCo holds them after mj_step (they describe the step's start for
- *  Euler): qfrc_passive (the forced law, mjcb_passive) and
- *  qfrc_constraint (the native contact), in qpos order; and the state
- *  (q, qd) at that step's start. */
-void wb_mujoco_last_step(const void *content, double passive[4], double constraint[4], double q0[4],
-                         double qd0[4]);
-
-/** For tests: the contact row normalisation of leg i's foot, i.e. what
- *  the direct-form solref is multiplied by so that MuJoCo's contact force
- *  is the spring and damper wanted [1/kg]. */
-double wb_mujoco_normalisation(const void *content, int leg);
-
-/** For tests: loads MJCF text from memory (mj_loadXML through a VFS),
- *  makes its data and takes `steps` steps, every MuJoCo error caught.
- *  Returns WB_OK, or WB_ERR_INPUT with MuJoCo's compiler message (a model
- *  it cannot build), or WB_ERR_SOLVER with its runtime error (mju_error),
- *  in err. */
-int wb_mujoco_try_xml(const char *xml, int steps, wb_error *err);
-
-/** For tests: raises MuJoCo's error (mju_error_s) with msg, as MuJoCo
- *  itself would on a failure inside mj_step.  MuJoCo's default handler
- *  exits the process; this file's jumps back: returns WB_ERR_SOLVER with
- *  "MuJoCo error: msg" in err. */
-int wb_mujoco_raise(const char *msg, wb_error *err);
 
 #ifdef __cplusplus
 }
