@@ -41,7 +41,8 @@
  *                        the static penetration of the whole weight), or
  *                        MuJoCo's own solref and solimp, in its table so
  *                        that a calibration can set them; kp and kd are
- *                        adapter.h's fitted rows (`walkbench calibrate`).
+ *                        adapter.h's fitted rows (`walkbench calibrate`;
+ *                        its MJCF snippets: mujoco_snippets.c).
  *   mujoco-default       MuJoCo's contact as a new user gets it: default
  *                        solref (0.02, 1) and solimp (0.9, 0.95, 0.001,
  *                        0.5, 2), friction mu_d, the elliptic cone; only
@@ -883,7 +884,7 @@ const wb_engine_ops wb_engine_mujoco_native = {
 const wb_engine_ops wb_engine_mujoco_native_fixed = {
     MJA_MODE("mujoco-native-fixed", WB_MODE_NATIVE_FIXED, MJA_CONTACT, mja_fixed_params),
     .summary = "MuJoCo's soft contact, one spring and damper (default: at the static penetration)",
-    .forces_at_start = mja_forces_at_start};
+    .forces_at_start = mja_forces_at_start, .snippets = mja_snippets, .snippet_read = mja_snippet_read};
 const wb_engine_ops wb_engine_mujoco_default = {
     MJA_MODE("mujoco-default", WB_MODE_DEFAULT, MJA_CONTACT, mja_default_params),
     .summary = "MuJoCo's contact as a new user gets it: default solref/solimp, elliptic cone",

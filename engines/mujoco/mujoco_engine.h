@@ -44,7 +44,9 @@ extern "C" {
  * walker with no hip mass), set_state (qpos, qvel := q, qd) and fault
  * (MuJoCo's own check of its data stack, mju_error "Stack overflow", in
  * every later call of the one faulted) hooks; the contact modes'
- * forces_at_start (MuJoCo's contact at the state, by mj_forward). */
+ * forces_at_start (MuJoCo's contact at the state, by mj_forward);
+ * mujoco-native-fixed's snippets and snippet_read (its feet's MJCF, the
+ * solref in direct and in standard form). */
 extern const wb_engine_ops wb_engine_mujoco_forced;
 extern const wb_engine_ops wb_engine_mujoco_native;
 extern const wb_engine_ops wb_engine_mujoco_native_fixed;

@@ -1,7 +1,9 @@
 /* walkbench — what the MuJoCo adapter's files share (engines/mujoco only).
  *
  * mujoco_engine.c steps the walker and reads it back, mujoco_model.c
- * writes it as MJCF and compiles it, mujoco_probe.c answers the MuJoCo tests (mujoco_probe.h).  Names here
+ * writes it as MJCF and compiles it, mujoco_snippets.c writes
+ * mujoco-native-fixed's contact for a user's own MJCF and reads it back,
+ * mujoco_probe.c answers the MuJoCo tests (mujoco_probe.h).  Names here
  * carry the adapter's own prefix, mja_ (MuJoCo's are mj_, mju_).
  */
 #ifndef WALKBENCH_MUJOCO_INTERNAL_H
@@ -69,5 +71,10 @@ double mja_normalisation(const mjModel *m, int body, double mu, int elliptic, do
 
 /* The native_constants hook (the names in mujoco_engine.h). */
 int mja_native_constants(const void *content, wb_native_const *out, int max);
+
+/* ---- the snippets (mujoco_snippets.c): mujoco-native-fixed's hooks ------------- */
+
+int mja_snippets(const void *content, wb_snippet *out, int max);
+int mja_snippet_read(const wb_engine_ops *self, const wb_snippet *sn, wb_params *p, wb_error *err);
 
 #endif
