@@ -338,15 +338,7 @@ static void native_agrees_with_reference(void **state)
 static void native_fixed_documented_failure(void **state)
 {
     (void)state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    wb_result ref = run_engine(&d, &wb_engine_reference, 0, 10.0, NULL, NULL);
-    wb_result fx = run_engine(&d, &wb_engine_mujoco_native_fixed, 0, 10.0, NULL, NULL);
-    assert_false(fx.fell);
-    assert_false(fx.diverged);
-    assert_true(fx.summary.peak_normal < 0.7 * ref.summary.peak_normal);
-    assert_true(rel_diff(fx.summary.step_length, ref.summary.step_length) > 0.01);
-    wb_result_free(&ref);
-    wb_result_free(&fx);
+    fixed_spring_documented_failure(&wb_engine_mujoco_native_fixed);
 }
 
 /* The constant called name among c[0..n), or NaN. */
@@ -413,9 +405,9 @@ static void default_walks_table1(void **state)
     (void)state;
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
     wb_result r = run_engine(&d, &wb_engine_mujoco_default, 0, 10.0, NULL, NULL);
-    assert_false(r.fell);
-    assert_false(r.diverged);
-    assert_true(r.strikes >= 20);
+    print_message("mujoco-default on Table I: %s, %d heel strikes in 10 s\n",
+                  r.fell ? "fell" : r.diverged ? "diverged" : "walks", r.strikes);
+    assert_true(!r.fell && !r.diverged && r.strikes >= 20);
     wb_result_free(&r);
 }
 
