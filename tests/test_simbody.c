@@ -1,6 +1,8 @@
 /* Tests of the Simbody engines (engines/simbody): the model against the
  * core's equations, the Hunt-Crossley mapping against the law, the gaits
- * against the reference, the event location, and the C++ boundary. */
+ * against the reference, the event location, and the C++ boundary.  (The
+ * mass matrix against the paper's is the conformance suite's "mass
+ * matrix", through the mass_matrix hook.) */
 #include "test_util.h"
 
 #include <stdlib.h>
@@ -10,38 +12,6 @@
 #include "simbody/simbody_engine.h"
 #include "walkbench/law.h"
 #include "walkbench/walker.h"
-
-static const double Q_TABLE[3][4] = {
-    {0.0, 0.395, 0.1655, -0.2479}, {0.31, 0.37, -0.4, 0.52}, {-1.2, 0.41, 1.3, -2.9}};
-
-/* Simbody's mass matrix, mapped to the paper's coordinates, is
- * wb_walker_mass_matrix's (MODEL.md §2) at several states, with and
- * without a hip mass and with unequal legs. */
-static void simbody_mass_matrix(void **state)
-{
-    (void)state;
-    const char *variants[3][3] = {{NULL}, {"model.M=0.7"}, {"leg2.m=1.7", "leg2.c=0.23", "leg2.J=0.02"}};
-    const int nv[3] = {0, 1, 3};
-    for (int v = 0; v < 3; ++v) {
-        const wb_desc d = load_scenario("table1.ini", variants[v], nv[v]);
-        void *ctx = create_engine(&d, &wb_engine_simbody_forced, 0, NULL, 0);
-        double worst = 0;
-        for (int k = 0; k < 3; ++k) {
-            const double qd[4] = {0.3, -0.1, 1.0, -2.0};
-            wb_error err = {{0}};
-            assert_int_equal(wb_simbody_set_state(ctx, Q_TABLE[k], qd, &err), WB_OK);
-            double Ms[4][4], Mc[4][4];
-            wb_simbody_mass_matrix(ctx, Ms);
-            const wb_pose p = wb_walker_pose(&d, Q_TABLE[k]);
-            wb_walker_mass_matrix(&d, &p, Mc);
-            for (int r = 0; r < 4; ++r)
-                for (int c = 0; c < 4; ++c) worst = fmax(worst, fabs(Ms[r][c] - Mc[r][c]));
-        }
-        wb_engine_simbody_forced.destroy(ctx);
-        print_message("mass matrix, variant %d: largest |M_simbody - M_core| %.3g\n", v, worst);
-        assert_true(worst < 1e-14);
-    }
-}
 
 /* The engine's state reads back as set, and its free flight (contact off)
  * follows the core's equations: the accelerations agree with M^-1 b. */
@@ -65,16 +35,17 @@ static void simbody_free_flight_is_the_model(void **state)
 
 /* ---- the Hunt-Crossley mapping ------------------------------------------- */
 
-/* Puts a native engine in state (q, qd) and compares the force its own
- * contact reports at foot `leg` (loaded) with the law at the penetration,
- * rate and slip of MODEL.md §3; returns the relative difference of N. */
-static double hc_against_law(void *ctx, const wb_desc *d, const wb_roles *roles, int leg, const double q[4],
+/* Puts a native engine in state (q, qd) (its set_state hook) and compares
+ * the force its own contact reports at foot `leg` (loaded) with the law at
+ * the penetration, rate and slip of docs/model.md §3; returns the relative
+ * difference of N. */
+static double hc_against_law(wb_engine *eng, const wb_desc *d, const wb_roles *roles, int leg, const double q[4],
                              const double qd[4], double *N_out)
 {
     wb_error err = {{0}};
-    assert_int_equal(wb_simbody_set_state(ctx, q, qd, &err), WB_OK);
+    if (wb_engine_set_state(eng, q, qd, &err) != WB_OK) fail_msg("%s", err.msg);
     wb_foot_force F[2];
-    wb_engine_simbody_native.forces(ctx, roles, F);
+    engine_forces(eng, roles, F);
     const wb_pose p = wb_walker_pose(d, q);
     const wb_foot ft = wb_walker_foot(d, &p, leg, qd);
     const double N = wb_law_normal(&d->contact, ft.delta, ft.delta_dot, NULL, NULL);
@@ -115,15 +86,13 @@ static void simbody_hunt_crossley_mapping(void **state)
     for (int v = 0; v < 2; ++v) {
         const char *more[3] = {variants[v][0], variants[v][1], "model.r=0.05"};
         const wb_desc d = load_scenario("table1.ini", more, v == 0 ? 0 : 3);
-        void *ctx = create_engine(&d, &wb_engine_simbody_native, 0, NULL, 0);
+        wb_engine eng = create_engine(&d, &wb_engine_simbody_native, 0, NULL, 0);
         /* both feet loaded: the first advance enables leg 2's contact too */
         wb_roles roles;
         const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
         wb_roles_init(&roles, &d, q0);
         roles.role[0] = roles.role[1] = WB_STANCE;
-        wb_located ev;
-        wb_error err = {{0}};
-        assert_int_equal(wb_engine_simbody_native.advance(ctx, &roles, 1.0, &ev, &err), WB_OK);
+        step_engine(&eng, &roles, 1.0, NULL);
         double worst = 0, Nmax = 0;
         for (int leg = 0; leg < 2; ++leg)
             for (int k = 0; k < 40; ++k) {
@@ -139,7 +108,7 @@ static void simbody_hunt_crossley_mapping(void **state)
                                             {-0.2, 0.02 + 0.004 * k, 0.9, -0.4}};
                 for (int m = 0; m < 3; ++m) {
                     double N;
-                    const double rel = hc_against_law(ctx, &d, &roles, leg, q, rates[m], &N);
+                    const double rel = hc_against_law(&eng, &d, &roles, leg, q, rates[m], &N);
                     worst = fmax(worst, rel);
                     Nmax = fmax(Nmax, N);
                     /* static: k delta^3/2 (delta recomputed from y0: its rounding,
@@ -147,7 +116,7 @@ static void simbody_hunt_crossley_mapping(void **state)
                     if (m == 0) assert_near(N, d.contact.k * pow(depth, 1.5), 1e-9 * N);
                 }
             }
-        wb_engine_simbody_native.destroy(ctx);
+        wb_engine_destroy(&eng);
         print_message("Hunt-Crossley mapping (variant %d): worst |N_simbody - N_law(its delta, rate)| / (k + c |rate|) delta^3/2 = %.3g"
                       " (N up to %.1f N)\n",
                       v, worst, Nmax);
@@ -177,8 +146,9 @@ static void watch_fidelity(void *user, const wb_sample *s)
 }
 
 /* simbody-native's normal force, read back from its Hunt-Crossley element,
- * against the law at the penetration and rate it saw: <= 1e-6 RMS (the
- * issue's bar) over every sample of 10 s of Table I and of Table II. */
+ * against the law at the penetration and rate it saw: <= 1e-6 RMS (a
+ * native contact that is the law, to a millionth) over every sample of
+ * 10 s of Table I and of Table II. */
 static void simbody_native_law_fidelity(void **state)
 {
     (void)state;
@@ -305,38 +275,51 @@ static void simbody_events_located_vs_interpolated(void **state)
 
 /* ---- the C++ boundary ------------------------------------------------------------ */
 
-/* An exception inside Simbody (its integrator failing on a NaN state, or a
- * force element throwing during realization) becomes the engine's error,
- * and a run's "diverged" verdict; the process survives. */
+/* Simbody failing inside a hook -- its integrator on a NaN state
+ * (advance), its stage check on a state realized too low (state, forces):
+ * the fault hook -- becomes the engine's error, WB_ERR_SOLVER, with
+ * Simbody's own message (CPodes's failure, StageTooLow's "Expected stage
+ * to be at least ...") after the engine's name, and the process survives.
+ * (That a run then ends "diverged" is the conformance suite's "library
+ * fault".) */
 static void simbody_exception_is_an_engine_error(void **state)
 {
     (void)state;
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
     const wb_engine_ops *es[2] = {&wb_engine_simbody_forced, &wb_engine_simbody_native};
+    static const wb_engine_call calls[3] = {WB_CALL_ADVANCE, WB_CALL_STATE, WB_CALL_FORCES};
+    static const char *const names[3] = {"advance", "state", "forces"};
     for (int k = 0; k < 2; ++k)
-        for (int kind = WB_SIMBODY_FAULT_NAN; kind <= WB_SIMBODY_FAULT_THROW; ++kind) {
-            if (kind == WB_SIMBODY_FAULT_THROW && es[k] == &wb_engine_simbody_native) continue;
-            void *ctx = create_engine(&d, es[k], 0, NULL, 0);
+        for (int c = 0; c < 3; ++c) {
+            wb_engine eng = create_engine(&d, es[k], 0, NULL, 0);
             wb_roles roles;
             const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
             wb_roles_init(&roles, &d, q0);
-            wb_located ev;
+            for (int i = 0; i < 10; ++i) step_engine(&eng, &roles, 10.0, NULL);
             wb_error err = {{0}};
-            for (int i = 0; i < 10; ++i) assert_int_equal(es[k]->advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
-            wb_simbody_inject_fault(ctx, kind);
+            assert_int_equal(wb_engine_fault(&eng, calls[c], &err), WB_OK);
             int rc = WB_OK;
-            for (int i = 0; i < 100 && rc == WB_OK; ++i) rc = es[k]->advance(ctx, &roles, 10.0, &ev, &err);
-            print_message("%s, fault %d: %.200s\n", es[k]->name, kind, err.msg);
+            for (int i = 0; i < 100 && rc == WB_OK; ++i) {
+                wb_located ev;
+                double t, q[4], qd[4];
+                wb_foot_force F[2];
+                rc = calls[c] == WB_CALL_ADVANCE ? wb_engine_advance(&eng, &roles, 10.0, &ev, &err)
+                     : calls[c] == WB_CALL_STATE ? wb_engine_state(&eng, &t, q, qd, &err)
+                                                 : wb_engine_forces(&eng, &roles, F, &err);
+            }
+            print_message("%s, Simbody failing in %s(): %.300s\n", es[k]->name, names[c], err.msg);
             assert_int_equal(rc, WB_ERR_SOLVER);
-            assert_non_null(strstr(err.msg, es[k]->name));
-            es[k]->destroy(ctx);
+            char prefix[64];
+            snprintf(prefix, sizeof prefix, "%s: Simbody: SimTK Exception thrown at ", es[k]->name);
+            assert_true(strncmp(err.msg, prefix, strlen(prefix)) == 0);
+            if (calls[c] != WB_CALL_ADVANCE) assert_non_null(strstr(err.msg, "Expected stage to be at least"));
+            wb_engine_destroy(&eng);
         }
 }
 
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(simbody_mass_matrix),
         cmocka_unit_test(simbody_free_flight_is_the_model),
         cmocka_unit_test(simbody_hunt_crossley_mapping),
         cmocka_unit_test(simbody_native_law_fidelity),

@@ -1,19 +1,21 @@
 // walkbench — the walker in Simbody 3.7 (Debian 12's libsimbody-dev).
 //
 // C++ behind the core's C engine interface (extern "C"), like the Bullet
-// adapter: every exception is caught at that boundary and becomes an
-// engine error, and no other file sees a Simbody type.
+// adapter: every hook runs its Simbody calls through wb::guarded()
+// (engines/cxx_guard.hpp), so an exception is the engine's error with
+// Simbody's message, and no other file sees a Simbody type.
 //
 // The walker is exactly the paper's four degrees of freedom: leg 1 on a
 // MobilizedBody::Planar from Ground (its coordinates the angle theta1 and
 // the hip's x0, y0: its body frame's origin is the hip, its -Y axis the
 // leg), leg 2 on a MobilizedBody::Pin about Z at the hip (its coordinate
 // theta2 - theta1), a hip point mass (model.M) on leg 1's body at its
-// origin, and Force::UniformGravity along the tilted vector of MODEL.md §1.
-// The test simbody_mass_matrix holds Simbody's mass matrix, mapped to the
-// paper's coordinates, equal to wb_walker_mass_matrix.
+// origin, and Force::UniformGravity along the tilted vector of
+// docs/model.md §1.  The conformance suite's "mass matrix" holds
+// Simbody's mass matrix (the mass_matrix hook), mapped to the paper's
+// coordinates, equal to wb_walker_mass_matrix.
 //
-// Two modes:
+// Two modes, one create (the mode is its table's):
 //
 //   simbody-forced   a Force::Custom per foot: the core's geometry and law
 //       at the foot's lowest point D, (f, N) applied there to the leg.
@@ -47,10 +49,11 @@
 // Integrator: CPodes (BDF, Newton, dense finite-difference Jacobian), one
 // internal step per advance, accuracy a parameter (CPodes's relative
 // tolerance; Simbody sets its absolute tolerance to a tenth of it), the
-// largest step a parameter as in the reference.  Events: the run loop
-// detects the core's guards' crossings between CPodes's steps and
-// interpolates them linearly (locates_events = 0).  The *_located tables
-// (not registered) make the guards Simbody event triggers instead
+// largest step a parameter as in the reference.  Events: the registered
+// tables let the run loop detect the core's guards' crossings between
+// CPodes's steps and interpolate them linearly.  The *_located tables
+// (WB_ENGINE_LOCATES_EVENTS; not registered) make the guards Simbody event
+// triggers instead
 // (TriggeredEventHandler witnesses), so that CPodes's root-finding stops at
 // every crossing and advance reports it: exact to CPodes's root tolerance,
 // but 1.6 times the cost, since CPodes realizes the whole dynamics for every
@@ -59,6 +62,11 @@
 // (3e-5 s on average at the default accuracy: the stance foot's stiff
 // contact keeps the steps short), is below the integrator's own at every
 // accuracy measured (docs/engines.md, test simbody_events_located_vs_interpolated).
+//
+// The fault hook (for the conformance suite) makes Simbody itself fail:
+// CPodes on a NaN in the state it integrates (advance), Simbody's stage
+// check, StageTooLow, on a query of a state realized below the stage it
+// needs (state, forces).
 
 #include "simbody_engine.h"
 
@@ -72,14 +80,10 @@
 #pragma GCC diagnostic pop
 
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <exception>
 #include <limits>
 #include <memory>
-#include <new>
-#include <stdexcept>
 
+#include "cxx_guard.hpp"
 #include "walkbench/adapter.h"
 #include "walkbench/geometry.h"
 #include "walkbench/law.h"
@@ -92,7 +96,7 @@
 
 namespace {
 
-enum class Mode { Forced, Native };
+constexpr const char *LIBRARY = "Simbody"; // the tables' library, in every message
 
 struct Engine;
 
@@ -126,14 +130,18 @@ private:
     int k;
 };
 
+unsigned call_bit(wb_engine_call call)
+{
+    return 1u << static_cast<unsigned>(call);
+}
+
 struct Engine {
-    const wb_desc *d = nullptr;
-    const wb_roles *roles = nullptr; // the run loop's, during an advance
-    wb_roles roles0{};               // the initial roles, before the first
-    Mode mode = Mode::Forced;
-    bool locate = true;
-    const char *name = "";
-    int fault = 0;
+    wb_desc d{};                 // the description, copied
+    const char *name = "";       // the mode's (its table's)
+    wb_engine_mode mode = WB_MODE_FORCED;
+    bool locate = false;         // WB_ENGINE_LOCATES_EVENTS: the guards are event triggers
+    wb_roles roles{};            // the roles of the last advance (the triggers read them), first d's
+    unsigned fault = 0;          // the fault hook's calls (call_bit) that make Simbody fail
 
     // in order of construction; destroyed in reverse (integrator first)
     std::unique_ptr<SimTK::MultibodySystem> system;
@@ -183,29 +191,19 @@ struct Engine {
         leg2.setOneU(s, 0, qd[WB_TH2] - qd[WB_TH1]);
     }
 
-    // Foot i's contact with the ground at (q, qd) by the core's geometry
-    // (adapter.h); returns 1 when it is in the ground.
-    int footContact(int i, const double q[4], const double qd[4], wb_ground_contact &gc, wb_foot_force &ff) const
-    {
-        return wb_foot_contact_at(d, i, q, qd, &gc, &ff);
-    }
-
-    // The core's law at foot i (whatever its role); returns 1 when the foot
-    // is in the ground, with (N, f) in ff.
-    int law(int i, const double q[4], const double qd[4], wb_ground_contact &gc, wb_foot_force &ff) const
-    {
-        return wb_law_at_state(d, i, q, qd, &gc, &ff);
-    }
+    // Whether foot i's force element should act for roles r.
+    bool wanted(const wb_roles *r, int i) const { return d.contact.enabled && wb_roles_loaded(r, i); }
 
     // What simbody-native's Hunt-Crossley element of foot i applies in
-    // state s (realized to Dynamics), and the contact Simbody saw.
-    void native(int i, const SimTK::State &s, wb_foot_force &ff) const
+    // state s (realized to Dynamics, the element enabled there when on),
+    // and the contact Simbody saw.
+    void native(int i, const SimTK::State &s, bool on, wb_foot_force &ff) const
     {
         double q[4], qd[4];
         paper(s, q, qd);
         wb_ground_contact gc;
-        footContact(i, q, qd, gc, ff); // the geometry out of the ground
-        if (!enabled[i]) return;
+        wb_foot_contact_at(&d, i, q, qd, &gc, &ff); // the geometry out of the ground
+        if (!on) return;
         SimTK::Vector_<SimTK::SpatialVec> bf;
         SimTK::Vector_<SimTK::Vec3> pf;
         SimTK::Vector mf;
@@ -231,20 +229,44 @@ struct Engine {
         ff.contacts = ff.N > 0;
     }
 
+    // simbody-native's contact at both feet in state s, its elements on
+    // as `on` says (and as s has them).
+    void nativeForces(const SimTK::State &s, const bool on[2], wb_foot_force out[2]) const
+    {
+        system->realize(s, SimTK::Stage::Dynamics);
+        for (int i = 0; i < 2; ++i) native(i, s, on[i], out[i]);
+    }
+
     void guards(const SimTK::State &s, double g[WB_NGUARDS]) const
     {
         double q[4];
         paper(s, q, nullptr);
-        wb_guards(d, roles, s.getTime(), q, g);
+        wb_guards(&d, &roles, s.getTime(), q, g);
+    }
+
+    // The fault hook's failure in state() and forces(), when `call` is
+    // faulted: Simbody's own stage check.  A copy of the state with its
+    // positions and everything above them invalidated (its stage Instance)
+    // is asked for the rigid-body forces, which need Stage::Dynamics:
+    // Simbody throws SimTK::Exception::StageTooLow ("Expected stage to be
+    // at least Dynamics in getCacheEntry but current stage was Instance").
+    void failIfFaulted(wb_engine_call call, const SimTK::State &s) const
+    {
+        if (!(fault & call_bit(call))) return;
+        SimTK::State stale = s;
+        stale.invalidateAll(SimTK::Stage::Position);
+        (void)system->getRigidBodyForces(stale, SimTK::Stage::Dynamics);
     }
 
     // Each foot's force element on while it is loaded; after a change the
-    // state is realized again and the integrator restarted.
+    // state is realized again and the integrator restarted.  A faulted
+    // advance puts a NaN into the state CPodes integrates: CPodes then
+    // fails (its repeated recoverable errors), and Simbody throws.
     void sync(const wb_roles *r)
     {
         bool changed = false;
         for (int i = 0; i < 2; ++i) {
-            const bool want = d->contact.enabled && wb_roles_loaded(r, i);
+            const bool want = wanted(r, i);
             if (want == enabled[i]) continue;
             SimTK::State &s = integ->updAdvancedState();
             if (want)
@@ -254,9 +276,8 @@ struct Engine {
             enabled[i] = want;
             changed = true;
         }
-        if (fault == WB_SIMBODY_FAULT_NAN) {
+        if (fault & call_bit(WB_CALL_ADVANCE)) {
             leg1.setOneU(integ->updAdvancedState(), 1, std::numeric_limits<double>::quiet_NaN());
-            fault = 0;
             changed = true;
         }
         if (!changed) return;
@@ -269,12 +290,11 @@ struct Engine {
 void FootLaw::calcForce(const SimTK::State &s, SimTK::Vector_<SimTK::SpatialVec> &bodyForces,
                         SimTK::Vector_<SimTK::Vec3> &, SimTK::Vector &) const
 {
-    if (E->fault == WB_SIMBODY_FAULT_THROW) throw std::runtime_error("injected fault: the forced law threw");
     double q[4], qd[4];
     E->paper(s, q, qd);
     wb_ground_contact gc;
     wb_foot_force ff;
-    if (!E->law(i, q, qd, gc, ff) || !(ff.N > 0)) return;
+    if (!wb_law_at_state(&E->d, i, q, qd, &gc, &ff) || !(ff.N > 0)) return;
     const double F[2] = {ff.N * gc.normal[0] + ff.f, ff.N * gc.normal[1]};
     // D in leg i's body frame (origin the hip, rotated by theta_i)
     const double th = q[WB_TH1 + i], c = std::cos(th), sn = std::sin(th);
@@ -302,18 +322,18 @@ SimTK::MassProperties leg_mass(const wb_leg &L, double hip_mass)
 
 void build(Engine &E, double accuracy, double max_step)
 {
-    const wb_desc *d = E.d;
+    const wb_desc *d = &E.d;
     E.system = std::make_unique<SimTK::MultibodySystem>();
     E.matter = std::make_unique<SimTK::SimbodyMatterSubsystem>(*E.system);
     E.forces = std::make_unique<SimTK::GeneralForceSubsystem>(*E.system);
-    if (E.mode == Mode::Native) E.contacts = std::make_unique<SimTK::GeneralContactSubsystem>(*E.system);
+    if (E.mode == WB_MODE_NATIVE) E.contacts = std::make_unique<SimTK::GeneralContactSubsystem>(*E.system);
     SimTK::Force::UniformGravity(*E.forces, *E.matter,
                                  SimTK::Vec3(d->g * std::sin(d->gamma), -d->g * std::cos(d->gamma), 0));
     SimTK::Body::Rigid b1(leg_mass(d->leg[0], d->M)), b2(leg_mass(d->leg[1], 0.0));
     E.leg1 = SimTK::MobilizedBody::Planar(E.matter->Ground(), SimTK::Transform(), b1, SimTK::Transform());
     E.leg2 = SimTK::MobilizedBody::Pin(E.leg1, SimTK::Transform(), b2, SimTK::Transform());
     for (int i = 0; i < 2; ++i) {
-        if (E.mode == Mode::Forced) {
+        if (E.mode == WB_MODE_FORCED) {
             E.foot[i] = SimTK::Force::Custom(*E.forces, new FootLaw(&E, i));
             continue;
         }
@@ -346,10 +366,9 @@ void build(Engine &E, double accuracy, double max_step)
     const wb_initial &in = d->init;
     const double q[4] = {in.x0, in.y0, in.theta1, in.theta2}, qd[4] = {in.vx0, in.vy0, in.omega1, in.omega2};
     E.setPaper(s, q, qd);
-    wb_roles_init(&E.roles0, d, q);
-    E.roles = &E.roles0;
+    wb_roles_init(&E.roles, d, q);
     for (int i = 0; i < 2; ++i) {
-        E.enabled[i] = d->contact.enabled && wb_roles_loaded(&E.roles0, i);
+        E.enabled[i] = E.wanted(&E.roles, i);
         if (!E.enabled[i]) E.foot[i].disable(s);
     }
     E.system->realize(s, SimTK::Stage::Acceleration);
@@ -374,10 +393,32 @@ enum { P_TOLERANCE, P_MAX_STEP, NPARAMS };
 const wb_param_def forced_params[NPARAMS] = SIMBODY_PARAMS(WB_SIMBODY_FORCED_TOLERANCE);
 const wb_param_def native_params[NPARAMS] = SIMBODY_PARAMS(WB_SIMBODY_NATIVE_TOLERANCE);
 
-int create(const wb_desc *d, const wb_params *p, void **content, wb_error *err, Mode mode, bool locate,
-           const char *name) noexcept
+int sign_of(double x)
 {
-    if (mode == Mode::Native) {
+    return (x > 0) - (x < 0);
+}
+
+const Engine *engine_of(const void *content)
+{
+    return static_cast<const Engine *>(content);
+}
+
+Engine *engine_of(void *content)
+{
+    return static_cast<Engine *>(content);
+}
+
+} // namespace
+
+extern "C" {
+
+// One create for both modes: the mode, and whether the guards are event
+// triggers, are self's.
+static int sb_create(const wb_engine_ops *self, const wb_desc *d, const wb_params *p, void **content,
+                     wb_error *err)
+{
+    const char *name = self->name;
+    if (self->mode == WB_MODE_NATIVE) {
         if (d->foot.shape != WB_FOOT_SPHERE)
             return wb_fail(err, WB_ERR_INPUT,
                            "%s: Simbody's Hunt-Crossley contact is built for the paper's round foot only "
@@ -386,39 +427,23 @@ int create(const wb_desc *d, const wb_params *p, void **content, wb_error *err, 
             if (!(d->leg[i].r > 0))
                 return wb_fail(err, WB_ERR_INPUT, "%s: a point foot (r = 0) has no Hertz contact radius", name);
     }
-    try {
+    return wb::guarded(name, LIBRARY, err, [&] {
         auto E = std::make_unique<Engine>();
-        E->d = d;
-        E->mode = mode;
-        E->locate = locate;
+        E->d = *d;
         E->name = name;
+        E->mode = self->mode;
+        E->locate = (self->flags & WB_ENGINE_LOCATES_EVENTS) != 0;
         build(*E, p->v[P_TOLERANCE], p->v[P_MAX_STEP]);
         *content = E.release();
         return WB_OK;
-    } catch (const std::bad_alloc &) {
-        return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", name);
-    } catch (const std::exception &e) {
-        return wb_fail(err, WB_ERR_SOLVER, "%s: %s", name, e.what());
-    } catch (...) {
-        return wb_fail(err, WB_ERR_SOLVER, "%s: unknown C++ exception", name);
-    }
+    });
 }
-
-int sign_of(double x)
-{
-    return (x > 0) - (x < 0);
-}
-
-} // namespace
-
-extern "C" {
 
 static int sb_advance(void *content, const wb_roles *roles, double t_stop, wb_located *ev, wb_error *err)
 {
-    Engine *E = static_cast<Engine *>(content);
-    ev->n = 0;
-    try {
-        E->roles = roles; // read by the triggers during this step
+    Engine *E = engine_of(content);
+    return wb::guarded(E->name, LIBRARY, err, [&] {
+        E->roles = *roles; // read by the triggers during this step
         E->sync(roles);
         double g[WB_NGUARDS];
         if (E->locate) { // the guards' sides for the roles now
@@ -449,147 +474,161 @@ static int sb_advance(void *content, const wb_roles *roles, double t_stop, wb_lo
             E->located += ev->n;
         }
         return WB_OK;
-    } catch (const std::exception &e) {
-        return wb_fail(err, WB_ERR_SOLVER, "%s: Simbody: %s", E->name, e.what());
-    } catch (...) {
-        return wb_fail(err, WB_ERR_SOLVER, "%s: unknown C++ exception", E->name);
-    }
+    });
 }
 
-static void sb_state(const void *content, double *t, double q[4], double qd[4])
+static int sb_state(const void *content, double *t, double q[4], double qd[4], wb_error *err)
 {
-    const Engine *E = static_cast<const Engine *>(content);
-    const SimTK::State &s = E->integ->getState();
-    *t = s.getTime();
-    E->paper(s, q, qd);
-}
-
-static void sb_forces(const void *content, const wb_roles *roles, wb_foot_force out[2])
-{
-    const Engine *E = static_cast<const Engine *>(content);
-    try {
+    const Engine *E = engine_of(content);
+    return wb::guarded(E->name, LIBRARY, err, [&] {
         const SimTK::State &s = E->integ->getState();
+        E->failIfFaulted(WB_CALL_STATE, s);
+        *t = s.getTime();
+        E->paper(s, q, qd);
+        return WB_OK;
+    });
+}
+
+// forces(): simbody-forced's law at the state now; simbody-native's
+// Hunt-Crossley elements there, as the last advance's roles set them (the
+// force its contact applies at the end of the step).  The wrapper clears
+// the feet the roles do not load.
+static int sb_forces(const void *content, const wb_roles *roles, wb_foot_force out[2], wb_error *err)
+{
+    (void)roles;
+    const Engine *E = engine_of(content);
+    return wb::guarded(E->name, LIBRARY, err, [&] {
+        const SimTK::State &s = E->integ->getState();
+        E->failIfFaulted(WB_CALL_FORCES, s);
+        if (E->mode == WB_MODE_NATIVE) {
+            E->nativeForces(s, E->enabled, out);
+            return WB_OK;
+        }
         double q[4], qd[4];
         E->paper(s, q, qd);
-        if (E->mode == Mode::Native) E->system->realize(s, SimTK::Stage::Dynamics);
         for (int i = 0; i < 2; ++i) {
             wb_ground_contact gc;
-            const bool loaded = E->d->contact.enabled && wb_roles_loaded(roles, i);
-            if (E->mode == Mode::Forced) {
-                E->law(i, q, qd, gc, out[i]);
-            } else {
-                E->native(i, s, out[i]);
-            }
-            if (!loaded) {
-                out[i].N = out[i].f = 0;
-                out[i].contacts = 0;
-            }
+            wb_law_at_state(&E->d, i, q, qd, &gc, &out[i]);
         }
-    } catch (...) {
-        // forces() cannot fail: the state was realized by the last step, so
-        // this is not reached; report no force rather than let it escape
-        for (int i = 0; i < 2; ++i) out[i] = wb_foot_force{};
-    }
+        return WB_OK;
+    });
 }
 
 static int sb_stats(const void *content, wb_stat *out, int max)
 {
-    const Engine *E = static_cast<const Engine *>(content);
-    const SimTK::Integrator &I = *E->integ;
-    const wb_stat all[] = {{"steps", (double)I.getNumStepsTaken()},
-                           {"steps_attempted", (double)I.getNumStepsAttempted()},
-                           {"err_test_fails", (double)I.getNumErrorTestFailures()},
-                           {"realizations", (double)I.getNumRealizations()},
-                           {"reinitializations", (double)E->reinits},
-                           {"events_located", (double)E->located}};
+    const Engine *E = engine_of(content);
     int n = 0;
-    for (; n < (int)(sizeof all / sizeof all[0]) && n < max; ++n) out[n] = all[n];
+    wb::guarded(E->name, LIBRARY, nullptr, [&] {
+        const SimTK::Integrator &I = *E->integ;
+        const wb_stat all[] = {{"steps", (double)I.getNumStepsTaken()},
+                               {"steps_attempted", (double)I.getNumStepsAttempted()},
+                               {"err_test_fails", (double)I.getNumErrorTestFailures()},
+                               {"realizations", (double)I.getNumRealizations()},
+                               {"reinitializations", (double)E->reinits},
+                               {"events_located", (double)E->located}};
+        for (; n < (int)(sizeof all / sizeof all[0]) && n < max; ++n) out[n] = all[n];
+        return WB_OK;
+    });
     return n;
 }
 
 // The ops' planarity hook: the largest |z| [m] of the legs' frames and
 // out-of-plane tilt of their Z axes [rad] in Simbody's state (exactly 0:
-// the Planar and Pin mobilizers move only in the plane).
+// the Planar and Pin mobilizers move only in the plane); NaN if Simbody
+// cannot say.
 static double sb_planarity(const void *content)
 {
-    const Engine *E = static_cast<const Engine *>(content);
-    const SimTK::State &s = E->integ->getState();
-    double worst = 0;
-    for (int i = 0; i < 2; ++i) {
-        const SimTK::Transform &X = E->body(i).getBodyTransform(s);
-        worst = std::fmax(worst, std::fabs(X.p()[2]));
-        worst = std::fmax(worst, std::fmax(std::fabs(X.R()[0][2]), std::fabs(X.R()[1][2])));
-    }
+    const Engine *E = engine_of(content);
+    double worst = std::numeric_limits<double>::quiet_NaN();
+    wb::guarded(E->name, LIBRARY, nullptr, [&] {
+        const SimTK::State &s = E->integ->getState();
+        double w = 0;
+        for (int i = 0; i < 2; ++i) {
+            const SimTK::Transform &X = E->body(i).getBodyTransform(s);
+            w = std::fmax(w, std::fabs(X.p()[2]));
+            w = std::fmax(w, std::fmax(std::fabs(X.R()[0][2]), std::fabs(X.R()[1][2])));
+        }
+        worst = w;
+        return WB_OK;
+    });
     return worst;
 }
 
-static void sb_destroy(void *content)
+// The mass matrix of the paper's coordinates from Simbody's own (calcM in
+// its mobilities, transformed by the map from the paper's rates to them).
+static int sb_mass_matrix(const void *content, double M[4][4], wb_error *err)
 {
-    delete static_cast<Engine *>(content);
+    const Engine *E = engine_of(content);
+    return wb::guarded(E->name, LIBRARY, err, [&] {
+        const SimTK::State &s = E->integ->getState();
+        SimTK::Matrix Mu;
+        E->matter->calcM(s, Mu);
+        // u = T qd_paper: u(leg 1) = (w1, vx0, vy0), u(leg 2) = w2 - w1
+        const int u1 = E->leg1.getFirstUIndex(s), u2 = E->leg2.getFirstUIndex(s);
+        double T[4][4] = {{0}};
+        T[u1 + 0][WB_TH1] = 1;
+        T[u1 + 1][WB_X0] = 1;
+        T[u1 + 2][WB_Y0] = 1;
+        T[u2][WB_TH1] = -1;
+        T[u2][WB_TH2] = 1;
+        double Mm[4][4];
+        for (int a = 0; a < 4; ++a)
+            for (int b = 0; b < 4; ++b) Mm[a][b] = Mu(a, b);
+        wb_mass_to_paper(T, Mm, M);
+        return WB_OK;
+    });
 }
 
-void wb_simbody_mass_matrix(const void *content, double M[4][4])
+// The state (q, qd) at the current time, the integrator restarted there.
+// The force elements stay as the last advance's roles set them: the next
+// advance sets them for its roles.
+static int sb_set_state(void *content, const double q[4], const double qd[4], wb_error *err)
 {
-    const Engine *E = static_cast<const Engine *>(content);
-    const SimTK::State &s = E->integ->getState();
-    SimTK::Matrix Mu;
-    E->matter->calcM(s, Mu);
-    // u = T qd_paper: u(leg 1) = (w1, vx0, vy0), u(leg 2) = w2 - w1
-    const int u1 = E->leg1.getFirstUIndex(s), u2 = E->leg2.getFirstUIndex(s);
-    double T[4][4] = {{0}};
-    T[u1 + 0][WB_TH1] = 1;
-    T[u1 + 1][WB_X0] = 1;
-    T[u1 + 2][WB_Y0] = 1;
-    T[u2][WB_TH1] = -1;
-    T[u2][WB_TH2] = 1;
-    double Mm[4][4];
-    for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b) Mm[a][b] = Mu(a, b);
-    wb_mass_to_paper(T, Mm, M);
-}
-
-int wb_simbody_set_state(void *content, const double q[4], const double qd[4], wb_error *err)
-{
-    Engine *E = static_cast<Engine *>(content);
-    try {
+    Engine *E = engine_of(content);
+    return wb::guarded(E->name, LIBRARY, err, [&] {
         SimTK::State &s = E->integ->updAdvancedState();
         E->setPaper(s, q, qd);
         E->system->realize(s, SimTK::Stage::Acceleration);
         E->integ->reinitialize(SimTK::Stage::Position, false);
         return WB_OK;
-    } catch (const std::exception &e) {
-        return wb_fail(err, WB_ERR_SOLVER, "%s: Simbody: %s", E->name, e.what());
-    }
+    });
 }
 
-void wb_simbody_inject_fault(void *content, int kind)
+// From now on every call of `call` makes Simbody fail (Engine::sync,
+// Engine::failIfFaulted).
+static int sb_fault(void *content, wb_engine_call call, wb_error *err)
 {
-    static_cast<Engine *>(content)->fault = kind;
+    (void)err;
+    engine_of(content)->fault |= call_bit(call);
+    return WB_OK;
 }
 
-// Designated initializers (in declaration order, as C++17 compilers accept
-// them): a field added to wb_engine_ops cannot shift the others.
-#define SIMBODY_ENGINE(var, cname, MODE, LOCATE, WBMODE, FLAGS, PARAMS, SUMMARY)                            \
-    static int var##_create(const wb_desc *d, const wb_params *p, void **c, wb_error *e)                    \
-    {                                                                                                       \
-        return create(d, p, c, e, MODE, LOCATE, cname);                                                     \
-    }                                                                                                       \
-    const wb_engine_ops var = {.name = cname, .summary = SUMMARY, .mode = WBMODE, .library = "Simbody",     \
-                               .version = WB_SIMBODY_VERSION, .flags = WB_ENGINE_ADAPTIVE | (FLAGS),        \
-                               .locates_events = LOCATE, .params = PARAMS, .nparams = NPARAMS,              \
-                               .create = var##_create, .advance = sb_advance, .state = sb_state,            \
-                               .forces = sb_forces, .stats = sb_stats, .planarity = sb_planarity,            \
-                               .destroy = sb_destroy, .native_constants = nullptr}
+static void sb_destroy(void *content)
+{
+    delete engine_of(content);
+}
 
-SIMBODY_ENGINE(wb_engine_simbody_forced, "simbody-forced", Mode::Forced, 0, WB_MODE_FORCED, 0u, forced_params,
+// Both modes' tables: one create, the mode and flags as data.  Designated
+// initializers (in declaration order, as C++17 compilers accept them): a
+// field added to wb_engine_ops cannot shift the others.
+#define SIMBODY_ENGINE(var, cname, MODE, FLAGS, PARAMS, SUMMARY)                                 \
+    const wb_engine_ops var = {.name = cname, .summary = SUMMARY, .mode = MODE, .library = LIBRARY,         \
+                               .version = WB_SIMBODY_VERSION, .flags = WB_ENGINE_ADAPTIVE | (FLAGS),        \
+                               .variant = 0, .params = PARAMS, .nparams = NPARAMS, .create = sb_create,     \
+                               .advance = sb_advance, .state = sb_state, .forces = sb_forces,              \
+                               .destroy = sb_destroy, .forces_at_start = nullptr, .stats = sb_stats,        \
+                               .planarity = sb_planarity, .native_constants = nullptr,                     \
+                               .mass_matrix = sb_mass_matrix, .set_state = sb_set_state,                   \
+                               .snippets = nullptr, .snippet_read = nullptr, .fault = sb_fault}
+
+SIMBODY_ENGINE(wb_engine_simbody_forced, "simbody-forced", WB_MODE_FORCED, 0u, forced_params,
                "Planar + Pin mobilizers, the law as a Force::Custom per foot, CPodes (BDF, Newton)");
-SIMBODY_ENGINE(wb_engine_simbody_native, "simbody-native", Mode::Native, 0, WB_MODE_NATIVE,
-               WB_ENGINE_NATIVE_FORCE, native_params,
+SIMBODY_ENGINE(wb_engine_simbody_native, "simbody-native", WB_MODE_NATIVE, WB_ENGINE_NATIVE_FORCE, native_params,
                "Simbody's own Hertz / Hunt-Crossley contact (Hollars friction), parameters mapped from the law");
-SIMBODY_ENGINE(wb_engine_simbody_forced_located, "simbody-forced-located", Mode::Forced, 1, WB_MODE_FORCED, 0u,
+SIMBODY_ENGINE(wb_engine_simbody_forced_located, "simbody-forced-located", WB_MODE_FORCED, WB_ENGINE_LOCATES_EVENTS,
                forced_params, "simbody-forced, events located by Simbody's triggers (CPodes root-finding)");
-SIMBODY_ENGINE(wb_engine_simbody_native_located, "simbody-native-located", Mode::Native, 1, WB_MODE_NATIVE,
-               WB_ENGINE_NATIVE_FORCE, native_params,
+SIMBODY_ENGINE(wb_engine_simbody_native_located, "simbody-native-located", WB_MODE_NATIVE,
+               WB_ENGINE_NATIVE_FORCE | WB_ENGINE_LOCATES_EVENTS, native_params,
                "simbody-native, events located by Simbody's triggers (CPodes root-finding)");
 
 } // extern "C"

@@ -1,8 +1,11 @@
 /* walkbench — the walker in Simbody 3.7 (engines/simbody).
  *
  * A C interface to a C++ adapter: nothing outside this folder sees a
- * Simbody type, and no C++ exception crosses it (every one becomes an
- * engine error, WB_ERR_SOLVER).
+ * Simbody type, and no C++ exception crosses it (every hook runs under
+ * engines/cxx_guard.hpp's wb::guarded: an exception is the engine's error,
+ * WB_ERR_SOLVER, with Simbody's message).  The modes' tables and their
+ * documented defaults; the tables' hooks (mass_matrix, set_state, fault,
+ * planarity) are all the tests need of the adapter.
  */
 #ifndef WALKBENCH_SIMBODY_ENGINE_H
 #define WALKBENCH_SIMBODY_ENGINE_H
@@ -30,29 +33,13 @@ extern const wb_engine_ops wb_engine_simbody_forced;
 extern const wb_engine_ops wb_engine_simbody_native;
 
 /** The same two modes with the events located by Simbody (the guards as
- *  event triggers, CPodes's root-finding; locates_events = 1) instead of
- *  interpolated by the run loop: not registered, kept for the measurement
- *  in docs/engines.md and its test (simbody_events_located_vs_interpolated)
- *  and for studies that need a run to stop exactly at a heel strike. */
+ *  event triggers, CPodes's root-finding; WB_ENGINE_LOCATES_EVENTS)
+ *  instead of interpolated by the run loop: not registered, kept for the
+ *  measurement in docs/engines.md and its test
+ *  (simbody_events_located_vs_interpolated) and for studies that need a
+ *  run to stop exactly at a heel strike. */
 extern const wb_engine_ops wb_engine_simbody_forced_located;
 extern const wb_engine_ops wb_engine_simbody_native_located;
-
-/** For tests: the mass matrix of the paper's coordinates (x0, y0, theta1,
- *  theta2) at the engine's current state, from Simbody's own (calcM in its
- *  mobilities, transformed by the map from the paper's rates to them). */
-void wb_simbody_mass_matrix(const void *content, double M[4][4]);
-
-/** For tests: puts the engine in the state (q, qd) of the paper's
- *  coordinates at its current time and restarts the integrator there.
- *  Returns WB_OK, or WB_ERR_SOLVER with the reason in *err. */
-int wb_simbody_set_state(void *content, const double q[4], const double qd[4], wb_error *err);
-
-/** For tests: a fault for the next advance.  WB_SIMBODY_FAULT_NAN puts a
- *  NaN into the state Simbody integrates; WB_SIMBODY_FAULT_THROW makes the
- *  forced law throw a C++ exception from inside Simbody's realization
- *  (forced mode only). */
-enum { WB_SIMBODY_FAULT_NAN = 1, WB_SIMBODY_FAULT_THROW = 2 };
-void wb_simbody_inject_fault(void *content, int kind);
 
 #ifdef __cplusplus
 }
