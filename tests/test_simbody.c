@@ -211,11 +211,11 @@ static void simbody_native_walks_with_the_reference(void **state)
 
 /* ---- events ------------------------------------------------------------------- */
 
-/* The guards as Simbody event triggers (CPodes's root-finding, the
- * *_located tables) against the run loop's linear interpolation between
- * CPodes's steps (the registered modes): per step, the largest differences
- * of step length and period from the tightly converged reference (same
- * friction curve), and the cost. */
+/* The guards as Simbody event triggers (CPodes's root-finding: a copy of a
+ * registered table with WB_ENGINE_LOCATES_EVENTS, located()) against the
+ * run loop's linear interpolation between CPodes's steps (the registered
+ * modes): per step, the largest differences of step length and period from
+ * the tightly converged reference (same friction curve), and the cost. */
 typedef struct event_cost {
     double dL, dT; /* worst per-step |L_k - L_ref,k|, |T_k - T_ref,k| [m], [s] */
     double cpu, realizations;
@@ -240,11 +240,24 @@ static event_cost events_against(const wb_engine_ops *e, const wb_desc *d, doubl
     return c;
 }
 
+/* Mode e with its events located by Simbody: its table, with the flag
+ * and a name of its own (its settings are addressed to that name). */
+static wb_engine_ops located(const wb_engine_ops *e, const char *name)
+{
+    wb_engine_ops L = *e;
+    L.name = name;
+    L.summary = "events located by Simbody's triggers (CPodes root-finding)";
+    L.flags |= WB_ENGINE_LOCATES_EVENTS;
+    return L;
+}
+
 static void simbody_events_located_vs_interpolated(void **state)
 {
     (void)state;
-    const wb_engine_ops *es[2][2] = {{&wb_engine_simbody_forced_located, &wb_engine_simbody_forced},
-                                     {&wb_engine_simbody_native_located, &wb_engine_simbody_native}};
+    const wb_engine_ops forced_located = located(&wb_engine_simbody_forced, "simbody-forced-located");
+    const wb_engine_ops native_located = located(&wb_engine_simbody_native, "simbody-native-located");
+    const wb_engine_ops *es[2][2] = {{&forced_located, &wb_engine_simbody_forced},
+                                     {&native_located, &wb_engine_simbody_native}};
     for (int m = 0; m < 2; ++m) {
         const char *sets[] = {"contact.friction=hollars"};
         const wb_desc d = load_scenario("table1.ini", sets, m); /* native: its own curve */

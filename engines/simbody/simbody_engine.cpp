@@ -51,9 +51,10 @@
 // tolerance; Simbody sets its absolute tolerance to a tenth of it), the
 // largest step a parameter as in the reference.  Events: the registered
 // tables let the run loop detect the core's guards' crossings between
-// CPodes's steps and interpolate them linearly.  The *_located tables
-// (WB_ENGINE_LOCATES_EVENTS; not registered) make the guards Simbody event
-// triggers instead
+// CPodes's steps and interpolate them linearly.  A table with
+// WB_ENGINE_LOCATES_EVENTS (not registered: the test
+// simbody_events_located_vs_interpolated builds one from each registered
+// table) makes the guards Simbody event triggers instead
 // (TriggeredEventHandler witnesses), so that CPodes's root-finding stops at
 // every crossing and advance reports it: exact to CPodes's root tolerance,
 // but 1.6 times the cost, since CPodes realizes the whole dynamics for every
@@ -61,7 +62,7 @@
 // error, of order h^2 |qdd| / 8 for the step h that straddles a heel strike
 // (3e-5 s on average at the default accuracy: the stance foot's stiff
 // contact keeps the steps short), is below the integrator's own at every
-// accuracy measured (docs/engines.md, test simbody_events_located_vs_interpolated).
+// accuracy measured (docs/engines.md).
 //
 // The fault hook (for the conformance suite) makes Simbody itself fail:
 // CPodes on a NaN in the state it integrates (advance), Simbody's stage
@@ -625,10 +626,5 @@ SIMBODY_ENGINE(wb_engine_simbody_forced, "simbody-forced", WB_MODE_FORCED, 0u, f
                "Planar + Pin mobilizers, the law as a Force::Custom per foot, CPodes (BDF, Newton)");
 SIMBODY_ENGINE(wb_engine_simbody_native, "simbody-native", WB_MODE_NATIVE, WB_ENGINE_NATIVE_FORCE, native_params,
                "Simbody's own Hertz / Hunt-Crossley contact (Hollars friction), parameters mapped from the law");
-SIMBODY_ENGINE(wb_engine_simbody_forced_located, "simbody-forced-located", WB_MODE_FORCED, WB_ENGINE_LOCATES_EVENTS,
-               forced_params, "simbody-forced, events located by Simbody's triggers (CPodes root-finding)");
-SIMBODY_ENGINE(wb_engine_simbody_native_located, "simbody-native-located", WB_MODE_NATIVE,
-               WB_ENGINE_NATIVE_FORCE | WB_ENGINE_LOCATES_EVENTS, native_params,
-               "simbody-native, events located by Simbody's triggers (CPodes root-finding)");
 
 } // extern "C"

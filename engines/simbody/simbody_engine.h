@@ -29,17 +29,13 @@ extern "C" {
  *  point, the paper's point D. */
 #define WB_SIMBODY_FOOT_STIFFNESS_RATIO 1e9
 
+/** The registered modes.  Both let the run loop find the guards' crossings
+ *  between CPodes's steps; a copy of either table with
+ *  WB_ENGINE_LOCATES_EVENTS added to its flags (and a name of its own)
+ *  makes the guards Simbody event triggers instead, located by CPodes's
+ *  root-finding (docs/engines.md measures both). */
 extern const wb_engine_ops wb_engine_simbody_forced;
 extern const wb_engine_ops wb_engine_simbody_native;
-
-/** The same two modes with the events located by Simbody (the guards as
- *  event triggers, CPodes's root-finding; WB_ENGINE_LOCATES_EVENTS)
- *  instead of interpolated by the run loop: not registered, kept for the
- *  measurement in docs/engines.md and its test
- *  (simbody_events_located_vs_interpolated) and for studies that need a
- *  run to stop exactly at a heel strike. */
-extern const wb_engine_ops wb_engine_simbody_forced_located;
-extern const wb_engine_ops wb_engine_simbody_native_located;
 
 #ifdef __cplusplus
 }
