@@ -124,6 +124,38 @@ static void simbody_hunt_crossley_mapping(void **state)
     }
 }
 
+/* Before its first advance -- here after set_state -- simbody-native
+ * reports its contact for the roles it is given, though its force elements
+ * are still those of the roles it was built with (Table I's leg 2 swings:
+ * its element off): with both feet loaded and 1e-4 m deep at rest, both
+ * carry the law's k delta^3/2. */
+static void simbody_native_forces_at_start_follow_the_roles(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_engine eng = create_engine(&d, &wb_engine_simbody_native, 0, NULL, 0);
+    wb_roles roles;
+    const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
+    wb_roles_init(&roles, &d, q0);
+    assert_int_equal(roles.role[1], WB_SWING);
+    roles.role[0] = roles.role[1] = WB_STANCE;
+    const double depth = 1e-4, th = 0.2;
+    const wb_leg *L = &d.leg[0];
+    assert_true(d.leg[1].l == L->l && d.leg[1].r == L->r); /* equal legs: both feet equally deep */
+    const double q[4] = {0.0, (L->l - L->r) * cos(th) + L->r - depth, th, -th}, qd[4] = {0, 0, 0, 0};
+    wb_error err = {{0}};
+    if (wb_engine_set_state(&eng, q, qd, &err) != WB_OK) fail_msg("%s", err.msg);
+    wb_foot_force F[2];
+    engine_forces(&eng, &roles, F);
+    const double N = d.contact.k * pow(depth, 1.5);
+    print_message("both feet loaded before the first advance: N %.9g, %.9g (law %.9g)\n", F[0].N, F[1].N, N);
+    for (int i = 0; i < 2; ++i) {
+        assert_near(F[i].N, N, 1e-9 * N);
+        assert_int_equal(F[i].contacts, 1);
+    }
+    wb_engine_destroy(&eng);
+}
+
 /* ---- law fidelity over a walk ----------------------------------------------- */
 
 typedef struct fidelity {
@@ -335,6 +367,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(simbody_free_flight_is_the_model),
         cmocka_unit_test(simbody_hunt_crossley_mapping),
+        cmocka_unit_test(simbody_native_forces_at_start_follow_the_roles),
         cmocka_unit_test(simbody_native_law_fidelity),
         cmocka_unit_test(simbody_forced_walks_with_the_reference),
         cmocka_unit_test(simbody_native_walks_with_the_reference),

@@ -515,6 +515,33 @@ static int sb_forces(const void *content, const wb_roles *roles, wb_foot_force o
     });
 }
 
+// simbody-native before its first advance (at creation, or after
+// set_state): its contact for the roles given, whose loaded feet's
+// elements need not be the ones on yet -- on a copy of the state with them
+// switched so when they differ.
+static int sb_forces_at_start(const void *content, const wb_roles *roles, wb_foot_force out[2], wb_error *err)
+{
+    const Engine *E = engine_of(content);
+    return wb::guarded(E->name, LIBRARY, err, [&] {
+        const SimTK::State &now = E->integ->getState();
+        E->failIfFaulted(WB_CALL_FORCES, now);
+        const bool on[2] = {E->wanted(roles, 0), E->wanted(roles, 1)};
+        if (on[0] == E->enabled[0] && on[1] == E->enabled[1]) {
+            E->nativeForces(now, on, out);
+            return WB_OK;
+        }
+        SimTK::State s = now;
+        for (int i = 0; i < 2; ++i) {
+            if (on[i])
+                E->foot[i].enable(s);
+            else
+                E->foot[i].disable(s);
+        }
+        E->nativeForces(s, on, out);
+        return WB_OK;
+    });
+}
+
 static int sb_stats(const void *content, wb_stat *out, int max)
 {
     const Engine *E = engine_of(content);
@@ -582,7 +609,8 @@ static int sb_mass_matrix(const void *content, double M[4][4], wb_error *err)
 
 // The state (q, qd) at the current time, the integrator restarted there.
 // The force elements stay as the last advance's roles set them: the next
-// advance sets them for its roles.
+// advance sets them for its roles, and forces_at_start reports the contact
+// of the roles it is given.
 static int sb_set_state(void *content, const double q[4], const double qd[4], wb_error *err)
 {
     Engine *E = engine_of(content);
@@ -612,19 +640,20 @@ static void sb_destroy(void *content)
 // Both modes' tables: one create, the mode and flags as data.  Designated
 // initializers (in declaration order, as C++17 compilers accept them): a
 // field added to wb_engine_ops cannot shift the others.
-#define SIMBODY_ENGINE(var, cname, MODE, FLAGS, PARAMS, SUMMARY)                                 \
+#define SIMBODY_ENGINE(var, cname, MODE, FLAGS, PARAMS, AT_START, SUMMARY)                                 \
     const wb_engine_ops var = {.name = cname, .summary = SUMMARY, .mode = MODE, .library = LIBRARY,         \
                                .version = WB_SIMBODY_VERSION, .flags = WB_ENGINE_ADAPTIVE | (FLAGS),        \
                                .variant = 0, .params = PARAMS, .nparams = NPARAMS, .create = sb_create,     \
                                .advance = sb_advance, .state = sb_state, .forces = sb_forces,              \
-                               .destroy = sb_destroy, .forces_at_start = nullptr, .stats = sb_stats,        \
+                               .destroy = sb_destroy, .forces_at_start = AT_START, .stats = sb_stats,       \
                                .planarity = sb_planarity, .native_constants = nullptr,                     \
                                .mass_matrix = sb_mass_matrix, .set_state = sb_set_state,                   \
                                .snippets = nullptr, .snippet_read = nullptr, .fault = sb_fault}
 
-SIMBODY_ENGINE(wb_engine_simbody_forced, "simbody-forced", WB_MODE_FORCED, 0u, forced_params,
+SIMBODY_ENGINE(wb_engine_simbody_forced, "simbody-forced", WB_MODE_FORCED, 0u, forced_params, nullptr,
                "Planar + Pin mobilizers, the law as a Force::Custom per foot, CPodes (BDF, Newton)");
 SIMBODY_ENGINE(wb_engine_simbody_native, "simbody-native", WB_MODE_NATIVE, WB_ENGINE_NATIVE_FORCE, native_params,
+               sb_forces_at_start,
                "Simbody's own Hertz / Hunt-Crossley contact (Hollars friction), parameters mapped from the law");
 
 } // extern "C"
