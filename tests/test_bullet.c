@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "bullet/bullet_engine.h"
+#include "bullet/bullet_probe.h"
 #include "reference/reference.h"
 #include "walkbench/law.h"
 
@@ -23,8 +24,8 @@ static void bullet_mb_forced_agrees_with_reference(void **state)
 
 /* One engine built by hand, both feet loaded (more contact samples), with
  * n more parameter settings params[2i] = params[2i + 1]. */
-static void *make_with(const wb_engine_ops *e, const wb_desc *d, wb_roles *roles, double dt,
-                       const char *const *params, int n)
+static wb_engine make_with(const wb_engine_ops *e, const wb_desc *d, wb_roles *roles, double dt,
+                           const char *const *params, int n)
 {
     const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
     wb_roles_init(roles, d, q0);
@@ -32,7 +33,7 @@ static void *make_with(const wb_engine_ops *e, const wb_desc *d, wb_roles *roles
     return create_engine(d, e, dt, params, n);
 }
 
-static void *make(const wb_engine_ops *e, const wb_desc *d, wb_roles *roles, double dt)
+static wb_engine make(const wb_engine_ops *e, const wb_desc *d, wb_roles *roles, double dt)
 {
     return make_with(e, d, roles, dt, NULL, 0);
 }
@@ -50,21 +51,19 @@ static void bullet_forced_impulse_is_F_h(void **state)
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
     wb_roles roles;
     const double h = 1e-4;
-    void *ctx = make(&wb_engine_bullet_forced, &d, &roles, h);
+    wb_engine eng = make(&wb_engine_bullet_forced, &d, &roles, h);
     double worst = 0.0, Fmax = 0.0;
     for (int k = 0; k < 3000; ++k) {
         double P0[2], P1[2], W[2], F[2];
-        wb_bullet_momentum(ctx, P0, W, F);
-        wb_located ev;
-        wb_error err = {{0}};
-        assert_int_equal(wb_engine_bullet_forced.advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
-        wb_bullet_momentum(ctx, P1, W, F); /* F: the forces of this step */
+        wb_bullet_momentum(eng.content, P0, W, F);
+        step_engine(&eng, &roles, 10.0, NULL);
+        wb_bullet_momentum(eng.content, P1, W, F); /* F: the forces of this step */
         for (int j = 0; j < 2; ++j) {
             worst = fmax(worst, fabs((P1[j] - P0[j]) - (F[j] + W[j]) * h));
             Fmax = fmax(Fmax, fabs(F[j] + W[j]));
         }
     }
-    wb_engine_bullet_forced.destroy(ctx);
+    wb_engine_destroy(&eng);
     print_message("bullet-forced: worst |dP - (F + W) h| %.3g N s (largest (F + W) h %.3g)\n", worst, Fmax * h);
     /* round-off of momenta of order 1 kg m/s */
     assert_true(worst < 1e-12);
@@ -83,24 +82,22 @@ static void bullet_mb_forced_impulse_is_F_h(void **state)
     const double hs[2] = {1e-4, 5e-5};
     for (int m = 0; m < 2; ++m) {
         wb_roles roles;
-        void *ctx = make(&wb_engine_bullet_mb_forced, &d, &roles, hs[m]);
+        wb_engine eng = make(&wb_engine_bullet_mb_forced, &d, &roles, hs[m]);
         worst[m] = 0.0;
         Fh[m] = 0.0;
         double t = 0, q[4], qd[4];
         while (t < 0.3) {
             double P0[2], P1[2], W[2], F[2];
-            wb_bullet_momentum(ctx, P0, W, F);
-            wb_located ev;
-            wb_error err = {{0}};
-            assert_int_equal(wb_engine_bullet_mb_forced.advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
-            wb_engine_bullet_mb_forced.state(ctx, &t, q, qd);
-            wb_bullet_momentum(ctx, P1, W, F);
+            wb_bullet_momentum(eng.content, P0, W, F);
+            step_engine(&eng, &roles, 10.0, NULL);
+            engine_state(&eng, &t, q, qd);
+            wb_bullet_momentum(eng.content, P1, W, F);
             for (int j = 0; j < 2; ++j) {
                 worst[m] = fmax(worst[m], fabs((P1[j] - P0[j]) - (F[j] + W[j]) * hs[m]));
                 Fh[m] = fmax(Fh[m], fabs(F[j] + W[j]) * hs[m]);
             }
         }
-        wb_engine_bullet_mb_forced.destroy(ctx);
+        wb_engine_destroy(&eng);
     }
     print_message("bullet-mb-forced: worst |dP - (F + W) h| %.3g at h = 1e-4, %.3g at 5e-5 (largest F h %.3g)\n",
                   worst[0], worst[1], Fh[0]);
@@ -207,9 +204,9 @@ static double param_default(const wb_engine_ops *e, const char *name)
     return e->params[k].def;
 }
 
-/* The friction slope the implicit modes linearize with (engines/bullet's
- * comment block "implicit modes"): the tangent dmu/dv where it is at least half as
- * steep as the secant mu(v)/v, else the secant. */
+/* The friction slope the implicit modes linearize with (the derivation at
+ * the top of engines/bullet/bullet_implicit.cpp): the tangent dmu/dv where
+ * it is at least half as steep as the secant mu(v)/v, else the secant. */
 static double friction_slope(const wb_contact *c, double v, double *mu)
 {
     double dmu;
@@ -245,18 +242,16 @@ static void bullet_implicit_row_algebra(void **state)
             const double h = dts[k], theta = param_default(engines[e], "theta");
             wb_roles roles;
             const char *one_pass[] = {"passes", "1"};
-            void *ctx = make_with(engines[e], &d, &roles, h, one_pass, 1);
+            wb_engine eng = make_with(engines[e], &d, &roles, h, one_pass, 1);
             double worstN = 0, worstf = 0, worst_state = 0;
             int rows = 0, clipped = 0, separating = 0;
             for (int n = 0; n * h < 1.5; ++n) {
                 wb_foot_force F0[2], F1[2];
-                engines[e]->forces(ctx, &roles, F0);
-                wb_located ev;
-                wb_error err = {{0}};
-                assert_int_equal(engines[e]->advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
-                engines[e]->forces(ctx, &roles, F1);
+                engine_forces(&eng, &roles, F0);
+                step_engine(&eng, &roles, 10.0, NULL);
+                engine_forces(&eng, &roles, F1);
                 wb_bullet_row R[2];
-                wb_bullet_rows(ctx, R);
+                wb_bullet_rows(eng.content, R);
                 for (int i = 0; i < 2; ++i) {
                     if (!R[i].on) continue;
                     rows++;
@@ -282,7 +277,7 @@ static void bullet_implicit_row_algebra(void **state)
                     worstf = fmax(worstf, fabs(F1[i].f - f) / fmax(fabs(f), 1.0));
                 }
             }
-            engines[e]->destroy(ctx);
+            wb_engine_destroy(&eng);
             print_message("%s at dt %g: %d rows (%d at the friction bound, %d separating); "
                           "read-back against the linearized law: N %.3g, f %.3g relative; state %.3g\n",
                           engines[e]->name, h, rows, clipped, separating, worstN, worstf, worst_state);
@@ -309,17 +304,15 @@ static void bullet_implicit_passes_reach_the_law(void **state)
     for (int e = 0; e < 2; ++e) {
         const double h = wb_engine_default_dt(engines[e]);
         wb_roles roles;
-        void *ctx = make_with(engines[e], &d, &roles, h, converged, 3);
+        wb_engine eng = make_with(engines[e], &d, &roles, h, converged, 3);
         int rows = 0, at_law = 0;
         double worst_at_law = 0;
         for (int n = 0; n * h < 1.5; ++n) {
-            wb_located ev;
-            wb_error err = {{0}};
-            assert_int_equal(engines[e]->advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
+            step_engine(&eng, &roles, 10.0, NULL);
             wb_foot_force F[2];
-            engines[e]->forces(ctx, &roles, F);
+            engine_forces(&eng, &roles, F);
             wb_bullet_row R[2];
-            wb_bullet_rows(ctx, R);
+            wb_bullet_rows(eng.content, R);
             for (int i = 0; i < 2; ++i) {
                 if (!R[i].on) continue;
                 rows++;
@@ -333,11 +326,11 @@ static void bullet_implicit_passes_reach_the_law(void **state)
             }
         }
         wb_stat st[8];
-        const int ns = engines[e]->stats(ctx, st, 8);
+        const int ns = wb_engine_stats(&eng, st, 8);
         double spw = 0;
         for (int k = 0; k < ns; ++k)
             if (!strcmp(st[k].name, "solves_per_step")) spw = st[k].value;
-        engines[e]->destroy(ctx);
+        wb_engine_destroy(&eng);
         print_message("%s at dt %g, theta 1, passes to 1e-11: %d of %d rows at the end-of-step law "
                       "to 1e-9 (worst of those %.2g), %.2f solves per step\n",
                       engines[e]->name, h, at_law, rows, worst_at_law, spw);
@@ -503,20 +496,18 @@ static void bullet_implicit_planar_exactly(void **state)
     const wb_engine_ops *engines[] = {&wb_engine_bullet_implicit, &wb_engine_bullet_mb_implicit};
     for (int e = 0; e < 2; ++e) {
         wb_roles roles;
-        void *ctx = make(engines[e], &d, &roles, 0);
+        wb_engine eng = make(engines[e], &d, &roles, 0);
         double worst = 0.0, t = 0.0, q[4], qd[4];
         int rows = 0;
         while (t < 10.0) {
-            wb_located ev;
-            wb_error err = {{0}};
-            assert_int_equal(engines[e]->advance(ctx, &roles, 10.0, &ev, &err), WB_OK);
-            engines[e]->state(ctx, &t, q, qd);
-            worst = fmax(worst, engines[e]->planarity(ctx));
+            step_engine(&eng, &roles, 10.0, NULL);
+            engine_state(&eng, &t, q, qd);
+            worst = fmax(worst, wb_engine_planarity(&eng));
             wb_bullet_row R[2];
-            wb_bullet_rows(ctx, R);
+            wb_bullet_rows(eng.content, R);
             rows += R[0].on + R[1].on;
         }
-        engines[e]->destroy(ctx);
+        wb_engine_destroy(&eng);
         print_message("%s: out-of-plane %.3g over 10 s (%d contact rows)\n", engines[e]->name, worst, rows);
         assert_true(rows > 10000);
         assert_true(worst == 0.0);
@@ -546,14 +537,14 @@ static void bullet_native_fixed_is_one_spring(void **state)
             const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
             wb_roles roles;
             wb_roles_init(&roles, &d, q0);
-            void *c = create_engine(&d, e, 0, given, set ? 2 : 0);
+            wb_engine eng = create_engine(&d, e, 0, given, set ? 2 : 0);
             wb_foot_force ff[2];
-            e->forces(c, &roles, ff);
+            engine_forces(&eng, &roles, ff);
             const double kp = set ? 5e4 : kp0, kd = set ? 300 : kd0;
             const double N = fmax(0.0, kp * ff[0].delta + kd * ff[0].delta_dot);
             assert_true(N > 1.0); /* Table I starts on leg 1, 0.63 mm deep */
             assert_near(ff[0].N, N, 1e-12 * N);
-            e->destroy(c);
+            wb_engine_destroy(&eng);
         }
         fixed_spring_documented_failure(e);
     }

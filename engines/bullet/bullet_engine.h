@@ -1,7 +1,10 @@
 /* walkbench — the walker in Bullet 3.24, double precision (engines/bullet).
  *
- * A C interface to the project's only C++: nothing outside this folder sees
- * a Bullet type, and no C++ exception crosses it.
+ * A C interface to C++: nothing outside this folder sees a Bullet type,
+ * and no C++ exception crosses it (every hook runs under wb::guarded,
+ * engines/cxx_guard.hpp).  The modes' tables and their documented
+ * defaults; bullet_probe.h has what the Bullet tests read of Bullet
+ * itself.
  */
 #ifndef WALKBENCH_BULLET_ENGINE_H
 #define WALKBENCH_BULLET_ENGINE_H
@@ -44,27 +47,6 @@ extern const wb_engine_ops wb_engine_bullet_implicit;
 extern const wb_engine_ops wb_engine_bullet_mb_implicit;
 extern const wb_engine_ops wb_engine_bullet_native_fixed;
 extern const wb_engine_ops wb_engine_bullet_mb_native_fixed;
-
-/** For tests: the walker's linear momentum now [kg m/s] (x, y), its total
- *  mass times gravity [N] (x, y), and the sum of the contact forces applied
- *  during the last step [N] (x, y). */
-void wb_bullet_momentum(const void *content, double P[2], double W[2], double F[2]);
-
-/** For tests, the implicit modes: what a foot's rows saw in the last step. */
-typedef struct wb_bullet_row {
-    int on;           /**< the foot had contact rows in the last step */
-    double delta;     /**< its penetration at the step's start [m] */
-    double rate;      /**< its penetration rate at the step's start [m/s] */
-    double vt;        /**< its slip velocity at the step's start [m/s] */
-    double rate1;     /**< the normal row's velocity at the solution: the
-                           penetration rate of the foot's material point at
-                           the step's start pose, with the end-of-step
-                           velocities [m/s] */
-    double vt1;       /**< the friction row's: that point's slip [m/s] */
-} wb_bullet_row;
-
-/** For tests: the rows of the last step (implicit modes; zeros otherwise). */
-void wb_bullet_rows(const void *content, wb_bullet_row out[2]);
 
 #ifdef __cplusplus
 }
