@@ -54,7 +54,7 @@
 //  D computed here from the lines Bullet uses (566-577):
 //  1/D = 1/m + n . ((I^-1 (r x n) * angular factor) x r).
 //  Two things of Bullet's iteration keep it from that rest point, and
-//  the solver is a subclass (ImplicitRigidSolver) that corrects them
+//  the solver is a subclass (ImplicitSolver, below) that corrects them
 //  without moving it: (1) with no CFM in the diagonal, the update
 //  dlambda = rhs - m_cfm lambda - D J dv diverges once m_cfm = c D > 1,
 //  which the law's kinetic-branch slope reaches (c D = 1.2-2.5 at a heel
@@ -70,9 +70,9 @@
 //  infoGlobal.m_frictionCFM and a zero target instead, 533-536 and
 //  786-793), and convertMultiBodyContact overwrites m_lateralFrictionDir1
 //  with btPlaneSpace1 of the normal (1335), -X for the normal +Y.  So
-//  the multibody solver is a subclass (ImplicitMultiBodySolver) that,
-//  after Bullet has built the rows, rebuilds a flagged point's friction
-//  row to rest at J v' = m_contactMotion1 - m_frictionCFM lambda_f
+//  the multibody solver is the same subclass, of Bullet's multibody
+//  solver, which after Bullet has built the rows rebuilds a flagged
+//  point's friction row to rest at J v' = m_contactMotion1 - m_frictionCFM lambda_f
 //  (m_frictionCFM = c, a velocity per impulse: the adapter cannot know
 //  the multibody's D), with the diagonal 1/(J M^-1 J^T + c), and projects
 //  it onto its bound as the rigid one.  The direction stays Bullet's
@@ -356,116 +356,174 @@ template <class World> struct ImplicitWorld : World {
 };
 
 // A friction row that rests at J v' = target - c lambda, given as Bullet
-// builds one (diagonal D0 = 1/(J M^-1 J^T), rhs = D0 (target - J v*)), made
-// a proper Gauss-Seidel row: its diagonal 1/(J M^-1 J^T + c), as the normal
-// row's (setupContactConstraint puts its CFM there, 873).  Bullet's own
-// friction row keeps D0 and m_cfm = c D0 (setupFrictionConstraint, 577 and
-// 604): its update lambda += rhs - m_cfm lambda - D0 J dv then diverges once
-// c D0 > 1 -- on the kinetic branch, where the law's secant slope is a few
-// 100 N s/m, c D0 reaches 1.2-2.5.  The rest point is the same.
+// builds one (diagonal D0 = 1/(J M^-1 J^T) > 0, rhs = D0 (target - J v*)),
+// made a proper Gauss-Seidel row: its diagonal 1/(J M^-1 J^T + c), as the
+// normal row's (setupContactConstraint puts its CFM there, 873).  Bullet's
+// own friction row keeps D0 and m_cfm = c D0 (setupFrictionConstraint, 577
+// and 604): its update lambda += rhs - m_cfm lambda - D0 J dv then diverges
+// once c D0 > 1 -- on the kinetic branch, where the law's secant slope is a
+// few 100 N s/m, c D0 reaches 1.2-2.5.  The rest point is the same.
 template <class Row> void condition_friction_row(Row &c, double compliance, double target_rhs)
 {
-    const double D0 = c.m_jacDiagABInv;
-    if (!(D0 > 0)) return; // a row Bullet disabled (singular)
-    const double D = 1.0 / (1.0 / D0 + compliance);
+    const double D = 1.0 / (1.0 / c.m_jacDiagABInv + compliance);
     c.m_rhs = D * target_rhs; // D (target - J v*)
     c.m_jacDiagABInv = D;
     c.m_cfm = compliance * D;
 }
 
-// Bullet sweeps a friction row only while its normal row's impulse is
-// positive (SI solveSingleIteration, 1662-1664; MB, 183-185): a row whose normal
-// impulse fell to zero in a later sweep keeps the friction impulse it had,
-// and the foot gets friction without a normal force (0.17 N measured on
-// Table I at lift-off).  After each sweep such a row is projected onto its
-// bound, mu times zero.
+// Whether a contact point's relations are the adapter's (startRows flags it).
 inline bool flagged(const void *cp)
 {
     return cp && (static_cast<const btManifoldPoint *>(cp)->m_contactPointFlags &
                   BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED);
 }
 
-// The rigid bodies' solver: the friction rows of flagged points conditioned
-// (their relation is Bullet's own, from m_contactMotion1 and m_frictionCFM)
-// and held to the bound.
-struct ImplicitRigidSolver : btSequentialImpulseConstraintSolver {
+// The solver rows of Bullet's solver Base (btSolverConstraint, or the
+// multibody's btMultiBodySolverConstraint).
+template <class Base> struct SolverRows;
+template <> struct SolverRows<btSequentialImpulseConstraintSolver> {
+    using type = btSolverConstraint;
+};
+template <> struct SolverRows<btMultiBodyConstraintSolver> {
+    using type = btMultiBodySolverConstraint;
+};
+
+// Bullet's solver Base, its friction rows of flagged points completed and
+// held to their bound -- written once for the rigid bodies' solver
+// (btSequentialImpulseConstraintSolver) and the multibody's
+// (btMultiBodyConstraintSolver); what differs between them is the five
+// accessors below, specialized for each.
+//
+// The rigid bodies' friction row already carries the adapter's relation
+// (from m_contactMotion1 and m_frictionCFM, convertContact's cached
+// branch): it is only conditioned.  The multibody's does not: Bullet 3.24's
+// never reads a flagged point's m_contactMotion1 and m_frictionCFM (see the
+// comment block at the top of this file), and builds the row with
+// rhs = D0 (0 - J v*) and m_cfm = (infoGlobal.m_frictionCFM / h) D0 = 0;
+// it is made to rest at J v' = m_contactMotion1 - m_frictionCFM lambda
+// (m_frictionCFM there a velocity per impulse: the adapter cannot know the
+// multibody's D0).
+//
+// Bullet sweeps a friction row only while its normal row's impulse is
+// positive (SI solveSingleIteration, 1662-1664; MB, 183-185): a row whose
+// normal impulse fell to zero in a later sweep keeps the friction impulse it
+// had, and the foot gets friction without a normal force (0.17 N measured
+// on Table I at lift-off).  After each sweep such a row is projected onto
+// its bound, mu times zero.
+template <class Base> struct ImplicitSolver : Base {
+    using RowT = typename SolverRows<Base>::type;
+
+    // The friction rows, a friction row's normal row and the contact point
+    // it was built from, its relation (the compliance c and the target
+    // rhs / D0 of its rest J v' = target - c lambda) from Bullet's row of
+    // diagonal D0 and the point cp, and one Gauss-Seidel update of it.
+    btAlignedObjectArray<RowT> &frictionRows();
+    const RowT &normalRow(const RowT &c);
+    const void *contactPoint(const RowT &c);
+    void relation(const RowT &c, const btManifoldPoint &cp, double D0, double &compliance, double &target) const;
+    void resolve(RowT &c);
+
     void convertContacts(btPersistentManifold **manifolds, int n, const btContactSolverInfo &si) override
     {
-        btSequentialImpulseConstraintSolver::convertContacts(manifolds, n, si);
-        for (int k = 0; k < m_tmpSolverContactFrictionConstraintPool.size(); ++k) {
-            btSolverConstraint &c = m_tmpSolverContactFrictionConstraintPool[k];
-            if (!flagged(m_tmpSolverContactConstraintPool[c.m_frictionIndex].m_originalContactPoint)) continue;
+        Base::convertContacts(manifolds, n, si);
+        btAlignedObjectArray<RowT> &rows = frictionRows();
+        for (int k = 0; k < rows.size(); ++k) {
+            RowT &c = rows[k];
+            const void *cp = contactPoint(c);
             const double D0 = c.m_jacDiagABInv;
-            condition_friction_row(c, c.m_cfm / D0, c.m_rhs / D0);
+            if (!flagged(cp) || !(D0 > 0)) continue; // not the adapter's, or a row Bullet disabled (singular)
+            double compliance, target;
+            relation(c, *static_cast<const btManifoldPoint *>(cp), D0, compliance, target);
+            condition_friction_row(c, compliance, target);
         }
     }
+
     btScalar solveSingleIteration(int iteration, btCollisionObject **bodies, int numBodies,
                                   btPersistentManifold **manifolds, int numManifolds, btTypedConstraint **constraints,
                                   int numConstraints, const btContactSolverInfo &si, btIDebugDraw *draw) override
     {
-        const btScalar r = btSequentialImpulseConstraintSolver::solveSingleIteration(
-            iteration, bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, si, draw);
-        for (int k = 0; k < m_tmpSolverContactFrictionConstraintPool.size(); ++k) {
-            btSolverConstraint &c = m_tmpSolverContactFrictionConstraintPool[k];
-            const btSolverConstraint &nc = m_tmpSolverContactConstraintPool[c.m_frictionIndex];
-            if (!flagged(nc.m_originalContactPoint) || nc.m_appliedImpulse > 0 || c.m_appliedImpulse == 0) continue;
+        const btScalar r = Base::solveSingleIteration(iteration, bodies, numBodies, manifolds, numManifolds,
+                                                      constraints, numConstraints, si, draw);
+        btAlignedObjectArray<RowT> &rows = frictionRows();
+        for (int k = 0; k < rows.size(); ++k) {
+            RowT &c = rows[k];
+            if (!flagged(contactPoint(c)) || normalRow(c).m_appliedImpulse > 0 || c.m_appliedImpulse == 0) continue;
             c.m_lowerLimit = c.m_upperLimit = 0;
-            resolveSingleConstraintRowGeneric(m_tmpSolverBodyPool[c.m_solverBodyIdA], m_tmpSolverBodyPool[c.m_solverBodyIdB],
-                                              c);
+            resolve(c);
         }
         return r;
     }
 };
 
-// The multibody solver, completed with what Bullet 3.24's does not read: a
-// flagged point's m_contactMotion1 and m_frictionCFM (see the comment at
-// the top of this file).  Bullet has built the friction row with rhs = D0 (0 - J v*) and
-// m_cfm = (infoGlobal.m_frictionCFM / h) D0 = 0; this makes its rest
-// J v' = m_contactMotion1 - m_frictionCFM lambda (m_frictionCFM here a
-// velocity per impulse: the adapter cannot know the multibody's D0).
-struct ImplicitMultiBodySolver : btMultiBodyConstraintSolver {
-    void convertContacts(btPersistentManifold **manifolds, int n, const btContactSolverInfo &si) override
-    {
-        btMultiBodyConstraintSolver::convertContacts(manifolds, n, si);
-        for (int k = 0; k < m_multiBodyFrictionContactConstraints.size(); ++k) {
-            btMultiBodySolverConstraint &c = m_multiBodyFrictionContactConstraints[k];
-            if (!flagged(c.m_originalContactPoint)) continue;
-            const auto *cp = static_cast<const btManifoldPoint *>(c.m_originalContactPoint);
-            const double D0 = c.m_jacDiagABInv;
-            if (!(D0 > 0)) continue;
-            condition_friction_row(c, cp->m_frictionCFM, c.m_rhs / D0 + cp->m_contactMotion1);
-        }
-    }
-    btScalar solveSingleIteration(int iteration, btCollisionObject **bodies, int numBodies,
-                                  btPersistentManifold **manifolds, int numManifolds, btTypedConstraint **constraints,
-                                  int numConstraints, const btContactSolverInfo &si, btIDebugDraw *draw) override
-    {
-        const btScalar r = btMultiBodyConstraintSolver::solveSingleIteration(
-            iteration, bodies, numBodies, manifolds, numManifolds, constraints, numConstraints, si, draw);
-        for (int k = 0; k < m_multiBodyFrictionContactConstraints.size(); ++k) {
-            btMultiBodySolverConstraint &c = m_multiBodyFrictionContactConstraints[k];
-            const btMultiBodySolverConstraint &nc = m_multiBodyNormalContactConstraints[c.m_frictionIndex];
-            if (!flagged(c.m_originalContactPoint) || nc.m_appliedImpulse > 0 || c.m_appliedImpulse == 0) continue;
-            c.m_lowerLimit = c.m_upperLimit = 0;
-            resolveSingleConstraintRowGeneric(c);
-        }
-        return r;
-    }
-};
+using RigidSolver = ImplicitSolver<btSequentialImpulseConstraintSolver>;
+using MultiBodySolver = ImplicitSolver<btMultiBodyConstraintSolver>;
+
+// The rigid bodies' rows: the point is the normal row's (a friction row of
+// Bullet's solver keeps none), the relation Bullet's own row's.
+template <> btAlignedObjectArray<btSolverConstraint> &RigidSolver::frictionRows()
+{
+    return this->m_tmpSolverContactFrictionConstraintPool;
+}
+template <> const btSolverConstraint &RigidSolver::normalRow(const btSolverConstraint &c)
+{
+    return this->m_tmpSolverContactConstraintPool[c.m_frictionIndex];
+}
+template <> const void *RigidSolver::contactPoint(const btSolverConstraint &c)
+{
+    return normalRow(c).m_originalContactPoint;
+}
+template <>
+void RigidSolver::relation(const btSolverConstraint &c, const btManifoldPoint &, double D0, double &compliance,
+                           double &target) const
+{
+    compliance = c.m_cfm / D0;
+    target = c.m_rhs / D0;
+}
+template <> void RigidSolver::resolve(btSolverConstraint &c)
+{
+    this->resolveSingleConstraintRowGeneric(this->m_tmpSolverBodyPool[c.m_solverBodyIdA],
+                                            this->m_tmpSolverBodyPool[c.m_solverBodyIdB], c);
+}
+
+// The multibody's rows: the point is the friction row's own, the relation
+// the point's (m_frictionCFM, m_contactMotion1).
+template <> btAlignedObjectArray<btMultiBodySolverConstraint> &MultiBodySolver::frictionRows()
+{
+    return this->m_multiBodyFrictionContactConstraints;
+}
+template <> const btMultiBodySolverConstraint &MultiBodySolver::normalRow(const btMultiBodySolverConstraint &c)
+{
+    return this->m_multiBodyNormalContactConstraints[c.m_frictionIndex];
+}
+template <> const void *MultiBodySolver::contactPoint(const btMultiBodySolverConstraint &c)
+{
+    return c.m_originalContactPoint;
+}
+template <>
+void MultiBodySolver::relation(const btMultiBodySolverConstraint &c, const btManifoldPoint &cp, double D0,
+                               double &compliance, double &target) const
+{
+    compliance = cp.m_frictionCFM;
+    target = c.m_rhs / D0 + cp.m_contactMotion1;
+}
+template <> void MultiBodySolver::resolve(btMultiBodySolverConstraint &c)
+{
+    this->resolveSingleConstraintRowGeneric(c);
+}
 
 } // namespace
 
 void implicit_world(Engine &E)
 {
     if (E.multibody) {
-        auto *s = new ImplicitMultiBodySolver();
+        auto *s = new MultiBodySolver();
         E.solver.reset(s);
         auto *w = new ImplicitWorld<btMultiBodyDynamicsWorld>(&E, E.dispatcher.get(), E.broadphase.get(), s,
                                                                E.config.get());
         E.world.reset(w);
         E.mbworld = w;
     } else {
-        E.solver = std::make_unique<ImplicitRigidSolver>();
+        E.solver = std::make_unique<RigidSolver>();
         E.world = std::make_unique<ImplicitWorld<btDiscreteDynamicsWorld>>(&E, E.dispatcher.get(), E.broadphase.get(),
                                                                            E.solver.get(), E.config.get());
     }
