@@ -50,11 +50,13 @@
 #include "bullet_probe.h"
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 using bta::Engine;
 
 namespace bta {
+
 
 // ---- the walker --------------------------------------------------------------
 
@@ -414,6 +416,25 @@ static int bta_forces_at_start(const void *content, const wb_roles *roles, wb_fo
     });
 }
 
+// Puts the legs in the state (q, qd) at the current time, as if created
+// there: the bodies (or the multibody's joints) placed, the contact
+// manifolds emptied (a new world has none, and no impulse to warm-start
+// from), the forces of the last step forgotten.
+static int bta_set_state(void *content, const double q[4], const double qd[4], wb_error *err)
+{
+    Engine *E = static_cast<Engine *>(content);
+    return wb::guarded(E->self->name, E->self->library, err, [&] {
+        wb_body_state b[2];
+        for (int i = 0; i < 2; ++i) wb_leg_body(&E->d, i, q, qd, &b[i]);
+        E->legs->place(b);
+        for (int i = 0; i < 2; ++i) E->theta[i] = b[i].theta;
+        btDispatcher *disp = E->world->getDispatcher();
+        for (int k = 0; k < disp->getNumManifolds(); ++k) disp->getManifoldByIndexInternal(k)->clearManifold();
+        std::memset(E->applied, 0, sizeof E->applied);
+        return WB_OK;
+    });
+}
+
 static int bta_stats(const void *content, wb_stat *out, int max)
 {
     const Engine *E = static_cast<const Engine *>(content);
@@ -474,7 +495,7 @@ void wb_bullet_momentum(const void *content, double P[2], double W[2], double F[
                                .create = bta_create, .advance = bta_advance, .state = bta_state,              \
                                .forces = bta_forces, .destroy = bta_destroy, .forces_at_start = AT_START,     \
                                .stats = bta_stats, .planarity = bta_planarity, .native_constants = nullptr,   \
-                               .mass_matrix = nullptr, .set_state = nullptr, .snippets = SNIPPETS,     \
+                               .mass_matrix = nullptr, .set_state = bta_set_state, .snippets = SNIPPETS,     \
                                .snippet_read = SNIPPET_READ, .fault = nullptr}
 
 BULLET_ENGINE(wb_engine_bullet_forced, "bullet-forced", bta::RIGID, WB_MODE_FORCED, 0u, forced_params,

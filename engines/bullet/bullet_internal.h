@@ -86,6 +86,9 @@ public:
     // Adds the force f [N] at r [m] from leg i's centre of mass, for the
     // coming step.
     virtual void add_force(int i, const btVector3 &f, const btVector3 &r) = 0;
+    // Puts the legs at the bodies b (adapter.h's wb_leg_body), as the build
+    // puts them at creation.
+    virtual void place(const wb_body_state b[2]) = 0;
     // The legs' poses at the end of a step of h [s] with their velocities
     // now, as Bullet integrates them after the step's solve, the legs left
     // where they are (the implicit passes' end-of-step state).

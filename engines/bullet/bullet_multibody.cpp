@@ -100,6 +100,17 @@ public:
         mb->addLinkTorque(i, r.cross(f));
     }
 
+    // The joints at the bodies b (the base is fixed at the world's origin),
+    // and the colliders where the links are.
+    void place(const wb_body_state b[2]) override
+    {
+        set_joints(b);
+        btAlignedObjectArray<btQuaternion> rot;
+        btAlignedObjectArray<btVector3> org;
+        mb->forwardKinematics(rot, org);
+        mb->updateCollisionObjectWorldTransforms(rot, org);
+    }
+
     void predict(double h, Pose P[2]) override
     {
         double q0[3], q1 = mb->getJointPos(1);

@@ -86,6 +86,11 @@ public:
 
     void add_force(int i, const btVector3 &f, const btVector3 &r) override { body[i]->applyForce(f, r); }
 
+    void place(const wb_body_state b[2]) override
+    {
+        for (int i = 0; i < 2; ++i) place_body(body[i].get(), b[i]);
+    }
+
     void predict(double h, Pose P[2]) override
     {
         for (int i = 0; i < 2; ++i) {
