@@ -45,18 +45,87 @@
 // Implicit: the law linearized into Bullet's own contact rows (normal and
 // friction), solved by its constraint solver with the dynamics, read back as
 // the native modes' are (bullet_implicit.cpp, where the derivation is).
+//
+// The fault hook: Bullet running out of memory (bullet_engine.h says what is
+// simulated and why it is Bullet's own failure).
 
 #include "bullet_internal.h"
 #include "bullet_probe.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <mutex>
+#include <new>
 #include <stdexcept>
 
 using bta::Engine;
 
+// ---- the allocator: Bullet's failure path ------------------------------------
+
+namespace {
+
+// On while a hook of an engine whose fault is armed runs on this thread.
+thread_local bool alloc_fails = false;
+
+// Bullet's own allocation failing, as operator new's does.
+struct OutOfMemory : std::bad_alloc {
+    const char *what() const noexcept override
+    {
+        return "btAlignedAllocInternal: out of memory (the allocator failing, as the fault hook armed it)";
+    }
+};
+
+void *bullet_alloc(size_t size)
+{
+    if (alloc_fails) throw OutOfMemory();
+    return std::malloc(size);
+}
+
+void bullet_free(void *p)
+{
+    std::free(p);
+}
+
+std::once_flag allocator_once;
+
+// Bullet's allocator, once per process: malloc and free, as Bullet's
+// default (btAllocDefault, btFreeDefault), but for the switch.
+void install_allocator()
+{
+    btAlignedAllocSetCustom(bullet_alloc, bullet_free);
+}
+
+// The switch on for a scope (off again however the scope ends).
+struct AllocFails {
+    AllocFails() { alloc_fails = true; }
+    ~AllocFails() { alloc_fails = false; }
+    AllocFails(const AllocFails &) = delete;
+    AllocFails &operator=(const AllocFails &) = delete;
+};
+
+// What contactTest reports: nothing is kept (the query is made to fail).
+struct NoContacts : btCollisionWorld::ContactResultCallback {
+    btScalar addSingleResult(btManifoldPoint &, const btCollisionObjectWrapper *, int, int,
+                             const btCollisionObjectWrapper *, int, int) override
+    {
+        return 0;
+    }
+};
+
+} // namespace
+
 namespace bta {
 
+void Engine::faulted(wb_engine_call call) const
+{
+    if (fault != 1 + (int)call) return;
+    AllocFails failing;
+    for (int i = 0; i < 2; ++i) {
+        NoContacts none;
+        world->contactTest(legObject(i), none); // throws (bullet_engine.h)
+    }
+}
 
 // ---- the walker --------------------------------------------------------------
 
@@ -325,6 +394,7 @@ static int bta_create(const wb_engine_ops *self, const wb_desc *d, const wb_para
     if (d->M != 0)
         return wb_fail(err, WB_ERR_INPUT, "%s: a hip point mass (model.M) is not built in the 3-D engines", name);
     return wb::guarded(name, self->library, err, [&] {
+        std::call_once(allocator_once, install_allocator);
         auto E = std::make_unique<Engine>();
         E->self = self;
         E->d = *d;
@@ -435,6 +505,13 @@ static int bta_set_state(void *content, const double q[4], const double qd[4], w
     });
 }
 
+static int bta_fault(void *content, wb_engine_call call, wb_error *err)
+{
+    (void)err;
+    static_cast<Engine *>(content)->fault = 1 + (int)call;
+    return WB_OK;
+}
+
 static int bta_stats(const void *content, wb_stat *out, int max)
 {
     const Engine *E = static_cast<const Engine *>(content);
@@ -496,7 +573,7 @@ void wb_bullet_momentum(const void *content, double P[2], double W[2], double F[
                                .forces = bta_forces, .destroy = bta_destroy, .forces_at_start = AT_START,     \
                                .stats = bta_stats, .planarity = bta_planarity, .native_constants = nullptr,   \
                                .mass_matrix = nullptr, .set_state = bta_set_state, .snippets = SNIPPETS,     \
-                               .snippet_read = SNIPPET_READ, .fault = nullptr}
+                               .snippet_read = SNIPPET_READ, .fault = bta_fault}
 
 BULLET_ENGINE(wb_engine_bullet_forced, "bullet-forced", bta::RIGID, WB_MODE_FORCED, 0u, forced_params,
               "rigid bodies and a hinge, the paper's law applied as forces each substep", nullptr, nullptr, nullptr);

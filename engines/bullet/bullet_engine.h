@@ -5,6 +5,27 @@
  * engines/cxx_guard.hpp).  The modes' tables and their documented
  * defaults; bullet_probe.h has what the Bullet tests read of Bullet
  * itself.
+ *
+ * A library fault (the fault hook, engine.h) is Bullet running out of
+ * memory.  Bullet has no error channel of its own: it returns no error
+ * codes, throws no exceptions of its own and its btAssert is compiled out
+ * of Debian's build.  What does reach a caller is an allocation that
+ * fails: every allocation Bullet makes goes through btAlignedAllocInternal
+ * to the allocator set with btAlignedAllocSetCustom, and an allocator that
+ * cannot allocate throws std::bad_alloc, as operator new does, out of the
+ * Bullet call that allocated.  The adapter sets that allocator once per
+ * process: malloc and free, what Bullet's default calls, except while a
+ * hook of an engine whose fault is armed runs on the same thread (a
+ * thread-local switch: other engines and threads are untouched), when it
+ * throws.  The hooks' own reads of Bullet (a body's transform and
+ * velocity, a manifold's points) are member reads that allocate nothing,
+ * and a step of the walker's world reuses the arrays it allocated in the
+ * first steps, so an armed hook first makes the Bullet query of the feet's
+ * contacts, btCollisionWorld::contactTest of each leg: its collision
+ * algorithm (btCompoundCollisionAlgorithm, the leg being a compound shape)
+ * allocates its children's array, the allocation fails inside Bullet, and
+ * the exception leaves contactTest.  The guard reports it as the hook's
+ * failure, "NAME: Bullet: btAlignedAllocInternal: out of memory (...)".
  */
 #ifndef WALKBENCH_BULLET_ENGINE_H
 #define WALKBENCH_BULLET_ENGINE_H

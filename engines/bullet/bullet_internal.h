@@ -3,7 +3,7 @@
 //   bullet_engine.cpp     the hooks and the tables: one create for every
 //                         mode, the world and the ground, the forced
 //                         modes' pre-tick, the native modes' contact
-//                         settings and read-back;
+//                         settings and read-back, the fault;
 //   bullet_rigid.cpp      the rigid bodies with a hinge (bullet-forced,
 //                         -native, -native-fixed, -implicit);
 //   bullet_multibody.cpp  the Featherstone multibody (bullet-mb-*);
@@ -127,6 +127,7 @@ struct Engine {
     double dt = 0, t = 0;
     double deltaFloor = 0;   // native: the spring's onset floor [m]
     double kp0 = 0, kd0 = 0; // native-fixed: the contact's stiffness [N/m] and damping [N s/m]
+    int fault = 0;           // 1 + the wb_engine_call whose hooks fail (0: none)
 
     std::unique_ptr<btDefaultCollisionConfiguration> config;
     std::unique_ptr<btCollisionDispatcher> dispatcher;
@@ -186,12 +187,16 @@ struct Engine {
     void readImplicit(double h);
 
     // ---- every hook's body ----
-    // Runs body() under wb::guarded with the mode's name and library.
+    // Runs body() under wb::guarded with the mode's name and library, after
+    // the fault of `call`, if armed, has made Bullet fail (bullet_engine.cpp).
     template <class Body> int guarded(wb_engine_call call, wb_error *err, Body &&body) const
     {
-        (void)call;
-        return wb::guarded(self->name, self->library, err, body);
+        return wb::guarded(self->name, self->library, err, [&] {
+            faulted(call);
+            return body();
+        });
     }
+    void faulted(wb_engine_call call) const;
 };
 
 } // namespace bta
