@@ -86,7 +86,7 @@ if(WALKBENCH_WITH_BULLET)
   # Bullet's Cflags carry -DBT_USE_DOUBLE_PRECISION for its headers; they
   # stay inside this target.
   walkbench_engine(bullet SOURCES bullet/bullet_engine.cpp bullet/bullet_rigid.cpp bullet/bullet_multibody.cpp
-    bullet/bullet_implicit.cpp
+    bullet/bullet_implicit.cpp bullet/bullet_snippets.cpp
     OPS wb_engine_bullet_forced wb_engine_bullet_native wb_engine_bullet_mb_forced
         wb_engine_bullet_mb_native wb_engine_bullet_implicit wb_engine_bullet_mb_implicit
         wb_engine_bullet_native_fixed wb_engine_bullet_mb_native_fixed

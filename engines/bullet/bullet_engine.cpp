@@ -40,7 +40,7 @@
 // called once on each leg at creation (Bullet copies the values into every
 // manifold point it makes); only the response switch follows the roles
 // (parameters kp, kd; default: the law linearized at the static
-// penetration, wb_native_fixed_spring).
+// penetration, wb_native_fixed_spring).  Its snippet: bullet_snippets.cpp.
 //
 // Implicit: the law linearized into Bullet's own contact rows (normal and
 // friction), solved by its constraint solver with the dynamics, read back as
@@ -598,10 +598,10 @@ BULLET_ENGINE(wb_engine_bullet_mb_implicit, "bullet-mb-implicit", bta::MULTIBODY
 BULLET_ENGINE(wb_engine_bullet_native_fixed, "bullet-native-fixed", bta::RIGID, WB_MODE_NATIVE_FIXED,
               WB_ENGINE_NATIVE_FORCE, native_fixed_params,
               "rigid bodies, Bullet's contact stiffness and damping set once (default: at the static penetration)",
-              bta_forces_at_start, nullptr, nullptr);
+              bta_forces_at_start, bta_snippets, bta_snippet_read);
 BULLET_ENGINE(wb_engine_bullet_mb_native_fixed, "bullet-mb-native-fixed", bta::MULTIBODY, WB_MODE_NATIVE_FIXED,
               WB_ENGINE_NATIVE_FORCE, native_fixed_params,
               "Featherstone multibody, Bullet's contact stiffness and damping set once (default: static penetration)",
-              bta_forces_at_start, nullptr, nullptr);
+              bta_forces_at_start, bta_snippets, bta_snippet_read);
 
 } // extern "C"

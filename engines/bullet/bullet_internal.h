@@ -8,7 +8,9 @@
 //                         -native, -native-fixed, -implicit);
 //   bullet_multibody.cpp  the Featherstone multibody (bullet-mb-*);
 //   bullet_implicit.cpp   the implicit modes: the law in Bullet's contact
-//                         rows, the solver and the world that carry them.
+//                         rows, the solver and the world that carry them;
+//   bullet_snippets.cpp   the native-fixed modes' contact as a snippet of
+//                         Bullet calls, and its read-back.
 //
 // Names here are the adapter's own (namespace bta, functions bta_*);
 // Bullet's are bt*.
@@ -200,5 +202,12 @@ struct Engine {
 };
 
 } // namespace bta
+
+extern "C" {
+// The native-fixed modes' snippets and their read-back (bullet_snippets.cpp):
+// the ops' snippets and snippet_read hooks.
+int bta_snippets(const void *content, wb_snippet *out, int max);
+int bta_snippet_read(const wb_engine_ops *self, const wb_snippet *sn, wb_params *p, wb_error *err);
+}
 
 #endif

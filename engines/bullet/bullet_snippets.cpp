@@ -1,0 +1,64 @@
+// walkbench — bullet-native-fixed's and bullet-mb-native-fixed's contact as
+// a snippet for a user's own Bullet setup, and the snippet read back from
+// its text alone (the ops' snippets and snippet_read hooks).
+//
+// The snippet is the calls the adapter makes: setContactStiffnessAndDamping
+// (kp, kd) on the foot's collision object, once, its friction, the ground
+// effectively rigid and undamped with friction 1 (stiffnesses combine in
+// series, dampings add, frictions multiply: the foot's values are the
+// contact's), no split impulse, one substep of dt per step.  Numbers are
+// printed in the shortest text that reads back as the same double.
+#include "bullet_internal.h"
+
+#include <cstdio>
+#include <cstring>
+
+#include "walkbench/fields.h"
+
+extern "C" {
+
+int bta_snippets(const void *content, wb_snippet *out, int max)
+{
+    const bta::Engine *E = static_cast<const bta::Engine *>(content);
+    if (max < 1) return 0;
+    wb_snippet *sn = &out[0];
+    std::memset(sn, 0, sizeof *sn);
+    std::snprintf(sn->lang, sizeof sn->lang, "cpp");
+    std::snprintf(sn->title, sizeof sn->title, "Bullet: setContactStiffnessAndDamping on the foot, once");
+    std::snprintf(sn->text, sizeof sn->text,
+                  "// Bullet, double precision, one substep of dt = %s s per step: world->stepSimulation(dt, 0)\n"
+                  "foot->setContactStiffnessAndDamping(%s, %s); // kp [N/m], kd [N s/m]\n"
+                  "foot->setFriction(%s);\n"
+                  "ground->setContactStiffnessAndDamping(BT_LARGE_FLOAT, 0); // in series / added: the foot's rule\n"
+                  "ground->setFriction(1);                                  // frictions multiply\n"
+                  "world->getSolverInfo().m_splitImpulse = false;           // the spring is the only correction\n",
+                  wb_number_text(E->dt), wb_number_text(E->kp0), wb_number_text(E->kd0),
+                  wb_number_text(E->d.contact.mud));
+    std::snprintf(sn->note, sizeof sn->note,
+                  "foot: the btRigidBody (or a multibody's btMultiBodyLinkCollider) of the leg. Bullet makes "
+                  "ERP and CFM from them at the solver's step exactly as ODE does.");
+    return 1;
+}
+
+// dt from "dt = ", kp and kd from the foot's setContactStiffnessAndDamping
+// (the first in the text, before the ground's).
+int bta_snippet_read(const wb_engine_ops *self, const wb_snippet *sn, wb_params *p, wb_error *err)
+{
+    static const char call[] = "setContactStiffnessAndDamping(";
+    const char *text = sn->text, *at = std::strstr(text, call);
+    if (!at) return wb_fail(err, WB_ERR_INPUT, "%s: not Bullet's snippet (no %s)", sn->title, call);
+    double v[3]; // dt, kp, kd
+    if (wb_text_number_after(text, "dt = ", &v[0]) || wb_text_number_after(at, call, &v[1]) ||
+        wb_text_number_after(at, ", ", &v[2]))
+        return wb_fail(err, WB_ERR_INPUT, "%s: a number is missing", sn->title);
+    static const char *const names[3] = {"dt", "kp", "kd"};
+    for (int k = 0; k < 3; ++k) {
+        const int i = wb_param_index(self, names[k]);
+        if (i < 0) continue;
+        p->v[i] = v[k];
+        p->given[i] = 1;
+    }
+    return WB_OK;
+}
+
+} // extern "C"
