@@ -1,4 +1,4 @@
-/* Tests of the benchmark harness (walkbench bench, bench/): its files agree
+/* Tests of the benchmark harness (walkbench bench, bench/harness/): its files agree
  * with each other, a diverging run is a row and not a crash, the reference
  * rows are walkbench run's numbers, and the results do not depend on the
  * number of parallel jobs. */

@@ -277,7 +277,7 @@ static void native_samples(const wb_desc *d, const wb_engine_ops *e, const char 
     *rms = *n ? sqrt(sum_sq / *n) : NAN;
 }
 
-/* The harness's law fidelity (bench/harness.c) over a run. */
+/* The harness's law fidelity (bench/harness/harness.c) over a run. */
 typedef struct fidelity {
     const wb_desc *d;
     double sum_sq;

@@ -5,7 +5,7 @@
  * processes; compares every figure with the reference core's on the same
  * scenario; measures the native contacts' fidelity to the paper's law; and
  * writes results.csv, results.json, report.md and a self-contained
- * report.html with plots (bench/plot.c, PLplot).
+ * report.html with plots (bench_plots.c, PLplot).
  */
 #ifndef WALKBENCH_HARNESS_H
 #define WALKBENCH_HARNESS_H
@@ -115,7 +115,7 @@ typedef struct wb_bench_plan {
  *  the message in err. */
 int wb_bench_run(const wb_bench_plan *plan, wb_error *err);
 
-/* ---- the report (bench/report.c, bench/plot.c) ------------------------- */
+/* ---- the report (bench_report.c, bench_plots.c) ------------------------- */
 
 /** Writes results.csv, results.json, the plots, report.md and report.html
  *  (with the walker animated: support/anim.h) into dir, each atomically;
