@@ -8,7 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "journal.h"
+#include "jpool.h"
 #include "stop.h"
 #include "walkbench/report.h"
 #include "walkbench/scenario.h"
@@ -94,8 +94,8 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
     cJSON *eng = cJSON_AddArrayToObject(plan, "engines");
     const wb_engine_ops *forced[PAPER_NFORCED];
     for (int i = 0, n = paper_forced(forced); i < n; ++i) cJSON_AddItemToArray(eng, wb_journal_engine(forced[i], &s.t1));
-    wb_journal journal;
-    const int jrc = wb_journal_open(&journal, p->out, plan, p->resume, err);
+    wb_jpool jp;
+    const int jrc = wb_jpool_open(&jp, p->out, plan, p->resume, err);
     if (jrc != WB_OK) return jrc;
 
     paper_measures *m = calloc(1, sizeof *m);
@@ -104,10 +104,10 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
      * the studies journaled before */
     if (rc == WB_OK && wb_stop_requested())
         rc = wb_fail(err, WB_ERR_STOPPED, "stopped by %s: %d studies are kept in %s",
-                     wb_stop_name(wb_stop_requested()), wb_journal_kept(&journal), journal.dir);
+                     wb_stop_name(wb_stop_requested()), wb_journal_kept(&jp.journal), jp.journal.dir);
     paper_jobs j;
-    if (rc == WB_OK) rc = paper_jobs_run(p, &s, &journal, &j, err);
-    wb_journal_close(&journal);
+    if (rc == WB_OK) rc = paper_jobs_run(p, &s, &jp, &j, err);
+    wb_jpool_close(&jp);
     if (rc != WB_OK) {
         free(m);
         return rc;

@@ -114,12 +114,13 @@ typedef struct paper_jobs {
     paper_quick eng[PAPER_NFORCED][PAPER_NQUICK];
 } paper_jobs;
 
-/* Runs the jobs on p->jobs workers, each journaled as it is done; those
- * the journal holds already are not run again.  Returns WB_OK,
- * WB_ERR_STOPPED (saying what is kept), WB_ERR_INPUT for a journal line
- * that is not one of the jobs, or WB_ERR_IO. */
-struct wb_journal;
-int paper_jobs_run(const wb_paper_plan *p, const paper_scenarios *s, struct wb_journal *journal, paper_jobs *out,
+/* Runs the jobs on p->jobs workers of the journaled pool jp (open on
+ * p->out), each journaled as it is done; those the journal holds already
+ * are not run again.  Returns WB_OK, WB_ERR_STOPPED (saying what is kept),
+ * WB_ERR_INPUT for a journal line that is not one of the jobs, or
+ * WB_ERR_IO. */
+struct wb_jpool;
+int paper_jobs_run(const wb_paper_plan *p, const paper_scenarios *s, struct wb_jpool *jp, paper_jobs *out,
                    wb_error *err);
 void paper_jobs_free(paper_jobs *j);
 

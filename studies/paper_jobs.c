@@ -1,9 +1,10 @@
-/* walkbench — `walkbench paper`'s expensive studies, on the worker pool
- * (paper_internal.h).
+/* walkbench — `walkbench paper`'s expensive studies, on the journaled
+ * pool (paper_internal.h).
  *
  * Slope diagrams, doubling slopes, the forced engines' headline runs are
- * independent jobs on the worker pool (support/pool.h): each in its own
- * process, so the report is the same whatever --jobs is.  The fixed
+ * independent jobs on the journaled pool (support/jpool.h): each in its
+ * own process, so the report is the same whatever --jobs is, and each
+ * journaled as it is done, so that a stopped paper resumes.  The fixed
  * points, the continuation to the period doubling and what is read off
  * the diagrams live here too: the jobs are made of them.
  */
@@ -18,10 +19,8 @@
 #include <cjson/cJSON.h>
 
 #include "engines.h"
-#include "journal.h"
-#include "pool.h"
+#include "jpool.h"
 #include "reference/reference.h"
-#include "stop.h"
 #include "walkbench/run.h"
 
 /* The period-one fixed point of d, from guess (NULL: d walked 40 steps). */
@@ -150,19 +149,22 @@ typedef struct job {
     paper_quick q[PAPER_NQUICK]; /* JOB_ENGINE; all fell when the job failed */
 } job;
 
+/* The job table: 10 doubling slopes, 10 diagrams, the forced engines'
+ * runs, the hip-mass walker's doubling. */
+enum { J_DK = 0, J_DC = J_DK + PAPER_NK, J_DM = J_DC + PAPER_NC, J_GK = J_DM + PAPER_NMU, J_GC = J_GK + PAPER_NK,
+       J_GM = J_GC + PAPER_NC, J_ENG = J_GM + PAPER_NMU, J_GARCIA = J_ENG + PAPER_NFORCED, NJOBS = J_GARCIA + 1 };
+
 typedef struct jobs {
-    const wb_paper_plan *p;
     job *j;
-    const int *todo;      /* the pool's job k is j[todo[k]] */
-    wb_journal *journal;
-    int journal_failed;
-    wb_error journal_err;
+    const int *job_of; /* unit u is job j[job_of[u]] */
+    const int *unit_of; /* of each job, -1 for none (JOB_NONE) */
 } jobs;
 
-static int job_work(void *user, int k, const char *path)
+static int job_work(void *user, int u, int from, const char *path)
 {
-    jobs *J = user;
-    job *j = &J->j[J->todo[k]];
+    (void)from;
+    const jobs *J = user;
+    const job *j = &J->j[J->job_of[u]];
     FILE *f = fopen(path, "wb");
     if (!f) return -1;
     int ok = j->kind == JOB_NONE;
@@ -259,13 +261,12 @@ static int job_restore(job *j, const cJSON *u)
     return 0;
 }
 
-static void job_collect(void *user, int k, const char *path, int ok, int signal)
+static cJSON *job_collect(void *user, int u, const char *path)
 {
-    (void)signal;
-    jobs *J = user;
-    job *j = &J->j[J->todo[k]];
+    const jobs *J = user;
+    job *j = &J->j[J->job_of[u]];
     job_failed(j);
-    FILE *f = ok ? fopen(path, "rb") : NULL;
+    FILE *f = fopen(path, "rb");
     if (f && j->kind == JOB_DIAGRAM) {
         int n = 0;
         if (fread(&n, sizeof n, 1, f) == 1 && n > 0 && n < 100000 && (j->pts = calloc((size_t)n, sizeof *j->pts))) {
@@ -280,18 +281,35 @@ static void job_collect(void *user, int k, const char *path, int ok, int signal)
         if (fread(q, sizeof q[0], PAPER_NQUICK, f) == PAPER_NQUICK) memcpy(j->q, q, sizeof q);
     }
     if (f) fclose(f);
-    /* journaled at once; a failure to is reported when the pool is done */
-    cJSON *u = job_json(j, J->todo[k]);
-    if (!J->journal_failed && wb_journal_append(J->journal, u, &J->journal_err) != WB_OK) J->journal_failed = 1;
-    cJSON_Delete(u);
+    return job_json(j, J->job_of[u]);
 }
 
-/* The job table: 10 doubling slopes, 10 diagrams, the forced engines'
- * runs, the hip-mass walker's doubling. */
-enum { J_DK = 0, J_DC = J_DK + PAPER_NK, J_DM = J_DC + PAPER_NC, J_GK = J_DM + PAPER_NMU, J_GC = J_GK + PAPER_NK,
-       J_GM = J_GC + PAPER_NC, J_ENG = J_GM + PAPER_NMU, J_GARCIA = J_ENG + PAPER_NFORCED, NJOBS = J_GARCIA + 1 };
+/* A job whose worker crashed or failed: its results as when it failed. */
+static cJSON *job_lost(void *user, int u, int part, int signal)
+{
+    (void)part, (void)signal;
+    const jobs *J = user;
+    job *j = &J->j[J->job_of[u]];
+    job_failed(j);
+    return job_json(j, J->job_of[u]);
+}
 
-int paper_jobs_run(const wb_paper_plan *p, const paper_scenarios *s, wb_journal *journal, paper_jobs *out,
+static int job_locate(void *user, const cJSON *entry, int *part)
+{
+    const jobs *J = user;
+    const int k = wb_json_get_int(entry, "job", -1);
+    *part = 0;
+    return k >= 0 && k < NJOBS ? J->unit_of[k] : -1;
+}
+
+static int job_read(void *user, int u, int part, const cJSON *entry)
+{
+    (void)part;
+    const jobs *J = user;
+    return job_restore(&J->j[J->job_of[u]], entry);
+}
+
+int paper_jobs_run(const wb_paper_plan *p, const paper_scenarios *s, wb_jpool *jp, paper_jobs *out,
                    wb_error *err)
 {
     memset(out, 0, sizeof *out);
@@ -322,40 +340,24 @@ int paper_jobs_run(const wb_paper_plan *p, const paper_scenarios *s, wb_journal 
     if (p->quick) /* the plan's smoke test: one diagram, the reference's runs */
         for (int i = 0; i < NJOBS; ++i)
             if (i != J_GK && i != J_ENG) J[i].kind = JOB_NONE;
-    /* the jobs journaled before are done; the others go to the pool */
-    int done[NJOBS] = {0}, todo[NJOBS], ntodo = 0, line = 0;
-    const cJSON *u;
-    cJSON_ArrayForEach(u, journal->done)
-    {
-        line++;
-        const int k = wb_json_get_int(u, "job", -1);
-        if (k < 0 || k >= NJOBS || done[k] || J[k].kind == JOB_NONE || job_restore(&J[k], u) != 0) {
-            for (int i = 0; i < NJOBS; ++i) free(J[i].pts);
-            free(J);
-            return wb_fail(err, WB_ERR_INPUT, "%s/journal.jsonl: line %d is not a study of this paper", journal->dir,
-                           line);
-        }
-        done[k] = 1;
-    }
-    int nstudies = 0;
+    /* the jobs: each study one unit, journaled as it is done (those the
+     * journal holds are not run again) */
+    int job_of[NJOBS], unit_of[NJOBS], nstudies = 0;
     for (int k = 0; k < NJOBS; ++k) {
         if (J[k].kind == JOB_NONE) job_failed(&J[k]); /* no engine: no results, as ever */
-        nstudies += J[k].kind != JOB_NONE;
-        if (!done[k] && J[k].kind != JOB_NONE) todo[ntodo++] = k;
+        unit_of[k] = J[k].kind == JOB_NONE ? -1 : nstudies;
+        if (J[k].kind != JOB_NONE) job_of[nstudies++] = k;
     }
-    jobs JS = {.p = p, .j = J, .todo = todo, .journal = journal};
-    const wb_pool_spec spec = {.n = ntodo, .workers = p->jobs > 0 ? p->jobs : 1, .tmpdir_parent = p->out,
-                               .progress = p->progress, .what = "paper studies", .work = job_work,
-                               .collect = job_collect, .user = &JS};
-    int rc = ntodo ? wb_pool_run(&spec, err) : WB_OK;
-    if (JS.journal_failed) rc = wb_fail(err, WB_ERR_IO, "%s", JS.journal_err.msg);
-    else if (rc == WB_ERR_STOPPED)
-        wb_fail(err, rc, "stopped by %s: %d of %d studies are kept in %s", wb_stop_name(wb_stop_requested()),
-                wb_journal_kept(journal), nstudies, journal->dir);
+    jobs JS = {.j = J, .job_of = job_of, .unit_of = unit_of};
+    const wb_jpool_spec spec = {.units = nstudies, .work = job_work, .collect = job_collect, .failed = job_lost,
+                                .locate = job_locate, .restore = job_read, .user = &JS, .workers = p->jobs,
+                                .tmpdir_parent = p->out, .progress = p->progress, .what = "paper studies",
+                                .parts_what = "studies", .line_is = "a study of this paper"};
+    const int rc = wb_jpool_run(jp, &spec, err);
     if (rc != WB_OK) {
         for (int i = 0; i < NJOBS; ++i) free(J[i].pts);
         free(J);
-        return rc == WB_ERR_STOPPED ? rc : WB_ERR_IO;
+        return rc == WB_ERR_STOPPED || rc == WB_ERR_INPUT ? rc : WB_ERR_IO;
     }
     for (int i = 0; i < PAPER_NK; ++i) {
         out->dk[i] = J[J_DK + i].slope, out->dk_lost[i] = J[J_DK + i].lost;

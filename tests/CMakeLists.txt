@@ -67,6 +67,9 @@ walkbench_test(test_conformance)
 walkbench_test(test_calibrate)
 add_dependencies(test_calibrate walkbench)
 walkbench_test(test_pool)
+# The journaled pool as a build without MPI has it: the stub in place of
+# support/jpool_mpi.c (whose archive member is then not linked).
+target_sources(test_pool PRIVATE ${PROJECT_SOURCE_DIR}/support/jpool_nompi.c)
 target_link_libraries(test_pool PRIVATE walkbench_support)
 walkbench_test(test_resume)
 add_dependencies(test_resume walkbench)

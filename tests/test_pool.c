@@ -3,7 +3,9 @@
  * number of workers; a crashed worker is reported with its signal; and
  * the pool waits for its own workers only, leaving the caller's other
  * children to the caller (issue 9, bug 6: it called wait(), which reaps
- * any child of the process). */
+ * any child of the process).  And of the journaled pool on it
+ * (support/jpool.c), as a build without MPI has it: units resumed where
+ * their journal ends, a crash's parts journaled, no MPI said so. */
 #include "test_util.h"
 
 #include <errno.h>
@@ -14,6 +16,9 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <cjson/cJSON.h>
+
+#include "jpool.h"
 #include "pool.h"
 #include "stop.h"
 
@@ -210,6 +215,251 @@ static void stop_request_ends_the_pool(void **state)
     signal(SIGALRM, SIG_DFL);
 }
 
+/* ---- the journaled pool (jpool.h), as a build without MPI has it --------------------------
+ * This program links support/jpool_nompi.c in place of jpool_mpi.c. */
+
+enum { NU = 4, NP = 3 };
+
+typedef struct book {
+    int value[NU][NP]; /* each part's value: part_value, -signal for a lost one */
+    int from[NU];      /* where each unit's work began, -1: not run */
+    int start[NU];     /* unit_state: the value of the part a unit's next follows */
+    int crash;         /* unit whose worker dies after its first part, -1: none */
+    int files;         /* units of one file, else of NP messages */
+    int bad;           /* a part out of order, or a resumed unit that did not follow on */
+} book;
+
+static int part_value(int k, int i) { return 10 * k + i + 1; }
+
+static int jwork(void *user, int k, int from, const char *path)
+{
+    const book *b = user;
+    if (b->files) {
+        if (k == b->crash) raise(SIGKILL);
+        FILE *f = fopen(path, "w");
+        if (!f) return -1;
+        fprintf(f, "%d\n", part_value(k, 0));
+        return fclose(f) == 0 ? 0 : -1;
+    }
+    for (int i = from; i < NP; ++i) {
+        /* each part says where its unit began and what it followed */
+        const int msg[4] = {k, i, from, b->start[k]};
+        if (wb_jpool_send(msg, sizeof msg) != 0) return -1;
+        if (k == b->crash) raise(SIGKILL);
+    }
+    return 0;
+}
+
+static cJSON *part_entry(book *b, int k, int i, int v)
+{
+    b->value[k][i] = v;
+    cJSON *u = cJSON_CreateObject();
+    cJSON_AddNumberToObject(u, "unit", k);
+    cJSON_AddNumberToObject(u, "part", i);
+    cJSON_AddNumberToObject(u, "value", v);
+    return u;
+}
+
+static cJSON *jmessage(void *user, int k, int part, const void *msg, size_t n)
+{
+    book *b = user;
+    int m[4];
+    if (n != sizeof m) return NULL;
+    memcpy(m, msg, sizeof m);
+    if (m[0] != k || m[1] != part) b->bad = 1;
+    if (b->from[k] < 0) b->from[k] = m[2];
+    if (m[3] != (m[2] > 0 ? b->value[k][m[2] - 1] : 0)) b->bad = 1;
+    return part_entry(b, k, part, part_value(k, part));
+}
+
+static cJSON *jcollect(void *user, int k, const char *path)
+{
+    book *b = user;
+    b->from[k] = 0;
+    char *text = slurp(path, NULL);
+    const int v = text ? atoi(text) : 0;
+    free(text);
+    return v ? part_entry(b, k, 0, v) : NULL;
+}
+
+static cJSON *jfailed(void *user, int k, int part, int signal)
+{
+    return part_entry(user, k, part, signal ? -signal : -1000);
+}
+
+static int jlocate(void *user, const cJSON *u, int *part)
+{
+    (void)user;
+    *part = cJSON_GetObjectItem(u, "part") ? cJSON_GetObjectItem(u, "part")->valueint : -1;
+    return cJSON_GetObjectItem(u, "unit") ? cJSON_GetObjectItem(u, "unit")->valueint : -1;
+}
+
+static int jrestore(void *user, int k, int part, const cJSON *u)
+{
+    book *b = user;
+    const cJSON *v = cJSON_GetObjectItem(u, "value");
+    if (!cJSON_IsNumber(v) || (v->valueint > 0 && v->valueint != part_value(k, part))) return -1;
+    b->value[k][part] = b->start[k] = v->valueint;
+    return 0;
+}
+
+/* A fresh book of units of one file (files) or of messages, unit crash's
+ * worker dying (-1: none), run on two workers and journaled in out (NULL:
+ * not journaled), the results' files in tmp. */
+static int run_book(book *b, int files, int crash, const char *out, const char *tmp, int resume, int ranks,
+                    wb_error *err)
+{
+    memset(b, 0, sizeof *b);
+    b->crash = crash;
+    b->files = files;
+    for (int k = 0; k < NU; ++k) b->from[k] = -1;
+    cJSON *plan = cJSON_CreateObject();
+    cJSON_AddStringToObject(plan, "command", "test");
+    wb_jpool jp;
+    int rc = wb_jpool_open(&jp, out, plan, resume, err);
+    const wb_jpool_spec spec = {.units = NU, .parts = files ? 1 : NP, .work = jwork, .collect = files ? jcollect : NULL,
+                                .message = files ? NULL : jmessage, .failed = jfailed, .locate = jlocate,
+                                .restore = jrestore, .user = b, .unit_state = b->start,
+                                .unit_state_size = sizeof b->start[0], .workers = 2, .tmpdir_parent = tmp,
+                                .what = "units", .parts_what = "parts", .line_is = "a part of this test",
+                                .ranks = ranks};
+    if (rc == WB_OK) rc = wb_jpool_run(&jp, &spec, err);
+    wb_jpool_close(&jp);
+    return rc;
+}
+
+/* Every part of b is its unit's, and the units that ran began at from[]
+ * (-1: not run). */
+static void assert_book(const book *b, const int from[NU])
+{
+    assert_false(b->bad);
+    for (int k = 0; k < NU; ++k) {
+        for (int i = 0; i < (b->files ? 1 : NP); ++i) assert_int_equal(b->value[k][i], part_value(k, i));
+        assert_int_equal(b->from[k], from[k]);
+    }
+}
+
+/* Two empty folders for a test of the journaled pool, removed after it. */
+typedef struct folders {
+    char a[32], c[32];
+} folders;
+
+static int make_folders(void **state)
+{
+    folders *f = malloc(sizeof *f);
+    if (!f) return -1;
+    snprintf(f->a, sizeof f->a, "/tmp/wb_test_jpool_XXXXXX");
+    snprintf(f->c, sizeof f->c, "/tmp/wb_test_jpool_XXXXXX");
+    *state = f;
+    return mkdtemp(f->a) && mkdtemp(f->c) ? 0 : -1;
+}
+
+static int remove_folders(void **state)
+{
+    folders *f = *state;
+    remove_tree(f->a);
+    remove_tree(f->c);
+    free(f);
+    return 0;
+}
+
+/* Units of messages, each part journaled as it comes; a folder holding
+ * the first parts of some units only (as a stop leaves it) is resumed:
+ * a whole unit is not run again, the others go on from their first part
+ * not journaled, from the state restored from their last journaled one,
+ * and the result is the uninterrupted run's. */
+static void journaled_pool_resumes_mid_unit(void **state)
+{
+    const char *a = ((folders *)*state)->a, *c = ((folders *)*state)->c;
+    wb_error err = {{0}};
+    book b;
+    const int from_start[NU] = {0, 0, 0, 0}, keep[NU] = {NP, 2, 1, 0}, from_kept[NU] = {-1, 2, 1, 0},
+              none[NU] = {-1, -1, -1, -1};
+    assert_int_equal(run_book(&b, 0, -1, a, a, 0, 1, &err), WB_OK);
+    assert_book(&b, from_start);
+    assert_int_equal(lines_in(a, "progress/journal.jsonl"), NU * NP);
+    /* unit k's first keep[k] parts only */
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s/progress' && cp '%s/progress/plan.json' '%s/progress/'", c, a, c);
+    assert_int_equal(system(cmd), 0);
+    snprintf(cmd, sizeof cmd, "%s/progress/journal.jsonl", a);
+    char *text = slurp(cmd, NULL);
+    snprintf(cmd, sizeof cmd, "%s/progress/journal.jsonl", c);
+    FILE *f = fopen(cmd, "w");
+    assert_true(text && f);
+    for (char *line = text, *nl; (nl = strchr(line, '\n')); line = nl + 1) {
+        cJSON *u = cJSON_ParseWithLength(line, (size_t)(nl - line));
+        int part;
+        if (part < keep[jlocate(NULL, u, &part)]) fprintf(f, "%.*s\n", (int)(nl - line), line);
+        cJSON_Delete(u);
+    }
+    fclose(f);
+    free(text);
+    assert_int_equal(run_book(&b, 0, -1, c, c, 1, 1, &err), WB_OK);
+    assert_book(&b, from_kept);
+    assert_int_equal(lines_in(c, "progress/journal.jsonl"), NU * NP);
+    /* resumed again: nothing runs */
+    assert_int_equal(run_book(&b, 0, -1, c, c, 1, 1, &err), WB_OK);
+    assert_book(&b, none);
+}
+
+/* A worker that dies: the parts it did not hand over are failed's, with
+ * its signal, and journaled (the run is whole); likewise a unit of one
+ * file, read back as such.  A journal line that is no part of the plan is
+ * refused, naming the line. */
+static void journaled_pool_keeps_what_a_crash_leaves(void **state)
+{
+    const char *a = ((folders *)*state)->a, *c = ((folders *)*state)->c;
+    wb_error err = {{0}};
+    book b;
+    assert_int_equal(run_book(&b, 0, 1, a, a, 0, 1, &err), WB_OK);
+    assert_false(b.bad);
+    const int lost[NP] = {part_value(1, 0), -SIGKILL, -SIGKILL};
+    assert_memory_equal(b.value[1], lost, sizeof lost);
+    assert_int_equal(b.value[3][2], part_value(3, 2));
+    assert_int_equal(lines_in(a, "progress/journal.jsonl"), NU * NP);
+    char path[200];
+    snprintf(path, sizeof path, "%s/progress/journal.jsonl", a);
+    FILE *f = fopen(path, "a");
+    assert_non_null(f);
+    fprintf(f, "{\"unit\":%d,\"part\":0,\"value\":1}\n", NU);
+    fclose(f);
+    assert_int_equal(run_book(&b, 0, -1, a, a, 1, 1, &err), WB_ERR_INPUT);
+    assert_non_null(strstr(err.msg, "journal.jsonl: line 13 is not a part of this test"));
+    /* units of one file */
+    for (int resume = 0; resume < 2; ++resume) {
+        assert_int_equal(run_book(&b, 1, 2, c, c, resume, 1, &err), WB_OK);
+        assert_int_equal(b.value[2][0], -SIGKILL);
+        assert_int_equal(b.value[3][0], part_value(3, 0));
+        assert_int_equal(b.from[3], resume ? -1 : 0); /* resumed: every unit read back */
+    }
+    assert_int_equal(lines_in(c, "progress/journal.jsonl"), NU);
+}
+
+/* Without MPI compiled in: a launcher's environment, or a run across
+ * ranks, is told that this build has no MPI; without either, the worker
+ * pool runs the units (and no journal is needed). */
+static void without_mpi_says_so(void **state)
+{
+    const char *tmp = ((folders *)*state)->a;
+    wb_error err = {{0}};
+    int rank = -1, ranks = -1;
+    assert_int_equal(wb_jpool_mpi_begin(&rank, &ranks, &err), WB_OK);
+    assert_true(rank == 0 && ranks == 1);
+    setenv("PMI_SIZE", "2", 1); /* as MPICH's launcher starts a rank */
+    assert_int_equal(wb_jpool_mpi_begin(&rank, &ranks, &err), WB_ERR_INPUT);
+    unsetenv("PMI_SIZE");
+    assert_non_null(strstr(err.msg, "built without MPI"));
+    assert_int_equal(ranks, 1);
+    book b;
+    assert_int_equal(run_book(&b, 0, -1, NULL, tmp, 0, 2, &err), WB_ERR_INPUT);
+    assert_non_null(strstr(err.msg, "2 ranks asked for: this walkbench is built without MPI"));
+    const int from_start[NU] = {0, 0, 0, 0};
+    assert_int_equal(run_book(&b, 0, -1, NULL, tmp, 0, 1, &err), WB_OK);
+    assert_book(&b, from_start);
+    wb_jpool_mpi_end();
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -217,6 +467,9 @@ int main(void)
         cmocka_unit_test(crashed_worker_reported),
         cmocka_unit_test(other_children_left_alone),
         cmocka_unit_test(messages_in_order),
+        cmocka_unit_test_setup_teardown(journaled_pool_resumes_mid_unit, make_folders, remove_folders),
+        cmocka_unit_test_setup_teardown(journaled_pool_keeps_what_a_crash_leaves, make_folders, remove_folders),
+        cmocka_unit_test_setup_teardown(without_mpi_says_so, make_folders, remove_folders),
         cmocka_unit_test(stop_request_ends_the_pool), /* last: the request stays */
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

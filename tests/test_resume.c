@@ -30,15 +30,6 @@ static char *read_in(const char *dir, const char *name)
     return slurp(path, NULL);
 }
 
-static int lines_in(const char *dir, const char *name)
-{
-    char *t = read_in(dir, name);
-    int n = 0;
-    for (char *p = t; p && *p; ++p) n += *p == '\n';
-    free(t);
-    return n;
-}
-
 static void sweep_into(const char *dir, int resume, int want_status, char *err, size_t errlen)
 {
     const char *argv[] = {SWEEP_ARGS, "--out", dir, resume ? "--resume" : NULL, NULL};

@@ -180,6 +180,17 @@ double ref_param(const char *name)
     return wb_engine_reference.params[i].def;
 }
 
+int lines_in(const char *dir, const char *name)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    char *t = slurp(path, NULL);
+    int n = 0;
+    for (char *p = t; p && *p; ++p) n += *p == '\n';
+    free(t);
+    return n;
+}
+
 void remove_tree(const char *dir)
 {
     char cmd[4200];

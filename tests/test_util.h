@@ -51,6 +51,9 @@ double energy_excursion(const wb_desc *d, const wb_engine_ops *e, double dt, dou
  * (nullable) its length.  NULL if it cannot be read. */
 char *slurp(const char *path, size_t *len);
 
+/* The lines of the file dir/name (0 when it cannot be read). */
+int lines_in(const char *dir, const char *name);
+
 /* |a - b| / |b|. */
 double rel_diff(double a, double b);
 

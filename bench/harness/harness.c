@@ -1,8 +1,9 @@
 /* walkbench — the benchmark harness: jobs, workers, comparison (harness.h).
  *
- * Each run goes to its own worker process (pool.h): a run that crashes an
- * engine costs its row and nothing else, and the runs are independent, so
- * the numbers are the same whatever --jobs is (timings aside).
+ * Each run goes to its own worker process (the journaled pool, jpool.h): a
+ * run that crashes an engine costs its row and nothing else, and the runs
+ * are independent, so the numbers are the same whatever --jobs is
+ * (timings aside), and whether the bench was stopped and resumed.
  */
 #include "harness.h"
 
@@ -17,9 +18,7 @@
 #include <cjson/cJSON.h>
 #include <stddef.h>
 
-#include "journal.h"
-#include "pool.h"
-#include "stop.h"
+#include "jpool.h"
 #include "walkbench/law.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
@@ -292,7 +291,7 @@ static void compare(wb_bench_row *rows, int n)
     }
 }
 
-/* ---- the pool ------------------------------------------------------------------- */
+/* ---- the journaled pool (jpool.h): a run a unit, its row the entry ---------------------- */
 
 typedef struct bench_ctx {
     const wb_bench_plan *plan;
@@ -300,44 +299,42 @@ typedef struct bench_ctx {
     const wb_desc *cdesc; /* calibration c on scenario s: cdesc[c * nscenarios + s] */
     const job *jobs;
     wb_bench_row *rows;
-    const int *todo;   /* the pool's job k is jobs[todo[k]] */
-    wb_journal *journal;
-    int journal_failed;
-    wb_error journal_err;
 } bench_ctx;
 
-static int bench_work(void *user, int k, const char *path)
+static int bench_work(void *user, int k, int from, const char *path)
 {
+    (void)from;
     const bench_ctx *c = user;
-    const job *j = &c->jobs[c->todo[k]];
+    const job *j = &c->jobs[k];
     wb_bench_row row;
     const wb_desc *d = j->calib ? &c->cdesc[(j->calib - 1) * c->plan->nscenarios + j->scenario] : &c->desc[j->scenario];
     run_job(c->plan, d, j, &row);
     return save_row(path, &row);
 }
 
-/* Row k into the journal (a failure to is reported once the pool ends). */
-static void journal_row(bench_ctx *c, int k)
+/* Row k as the journal records it. */
+static cJSON *row_entry(const bench_ctx *c, int k)
 {
-    if (c->journal_failed) return;
     cJSON *u = cJSON_CreateObject();
     cJSON_AddNumberToObject(u, "run", k);
     cJSON_AddItemToObject(u, "row", row_json(&c->rows[k]));
-    if (wb_journal_append(c->journal, u, &c->journal_err) != WB_OK) c->journal_failed = 1;
-    cJSON_Delete(u);
+    return u;
 }
 
-static void bench_collect(void *user, int k, const char *path, int ok, int sig)
+static cJSON *bench_collect(void *user, int k, const char *path)
 {
     bench_ctx *c = user;
-    k = c->todo[k];
+    return load_row(path, &c->rows[k]) == 0 ? row_entry(c, k) : NULL;
+}
+
+/* The engine took its worker down: that is this run's verdict. */
+static cJSON *bench_failed(void *user, int k, int part, int sig)
+{
+    (void)part;
+    bench_ctx *c = user;
     const job *j = &c->jobs[k];
     wb_bench_row *row = &c->rows[k];
-    if (ok && load_row(path, row) == 0) {
-        journal_row(c, k);
-        return;
-    }
-    /* the engine took its worker down: that is this run's verdict */
+    free(row->traj); /* a result file that held half a row */
     memset(row, 0, sizeof *row);
     snprintf(row->scenario, sizeof row->scenario, "%s", c->plan->scenarios[j->scenario]);
     snprintf(row->engine, sizeof row->engine, "%s", j->engine->name);
@@ -351,7 +348,30 @@ static void bench_collect(void *user, int k, const char *path, int ok, int sig)
         snprintf(row->why, sizeof row->why, "the run crashed (signal %d)", sig);
     else
         snprintf(row->why, sizeof row->why, "the run's worker failed");
-    journal_row(c, k);
+    return row_entry(c, k);
+}
+
+static int bench_locate(void *user, const cJSON *u, int *part)
+{
+    (void)user;
+    *part = 0;
+    return wb_json_get_int(u, "run", -1);
+}
+
+/* A journaled row: run k's, as this plan has it. */
+static int bench_restore(void *user, int k, int part, const cJSON *u)
+{
+    (void)part;
+    bench_ctx *c = user;
+    const job *j = &c->jobs[k];
+    wb_bench_row r;
+    if (row_read(cJSON_GetObjectItem(u, "row"), &r) != 0 || strcmp(r.engine, j->engine->name) ||
+        strcmp(r.scenario, c->plan->scenarios[j->scenario]) || r.dt != j->dt || r.calibrated != (j->calib > 0)) {
+        free(r.traj);
+        return -1;
+    }
+    c->rows[k] = r;
+    return 0;
 }
 
 /* The plan as the journal records it: each scenario with the engines'
@@ -391,29 +411,6 @@ static cJSON *plan_json(const wb_bench_plan *plan, const wb_desc *desc, const wb
         cJSON_AddItemToArray(runs, r);
     }
     return o;
-}
-
-/* The rows the journal holds into rows[], done[k] set for each. */
-static int load_journal(const wb_journal *jn, const job *jobs, int njobs, wb_bench_row *rows, int *done,
-                        const wb_bench_plan *plan, wb_error *err)
-{
-    const cJSON *u;
-    int line = 0;
-    cJSON_ArrayForEach(u, jn->done)
-    {
-        line++;
-        const int k = wb_json_get_int(u, "run", -1);
-        wb_bench_row r;
-        if (k < 0 || k >= njobs || done[k] || row_read(cJSON_GetObjectItem(u, "row"), &r) != 0 ||
-            strcmp(r.engine, jobs[k].engine->name) || strcmp(r.scenario, plan->scenarios[jobs[k].scenario]) ||
-            r.dt != jobs[k].dt || r.calibrated != (jobs[k].calib > 0)) {
-            if (k >= 0 && k < njobs && !done[k]) free(r.traj);
-            return wb_fail(err, WB_ERR_INPUT, "%s/journal.jsonl: line %d is not a run of this bench", jn->dir, line);
-        }
-        rows[k] = r;
-        done[k] = 1;
-    }
-    return WB_OK;
 }
 
 /* Calibration c on every scenario: cdesc[c * nscenarios + s] is desc[s]
@@ -508,28 +505,18 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
             jobs[njobs++] = (job){s, cengine[c], cdt[c * plan->nscenarios + s], 1, c + 1};
     free(cengine);
     free(cdt);
-    wb_bench_row *rows = calloc((size_t)njobs, sizeof *rows);
-    int *todo = calloc((size_t)njobs, sizeof *todo), *done = calloc((size_t)njobs, sizeof *done), ntodo = 0;
+    wb_bench_row *rows = calloc((size_t)njobs + 1, sizeof *rows);
     /* each run journaled as it is done; with --resume, those done before are not run again */
-    wb_journal jn;
-    int rc = rows && todo && done ? wb_journal_open(&jn, plan->out, plan_json(plan, desc, cdesc, jobs, njobs), plan->resume, err)
-                                  : wb_fail(err, WB_ERR_NOMEM, "out of memory");
-    const int opened = rc == WB_OK;
-    if (rc == WB_OK) rc = load_journal(&jn, jobs, njobs, rows, done, plan, err);
-    for (int k = 0; k < njobs; ++k)
-        if (!done || !done[k]) todo[ntodo++] = k;
-    bench_ctx ctx = {plan, desc, cdesc, jobs, rows, todo, &jn, 0, {{0}}};
-    const wb_pool_spec spec = {.n = ntodo, .workers = plan->jobs, .tmpdir_parent = plan->out,
-                               .progress = plan->progress, .what = "runs", .work = bench_work,
-                               .collect = bench_collect, .user = &ctx};
-    if (rc == WB_OK && ntodo) rc = wb_pool_run(&spec, err);
-    if (ctx.journal_failed) rc = wb_fail(err, WB_ERR_IO, "%s", ctx.journal_err.msg);
-    else if (rc == WB_ERR_STOPPED)
-        wb_fail(err, rc, "stopped by %s: %d of %d runs are kept in %s", wb_stop_name(wb_stop_requested()),
-                wb_journal_kept(&jn), njobs, jn.dir);
-    if (opened) wb_journal_close(&jn);
-    free(todo);
-    free(done);
+    bench_ctx ctx = {plan, desc, cdesc, jobs, rows};
+    const wb_jpool_spec spec = {.units = njobs, .work = bench_work, .collect = bench_collect, .failed = bench_failed,
+                                .locate = bench_locate, .restore = bench_restore, .user = &ctx,
+                                .workers = plan->jobs, .tmpdir_parent = plan->out, .progress = plan->progress,
+                                .what = "runs", .line_is = "a run of this bench"};
+    wb_jpool jp = {0};
+    int rc = rows ? wb_jpool_open(&jp, plan->out, plan_json(plan, desc, cdesc, jobs, njobs), plan->resume, err)
+                  : wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    if (rc == WB_OK) rc = wb_jpool_run(&jp, &spec, err);
+    wb_jpool_close(&jp);
     if (rc != WB_OK) {
         for (int k = 0; rows && k < njobs; ++k) free(rows[k].traj);
         free(rows);
