@@ -113,7 +113,7 @@ add_subdirectory(bench)
 add_executable(walkbench cli/main.c cli/options.c cli/scenarios.c cli/cmd_run.c cli/cmd_bench.c cli/cmd_sweep.c
   cli/cmd_fixedpoint.c cli/cmd_paper.c cli/cmd_engines.c cli/cmd_calibrate.c)
 target_compile_options(walkbench PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(walkbench PRIVATE walkbench_studies walkbench_bench walkbench_support walkbench_engines PkgConfig::CJSON MPI::MPI_C)
+target_link_libraries(walkbench PRIVATE walkbench_studies walkbench_bench walkbench_support walkbench_engines PkgConfig::CJSON)
 # Where the scenarios are (cli/scenarios.c): the installed data directory
 # relative to the executable (bin/../share/walkbench), else this source
 # tree's, for a binary run from its build tree.

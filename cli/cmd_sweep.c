@@ -114,7 +114,10 @@ static int run(const cli_command *c, cli_args *a)
     plan.out = a->out;
     plan.resume = a->resume;
     cli_stoppable();
-    wb_sweep_mpi_begin(&plan);
+    if (wb_sweep_mpi_begin(&plan, &err) != WB_OK) {
+        fprintf(stderr, "walkbench sweep: %s\n", err.msg);
+        return EXIT_INPUT;
+    }
     rc = sweep_and_report(c, a, &plan, a->out, a->json);
     wb_sweep_mpi_end();
     return rc;

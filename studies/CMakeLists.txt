@@ -5,4 +5,4 @@ add_library(walkbench_studies sweep.c fixedpoint.c continuation.c rigid.c
 target_include_directories(walkbench_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(walkbench_studies PRIVATE ${WALKBENCH_WARNINGS})
 target_link_libraries(walkbench_studies PUBLIC walkbench_engines
-  PRIVATE walkbench_support PkgConfig::CJSON PkgConfig::PLPLOT PkgConfig::LAPACKE PkgConfig::NLOPT PUBLIC MPI::MPI_C)
+  PRIVATE walkbench_support PkgConfig::CJSON PkgConfig::PLPLOT PkgConfig::LAPACKE PkgConfig::NLOPT)

@@ -9,12 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <mpi.h>
-#include <signal.h>
-
-#include "journal.h"
+#include "jpool.h"
 #include "plot.h"
-#include "pool.h"
 #include "stop.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
@@ -45,27 +41,13 @@ int wb_vary_parse(const char *text, wb_vary *v, wb_error *err)
     return WB_OK;
 }
 
-int wb_sweep_under_mpi(void)
+int wb_sweep_mpi_begin(wb_sweep_plan *p, wb_error *err)
 {
-    /* Open MPI, MPICH/Hydra and Slurm's PMI set these in every rank */
-    return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
+    if (wb_jpool_under_mpi()) p->progress = 0; /* the ranks' bars would overwrite each other */
+    return wb_jpool_mpi_begin(&p->mpi_rank, &p->mpi_size, err);
 }
 
-void wb_sweep_mpi_begin(wb_sweep_plan *p)
-{
-    p->mpi_rank = 0;
-    p->mpi_size = 1;
-    if (!wb_sweep_under_mpi()) return;
-    MPI_Init(NULL, NULL);
-    MPI_Comm_rank(MPI_COMM_WORLD, &p->mpi_rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &p->mpi_size);
-    p->progress = 0; /* the ranks' bars would overwrite each other */
-}
-
-void wb_sweep_mpi_end(void)
-{
-    if (wb_sweep_under_mpi()) MPI_Finalize();
-}
+void wb_sweep_mpi_end(void) { wb_jpool_mpi_end(); }
 
 int wb_sweep_size(const wb_sweep_plan *p)
 {
@@ -246,17 +228,17 @@ cJSON *wb_sweep_plan_json(const wb_sweep_plan *p)
     return o;
 }
 
-/* ---- chains, on the pool or the MPI ranks ------------------------------------------------- */
+/* ---- chains on the journaled pool: a chain a unit, its points its parts --------------------- */
 
-/* Where a chain resumes: its points done, and the state the next one
- * starts from (have: a settled state, else the scenario's). */
+/* Where a chain resumes: the state its next point starts from (have: a
+ * settled state, else the scenario's). */
 typedef struct chain_start {
-    int done, have;
+    int have;
     wb_initial last;
 } chain_start;
 
-/* A finished point as a worker or a rank hands it over: point i of chain
- * `chain`, and what the chain's next point starts from. */
+/* A finished point as a worker hands it over: point i of chain `chain`,
+ * and what the chain's next point starts from. */
 typedef struct point_msg {
     int chain, i, have;
     wb_initial last;
@@ -267,13 +249,7 @@ typedef struct sweep_ctx {
     const wb_sweep_plan *p;
     int chain_len, nchains;
     wb_sweep_point *points;
-    chain_start *start; /* per chain */
-    int *got;           /* per chain: its points in hand */
-    int kept;           /* points in hand */
-    wb_journal *journal; /* nullable; this process writes it */
-    int journal_failed;
-    wb_error journal_err;
-    int ranks_done, stopped_by; /* under MPI, on rank 0 */
+    chain_start *start; /* per chain (the pool's unit_state) */
 } sweep_ctx;
 
 static int chain_point(const sweep_ctx *c, int chain, int i)
@@ -284,15 +260,12 @@ static int chain_point(const sweep_ctx *c, int chain, int i)
 
 static int chain_length(const sweep_ctx *c) { return c->p->cont ? c->chain_len : 1; }
 
-/* A finished point in the process that holds the result: kept and
- * journaled at once. */
-static void record(sweep_ctx *c, const point_msg *m)
+/* A finished point, kept in the process that holds the result; returns
+ * its journal entry. */
+static cJSON *record(const sweep_ctx *c, const point_msg *m)
 {
     const int idx = chain_point(c, m->chain, m->i);
     c->points[idx] = m->pt;
-    c->got[m->chain] = m->i + 1;
-    c->kept++;
-    if (!c->journal || c->journal_failed) return;
     cJSON *u = cJSON_CreateObject();
     cJSON_AddNumberToObject(u, "point", idx);
     cJSON_AddNumberToObject(u, "chain", m->chain);
@@ -300,54 +273,50 @@ static void record(sweep_ctx *c, const point_msg *m)
     if (m->have) cJSON_AddItemToObject(u, "next_from", initial_json(&m->last));
     else cJSON_AddNullToObject(u, "next_from");
     cJSON_AddItemToObject(u, "result", wb_sweep_point_json(&m->pt));
-    if (wb_journal_append(c->journal, u, &c->journal_err) != WB_OK) c->journal_failed = 1;
-    cJSON_Delete(u);
+    return u;
 }
 
-/* The journaled points of a resumed sweep into c, and where each chain
- * picks up. */
-static int load_journal(sweep_ctx *c, wb_error *err)
+static int sweep_locate(void *user, const cJSON *u, int *part)
 {
-    const int n = wb_sweep_size(c->p);
-    const cJSON *u;
-    int line = 0;
-    cJSON_ArrayForEach(u, c->journal->done)
-    {
-        line++;
-        const int idx = wb_json_get_int(u, "point", -1), chain = wb_json_get_int(u, "chain", -1),
-                  i = wb_json_get_int(u, "i", -1);
-        wb_sweep_point pt;
-        double v[WB_SWEEP_MAX_VARY] = {0};
-        point_values(c->p, idx, v);
-        if (idx < 0 || idx >= n || chain < 0 || chain >= c->nchains || i != c->got[chain] ||
-            chain_point(c, chain, i) != idx || wb_sweep_point_read(cJSON_GetObjectItem(u, "result"), &pt) != 0 ||
-            memcmp(v, pt.value, sizeof v) != 0)
-            return wb_fail(err, WB_ERR_INPUT, "%s/journal.jsonl: line %d is not a point of this sweep in its order",
-                           c->journal->dir, line);
-        const cJSON *next = cJSON_GetObjectItem(u, "next_from");
-        point_msg m = {.chain = chain, .i = i, .have = cJSON_IsObject(next), .pt = pt};
-        if (m.have) m.last = initial_read(next);
-        c->points[idx] = pt;
-        c->got[chain] = i + 1;
-        c->kept++;
-        c->start[chain] = (chain_start){i + 1, m.have, m.last};
-    }
-    return WB_OK;
+    (void)user;
+    *part = wb_json_get_int(u, "i", -1);
+    return wb_json_get_int(u, "chain", -1);
 }
 
-typedef void (*finished_fn)(void *user, const point_msg *m);
-
-/* Runs chain `chain` from where it starts, handing each point to
- * finished as it is done; returns early on a stop request. */
-static void run_chain(const sweep_ctx *c, int chain, finished_fn finished, void *user)
+/* A journaled point of a resumed sweep into c, and where its chain picks
+ * up. */
+static int sweep_restore(void *user, int chain, int i, const cJSON *u)
 {
+    sweep_ctx *c = user;
+    const int idx = wb_json_get_int(u, "point", -1);
+    wb_sweep_point pt;
+    double v[WB_SWEEP_MAX_VARY] = {0};
+    if (idx < 0 || idx >= wb_sweep_size(c->p) || chain_point(c, chain, i) != idx ||
+        wb_sweep_point_read(cJSON_GetObjectItem(u, "result"), &pt) != 0)
+        return -1;
+    point_values(c->p, idx, v);
+    if (memcmp(v, pt.value, sizeof v) != 0) return -1;
+    const cJSON *next = cJSON_GetObjectItem(u, "next_from");
+    c->points[idx] = pt;
+    memset(&c->start[chain], 0, sizeof c->start[chain]);
+    c->start[chain].have = cJSON_IsObject(next);
+    if (c->start[chain].have) c->start[chain].last = initial_read(next);
+    return 0;
+}
+
+/* Runs chain `chain` in a worker from its point `from`, sending each point
+ * to the parent as it is done; returns early on a stop request. */
+static int sweep_work(void *user, int chain, int from, const char *path)
+{
+    (void)path; /* the points go as messages */
+    const sweep_ctx *c = user;
     const wb_sweep_plan *p = c->p;
     const chain_start *st = &c->start[chain];
-    int have = st->have, got = 0;
+    int have = st->have, got = 0, sent = 0;
     wb_initial last = st->last, settled;
     point_msg *m = malloc(sizeof *m);
-    if (!m) return;
-    for (int i = st->done; i < chain_length(c) && !wb_stop_requested(); ++i) {
+    if (!m) return -1; /* its points become the worker's failure */
+    for (int i = from; i < chain_length(c) && !wb_stop_requested() && sent == 0; ++i) {
         const int idx = chain_point(c, chain, i);
         memset(m, 0, sizeof *m);
         m->chain = chain;
@@ -371,162 +340,33 @@ static void run_chain(const sweep_ctx *c, int chain, finished_fn finished, void 
         }
         m->have = have;
         if (have) m->last = last;
-        finished(user, m);
+        sent = wb_jpool_send(m, sizeof *m);
     }
     free(m);
+    return sent;
 }
 
-/* The points a chain's worker left undone when it crashed. */
-static void chain_crashed(sweep_ctx *c, int chain, int sig)
+static cJSON *sweep_message(void *user, int chain, int i, const void *msg, size_t n)
 {
+    const sweep_ctx *c = user;
     point_msg m;
-    for (int i = c->got[chain]; i < chain_length(c); ++i) {
-        memset(&m, 0, sizeof m);
-        m.chain = chain;
-        m.i = i;
-        point_values(c->p, chain_point(c, chain, i), m.pt.value);
-        m.pt.diverged = 1;
-        snprintf(m.pt.why, sizeof m.pt.why, sig ? "the run crashed (signal %d)" : "the worker failed", sig);
-        record(c, &m);
-    }
-}
-
-/* ---- on the pool: each chain a worker, each point a message to the parent ----------------- */
-
-typedef struct pool_ctx {
-    sweep_ctx *c;
-    const int *todo; /* job k is chain todo[k] */
-    int send_failed;
-} pool_ctx;
-
-static void send_point(void *user, const point_msg *m)
-{
-    pool_ctx *pc = user;
-    if (wb_pool_send(m, sizeof *m) != 0) pc->send_failed = 1;
-}
-
-static int sweep_work(void *user, int k, const char *path)
-{
-    pool_ctx *pc = user;
-    (void)path; /* the points went as messages */
-    run_chain(pc->c, pc->todo[k], send_point, pc);
-    return pc->send_failed ? -1 : 0;
-}
-
-static void sweep_message(void *user, int k, const void *msg, size_t n)
-{
-    pool_ctx *pc = user;
-    point_msg m;
-    if (n != sizeof m) return;
+    if (n != sizeof m) return NULL;
     memcpy(&m, msg, sizeof m);
-    if (m.chain == pc->todo[k] && m.i == pc->c->got[m.chain]) record(pc->c, &m);
+    return m.chain == chain && m.i == i ? record(c, &m) : NULL;
 }
 
-static void sweep_collect(void *user, int k, const char *path, int ok, int sig)
+/* A point its chain's worker left undone when it crashed. */
+static cJSON *sweep_failed(void *user, int chain, int i, int sig)
 {
-    pool_ctx *pc = user;
-    (void)path, (void)ok;
-    chain_crashed(pc->c, pc->todo[k], sig); /* none if every point came */
-}
-
-static int run_pool(sweep_ctx *c, wb_error *err)
-{
-    int *todo = malloc((size_t)c->nchains * sizeof *todo), ntodo = 0;
-    if (!todo) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
-    for (int ch = 0; ch < c->nchains; ++ch)
-        if (c->start[ch].done < chain_length(c)) todo[ntodo++] = ch;
-    pool_ctx pc = {c, todo, 0};
-    const wb_pool_spec spec = {.n = ntodo, .workers = c->p->jobs, .tmpdir_parent = c->p->workdir,
-                               .progress = c->p->progress, .what = c->p->cont ? "chains" : "points",
-                               .work = sweep_work, .collect = sweep_collect, .message = sweep_message, .user = &pc};
-    const int rc = ntodo ? wb_pool_run(&spec, err) : WB_OK;
-    free(todo);
-    return rc;
-}
-
-/* ---- under MPI: rank r runs chains r, r + size, ...; rank 0 receives each point ---------- */
-
-enum { TAG_POINT = 1, TAG_DONE = 2, NSLOTS = 64 };
-
-typedef struct mpi_sender {
-    MPI_Datatype type;
-    point_msg *slot;        /* NSLOTS messages in flight, at most */
-    MPI_Request req[NSLOTS];
-    int next;
-} mpi_sender;
-
-static void mpi_send_point(void *user, const point_msg *m)
-{
-    mpi_sender *s = user;
-    const int k = s->next++ % NSLOTS;
-    MPI_Wait(&s->req[k], MPI_STATUS_IGNORE); /* the slot's last message has gone */
-    s->slot[k] = *m;
-    MPI_Isend(&s->slot[k], 1, s->type, 0, TAG_POINT, MPI_COMM_WORLD, &s->req[k]);
-}
-
-/* On rank 0: receives one message (blocking or, with poll, only if one
- * is there); returns 1 if it took one. */
-static int mpi_take(sweep_ctx *c, MPI_Datatype type, int poll)
-{
-    MPI_Status st;
-    int flag = 1;
-    if (poll) MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-    else MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
-    if (!flag) return 0;
-    if (st.MPI_TAG == TAG_POINT) {
-        point_msg m;
-        MPI_Recv(&m, 1, type, st.MPI_SOURCE, TAG_POINT, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        record(c, &m);
-    } else {
-        int sig = 0;
-        MPI_Recv(&sig, 1, MPI_INT, st.MPI_SOURCE, TAG_DONE, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        if (sig && !c->stopped_by) c->stopped_by = sig;
-        c->ranks_done++;
-    }
-    return 1;
-}
-
-typedef struct rank0 {
-    sweep_ctx *c;
-    MPI_Datatype type;
-} rank0;
-
-/* Rank 0's own point, then whatever the others have sent meanwhile. */
-static void rank0_point(void *user, const point_msg *m)
-{
-    rank0 *r = user;
-    record(r->c, m);
-    while (mpi_take(r->c, r->type, 1)) {}
-}
-
-/* Each rank runs its chains; every point travels to rank 0 as soon as it
- * is done (one MPI datatype each), where it is journaled; each rank ends
- * with a message saying whether a stop cut it short.  The chains are the
- * same as in a serial run and each is computed the same way, so rank 0's
- * result is identical to it (test_mpi_sweep). */
-static int run_mpi(sweep_ctx *c, wb_error *err)
-{
-    const wb_sweep_plan *p = c->p;
-    MPI_Datatype type;
-    MPI_Type_contiguous((int)sizeof(point_msg), MPI_BYTE, &type);
-    MPI_Type_commit(&type);
-    if (p->mpi_rank == 0) {
-        rank0 r = {c, type};
-        for (int ch = 0; ch < c->nchains && !wb_stop_requested(); ch += p->mpi_size) run_chain(c, ch, rank0_point, &r);
-        while (c->ranks_done < p->mpi_size - 1) mpi_take(c, type, 0);
-    } else {
-        mpi_sender s = {type, calloc(NSLOTS, sizeof(point_msg)), {0}, 0};
-        for (int k = 0; k < NSLOTS; ++k) s.req[k] = MPI_REQUEST_NULL;
-        for (int ch = p->mpi_rank; s.slot && ch < c->nchains && !wb_stop_requested(); ch += p->mpi_size)
-            run_chain(c, ch, mpi_send_point, &s);
-        MPI_Waitall(NSLOTS, s.req, MPI_STATUSES_IGNORE);
-        int sig = s.slot ? wb_stop_requested() : SIGTERM;
-        MPI_Send(&sig, 1, MPI_INT, 0, TAG_DONE, MPI_COMM_WORLD);
-        free(s.slot);
-    }
-    MPI_Type_free(&type);
-    (void)err;
-    return WB_OK;
+    const sweep_ctx *c = user;
+    point_msg m;
+    memset(&m, 0, sizeof m);
+    m.chain = chain;
+    m.i = i;
+    point_values(c->p, chain_point(c, chain, i), m.pt.value);
+    m.pt.diverged = 1;
+    snprintf(m.pt.why, sizeof m.pt.why, sig ? "the run crashed (signal %d)" : "the worker failed", sig);
+    return record(c, &m);
 }
 
 int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
@@ -543,44 +383,25 @@ int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
     }
     sweep_ctx c = {.p = p, .chain_len = p->vary[0].n, .nchains = p->cont ? n / p->vary[0].n : n, .points = points};
     c.start = calloc((size_t)c.nchains, sizeof *c.start);
-    c.got = calloc((size_t)c.nchains, sizeof *c.got);
-    int rc = c.start && c.got ? WB_OK : wb_fail(err, WB_ERR_NOMEM, "out of memory");
-    wb_journal journal;
-    if (rc == WB_OK && p->mpi_rank == 0 && p->out) {
-        rc = wb_journal_open(&journal, p->out, wb_sweep_plan_json(p), p->resume, err);
-        if (rc == WB_OK) {
-            c.journal = &journal;
-            rc = load_journal(&c, err);
-        }
-    }
-    const int mpi = p->mpi_size > 1;
-    if (mpi) { /* every rank learns whether rank 0 can go, and where each chain starts */
-        MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
-        if (rc != WB_OK && p->mpi_rank != 0) wb_fail(err, rc, "rank 0 could not start the sweep");
-        MPI_Datatype st;
-        MPI_Type_contiguous((int)sizeof(chain_start), MPI_BYTE, &st);
-        MPI_Type_commit(&st);
-        if (rc == WB_OK) MPI_Bcast(c.start, c.nchains, st, 0, MPI_COMM_WORLD);
-        MPI_Type_free(&st);
-    }
-    if (rc == WB_OK) rc = mpi ? run_mpi(&c, err) : run_pool(&c, err);
-    if (p->mpi_rank == 0 && (rc == WB_OK || rc == WB_ERR_STOPPED)) {
-        const int sig = wb_stop_requested() ? wb_stop_requested() : c.stopped_by;
-        if (c.journal_failed) rc = wb_fail(err, WB_ERR_IO, "%s", c.journal_err.msg);
-        else if (c.kept == n) rc = WB_OK; /* a stop that came as the last point did */
-        else if (sig && c.journal)
-            rc = wb_fail(err, WB_ERR_STOPPED, "stopped by %s: %d of %d points are kept in %s", wb_stop_name(sig),
-                         c.kept, n, journal.dir);
-        else if (sig)
-            rc = wb_fail(err, WB_ERR_STOPPED, "stopped by %s: %d of %d points were done, none kept (no --out)",
-                         wb_stop_name(sig), c.kept, n);
-        else
-            rc = wb_fail(err, WB_ERR_IO, "%d of %d points are missing", n - c.kept, n);
-    }
-    if (mpi) MPI_Bcast(&rc, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    if (c.journal) wb_journal_close(&journal);
+    if (!c.start) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    /* each point journaled as it is done, by rank 0 alone; under MPI the
+     * chains are split across the ranks, each point sent to rank 0, and
+     * each chain is computed as serially: rank 0's result is the serial
+     * one (tests/test_sweep.c, mpi_equals_serial) */
+    const char *out = p->mpi_rank == 0 ? p->out : NULL;
+    const wb_jpool_spec spec = {.units = c.nchains, .parts = chain_length(&c), .work = sweep_work,
+                                .message = sweep_message, .failed = sweep_failed, .locate = sweep_locate,
+                                .restore = sweep_restore, .user = &c, .unit_state = c.start,
+                                .unit_state_size = sizeof *c.start, .workers = p->jobs,
+                                .tmpdir_parent = p->workdir, .progress = p->progress,
+                                .what = p->cont ? "chains" : "points", .parts_what = "points",
+                                .line_is = "a point of this sweep in its order", .rank = p->mpi_rank,
+                                .ranks = p->mpi_size};
+    wb_jpool jp;
+    wb_jpool_open(&jp, out, out ? wb_sweep_plan_json(p) : NULL, p->resume, err);
+    const int rc = wb_jpool_run(&jp, &spec, err); /* wb_jpool_open's error, if any */
+    wb_jpool_close(&jp);
     free(c.start);
-    free(c.got);
     return rc;
 }
 

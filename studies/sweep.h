@@ -71,13 +71,11 @@ typedef struct wb_sweep_plan {
                                         journaled point's settled state) */
 } wb_sweep_plan;
 
-/** Whether this process was started by an MPI launcher (mpirun, srun):
- *  then `walkbench sweep` initialises MPI and splits the grid. */
-int wb_sweep_under_mpi(void);
-
-/** Under an MPI launcher: initialises MPI and sets p's rank and size (and
- *  turns its progress bar off); otherwise rank 0 of 1. */
-void wb_sweep_mpi_begin(wb_sweep_plan *p);
+/** Under an MPI launcher (mpirun, srun): initialises MPI and sets p's rank
+ *  and size (and turns its progress bar off), so that wb_sweep_run splits
+ *  the grid; otherwise rank 0 of 1.  WB_ERR_INPUT under a launcher when
+ *  this build has no MPI, saying so (support/jpool.h). */
+int wb_sweep_mpi_begin(wb_sweep_plan *p, wb_error *err);
 
 /** Finalises MPI if wb_sweep_mpi_begin initialised it. */
 void wb_sweep_mpi_end(void);
