@@ -95,17 +95,24 @@ static void against_reference(int nr, const PLFLT *xr, const PLFLT *yr, int n, c
     plline(n, x, y);
 }
 
+/* What engine e's panel shows: two of the reference's strides (2 s when
+ * it has none), from *t0 in the engine's run and *tr0 in the reference's;
+ * whether both have them. */
+static int engine_window(const plot_ctx *c, int e, double *span, double *t0, double *tr0)
+{
+    *span = isfinite(c->ref->step_period) ? stride_span(c->ref) : 2.0;
+    return window(c->def[e], *span, t0) && window(c->ref, *span, tr0);
+}
+
 /* One panel per engine: reference in black, the engine in colour. */
 static void draw_angles(const plot_ctx *c)
 {
     static PLFLT x[MAXPTS], y[MAXPTS], xr[MAXPTS], yr[MAXPTS];
     plschr(0, 0.8);
     for (int e = 0; e < c->ndef; ++e) {
-
         const wb_bench_row *r = c->def[e];
-        double t0, tr0;
-        const double span = isfinite(c->ref->step_period) ? stride_span(c->ref) : 2.0;
-        const int have = window(r, span, &t0) && window(c->ref, span, &tr0);
+        double t0, tr0, span;
+        const int have = engine_window(c, e, &span, &t0, &tr0);
         plcol0(1);
         plenv(0, span, -0.8, 0.8, 0, 0);
         pllab("t [s]", "leg angles [rad]", r->engine);
@@ -130,11 +137,9 @@ static void draw_phase(const plot_ctx *c)
     static PLFLT x[MAXPTS], y[MAXPTS], w[MAXPTS], xr[MAXPTS], yr[MAXPTS], wr[MAXPTS];
     plschr(0, 0.8);
     for (int e = 0; e < c->ndef; ++e) {
-
         const wb_bench_row *r = c->def[e];
-        double t0, tr0;
-        const double span = isfinite(c->ref->step_period) ? stride_span(c->ref) : 2.0;
-        const int have = window(r, span, &t0) && window(c->ref, span, &tr0);
+        double t0, tr0, span;
+        const int have = engine_window(c, e, &span, &t0, &tr0);
         int n = 0, nr = 0;
         PLFLT lo = -0.5, hi = 0.5, wlo = -2.5, whi = 2.5;
         if (have) {
