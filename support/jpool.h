@@ -165,7 +165,8 @@ void wb_jpool_close(wb_jpool *jp);
  * this build has no MPI whenever a launcher or spec.ranks asks for it. */
 
 /** Whether an MPI launcher (mpirun, srun) started this process: Open MPI's,
- *  MPICH's and Slurm's PMI variables in its environment. */
+ *  MPICH's and Slurm's PMI variables in its environment (jpool.c: it
+ *  needs no MPI, and a build without MPI asks it too). */
 int wb_jpool_under_mpi(void);
 
 /** Under an MPI launcher: initialises MPI and sets *rank and *ranks;
