@@ -5,23 +5,18 @@
 # live here, never in the tests.
 add_library(walkbench_bench harness/harness.c harness/bench_report.c harness/bench_plots.c)
 target_include_directories(walkbench_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/harness)
-target_compile_options(walkbench_bench PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(walkbench_bench PUBLIC walkbench_engines PRIVATE walkbench_support PkgConfig::CJSON PkgConfig::PLPLOT)
+target_link_libraries(walkbench_bench PUBLIC walkbench_engines PRIVATE walkbench_warnings walkbench_support PkgConfig::CJSON PkgConfig::PLPLOT)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/timing)
 
 add_executable(bench_engines timing/bench_engines.c)
-target_compile_options(bench_engines PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(bench_engines PRIVATE walkbench_engines)
+target_link_libraries(bench_engines PRIVATE walkbench_warnings walkbench_engines)
 
 add_executable(convergence_study timing/convergence_study.c)
-target_compile_options(convergence_study PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(convergence_study PRIVATE walkbench_engines)
+target_link_libraries(convergence_study PRIVATE walkbench_warnings walkbench_engines)
 
 add_executable(bench_sweep timing/bench_sweep.c)
-target_compile_options(bench_sweep PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(bench_sweep PRIVATE walkbench_studies walkbench_engines)
+target_link_libraries(bench_sweep PRIVATE walkbench_warnings walkbench_studies walkbench_engines)
 
 add_executable(bench_calibrate timing/bench_calibrate.c)
-target_compile_options(bench_calibrate PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(bench_calibrate PRIVATE walkbench_studies walkbench_engines)
+target_link_libraries(bench_calibrate PRIVATE walkbench_warnings walkbench_studies walkbench_engines)

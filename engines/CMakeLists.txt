@@ -7,8 +7,7 @@
 # engines` lists them) and the libraries it alone links.  The reference
 # core is always built; every other family has an option
 # WALKBENCH_WITH_<FAMILY> (top-level CMakeLists.txt).  The registry's list is
-# generated from the calls below (registry.inc.in), and walkbench_engines
-# carries WALKBENCH_WITH_<FAMILY>=1 for each family compiled in.
+# generated from the calls below (registry.inc.in).
 
 set_property(GLOBAL PROPERTY WALKBENCH_ENGINE_OPS "")
 
@@ -19,14 +18,10 @@ function(walkbench_engine family)
   cmake_parse_arguments(E "" "" "SOURCES;OPS;LIBS;DEFINITIONS" ${ARGN})
   set(target walkbench_engine_${family})
   add_library(${target} STATIC ${E_SOURCES})
-  add_library(walkbench::engine_${family} ALIAS ${target})
   target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-  target_compile_options(${target} PRIVATE ${WALKBENCH_WARNINGS})
   target_compile_definitions(${target} PRIVATE ${E_DEFINITIONS})
-  target_link_libraries(${target} PUBLIC walkbench_core PRIVATE ${E_LIBS})
-  string(TOUPPER ${family} FAMILY)
+  target_link_libraries(${target} PUBLIC walkbench_core PRIVATE $<BUILD_INTERFACE:walkbench_warnings> ${E_LIBS})
   set_property(GLOBAL APPEND PROPERTY WALKBENCH_ENGINE_TARGETS ${target})
-  set_property(GLOBAL APPEND PROPERTY WALKBENCH_ENGINE_FAMILIES WALKBENCH_WITH_${FAMILY}=1)
   set_property(GLOBAL APPEND PROPERTY WALKBENCH_ENGINE_OPS ${E_OPS})
 endfunction()
 
@@ -49,9 +44,8 @@ if(WALKBENCH_WITH_SIMBODY)
   # added to reference.h must be added to reference_api.txt (the link fails
   # until it is).
   add_library(walkbench_reference_objects OBJECT reference/reference.c)
-  target_compile_options(walkbench_reference_objects PRIVATE ${WALKBENCH_WARNINGS})
   target_include_directories(walkbench_reference_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(walkbench_reference_objects PRIVATE walkbench_core ${wb_reference_libs})
+  target_link_libraries(walkbench_reference_objects PRIVATE walkbench_warnings walkbench_core ${wb_reference_libs})
   set(archives "")
   foreach(c cvode nvecserial sunlinsoldense sunmatrixdense sunnonlinsolnewton sunnonlinsolfixedpoint generic)
     list(APPEND archives $<TARGET_FILE:SUNDIALS::${c}_static>)
@@ -133,7 +127,6 @@ endif()
 # ---- the registry ------------------------------------------------------------
 get_property(ops GLOBAL PROPERTY WALKBENCH_ENGINE_OPS)
 get_property(targets GLOBAL PROPERTY WALKBENCH_ENGINE_TARGETS)
-get_property(families GLOBAL PROPERTY WALKBENCH_ENGINE_FAMILIES)
 set(WB_REGISTRY_DECLS "")
 set(WB_REGISTRY_LIST "")
 foreach(op IN LISTS ops)
@@ -143,11 +136,8 @@ endforeach()
 configure_file(registry.inc.in ${CMAKE_CURRENT_BINARY_DIR}/registry.inc @ONLY)
 
 add_library(walkbench_engines STATIC engines.c)
-add_library(walkbench::engines ALIAS walkbench_engines)
 target_include_directories(walkbench_engines PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_compile_options(walkbench_engines PRIVATE ${WALKBENCH_WARNINGS})
-target_compile_definitions(walkbench_engines PUBLIC ${families})
-target_link_libraries(walkbench_engines PUBLIC walkbench_core ${targets})
+target_link_libraries(walkbench_engines PUBLIC walkbench_core ${targets} PRIVATE walkbench_warnings)
 list(JOIN ops ", " ops_text)
 message(STATUS "walkbench engines compiled in: ${ops_text}")

@@ -3,6 +3,5 @@ add_library(walkbench_studies sweep.c fixedpoint.c continuation.c rigid.c
   paper.c paper_jobs.c paper_claims.c paper_plots.c paper_report.c
   calibrate.c calibrate_space.c calibrate_search.c calibrate_snippets.c calibrate_report.c)
 target_include_directories(walkbench_studies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_options(walkbench_studies PRIVATE ${WALKBENCH_WARNINGS})
 target_link_libraries(walkbench_studies PUBLIC walkbench_engines
-  PRIVATE walkbench_support PkgConfig::CJSON PkgConfig::PLPLOT PkgConfig::LAPACKE PkgConfig::NLOPT)
+  PRIVATE walkbench_warnings walkbench_support PkgConfig::CJSON PkgConfig::PLPLOT PkgConfig::LAPACKE PkgConfig::NLOPT)

@@ -216,10 +216,16 @@ typedef struct wb_calib_case {
     wb_calib_errors e_before, e_after;
 } wb_calib_case;
 
+/** Whose snippet a wb_calib_snippet is. */
+enum {
+    WB_CALIB_SNIPPET_SECTION = 0, /**< walkbench's: a scenario file's [engine.NAME] section */
+    WB_CALIB_SNIPPET_JSON,        /**< walkbench's: calibrate.json's "settings", for --settings */
+    WB_CALIB_SNIPPET_ENGINE       /**< the engine's own, in its library's terms (engine.h's snippets) */
+};
+
 /** The fitted values written for a user's own setup, and read back. */
 typedef struct wb_calib_snippet {
-    int kind;           /**< walkbench's own (a scenario section, the JSON) or the engine's
-                             (calibrate_snippets.c) */
+    int kind;           /**< WB_CALIB_SNIPPET_* */
     char title[128];
     char lang[16];      /**< for the report's code block ("c", "cpp", "xml", "ini") */
     char text[2048];

@@ -20,8 +20,6 @@
 #include "walkbench/report.h"
 #include "walkbench/scenario.h"
 
-enum { SNIP_WALKBENCH, SNIP_JSON, SNIP_ENGINE };
-
 cJSON *wb_calib_settings_json(const wb_calib_space *s, double dt, const double values[])
 {
     cJSON *all = cJSON_CreateObject(), *e = cJSON_AddObjectToObject(all, s->engine->name);
@@ -88,7 +86,7 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
 {
     const wb_engine_ops *e = s->engine;
     int n = 0;
-    wb_calib_snippet *sn = add(out, &n, max, SNIP_WALKBENCH, "ini");
+    wb_calib_snippet *sn = add(out, &n, max, WB_CALIB_SNIPPET_SECTION, "ini");
     if (sn) {
         snprintf(sn->title, sizeof sn->title, "walkbench: a scenario file's section (or `--settings calibrate.json`)");
         int at = snprintf(sn->text, sizeof sn->text, "[engine.%s]\n", e->name);
@@ -98,7 +96,7 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
                            e->params[s->index[k]].name, wb_number_text(values[k]));
         snprintf(sn->note, sizeof sn->note, "Loaded by the scenario loader onto the walker's description.");
     }
-    if ((sn = add(out, &n, max, SNIP_JSON, "json"))) {
+    if ((sn = add(out, &n, max, WB_CALIB_SNIPPET_JSON, "json"))) {
         snprintf(sn->title, sizeof sn->title, "walkbench: calibrate.json's \"settings\", for `--settings FILE`");
         cJSON *j = cJSON_CreateObject();
         cJSON_AddItemToObject(j, "settings", wb_calib_settings_json(s, dt, values));
@@ -118,7 +116,7 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
     wb_engine eng;
     wb_error why = {{0}};
     if (fitted_params(s, d, dt, values, &prm, &why) != WB_OK || wb_engine_create(s->engine, d, &prm, &eng, &why) != WB_OK) {
-        if ((sn = add(out, &n, max, SNIP_ENGINE, "txt"))) {
+        if ((sn = add(out, &n, max, WB_CALIB_SNIPPET_ENGINE, "txt"))) {
             snprintf(sn->title, sizeof sn->title, "%s: the engine's own settings", e->library);
             snprintf(sn->text, sizeof sn->text, "(not available)\n");
             snprintf(sn->note, sizeof sn->note, "The engine could not be built with these values: %.400s", why.msg);
@@ -129,7 +127,7 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
     const int nown = wb_engine_snippets(&eng, own, WB_CALIB_MAX_SNIPPETS);
     wb_engine_destroy(&eng);
     for (int k = 0; k < nown; ++k) {
-        if (!carries_fit(s, &own[k]) || !(sn = add(out, &n, max, SNIP_ENGINE, own[k].lang))) continue;
+        if (!carries_fit(s, &own[k]) || !(sn = add(out, &n, max, WB_CALIB_SNIPPET_ENGINE, own[k].lang))) continue;
         copy_text(sn, &own[k]);
     }
     return n;
@@ -186,8 +184,8 @@ static int load_json(const wb_calib_space *s, const wb_desc *d, wb_calib_snippet
 int wb_calib_snippet_load(const wb_calib_space *s, const wb_desc *d, wb_calib_snippet *sn, wb_error *err)
 {
     sn->loaded = 0;
-    if (sn->kind == SNIP_WALKBENCH || sn->kind == SNIP_JSON) {
-        if ((sn->kind == SNIP_WALKBENCH ? load_section : load_json)(s, d, sn, err) != WB_OK) return WB_ERR_INPUT;
+    if (sn->kind == WB_CALIB_SNIPPET_SECTION || sn->kind == WB_CALIB_SNIPPET_JSON) {
+        if ((sn->kind == WB_CALIB_SNIPPET_SECTION ? load_section : load_json)(s, d, sn, err) != WB_OK) return WB_ERR_INPUT;
         sn->loaded = 1;
         return WB_OK;
     }

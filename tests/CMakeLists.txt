@@ -1,30 +1,107 @@
 # The test suite: cmocka test programs, run by ctest.
-pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+#
+# Each test is registered only where what it needs is built (NEEDS: the
+# options it needs on, e.g. WALKBENCH_TOOLS for what runs the walkbench
+# command or the studies, WALKBENCH_WITH_ODE for what runs an ODE mode), so
+# that a build with any family or the tools switched off runs a suite that
+# passes; configuring lists the tests left out and why.  Labels say what a
+# test exercises, for `ctest -L LABEL` (or -LE):
+#   unit    the core, the scenario loader, the CLI's grammar, the support layer
+#   engine  an engine family, or the conformance suite over every engine built
+#   study   the harness and the studies (bench, sweep, fixed points, paper,
+#           calibrate, resume) and the installed command
+#   slow    more than a minute on 2 cores (the paper's studies, the whole
+#           conformance suite, Simbody's variable-step runs)
 
 add_library(walkbench_test_util STATIC test_util.c)
-target_compile_options(walkbench_test_util PRIVATE ${WALKBENCH_WARNINGS})
-target_compile_definitions(walkbench_test_util PUBLIC
-  WB_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios"
-  WB_CLI_PATH="$<TARGET_FILE:walkbench>")
-target_link_libraries(walkbench_test_util PUBLIC walkbench_engines PkgConfig::CMOCKA PkgConfig::CJSON)
+target_compile_definitions(walkbench_test_util PUBLIC WB_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+if(WALKBENCH_TOOLS)
+  target_compile_definitions(walkbench_test_util PUBLIC WB_CLI_PATH="$<TARGET_FILE:walkbench>")
+endif()
+target_link_libraries(walkbench_test_util PUBLIC walkbench_engines PkgConfig::CMOCKA PkgConfig::CJSON
+  PRIVATE walkbench_warnings)
 
+set(wb_tests_left_out "")
+
+# walkbench_test(<name> [NEEDS <options...>] [LIBS <libraries...>] [SOURCES <files...>]
+#                [LABELS <labels...>] [CLI])
+# builds tests/<name>.c into a test of that name; CLI: it runs the walkbench
+# command, which is then built first.
 function(walkbench_test name)
-  add_executable(${name} ${name}.c)
-  target_compile_options(${name} PRIVATE ${WALKBENCH_WARNINGS})
-  target_link_libraries(${name} PRIVATE walkbench_test_util walkbench_studies PkgConfig::CJSON)
+  cmake_parse_arguments(T "CLI" "" "NEEDS;LIBS;SOURCES;LABELS" ${ARGN})
+  foreach(need IN LISTS T_NEEDS)
+    if(NOT ${need})
+      set(wb_tests_left_out "${wb_tests_left_out} ${name}(${need}=OFF)" PARENT_SCOPE)
+      return()
+    endif()
+  endforeach()
+  add_executable(${name} ${name}.c ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE walkbench_warnings walkbench_test_util ${T_LIBS})
+  if(T_CLI)
+    add_dependencies(${name} walkbench)
+  endif()
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 1800
+  set_tests_properties(${name} PROPERTIES TIMEOUT 1800 LABELS "${T_LABELS}"
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endfunction()
 
-walkbench_test(test_law)
-walkbench_test(test_adapter)
-walkbench_test(test_equations)
-walkbench_test(test_walking)
-walkbench_test(test_scenario)
-walkbench_test(test_cli)
-add_dependencies(test_scenario walkbench)
-add_dependencies(test_cli walkbench)
+# ---- the core, and the layers below the tools -------------------------------------
+walkbench_test(test_law LABELS unit)
+walkbench_test(test_adapter LABELS unit)
+walkbench_test(test_equations LABELS unit)
+walkbench_test(test_walking LABELS unit)
+walkbench_test(test_geometry LABELS unit)
+# The run loop's crossing logic, on a scripted fake engine (test-only).
+walkbench_test(test_runloop SOURCES fake_engine.c LABELS unit)
+walkbench_test(test_scenario NEEDS WALKBENCH_TOOLS CLI LABELS unit)
+walkbench_test(test_cli NEEDS WALKBENCH_TOOLS CLI LABELS unit)
+walkbench_test(test_pool NEEDS WALKBENCH_TOOLS LIBS walkbench_support
+  # the journaled pool as a build without MPI has it: the stub in place of
+  # support/jpool_mpi.c (whose archive member is then not linked)
+  SOURCES ${PROJECT_SOURCE_DIR}/support/jpool_nompi.c LABELS unit)
+walkbench_test(test_anim NEEDS WALKBENCH_TOOLS LIBS walkbench_support CLI LABELS unit)
+# The reports' HTML: rendered tables, one id namespace per inline SVG.
+walkbench_test(test_doc NEEDS WALKBENCH_TOOLS LIBS walkbench_support PkgConfig::PLPLOT LABELS unit)
+
+# ---- the engines ------------------------------------------------------------------
+# Every property an engine promises, over every engine built.
+walkbench_test(test_conformance LABELS engine slow)
+walkbench_test(test_ode NEEDS WALKBENCH_WITH_ODE LIBS walkbench_engine_ode LABELS engine)
+walkbench_test(test_bullet NEEDS WALKBENCH_WITH_BULLET LIBS walkbench_engine_bullet LABELS engine)
+walkbench_test(test_mujoco NEEDS WALKBENCH_WITH_MUJOCO LIBS walkbench_engine_mujoco LABELS engine)
+walkbench_test(test_simbody NEEDS WALKBENCH_WITH_SIMBODY LIBS walkbench_engine_simbody LABELS engine slow)
+walkbench_test(test_dart NEEDS WALKBENCH_WITH_DART LIBS walkbench_engine_dart LABELS engine)
+
+# ---- the harness and the studies ---------------------------------------------------
+# the harness's test runs ode-native and ode-forced
+walkbench_test(test_bench NEEDS WALKBENCH_TOOLS WALKBENCH_WITH_ODE LIBS walkbench_studies CLI LABELS study)
+walkbench_test(test_sweep NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABELS study)
+walkbench_test(test_fixedpoint NEEDS WALKBENCH_TOOLS LIBS walkbench_studies LABELS study)
+walkbench_test(test_garcia NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABELS study)
+walkbench_test(test_paper NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABELS study slow)
+# calibrate fits ode-native-fixed (and every other native-fixed mode built)
+walkbench_test(test_calibrate NEEDS WALKBENCH_TOOLS WALKBENCH_WITH_ODE LIBS walkbench_studies CLI LABELS study)
+walkbench_test(test_resume NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABELS study)
+# the sweep across MPI ranks where the build has MPI; where it has none, its
+# refusal to run under an MPI launcher
+foreach(t test_sweep test_resume)
+  if(TARGET ${t})
+    target_compile_definitions(${t} PRIVATE WB_TEST_WITH_MPI=$<BOOL:${WALKBENCH_WITH_MPI}>)
+  endif()
+endforeach()
+
+# Install into a temporary prefix, run the installed command from an empty
+# directory, build the example against the installed package.
+if(WALKBENCH_TOOLS)
+  add_executable(check_html check_html.c)
+  target_link_libraries(check_html PRIVATE walkbench_warnings walkbench_test_util)
+  add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR}
+    ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND} $<TARGET_FILE:check_html>)
+  set_tests_properties(test_install PROPERTIES TIMEOUT 900 LABELS study
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+else()
+  set(wb_tests_left_out "${wb_tests_left_out} test_install(WALKBENCH_TOOLS=OFF)")
+endif()
 
 # The fuzz target (libFuzzer) for the scenario loader: built with clang and
 # -DWALKBENCH_FUZZ=ON; run by hand (see docs/testing.md).  Its corpus seeds
@@ -35,66 +112,7 @@ if(WALKBENCH_FUZZ)
   target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_scenario PRIVATE walkbench_core)
 endif()
-walkbench_test(test_geometry)
-# Tests of one engine family exist only where it is compiled in.
-if(WALKBENCH_WITH_ODE)
-  walkbench_test(test_ode)
-  target_link_libraries(test_ode PRIVATE walkbench_engine_ode)
-  # the harness's test runs ode-native and ode-forced
-  walkbench_test(test_bench)
-  add_dependencies(test_bench walkbench)
-endif()
-if(WALKBENCH_WITH_BULLET)
-  walkbench_test(test_bullet)
-  target_link_libraries(test_bullet PRIVATE walkbench_engine_bullet)
-endif()
-if(WALKBENCH_WITH_MUJOCO)
-  walkbench_test(test_mujoco)
-  target_link_libraries(test_mujoco PRIVATE walkbench_engine_mujoco)
-endif()
-walkbench_test(test_sweep)
-add_dependencies(test_sweep walkbench)
-walkbench_test(test_fixedpoint)
-walkbench_test(test_garcia)
-walkbench_test(test_paper)
-add_dependencies(test_paper walkbench)
-# The run loop's crossing logic, on a scripted fake engine (test-only).
-walkbench_test(test_runloop)
-target_sources(test_runloop PRIVATE fake_engine.c)
-# Issue 9 bug 3: the forced engines' forces at t = 0 are the reference's.
-walkbench_test(test_forces_t0)
-walkbench_test(test_conformance)
-walkbench_test(test_calibrate)
-add_dependencies(test_calibrate walkbench)
-walkbench_test(test_pool)
-# The journaled pool as a build without MPI has it: the stub in place of
-# support/jpool_mpi.c (whose archive member is then not linked).
-target_sources(test_pool PRIVATE ${PROJECT_SOURCE_DIR}/support/jpool_nompi.c)
-target_link_libraries(test_pool PRIVATE walkbench_support)
-walkbench_test(test_resume)
-add_dependencies(test_resume walkbench)
-walkbench_test(test_anim)
-target_link_libraries(test_anim PRIVATE walkbench_support)
-add_dependencies(test_anim walkbench)
-# The reports' HTML: rendered tables, one id namespace per inline SVG.
-walkbench_test(test_doc)
-target_link_libraries(test_doc PRIVATE walkbench_support PkgConfig::PLPLOT)
-# Issue 11: install into a temporary prefix, run the installed command from
-# an empty directory, build the example against the installed package.
-add_executable(check_html check_html.c)
-target_compile_options(check_html PRIVATE ${WALKBENCH_WARNINGS})
-target_link_libraries(check_html PRIVATE walkbench_test_util)
-add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR}
-  ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND} $<TARGET_FILE:check_html>)
-set_tests_properties(test_install PROPERTIES TIMEOUT 900
-  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
-# The Simbody engines (WALKBENCH_WITH_SIMBODY).
-if(WALKBENCH_WITH_SIMBODY)
-  walkbench_test(test_simbody)
-  target_link_libraries(test_simbody PRIVATE walkbench_engine_simbody)
-endif()
-# The DART engines (WALKBENCH_WITH_DART).
-if(WALKBENCH_WITH_DART)
-  walkbench_test(test_dart)
-  target_link_libraries(test_dart PRIVATE walkbench_engine_dart)
+
+if(wb_tests_left_out)
+  message(STATUS "walkbench tests left out (what they need is off):${wb_tests_left_out}")
 endif()

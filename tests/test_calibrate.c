@@ -4,6 +4,7 @@
 #include "test_util.h"
 
 #include <cjson/cJSON.h>
+#include <float.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -238,29 +239,41 @@ static void shipped_ode_calibration_halves_both_errors(void **state)
 /* Every snippet of ODE's and Bullet's native-fixed modes reads back from
  * its text to the values written (the direct kp/kd ones exactly, the
  * ERP/CFM ones to round-off), and a snippet with a number missing is
- * refused. */
+ * refused.  Each mode built is checked (mujoco-native-fixed's MJCF has
+ * tests of its own below). */
 static void snippets_load_back(void **state)
 {
     (void)state;
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    const char *engines[] = {"ode-native-fixed", "bullet-native-fixed", "bullet-mb-native-fixed"};
-    const int want[] = {5, 3, 3};
-    const char *must[] = {"c.surface.soft_erp = ", "setContactStiffnessAndDamping(31415.93, 171.8282)",
-                          "setContactStiffnessAndDamping(31415.93, 171.8282)"};
-    for (int i = 0; i < 3; ++i) {
-        const wb_engine_ops *e = wb_engine_find(engines[i]);
-        assert_non_null(e);
+    static const struct {
+        const char *engine;
+        int n;            /* walkbench's two, and the engine's */
+        const char *must; /* a text one of them carries */
+    } modes[] = {
+        {"ode-native-fixed", 5, "c.surface.soft_erp = "},
+        {"bullet-native-fixed", 3, "setContactStiffnessAndDamping(31415.93, 171.8282)"},
+        {"bullet-mb-native-fixed", 3, "setContactStiffnessAndDamping(31415.93, 171.8282)"},
+    };
+    int built = 0;
+    for (size_t i = 0; i < sizeof modes / sizeof modes[0]; ++i) {
+        const wb_engine_ops *e = wb_engine_find(modes[i].engine);
+        if (!e) {
+            print_message("%s: not in this build\n", modes[i].engine);
+            continue;
+        }
+        built++;
         wb_calib_space s;
         wb_error err = {{0}};
         assert_int_equal(wb_calib_space_init(&s, e, NULL, 0, &err), WB_OK);
-        assert_int_equal(s.n, i == 0 ? 3 : 2); /* kp, kd (and ODE's max_vel) */
+        const int ode = !strcmp(e->library, "ODE");
+        assert_int_equal(s.n, ode ? 3 : 2); /* kp, kd (and ODE's max_vel) */
         const double values[3] = {31415.93, 171.8282, 0.0625};
         wb_calib_snippet sn[WB_CALIB_MAX_SNIPPETS];
         const int n = wb_calib_snippets(&s, &d, 5e-4, values, sn, WB_CALIB_MAX_SNIPPETS);
-        assert_int_equal(n, want[i]);
+        assert_int_equal(n, modes[i].n);
         int found = 0;
         for (int k = 0; k < n; ++k) {
-            found |= strstr(sn[k].text, must[i]) != NULL;
+            found |= strstr(sn[k].text, modes[i].must) != NULL;
             assert_int_equal(wb_calib_snippet_load(&s, &d, &sn[k], &err), WB_OK);
             assert_true(sn[k].loaded);
             const int direct = !strstr(sn[k].text, "soft_erp");
@@ -283,6 +296,88 @@ static void snippets_load_back(void **state)
         }
         assert_true(found);
     }
+    assert_true(built >= 1); /* this test is built with ODE */
+}
+
+/* Every shipped calibration (scenarios/calibrated/ *.json) of a mode built
+ * reads back the same: each snippet the file says was read back, its text
+ * as the file holds it (walkbench's through the scenario and settings
+ * loaders, the engine's through its snippet_read hook), gives the values
+ * the file records for it, which the calibration that wrote the file read
+ * back from the same text, and the same largest relative difference from
+ * the fitted values (the file's "settings").  The file holds numbers as
+ * cJSON prints them: 15 digits wherever those read back within a relative
+ * DBL_EPSILON, so that is the comparison's resolution; a recorded
+ * difference of 0 (the direct snippets) is matched exactly. */
+static int same_as_printed(double a, double b)
+{
+    return a == b || fabs(a - b) <= fmax(fabs(a), fabs(b)) * DBL_EPSILON;
+}
+
+static void shipped_calibrations_read_back(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    static const char *const files[] = {"ode-native-fixed", "bullet-native-fixed", "bullet-mb-native-fixed",
+                                        "mujoco-native-fixed"};
+    int checked = 0;
+    for (size_t f = 0; f < sizeof files / sizeof files[0]; ++f) {
+        const wb_engine_ops *e = wb_engine_find(files[f]);
+        if (!e) {
+            print_message("%s: not in this build\n", files[f]);
+            continue;
+        }
+        char path[1024];
+        snprintf(path, sizeof path, "%s/calibrated/%s.json", WB_SCENARIO_DIR, files[f]);
+        char *text = slurp(path, NULL);
+        assert_non_null(text);
+        cJSON *j = cJSON_Parse(text);
+        free(text);
+        assert_non_null(j);
+        wb_calib_space s;
+        wb_error err = {{0}};
+        assert_int_equal(wb_calib_space_init(&s, e, NULL, 0, &err), WB_OK);
+        const cJSON *x;
+        int n = 0;
+        cJSON_ArrayForEach(x, cJSON_GetObjectItem(j, "snippets"))
+        {
+            if (!cJSON_IsTrue(cJSON_GetObjectItem(x, "read_back"))) continue;
+            wb_calib_snippet sn;
+            memset(&sn, 0, sizeof sn);
+            const char *lang = cJSON_GetStringValue(cJSON_GetObjectItem(x, "language"));
+            sn.kind = !strcmp(lang, "ini")    ? WB_CALIB_SNIPPET_SECTION
+                      : !strcmp(lang, "json") ? WB_CALIB_SNIPPET_JSON
+                                              : WB_CALIB_SNIPPET_ENGINE;
+            snprintf(sn.lang, sizeof sn.lang, "%s", lang);
+            snprintf(sn.title, sizeof sn.title, "%s", cJSON_GetStringValue(cJSON_GetObjectItem(x, "title")));
+            snprintf(sn.text, sizeof sn.text, "%s", cJSON_GetStringValue(cJSON_GetObjectItem(x, "text")));
+            if (wb_calib_snippet_load(&s, &d, &sn, &err) != WB_OK) fail_msg("%s: %s: %s", path, sn.title, err.msg);
+            const cJSON *values = cJSON_GetObjectItem(x, "values");
+            const cJSON *fitted = cJSON_GetObjectItem(cJSON_GetObjectItem(j, "settings"), e->name);
+            assert_int_equal(cJSON_GetArraySize(values), s.n);
+            double max_rel = 0;
+            for (int k = 0; k < s.n; ++k) {
+                const char *name = e->params[s.index[k]].name;
+                const cJSON *v = cJSON_GetObjectItem(values, name), *fit = cJSON_GetObjectItem(fitted, name);
+                assert_non_null(v);
+                assert_non_null(fit);
+                if (!same_as_printed(sn.value[k], v->valuedouble))
+                    fail_msg("%s: %s: %s reads back %.17g, the file recorded %.17g", path, sn.title, name, sn.value[k],
+                             v->valuedouble);
+                max_rel = fmax(max_rel, fabs(sn.value[k] - fit->valuedouble) / fabs(fit->valuedouble));
+            }
+            const double recorded = cJSON_GetObjectItem(x, "max_relative_difference")->valuedouble;
+            if (!(recorded == 0 ? max_rel == 0 : same_as_printed(max_rel, recorded)))
+                fail_msg("%s: %s: reads back %.17g off the fitted values, the file recorded %.17g", path, sn.title,
+                         max_rel, recorded);
+            n++;
+        }
+        print_message("%s: %d snippets read back to the recorded values\n", files[f], n);
+        assert_true(n >= 3);
+        cJSON_Delete(j);
+        checked++;
+    }
+    assert_true(checked >= 1);
 }
 
 /* The MuJoCo snippet of kind "direct" or "standard" among sn[0..n). */
@@ -532,8 +627,8 @@ static void bad_input_is_a_clear_error(void **state)
     expect_space_error("ode-native-fixed", "dt=1e-4:1e-3", "no real parameter dt");
     expect_space_error("ode-native-fixed", "stepper=0:1", "no real parameter stepper");
     expect_space_error("ode-native-fixed", "min_depth=0:0.02", "outside the parameter's range");
-    expect_space_error("bullet-native-fixed", "kp", "expected KEY=LO:HI");
-    expect_space_error("bullet-native-fixed", "kp=1:", "expected KEY=LO:HI");
+    expect_space_error("ode-native-fixed", "kp", "expected KEY=LO:HI");
+    expect_space_error("ode-native-fixed", "kp=1:", "expected KEY=LO:HI");
     wb_calib_space s;
     wb_error err = {{0}};
     const char *ok[] = {"kp=1e3:1e6", "kd=1:1e3"};
@@ -559,9 +654,9 @@ static void bad_input_is_a_clear_error(void **state)
 
     /* the CLI: exit status 2, the message on stderr */
     char buf[4096];
-    const char *a1[] = {"walkbench", "calibrate", "--engine", "bullet-native", NULL};
+    const char *a1[] = {"walkbench", "calibrate", "--engine", "ode-native", NULL};
     assert_int_equal(run_cli(a1, NULL, buf, sizeof buf), 2);
-    assert_non_null(strstr(buf, "bullet-native is a native mode"));
+    assert_non_null(strstr(buf, "ode-native is a native mode"));
     const char *a3[] = {"walkbench", "calibrate", NULL};
     assert_int_equal(run_cli(a3, NULL, buf, sizeof buf), 2);
     assert_non_null(strstr(buf, "--engine is required"));
@@ -662,6 +757,7 @@ int main(void)
         cmocka_unit_test(default_outside_bounds_starts_in_middle),
         cmocka_unit_test(shipped_ode_calibration_halves_both_errors),
         cmocka_unit_test(snippets_load_back),
+        cmocka_unit_test(shipped_calibrations_read_back),
         cmocka_unit_test(mujoco_snippets_load_back),
         cmocka_unit_test(mujoco_standard_solref_runs_as_direct),
         cmocka_unit_test(fitted_solimp_loads_back),

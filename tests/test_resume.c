@@ -205,6 +205,7 @@ static void another_plan_is_refused(void **state)
     remove_tree(dir);
 }
 
+#if WB_TEST_WITH_MPI
 /* Under MPI rank 0 journals every rank's points as they come: stopped
  * after three (WALKBENCH_STOP_AFTER, as if by Ctrl-C on rank 0) and
  * resumed on two ranks, the sweep is the serial one. */
@@ -231,6 +232,8 @@ static void mpi_sweep_resumes_to_the_serial_result(void **state)
     assert_same_file(ref_dir, dir, "sweep.csv");
     remove_tree(dir);
 }
+
+#endif
 
 /* results.json without the timings, which are the runs' own */
 static cJSON *runs_without_timings(const char *dir)
@@ -259,17 +262,21 @@ static void bench_resumes_to_the_same_result(void **state)
     assert_non_null(mkdtemp(a));
     assert_non_null(mkdtemp(b));
     char err[8192];
-    const char *argv_a[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", "--engines", "ode-native", "--dt",
-                            "5e-4,1e-3", "--time", "2", "--jobs", "1", "--out", a, NULL};
+    /* three runs of the reference, the engine every build has */
+    const char *argv_a[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", WB_SCENARIO_DIR "/table2.ini",
+                            WB_SCENARIO_DIR "/garcia.ini", "--engines", "reference", "--time", "2", "--jobs", "1",
+                            "--out", a, NULL};
     assert_int_equal(run_cli(argv_a, NULL, err, sizeof err), 0);
-    const char *argv_b[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", "--engines", "ode-native", "--dt",
-                            "5e-4,1e-3", "--time", "2", "--jobs", "1", "--out", b, NULL, NULL};
+    const char *argv_b[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", WB_SCENARIO_DIR "/table2.ini",
+                            WB_SCENARIO_DIR "/garcia.ini", "--engines", "reference", "--time", "2", "--jobs", "1",
+                            "--out", b, NULL, NULL};
     setenv("WALKBENCH_STOP_AFTER", "2", 1);
     assert_int_equal(run_cli(argv_b, NULL, err, sizeof err), 128 + SIGINT);
     unsetenv("WALKBENCH_STOP_AFTER");
     assert_non_null(strstr(err, "2 of 3 runs are kept"));
     assert_null(read_in(b, "results.json"));
     argv_b[13] = "--resume";
+    assert_string_equal(argv_b[12], b);
     assert_int_equal(run_cli(argv_b, NULL, err, sizeof err), 0);
     assert_non_null(strstr(err, "2 done"));
     cJSON *ra = runs_without_timings(a), *rb = runs_without_timings(b);
@@ -293,7 +300,9 @@ int main(void)
         cmocka_unit_test(interrupted_sweep_resumes_to_the_same_result),
         cmocka_unit_test(torn_last_line_is_redone),
         cmocka_unit_test(another_plan_is_refused),
+#if WB_TEST_WITH_MPI /* a build without MPI: test_sweep's mpi_launch_is_refused_without_mpi */
         cmocka_unit_test(mpi_sweep_resumes_to_the_serial_result),
+#endif
         cmocka_unit_test(bench_resumes_to_the_same_result),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -3,7 +3,6 @@
  * status 2, and nothing written. */
 #include "test_util.h"
 
-#include "engines.h"
 #include "walkbench/fields.h"
 #include "walkbench/report.h"
 
@@ -485,9 +484,17 @@ static void settings_file_adds_engine_settings(void **state)
     assert_int_equal(d.nsettings, 4);
     assert_string_equal(d.settings[1].key, "kp");
     assert_non_null(strstr(d.settings[1].where, ": settings.ode-native-fixed.kp"));
+    /* resolved against a table of the keys set (a real number, a choice):
+     * what matters is the loader, not an engine */
+    static const char *const steppers[] = {"world", "quick", NULL};
+    static const wb_param_def defs[] = {
+        {.name = "kp", .unit = "N/m", .type = WB_PARAM_REAL, .def = 1, .lo = 0, .hi = 1e12, .help = "a spring"},
+        {.name = "kd", .unit = "N s/m", .type = WB_PARAM_REAL, .def = 1, .lo = 0, .hi = 1e12, .help = "a damper"},
+        {.name = "stepper", .unit = "-", .type = WB_PARAM_CHOICE, .def = 0, .choices = steppers, .help = "a choice"},
+    };
+    const wb_engine_ops table = {.name = "ode-native-fixed", .params = defs, .nparams = 3};
+    const wb_engine_ops *e = &table;
     wb_params prm;
-    const wb_engine_ops *e = wb_engine_find("ode-native-fixed");
-    assert_non_null(e);
     assert_int_equal(wb_params_resolve(e, &d, &prm, &err), WB_OK);
     assert_true(prm.v[wb_param_index(e, "kp")] == 31622.776601683792); /* the file's, read back exactly */
     assert_true(prm.v[wb_param_index(e, "kd")] == 0.1);

@@ -87,6 +87,7 @@ static void jobs_do_not_change_results(void **state)
 
 /* Under MPI the grid is split across ranks and each point sent to rank 0:
  * the result set equals the serial run's, continuation chains included. */
+#if WB_TEST_WITH_MPI
 static void mpi_equals_serial(void **state)
 {
     (void)state;
@@ -120,6 +121,24 @@ static void mpi_equals_serial(void **state)
     cJSON_Delete(a);
     cJSON_Delete(b);
 }
+
+#else
+/* A build without MPI, started as an MPI rank (the launcher's environment:
+ * Open MPI's OMPI_COMM_WORLD_SIZE), refuses the sweep with exit status 2
+ * and says how to run it, rather than run every point on every rank. */
+static void mpi_launch_is_refused_without_mpi(void **state)
+{
+    (void)state;
+    char err[4096];
+    setenv("OMPI_COMM_WORLD_SIZE", "2", 1);
+    const char *a[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary", "model.gamma=0.02:0.03:0.005",
+                       "--steps", "4", "--discard", "0", NULL};
+    const int rc = run_cli(a, NULL, err, sizeof err);
+    unsetenv("OMPI_COMM_WORLD_SIZE");
+    assert_int_equal(rc, 2);
+    assert_non_null(strstr(err, "built without MPI"));
+}
+#endif
 
 /* A grid of 65536 x 65536 points is 2^32 of them, not 0: the product
  * wrapped in int, passed the CLI's 1e6 cap and ran an empty sweep, exit 0. */
@@ -157,7 +176,11 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(continuation_matches_separate_runs),
         cmocka_unit_test(jobs_do_not_change_results),
+#if WB_TEST_WITH_MPI
         cmocka_unit_test(mpi_equals_serial),
+#else
+        cmocka_unit_test(mpi_launch_is_refused_without_mpi),
+#endif
         cmocka_unit_test(grid_size_does_not_wrap),
         cmocka_unit_test(bad_arguments),
     };

@@ -81,6 +81,10 @@ double energy_excursion(const wb_desc *d, const wb_engine_ops *e, double dt, dou
     return w.worst;
 }
 
+#ifndef WB_CLI_PATH /* a build without the tools (WALKBENCH_TOOLS=OFF) registers no test that runs it */
+#define WB_CLI_PATH "/nonexistent/walkbench (WALKBENCH_TOOLS=OFF)"
+#endif
+
 int run_cli(const char *const argv[], const char *stdout_path, char *errbuf, size_t errlen)
 {
     char errpath[] = "/tmp/wb_test_err_XXXXXX";

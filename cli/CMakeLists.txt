@@ -1,0 +1,15 @@
+# The command-line tool, walkbench: one grammar (options.c), the commands'
+# shared helpers (cli_common.c), where the scenarios are (scenarios.c), and
+# a file per command.
+add_executable(walkbench main.c options.c scenarios.c cli_common.c cmd_run.c cmd_bench.c cmd_sweep.c
+  cmd_fixedpoint.c cmd_paper.c cmd_engines.c cmd_calibrate.c cmd_scenarios.c)
+set_target_properties(walkbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(walkbench PRIVATE walkbench_warnings walkbench_studies walkbench_bench walkbench_support
+  walkbench_engines PkgConfig::CJSON)
+# Where the scenarios are (scenarios.c): the installed data directory
+# relative to the executable (bin/../share/walkbench), else this source
+# tree's, for a binary run from its build tree.
+cmake_path(RELATIVE_PATH CMAKE_INSTALL_FULL_DATADIR BASE_DIRECTORY "${CMAKE_INSTALL_FULL_BINDIR}"
+  OUTPUT_VARIABLE wb_bin_to_data)
+target_compile_definitions(walkbench PRIVATE WB_DATA_FROM_BIN="${wb_bin_to_data}/walkbench"
+  WB_SOURCE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -1,0 +1,76 @@
+# Every library walkbench builds against, found here and nowhere else, each
+# only when what needs it is built (the options in the top-level
+# CMakeLists.txt).  All come from Debian 12's packages (tools/setup.sh
+# installs them); CVODE may be the optimised static build tools/setup.sh
+# makes from Debian's own source (SUNDIALS_DIR).
+#
+#   the library (core/, engines/reference):  inih, cJSON, libccd; CVODE
+#   an engine family (WALKBENCH_WITH_<F>):   its physics library
+#   the tools (WALKBENCH_TOOLS):             PLplot (plots), cmark-gfm (the
+#                                            reports' HTML), LAPACKE (Floquet
+#                                            multipliers), NLopt (calibrate)
+#   WALKBENCH_WITH_MPI:                      MPI (sweeps across ranks)
+#   WALKBENCH_TESTS:                         cmocka
+
+find_package(PkgConfig REQUIRED)
+
+# ---- the library: the core and the reference ------------------------------------
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
+
+# ---- the engine families ---------------------------------------------------------
+if(WALKBENCH_WITH_ODE OR WALKBENCH_WITH_MUJOCO)
+  find_package(Threads REQUIRED)
+endif()
+if(WALKBENCH_WITH_ODE)
+  pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+endif()
+if(WALKBENCH_WITH_BULLET)
+  # Bullet in double precision: its Cflags carry -DBT_USE_DOUBLE_PRECISION,
+  # which must reach every file that includes a Bullet header.
+  pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+endif()
+if(WALKBENCH_WITH_MUJOCO)
+  # Debian 12's libmujoco-dev 2.2.2 installs a CMake package: mujoco::mujoco.
+  find_package(mujoco 2.2 REQUIRED)
+endif()
+# Simbody through its CMake package (its targets' include directory is a
+# system one, so its headers' warnings stay out of ours; its pkg-config file
+# would force -std=c++11).  Its libSimTKmath carries its own SUNDIALS 2.x,
+# whose symbols clash with SUNDIALS 6's (engines/CMakeLists.txt): that is
+# solved only with a static CVODE, which tools/setup.sh builds.  Without one
+# the configuration stops and says so: a family asked for is never left out
+# in silence.
+if(WALKBENCH_WITH_SIMBODY)
+  if(NOT TARGET SUNDIALS::cvode_static OR NOT TARGET SUNDIALS::generic_static)
+    message(FATAL_ERROR "WALKBENCH_WITH_SIMBODY needs a static CVODE (tools/setup.sh builds one into .deps/sundials: "
+      "pass -DSUNDIALS_DIR=.deps/sundials/lib/cmake/sundials): Simbody's libSimTKmath exports SUNDIALS 2.x symbols "
+      "that clash with a shared SUNDIALS 6.  Or configure with -DWALKBENCH_WITH_SIMBODY=OFF.")
+  endif()
+  find_package(Simbody 3.7 CONFIG REQUIRED)
+endif()
+# DART through its CMake package too: its target asks for C++17, while its
+# pkg-config file pulls in fcl's, which forces -std=c++11.
+if(WALKBENCH_WITH_DART)
+  find_package(DART 6.12 CONFIG REQUIRED COMPONENTS dart)
+endif()
+
+# ---- the tools: the command, the harness, the studies ------------------------------
+if(WALKBENCH_TOOLS)
+  pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+  # The reports' HTML, rendered from their Markdown (GitHub's flavour, tables).
+  pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
+  pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+  # Derivative-free optimizers for `walkbench calibrate`.
+  pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+endif()
+if(WALKBENCH_TOOLS AND WALKBENCH_WITH_MPI)
+  find_package(MPI REQUIRED COMPONENTS C)
+endif()
+
+# ---- the tests ----------------------------------------------------------------------
+if(WALKBENCH_TESTS)
+  pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+endif()
