@@ -54,7 +54,7 @@ const cli_command cli_cmd_paper = {
              "(Figs. 13-15), Table IV -- with fixed points, Floquet multipliers and continuation sweeps;\n"
              "checks the headline claims on every forced engine; compares the stiff-contact limit with\n"
              "Garcia et al.'s rigid simplest walker; and writes DIR/paper.md, DIR/paper.html and\n"
-             "DIR/paper.json (--out, default paper-out) with the plots and, for each claim of MODEL.md\n"
+             "DIR/paper.json (--out, default paper-out) with the plots and, for each claim of docs/model.md\n"
              "section 9, the numbers and whether it holds.  Nothing in the model is adjusted to agree.\n"
              "--jobs runs the independent studies in worker processes; the report is the same for any\n"
              "number.  --param sets an engine parameter in every study (e.g. reference.rtol).  --json\n"

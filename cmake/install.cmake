@@ -27,7 +27,9 @@ set(WB_DATA_INSTALL_DIR "${CMAKE_INSTALL_DATADIR}/walkbench")
 set(WB_SCENARIO_INSTALL_DIR "${WB_DATA_INSTALL_DIR}/scenarios")
 set(WB_CMAKE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/walkbench")
 
-install(TARGETS walkbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(WALKBENCH_TOOLS) # the command; the library and the scenarios are installed either way
+  install(TARGETS walkbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 install(DIRECTORY scenarios/ DESTINATION ${WB_SCENARIO_INSTALL_DIR} FILES_MATCHING PATTERN "*.ini"
         PATTERN "*.json")
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
@@ -49,7 +51,7 @@ install(TARGETS walkbench_core EXPORT walkbench-core ARCHIVE DESTINATION ${CMAKE
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS walkbench_engine_reference EXPORT walkbench-reference ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY core/include/walkbench DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(FILES engines/reference/reference.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/walkbench)
+install(FILES engines/reference/include/walkbench/reference.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/walkbench)
 
 # ---- the CMake package -----------------------------------------------------------
 install(EXPORT walkbench-core NAMESPACE walkbench:: FILE walkbench-core-targets.cmake

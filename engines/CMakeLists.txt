@@ -44,7 +44,7 @@ if(WALKBENCH_WITH_SIMBODY)
   # added to reference.h must be added to reference_api.txt (the link fails
   # until it is).
   add_library(walkbench_reference_objects OBJECT reference/reference.c)
-  target_include_directories(walkbench_reference_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(walkbench_reference_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/reference/include)
   target_link_libraries(walkbench_reference_objects PRIVATE walkbench_warnings walkbench_core ${wb_reference_libs})
   set(archives "")
   foreach(c cvode nvecserial sunlinsoldense sunmatrixdense sunnonlinsolnewton sunnonlinsolfixedpoint generic)
@@ -68,6 +68,9 @@ walkbench_engine(reference SOURCES ${wb_reference_sources}
   OPS wb_engine_reference
   LIBS ${wb_reference_libs})
 set_target_properties(walkbench_engine_reference PROPERTIES LINKER_LANGUAGE C) # (its source may be an object)
+# Its header, <walkbench/reference.h>, by one path in the tree and installed.
+target_include_directories(walkbench_engine_reference PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/reference/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 if(WALKBENCH_WITH_ODE)
   walkbench_engine(ode SOURCES ode/ode_engine.c ode/ode_implicit.c ode/ode_snippets.c

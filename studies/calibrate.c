@@ -11,7 +11,7 @@
 #include <time.h>
 
 #include "pool.h"
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "walkbench/adapter.h"
 #include "walkbench/fields.h"
 #include "walkbench/run.h"

@@ -11,7 +11,7 @@
 #include "calibrate.h"
 #include "doc.h"
 #include "plot.h"
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "walkbench/report.h"
 
 static const char *const VERDICTS[] = {"walks", "falls", "diverges", "error"};

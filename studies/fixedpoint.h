@@ -2,7 +2,7 @@
  * Floquet multipliers, and their continuation (`walkbench fixedpoint`).
  *
  * The section: the state a delay tau after a heel strike (tau = 50 ms, past
- * the impact and the trailing leg's lift-off, so that MODEL.md §6's rule 1
+ * the impact and the trailing leg's lift-off, so that docs/model.md §6's rule 1
  * gives the state its true roles), with the translation x0 removed.  The
  * map P takes such a state to the same point of the next step, the legs
  * relabelled (swapped) after each step: the symmetric walker's period-one

@@ -3,7 +3,7 @@
  * Runs every study of Qi, Wang & Li (2010) on the reference core — the
  * stiffness, damping and friction studies (Figs. 8-12), the slope diagrams
  * for several k, c and friction pairs (Figs. 13-15), Table IV's directions
- * of change — measures each claim of MODEL.md §9 with fixed points and
+ * of change — measures each claim of docs/model.md §9 with fixed points and
  * sweeps, checks the headline claims on every forced engine, and writes
  * paper.md and paper.html with the plots, claim by claim: holds or does not
  * hold, with the numbers, and paper.json.  Nothing in the model is adjusted

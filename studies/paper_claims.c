@@ -16,7 +16,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "rigid.h"
 #include "walkbench/run.h"
 
@@ -58,7 +58,7 @@ int paper_measure(const wb_paper_plan *p, const paper_scenarios *s, paper_measur
 
     /* Claim 4 and Figs. 10-11: damping.  In this range the heel bounces
      * (c/k = 1.6 to 2.6 s/m gives a restitution near 0.9 at heel-strike
-     * speeds, MODEL.md §4): every bounce's re-entry is a heel strike, so
+     * speeds, docs/model.md §4): every bounce's re-entry is a heel strike, so
      * step metrics count bounces, and the gait is measured by the hip:
      * speed over the last 10 s of a 20 s run, and the distance walked per
      * second divided by the real steps' rate (the ground's re-entries less
@@ -373,7 +373,7 @@ static void measured_7(const paper_measures *m, const claim_row *c, char *buf, s
              m->dkL, m->dkT, m->dkV, m->kfirst, m->klast, m->dcV, m->dmL, c->when[6].a);
 }
 
-/* The claims of MODEL.md §9.  Changes are in %, slopes in rad. */
+/* The claims of docs/model.md §9.  Changes are in %, slopes in rad. */
 static const claim_row CLAIMS[PAPER_NCLAIMS] = {
     {.text = "1. Table I's initial state leads to a stable period-one gait at gamma = 0.02",
      .rule = table1_stable, .measured = measured_1},

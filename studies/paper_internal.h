@@ -175,7 +175,7 @@ void paper_measure_jobs(const wb_paper_plan *p, const paper_scenarios *s, const 
 /* One claim's verdict. */
 enum { PAPER_NCLAIMS = 10 };
 typedef struct paper_claim {
-    const char *text;   /* the claim, numbered as in MODEL.md §9 */
+    const char *text;   /* the claim, numbered as in docs/model.md §9 */
     char measured[900]; /* what was measured, and the criterion */
     int holds;          /* 1 holds, 0 does not hold, -1 could not be measured */
 } paper_claim;

@@ -20,7 +20,7 @@
 
 #include "engines.h"
 #include "jpool.h"
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "walkbench/run.h"
 
 /* The period-one fixed point of d, from guess (NULL: d walked 40 steps). */

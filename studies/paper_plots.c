@@ -9,7 +9,7 @@
 #include <stdlib.h>
 
 #include "plot.h"
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "walkbench/run.h"
 
 /* The paper's pages: panels 450 by 380 pixels, side by side. */

@@ -109,7 +109,7 @@ int paper_report(const wb_paper_plan *p, const paper_scenarios *s, const paper_m
     wb_doc_heading(&d, 1, "The paper's claims, measured");
     wb_doc_para(&d,
                 "Qi, Wang & Li, *The elastic contact influences on passive walking gaits* (Robotica 2010), "
-                "MODEL.md §9, on the reference core (the paper's equations, CVODE), from the scenarios "
+                "docs/model.md §9, on the reference core (the paper's equations, CVODE), from the scenarios "
                 "`table1.ini` and `table2.ini` (`walkbench scenarios`). Periodic gaits are exact fixed points of the step-to-step "
                 "map (`walkbench fixedpoint`), with their Floquet multipliers; slope diagrams are continuation "
                 "sweeps (`walkbench sweep --continue`, steps 45-60 recorded). Nothing in the model was adjusted "

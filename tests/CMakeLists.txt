@@ -10,6 +10,7 @@
 #   engine  an engine family, or the conformance suite over every engine built
 #   study   the harness and the studies (bench, sweep, fixed points, paper,
 #           calibrate, resume) and the installed command
+#   build   the build itself (the library alone, with nothing of the tools)
 #   slow    more than a minute on 2 cores (the paper's studies, the whole
 #           conformance suite, Simbody's variable-step runs)
 
@@ -102,6 +103,12 @@ if(WALKBENCH_TOOLS)
 else()
   set(wb_tests_left_out "${wb_tests_left_out} test_install(WALKBENCH_TOOLS=OFF)")
 endif()
+
+# The library alone -- core and reference, no family, no tools -- builds
+# with none of the tools' libraries to be found.
+add_test(NAME test_library_alone COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_library_alone.sh ${PROJECT_SOURCE_DIR}
+  ${CMAKE_COMMAND} ${SUNDIALS_DIR} ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER})
+set_tests_properties(test_library_alone PROPERTIES TIMEOUT 900 LABELS build)
 
 # The fuzz target (libFuzzer) for the scenario loader: built with clang and
 # -DWALKBENCH_FUZZ=ON; run by hand (see docs/testing.md).  Its corpus seeds

@@ -9,7 +9,7 @@ int main(int argc, char **argv)
 {
     int bad = 0;
     for (int i = 1; i < argc; ++i) {
-        char *html = slurp(argv[i], NULL);
+        char *html = wb_read_file(argv[i], NULL);
         char why[300] = "cannot read it";
         const int n = html ? html_problems(html, why, sizeof why) : 1;
         if (n) fprintf(stderr, "%s: %d problem(s), the first: %s\n", argv[i], n, why);

@@ -1,11 +1,11 @@
 /* Tests of the adapters' shared glue (core/src/adapter.c) and of the law's
- * one-call Jacobian (wb_law_eval_at), against MODEL.md and the reference
+ * one-call Jacobian (wb_law_eval_at), against docs/model.md and the reference
  * core. */
 #include "test_util.h"
 
 #include <string.h>
 
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "walkbench/adapter.h"
 #include "walkbench/walker.h"
 
@@ -52,7 +52,7 @@ static void law_jacobian_is_the_derivative(void **state)
     assert_true(checked > 40);
 }
 
-/* MODEL.md §8's initial bodies: the hip c above each centre of mass along
+/* docs/model.md §8's initial bodies: the hip c above each centre of mass along
  * the leg, both legs' hips at (x0, y0) with the same velocity (the hinge
  * holds at t = 0). */
 static void initial_bodies_meet_at_the_hip(void **state)

@@ -21,7 +21,7 @@ static void walker_html_is_the_trajectory(void **state)
     assert_int_equal(run_cli(argv, NULL, err, sizeof err), 0);
     char path[1100];
     snprintf(path, sizeof path, "%s/walker.html", dir);
-    char *html = slurp(path, NULL);
+    char *html = wb_read_file(path, NULL);
     assert_non_null(html);
     /* self-contained: nothing is loaded from anywhere */
     assert_null(strstr(html, "http"));

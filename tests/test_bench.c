@@ -33,7 +33,7 @@ static cJSON *runs_of(const char *dir, cJSON **root)
 {
     char path[1024];
     snprintf(path, sizeof path, "%s/results.json", dir);
-    char *text = slurp(path, NULL);
+    char *text = wb_read_file(path, NULL);
     assert_non_null(text);
     *root = cJSON_Parse(text);
     free(text);
@@ -73,7 +73,7 @@ static void files_agree(void **state)
     /* the CSV has the same rows with the same numbers */
     char path[1024];
     snprintf(path, sizeof path, "%s/results.csv", dir);
-    char *csv = slurp(path, NULL);
+    char *csv = wb_read_file(path, NULL);
     int lines = 0;
     for (char *p = csv; *p; ++p) lines += *p == '\n';
     assert_int_equal(lines, 1 + 7);
@@ -84,17 +84,17 @@ static void files_agree(void **state)
     assert_non_null(strstr(csv, want));
     /* the report shows it, rounded as its table prints it */
     snprintf(path, sizeof path, "%s/report.md", dir);
-    char *md = slurp(path, NULL);
+    char *md = wb_read_file(path, NULL);
     snprintf(want, sizeof want, "| ode-native | 0.0005 | walks |");
     assert_non_null(strstr(md, want));
     snprintf(want, sizeof want, "%.6f", cJSON_GetObjectItem(nat, "step_length_m")->valuedouble);
     assert_non_null(strstr(md, want));
     assert_non_null(strstr(md, "## Recommendation"));
     snprintf(path, sizeof path, "%s/report.html", dir);
-    char *html = slurp(path, NULL);
+    char *html = wb_read_file(path, NULL);
     assert_non_null(strstr(html, "<svg"));
     assert_non_null(strstr(html, want));
-    /* it shows in a browser: real tables, each figure's ids its own (issue 11) */
+    /* it shows in a browser: real tables, each figure's ids its own */
     assert_html_renders(path);
     assert_non_null(strstr(html, "<table>"));
     assert_non_null(strstr(html, "<td>ode-native</td>"));
@@ -132,7 +132,7 @@ static void files_agree(void **state)
     snprintf(csv_path, sizeof csv_path, "%s/trajectory.csv", runs_dir);
     assert_true(anim_matches_csv(anim, "ode-native", csv_path) > 90);
     cJSON_Delete(anim);
-    char *rt = slurp(out, NULL);
+    char *rt = wb_read_file(out, NULL);
     cJSON *run = cJSON_Parse(rt);
     const cJSON *ref = find_run(runs, "reference", 0.0);
     assert_non_null(ref);
@@ -219,7 +219,7 @@ static void calibrated_rows(void **state)
     const char *run[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--engine", "ode-native-fixed",
                          "--settings", cal, "--time", "3", "--json", NULL};
     assert_int_equal(run_cli(run, runjson, NULL, 0), 0);
-    char *rt = slurp(runjson, NULL);
+    char *rt = wb_read_file(runjson, NULL);
     cJSON *one = cJSON_Parse(rt);
     assert_non_null(one);
     const char *keys[] = {"step_length_m", "step_period_s", "peak_normal_N", "peak_friction_N"};
@@ -231,7 +231,7 @@ static void calibrated_rows(void **state)
     }
     char md_path[1200];
     snprintf(md_path, sizeof md_path, "%s/report.md", out);
-    char *md = slurp(md_path, NULL);
+    char *md = wb_read_file(md_path, NULL);
     assert_non_null(md);
     assert_non_null(strstr(md, "## Settings that reproduce the law"));
     assert_non_null(strstr(md, "| ode-native-fixed | kp = 50000, kd = 250 (cal.json) |"));
@@ -262,7 +262,7 @@ static void calibrated_pick_per_scenario(void **state)
     assert_int_equal(run_cli(argv, NULL, NULL, 0), 0);
     cJSON *root;
     const cJSON *runs = runs_of(out, &root), *r;
-    char *md = slurp(md_path, NULL);
+    char *md = wb_read_file(md_path, NULL);
     assert_non_null(md);
     const char *picks = strstr(md, "Scenario by scenario, the closest calibrated mode:");
     int walks = 0;

@@ -7,7 +7,7 @@
 
 #include "bullet/bullet_engine.h"
 #include "bullet/bullet_probe.h"
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "walkbench/law.h"
 
 static void bullet_forced_agrees_with_reference(void **state)

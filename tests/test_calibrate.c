@@ -329,7 +329,7 @@ static void shipped_calibrations_read_back(void **state)
         }
         char path[1024];
         snprintf(path, sizeof path, "%s/calibrated/%s.json", WB_SCENARIO_DIR, files[f]);
-        char *text = slurp(path, NULL);
+        char *text = wb_read_file(path, NULL);
         assert_non_null(text);
         cJSON *j = cJSON_Parse(text);
         free(text);
@@ -710,7 +710,7 @@ static void cli_calibrate_then_run_with_settings(void **state)
     assert_int_equal(run_cli(a1, NULL, buf, sizeof buf), 0);
     assert_non_null(strstr(buf, "calibrate ode-native-fixed: eval 4/4")); /* the progress line */
     snprintf(json, sizeof json, "%s/calibrate.json", out);
-    char *text = slurp(json, NULL);
+    char *text = wb_read_file(json, NULL);
     assert_non_null(text);
     cJSON *j = cJSON_Parse(text);
     free(text);
@@ -728,7 +728,7 @@ static void cli_calibrate_then_run_with_settings(void **state)
     const char *a2[] = {"walkbench", "run", table1, "--engine", "ode-native-fixed", "--settings", json, "--time",
                         "1", "--json", NULL};
     assert_int_equal(run_cli(a2, res, buf, sizeof buf), 0);
-    text = slurp(res, NULL);
+    text = wb_read_file(res, NULL);
     j = cJSON_Parse(text);
     free(text);
     const cJSON *ep = cJSON_GetObjectItem(j, "engine_params");

@@ -27,7 +27,7 @@ static void json_and_files_agree(void **state)
                           "--out", out, "--json", NULL};
     assert_int_equal(run_cli(argv, stdout_path, NULL, 0), 0);
 
-    char *text = slurp(stdout_path, NULL);
+    char *text = wb_read_file(stdout_path, NULL);
     cJSON *j = cJSON_Parse(text);
     assert_non_null(j);
     const char *keys[] = {"engine", "fell", "fall_reason", "fall_time_s", "steps", "gait_period",
@@ -53,7 +53,7 @@ static void json_and_files_agree(void **state)
 
     /* summary.json is the same object (but for the wall time) */
     snprintf(path, sizeof path, "%s/summary.json", out);
-    char *stext = slurp(path, NULL);
+    char *stext = wb_read_file(path, NULL);
     cJSON *sj = cJSON_Parse(stext);
     assert_non_null(sj);
     cJSON_DeleteItemFromObject(j, "wall_s");
@@ -64,7 +64,7 @@ static void json_and_files_agree(void **state)
 
     /* steps.csv: a header and one row per complete step (strikes - 1) */
     snprintf(path, sizeof path, "%s/steps.csv", out);
-    char *steps = slurp(path, NULL);
+    char *steps = wb_read_file(path, NULL);
     assert_int_equal(count_lines(steps), 1 + 11);
     /* its last row's length is the JSON's last step length */
     const char *lastrow = steps + strlen(steps) - 1;
@@ -77,7 +77,7 @@ static void json_and_files_agree(void **state)
 
     /* trajectory.csv: a header and samples ending at the last strike */
     snprintf(path, sizeof path, "%s/trajectory.csv", out);
-    char *traj = slurp(path, NULL);
+    char *traj = wb_read_file(path, NULL);
     assert_non_null(strstr(traj, "t_s,x0_m,y0_m,theta1_rad"));
     assert_true(count_lines(traj) > 100);
     assert_non_null(strstr(traj, "heel_strike"));
@@ -129,13 +129,13 @@ static void dump_and_keys(void **state)
     assert_int_equal(run_cli(bad, NULL, NULL, 0), 2);
     const char *keys[] = {"walkbench", "keys", NULL};
     assert_int_equal(run_cli(keys, path, NULL, 0), 0);
-    char *text = slurp(path, NULL);
+    char *text = wb_read_file(path, NULL);
     assert_non_null(strstr(text, "    g           gravity [m/s^2]; > 0  (default 9.8)"));
     free(text);
     unlink(path);
 }
 
-/* --period beyond int is refused by name with exit 2 (bug 1: it was cast
+/* --period beyond int is refused by name with exit 2 (it was once cast
  * to int first, 2^32 + 1 became 1 and period one ran with exit 0). */
 static void fixedpoint_period_out_of_range(void **state)
 {
@@ -154,7 +154,7 @@ static void fixedpoint_period_out_of_range(void **state)
 static void variant(const char *dir, const char *name, const char *from, const char *to, const char *what,
                     char *path, size_t len)
 {
-    char *text = slurp(WB_SCENARIO_DIR "/table1.ini", NULL);
+    char *text = wb_read_file(WB_SCENARIO_DIR "/table1.ini", NULL);
     assert_non_null(text);
     snprintf(path, len, "%s/%s", dir, name);
     FILE *f = fopen(path, "w");
@@ -173,7 +173,7 @@ static void variant(const char *dir, const char *name, const char *from, const c
     free(text);
 }
 
-/* fixedpoint's exit status (bug 7): 1 when the solver finds no fixed point
+/* fixedpoint's exit status: 1 when the solver finds no fixed point
  * (a walker that falls on a slope of 0.3), 2 only for bad input (a box foot,
  * which the reference core cannot build; it was reported as a fall). */
 static void fixedpoint_exit_status(void **state)
@@ -210,7 +210,7 @@ static void fixedpoint_reports_least_period(void **state)
     close(fd);
     const char *argv[] = {"walkbench", "fixedpoint", WB_SCENARIO_DIR "/table1.ini", "--period", "3", "--json", NULL};
     assert_int_equal(run_cli(argv, out, NULL, 0), 0);
-    char *text = slurp(out, NULL);
+    char *text = wb_read_file(out, NULL);
     unlink(out);
     cJSON *j = cJSON_Parse(text);
     assert_non_null(j);

@@ -18,7 +18,7 @@
 #include <string.h>
 
 #include "engines.h"
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "walkbench/geometry.h"
 #include "walkbench/law.h"
 #include "walkbench/walker.h"
@@ -348,7 +348,7 @@ static step_errors against(const wb_result *r, const wb_result *ref)
 
 /* At a quarter of its default dt a law-following engine must walk the
  * reference's gait: every complete step's length and period within 1 % and
- * its peak normal force within 5 % (the bars of issues 3 and 4, met at the
+ * its peak normal force within 5 % (agrees_with_reference's bars, met at the
  * default dt already), and the same number of heel strikes.  Step by step
  * rather than a steady-gait summary, so the walk's transient is compared
  * too and no steady state need be reached in the few seconds.  And the

@@ -10,7 +10,7 @@
 
 #include "dart/dart_engine.h"
 #include "dart/dart_probe.h"
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 
 /* dart-forced at its default dt (1e-4 s) walks Table I within 1 % of the
  * reference on step length and period and 5 % on the peak normal force

@@ -2,7 +2,7 @@
  * rendered by cmark-gfm, so every table is a table (a '|' in a cell
  * included), and the figures' SVGs, inlined, each keep their ids to
  * themselves -- PLplot's all define glyph0-1, ..., and in a browser every
- * figure after the first showed the first one's glyphs (issue 11). */
+ * figure after the first showed the first one's glyphs. */
 #include "test_util.h"
 
 #include <stdlib.h>
@@ -60,7 +60,7 @@ static void html_renders_tables_and_separate_figures(void **state)
     assert_int_equal(wb_doc_write(&d, dir, "doc", &err), WB_OK);
 
     snprintf(path, sizeof path, "%s/doc.md", dir);
-    char *md = slurp(path, NULL);
+    char *md = wb_read_file(path, NULL);
     assert_non_null(md);
     assert_non_null(strstr(md, "| 1. the multiplier | \\|0.4065+0.2734i\\| = 0.49 | |\n"));
     assert_non_null(strstr(md, "| 2. `a\\|b` | two lines | x |\n"));
@@ -69,7 +69,7 @@ static void html_renders_tables_and_separate_figures(void **state)
 
     snprintf(path, sizeof path, "%s/doc.html", dir);
     assert_html_renders(path);
-    char *html = slurp(path, NULL);
+    char *html = wb_read_file(path, NULL);
     assert_non_null(html);
     assert_non_null(strstr(html, "<title>a &lt;test&gt; &amp; more</title>"));
     assert_non_null(strstr(html, "tr.good{color:green}"));
@@ -134,7 +134,7 @@ static void plplot_figures_keep_their_glyphs(void **state)
     char path[1100];
     snprintf(path, sizeof path, "%s/plots.html", dir);
     assert_html_renders(path);
-    char *html = slurp(path, NULL);
+    char *html = wb_read_file(path, NULL);
     assert_non_null(strstr(html, "id=\"f1-glyph"));
     assert_non_null(strstr(html, "id=\"f2-glyph"));
     free(html);

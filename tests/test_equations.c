@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "walkbench/law.h"
 #include "walkbench/run.h"
 #include "walkbench/walker.h"
@@ -232,7 +232,7 @@ static void energy_conserved_without_contact(void **state)
 }
 
 /* Elastic, frictionless contact (c = 0, mu = 0) is conservative too, roles
- * and all: T + V + the feet's elastic energy (MODEL.md §4). */
+ * and all: T + V + the feet's elastic energy (docs/model.md §4). */
 static void energy_conserved_elastic_frictionless(void **state)
 {
     (void)state;

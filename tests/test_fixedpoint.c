@@ -6,7 +6,7 @@
 
 #include "continuation.h"
 #include "fixedpoint.h"
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 
 /* Table I's period-one fixed point, solved once for the tests below. */
 static wb_fixedpoint table1_fixed_point(void)

@@ -1,4 +1,4 @@
-/* Validation against the literature, beyond the paper (issue 6 §4): with a
+/* Validation against the literature, beyond the paper: with a
  * dominant hip mass, point feet and each leg's mass at its foot, the
  * compliant walker in the stiff-contact limit must approach the rigid,
  * plastic-impact simplest walker of Garcia, Chatterjee, Ruina & Coleman
@@ -20,7 +20,7 @@
 
 #include <cjson/cJSON.h>
 
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "rigid.h"
 #include "walkbench/gait.h"
 
@@ -109,7 +109,7 @@ static void continuation_finds_the_doubling(void **state)
     const char *argv[] = {"walkbench", "fixedpoint", WB_SCENARIO_DIR "/garcia.ini",
                           "--vary", "model.gamma=0.013:0.017:0.001", "--json", NULL};
     assert_int_equal(run_cli(argv, out, NULL, 0), 0);
-    char *text = slurp(out, NULL);
+    char *text = wb_read_file(out, NULL);
     unlink(out);
     assert_non_null(text);
     cJSON *j = cJSON_Parse(text);

@@ -20,7 +20,7 @@ static void body_pose(const wb_desc *d, int leg, const double q[4], double com[3
 
 static double urand(unsigned *seed) { return (double)rand_r(seed) / RAND_MAX; }
 
-/* The round foot through libccd equals MODEL.md §3's analytic result: depth
+/* The round foot through libccd equals docs/model.md §3's analytic result: depth
  * and point to 1e-11 m over random poses (measured worst: 2e-13 m). */
 static void sphere_through_libccd_is_analytic(void **state)
 {

@@ -1,4 +1,4 @@
-/* Tests of the contact law (core/src/law.c) against MODEL.md §4–§5. */
+/* Tests of the contact law (core/src/law.c) against docs/model.md §4–§5. */
 #include "test_util.h"
 
 #include <string.h>
@@ -10,7 +10,7 @@ static wb_contact table1(void)
     return wb_desc_default().contact;
 }
 
-/* The paper's five printed pieces, with MODEL.md §5's errata applied, written
+/* The paper's five printed pieces, with docs/model.md §5's errata applied, written
  * out independently of wb_law_step: the reference the implementation is
  * checked against.  Returns the coefficient mu such that f = mu N. */
 static double paper_mu(const wb_contact *c, double v)
@@ -124,7 +124,7 @@ static wb_contact hollars_table1(void)
 }
 
 /* The curve is Simbody's with vt = vs and uv = 0, at points on both sides
- * of the transition and far out; MODEL.md §5's figures; vd plays no part. */
+ * of the transition and far out; docs/model.md §5's figures; vd plays no part. */
 static void hollars_is_simbodys_formula(void **state)
 {
     (void)state;
@@ -213,7 +213,7 @@ static void normal_force(void **state)
     /* static: k delta^3/2 */
     const double d = 7e-4;
     assert_near(wb_law_normal(&c, d, 0.0, NULL, NULL), c.k * pow(d, 1.5), 1e-12);
-    /* going deeper pushes harder (the dissipative sign, MODEL.md §4) */
+    /* going deeper pushes harder (the dissipative sign, docs/model.md §4) */
     assert_true(wb_law_normal(&c, d, 0.05, NULL, NULL) > wb_law_normal(&c, d, 0.0, NULL, NULL));
     assert_near(wb_law_normal(&c, d, 0.05, NULL, NULL), pow(d, 1.5) * (c.k + c.c * 0.05), 1e-12);
     /* the clamp: leaving faster than k/c = 0.1 m/s, the ground does not pull */

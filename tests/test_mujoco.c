@@ -7,7 +7,7 @@
 
 #include "mujoco/mujoco_engine.h"
 #include "mujoco/mujoco_probe.h"
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "walkbench/law.h"
 #include "walkbench/run.h"
 #include "walkbench/walker.h"

@@ -7,13 +7,13 @@
 
 #include "ode/ode_engine.h"
 #include "ode/ode_probe.h"
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "walkbench/law.h"
 #include "walkbench/run.h"
 #include "walkbench/walker.h"
 
 
-/* ODE's collision and point velocity equal MODEL.md §3's analytic
+/* ODE's collision and point velocity equal docs/model.md §3's analytic
  * penetration, contact point and slip velocity, at states along a walk. */
 static void ode_geometry_is_the_model(void **state)
 {

@@ -1,5 +1,5 @@
 /* Tests of `walkbench paper` (studies/paper.c): it runs the paper's
- * studies and reports every claim of MODEL.md §9 with a verdict and its
+ * studies and reports every claim of docs/model.md §9 with a verdict and its
  * numbers, consistent with the fixed-point analysis run on its own, and
  * the same report with one worker as with two. */
 #include "test_util.h"
@@ -13,7 +13,7 @@
 #include <cjson/cJSON.h>
 
 #include "fixedpoint.h"
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 
 static void paper_reports_every_claim(void **state)
 {
@@ -27,7 +27,7 @@ static void paper_reports_every_claim(void **state)
     assert_int_equal(run_cli(argv, NULL, err, sizeof err), 0);
     char path[1100];
     snprintf(path, sizeof path, "%s/paper.md", dir);
-    char *md = slurp(path, NULL);
+    char *md = wb_read_file(path, NULL);
     assert_non_null(md);
     const char *claims[] = {"| 1. ", "| 2. ", "| 3. ", "| 4a. ", "| 4b. ", "| 5. ", "| 6a. ", "| 6b. ", "| 6c. ", "| 7. "};
     for (size_t i = 0; i < sizeof claims / sizeof claims[0]; ++i) {
@@ -66,17 +66,17 @@ static void paper_reports_every_claim(void **state)
         if (stat(path, &st) != 0 || st.st_size == 0) fail_msg("%s missing", figs[i]);
     }
     snprintf(path, sizeof path, "%s/paper.html", dir);
-    char *html = slurp(path, NULL);
+    char *html = wb_read_file(path, NULL);
     assert_non_null(strstr(html, "<svg"));
     /* it shows in a browser: the claims, engines and rigid-limit tables are
-     * tables, each figure's ids its own (issue 11) */
+     * tables, each figure's ids its own */
     assert_html_renders(path);
     int tables = 0;
     for (const char *t = html; (t = strstr(t, "<table>")); ++t) tables++;
     assert_int_equal(tables, 3);
     /* paper.json: the same claims and verdicts as paper.md */
     snprintf(path, sizeof path, "%s/paper.json", dir);
-    char *js = slurp(path, NULL);
+    char *js = wb_read_file(path, NULL);
     assert_non_null(js);
     cJSON *j = cJSON_Parse(js);
     assert_non_null(j);
@@ -95,8 +95,8 @@ static void paper_reports_every_claim(void **state)
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(cJSON_GetObjectItem(j, "rigid_limit"), "compliant")), 3);
     cJSON_Delete(j);
     free(js);
-    /* one worker gives the same report, byte for byte (issue 6 §5), also
-     * when stopped after five studies and resumed (issue 11: each study is
+    /* one worker gives the same report, byte for byte, also
+     * when stopped after five studies and resumed (each study is
      * journaled as it is done and not run again) */
     char dir1[] = "/tmp/wb_test_paper1_XXXXXX";
     assert_non_null(mkdtemp(dir1));
@@ -107,12 +107,12 @@ static void paper_reports_every_claim(void **state)
     assert_non_null(strstr(err, "stopped by SIGINT: 5 of "));
     assert_non_null(strstr(err, "to resume: walkbench paper"));
     snprintf(path, sizeof path, "%s/paper.md", dir1);
-    assert_null(slurp(path, NULL));
+    assert_null(wb_read_file(path, NULL));
     argv1[6] = "--resume";
     assert_int_equal(run_cli(argv1, NULL, err, sizeof err), 0);
     assert_non_null(strstr(err, "5 done"));
     snprintf(path, sizeof path, "%s/paper.md", dir1);
-    char *md1 = slurp(path, NULL);
+    char *md1 = wb_read_file(path, NULL);
     assert_non_null(md1);
     assert_string_equal(md1, md);
     free(md1);

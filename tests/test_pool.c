@@ -2,8 +2,8 @@
  * process and is collected once, with its result file, whatever the
  * number of workers; a crashed worker is reported with its signal; and
  * the pool waits for its own workers only, leaving the caller's other
- * children to the caller (issue 9, bug 6: it called wait(), which reaps
- * any child of the process).  And of the journaled pool on it
+ * children to the caller (it once called wait(), which reaps any child
+ * of the process).  And of the journaled pool on it
  * (support/jpool.c), as a build without MPI has it: units resumed where
  * their journal ends, a crash's parts journaled, no MPI said so. */
 #include "test_util.h"
@@ -276,7 +276,7 @@ static cJSON *jcollect(void *user, int k, const char *path)
 {
     book *b = user;
     b->from[k] = 0;
-    char *text = slurp(path, NULL);
+    char *text = wb_read_file(path, NULL);
     const int v = text ? atoi(text) : 0;
     free(text);
     return v ? part_entry(b, k, 0, v) : NULL;
@@ -383,7 +383,7 @@ static void journaled_pool_resumes_mid_unit(void **state)
     snprintf(cmd, sizeof cmd, "mkdir -p '%s/progress' && cp '%s/progress/plan.json' '%s/progress/'", c, a, c);
     assert_int_equal(system(cmd), 0);
     snprintf(cmd, sizeof cmd, "%s/progress/journal.jsonl", a);
-    char *text = slurp(cmd, NULL);
+    char *text = wb_read_file(cmd, NULL);
     snprintf(cmd, sizeof cmd, "%s/progress/journal.jsonl", c);
     FILE *f = fopen(cmd, "w");
     assert_true(text && f);

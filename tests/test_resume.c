@@ -27,7 +27,7 @@ static char *read_in(const char *dir, const char *name)
 {
     char path[1200];
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    return slurp(path, NULL);
+    return wb_read_file(path, NULL);
 }
 
 static void sweep_into(const char *dir, int resume, int want_status, char *err, size_t errlen)

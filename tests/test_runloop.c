@@ -1,8 +1,8 @@
 /* Tests of the run loop's crossing logic on the scripted fake engine
  * (fake_engine.h): where the loop puts each crossing of a step and in which
  * order it applies them, the stop after a strike, the steps limit, touches
- * of zero, the progress it reports (issue 9 bug 2) and in which step's peaks
- * a sample just after a heel strike counts (bug 4).
+ * of zero, the progress it reports and in which step's peaks a sample just
+ * after a heel strike counts.
  *
  * Every expectation is computed here from the script and this file's own
  * guard formulas (the sphere foot's delta = r + (l - r) cos theta - y0,
@@ -457,7 +457,7 @@ static void leaving_zero_is_a_crossing(void **state)
     }
 }
 
-/* ---- bug 2: progress with a steps limit ---------------------------------------- */
+/* ---- progress with a steps limit ------------------------------------------------ */
 
 /* The fractions reported: in [0, 1], never decreasing, 1 once and last,
  * at least 0.9 before the end, and now and then (every 1 % at most), not
@@ -499,7 +499,7 @@ static void progress_follows_the_steps_limit(void **state)
     }
 }
 
-/* ---- bug 4: a sample just after a heel strike --------------------------------- */
+/* ---- a sample just after a heel strike ----------------------------------------- */
 
 /* The walking script with 10 N on every loaded foot and a spike of 1000 N on
  * leg 1 from the second heel strike (leg 1's) to the first step end after

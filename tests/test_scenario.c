@@ -92,7 +92,7 @@ static void table1_loads_exactly(void **state)
     assert_near(d2.init.omega2, 0.6477, 0.0);
     assert_near(d2.init.vx0, 0.7951, 0.0);
     assert_near(d2.init.vy0, 0.3162, 0.0);
-    /* MODEL.md §1's check of the conventions: vx0 is leg 1's rolling speed */
+    /* docs/model.md §1's check of the conventions: vx0 is leg 1's rolling speed */
     for (int k = 0; k < 2; ++k) {
         const wb_desc *t = k ? &d2 : &d;
         const double roll = -t->init.omega1 * ((t->leg[0].l - t->leg[0].r) * cos(t->init.theta1) + t->leg[0].r);

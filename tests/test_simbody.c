@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "simbody/simbody_engine.h"
 #include "walkbench/law.h"
 #include "walkbench/walker.h"

@@ -17,7 +17,7 @@ static cJSON *sweep_json(const char *const argv[])
     close(fd);
     char err[4096];
     assert_int_equal(run_cli(argv, out, err, sizeof err), 0);
-    char *text = slurp(out, NULL);
+    char *text = wb_read_file(out, NULL);
     unlink(out);
     assert_non_null(text);
     cJSON *j = cJSON_Parse(text);
@@ -110,7 +110,7 @@ static void mpi_equals_serial(void **state)
              "--vary contact.k=0.8e6:1e6:0.2e6 --steps 20 --discard 10 --continue --json > '%s' 2>/dev/null",
              WB_CLI_PATH, WB_SCENARIO_DIR, out);
     assert_int_equal(system(cmd), 0);
-    char *text = slurp(out, NULL);
+    char *text = wb_read_file(out, NULL);
     unlink(out);
     assert_non_null(text);
     cJSON *b = cJSON_Parse(text);

@@ -5,7 +5,7 @@
 #include <cjson/cJSON.h>
 #include <string.h>
 
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 
 #include <fcntl.h>
 #include <stdlib.h>
@@ -152,11 +152,6 @@ void fixed_spring_documented_failure(const wb_engine_ops *e)
     wb_result_free(&fx);
 }
 
-char *slurp(const char *path, size_t *len)
-{
-    return wb_read_file(path, len);
-}
-
 wb_engine create_engine(const wb_desc *d, const wb_engine_ops *e, double dt, const char *const *params, int n)
 {
     wb_desc dd = *d; /* the engine copies what it needs */
@@ -205,7 +200,7 @@ int lines_in(const char *dir, const char *name)
 {
     char path[4200];
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    char *t = slurp(path, NULL);
+    char *t = wb_read_file(path, NULL);
     int n = 0;
     for (char *p = t; p && *p; ++p) n += *p == '\n';
     free(t);
@@ -358,7 +353,7 @@ int html_problems(const char *html, char *why, size_t n)
 
 void assert_html_renders(const char *path)
 {
-    char *html = slurp(path, NULL);
+    char *html = wb_read_file(path, NULL);
     if (!html) fail_msg("%s: cannot read", path);
     char why[300];
     const int n = html_problems(html, why, sizeof why);

@@ -12,6 +12,7 @@
 #include <cmocka.h>
 
 #include "walkbench/desc.h"
+#include "walkbench/report.h" /* wb_read_file: a whole file, NUL-terminated */
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"
 
@@ -54,10 +55,6 @@ double ref_param(const char *name);
  * receives E(0). */
 double energy_excursion(const wb_desc *d, const wb_engine_ops *e, double dt, double T, double *E0);
 
-/* The whole of the file at path, NUL-terminated (caller frees); *len
- * (nullable) its length.  NULL if it cannot be read. */
-char *slurp(const char *path, size_t *len);
-
 /* The lines of the file dir/name (0 when it cannot be read). */
 int lines_in(const char *dir, const char *name);
 
@@ -66,7 +63,8 @@ double rel_diff(double a, double b);
 
 /* Engine e, at its documented dt, walks Table I for 10 s and agrees with
  * the reference core in steady state: step length and period within 1 %,
- * peak normal force within 5 % (the bars of issues 3 and 4). */
+ * peak normal force within 5 % (the bars every law-following engine meets
+ * at its documented dt: docs/engines.md). */
 void agrees_with_reference(const wb_engine_ops *e);
 
 /* Engine e, a native-fixed mode at its defaults (the spring of the static

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "walkbench/gait.h"
 #include "walkbench/run.h"
 #include "walkbench/walker.h"

@@ -5,7 +5,8 @@
 # build has (or the ones named).  The default objective, except for
 # ode-native-fixed: there the step length and the peak normal force alone,
 # each relative to its error at the static-penetration settings on Table I
-# (-3.20 % and -43.73 %: weights 1/e0^2, 187 to 1) -- issue 14's measure.
+# (-3.20 % and -43.73 %: weights 1/e0^2, 187 to 1) -- the measure of the bar a calibrated ODE contact must meet
+# (both errors at most half the static-penetration ones).
 # From the same start the default objective's local search stops at a worse
 # point of its own objective (Table I S 0.0200 against this fit's 0.0142;
 # docs/studies.md), so this is also the better fit by the default measure.

@@ -4,7 +4,7 @@
  * scenarios (Table I and Table II), with the default objective, optimizer
  * and held-out validation, on two worker processes, as `walkbench
  * calibrate --engine E --jobs 2` runs it; a progress line per evaluation
- * on stderr.  Prints the wall time against the bar (issue 14: within 5
+ * on stderr.  Prints the wall time against the bar (one calibration within 5
  * minutes on 2 cores), the CPU time of the workers, and the machine's load
  * average before and after (the cores are shared: a loaded machine
  * stretches the wall time, not the CPU time).  Exit status 0 within the
@@ -25,7 +25,7 @@
 #include "walkbench/report.h"
 #include "walkbench/scenario.h"
 
-#define BAR_S 300.0 /* issue 14: one calibration within 5 minutes on 2 cores */
+#define BAR_S 300.0 /* the bar: one calibration within 5 minutes on 2 cores */
 
 static double now(void)
 {

@@ -6,8 +6,7 @@
  * real-time factor (median and best wall time of the repetitions, and on
  * the median thread CPU time, which a shared virtual machine's stolen time
  * does not inflate), the gait it
- * walked, and its statistics (CVODE's for the reference core).  The bar of
- * issue 2: the reference core at least 1000x real time on one core at the
+ * walked, and its statistics (CVODE's for the reference core).  The bar: the reference core at least 1000x real time on one core at the
  * default tolerances.  Timings live here, never in tests.
  *
  * usage: bench_engines [SCENARIO] [--engine NAME]... [--time T] [--reps N]

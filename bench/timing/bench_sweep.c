@@ -4,8 +4,8 @@
  * strikes each, every point started from Table I's settled gait (its state
  * 50 ms after its 60th heel strike), run once on one worker process and
  * once on two; then the same slopes by continuation, one chain.  Prints the wall times and the parallel efficiency
- * T1 / (2 T2), and checks that both runs gave the same points.  The bars
- * (issue 6): the diagram in at most 60 s on this 2-core machine, and an
+ * T1 / (2 T2), and checks that both runs gave the same points.  The bars:
+ * the diagram in at most 60 s on this 2-core machine, and an
  * efficiency of at least 90 % at 2 jobs.  Timings live here, never in tests.
  *
  * usage: bench_sweep [SCENARIO]
@@ -16,7 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "sweep.h"
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"

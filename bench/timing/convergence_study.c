@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "reference/reference.h"
+#include "walkbench/reference.h"
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"
 

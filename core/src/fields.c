@@ -24,7 +24,7 @@ static const char *const FRICTION_CURVES[] = {"adams", "hollars", NULL};
 #define FROM(x) .lo = (x), .bounds = WB_LO_CLOSED
 
 /* One leg's five keys: [model]'s for leg 1 (leg 2 too unless [leg2] sets
- * them), [leg2]'s for leg 2.  Defaults: Table I of the paper (MODEL.md §1). */
+ * them), [leg2]'s for leg 2.  Defaults: Table I of the paper (docs/model.md §1). */
 #define LEG_FIELDS(sec, i, req, inh, who, path)                                                        \
     {.section = sec, .key = "m", .type = WB_FIELD_REAL, .offset = AT(leg[i].m), .unit = "kg",        \
      .required = req, .def = 1.0, .inherit = inh, ABOVE(0), .what = "a leg's mass",                \

@@ -1,7 +1,6 @@
 /* walkbench — foot contact geometry (geometry.h), with libccd. */
 #include "walkbench/geometry.h"
 
-#include "walkbench/fields.h"
 
 #include <ccd/ccd.h>
 #include <ccd/vec3.h>
@@ -78,11 +77,6 @@ static void centre_ground(const void *obj, ccd_vec3_t *c)
     ccdVec3Set(c, g->x, -GROUND_HALF, g->z);
 }
 
-const char *wb_foot_shape_name(wb_foot_shape s)
-{
-    return wb_field_choice(WB_FIELD(foot.shape), (int)s);
-}
-
 void wb_foot_centre_local(const wb_desc *d, int leg, double p[3])
 {
     const wb_leg *L = &d->leg[leg];
@@ -145,7 +139,7 @@ int wb_foot_ground_contact(const wb_desc *d, int leg, const double com[3], const
     if (s.kind == WB_FOOT_SPHERE) {
         s.r = d->leg[leg].r;
         if (!use_ccd) {
-            /* MODEL.md §3: the lowest point of the sphere */
+            /* docs/model.md §3: the lowest point of the sphere */
             c->depth = s.r - s.c[1];
             c->point[0] = s.c[0];
             c->point[1] = s.c[1] - s.r;

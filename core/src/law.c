@@ -58,7 +58,7 @@ static double hollars(const wb_contact *c, double v, double *dmu)
 double wb_law_friction_coef(const wb_contact *c, double v, double *dmu)
 {
     if (c->friction == WB_FRICTION_HOLLARS) return hollars(c, v, dmu);
-    /* The five pieces of MODEL.md §5; each STEP is flat outside its interval,
+    /* The five pieces of docs/model.md §5; each STEP is flat outside its interval,
      * so choosing the piece by v is exact at the joints. */
     if (v <= -c->vs)
         return wb_law_step(v, -c->vd, c->mud, -c->vs, c->mus, dmu);

@@ -72,7 +72,7 @@ void wb_walker_add_contact(const wb_desc *d, const wb_pose *p, int i, double N,
     Q[0] += f;
     Q[1] += N;
     /* Virtual work at the foot's material point: its displacement per dtheta
-     * is ((l - r) cos th + r, (l - r) sin th) (MODEL.md §2). */
+     * is ((l - r) cos th + r, (l - r) sin th) (docs/model.md §2). */
     Q[2 + i] += N * a * p->s[i] + f * (a * p->c[i] + L->r);
 }
 

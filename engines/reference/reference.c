@@ -1,4 +1,4 @@
-/* walkbench — the reference core: the paper's 4-DOF equations (MODEL.md §2)
+/* walkbench — the reference core: the paper's 4-DOF equations (docs/model.md §2)
  * integrated by SUNDIALS CVODE (BDF, Newton iteration, dense direct linear
  * solver, analytic Jacobian), every role event and fall condition located by
  * CVODE's root-finding.
@@ -10,7 +10,7 @@
  * jump.  Re-initialising at each event was measured to gain nothing in
  * accuracy and to cost steps (docs/convergence.md).
  */
-#include "reference.h"
+#include "walkbench/reference.h"
 
 #include <cvode/cvode.h>
 #include <math.h>
@@ -64,11 +64,11 @@ static void contact_at(const wb_desc *d, const wb_pose *p, int i, const double *
     if (!want_partials) return;
     const wb_leg *L = &d->leg[i];
     const double a = L->l - L->r, w = qd[WB_TH1 + i], s = p->s[i], c = p->c[i];
-    /* d(delta)/dz, d(delta_dot)/dz, d(vt)/dz (MODEL.md §3). */
+    /* d(delta)/dz, d(delta_dot)/dz, d(vt)/dz (docs/model.md §3). */
     const double ddel[NZ] = {-1.0, -a * s, 0.0, 0.0, 0.0};
     const double drate[NZ] = {0.0, -a * c * w, 0.0, -1.0, -a * s};
     const double dvt[NZ] = {0.0, -a * w * s, 1.0, 0.0, a * c + L->r};
-    /* the chain rule through MODEL.md §3; df/dz grouped as
+    /* the chain rule through docs/model.md §3; df/dz grouped as
      * dmu/dvt dvt/dz N + mu dN/dz, which is df_dvt dvt/dz + df_ddelta
      * ddelta/dz + df_drate drate/dz rounded as this Jacobian always was */
     for (int z = 0; z < NZ; ++z) {

@@ -1,6 +1,6 @@
 /* walkbench — the glue every engine adapter needs, written once.
  *
- * An adapter builds MODEL.md §8's walker in its engine, makes the contact
+ * An adapter builds docs/model.md §8's walker in its engine, makes the contact
  * forces (the law applied as forces, or the engine's own contact set from
  * the law) and reads the state back.  What does not depend on the engine
  * is here, so that a new adapter writes only its engine's calls:
@@ -23,7 +23,7 @@
  *     is the law's own, wb_law_eval_at in law.h.
  *
  * Units are SI throughout: m, s, kg, N, rad.  World frame = the ramp frame
- * of MODEL.md §1: X down the ramp, Y out of it, Z out of the walking plane;
+ * of docs/model.md §1: X down the ramp, Y out of it, Z out of the walking plane;
  * the ground is Y = 0 and its normal points out of the ground.  All
  * functions are pure except for the calls they make through a wb_leg_probe.
  */
@@ -42,7 +42,7 @@ extern "C" {
 
 /* ---- initial state and angles ---------------------------------------------- */
 
-/** A leg's rigid body in the plane (MODEL.md §8: origin at its centre of
+/** A leg's rigid body in the plane (docs/model.md §8: origin at its centre of
  *  mass, rotation about +Z). */
 typedef struct wb_body_state {
     double com[3];  /**< centre of mass in the world [m]; z = 0 */
@@ -55,12 +55,12 @@ typedef struct wb_body_state {
 /** Leg `leg`'s (0 or 1) body at the paper's state (q, qd) [m, rad, m/s,
  *  rad/s]: com = (x0 + c sin th, y0 - c cos th, 0), v = (vx0 + c w cos th,
  *  vy0 + c w sin th, 0), theta = th, omega = w, with th and w the leg's
- *  angle and rate (MODEL.md §8).  Pure. */
+ *  angle and rate (docs/model.md §8).  Pure. */
 void wb_leg_body(const wb_desc *d, int leg, const double q[4], const double qd[4], wb_body_state *b);
 
 /** Leg `leg`'s (0 or 1) body at the description's [initial] state:
  *  com = (x0 + c sin th, y0 - c cos th, 0), v = (vx0 + c w cos th,
- *  vy0 + c w sin th, 0), theta = th, omega = w (MODEL.md §8).  Pure. */
+ *  vy0 + c w sin th, 0), theta = th, omega = w (docs/model.md §8).  Pure. */
 void wb_leg_initial_body(const wb_desc *d, int leg, wb_body_state *b);
 
 /** The angle raw [rad] (e.g. an atan2 of the body's rotation, in
@@ -143,7 +143,7 @@ int wb_law_at_state(const wb_desc *d, int leg, const double q[4], const double q
 #define WB_NATIVE_DELTA_FLOOR 1e-6
 
 /** The law's spring and damper at penetration delta [m], the law
- *  linearized as MODEL.md §4 reads it: kp = k δe^1/2 [N/m],
+ *  linearized as docs/model.md §4 reads it: kp = k δe^1/2 [N/m],
  *  kd = c δe^3/2 [N s/m], so that kp δ + kd δ̇ is the law's N at δe = δ.
  *
  *  The onset policy: δe = max(delta, floor) [m].  At a contact's onset the

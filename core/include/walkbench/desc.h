@@ -1,6 +1,6 @@
 /* walkbench — the walker description.
  *
- * One immutable description of a run: the walker (MODEL.md §1), its contact
+ * One immutable description of a run: the walker (docs/model.md §1), its contact
  * law (§4–§5), the initial state and the run settings.  It is built once
  * (wb_desc_default(), then a scenario file and --set overrides), validated
  * once by wb_desc_validate(), and never changed while engines run it; every
@@ -18,7 +18,7 @@
 extern "C" {
 #endif
 
-/** One straight leg with a round foot (MODEL.md §1). */
+/** One straight leg with a round foot (docs/model.md §1). */
 typedef struct wb_leg {
     double m; /**< mass [kg]; > 0.  Table I: 1 */
     double l; /**< length, hip to the foot's lowest point when the leg is
@@ -35,15 +35,15 @@ typedef struct wb_leg {
 /** The friction curve mu(v) of the law ([contact] friction). */
 typedef enum wb_friction_curve {
     WB_FRICTION_ADAMS = 0, /**< the paper's: ADAMS' cubic steps through
-                                (vs, mus) to (vd, mud) (MODEL.md §5) */
+                                (vs, mus) to (vd, mud) (docs/model.md §5) */
     WB_FRICTION_HOLLARS    /**< Simbody's and OpenSim's, after Hollars, with
                                 the transition velocity vs and no viscous
-                                term (MODEL.md §5's second curve): for
+                                term (docs/model.md §5's second curve): for
                                 comparing an engine whose native friction is
                                 Hollars' with the same law in the reference */
 } wb_friction_curve;
 
-/** The contact law's parameters (MODEL.md §4–§5). */
+/** The contact law's parameters (docs/model.md §4–§5). */
 typedef struct wb_contact {
     double k;   /**< Hertz stiffness [kg m^-1/2 s^-2]; > 0.  Table I: 1e6 */
     double c;   /**< Hertz damping [kg m^-3/2 s^-1]; >= 0.  Table I: 1e7 */
@@ -59,7 +59,7 @@ typedef struct wb_contact {
                       check of the equations); 1 by default */
 } wb_contact;
 
-/** The paper's initial state, in its order (MODEL.md §1). */
+/** The paper's initial state, in its order (docs/model.md §1). */
 typedef struct wb_initial {
     double theta1, theta2; /**< leg angles from -Y towards +X [rad] */
     double x0, y0;         /**< hip position [m] */
@@ -76,7 +76,7 @@ typedef struct wb_run_settings {
     double period_tol; /**< relative tolerance of the period-n test on step
                             length and period [-].  Default 1e-4 */
     double quiet;      /**< the walker has fallen after this long without a
-                            heel strike [s].  Default MODEL.md §7's 3 s; a
+                            heel strike [s].  Default docs/model.md §7's 3 s; a
                             walker in scaled units (g = l = 1, steps of ~4)
                             needs more */
 } wb_run_settings;

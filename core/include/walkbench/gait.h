@@ -1,4 +1,4 @@
-/* walkbench — gait analysis (MODEL.md §7).
+/* walkbench — gait analysis (docs/model.md §7).
  *
  * Fed by the run loop with every heel strike and every sample of the
  * contact forces; computes per-step records and the steady-gait summary.

@@ -2,7 +2,7 @@
  *
  * The forced modes of every engine get a foot's penetration depth, contact
  * normal and contact point from here: for the paper's round foot exactly
- * (MODEL.md §3), for capsule and box feet — for later robot work — by
+ * (docs/model.md §3), for capsule and box feet — for later robot work — by
  * libccd (MPR; why not GJK/EPA: geometry.c) against a box whose top face is the ground
  * plane Y = 0.
  *
@@ -44,11 +44,8 @@ int wb_foot_ground_contact(const wb_desc *d, int leg, const double com[3], const
  *  in the ground; the negative clearance when out), and the X of its
  *  lowest point [m] in *x_low (nullable).  Every shape, exactly: for the
  *  plane ground it is the foot's support point along -Y; for the sphere it
- *  is MODEL.md §3's delta.  The role machine's guards use this.  Pure. */
+ *  is docs/model.md §3's delta.  The role machine's guards use this.  Pure. */
 double wb_foot_penetration(const wb_desc *d, int leg, const double q[4], double *x_low);
-
-/** Name of a foot shape ("sphere", "capsule", "box"). */
-const char *wb_foot_shape_name(wb_foot_shape s);
 
 #ifdef __cplusplus
 }

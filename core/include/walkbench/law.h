@@ -1,4 +1,4 @@
-/* walkbench — the paper's contact law (MODEL.md §4–§5), with its errata.
+/* walkbench — the paper's contact law (docs/model.md §4–§5), with its errata.
  *
  * Pure functions: no state, no side effects, the same answer for the same
  * arguments.  Every engine calls these, unchanged, to force its contact.
@@ -20,7 +20,7 @@ double wb_law_step(double x, double x0, double h0, double x1, double h1, double 
 /** Normal force [N] at penetration delta [m] (> 0: in the ground) and
  *  penetration rate delta_dot [m/s] (> 0: going deeper):
  *    N = max(0, k delta^3/2 + c delta^3/2 delta_dot) for delta > 0, else 0.
- *  The damping sign is MODEL.md §4's dissipative one (the paper prints -);
+ *  The damping sign is docs/model.md §4's dissipative one (the paper prints -);
  *  the clamp means the ground never pulls.  dN_ddelta and dN_drate
  *  (nullable) receive the partial derivatives (0 where N is clamped).  Pure. */
 double wb_law_normal(const wb_contact *c, double delta, double delta_dot,
@@ -29,9 +29,9 @@ double wb_law_normal(const wb_contact *c, double delta, double delta_dot,
 /** Friction coefficient mu(v) [-] at slip velocity v [m/s], by the curve
  *  c->friction; the force is f = mu(v) N, and *dmu (nullable) receives
  *  dmu/dv [s/m].  Pure.
- *  - adams (the paper's, MODEL.md §5): odd, C^1, zero at 0, -mus at v = vs,
+ *  - adams (the paper's, docs/model.md §5): odd, C^1, zero at 0, -mus at v = vs,
  *    -mud for v >= vd (it opposes the slip).
- *  - hollars (Simbody 3.7's HuntCrossleyForce, MODEL.md §5's second curve):
+ *  - hollars (Simbody 3.7's HuntCrossleyForce, docs/model.md §5's second curve):
  *    with u = |v| / vs, mu = -sign(v) min(u, 1) (mud + 2 (mus - mud) /
  *    (1 + u^2)); odd, continuous, zero at 0, -mus at v = vs, tending to -mud
  *    as |v| grows, vd unused; Simbody's transition velocity is vs and its

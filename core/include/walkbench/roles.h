@@ -1,4 +1,4 @@
-/* walkbench — the stance/swing role machine (MODEL.md §6) and the fall
+/* walkbench — the stance/swing role machine (docs/model.md §6) and the fall
  * conditions (§7), as guard functions whose crossings are events.
  *
  * One implementation for every engine.  An engine with root-finding (the
@@ -28,7 +28,7 @@ enum {
     WB_NGUARDS = 5
 };
 
-/** MODEL.md §7's time without a heel strike after which the walker has
+/** docs/model.md §7's time without a heel strike after which the walker has
  *  fallen [s]: the default of [run] quiet. */
 #define WB_QUIET_LIMIT 3.0
 
@@ -58,7 +58,7 @@ typedef enum wb_event_kind {
 /** Whether the contact law acts on leg i's foot whenever it is in the
  *  ground: a stance leg, or a ready swing leg.  A ready leg's foot is out of
  *  the ground until its heel strike, so this applies force to stance legs
- *  only, exactly as MODEL.md §6 says; but the force law of a leg then never
+ *  only, exactly as docs/model.md §6 says; but the force law of a leg then never
  *  changes at an event where it would jump, and an integrator need not
  *  restart at lift-off or heel strike (docs/model.md, "Roles"). */
 static inline int wb_roles_loaded(const wb_roles *r, int i)
@@ -66,7 +66,7 @@ static inline int wb_roles_loaded(const wb_roles *r, int i)
     return r->role[i] == WB_STANCE || r->ready[i];
 }
 
-/** Roles at t = 0 (MODEL.md §6 rule 1 and 3). */
+/** Roles at t = 0 (docs/model.md §6 rule 1 and 3). */
 void wb_roles_init(wb_roles *r, const wb_desc *d, const double q[4]);
 
 /** Evaluates the guards at time t [s] and coordinates q.  Pure. */

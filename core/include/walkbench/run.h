@@ -57,7 +57,7 @@ typedef struct wb_run_opts {
 /** The verdict and figures of one run. */
 typedef struct wb_result {
     char engine[32];
-    int fell;                 /**< the walker fell (MODEL.md §7) */
+    int fell;                 /**< the walker fell (docs/model.md §7) */
     char fall_reason[64];     /**< "hip_below_half_leg", "no_heel_strike",
                                    "nonpositive_step", or "" */
     double fall_time;         /**< [s], NaN if it did not fall */

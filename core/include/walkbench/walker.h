@@ -1,4 +1,4 @@
-/* walkbench — the walker's kinematics and Lagrangian (MODEL.md §2–§3).
+/* walkbench — the walker's kinematics and Lagrangian (docs/model.md §2–§3).
  *
  * Generalized coordinates q = (x0, y0, theta1, theta2) [m, m, rad, rad] and
  * their rates qd [m/s, m/s, rad/s, rad/s].  Leg indices are 0 and 1 (the
@@ -25,7 +25,7 @@ typedef struct wb_pose {
     double sg, cg;     /**< sin and cos of the slope gamma */
 } wb_pose;
 
-/** Contact kinematics of one foot (MODEL.md §3). */
+/** Contact kinematics of one foot (docs/model.md §3). */
 typedef struct wb_foot {
     double delta;     /**< penetration [m]; > 0 in the ground */
     double delta_dot; /**< its rate [m/s]; > 0 going deeper */
