@@ -107,33 +107,16 @@ static void bullet_mb_forced_impulse_is_F_h(void **state)
 
 /* ---- native: walks, and the read-back force against the law -------------- */
 
-typedef struct fidelity {
-    const wb_desc *d;
-    double sum_sq;
-    int n;
-} fidelity;
-
-static void watch_fidelity(void *user, const wb_sample *s)
-{
-    fidelity *F = user;
-    for (int i = 0; i < 2; ++i) {
-        const double law = wb_law_normal(&F->d->contact, s->foot[i].delta, s->foot[i].delta_dot, NULL, NULL);
-        if (s->role[i] != WB_STANCE || !(law > 1.0)) continue; /* the contact phases */
-        F->sum_sq += (s->foot[i].N - law) * (s->foot[i].N - law) / (law * law);
-        F->n++;
-    }
-}
-
 static double native_rms(const wb_engine_ops *e, double dt)
 {
     const char *sets[] = {"run.output_dt=0"};
     const wb_desc d = load_scenario("table1.ini", sets, 1);
-    fidelity F = {&d, 0, 0};
-    wb_result r = run_engine(&d, e, dt, 3.0, watch_fidelity, &F);
+    wb_fidelity F = {.law = &d.contact};
+    wb_result r = run_engine(&d, e, dt, 3.0, wb_fidelity_sample, &F);
     assert_false(r.fell);
     wb_result_free(&r);
     assert_true(F.n > 200);
-    return sqrt(F.sum_sq / F.n);
+    return wb_fidelity_rms(&F);
 }
 
 /* The native modes walk Table I and agree with the reference like the

@@ -103,18 +103,9 @@ static void exact_zero_guard_does_not_stop_the_run(void **state)
 static void continuation_finds_the_doubling(void **state)
 {
     (void)state;
-    char out[] = "/tmp/wb_test_garcia_XXXXXX";
-    const int fd = mkstemp(out);
-    assert_true(fd >= 0);
     const char *argv[] = {"walkbench", "fixedpoint", WB_SCENARIO_DIR "/garcia.ini",
                           "--vary", "model.gamma=0.013:0.017:0.001", "--json", NULL};
-    assert_int_equal(run_cli(argv, out, NULL, 0), 0);
-    char *text = wb_read_file(out, NULL);
-    unlink(out);
-    assert_non_null(text);
-    cJSON *j = cJSON_Parse(text);
-    free(text);
-    assert_non_null(j);
+    cJSON *j = cli_json(argv);
     const cJSON *ev = cJSON_GetObjectItem(j, "events");
     assert_int_equal(cJSON_GetArraySize(ev), 1);
     const cJSON *e0 = cJSON_GetArrayItem(ev, 0);

@@ -247,32 +247,15 @@ static void native_samples(const wb_desc *d, const wb_engine_ops *e, const char 
     *rms = *n ? sqrt(sum_sq / *n) : NAN;
 }
 
-/* The harness's law fidelity (bench/harness/harness.c) over a run. */
-typedef struct fidelity {
-    const wb_desc *d;
-    double sum_sq;
-    int n;
-} fidelity;
-
-static void observe_fidelity(void *user, const wb_sample *s)
-{
-    fidelity *f = user;
-    for (int i = 0; i < 2; ++i) {
-        const double law = wb_law_normal(&f->d->contact, s->foot[i].delta, s->foot[i].delta_dot, NULL, NULL);
-        if (s->role[i] != WB_STANCE || !(law > 1.0)) continue;
-        f->sum_sq += (s->foot[i].N - law) * (s->foot[i].N - law) / (law * law);
-        f->n++;
-    }
-}
-
+/* The harness's law fidelity (run.h's wb_fidelity) over a run. */
 static double run_fidelity(const wb_desc *d, const wb_engine_ops *e, double T)
 {
-    fidelity f = {d, 0.0, 0};
-    wb_result r = run_engine(d, e, 0, T, observe_fidelity, &f);
+    wb_fidelity f = {.law = &d->contact};
+    wb_result r = run_engine(d, e, 0, T, wb_fidelity_sample, &f);
     assert_false(r.fell);
     wb_result_free(&r);
     assert_true(f.n > 1000);
-    return sqrt(f.sum_sq / f.n);
+    return wb_fidelity_rms(&f);
 }
 
 /* The read-back force (mj_contactForce, turned into the world by the

@@ -158,25 +158,6 @@ static void simbody_native_forces_at_start_follow_the_roles(void **state)
 
 /* ---- law fidelity over a walk ----------------------------------------------- */
 
-typedef struct fidelity {
-    const wb_desc *d;
-    double sum_sq, worst;
-    int n;
-} fidelity;
-
-static void watch_fidelity(void *user, const wb_sample *s)
-{
-    fidelity *F = user;
-    for (int i = 0; i < 2; ++i) {
-        const double law = wb_law_normal(&F->d->contact, s->foot[i].delta, s->foot[i].delta_dot, NULL, NULL);
-        if (s->role[i] != WB_STANCE || !(law > 1.0)) continue; /* the contact phases, as the bench */
-        const double e = (s->foot[i].N - law) / law;
-        F->sum_sq += e * e;
-        F->worst = fmax(F->worst, fabs(e));
-        F->n++;
-    }
-}
-
 /* simbody-native's normal force, read back from its Hunt-Crossley element,
  * against the law at the penetration and rate it saw: <= 1e-6 RMS (a
  * native contact that is the law, to a millionth) over every sample of
@@ -188,11 +169,11 @@ static void simbody_native_law_fidelity(void **state)
     for (int k = 0; k < 2; ++k) {
         const char *sets[] = {"run.output_dt=0", "contact.friction=hollars"};
         const wb_desc d = load_scenario(scen[k], sets, 2);
-        fidelity F = {&d, 0, 0, 0};
-        wb_result r = run_engine(&d, &wb_engine_simbody_native, 0, 10.0, watch_fidelity, &F);
+        wb_fidelity F = {.law = &d.contact};
+        wb_result r = run_engine(&d, &wb_engine_simbody_native, 0, 10.0, wb_fidelity_sample, &F);
         assert_false(r.fell);
         wb_result_free(&r);
-        const double rms = sqrt(F.sum_sq / F.n);
+        const double rms = wb_fidelity_rms(&F);
         print_message("%s: simbody-native normal force against the law: RMS %.3g, worst %.3g over %d samples\n",
                       scen[k], rms, F.worst, F.n);
         assert_true(F.n > 1000);

@@ -9,23 +9,6 @@
 
 #include "sweep.h"
 
-static cJSON *sweep_json(const char *const argv[])
-{
-    char out[] = "/tmp/wb_test_sweep_XXXXXX";
-    const int fd = mkstemp(out);
-    assert_true(fd >= 0);
-    close(fd);
-    char err[4096];
-    assert_int_equal(run_cli(argv, out, err, sizeof err), 0);
-    char *text = wb_read_file(out, NULL);
-    unlink(out);
-    assert_non_null(text);
-    cJSON *j = cJSON_Parse(text);
-    free(text);
-    assert_non_null(j);
-    return j;
-}
-
 static double point_length(const cJSON *j, int i)
 {
     const cJSON *pt = cJSON_GetArrayItem(cJSON_GetObjectItem(j, "points"), i);
@@ -45,7 +28,7 @@ static void continuation_matches_separate_runs(void **state)
     (void)state;
     const char *cont[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary",
                           "model.gamma=0.02:0.03:0.005", "--continue", "--json", NULL};
-    cJSON *c = sweep_json(cont);
+    cJSON *c = cli_json(cont);
     /* separate runs: a two-point chain from gamma = 0.02 straight to the
      * target gamma starts the target's point from Table I's settled state
      * (for 0.02 itself: Table I's own walk) */
@@ -55,7 +38,7 @@ static void continuation_matches_separate_runs(void **state)
         snprintf(vary, sizeof vary, "model.gamma=0.02:%.3f:%.3f", gammas[k], k ? gammas[k] - 0.02 : 1.0);
         const char *sep[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary", vary,
                              "--continue", "--json", NULL};
-        cJSON *s = sweep_json(sep);
+        cJSON *s = cli_json(sep);
         const int last = cJSON_GetArraySize(cJSON_GetObjectItem(s, "points")) - 1;
         const double Lc = point_length(c, k), Ls = point_length(s, last);
         print_message("gamma %.3f: continuation %.7f m, from Table I's settled state %.7f m\n", gammas[k], Lc, Ls);
@@ -75,7 +58,7 @@ static void jobs_do_not_change_results(void **state)
                         "--vary", "contact.k=0.8e6:1e6:0.2e6", "--steps", "20", "--discard", "10", "--jobs", "1", "--json", NULL};
     const char *a2[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary", "model.gamma=0.015:0.025:0.005",
                         "--vary", "contact.k=0.8e6:1e6:0.2e6", "--steps", "20", "--discard", "10", "--jobs", "2", "--json", NULL};
-    cJSON *x = sweep_json(a1), *y = sweep_json(a2);
+    cJSON *x = cli_json(a1), *y = cli_json(a2);
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(x, "points")), 6);
     assert_true(cJSON_Compare(cJSON_GetObjectItem(x, "points"), cJSON_GetObjectItem(y, "points"), 1));
     /* each point records steps 11..20 */
@@ -94,7 +77,7 @@ static void mpi_equals_serial(void **state)
     const char *serial[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--vary", "model.gamma=0.02:0.03:0.005",
                             "--vary", "contact.k=0.8e6:1e6:0.2e6", "--steps", "20", "--discard", "10",
                             "--continue", "--json", NULL};
-    cJSON *a = sweep_json(serial);
+    cJSON *a = cli_json(serial);
     char out[] = "/tmp/wb_test_mpi_XXXXXX";
     const int fd = mkstemp(out);
     assert_true(fd >= 0);
@@ -110,12 +93,8 @@ static void mpi_equals_serial(void **state)
              "--vary contact.k=0.8e6:1e6:0.2e6 --steps 20 --discard 10 --continue --json > '%s' 2>/dev/null",
              WB_CLI_PATH, WB_SCENARIO_DIR, out);
     assert_int_equal(system(cmd), 0);
-    char *text = wb_read_file(out, NULL);
+    cJSON *b = read_json(out);
     unlink(out);
-    assert_non_null(text);
-    cJSON *b = cJSON_Parse(text);
-    free(text);
-    assert_non_null(b);
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(b, "points")), 6);
     assert_true(cJSON_Compare(cJSON_GetObjectItem(a, "points"), cJSON_GetObjectItem(b, "points"), 1));
     cJSON_Delete(a);

@@ -113,6 +113,33 @@ int run_cli(const char *const argv[], const char *stdout_path, char *errbuf, siz
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+cJSON *read_json(const char *path)
+{
+    char *text = wb_read_file(path, NULL);
+    if (!text) fail_msg("%s: cannot be read", path);
+    cJSON *j = cJSON_Parse(text);
+    free(text);
+    if (!j) fail_msg("%s: not JSON", path);
+    return j;
+}
+
+cJSON *cli_json(const char *const argv[])
+{
+    char out[] = "/tmp/wb_test_json_XXXXXX";
+    const int fd = mkstemp(out);
+    assert_true(fd >= 0);
+    close(fd);
+    char err[4096];
+    const int rc = run_cli(argv, out, err, sizeof err);
+    if (rc != 0) {
+        unlink(out);
+        fail_msg("walkbench %s: exit status %d: %s", argv[1], rc, err);
+    }
+    cJSON *j = read_json(out);
+    unlink(out);
+    return j;
+}
+
 double rel_diff(double a, double b)
 {
     return fabs(a - b) / fabs(b);

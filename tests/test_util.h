@@ -78,6 +78,15 @@ void fixed_spring_documented_failure(const wb_engine_ops *e);
  * its exit status (-1 if it did not exit). */
 int run_cli(const char *const argv[], const char *stdout_path, char *errbuf, size_t errlen);
 
+/* The file at path parsed as JSON (caller frees with cJSON_Delete); fails
+ * the test if it cannot be read or is not JSON. */
+struct cJSON *read_json(const char *path);
+
+/* Runs the walkbench CLI with argv (argv[0] ignored), which must exit 0,
+ * and parses what it printed as JSON (caller frees); fails the test
+ * otherwise, with what the CLI said on stderr. */
+struct cJSON *cli_json(const char *const argv[]);
+
 /* Removes the directory dir and all it holds; fails the test if it cannot. */
 void remove_tree(const char *dir);
 

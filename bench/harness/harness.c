@@ -37,11 +37,9 @@ typedef struct job {
 } job;
 
 typedef struct observer {
-    const wb_desc *d;
     int native;
     double t_keep; /* keep trajectory samples from here on */
-    double sum_sq;
-    int n;
+    wb_fidelity fid; /* native modes: the law fidelity */
     double *traj;
     int ntraj, cap;
     double strike_t[WB_BENCH_MAX_STRIKES];
@@ -52,16 +50,7 @@ typedef struct observer {
 static void observe(void *user, const wb_sample *s)
 {
     observer *o = user;
-    if (o->native)
-        for (int i = 0; i < 2; ++i) {
-            /* the contact phases: a stance foot where the law, at the
-             * engine's own penetration and rate, carries more than 1 N (a
-             * swing foot passes through the ground without force) */
-            const double law = wb_law_normal(&o->d->contact, s->foot[i].delta, s->foot[i].delta_dot, NULL, NULL);
-            if (s->role[i] != WB_STANCE || !(law > 1.0)) continue;
-            o->sum_sq += (s->foot[i].N - law) * (s->foot[i].N - law) / (law * law);
-            o->n++;
-        }
+    if (o->native) wb_fidelity_sample(&o->fid, s);
     if (s->event == WB_EV_HEEL_STRIKE) {
         if (o->nstrikes == WB_BENCH_MAX_STRIKES) {
             memmove(o->strike_t, o->strike_t + 1, (WB_BENCH_MAX_STRIKES - 1) * sizeof o->strike_t[0]);
@@ -121,7 +110,7 @@ static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, w
     row->cycle_spread = row->friction_tv = row->tv_ratio = NAN;
     observer o;
     memset(&o, 0, sizeof o);
-    o.d = d;
+    o.fid.law = &d->contact;
     o.native = (j->engine->flags & WB_ENGINE_NATIVE_FORCE) != 0;
     o.t_keep = plan->time - WB_BENCH_TRAJ_SPAN;
     wb_run_opts ro = wb_run_opts_default();
@@ -165,8 +154,8 @@ static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, w
     row->sim_time = r.sim_time;
     row->wall_time = r.wall_time;
     row->cpu_time = r.cpu_time;
-    if (o.native && o.n > 0) row->fidelity = sqrt(o.sum_sq / o.n);
-    row->fidelity_samples = o.n;
+    if (o.native && o.fid.n > 0) row->fidelity = wb_fidelity_rms(&o.fid);
+    row->fidelity_samples = o.fid.n;
     row->nstrikes = o.nstrikes;
     memcpy(row->strike_t, o.strike_t, sizeof o.strike_t);
     memcpy(row->strike_leg, o.strike_leg, sizeof o.strike_leg);

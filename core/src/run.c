@@ -48,6 +48,23 @@ double wb_total_energy(const wb_desc *d, const wb_roles *r, const double q[4],
     return E;
 }
 
+void wb_fidelity_sample(void *user, const wb_sample *s)
+{
+    wb_fidelity *f = user;
+    for (int i = 0; i < 2; ++i) {
+        const double law = wb_law_normal(f->law, s->foot[i].delta, s->foot[i].delta_dot, NULL, NULL);
+        if (s->role[i] != WB_STANCE || !(law > 1.0)) continue;
+        f->sum_sq += (s->foot[i].N - law) * (s->foot[i].N - law) / (law * law);
+        f->worst = fmax(f->worst, fabs(s->foot[i].N - law) / law);
+        f->n++;
+    }
+}
+
+double wb_fidelity_rms(const wb_fidelity *f)
+{
+    return f->n > 0 ? sqrt(f->sum_sq / f->n) : NAN;
+}
+
 void wb_result_free(wb_result *res)
 {
     wb_gait_free(&res->gait);

@@ -100,6 +100,25 @@ int wb_run_engine(wb_engine *e, const wb_desc *d, const wb_run_opts *ro, wb_resu
 
 void wb_result_free(wb_result *res);
 
+/** A native contact's fidelity to the law over a run, as the bench reports
+ *  it: the relative difference of each reported normal force from the law
+ *  at the engine's own penetration and rate, (N - law) / law, over the
+ *  contact phases -- a stance foot where that law carries more than 1 N (a
+ *  swing foot passes through the ground without force).  Start from
+ *  {.law = &d->contact}. */
+typedef struct wb_fidelity {
+    const wb_contact *law; /**< the law compared with */
+    double sum_sq;         /**< sum of the squared relative differences */
+    double worst;          /**< their largest magnitude */
+    int n;                 /**< samples counted */
+} wb_fidelity;
+
+/** Counts sample s's feet into the wb_fidelity user: a wb_sample_fn. */
+void wb_fidelity_sample(void *user, const wb_sample *s);
+
+/** The RMS relative difference of f's samples; NaN with none. */
+double wb_fidelity_rms(const wb_fidelity *f);
+
 /** Total energy [J]: kinetic, gravity, and the elastic energy of the feet
  *  in stance (with q, qd and roles as given). */
 double wb_total_energy(const wb_desc *d, const wb_roles *r, const double q[4],
