@@ -9,7 +9,8 @@
 #   tools/setup.sh build     install what is missing and build (no run)
 #
 # Environment: BUILD_DIR (default build), WALKBENCH_CMAKE_ARGS (extra
-# arguments to cmake's configure step, e.g. -DWALKBENCH_SANITIZE=ON).
+# arguments to cmake's configure step, e.g. -DWALKBENCH_SANITIZE=ON or
+# -DWALKBENCH_WITH_DART=OFF).
 set -euo pipefail
 
 mode=${1:-main}
@@ -80,6 +81,10 @@ fi
 sundials_args=()
 if [ -f "$sundials_prefix/lib/cmake/sundials/SUNDIALSConfig.cmake" ]; then
   sundials_args=(-DSUNDIALS_DIR="$sundials_prefix/lib/cmake/sundials")
+else
+  # Simbody needs the static CVODE (CMakeLists.txt refuses it otherwise)
+  echo "setup: without the static CVODE the Simbody engines are left out" >&2
+  sundials_args=(-DWALKBENCH_WITH_SIMBODY=OFF)
 fi
 
 # ---- 3. build -------------------------------------------------------------------
