@@ -115,7 +115,7 @@ static void dump_and_keys(void **state)
     assert_true(fd >= 0);
     close(fd);
     const char *argv[] = {"walkbench", "dump", WB_SCENARIO_DIR "/garcia.ini", "--set", "model.gamma=0.015",
-                          "--set", "engine.ode-forced.dt=2e-5", NULL};
+                          "--set", "engine.reference.rtol=1e-7", NULL}; /* the engine every build has */
     assert_int_equal(run_cli(argv, path, NULL, 0), 0);
     const char *sets[] = {"model.gamma=0.015"};
     const wb_desc want = load_scenario("garcia.ini", sets, 1);
@@ -124,7 +124,7 @@ static void dump_and_keys(void **state)
     assert_int_equal(wb_scenario_load(path, NULL, 0, &got, &err), WB_OK);
     assert_memory_equal(&got, &want, offsetof(wb_desc, run) + sizeof want.run);
     assert_int_equal(got.nsettings, 1);
-    assert_string_equal(got.settings[0].value, "2e-5");
+    assert_string_equal(got.settings[0].value, "1e-7");
     const char *bad[] = {"walkbench", "dump", WB_SCENARIO_DIR "/garcia.ini", "--sett", "x", NULL};
     assert_int_equal(run_cli(bad, NULL, NULL, 0), 2);
     const char *keys[] = {"walkbench", "keys", NULL};
