@@ -54,6 +54,15 @@ static int has_own_contact(const wb_engine_ops *e)
     return e->mode == WB_MODE_NATIVE_FIXED || e->mode == WB_MODE_DEFAULT;
 }
 
+/* Table I, and its roles at the initial state into *roles. */
+static wb_desc table1_at_start(wb_roles *roles)
+{
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const double q[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
+    wb_roles_init(roles, &d, q);
+    return d;
+}
+
 /* ---- a walk driven by hand, to see the engine's content ------------------- */
 
 typedef void (*walk_fn)(void *user, const wb_engine *e, const wb_roles *roles, double t, const double q[4]);
@@ -239,17 +248,16 @@ static void forces_contract(void **state)
  * reference's geometry (penetration, its rate, the slip velocity) to the
  * round-off of building bodies from q: 1e-9 (m, m/s).  A law mode's forces
  * are then the law's (a forced mode once reported zero force before its
- * first step): N and f within 1 % of the reference's.  A native mode's contract before the first step is its own
- * contact model at that state (engine.h), which the law need not be
+ * first step): N and f within 1 % of the reference's.  A native mode's
+ * contract before the first step is its own contact model at that state
+ * (engine.h), which the law need not be
  * (native-fixed's spring gives 20.4 N where the law gives 18.5 N), so only
  * the geometry and the contract of forces_contract() are asked of it. */
 static void forces_at_t0(void **state)
 {
     const wb_engine_ops *e = *state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    const double q[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
     wb_roles roles;
-    wb_roles_init(&roles, &d, q);
+    const wb_desc d = table1_at_start(&roles);
     wb_engine ref = create_engine(&d, &wb_engine_reference, 0, NULL, 0);
     wb_engine eng = create_engine(&d, e, 0, NULL, 0);
     wb_foot_force R[2], F[2];
@@ -451,12 +459,10 @@ static void step_beside(wb_engine *eng, wb_engine *other, const wb_roles *roles,
 static void independent_instances(void **state)
 {
     const wb_engine_ops *e = *state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_roles roles;
+    const wb_desc d = table1_at_start(&roles);
     const char *steeper[] = {"model.gamma=0.03"};
     const wb_desc d2 = load_scenario("table1.ini", steeper, 1);
-    const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
-    wb_roles roles;
-    wb_roles_init(&roles, &d, q0);
     double t[2], q[2][4], qd[2][4];
     wb_engine alone = create_engine(&d, e, 0, NULL, 0);
     step_beside(&alone, NULL, &roles, 0.5, &t[0], q[0], qd[0]);
@@ -572,10 +578,8 @@ static const double QD_FAR[4] = {0.3, -0.1, 1.0, -2.0};
 static void set_state_reads_back(void **state)
 {
     const wb_engine_ops *e = *state;
-    const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    const double q0[4] = {d.init.x0, d.init.y0, d.init.theta1, d.init.theta2};
     wb_roles roles;
-    wb_roles_init(&roles, &d, q0);
+    const wb_desc d = table1_at_start(&roles);
     double worst = 0;
     for (int k = 0; k < 3; ++k) {
         wb_engine eng = create_engine(&d, e, 0, NULL, 0);

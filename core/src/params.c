@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -18,6 +19,24 @@ int wb_param_index(const wb_engine_ops *e, const char *name)
     for (int i = 0; i < e->nparams; ++i)
         if (strcmp(e->params[i].name, name) == 0) return i;
     return -1;
+}
+
+int wb_param_put(const wb_engine_ops *e, wb_params *p, const char *name, double v)
+{
+    const int i = wb_param_index(e, name);
+    if (i < 0) return -1;
+    p->v[i] = v;
+    p->given[i] = 1;
+    return i;
+}
+
+wb_snippet *wb_snippet_next(wb_snippet out[], int *n, int max, const char *lang)
+{
+    if (*n >= max) return NULL;
+    wb_snippet *sn = &out[(*n)++];
+    memset(sn, 0, sizeof *sn);
+    snprintf(sn->lang, sizeof sn->lang, "%s", lang);
+    return sn;
 }
 
 double wb_engine_default_dt(const wb_engine_ops *e)

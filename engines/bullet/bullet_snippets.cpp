@@ -20,10 +20,9 @@ extern "C" {
 int bta_snippets(const void *content, wb_snippet *out, int max)
 {
     const bta::Engine *E = static_cast<const bta::Engine *>(content);
-    if (max < 1) return 0;
-    wb_snippet *sn = &out[0];
-    std::memset(sn, 0, sizeof *sn);
-    std::snprintf(sn->lang, sizeof sn->lang, "cpp");
+    int n = 0;
+    wb_snippet *sn = wb_snippet_next(out, &n, max, "cpp");
+    if (!sn) return 0;
     std::snprintf(sn->title, sizeof sn->title, "Bullet: setContactStiffnessAndDamping on the foot, once");
     std::snprintf(sn->text, sizeof sn->text,
                   "// Bullet, double precision, one substep of dt = %s s per step: world->stepSimulation(dt, 0)\n"
@@ -37,7 +36,7 @@ int bta_snippets(const void *content, wb_snippet *out, int max)
     std::snprintf(sn->note, sizeof sn->note,
                   "foot: the btRigidBody (or a multibody's btMultiBodyLinkCollider) of the leg. Bullet makes "
                   "ERP and CFM from them at the solver's step exactly as ODE does.");
-    return 1;
+    return n;
 }
 
 // dt from "dt = ", kp and kd from the foot's setContactStiffnessAndDamping
@@ -52,12 +51,7 @@ int bta_snippet_read(const wb_engine_ops *self, const wb_snippet *sn, wb_params 
         wb_text_number_after(at, ", ", &v[2]))
         return wb_fail(err, WB_ERR_INPUT, "%s: a number is missing", sn->title);
     static const char *const names[3] = {"dt", "kp", "kd"};
-    for (int k = 0; k < 3; ++k) {
-        const int i = wb_param_index(self, names[k]);
-        if (i < 0) continue;
-        p->v[i] = v[k];
-        p->given[i] = 1;
-    }
+    for (int k = 0; k < 3; ++k) wb_param_put(self, p, names[k], v[k]);
     return WB_OK;
 }
 

@@ -121,13 +121,12 @@ int mja_snippets(const void *content, wb_snippet *out, int max)
     wb_native_const c[MAX_CONSTS];
     const int nc = mja_native_constants(content, c, MAX_CONSTS);
     int n = 0;
-    for (int standard = 0; standard < 2 && n < max; ++standard) {
-        wb_snippet *sn = &out[n];
-        memset(sn, 0, sizeof *sn);
-        snprintf(sn->lang, sizeof sn->lang, "xml");
+    for (int standard = 0; standard < 2; ++standard) {
+        wb_snippet *sn = wb_snippet_next(out, &n, max, "xml");
+        if (!sn) break;
         snprintf(sn->title, sizeof sn->title, "MuJoCo: MJCF of the feet, solref in %s form",
                  standard ? "standard (timeconst, dampratio)" : "direct (-stiffness, -damping)");
-        if (mjcf_snippet(sn, standard, c, nc, E->kp0, E->kd0) == 0) n++;
+        if (mjcf_snippet(sn, standard, c, nc, E->kp0, E->kd0) != 0) n--; /* not written: the slot is free again */
     }
     return n;
 }
@@ -167,11 +166,6 @@ int mja_snippet_read(const wb_engine_ops *self, const wb_snippet *sn, wb_params 
     /* what it carries, by the parameters' names in self's table */
     static const char *const names[8] = {"dt", "kp", "kd", "dmin", "dmax", "width", "midpoint", "power"};
     const double v[8] = {dt, kp[0], kd[0], imp[0][0], imp[0][1], imp[0][2], imp[0][3], imp[0][4]};
-    for (int k = 0; k < 8; ++k) {
-        const int i = wb_param_index(self, names[k]);
-        if (i < 0) continue;
-        p->v[i] = v[k];
-        p->given[i] = 1;
-    }
+    for (int k = 0; k < 8; ++k) wb_param_put(self, p, names[k], v[k]);
     return WB_OK;
 }

@@ -27,15 +27,6 @@ static void sdf_surface(char *buf, size_t len, const char *comment, const char *
              comment, ode, rest ? rest : "");
 }
 
-static wb_snippet *next(wb_snippet out[], int *n, int max, const char *lang)
-{
-    if (*n >= max) return NULL;
-    wb_snippet *sn = &out[(*n)++];
-    memset(sn, 0, sizeof *sn);
-    snprintf(sn->lang, sizeof sn->lang, "%s", lang);
-    return sn;
-}
-
 int ode_snippets(const void *content, wb_snippet *out, int max)
 {
     const ode_eng *E = content;
@@ -46,7 +37,7 @@ int ode_snippets(const void *content, wb_snippet *out, int max)
     const char *(*num)(double) = wb_number_text;
     int n = 0;
     wb_snippet *sn;
-    if ((sn = next(out, &n, max, "c"))) {
+    if ((sn = wb_snippet_next(out, &n, max, "c"))) {
         snprintf(sn->title, sizeof sn->title, "ODE: each foot contact's dSurfaceParameters");
         snprintf(sn->text, sizeof sn->text,
                  "/* ODE, double precision, dWorldStep with a fixed step dt = %s s:\n"
@@ -68,7 +59,7 @@ int ode_snippets(const void *content, wb_snippet *out, int max)
                  "ERP/CFM (dWorldSetERP/CFM) act on the other joints only. The cap cuts the spring's force "
                  "to (dt kp + kd) max_vel = %.4g N.", (dt * kp + kd) * mv);
     }
-    if ((sn = next(out, &n, max, "xml"))) {
+    if ((sn = wb_snippet_next(out, &n, max, "xml"))) {
         snprintf(sn->title, sizeof sn->title, "Gazebo classic (ODE): SDF <surface> of the foot's <collision>, kp/kd");
         char comment[128], ode[256], rest[128];
         snprintf(comment, sizeof comment, "<physics type=\"ode\"><max_step_size>%s</max_step_size>: the foot's "
@@ -90,7 +81,7 @@ int ode_snippets(const void *content, wb_snippet *out, int max)
                  "surfaces' (SDF defaults 0.01 m/s, 0), cut to the world's <contact_max_correcting_vel> "
                  "(100) and <contact_surface_layer> (0.001 m): hence the ground's.");
     }
-    if ((sn = next(out, &n, max, "xml"))) {
+    if ((sn = wb_snippet_next(out, &n, max, "xml"))) {
         snprintf(sn->title, sizeof sn->title, "SDF <surface> with soft_erp/soft_cfm");
         char comment[96], ode[256];
         snprintf(comment, sizeof comment, "at <max_step_size>%s</max_step_size>", num(dt));
@@ -104,15 +95,6 @@ int ode_snippets(const void *content, wb_snippet *out, int max)
                  "soft_erp/soft_cfm; Gazebo classic derives them from kp/kd (the snippet above).");
     }
     return n;
-}
-
-/* Parameter `name` of self's table := v, given. */
-static void put(const wb_engine_ops *self, wb_params *p, const char *name, double v)
-{
-    const int i = wb_param_index(self, name);
-    if (i < 0) return;
-    p->v[i] = v;
-    p->given[i] = 1;
 }
 
 int ode_snippet_read(const wb_engine_ops *self, const wb_snippet *sn, wb_params *p, wb_error *err)
@@ -144,10 +126,10 @@ int ode_snippet_read(const wb_engine_ops *self, const wb_snippet *sn, wb_params 
         kp = v[1] / (v[0] * v[2]);
         kd = (1.0 - v[1]) / v[2];
     }
-    put(self, p, "dt", v[0]);
-    put(self, p, "kp", kp);
-    put(self, p, "kd", kd);
-    put(self, p, "min_depth", v[3]);
-    put(self, p, "max_vel", v[4]);
+    wb_param_put(self, p, "dt", v[0]);
+    wb_param_put(self, p, "kp", kp);
+    wb_param_put(self, p, "kd", kd);
+    wb_param_put(self, p, "min_depth", v[3]);
+    wb_param_put(self, p, "max_vel", v[4]);
     return WB_OK;
 }

@@ -305,6 +305,16 @@ int wb_engine_fault(wb_engine *e, wb_engine_call call, wb_error *err);
 /** Index of parameter `name` in e's table, or -1. */
 int wb_param_index(const wb_engine_ops *e, const char *name);
 
+/** p's value of e's parameter `name` := v, given (p->given set): a
+ *  snippet_read hook's way to say what its text carries.  Returns the
+ *  parameter's index, or -1 (nothing set) when e has none of that name. */
+int wb_param_put(const wb_engine_ops *e, wb_params *p, const char *name, double v);
+
+/** The snippet after the *n of out[0..max), emptied, its language lang
+ *  (e.g. "xml"), *n counted on; NULL when out is full.  For snippets
+ *  hooks. */
+wb_snippet *wb_snippet_next(wb_snippet out[], int *n, int max, const char *lang);
+
 /** e's default fixed time step [s] (its `dt` parameter's default), or 0 for
  *  an adaptive engine. */
 double wb_engine_default_dt(const wb_engine_ops *e);
