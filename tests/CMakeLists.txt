@@ -67,11 +67,19 @@ walkbench_test(test_doc NEEDS WALKBENCH_TOOLS LIBS walkbench_support PkgConfig::
 # ---- the engines ------------------------------------------------------------------
 # Every property an engine promises, over every engine built.
 walkbench_test(test_conformance LABELS engine slow)
-walkbench_test(test_ode NEEDS WALKBENCH_WITH_ODE LIBS walkbench_engine_ode LABELS engine)
-walkbench_test(test_bullet NEEDS WALKBENCH_WITH_BULLET LIBS walkbench_engine_bullet LABELS engine)
-walkbench_test(test_mujoco NEEDS WALKBENCH_WITH_MUJOCO LIBS walkbench_engine_mujoco LABELS engine)
+# A family's white-box probe (engines/F/F_probe.*: what its tests read of
+# the library itself) is compiled into its test only, with the library it
+# reads, never into the engine library.
+set(wb_engines ${PROJECT_SOURCE_DIR}/engines)
+walkbench_test(test_ode NEEDS WALKBENCH_WITH_ODE SOURCES ${wb_engines}/ode/ode_probe.c
+  LIBS walkbench_engine_ode PkgConfig::ODE LABELS engine)
+walkbench_test(test_bullet NEEDS WALKBENCH_WITH_BULLET SOURCES ${wb_engines}/bullet/bullet_probe.cpp
+  LIBS walkbench_engine_bullet PkgConfig::BULLET LABELS engine)
+walkbench_test(test_mujoco NEEDS WALKBENCH_WITH_MUJOCO SOURCES ${wb_engines}/mujoco/mujoco_probe.c
+  LIBS walkbench_engine_mujoco mujoco::mujoco LABELS engine)
 walkbench_test(test_simbody NEEDS WALKBENCH_WITH_SIMBODY LIBS walkbench_engine_simbody LABELS engine slow)
-walkbench_test(test_dart NEEDS WALKBENCH_WITH_DART LIBS walkbench_engine_dart LABELS engine)
+walkbench_test(test_dart NEEDS WALKBENCH_WITH_DART SOURCES ${wb_engines}/dart/dart_probe.cpp
+  LIBS walkbench_engine_dart dart LABELS engine)
 
 # ---- the harness and the studies ---------------------------------------------------
 # the harness's test runs ode-native and ode-forced

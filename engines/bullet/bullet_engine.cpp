@@ -50,7 +50,6 @@
 // simulated and why it is Bullet's own failure).
 
 #include "bullet_internal.h"
-#include "bullet_probe.h"
 
 #include <cmath>
 #include <cstdlib>
@@ -543,23 +542,6 @@ static double bta_planarity(const void *content)
 static void bta_destroy(void *content)
 {
     delete static_cast<Engine *>(content);
-}
-
-void wb_bullet_momentum(const void *content, double P[2], double W[2], double F[2])
-{
-    const Engine *E = static_cast<const Engine *>(content);
-    const btVector3 g = E->world->getGravity();
-    P[0] = P[1] = W[0] = W[1] = 0;
-    for (int i = 0; i < 2; ++i) {
-        const bta::Pose L = E->pose(i);
-        const double m = E->d.leg[i].m;
-        P[0] += m * L.v[0];
-        P[1] += m * L.v[1];
-        W[0] += m * g.x();
-        W[1] += m * g.y();
-    }
-    F[0] = E->applied[0].f + E->applied[1].f;
-    F[1] = E->applied[0].N + E->applied[1].N;
 }
 
 // Every Bullet mode: one create, the build and the mode as data.

@@ -107,7 +107,6 @@
 //  damper (c > 0).
 
 #include "bullet_internal.h"
-#include "bullet_probe.h"
 
 #include <cmath>
 #include <cstring>
@@ -531,11 +530,3 @@ void implicit_world(Engine &E)
 
 } // namespace bta
 
-void wb_bullet_rows(const void *content, wb_bullet_row out[2])
-{
-    const bta::Engine *E = static_cast<const bta::Engine *>(content);
-    for (int i = 0; i < 2; ++i) {
-        const bta::Row &r = E->row[i];
-        out[i] = wb_bullet_row{r.on ? 1 : 0, r.delta, r.rate, r.vt, r.rate1, r.vt1};
-    }
-}

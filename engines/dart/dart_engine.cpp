@@ -45,7 +45,6 @@
 // that nothing else changed them, so instances can run side by side.
 
 #include "dart_engine.h"
-#include "dart_probe.h"
 
 #include <dart/collision/CollisionFilter.hpp>
 #include <dart/collision/CollisionObject.hpp>
@@ -562,10 +561,6 @@ int dart_fault(void *content, wb_engine_call call, wb_error *err)
 
 extern "C" {
 
-void wb_dart_set_global_erp(double erp)
-{
-    dart::constraint::ContactConstraint::setErrorReductionParameter(erp);
-}
 
 // Both modes' tables: the same hooks, one create reading the mode.
 // Designated initializers, in declaration order (C++).
