@@ -108,10 +108,11 @@ int wb_calib_snippets(const wb_calib_space *s, const wb_desc *d, double dt, cons
                  "`walkbench run|bench ... --settings calibrate.json` adds each as an engine setting (a later "
                  "--param or --dt wins).");
     }
-    /* the engine's own, from the engine created with these values; those
-     * that do not carry every fitted parameter are left out (a snippet
-     * is for the values fitted, all of them) */
-    if (!s->engine->snippets || !(dt > 0)) return n;
+    /* the engine's own (none for an engine without a snippets hook), from
+     * the engine created with these values; those that do not carry every
+     * fitted parameter are left out (a snippet is for the values fitted,
+     * all of them) */
+    if (!(dt > 0)) return n;
     wb_params prm;
     wb_engine eng;
     wb_error why = {{0}};

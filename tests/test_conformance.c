@@ -129,8 +129,7 @@ static void planarity(void **state)
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
     double worst = 0.0;
     const int strikes = walk(&d, e, WALK_T, watch_planarity, &worst);
-    print_message("%s: %d heel strikes, out-of-plane %s %.3g\n", e->name, strikes,
-                  e->planarity ? "excursion" : "(no 3-D state)", worst);
+    print_message("%s: %d heel strikes, out-of-plane excursion %.3g\n", e->name, strikes, worst);
     assert_true(strikes >= 4);
     assert_true(worst < 1e-9);
 }
