@@ -6,9 +6,12 @@
  * what the mode is (its kind of contact, its library and version, its
  * flags) and which parameters it takes (name, unit, default, range, help):
  * the harness, the studies and the CLI read all of it as data and never
- * guess from a name.  The run loop, the role machine and the gait analysis
- * live in core/ and drive every engine the same way; nothing outside an
- * engine's folder sees that engine's headers.
+ * guess from a name.  An engine is a table bound to the content its create
+ * made (wb_engine, by wb_engine_create), driven only through the wrappers
+ * below, which give every optional hook its default.  The run loop, the
+ * role machine and the gait analysis live in core/ and drive every engine
+ * the same way; nothing outside an engine's folder sees that engine's
+ * headers.
  */
 #ifndef WALKBENCH_ENGINE_H
 #define WALKBENCH_ENGINE_H
