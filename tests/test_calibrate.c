@@ -111,6 +111,14 @@ static void optimizer_stays_in_bounds(void **state)
 
 /* ---- a calibration that starts at its optimum -------------------------------------- */
 
+/* ode-native-fixed, which this test is built with. */
+static const wb_engine_ops *ode_fixed(void)
+{
+    const wb_engine_ops *e = wb_engine_find("ode-native-fixed");
+    assert_non_null(e);
+    return e;
+}
+
 /* A calibration of ode-native-fixed on d alone (Table I), no held-out
  * variants, in a fresh directory (*dir, removed by the caller), against
  * ref (NULL: the reference core) over time seconds (0: the scenario's),
@@ -138,8 +146,7 @@ static void calibrate_table1(wb_desc *d, const wb_engine_ops *ref, double time, 
 static void calibration_from_optimum_stays(void **state)
 {
     (void)state;
-    const wb_engine_ops *e = wb_engine_find("ode-native-fixed");
-    assert_non_null(e);
+    const wb_engine_ops *e = ode_fixed();
     wb_desc d = load_scenario("table1.ini", NULL, 0);
     wb_error err = {{0}};
     assert_int_equal(wb_desc_add_setting(&d, e->name, "kp", "52000", "test", &err), WB_OK);
@@ -184,8 +191,7 @@ static void calibration_from_optimum_stays(void **state)
 static void default_outside_bounds_starts_in_middle(void **state)
 {
     (void)state;
-    const wb_engine_ops *e = wb_engine_find("ode-native-fixed");
-    assert_non_null(e);
+    const wb_engine_ops *e = ode_fixed();
     wb_desc d = load_scenario("table1.ini", NULL, 0);
     char dir[] = "/tmp/wb_test_calib_XXXXXX";
     wb_calib_plan p;
@@ -211,8 +217,7 @@ static void default_outside_bounds_starts_in_middle(void **state)
 static void shipped_ode_calibration_halves_both_errors(void **state)
 {
     (void)state;
-    const wb_engine_ops *e = wb_engine_find("ode-native-fixed");
-    assert_non_null(e);
+    (void)ode_fixed(); /* the mode the file calibrates is built */
     wb_desc d = load_scenario("table1.ini", NULL, 0);
     wb_error err = {{0}};
     char path[512];

@@ -72,11 +72,8 @@ static void native_fidelity(const wb_desc *d, double dt, double *worst_implicit,
     double sum_sq = 0.0, t = 0.0;
     *worst_implicit = 0.0;
     while (t < 1.0) {
-        double q[4], qd[4];
-        step_engine(&eng, &roles, 10.0, NULL);
-        engine_state(&eng, &t, q, qd);
         wb_foot_force F[2];
-        engine_forces(&eng, &roles, F);
+        t = step_forces(&eng, &roles, F);
         for (int i = 0; i < 2; ++i) {
             if (!(F[i].N > 1.0)) continue;
             wb_ode_probe p;
@@ -180,11 +177,8 @@ static algebra implicit_algebra(const wb_desc *d, double dt, const char *theta, 
     while (t < T) {
         wb_ode_probe p0[2];
         for (int i = 0; i < 2; ++i) wb_ode_probe_foot(eng.content, i, &p0[i]);
-        step_engine(&eng, &roles, 100.0, NULL);
-        double q[4], qd[4];
-        engine_state(&eng, &t, q, qd);
         wb_foot_force F[2];
-        engine_forces(&eng, &roles, F);
+        t = step_forces(&eng, &roles, F);
         for (int i = 0; i < 2; ++i) {
             const wb_ode_probe *p = &p0[i];
             double Kt, Ct;
@@ -332,11 +326,8 @@ static void ode_implicit_passes_reach_the_law(void **state)
     int n = 0, met = 0;
     double t = 0.0;
     while (t < 1.0) {
-        step_engine(&eng, &roles, 100.0, NULL);
-        double q[4], qd[4];
-        engine_state(&eng, &t, q, qd);
         wb_foot_force F[2];
-        engine_forces(&eng, &roles, F);
+        t = step_forces(&eng, &roles, F);
         for (int i = 0; i < 2; ++i) {
             if (!(F[i].N > 0)) continue;
             const double law = wb_law_normal(&d.contact, F[i].delta, F[i].delta_dot, NULL, NULL);

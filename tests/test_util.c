@@ -216,6 +216,15 @@ void engine_forces(const wb_engine *eng, const wb_roles *roles, wb_foot_force F[
     if (wb_engine_forces(eng, roles, F, &err) != WB_OK) fail_msg("%s: forces failed: %s", eng->ops->name, err.msg);
 }
 
+double step_forces(wb_engine *eng, const wb_roles *roles, wb_foot_force F[2])
+{
+    double t, q[4], qd[4];
+    step_engine(eng, roles, 1e9, NULL);
+    engine_state(eng, &t, q, qd);
+    engine_forces(eng, roles, F);
+    return t;
+}
+
 double ref_param(const char *name)
 {
     const int i = wb_param_index(&wb_engine_reference, name);

@@ -47,6 +47,10 @@ void step_engine(wb_engine *eng, const wb_roles *roles, double t_stop, wb_locate
 void engine_state(const wb_engine *eng, double *t, double q[4], double qd[4]);
 void engine_forces(const wb_engine *eng, const wb_roles *roles, wb_foot_force F[2]);
 
+/* One step of eng towards a stop far away, then its forces for the roles
+ * given into F; returns the time reached [s]. */
+double step_forces(wb_engine *eng, const wb_roles *roles, wb_foot_force F[2]);
+
 /* The reference engine's default of parameter name (e.g. "rtol"). */
 double ref_param(const char *name);
 
