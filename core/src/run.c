@@ -122,6 +122,12 @@ static void diverge(loop *L, const char *why, double t)
              "%.400s (at t = %.6g s)", why, t);
 }
 
+/* The engine's hook failed: its message, else what the hook was doing. */
+static void engine_failed(loop *L, const wb_error *err, const char *doing, double t)
+{
+    diverge(L, err->msg[0] ? err->msg : doing, t);
+}
+
 /* Applies one located crossing at time t, state (q, qd). */
 static void apply_crossing(loop *L, int guard, int dir, double t, const double q[4],
                            const double qd[4], const wb_foot_force F[2])
@@ -229,7 +235,7 @@ static void loop_body(loop *L)
     wb_error err0 = {{0}};
     if (wb_engine_state(L->e, &t0, q0, qd0, &err0) != WB_OK ||
         wb_engine_forces(L->e, &L->roles, F, &err0) != WB_OK) {
-        diverge(L, err0.msg[0] ? err0.msg : "the engine failed", 0.0);
+        engine_failed(L, &err0, "the engine failed", 0.0);
         if (L->ro->on_progress) L->ro->on_progress(L->ro->user, 1.0);
         return;
     }
@@ -244,13 +250,13 @@ static void loop_body(loop *L)
         wb_located ev = {0};
         wb_error err = {{0}};
         if (wb_engine_advance(L->e, &L->roles, L->t_end, &ev, &err) != WB_OK) {
-            diverge(L, err.msg[0] ? err.msg : "the engine failed", t0);
+            engine_failed(L, &err, "the engine failed", t0);
             break;
         }
         L->res->engine_steps++;
         double t1, q1[4], qd1[4];
         if (wb_engine_state(L->e, &t1, q1, qd1, &err) != WB_OK) {
-            diverge(L, err.msg[0] ? err.msg : "the engine failed reading its state", t0);
+            engine_failed(L, &err, "the engine failed reading its state", t0);
             break;
         }
         if (!finite_state(q1, qd1) || !isfinite(t1)) {
@@ -258,7 +264,7 @@ static void loop_body(loop *L)
             break;
         }
         if (wb_engine_forces(L->e, &L->roles, F, &err) != WB_OK) {
-            diverge(L, err.msg[0] ? err.msg : "the engine failed reading its forces", t1);
+            engine_failed(L, &err, "the engine failed reading its forces", t1);
             break;
         }
 
@@ -305,7 +311,7 @@ static void loop_body(loop *L)
          * in the step they belong to (a sample just after a heel strike is
          * the new step's). */
         if (L->roles.revision != rev && wb_engine_forces(L->e, &L->roles, F, &err) != WB_OK) {
-            diverge(L, err.msg[0] ? err.msg : "the engine failed reading its forces", t1);
+            engine_failed(L, &err, "the engine failed reading its forces", t1);
             break;
         }
         sample_forces(L, F);
@@ -343,7 +349,7 @@ static void loop_body(loop *L)
     if (L->ro->on_progress) L->ro->on_progress(L->ro->user, 1.0);
 }
 
-int wb_run_engine(wb_engine *e, const wb_desc *d, const wb_run_opts *ro, wb_result *res)
+void wb_run_engine(wb_engine *e, const wb_desc *d, const wb_run_opts *ro, wb_result *res)
 {
     wb_run_opts dflt = wb_run_opts_default();
     if (!ro) ro = &dflt;
@@ -375,7 +381,6 @@ int wb_run_engine(wb_engine *e, const wb_desc *d, const wb_run_opts *ro, wb_resu
     res->cpu_time = clock_s(CLOCK_THREAD_CPUTIME_ID) - c0;
     res->summary = wb_gait_summarize(&res->gait, d->run.period_tol);
     res->nstats = wb_engine_stats(e, res->stats, 16);
-    return WB_OK;
 }
 
 int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_run_opts *ro, wb_result *res, wb_error *err)

@@ -96,7 +96,7 @@ int wb_run(const wb_desc *d, const wb_engine_ops *e, const wb_run_opts *ro, wb_r
  *  of the engine, in any hook, is the run's verdict ("diverged", with the
  *  engine's message).  Fills *res (to be freed by wb_result_free); e stays
  *  the caller's, to destroy. */
-int wb_run_engine(wb_engine *e, const wb_desc *d, const wb_run_opts *ro, wb_result *res);
+void wb_run_engine(wb_engine *e, const wb_desc *d, const wb_run_opts *ro, wb_result *res);
 
 void wb_result_free(wb_result *res);
 
