@@ -81,10 +81,7 @@ static int run_dump(const cli_command *c, cli_args *a)
     wb_desc d;
     const int rc = cli_load(c, a, a->positional[0], &d);
     if (rc) return rc;
-    if (wb_scenario_dump(stdout, &d) != WB_OK || fflush(stdout) != 0) {
-        fprintf(stderr, "walkbench dump: cannot write the scenario\n");
-        return EXIT_FAIL;
-    }
+    wb_scenario_dump(stdout, &d); /* a write that failed: main says so, with the reason, and exits 1 */
     return 0;
 }
 

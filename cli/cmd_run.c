@@ -25,7 +25,7 @@ static void on_sample(void *user, const wb_sample *s)
 {
     sink *k = user;
     if (!k->open) return;
-    wb_sample_csv_row(k->traj.f, s);
+    if (!k->traj.error) wb_sample_csv_row(k->traj.f, s); /* after a failed write, commit says why */
     wb_anim_track_sample(&k->anim, s);
 }
 

@@ -1,9 +1,16 @@
 /* walkbench — the command-line tool: the dispatcher. */
+/* fopencookie: glibc and musl (stdout's writes keep their errno) */
+#define _GNU_SOURCE
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/types.h>
+#include <unistd.h>
 
 #include "commands.h"
 #include "options.h"
+#include "stop.h"
+#include "walkbench/report.h"
 
 static const cli_command *const COMMANDS[] = {&cli_cmd_run,   &cli_cmd_bench,   &cli_cmd_paper, &cli_cmd_fixedpoint,
                                               &cli_cmd_sweep, &cli_cmd_calibrate, &cli_cmd_engines,
@@ -44,6 +51,39 @@ static void usage_main(FILE *f)
                "is kept: the same command with --resume goes on).\n");
 }
 
+/* stdout, written through a stream that keeps the errno of the write
+ * that failed: stdio keeps only a flag, and drops what it could not write,
+ * so that its last flush finds nothing to fail on. */
+static int stdout_errno;
+
+static ssize_t stdout_write(void *cookie, const char *buf, size_t n)
+{
+    (void)cookie;
+    if (stdout_errno) return 0; /* short: the stream's error flag */
+    stdout_errno = wb_write_fd(STDOUT_FILENO, buf, n);
+    return stdout_errno ? 0 : (ssize_t)n;
+}
+
+static void stdout_checked(void)
+{
+    static const cookie_io_functions_t io = {.write = stdout_write};
+    FILE *f = fopencookie(NULL, "w", io);
+    if (!f) return; /* then the plain one, checked at the end all the same */
+    setvbuf(f, NULL, isatty(STDOUT_FILENO) ? _IOLBF : _IOFBF, BUFSIZ);
+    stdout = f; /* glibc's stdout is a variable, to be set (its manual, "Standard Streams") */
+}
+
+/* Exit status rc, or 1 if what was printed on stdout did not all get
+ * written (a full disk, a closed pipe), said on stderr with the reason. */
+static int stdout_written(int rc)
+{
+    const int flushed = fflush(stdout) == 0;
+    if (flushed && !ferror(stdout)) return rc;
+    fprintf(stderr, "walkbench: stdout: cannot write: %s\n",
+            stdout_errno ? strerror(stdout_errno) : "a write failed (the output is incomplete)");
+    return rc ? rc : EXIT_FAIL;
+}
+
 int main(int argc, char **argv)
 {
     if (argc < 2) {
@@ -51,9 +91,13 @@ int main(int argc, char **argv)
         return EXIT_INPUT;
     }
     const char *name = argv[1];
+    /* a signal ends any command with no temporary left behind (bench,
+     * sweep and paper stop cleanly instead: cli_stoppable) */
+    wb_stop_install_quit();
+    stdout_checked();
     if (!strcmp(name, "help") || !strcmp(name, "--help") || !strcmp(name, "-h")) {
         usage_main(stdout);
-        return 0;
+        return stdout_written(0);
     }
     for (int i = 0; i < NCOMMANDS; ++i) {
         if (strcmp(COMMANDS[i]->name, name) != 0) continue;
@@ -61,7 +105,7 @@ int main(int argc, char **argv)
         int rc = cli_parse(COMMANDS[i], argc - 1, argv + 1, &a);
         if (rc == 0) rc = COMMANDS[i]->run(COMMANDS[i], &a);
         cli_free(&a);
-        return rc < 0 ? 0 : rc;
+        return stdout_written(rc < 0 ? 0 : rc);
     }
     fprintf(stderr, "walkbench: unknown command '%s'\n\n", name);
     usage_main(stderr);

@@ -14,6 +14,7 @@
 #include "walkbench/reference.h"
 #include "walkbench/adapter.h"
 #include "walkbench/fields.h"
+#include "walkbench/report.h"
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"
 
@@ -104,10 +105,10 @@ static int batch_work(void *user, int k, const char *path)
     const batch *b = user;
     wb_calib_figures f;
     run_figures(&b->descs[k], b->engines[k], b->time, &f);
-    FILE *fp = fopen(path, "wb");
-    if (!fp) return -1;
-    const int ok = fwrite(&f, sizeof f, 1, fp) == 1;
-    return (fclose(fp) == 0 && ok) ? 0 : -1;
+    wb_error err = {{0}};
+    if (wb_write_data(path, &f, sizeof f, &err) == WB_OK) return 0;
+    fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
+    return -1;
 }
 
 static void batch_collect(void *user, int k, const char *path, int ok, int sig)

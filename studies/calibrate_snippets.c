@@ -9,6 +9,7 @@
  * library: each one's writer and read-back live in its engine's folder.
  */
 #include <cjson/cJSON.h>
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -167,14 +168,13 @@ static int load_section(const wb_calib_space *s, const wb_desc *d, wb_calib_snip
 static int load_json(const wb_calib_space *s, const wb_desc *d, wb_calib_snippet *sn, wb_error *err)
 {
     char path[] = "/tmp/walkbench_settings_XXXXXX";
-    const int fd = mkstemp(path);
-    if (fd < 0) return wb_fail(err, WB_ERR_IO, "cannot make a temporary file");
-    FILE *f = fdopen(fd, "w");
-    const int ok = f && fputs(sn->text, f) >= 0;
-    if (f) fclose(f);
+    const int fd = mkstemp(path); /* a name of our own, written over atomically */
+    if (fd < 0) return wb_fail(err, WB_ERR_IO, "%s: cannot create: %s", path, strerror(errno));
+    close(fd);
     wb_desc back = *d;
     back.nsettings = 0;
-    int rc = ok ? wb_settings_load(path, &back, err) : wb_fail(err, WB_ERR_IO, "cannot write %s", path);
+    int rc = wb_write_text(path, sn->text, err);
+    if (rc == WB_OK) rc = wb_settings_load(path, &back, err);
     unlink(path);
     wb_params prm;
     if (rc == WB_OK) rc = wb_params_resolve(s->engine, &back, &prm, err);

@@ -113,10 +113,10 @@ int wb_paper_run(const wb_paper_plan *p, wb_error *err)
         return rc;
     }
     paper_measure_jobs(p, &s, &j, m);
-    paper_plots(p, &s, m, &j);
+    rc = paper_plots(p, &s, m, &j, err);
     paper_claim claims[PAPER_NCLAIMS];
     paper_claims(m, claims);
-    rc = paper_report(p, &s, m, &j, claims, err);
+    if (rc == WB_OK) rc = paper_report(p, &s, m, &j, claims, err);
     paper_jobs_free(&j);
     free(m);
     return rc;

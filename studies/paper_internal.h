@@ -187,8 +187,10 @@ const char *paper_verdict(int holds);
 
 /* ---- figures and report (paper_plots.c, paper_report.c) ------------------------------- */
 
-/* Draws Figs. 8-15 into p->out (Fig. 12 runs its own trace). */
-void paper_plots(const wb_paper_plan *p, const paper_scenarios *s, const paper_measures *m, const paper_jobs *j);
+/* Draws Figs. 8-15 into p->out (Fig. 12 runs its own trace); WB_OK, or
+ * WB_ERR_IO when a figure could not be written (err names it). */
+int paper_plots(const wb_paper_plan *p, const paper_scenarios *s, const paper_measures *m, const paper_jobs *j,
+                wb_error *err);
 
 /* Writes paper.md, paper.html and paper.json into p->out. */
 int paper_report(const wb_paper_plan *p, const paper_scenarios *s, const paper_measures *m, const paper_jobs *j,

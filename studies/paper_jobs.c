@@ -21,6 +21,7 @@
 #include "engines.h"
 #include "jpool.h"
 #include "walkbench/reference.h"
+#include "walkbench/report.h"
 #include "walkbench/run.h"
 
 /* The period-one fixed point of d, from guess (NULL: d walked 40 steps). */
@@ -165,9 +166,11 @@ static int job_work(void *user, int u, int from, const char *path)
     (void)from;
     const jobs *J = user;
     const job *j = &J->j[J->job_of[u]];
-    FILE *f = fopen(path, "wb");
-    if (!f) return -1;
-    int ok = j->kind == JOB_NONE;
+    /* the results first, then the file (a diagram forks its own workers) */
+    wb_sweep_point *pts = NULL;
+    int n = 0;
+    double v[2];
+    paper_quick q[PAPER_NQUICK];
     if (j->kind == JOB_DIAGRAM) {
         /* the diagram's own workers beside this job's file, in the pool's
          * directory (removed with it, whatever happens) */
@@ -175,20 +178,24 @@ static int job_work(void *user, int u, int from, const char *path)
         snprintf(dir, sizeof dir, "%s", path);
         char *slash = strrchr(dir, '/');
         if (slash) *slash = '\0';
-        int n = 0;
-        wb_sweep_point *pts = diagram(dir, &j->d, &n);
-        ok = pts && fwrite(&n, sizeof n, 1, f) == 1 && fwrite(pts, sizeof *pts, (size_t)n, f) == (size_t)n;
-        free(pts);
+        if (!(pts = diagram(dir, &j->d, &n))) return -1;
     } else if (j->kind == JOB_DOUBLING) {
-        double v[2];
         v[0] = doubling_slope(&j->d, &v[1]);
-        ok = fwrite(v, sizeof v[0], 2, f) == 2;
     } else if (j->kind == JOB_ENGINE) {
-        paper_quick q[PAPER_NQUICK];
         for (int i = 0; i < PAPER_NQUICK; ++i) q[i] = paper_quick_run(j->runs[i], j->e, 20);
-        ok = fwrite(q, sizeof q[0], PAPER_NQUICK, f) == PAPER_NQUICK;
     }
-    return fclose(f) == 0 && ok ? 0 : -1;
+    wb_atomic a;
+    wb_error err = {{0}};
+    int rc = wb_atomic_open(&a, path, &err);
+    if (rc == WB_OK) {
+        if (j->kind == JOB_DIAGRAM) fwrite(&n, sizeof n, 1, a.f), fwrite(pts, sizeof *pts, (size_t)n, a.f);
+        else if (j->kind == JOB_DOUBLING) fwrite(v, sizeof v[0], 2, a.f);
+        else if (j->kind == JOB_ENGINE) fwrite(q, sizeof q[0], PAPER_NQUICK, a.f);
+        rc = wb_atomic_commit(&a, &err);
+    }
+    free(pts);
+    if (rc != WB_OK) fprintf(stderr, "walkbench paper: %s\n", err.msg); /* a failed write, with its reason */
+    return rc == WB_OK ? 0 : -1;
 }
 
 /* A job's results as when it failed. */

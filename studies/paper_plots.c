@@ -47,23 +47,23 @@ static void draw_trend(void *user)
 }
 
 /* Step length, period and speed against a parameter (Figs. 8-9). */
-static void plot_trend(const char *dir, const char *name, const char *xlabel, const double *x, const double *L,
-                       const double *T, int n)
+static int plot_trend(const char *dir, const char *name, const char *xlabel, const double *x, const double *L,
+                      const double *T, int n, wb_error *err)
 {
     double v[16];
     for (int i = 0; i < n; ++i) v[i] = L[i] / T[i];
     const double *ys[3] = {L, T, v};
     const char *yl[3] = {"step length [m]", "step period [s]", "speed [m/s]"};
     trend t = {xlabel, x, ys, yl, n, 3};
-    wb_plot_page(dir, name, 3 * PANEL_W, PANEL_H, 3, 1, draw_trend, &t, NULL);
+    return wb_plot_page(dir, name, 3 * PANEL_W, PANEL_H, 3, 1, draw_trend, &t, err);
 }
 
 /* One quantity against a parameter (Figs. 10-11). */
-static void plot_one(const char *dir, const char *name, const char *xlabel, const char *ylabel, const double *x,
-                     const double *y, int n)
+static int plot_one(const char *dir, const char *name, const char *xlabel, const char *ylabel, const double *x,
+                    const double *y, int n, wb_error *err)
 {
     trend t = {xlabel, x, &y, &ylabel, n, 1};
-    wb_plot_page(dir, name, PANEL_W, PANEL_H, 1, 1, draw_trend, &t, NULL);
+    return wb_plot_page(dir, name, PANEL_W, PANEL_H, 1, 1, draw_trend, &t, err);
 }
 
 /* Fig. 12: the gait with slipping -- the leg angles over the last second,
@@ -161,8 +161,9 @@ static void draw_slip(void *user)
     free(vl);
 }
 
-static void plot_slip(const char *dir, const wb_desc *slip)
+static int plot_slip(const char *dir, const wb_desc *slip, wb_error *perr)
 {
+    int rc = WB_OK;
     wb_desc d = *slip;
     d.run.output_dt = 1e-4;
     trace tr = {.t0 = 9.0, .t_strike = NAN, .leg = -1};
@@ -183,11 +184,12 @@ static void plot_slip(const char *dir, const wb_desc *slip)
         double *ms = malloc((size_t)(m > 0 ? m : 1) * sizeof *ms);
         for (int i = 0; i < m; ++i) ms[i] = 1e3 * (tr.t[a + i] - tr.t_strike);
         slip_page sp = {&tr, a, m, ms, d.contact.vd};
-        if (m > 1) wb_plot_page(dir, "fig12_slip", 3 * PANEL_W, PANEL_H, 3, 1, draw_slip, &sp, NULL);
+        if (m > 1) rc = wb_plot_page(dir, "fig12_slip", 3 * PANEL_W, PANEL_H, 3, 1, draw_slip, &sp, perr);
         free(ms);
     }
     free(tr.t), free(tr.th1), free(tr.th2);
     for (int k = 0; k < 2; ++k) free(tr.N[k]), free(tr.vt[k]);
+    return rc;
 }
 
 /* Slope diagrams for several values of a parameter (Figs. 13-15). */
@@ -223,29 +225,31 @@ static void draw_diagrams(void *user)
     }
 }
 
-static void plot_diagrams(const char *dir, const char *name, const char *title, wb_sweep_point *const *pts,
-                          const int *npts, const char *const *labels, int nser)
+static int plot_diagrams(const char *dir, const char *name, const char *title, wb_sweep_point *const *pts,
+                         const int *npts, const char *const *labels, int nser, wb_error *err)
 {
     diagrams g = {title, pts, npts, labels, nser};
-    wb_plot_page(dir, name, 2 * PANEL_W, PANEL_H, 1, 1, draw_diagrams, &g, NULL);
+    return wb_plot_page(dir, name, 2 * PANEL_W, PANEL_H, 1, 1, draw_diagrams, &g, err);
 }
 
-void paper_plots(const wb_paper_plan *p, const paper_scenarios *s, const paper_measures *m, const paper_jobs *j)
+int paper_plots(const wb_paper_plan *p, const paper_scenarios *s, const paper_measures *m, const paper_jobs *j,
+                wb_error *err)
 {
     /* k and c in units of 1e6, so that PLplot draws no axis exponent (it
      * sat on the axis label) */
     double kx[PAPER_NTREND];
     for (int i = 0; i < PAPER_NTREND; ++i) kx[i] = 1e-6 * paper_trend_k[i];
-    plot_trend(p->out, "fig08_09_stiffness", "contact stiffness k [10#u6#d N/m#u1.5#d]", kx, m->kL, m->kT,
-               PAPER_NTREND);
+    int rc = plot_trend(p->out, "fig08_09_stiffness", "contact stiffness k [10#u6#d N/m#u1.5#d]", kx, m->kL, m->kT,
+                        PAPER_NTREND, err);
     /* the hip's speed where the runs walked */
     double x[PAPER_NTREND], v[PAPER_NTREND];
     int n = 0;
     for (int i = 0; i < PAPER_NTREND; ++i)
         if (isfinite(m->cV[i])) x[n] = 1e-6 * paper_trend_c[i], v[n++] = m->cV[i];
-    if (n >= 2)
-        plot_one(p->out, "fig10_11_damping", "contact damping c [10#u6#d N s/m#u2.5#d]", "hip speed [m/s]", x, v, n);
-    plot_slip(p->out, &s->slip);
+    if (rc == WB_OK && n >= 2)
+        rc = plot_one(p->out, "fig10_11_damping", "contact damping c [10#u6#d N s/m#u2.5#d]", "hip speed [m/s]", x, v,
+                      n, err);
+    if (rc == WB_OK) rc = plot_slip(p->out, &s->slip, err);
 
     char labk[PAPER_NK][32], labc[PAPER_NC][32], labm[PAPER_NMU][32];
     const char *lk[PAPER_NK], *lc[PAPER_NC], *lm[PAPER_NMU];
@@ -261,7 +265,10 @@ void paper_plots(const wb_paper_plan *p, const paper_scenarios *s, const paper_m
         snprintf(labm[i], sizeof labm[i], "mus/mud = %.1f/%.1f", paper_mu[i][0], paper_mu[i][1]);
         lm[i] = labm[i];
     }
-    plot_diagrams(p->out, "fig13_stiffness", "slope diagrams, four k", j->gk, j->ngk, lk, PAPER_NK);
-    plot_diagrams(p->out, "fig14_damping", "slope diagrams, three c", j->gc, j->ngc, lc, PAPER_NC);
-    plot_diagrams(p->out, "fig15_friction", "slope diagrams, three friction pairs", j->gm, j->ngm, lm, PAPER_NMU);
+    if (rc == WB_OK) rc = plot_diagrams(p->out, "fig13_stiffness", "slope diagrams, four k", j->gk, j->ngk, lk, PAPER_NK, err);
+    if (rc == WB_OK) rc = plot_diagrams(p->out, "fig14_damping", "slope diagrams, three c", j->gc, j->ngc, lc, PAPER_NC, err);
+    if (rc == WB_OK)
+        rc = plot_diagrams(p->out, "fig15_friction", "slope diagrams, three friction pairs", j->gm, j->ngm, lm,
+                           PAPER_NMU, err);
+    return rc;
 }

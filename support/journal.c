@@ -310,17 +310,15 @@ int wb_journal_append(wb_journal *j, const cJSON *unit, wb_error *err)
         return wb_fail(err, WB_ERR_NOMEM, "out of memory");
     }
     line[n] = '\n';
-    size_t off = 0;
-    int bad = 0;
-    while (off < n + 1 && !bad) { /* one write, unless the disk takes less */
-        const ssize_t w = write(j->fd, line + off, n + 1 - off);
-        if (w < 0 && errno == EINTR) continue;
-        if (w <= 0) bad = 1;
-        else off += (size_t)w;
-    }
+    const off_t before = lseek(j->fd, 0, SEEK_END); /* where the line starts */
+    int bad = wb_write_fd(j->fd, line, n + 1); /* one write, unless the disk takes less */
     free(line);
-    if (bad || fsync(j->fd) != 0)
-        return wb_fail(err, WB_ERR_IO, "%s/journal.jsonl: cannot append: %s", j->dir, strerror(errno));
+    if (!bad && fsync(j->fd) != 0) bad = errno;
+    if (bad) {
+        /* the part that was written cut off again: the journal stays whole lines */
+        if (before >= 0 && ftruncate(j->fd, before) == 0) fsync(j->fd);
+        return wb_fail(err, WB_ERR_IO, "%s/journal.jsonl: cannot append: %s", j->dir, strerror(bad));
+    }
     j->appended++;
     /* a test hook: a stop requested after this many units, as by Ctrl-C */
     const char *after = getenv("WALKBENCH_STOP_AFTER");

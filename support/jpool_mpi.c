@@ -109,9 +109,9 @@ static int receive(wb_jpool *jp, int poll)
         /* its result file, here, for collect */
         char path[4200];
         snprintf(path, sizeof path, "%s/.unit.%ld.%d", jp->spec->tmpdir_parent, (long)getpid(), hdr[0]);
-        FILE *f = (size_t)n > h ? fopen(path, "wb") : NULL;
-        const int whole = f && fwrite(b->in.buf + h, 1, (size_t)n - h, f) == (size_t)n - h;
-        if (f) fclose(f);
+        wb_error err = {{0}};
+        const int whole = (size_t)n > h && wb_write_data(path, b->in.buf + h, (size_t)n - h, &err) == WB_OK;
+        if ((size_t)n > h && !whole) fprintf(stderr, "walkbench: %s\n", err.msg);
         wb_jpool_finish(jp, hdr[0], path, hdr[1] && (whole || (size_t)n == h), 0);
         unlink(path);
     } else if (st.MPI_TAG == TAG_DONE) {

@@ -1,10 +1,10 @@
 /* walkbench — plot pages as PNG and SVG (plot.h). */
 #include "plot.h"
 
-#include <errno.h>
 #include <plplot.h>
 #include <stdio.h>
-#include <string.h>
+
+#include "walkbench/report.h"
 
 static const PLINT PALETTE[WB_PLOT_NCOLOURS][3] = {
     {255, 255, 255}, {0, 0, 0},      {214, 39, 40},   {31, 119, 180},  {44, 160, 44},   {148, 103, 189},
@@ -25,21 +25,26 @@ int wb_plot_page(const char *dir, const char *name, int width, int height, int n
                  void *user, wb_error *err)
 {
     static const char *const dev[2] = {"pngcairo", "svgcairo"}, *const ext[2] = {"png", "svg"};
-    int rc = WB_OK;
     for (int k = 0; k < 2; ++k) {
-        char path[4200], tmp[4300];
+        char path[4200];
         snprintf(path, sizeof path, "%s/%s.%s", dir, name, ext[k]);
-        snprintf(tmp, sizeof tmp, "%s.tmp", path);
+        wb_atomic a;
+        if (wb_atomic_open(&a, path, err) != WB_OK) return WB_ERR_IO;
+        /* PLplot writes through our stream (and closes it at plend), so
+         * that every byte it writes is checked before the rename */
         plsdev(dev[k]);
-        plsfnam(tmp);
+        plsfile(a.f);
         plspage(0, 0, width, height, 0, 0);
         palette();
         plssub(nx, ny);
         plinit();
         draw(user);
         plend();
-        if (rename(tmp, path) != 0 && rc == WB_OK)
-            rc = wb_fail(err, WB_ERR_IO, "%s: cannot rename into place: %s", path, strerror(errno));
+        if (!a.error && a.bytes == 0) { /* a driver that wrote nothing is no plot */
+            wb_atomic_abort(&a);
+            return wb_fail(err, WB_ERR_IO, "%s: PLplot's %s driver wrote nothing", path, dev[k]);
+        }
+        if (wb_atomic_commit(&a, err) != WB_OK) return WB_ERR_IO;
     }
-    return rc;
+    return WB_OK;
 }

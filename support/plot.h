@@ -27,10 +27,12 @@ enum { WB_PLOT_NCOLOURS = 12 };
 typedef void (*wb_plot_draw)(void *user);
 
 /** Draws a page of nx by ny panels (plssub), width by height pixels, with
- *  draw(user) into dir/name.png and dir/name.svg: each drawn into
- *  NAME.EXT.tmp and renamed when complete, so that no half-written plot
- *  ever has the final name.  Returns WB_OK, or WB_ERR_IO when a file could
- *  not be renamed into place (the message in err, nullable). */
+ *  draw(user) into dir/name.png and dir/name.svg, each written by PLplot
+ *  through a wb_atomic (walkbench/report.h): renamed into place only when
+ *  every byte reached the disk, so that no half-written plot ever has the
+ *  final name.  Returns WB_OK, or WB_ERR_IO when a file could not be
+ *  written (its temporary removed; the message in err, nullable, names
+ *  the file and the system's reason). */
 int wb_plot_page(const char *dir, const char *name, int width, int height, int nx, int ny, wb_plot_draw draw,
                  void *user, wb_error *err);
 

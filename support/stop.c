@@ -6,6 +6,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "walkbench/report.h"
+
 static volatile sig_atomic_t requested;
 static int installed, caught_int;
 static struct sigaction old_int, old_term;
@@ -28,13 +30,33 @@ void wb_stop_untrack(int pgid)
         if (tracked[i] == pgid) tracked[i] = 0;
 }
 
+/* Ends the process by sig, at once, leaving no temporary of an output
+ * behind. */
+static void quit(int sig)
+{
+    wb_atomic_remove_all();
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static volatile pid_t quit_pid; /* who set on_quit up: a worker stops silently */
+
+static void on_quit(int sig)
+{
+    static const char msg[] = "\nwalkbench: stopped by a signal; the outputs being written are removed\n";
+    if (getpid() == quit_pid) {
+        const ssize_t n = write(STDERR_FILENO, msg, sizeof msg - 1);
+        (void)n;
+    }
+    quit(sig);
+}
+
 static void on_signal(int sig)
 {
     if (requested) { /* the second: at once, with the workers */
         for (int i = 0; i < MAX_TRACKED; ++i)
             if (tracked[i] > 0) kill(-(pid_t)tracked[i], SIGTERM);
-        signal(sig, SIG_DFL);
-        raise(sig);
+        quit(sig);
         return;
     }
     requested = sig;
@@ -59,6 +81,18 @@ void wb_stop_install(void)
 }
 
 int wb_stop_installed(void) { return installed; }
+
+void wb_stop_install_quit(void)
+{
+    struct sigaction sa, old;
+    memset(&sa, 0, sizeof sa);
+    quit_pid = getpid();
+    sa.sa_handler = on_quit;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, NULL, &old);
+    if (old.sa_handler != SIG_IGN) sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
 
 void wb_stop_request(int sig)
 {

@@ -21,6 +21,15 @@ extern "C" {
  *  way). */
 void wb_stop_install(void);
 
+/** Makes SIGINT (unless it is ignored) and SIGTERM end the process at
+ *  once, by that signal, as they would by default, but with the
+ *  temporary of every output being written removed first
+ *  (wb_atomic_remove_all, walkbench/report.h): what a stop does to a
+ *  command that does not resume (run, fixedpoint, calibrate...).  The
+ *  CLI sets it up for every command; wb_stop_install replaces it, and
+ *  its second signal removes them likewise. */
+void wb_stop_install_quit(void);
+
 /** Whether wb_stop_install has set the handlers up. */
 int wb_stop_installed(void);
 

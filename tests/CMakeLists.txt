@@ -112,6 +112,19 @@ else()
   set(wb_tests_left_out "${wb_tests_left_out} test_install(WALKBENCH_TOOLS=OFF)")
 endif()
 
+# Every output written to the end or not at all: each kind aimed at by a
+# small tmpfs (in a user and mount namespace of the test's own), stdout on
+# /dev/full, a stop by a signal.  Its bench and calibration run ODE's modes.
+if(WALKBENCH_TOOLS AND WALKBENCH_WITH_ODE)
+  add_test(NAME test_writes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_writes.sh $<TARGET_FILE:walkbench>)
+  set_tests_properties(test_writes PROPERTIES TIMEOUT 900 LABELS study
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+elseif(NOT WALKBENCH_TOOLS)
+  set(wb_tests_left_out "${wb_tests_left_out} test_writes(WALKBENCH_TOOLS=OFF)")
+else()
+  set(wb_tests_left_out "${wb_tests_left_out} test_writes(WALKBENCH_WITH_ODE=OFF)")
+endif()
+
 # The library alone -- core and reference, no family, no tools -- builds
 # with none of the tools' libraries to be found.
 add_test(NAME test_library_alone COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_library_alone.sh ${PROJECT_SOURCE_DIR}

@@ -161,16 +161,20 @@ static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, w
     wb_result_free(&r);
 }
 
-/* A worker's row travels through a file: the struct, then its trajectory. */
+/* A worker's row travels through a file: the struct, then its trajectory.
+ * A write that fails is said on stderr, with the reason. */
 static int save_row(const char *path, const wb_bench_row *row)
 {
-    FILE *f = fopen(path, "wb");
-    if (!f) return -1;
-    int ok = fwrite(row, sizeof *row, 1, f) == 1;
-    if (ok && row->ntraj)
-        ok = fwrite(row->traj, sizeof(double) * WB_TRAJ_COLS, (size_t)row->ntraj, f) == (size_t)row->ntraj;
-    ok &= fclose(f) == 0;
-    return ok ? 0 : -1;
+    wb_atomic a;
+    wb_error err = {{0}};
+    int rc = wb_atomic_open(&a, path, &err);
+    if (rc == WB_OK) {
+        fwrite(row, sizeof *row, 1, a.f);
+        if (row->ntraj) fwrite(row->traj, sizeof(double) * WB_TRAJ_COLS, (size_t)row->ntraj, a.f);
+        rc = wb_atomic_commit(&a, &err);
+    }
+    if (rc != WB_OK) fprintf(stderr, "walkbench bench: %s\n", err.msg);
+    return rc == WB_OK ? 0 : -1;
 }
 
 static int load_row(const char *path, wb_bench_row *row)

@@ -1,4 +1,6 @@
 /* walkbench — results as JSON and CSV, atomic files (report.h). */
+/* fopencookie: glibc and musl (a stream whose writes keep their errno) */
+#define _GNU_SOURCE
 #include "walkbench/report.h"
 
 #include "walkbench/fields.h"
@@ -6,6 +8,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -184,50 +187,160 @@ void wb_sample_csv_row(FILE *f, const wb_sample *s)
             wb_event_name(s->event), s->event_leg >= 0 ? s->event_leg + 1 : 0);
 }
 
+/* ---- files written atomically and checked ------------------------------------- */
+
+/* The temporaries being written, for wb_atomic_remove_all in a signal
+ * handler: each slot a wb_atomic of this process or NULL, claimed and
+ * released lock-free. */
+enum { OPEN_MAX = 64 };
+static _Atomic(wb_atomic *) open_files[OPEN_MAX];
+
+static void remember(wb_atomic *a)
+{
+    for (int i = 0; i < OPEN_MAX; ++i) {
+        wb_atomic *none = NULL;
+        if (atomic_compare_exchange_strong(&open_files[i], &none, a)) return;
+    }
+}
+
+static void forget(wb_atomic *a)
+{
+    for (int i = 0; i < OPEN_MAX; ++i) {
+        wb_atomic *was = a;
+        atomic_compare_exchange_strong(&open_files[i], &was, NULL);
+    }
+}
+
+void wb_atomic_remove_all(void)
+{
+    const long pid = (long)getpid();
+    for (int i = 0; i < OPEN_MAX; ++i) {
+        const wb_atomic *a = atomic_load(&open_files[i]);
+        if (a && a->pid == pid) unlink(a->tmp); /* a worker's copy of its parent's is not its own */
+    }
+}
+
+static void failed(wb_atomic *a, int e)
+{
+    if (!a->error) a->error = e ? e : EIO;
+}
+
+int wb_write_fd(int fd, const void *buf, size_t n)
+{
+    size_t off = 0;
+    while (off < n) {
+        const ssize_t w = write(fd, (const char *)buf + off, n - off);
+        if (w < 0 && errno == EINTR) continue;
+        if (w < 0) return errno ? errno : EIO;
+        if (w == 0) return ENOSPC; /* a regular file that takes nothing more */
+        off += (size_t)w;
+    }
+    return 0;
+}
+
+/* The stream's writes, straight to the descriptor: every byte, or the
+ * first failure's errno kept (stdio itself keeps only a flag). */
+static ssize_t cookie_write(void *cookie, const char *buf, size_t n)
+{
+    wb_atomic *a = cookie;
+    if (a->error) return 0; /* short: the stream's error flag */
+    const int e = wb_write_fd(a->fd, buf, n);
+    if (e) {
+        failed(a, e);
+        return 0;
+    }
+    a->bytes += (long long)n;
+    return (ssize_t)n;
+}
+
+/* Whoever closes the stream (PLplot closes the one it is given): the
+ * bytes synced to the disk, then the descriptor closed. */
+static int cookie_close(void *cookie)
+{
+    wb_atomic *a = cookie;
+    if (!a->error && fsync(a->fd) != 0 && errno != EINVAL) failed(a, errno); /* EINVAL: cannot sync */
+    if (close(a->fd) != 0) failed(a, errno);
+    a->fd = -1;
+    a->f = NULL;
+    return a->error ? EOF : 0;
+}
+
 int wb_atomic_open(wb_atomic *a, const char *path, wb_error *err)
 {
     memset(a, 0, sizeof a[0]);
+    a->fd = -1;
     if (snprintf(a->path, sizeof a->path, "%s", path) >= (int)sizeof a->path ||
         snprintf(a->tmp, sizeof a->tmp, "%s.tmp.XXXXXX", path) >= (int)sizeof a->tmp)
         return wb_fail(err, WB_ERR_IO, "%s: path too long", path);
-    int fd = mkstemp(a->tmp);
-    if (fd < 0) return wb_fail(err, WB_ERR_IO, "%s: cannot create: %s", path, strerror(errno));
-    a->f = fdopen(fd, "w");
-    if (!a->f) {
-        close(fd);
-        unlink(a->tmp);
-        return wb_fail(err, WB_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    a->fd = mkstemp(a->tmp);
+    if (a->fd < 0) {
+        a->tmp[0] = '\0';
+        return wb_fail(err, WB_ERR_IO, "%s: cannot create: %s", path, strerror(errno));
     }
+    a->pid = (long)getpid();
+    remember(a);
+    static const cookie_io_functions_t io = {.write = cookie_write, .close = cookie_close};
+    a->f = fopencookie(a, "w", io);
+    if (!a->f) {
+        const int e = errno;
+        wb_atomic_abort(a);
+        return wb_fail(err, WB_ERR_IO, "%s: cannot open: %s", path, strerror(e));
+    }
+    setvbuf(a->f, NULL, _IOFBF, 1 << 16);
     return WB_OK;
 }
 
 int wb_atomic_commit(wb_atomic *a, wb_error *err)
 {
-    int bad = ferror(a->f);
-    bad |= fflush(a->f) != 0;
-    bad |= fsync(fileno(a->f)) != 0 && errno != EINVAL;
-    bad |= fclose(a->f) != 0;
-    a->f = NULL;
-    if (bad) {
+    if (a->f) {
+        if (ferror(a->f)) failed(a, 0);
+        fclose(a->f); /* flushes, syncs and closes through the cookie */
+    }
+    if (a->fd >= 0) cookie_close(a);
+    if (a->error) {
+        const int e = a->error;
         unlink(a->tmp);
-        return wb_fail(err, WB_ERR_IO, "%s: write failed", a->path);
+        a->tmp[0] = '\0';
+        forget(a);
+        return wb_fail(err, WB_ERR_IO, "%s: cannot write: %s", a->path, strerror(e));
     }
     /* mkstemp makes the file 0600; outputs are ordinary files. */
     chmod(a->tmp, 0644);
     if (rename(a->tmp, a->path) != 0) {
-        int e = errno;
+        const int e = errno;
         unlink(a->tmp);
+        a->tmp[0] = '\0';
+        forget(a);
         return wb_fail(err, WB_ERR_IO, "%s: cannot rename into place: %s", a->path, strerror(e));
     }
+    a->tmp[0] = '\0';
+    forget(a);
     return WB_OK;
+}
+
+void wb_atomic_abort(wb_atomic *a)
+{
+    failed(a, ECANCELED); /* what is buffered is dropped, not written */
+    if (a->f) fclose(a->f);
+    if (a->fd >= 0) close(a->fd);
+    a->f = NULL;
+    a->fd = -1;
+    if (a->tmp[0]) unlink(a->tmp);
+    a->tmp[0] = '\0';
+    forget(a);
+}
+
+int wb_write_data(const char *path, const void *data, size_t n, wb_error *err)
+{
+    wb_atomic a;
+    if (wb_atomic_open(&a, path, err) != WB_OK) return WB_ERR_IO;
+    fwrite(data, 1, n, a.f);
+    return wb_atomic_commit(&a, err);
 }
 
 int wb_write_text(const char *path, const char *text, wb_error *err)
 {
-    wb_atomic a;
-    if (wb_atomic_open(&a, path, err) != WB_OK) return WB_ERR_IO;
-    fputs(text, a.f);
-    return wb_atomic_commit(&a, err);
+    return wb_write_data(path, text, strlen(text), err);
 }
 
 int wb_write_json(const char *path, const cJSON *j, wb_error *err)
@@ -243,13 +356,6 @@ int wb_write_json(const char *path, const cJSON *j, wb_error *err)
     }
     free(text);
     return rc;
-}
-
-void wb_atomic_abort(wb_atomic *a)
-{
-    if (a->f) fclose(a->f);
-    a->f = NULL;
-    if (a->tmp[0]) unlink(a->tmp);
 }
 
 int wb_mkdirs(const char *path, wb_error *err)

@@ -37,10 +37,25 @@ int wb_steps_csv(FILE *f, const wb_result *r);
 void wb_sample_csv_header(FILE *f);
 void wb_sample_csv_row(FILE *f, const wb_sample *s);
 
-/** An output file written atomically: opened as a temporary beside path,
- *  renamed over path by wb_atomic_commit, removed by wb_atomic_abort. */
+/** An output file written atomically and checked to the end -- the one
+ *  way walkbench writes a file.  wb_atomic_open creates a temporary beside
+ *  path (PATH.tmp.XXXXXX) and a stream f on it whose writes keep the
+ *  errno of the first that fails (stdio alone keeps only a flag);
+ *  wb_atomic_commit flushes, syncs (fsync) and closes it and renames it
+ *  over path only if every byte was written, else removes it and fails
+ *  naming path and the system's reason ("PATH: cannot write: No space
+ *  left on device"); wb_atomic_abort removes it.  f may be closed by
+ *  whoever is handed it (PLplot closes the file it is given: plsfile):
+ *  the sync and the checks are in its close, and commit after that
+ *  works the same.  A wb_atomic stays where it was opened until
+ *  committed or aborted (f writes through it).  Every temporary open in
+ *  the process (up to 64 at once) is removed by wb_atomic_remove_all. */
 typedef struct wb_atomic {
-    FILE *f;
+    FILE *f;           /**< the stream to write; NULL once closed */
+    int fd;            /**< the temporary's descriptor, -1 once closed */
+    int error;         /**< errno of the first failure, 0 while none */
+    long long bytes;   /**< bytes written to the temporary so far */
+    long pid;          /**< the process that opened it */
     char tmp[4096];
     char path[4096];
 } wb_atomic;
@@ -49,7 +64,18 @@ int wb_atomic_open(wb_atomic *a, const char *path, wb_error *err);
 int wb_atomic_commit(wb_atomic *a, wb_error *err);
 void wb_atomic_abort(wb_atomic *a);
 
-/** Writes text to path atomically (wb_atomic). */
+/** Removes the temporary of every wb_atomic this process has open
+ *  (async-signal-safe: for a handler that ends the process on a
+ *  signal, so that a stop leaves no PATH.tmp.* behind).  The ones a
+ *  forked child inherited from its parent are left to the parent. */
+void wb_atomic_remove_all(void);
+
+/** Writes all n bytes of buf to descriptor fd, again after a short write
+ *  or EINTR.  Returns 0, or the errno of the write that failed. */
+int wb_write_fd(int fd, const void *buf, size_t n);
+
+/** Writes n bytes of data, or text, to path atomically (wb_atomic). */
+int wb_write_data(const char *path, const void *data, size_t n, wb_error *err);
 int wb_write_text(const char *path, const char *text, wb_error *err);
 
 /** The whole of the file at path, NUL-terminated (caller frees); *len
