@@ -265,8 +265,10 @@ int paper_plots(const wb_paper_plan *p, const paper_scenarios *s, const paper_me
         snprintf(labm[i], sizeof labm[i], "mus/mud = %.1f/%.1f", paper_mu[i][0], paper_mu[i][1]);
         lm[i] = labm[i];
     }
-    if (rc == WB_OK) rc = plot_diagrams(p->out, "fig13_stiffness", "slope diagrams, four k", j->gk, j->ngk, lk, PAPER_NK, err);
-    if (rc == WB_OK) rc = plot_diagrams(p->out, "fig14_damping", "slope diagrams, three c", j->gc, j->ngc, lc, PAPER_NC, err);
+    if (rc == WB_OK)
+        rc = plot_diagrams(p->out, "fig13_stiffness", "slope diagrams, four k", j->gk, j->ngk, lk, PAPER_NK, err);
+    if (rc == WB_OK)
+        rc = plot_diagrams(p->out, "fig14_damping", "slope diagrams, three c", j->gc, j->ngc, lc, PAPER_NC, err);
     if (rc == WB_OK)
         rc = plot_diagrams(p->out, "fig15_friction", "slope diagrams, three friction pairs", j->gm, j->ngm, lm,
                            PAPER_NMU, err);

@@ -55,6 +55,9 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 begin() { f0=$failures; }
 pass() { [ "$failures" != "$f0" ] || { echo "ok: $*"; passes=$((passes + 1)); }; }
 pages() { echo $(( ($1 + 4095) / 4096 )); }
+# clean NAME: the last command's stderr has no sanitizer's report (under
+# -DWALKBENCH_SANITIZE=ON; AddressSanitizer's exit status is 1 too)
+clean() { ! grep -qE "Sanitizer|runtime error:" "$tmp/stderr" || fail "$1: $(grep -m3 -E "Sanitizer|runtime error:" "$tmp/stderr")"; }
 size() { stat -c %s "$1"; }
 
 # mount_tmpfs PAGES: a new tmpfs of PAGES 4 KiB pages; its path on stdout
@@ -133,6 +136,7 @@ aim() {
   "${@//@OUT@/$out}" > "$tmp/stdout" 2> "$tmp/stderr"
   local rc=$?
   local what="$name on a full disk at $want"
+  clean "$what"
   [ "$rc" = 1 ] || fail "$what: exit status $rc, not 1 ($(tail -2 "$tmp/stderr"))"
   local verb="cannot write"
   [ "${want##*/}" = journal.jsonl ] && verb="cannot append"
@@ -204,6 +208,7 @@ journal_case() { # WHAT PAGES BALLAST
   local rc=$? file=$out/progress/journal.jsonl verb="cannot append"
   [ "$what" = plan ] && file=$out/progress/plan.json verb="cannot write"
   [ "$rc" = 1 ] || fail "$what on a full disk: exit status $rc, not 1"
+  clean "$what on a full disk"
   grep -qF "$file: $verb: No space left on device" "$tmp/stderr" ||
     fail "$what on a full disk: no \"$file: $verb: No space left on device\" in: $(tail -3 "$tmp/stderr")"
   [ "$(grep -c "No space left" "$tmp/stderr")" = 1 ] ||
@@ -238,6 +243,7 @@ for cmd in "dump table1" "run table1 --time 0.5 --json" "keys" "engines --json";
   "$wb" $cmd > /dev/full 2> "$tmp/stderr"
   rc=$?
   [ "$rc" = 1 ] || fail "$cmd > /dev/full: exit status $rc, not 1"
+  clean "$cmd > /dev/full"
   grep -qF "stdout: cannot write: No space left on device" "$tmp/stderr" ||
     fail "$cmd > /dev/full: no \"stdout: cannot write: No space left on device\" in: $(cat "$tmp/stderr")"
 done
@@ -250,6 +256,7 @@ mkdir -p "$out/sweep.svg"
 "${sweep[@]//@OUT@/$out}" > /dev/null 2> "$tmp/stderr"
 rc=$?
 [ "$rc" = 1 ] || fail "sweep.svg a directory: exit status $rc, not 1"
+clean "sweep.svg a directory"
 grep -qF "$out/sweep.svg: cannot rename into place: Is a directory" "$tmp/stderr" ||
   fail "sweep.svg a directory: no \"$out/sweep.svg: cannot rename into place: Is a directory\" in: $(cat "$tmp/stderr")"
 no_leftovers "sweep.svg a directory" "$out"
@@ -273,6 +280,7 @@ for sig in TERM INT; do
   rc=$?
   want=$(( 128 + $(kill -l "$sig") ))
   [ "$rc" = "$want" ] || fail "run --out stopped by SIG$sig: exit status $rc, not $want"
+  clean "run --out stopped by SIG$sig"
   no_leftovers "run --out stopped by SIG$sig" "$out"
   [ -z "$(ls "$out")" ] || fail "run --out stopped by SIG$sig: left $(ls "$out")"
   grep -q "stopped by a signal" "$tmp/stderr" || fail "run --out stopped by SIG$sig: said $(cat "$tmp/stderr")"
