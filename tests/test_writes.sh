@@ -60,12 +60,11 @@ pages() { echo $(( ($1 + 4095) / 4096 )); }
 clean() { ! grep -qE "Sanitizer|runtime error:" "$tmp/stderr" || fail "$1: $(grep -m3 -E "Sanitizer|runtime error:" "$tmp/stderr")"; }
 size() { stat -c %s "$1"; }
 
-# mount_tmpfs PAGES: a new tmpfs of PAGES 4 KiB pages; its path on stdout
+# mount_tmpfs PAGES: a new tmpfs of PAGES 4 KiB pages, at $mnt
 mount_tmpfs() {
-  local m=$tmp/m$((nmounts += 1))
-  mkdir -p "$m"
-  mount -t tmpfs -o size=$(( $1 * 4 ))k tmpfs "$m" || { echo "FAIL: cannot mount a tmpfs at $m" >&2; exit 1; }
-  echo "$m"
+  mnt=$tmp/m$((nmounts += 1))
+  mkdir -p "$mnt"
+  mount -t tmpfs -o size=$(( $1 * 4 ))k tmpfs "$mnt" || { echo "FAIL: cannot mount a tmpfs at $mnt"; exit 1; }
 }
 
 # complete FILE REF: FILE ends as its kind ends; a CSV or Markdown file
@@ -100,10 +99,11 @@ reference() {
   while [ "$1" != -- ]; do files+=("$1"); shift; done
   shift
   local out=$tmp/$name
-  if ! "${@//@OUT@/$out}" > /dev/null 2> "$tmp/$name.err"; then
-    fail "$name: the unconstrained run failed: $(tail -3 "$tmp/$name.err")"
+  if ! "${@//@OUT@/$out}" > /dev/null 2> "$tmp/stderr"; then
+    fail "$name: the unconstrained run failed: $(tail -3 "$tmp/stderr")"
     return 1
   fi
+  clean "$name, unconstrained"
   local got want
   got=$(cd "$out" && find . -type f -printf '%P\n' | sort)
   want=$(printf '%s\n' "${files[@]}" | sort)
@@ -130,9 +130,8 @@ aim() {
   local p
   p=$(pages "$(size "$ref/$want")")
   [ "$p" -ge 3 ] || { fail "$name $want: $p pages in the reference run, too few to aim at"; return; }
-  local m out
-  m=$(mount_tmpfs $(( before + p / 2 )))
-  out=$m/out
+  mount_tmpfs $(( before + p / 2 ))
+  local m=$mnt out=$mnt/out
   "${@//@OUT@/$out}" > "$tmp/stdout" 2> "$tmp/stderr"
   local rc=$?
   local what="$name on a full disk at $want"
@@ -198,7 +197,8 @@ aim paper fig13_stiffness.svg "${paper[@]}"
 journal_case() { # WHAT PAGES BALLAST
   local what=$1 m out
   begin
-  m=$(mount_tmpfs "$2")
+  mount_tmpfs "$2"
+  m=$mnt
   [ "$3" = 0 ] || head -c "$3" /dev/zero > "$m/ballast"
   out=$tmp/$what.out
   mkdir -p "$out"
