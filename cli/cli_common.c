@@ -114,6 +114,11 @@ int cli_jobs(const cli_args *a)
     return n < 1 ? 1 : n > 256 ? 256 : (int)n;
 }
 
+double cli_unit_timeout(const cli_args *a, double dflt)
+{
+    return (a->given & O_UNIT_TIMEOUT) ? a->unit_timeout : dflt;
+}
+
 void cli_progress(void *user, double frac)
 {
     (void)user;

@@ -33,6 +33,15 @@ int cli_scenarios(const cli_args *a, const char *const **paths);
 /** --jobs, or the number of cores. */
 int cli_jobs(const cli_args *a);
 
+/** The default limits of --unit-timeout [s]: of one run (bench, sweep
+ *  point, calibrate), and of one paper study.  Far above what a normal
+ *  unit takes (docs/resume.md gives the longest measured). */
+#define CLI_RUN_TIMEOUT 600.0
+#define CLI_STUDY_TIMEOUT 3600.0
+
+/** --unit-timeout [s], or the command's default (0: no limit). */
+double cli_unit_timeout(const cli_args *a, double dflt);
+
 /** A progress bar on stderr (a wb_progress_fn). */
 void cli_progress(void *user, double fraction);
 

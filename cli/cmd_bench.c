@@ -51,12 +51,15 @@ static int run(const cli_command *c, cli_args *a)
                           .time = (a->given & O_TIME) ? a->time : 20.0, .jobs = cli_jobs(a), .out = out,
                           .progress = isatty(STDERR_FILENO), .resume = a->resume,
                           .period_tol = (a->given & O_PERIOD_TOL) ? a->period_tol : 0.0,
-                          .calibrations = calib, .ncalibrations = ncalib};
+                          .calibrations = calib, .ncalibrations = ncalib,
+                          .unit_timeout = cli_unit_timeout(a, CLI_RUN_TIMEOUT)};
     wb_error err = {{0}};
     cli_stoppable();
     const int rc = wb_bench_run(&plan, &err);
     free(descs);
     if (rc == WB_ERR_STOPPED) cli_stopped(c, a, err.msg);
+    else if (rc == WB_ERR_LOST)
+        fprintf(stderr, "walkbench bench: %s; %s/report.md lists them\n", err.msg, out);
     else if (rc != WB_OK) fprintf(stderr, "walkbench bench: %s\n", err.msg);
     if (rc != WB_OK) return cli_exit(rc);
     if (a->json && cli_print_file(out, "results.json")) return EXIT_FAIL;
@@ -89,7 +92,7 @@ const cli_command cli_cmd_bench = {
              "Exit status 0 when the harness ran, whatever the walkers did; 2 for bad arguments or a bad\n"
              "scenario; 1 when an output cannot be written; 128 + the signal when stopped.\n",
     .options = O_ENGINES | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_PERIOD_TOL | O_RESUME |
-               O_CALIBRATED,
+               O_CALIBRATED | O_UNIT_TIMEOUT,
     .list_dt = 1,
     .run = run,
 };

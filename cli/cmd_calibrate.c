@@ -86,7 +86,8 @@ static int run(const cli_command *c, cli_args *a)
     wb_calib_plan plan = {.engine = e, .fit_names = scen, .nfit = nscen, .weights = wb_calib_weights_default(),
                           .bounds = a->bounds, .nbounds = a->nbounds, .opts = wb_calib_opts_default(),
                           .jobs = cli_jobs(a), .time = (a->given & O_TIME) ? a->time : 0.0,
-                          .progress = isatty(STDERR_FILENO) ? 2 : 1};
+                          .progress = isatty(STDERR_FILENO) ? 2 : 1,
+                          .unit_timeout = cli_unit_timeout(a, CLI_RUN_TIMEOUT)};
     if (a->weights && parse_weights(a->weights, &plan.weights, &err) != WB_OK) {
         fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
         return EXIT_INPUT;
@@ -176,6 +177,6 @@ const cli_command cli_cmd_calibrate = {
         "Exit status 0 when the calibration ran; 2 for bad arguments (an engine without a fixed native mode,\n"
         "bad bounds); 1 when it failed.\n",
     .options = O_ENGINE | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_WEIGHTS |
-               O_BOUNDS | O_EVALS | O_OPTIMIZER | O_HELDOUT,
+               O_BOUNDS | O_EVALS | O_OPTIMIZER | O_HELDOUT | O_UNIT_TIMEOUT,
     .run = run,
 };

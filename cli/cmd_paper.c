@@ -31,7 +31,7 @@ static int run(const cli_command *c, cli_args *a)
     if (lrc) return lrc;
     wb_paper_plan plan = {.scenario_dir = dir, .out = out, .jobs = cli_jobs(a),
                           .progress = isatty(STDERR_FILENO), .settings = d.settings, .nsettings = d.nsettings,
-                          .resume = a->resume};
+                          .resume = a->resume, .unit_timeout = cli_unit_timeout(a, CLI_STUDY_TIMEOUT)};
     const char *quick = getenv("WALKBENCH_PAPER_QUICK");
     plan.quick = quick && *quick && strcmp(quick, "0") != 0;
     wb_error err = {{0}};
@@ -63,6 +63,6 @@ const cli_command cli_cmd_paper = {
              "With WALKBENCH_PAPER_QUICK=1 in the environment it is a smoke test of a few seconds (for\n"
              "tests): of the pooled studies only the first stiffness's slope diagram and the reference's\n"
              "headline runs; the claims that need the others are not measured, and the report says so.\n",
-    .options = O_PARAM | O_SETTINGS | O_JOBS | O_OUT | O_JSON | O_RESUME,
+    .options = O_PARAM | O_SETTINGS | O_JOBS | O_OUT | O_JSON | O_RESUME | O_UNIT_TIMEOUT,
     .run = run,
 };

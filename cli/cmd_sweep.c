@@ -16,7 +16,8 @@ static void print_table(const wb_sweep_plan *plan, const wb_sweep_point *points,
     for (int i = 0; i < n; ++i) {
         const wb_sweep_point *pt = &points[i];
         for (int k = 0; k < plan->nvary; ++k) printf("%-16.6g ", pt->value[k]);
-        printf("%-8s P%-5d %-12.6f %-12.6f", pt->fell ? "fell" : pt->diverged ? "diverged" : "walks", pt->period,
+        printf("%-8s P%-5d %-12.6f %-12.6f",
+               pt->lost ? "no-result" : pt->fell ? "fell" : pt->diverged ? "diverged" : "walks", pt->period,
                pt->nrec ? pt->step_length : NAN, pt->nrec ? pt->step_period : NAN);
         for (int r = 0; r < pt->nrec && r < 8; ++r) printf(" %.5f", pt->rec_length[r]);
         printf("%s\n", pt->nrec > 8 ? " ..." : "");
@@ -48,6 +49,13 @@ static int sweep_and_report(const cli_command *c, const cli_args *a, wb_sweep_pl
         free(points);
         return cli_exit(rc);
     }
+    /* points the tool lost: the outputs all the same, listing them, and
+     * each on stderr */
+    wb_error lost = {{0}};
+    if (rc == WB_ERR_LOST) {
+        lost = err;
+        rc = WB_OK;
+    }
     if (rc == WB_OK && out) rc = wb_sweep_write(&plan, points, out, &err);
     if (rc != WB_OK) {
         fprintf(stderr, "walkbench sweep: %s\n", err.msg);
@@ -63,7 +71,17 @@ static int sweep_and_report(const cli_command *c, const cli_args *a, wb_sweep_pl
     } else {
         print_table(&plan, points, n);
     }
+    for (int i = 0; lost.msg[0] && i < n; ++i) {
+        if (!points[i].lost) continue;
+        fprintf(stderr, "walkbench sweep: no result at");
+        for (int k = 0; k < plan.nvary; ++k) fprintf(stderr, "%s %s=%.6g", k ? "," : "", plan.vary[k].key, points[i].value[k]);
+        fprintf(stderr, ": %s\n", points[i].why);
+    }
     free(points);
+    if (lost.msg[0]) {
+        fprintf(stderr, "walkbench sweep: %s\n", lost.msg);
+        return cli_exit(WB_ERR_LOST);
+    }
     return 0;
 }
 
@@ -88,6 +106,7 @@ static int run(const cli_command *c, cli_args *a)
     plan.discard = a->discard >= 0 ? (int)a->discard : 40;
     plan.cont = a->cont;
     plan.jobs = cli_jobs(a);
+    plan.unit_timeout = cli_unit_timeout(a, CLI_RUN_TIMEOUT);
     if (plan.discard >= plan.steps) {
         fprintf(stderr, "walkbench sweep: --discard %d must be below --steps %d\n", plan.discard, plan.steps);
         return EXIT_INPUT;
@@ -147,6 +166,6 @@ const cli_command cli_cmd_sweep = {
              "  going on from its last journaled point's settled state: the result is the uninterrupted\n"
              "  one's (README: work that survives).\n",
     .options = O_ENGINE | O_SET | O_PARAM | O_SETTINGS | O_DT | O_VARY | O_STEPS | O_DISCARD | O_CONTINUE | O_JOBS | O_OUT |
-               O_JSON | O_RESUME,
+               O_JSON | O_RESUME | O_UNIT_TIMEOUT,
     .run = run,
 };

@@ -65,6 +65,10 @@ static const opt_def OPTS[O_NOPT] = {
      "a held-out variant of the first scenario, from a settled state (repeatable; 'none':\n"
      "no held-out validation; default model.gamma=0.01, model.gamma=0.04,\n"
      "contact.k=0.5e6, contact.k=1.5e6)"},
+    {O_UNIT_TIMEOUT, "unit-timeout", "S", K_REAL, 0, 1e7,
+     "wall-clock seconds one unit of work (a run, a sweep's point, a paper study) may take;\n"
+     "past it the unit is stopped and reported as having no result, and --resume computes it\n"
+     "again (0: no limit; the default is far above what any normal unit takes)"},
 };
 
 /* A usage line is "  --name ARG  help", the option padded to HEAD_WIDTH:
@@ -195,6 +199,8 @@ static int take(const cli_command *c, const opt_def *o, const char *v, cli_args 
         return parse_real(o, v, &a->time) ? bad(c, o, v) : 0;
     case O_PERIOD_TOL:
         return parse_real(o, v, &a->period_tol) ? bad(c, o, v) : 0;
+    case O_UNIT_TIMEOUT:
+        return parse_real(o, v, &a->unit_timeout) ? bad(c, o, v) : 0;
     default: { /* the whole numbers */
         char *end = NULL;
         errno = 0;
@@ -213,7 +219,7 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a)
     memset(a, 0, sizeof *a);
     a->argc = argc;
     a->argv = argv;
-    a->time = a->period_tol = NAN;
+    a->time = a->period_tol = a->unit_timeout = NAN;
     a->steps = a->jobs = a->discard = a->period = a->max_evals = -1;
     struct option lopts[O_NOPT + 2];
     int n = 0;

@@ -45,7 +45,8 @@ enum {
     O_OPTIMIZER = 1 << 20, /* --optimizer NAME */
     O_HELDOUT = 1 << 21, /* --heldout S.K=V (repeatable) */
     O_CALIBRATED = 1 << 22, /* --calibrated FILE|none (repeatable) */
-    O_NOPT = 23
+    O_UNIT_TIMEOUT = 1 << 23, /* --unit-timeout S */
+    O_NOPT = 24
 };
 
 /** Most values of a repeatable or list option. */
@@ -65,6 +66,7 @@ typedef struct cli_args {
     int ndt;
     double time;                    /**< --time [s] */
     double period_tol;              /**< --period-tol */
+    double unit_timeout;            /**< --unit-timeout [s] */
     long steps, jobs, discard, period;
     const char *out;
     int json, cont, resume;

@@ -97,6 +97,8 @@ typedef struct batch {
     const wb_engine_ops *const *engines;
     double time;
     wb_calib_figures *out;
+    int lost;      /* the first run the tool lost, -1: none */
+    char why[200]; /* ... and why */
 } batch;
 
 static int batch_work(void *user, int k, const char *path)
@@ -110,31 +112,36 @@ static int batch_work(void *user, int k, const char *path)
     return (fclose(fp) == 0 && ok) ? 0 : -1;
 }
 
-static void batch_collect(void *user, int k, const char *path, int ok, int sig)
+static void batch_collect(void *user, int k, const char *path, const wb_pool_end *end)
 {
     batch *b = user;
     wb_calib_figures *f = &b->out[k];
-    FILE *fp = ok ? fopen(path, "rb") : NULL;
+    FILE *fp = end->ok ? fopen(path, "rb") : NULL;
     if (fp && fread(f, sizeof *f, 1, fp) == 1) {
         fclose(fp);
         return;
     }
     if (fp) fclose(fp);
-    memset(f, 0, sizeof *f);
-    f->L = f->T = f->N = f->F = f->fall_time = NAN;
-    f->verdict = WB_CAL_ERROR; /* the engine took its worker down: a verdict, not a crash of ours */
-    if (sig) snprintf(f->why, sizeof f->why, "the run crashed (signal %d)", sig);
-    else snprintf(f->why, sizeof f->why, "the run's worker failed");
+    /* lost by the tool (its worker killed, failed or timed out): not a
+     * verdict on the settings; the calibration stops (run_batch) */
+    if (b->lost < 0) {
+        b->lost = k;
+        wb_pool_why(end, b->why, sizeof b->why);
+    }
 }
 
 static int run_batch(const wb_calib_plan *p, const wb_desc *descs, const wb_engine_ops *const *engines, int n,
                      wb_calib_figures *out, wb_error *err)
 {
-    batch b = {descs, engines, p->time, out};
+    batch b = {descs, engines, p->time, out, -1, ""};
     const int workers = p->jobs < n ? p->jobs : n;
     const wb_pool_spec spec = {.n = n, .workers = workers, .tmpdir_parent = p->workdir, .progress = 0,
-                               .what = "runs", .work = batch_work, .collect = batch_collect, .user = &b};
-    return wb_pool_run(&spec, err);
+                               .what = "runs", .work = batch_work, .collect = batch_collect, .user = &b,
+                               .timeout = p->unit_timeout};
+    const int rc = wb_pool_run(&spec, err);
+    if (rc != WB_OK || b.lost < 0) return rc;
+    return wb_fail(err, WB_ERR_LOST, "the run of %.200s on %s has no result (%s): a failure of walkbench or of this "
+                   "machine, not of the settings", descs[b.lost].name, engines[b.lost]->name, b.why);
 }
 
 /* d with the fitted parameters at values (the static penetration's, i.e.

@@ -256,6 +256,8 @@ typedef struct wb_calib_plan {
     wb_calib_opts opts;
     int jobs;                           /**< worker processes */
     const char *workdir;                /**< the pool's temporary files go below (exists) */
+    double unit_timeout;                /**< wall-clock seconds a run may take before it is stopped,
+                                             which stops the calibration (0: no limit; pool.h) */
     int progress;                       /**< 1: a progress line per evaluation on stderr; 2: one
                                              line redrawn (a terminal) */
 } wb_calib_plan;

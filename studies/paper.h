@@ -35,6 +35,9 @@ typedef struct wb_paper_plan {
                                    diagram and the reference's headline runs;
                                    the claims that need the others are not
                                    measured, and the report says so */
+    double unit_timeout;      /**< wall-clock seconds a study may take
+                                   before it is stopped as having no result
+                                   (0: no limit; pool.h) */
 } wb_paper_plan;
 
 /** Runs the studies and writes out/paper.md, out/paper.html, out/paper.json
@@ -42,7 +45,9 @@ typedef struct wb_paper_plan {
  *  doubling slope, an engine's headline runs) in out/progress as it is
  *  done.  Returns WB_OK when it ran (whatever the claims), WB_ERR_STOPPED
  *  on a stop request (saying what is kept), WB_ERR_INPUT when --resume
- *  meets another plan, or an error. */
+ *  meets another plan, WB_ERR_LOST when studies the tool lost (a worker
+ *  killed, failed or timed out) leave the paper unwritten (the others are
+ *  journaled: --resume computes the lost ones), or an error. */
 int wb_paper_run(const wb_paper_plan *plan, wb_error *err);
 
 #ifdef __cplusplus

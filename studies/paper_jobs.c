@@ -284,14 +284,26 @@ static cJSON *job_collect(void *user, int u, const char *path)
     return job_json(j, J->job_of[u]);
 }
 
-/* A job whose worker crashed or failed: its results as when it failed. */
-static cJSON *job_lost(void *user, int u, int part, int signal)
+/* A job the tool lost (its worker killed, failed or timed out): no
+ * results; the paper is not written without it (paper_jobs_run). */
+static void job_lost(void *user, int u, int part, const char *why)
 {
-    (void)part, (void)signal;
+    (void)part, (void)why;
     const jobs *J = user;
-    job *j = &J->j[J->job_of[u]];
-    job_failed(j);
-    return job_json(j, J->job_of[u]);
+    job_failed(&J->j[J->job_of[u]]);
+}
+
+/* Job u named for a message: what it computes, and for what. */
+static void job_name(void *user, int u, int part, char *buf, size_t n)
+{
+    (void)part;
+    const jobs *J = user;
+    const int k = J->job_of[u];
+    const job *j = &J->j[k];
+    if (j->kind == JOB_ENGINE) snprintf(buf, n, "the study of %s's runs", j->e->name);
+    else if (k == J_GARCIA) snprintf(buf, n, "the hip-mass walker's period-doubling slope");
+    else if (j->kind == JOB_DOUBLING) snprintf(buf, n, "period-doubling slope %d of Figs. 13-15", k - J_DK + 1);
+    else snprintf(buf, n, "slope diagram %d of Figs. 13-15", k - J_GK + 1);
 }
 
 static int job_locate(void *user, const cJSON *entry, int *part)
@@ -349,15 +361,16 @@ int paper_jobs_run(const wb_paper_plan *p, const paper_scenarios *s, wb_jpool *j
         if (J[k].kind != JOB_NONE) job_of[nstudies++] = k;
     }
     jobs JS = {.j = J, .job_of = job_of, .unit_of = unit_of};
-    const wb_jpool_spec spec = {.units = nstudies, .work = job_work, .collect = job_collect, .failed = job_lost,
-                                .locate = job_locate, .restore = job_read, .user = &JS, .workers = p->jobs,
-                                .tmpdir_parent = p->out, .progress = p->progress, .what = "paper studies",
-                                .parts_what = "studies", .line_is = "a study of this paper"};
+    const wb_jpool_spec spec = {.units = nstudies, .work = job_work, .collect = job_collect, .lost = job_lost,
+                                .name = job_name, .locate = job_locate, .restore = job_read, .user = &JS,
+                                .workers = p->jobs, .timeout = p->unit_timeout, .tmpdir_parent = p->out,
+                                .progress = p->progress, .what = "paper studies", .parts_what = "studies",
+                                .line_is = "a study of this paper"};
     const int rc = wb_jpool_run(jp, &spec, err);
-    if (rc != WB_OK) {
+    if (rc != WB_OK) { /* a study lost: the others are journaled for --resume */
         for (int i = 0; i < NJOBS; ++i) free(J[i].pts);
         free(J);
-        return rc == WB_ERR_STOPPED || rc == WB_ERR_INPUT ? rc : WB_ERR_IO;
+        return rc == WB_ERR_STOPPED || rc == WB_ERR_INPUT || rc == WB_ERR_LOST ? rc : WB_ERR_IO;
     }
     for (int i = 0; i < PAPER_NK; ++i) {
         out->dk[i] = J[J_DK + i].slope, out->dk_lost[i] = J[J_DK + i].lost;

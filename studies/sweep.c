@@ -355,18 +355,27 @@ static cJSON *sweep_message(void *user, int chain, int i, const void *msg, size_
     return m.chain == chain && m.i == i ? record(c, &m) : NULL;
 }
 
-/* A point its chain's worker left undone when it crashed. */
-static cJSON *sweep_failed(void *user, int chain, int i, int sig)
+/* A point the tool lost: no result, and why (not journaled). */
+static void sweep_lost(void *user, int chain, int i, const char *why)
 {
     const sweep_ctx *c = user;
-    point_msg m;
-    memset(&m, 0, sizeof m);
-    m.chain = chain;
-    m.i = i;
-    point_values(c->p, chain_point(c, chain, i), m.pt.value);
-    m.pt.diverged = 1;
-    snprintf(m.pt.why, sizeof m.pt.why, sig ? "the run crashed (signal %d)" : "the worker failed", sig);
-    return record(c, &m);
+    wb_sweep_point *pt = &c->points[chain_point(c, chain, i)];
+    memset(pt, 0, sizeof *pt);
+    point_values(c->p, chain_point(c, chain, i), pt->value);
+    pt->lost = 1;
+    pt->step_length = pt->step_period = pt->speed = pt->peak_normal = pt->peak_friction = NAN;
+    snprintf(pt->why, sizeof pt->why, "%s", why);
+}
+
+/* Point i of a chain named by its values: "model.gamma=0.015". */
+static void sweep_name(void *user, int chain, int i, char *buf, size_t n)
+{
+    const sweep_ctx *c = user;
+    double v[WB_SWEEP_MAX_VARY];
+    point_values(c->p, chain_point(c, chain, i), v);
+    size_t off = (size_t)snprintf(buf, n, "point");
+    for (int k = 0; k < c->p->nvary && off < n; ++k)
+        off += (size_t)snprintf(buf + off, n - off, "%s%s=%g", k ? ", " : " ", c->p->vary[k].key, v[k]);
 }
 
 int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
@@ -390,9 +399,10 @@ int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
      * one (tests/test_sweep.c, mpi_equals_serial) */
     const char *out = p->mpi_rank == 0 ? p->out : NULL;
     const wb_jpool_spec spec = {.units = c.nchains, .parts = chain_length(&c), .work = sweep_work,
-                                .message = sweep_message, .failed = sweep_failed, .locate = sweep_locate,
-                                .restore = sweep_restore, .user = &c, .unit_state = c.start,
-                                .unit_state_size = sizeof *c.start, .workers = p->jobs,
+                                .message = sweep_message, .lost = sweep_lost, .name = sweep_name,
+                                .locate = sweep_locate, .restore = sweep_restore, .user = &c,
+                                .unit_state = c.start, .unit_state_size = sizeof *c.start, .workers = p->jobs,
+                                .timeout = p->unit_timeout,
                                 .tmpdir_parent = p->workdir, .progress = p->progress,
                                 .what = p->cont ? "chains" : "points", .parts_what = "points",
                                 .line_is = "a point of this sweep in its order", .rank = p->mpi_rank,
@@ -425,6 +435,7 @@ cJSON *wb_sweep_json(const wb_sweep_plan *p, const wb_sweep_point *points)
         for (int k = 0; k < p->nvary; ++k) cJSON_AddNumberToObject(vals, p->vary[k].key, pt->value[k]);
         cJSON_AddBoolToObject(j, "fell", pt->fell);
         cJSON_AddBoolToObject(j, "diverged", pt->diverged);
+        cJSON_AddBoolToObject(j, "no_result", pt->lost);
         cJSON_AddStringToObject(j, "why", pt->why);
         cJSON_AddBoolToObject(j, "continued", pt->continued);
         cJSON_AddNumberToObject(j, "heel_strikes", pt->strikes);
@@ -455,7 +466,7 @@ static int write_csv(const wb_sweep_plan *p, const wb_sweep_point *points, const
     if (wb_atomic_open(&a, path, err) != WB_OK) return WB_ERR_IO;
     for (int k = 0; k < p->nvary; ++k) fprintf(a.f, "%s,", p->vary[k].key);
     fprintf(a.f, "point,step,leg,length_m,interleg_angle_rad,period_s,gait_period,step_length_m,"
-                 "step_period_s,speed_mps,peak_normal_N,peak_friction_N,fell,why\n");
+                 "step_period_s,speed_mps,peak_normal_N,peak_friction_N,fell,no_result,why\n");
     const int n = wb_sweep_size(p);
     for (int i = 0; i < n; ++i) {
         const wb_sweep_point *pt = &points[i];
@@ -472,7 +483,7 @@ static int write_csv(const wb_sweep_plan *p, const wb_sweep_point *points, const
                 if (isfinite(fig[k]) && pt->nrec) fprintf(a.f, "%.17g,", fig[k]);
                 else fprintf(a.f, ",");
             }
-            fprintf(a.f, "%d,%s\n", pt->fell || pt->diverged, pt->why);
+            fprintf(a.f, "%d,%d,%s\n", pt->fell || pt->diverged, pt->lost, pt->why);
         }
     }
     return wb_atomic_commit(&a, err);

@@ -36,6 +36,9 @@ int wb_vary_parse(const char *text, wb_vary *v, wb_error *err);
 typedef struct wb_sweep_point {
     double value[WB_SWEEP_MAX_VARY]; /**< the varied keys' values */
     int fell, diverged;
+    int lost;          /**< no result: the tool lost the point (its worker
+                            killed, failed or timed out); why says how;
+                            never journaled */
     char why[128];
     int strikes, period;
     double step_length, step_period, speed, peak_normal, peak_friction; /**< SI */
@@ -69,6 +72,11 @@ typedef struct wb_sweep_plan {
     int resume;                    /**< with out: skip the journaled points
                                         (a chain goes on from its last
                                         journaled point's settled state) */
+    double unit_timeout;           /**< wall-clock seconds a point may take
+                                        before it is stopped as having no
+                                        result (0: no limit; pool.h); with
+                                        continuation its chain's later points
+                                        are then not reached */
 } wb_sweep_plan;
 
 /** Under an MPI launcher (mpirun, srun): initialises MPI and sets p's rank
@@ -87,7 +95,8 @@ int wb_sweep_size(const wb_sweep_plan *p);
  *  varied key fastest).  Returns WB_OK, or an error (a varied value that
  *  makes the scenario invalid: WB_ERR_INPUT, naming it; --resume against
  *  another plan: WB_ERR_INPUT, naming what differs; a stop request before
- *  the end: WB_ERR_STOPPED, saying what is kept).  A continuation chain
+ *  the end: WB_ERR_STOPPED, saying what is kept; points the tool lost:
+ *  WB_ERR_LOST, every other point in points and those marked lost).  A continuation chain
  *  resumed from its last journaled point's settled state is computed as
  *  it would have been uninterrupted: the result does not depend on
  *  interruptions (tests/test_resume.c). */

@@ -10,6 +10,7 @@
 #include "jpool_backend.h"
 
 #include <cjson/cJSON.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -68,15 +69,38 @@ void wb_jpool_take(wb_jpool *jp, int k, const void *msg, size_t n)
     if (entry) keep(jp, k, entry);
 }
 
-void wb_jpool_finish(wb_jpool *jp, int k, const char *path, int ok, int signal)
+/* Part `part` of unit k without a result, and why: the caller's, not
+ * journaled. */
+static void lose(wb_jpool *jp, int k, int part, const char *why)
+{
+    const wb_jpool_spec *s = jp->spec;
+    s->lost(s->user, k, part, why);
+    if (jp->lost++ == 0) {
+        char name[160] = "";
+        if (s->name) s->name(s->user, k, part, name, sizeof name);
+        else snprintf(name, sizeof name, "%s %d", parts_what(s), k);
+        snprintf(jp->first_lost, sizeof jp->first_lost, "%.150s: %.140s", name, why);
+    }
+}
+
+void wb_jpool_finish(wb_jpool *jp, int k, const char *path, const wb_pool_end *end)
 {
     const wb_jpool_spec *s = jp->spec;
     if (k < 0 || k >= s->units) return;
+    char why[200];
+    wb_pool_why(end, why, sizeof why);
     if (s->collect && jp->got[k] == 0) {
-        cJSON *entry = ok ? s->collect(s->user, k, path) : NULL;
-        keep(jp, k, entry ? entry : s->failed(s->user, k, 0, signal));
+        cJSON *entry = end->ok ? s->collect(s->user, k, path) : NULL;
+        if (entry) keep(jp, k, entry);
+        else lose(jp, k, 0, why);
+        return;
     }
-    while (jp->got[k] < parts_of(s)) keep(jp, k, s->failed(s->user, k, jp->got[k], signal));
+    /* a unit of messages: the part it was on, then those it never reached */
+    for (int part = jp->got[k]; part < parts_of(s); ++part) {
+        char later[300];
+        snprintf(later, sizeof later, "not reached: %.200s at an earlier %s of its unit", why, parts_what(s));
+        lose(jp, k, part, part == jp->got[k] ? why : later);
+    }
 }
 
 /* The journaled parts back into the caller's results, in order. */
@@ -106,6 +130,10 @@ int wb_jpool_verdict(wb_jpool *jp, int rc, wb_error *err)
     if (jp->journal_failed) return wb_fail(err, WB_ERR_IO, "%s", jp->journal_err.msg);
     if (rc != WB_OK && rc != WB_ERR_STOPPED) return rc;
     if (jp->kept == total) return WB_OK; /* a stop that came with the last part did */
+    if (!sig && jp->kept + jp->lost == total)
+        return wb_fail(err, WB_ERR_LOST, "%d of %d %s have no result (a failure of walkbench or of this machine, "
+                       "not of the walker: the first, %s)%s", jp->lost, total, parts_what(s), jp->first_lost,
+                       jp->journaled ? "; --resume computes them again" : "");
     if (sig && jp->journaled)
         return wb_fail(err, WB_ERR_STOPPED, "stopped by %s: %d of %d %s are kept in %s", wb_stop_name(sig), jp->kept,
                        total, parts_what(s), jp->journal.dir);
@@ -136,10 +164,10 @@ static void forked_message(void *user, int j, const void *msg, size_t n)
     wb_jpool_take(f->jp, f->todo[j], msg, n);
 }
 
-static void forked_collect(void *user, int j, const char *path, int ok, int signal)
+static void forked_collect(void *user, int j, const char *path, const wb_pool_end *end)
 {
     const forked *f = user;
-    wb_jpool_finish(f->jp, f->todo[j], path, ok, signal);
+    wb_jpool_finish(f->jp, f->todo[j], path, end);
 }
 
 static int run_forked(wb_jpool *jp, wb_error *err)
@@ -152,7 +180,8 @@ static int run_forked(wb_jpool *jp, wb_error *err)
     forked f = {jp, todo};
     const wb_pool_spec ps = {.n = ntodo, .workers = s->workers, .tmpdir_parent = s->tmpdir_parent,
                              .progress = s->progress, .what = s->what, .work = forked_work,
-                             .collect = forked_collect, .message = s->message ? forked_message : NULL, .user = &f};
+                             .collect = forked_collect, .message = s->message ? forked_message : NULL, .user = &f,
+                             .timeout = s->timeout};
     const int rc = ntodo ? wb_pool_run(&ps, err) : WB_OK;
     free(todo);
     return rc;
@@ -161,7 +190,8 @@ static int run_forked(wb_jpool *jp, wb_error *err)
 int wb_jpool_run(wb_jpool *jp, const wb_jpool_spec *spec, wb_error *err)
 {
     jp->spec = spec;
-    jp->kept = jp->journal_failed = jp->stopped_by = 0;
+    jp->kept = jp->lost = jp->journal_failed = jp->stopped_by = 0;
+    jp->first_lost[0] = 0;
     jp->got = calloc((size_t)spec->units + 1, sizeof *jp->got);
     int rc = jp->open_rc;
     if (rc == WB_OK && !jp->got) rc = wb_fail(err, WB_ERR_NOMEM, "out of memory");

@@ -56,11 +56,18 @@ typedef struct cJSON *(*wb_jpool_collect)(void *user, int k, const char *path);
  *  NULL when msg is not that part (it is dropped). */
 typedef struct cJSON *(*wb_jpool_message)(void *user, int k, int part, const void *msg, size_t n);
 
-/** In the journaling process: what part `part` of unit k is when its
- *  worker crashed (signal: the signal that ended it) or failed, or ended
- *  without sending it (signal 0): into the caller's result; returns its
- *  journal entry (taken over). */
-typedef struct cJSON *(*wb_jpool_failed)(void *user, int k, int part, int signal);
+/** In the journaling process: part `part` of unit k has no result, and
+ *  why (a phrase: "its worker was killed by signal 9 (Killed)"): its
+ *  worker died, failed, or ran past spec->timeout, or (a unit of messages)
+ *  ended before reaching it.  That is a failure of the tool, not a result
+ *  of the unit's work: the caller marks its result as having none (for its
+ *  reports to list), nothing is journaled, and a resumed run computes the
+ *  part again. */
+typedef void (*wb_jpool_lost)(void *user, int k, int part, const char *why);
+
+/** Names part `part` of unit k for a message ("point model.gamma=0.015",
+ *  "table1 on ode-native at dt 0.001"). */
+typedef void (*wb_jpool_name)(void *user, int k, int part, char *buf, size_t n);
 
 /** A journaled entry: which unit it is of (returned; -1 when none of this
  *  plan's) and which of its parts (*part; 0 for a unit of one file).  Only
@@ -82,7 +89,8 @@ typedef struct wb_jpool_spec {
     wb_jpool_work work;
     wb_jpool_collect collect;  /**< units of one file (NULL: of messages) */
     wb_jpool_message message;  /**< units of messages (NULL: of one file) */
-    wb_jpool_failed failed;
+    wb_jpool_lost lost;
+    wb_jpool_name name;
     wb_jpool_locate locate;
     wb_jpool_restore restore;
     void *user;
@@ -93,6 +101,10 @@ typedef struct wb_jpool_spec {
                                     any unit runs (a forked worker has it) */
     size_t unit_state_size;    /**< bytes per unit */
     int workers;               /**< processes at a time (less than 1: one) */
+    double timeout;            /**< wall-clock seconds a unit may take per
+                                    part (0: no limit; pool.h); not applied
+                                    under MPI, where a unit runs in its
+                                    rank's own process */
     const char *tmpdir_parent; /**< receives the temporary directory of the
                                     results' files (pool.h) */
     int progress;              /**< a progress bar on stderr */
@@ -117,6 +129,8 @@ typedef struct wb_jpool {
     const wb_jpool_spec *spec;
     int *got;                  /**< per unit: its parts in hand */
     int kept;                  /**< parts in hand: restored or collected */
+    int lost;                  /**< parts without a result (wb_jpool_lost) */
+    char first_lost[300];      /**< the first of them, named, and why */
     int journal_failed;        /**< a part could not be journaled: the first
                                     error, in journal_err */
     wb_error journal_err;
@@ -139,8 +153,11 @@ int wb_jpool_open(wb_jpool *jp, const char *out, struct cJSON *plan, int resume,
  *  not spec->line_is: WB_ERR_INPUT "DIR/journal.jsonl: line N is not ..."),
  *  runs the units not whole yet, and journals each part as it comes in.
  *  Returns WB_OK when every part is in hand (a stop that came with the
- *  last one included); WB_ERR_IO when a part could not be journaled (the
- *  first error, once the units have ended) or is missing; WB_ERR_STOPPED
+ *  last one included); WB_ERR_LOST when every unit has ended but some
+ *  parts have no result (spec->lost; "2 of 60 points have no result, the
+ *  first point X: why; ..."), the caller's results holding every other
+ *  part; WB_ERR_IO when a part could not be journaled (the first error,
+ *  once the units have ended) or is missing; WB_ERR_STOPPED
  *  on a stop request, "stopped by SIGINT: K of N POINTS are kept in DIR"
  *  (or "... were done, none kept (no --out)" without a journal); the
  *  worker pool's errors.  wb_jpool_open's error when it failed: under MPI

@@ -19,10 +19,12 @@ extern "C" {
  *  when the unit is whole or spec->message says it is not that part). */
 void wb_jpool_take(wb_jpool *jp, int k, const void *msg, size_t n);
 
-/** Unit k's worker has ended: ok, its work returned 0 (and path holds its
- *  result); signal, what crashed it (0: none).  The parts it did not hand
- *  over become spec->failed's, journaled. */
-void wb_jpool_finish(wb_jpool *jp, int k, const char *path, int ok, int signal);
+struct wb_pool_end;
+
+/** Unit k's worker has ended as end says (pool.h; end->ok: path holds its
+ *  result).  The parts it did not hand over have no result
+ *  (spec->lost). */
+void wb_jpool_finish(wb_jpool *jp, int k, const char *path, const struct wb_pool_end *end);
 
 /** What the run returns, in the journaling process, once the backend has
  *  ended with rc (WB_OK, WB_ERR_STOPPED or its error): see wb_jpool_run. */

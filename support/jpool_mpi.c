@@ -22,6 +22,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "pool.h"
 #include "stop.h"
 #include "walkbench/report.h"
 
@@ -112,7 +113,8 @@ static int receive(wb_jpool *jp, int poll)
         FILE *f = (size_t)n > h ? fopen(path, "wb") : NULL;
         const int whole = f && fwrite(b->in.buf + h, 1, (size_t)n - h, f) == (size_t)n - h;
         if (f) fclose(f);
-        wb_jpool_finish(jp, hdr[0], path, hdr[1] && (whole || (size_t)n == h), 0);
+        const int ok = hdr[1] && (whole || (size_t)n == h);
+        wb_jpool_finish(jp, hdr[0], path, &(wb_pool_end){.ok = ok, .status = ok ? 0 : 1});
         unlink(path);
     } else if (st.MPI_TAG == TAG_DONE) {
         if (hdr[0] && !jp->stopped_by) jp->stopped_by = hdr[0];
@@ -144,7 +146,7 @@ static int send_part(wb_jpool *jp, const void *msg, size_t n)
 static void unit_ended(wb_jpool *jp, int k, const char *path, int ok)
 {
     if (jp->spec->rank == 0) {
-        wb_jpool_finish(jp, k, path, ok, 0);
+        wb_jpool_finish(jp, k, path, &(wb_pool_end){.ok = ok, .status = ok ? 0 : 1});
         while (receive(jp, 1)) {}
         return;
     }

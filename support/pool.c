@@ -23,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "stop.h"
@@ -41,14 +42,37 @@ static void progress_bar(const char *what, int done, int total)
 }
 
 /* A running worker: job k, its pid, the read end of its pipe, whether it
- * leads its own process group, and the bytes of a message not yet whole. */
+ * leads its own process group, the bytes of a message not yet whole, when
+ * its time limit began (its start or its last message, monotonic
+ * seconds) and whether the pool killed it for running past the limit. */
 typedef struct worker {
     int k;
     pid_t pid;
     int fd, group;
     unsigned char *buf;
     size_t len, cap;
+    double since;
+    int timed_out;
 } worker;
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+void wb_pool_why(const wb_pool_end *e, char *buf, size_t n)
+{
+    if (e->timed_out)
+        snprintf(buf, n, "it ran for more than %g s without a result and was stopped (--unit-timeout)", e->limit);
+    else if (e->signal)
+        snprintf(buf, n, "its worker was killed by signal %d (%s)", e->signal, strsignal(e->signal));
+    else if (e->status > 0)
+        snprintf(buf, n, "its worker exited with status %d and no result", e->status);
+    else
+        snprintf(buf, n, "its worker left no result that could be read");
+}
 
 int wb_pool_send(const void *msg, size_t n)
 {
@@ -96,7 +120,7 @@ static int start(worker *w, int k, const char *tmp, const wb_pool_spec *s)
         setpgid(p, p); /* as the child does: whichever runs first */
         wb_stop_track(p);
     }
-    *w = (worker){.k = k, .pid = p, .fd = fds[0], .group = group};
+    *w = (worker){.k = k, .pid = p, .fd = fds[0], .group = group, .since = now_s()};
     return 0;
 }
 
@@ -126,6 +150,7 @@ static int receive(worker *w, const wb_pool_spec *s)
         if (w->len - off - sizeof m < m) break;
         if (s->message) s->message(s->user, w->k, w->buf + off + sizeof m, m);
         off += sizeof m + m;
+        w->since = now_s(); /* a part done: the limit starts again */
     }
     memmove(w->buf, w->buf + off, w->len - off);
     w->len -= off;
@@ -181,7 +206,16 @@ int wb_pool_run(const wb_pool_spec *s, wb_error *err)
         if (running <= 0) break; /* none could be started: give up */
         for (int i = 0; i < running; ++i) pfd[i] = (struct pollfd){.fd = run[i].fd, .events = POLLIN};
         /* a stop asked for between the loop's test and poll is seen within
-         * the timeout */
+         * the poll's timeout, and so is a worker past its limit */
+        if (s->timeout > 0) {
+            const double t = now_s();
+            for (int i = 0; i < running; ++i)
+                if (!run[i].timed_out && t - run[i].since > s->timeout) {
+                    /* its process group: a nested pool's workers with it */
+                    kill(run[i].group ? -run[i].pid : run[i].pid, SIGKILL);
+                    run[i].timed_out = 1;
+                }
+        }
         const int ready = poll(pfd, (nfds_t)running, 250);
         if (ready < 0 && errno != EINTR) break;
         if (ready <= 0) continue;
@@ -205,8 +239,10 @@ int wb_pool_run(const wb_pool_spec *s, wb_error *err)
                 continue;
             }
             done++;
-            const int ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-            s->collect(s->user, w.k, path, ok, sig);
+            const wb_pool_end end = {.ok = !w.timed_out && WIFEXITED(status) && WEXITSTATUS(status) == 0,
+                                     .signal = sig, .status = WIFEXITED(status) ? WEXITSTATUS(status) : -1,
+                                     .timed_out = w.timed_out, .limit = s->timeout};
+            s->collect(s->user, w.k, path, &end);
             unlink(path);
             if (s->progress) progress_bar(s->what, done, n);
         }

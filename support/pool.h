@@ -8,7 +8,8 @@
  * points, each as it is done), which the parent receives in order.
  * The pool stops on a stop request (stop.h): it starts no more jobs, ends
  * the running workers and returns WB_ERR_STOPPED, having collected every
- * job that had finished.
+ * job that had finished.  A job may have a time limit: a worker that runs
+ * past it is killed and collected as timed out.
  * Below bench/ and studies/ (support/): it knows nothing of either.
  */
 #ifndef WALKBENCH_POOL_H
@@ -25,10 +26,20 @@ extern "C" {
 /** Runs job k in the worker: must write its result to path; returns 0 on
  *  success. */
 typedef int (*wb_pool_work)(void *user, int k, const char *path);
-/** In the parent, once job k's worker has ended: ok is 1 if work returned
- *  0 and the worker exited normally, and then path holds its result;
- *  signal is the signal that ended a crashed worker, 0 otherwise.  */
-typedef void (*wb_pool_collect)(void *user, int k, const char *path, int ok, int signal);
+/** How a job's worker ended. */
+typedef struct wb_pool_end {
+    int ok;        /**< work returned 0 and the worker exited normally:
+                        the job's path holds its result */
+    int signal;    /**< the signal that ended the worker, 0 if it exited */
+    int status;    /**< its exit status if it exited, -1 otherwise */
+    int timed_out; /**< the pool killed it for running past the limit */
+    double limit;  /**< that limit [s] (wb_pool_spec.timeout) */
+} wb_pool_end;
+
+/** In the parent, once job k's worker has ended, however it ended (a
+ *  worker that did not end well has left no result: wb_pool_why says
+ *  why). */
+typedef void (*wb_pool_collect)(void *user, int k, const char *path, const wb_pool_end *end);
 /** In the parent: a message of n bytes that job k's worker sent with
  *  wb_pool_send, in the order sent, all before job k's collect. */
 typedef void (*wb_pool_message)(void *user, int k, const void *msg, size_t n);
@@ -45,6 +56,10 @@ typedef struct wb_pool_spec {
     wb_pool_collect collect;
     wb_pool_message message;   /**< nullable: messages are dropped */
     void *user;
+    double timeout;            /**< wall-clock seconds a job may run from
+                                    its start or its last message to the
+                                    next (0: no limit); a worker past it is
+                                    killed, its process group with it */
 } wb_pool_spec;
 
 /** Runs the jobs.  Waits for its own workers only (by pid), never for the
@@ -58,6 +73,12 @@ typedef struct wb_pool_spec {
  *  be started or a worker was reaped elsewhere (SIGCHLD ignored);
  *  WB_ERR_NOMEM. */
 int wb_pool_run(const wb_pool_spec *spec, wb_error *err);
+
+/** Why a worker that did not end well (end->ok 0) left no result, as a
+ *  phrase into buf: "its worker was killed by signal 9 (Killed)", "its
+ *  worker exited with status 3 and no result", "it ran for more than
+ *  600 s without a result and was stopped (--unit-timeout)". */
+void wb_pool_why(const wb_pool_end *end, char *buf, size_t n);
 
 /** In a worker: sends n bytes to the parent's message callback (blocking
  *  while the parent is busy).  Returns 0, or -1 outside a worker or when

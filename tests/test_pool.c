@@ -3,9 +3,10 @@
  * number of workers; a crashed worker is reported with its signal; and
  * the pool waits for its own workers only, leaving the caller's other
  * children to the caller (it once called wait(), which reaps any child
- * of the process).  And of the journaled pool on it
- * (support/jpool.c), as a build without MPI has it: units resumed where
- * their journal ends, a crash's parts journaled, no MPI said so. */
+ * of the process); a job past its time limit is killed.  And of the
+ * journaled pool on it (support/jpool.c), as a build without MPI has it:
+ * units resumed where their journal ends, a crash's parts lost (never
+ * journaled) and computed again on resume, no MPI said so. */
 #include "test_util.h"
 
 #include <errno.h>
@@ -27,7 +28,7 @@ enum { NJOBS = 5 };
 typedef struct seen {
     int collected[NJOBS];
     int value[NJOBS];   /* what the job's result file held, -1 if none */
-    int ok[NJOBS], signal[NJOBS];
+    int ok[NJOBS], signal[NJOBS], timed_out[NJOBS];
     int crash;          /* job that kills itself, -1 for none */
     long sleep_ms;      /* each job's duration */
 } seen;
@@ -51,14 +52,15 @@ static int slow_but_first(void *user, int k, const char *path)
     return work(user, k, path);
 }
 
-static void collect(void *user, int k, const char *path, int ok, int signal)
+static void collect(void *user, int k, const char *path, const wb_pool_end *end)
 {
     seen *s = user;
     s->collected[k]++;
-    s->ok[k] = ok;
-    s->signal[k] = signal;
+    s->ok[k] = end->ok;
+    s->signal[k] = end->signal;
+    s->timed_out[k] = end->timed_out;
     s->value[k] = -1;
-    FILE *f = ok ? fopen(path, "r") : NULL;
+    FILE *f = end->ok ? fopen(path, "r") : NULL;
     if (f) {
         if (fscanf(f, "%d", &s->value[k]) != 1) s->value[k] = -1;
         fclose(f);
@@ -153,11 +155,11 @@ static void heard(void *user, int k, const void *msg, size_t n)
     c->got[k]++;
 }
 
-static void chat_collect(void *user, int k, const char *path, int ok, int signal)
+static void chat_collect(void *user, int k, const char *path, const wb_pool_end *end)
 {
     chat *c = user;
-    (void)path, (void)signal;
-    if (!ok) c->bad = 1;
+    (void)path;
+    if (!end->ok) c->bad = 1;
     c->collected[k]++;
 }
 
@@ -215,13 +217,75 @@ static void stop_request_ends_the_pool(void **state)
     signal(SIGALRM, SIG_DFL);
 }
 
+/* A job past the time limit (job 1 of 20 s, the limit 0.5 s) is killed
+ * and collected as timed out, without a result, well before its 20 s;
+ * the others are collected as ever. */
+static void a_job_past_its_limit_is_killed(void **state)
+{
+    (void)state;
+    seen s = {.crash = -1, .sleep_ms = 0};
+    char dir[] = "/tmp/wb_test_pool_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    wb_error err = {{0}};
+    const wb_pool_spec spec = {.n = NJOBS, .workers = 2, .tmpdir_parent = dir, .what = "jobs",
+                               .work = slow_but_first, .collect = collect, .user = &s, .timeout = 0.5};
+    assert_int_equal(wb_pool_run(&spec, &err), WB_OK);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    assert_true(t1.tv_sec - t0.tv_sec < 10); /* four 20 s jobs, two at a time, ended at 0.5 s each */
+    assert_true(s.ok[0] && !s.timed_out[0]);
+    for (int k = 1; k < NJOBS; ++k) {
+        assert_int_equal(s.collected[k], 1);
+        assert_false(s.ok[k]);
+        assert_true(s.timed_out[k]);
+        assert_int_equal(s.signal[k], SIGKILL);
+    }
+    char why[200];
+    wb_pool_why(&(wb_pool_end){.timed_out = 1, .signal = SIGKILL, .limit = 0.5}, why, sizeof why);
+    assert_non_null(strstr(why, "more than 0.5 s"));
+    wb_pool_why(&(wb_pool_end){.signal = SIGKILL, .status = -1}, why, sizeof why);
+    assert_non_null(strstr(why, "killed by signal 9"));
+    assert_int_equal(rmdir(dir), 0);
+}
+
+/* The limit is per message: a job that sends one every 0.1 s for 1.5 s is
+ * not stopped by a limit of 0.6 s, which its whole run exceeds. */
+static int steady(void *user, int k, const char *path)
+{
+    (void)user, (void)path;
+    const struct timespec ts = {0, 100000000L};
+    for (int i = 0; i < 15; ++i) {
+        nanosleep(&ts, NULL);
+        if (wb_pool_send(&k, sizeof k) != 0) return -1;
+    }
+    return 0;
+}
+
+static void the_limit_restarts_with_each_message(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_pool_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    chat c;
+    memset(&c, 0, sizeof c);
+    wb_error err = {{0}};
+    const wb_pool_spec spec = {.n = 2, .workers = 2, .tmpdir_parent = dir, .what = "jobs", .work = steady,
+                               .collect = chat_collect, .user = &c, .timeout = 0.6};
+    assert_int_equal(wb_pool_run(&spec, &err), WB_OK);
+    assert_false(c.bad); /* both ended well */
+    assert_int_equal(c.collected[0] + c.collected[1], 2);
+    assert_int_equal(rmdir(dir), 0);
+}
+
 /* ---- the journaled pool (jpool.h), as a build without MPI has it --------------------------
  * This program links support/jpool_nompi.c in place of jpool_mpi.c. */
 
 enum { NU = 4, NP = 3 };
 
 typedef struct book {
-    int value[NU][NP]; /* each part's value: part_value, -signal for a lost one */
+    int value[NU][NP]; /* each part's value: part_value, LOST for one without a result */
+    char why[200];     /* the last lost part's why */
     int from[NU];      /* where each unit's work began, -1: not run */
     int start[NU];     /* unit_state: the value of the part a unit's next follows */
     int crash;         /* unit whose worker dies after its first part, -1: none */
@@ -282,9 +346,13 @@ static cJSON *jcollect(void *user, int k, const char *path)
     return v ? part_entry(b, k, 0, v) : NULL;
 }
 
-static cJSON *jfailed(void *user, int k, int part, int signal)
+enum { LOST = -1000 };
+
+static void jlost(void *user, int k, int part, const char *why)
 {
-    return part_entry(user, k, part, signal ? -signal : -1000);
+    book *b = user;
+    b->value[k][part] = LOST;
+    snprintf(b->why, sizeof b->why, "%s", why);
 }
 
 static int jlocate(void *user, const cJSON *u, int *part)
@@ -318,7 +386,7 @@ static int run_book(book *b, int files, int crash, const char *out, const char *
     wb_jpool jp;
     int rc = wb_jpool_open(&jp, out, plan, resume, err);
     const wb_jpool_spec spec = {.units = NU, .parts = files ? 1 : NP, .work = jwork, .collect = files ? jcollect : NULL,
-                                .message = files ? NULL : jmessage, .failed = jfailed, .locate = jlocate,
+                                .message = files ? NULL : jmessage, .lost = jlost, .locate = jlocate,
                                 .restore = jrestore, .user = b, .unit_state = b->start,
                                 .unit_state_size = sizeof b->start[0], .workers = 2, .tmpdir_parent = tmp,
                                 .what = "units", .parts_what = "parts", .line_is = "a part of this test",
@@ -403,20 +471,31 @@ static void journaled_pool_resumes_mid_unit(void **state)
     assert_book(&b, none);
 }
 
-/* A worker that dies: the parts it did not hand over are failed's, with
- * its signal, and journaled (the run is whole); likewise a unit of one
- * file, read back as such.  A journal line that is no part of the plan is
- * refused, naming the line. */
-static void journaled_pool_keeps_what_a_crash_leaves(void **state)
+/* A worker that dies (the OOM killer's SIGKILL) leaves no result: the
+ * parts it did not hand over are lost (not journaled), the run says how
+ * many and why (WB_ERR_LOST), and a resumed run computes them -- a unit of
+ * messages from its first part not journaled, from the state its last
+ * one left -- to the uninterrupted run's result; likewise a unit of one
+ * file.  A journal line that is no part of the plan is refused, naming
+ * the line. */
+static void journaled_pool_recomputes_what_a_crash_loses(void **state)
 {
     const char *a = ((folders *)*state)->a, *c = ((folders *)*state)->c;
     wb_error err = {{0}};
     book b;
-    assert_int_equal(run_book(&b, 0, 1, a, a, 0, 1, &err), WB_OK);
+    assert_int_equal(run_book(&b, 0, 1, a, a, 0, 1, &err), WB_ERR_LOST);
     assert_false(b.bad);
-    const int lost[NP] = {part_value(1, 0), -SIGKILL, -SIGKILL};
+    assert_non_null(strstr(err.msg, "2 of 12 parts have no result"));
+    assert_non_null(strstr(err.msg, "killed by signal 9"));
+    assert_non_null(strstr(err.msg, "--resume"));
+    const int lost[NP] = {part_value(1, 0), LOST, LOST};
     assert_memory_equal(b.value[1], lost, sizeof lost);
+    assert_non_null(strstr(b.why, "not reached")); /* part 2: after the one it died on */
     assert_int_equal(b.value[3][2], part_value(3, 2));
+    assert_int_equal(lines_in(a, "progress/journal.jsonl"), NU * NP - 2);
+    const int from_lost[NU] = {-1, 1, -1, -1};
+    assert_int_equal(run_book(&b, 0, -1, a, a, 1, 1, &err), WB_OK);
+    assert_book(&b, from_lost);
     assert_int_equal(lines_in(a, "progress/journal.jsonl"), NU * NP);
     char path[200];
     snprintf(path, sizeof path, "%s/progress/journal.jsonl", a);
@@ -427,12 +506,14 @@ static void journaled_pool_keeps_what_a_crash_leaves(void **state)
     assert_int_equal(run_book(&b, 0, -1, a, a, 1, 1, &err), WB_ERR_INPUT);
     assert_non_null(strstr(err.msg, "journal.jsonl: line 13 is not a part of this test"));
     /* units of one file */
-    for (int resume = 0; resume < 2; ++resume) {
-        assert_int_equal(run_book(&b, 1, 2, c, c, resume, 1, &err), WB_OK);
-        assert_int_equal(b.value[2][0], -SIGKILL);
-        assert_int_equal(b.value[3][0], part_value(3, 0));
-        assert_int_equal(b.from[3], resume ? -1 : 0); /* resumed: every unit read back */
-    }
+    assert_int_equal(run_book(&b, 1, 2, c, c, 0, 1, &err), WB_ERR_LOST);
+    assert_non_null(strstr(err.msg, "1 of 4 parts have no result"));
+    assert_int_equal(b.value[2][0], LOST);
+    assert_int_equal(b.value[3][0], part_value(3, 0));
+    assert_int_equal(lines_in(c, "progress/journal.jsonl"), NU - 1);
+    const int from_file[NU] = {-1, -1, 0, -1};
+    assert_int_equal(run_book(&b, 1, -1, c, c, 1, 1, &err), WB_OK);
+    assert_book(&b, from_file);
     assert_int_equal(lines_in(c, "progress/journal.jsonl"), NU);
 }
 
@@ -467,8 +548,10 @@ int main(void)
         cmocka_unit_test(crashed_worker_reported),
         cmocka_unit_test(other_children_left_alone),
         cmocka_unit_test(messages_in_order),
+        cmocka_unit_test(a_job_past_its_limit_is_killed),
+        cmocka_unit_test(the_limit_restarts_with_each_message),
         cmocka_unit_test_setup_teardown(journaled_pool_resumes_mid_unit, make_folders, remove_folders),
-        cmocka_unit_test_setup_teardown(journaled_pool_keeps_what_a_crash_leaves, make_folders, remove_folders),
+        cmocka_unit_test_setup_teardown(journaled_pool_recomputes_what_a_crash_loses, make_folders, remove_folders),
         cmocka_unit_test_setup_teardown(without_mpi_says_so, make_folders, remove_folders),
         cmocka_unit_test(stop_request_ends_the_pool), /* last: the request stays */
     };

@@ -17,6 +17,7 @@ static const char *verdict_name(wb_verdict v)
     case WB_FELL: return "fell";
     case WB_DIVERGED: return "diverged";
     case WB_ERROR: return "error";
+    case WB_NO_RESULT: return "no result";
     }
     return "?";
 }
@@ -552,6 +553,41 @@ static void animation(wb_doc *d, const wb_bench_plan *plan, const wb_bench_row *
     free(tracks);
 }
 
+/* Every run without figures, and why: those the tool lost (a worker
+ * killed, failed or timed out), then those whose engine could not be set
+ * up; nothing when every run has its result. */
+static void missing_section(wb_doc *d, const wb_bench_row *rows, int n)
+{
+    int lost = 0, errors = 0;
+    for (int k = 0; k < n; ++k) {
+        lost += rows[k].verdict == WB_NO_RESULT;
+        errors += rows[k].verdict == WB_ERROR;
+    }
+    if (!lost && !errors) return;
+    wb_doc_heading(d, 2, "Runs without a result");
+    if (lost)
+        wb_doc_para(d, "%d of %d runs have no result: walkbench lost them (a worker killed, failed or stopped "
+                    "at the time limit, --unit-timeout), which says nothing of the engine. The same command "
+                    "with `--resume` computes them; until then the tables and the recommendation are made "
+                    "without them.", lost, n);
+    if (errors)
+        wb_doc_para(d, "%d of %d runs ended in an error: the engine could not be set up for the scenario.",
+                    errors, n);
+    static const char *const head[] = {"scenario", "engine", "dt [s]", "verdict", "why"};
+    wb_doc_table(d, 5, head);
+    for (int pass = 0; pass < 2; ++pass)
+        for (int k = 0; k < n; ++k) {
+            const wb_bench_row *r = &rows[k];
+            if (r->verdict != (pass == 0 ? WB_NO_RESULT : WB_ERROR)) continue;
+            char dt[32];
+            if (r->dt > 0) snprintf(dt, sizeof dt, "%g", r->dt);
+            else snprintf(dt, sizeof dt, "adaptive");
+            const char *cell[5] = {r->scenario, r->engine, dt, verdict_name(r->verdict), r->why};
+            wb_doc_row(d, NULL, cell);
+        }
+    wb_doc_table_end(d);
+}
+
 int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_error *err)
 {
     /* the calibrated runs come last (wb_bench_run): the engine tables,
@@ -584,6 +620,7 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
                 "window (for an aperiodic run the smallest over periods 1-8, and that period). "
                 "f TV / ref is the friction's total variation per step over the reference's: "
                 "chatter inflates it.", engine_tol(plan), ref_tols(plan, rows, nrows));
+    missing_section(&d, rows, nall);
     static const char *const caption[] = {
         "Leg angles over two strides (reference black, thick; leg 2 dashed)",
         "Phase portrait of leg 1 over two strides (reference black)",

@@ -312,8 +312,8 @@ static cJSON *bench_collect(void *user, int k, const char *path)
     return load_row(path, &c->rows[k]) == 0 ? row_entry(c, k) : NULL;
 }
 
-/* The engine took its worker down: that is this run's verdict. */
-static cJSON *bench_failed(void *user, int k, int part, int sig)
+/* Run k lost with its worker: no result, and why. */
+static void bench_lost(void *user, int k, int part, const char *why)
 {
     (void)part;
     bench_ctx *c = user;
@@ -326,14 +326,22 @@ static cJSON *bench_failed(void *user, int k, int part, int sig)
     row->dt = j->dt;
     row->default_dt = j->default_dt;
     row->calibrated = j->calib > 0;
-    row->verdict = WB_ERROR;
+    row->verdict = WB_NO_RESULT;
     row->fidelity = row->fall_time = NAN;
     row->cycle_spread = row->friction_tv = row->tv_ratio = NAN;
-    if (sig)
-        snprintf(row->why, sizeof row->why, "the run crashed (signal %d)", sig);
-    else
-        snprintf(row->why, sizeof row->why, "the run's worker failed");
-    return row_entry(c, k);
+    row->step_length = row->step_period = row->speed = row->peak_normal = row->peak_friction = NAN;
+    row->double_support = row->sim_time = row->wall_time = row->cpu_time = NAN;
+    snprintf(row->why, sizeof row->why, "%s", why);
+}
+
+static void bench_name(void *user, int k, int part, char *buf, size_t n)
+{
+    (void)part;
+    const bench_ctx *c = user;
+    const job *j = &c->jobs[k];
+    const char *scen = c->plan->scenarios[j->scenario];
+    if (j->dt > 0) snprintf(buf, n, "%.60s on %s at dt %g", scen, j->engine->name, j->dt);
+    else snprintf(buf, n, "%.60s on %s", scen, j->engine->name);
 }
 
 static int bench_locate(void *user, const cJSON *u, int *part)
@@ -493,15 +501,22 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
     wb_bench_row *rows = calloc((size_t)njobs + 1, sizeof *rows);
     /* each run journaled as it is done; with --resume, those done before are not run again */
     bench_ctx ctx = {plan, desc, cdesc, jobs, rows};
-    const wb_jpool_spec spec = {.units = njobs, .work = bench_work, .collect = bench_collect, .failed = bench_failed,
-                                .locate = bench_locate, .restore = bench_restore, .user = &ctx,
-                                .workers = plan->jobs, .tmpdir_parent = plan->out, .progress = plan->progress,
-                                .what = "runs", .line_is = "a run of this bench"};
+    const wb_jpool_spec spec = {.units = njobs, .work = bench_work, .collect = bench_collect, .lost = bench_lost,
+                                .name = bench_name, .locate = bench_locate, .restore = bench_restore,
+                                .user = &ctx, .workers = plan->jobs, .timeout = plan->unit_timeout,
+                                .tmpdir_parent = plan->out, .progress = plan->progress, .what = "runs",
+                                .line_is = "a run of this bench"};
     wb_jpool jp = {0};
     int rc = rows ? wb_jpool_open(&jp, plan->out, plan_json(plan, desc, cdesc, jobs, njobs), plan->resume, err)
                   : wb_fail(err, WB_ERR_NOMEM, "out of memory");
     if (rc == WB_OK) rc = wb_jpool_run(&jp, &spec, err);
     wb_jpool_close(&jp);
+    /* runs the tool lost: the outputs all the same, listing them */
+    wb_error lost = {{0}};
+    if (rc == WB_ERR_LOST) {
+        lost = *err;
+        rc = WB_OK;
+    }
     if (rc != WB_OK) {
         for (int k = 0; rows && k < njobs; ++k) free(rows[k].traj);
         free(rows);
@@ -519,5 +534,6 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
     free(jobs);
     free(desc);
     free(cdesc);
+    if (rc == WB_OK && lost.msg[0]) return wb_fail(err, WB_ERR_LOST, "%s", lost.msg);
     return rc;
 }

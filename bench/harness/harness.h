@@ -36,8 +36,11 @@ enum { WB_TRAJ_T, WB_TRAJ_TH1, WB_TRAJ_TH2, WB_TRAJ_W1, WB_TRAJ_W2, WB_TRAJ_N1, 
        WB_TRAJ_N2, WB_TRAJ_F2, WB_TRAJ_X0, WB_TRAJ_Y0, WB_TRAJ_COLS };
 enum { WB_BENCH_MAX_STRIKES = 16 };
 
-/** Verdicts of one run. */
-typedef enum wb_verdict { WB_WALKS = 0, WB_FELL, WB_DIVERGED, WB_ERROR } wb_verdict;
+/** Verdicts of one run: the first four are results of the walker on the
+ *  engine (WB_ERROR: the engine could not be set up for it); WB_NO_RESULT
+ *  is a run the tool lost (its worker was killed, failed or timed out),
+ *  listed by the report and computed again by --resume. */
+typedef enum wb_verdict { WB_WALKS = 0, WB_FELL, WB_DIVERGED, WB_ERROR, WB_NO_RESULT } wb_verdict;
 
 /** One run: a scenario on an engine at a dt.  Errors are relative to the
  *  reference core's figure on the same scenario ((x - ref) / ref), NaN
@@ -105,14 +108,18 @@ typedef struct wb_bench_plan {
                                  "Settings that reproduce the law"; a file
                                  for an engine not in the plan is left out */
     int ncalibrations;
+    double unit_timeout;    /**< wall-clock seconds a run may take before it
+                                 is stopped as having no result (0: no
+                                 limit; pool.h) */
 } wb_bench_plan;
 
 /** Runs the plan and writes its outputs, journaling each run in
  *  out/progress as it is done (support/journal.h).  Returns WB_OK when
  *  the harness ran (whatever the walkers did), or an error (bad scenario,
  *  or --resume against another plan: WB_ERR_INPUT; unwritable output:
- *  WB_ERR_IO; a stop request: WB_ERR_STOPPED, saying what is kept) with
- *  the message in err. */
+ *  WB_ERR_IO; a stop request: WB_ERR_STOPPED, saying what is kept; runs
+ *  the tool lost: WB_ERR_LOST, the outputs written with those runs listed
+ *  as having no result) with the message in err. */
 int wb_bench_run(const wb_bench_plan *plan, wb_error *err);
 
 /* ---- the report (bench_report.c, bench_plots.c) ------------------------- */

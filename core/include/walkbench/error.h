@@ -34,7 +34,10 @@ enum {
     WB_ERR_NOMEM = 5,
     WB_ERR_STOPPED = 6, /**< stopped on request (SIGINT, SIGTERM) before the
                             work was done; what was finished is journaled */
-    WB_ERR_UNSUPPORTED = 7 /**< the engine has no such hook (engine.h) */
+    WB_ERR_UNSUPPORTED = 7, /**< the engine has no such hook (engine.h) */
+    WB_ERR_LOST = 8     /**< units of work have no result: a worker was
+                            killed, failed or timed out (not a result of the
+                            walker); the CLI exits with 1 */
 };
 
 /** Formats a message into err (nullable: then nothing is written) and
