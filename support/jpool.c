@@ -98,7 +98,7 @@ void wb_jpool_finish(wb_jpool *jp, int k, const char *path, const wb_pool_end *e
     /* a unit of messages: the part it was on, then those it never reached */
     for (int part = jp->got[k]; part < parts_of(s); ++part) {
         char later[300];
-        snprintf(later, sizeof later, "not reached: %.200s at an earlier %s of its unit", why, parts_what(s));
+        snprintf(later, sizeof later, "not reached: its worker ended earlier (%.200s)", why);
         lose(jp, k, part, part == jp->got[k] ? why : later);
     }
 }

@@ -95,7 +95,8 @@ walkbench_test(test_resume NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABE
 # refusal to run under an MPI launcher
 foreach(t test_sweep test_resume)
   if(TARGET ${t})
-    target_compile_definitions(${t} PRIVATE WB_TEST_WITH_MPI=$<BOOL:${WALKBENCH_WITH_MPI}>)
+    target_compile_definitions(${t} PRIVATE WB_TEST_WITH_MPI=$<BOOL:${WALKBENCH_WITH_MPI}>
+      WB_TEST_WITH_ODE=$<BOOL:${WALKBENCH_WITH_ODE}>)
   endif()
 endforeach()
 

@@ -4,10 +4,14 @@
  * resumed mid-chain included, also under MPI; a torn last line of the
  * journal is redone; --resume against another plan is refused naming what
  * differs, and writes nothing; a bench stopped and resumed gives the same
- * runs. */
+ * runs.  A worker killed from outside (as the OOM killer does) is no
+ * result: the command names what it lost and exits 1, nothing of it is
+ * journaled, and --resume computes it to the uninterrupted result; a unit
+ * past --unit-timeout likewise. */
 #include "test_util.h"
 
 #include <cjson/cJSON.h>
+#include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <stdlib.h>
@@ -65,14 +69,42 @@ static void assert_same_file(const char *a_dir, const char *b_dir, const char *n
     free(b);
 }
 
-/* Starts the sweep into dir, waits until at least k points are journaled
- * and sends it SIGINT; returns its exit status, its stderr in err. */
-static int interrupt_sweep(const char *dir, int k, char *err, size_t errlen)
+/* A child process of pid (a worker of the pool), or -1 when it has none
+ * now: from /proc, as a user's `pgrep -P` finds it. */
+static pid_t child_of(pid_t pid)
+{
+    DIR *d = opendir("/proc");
+    if (!d) return -1;
+    pid_t found = -1;
+    for (struct dirent *e; found < 0 && (e = readdir(d));) {
+        const long p = strtol(e->d_name, NULL, 10);
+        if (p <= 0) continue;
+        char path[64], buf[512];
+        snprintf(path, sizeof path, "/proc/%ld/stat", p);
+        FILE *f = fopen(path, "r");
+        if (!f) continue;
+        const size_t n = fread(buf, 1, sizeof buf - 1, f);
+        fclose(f);
+        buf[n] = '\0';
+        const char *close_paren = strrchr(buf, ')'); /* "pid (comm) state ppid ..." */
+        char state;
+        long ppid;
+        if (close_paren && sscanf(close_paren + 1, " %c %ld", &state, &ppid) == 2 && ppid == pid && state != 'Z')
+            found = (pid_t)p;
+    }
+    closedir(d);
+    return found;
+}
+
+/* Starts walkbench with argv, waits until at least k units are journaled
+ * in dir, and then sends SIGINT to it (worker 0) or SIGKILL to one of its
+ * workers (worker 1, as the OOM killer would); returns its exit status,
+ * its stderr in err. */
+static int interrupt_cli(const char *const *argv, const char *dir, int k, int worker, char *err, size_t errlen)
 {
     char errpath[] = "/tmp/wb_test_resume_err_XXXXXX";
     const int fd = mkstemp(errpath);
     assert_true(fd >= 0);
-    const char *argv[] = {SWEEP_ARGS, "--out", dir, NULL};
     const pid_t pid = fork();
     if (pid == 0) {
         dup2(fd, 2);
@@ -84,7 +116,14 @@ static int interrupt_sweep(const char *dir, int k, char *err, size_t errlen)
     }
     const struct timespec tick = {0, 2000000};
     while (lines_in(dir, "progress/journal.jsonl") < k) nanosleep(&tick, NULL);
-    kill(pid, SIGINT);
+    if (!worker) kill(pid, SIGINT);
+    /* a worker of the running command (none between two jobs: try again) */
+    for (siginfo_t info = {0}; worker; nanosleep(&tick, NULL)) {
+        const pid_t w = child_of(pid);
+        if (w > 0 && kill(w, SIGKILL) == 0) break;
+        if (waitid(P_PID, (id_t)pid, &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid)
+            fail_msg("walkbench ended before one of its workers could be killed");
+    }
     int status = 0;
     waitpid(pid, &status, 0);
     const ssize_t n = pread(fd, err, errlen - 1, 0);
@@ -92,6 +131,14 @@ static int interrupt_sweep(const char *dir, int k, char *err, size_t errlen)
     close(fd);
     unlink(errpath);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/* Starts the sweep into dir, waits until at least k points are journaled
+ * and sends it SIGINT; returns its exit status, its stderr in err. */
+static int interrupt_sweep(const char *dir, int k, char *err, size_t errlen)
+{
+    const char *argv[] = {SWEEP_ARGS, "--out", dir, NULL};
+    return interrupt_cli(argv, dir, k, 0, err, errlen);
 }
 
 /* Whether some chain of the journal in dir is partly done. */
@@ -294,6 +341,120 @@ static void bench_resumes_to_the_same_result(void **state)
     remove_tree(b);
 }
 
+/* A sweep's worker killed mid-chain (SIGKILL from outside, as the OOM
+ * killer sends it): the sweep exits 1 naming the point it lost, journals
+ * none of what the worker had not sent, writes its outputs with that
+ * point marked as having no result, and --resume computes the lost points
+ * to the uninterrupted sweep's sweep.csv. */
+static void killed_worker_is_no_result_and_resumed(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_resume_kill_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char err[8192];
+    const char *argv[] = {SWEEP_ARGS, "--out", dir, NULL};
+    assert_int_equal(interrupt_cli(argv, dir, 2, 1, err, sizeof err), 1);
+    print_message("%s", err);
+    assert_non_null(strstr(err, "walkbench sweep: no result at model.gamma="));
+    assert_non_null(strstr(err, "killed by signal 9"));
+    assert_non_null(strstr(err, "--resume computes them again"));
+    const int kept = lines_in(dir, "progress/journal.jsonl");
+    assert_true(kept >= 2 && kept < NPOINTS);
+    char *csv = read_in(dir, "sweep.csv");
+    assert_non_null(csv); /* the outputs, with the lost points listed */
+    assert_non_null(strstr(csv, ",1,its worker was killed by signal 9"));
+    free(csv);
+    sweep_into(dir, 1, 0, err, sizeof err);
+    assert_same_file(ref_dir, dir, "sweep.csv");
+    assert_same_file(ref_dir, dir, "sweep.json");
+    assert_int_equal(lines_in(dir, "progress/journal.jsonl"), NPOINTS);
+    remove_tree(dir);
+}
+
+/* A bench's worker killed: exit 1, the run named; report.md lists it
+ * under "Runs without a result", results.csv has it as "no result"; the
+ * journal holds the other runs only, and --resume computes it to the
+ * uninterrupted bench's runs. */
+static void killed_bench_worker_is_listed_and_resumed(void **state)
+{
+    (void)state;
+    char a[] = "/tmp/wb_test_resume_bkill_a_XXXXXX", b[] = "/tmp/wb_test_resume_bkill_b_XXXXXX";
+    assert_non_null(mkdtemp(a));
+    assert_non_null(mkdtemp(b));
+    char err[8192];
+    const char *argv_a[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", WB_SCENARIO_DIR "/table2.ini",
+                            WB_SCENARIO_DIR "/garcia.ini", "--engines", "reference", "--time", "3", "--jobs", "1",
+                            "--out", a, NULL};
+    assert_int_equal(run_cli(argv_a, NULL, err, sizeof err), 0);
+    const char *argv_b[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", WB_SCENARIO_DIR "/table2.ini",
+                            WB_SCENARIO_DIR "/garcia.ini", "--engines", "reference", "--time", "3", "--jobs", "1",
+                            "--out", b, NULL, NULL};
+    assert_int_equal(interrupt_cli(argv_b, b, 0, 1, err, sizeof err), 1);
+    print_message("%s", err);
+    assert_non_null(strstr(err, "1 of 3 runs have no result"));
+    assert_non_null(strstr(err, "on reference: its worker was killed by signal 9"));
+    assert_non_null(strstr(err, "report.md lists them"));
+    assert_int_equal(lines_in(b, "progress/journal.jsonl"), 2);
+    char *md = read_in(b, "report.md"), *csv = read_in(b, "results.csv");
+    assert_true(md && csv);
+    assert_non_null(strstr(md, "## Runs without a result"));
+    assert_non_null(strstr(md, "| reference | adaptive | no result | its worker was killed by signal 9"));
+    assert_non_null(strstr(csv, ",reference,no result,its worker was killed by signal 9"));
+    free(md);
+    free(csv);
+    argv_b[13] = "--resume";
+    assert_int_equal(run_cli(argv_b, NULL, err, sizeof err), 0);
+    assert_non_null(strstr(err, "2 done"));
+    cJSON *ra = runs_without_timings(a), *rb = runs_without_timings(b);
+    assert_true(cJSON_Compare(ra, rb, 1));
+    cJSON_Delete(ra);
+    cJSON_Delete(rb);
+    md = read_in(b, "report.md");
+    assert_null(strstr(md, "Runs without a result"));
+    free(md);
+    remove_tree(a);
+    remove_tree(b);
+}
+
+#if WB_TEST_WITH_ODE
+/* A sweep with one point that would take minutes (ode-forced at dt
+ * 1e-7: 10^7 steps a simulated second, where the other points' 1e-4 and
+ * 2e-4 take under a second each) and --unit-timeout 5: it ends in bounded
+ * time, that point stopped and reported as timed out, every other point
+ * computed; exit 1, and the journal holds the others only. */
+static void point_past_unit_timeout_is_stopped(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_resume_timeout_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char err[8192];
+    const char *argv[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--engine", "ode-forced", "--vary",
+                          "engine.ode-forced.dt=1e-7:2.5e-4:1e-4", "--steps", "12", "--discard", "6", "--jobs",
+                          "2", "--unit-timeout", "5", "--out", dir, NULL};
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    assert_int_equal(run_cli(argv, NULL, err, sizeof err), 1);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    print_message("%s", err);
+    assert_true(t1.tv_sec - t0.tv_sec < 60); /* bounded: the limit, and the other points */
+    assert_non_null(strstr(err, "no result at engine.ode-forced.dt=1e-07: it ran for more than 5 s"));
+    assert_non_null(strstr(err, "1 of 3 points have no result"));
+    assert_int_equal(lines_in(dir, "progress/journal.jsonl"), 2);
+    char *text = read_in(dir, "sweep.json");
+    cJSON *j = cJSON_Parse(text);
+    free(text);
+    const cJSON *pts = cJSON_GetObjectItem(j, "points");
+    assert_int_equal(cJSON_GetArraySize(pts), 3);
+    for (int i = 0; i < 3; ++i) {
+        const cJSON *pt = cJSON_GetArrayItem(pts, i);
+        assert_int_equal(cJSON_IsTrue(cJSON_GetObjectItem(pt, "no_result")), i == 0);
+        if (i > 0) assert_true(cJSON_IsNumber(cJSON_GetObjectItem(pt, "step_length_m"))); /* computed, walks */
+    }
+    cJSON_Delete(j);
+    remove_tree(dir);
+}
+#endif
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -304,6 +465,11 @@ int main(void)
         cmocka_unit_test(mpi_sweep_resumes_to_the_serial_result),
 #endif
         cmocka_unit_test(bench_resumes_to_the_same_result),
+        cmocka_unit_test(killed_worker_is_no_result_and_resumed),
+        cmocka_unit_test(killed_bench_worker_is_listed_and_resumed),
+#if WB_TEST_WITH_ODE
+        cmocka_unit_test(point_past_unit_timeout_is_stopped),
+#endif
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
