@@ -33,11 +33,11 @@ int cli_scenarios(const cli_args *a, const char *const **paths);
 /** --jobs, or the number of cores. */
 int cli_jobs(const cli_args *a);
 
-/** The default limits of --unit-timeout [s]: of one run (bench, sweep
- *  point, calibrate), and of one paper study.  Far above what a normal
- *  unit takes (docs/resume.md gives the longest measured). */
-#define CLI_RUN_TIMEOUT 600.0
-#define CLI_STUDY_TIMEOUT 3600.0
+/** The default of --unit-timeout [s]: 44 times the longest unit measured
+ *  (a default bench's slowest run, bullet-mb-forced at 2.5e-5: 13.7 s on
+ *  a busy 2-core host; the whole of `walkbench paper` takes 42 s), so
+ *  that only a unit that would never end reaches it (docs/resume.md). */
+#define CLI_UNIT_TIMEOUT 600.0
 
 /** --unit-timeout [s], or the command's default (0: no limit). */
 double cli_unit_timeout(const cli_args *a, double dflt);

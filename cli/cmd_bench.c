@@ -52,7 +52,7 @@ static int run(const cli_command *c, cli_args *a)
                           .progress = isatty(STDERR_FILENO), .resume = a->resume,
                           .period_tol = (a->given & O_PERIOD_TOL) ? a->period_tol : 0.0,
                           .calibrations = calib, .ncalibrations = ncalib,
-                          .unit_timeout = cli_unit_timeout(a, CLI_RUN_TIMEOUT)};
+                          .unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT)};
     wb_error err = {{0}};
     cli_stoppable();
     const int rc = wb_bench_run(&plan, &err);
@@ -90,7 +90,8 @@ const cli_command cli_cmd_bench = {
              "Each run is journaled in DIR/progress as it finishes; SIGINT or SIGTERM stops the bench with\n"
              "them kept, and --resume then runs only the others (README: work that survives).\n"
              "Exit status 0 when the harness ran, whatever the walkers did; 2 for bad arguments or a bad\n"
-             "scenario; 1 when an output cannot be written; 128 + the signal when stopped.\n",
+             "scenario; 1 when an output cannot be written or a run has no result (its worker killed, or past\n"
+             "--unit-timeout: the report lists it, --resume computes it); 128 + the signal when stopped.\n",
     .options = O_ENGINES | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_PERIOD_TOL | O_RESUME |
                O_CALIBRATED | O_UNIT_TIMEOUT,
     .list_dt = 1,

@@ -31,7 +31,7 @@ static int run(const cli_command *c, cli_args *a)
     if (lrc) return lrc;
     wb_paper_plan plan = {.scenario_dir = dir, .out = out, .jobs = cli_jobs(a),
                           .progress = isatty(STDERR_FILENO), .settings = d.settings, .nsettings = d.nsettings,
-                          .resume = a->resume, .unit_timeout = cli_unit_timeout(a, CLI_STUDY_TIMEOUT)};
+                          .resume = a->resume, .unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT)};
     const char *quick = getenv("WALKBENCH_PAPER_QUICK");
     plan.quick = quick && *quick && strcmp(quick, "0") != 0;
     wb_error err = {{0}};

@@ -106,7 +106,7 @@ static int run(const cli_command *c, cli_args *a)
     plan.discard = a->discard >= 0 ? (int)a->discard : 40;
     plan.cont = a->cont;
     plan.jobs = cli_jobs(a);
-    plan.unit_timeout = cli_unit_timeout(a, CLI_RUN_TIMEOUT);
+    plan.unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT);
     if (plan.discard >= plan.steps) {
         fprintf(stderr, "walkbench sweep: --discard %d must be below --steps %d\n", plan.discard, plan.steps);
         return EXIT_INPUT;

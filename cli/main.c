@@ -39,9 +39,11 @@ static void usage_main(FILE *f)
                "Exit status: 0 when the simulation ran (whether the walker walked, fell or\n"
                "diverged: that is the result), 2 for bad arguments or a bad scenario (the\n"
                "message names file, line and key; nothing is written), 1 when the tool\n"
-               "itself failed (an output could not be written, a solver failed), 128 + the\n"
-               "signal when SIGINT or SIGTERM stopped bench, sweep or paper (what was finished\n"
-               "is kept: the same command with --resume goes on).\n");
+               "itself failed (an output could not be written, a solver failed, a worker was\n"
+               "killed or ran past --unit-timeout: each such unit is named, its outputs list\n"
+               "it, and --resume computes it), 128 + the signal when SIGINT or SIGTERM stopped\n"
+               "bench, sweep or paper (what was finished is kept: the same command with\n"
+               "--resume goes on).\n");
 }
 
 int main(int argc, char **argv)

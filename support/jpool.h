@@ -17,8 +17,10 @@
  *     last journaled part, from the state the caller restored from it.
  * The caller's callbacks compute, read and write the caller's results;
  * the pool keeps the books: the plan and the journal, which parts are
- * done, the units to run, what a unit lost with its worker becomes, a
- * failure to journal reported once at the end, and a stop request
+ * done, the units to run, the parts lost with their worker (killed,
+ * failed or past the time limit: no result, never journaled, counted in
+ * the verdict), a failure to journal reported once at the end, and a stop
+ * request
  * ("stopped by SIGINT: 2 of 3 runs are kept in out/progress").
  * Only one process journals: the pool's parent, or rank 0 under MPI.
  * Below bench/ and studies/ (support/): it knows nothing of either.
