@@ -256,10 +256,12 @@ static void table(wb_doc *d, const wb_bench_row *rows, int n, const char *scenar
             if (r->dt > 0) snprintf(c[1], 64, "%g", r->dt);
             else snprintf(c[1], 64, "adaptive");
             if (r->verdict == WB_WALKS) snprintf(c[2], 64, "walks");
+            else if (r->verdict == WB_NO_RESULT) snprintf(c[2], 64, "no result (above)");
             else snprintf(c[2], 64, "%s: %.40s", verdict_name(r->verdict), r->why);
             /* the class with its cycle spread (aperiodic: the smallest, at
              * the period it was measured at) */
-            if (r->period) snprintf(c[3], 64, "period-%d (%.1e)", r->period, r->cycle_spread);
+            if (r->verdict == WB_NO_RESULT) snprintf(c[3], 64, "–");
+            else if (r->period) snprintf(c[3], 64, "period-%d (%.1e)", r->period, r->cycle_spread);
             else if (isfinite(r->cycle_spread))
                 snprintf(c[3], 64, "aperiodic (%.1e at %d)", r->cycle_spread, r->spread_period);
             else snprintf(c[3], 64, "aperiodic");
