@@ -42,6 +42,9 @@ include(cmake/dependencies.cmake)
 add_library(walkbench_warnings INTERFACE)
 target_compile_options(walkbench_warnings INTERFACE -Wall -Wextra -Wshadow
   $<$<COMPILE_LANGUAGE:C>:-Wstrict-prototypes -Wmissing-prototypes>)
+# __FILE__ (WB_ASSERT's messages) relative to the source tree, so that the
+# installed libraries name nothing of the checkout.
+add_compile_options(-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=)
 if(WALKBENCH_FUZZ)
   # Coverage for libFuzzer in every library the target links.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)

@@ -6,10 +6,13 @@ add_executable(walkbench main.c options.c scenarios.c cli_common.c cmd_run.c cmd
 set_target_properties(walkbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(walkbench PRIVATE walkbench_warnings walkbench_studies walkbench_bench walkbench_support
   walkbench_engines PkgConfig::CJSON)
-# Where the scenarios are (scenarios.c): the installed data directory
-# relative to the executable (bin/../share/walkbench), else this source
-# tree's, for a binary run from its build tree.
+# Where the scenarios are (scenarios.c), relative to the executable: the
+# installed data directory (bin/../share/walkbench), else, for the binary in
+# its build tree, walkbench-scenarios beside it, a link this makes to the
+# source tree's scenarios/ (so that the installed binary names nothing of
+# the source tree).
 cmake_path(RELATIVE_PATH CMAKE_INSTALL_FULL_DATADIR BASE_DIRECTORY "${CMAKE_INSTALL_FULL_BINDIR}"
   OUTPUT_VARIABLE wb_bin_to_data)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/scenarios ${PROJECT_BINARY_DIR}/walkbench-scenarios SYMBOLIC)
 target_compile_definitions(walkbench PRIVATE WB_DATA_FROM_BIN="${wb_bin_to_data}/walkbench"
-  WB_SOURCE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  WB_BUILD_SCENARIO_LINK="walkbench-scenarios")

@@ -4,9 +4,10 @@
  * data directory's scenarios ("table1" or "table1.ini").  The data
  * directory is found from the executable: DIR/bin/walkbench reads
  * DIR/share/walkbench/scenarios (WB_DATA_FROM_BIN, from the install
- * layout), and a binary in its build tree, which has none, reads its
- * source tree's scenarios/ (WB_SOURCE_SCENARIO_DIR).  So every command
- * works from any directory, installed or built.
+ * layout), and a binary in its build tree, which has none, reads the link
+ * to its source tree's scenarios/ that CMake makes beside it
+ * (WB_BUILD_SCENARIO_LINK).  So every command works from any directory,
+ * installed or built, and the installed binary names no source tree.
  */
 #include "scenarios.h"
 
@@ -36,19 +37,18 @@ const char *cli_scenario_dir(void)
     static int done;
     if (done) return dir[0] ? dir : NULL;
     done = 1;
+    static const char *const from_exe[] = {WB_DATA_FROM_BIN "/scenarios", WB_BUILD_SCENARIO_LINK};
     char exe[PATH_MAX];
     const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
     if (n > 0) {
         exe[n] = '\0';
         char *slash = strrchr(exe, '/');
         if (slash) *slash = '\0';
-        char installed[PATH_MAX + 64];
-        snprintf(installed, sizeof installed, "%s/%s/scenarios", exe, WB_DATA_FROM_BIN);
-        if (is_dir(installed) && realpath(installed, dir)) return dir;
-    }
-    if (is_dir(WB_SOURCE_SCENARIO_DIR)) {
-        snprintf(dir, sizeof dir, "%s", WB_SOURCE_SCENARIO_DIR);
-        return dir;
+        for (size_t i = 0; i < sizeof from_exe / sizeof *from_exe; ++i) {
+            char path[PATH_MAX + 64];
+            snprintf(path, sizeof path, "%s/%s", exe, from_exe[i]);
+            if (is_dir(path) && realpath(path, dir)) return dir;
+        }
     }
     dir[0] = '\0';
     return NULL;

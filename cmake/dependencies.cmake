@@ -16,6 +16,33 @@ find_package(PkgConfig REQUIRED)
 
 # ---- the library: the core and the reference ------------------------------------
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
+# wb_sundials_library(<name> <var>): the library SUNDIALS::<name> stands
+# for -- an interface target naming SUNDIALS::<name>_static or _shared, the
+# shared one when SUNDIALS was built both ways (Debian's).
+function(wb_sundials_library name var)
+  set(t SUNDIALS::${name})
+  get_target_property(type ${t} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    get_target_property(t ${t} INTERFACE_LINK_LIBRARIES)
+  endif()
+  set(${var} ${t} PARENT_SCOPE)
+endfunction()
+# WB_BIND_CVODE: with a static CVODE (tools/setup.sh's, or any when Simbody
+# is on: below), the reference core carries the CVODE archive members it
+# uses, bound into one object whose symbols are local but for the
+# reference's own (engines/CMakeLists.txt).  The installed library then
+# needs no SUNDIALS at all -- nothing in the prefix names the directory
+# CVODE was built in -- and its CVODE meets no other copy, Simbody's
+# SUNDIALS 2.x or a user's own SUNDIALS.  With a shared CVODE (Debian's, the
+# fallback) the reference links it by name, and so does whatever is built
+# against the installed package (cmake/install.cmake).
+wb_sundials_library(cvode wb_cvode)
+get_target_property(wb_cvode_type ${wb_cvode} TYPE)
+if(wb_cvode_type STREQUAL "STATIC_LIBRARY" OR WALKBENCH_WITH_SIMBODY)
+  set(WB_BIND_CVODE ON)
+else()
+  set(WB_BIND_CVODE OFF)
+endif()
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)

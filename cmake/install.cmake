@@ -5,6 +5,7 @@
 #   P/share/walkbench/scenarios/*.ini        the scenarios (found by name: `walkbench run table1`)
 #   P/share/walkbench/scenarios/calibrated/*.json  the calibrations the bench runs by default
 #   P/share/doc/walkbench/                   README.md, docs/, examples/
+#   P/share/doc/walkbench/sundials/          SUNDIALS's licence, when CVODE is inside (below)
 #   P/include/walkbench/*.h                  the core's public headers, and reference.h
 #   P/lib/libwalkbench_core.a                walkbench::core: the law, the walker description,
 #                                            scenario loading, the run loop, gait analysis
@@ -14,12 +15,16 @@
 #   P/lib/pkgconfig/walkbench-reference.pc   pkg-config walkbench-reference (the core too)
 #
 # The reference core is its own library so that code wanting only the law
-# and the description does not need SUNDIALS.  Both libraries are static
+# and the description does not need CVODE.  Both libraries are static
 # (position-independent, so that they link into a shared plugin too): their
-# dependencies -- inih, cJSON, libccd, and for the reference CVODE, the one
-# walkbench was built with (tools/setup.sh builds it statically into .deps)
-# -- are found again by the package and listed by the .pc files.
-# Every path is relative to the prefix, which is known only at install time.
+# dependencies -- inih, cJSON, libccd -- are found again by the package and
+# listed by the .pc files.  CVODE, when static (tools/setup.sh builds it
+# into the checkout's .deps), is inside libwalkbench_reference.a
+# (WB_BIND_CVODE, cmake/dependencies.cmake), so that the installed package
+# needs nothing of the checkout; a shared CVODE (Debian's) is named by the
+# package like the other dependencies.  Every path is relative to the
+# prefix, which is known only at install time: nothing installed names the
+# source tree, the build tree or CVODE's build (tests/test_install.sh).
 
 include(CMakePackageConfigHelpers)
 
@@ -58,6 +63,12 @@ install(EXPORT walkbench-core NAMESPACE walkbench:: FILE walkbench-core-targets.
   DESTINATION ${WB_CMAKE_INSTALL_DIR})
 install(EXPORT walkbench-reference NAMESPACE walkbench:: FILE walkbench-reference-targets.cmake
   DESTINATION ${WB_CMAKE_INSTALL_DIR})
+# The SUNDIALS it looks for first, for a shared CVODE: none when CVODE is
+# inside the reference core.
+set(WB_SUNDIALS_HINT "")
+if(NOT WB_BIND_CVODE)
+  set(WB_SUNDIALS_HINT "${SUNDIALS_DIR}")
+endif()
 configure_package_config_file(cmake/walkbenchConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/walkbenchConfig.cmake
   INSTALL_DESTINATION ${WB_CMAKE_INSTALL_DIR} PATH_VARS WB_SCENARIO_INSTALL_DIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/walkbenchConfigVersion.cmake
@@ -65,10 +76,61 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/walkbenchConfigVers
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/walkbenchConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/walkbenchConfigVersion.cmake
   DESTINATION ${WB_CMAKE_INSTALL_DIR})
 
+# ---- CVODE ---------------------------------------------------------------------------
+# Inside the reference core, CVODE is redistributed in binary form: SUNDIALS's
+# licence (BSD-3-Clause) asks that its notice go with it, so its LICENSE and
+# NOTICE are installed beside walkbench's docs, taken from SUNDIALS's own
+# install, which puts them beside its headers (Debian's keeps NOTICE there
+# and the licence in its copyright file).  A shared CVODE is not
+# redistributed: the package names it (WB_PC_SUNDIALS_LIBS, the CMake
+# package's find_package(SUNDIALS)).
+set(WB_PC_SUNDIALS_LIBS "")
+if(WB_BIND_CVODE)
+  get_target_property(wb_sundials_include SUNDIALS::cvode_static INTERFACE_INCLUDE_DIRECTORIES)
+  set(wb_sundials_license "")
+  foreach(dir IN LISTS wb_sundials_include)
+    foreach(f ${dir}/sundials/LICENSE ${dir}/../share/doc/libsundials-dev/copyright)
+      if(NOT wb_sundials_license AND EXISTS ${f})
+        set(wb_sundials_license ${f})
+        install(FILES ${f} DESTINATION ${CMAKE_INSTALL_DOCDIR}/sundials RENAME LICENSE)
+        if(EXISTS ${dir}/sundials/NOTICE)
+          install(FILES ${dir}/sundials/NOTICE DESTINATION ${CMAKE_INSTALL_DOCDIR}/sundials)
+        endif()
+      endif()
+    endforeach()
+  endforeach()
+  if(NOT wb_sundials_license)
+    message(WARNING "SUNDIALS's LICENSE is not beside its headers (${wb_sundials_include}/sundials): "
+      "`cmake --install` will install CVODE, inside libwalkbench_reference.a, without it")
+  endif()
+else()
+  # CVODE's libraries by their directory (unless the linker searches it
+  # anyway) and names, each after a space: SUNDIALS has no .pc file.
+  foreach(lib cvode nvecserial sunlinsoldense sunmatrixdense)
+    wb_sundials_library(${lib} t)
+    get_target_property(configs ${t} IMPORTED_CONFIGURATIONS)
+    set(loc "")
+    foreach(c IN LISTS configs)
+      get_target_property(loc ${t} IMPORTED_LOCATION_${c})
+      if(loc)
+        break()
+      endif()
+    endforeach()
+    if(NOT loc)
+      get_target_property(loc ${t} IMPORTED_LOCATION)
+    endif()
+    get_filename_component(dir "${loc}" DIRECTORY)
+    if(NOT WB_PC_SUNDIALS_LIBS AND NOT dir IN_LIST CMAKE_C_IMPLICIT_LINK_DIRECTORIES)
+      set(WB_PC_SUNDIALS_LIBS " -L${dir}")
+    endif()
+    string(APPEND WB_PC_SUNDIALS_LIBS " -lsundials_${lib}")
+  endforeach()
+endif()
+
 # ---- pkg-config --------------------------------------------------------------------
 # The prefix relative to the .pc file (${pcfiledir}), the library's own
-# dependencies public since the library is static, and CVODE by its
-# directory and names (SUNDIALS has no .pc file).
+# dependencies public since the library is static, and a shared CVODE
+# (above).
 file(RELATIVE_PATH WB_PC_TO_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
 string(REGEX REPLACE "/$" "" WB_PC_TO_PREFIX "${WB_PC_TO_PREFIX}")
 get_target_property(wb_core_type walkbench_core TYPE)
@@ -77,32 +139,6 @@ if(wb_core_type STREQUAL "STATIC_LIBRARY")
 else()
   set(WB_PC_REQUIRES "Requires.private")
 endif()
-# CVODE's libraries: SUNDIALS::<name> is an interface target naming
-# SUNDIALS::<name>_static or _shared, whose file gives the directory.
-set(WB_PC_SUNDIALS_LIBS "")
-foreach(lib cvode nvecserial sunlinsoldense sunmatrixdense)
-  set(t SUNDIALS::${lib})
-  get_target_property(type ${t} TYPE)
-  if(type STREQUAL "INTERFACE_LIBRARY")
-    get_target_property(t ${t} INTERFACE_LINK_LIBRARIES)
-  endif()
-  get_target_property(configs ${t} IMPORTED_CONFIGURATIONS)
-  set(loc "")
-  foreach(c IN LISTS configs)
-    get_target_property(loc ${t} IMPORTED_LOCATION_${c})
-    if(loc)
-      break()
-    endif()
-  endforeach()
-  if(NOT loc)
-    get_target_property(loc ${t} IMPORTED_LOCATION)
-  endif()
-  get_filename_component(dir "${loc}" DIRECTORY)
-  if(NOT WB_PC_SUNDIALS_LIBS)
-    set(WB_PC_SUNDIALS_LIBS "-L${dir}")
-  endif()
-  string(APPEND WB_PC_SUNDIALS_LIBS " -lsundials_${lib}")
-endforeach()
 foreach(pc walkbench walkbench-reference)
   configure_file(cmake/${pc}.pc.in ${CMAKE_CURRENT_BINARY_DIR}/${pc}.pc @ONLY)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -27,25 +27,33 @@ endfunction()
 
 set(wb_reference_sources reference/reference.c)
 set(wb_reference_libs SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
-if(WALKBENCH_WITH_SIMBODY)
-  # Simbody's libSimTKmath carries its own copy of SUNDIALS 2.x (for CPodes)
-  # and exports its generic vector and dense-matrix functions (N_VSpace,
-  # N_VNew_Serial, DenseGETRF, ... 115 names) under the same names as
-  # SUNDIALS 6, calling them through its PLT.  Linked side by side, the two
-  # copies meet: the executable's CVODE symbols, exported because a shared
-  # library references them, interposed Simbody's (CPodes's first N_VSpace
-  # landed in SUNDIALS 6's and aborted on an assertion), and on a link line
-  # that named libSimTKmath before CVODE's archives the reference core's
-  # own calls bound to SimTKmath's (N_VNew_Serial: a crash).  So with
-  # Simbody on, the reference core and the CVODE archive members it uses
-  # are linked into one relocatable object whose globals, except the
-  # reference's API (reference.h), are made local: CVODE is then invisible
-  # to every other object and library, whatever the link order.  A function
-  # added to reference.h must be added to reference_api.txt (the link fails
-  # until it is).
+if(WB_BIND_CVODE)
+  # The reference core and the CVODE archive members it uses are linked
+  # into one relocatable object whose globals, except the reference's API
+  # (reference.h), are made local: CVODE is then invisible to every other
+  # object and library, whatever the link order.  Whenever CVODE is static
+  # (WB_BIND_CVODE, cmake/dependencies.cmake), for two reasons:
+  # - the installed libwalkbench_reference.a is whole: it needs no SUNDIALS,
+  #   so nothing installed names the directory CVODE was built in
+  #   (cmake/install.cmake), and a program built against it may link its
+  #   own SUNDIALS of any version;
+  # - Simbody's libSimTKmath carries its own copy of SUNDIALS 2.x (for
+  #   CPodes) and exports its generic vector and dense-matrix functions
+  #   (N_VSpace, N_VNew_Serial, DenseGETRF, ... 115 names) under the same
+  #   names as SUNDIALS 6, calling them through its PLT.  Linked side by
+  #   side, the two copies met: the executable's CVODE symbols, exported
+  #   because a shared library references them, interposed Simbody's
+  #   (CPodes's first N_VSpace landed in SUNDIALS 6's and aborted on an
+  #   assertion), and on a link line that named libSimTKmath before CVODE's
+  #   archives the reference core's own calls bound to SimTKmath's
+  #   (N_VNew_Serial: a crash).
+  # A function added to reference.h must be added to reference_api.txt (the
+  # link fails until it is).
   add_library(walkbench_reference_objects OBJECT reference/reference.c)
   target_include_directories(walkbench_reference_objects PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/reference/include)
   target_link_libraries(walkbench_reference_objects PRIVATE walkbench_warnings walkbench_core ${wb_reference_libs})
+  # position-independent as the library it goes into (cmake/install.cmake)
+  set_target_properties(walkbench_reference_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
   set(archives "")
   foreach(c cvode nvecserial sunlinsoldense sunmatrixdense sunnonlinsolnewton sunnonlinsolfixedpoint generic)
     list(APPEND archives $<TARGET_FILE:SUNDIALS::${c}_static>)

@@ -105,7 +105,7 @@ if(WALKBENCH_TOOLS)
   add_executable(check_html check_html.c)
   target_link_libraries(check_html PRIVATE walkbench_warnings walkbench_test_util)
   add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR}
-    ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND} $<TARGET_FILE:check_html>)
+    ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND} $<TARGET_FILE:check_html> ${SUNDIALS_DIR})
   set_tests_properties(test_install PROPERTIES TIMEOUT 900 LABELS study
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 else()
@@ -113,9 +113,10 @@ else()
 endif()
 
 # The library alone -- core and reference, no family, no tools -- builds
-# with none of the tools' libraries to be found.
+# with none of the tools' libraries to be found; installed, it needs
+# nothing of its build, its CVODE's or the source tree.
 add_test(NAME test_library_alone COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_library_alone.sh ${PROJECT_SOURCE_DIR}
-  ${CMAKE_COMMAND} ${SUNDIALS_DIR} ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER})
+  ${CMAKE_COMMAND} ${SUNDIALS_DIR} ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER} ${CMAKE_C_COMPILER_LAUNCHER})
 set_tests_properties(test_library_alone PROPERTIES TIMEOUT 900 LABELS build)
 
 # The fuzz target (libFuzzer) for the scenario loader: built with clang and

@@ -4,15 +4,20 @@
 # scenarios by name (run table1, scenarios), runs a reduced bench and a
 # reduced paper (WALKBENCH_PAPER_QUICK) whose HTML reports render
 # (check_html), and the example (examples/) builds against the installed
-# package with find_package and with pkg-config, and runs.
+# package with find_package and with pkg-config, and runs.  No installed
+# file names the source tree, the build tree or a static CVODE's directory
+# (the installed package with those moved away: test_library_alone.sh,
+# which has a build and a CVODE of its own to move).
 #
-# usage: test_install.sh BUILD_DIR SOURCE_DIR LIBDIR CMAKE CHECK_HTML
+# usage: test_install.sh BUILD_DIR SOURCE_DIR LIBDIR CMAKE CHECK_HTML SUNDIALS_DIR
 set -euo pipefail
-build=$1 src=$2 libdir=$3 cmake=$4 check_html=$5
+build=$1 src=$2 libdir=$3 cmake=$4 check_html=$5 sundials=$6
 tmp=$(mktemp -d /tmp/wb_test_install_XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 P=$tmp/prefix
 fail() { echo "test_install: $*" >&2; exit 1; }
+# shellcheck source=tests/install_util.sh
+. "$(dirname "${BASH_SOURCE[0]}")/install_util.sh"
 
 "$cmake" --install "$build" --prefix "$P" >/dev/null
 for f in bin/walkbench share/walkbench/scenarios/table1.ini share/walkbench/scenarios/table2.ini \
@@ -23,6 +28,8 @@ for f in bin/walkbench share/walkbench/scenarios/table1.ini share/walkbench/scen
          "$libdir/pkgconfig/walkbench-reference.pc"; do
   [ -e "$P/$f" ] || fail "$f not installed"
 done
+cvode=$(wb_static_cvode "$sundials")
+wb_names_none "$P" "$tmp/names" "$src" "$build" ${cvode:+"$cvode"}
 
 # ---- the installed command, from an empty directory ----------------------------
 mkdir "$tmp/cwd"
@@ -56,12 +63,5 @@ WALKBENCH_PAPER_QUICK=1 "$wb" paper --jobs 2 2> paper.err || fail "paper: $(cat 
 "$check_html" bench-out/report.html paper-out/paper.html
 
 # ---- the example against the installed package ---------------------------------
-"$cmake" -S "$src/examples" -B "$tmp/ex-cmake" -DCMAKE_PREFIX_PATH="$P" -DCMAKE_BUILD_TYPE=Release >/dev/null
-"$cmake" --build "$tmp/ex-cmake" >/dev/null
-"$tmp/ex-cmake/walkbench_example" > ex-cmake.txt
-mkdir "$tmp/ex-pc"
-PKG_CONFIG_PATH="$P/$libdir/pkgconfig" make -s -C "$tmp/ex-pc" -f "$src/examples/Makefile" >/dev/null
-"$tmp/ex-pc/walkbench_example" > ex-pc.txt
-grep -q '^reference: 1.000 s simulated, 2 heel strikes, walking' ex-cmake.txt || fail "example: $(cat ex-cmake.txt)"
-cmp -s ex-cmake.txt ex-pc.txt || fail "the example differs by pkg-config: $(cat ex-pc.txt)"
+wb_example "$P" "$libdir" "$src" "$cmake" "$tmp/ex"
 echo "test_install: installed into $P, ran from $tmp/cwd, built the example both ways: passed"

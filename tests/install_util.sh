@@ -1,0 +1,58 @@
+# What test_install.sh and test_library_alone.sh check of an installed
+# walkbench, sourced by both (each defines fail()).
+
+# wb_static_cvode SUNDIALS_DIR: prints the prefix of the SUNDIALS whose CMake
+# package is SUNDIALS_DIR (PREFIX/lib/cmake/sundials) when its CVODE is
+# static only, as tools/setup.sh builds it -- walkbench then binds CVODE
+# into its reference core (cmake/dependencies.cmake) -- and nothing for a
+# shared one (Debian's, which the installed package names, as it should).
+wb_static_cvode() {
+  local lib
+  lib=$(cd "$1/../.." && pwd) || return 0
+  if [ -e "$lib/libsundials_cvode.a" ] && ! compgen -G "$lib/libsundials_cvode.so*" >/dev/null; then
+    (cd "$lib/.." && pwd)
+  fi
+}
+
+# wb_names_none PREFIX WORK PATH...: no file installed under PREFIX names
+# any PATH (the source tree, the build tree, CVODE's build): deleting or
+# moving them must break nothing built against the prefix.  The debug
+# information of a -g build is left aside (a copy in WORK is stripped of
+# it first): it names the sources on purpose, for a debugger.
+wb_names_none() {
+  local prefix=$1 work=$2 f p
+  shift 2
+  rm -rf "$work"
+  cp -a "$prefix" "$work"
+  while IFS= read -r -d '' f; do
+    case $(head -c 4 "$f" | od -An -c | tr -d ' ') in
+      177ELF|'!<ar') strip --strip-debug "$f" ;;
+    esac
+  done < <(find "$work" -type f -print0)
+  for p in "$@"; do
+    grep -r -l -F -- "$p" "$work" | sed "s|^$work/|  |; s|\$| names $p|" || true
+  done > "$work.names"
+  rm -rf "$work"
+  [ ! -s "$work.names" ] || fail "installed files name the trees they were built from:"$'\n'"$(cat "$work.names")"
+}
+
+# wb_example PREFIX LIBDIR SOURCE_DIR CMAKE OUT: the example (examples/)
+# built against the prefix by its CMake package (OUT/cmake) and by
+# pkg-config (OUT/pc), each run: both print the reference's walk of Table I
+# (2 heel strikes in 1 s, as `walkbench run table1 --time 1` counts them),
+# and the same.
+wb_example() {
+  local prefix=$1 libdir=$2 src=$3 cmake=$4 out=$5
+  mkdir -p "$out/pc"
+  "$cmake" -S "$src/examples" -B "$out/cmake" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
+    > "$out/cmake.log" 2>&1 || { cat "$out/cmake.log" >&2; fail "the example: find_package(walkbench) failed"; }
+  "$cmake" --build "$out/cmake" > "$out/cmake-build.log" 2>&1 ||
+    { cat "$out/cmake-build.log" >&2; fail "the example does not build by the CMake package"; }
+  PKG_CONFIG_PATH="$prefix/$libdir/pkgconfig" make -s -C "$out/pc" -f "$src/examples/Makefile" \
+    > "$out/pc-build.log" 2>&1 || { cat "$out/pc-build.log" >&2; fail "the example does not build by pkg-config"; }
+  "$out/cmake/walkbench_example" > "$out/cmake.txt" || fail "the example (CMake) failed: $(cat "$out/cmake.txt")"
+  "$out/pc/walkbench_example" > "$out/pc.txt" || fail "the example (pkg-config) failed: $(cat "$out/pc.txt")"
+  grep -q '^reference: 1.000 s simulated, 2 heel strikes, walking' "$out/cmake.txt" ||
+    fail "example: $(cat "$out/cmake.txt")"
+  cmp -s "$out/cmake.txt" "$out/pc.txt" || fail "the example differs by pkg-config: $(cat "$out/pc.txt")"
+}
