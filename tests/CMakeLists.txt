@@ -104,8 +104,13 @@ endforeach()
 if(WALKBENCH_TOOLS)
   add_executable(check_html check_html.c)
   target_link_libraries(check_html PRIVATE walkbench_warnings walkbench_test_util)
+  set(wb_objects stripped)  # how the installed object code is checked (tests/install_util.sh)
+  if(WALKBENCH_SANITIZE OR WALKBENCH_FUZZ)
+    set(wb_objects sanitized)
+  endif()
   add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR}
-    ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND} $<TARGET_FILE:check_html> ${SUNDIALS_DIR})
+    ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND} $<TARGET_FILE:check_html> ${SUNDIALS_DIR}
+    ${wb_objects})
   set_tests_properties(test_install PROPERTIES TIMEOUT 900 LABELS study
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 else()

@@ -14,19 +14,28 @@ wb_static_cvode() {
   fi
 }
 
-# wb_names_none PREFIX WORK PATH...: no file installed under PREFIX names
-# any PATH (the source tree, the build tree, CVODE's build): deleting or
-# moving them must break nothing built against the prefix.  The debug
-# information of a -g build is left aside (a copy in WORK is stripped of
-# it first): it names the sources on purpose, for a debugger.
+# wb_names_none PREFIX WORK OBJECTS PATH...: no file installed under PREFIX
+# names any PATH (the source tree, the build tree, CVODE's build): deleting
+# or moving them must break nothing built against the prefix.  Object code
+# (ELF files, archives) is checked without its debug information when
+# OBJECTS is "stripped" (a copy in WORK is stripped of it: it names the
+# sources on purpose, for a debugger), and left aside when it is
+# "sanitized": the sanitizers' reports name the sources from the code
+# itself (GCC's -f*-prefix-map do not reach them), which is no link to the
+# tree either.
 wb_names_none() {
-  local prefix=$1 work=$2 f p
-  shift 2
+  local prefix=$1 work=$2 objects=$3 f p
+  shift 3
   rm -rf "$work"
   cp -a "$prefix" "$work"
   while IFS= read -r -d '' f; do
     case $(head -c 4 "$f" | od -An -c | tr -d ' ') in
-      177ELF|'!<ar') strip --strip-debug "$f" ;;
+      177ELF|'!<ar')
+        case $objects in
+          stripped) strip --strip-debug "$f" ;;
+          sanitized) rm "$f" ;;
+          *) fail "wb_names_none: OBJECTS is stripped or sanitized, not '$objects'" ;;
+        esac ;;
     esac
   done < <(find "$work" -type f -print0)
   for p in "$@"; do

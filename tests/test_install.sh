@@ -7,11 +7,12 @@
 # package with find_package and with pkg-config, and runs.  No installed
 # file names the source tree, the build tree or a static CVODE's directory
 # (the installed package with those moved away: test_library_alone.sh,
-# which has a build and a CVODE of its own to move).
+# which has a build and a CVODE of its own to move); OBJECTS says how object
+# code is checked (install_util.sh: "sanitized" for a sanitized build).
 #
-# usage: test_install.sh BUILD_DIR SOURCE_DIR LIBDIR CMAKE CHECK_HTML SUNDIALS_DIR
+# usage: test_install.sh BUILD_DIR SOURCE_DIR LIBDIR CMAKE CHECK_HTML SUNDIALS_DIR OBJECTS
 set -euo pipefail
-build=$1 src=$2 libdir=$3 cmake=$4 check_html=$5 sundials=$6
+build=$1 src=$2 libdir=$3 cmake=$4 check_html=$5 sundials=$6 objects=$7
 tmp=$(mktemp -d /tmp/wb_test_install_XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 P=$tmp/prefix
@@ -29,7 +30,7 @@ for f in bin/walkbench share/walkbench/scenarios/table1.ini share/walkbench/scen
   [ -e "$P/$f" ] || fail "$f not installed"
 done
 cvode=$(wb_static_cvode "$sundials")
-wb_names_none "$P" "$tmp/names" "$src" "$build" ${cvode:+"$cvode"}
+wb_names_none "$P" "$tmp/names" "$objects" "$src" "$build" ${cvode:+"$cvode"}
 
 # ---- the installed command, from an empty directory ----------------------------
 mkdir "$tmp/cwd"

@@ -81,7 +81,7 @@ if [ -n "$cvode" ]; then
 fi
 mv "$tmp/prefix" "$tmp/P"
 P=$tmp/P
-wb_names_none "$P" "$tmp/names" "${gone[@]}" "$tmp/prefix"
+wb_names_none "$P" "$tmp/names" stripped "${gone[@]}" "$tmp/prefix"
 for h in "$P"/include/walkbench/*.h; do
   echo "#include <walkbench/${h##*/}>" | "$cc" -std=c11 -Wall -Wextra -Werror -fsyntax-only \
     $(PKG_CONFIG_PATH="$P/lib/pkgconfig" pkg-config --cflags walkbench-reference) -x c - ||
