@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # What test_install.sh and test_library_alone.sh check of an installed
 # walkbench, sourced by both (each defines fail()).
 

@@ -82,9 +82,9 @@ fi
 mv "$tmp/prefix" "$tmp/P"
 P=$tmp/P
 wb_names_none "$P" "$tmp/names" stripped "${gone[@]}" "$tmp/prefix"
+read -r -a cflags <<< "$(PKG_CONFIG_PATH="$P/lib/pkgconfig" pkg-config --cflags walkbench-reference)"
 for h in "$P"/include/walkbench/*.h; do
-  echo "#include <walkbench/${h##*/}>" | "$cc" -std=c11 -Wall -Wextra -Werror -fsyntax-only \
-    $(PKG_CONFIG_PATH="$P/lib/pkgconfig" pkg-config --cflags walkbench-reference) -x c - ||
+  echo "#include <walkbench/${h##*/}>" | "$cc" -std=c11 -Wall -Wextra -Werror -fsyntax-only "${cflags[@]}" -x c - ||
     fail "the installed ${h##*/} does not compile alone"
 done
 "$cc" -shared -o "$tmp/plugin.so" -Wl,--whole-archive "$P/lib/libwalkbench_reference.a" "$P/lib/libwalkbench_core.a" \
