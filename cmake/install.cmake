@@ -24,7 +24,8 @@
 # needs nothing of the checkout; a shared CVODE (Debian's) is named by the
 # package like the other dependencies.  Every path is relative to the
 # prefix, which is known only at install time: nothing installed names the
-# source tree, the build tree or CVODE's build (tests/test_install.sh).
+# source tree, the build tree or CVODE's build (tests/test_install.sh;
+# tests/test_library_alone.sh moves them away and uses the package).
 
 include(CMakePackageConfigHelpers)
 
