@@ -95,7 +95,8 @@ walkbench_test(test_resume NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABE
 # refusal to run under an MPI launcher
 foreach(t test_sweep test_resume)
   if(TARGET ${t})
-    target_compile_definitions(${t} PRIVATE WB_TEST_WITH_MPI=$<BOOL:${WALKBENCH_WITH_MPI}>)
+    target_compile_definitions(${t} PRIVATE WB_TEST_WITH_MPI=$<BOOL:${WALKBENCH_WITH_MPI}>
+      WB_TEST_WITH_ODE=$<BOOL:${WALKBENCH_WITH_ODE}>)
   endif()
 endforeach()
 
@@ -104,8 +105,13 @@ endforeach()
 if(WALKBENCH_TOOLS)
   add_executable(check_html check_html.c)
   target_link_libraries(check_html PRIVATE walkbench_warnings walkbench_test_util)
+  set(wb_objects stripped)  # how the installed object code is checked (tests/install_util.sh)
+  if(WALKBENCH_SANITIZE OR WALKBENCH_FUZZ)
+    set(wb_objects sanitized)
+  endif()
   add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR}
-    ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND} $<TARGET_FILE:check_html>)
+    ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND} $<TARGET_FILE:check_html> ${SUNDIALS_DIR}
+    ${wb_objects})
   set_tests_properties(test_install PROPERTIES TIMEOUT 900 LABELS study
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 else()
@@ -126,9 +132,10 @@ else()
 endif()
 
 # The library alone -- core and reference, no family, no tools -- builds
-# with none of the tools' libraries to be found.
+# with none of the tools' libraries to be found; installed, it needs
+# nothing of its build, its CVODE's or the source tree.
 add_test(NAME test_library_alone COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_library_alone.sh ${PROJECT_SOURCE_DIR}
-  ${CMAKE_COMMAND} ${SUNDIALS_DIR} ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER})
+  ${CMAKE_COMMAND} ${SUNDIALS_DIR} ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER} ${CMAKE_C_COMPILER_LAUNCHER})
 set_tests_properties(test_library_alone PROPERTIES TIMEOUT 900 LABELS build)
 
 # The fuzz target (libFuzzer) for the scenario loader: built with clang and
