@@ -8,6 +8,7 @@
 
 #include "calibrate.h"
 #include "cli_common.h"
+#include "stop.h"
 #include "commands.h"
 #include "walkbench/report.h"
 
@@ -119,7 +120,11 @@ static int run(const cli_command *c, cli_args *a)
     }
     plan.workdir = out;
     wb_calib_result r;
+    cli_stoppable(); /* SIGINT, SIGTERM: the pool ends its workers and removes its folder */
     int rc = wb_calib_run(&plan, &r, &err);
+    if (rc != WB_OK && wb_stop_requested())
+        rc = wb_fail(&err, WB_ERR_STOPPED, "stopped by %s; calibrate keeps nothing (it does not resume)",
+                     wb_stop_name(wb_stop_requested()));
     if (rc != WB_OK) {
         fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
         free(descs);
