@@ -101,7 +101,7 @@ static void trace_sample(void *user, const wb_sample *s)
 }
 
 /* A panel over [xlo, xhi] x [ylo, yhi] with its labels, and y against x
- * as a thick line. */
+ * as a thick line, at the panel's resolution. */
 static void line_panel(double xlo, double xhi, double ylo, double yhi, const char *xlabel, const char *ylabel,
                        const char *title, int n, const double *x, const double *y)
 {
@@ -110,7 +110,7 @@ static void line_panel(double xlo, double xhi, double ylo, double yhi, const cha
     pllab(xlabel, ylabel, title);
     plcol0(2);
     plwidth(2);
-    plline(n, x, y);
+    wb_plot_curve(n, x, x, y);
     plwidth(1);
 }
 
@@ -137,9 +137,9 @@ static void draw_slip(void *user)
     pllab("t [s]", "leg angle [rad]", "mus/mud = 0.3/0.2: the gait");
     plwidth(2);
     plcol0(3);
-    plline(tr->n, tr->t, tr->th1);
+    wb_plot_curve(tr->n, tr->t, tr->t, tr->th1);
     plcol0(4);
-    plline(tr->n, tr->t, tr->th2);
+    wb_plot_curve(tr->n, tr->t, tr->t, tr->th2);
     plwidth(1);
     const double *Nl = tr->N[tr->leg] + a;
     double *vl = malloc((size_t)m * sizeof *vl); /* [mm/s] */

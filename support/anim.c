@@ -56,24 +56,6 @@ void wb_anim_track_sample(wb_anim_track *t, const wb_sample *s)
     wb_anim_track_add(t, row);
 }
 
-/* v to `decimals` places, trailing zeros dropped ("null" if not finite). */
-static void number(wb_text *h, double v, int decimals)
-{
-    if (!isfinite(v)) {
-        wb_tprintf(h, "null");
-        return;
-    }
-    char buf[64];
-    snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    char *dot = strchr(buf, '.');
-    if (dot) {
-        char *end = buf + strlen(buf) - 1;
-        while (end > dot && *end == '0') *end-- = '\0';
-        if (end == dot) *end = '\0';
-    }
-    wb_tprintf(h, "%s", strcmp(buf, "-0") ? buf : "0");
-}
-
 /* s as a JSON string that may sit inside a <script> element. */
 static void json_string(wb_text *h, const char *s)
 {
@@ -171,7 +153,7 @@ static void column(wb_text *h, const wb_anim_track *t, const char *key, int col,
     const int first = first_frame(t);
     for (int i = first; i < t->n; ++i) {
         if (i > first) wb_tprintf(h, ",");
-        number(h, t->v[(size_t)i * WB_ANIM_COLS + col], decimals);
+        wb_tfixed(h, t->v[(size_t)i * WB_ANIM_COLS + col], decimals);
     }
     wb_tprintf(h, "]");
 }
@@ -189,7 +171,7 @@ void wb_anim_html(wb_text *h, const wb_desc *d, const wb_anim_track *tracks, int
                   "<span class=\"wb-clock\"></span></div>\n"
                   "<div class=\"wb-panels\" style=\"display:flex;flex-wrap:wrap\"></div>\n"
                   "<p style=\"font-size:13px;color:#444\">The ramp at slope &gamma; = ");
-    number(h, d->gamma, 6);
+    wb_tfixed(h, d->gamma, 6);
     wb_tprintf(h, " rad (ticks every 0.1 m), each leg from the hip to its foot&rsquo;s centre "
                   "(<span style=\"color:#1f77b4\">leg 1</span>, <span style=\"color:#ff7f0e\">leg 2</span>), "
                   "the foot a circle of its radius; <span style=\"color:#d62728\">the contact force</span> "
@@ -198,17 +180,17 @@ void wb_anim_html(wb_text *h, const wb_desc *d, const wb_anim_track *tracks, int
                WB_ANIM_FPS);
     const double weight = wb_desc_total_mass(d) * d->g;
     wb_tprintf(h, "<script type=\"application/json\" class=\"wb-anim-data\">{\"gamma\":");
-    number(h, d->gamma, 9);
+    wb_tfixed(h, d->gamma, 9);
     wb_tprintf(h, ",\"legs\":[");
     for (int j = 0; j < 2; ++j) {
         wb_tprintf(h, "%s{\"l\":", j ? "," : "");
-        number(h, d->leg[j].l, 9);
+        wb_tfixed(h, d->leg[j].l, 9);
         wb_tprintf(h, ",\"r\":");
-        number(h, d->leg[j].r, 9);
+        wb_tfixed(h, d->leg[j].r, 9);
         wb_tprintf(h, "}");
     }
     wb_tprintf(h, "],\"weight\":");
-    number(h, weight, 6);
+    wb_tfixed(h, weight, 6);
     wb_tprintf(h, ",\"fps\":%d,\"autoplay\":%s,\"tracks\":[", WB_ANIM_FPS, autoplay ? "true" : "false");
     static const struct { const char *key; int col, decimals; } COLS[] = {
         {"t", WB_ANIM_T, 6},       {"x0", WB_ANIM_X0, 5}, {"y0", WB_ANIM_Y0, 5}, {"th1", WB_ANIM_TH1, 5},

@@ -3,6 +3,7 @@
 
 #include <cmark-gfm-core-extensions.h>
 #include <cmark-gfm.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -146,6 +147,114 @@ static char *figure_svg(const char *figs, const char *url)
     return NULL;
 }
 
+/* The inlined SVG made small.  Cairo writes every line PLplot draws as a
+ * <path> element of its own, one a line of text,
+ *   <path style="fill:none;stroke-width:1;...;" d="M 81.300781 1315.675781 L 90.835938 1315.675781 "
+ *    transform="matrix(1,0,0,-1,0,1400)"/>
+ * about 230 bytes of style around the points, each to a millionth of a
+ * pixel; and PLplot draws each tick of an axis, and a dashed curve a
+ * segment at a time, as a line of its own: of the bench's 23 MB of figures
+ * most was that.  A run of such elements with one style and transform and
+ * no fill is one path of as many subpaths, which strokes the same pixels
+ * in the same paint; so compact_svg makes each run one element, its
+ * numbers to a hundredth of a pixel.  Every other line is kept as it is. */
+
+/* The parts of a stroked path's line [s, e): its style, its data and what
+ * follows them (the transform and the tag's end); 0 if it is not one. */
+typedef struct svg_path {
+    const char *style, *d, *rest;
+    size_t nstyle, nd, nrest;
+} svg_path;
+
+static int stroked_path(const char *s, const char *e, svg_path *p)
+{
+    static const char OPEN[] = "<path style=\"", MID[] = "\" d=\"";
+    if ((size_t)(e - s) < sizeof OPEN || strncmp(s, OPEN, sizeof OPEN - 1)) return 0;
+    p->style = s + sizeof OPEN - 1;
+    const char *q = p->style;
+    while (q < e && *q != '"') ++q;
+    if ((size_t)(e - q) < sizeof MID || strncmp(q, MID, sizeof MID - 1)) return 0;
+    p->nstyle = (size_t)(q - p->style);
+    p->d = q + sizeof MID - 1;
+    q = p->d;
+    while (q < e && *q != '"') ++q;
+    if (q == e) return 0;
+    p->nd = (size_t)(q - p->d);
+    p->rest = q + 1;
+    p->nrest = (size_t)(e - p->rest);
+    /* a fill would paint the overlaps of merged subpaths otherwise */
+    char style[512];
+    if (p->nstyle >= sizeof style) return 0;
+    memcpy(style, p->style, p->nstyle);
+    style[p->nstyle] = '\0';
+    return strstr(style, "fill:none") && p->nrest >= 2 && !strncmp(e - 2, "/>", 2);
+}
+
+/* Appends path data d[0..n) to t, each number to 0.01, a space before
+ * each token, and no command that the one before implies (SVG reads the
+ * coordinates after M or L as a line to them, after C as another curve):
+ * *last is the last command written (0 before any). */
+static void rounded_path(wb_text *t, const char *d, size_t n, char *last)
+{
+    for (size_t i = 0; i < n;) {
+        while (i < n && d[i] == ' ') ++i;
+        size_t j = i;
+        while (j < n && d[j] != ' ') ++j;
+        if (j == i) break;
+        char tok[64], *end = NULL;
+        double v = 0;
+        if (j - i < sizeof tok) {
+            memcpy(tok, d + i, j - i);
+            tok[j - i] = '\0';
+            v = strtod(tok, &end);
+        }
+        const int number = end == tok + (j - i) && end != tok && isfinite(v);
+        const char cmd = number || j - i != 1 ? 0 : d[i];
+        const int implied = (cmd == 'L' && (*last == 'M' || *last == 'L')) || (cmd == 'C' && *last == 'C');
+        if (cmd) *last = cmd;
+        if (!implied) {
+            wb_tprintf(t, " ");
+            if (number) wb_tfixed(t, v, 2);
+            else wb_tprintf(t, "%.*s", (int)(j - i), d + i);
+        }
+        i = j;
+    }
+}
+
+/* svg with each run of stroked paths of one style and transform as one
+ * path (caller frees; NULL without memory). */
+static char *compact_svg(const char *svg)
+{
+    wb_text t = {0};
+    svg_path run = {0};
+    int open = 0; /* a run's element is being written */
+    char last = 0; /* its last path command */
+    for (const char *s = svg; *s;) {
+        const char *e = strchr(s, '\n');
+        const char *next = e ? e + 1 : s + strlen(s);
+        if (!e) e = next;
+        svg_path p;
+        const int stroked = stroked_path(s, e, &p);
+        const int same = open && stroked && p.nstyle == run.nstyle && p.nrest == run.nrest &&
+                         !memcmp(p.style, run.style, p.nstyle) && !memcmp(p.rest, run.rest, p.nrest);
+        if (open && !same) {
+            wb_tprintf(&t, "\"%.*s\n", (int)run.nrest, run.rest);
+            open = 0;
+        }
+        if (stroked) {
+            if (!open) wb_tprintf(&t, "<path style=\"%.*s\" d=\"", (int)p.nstyle, p.style), last = 0;
+            rounded_path(&t, p.d, p.nd, &last);
+            run = p;
+            open = 1;
+        } else {
+            wb_tprintf(&t, "%.*s", (int)(next - s), s);
+        }
+        s = next;
+    }
+    if (open) wb_tprintf(&t, "\"%.*s\n", (int)run.nrest, run.rest);
+    return t.s;
+}
+
 /* Appends the <svg> element of svg (what precedes it, the XML declaration,
  * dropped) with every id and every reference to one -- id="X",
  * href="#X" (xlink:href too) and url(#X) -- prefixed by ns. */
@@ -193,8 +302,9 @@ static void with_row_classes(wb_text *t, const char *html, const char *rows)
 
 /* The HTML page of d (caller frees; NULL without memory): the head, the
  * Markdown rendered by cmark-gfm with its table extension, each listed
- * figure's image replaced by its SVG in a namespace of its own ("f1-",
- * "f2-", ...), each table body row with its class. */
+ * figure's image replaced by its SVG, compacted (compact_svg), in a
+ * namespace of its own ("f1-", "f2-", ...), each table body row with its
+ * class. */
 /* The marker of raw block k in the Markdown: an HTML comment, which
  * cmark-gfm passes through as an HTML block and a Markdown reader hides. */
 #define RAW_MARKER "<!-- wb-raw %d -->"
@@ -271,12 +381,14 @@ static char *render_html(const wb_doc *d)
     if (it) cmark_iter_free(it);
     for (int i = 0, fig = 0; i < nimg; ++i) {
         char *svg = figure_svg(d->figs.s, cmark_node_get_url(img[i]));
-        if (!svg) continue;
+        char *small = svg ? compact_svg(svg) : NULL;
+        free(svg);
+        if (!small) continue;
         wb_text inl = {0};
         char ns[32];
         snprintf(ns, sizeof ns, "f%d-", ++fig);
-        namespaced_svg(&inl, svg, ns);
-        free(svg);
+        namespaced_svg(&inl, small, ns);
+        free(small);
         cmark_node *raw = cmark_node_new(CMARK_NODE_HTML_INLINE);
         if (raw && inl.s && cmark_node_set_literal(raw, inl.s) && cmark_node_replace(img[i], raw))
             cmark_node_free(img[i]);

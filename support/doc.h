@@ -8,7 +8,10 @@
  * flavour with its tables, so the two show the same content and every table
  * is a table.  In the .html each figure is its SVG inline, each SVG's ids
  * (PLplot's glyphs and clip paths) prefixed with the figure's own
- * namespace, so that no two figures share one; raw HTML in the text is
+ * namespace, so that no two figures share one, and each run of stroked
+ * paths of one style (cairo writes every line PLplot draws as an element
+ * of its own) made one path, its coordinates to a hundredth of a pixel:
+ * the same picture in a fifth of the bytes; raw HTML in the text is
  * passed through, as in GitHub's Markdown.
  */
 #ifndef WALKBENCH_DOC_H

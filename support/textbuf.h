@@ -20,6 +20,10 @@ void wb_tprintf(wb_text *t, const char *fmt, ...)
 #endif
     ;
 
+/** Appends v to `decimals` places with its trailing zeros (and a bare
+ *  point) dropped, and -0 as 0: 1.5, 2, 0.001 ("null" if not finite). */
+void wb_tfixed(wb_text *t, double v, int decimals);
+
 #ifdef __cplusplus
 }
 #endif

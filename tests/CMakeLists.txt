@@ -63,6 +63,8 @@ walkbench_test(test_pool NEEDS WALKBENCH_TOOLS LIBS walkbench_support
 walkbench_test(test_anim NEEDS WALKBENCH_TOOLS LIBS walkbench_support CLI LABELS unit)
 # The reports' HTML: rendered tables, one id namespace per inline SVG.
 walkbench_test(test_doc NEEDS WALKBENCH_TOOLS LIBS walkbench_support PkgConfig::PLPLOT LABELS unit)
+# The plots' decimation: a pixel column's extremes kept, the bound, the ends.
+walkbench_test(test_plot NEEDS WALKBENCH_TOOLS LIBS walkbench_support PkgConfig::PLPLOT LABELS unit)
 
 # ---- the engines ------------------------------------------------------------------
 # Every property an engine promises, over every engine built.

@@ -106,6 +106,51 @@ static void html_renders_tables_and_separate_figures(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+/* What cairo writes for PLplot's lines: an element a line of text, each
+ * a segment or a few.  Inlined, a run of stroked paths of one style and
+ * transform is one path (the bench's figures were 23 MB of such runs): the
+ * same subpaths, their numbers to 0.01 and no L that an L or M before
+ * implies; a fill, another style or a run broken by another element is
+ * left as it was. */
+#define PATH(style, d) "<path style=\"" style "\" d=\"" d "\" transform=\"matrix(1,0,0,-1,0,10)\"/>\n"
+#define BLACK "fill:none;stroke-width:1;stroke:rgb(0%,0%,0%);"
+static const char LINES[] =
+    "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+    "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"10pt\" height=\"10pt\" viewBox=\"0 0 10 10\">\n"
+    PATH(BLACK, "M 1.123456 2.5 L 3.000001 4.204999 ")
+    PATH(BLACK, "M 5 6 L 7 8 L 9 10 ")
+    PATH("fill:none;stroke-width:2;stroke:rgb(0%,0%,0%);", "M 0 0 L 1 1 ")
+    PATH("fill-rule:nonzero;fill:rgb(0%,0%,0%);", "M 0.123456 0 L 1 0 L 1 1 Z ")
+    PATH(BLACK, "M 11 12 L 13 14 ")
+    "</svg>\n";
+
+static void runs_of_stroked_paths_are_one_path(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_doc_runs_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char path[1100];
+    wb_error err = {{0}};
+    snprintf(path, sizeof path, "%s/lines.svg", dir);
+    assert_int_equal(wb_write_text(path, LINES, &err), WB_OK);
+    wb_doc d;
+    wb_doc_begin(&d, "lines", NULL);
+    wb_doc_figure(&d, dir, "lines", "Lines");
+    assert_int_equal(wb_doc_write(&d, dir, "lines", &err), WB_OK);
+    snprintf(path, sizeof path, "%s/lines.html", dir);
+    assert_html_renders(path);
+    char *html = wb_read_file(path, NULL);
+    assert_non_null(html);
+    /* five elements in, four out: the first two made one */
+    assert_int_equal(count(html, "<path"), 4);
+    assert_non_null(strstr(html, PATH(BLACK, " M 1.12 2.5 3 4.2 M 5 6 7 8 9 10")));
+    assert_non_null(strstr(html, PATH("fill:none;stroke-width:2;stroke:rgb(0%,0%,0%);", " M 0 0 1 1")));
+    assert_non_null(strstr(html, PATH("fill-rule:nonzero;fill:rgb(0%,0%,0%);", "M 0.123456 0 L 1 0 L 1 1 Z ")));
+    assert_non_null(strstr(html, PATH(BLACK, " M 11 12 13 14")));
+    free(html);
+    remove_tree(dir);
+}
+
 /* The figures PLplot really draws: two pages, inlined, no id shared. */
 static void draw(void *user)
 {
@@ -148,6 +193,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(html_renders_tables_and_separate_figures),
         cmocka_unit_test(plplot_figures_keep_their_glyphs),
+        cmocka_unit_test(runs_of_stroked_paths_are_one_path),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

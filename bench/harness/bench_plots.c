@@ -23,6 +23,7 @@ typedef struct plot_ctx {
     const wb_bench_row *ref;      /* the reference's row of this scenario */
     const wb_bench_row *def[32];  /* each other engine's documented-dt row */
     int ndef;
+    int maxtraj;                  /* the longest kept trajectory among them */
 } plot_ctx;
 
 typedef void (*draw_fn)(const plot_ctx *c);
@@ -57,11 +58,12 @@ static int window(const wb_bench_row *r, double span, double *t0)
     return 0;
 }
 
-/* Column col of r within [t0, t0 + span), time shifted to start at 0. */
-static int series(const wb_bench_row *r, double t0, double span, int col, PLFLT *x, PLFLT *y, int max)
+/* Column col of r within [t0, t0 + span), time shifted to start at 0
+ * (x and y hold r->ntraj). */
+static int series(const wb_bench_row *r, double t0, double span, int col, PLFLT *x, PLFLT *y)
 {
     int n = 0;
-    for (int i = 0; i < r->ntraj && n < max; ++i) {
+    for (int i = 0; i < r->ntraj; ++i) {
         const double *row = r->traj + (size_t)i * WB_TRAJ_COLS;
         if (row[WB_TRAJ_T] < t0 || row[WB_TRAJ_T] >= t0 + span) continue;
         x[n] = row[WB_TRAJ_T] - t0;
@@ -70,7 +72,15 @@ static int series(const wb_bench_row *r, double t0, double span, int col, PLFLT 
     return n;
 }
 
-enum { MAXPTS = 8192 };
+/* k arrays for a panel's series, each as long as the longest kept
+ * trajectory (NULL without memory; the caller frees the first). */
+static int scratch(const plot_ctx *c, int k, PLFLT **a)
+{
+    const size_t n = c->maxtraj > 0 ? (size_t)c->maxtraj : 1;
+    PLFLT *p = malloc((size_t)k * n * sizeof *p);
+    for (int i = 0; i < k; ++i) a[i] = p ? p + (size_t)i * n : NULL;
+    return p != NULL;
+}
 
 static double stride_span(const wb_bench_row *r) { return 4.0 * r->step_period; }
 
@@ -82,17 +92,18 @@ static void panel_limits(const PLFLT *v, int n, PLFLT *lo, PLFLT *hi)
     }
 }
 
-/* The reference's curve, thick in black, and engine e's over it in its
- * colour (in the current line style). */
-static void against_reference(int nr, const PLFLT *xr, const PLFLT *yr, int n, const PLFLT *x, const PLFLT *y,
-                              int e)
+/* The reference's curve (xr, yr) over its times tr, thick in black, and
+ * engine e's (x, y) over t in its colour (in the current line style), each
+ * at the panel's resolution (wb_plot_curve). */
+static void against_reference(int nr, const PLFLT *tr, const PLFLT *xr, const PLFLT *yr, int n, const PLFLT *t,
+                              const PLFLT *x, const PLFLT *y, int e)
 {
     plwidth(2.5);
     plcol0(1);
-    plline(nr, xr, yr);
+    wb_plot_curve(nr, tr, xr, yr);
     plwidth(1.2);
     plcol0(colour(e));
-    plline(n, x, y);
+    wb_plot_curve(n, t, x, y);
 }
 
 /* What engine e's panel shows: two of the reference's strides (2 s when
@@ -107,7 +118,9 @@ static int engine_window(const plot_ctx *c, int e, double *span, double *t0, dou
 /* One panel per engine: reference in black, the engine in colour. */
 static void draw_angles(const plot_ctx *c)
 {
-    static PLFLT x[MAXPTS], y[MAXPTS], xr[MAXPTS], yr[MAXPTS];
+    PLFLT *a[4];
+    if (!scratch(c, 4, a)) return;
+    PLFLT *x = a[0], *y = a[1], *xr = a[2], *yr = a[3];
     plschr(0, 0.8);
     for (int e = 0; e < c->ndef; ++e) {
         const wb_bench_row *r = c->def[e];
@@ -122,19 +135,22 @@ static void draw_angles(const plot_ctx *c)
         }
         for (int leg = 0; leg < 2; ++leg) {
             const int col = leg ? WB_TRAJ_TH2 : WB_TRAJ_TH1;
-            const int nr = series(c->ref, tr0, span, col, xr, yr, MAXPTS);
-            const int n = series(r, t0, span, col, x, y, MAXPTS);
+            const int nr = series(c->ref, tr0, span, col, xr, yr);
+            const int n = series(r, t0, span, col, x, y);
             pllsty(leg ? 2 : 1);
-            against_reference(nr, xr, yr, n, x, y, e);
+            against_reference(nr, xr, xr, yr, n, x, x, y, e);
         }
         pllsty(1);
         plwidth(1);
     }
+    free(a[0]);
 }
 
 static void draw_phase(const plot_ctx *c)
 {
-    static PLFLT x[MAXPTS], y[MAXPTS], w[MAXPTS], xr[MAXPTS], yr[MAXPTS], wr[MAXPTS];
+    PLFLT *a[6];
+    if (!scratch(c, 6, a)) return;
+    PLFLT *x = a[0], *y = a[1], *w = a[2], *xr = a[3], *yr = a[4], *wr = a[5];
     plschr(0, 0.8);
     for (int e = 0; e < c->ndef; ++e) {
         const wb_bench_row *r = c->def[e];
@@ -143,10 +159,10 @@ static void draw_phase(const plot_ctx *c)
         int n = 0, nr = 0;
         PLFLT lo = -0.5, hi = 0.5, wlo = -2.5, whi = 2.5;
         if (have) {
-            nr = series(c->ref, tr0, span, WB_TRAJ_TH1, xr, yr, MAXPTS);
-            series(c->ref, tr0, span, WB_TRAJ_W1, xr, wr, MAXPTS);
-            n = series(r, t0, span, WB_TRAJ_TH1, x, y, MAXPTS);
-            series(r, t0, span, WB_TRAJ_W1, x, w, MAXPTS);
+            nr = series(c->ref, tr0, span, WB_TRAJ_TH1, xr, yr);
+            series(c->ref, tr0, span, WB_TRAJ_W1, xr, wr);
+            n = series(r, t0, span, WB_TRAJ_TH1, x, y);
+            series(r, t0, span, WB_TRAJ_W1, x, w);
             panel_limits(yr, nr, &lo, &hi);
             panel_limits(wr, nr, &wlo, &whi);
         }
@@ -157,15 +173,18 @@ static void draw_phase(const plot_ctx *c)
             plptex((lo + hi) / 2, 0, 1, 0, 0.5, "did not walk");
             continue;
         }
-        against_reference(nr, yr, wr, n, y, w, e);
+        against_reference(nr, xr, yr, wr, n, x, y, w, e); /* theta and omega over time */
         plwidth(1);
     }
+    free(a[0]);
 }
 
 /* Leg 1's foot over one step from its heel strike: N solid, f dashed. */
 static void draw_forces(const plot_ctx *c)
 {
-    static PLFLT x[MAXPTS], y[MAXPTS], xr[MAXPTS], yr[MAXPTS];
+    PLFLT *a[4];
+    if (!scratch(c, 4, a)) return;
+    PLFLT *x = a[0], *y = a[1], *xr = a[2], *yr = a[3];
     plschr(0, 0.8);
     const double span = isfinite(c->ref->step_period) ? 2.0 * c->ref->step_period : 1.0;
     for (int e = 0; e < c->ndef; ++e) {
@@ -183,14 +202,15 @@ static void draw_forces(const plot_ctx *c)
         }
         for (int k = 0; k < 2; ++k) {
             const int col = k ? WB_TRAJ_F1 : WB_TRAJ_N1;
-            const int nr = series(c->ref, tr0, span / 2, col, xr, yr, MAXPTS);
-            const int n = series(r, t0, span / 2, col, x, y, MAXPTS);
+            const int nr = series(c->ref, tr0, span / 2, col, xr, yr);
+            const int n = series(r, t0, span / 2, col, x, y);
             pllsty(k ? 2 : 1);
-            against_reference(nr, xr, yr, n, x, y, e);
+            against_reference(nr, xr, xr, yr, n, x, x, y, e);
         }
         pllsty(1);
         plwidth(1);
     }
+    free(a[0]);
 }
 
 /* |error| = max of the step length's and period's relative errors. */
@@ -252,7 +272,7 @@ static void draw_error_wall(const plot_ctx *c) { draw_error(c, 1); }
 int wb_bench_plots(const wb_bench_plan *plan, const wb_bench_row *rows, int nrows, int s,
                    char names[][64], int *nnames, wb_error *err)
 {
-    plot_ctx c = {plan, rows, nrows, s, NULL, {0}, 0};
+    plot_ctx c = {plan, rows, nrows, s, NULL, {0}, 0, 0};
     for (int k = 0; k < nrows; ++k) {
         const wb_bench_row *r = &rows[k];
         if (strcmp(r->scenario, plan->scenarios[s]) || !r->default_dt) continue;
@@ -260,6 +280,9 @@ int wb_bench_plots(const wb_bench_plan *plan, const wb_bench_row *rows, int nrow
             c.ref = r;
         else if (c.ndef < 32)
             c.def[c.ndef++] = r;
+        else
+            continue;
+        if (r->ntraj > c.maxtraj) c.maxtraj = r->ntraj;
     }
     *nnames = 0;
     if (!c.ref || c.ndef == 0) return WB_OK;
