@@ -22,13 +22,18 @@
 
 /* ---- numbers that read back exactly ------------------------------------------ */
 
-/* v as a JSON item that parses back to the same double. */
+/* v as a JSON item that parses back to the same double: in the fewest of
+ * 15, 16 or 17 significant digits that do (0.1 as 0.1, not
+ * 0.10000000000000001). */
 static cJSON *exact(double v)
 {
     if (isnan(v)) return cJSON_CreateNull();
     if (isinf(v)) return cJSON_CreateString(v > 0 ? "inf" : "-inf");
     char b[40];
-    snprintf(b, sizeof b, "%.17g", v);
+    for (int digits = 15; digits <= 17; ++digits) {
+        snprintf(b, sizeof b, "%.*g", digits, v);
+        if (strtod(b, NULL) == v) break;
+    }
     return cJSON_CreateRaw(b);
 }
 

@@ -300,6 +300,48 @@ static cJSON *runs_without_timings(const char *dir)
     return runs;
 }
 
+/* The trajectories the bench journals are at the precision the report
+ * prints them (anim.h: t to 1e-6 s, angles to 1e-5 rad, forces to 1e-3 N,
+ * x0 and y0 to 1e-5 m; the rates to 1e-5 rad/s as the angles), each
+ * number written in the few digits that says so: with every double in 17
+ * digits, as before, the bench's journal was 20 MB of them.  Returns the
+ * numbers checked. */
+static int journal_trajectories_as_reported(const char *dir)
+{
+    static const int DECIMALS[11] = {6, 5, 5, 5, 5, 3, 3, 3, 3, 5, 5}; /* harness.h's WB_TRAJ_* order */
+    char path[1100];
+    snprintf(path, sizeof path, "%s/progress/journal.jsonl", dir);
+    char *text = wb_read_file(path, NULL);
+    assert_non_null(text);
+    int checked = 0;
+    for (char *line = text, *end; *line; line = end + 1) {
+        end = strchr(line, '\n');
+        assert_non_null(end);
+        *end = '\0';
+        const char *at = strstr(line, "\"traj\":[");
+        if (!at) continue;
+        at += strlen("\"traj\":[");
+        const char *close = strchr(at, ']');
+        assert_non_null(close);
+        for (int i = 0; at < close; ++i) {
+            const size_t len = strcspn(at, ",]");
+            char num[64];
+            assert_true(len < sizeof num);
+            memcpy(num, at, len);
+            num[len] = '\0';
+            const int d = DECIMALS[i % 11];
+            const char *dot = strchr(num, '.');
+            /* no more decimals than the column's, and no exponent */
+            assert_true(strcspn(num, "eE") == len);
+            if (dot) assert_true((int)strlen(dot + 1) <= d);
+            ++checked;
+            at += len + (at[len] == ',');
+        }
+    }
+    free(text);
+    return checked;
+}
+
 /* A bench stopped after two runs (the test hook) and resumed gives the
  * uninterrupted bench's runs and animation. */
 static void bench_resumes_to_the_same_result(void **state)
@@ -331,6 +373,9 @@ static void bench_resumes_to_the_same_result(void **state)
     char *ha = read_in(a, "report.html"), *hb = read_in(b, "report.html");
     cJSON *aa = anim_data(ha, 0), *ab = anim_data(hb, 0);
     assert_true(cJSON_Compare(aa, ab, 1)); /* the journaled trajectories, exactly */
+    /* three runs' trajectories of 2 s, the reference's hundreds of samples
+     * each (1651 with this CVODE), of 11 columns: not a check of nothing */
+    assert_true(journal_trajectories_as_reported(a) > 3 * 100 * 11);
     cJSON_Delete(ra);
     cJSON_Delete(rb);
     cJSON_Delete(aa);

@@ -77,6 +77,21 @@ static void observe(void *user, const wb_sample *s)
     r[WB_TRAJ_Y0] = s->q[1];
 }
 
+/* The decimals each trajectory column is kept to (harness.h), WB_TRAJ_T
+ * .. WB_TRAJ_Y0: anim.h's for t, the angles, the forces and x0, y0; the
+ * rates as the angles. */
+static const int TRAJ_DECIMALS[WB_TRAJ_COLS] = {6, 5, 5, 5, 5, 3, 3, 3, 3, 5, 5};
+
+static void as_reported(double *traj, int n)
+{
+    double scale[WB_TRAJ_COLS];
+    for (int c = 0; c < WB_TRAJ_COLS; ++c) scale[c] = pow(10.0, TRAJ_DECIMALS[c]);
+    for (size_t i = 0; i < (size_t)n * WB_TRAJ_COLS; ++i) {
+        const double s = scale[i % WB_TRAJ_COLS], v = round(traj[i] * s) / s;
+        if (isfinite(v)) traj[i] = v; /* too large to scale: kept as it is */
+    }
+}
+
 /* The engine's settings in d other than dt, as "kp = 5.2e+04, kd = 192",
  * and the file they came from. */
 static void settings_text(const wb_desc *d, const wb_engine_ops *e, const char *path, char *buf, size_t len)
@@ -158,6 +173,7 @@ static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, w
     row->ntraj = j->default_dt ? o.ntraj : 0; /* the plots show documented dts */
     row->traj = row->ntraj ? o.traj : NULL;
     if (!row->traj) free(o.traj);
+    else as_reported(row->traj, row->ntraj);
     wb_result_free(&r);
 }
 

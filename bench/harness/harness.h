@@ -30,7 +30,13 @@ extern const double wb_bench_ladder[WB_BENCH_NLADDER];
  *  forced mode at 5e-4: 5e-3 to 7e-3) stay aperiodic at 1e-3. */
 #define WB_BENCH_PERIOD_TOL 1e-3
 
-/** Seconds of trajectory kept at the end of a run for the plots [s]. */
+/** Seconds of trajectory kept at the end of a run for the plots and the
+ *  animation [s]: only the documented-dt runs keep one (what the report
+ *  draws), each value at the precision the report prints it (anim.h):
+ *  t to 1e-6 s, angles and rates to 1e-5 rad (rad/s), x0, y0 to 1e-5 m,
+ *  forces to 1e-3 N -- in the worker, so that the journal (where a
+ *  number so rounded is a few digits, not 17) and an uninterrupted bench
+ *  hold the same trajectory. */
 #define WB_BENCH_TRAJ_SPAN 3.0
 enum { WB_TRAJ_T, WB_TRAJ_TH1, WB_TRAJ_TH2, WB_TRAJ_W1, WB_TRAJ_W2, WB_TRAJ_N1, WB_TRAJ_F1,
        WB_TRAJ_N2, WB_TRAJ_F2, WB_TRAJ_X0, WB_TRAJ_Y0, WB_TRAJ_COLS };
