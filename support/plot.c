@@ -117,8 +117,9 @@ void wb_plot_curve(int n, const double *t, const double *x, const double *y)
     const double *ys[2] = {y, x};
     const int ny = t == x ? 1 : 2;
     const int cap = n < WB_PLOT_KEEP_MAX(ny, bins) ? n : WB_PLOT_KEEP_MAX(ny, bins);
-    int *keep = cap > 0 ? malloc((size_t)cap * sizeof *keep) : NULL;
-    PLFLT *kx = cap > 0 ? malloc((size_t)cap * sizeof *kx) : NULL, *ky = cap > 0 ? malloc((size_t)cap * sizeof *ky) : NULL;
+    const size_t room = cap > 0 ? (size_t)cap : 1;
+    int *keep = malloc(room * sizeof *keep);
+    PLFLT *kx = malloc(room * sizeof *kx), *ky = malloc(room * sizeof *ky);
     if (keep && kx && ky) {
         const int m = wb_plot_decimate(n, t, ys, ny, bins, keep);
         for (int k = 0; k < m; ++k) kx[k] = x[keep[k]], ky[k] = y[keep[k]];
