@@ -420,9 +420,12 @@ static void bad_model_is_an_error_not_an_exit(void **state)
     assert_int_equal(wb_engine_forces(&eng, &roles, F, &err), WB_ERR_SOLVER);
     assert_string_equal(err.msg, "MuJoCo error: Stack overflow");
     wb_engine_destroy(&eng);
-    /* MuJoCo resets a state it finds bad (and only warns): a failure */
-    const char *fast[] = {"initial.omega1=1e11"};
-    const wb_desc df = load_scenario("table1.ini", fast, 1);
+    /* MuJoCo resets a state it finds bad (and only warns): a failure.  A
+     * rate of 1e11 rad/s is past what a description may hold (desc.h's
+     * WB_INITIAL_RATE_MAX), so it is set here as the loader never would:
+     * what MuJoCo does with such a state is under test */
+    wb_desc df = t1;
+    df.init.omega1 = 1e11;
     wb_result r = run_engine(&df, &wb_engine_mujoco_forced, 0, 0.01, NULL, NULL);
     assert_true(r.diverged);
     assert_non_null(strstr(r.diverge_reason, "bad qvel"));

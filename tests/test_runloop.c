@@ -2,7 +2,8 @@
  * (fake_engine.h): where the loop puts each crossing of a step and in which
  * order it applies them, the stop after a strike, the steps limit, touches
  * of zero, the progress it reports and in which step's peaks a sample just
- * after a heel strike counts.
+ * after a heel strike counts; and its work budget (run.h), on the fake and
+ * on the inputs that never finished before it.
  *
  * Every expectation is computed here from the script and this file's own
  * guard formulas (the sphere foot's delta = r + (l - r) cos theta - y0,
@@ -11,9 +12,12 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
+#include "engines.h"
 #include "fake_engine.h"
 #include "walkbench/geometry.h"
+#include "walkbench/reference.h"
 #include "walkbench/run.h"
 
 /* ---- helpers ----------------------------------------------------------------- */
@@ -537,6 +541,132 @@ static void sample_after_strike_counts_in_the_new_step(void **state)
     }
 }
 
+/* ---- the work budget ----------------------------------------------------------- */
+
+/* The walker held still, the hip 0.5 m up (above l = 0.4: both feet out of
+ * the ground), the legs apart: no guard crosses in the runs below (the
+ * quiet guard's 3 s are never reached), so that the advances are all the
+ * run loop sees. */
+static fake_knot still_knots[2] = {{0.0, {0.0, 0.5, 0.1, -0.1}}, {1.0, {0.0, 0.5, 0.1, -0.1}}};
+static const fake_script still_script = {still_knots, 2, NULL, NULL};
+
+/* The still script on engine e (a fake's table) at dt for T seconds. */
+static wb_result run_still(const wb_engine_ops *e, double dt, double T)
+{
+    wb_desc d = fake_desc(table1(), &still_script);
+    wb_error err = {{0}};
+    assert_int_equal(wb_desc_set_param(&d, e->name, "dt", dt, "test", &err), WB_OK);
+    fake_use(&still_script);
+    wb_run_opts ro = limits(T, 0);
+    wb_result r;
+    assert_int_equal(wb_run(&d, e, &ro, &r, &err), WB_OK);
+    return r;
+}
+
+static int budget_broken(const wb_result *r)
+{
+    return r->diverged && strstr(r->diverge_reason, "work budget") &&
+           strstr(r->diverge_reason, "more than 20000 steps to advance 0.01 s of simulated time");
+}
+
+/* The rule on an adaptive engine whose steps are known (the fake, flagged
+ * adaptive): at dt = 1e-7 s it takes 1e5 steps per 0.01 s, five times the
+ * budget of WB_BUDGET_STEPS = 20000 per WB_BUDGET_WINDOW = 0.01 s, so the
+ * run ends diverged at its 20001st step (every step so far inside the
+ * first window, which starts at t = 0), at t = 20001 dt, the last step
+ * accounted at 20000 dt; at dt = 1e-6 s, 1e4 per window, half the budget,
+ * it runs to its end.  A fixed-step engine is not counted (its time / dt
+ * advances are its known work): the unflagged fake at 1e-7 s runs on. */
+static void budget_ends_an_adaptive_engine_that_stalls(void **state)
+{
+    (void)state;
+    assert_int_equal(WB_BUDGET_STEPS, 20000);
+    assert_near(WB_BUDGET_WINDOW, 0.01, 0.0);
+    wb_engine_ops adaptive = fake_engine;
+    adaptive.flags |= WB_ENGINE_ADAPTIVE;
+    wb_result r = run_still(&adaptive, 1e-7, 0.005);
+    if (!budget_broken(&r)) fail_msg("diverged %d: '%s'", r.diverged, r.diverge_reason);
+    assert_int_equal(r.engine_steps, 20001);
+    assert_near(r.sim_time, 20000 * 1e-7, 1e-15);
+    assert_non_null(strstr(r.diverge_reason, "(at t = 0.0020001 s)"));
+    wb_result_free(&r);
+    r = run_still(&adaptive, 1e-6, 0.05);
+    assert_false(r.diverged);
+    assert_near(r.sim_time, 0.05, 1e-12);
+    wb_result_free(&r);
+    r = run_still(&fake_engine, 1e-7, 0.005);
+    assert_false(r.diverged);
+    assert_int_equal(r.engine_steps, 50000);
+    wb_result_free(&r);
+}
+
+/* Runs d on e for T simulated seconds with a deadline: a run still going
+ * after `deadline` seconds of wall-clock ends the test program (SIGALRM's
+ * default), which is the failure of a run that never finishes. */
+static wb_result run_with_deadline(const wb_desc *d, const wb_engine_ops *e, double T, unsigned deadline)
+{
+    const double t0 = wall_seconds();
+    alarm(deadline);
+    wb_result r = run_engine(d, e, 0, T, NULL, NULL);
+    alarm(0);
+    print_message("%s: %s after %.2f s of wall-clock, %ld steps to t = %.3g s\n", e->name,
+                  r.diverged ? r.diverge_reason : r.fell ? r.fall_reason : "ran to the end",
+                  wall_seconds() - t0, r.engine_steps, r.sim_time);
+    return r;
+}
+
+/* The inputs of issue 20 that passed validation and never finished, set
+ * here as the loader now refuses them (test_scenario's
+ * bounds_refuse_what_never_finishes): what the floors might miss ends in
+ * bounded time.  On the reference, vs = 1e-16 m/s ran for ever (steps of
+ * 1e-14 s: 5e5 of them in 1e-7 s), r = 1e-314 m over 0.3 s for ever
+ * (CVODE's root returns went back and forth about t = 0.007 s), and
+ * omega1 = 1e30 rad/s took 27 s to call a fall at t = 2e-25 s: each now
+ * ends diverged with the budget's reason, before its time limit, in well
+ * under the 120 s deadline (a tenth of a second in Release). */
+static void budget_ends_what_never_finished(void **state)
+{
+    (void)state;
+    const wb_desc t1 = load_scenario("table1.ini", NULL, 0);
+    wb_desc vs = t1, r = t1, w = t1;
+    vs.contact.vs = 1e-16;
+    r.leg[0].r = r.leg[1].r = 1e-314;
+    w.init.omega1 = 1e30;
+    const struct { const wb_desc *d; double T; } cases[] = {{&vs, 0.001}, {&r, 0.3}, {&w, 0.001}};
+    for (int i = 0; i < 3; ++i) {
+        wb_result res = run_with_deadline(cases[i].d, &wb_engine_reference, cases[i].T, 120);
+        if (!budget_broken(&res)) fail_msg("case %d: diverged %d: '%s'", i, res.diverged, res.diverge_reason);
+        assert_true(res.sim_time < cases[i].T);
+        wb_result_free(&res);
+    }
+}
+
+/* simbody-native hung on vs = 1e-16 as the reference did (Simbody's CPodes
+ * takes steps of 1e-11 s there): it ends diverged with the budget's reason
+ * (in about 9 s in Release: Simbody's steps cost 0.4 ms).  Its r = 1e-314
+ * run ends at its time limit (Simbody sees the foot through its own
+ * geometry, not the core's guard). */
+static void budget_ends_simbody_native(void **state)
+{
+    (void)state;
+    const wb_engine_ops *e = wb_engine_find("simbody-native");
+    if (!e) {
+        print_message("simbody-native is not built (WALKBENCH_WITH_SIMBODY=OFF)\n");
+        skip();
+    }
+    const wb_desc t1 = load_scenario("table1.ini", NULL, 0);
+    wb_desc vs = t1, r = t1;
+    vs.contact.vs = 1e-16;
+    wb_result res = run_with_deadline(&vs, e, 0.001, 600);
+    if (!budget_broken(&res)) fail_msg("diverged %d: '%s'", res.diverged, res.diverge_reason);
+    wb_result_free(&res);
+    r.leg[0].r = r.leg[1].r = 1e-314;
+    res = run_with_deadline(&r, e, 0.3, 600);
+    assert_false(res.diverged);
+    assert_near(res.sim_time, 0.3, 1e-12);
+    wb_result_free(&res);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -550,6 +680,9 @@ int main(void)
         cmocka_unit_test(leaving_zero_is_a_crossing),
         cmocka_unit_test(progress_follows_the_steps_limit),
         cmocka_unit_test(sample_after_strike_counts_in_the_new_step),
+        cmocka_unit_test(budget_ends_an_adaptive_engine_that_stalls),
+        cmocka_unit_test(budget_ends_what_never_finished),
+        cmocka_unit_test(budget_ends_simbody_native),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

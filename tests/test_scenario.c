@@ -3,6 +3,7 @@
  * status 2, and nothing written. */
 #include "test_util.h"
 
+#include "engines.h"
 #include "walkbench/fields.h"
 #include "walkbench/report.h"
 
@@ -155,10 +156,10 @@ static void bad_files(void **state)
         {"r = 0.08", "r = 0.4", "model.r = 0.4: the foot radius"},
         {"c = 0.1", "c = -0.1", "model.c = -0.1: the centre of mass must lie on the leg"},
         {"c = 0.1", "c = 0.5", "model.c = 0.5: the centre of mass must lie on the leg"},
-        {"k = 1e6", "k = 0", "contact.k = 0: the Hertz stiffness must be > 0"},
+        {"k = 1e6", "k = 0", "contact.k = 0: the Hertz stiffness must satisfy 0 < k <= 1e+12"},
         {"c = 1e7", "c = -1", "contact.c = -1: the contact damping must be >= 0"},
-        {"vs = 1e-4", "vs = 0", "contact.vs = 0: vs must be > 0"},
-        {"vd = 1e-3", "vd = 1e-4", "contact.vd = 0.0001: vd must be > vs"},
+        {"vs = 1e-4", "vs = 0", "contact.vs = 0: vs must be >= 1e-06 m/s"},
+        {"vd = 1e-3", "vd = 1e-4", "contact.vd = 0.0001: vd must be >= vs + 1e-06 m/s"},
         {"mus = 0.5", "mus = -0.1", "contact.mus = -0.1: a friction coefficient must be >= 0"},
         {"mud = 0.4", "mud = 0.6", "contact.mud = 0.6: the kinetic coefficient mud must not exceed"},
         {"gamma = 0.02", "gamma = 1.6", "model.gamma = 1.6: the slope must satisfy |gamma| < pi/2"},
@@ -237,6 +238,86 @@ static void bad_files(void **state)
 }
 
 /* ---- the field table: loader, dump, JSON ------------------------------------- */
+
+/* The bounds that keep a problem resolvable (desc.h's WB_*_MIN, _MAX):
+ * each input that passed validation and then never finished (issue 20:
+ * vs = 1e-16 and r = 1e-314 ran for ever, omega1 = 1e30 for 27 s,
+ * quiet = 4.9e-324 turned the no-heel-strike check off) is refused naming
+ * its file, line and key, the bound and its reason; the value on each
+ * bound loads; so do the shipped scenarios (dump_loads_back_identical) and
+ * every documented study's values. */
+static void bounds_refuse_what_never_finishes(void **state)
+{
+    (void)state;
+    /* the bounds as Table I's numbers make them: 100 sqrt(g/l) with g = 9.8
+     * and l = 0.4, 100 sqrt(g l), 1e-6 l; written here from their formulas */
+    char rate[64], speed[64], foot[64];
+    snprintf(rate, sizeof rate, "|omega1| must be <= 100 sqrt(g/l) = %.6g rad/s", 100 * sqrt(9.8 / 0.4));
+    snprintf(speed, sizeof speed, "|vy0| must be <= 100 sqrt(g l) = %.6g m/s", 100 * sqrt(9.8 * 0.4));
+    snprintf(foot, sizeof foot, "or >= 1e-06 l = %.6g m", 1e-6 * 0.4);
+    struct { const char *line, *with, *extra, *key, *rule, *reason; } cases[] = {
+        {"vs = 1e-4", "vs = 1e-16", NULL, "contact.vs = 1e-16", "vs must be >= 1e-06 m/s", "velocity error"},
+        {"vd = 1e-3", "vd = 1.005e-4", NULL, "contact.vd = 0.0001005", "vd must be >= vs + 1e-06 m/s",
+         "velocity error"},
+        {"r = 0.08", "r = 1e-314", NULL, "model.r = 1e-314", foot, "underflow"},
+        {"k = 1e6", "k = 1e20", NULL, "contact.k = 1e+20", "0 < k <= 1e+12", "diamond"},
+        {"omega1 = -1.2565", "omega1 = 1e30", NULL, "initial.omega1 = 1e+30", rate, "energy m g l"},
+        {"vy0 = 0.0486", "vy0 = -1e3", NULL, "initial.vy0 = -1000", speed, "energy m g l"},
+        {NULL, NULL, "[run]\nquiet = 4.9e-324\n", "run.quiet = 4.94066e-324", "must be >= 0.001 s", "sign test"},
+        {NULL, NULL, "[leg2]\nr = 1e-9\n", "leg2.r = 1e-09", foot, "underflow"},
+    };
+    char want[600];
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        const int at = cases[i].line ? line_of(cases[i].line) : NLINES + 2; /* an extra's key line */
+        char *text = scenario_text(cases[i].line ? at : 0, cases[i].with, cases[i].extra);
+        snprintf(want, sizeof want, "s.ini:%d: %s: ", at, cases[i].key);
+        expect_error(text, want);
+        expect_error(text, cases[i].rule);
+        expect_error(text, cases[i].reason);
+        free(text);
+    }
+    /* on each bound: loads */
+    const char *on[] = {"contact.vs=1e-6", "contact.vd=0.000101", "model.r=4e-7", "model.r=0", "contact.k=1e12",
+                        "initial.omega1=494.9", "initial.vx0=-197.9", "run.quiet=1e-3"};
+    for (size_t i = 0; i < sizeof on / sizeof on[0]; ++i) {
+        wb_desc d;
+        wb_error err = {{0}};
+        char *text = scenario_text(0, NULL, NULL);
+        if (wb_scenario_parse("s.ini", text, strlen(text), &on[i], 1, &d, &err) != WB_OK)
+            fail_msg("%s on its bound is refused: %s", on[i], err.msg);
+        free(text);
+    }
+    /* the documented studies' extremes (docs/model.md §9, studies/paper.c):
+     * k 0.5e6 to 1.5e6, c 0 to 2.6e7, the low friction pair, Simbody's
+     * curve; Garcia's walker made rigid to k = 1e8 with c = 1e4 k */
+    const char *t1[][2] = {{"contact.k=0.5e6", "contact.c=0"}, {"contact.k=1.5e6", "contact.c=2.6e7"},
+                           {"contact.mus=0.2", "contact.mud=0.1"}, {"contact.friction=hollars", "model.gamma=0.11"}};
+    for (size_t i = 0; i < sizeof t1 / sizeof t1[0]; ++i) load_scenario("table1.ini", t1[i], 2);
+    const char *rigid[] = {"contact.k=1e8", "contact.c=1e12"};
+    load_scenario("garcia.ini", rigid, 2);
+
+    /* through the command: exit 2 in bounded time, naming the override, on
+     * the reference and (where built) simbody-native, before any work */
+    const char *engines[] = {"reference", "simbody-native"};
+    for (int e = 0; e < 2; ++e) {
+        if (!wb_engine_find(engines[e])) {
+            print_message("%s: not built, its command line not run\n", engines[e]);
+            continue;
+        }
+        const char *sets[] = {"contact.vs=1e-16", "model.r=1e-314", "initial.omega1=1e30", "run.quiet=4.9e-324"};
+        for (int i = 0; i < 4; ++i) {
+            const char *argv[] = {"walkbench", "run", "table1", "--engine", engines[e], "--time", "0.001",
+                                  "--set", sets[i], NULL};
+            char err[4096];
+            const double t0 = wall_seconds();
+            assert_int_equal(run_cli(argv, NULL, err, sizeof err), 2);
+            assert_true(wall_seconds() - t0 < 30.0); /* it ran > 60 s */
+            snprintf(want, sizeof want, "override %s: ", sets[i]);
+            assert_non_null(strstr(err, want));
+            assert_non_null(strstr(err, "must be"));
+        }
+    }
+}
 
 /* Every byte of wb_desc before the engine settings is a field's, or the
  * padding after an int-sized one: a member added without a row fails here. */
@@ -568,6 +649,7 @@ int main(void)
         cmocka_unit_test(table1_loads_exactly),
         cmocka_unit_test(overrides_and_leg2),
         cmocka_unit_test(bad_files),
+        cmocka_unit_test(bounds_refuse_what_never_finishes),
         cmocka_unit_test(table_covers_the_description),
         cmocka_unit_test(dump_loads_back_identical),
         cmocka_unit_test(json_has_every_key),

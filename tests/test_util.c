@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 wb_desc load_scenario(const char *name, const char *const *sets, int n)
@@ -84,6 +85,13 @@ double energy_excursion(const wb_desc *d, const wb_engine_ops *e, double dt, dou
 #ifndef WB_CLI_PATH /* a build without the tools (WALKBENCH_TOOLS=OFF) registers no test that runs it */
 #define WB_CLI_PATH "/nonexistent/walkbench (WALKBENCH_TOOLS=OFF)"
 #endif
+
+double wall_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 int run_cli(const char *const argv[], const char *stdout_path, char *errbuf, size_t errlen)
 {

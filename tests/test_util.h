@@ -82,6 +82,10 @@ void fixed_spring_documented_failure(const wb_engine_ops *e);
  * its exit status (-1 if it did not exit). */
 int run_cli(const char *const argv[], const char *stdout_path, char *errbuf, size_t errlen);
 
+/* The monotonic clock [s], for bounded-time checks with generous limits
+ * (a run that used to hang ends within them). */
+double wall_seconds(void);
+
 /* The file at path parsed as JSON (caller frees with cJSON_Delete); fails
  * the test if it cannot be read or is not JSON. */
 struct cJSON *read_json(const char *path);

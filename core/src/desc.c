@@ -81,6 +81,26 @@ static const wb_field *leg_field(int i, size_t member)
         if (!(cond)) return bad(&ck, field, v, why);                          \
     } while (0)
 
+/* A bound that keeps the problem resolvable (desc.h), broken: its rule,
+ * then the field's reason for it. */
+static int out_of_bound(check *ck, const wb_field *f, double v, const char *rule)
+{
+    char why[WB_ERROR_LEN];
+    snprintf(why, sizeof why, "%s: %s", rule, f->why ? f->why : "");
+    return bad(ck, f, v, why);
+}
+
+/* |v| <= most, or the bound broken for field f: "|omega1| must be <= 100
+ * sqrt(g/l) = 494.975 rad/s". */
+static int within(check *ck, const wb_field *f, double v, double most, const char *scale)
+{
+    if (fabs(v) <= most) return WB_OK;
+    char rule[160];
+    snprintf(rule, sizeof rule, "|%s| must be <= %d %s = %.6g %s", f->key, WB_INITIAL_RATE_MAX, scale, most,
+             f->unit);
+    return out_of_bound(ck, f, v, rule);
+}
+
 int wb_desc_validate(const wb_desc *d, wb_error *err, const char **section,
                      const char **key)
 {
@@ -89,7 +109,7 @@ int wb_desc_validate(const wb_desc *d, wb_error *err, const char **section,
     for (int i = 0; i < WB_NFIELDS; ++i) {
         const wb_field *f = &wb_desc_fields[i];
         const double v = wb_field_get(f, d);
-        char why[160];
+        char why[WB_ERROR_LEN];
         if (!wb_field_check(f, v, why, sizeof why)) return bad(&ck, f, v, why);
     }
 
@@ -104,6 +124,12 @@ int wb_desc_validate(const wb_desc *d, wb_error *err, const char **section,
                 "the centre of mass must lie on the leg: 0 <= c <= l");
         REQUIRE(L->r >= 0 && L->r < L->l, LEG(i, r), L->r,
                 "the foot radius must satisfy 0 <= r < l (0 is a point foot)");
+        if (L->r > 0 && L->r < WB_FOOT_RADIUS_MIN_REL * L->l) {
+            char rule[160];
+            snprintf(rule, sizeof rule, "the foot radius must be 0 (a point foot) or >= %g l = %.6g m",
+                     WB_FOOT_RADIUS_MIN_REL, WB_FOOT_RADIUS_MIN_REL * L->l);
+            return out_of_bound(&ck, LEG(i, r), L->r, rule);
+        }
         REQUIRE(L->m * L->c * L->c + L->J > 0, LEG(i, J), L->J,
                 "the leg has no rotational inertia about the hip: m c^2 + J must be > 0");
     }
@@ -113,13 +139,28 @@ int wb_desc_validate(const wb_desc *d, wb_error *err, const char **section,
                    "otherwise the mass matrix is singular when the legs are parallel");
 
     const wb_contact *c = &d->contact;
-    REQUIRE(c->vd > c->vs, WB_FIELD(contact.vd), c->vd, "vd must be > vs");
+    /* vd - vs against the band to rounding: vd written as vs + 1e-6 is on it */
+    if (!(c->vd - c->vs >= WB_SLIP_BAND_MIN * (1 - 1e-12))) {
+        char rule[160];
+        snprintf(rule, sizeof rule, "vd must be >= vs + %g m/s = %.6g m/s", WB_SLIP_BAND_MIN,
+                 c->vs + WB_SLIP_BAND_MIN);
+        return out_of_bound(&ck, WB_FIELD(contact.vd), c->vd, rule);
+    }
     REQUIRE(c->mud <= c->mus, WB_FIELD(contact.mud), c->mud,
             "the kinetic coefficient mud must not exceed the static peak mus");
 
+    /* The initial state within WB_INITIAL_RATE_MAX of the pendulum's rate
+     * (the shorter leg's, the faster) and speed (the longer leg's). */
+    const double lmin = fmin(d->leg[0].l, d->leg[1].l), lmax = fmax(d->leg[0].l, d->leg[1].l);
+    const double rate = WB_INITIAL_RATE_MAX * sqrt(d->g / lmin), speed = WB_INITIAL_RATE_MAX * sqrt(d->g * lmax);
+    int rc = within(&ck, WB_FIELD(init.omega1), d->init.omega1, rate, "sqrt(g/l)");
+    if (rc == WB_OK) rc = within(&ck, WB_FIELD(init.omega2), d->init.omega2, rate, "sqrt(g/l)");
+    if (rc == WB_OK) rc = within(&ck, WB_FIELD(init.vx0), d->init.vx0, speed, "sqrt(g l)");
+    if (rc == WB_OK) rc = within(&ck, WB_FIELD(init.vy0), d->init.vy0, speed, "sqrt(g l)");
+    if (rc != WB_OK) return rc;
+
     /* The foot's dimensions matter for its shape only. */
     const wb_foot_def *ft = &d->foot;
-    const double lmin = fmin(d->leg[0].l, d->leg[1].l);
     if (ft->shape == WB_FOOT_CAPSULE) {
         REQUIRE(ft->radius > 0 && ft->radius < lmin, WB_FIELD(foot.radius), ft->radius,
                 "a capsule foot needs 0 < radius < l");

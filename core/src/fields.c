@@ -20,8 +20,23 @@ static const char *const FOOT_SHAPES[] = {"sphere", "capsule", "box", NULL};
 static const char *const FRICTION_CURVES[] = {"adams", "hollars", NULL};
 
 #define AT(member) offsetof(wb_desc, member)
+#define TEXT_(x) #x
+#define TEXT(x) TEXT_(x) /* a bound's constant in a range's text */
 #define ABOVE(x) .lo = (x), .bounds = WB_LO_OPEN
 #define FROM(x) .lo = (x), .bounds = WB_LO_CLOSED
+
+/* The reasons for the bounds that keep a problem resolvable (desc.h;
+ * docs/model.md §1, "Bounds", has their measurements). */
+#define FOOT_RADIUS_WHY                                                                             \
+    "a smaller round foot is a point foot to every digit reported, and near a touch its guard is "   \
+    "a number of r's size whose products underflow in CVODE's root test (r = 1e-314 never finished)"
+#define SLIP_BAND_WHY                                                                               \
+    "a narrower band of the friction law is below the velocity error an integrator admits at rtol " \
+    "1e-6 on speeds of 1 m/s: at vs = 1e-8 CVODE fails, below 1e-12 it takes steps of 1e-14 s"
+#define RATE_WHY                                                                                    \
+    "a hundred times the pendulum's rate sqrt(g/l) or speed sqrt(g l) is hundreds of times the "     \
+    "energy m g l, no walk, and the integrator's work grows with it (omega1 = 1e8 rad/s: 86 s for "  \
+    "10 ms)"
 
 /* One leg's five keys: [model]'s for leg 1 (leg 2 too unless [leg2] sets
  * them), [leg2]'s for leg 2.  Defaults: Table I of the paper (docs/model.md §1). */
@@ -36,16 +51,25 @@ static const char *const FRICTION_CURVES[] = {"adams", "hollars", NULL};
      .required = req, .def = 0.1, .inherit = inh, .range = "0 <= c <= l", .json = path "c_m",       \
      .help = "hip to " who " centre of mass"},                                                        \
     {.section = sec, .key = "r", .type = WB_FIELD_REAL, .offset = AT(leg[i].r), .unit = "m",         \
-     .required = req, .def = 0.08, .inherit = inh, .range = "0 <= r < l", .json = path "r_m",       \
-     .help = who " foot radius (0: point foot)"},                                                   \
+     .required = req, .def = 0.08, .inherit = inh,                                                  \
+     .range = "0, or " TEXT(WB_FOOT_RADIUS_MIN_REL) " l <= r < l", .why = FOOT_RADIUS_WHY,          \
+     .json = path "r_m", .help = who " foot radius (0: point foot)"},                               \
     {.section = sec, .key = "J", .type = WB_FIELD_REAL, .offset = AT(leg[i].J), .unit = "kg m^2",    \
      .required = req, .def = 0.0096, .inherit = inh, FROM(0), .what = "a moment of inertia",       \
      .json = path "J_kgm2", .help = who " inertia about its centre of mass (m c^2 + J > 0)"}
 
-/* The initial state's keys: required, any finite value. */
-#define INITIAL(k, member, u, d, name, text)                                                       \
+/* The initial state's keys: required; an angle or position any finite
+ * value (rule ANY), a rate or the hip's velocity within WB_INITIAL_RATE_MAX
+ * of the pendulum's (RATE_RULE, SPEED_RULE: the text of a rule that
+ * wb_desc_validate checks). */
+#define INITIAL(k, member, u, d, name, text, rule)                                                 \
     {.section = "initial", .key = k, .type = WB_FIELD_REAL, .offset = AT(init.member), .unit = u,   \
-     .required = 1, .def = d, .json = "initial." name, .help = text}
+     .required = 1, .def = d, rule, .json = "initial." name, .help = text}
+#define ANY .range = NULL
+#define RATE_RULE(k)                                                                               \
+    .range = "|" k "| <= " TEXT(WB_INITIAL_RATE_MAX) " sqrt(g/l), l the shorter leg", .why = RATE_WHY
+#define SPEED_RULE(k)                                                                              \
+    .range = "|" k "| <= " TEXT(WB_INITIAL_RATE_MAX) " sqrt(g l), l the longer leg", .why = RATE_WHY
 
 static const wb_field FIELDS[] = {
     LEG_FIELDS("model", 0, 1, NULL, "leg", "legs.0."),
@@ -59,16 +83,22 @@ static const wb_field FIELDS[] = {
     LEG_FIELDS("leg2", 1, 0, "model", "leg 2", "legs.1."),
 
     {.section = "contact", .key = "k", .type = WB_FIELD_REAL, .offset = AT(contact.k),
-     .unit = "kg m^-1/2 s^-2", .required = 1, .def = 1e6, ABOVE(0), .what = "the Hertz stiffness",
+     .unit = "kg m^-1/2 s^-2", .required = 1, .def = 1e6, .lo = 0, .hi = WB_STIFFNESS_MAX,
+     .bounds = WB_LO_OPEN | WB_HI_CLOSED, .what = "the Hertz stiffness", .why_bound = WB_HI_CLOSED,
+     .why = "stiffer than diamond on diamond under a 1 m foot ((4/3) E* sqrt(R) = 7e11): Table I's "
+            "static penetration would fall below 1e-7 m, and at 1e20 (2.5e-13 m, under every tolerance) "
+            "the reference never finished",
      .json = "contact.k", .help = "Hertz stiffness"},
     {.section = "contact", .key = "c", .type = WB_FIELD_REAL, .offset = AT(contact.c),
      .unit = "kg m^-3/2 s^-1", .required = 1, .def = 1e7, FROM(0), .what = "the contact damping",
      .json = "contact.c", .help = "Hertz damping"},
     {.section = "contact", .key = "vs", .type = WB_FIELD_REAL, .offset = AT(contact.vs), .unit = "m/s",
-     .required = 1, .def = 1e-4, ABOVE(0), .what = "vs", .json = "contact.vs_mps",
+     .required = 1, .def = 1e-4, FROM(WB_SLIP_BAND_MIN), .what = "vs", .why = SLIP_BAND_WHY, .why_bound = WB_LO_CLOSED,
+     .json = "contact.vs_mps",
      .help = "slip speed of the static friction peak"},
     {.section = "contact", .key = "vd", .type = WB_FIELD_REAL, .offset = AT(contact.vd), .unit = "m/s",
-     .required = 1, .def = 1e-3, .range = "> vs", .json = "contact.vd_mps",
+     .required = 1, .def = 1e-3, .range = ">= vs + " TEXT(WB_SLIP_BAND_MIN), .why = SLIP_BAND_WHY,
+     .json = "contact.vd_mps",
      .help = "slip speed of full kinetic friction"},
     {.section = "contact", .key = "mus", .type = WB_FIELD_REAL, .offset = AT(contact.mus), .unit = "-",
      .required = 1, .def = 0.5, FROM(0), .what = "a friction coefficient", .json = "contact.mus",
@@ -96,14 +126,14 @@ static const wb_field FIELDS[] = {
      .def = 0.05, .range = "box: > 0", .json = "foot.width_m", .help = "box width out of the plane"},
 
     /* Table I's initial state. */
-    INITIAL("theta1", theta1, "rad", 0.1655, "theta1_rad", "leg 1 angle from -Y towards +X"),
-    INITIAL("theta2", theta2, "rad", -0.2479, "theta2_rad", "leg 2 angle from -Y towards +X"),
-    INITIAL("x0", x0, "m", 0.0, "x0_m", "hip x, down the ramp"),
-    INITIAL("y0", y0, "m", 0.3950, "y0_m", "hip y, normal to the ramp"),
-    INITIAL("omega1", omega1, "rad/s", -1.2565, "omega1_radps", "leg 1 rate"),
-    INITIAL("omega2", omega2, "rad/s", 0.0052, "omega2_radps", "leg 2 rate"),
-    INITIAL("vx0", vx0, "m/s", 0.4971, "vx0_mps", "hip x velocity"),
-    INITIAL("vy0", vy0, "m/s", 0.0486, "vy0_mps", "hip y velocity"),
+    INITIAL("theta1", theta1, "rad", 0.1655, "theta1_rad", "leg 1 angle from -Y towards +X", ANY),
+    INITIAL("theta2", theta2, "rad", -0.2479, "theta2_rad", "leg 2 angle from -Y towards +X", ANY),
+    INITIAL("x0", x0, "m", 0.0, "x0_m", "hip x, down the ramp", ANY),
+    INITIAL("y0", y0, "m", 0.3950, "y0_m", "hip y, normal to the ramp", ANY),
+    INITIAL("omega1", omega1, "rad/s", -1.2565, "omega1_radps", "leg 1 rate", RATE_RULE("omega1")),
+    INITIAL("omega2", omega2, "rad/s", 0.0052, "omega2_radps", "leg 2 rate", RATE_RULE("omega2")),
+    INITIAL("vx0", vx0, "m/s", 0.4971, "vx0_mps", "hip x velocity", SPEED_RULE("vx0")),
+    INITIAL("vy0", vy0, "m/s", 0.0486, "vy0_mps", "hip y velocity", SPEED_RULE("vy0")),
 
     /* The run settings of docs/convergence.md. */
     {.section = "run", .key = "time", .type = WB_FIELD_REAL, .offset = AT(run.time), .unit = "s",
@@ -118,7 +148,11 @@ static const wb_field FIELDS[] = {
      .unit = "-", .def = 1e-4, ABOVE(0), .what = "period_tol", .json = "run.period_tol",
      .help = "relative tolerance of the period-n test"},
     {.section = "run", .key = "quiet", .type = WB_FIELD_REAL, .offset = AT(run.quiet), .unit = "s",
-     .def = WB_QUIET_LIMIT, ABOVE(0), .what = "the no-heel-strike fall time", .json = "run.quiet_s",
+     .def = WB_QUIET_LIMIT, FROM(WB_QUIET_MIN), .what = "the no-heel-strike fall time", .why_bound = WB_LO_CLOSED,
+     .why = "a millisecond is 450 times shorter than Table I's step and 50 times the rounding of t that "
+            "CVODE's root-finding works to on the longest runs (2e-5 s at t = 1e9 s); at 4.9e-324 the "
+            "guard underflowed in CVODE's sign test and the check never fired",
+     .json = "run.quiet_s",
      .help = "fallen after this long without a heel strike"},
 };
 _Static_assert(sizeof FIELDS / sizeof FIELDS[0] == WB_NFIELDS, "WB_NFIELDS must count the table's rows");
@@ -332,11 +366,14 @@ int wb_field_check(const wb_field *f, double v, char *why, size_t len)
         return 0;
     }
     const unsigned b = f->bounds;
-    const int ok = !((b & WB_LO_OPEN && !(v > f->lo)) || (b & WB_LO_CLOSED && !(v >= f->lo)) ||
-                     (b & WB_HI_OPEN && !(v < f->hi)) || (b & WB_HI_CLOSED && !(v <= f->hi)));
-    if (ok) return 1;
+    const unsigned broken = (b & WB_LO_OPEN && !(v > f->lo) ? WB_LO_OPEN : 0) |
+                            (b & WB_LO_CLOSED && !(v >= f->lo) ? WB_LO_CLOSED : 0) |
+                            (b & WB_HI_OPEN && !(v < f->hi) ? WB_HI_OPEN : 0) |
+                            (b & WB_HI_CLOSED && !(v <= f->hi) ? WB_HI_CLOSED : 0);
+    if (!broken) return 1;
     char r[128];
     rule(f, r, sizeof r);
-    snprintf(why, len, "%s %s", f->what ? f->what : f->key, r);
+    const char *reason = broken & f->why_bound ? f->why : NULL; /* the bound's own reason */
+    snprintf(why, len, "%s %s%s%s", f->what ? f->what : f->key, r, reason ? ": " : "", reason ? reason : "");
     return 0;
 }

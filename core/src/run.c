@@ -87,6 +87,8 @@ typedef struct loop {
     int side[WB_NGUARDS]; /* sign of each guard's last nonzero value (0: none yet) */
     double last_emit, last_energy;
     double E0;
+    double window_t; /* the work budget's window: its start [s] ... */
+    long window_n;   /* ... and the advances since */
 } loop;
 
 static void emit(loop *L, double t, const double q[4], const double qd[4],
@@ -120,6 +122,20 @@ static void diverge(loop *L, const char *why, double t)
     L->res->diverged = 1;
     snprintf(L->res->diverge_reason, sizeof L->res->diverge_reason,
              "%.400s (at t = %.6g s)", why, t);
+}
+
+/* Counts an adaptive engine's advance that ended at t against the work
+ * budget (run.h): whether it has taken more than WB_BUDGET_STEPS since its
+ * simulated time last moved by WB_BUDGET_WINDOW.  A step that gets past
+ * the window starts the next one there. */
+static int over_budget(loop *L, double t)
+{
+    if (t >= L->window_t + WB_BUDGET_WINDOW) {
+        L->window_t = t;
+        L->window_n = 0;
+        return 0;
+    }
+    return ++L->window_n > WB_BUDGET_STEPS;
 }
 
 /* The engine's hook failed: its message, else what the hook was doing. */
@@ -243,8 +259,10 @@ static void loop_body(loop *L)
     update_sides(L, g0);
     emit(L, t0, q0, qd0, F, WB_EV_NONE, -1);
     L->E0 = wb_total_energy(d, &L->roles, q0, qd0);
+    L->window_t = t0;
     double next_progress = 0.0;
     const int locates = (L->e->ops->flags & WB_ENGINE_LOCATES_EVENTS) != 0;
+    const int adaptive = (L->e->ops->flags & WB_ENGINE_ADAPTIVE) != 0;
 
     while (t0 < L->t_end && !(L->res->fell && !L->ro->past_falls) && !L->res->diverged) {
         wb_located ev = {0};
@@ -261,6 +279,15 @@ static void loop_body(loop *L)
         }
         if (!finite_state(q1, qd1) || !isfinite(t1)) {
             diverge(L, "non-finite state", t1);
+            break;
+        }
+        if (adaptive && over_budget(L, t1)) {
+            char why[200];
+            snprintf(why, sizeof why,
+                     "work budget: the engine needed more than %d steps to advance %g s of simulated time "
+                     "(%g steps per simulated second; docs/model.md §7)",
+                     WB_BUDGET_STEPS, WB_BUDGET_WINDOW, WB_BUDGET_STEPS / WB_BUDGET_WINDOW);
+            diverge(L, why, t1);
             break;
         }
         if (wb_engine_forces(L->e, &L->roles, F, &err) != WB_OK) {

@@ -378,6 +378,22 @@ int wb_scenario_override(wb_desc *d, const char *assignment, wb_error *err)
     return rc;
 }
 
+/* text as lines of at most `width` characters after an indent of `indent`
+ * spaces, the first line led by `lead` (which the indent includes). */
+static void print_wrapped(FILE *out, int indent, const char *lead, const char *text, int width)
+{
+    int col = fprintf(out, "%*s%s", indent - (int)strlen(lead), "", lead);
+    while (*text) {
+        const size_t word = strcspn(text, " ");
+        if (col > indent && col + 1 + (int)word > width) col = fprintf(out, "\n%*s", indent, "") - 1;
+        else if (col > indent) col += fprintf(out, " ");
+        col += fprintf(out, "%.*s", (int)word, text);
+        text += word;
+        while (*text == ' ') ++text;
+    }
+    fprintf(out, "\n");
+}
+
 void wb_scenario_print_keys(FILE *out)
 {
     for (int i = 0; i < WB_NFIELDS; ++i) {
@@ -394,6 +410,10 @@ void wb_scenario_print_keys(FILE *out)
             fprintf(out, "default: %s.%s)\n", from->section, from->key);
         else
             fprintf(out, "default %s)\n", def);
+        /* a bound's reason, once for the rows in a row that share it (the
+         * initial rates) and not again for the keys that inherit (leg 2's) */
+        if (f->why && !from && !(i > 0 && wb_desc_fields[i - 1].why == f->why))
+            print_wrapped(out, 16, "why: ", f->why, 100);
     }
     fprintf(out, "  [" ENGINE_SECTION "NAME]\n"
                  "    KEY         a parameter of engine NAME, as 'walkbench engines' lists them;\n"

@@ -296,7 +296,11 @@ static const wb_param_def ref_params[NPARAMS] = {
                 .help = "CVODE's relative tolerance (docs/convergence.md)"},
     [P_ATOL] = {.name = "atol", .unit = "SI", .type = WB_PARAM_REAL, .def = 1e-9, .lo = 1e-16, .hi = 1.0,
                 .help = "CVODE's absolute tolerance, every component of (q, qdot) in its unit"},
-    [P_MAX_STEP] = {.name = "max_step", .unit = "s", .type = WB_PARAM_REAL, .def = 0.01, .lo = 1e-9, .hi = 1.0,
+    /* from 1e-5 s: a largest step below the steps CVODE takes through a
+     * heel strike anyway (tens of us) buys only work, and at 1e-5 s that
+     * work is 1e5 steps per simulated second, a twentieth of the run
+     * loop's budget (run.h) */
+    [P_MAX_STEP] = {.name = "max_step", .unit = "s", .type = WB_PARAM_REAL, .def = 0.01, .lo = 1e-5, .hi = 1.0,
                     .help = "largest step; below the shortest time a swing foot is out of the ground"},
 };
 

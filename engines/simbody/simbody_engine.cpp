@@ -384,12 +384,14 @@ void build(Engine &E, double accuracy, double max_step)
     for (int k = 0; k < WB_NGUARDS; ++k) E.side[k] = (g[k] > 0) - (g[k] < 0);
 }
 
-// The parameters of both modes.
+// The parameters of both modes.  max_step from 1e-5 s, as the reference's:
+// 1e5 steps per simulated second at most, a twentieth of the run loop's
+// work budget (run.h).
 enum { P_TOLERANCE, P_MAX_STEP, NPARAMS };
 #define SIMBODY_PARAMS(TOL)                                                                                     \
     {{.name = "tolerance", .unit = "-", .type = WB_PARAM_REAL, .def = TOL, .lo = 1e-14, .hi = 0.1,                 \
       .choices = nullptr, .help = "CPodes's accuracy: its relative tolerance, a tenth of it absolute", .flags = 0, .fit_lo = 0, .fit_hi = 0},          \
-     {.name = "max_step", .unit = "s", .type = WB_PARAM_REAL, .def = 0.01, .lo = 1e-9, .hi = 1.0,                 \
+     {.name = "max_step", .unit = "s", .type = WB_PARAM_REAL, .def = 0.01, .lo = 1e-5, .hi = 1.0,                 \
       .choices = nullptr, .help = "largest step; below the shortest time a swing foot is out of the ground", .flags = 0, .fit_lo = 0, .fit_hi = 0}}
 const wb_param_def forced_params[NPARAMS] = SIMBODY_PARAMS(WB_SIMBODY_FORCED_TOLERANCE);
 const wb_param_def native_params[NPARAMS] = SIMBODY_PARAMS(WB_SIMBODY_NATIVE_TOLERANCE);

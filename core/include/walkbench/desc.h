@@ -25,8 +25,8 @@ typedef struct wb_leg {
                    normal to the ground [m]; > 0.  Table I: 0.4 */
     double c; /**< hip to centre of mass along the leg [m]; 0 <= c <= l.
                    Table I: 0.1 */
-    double r; /**< foot radius [m]; 0 <= r < l, 0 is a point foot.
-                   Table I: 0.08 */
+    double r; /**< foot radius [m]; 0 (a point foot), or
+                   WB_FOOT_RADIUS_MIN_REL l <= r < l.  Table I: 0.08 */
     double J; /**< moment of inertia about the leg's own centre of mass,
                    about the axis normal to the plane [kg m^2]; >= 0, and
                    m c^2 + J > 0.  Table I: 0.0096 */
@@ -45,11 +45,14 @@ typedef enum wb_friction_curve {
 
 /** The contact law's parameters (docs/model.md §4–§5). */
 typedef struct wb_contact {
-    double k;   /**< Hertz stiffness [kg m^-1/2 s^-2]; > 0.  Table I: 1e6 */
+    double k;   /**< Hertz stiffness [kg m^-1/2 s^-2]; 0 < k <=
+                     WB_STIFFNESS_MAX.  Table I: 1e6 */
     double c;   /**< Hertz damping [kg m^-3/2 s^-1]; >= 0.  Table I: 1e7 */
-    double vs;  /**< slip speed of the static friction peak [m/s]; > 0.
+    double vs;  /**< slip speed of the static friction peak [m/s];
+                     >= WB_SLIP_BAND_MIN.
                      Table I: 1e-4 */
-    double vd;  /**< slip speed above which friction is kinetic [m/s]; > vs.
+    double vd;  /**< slip speed above which friction is kinetic [m/s];
+                     >= vs + WB_SLIP_BAND_MIN.
                      Table I: 1e-3 */
     double mus; /**< static peak friction coefficient [-]; >= mud.  0.5 */
     double mud; /**< kinetic friction coefficient [-]; >= 0.  0.4 */
@@ -63,8 +66,12 @@ typedef struct wb_contact {
 typedef struct wb_initial {
     double theta1, theta2; /**< leg angles from -Y towards +X [rad] */
     double x0, y0;         /**< hip position [m] */
-    double omega1, omega2; /**< leg angular rates [rad/s] */
-    double vx0, vy0;       /**< hip velocity [m/s] */
+    double omega1, omega2; /**< leg angular rates [rad/s]; at most
+                                WB_INITIAL_RATE_MAX sqrt(g / l) in magnitude
+                                (l the shorter leg) */
+    double vx0, vy0;       /**< hip velocity [m/s]; at most
+                                WB_INITIAL_RATE_MAX sqrt(g l) in magnitude
+                                (l the longer leg) */
 } wb_initial;
 
 /** Run settings. */
@@ -76,10 +83,37 @@ typedef struct wb_run_settings {
     double period_tol; /**< relative tolerance of the period-n test on step
                             length and period [-].  Default 1e-4 */
     double quiet;      /**< the walker has fallen after this long without a
-                            heel strike [s].  Default docs/model.md §7's 3 s; a
+                            heel strike [s]; >= WB_QUIET_MIN.  Default
+                            docs/model.md §7's 3 s; a
                             walker in scaled units (g = l = 1, steps of ~4)
                             needs more */
 } wb_run_settings;
+
+/* The bounds that keep every accepted description a problem the engines
+ * can resolve in double precision in bounded work (docs/model.md §1,
+ * "Bounds": each with its measured reason).  wb_desc_validate refuses a
+ * value outside them as it refuses a non-physical one. */
+
+/** Narrowest velocity band of the friction law [m/s]: vs >= it, and
+ *  vd - vs >= it.  The velocity error an integrator admits at rtol 1e-6 on
+ *  speeds of order 1 m/s; at vs = 1e-8 CVODE fails, below 1e-12 it takes
+ *  steps of 1e-14 s. */
+#define WB_SLIP_BAND_MIN 1e-6
+
+/** Smallest round foot, relative to its leg's length [-]: r = 0 (a point
+ *  foot) or r >= this times l. */
+#define WB_FOOT_RADIUS_MIN_REL 1e-6
+
+/** Stiffest contact [kg m^-1/2 s^-2]: (4/3) E* sqrt(R) for diamond on
+ *  diamond (E* = 5.3e11 Pa) under a 1 m foot is 7e11. */
+#define WB_STIFFNESS_MAX 1e12
+
+/** Fastest initial state, in the pendulum's units [-]: |omega_i| <= this
+ *  times sqrt(g / l), |vx0|, |vy0| <= this times sqrt(g l). */
+#define WB_INITIAL_RATE_MAX 100
+
+/** Shortest [run] quiet [s]. */
+#define WB_QUIET_MIN 1e-3
 
 /** Foot shapes: the paper's round foot, and two for later robot work. */
 typedef enum wb_foot_shape {

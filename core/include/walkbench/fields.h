@@ -7,8 +7,9 @@
  * wb_desc_validate (desc.c), the key list of --help, the JSON description
  * (report.c) and the INI dump all read this one table.  Checks that relate
  * keys to each other (vd > vs, c <= l, mud <= mus, the foot's dimensions for
- * its shape) are code in wb_desc_validate and name their keys through the
- * table (wb_field_at); their rule is stated in the row's `range` text.
+ * its shape, the initial rates against sqrt(g / l)) are code in
+ * wb_desc_validate and name their keys through the table (wb_field_at);
+ * their rule is stated in the row's `range` text, its reason in `why`.
  *
  * Engine parameters are not rows: they are settings (wb_desc.settings, from
  * [engine.NAME] sections and [run] rtol/atol/max_step), checked against each
@@ -60,6 +61,15 @@ typedef struct wb_field {
                               written from lo and hi */
     const char *what;    /**< subject of its range message: "a leg's mass"
                               gives "a leg's mass must be > 0 kg" */
+    const char *why;     /**< the reason for a bound that is not the key's
+                              meaning alone (a floor or ceiling that keeps
+                              the problem resolvable: desc.h's WB_*_MIN and
+                              _MAX), appended to its range message and
+                              listed by `walkbench keys`; NULL: none */
+    unsigned why_bound;  /**< which of `bounds` `why` is for (a WB_LO_* or
+                              WB_HI_* bit); 0: for a rule of
+                              wb_desc_validate's that the row's `range`
+                              states */
     const char *json;    /**< path in the JSON description, with the unit in
                               the name: "gamma_rad", "legs.0.m_kg" */
     const char *const *choices; /**< CHOICE: NULL-terminated names */

@@ -13,6 +13,22 @@
 extern "C" {
 #endif
 
+/** The work budget of a run on an adaptive engine (WB_ENGINE_ADAPTIVE;
+ *  docs/model.md §7): an engine that takes more than WB_BUDGET_STEPS
+ *  advances (its integrator's steps, each root it stops at included) while
+ *  its simulated time moves less than WB_BUDGET_WINDOW has diverged, with
+ *  that as its reason: more than 2e6 steps per simulated second, a mean
+ *  step under 0.5 us.  The most any normal run was measured to take in
+ *  any 10 ms is 3721 (the reference at the corner of its parameter table,
+ *  rtol 1e-14 and atol 1e-16, on Table II; Simbody's at its tightest, 2999),
+ *  697 at the tightest documented tolerances (rtol 1e-10, atol 1e-11),
+ *  161-351 at the defaults: a margin of 5 at the corners, 29 to 120
+ *  elsewhere.  A fixed-step engine makes exactly time / dt advances, each
+ *  with its solver's iterations bounded by its own parameters: its work is
+ *  known in advance, and is not counted. */
+#define WB_BUDGET_STEPS 20000
+#define WB_BUDGET_WINDOW 0.01 /* [s] */
+
 /** One sample of the trajectory. */
 typedef struct wb_sample {
     double t;                /**< [s] */
@@ -61,7 +77,8 @@ typedef struct wb_result {
     char fall_reason[64];     /**< "hip_below_half_leg", "no_heel_strike",
                                    "nonpositive_step", or "" */
     double fall_time;         /**< [s], NaN if it did not fall */
-    int diverged;             /**< the engine failed or the state blew up */
+    int diverged;             /**< the engine failed, the state blew up or
+                                   the run broke its work budget */
     char diverge_reason[WB_ERROR_LEN];
     int strikes;              /**< heel strikes */
     wb_gait gait;             /**< every complete step (owned) */
