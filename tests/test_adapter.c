@@ -82,6 +82,17 @@ static void angles_unwrap_across_pi(void **state)
     assert_near(wb_unwrap_angle(0.2, 0.1), 0.2, 0.0);
     /* a leg that has turned twice */
     assert_near(wb_unwrap_angle(0.5, 4 * M_PI + 0.4), 4 * M_PI + 0.5, 1e-14);
+    /* prev so far out that 2 pi is below its rounding (a leg angle of 1e300
+     * rad: steps of 2 pi never ended, and ODE's run hung): prev itself, to
+     * four of its ulps (the turns' product and the difference each round
+     * once) */
+    assert_true(fabs(wb_unwrap_angle(0.1, 1e300) - 1e300) <= 1e300 * 0x1p-50);
+    assert_true(fabs(wb_unwrap_angle(-0.1, -1e17) + 1e17) <= 1e17 * 0x1p-50);
+    /* a thousand turns away, in one go: to four ulps of the result (2000
+     * steps of 2 pi rounded each, 2.5e-11 off) */
+    const double far = 2000 * M_PI + 0.5, ulp = far * 0x1p-52;
+    assert_near(wb_unwrap_angle(0.5, 2000 * M_PI + 0.4), far, 4 * ulp);
+    assert_near(wb_unwrap_angle(0.5, -2000 * M_PI + 0.4), -2000 * M_PI + 0.5, 4 * ulp);
     /* a full turn in small steps stays continuous */
     double th = 0.0;
     for (int k = 1; k <= 700; ++k) {

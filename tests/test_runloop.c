@@ -641,6 +641,25 @@ static void budget_ends_what_never_finished(void **state)
     }
 }
 
+/* A leg angle of 1e300 rad hung ODE's modes (their rotation unwrapped
+ * towards it in steps of 2 pi, below its rounding: test_adapter's
+ * angles_unwrap_across_pi): a fixed-step run of 0.3 s ends (by a fall: the
+ * angle's pose is wherever cos(1e300) puts it) well within the deadline. */
+static void huge_angle_ends_on_ode(void **state)
+{
+    (void)state;
+    const wb_engine_ops *e = wb_engine_find("ode-forced");
+    if (!e) {
+        print_message("ode-forced is not built (WALKBENCH_WITH_ODE=OFF)\n");
+        skip();
+    }
+    wb_desc d = load_scenario("table1.ini", NULL, 0);
+    d.init.theta1 = 1e300;
+    wb_result r = run_with_deadline(&d, e, 0.3, 120);
+    assert_true(r.fell || r.diverged || r.sim_time == 0.3);
+    wb_result_free(&r);
+}
+
 /* simbody-native hung on vs = 1e-16 as the reference did (Simbody's CPodes
  * takes steps of 1e-11 s there): it ends diverged with the budget's reason
  * (in about 9 s in Release: Simbody's steps cost 0.4 ms).  Its r = 1e-314
@@ -683,6 +702,7 @@ int main(void)
         cmocka_unit_test(budget_ends_an_adaptive_engine_that_stalls),
         cmocka_unit_test(budget_ends_what_never_finished),
         cmocka_unit_test(budget_ends_simbody_native),
+        cmocka_unit_test(huge_angle_ends_on_ode),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -242,7 +242,8 @@ static void bad_files(void **state)
 /* The bounds that keep a problem resolvable (desc.h's WB_*_MIN, _MAX):
  * each input that passed validation and then never finished (issue 20:
  * vs = 1e-16 and r = 1e-314 ran for ever, omega1 = 1e30 for 27 s,
- * quiet = 4.9e-324 turned the no-heel-strike check off) is refused naming
+ * quiet = 4.9e-324 turned the no-heel-strike check off, theta1 = 1e300
+ * hung ODE's modes) is refused naming
  * its file, line and key, the bound and its reason; the value on each
  * bound loads; so do the shipped scenarios (dump_loads_back_identical) and
  * every documented study's values. */
@@ -262,6 +263,7 @@ static void bounds_refuse_what_never_finishes(void **state)
         {"r = 0.08", "r = 1e-314", NULL, "model.r = 1e-314", foot, "underflow"},
         {"k = 1e6", "k = 1e20", NULL, "contact.k = 1e+20", "0 < k <= 1e+12", "diamond"},
         {"omega1 = -1.2565", "omega1 = 1e30", NULL, "initial.omega1 = 1e+30", rate, "energy m g l"},
+        {"theta1 = 0.1655", "theta1 = 1e300", NULL, "initial.theta1 = 1e+300", "|theta1| <= 2 pi rad", "every pose"},
         {"vy0 = 0.0486", "vy0 = -1e3", NULL, "initial.vy0 = -1000", speed, "energy m g l"},
         {NULL, NULL, "[run]\nquiet = 4.9e-324\n", "run.quiet = 4.94066e-324", "must be >= 0.001 s", "sign test"},
         {NULL, NULL, "[leg2]\nr = 1e-9\n", "leg2.r = 1e-09", foot, "underflow"},
@@ -278,7 +280,7 @@ static void bounds_refuse_what_never_finishes(void **state)
     }
     /* on each bound: loads */
     const char *on[] = {"contact.vs=1e-6", "contact.vd=0.000101", "model.r=4e-7", "model.r=0", "contact.k=1e12",
-                        "initial.omega1=494.9", "initial.vx0=-197.9", "run.quiet=1e-3"};
+                        "initial.omega1=494.9", "initial.vx0=-197.9", "run.quiet=1e-3", "initial.theta2=-6.283185"};
     for (size_t i = 0; i < sizeof on / sizeof on[0]; ++i) {
         wb_desc d;
         wb_error err = {{0}};

@@ -30,6 +30,10 @@ void wb_leg_initial_body(const wb_desc *d, int leg, wb_body_state *b)
 
 double wb_unwrap_angle(double raw, double prev)
 {
+    /* Far from prev, the turns in one go: steps of 2 pi from raw to prev
+     * take as many iterations as turns between them, and never end where
+     * 2 pi is below prev's rounding (prev = 1e300 hung ODE's run). */
+    if (fabs(raw - prev) > 8 * M_PI) return raw - 2 * M_PI * round((raw - prev) / (2 * M_PI));
     while (raw - prev > M_PI) raw -= 2 * M_PI;
     while (raw - prev < -M_PI) raw += 2 * M_PI;
     return raw;

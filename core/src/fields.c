@@ -33,6 +33,9 @@ static const char *const FRICTION_CURVES[] = {"adams", "hollars", NULL};
 #define SLIP_BAND_WHY                                                                               \
     "a narrower band of the friction law is below the velocity error an integrator admits at rtol " \
     "1e-6 on speeds of 1 m/s: at vs = 1e-8 CVODE fails, below 1e-12 it takes steps of 1e-14 s"
+#define TURN_WHY                                                                                    \
+    "one turn either way names every pose; beyond, an angle only loses digits (its rounding is a "   \
+    "radian at 4.5e15 rad, and 1e300 hung the 3-D engines' unwrapping of their rotations)"
 #define RATE_WHY                                                                                    \
     "a hundred times the pendulum's rate sqrt(g/l) or speed sqrt(g l) is hundreds of times the "     \
     "energy m g l, no walk, and the integrator's work grows with it (omega1 = 1e8 rad/s: 86 s for "  \
@@ -58,14 +61,18 @@ static const char *const FRICTION_CURVES[] = {"adams", "hollars", NULL};
      .required = req, .def = 0.0096, .inherit = inh, FROM(0), .what = "a moment of inertia",       \
      .json = path "J_kgm2", .help = who " inertia about its centre of mass (m c^2 + J > 0)"}
 
-/* The initial state's keys: required; an angle or position any finite
- * value (rule ANY), a rate or the hip's velocity within WB_INITIAL_RATE_MAX
- * of the pendulum's (RATE_RULE, SPEED_RULE: the text of a rule that
- * wb_desc_validate checks). */
+/* The initial state's keys: required; a position any finite value (rule
+ * ANY), an angle within a turn of hanging straight down (TURN_RULE), a
+ * rate or the hip's velocity within WB_INITIAL_RATE_MAX of the pendulum's
+ * (RATE_RULE, SPEED_RULE: the text of a rule that wb_desc_validate
+ * checks). */
 #define INITIAL(k, member, u, d, name, text, rule)                                                 \
     {.section = "initial", .key = k, .type = WB_FIELD_REAL, .offset = AT(init.member), .unit = u,   \
      .required = 1, .def = d, rule, .json = "initial." name, .help = text}
 #define ANY .range = NULL
+#define TURN_RULE(k)                                                                               \
+    .lo = -2 * M_PI, .hi = 2 * M_PI, .bounds = WB_LO_CLOSED | WB_HI_CLOSED, .range = "|" k "| <= 2 pi", \
+    .what = "a leg angle", .why = TURN_WHY, .why_bound = WB_LO_CLOSED | WB_HI_CLOSED
 #define RATE_RULE(k)                                                                               \
     .range = "|" k "| <= " TEXT(WB_INITIAL_RATE_MAX) " sqrt(g/l), l the shorter leg", .why = RATE_WHY
 #define SPEED_RULE(k)                                                                              \
@@ -126,8 +133,8 @@ static const wb_field FIELDS[] = {
      .def = 0.05, .range = "box: > 0", .json = "foot.width_m", .help = "box width out of the plane"},
 
     /* Table I's initial state. */
-    INITIAL("theta1", theta1, "rad", 0.1655, "theta1_rad", "leg 1 angle from -Y towards +X", ANY),
-    INITIAL("theta2", theta2, "rad", -0.2479, "theta2_rad", "leg 2 angle from -Y towards +X", ANY),
+    INITIAL("theta1", theta1, "rad", 0.1655, "theta1_rad", "leg 1 angle from -Y towards +X", TURN_RULE("theta1")),
+    INITIAL("theta2", theta2, "rad", -0.2479, "theta2_rad", "leg 2 angle from -Y towards +X", TURN_RULE("theta2")),
     INITIAL("x0", x0, "m", 0.0, "x0_m", "hip x, down the ramp", ANY),
     INITIAL("y0", y0, "m", 0.3950, "y0_m", "hip y, normal to the ramp", ANY),
     INITIAL("omega1", omega1, "rad/s", -1.2565, "omega1_radps", "leg 1 rate", RATE_RULE("omega1")),
