@@ -621,7 +621,8 @@ static wb_result run_with_deadline(const wb_desc *d, const wb_engine_ops *e, dou
  * bounded time.  On the reference, vs = 1e-16 m/s ran for ever (steps of
  * 1e-14 s: 5e5 of them in 1e-7 s), r = 1e-314 m over 0.3 s for ever
  * (CVODE's root returns went back and forth about t = 0.007 s), and
- * omega1 = 1e30 rad/s took 27 s to call a fall at t = 2e-25 s: each now
+ * omega1 = 1e30 rad/s took 31 s of 8e6 steps to call a fall before
+ * t = 1e-4 s (issue 20 saw 27 s): each now
  * ends diverged with the budget's reason, before its time limit, in well
  * under the 120 s deadline (a tenth of a second in Release). */
 static void budget_ends_what_never_finished(void **state)

@@ -241,7 +241,7 @@ static void bad_files(void **state)
 
 /* The bounds that keep a problem resolvable (desc.h's WB_*_MIN, _MAX):
  * each input that passed validation and then never finished (issue 20:
- * vs = 1e-16 and r = 1e-314 ran for ever, omega1 = 1e30 for 27 s,
+ * vs = 1e-16 and r = 1e-314 ran for ever, omega1 = 1e30 for 30 s,
  * quiet = 4.9e-324 turned the no-heel-strike check off, theta1 = 1e300
  * hung ODE's modes) is refused naming
  * its file, line and key, the bound and its reason; the value on each
