@@ -136,9 +136,10 @@ int cli_print_file(const char *dir, const char *name)
 {
     char path[4096];
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    char *text = wb_read_file(path, NULL);
-    if (!text) {
-        fprintf(stderr, "walkbench: cannot read %s\n", path);
+    char *text = NULL;
+    wb_error err = {{0}};
+    if (wb_read_input(path, WB_OUTPUT_MAX, "a file walkbench wrote", &text, NULL, &err) != WB_OK) {
+        fprintf(stderr, "walkbench: %s\n", err.msg);
         return -1;
     }
     fputs(text, stdout);

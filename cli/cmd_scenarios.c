@@ -9,25 +9,25 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "scenarios.h"
+#include "walkbench/report.h"
 
-/* The first line of the file's leading comment (';' or '#'), trimmed. */
+/* The first line of the file's leading comment (';' or '#'), trimmed; the
+ * reason it cannot be read (wb_read_input's rule) instead. */
 static void description(const char *path, char *out, size_t n)
 {
     out[0] = '\0';
-    FILE *f = fopen(path, "r");
-    if (!f) return;
-    char line[512];
-    while (fgets(line, sizeof line, f)) {
-        const char *s = line + strspn(line, " \t");
-        if (*s == '\n' || *s == '\0') continue;
-        if (*s == ';' || *s == '#') {
-            s += 1 + strspn(s + 1, " \t");
-            snprintf(out, n, "%s", s);
-            out[strcspn(out, "\r\n")] = '\0';
-        }
-        break;
+    char *text = NULL;
+    wb_error err = {{0}};
+    if (wb_read_input(path, WB_INPUT_MAX, "a scenario", &text, NULL, &err) != WB_OK) {
+        snprintf(out, n, "(%.400s)", err.msg);
+        return;
     }
-    fclose(f);
+    const char *s = text + strspn(text, " \t\r\n");
+    if (*s == ';' || *s == '#') {
+        s += 1 + strspn(s + 1, " \t");
+        snprintf(out, n, "%.*s", (int)strcspn(s, "\r\n"), s);
+    }
+    free(text);
 }
 
 static int ini_file(const struct dirent *e)

@@ -21,6 +21,7 @@
 #include "engines.h"
 #include "jpool.h"
 #include "walkbench/reference.h"
+#include "walkbench/report.h"
 #include "walkbench/run.h"
 
 /* The period-one fixed point of d, from guess (NULL: d walked 40 steps). */
@@ -266,21 +267,26 @@ static cJSON *job_collect(void *user, int u, const char *path)
     const jobs *J = user;
     job *j = &J->j[J->job_of[u]];
     job_failed(j);
-    FILE *f = fopen(path, "rb");
-    if (f && j->kind == JOB_DIAGRAM) {
+    /* the worker's file, exactly what job_work wrote for the job's kind */
+    char *f = NULL;
+    size_t len = 0;
+    if (wb_read_input(path, WB_OUTPUT_MAX, "a worker's result", &f, &len, NULL) != WB_OK) len = 0;
+    if (j->kind == JOB_DIAGRAM && len >= sizeof(int)) {
         int n = 0;
-        if (fread(&n, sizeof n, 1, f) == 1 && n > 0 && n < 100000 && (j->pts = calloc((size_t)n, sizeof *j->pts))) {
-            if (fread(j->pts, sizeof *j->pts, (size_t)n, f) == (size_t)n) j->npts = n;
-            else free(j->pts), j->pts = NULL;
+        memcpy(&n, f, sizeof n);
+        if (n > 0 && n < 100000 && len == sizeof n + (size_t)n * sizeof *j->pts &&
+            (j->pts = calloc((size_t)n, sizeof *j->pts))) {
+            memcpy(j->pts, f + sizeof n, (size_t)n * sizeof *j->pts);
+            j->npts = n;
         }
-    } else if (f && j->kind == JOB_DOUBLING) {
+    } else if (j->kind == JOB_DOUBLING && len == 2 * sizeof(double)) {
         double v[2];
-        if (fread(v, sizeof v[0], 2, f) == 2) j->slope = v[0], j->lost = v[1];
-    } else if (f && j->kind == JOB_ENGINE) {
-        paper_quick q[PAPER_NQUICK];
-        if (fread(q, sizeof q[0], PAPER_NQUICK, f) == PAPER_NQUICK) memcpy(j->q, q, sizeof q);
+        memcpy(v, f, sizeof v);
+        j->slope = v[0], j->lost = v[1];
+    } else if (j->kind == JOB_ENGINE && len == sizeof j->q) {
+        memcpy(j->q, f, sizeof j->q);
     }
-    if (f) fclose(f);
+    free(f);
     return job_json(j, J->job_of[u]);
 }
 

@@ -246,6 +246,25 @@ static void sync_dir(const char *dir)
     }
 }
 
+/* The most a recorded plan may hold: WB_INPUT_MAX, or twice this plan's
+ * text when that is more (a recorded plan this plan's size or less is
+ * the only one that can match it). */
+static size_t plan_max(const char *text)
+{
+    const size_t n = text ? strlen(text) : 0;
+    return n < WB_INPUT_MAX / 2 ? WB_INPUT_MAX : 2 * n;
+}
+
+/* wb_read_input of a file that may not be there: WB_OK with *text NULL
+ * then. */
+static int read_if_there(const char *path, size_t max, const char *what, char **text, size_t *len, wb_error *err)
+{
+    wb_error why = {{0}};
+    const int rc = wb_read_input(path, max, what, text, len, &why);
+    if (rc == WB_OK || errno == ENOENT) return WB_OK;
+    return wb_fail(err, rc, "%s", why.msg);
+}
+
 int wb_journal_open(wb_journal *j, const char *out, cJSON *plan, int resume, wb_error *err)
 {
     memset(j, 0, sizeof *j);
@@ -262,7 +281,12 @@ int wb_journal_open(wb_journal *j, const char *out, cJSON *plan, int resume, wb_
     char plan_path[4200], path[4200];
     snprintf(plan_path, sizeof plan_path, "%s/plan.json", j->dir);
     snprintf(path, sizeof path, "%s/journal.jsonl", j->dir);
-    char *recorded = rc == WB_OK && resume ? wb_read_file(plan_path, NULL) : NULL;
+    /* the plan and the journal read by the one rule (wb_read_input): a
+     * plan.json that is not there is nothing to resume, one that cannot be
+     * read is refused, not started afresh over */
+    char *recorded = NULL;
+    if (rc == WB_OK && resume)
+        rc = read_if_there(plan_path, plan_max(text), "a plan walkbench wrote", &recorded, NULL, err);
     if (recorded) { /* resuming */
         cJSON *was = cJSON_Parse(recorded);
         char msg[WB_ERROR_LEN - 100] = "";
@@ -274,7 +298,8 @@ int wb_journal_open(wb_journal *j, const char *out, cJSON *plan, int resume, wb_
                          "afresh without --resume, or use another --out)", out, msg);
         cJSON_Delete(was);
         size_t len = 0, good = 0;
-        char *lines = rc == WB_OK ? wb_read_file(path, &len) : NULL;
+        char *lines = NULL;
+        if (rc == WB_OK) rc = read_if_there(path, WB_OUTPUT_MAX, "a journal walkbench wrote", &lines, &len, err);
         if (rc == WB_OK) rc = read_lines(path, lines ? lines : "", lines ? len : 0, j->done, &good, &j->torn, err);
         free(lines);
         if (rc == WB_OK) rc = open_locked(j, path, err);

@@ -303,7 +303,7 @@ static void bad_arguments(void **state)
     assert_non_null(strstr(err, "/nonexistent.ini: cannot open"));
     const char *a4[] = {"walkbench", "bench", "--calibrated", "/nonexistent.json", "--out", out, NULL};
     assert_int_equal(run_cli(a4, NULL, err, sizeof err), 2);
-    assert_non_null(strstr(err, "/nonexistent.json: cannot read"));
+    assert_non_null(strstr(err, "/nonexistent.json: cannot open: No such file or directory"));
     struct stat st;
     assert_int_not_equal(stat(out, &st), 0);
     rmdir(dir);

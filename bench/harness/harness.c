@@ -175,16 +175,22 @@ static int save_row(const char *path, const wb_bench_row *row)
 
 static int load_row(const char *path, wb_bench_row *row)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) return -1;
-    int ok = fread(row, sizeof *row, 1, f) == 1;
+    char *file = NULL;
+    size_t n = 0;
+    if (wb_read_input(path, WB_OUTPUT_MAX, "a worker's result", &file, &n, NULL) != WB_OK) return -1;
+    int ok = n >= sizeof *row;
+    if (ok) memcpy(row, file, sizeof *row);
     row->traj = NULL;
-    if (ok && row->ntraj > 0) {
-        row->traj = malloc(sizeof(double) * WB_TRAJ_COLS * (size_t)row->ntraj);
-        ok = row->traj && fread(row->traj, sizeof(double) * WB_TRAJ_COLS, (size_t)row->ntraj, f) == (size_t)row->ntraj;
+    /* the file is the struct and exactly its trajectory */
+    const size_t traj = ok && row->ntraj > 0 ? sizeof(double) * WB_TRAJ_COLS * (size_t)row->ntraj : 0;
+    ok = ok && row->ntraj >= 0 && n - sizeof *row == traj;
+    if (ok && traj) {
+        row->traj = malloc(traj);
+        ok = row->traj != NULL;
+        if (ok) memcpy(row->traj, file + sizeof *row, traj);
     }
     if (!ok) row->ntraj = 0;
-    fclose(f);
+    free(file);
     return ok ? 0 : -1;
 }
 

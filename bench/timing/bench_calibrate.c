@@ -36,12 +36,11 @@ static double now(void)
 
 static void loadavg(char *buf, size_t len)
 {
-    FILE *f = fopen("/proc/loadavg", "r");
+    char *text = NULL;
     buf[0] = '\0';
-    if (f) {
-        if (fgets(buf, (int)len, f)) buf[strcspn(buf, "\n")] = '\0';
-        fclose(f);
-    }
+    if (wb_read_input("/proc/loadavg", 4096, "the load average", &text, NULL, NULL) == WB_OK)
+        snprintf(buf, len, "%.*s", (int)strcspn(text, "\n"), text);
+    free(text);
 }
 
 static double children_cpu(void)

@@ -8,6 +8,8 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <stdint.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -273,28 +275,104 @@ int wb_mkdirs(const char *path, wb_error *err)
     return WB_OK;
 }
 
-char *wb_read_file(const char *path, size_t *len)
+/* A size limit as text: "16 MiB", "4 GiB", else bytes. */
+static void size_text(size_t n, char *buf, size_t len)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        n += fread(buf + n, 1, cap - n - 1, f);
-        if (n < cap - 1) break;
-        char *bigger = realloc(buf, cap *= 2);
-        if (!bigger) free(buf);
-        buf = bigger;
+    if (n >= ((size_t)1 << 30) && n % ((size_t)1 << 30) == 0)
+        snprintf(buf, len, "%zu GiB", n >> 30);
+    else if (n >= ((size_t)1 << 20) && n % ((size_t)1 << 20) == 0)
+        snprintf(buf, len, "%zu MiB", n >> 20);
+    else
+        snprintf(buf, len, "%zu bytes", n);
+}
+
+/* What a file that is not a regular one is, for the message. */
+static const char *file_kind(mode_t m)
+{
+    return S_ISFIFO(m) ? "a FIFO" : S_ISCHR(m) ? "a character device" : S_ISBLK(m) ? "a block device"
+         : S_ISSOCK(m) ? "a socket" : "a special file";
+}
+
+int wb_read_input(const char *path, size_t max, const char *what, char **text, size_t *len, wb_error *err)
+{
+    *text = NULL;
+    if (len) *len = 0;
+    /* O_NONBLOCK: a FIFO opens at once, to be refused, instead of waiting
+     * for a writer; it changes nothing for a regular file */
+    const int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0) {
+        const int e = errno;
+        wb_fail(err, WB_ERR_INPUT, "%s: cannot open: %s", path, strerror(e));
+        errno = e;
+        return WB_ERR_INPUT;
     }
-    const int bad = ferror(f);
-    fclose(f);
-    if (!buf || bad) {
+    struct stat st;
+    int e = fstat(fd, &st) != 0 ? errno : S_ISDIR(st.st_mode) ? EISDIR : 0, rc = WB_OK;
+    char limit[32];
+    size_text(max, limit, sizeof limit);
+    if (e) {
+        rc = wb_fail(err, WB_ERR_INPUT, "%s: cannot read: %s", path, strerror(e));
+    } else if (!S_ISREG(st.st_mode)) {
+        e = EINVAL;
+        rc = wb_fail(err, WB_ERR_INPUT, "%s: cannot read: %s, not a regular file", path, file_kind(st.st_mode));
+    } else if ((uintmax_t)st.st_size > (uintmax_t)max) {
+        e = EFBIG;
+        rc = wb_fail(err, WB_ERR_INPUT, "%s: larger than %s: not %s", path, limit, what);
+    }
+    /* its size as it was, read to the end (a file that grows meanwhile is
+     * read on, to the limit) */
+    size_t cap = (size_t)st.st_size + 1, n = 0;
+    char *buf = rc == WB_OK ? malloc(cap) : NULL;
+    if (rc == WB_OK && !buf) rc = wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", path);
+    while (rc == WB_OK) {
+        if (n == cap - 1) {
+            if (n > max) {
+                e = EFBIG;
+                rc = wb_fail(err, WB_ERR_INPUT, "%s: larger than %s: not %s", path, limit, what);
+                break;
+            }
+            /* up to one byte past the limit, to see a file pass it */
+            size_t bigger = cap < 2048 ? 4096 : cap - 1 > max / 2 ? max + 2 : 2 * cap;
+            if (bigger > max + 2) bigger = max + 2;
+            char *p = realloc(buf, bigger);
+            if (!p) {
+                rc = wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", path);
+                break;
+            }
+            buf = p;
+            cap = bigger;
+        }
+        const ssize_t got = read(fd, buf + n, cap - 1 - n);
+        if (got < 0 && errno == EINTR) continue;
+        if (got < 0) {
+            e = errno;
+            rc = wb_fail(err, WB_ERR_INPUT, "%s: cannot read: %s", path, strerror(e));
+        } else if (got == 0) {
+            break;
+        } else {
+            n += (size_t)got;
+        }
+    }
+    close(fd);
+    if (rc == WB_OK && n > max) {
+        e = EFBIG;
+        rc = wb_fail(err, WB_ERR_INPUT, "%s: larger than %s: not %s", path, limit, what);
+    }
+    if (rc != WB_OK) {
         free(buf);
-        return NULL;
+        errno = e;
+        return rc;
     }
     buf[n] = '\0';
+    *text = buf;
     if (len) *len = n;
-    return buf;
+    return WB_OK;
+}
+
+char *wb_read_file(const char *path, size_t *len)
+{
+    char *text = NULL;
+    return wb_read_input(path, WB_OUTPUT_MAX, "a file walkbench wrote", &text, len, NULL) == WB_OK ? text : NULL;
 }
 
 cJSON *wb_engine_json(const wb_engine_ops *e)

@@ -2,6 +2,7 @@
 #ifndef WALKBENCH_REPORT_H
 #define WALKBENCH_REPORT_H
 
+#include <stdint.h>
 #include <stdio.h>
 
 #include "walkbench/run.h"
@@ -52,8 +53,30 @@ void wb_atomic_abort(wb_atomic *a);
 /** Writes text to path atomically (wb_atomic). */
 int wb_write_text(const char *path, const char *text, wb_error *err);
 
-/** The whole of the file at path, NUL-terminated (caller frees); *len
- *  (nullable) its length.  NULL if it cannot be read. */
+/** The most a file given to walkbench may hold [bytes]: a scenario, a
+ *  settings or calibration file, a plan (16 MiB: the largest shipped is a
+ *  few kB). */
+#define WB_INPUT_MAX ((size_t)16 << 20)
+
+/** The most a file walkbench wrote itself may hold when it reads it back
+ *  [bytes]: a journal (a default bench's is ~150 MB, its runs' trajectories
+ *  included), a worker's result, a figure (4 GiB, or what size_t holds). */
+#define WB_OUTPUT_MAX ((size_t)(SIZE_MAX / 2 > (4ull << 30) ? (4ull << 30) : SIZE_MAX / 2))
+
+/** The one rule for every file walkbench reads: the whole of the file at
+ *  path, which must be a regular file (a directory, a FIFO or a device is
+ *  refused, opened without waiting for a writer) of at most max bytes
+ *  (max <= SIZE_MAX / 2),
+ *  into *text, NUL-terminated (caller frees), and its length into *len
+ *  (nullable).  WB_OK; else WB_ERR_INPUT (WB_ERR_NOMEM) with a message
+ *  naming path and the reason -- the system's ("cannot open: No such file
+ *  or directory", "cannot read: Is a directory"), or the limit and what it
+ *  limits, `what` ("larger than 16 MiB: not a scenario") -- *text NULL and
+ *  errno the system's error (ENOENT: there is no such file). */
+int wb_read_input(const char *path, size_t max, const char *what, char **text, size_t *len, wb_error *err);
+
+/** wb_read_input of a file walkbench wrote (at most WB_OUTPUT_MAX), for a
+ *  caller that needs no reason: its text, or NULL. */
 char *wb_read_file(const char *path, size_t *len);
 
 /** Writes j, printed by cJSON and ended by a newline, to path atomically. */
