@@ -2,6 +2,7 @@
  * (calibrate.h): which parameters of a mode are fitted, within which
  * bounds, and in which domain. */
 #include "calibrate.h"
+#include "walkbench/fields.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -83,11 +84,11 @@ int wb_calib_space_bound(wb_calib_space *s, const char *bound, wb_error *err)
     const char *t = bound, *eq = strchr(t, '=');
     char key[48];
     const size_t nk = eq ? (size_t)(eq - t) : 0;
-    char *mid = NULL, *end = NULL;
-    const double lo = eq ? strtod(eq + 1, &mid) : NAN;
-    const double hi = mid && *mid == ':' ? strtod(mid + 1, &end) : NAN;
-    if (!eq || nk == 0 || nk >= sizeof key || mid == eq + 1 || !end || end == mid + 1 || *end)
-        return wb_fail(err, WB_ERR_INPUT, "%s: expected KEY=LO:HI", t);
+    const char *mid = eq ? strchr(eq + 1, ':') : NULL;
+    double lo = NAN, hi = NAN;
+    if (!mid || nk == 0 || nk >= sizeof key || wb_number_parse_n(eq + 1, (size_t)(mid - eq - 1), &lo) ||
+        wb_number_parse(mid + 1, &hi))
+        return wb_fail(err, WB_ERR_INPUT, "%s: expected KEY=LO:HI (decimal numbers)", t);
     memcpy(key, t, nk);
     key[nk] = '\0';
     int k = -1;

@@ -3,6 +3,7 @@
 
 #include "walkbench/roles.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <limits.h>
@@ -230,12 +231,14 @@ int wb_field_parse(const wb_field *f, const char *text, wb_desc *d, char *why, s
     errno = 0;
     switch (f->type) {
     case WB_FIELD_REAL: {
-        const double v = strtod(text, &end);
-        if (end == text || *end != '\0') return reason(why, len, "is not a number");
-        if (!isfinite(v)) return reason(why, len, "must be a finite number (not NaN or infinity)");
-        if (errno == ERANGE && fabs(v) > 1.0) return reason(why, len, "is out of the range of a double");
-        wb_field_put(f, d, v);
-        return 1;
+        double v = 0;
+        switch (wb_number_parse(text, &v)) {
+        case WB_NUMBER_OK: wb_field_put(f, d, v); return 1;
+        case WB_NUMBER_HEX: return reason(why, len, "is not a decimal number (hexadecimal is not read)");
+        case WB_NUMBER_INFINITE: return reason(why, len, "must be a finite number (not NaN or infinity)");
+        case WB_NUMBER_RANGE: return reason(why, len, "is out of the range of a double");
+        default: return reason(why, len, "is not a number");
+        }
     }
     case WB_FIELD_INT: {
         const long long v = strtoll(text, &end, 10);
@@ -267,6 +270,35 @@ int wb_field_parse(const wb_field *f, const char *text, wb_desc *d, char *why, s
         return 1;
     }
     return reason(why, len, "has an unknown type");
+}
+
+int wb_number_parse_n(const char *text, size_t len, double *v)
+{
+    char buf[128];
+    if (len >= sizeof buf || memchr(text, '\0', len)) return WB_NUMBER_NOT;
+    memcpy(buf, text, len);
+    buf[len] = '\0';
+    return wb_number_parse(buf, v);
+}
+
+int wb_number_parse(const char *text, double *v)
+{
+    const char *p = text + (*text == '+' || *text == '-');
+    if (p[0] == '0' && (p[1] == 'x' || p[1] == 'X')) return WB_NUMBER_HEX;
+    if (!*p || strspn(p, "0123456789.eE+-") != strlen(p)) {
+        /* what strtod would take for inf or nan, to say so */
+        char *end = NULL;
+        const double x = strtod(text, &end);
+        return *text && end && !*end && !isfinite(x) && !isspace((unsigned char)*text) ? WB_NUMBER_INFINITE
+                                                                                       : WB_NUMBER_NOT;
+    }
+    char *end = NULL;
+    errno = 0;
+    const double x = strtod(text, &end);
+    if (end == text || *end) return WB_NUMBER_NOT;
+    if (errno == ERANGE && fabs(x) > 1.0) return WB_NUMBER_RANGE;
+    *v = x;
+    return WB_NUMBER_OK;
 }
 
 void wb_format_number(double v, char *buf, size_t len)

@@ -1,5 +1,6 @@
 /* walkbench — engine metadata and parameters as data (engine.h). */
 #include "walkbench/engine.h"
+#include "walkbench/fields.h"
 
 #include <errno.h>
 #include <math.h>
@@ -70,8 +71,8 @@ int wb_param_parse(const wb_param_def *def, const char *text, double *value, wb_
         return WB_OK;
     }
     case WB_PARAM_REAL: {
-        const double v = strtod(text, &end);
-        if (end == text || *end != '\0' || !isfinite(v) || !(v >= def->lo && v <= def->hi))
+        double v = NAN;
+        if (wb_number_parse(text, &v) != WB_NUMBER_OK || !(v >= def->lo && v <= def->hi))
             return wb_fail(err, WB_ERR_INPUT, "expected a number from %.10g to %.10g %s", def->lo, def->hi,
                            def->unit);
         *value = v;

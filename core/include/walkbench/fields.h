@@ -118,6 +118,30 @@ void wb_field_range(const wb_field *f, char *buf, size_t len);
  *  > 0 kg"). */
 int wb_field_check(const wb_field *f, double v, char *why, size_t len);
 
+/** What wb_number_parse found. */
+enum {
+    WB_NUMBER_OK = 0,
+    WB_NUMBER_NOT = -1,      /**< not a decimal number (letters, spaces, nothing) */
+    WB_NUMBER_HEX = -2,      /**< hexadecimal (0x10): refused, see below */
+    WB_NUMBER_INFINITE = -3, /**< inf, infinity or nan */
+    WB_NUMBER_RANGE = -4     /**< beyond a double's range (1e999) */
+};
+
+/** Reads the whole of text as a decimal number into *v: an optional sign,
+ *  digits with an optional point, an optional exponent, nothing else (no
+ *  spaces).  Every real a user writes is read by it -- scenario keys,
+ *  engine parameters, the command line's numbers -- as whole numbers are
+ *  read in base 10: strtod alone would take 0x10 as 16 and 0x1p-3 as
+ *  0.125, which no author of a scenario means, while a whole-number key
+ *  refuses them.  A value too small for a double reads as strtod rounds it
+ *  (towards 0).  Returns WB_NUMBER_OK, or what it found instead (*v is
+ *  then unchanged). */
+int wb_number_parse(const char *text, double *v);
+
+/** wb_number_parse of text[0..len) (e.g. "0.01" of "0.01:0.03"): of at
+ *  most 127 characters. */
+int wb_number_parse_n(const char *text, size_t len, double *v);
+
 /** The shortest text that reads back as v ("%.6g" up to "%.17g"). */
 void wb_format_number(double v, char *buf, size_t len);
 
