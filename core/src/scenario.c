@@ -30,6 +30,7 @@ typedef struct parser {
     size_t len, pos;
     int line;              /* lines handed to inih so far */
     wb_desc desc;
+    int setting_line[WB_MAX_SETTINGS]; /* the file's line of each of desc's settings */
     origin where[WB_NFIELDS];
     int failed;            /* the handler recorded an error in err */
     int fail_line;         /* ... at this line */
@@ -61,12 +62,26 @@ static int reference_alias(const char *section, const char *key)
            (!strcmp(key, "rtol") || !strcmp(key, "atol") || !strcmp(key, "max_step"));
 }
 
+/* The engine whose setting [section] key is (an [engine.NAME] key or a
+ * [run] alias). */
+static const char *setting_engine(const char *section)
+{
+    return engine_section(section) ? section + strlen(ENGINE_SECTION) : "reference";
+}
+
 /* Stores an engine setting (an [engine.NAME] key or a [run] alias). */
 static int add_engine_setting(wb_desc *d, const char *section, const char *key,
                               const char *value, const char *where, wb_error *err)
 {
-    const char *engine = engine_section(section) ? section + strlen(ENGINE_SECTION) : "reference";
-    return wb_desc_add_setting(d, engine, key, value, where, err);
+    return wb_desc_add_setting(d, setting_engine(section), key, value, where, err);
+}
+
+/* The index of d's setting ENGINE.KEY from index `from` on, or -1. */
+static int find_setting(const wb_desc *d, int from, const char *engine, const char *key)
+{
+    for (int i = from; i < d->nsettings; ++i)
+        if (!strcmp(d->settings[i].engine, engine) && !strcmp(d->settings[i].key, key)) return i;
+    return -1;
 }
 
 /* Whether row i starts a new section of the table. */
@@ -99,12 +114,22 @@ static int handler(void *user, const char *section, const char *key, const char 
     if (p->failed) return 1; /* only the first error is reported */
     p->fail_line = p->line;
     if (engine_section(section) || reference_alias(section, key)) {
+        /* every setting so far is the file's: one given twice is refused
+         * as a scenario key is (the last would win unseen) */
+        const int twice = find_setting(&p->desc, 0, setting_engine(section), key);
+        if (twice >= 0) {
+            p->failed = 1;
+            wb_fail(p->err, WB_ERR_INPUT, "%s:%d: %s.%s given twice (first at line %d)", p->name, p->line,
+                    section, key, p->setting_line[twice]);
+            return 0;
+        }
         char where[WB_ERROR_LEN / 2];
         snprintf(where, sizeof where, "%s:%d", p->name, p->line);
         if (add_engine_setting(&p->desc, section, key, value, where, p->err) != WB_OK) {
             p->failed = 1;
             return 0;
         }
+        p->setting_line[p->desc.nsettings - 1] = p->line;
         return 1;
     }
     int i = -1;
@@ -186,6 +211,9 @@ static char *reader(char *str, int num, void *stream)
     return str;
 }
 
+/* inih's buffer holds a line, its newline and a NUL */
+_Static_assert(WB_SCENARIO_MAX_LINE == INI_MAX_LINE - 2, "WB_SCENARIO_MAX_LINE is inih's line buffer");
+
 /* inih splits lines longer than its buffer and stops at NUL bytes: refuse
  * both up front, so every reported line number is a real one. */
 static int prescan(const parser *p, wb_error *err)
@@ -199,12 +227,24 @@ static int prescan(const parser *p, wb_error *err)
         if (ch == '\n') {
             ++line;
             col = 0;
-        } else if (++col >= (size_t)INI_MAX_LINE - 1) {
-            return wb_fail(err, WB_ERR_INPUT, "%s:%d: line longer than %d characters",
-                           p->name, line, INI_MAX_LINE - 2);
+        } else if (++col > WB_SCENARIO_MAX_LINE) {
+            return wb_fail(err, WB_ERR_INPUT, "%s:%d: line longer than %d characters (inih's limit)",
+                           p->name, line, WB_SCENARIO_MAX_LINE);
         }
     }
     return WB_OK;
+}
+
+int wb_scenario_engine_key(const char *key, char *engine, size_t n, const char **param)
+{
+    const char *dot = strrchr(key, '.');
+    char section[64];
+    if (!dot || (size_t)(dot - key) >= sizeof section) return 0;
+    snprintf(section, sizeof section, "%.*s", (int)(dot - key), key);
+    if (!engine_section(section) && !reference_alias(section, dot + 1)) return 0;
+    snprintf(engine, n, "%s", setting_engine(section));
+    *param = dot + 1;
+    return 1;
 }
 
 /* Applies "section.key=value"; returns WB_OK or an error naming the override. */
@@ -324,26 +364,9 @@ int wb_scenario_parse(const char *name, const char *text, size_t len,
 int wb_scenario_load(const char *path, const char *const *overrides, int n,
                      wb_desc *out, wb_error *err)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) return wb_fail(err, WB_ERR_INPUT, "%s: cannot open: %s", path, strerror(errno));
-    size_t cap = 4096, len = 0;
-    char *buf = malloc(cap);
-    int rc = WB_OK;
-    while (buf) {
-        size_t got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (len < cap) break;
-        if (cap >= ((size_t)1 << 24)) {
-            rc = wb_fail(err, WB_ERR_INPUT, "%s: larger than 16 MiB: not a scenario", path);
-            break;
-        }
-        char *bigger = realloc(buf, cap *= 2);
-        if (!bigger) free(buf);
-        buf = bigger;
-    }
-    if (!buf) rc = wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", path);
-    else if (rc == WB_OK && ferror(f)) rc = wb_fail(err, WB_ERR_INPUT, "%s: read error", path);
-    fclose(f);
+    char *buf = NULL;
+    size_t len = 0;
+    int rc = wb_read_input(path, WB_INPUT_MAX, "a scenario", &buf, &len, err);
     if (rc == WB_OK) rc = wb_scenario_parse(path, buf, len, overrides, n, out, err);
     free(buf);
     return rc;
@@ -421,34 +444,59 @@ int wb_scenario_dump(FILE *out, const wb_desc *d)
         else
             fprintf(out, "%s = %s\n", f->key, text);
     }
+    /* each ENGINE.KEY once, with the value that wins (the last: a file
+     * refuses a key twice), in their order */
+    const char *section = NULL;
     for (int i = 0; i < d->nsettings; ++i) {
         const wb_setting *s = &d->settings[i];
-        if (i == 0 || strcmp(s->engine, d->settings[i - 1].engine) != 0)
-            fprintf(out, "\n[" ENGINE_SECTION "%s]\n", s->engine);
+        if (find_setting(d, i + 1, s->engine, s->key) >= 0) continue;
+        if (!section || strcmp(section, s->engine) != 0) fprintf(out, "\n[" ENGINE_SECTION "%s]\n", s->engine);
+        section = s->engine;
         fprintf(out, "%s = %s\n", s->key, s->value);
     }
     return ferror(out) ? WB_ERR_IO : WB_OK;
 }
 
+/* The first member name of object o that another member has too, or NULL. */
+static const char *twice_named(const cJSON *o)
+{
+    for (const cJSON *a = cJSON_IsObject(o) ? o->child : NULL; a; a = a->next)
+        for (const cJSON *b = a->next; b; b = b->next)
+            if (a->string && b->string && !strcmp(a->string, b->string)) return a->string;
+    return NULL;
+}
+
 int wb_settings_load(const char *path, wb_desc *d, wb_error *err)
 {
     size_t len = 0;
-    char *text = wb_read_file(path, &len);
-    if (!text) return wb_fail(err, WB_ERR_IO, "%s: cannot read the settings file", path);
+    char *text = NULL;
+    const int read = wb_read_input(path, WB_INPUT_MAX, "a settings file", &text, &len, err);
+    if (read != WB_OK) return read;
     cJSON *j = cJSON_ParseWithLength(text, len);
     free(text);
     if (!j) return wb_fail(err, WB_ERR_INPUT, "%s: not a JSON file", path);
     const cJSON *all = cJSON_GetObjectItemCaseSensitive(j, "settings");
     int rc = WB_OK;
     wb_desc out = *d;
-    if (!cJSON_IsObject(all))
+    const char *twice = NULL;
+    /* cJSON keeps every member of a name given twice and finds the first:
+     * one given twice is refused, as in a scenario file */
+    if ((twice = twice_named(j)))
+        rc = wb_fail(err, WB_ERR_INPUT, "%s: \"%.60s\" given twice", path, twice);
+    else if (!cJSON_IsObject(all))
         rc = wb_fail(err, WB_ERR_INPUT, "%s: no \"settings\" object ({\"ENGINE\": {\"KEY\": VALUE}}, as calibrate.json has)",
                      path);
+    else if ((twice = twice_named(all)))
+        rc = wb_fail(err, WB_ERR_INPUT, "%s: settings.%.60s given twice", path, twice);
     const cJSON *eng = NULL;
     if (rc == WB_OK) cJSON_ArrayForEach(eng, all) {
         const cJSON *kv = NULL;
         if (!cJSON_IsObject(eng)) {
             rc = wb_fail(err, WB_ERR_INPUT, "%s: settings.%s: expected an object of KEY: VALUE", path, eng->string);
+            break;
+        }
+        if ((twice = twice_named(eng))) {
+            rc = wb_fail(err, WB_ERR_INPUT, "%s: settings.%.60s.%.60s given twice", path, eng->string, twice);
             break;
         }
         cJSON_ArrayForEach(kv, eng) {
