@@ -9,6 +9,7 @@
 #include "calibrate.h"
 #include "cli_common.h"
 #include "commands.h"
+#include "walkbench/fields.h"
 #include "walkbench/report.h"
 
 /* --weights' "KEY=W,KEY=W,..." over *w (keys length, period, normal,
@@ -36,9 +37,8 @@ static int parse_weights(const char *text, wb_calib_weights *w, wb_error *err)
             for (int i = 0; i < 5; ++i)
                 if (!strcmp(item, keys[i])) k = i;
         }
-        char *num_end = NULL;
-        const double v = eq ? strtod(eq + 1, &num_end) : NAN;
-        if (k < 0 || !eq || num_end == eq + 1 || *num_end || !isfinite(v) || v < 0 || (k == 4 && !(v > 0)))
+        double v = NAN;
+        if (k < 0 || !eq || wb_number_parse(eq + 1, &v) != WB_NUMBER_OK || v < 0 || (k == 4 && !(v > 0)))
             return wb_fail(err, WB_ERR_INPUT,
                            "--weights: '%.*s': expected KEY=W with KEY one of length, period, normal, friction "
                            "(W >= 0) or fall (W > 0)", (int)n, p);
@@ -110,6 +110,14 @@ static int run(const cli_command *c, cli_args *a)
         }
     }
     plan.fit = descs;
+    /* every --heldout a variant of the first scenario before any work (or
+     * the output folder) */
+    for (int i = 0; !plan.no_heldout && i < plan.nheldout; ++i)
+        if (wb_calib_heldout_check(&descs[0], plan.heldout[i], &err) != WB_OK) {
+            fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
+            free(descs);
+            return EXIT_INPUT;
+        }
     const char *out = a->out ? a->out : "calibrate-out";
     if (wb_mkdirs(out, &err) != WB_OK) {
         fprintf(stderr, "walkbench calibrate: %s\n", err.msg);

@@ -1,11 +1,16 @@
 /* walkbench — the command line's one option grammar.
  *
  * Every option of every subcommand is one row of one table (options.c):
- * its name, its argument, its kind, its range and its help.  A subcommand
- * names the options it takes; the parser accepts those, refuses any other
- * known option by name ("--dt is not an option of paper"), checks every
- * value against the option's one range with the option's one message, and
- * generates the usage text from the same rows.
+ * its name, its argument, its kind, its range, the field of cli_args its
+ * value goes to and its help.  A subcommand names the options it takes;
+ * the parser accepts those, refuses any other known option by name ("--dt
+ * is not an option of paper") and an unknown one with the nearest of the
+ * command's ("unknown option --tme (did you mean --time?)"), refuses a
+ * value that is an option ("--engine --time"), an empty list or item and
+ * an item given twice, checks every value against the option's one range
+ * with the option's one message, and generates the usage text from the
+ * same rows (docs/inputs.md).  An option is its bit below, its field of
+ * cli_args and its row.
  *
  * The grammar is the bottom of the command line: it knows no scenario,
  * engine or study.  Above it, scenarios.h finds the scenarios,
