@@ -14,6 +14,7 @@
 #include "walkbench/reference.h"
 #include "walkbench/adapter.h"
 #include "walkbench/fields.h"
+#include "walkbench/report.h"
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"
 
@@ -114,12 +115,15 @@ static void batch_collect(void *user, int k, const char *path, int ok, int sig)
 {
     batch *b = user;
     wb_calib_figures *f = &b->out[k];
-    FILE *fp = ok ? fopen(path, "rb") : NULL;
-    if (fp && fread(f, sizeof *f, 1, fp) == 1) {
-        fclose(fp);
+    char *file = NULL;
+    size_t len = 0;
+    if (ok && wb_read_input(path, WB_OUTPUT_MAX, "a worker's result", &file, &len, NULL) == WB_OK &&
+        len == sizeof *f) {
+        memcpy(f, file, sizeof *f);
+        free(file);
         return;
     }
-    if (fp) fclose(fp);
+    free(file);
     memset(f, 0, sizeof *f);
     f->L = f->T = f->N = f->F = f->fall_time = NAN;
     f->verdict = WB_CAL_ERROR; /* the engine took its worker down: a verdict, not a crash of ours */
@@ -191,28 +195,63 @@ static int settle(const wb_engine_ops *ref, wb_desc *d, char *why, size_t len)
     return ok ? 0 : -1;
 }
 
+/* Held-out variant "section.key=value": a real scenario key (its field
+ * f, section, key) and the value it goes to.  0, or -1 with why. */
+static int heldout_parse(const char *variant, const wb_field **f, char section[64], char key[64], double *target,
+                         char *why, size_t len)
+{
+    const char *dot = strchr(variant, '.'), *eq = strchr(variant, '=');
+    *f = NULL;
+    if (dot && eq && dot < eq && (size_t)(dot - variant) < 64 && (size_t)(eq - dot - 1) < 64) {
+        snprintf(section, 64, "%.*s", (int)(dot - variant), variant);
+        snprintf(key, 64, "%.*s", (int)(eq - dot - 1), dot + 1);
+        *f = wb_field_find(section, key);
+    }
+    if (!dot || !eq || dot > eq)
+        snprintf(why, len, "%s: expected SECTION.KEY=NUMBER", variant);
+    else if (!*f)
+        snprintf(why, len, "%s: no scenario key %.*s ('walkbench keys' lists them)", variant, (int)(eq - variant),
+                 variant);
+    else if ((*f)->type != WB_FIELD_REAL)
+        snprintf(why, len, "%s: %s.%s is not a real key (a variant is reached by continuation)", variant, section,
+                 key);
+    else if (wb_number_parse(eq + 1, target) != WB_NUMBER_OK)
+        snprintf(why, len, "%s: '%s' is not a decimal number", variant, eq + 1);
+    else
+        return 0;
+    return -1;
+}
+
+int wb_calib_heldout_check(const wb_desc *base, const char *variant, wb_error *err)
+{
+    const wb_field *f = NULL;
+    char section[64], key[64], why[WB_ERROR_LEN - 64];
+    double target = NAN;
+    if (heldout_parse(variant, &f, section, key, &target, why, sizeof why) != 0)
+        return wb_fail(err, WB_ERR_INPUT, "--heldout %s", why);
+    wb_desc d = *base;
+    wb_error bad = {{0}};
+    if (wb_scenario_override(&d, variant, &bad) != WB_OK) {
+        /* its message begins "override VARIANT: " */
+        const size_t n = strlen("override ");
+        const char *msg = strncmp(bad.msg, "override ", n) ? bad.msg : bad.msg + n;
+        return wb_fail(err, WB_ERR_INPUT, "--heldout %s", msg);
+    }
+    return WB_OK;
+}
+
 /* The variant "section.key=value" of base from a settled state: the
  * reference's gait on base, continued to the value in steps of at most
  * SETTLE_STEP of the key's change relative to its base value, settled at
- * each.  0, or -1 with why (an invalid variant, or the reference falls on
- * the way). */
+ * each.  0, or -1 with why (the reference falls on the way; the variant
+ * itself is checked before any work, wb_calib_heldout_check). */
 static int heldout_desc(const wb_engine_ops *ref, const wb_desc *base, const char *variant, wb_desc *out, char *why,
                         size_t len)
 {
     char section[64], key[64];
-    const char *dot = strchr(variant, '.'), *eq = strchr(variant, '=');
     const wb_field *f = NULL;
-    char *end = NULL;
-    const double target = eq ? strtod(eq + 1, &end) : NAN;
-    if (dot && eq && dot < eq && (size_t)(dot - variant) < sizeof section && (size_t)(eq - dot - 1) < sizeof key) {
-        snprintf(section, sizeof section, "%.*s", (int)(dot - variant), variant);
-        snprintf(key, sizeof key, "%.*s", (int)(eq - dot - 1), dot + 1);
-        f = wb_field_find(section, key);
-    }
-    if (!f || !end || *end || !isfinite(target)) {
-        snprintf(why, len, "%s: expected SECTION.KEY=NUMBER of a scenario key", variant);
-        return -1;
-    }
+    double target = NAN;
+    if (heldout_parse(variant, &f, section, key, &target, why, len) != 0) return -1;
     wb_desc d = *base;
     const double from = wb_field_get(f, base);
     const double rel = from != 0 ? fabs(target - from) / fabs(from) : 1.0;
@@ -378,6 +417,9 @@ int wb_calib_run(const wb_calib_plan *p, wb_calib_result *r, wb_error *err)
     if (p->opts.max_evals < 1 || !(p->opts.xtol > 0) || !(p->opts.step > 0) || !(p->opts.ftol >= 0) ||
         (unsigned)p->opts.method >= WB_CALIB_NMETHODS)
         return wb_fail(err, WB_ERR_INPUT, "calibrate: bad optimizer options");
+    /* every held-out variant is one before any work */
+    for (int i = 0; !p->no_heldout && i < p->nheldout; ++i)
+        if (wb_calib_heldout_check(&p->fit[0], p->heldout[i], err) != WB_OK) return WB_ERR_INPUT;
     /* every scenario resolves for the engine (its settings checked); the
      * start: a setting of fit[0] where given, else the static penetration's */
     for (int i = 0; i < p->nfit; ++i) {

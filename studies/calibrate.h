@@ -264,6 +264,15 @@ typedef struct wb_calib_plan {
  *  contact.k=0.5e6, contact.k=1.5e6. */
 extern const char *const wb_calib_default_heldout[4];
 
+/** Checks held-out variant "section.key=value" of base (fit[0]) before any
+ *  work: a real scenario key (the variant is reached by continuation from
+ *  base's settled gait), its value a decimal number that makes base a
+ *  valid description.  WB_OK, or WB_ERR_INPUT with a message beginning
+ *  "--heldout VARIANT".  wb_calib_run checks every plan->heldout so; a
+ *  variant that passes and cannot be reached (the reference falls on the
+ *  way) is a note of the result ("Not held out: ..."). */
+int wb_calib_heldout_check(const wb_desc *base, const char *variant, wb_error *err);
+
 typedef struct wb_calib_result {
     wb_calib_space space;
     double dt;                          /**< the engine's time step in fit[0] [s] (0: adaptive) */

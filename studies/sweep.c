@@ -12,6 +12,7 @@
 #include "jpool.h"
 #include "plot.h"
 #include "stop.h"
+#include "walkbench/fields.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"
@@ -23,15 +24,11 @@ int wb_vary_parse(const char *text, wb_vary *v, wb_error *err)
     if (!eq || eq == text || (size_t)(eq - text) >= sizeof v->key || !strchr(text, '.'))
         return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
     memcpy(v->key, text, (size_t)(eq - text));
-    char *end = NULL;
-    v->from = strtod(eq + 1, &end);
-    if (*end != ':') return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
-    v->to = strtod(end + 1, &end);
-    if (*end != ':') return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
-    const char *st = end + 1;
-    v->step = strtod(st, &end);
-    if (*end || end == st || !isfinite(v->from) || !isfinite(v->to) || !isfinite(v->step))
-        return wb_fail(err, WB_ERR_INPUT, "%s: FROM, TO and STEP must be finite numbers", text);
+    const char *c1 = strchr(eq + 1, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+    if (!c2) return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
+    if (wb_number_parse_n(eq + 1, (size_t)(c1 - eq - 1), &v->from) ||
+        wb_number_parse_n(c1 + 1, (size_t)(c2 - c1 - 1), &v->to) || wb_number_parse(c2 + 1, &v->step))
+        return wb_fail(err, WB_ERR_INPUT, "%s: FROM, TO and STEP must be finite decimal numbers", text);
     if (!(v->step > 0)) return wb_fail(err, WB_ERR_INPUT, "%s: STEP must be > 0", text);
     if (v->to < v->from) return wb_fail(err, WB_ERR_INPUT, "%s: TO must not be below FROM", text);
     /* inclusive of TO up to rounding */
@@ -369,13 +366,40 @@ static cJSON *sweep_failed(void *user, int chain, int i, int sig)
     return record(c, &m);
 }
 
+/* The varied keys vary what runs: no key twice (an engine's parameter by
+ * engine and name, [run] rtol being the reference's), no parameter of an
+ * engine other than the one run, which would give every point the same
+ * result. */
+static int check_vary(const wb_sweep_plan *p, wb_error *err)
+{
+    for (int k = 0; k < p->nvary; ++k) {
+        char engine[64], other[64];
+        const char *param = NULL, *param2 = NULL;
+        const int eng = wb_scenario_engine_key(p->vary[k].key, engine, sizeof engine, &param);
+        if (eng && strcmp(engine, p->engine->name) != 0)
+            return wb_fail(err, WB_ERR_INPUT, "--vary %s: a parameter of %s, which this sweep does not run (it runs "
+                           "%s): every point would be the same", p->vary[k].key, engine, p->engine->name);
+        for (int j = 0; j < k; ++j) {
+            const int eng2 = wb_scenario_engine_key(p->vary[j].key, other, sizeof other, &param2);
+            const int same = eng && eng2 ? !strcmp(engine, other) && !strcmp(param, param2)
+                           : !eng && !eng2 && !strcmp(p->vary[k].key, p->vary[j].key);
+            if (same)
+                return wb_fail(err, WB_ERR_INPUT, "--vary %s: varied twice (as %s too): one key, one range",
+                               p->vary[k].key, p->vary[j].key);
+        }
+    }
+    return WB_OK;
+}
+
 int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
 {
     const int n = wb_sweep_size(p);
+    if (check_vary(p, err) != WB_OK) return WB_ERR_INPUT;
     for (int idx = 0; idx < n; ++idx) { /* every point valid before any run */
         wb_desc d;
         wb_error why = {{0}};
-        if (point_desc(p, idx, &d, &why) != WB_OK) {
+        wb_params prm;
+        if (point_desc(p, idx, &d, &why) != WB_OK || wb_params_resolve(p->engine, &d, &prm, &why) != WB_OK) {
             double v[WB_SWEEP_MAX_VARY];
             point_values(p, idx, v);
             return wb_fail(err, WB_ERR_INPUT, "%s reaches %.6g: %.400s", p->vary[0].key, v[0], why.msg);

@@ -84,8 +84,10 @@ void wb_sweep_mpi_end(void);
 int wb_sweep_size(const wb_sweep_plan *p);
 
 /** Runs the grid into points[wb_sweep_size(p)], in grid order (the first
- *  varied key fastest).  Returns WB_OK, or an error (a varied value that
- *  makes the scenario invalid: WB_ERR_INPUT, naming it; --resume against
+ *  varied key fastest).  Returns WB_OK, or an error (before any run,
+ *  WB_ERR_INPUT naming it: a key varied twice, a parameter of an engine
+ *  other than p->engine, a varied value that makes the scenario or the
+ *  engine's parameters invalid; --resume against
  *  another plan: WB_ERR_INPUT, naming what differs; a stop request before
  *  the end: WB_ERR_STOPPED, saying what is kept).  A continuation chain
  *  resumed from its last journaled point's settled state is computed as
