@@ -680,8 +680,8 @@ static void bad_input_is_a_clear_error(void **state)
         {"--weights", "normal=-1", "--weights: 'normal=-1': expected KEY=W"},
         {"--weights", "normal", "--weights: 'normal': expected KEY=W"},
         {"--weights", "normal=2x", "--weights: 'normal=2x': expected KEY=W"},
-        {"--weights", "normal=1,,fall=2", "--weights normal=1,,fall=2: expected KEY=W,... (keys length, period, "
-                                          "normal, friction, fall)"},
+        {"--weights", "normal=1,,fall=2", "--weights 'normal=1,,fall=2': an empty item"},
+        {"--weights", "normal=1,normal=2", "--weights normal given twice"},
         {"--weights", "length=0,period=0,normal=0,friction=0",
          "--weights length=0,period=0,normal=0,friction=0: the four figures' weights are all zero"},
     };
@@ -694,6 +694,51 @@ static void bad_input_is_a_clear_error(void **state)
         if (!strstr(buf, want)) print_error("'%s' lacks '%s'\n", buf, want);
         assert_non_null(strstr(buf, want));
     }
+}
+
+/* --heldout is read and checked before any work: an unknown key, a
+ * malformed variant, a value that is no number or that the key refuses,
+ * 'none' beside others, a variant twice -- each exit status 2 naming it,
+ * nothing written (it once ran the whole calibration, exit 0, and noted
+ * "Not held out" in calibrate.md).  The calibration that would run is
+ * one evaluation of 0.2 s, so that the test stays short either way. */
+static void heldout_checked_before_any_work(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_heldout_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char out[600], buf[4096];
+    snprintf(out, sizeof out, "%s/out", dir);
+    static const struct { const char *h1, *h2, *want; } bad[] = {
+        {"model.nokey=1", NULL, "--heldout model.nokey=1: no scenario key model.nokey"},
+        {"model.gamma", NULL, "--heldout model.gamma: expected SECTION.KEY=NUMBER"},
+        {"model.gamma=steep", NULL, "--heldout model.gamma=steep: 'steep' is not a decimal number"},
+        {"model.gamma=0x1", NULL, "--heldout model.gamma=0x1: '0x1' is not a decimal number"},
+        {"model.m=-1", NULL, "--heldout model.m=-1: model.m = -1: a leg's mass must be > 0"},
+        {"run.steps=5", NULL, "--heldout run.steps=5: run.steps is not a real key"},
+        {"engine.ode-native-fixed.kp=1e5", NULL, "no scenario key engine.ode-native-fixed.kp"},
+        {"none", "model.gamma=0.01", "--heldout none stands alone"},
+        {"model.gamma=0.01", "model.gamma=0.01", "--heldout model.gamma=0.01 given twice"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        const char *a[] = {"walkbench", "calibrate", "--engine", "ode-native-fixed", "--max-evals", "1", "--time",
+                           "0.2", "--out", out, "--heldout", bad[i].h1, bad[i].h2 ? "--heldout" : NULL, bad[i].h2,
+                           NULL};
+        const int rc = run_cli_within(a, NULL, buf, sizeof buf, 300);
+        struct stat st;
+        const int wrote = stat(out, &st) == 0;
+        if (wrote) remove_tree(out);
+        if (rc != 2 || wrote || !strstr(buf, bad[i].want))
+            fail_msg("--heldout %s%s%s: exit %d, %s, said: %s", bad[i].h1, bad[i].h2 ? " --heldout " : "",
+                     bad[i].h2 ? bad[i].h2 : "", rc, wrote ? "wrote its folder" : "wrote nothing", buf);
+    }
+    /* the study's own check, for a caller of the library */
+    const wb_desc t1 = load_scenario("table1.ini", NULL, 0);
+    wb_error err = {{0}};
+    assert_int_equal(wb_calib_heldout_check(&t1, "contact.k=1.5e6", &err), WB_OK);
+    assert_int_equal(wb_calib_heldout_check(&t1, "contact.kk=1.5e6", &err), WB_ERR_INPUT);
+    assert_non_null(strstr(err.msg, "--heldout contact.kk=1.5e6: no scenario key contact.kk"));
+    rmdir(dir);
 }
 
 /* ---- the CLI end to end ------------------------------------------------------------------- */
@@ -767,6 +812,7 @@ int main(void)
         cmocka_unit_test(mujoco_standard_solref_runs_as_direct),
         cmocka_unit_test(fitted_solimp_loads_back),
         cmocka_unit_test(bad_input_is_a_clear_error),
+        cmocka_unit_test(heldout_checked_before_any_work),
         cmocka_unit_test(cli_calibrate_then_run_with_settings),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -6,6 +6,7 @@
 #include <dirent.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 static int count_lines(const char *text)
@@ -241,11 +242,113 @@ static void unknown_and_valueless_options(void **state)
     assert_non_null(strstr(err, "--engine needs a value"));
 }
 
+/* An unknown option is named with the option of the command it most
+ * likely mistypes (edit distance among the command's own options, or the
+ * one it begins: an abbreviation is not taken for the option, which a new
+ * option could make ambiguous), and without a guess when none is near:
+ * exit status 2 each. */
+static void unknown_option_with_its_nearest(void **state)
+{
+    (void)state;
+    static const struct { const char *cmd, *opt, *want; } cases[] = {
+        {"run", "--tme", "unknown option --tme (did you mean --time?)"},
+        {"run", "--tim", "unknown option --tim (did you mean --time?)"},     /* a prefix */
+        {"run", "--engnie", "unknown option --engnie (did you mean --engine?)"}, /* two letters swapped */
+        {"run", "-time", "unknown option -time (did you mean --time?)"},     /* one dash */
+        {"bench", "--engine", "--engine is not an option of bench"},          /* another command's */
+        {"sweep", "--vari", "unknown option --vari (did you mean --vary?)"},
+        {"paper", "--bogus", "unknown option --bogus (see 'walkbench paper --help')"},
+        {"keys", "--frob", "unknown option --frob (see 'walkbench keys --help')"},
+    };
+    char err[1024];
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        const char *argv[] = {"walkbench", cases[i].cmd, WB_SCENARIO_DIR "/table1.ini", cases[i].opt, "1", NULL};
+        assert_int_equal(run_cli(argv, NULL, err, sizeof err), 2);
+        if (!strstr(err, cases[i].want)) fail_msg("walkbench %s %s said: %s", cases[i].cmd, cases[i].opt, err);
+    }
+}
+
+/* A value that is an option is refused as the missing value it is:
+ * "--engine --time 0.3" once ran an engine named --time, "--out --json"
+ * made a directory named --json.  A negative number stays a value. */
+static void option_is_no_value(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_optval_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char cwd[4096], err[1024];
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    assert_int_equal(chdir(dir), 0); /* where --out --json made its folder */
+    const char *engine[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--engine", "--time", "0.3", NULL};
+    assert_int_equal(run_cli(engine, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "--engine needs a value (NAME), not the option --time"));
+    const char *out[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--time", "0.01", "--out", "--json", NULL};
+    const int rc = run_cli(out, NULL, err, sizeof err);
+    struct stat st;
+    const int made = stat("--json", &st) == 0;
+    if (made) remove_tree("--json");
+    assert_int_equal(chdir(cwd), 0);
+    rmdir(dir);
+    assert_int_equal(rc, 2);
+    assert_false(made);
+    assert_non_null(strstr(err, "--out needs a value (DIR), not the option --json"));
+    /* a negative number is a value, refused by its range, not as an option */
+    const char *neg[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--time", "-0.1", NULL};
+    assert_int_equal(run_cli(neg, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "--time -0.1: expected a number from 1e-06 to 1e+07"));
+}
+
+/* An empty list, an empty item and an item given twice are refused by
+ * name, before any run and with nothing written: "--engines ," once ran
+ * all the modes, "--dt 1e-4,1e-4" each step twice.  A key given twice to
+ * a repeatable option is refused as a scenario file refuses it. */
+static void lists_without_empty_or_twice(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_lists_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char out[600], err[2048];
+    snprintf(out, sizeof out, "%s/out", dir);
+    static const struct { const char *opt, *value, *want; } cases[] = {
+        {"--engines", ",", "--engines ',': an empty item"},
+        {"--engines", "", "--engines '': an empty list"},
+        {"--engines", "ode-forced,,reference", "--engines 'ode-forced,,reference': an empty item"},
+        {"--engines", "reference,reference", "--engines reference given twice"},
+        {"--dt", "1e-4,,5e-4", "--dt '1e-4,,5e-4': an empty item"},
+        {"--dt", "1e-4,1e-4", "--dt 1e-4 given twice"},
+        {"--dt", "1e-4,0.0001", "--dt 0.0001 given twice (as 0.0001)"}, /* the same number */
+        {"--set", "", "--set needs a value (S.K=V), not an empty one"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        /* the bench that would run is short: 10 ms per run */
+        const char *argv[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", "--time", "0.01", "--calibrated",
+                              "none", "--out", out, cases[i].opt, cases[i].value, NULL};
+        const int rc = run_cli_within(argv, NULL, err, sizeof err, 600);
+        struct stat st;
+        const int wrote = stat(out, &st) == 0;
+        if (wrote) remove_tree(out);
+        if (rc != 2 || wrote || !strstr(err, cases[i].want))
+            fail_msg("bench %s '%s': exit %d, %s, said: %s", cases[i].opt, cases[i].value, rc,
+                     wrote ? "wrote its folder" : "wrote nothing", err);
+    }
+    const char *dt2[] = {"walkbench", "bench", "--dt", "1e-4", "--dt", "1e-4", "--out", out, NULL};
+    assert_int_equal(run_cli(dt2, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "--dt 1e-4 given twice"));
+    const char *set2[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--time", "0.01", "--set",
+                          "model.gamma=0.01", "--set", "model.gamma=0.02", NULL};
+    assert_int_equal(run_cli(set2, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "--set model.gamma given twice"));
+    rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(json_and_files_agree),
         cmocka_unit_test(unknown_and_valueless_options),
+        cmocka_unit_test(unknown_option_with_its_nearest),
+        cmocka_unit_test(option_is_no_value),
+        cmocka_unit_test(lists_without_empty_or_twice),
         cmocka_unit_test(dump_and_keys),
         cmocka_unit_test(fixedpoint_period_out_of_range),
         cmocka_unit_test(fixedpoint_exit_status),

@@ -205,6 +205,44 @@ static void another_plan_is_refused(void **state)
     remove_tree(dir);
 }
 
+/* The recorded plan and the journal are read by the one rule for every
+ * file (a regular file, a size limit, the system's reason): a plan.json
+ * that cannot be read is refused, exit status 2 naming it, where it once
+ * was "nothing to resume" and the sweep started afresh over the journal;
+ * a journal that is a FIFO is refused at once, where it once waited for a
+ * writer for ever. */
+static void unreadable_plan_or_journal_is_refused(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_resume_read_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char cmd[1200], path[600], err[8192];
+    /* plan.json a directory, beside the journal of the finished sweep */
+    snprintf(cmd, sizeof cmd, "mkdir -p '%s/progress/plan.json' && cp '%s/progress/journal.jsonl' '%s/progress/'", dir,
+             ref_dir, dir);
+    assert_int_equal(system(cmd), 0);
+    char *before = read_in(dir, "progress/journal.jsonl");
+    assert_non_null(before);
+    const char *argv[] = {SWEEP_ARGS, "--out", dir, "--resume", NULL};
+    assert_int_equal(run_cli_within(argv, NULL, err, sizeof err, 120), 2);
+    snprintf(path, sizeof path, "%s/progress/plan.json: cannot read: Is a directory", dir);
+    if (!strstr(err, path)) fail_msg("said: %s", err);
+    char *after = read_in(dir, "progress/journal.jsonl");
+    assert_non_null(after);
+    assert_string_equal(before, after); /* not emptied for a fresh start */
+    assert_null(read_in(dir, "sweep.csv"));
+    /* the plan, and a FIFO for a journal */
+    snprintf(cmd, sizeof cmd, "rm -rf '%s/progress' && mkdir '%s/progress' && cp '%s/progress/plan.json' '%s/progress/' "
+             "&& mkfifo '%s/progress/journal.jsonl'", dir, dir, ref_dir, dir, dir);
+    assert_int_equal(system(cmd), 0);
+    assert_int_equal(run_cli_within(argv, NULL, err, sizeof err, 120), 2);
+    snprintf(path, sizeof path, "%s/progress/journal.jsonl: cannot read: a FIFO, not a regular file", dir);
+    if (!strstr(err, path)) fail_msg("said: %s", err);
+    free(before);
+    free(after);
+    remove_tree(dir);
+}
+
 #if WB_TEST_WITH_MPI
 /* Under MPI rank 0 journals every rank's points as they come: stopped
  * after three (WALKBENCH_STOP_AFTER, as if by Ctrl-C on rank 0) and
@@ -300,6 +338,7 @@ int main(void)
         cmocka_unit_test(interrupted_sweep_resumes_to_the_same_result),
         cmocka_unit_test(torn_last_line_is_redone),
         cmocka_unit_test(another_plan_is_refused),
+        cmocka_unit_test(unreadable_plan_or_journal_is_refused),
 #if WB_TEST_WITH_MPI /* a build without MPI: test_sweep's mpi_launch_is_refused_without_mpi */
         cmocka_unit_test(mpi_sweep_resumes_to_the_serial_result),
 #endif

@@ -3,11 +3,13 @@
  * status 2, and nothing written. */
 #include "test_util.h"
 
+#include "engines.h"
 #include "walkbench/fields.h"
 #include "walkbench/report.h"
 
 #include <cjson/cJSON.h>
 #include <dirent.h>
+#include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -234,6 +236,24 @@ static void bad_files(void **state)
     longl[sizeof longl - 1] = '\n';
     assert_int_equal(wb_scenario_parse("s.ini", longl, sizeof longl, NULL, 0, &d, &err), WB_ERR_INPUT);
     assert_non_null(strstr(err.msg, "s.ini:2: line longer than"));
+    /* the limit, docs/inputs.md's: 198 characters and a newline fill
+     * inih's line buffer of INI_MAX_LINE = 200 bytes with its NUL */
+    for (int n = 198; n <= 199; ++n) {
+        char *text = scenario_text(0, NULL, NULL);
+        const size_t at = strlen(text);
+        text = realloc(text, at + (size_t)n + 2);
+        memset(text + at, ';', (size_t)n);
+        strcpy(text + at + n, "\n");
+        const int rc = wb_scenario_parse("s.ini", text, strlen(text), NULL, 0, &d, &err);
+        if (n == 198) {
+            assert_int_equal(rc, WB_OK);
+        } else {
+            snprintf(want, sizeof want, "s.ini:%d: line longer than 198 characters", NLINES + 1);
+            assert_int_equal(rc, WB_ERR_INPUT);
+            assert_non_null(strstr(err.msg, want));
+        }
+        free(text);
+    }
 }
 
 /* ---- the field table: loader, dump, JSON ------------------------------------- */
@@ -512,7 +532,8 @@ static void settings_file_adds_engine_settings(void **state)
         assert_non_null(strstr(err.msg, why[i]));
         assert_int_equal(d.nsettings, before.nsettings);
     }
-    assert_int_equal(wb_settings_load("/nonexistent.json", &d, &err), WB_ERR_IO);
+    assert_int_equal(wb_settings_load("/nonexistent.json", &d, &err), WB_ERR_INPUT);
+    assert_non_null(strstr(err.msg, "/nonexistent.json: cannot open: No such file or directory"));
 }
 
 /* ---- the CLI: exit status 2 and nothing written ------------------------------ */
@@ -562,6 +583,183 @@ static void cli_rejects_bad_input(void **state)
     rmdir(dir);
 }
 
+/* ---- engine keys given twice ------------------------------------------------ */
+
+/* An engine's key given twice in one file is refused as a scenario key
+ * is, naming file, line and key (the last once won unseen): twice in a
+ * section, in two sections of the engine, as [run] rtol and
+ * [engine.reference] rtol; in a settings file, twice in an engine's
+ * object, the engine twice, "settings" twice (cJSON keeps both and finds
+ * the first).  The same key of two engines is two settings. */
+static void engine_key_given_twice(void **state)
+{
+    (void)state;
+    char want[256];
+    char *t = scenario_text(0, NULL, "[engine.ode-forced]\ndt = 1e-4\nstepper = quick\ndt = 2e-4\n");
+    snprintf(want, sizeof want, "s.ini:%d: engine.ode-forced.dt given twice (first at line %d)", NLINES + 4, NLINES + 2);
+    expect_error(t, want);
+    free(t);
+    t = scenario_text(0, NULL, "[engine.ode-forced]\ndt = 1e-4\n[engine.reference]\nrtol = 1e-8\n"
+                               "[engine.ode-forced]\ndt = 2e-4\n");
+    snprintf(want, sizeof want, "s.ini:%d: engine.ode-forced.dt given twice (first at line %d)", NLINES + 6, NLINES + 2);
+    expect_error(t, want);
+    free(t);
+    t = scenario_text(0, NULL, "[run]\nrtol = 1e-8\n[engine.reference]\nrtol = 1e-9\n");
+    snprintf(want, sizeof want, "s.ini:%d: engine.reference.rtol given twice (first at line %d)", NLINES + 4,
+             NLINES + 2);
+    expect_error(t, want);
+    free(t);
+    t = scenario_text(0, NULL, "[engine.ode-forced]\ndt = 1e-4\n[engine.ode-native]\ndt = 1e-4\n");
+    wb_desc d;
+    wb_error err = {{0}};
+    assert_int_equal(wb_scenario_parse("s.ini", t, strlen(t), NULL, 0, &d, &err), WB_OK);
+    assert_int_equal(d.nsettings, 2);
+    free(t);
+
+    static const struct { const char *json, *want; } bad[] = {
+        {"{\"settings\": {\"ode-native-fixed\": {\"kp\": 1, \"kd\": 2, \"kp\": 3}}}",
+         "settings.ode-native-fixed.kp given twice"},
+        {"{\"settings\": {\"ode-native-fixed\": {\"kp\": 1}, \"ode-native-fixed\": {\"kd\": 2}}}",
+         "settings.ode-native-fixed given twice"},
+        {"{\"settings\": {\"ode-native-fixed\": {\"kp\": 1}}, \"settings\": {\"ode-native-fixed\": {\"kp\": 2}}}",
+         "\"settings\" given twice"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        wb_desc before = wb_desc_default(), after = before;
+        const char *p = settings_file(bad[i].json);
+        const int rc = wb_settings_load(p, &after, &err);
+        unlink(p);
+        if (rc != WB_ERR_INPUT || !strstr(err.msg, p) || !strstr(err.msg, bad[i].want))
+            fail_msg("%s: rc %d, '%s'", bad[i].json, rc, err.msg);
+        assert_int_equal(after.nsettings, before.nsettings);
+    }
+}
+
+/* walkbench dump writes each engine key once, with the value that wins
+ * (it once wrote every value given, which the file then refused or read
+ * as the last): a --param over the same key of a --set. */
+static void dump_writes_an_engine_key_once(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/wb_test_dump_twice_XXXXXX";
+    const int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    const char *argv[] = {"walkbench", "dump", WB_SCENARIO_DIR "/table1.ini", "--set", "engine.reference.rtol=1e-7",
+                          "--param", "reference.rtol=1e-8", NULL};
+    char err[1024];
+    assert_int_equal(run_cli(argv, path, err, sizeof err), 0);
+    char *text = wb_read_file(path, NULL);
+    assert_non_null(text);
+    int n = 0;
+    for (const char *at = text; (at = strstr(at, "\nrtol = ")); ++at) ++n;
+    assert_int_equal(n, 1);
+    assert_non_null(strstr(text, "\nrtol = 1e-8\n"));
+    wb_desc d;
+    wb_error why = {{0}};
+    assert_int_equal(wb_scenario_load(path, NULL, 0, &d, &why), WB_OK);
+    assert_int_equal(d.nsettings, 1);
+    assert_string_equal(d.settings[0].value, "1e-8");
+    free(text);
+    unlink(path);
+}
+
+/* ---- numbers: decimal, for reals as for whole numbers --------------------------- */
+
+/* A real key reads decimal only, as a whole-number key does: strtod alone
+ * took 0x10 for 16 and 0x1p-20 for 2^-20.  Engine parameters and the
+ * command line's numbers read them so too. */
+static void reals_are_decimal(void **state)
+{
+    (void)state;
+    struct { const char *line, *with, *want; } cases[] = {
+        {"k = 1e6", "k = 0x10", "contact.k = '0x10' is not a decimal number"},
+        {"m = 1", "m = 0x1p0", "model.m = '0x1p0' is not a decimal number"},
+        {"m = 1", "m = -0X1", "model.m = '-0X1' is not a decimal number"},
+    };
+    char want[64];
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        const int at = line_of(cases[i].line);
+        char *text = scenario_text(at, cases[i].with, NULL);
+        snprintf(want, sizeof want, "s.ini:%d: ", at);
+        expect_error(text, want);
+        expect_error(text, cases[i].want);
+        free(text);
+    }
+    /* a whole-number key, as before */
+    char *t = scenario_text(0, NULL, "[run]\nsteps = 0x10\n");
+    expect_error(t, "run.steps = '0x10' is not a whole number");
+    free(t);
+    /* what decimal numbers look like still reads: signs, exponents, a point */
+    wb_desc d;
+    wb_error err = {{0}};
+    t = scenario_text(line_of("m = 1"), "m = +1.5e0", NULL);
+    assert_int_equal(wb_scenario_parse("s.ini", t, strlen(t), NULL, 0, &d, &err), WB_OK);
+    assert_true(d.leg[0].m == 1.5);
+    free(t);
+    t = scenario_text(line_of("x0 = 0"), "x0 = -.5E-1", NULL);
+    assert_int_equal(wb_scenario_parse("s.ini", t, strlen(t), NULL, 0, &d, &err), WB_OK);
+    assert_true(d.init.x0 == -0.05); /* strtod's nearest double to -0.05, as the literal's */
+    free(t);
+    /* an engine parameter: refused when the engine resolves it */
+    t = scenario_text(0, NULL, "[engine.reference]\nrtol = 0x1p-20\n");
+    assert_int_equal(wb_scenario_parse("s.ini", t, strlen(t), NULL, 0, &d, &err), WB_OK);
+    wb_params p;
+    assert_int_equal(wb_params_resolve(wb_engine_find("reference"), &d, &p, &err), WB_ERR_INPUT);
+    snprintf(want, sizeof want, "s.ini:%d: reference.rtol = 0x1p-20", NLINES + 2);
+    assert_non_null(strstr(err.msg, want));
+    free(t);
+    /* the command line's */
+    char buf[1024];
+    const char *argv[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--time", "0x1", NULL};
+    assert_int_equal(run_cli(argv, NULL, buf, sizeof buf), 2);
+    assert_non_null(strstr(buf, "--time 0x1: expected a number"));
+}
+
+/* ---- one rule for every file read ----------------------------------------------- */
+
+/* A regular file of at most 16 MiB, else the reason, the system's where
+ * it has one, with exit status 2, in bounded time: a directory as
+ * scenario once said "read error", a FIFO waited for a writer for ever,
+ * --settings /dev/zero grew by 400 MB/s, a settings file of 17 MiB was
+ * read whole before it was found not to be JSON. */
+static void every_file_read_by_one_rule(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_files_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char fifo[600], big[600], err[2048];
+    snprintf(fifo, sizeof fifo, "%s/fifo.ini", dir);
+    snprintf(big, sizeof big, "%s/big.json", dir);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    const int fd = open(big, O_WRONLY | O_CREAT, 0600);
+    assert_true(fd >= 0);
+    assert_int_equal(ftruncate(fd, (off_t)17 << 20), 0); /* sparse: no 17 MiB written */
+    close(fd);
+    static const struct { const char *what; int scenario; const char *want; } cases[] = {
+        {"dir", 1, "cannot read: Is a directory"},
+        {"fifo", 1, "cannot read: a FIFO, not a regular file"},
+        {"big", 1, "larger than 16 MiB: not a scenario"},
+        {"dir", 0, "cannot read: Is a directory"},
+        {"fifo", 0, "cannot read: a FIFO, not a regular file"},
+        {"big", 0, "larger than 16 MiB: not a settings file"},
+        {"/dev/zero", 0, "/dev/zero: cannot read: a character device, not a regular file"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        const char *w = cases[i].what;
+        const char *file = !strcmp(w, "dir") ? dir : !strcmp(w, "fifo") ? fifo : !strcmp(w, "big") ? big : w;
+        const char *run[] = {"walkbench", "run", file, NULL};
+        const char *set[] = {"walkbench", "run", WB_SCENARIO_DIR "/table1.ini", "--settings", file, NULL};
+        /* 30 s: what used to wait or read for ever is ended by then */
+        const int rc = run_cli_within(cases[i].scenario ? run : set, NULL, err, sizeof err, 30);
+        if (rc != 2 || !strstr(err, file) || !strstr(err, cases[i].want))
+            fail_msg("%s %s: exit %d, said: %s", cases[i].scenario ? "scenario" : "--settings", file, rc, err);
+    }
+    unlink(fifo);
+    unlink(big);
+    rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -574,6 +772,10 @@ int main(void)
         cmocka_unit_test(key_list_from_the_table),
         cmocka_unit_test(cli_rejects_bad_input),
         cmocka_unit_test(settings_file_adds_engine_settings),
+        cmocka_unit_test(engine_key_given_twice),
+        cmocka_unit_test(dump_writes_an_engine_key_once),
+        cmocka_unit_test(reals_are_decimal),
+        cmocka_unit_test(every_file_read_by_one_rule),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -5,8 +5,10 @@
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include "engines.h"
 #include "sweep.h"
 
 static double point_length(const cJSON *j, int i)
@@ -150,6 +152,47 @@ static void bad_arguments(void **state)
     assert_int_equal(run_cli(a3, NULL, err, sizeof err), 2);
 }
 
+/* --vary of a key twice, or of a parameter of an engine the sweep does
+ * not run, is refused before any point runs, naming it, and nothing is
+ * written: the first gave a table whose first column was never run, the
+ * second identical rows without comment.  [run] rtol is the reference's
+ * rtol (one key under two names); a value the engine's parameter refuses
+ * and a number in hexadecimal are refused likewise.  The sweep that would
+ * run is two points of three steps. */
+static void vary_refused_before_any_run(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_vary_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char out[600], err[4096];
+    snprintf(out, sizeof out, "%s/out", dir);
+    static const struct { const char *engine, *v1, *v2, *want; } bad[] = {
+        {"reference", "model.gamma=0.01:0.02:0.01", "model.gamma=0.015:0.025:0.01", "--vary model.gamma given twice"},
+        {"reference", "run.rtol=1e-8:2e-8:1e-8", "engine.reference.rtol=1e-9:2e-9:1e-9",
+         "--vary engine.reference.rtol: varied twice (as run.rtol too)"},
+        {"reference", "engine.ode-native.dt=1e-4:2e-4:1e-4", NULL,
+         "--vary engine.ode-native.dt: a parameter of ode-native, which this sweep does not run (it runs reference)"},
+        {"ode-forced", "run.rtol=1e-8:2e-8:1e-8", NULL, "--vary run.rtol: a parameter of reference, which this sweep "
+                                                        "does not run (it runs ode-forced)"},
+        {"reference", "engine.reference.rtol=-1:1:2", NULL, "reference.rtol = -1: expected a number from"},
+        {"reference", "model.gamma=0x1:0x2:1", NULL, "--vary model.gamma=0x1:0x2:1: FROM, TO and STEP must be"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        if (!wb_engine_find(bad[i].engine)) continue; /* a build without ODE: its case is the reference's above */
+        const char *a[] = {"walkbench", "sweep", WB_SCENARIO_DIR "/table1.ini", "--engine", bad[i].engine, "--steps",
+                           "3", "--discard", "1", "--out", out, "--vary", bad[i].v1, bad[i].v2 ? "--vary" : NULL,
+                           bad[i].v2, NULL};
+        const int rc = run_cli_within(a, NULL, err, sizeof err, 300);
+        struct stat st;
+        const int wrote = stat(out, &st) == 0;
+        if (wrote) remove_tree(out);
+        if (rc != 2 || wrote || !strstr(err, bad[i].want))
+            fail_msg("--vary %s%s%s: exit %d, %s, said: %s", bad[i].v1, bad[i].v2 ? " --vary " : "",
+                     bad[i].v2 ? bad[i].v2 : "", rc, wrote ? "wrote its folder" : "wrote nothing", err);
+    }
+    rmdir(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -162,6 +205,7 @@ int main(void)
 #endif
         cmocka_unit_test(grid_size_does_not_wrap),
         cmocka_unit_test(bad_arguments),
+        cmocka_unit_test(vary_refused_before_any_run),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

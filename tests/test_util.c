@@ -10,6 +10,7 @@
 #include <fcntl.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -87,11 +88,25 @@ double energy_excursion(const wb_desc *d, const wb_engine_ops *e, double dt, dou
 
 int run_cli(const char *const argv[], const char *stdout_path, char *errbuf, size_t errlen)
 {
+    return run_cli_within(argv, stdout_path, errbuf, errlen, 0);
+}
+
+int run_cli_within(const char *const argv[], const char *stdout_path, char *errbuf, size_t errlen, int seconds)
+{
     char errpath[] = "/tmp/wb_test_err_XXXXXX";
     const int fd = mkstemp(errpath);
     assert_true(fd >= 0);
     const pid_t pid = fork();
     if (pid == 0) {
+        if (seconds > 0) {
+            alarm((unsigned)seconds); /* kept across exec: SIGALRM ends it */
+#if !defined(__SANITIZE_ADDRESS__)
+            /* and a command that reads without end stops at 1 GiB (not
+             * under AddressSanitizer, whose shadow memory is larger) */
+            const struct rlimit as = {(rlim_t)1 << 30, (rlim_t)1 << 30};
+            setrlimit(RLIMIT_AS, &as);
+#endif
+        }
         dup2(fd, 2);
         const int out = open(stdout_path ? stdout_path : "/dev/null", O_WRONLY | O_CREAT | O_TRUNC, 0644);
         dup2(out, 1);

@@ -82,6 +82,13 @@ void fixed_spring_documented_failure(const wb_engine_ops *e);
  * its exit status (-1 if it did not exit). */
 int run_cli(const char *const argv[], const char *stdout_path, char *errbuf, size_t errlen);
 
+/* run_cli for at most `seconds` of wall time (0: no limit): a command
+ * still running then is ended by SIGALRM, and the status is -1; its
+ * address space is limited to 1 GiB (but under AddressSanitizer), so that
+ * one that reads without end fails instead of filling the memory.  For
+ * what must end in bounded time (a FIFO, /dev/zero). */
+int run_cli_within(const char *const argv[], const char *stdout_path, char *errbuf, size_t errlen, int seconds);
+
 /* The file at path parsed as JSON (caller frees with cJSON_Delete); fails
  * the test if it cannot be read or is not JSON. */
 struct cJSON *read_json(const char *path);
