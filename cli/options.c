@@ -300,7 +300,7 @@ static const char *nearest(const cli_command *c, const char *name)
     for (int i = 0; i <= O_NOPT; ++i) {
         const char *cand = i < O_NOPT ? OPTS[i].name : "help";
         if (i < O_NOPT && !(c->options & OPTS[i].bit)) continue;
-        if (strlen(name) >= 2 && !strncmp(cand, name, strlen(name))) prefix_of = cand, prefixes++;
+        if (*name && !strncmp(cand, name, strlen(name))) prefix_of = cand, prefixes++;
         const int d = distance(name, cand);
         if (d <= best_d && (!best || d < best_d)) best = cand, best_d = d;
     }

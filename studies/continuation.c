@@ -170,6 +170,8 @@ int wb_continue(const wb_cont_plan *p, wb_cont_result *r, wb_error *err)
     wb_fixedpoint prev, cur;
     int have = 0, stop = 0;
     double vprev = 0;
+    const int check = wb_vary_check(&p->vary, 1, p->engine, err);
+    if (check != WB_OK) return check;
     for (int i = 0; i < p->vary.n && !stop; ++i) {
         const double v = p->vary.from + i * p->vary.step;
         int rc = solve_at(p, v, have ? prev.s : NULL, &cur, err);

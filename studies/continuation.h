@@ -109,8 +109,9 @@ typedef struct wb_cont_result {
  *  fixed point the next starts again from the description's state (walked
  *  40 steps); no bifurcation is looked for across such a gap, nor between
  *  two values whose orbits differ in least period.  Returns WB_OK, or
- *  wb_fp_solve's error (a value that makes the description invalid:
- *  WB_ERR_INPUT, naming it). */
+ *  WB_ERR_INPUT before any solve for a parameter of an engine other than
+ *  p->engine (wb_vary_check), or wb_fp_solve's error (a value that makes
+ *  the description invalid: WB_ERR_INPUT, naming it). */
 int wb_continue(const wb_cont_plan *p, wb_cont_result *r, wb_error *err);
 
 #ifdef __cplusplus

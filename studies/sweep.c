@@ -366,26 +366,22 @@ static cJSON *sweep_failed(void *user, int chain, int i, int sig)
     return record(c, &m);
 }
 
-/* The varied keys vary what runs: no key twice (an engine's parameter by
- * engine and name, [run] rtol being the reference's), no parameter of an
- * engine other than the one run, which would give every point the same
- * result. */
-static int check_vary(const wb_sweep_plan *p, wb_error *err)
+int wb_vary_check(const wb_vary *vary, int n, const wb_engine_ops *e, wb_error *err)
 {
-    for (int k = 0; k < p->nvary; ++k) {
+    for (int k = 0; k < n; ++k) {
         char engine[64], other[64];
         const char *param = NULL, *param2 = NULL;
-        const int eng = wb_scenario_engine_key(p->vary[k].key, engine, sizeof engine, &param);
-        if (eng && strcmp(engine, p->engine->name) != 0)
-            return wb_fail(err, WB_ERR_INPUT, "--vary %s: a parameter of %s, which this sweep does not run (it runs "
-                           "%s): every point would be the same", p->vary[k].key, engine, p->engine->name);
+        const int eng = wb_scenario_engine_key(vary[k].key, engine, sizeof engine, &param);
+        if (eng && strcmp(engine, e->name) != 0)
+            return wb_fail(err, WB_ERR_INPUT, "%s: a parameter of %s, which is not the engine run (%s): "
+                           "every point would be the same", vary[k].key, engine, e->name);
         for (int j = 0; j < k; ++j) {
-            const int eng2 = wb_scenario_engine_key(p->vary[j].key, other, sizeof other, &param2);
+            const int eng2 = wb_scenario_engine_key(vary[j].key, other, sizeof other, &param2);
             const int same = eng && eng2 ? !strcmp(engine, other) && !strcmp(param, param2)
-                           : !eng && !eng2 && !strcmp(p->vary[k].key, p->vary[j].key);
+                           : !eng && !eng2 && !strcmp(vary[k].key, vary[j].key);
             if (same)
-                return wb_fail(err, WB_ERR_INPUT, "--vary %s: varied twice (as %s too): one key, one range",
-                               p->vary[k].key, p->vary[j].key);
+                return wb_fail(err, WB_ERR_INPUT, "%s: varied twice (as %s too): one key, one range",
+                               vary[k].key, vary[j].key);
         }
     }
     return WB_OK;
@@ -394,7 +390,9 @@ static int check_vary(const wb_sweep_plan *p, wb_error *err)
 int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
 {
     const int n = wb_sweep_size(p);
-    if (check_vary(p, err) != WB_OK) return WB_ERR_INPUT;
+    wb_error bad = {{0}};
+    if (wb_vary_check(p->vary, p->nvary, p->engine, &bad) != WB_OK)
+        return wb_fail(err, WB_ERR_INPUT, "--vary %s", bad.msg);
     for (int idx = 0; idx < n; ++idx) { /* every point valid before any run */
         wb_desc d;
         wb_error why = {{0}};

@@ -29,8 +29,16 @@ typedef struct wb_vary {
     int n;            /**< number of values, from..to inclusive */
 } wb_vary;
 
-/** Parses "section.key=FROM:TO:STEP"; WB_ERR_INPUT with a message naming it. */
+/** Parses "section.key=FROM:TO:STEP" (decimal numbers: wb_number_parse);
+ *  WB_ERR_INPUT with a message naming it. */
 int wb_vary_parse(const char *text, wb_vary *v, wb_error *err);
+
+/** Checks that the n varied keys vary what engine e runs: no key twice
+ *  (an engine's parameter by engine and name, [run] rtol being
+ *  engine.reference.rtol), no parameter of an engine other than e, which
+ *  would give every point the same result.  WB_OK, or WB_ERR_INPUT with a
+ *  message beginning with the key. */
+int wb_vary_check(const wb_vary *vary, int n, const wb_engine_ops *e, wb_error *err);
 
 /** One grid point's result. */
 typedef struct wb_sweep_point {

@@ -701,7 +701,9 @@ static void bad_input_is_a_clear_error(void **state)
  * 'none' beside others, a variant twice -- each exit status 2 naming it,
  * nothing written (it once ran the whole calibration, exit 0, and noted
  * "Not held out" in calibrate.md).  The calibration that would run is
- * one evaluation of 0.2 s, so that the test stays short either way. */
+ * one evaluation of 1.5 s runs (the fewest in which the reference walks
+ * both tables' two complete steps), so that the test stays short either
+ * way. */
 static void heldout_checked_before_any_work(void **state)
 {
     (void)state;
@@ -722,7 +724,7 @@ static void heldout_checked_before_any_work(void **state)
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
         const char *a[] = {"walkbench", "calibrate", "--engine", "ode-native-fixed", "--max-evals", "1", "--time",
-                           "0.2", "--out", out, "--heldout", bad[i].h1, bad[i].h2 ? "--heldout" : NULL, bad[i].h2,
+                           "1.5", "--out", out, "--heldout", bad[i].h1, bad[i].h2 ? "--heldout" : NULL, bad[i].h2,
                            NULL};
         const int rc = run_cli_within(a, NULL, buf, sizeof buf, 300);
         struct stat st;

@@ -171,11 +171,11 @@ static void vary_refused_before_any_run(void **state)
         {"reference", "run.rtol=1e-8:2e-8:1e-8", "engine.reference.rtol=1e-9:2e-9:1e-9",
          "--vary engine.reference.rtol: varied twice (as run.rtol too)"},
         {"reference", "engine.ode-native.dt=1e-4:2e-4:1e-4", NULL,
-         "--vary engine.ode-native.dt: a parameter of ode-native, which this sweep does not run (it runs reference)"},
-        {"ode-forced", "run.rtol=1e-8:2e-8:1e-8", NULL, "--vary run.rtol: a parameter of reference, which this sweep "
-                                                        "does not run (it runs ode-forced)"},
+         "--vary engine.ode-native.dt: a parameter of ode-native, which is not the engine run (reference)"},
+        {"ode-forced", "run.rtol=1e-8:2e-8:1e-8", NULL,
+         "--vary run.rtol: a parameter of reference, which is not the engine run (ode-forced)"},
         {"reference", "engine.reference.rtol=-1:1:2", NULL, "reference.rtol = -1: expected a number from"},
-        {"reference", "model.gamma=0x1:0x2:1", NULL, "--vary model.gamma=0x1:0x2:1: FROM, TO and STEP must be"},
+        {"reference", "model.gamma=0x0:0x0:1", NULL, "--vary model.gamma=0x0:0x0:1: FROM, TO and STEP must be"},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
         if (!wb_engine_find(bad[i].engine)) continue; /* a build without ODE: its case is the reference's above */
@@ -190,6 +190,12 @@ static void vary_refused_before_any_run(void **state)
             fail_msg("--vary %s%s%s: exit %d, %s, said: %s", bad[i].v1, bad[i].v2 ? " --vary " : "",
                      bad[i].v2 ? bad[i].v2 : "", rc, wrote ? "wrote its folder" : "wrote nothing", err);
     }
+    /* fixedpoint's continuation likewise */
+    const char *fp[] = {"walkbench", "fixedpoint", WB_SCENARIO_DIR "/table1.ini", "--vary",
+                        "engine.ode-native.dt=1e-4:2e-4:1e-4", NULL};
+    assert_int_equal(run_cli_within(fp, NULL, err, sizeof err, 300), 2);
+    assert_non_null(strstr(err, "walkbench fixedpoint: --vary engine.ode-native.dt: a parameter of ode-native, "
+                                "which is not the engine run (reference)"));
     rmdir(dir);
 }
 
