@@ -104,6 +104,10 @@ static const opt_def OPTS[O_NOPT] = {
      "no held-out validation; default model.gamma=0.01, model.gamma=0.04,\n"
      "contact.k=0.5e6, contact.k=1.5e6)",
      .count = AT(nheldout), .dup = D_ITEM, .alone = "none"},
+    {O_UNIT_TIMEOUT, "unit-timeout", "S", K_REAL, 0, 1e7, AT(unit_timeout),
+     "wall-clock seconds one unit of work (a run, a sweep's point, a paper study) may take;\n"
+     "past it the unit is stopped and reported as having no result, and --resume computes it\n"
+     "again (0: no limit; the default is far above what any normal unit takes)"},
 };
 #pragma GCC diagnostic pop
 
