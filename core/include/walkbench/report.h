@@ -85,8 +85,10 @@ int wb_write_text(const char *path, const char *text, wb_error *err);
 #define WB_INPUT_MAX ((size_t)16 << 20)
 
 /** The most a file walkbench wrote itself may hold when it reads it back
- *  [bytes]: a journal (a default bench's is ~150 MB, its runs' trajectories
- *  included), a worker's result, a figure (4 GiB, or what size_t holds). */
+ *  [bytes]: a journal (a bench's keeps about 0.5 MB per run at a
+ *  documented dt, docs/resume.md: some 40 runs of the default bench are
+ *  ~20 MB, past WB_INPUT_MAX), a worker's result, a figure (4 GiB, or
+ *  what size_t holds). */
 #define WB_OUTPUT_MAX ((size_t)(SIZE_MAX / 2 > (4ull << 30) ? (4ull << 30) : SIZE_MAX / 2))
 
 /** The one rule for every file walkbench reads: the whole of the file at
