@@ -29,8 +29,16 @@ typedef struct wb_vary {
     int n;            /**< number of values, from..to inclusive */
 } wb_vary;
 
-/** Parses "section.key=FROM:TO:STEP"; WB_ERR_INPUT with a message naming it. */
+/** Parses "section.key=FROM:TO:STEP" (decimal numbers: wb_number_parse);
+ *  WB_ERR_INPUT with a message naming it. */
 int wb_vary_parse(const char *text, wb_vary *v, wb_error *err);
+
+/** Checks that the n varied keys vary what engine e runs: no key twice
+ *  (an engine's parameter by engine and name, [run] rtol being
+ *  engine.reference.rtol), no parameter of an engine other than e, which
+ *  would give every point the same result.  WB_OK, or WB_ERR_INPUT with a
+ *  message beginning with the key. */
+int wb_vary_check(const wb_vary *vary, int n, const wb_engine_ops *e, wb_error *err);
 
 /** One grid point's result. */
 typedef struct wb_sweep_point {
@@ -92,8 +100,10 @@ void wb_sweep_mpi_end(void);
 int wb_sweep_size(const wb_sweep_plan *p);
 
 /** Runs the grid into points[wb_sweep_size(p)], in grid order (the first
- *  varied key fastest).  Returns WB_OK, or an error (a varied value that
- *  makes the scenario invalid: WB_ERR_INPUT, naming it; --resume against
+ *  varied key fastest).  Returns WB_OK, or an error (before any run,
+ *  WB_ERR_INPUT naming it: a key varied twice, a parameter of an engine
+ *  other than p->engine, a varied value that makes the scenario or the
+ *  engine's parameters invalid; --resume against
  *  another plan: WB_ERR_INPUT, naming what differs; a stop request before
  *  the end: WB_ERR_STOPPED, saying what is kept; points the tool lost:
  *  WB_ERR_LOST, every other point in points and those marked lost).  A continuation chain
