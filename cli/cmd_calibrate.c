@@ -8,7 +8,9 @@
 
 #include "calibrate.h"
 #include "cli_common.h"
+#include "stop.h"
 #include "commands.h"
+#include "walkbench/fields.h"
 #include "walkbench/report.h"
 
 /* --weights' "KEY=W,KEY=W,..." over *w (keys length, period, normal,
@@ -36,9 +38,8 @@ static int parse_weights(const char *text, wb_calib_weights *w, wb_error *err)
             for (int i = 0; i < 5; ++i)
                 if (!strcmp(item, keys[i])) k = i;
         }
-        char *num_end = NULL;
-        const double v = eq ? strtod(eq + 1, &num_end) : NAN;
-        if (k < 0 || !eq || num_end == eq + 1 || *num_end || !isfinite(v) || v < 0 || (k == 4 && !(v > 0)))
+        double v = NAN;
+        if (k < 0 || !eq || wb_number_parse(eq + 1, &v) != WB_NUMBER_OK || v < 0 || (k == 4 && !(v > 0)))
             return wb_fail(err, WB_ERR_INPUT,
                            "--weights: '%.*s': expected KEY=W with KEY one of length, period, normal, friction "
                            "(W >= 0) or fall (W > 0)", (int)n, p);
@@ -86,7 +87,8 @@ static int run(const cli_command *c, cli_args *a)
     wb_calib_plan plan = {.engine = e, .fit_names = scen, .nfit = nscen, .weights = wb_calib_weights_default(),
                           .bounds = a->bounds, .nbounds = a->nbounds, .opts = wb_calib_opts_default(),
                           .jobs = cli_jobs(a), .time = (a->given & O_TIME) ? a->time : 0.0,
-                          .progress = isatty(STDERR_FILENO) ? 2 : 1};
+                          .progress = isatty(STDERR_FILENO) ? 2 : 1,
+                          .unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT)};
     if (a->weights && parse_weights(a->weights, &plan.weights, &err) != WB_OK) {
         fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
         return EXIT_INPUT;
@@ -110,6 +112,14 @@ static int run(const cli_command *c, cli_args *a)
         }
     }
     plan.fit = descs;
+    /* every --heldout a variant of the first scenario before any work (or
+     * the output folder) */
+    for (int i = 0; !plan.no_heldout && i < plan.nheldout; ++i)
+        if (wb_calib_heldout_check(&descs[0], plan.heldout[i], &err) != WB_OK) {
+            fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
+            free(descs);
+            return EXIT_INPUT;
+        }
     const char *out = a->out ? a->out : "calibrate-out";
     if (wb_mkdirs(out, &err) != WB_OK) {
         fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
@@ -118,7 +128,11 @@ static int run(const cli_command *c, cli_args *a)
     }
     plan.workdir = out;
     wb_calib_result r;
+    cli_stoppable(); /* SIGINT, SIGTERM: the pool ends its workers and removes its folder */
     int rc = wb_calib_run(&plan, &r, &err);
+    if (rc != WB_OK && wb_stop_requested())
+        rc = wb_fail(&err, WB_ERR_STOPPED, "stopped by %s; calibrate keeps nothing (it does not resume)",
+                     wb_stop_name(wb_stop_requested()));
     if (rc != WB_OK) {
         fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
         free(descs);
@@ -176,6 +190,6 @@ const cli_command cli_cmd_calibrate = {
         "Exit status 0 when the calibration ran; 2 for bad arguments (an engine without a fixed native mode,\n"
         "bad bounds); 1 when it failed.\n",
     .options = O_ENGINE | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_WEIGHTS |
-               O_BOUNDS | O_EVALS | O_OPTIMIZER | O_HELDOUT,
+               O_BOUNDS | O_EVALS | O_OPTIMIZER | O_HELDOUT | O_UNIT_TIMEOUT,
     .run = run,
 };

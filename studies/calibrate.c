@@ -14,6 +14,7 @@
 #include "walkbench/reference.h"
 #include "walkbench/adapter.h"
 #include "walkbench/fields.h"
+#include "walkbench/report.h"
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"
 
@@ -97,6 +98,8 @@ typedef struct batch {
     const wb_engine_ops *const *engines;
     double time;
     wb_calib_figures *out;
+    int lost;      /* the first run the tool lost, -1: none */
+    char why[200]; /* ... and why */
 } batch;
 
 static int batch_work(void *user, int k, const char *path)
@@ -104,37 +107,45 @@ static int batch_work(void *user, int k, const char *path)
     const batch *b = user;
     wb_calib_figures f;
     run_figures(&b->descs[k], b->engines[k], b->time, &f);
-    FILE *fp = fopen(path, "wb");
-    if (!fp) return -1;
-    const int ok = fwrite(&f, sizeof f, 1, fp) == 1;
-    return (fclose(fp) == 0 && ok) ? 0 : -1;
+    wb_error err = {{0}};
+    if (wb_write_data(path, &f, sizeof f, &err) == WB_OK) return 0;
+    fprintf(stderr, "walkbench calibrate: %s\n", err.msg);
+    return -1;
 }
 
-static void batch_collect(void *user, int k, const char *path, int ok, int sig)
+static void batch_collect(void *user, int k, const char *path, const wb_pool_end *end)
 {
     batch *b = user;
     wb_calib_figures *f = &b->out[k];
-    FILE *fp = ok ? fopen(path, "rb") : NULL;
-    if (fp && fread(f, sizeof *f, 1, fp) == 1) {
-        fclose(fp);
+    char *file = NULL;
+    size_t len = 0;
+    if (end->ok && wb_read_input(path, WB_OUTPUT_MAX, "a worker's result", &file, &len, NULL) == WB_OK &&
+        len == sizeof *f) {
+        memcpy(f, file, sizeof *f);
+        free(file);
         return;
     }
-    if (fp) fclose(fp);
-    memset(f, 0, sizeof *f);
-    f->L = f->T = f->N = f->F = f->fall_time = NAN;
-    f->verdict = WB_CAL_ERROR; /* the engine took its worker down: a verdict, not a crash of ours */
-    if (sig) snprintf(f->why, sizeof f->why, "the run crashed (signal %d)", sig);
-    else snprintf(f->why, sizeof f->why, "the run's worker failed");
+    free(file);
+    /* lost by the tool (its worker killed, failed or timed out): not a
+     * verdict on the settings; the calibration stops (run_batch) */
+    if (b->lost < 0) {
+        b->lost = k;
+        wb_pool_why(end, b->why, sizeof b->why);
+    }
 }
 
 static int run_batch(const wb_calib_plan *p, const wb_desc *descs, const wb_engine_ops *const *engines, int n,
                      wb_calib_figures *out, wb_error *err)
 {
-    batch b = {descs, engines, p->time, out};
+    batch b = {descs, engines, p->time, out, -1, ""};
     const int workers = p->jobs < n ? p->jobs : n;
     const wb_pool_spec spec = {.n = n, .workers = workers, .tmpdir_parent = p->workdir, .progress = 0,
-                               .what = "runs", .work = batch_work, .collect = batch_collect, .user = &b};
-    return wb_pool_run(&spec, err);
+                               .what = "runs", .work = batch_work, .collect = batch_collect, .user = &b,
+                               .timeout = p->unit_timeout};
+    const int rc = wb_pool_run(&spec, err);
+    if (rc != WB_OK || b.lost < 0) return rc;
+    return wb_fail(err, WB_ERR_LOST, "the run of %.200s on %s has no result (%s): a failure of walkbench or of this "
+                   "machine, not of the settings", descs[b.lost].name, engines[b.lost]->name, b.why);
 }
 
 /* d with the fitted parameters at values (the static penetration's, i.e.
@@ -191,28 +202,63 @@ static int settle(const wb_engine_ops *ref, wb_desc *d, char *why, size_t len)
     return ok ? 0 : -1;
 }
 
+/* Held-out variant "section.key=value": a real scenario key (its field
+ * f, section, key) and the value it goes to.  0, or -1 with why. */
+static int heldout_parse(const char *variant, const wb_field **f, char section[64], char key[64], double *target,
+                         char *why, size_t len)
+{
+    const char *dot = strchr(variant, '.'), *eq = strchr(variant, '=');
+    *f = NULL;
+    if (dot && eq && dot < eq && (size_t)(dot - variant) < 64 && (size_t)(eq - dot - 1) < 64) {
+        snprintf(section, 64, "%.*s", (int)(dot - variant), variant);
+        snprintf(key, 64, "%.*s", (int)(eq - dot - 1), dot + 1);
+        *f = wb_field_find(section, key);
+    }
+    if (!dot || !eq || dot > eq)
+        snprintf(why, len, "%s: expected SECTION.KEY=NUMBER", variant);
+    else if (!*f)
+        snprintf(why, len, "%s: no scenario key %.*s ('walkbench keys' lists them)", variant, (int)(eq - variant),
+                 variant);
+    else if ((*f)->type != WB_FIELD_REAL)
+        snprintf(why, len, "%s: %s.%s is not a real key (a variant is reached by continuation)", variant, section,
+                 key);
+    else if (wb_number_parse(eq + 1, target) != WB_NUMBER_OK)
+        snprintf(why, len, "%s: '%s' is not a decimal number", variant, eq + 1);
+    else
+        return 0;
+    return -1;
+}
+
+int wb_calib_heldout_check(const wb_desc *base, const char *variant, wb_error *err)
+{
+    const wb_field *f = NULL;
+    char section[64], key[64], why[WB_ERROR_LEN - 64];
+    double target = NAN;
+    if (heldout_parse(variant, &f, section, key, &target, why, sizeof why) != 0)
+        return wb_fail(err, WB_ERR_INPUT, "--heldout %s", why);
+    wb_desc d = *base;
+    wb_error bad = {{0}};
+    if (wb_scenario_override(&d, variant, &bad) != WB_OK) {
+        /* its message begins "override VARIANT: " */
+        const size_t n = strlen("override ");
+        const char *msg = strncmp(bad.msg, "override ", n) ? bad.msg : bad.msg + n;
+        return wb_fail(err, WB_ERR_INPUT, "--heldout %s", msg);
+    }
+    return WB_OK;
+}
+
 /* The variant "section.key=value" of base from a settled state: the
  * reference's gait on base, continued to the value in steps of at most
  * SETTLE_STEP of the key's change relative to its base value, settled at
- * each.  0, or -1 with why (an invalid variant, or the reference falls on
- * the way). */
+ * each.  0, or -1 with why (the reference falls on the way; the variant
+ * itself is checked before any work, wb_calib_heldout_check). */
 static int heldout_desc(const wb_engine_ops *ref, const wb_desc *base, const char *variant, wb_desc *out, char *why,
                         size_t len)
 {
     char section[64], key[64];
-    const char *dot = strchr(variant, '.'), *eq = strchr(variant, '=');
     const wb_field *f = NULL;
-    char *end = NULL;
-    const double target = eq ? strtod(eq + 1, &end) : NAN;
-    if (dot && eq && dot < eq && (size_t)(dot - variant) < sizeof section && (size_t)(eq - dot - 1) < sizeof key) {
-        snprintf(section, sizeof section, "%.*s", (int)(dot - variant), variant);
-        snprintf(key, sizeof key, "%.*s", (int)(eq - dot - 1), dot + 1);
-        f = wb_field_find(section, key);
-    }
-    if (!f || !end || *end || !isfinite(target)) {
-        snprintf(why, len, "%s: expected SECTION.KEY=NUMBER of a scenario key", variant);
-        return -1;
-    }
+    double target = NAN;
+    if (heldout_parse(variant, &f, section, key, &target, why, len) != 0) return -1;
     wb_desc d = *base;
     const double from = wb_field_get(f, base);
     const double rel = from != 0 ? fabs(target - from) / fabs(from) : 1.0;
@@ -378,6 +424,9 @@ int wb_calib_run(const wb_calib_plan *p, wb_calib_result *r, wb_error *err)
     if (p->opts.max_evals < 1 || !(p->opts.xtol > 0) || !(p->opts.step > 0) || !(p->opts.ftol >= 0) ||
         (unsigned)p->opts.method >= WB_CALIB_NMETHODS)
         return wb_fail(err, WB_ERR_INPUT, "calibrate: bad optimizer options");
+    /* every held-out variant is one before any work */
+    for (int i = 0; !p->no_heldout && i < p->nheldout; ++i)
+        if (wb_calib_heldout_check(&p->fit[0], p->heldout[i], err) != WB_OK) return WB_ERR_INPUT;
     /* every scenario resolves for the engine (its settings checked); the
      * start: a setting of fit[0] where given, else the static penetration's */
     for (int i = 0; i < p->nfit; ++i) {

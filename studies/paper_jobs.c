@@ -21,6 +21,7 @@
 #include "engines.h"
 #include "jpool.h"
 #include "walkbench/reference.h"
+#include "walkbench/report.h"
 #include "walkbench/run.h"
 
 /* The period-one fixed point of d, from guess (NULL: d walked 40 steps). */
@@ -165,9 +166,11 @@ static int job_work(void *user, int u, int from, const char *path)
     (void)from;
     const jobs *J = user;
     const job *j = &J->j[J->job_of[u]];
-    FILE *f = fopen(path, "wb");
-    if (!f) return -1;
-    int ok = j->kind == JOB_NONE;
+    /* the results first, then the file (a diagram forks its own workers) */
+    wb_sweep_point *pts = NULL;
+    int n = 0;
+    double v[2];
+    paper_quick q[PAPER_NQUICK];
     if (j->kind == JOB_DIAGRAM) {
         /* the diagram's own workers beside this job's file, in the pool's
          * directory (removed with it, whatever happens) */
@@ -175,20 +178,24 @@ static int job_work(void *user, int u, int from, const char *path)
         snprintf(dir, sizeof dir, "%s", path);
         char *slash = strrchr(dir, '/');
         if (slash) *slash = '\0';
-        int n = 0;
-        wb_sweep_point *pts = diagram(dir, &j->d, &n);
-        ok = pts && fwrite(&n, sizeof n, 1, f) == 1 && fwrite(pts, sizeof *pts, (size_t)n, f) == (size_t)n;
-        free(pts);
+        if (!(pts = diagram(dir, &j->d, &n))) return -1;
     } else if (j->kind == JOB_DOUBLING) {
-        double v[2];
         v[0] = doubling_slope(&j->d, &v[1]);
-        ok = fwrite(v, sizeof v[0], 2, f) == 2;
     } else if (j->kind == JOB_ENGINE) {
-        paper_quick q[PAPER_NQUICK];
         for (int i = 0; i < PAPER_NQUICK; ++i) q[i] = paper_quick_run(j->runs[i], j->e, 20);
-        ok = fwrite(q, sizeof q[0], PAPER_NQUICK, f) == PAPER_NQUICK;
     }
-    return fclose(f) == 0 && ok ? 0 : -1;
+    wb_atomic a;
+    wb_error err = {{0}};
+    int rc = wb_atomic_open(&a, path, &err);
+    if (rc == WB_OK) {
+        if (j->kind == JOB_DIAGRAM) fwrite(&n, sizeof n, 1, a.f), fwrite(pts, sizeof *pts, (size_t)n, a.f);
+        else if (j->kind == JOB_DOUBLING) fwrite(v, sizeof v[0], 2, a.f);
+        else if (j->kind == JOB_ENGINE) fwrite(q, sizeof q[0], PAPER_NQUICK, a.f);
+        rc = wb_atomic_commit(&a, &err);
+    }
+    free(pts);
+    if (rc != WB_OK) fprintf(stderr, "walkbench paper: %s\n", err.msg); /* a failed write, with its reason */
+    return rc == WB_OK ? 0 : -1;
 }
 
 /* A job's results as when it failed. */
@@ -266,32 +273,49 @@ static cJSON *job_collect(void *user, int u, const char *path)
     const jobs *J = user;
     job *j = &J->j[J->job_of[u]];
     job_failed(j);
-    FILE *f = fopen(path, "rb");
-    if (f && j->kind == JOB_DIAGRAM) {
+    /* the worker's file, exactly what job_work wrote for the job's kind */
+    char *f = NULL;
+    size_t len = 0;
+    if (wb_read_input(path, WB_OUTPUT_MAX, "a worker's result", &f, &len, NULL) != WB_OK) len = 0;
+    if (j->kind == JOB_DIAGRAM && len >= sizeof(int)) {
         int n = 0;
-        if (fread(&n, sizeof n, 1, f) == 1 && n > 0 && n < 100000 && (j->pts = calloc((size_t)n, sizeof *j->pts))) {
-            if (fread(j->pts, sizeof *j->pts, (size_t)n, f) == (size_t)n) j->npts = n;
-            else free(j->pts), j->pts = NULL;
+        memcpy(&n, f, sizeof n);
+        if (n > 0 && n < 100000 && len == sizeof n + (size_t)n * sizeof *j->pts &&
+            (j->pts = calloc((size_t)n, sizeof *j->pts))) {
+            memcpy(j->pts, f + sizeof n, (size_t)n * sizeof *j->pts);
+            j->npts = n;
         }
-    } else if (f && j->kind == JOB_DOUBLING) {
+    } else if (j->kind == JOB_DOUBLING && len == 2 * sizeof(double)) {
         double v[2];
-        if (fread(v, sizeof v[0], 2, f) == 2) j->slope = v[0], j->lost = v[1];
-    } else if (f && j->kind == JOB_ENGINE) {
-        paper_quick q[PAPER_NQUICK];
-        if (fread(q, sizeof q[0], PAPER_NQUICK, f) == PAPER_NQUICK) memcpy(j->q, q, sizeof q);
+        memcpy(v, f, sizeof v);
+        j->slope = v[0], j->lost = v[1];
+    } else if (j->kind == JOB_ENGINE && len == sizeof j->q) {
+        memcpy(j->q, f, sizeof j->q);
     }
-    if (f) fclose(f);
+    free(f);
     return job_json(j, J->job_of[u]);
 }
 
-/* A job whose worker crashed or failed: its results as when it failed. */
-static cJSON *job_lost(void *user, int u, int part, int signal)
+/* A job the tool lost (its worker killed, failed or timed out): no
+ * results; the paper is not written without it (paper_jobs_run). */
+static void job_lost(void *user, int u, int part, const char *why)
 {
-    (void)part, (void)signal;
+    (void)part, (void)why;
     const jobs *J = user;
-    job *j = &J->j[J->job_of[u]];
-    job_failed(j);
-    return job_json(j, J->job_of[u]);
+    job_failed(&J->j[J->job_of[u]]);
+}
+
+/* Job u named for a message: what it computes, and for what. */
+static void job_name(void *user, int u, int part, char *buf, size_t n)
+{
+    (void)part;
+    const jobs *J = user;
+    const int k = J->job_of[u];
+    const job *j = &J->j[k];
+    if (j->kind == JOB_ENGINE) snprintf(buf, n, "the study of %s's runs", j->e->name);
+    else if (k == J_GARCIA) snprintf(buf, n, "the hip-mass walker's period-doubling slope");
+    else if (j->kind == JOB_DOUBLING) snprintf(buf, n, "period-doubling slope %d of Figs. 13-15", k - J_DK + 1);
+    else snprintf(buf, n, "slope diagram %d of Figs. 13-15", k - J_GK + 1);
 }
 
 static int job_locate(void *user, const cJSON *entry, int *part)
@@ -349,15 +373,16 @@ int paper_jobs_run(const wb_paper_plan *p, const paper_scenarios *s, wb_jpool *j
         if (J[k].kind != JOB_NONE) job_of[nstudies++] = k;
     }
     jobs JS = {.j = J, .job_of = job_of, .unit_of = unit_of};
-    const wb_jpool_spec spec = {.units = nstudies, .work = job_work, .collect = job_collect, .failed = job_lost,
-                                .locate = job_locate, .restore = job_read, .user = &JS, .workers = p->jobs,
-                                .tmpdir_parent = p->out, .progress = p->progress, .what = "paper studies",
-                                .parts_what = "studies", .line_is = "a study of this paper"};
+    const wb_jpool_spec spec = {.units = nstudies, .work = job_work, .collect = job_collect, .lost = job_lost,
+                                .name = job_name, .locate = job_locate, .restore = job_read, .user = &JS,
+                                .workers = p->jobs, .timeout = p->unit_timeout, .tmpdir_parent = p->out,
+                                .progress = p->progress, .what = "paper studies", .parts_what = "studies",
+                                .line_is = "a study of this paper"};
     const int rc = wb_jpool_run(jp, &spec, err);
-    if (rc != WB_OK) {
+    if (rc != WB_OK) { /* a study lost: the others are journaled for --resume */
         for (int i = 0; i < NJOBS; ++i) free(J[i].pts);
         free(J);
-        return rc == WB_ERR_STOPPED || rc == WB_ERR_INPUT ? rc : WB_ERR_IO;
+        return rc == WB_ERR_STOPPED || rc == WB_ERR_INPUT || rc == WB_ERR_LOST ? rc : WB_ERR_IO;
     }
     for (int i = 0; i < PAPER_NK; ++i) {
         out->dk[i] = J[J_DK + i].slope, out->dk_lost[i] = J[J_DK + i].lost;

@@ -12,6 +12,7 @@
 #include "jpool.h"
 #include "plot.h"
 #include "stop.h"
+#include "walkbench/fields.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"
@@ -23,15 +24,11 @@ int wb_vary_parse(const char *text, wb_vary *v, wb_error *err)
     if (!eq || eq == text || (size_t)(eq - text) >= sizeof v->key || !strchr(text, '.'))
         return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
     memcpy(v->key, text, (size_t)(eq - text));
-    char *end = NULL;
-    v->from = strtod(eq + 1, &end);
-    if (*end != ':') return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
-    v->to = strtod(end + 1, &end);
-    if (*end != ':') return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
-    const char *st = end + 1;
-    v->step = strtod(st, &end);
-    if (*end || end == st || !isfinite(v->from) || !isfinite(v->to) || !isfinite(v->step))
-        return wb_fail(err, WB_ERR_INPUT, "%s: FROM, TO and STEP must be finite numbers", text);
+    const char *c1 = strchr(eq + 1, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+    if (!c2) return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
+    if (wb_number_parse_n(eq + 1, (size_t)(c1 - eq - 1), &v->from) ||
+        wb_number_parse_n(c1 + 1, (size_t)(c2 - c1 - 1), &v->to) || wb_number_parse(c2 + 1, &v->step))
+        return wb_fail(err, WB_ERR_INPUT, "%s: FROM, TO and STEP must be finite decimal numbers", text);
     if (!(v->step > 0)) return wb_fail(err, WB_ERR_INPUT, "%s: STEP must be > 0", text);
     if (v->to < v->from) return wb_fail(err, WB_ERR_INPUT, "%s: TO must not be below FROM", text);
     /* inclusive of TO up to rounding */
@@ -355,27 +352,61 @@ static cJSON *sweep_message(void *user, int chain, int i, const void *msg, size_
     return m.chain == chain && m.i == i ? record(c, &m) : NULL;
 }
 
-/* A point its chain's worker left undone when it crashed. */
-static cJSON *sweep_failed(void *user, int chain, int i, int sig)
+/* A point the tool lost: no result, and why (not journaled). */
+static void sweep_lost(void *user, int chain, int i, const char *why)
 {
     const sweep_ctx *c = user;
-    point_msg m;
-    memset(&m, 0, sizeof m);
-    m.chain = chain;
-    m.i = i;
-    point_values(c->p, chain_point(c, chain, i), m.pt.value);
-    m.pt.diverged = 1;
-    snprintf(m.pt.why, sizeof m.pt.why, sig ? "the run crashed (signal %d)" : "the worker failed", sig);
-    return record(c, &m);
+    wb_sweep_point *pt = &c->points[chain_point(c, chain, i)];
+    memset(pt, 0, sizeof *pt);
+    point_values(c->p, chain_point(c, chain, i), pt->value);
+    pt->lost = 1;
+    pt->step_length = pt->step_period = pt->speed = pt->peak_normal = pt->peak_friction = NAN;
+    snprintf(pt->why, sizeof pt->why, "%s", why);
+}
+
+/* Point i of a chain named by its values: "model.gamma=0.015". */
+static void sweep_name(void *user, int chain, int i, char *buf, size_t n)
+{
+    const sweep_ctx *c = user;
+    double v[WB_SWEEP_MAX_VARY];
+    point_values(c->p, chain_point(c, chain, i), v);
+    size_t off = (size_t)snprintf(buf, n, "point");
+    for (int k = 0; k < c->p->nvary && off < n; ++k)
+        off += (size_t)snprintf(buf + off, n - off, "%s%s=%g", k ? ", " : " ", c->p->vary[k].key, v[k]);
+}
+
+int wb_vary_check(const wb_vary *vary, int n, const wb_engine_ops *e, wb_error *err)
+{
+    for (int k = 0; k < n; ++k) {
+        char engine[64], other[64];
+        const char *param = NULL, *param2 = NULL;
+        const int eng = wb_scenario_engine_key(vary[k].key, engine, sizeof engine, &param);
+        if (eng && strcmp(engine, e->name) != 0)
+            return wb_fail(err, WB_ERR_INPUT, "%s: a parameter of %s, which is not the engine run (%s): "
+                           "every point would be the same", vary[k].key, engine, e->name);
+        for (int j = 0; j < k; ++j) {
+            const int eng2 = wb_scenario_engine_key(vary[j].key, other, sizeof other, &param2);
+            const int same = eng && eng2 ? !strcmp(engine, other) && !strcmp(param, param2)
+                           : !eng && !eng2 && !strcmp(vary[k].key, vary[j].key);
+            if (same)
+                return wb_fail(err, WB_ERR_INPUT, "%s: varied twice (as %s too): one key, one range",
+                               vary[k].key, vary[j].key);
+        }
+    }
+    return WB_OK;
 }
 
 int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
 {
     const int n = wb_sweep_size(p);
+    wb_error bad = {{0}};
+    if (wb_vary_check(p->vary, p->nvary, p->engine, &bad) != WB_OK)
+        return wb_fail(err, WB_ERR_INPUT, "--vary %s", bad.msg);
     for (int idx = 0; idx < n; ++idx) { /* every point valid before any run */
         wb_desc d;
         wb_error why = {{0}};
-        if (point_desc(p, idx, &d, &why) != WB_OK) {
+        wb_params prm;
+        if (point_desc(p, idx, &d, &why) != WB_OK || wb_params_resolve(p->engine, &d, &prm, &why) != WB_OK) {
             double v[WB_SWEEP_MAX_VARY];
             point_values(p, idx, v);
             return wb_fail(err, WB_ERR_INPUT, "%s reaches %.6g: %.400s", p->vary[0].key, v[0], why.msg);
@@ -390,9 +421,10 @@ int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
      * one (tests/test_sweep.c, mpi_equals_serial) */
     const char *out = p->mpi_rank == 0 ? p->out : NULL;
     const wb_jpool_spec spec = {.units = c.nchains, .parts = chain_length(&c), .work = sweep_work,
-                                .message = sweep_message, .failed = sweep_failed, .locate = sweep_locate,
-                                .restore = sweep_restore, .user = &c, .unit_state = c.start,
-                                .unit_state_size = sizeof *c.start, .workers = p->jobs,
+                                .message = sweep_message, .lost = sweep_lost, .name = sweep_name,
+                                .locate = sweep_locate, .restore = sweep_restore, .user = &c,
+                                .unit_state = c.start, .unit_state_size = sizeof *c.start, .workers = p->jobs,
+                                .timeout = p->unit_timeout,
                                 .tmpdir_parent = p->workdir, .progress = p->progress,
                                 .what = p->cont ? "chains" : "points", .parts_what = "points",
                                 .line_is = "a point of this sweep in its order", .rank = p->mpi_rank,
@@ -425,6 +457,7 @@ cJSON *wb_sweep_json(const wb_sweep_plan *p, const wb_sweep_point *points)
         for (int k = 0; k < p->nvary; ++k) cJSON_AddNumberToObject(vals, p->vary[k].key, pt->value[k]);
         cJSON_AddBoolToObject(j, "fell", pt->fell);
         cJSON_AddBoolToObject(j, "diverged", pt->diverged);
+        cJSON_AddBoolToObject(j, "no_result", pt->lost);
         cJSON_AddStringToObject(j, "why", pt->why);
         cJSON_AddBoolToObject(j, "continued", pt->continued);
         cJSON_AddNumberToObject(j, "heel_strikes", pt->strikes);
@@ -455,7 +488,7 @@ static int write_csv(const wb_sweep_plan *p, const wb_sweep_point *points, const
     if (wb_atomic_open(&a, path, err) != WB_OK) return WB_ERR_IO;
     for (int k = 0; k < p->nvary; ++k) fprintf(a.f, "%s,", p->vary[k].key);
     fprintf(a.f, "point,step,leg,length_m,interleg_angle_rad,period_s,gait_period,step_length_m,"
-                 "step_period_s,speed_mps,peak_normal_N,peak_friction_N,fell,why\n");
+                 "step_period_s,speed_mps,peak_normal_N,peak_friction_N,fell,no_result,why\n");
     const int n = wb_sweep_size(p);
     for (int i = 0; i < n; ++i) {
         const wb_sweep_point *pt = &points[i];
@@ -472,7 +505,7 @@ static int write_csv(const wb_sweep_plan *p, const wb_sweep_point *points, const
                 if (isfinite(fig[k]) && pt->nrec) fprintf(a.f, "%.17g,", fig[k]);
                 else fprintf(a.f, ",");
             }
-            fprintf(a.f, "%d,%s\n", pt->fell || pt->diverged, pt->why);
+            fprintf(a.f, "%d,%d,%s\n", pt->fell || pt->diverged, pt->lost, pt->why);
         }
     }
     return wb_atomic_commit(&a, err);

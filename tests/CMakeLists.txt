@@ -95,7 +95,8 @@ walkbench_test(test_resume NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABE
 # refusal to run under an MPI launcher
 foreach(t test_sweep test_resume)
   if(TARGET ${t})
-    target_compile_definitions(${t} PRIVATE WB_TEST_WITH_MPI=$<BOOL:${WALKBENCH_WITH_MPI}>)
+    target_compile_definitions(${t} PRIVATE WB_TEST_WITH_MPI=$<BOOL:${WALKBENCH_WITH_MPI}>
+      WB_TEST_WITH_ODE=$<BOOL:${WALKBENCH_WITH_ODE}>)
   endif()
 endforeach()
 
@@ -104,18 +105,37 @@ endforeach()
 if(WALKBENCH_TOOLS)
   add_executable(check_html check_html.c)
   target_link_libraries(check_html PRIVATE walkbench_warnings walkbench_test_util)
+  set(wb_objects stripped)  # how the installed object code is checked (tests/install_util.sh)
+  if(WALKBENCH_SANITIZE OR WALKBENCH_FUZZ)
+    set(wb_objects sanitized)
+  endif()
   add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR}
-    ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND} $<TARGET_FILE:check_html>)
+    ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND} $<TARGET_FILE:check_html> ${SUNDIALS_DIR}
+    ${wb_objects})
   set_tests_properties(test_install PROPERTIES TIMEOUT 900 LABELS study
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 else()
   set(wb_tests_left_out "${wb_tests_left_out} test_install(WALKBENCH_TOOLS=OFF)")
 endif()
 
+# Every output written to the end or not at all: each kind aimed at by a
+# small tmpfs (in a user and mount namespace of the test's own), stdout on
+# /dev/full, a stop by a signal.  Its bench and calibration run ODE's modes.
+if(WALKBENCH_TOOLS AND WALKBENCH_WITH_ODE)
+  add_test(NAME test_writes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_writes.sh $<TARGET_FILE:walkbench>)
+  set_tests_properties(test_writes PROPERTIES TIMEOUT 900 LABELS study
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+elseif(NOT WALKBENCH_TOOLS)
+  set(wb_tests_left_out "${wb_tests_left_out} test_writes(WALKBENCH_TOOLS=OFF)")
+else()
+  set(wb_tests_left_out "${wb_tests_left_out} test_writes(WALKBENCH_WITH_ODE=OFF)")
+endif()
+
 # The library alone -- core and reference, no family, no tools -- builds
-# with none of the tools' libraries to be found.
+# with none of the tools' libraries to be found; installed, it needs
+# nothing of its build, its CVODE's or the source tree.
 add_test(NAME test_library_alone COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_library_alone.sh ${PROJECT_SOURCE_DIR}
-  ${CMAKE_COMMAND} ${SUNDIALS_DIR} ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER})
+  ${CMAKE_COMMAND} ${SUNDIALS_DIR} ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER} ${CMAKE_C_COMPILER_LAUNCHER})
 set_tests_properties(test_library_alone PROPERTIES TIMEOUT 900 LABELS build)
 
 # The fuzz target (libFuzzer) for the scenario loader: built with clang and

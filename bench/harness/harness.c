@@ -161,30 +161,40 @@ static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, w
     wb_result_free(&r);
 }
 
-/* A worker's row travels through a file: the struct, then its trajectory. */
+/* A worker's row travels through a file: the struct, then its trajectory.
+ * A write that fails is said on stderr, with the reason. */
 static int save_row(const char *path, const wb_bench_row *row)
 {
-    FILE *f = fopen(path, "wb");
-    if (!f) return -1;
-    int ok = fwrite(row, sizeof *row, 1, f) == 1;
-    if (ok && row->ntraj)
-        ok = fwrite(row->traj, sizeof(double) * WB_TRAJ_COLS, (size_t)row->ntraj, f) == (size_t)row->ntraj;
-    ok &= fclose(f) == 0;
-    return ok ? 0 : -1;
+    wb_atomic a;
+    wb_error err = {{0}};
+    int rc = wb_atomic_open(&a, path, &err);
+    if (rc == WB_OK) {
+        fwrite(row, sizeof *row, 1, a.f);
+        if (row->ntraj) fwrite(row->traj, sizeof(double) * WB_TRAJ_COLS, (size_t)row->ntraj, a.f);
+        rc = wb_atomic_commit(&a, &err);
+    }
+    if (rc != WB_OK) fprintf(stderr, "walkbench bench: %s\n", err.msg);
+    return rc == WB_OK ? 0 : -1;
 }
 
 static int load_row(const char *path, wb_bench_row *row)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) return -1;
-    int ok = fread(row, sizeof *row, 1, f) == 1;
+    char *file = NULL;
+    size_t n = 0;
+    if (wb_read_input(path, WB_OUTPUT_MAX, "a worker's result", &file, &n, NULL) != WB_OK) return -1;
+    int ok = n >= sizeof *row;
+    if (ok) memcpy(row, file, sizeof *row);
     row->traj = NULL;
-    if (ok && row->ntraj > 0) {
-        row->traj = malloc(sizeof(double) * WB_TRAJ_COLS * (size_t)row->ntraj);
-        ok = row->traj && fread(row->traj, sizeof(double) * WB_TRAJ_COLS, (size_t)row->ntraj, f) == (size_t)row->ntraj;
+    /* the file is the struct and exactly its trajectory */
+    const size_t traj = ok && row->ntraj > 0 ? sizeof(double) * WB_TRAJ_COLS * (size_t)row->ntraj : 0;
+    ok = ok && row->ntraj >= 0 && n - sizeof *row == traj;
+    if (ok && traj) {
+        row->traj = malloc(traj);
+        ok = row->traj != NULL;
+        if (ok) memcpy(row->traj, file + sizeof *row, traj);
     }
     if (!ok) row->ntraj = 0;
-    fclose(f);
+    free(file);
     return ok ? 0 : -1;
 }
 
@@ -312,8 +322,8 @@ static cJSON *bench_collect(void *user, int k, const char *path)
     return load_row(path, &c->rows[k]) == 0 ? row_entry(c, k) : NULL;
 }
 
-/* The engine took its worker down: that is this run's verdict. */
-static cJSON *bench_failed(void *user, int k, int part, int sig)
+/* Run k lost with its worker: no result, and why. */
+static void bench_lost(void *user, int k, int part, const char *why)
 {
     (void)part;
     bench_ctx *c = user;
@@ -326,14 +336,22 @@ static cJSON *bench_failed(void *user, int k, int part, int sig)
     row->dt = j->dt;
     row->default_dt = j->default_dt;
     row->calibrated = j->calib > 0;
-    row->verdict = WB_ERROR;
+    row->verdict = WB_NO_RESULT;
     row->fidelity = row->fall_time = NAN;
     row->cycle_spread = row->friction_tv = row->tv_ratio = NAN;
-    if (sig)
-        snprintf(row->why, sizeof row->why, "the run crashed (signal %d)", sig);
-    else
-        snprintf(row->why, sizeof row->why, "the run's worker failed");
-    return row_entry(c, k);
+    row->step_length = row->step_period = row->speed = row->peak_normal = row->peak_friction = NAN;
+    row->double_support = row->sim_time = row->wall_time = row->cpu_time = NAN;
+    snprintf(row->why, sizeof row->why, "%s", why);
+}
+
+static void bench_name(void *user, int k, int part, char *buf, size_t n)
+{
+    (void)part;
+    const bench_ctx *c = user;
+    const job *j = &c->jobs[k];
+    const char *scen = c->plan->scenarios[j->scenario];
+    if (j->dt > 0) snprintf(buf, n, "%.60s on %s at dt %g", scen, j->engine->name, j->dt);
+    else snprintf(buf, n, "%.60s on %s", scen, j->engine->name);
 }
 
 static int bench_locate(void *user, const cJSON *u, int *part)
@@ -493,15 +511,22 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
     wb_bench_row *rows = calloc((size_t)njobs + 1, sizeof *rows);
     /* each run journaled as it is done; with --resume, those done before are not run again */
     bench_ctx ctx = {plan, desc, cdesc, jobs, rows};
-    const wb_jpool_spec spec = {.units = njobs, .work = bench_work, .collect = bench_collect, .failed = bench_failed,
-                                .locate = bench_locate, .restore = bench_restore, .user = &ctx,
-                                .workers = plan->jobs, .tmpdir_parent = plan->out, .progress = plan->progress,
-                                .what = "runs", .line_is = "a run of this bench"};
+    const wb_jpool_spec spec = {.units = njobs, .work = bench_work, .collect = bench_collect, .lost = bench_lost,
+                                .name = bench_name, .locate = bench_locate, .restore = bench_restore,
+                                .user = &ctx, .workers = plan->jobs, .timeout = plan->unit_timeout,
+                                .tmpdir_parent = plan->out, .progress = plan->progress, .what = "runs",
+                                .line_is = "a run of this bench"};
     wb_jpool jp = {0};
     int rc = rows ? wb_jpool_open(&jp, plan->out, plan_json(plan, desc, cdesc, jobs, njobs), plan->resume, err)
                   : wb_fail(err, WB_ERR_NOMEM, "out of memory");
     if (rc == WB_OK) rc = wb_jpool_run(&jp, &spec, err);
     wb_jpool_close(&jp);
+    /* runs the tool lost: the outputs all the same, listing them */
+    wb_error lost = {{0}};
+    if (rc == WB_ERR_LOST) {
+        lost = *err;
+        rc = WB_OK;
+    }
     if (rc != WB_OK) {
         for (int k = 0; rows && k < njobs; ++k) free(rows[k].traj);
         free(rows);
@@ -519,5 +544,6 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
     free(jobs);
     free(desc);
     free(cdesc);
+    if (rc == WB_OK && lost.msg[0]) return wb_fail(err, WB_ERR_LOST, "%s", lost.msg);
     return rc;
 }

@@ -1,4 +1,6 @@
 /* walkbench — results as JSON and CSV, atomic files (report.h). */
+/* fopencookie: glibc and musl (a stream whose writes keep their errno) */
+#define _GNU_SOURCE
 #include "walkbench/report.h"
 
 #include "walkbench/fields.h"
@@ -6,8 +8,11 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <stdint.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -184,50 +189,160 @@ void wb_sample_csv_row(FILE *f, const wb_sample *s)
             wb_event_name(s->event), s->event_leg >= 0 ? s->event_leg + 1 : 0);
 }
 
+/* ---- files written atomically and checked ------------------------------------- */
+
+/* The temporaries being written, for wb_atomic_remove_all in a signal
+ * handler: each slot a wb_atomic of this process or NULL, claimed and
+ * released lock-free. */
+enum { OPEN_MAX = 64 };
+static _Atomic(wb_atomic *) open_files[OPEN_MAX];
+
+static void remember(wb_atomic *a)
+{
+    for (int i = 0; i < OPEN_MAX; ++i) {
+        wb_atomic *none = NULL;
+        if (atomic_compare_exchange_strong(&open_files[i], &none, a)) return;
+    }
+}
+
+static void forget(wb_atomic *a)
+{
+    for (int i = 0; i < OPEN_MAX; ++i) {
+        wb_atomic *was = a;
+        atomic_compare_exchange_strong(&open_files[i], &was, NULL);
+    }
+}
+
+void wb_atomic_remove_all(void)
+{
+    const long pid = (long)getpid();
+    for (int i = 0; i < OPEN_MAX; ++i) {
+        const wb_atomic *a = atomic_load(&open_files[i]);
+        if (a && a->pid == pid) unlink(a->tmp); /* a worker's copy of its parent's is not its own */
+    }
+}
+
+static void failed(wb_atomic *a, int e)
+{
+    if (!a->error) a->error = e ? e : EIO;
+}
+
+int wb_write_fd(int fd, const void *buf, size_t n)
+{
+    size_t off = 0;
+    while (off < n) {
+        const ssize_t w = write(fd, (const char *)buf + off, n - off);
+        if (w < 0 && errno == EINTR) continue;
+        if (w < 0) return errno ? errno : EIO;
+        if (w == 0) return ENOSPC; /* a regular file that takes nothing more */
+        off += (size_t)w;
+    }
+    return 0;
+}
+
+/* The stream's writes, straight to the descriptor: every byte, or the
+ * first failure's errno kept (stdio itself keeps only a flag). */
+static ssize_t cookie_write(void *cookie, const char *buf, size_t n)
+{
+    wb_atomic *a = cookie;
+    if (a->error) return 0; /* short: the stream's error flag */
+    const int e = wb_write_fd(a->fd, buf, n);
+    if (e) {
+        failed(a, e);
+        return 0;
+    }
+    a->bytes += (long long)n;
+    return (ssize_t)n;
+}
+
+/* Whoever closes the stream (PLplot closes the one it is given): the
+ * bytes synced to the disk, then the descriptor closed. */
+static int cookie_close(void *cookie)
+{
+    wb_atomic *a = cookie;
+    if (!a->error && fsync(a->fd) != 0 && errno != EINVAL) failed(a, errno); /* EINVAL: cannot sync */
+    if (close(a->fd) != 0) failed(a, errno);
+    a->fd = -1;
+    a->f = NULL;
+    return a->error ? EOF : 0;
+}
+
 int wb_atomic_open(wb_atomic *a, const char *path, wb_error *err)
 {
     memset(a, 0, sizeof a[0]);
+    a->fd = -1;
     if (snprintf(a->path, sizeof a->path, "%s", path) >= (int)sizeof a->path ||
         snprintf(a->tmp, sizeof a->tmp, "%s.tmp.XXXXXX", path) >= (int)sizeof a->tmp)
         return wb_fail(err, WB_ERR_IO, "%s: path too long", path);
-    int fd = mkstemp(a->tmp);
-    if (fd < 0) return wb_fail(err, WB_ERR_IO, "%s: cannot create: %s", path, strerror(errno));
-    a->f = fdopen(fd, "w");
-    if (!a->f) {
-        close(fd);
-        unlink(a->tmp);
-        return wb_fail(err, WB_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
+    a->fd = mkstemp(a->tmp);
+    if (a->fd < 0) {
+        a->tmp[0] = '\0';
+        return wb_fail(err, WB_ERR_IO, "%s: cannot create: %s", path, strerror(errno));
     }
+    a->pid = (long)getpid();
+    remember(a);
+    static const cookie_io_functions_t io = {.write = cookie_write, .close = cookie_close};
+    a->f = fopencookie(a, "w", io);
+    if (!a->f) {
+        const int e = errno;
+        wb_atomic_abort(a);
+        return wb_fail(err, WB_ERR_IO, "%s: cannot open: %s", path, strerror(e));
+    }
+    setvbuf(a->f, NULL, _IOFBF, 1 << 16);
     return WB_OK;
 }
 
 int wb_atomic_commit(wb_atomic *a, wb_error *err)
 {
-    int bad = ferror(a->f);
-    bad |= fflush(a->f) != 0;
-    bad |= fsync(fileno(a->f)) != 0 && errno != EINVAL;
-    bad |= fclose(a->f) != 0;
-    a->f = NULL;
-    if (bad) {
+    if (a->f) {
+        if (ferror(a->f)) failed(a, 0);
+        fclose(a->f); /* flushes, syncs and closes through the cookie */
+    }
+    if (a->fd >= 0) cookie_close(a);
+    if (a->error) {
+        const int e = a->error;
         unlink(a->tmp);
-        return wb_fail(err, WB_ERR_IO, "%s: write failed", a->path);
+        a->tmp[0] = '\0';
+        forget(a);
+        return wb_fail(err, WB_ERR_IO, "%s: cannot write: %s", a->path, strerror(e));
     }
     /* mkstemp makes the file 0600; outputs are ordinary files. */
     chmod(a->tmp, 0644);
     if (rename(a->tmp, a->path) != 0) {
-        int e = errno;
+        const int e = errno;
         unlink(a->tmp);
+        a->tmp[0] = '\0';
+        forget(a);
         return wb_fail(err, WB_ERR_IO, "%s: cannot rename into place: %s", a->path, strerror(e));
     }
+    a->tmp[0] = '\0';
+    forget(a);
     return WB_OK;
+}
+
+void wb_atomic_abort(wb_atomic *a)
+{
+    failed(a, ECANCELED); /* what is buffered is dropped, not written */
+    if (a->f) fclose(a->f);
+    if (a->fd >= 0) close(a->fd);
+    a->f = NULL;
+    a->fd = -1;
+    if (a->tmp[0]) unlink(a->tmp);
+    a->tmp[0] = '\0';
+    forget(a);
+}
+
+int wb_write_data(const char *path, const void *data, size_t n, wb_error *err)
+{
+    wb_atomic a;
+    if (wb_atomic_open(&a, path, err) != WB_OK) return WB_ERR_IO;
+    fwrite(data, 1, n, a.f);
+    return wb_atomic_commit(&a, err);
 }
 
 int wb_write_text(const char *path, const char *text, wb_error *err)
 {
-    wb_atomic a;
-    if (wb_atomic_open(&a, path, err) != WB_OK) return WB_ERR_IO;
-    fputs(text, a.f);
-    return wb_atomic_commit(&a, err);
+    return wb_write_data(path, text, strlen(text), err);
 }
 
 int wb_write_json(const char *path, const cJSON *j, wb_error *err)
@@ -243,13 +358,6 @@ int wb_write_json(const char *path, const cJSON *j, wb_error *err)
     }
     free(text);
     return rc;
-}
-
-void wb_atomic_abort(wb_atomic *a)
-{
-    if (a->f) fclose(a->f);
-    a->f = NULL;
-    if (a->tmp[0]) unlink(a->tmp);
 }
 
 int wb_mkdirs(const char *path, wb_error *err)
@@ -273,28 +381,104 @@ int wb_mkdirs(const char *path, wb_error *err)
     return WB_OK;
 }
 
-char *wb_read_file(const char *path, size_t *len)
+/* A size limit as text: "16 MiB", "4 GiB", else bytes. */
+static void size_text(size_t n, char *buf, size_t len)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        n += fread(buf + n, 1, cap - n - 1, f);
-        if (n < cap - 1) break;
-        char *bigger = realloc(buf, cap *= 2);
-        if (!bigger) free(buf);
-        buf = bigger;
+    if (n >= ((size_t)1 << 30) && n % ((size_t)1 << 30) == 0)
+        snprintf(buf, len, "%zu GiB", n >> 30);
+    else if (n >= ((size_t)1 << 20) && n % ((size_t)1 << 20) == 0)
+        snprintf(buf, len, "%zu MiB", n >> 20);
+    else
+        snprintf(buf, len, "%zu bytes", n);
+}
+
+/* What a file that is not a regular one is, for the message. */
+static const char *file_kind(mode_t m)
+{
+    return S_ISFIFO(m) ? "a FIFO" : S_ISCHR(m) ? "a character device" : S_ISBLK(m) ? "a block device"
+         : S_ISSOCK(m) ? "a socket" : "a special file";
+}
+
+int wb_read_input(const char *path, size_t max, const char *what, char **text, size_t *len, wb_error *err)
+{
+    *text = NULL;
+    if (len) *len = 0;
+    /* O_NONBLOCK: a FIFO opens at once, to be refused, instead of waiting
+     * for a writer; it changes nothing for a regular file */
+    const int fd = open(path, O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0) {
+        const int e = errno;
+        wb_fail(err, WB_ERR_INPUT, "%s: cannot open: %s", path, strerror(e));
+        errno = e;
+        return WB_ERR_INPUT;
     }
-    const int bad = ferror(f);
-    fclose(f);
-    if (!buf || bad) {
+    struct stat st;
+    int e = fstat(fd, &st) != 0 ? errno : S_ISDIR(st.st_mode) ? EISDIR : 0, rc = WB_OK;
+    char limit[32];
+    size_text(max, limit, sizeof limit);
+    if (e) {
+        rc = wb_fail(err, WB_ERR_INPUT, "%s: cannot read: %s", path, strerror(e));
+    } else if (!S_ISREG(st.st_mode)) {
+        e = EINVAL;
+        rc = wb_fail(err, WB_ERR_INPUT, "%s: cannot read: %s, not a regular file", path, file_kind(st.st_mode));
+    } else if ((uintmax_t)st.st_size > (uintmax_t)max) {
+        e = EFBIG;
+        rc = wb_fail(err, WB_ERR_INPUT, "%s: larger than %s: not %s", path, limit, what);
+    }
+    /* its size as it was, read to the end (a file that grows meanwhile is
+     * read on, to the limit) */
+    size_t cap = (size_t)st.st_size + 1, n = 0;
+    char *buf = rc == WB_OK ? malloc(cap) : NULL;
+    if (rc == WB_OK && !buf) rc = wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", path);
+    while (rc == WB_OK) {
+        if (n == cap - 1) {
+            if (n > max) {
+                e = EFBIG;
+                rc = wb_fail(err, WB_ERR_INPUT, "%s: larger than %s: not %s", path, limit, what);
+                break;
+            }
+            /* up to one byte past the limit, to see a file pass it */
+            size_t bigger = cap < 2048 ? 4096 : cap - 1 > max / 2 ? max + 2 : 2 * cap;
+            if (bigger > max + 2) bigger = max + 2;
+            char *p = realloc(buf, bigger);
+            if (!p) {
+                rc = wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", path);
+                break;
+            }
+            buf = p;
+            cap = bigger;
+        }
+        const ssize_t got = read(fd, buf + n, cap - 1 - n);
+        if (got < 0 && errno == EINTR) continue;
+        if (got < 0) {
+            e = errno;
+            rc = wb_fail(err, WB_ERR_INPUT, "%s: cannot read: %s", path, strerror(e));
+        } else if (got == 0) {
+            break;
+        } else {
+            n += (size_t)got;
+        }
+    }
+    close(fd);
+    if (rc == WB_OK && n > max) {
+        e = EFBIG;
+        rc = wb_fail(err, WB_ERR_INPUT, "%s: larger than %s: not %s", path, limit, what);
+    }
+    if (rc != WB_OK) {
         free(buf);
-        return NULL;
+        errno = e;
+        return rc;
     }
     buf[n] = '\0';
+    *text = buf;
     if (len) *len = n;
-    return buf;
+    return WB_OK;
+}
+
+char *wb_read_file(const char *path, size_t *len)
+{
+    char *text = NULL;
+    return wb_read_input(path, WB_OUTPUT_MAX, "a file walkbench wrote", &text, len, NULL) == WB_OK ? text : NULL;
 }
 
 cJSON *wb_engine_json(const wb_engine_ops *e)

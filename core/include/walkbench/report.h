@@ -2,6 +2,7 @@
 #ifndef WALKBENCH_REPORT_H
 #define WALKBENCH_REPORT_H
 
+#include <stdint.h>
 #include <stdio.h>
 
 #include "walkbench/run.h"
@@ -37,10 +38,25 @@ int wb_steps_csv(FILE *f, const wb_result *r);
 void wb_sample_csv_header(FILE *f);
 void wb_sample_csv_row(FILE *f, const wb_sample *s);
 
-/** An output file written atomically: opened as a temporary beside path,
- *  renamed over path by wb_atomic_commit, removed by wb_atomic_abort. */
+/** An output file written atomically and checked to the end -- the one
+ *  way walkbench writes a file.  wb_atomic_open creates a temporary beside
+ *  path (PATH.tmp.XXXXXX) and a stream f on it whose writes keep the
+ *  errno of the first that fails (stdio alone keeps only a flag);
+ *  wb_atomic_commit flushes, syncs (fsync) and closes it and renames it
+ *  over path only if every byte was written, else removes it and fails
+ *  naming path and the system's reason ("PATH: cannot write: No space
+ *  left on device"); wb_atomic_abort removes it.  f may be closed by
+ *  whoever is handed it (PLplot closes the file it is given: plsfile):
+ *  the sync and the checks are in its close, and commit after that
+ *  works the same.  A wb_atomic stays where it was opened until
+ *  committed or aborted (f writes through it).  Every temporary open in
+ *  the process (up to 64 at once) is removed by wb_atomic_remove_all. */
 typedef struct wb_atomic {
-    FILE *f;
+    FILE *f;           /**< the stream to write; NULL once closed */
+    int fd;            /**< the temporary's descriptor, -1 once closed */
+    int error;         /**< errno of the first failure, 0 while none */
+    long long bytes;   /**< bytes written to the temporary so far */
+    long pid;          /**< the process that opened it */
     char tmp[4096];
     char path[4096];
 } wb_atomic;
@@ -49,11 +65,46 @@ int wb_atomic_open(wb_atomic *a, const char *path, wb_error *err);
 int wb_atomic_commit(wb_atomic *a, wb_error *err);
 void wb_atomic_abort(wb_atomic *a);
 
-/** Writes text to path atomically (wb_atomic). */
+/** Removes the temporary of every wb_atomic this process has open
+ *  (async-signal-safe: for a handler that ends the process on a
+ *  signal, so that a stop leaves no PATH.tmp.* behind).  The ones a
+ *  forked child inherited from its parent are left to the parent. */
+void wb_atomic_remove_all(void);
+
+/** Writes all n bytes of buf to descriptor fd, again after a short write
+ *  or EINTR.  Returns 0, or the errno of the write that failed. */
+int wb_write_fd(int fd, const void *buf, size_t n);
+
+/** Writes n bytes of data, or text, to path atomically (wb_atomic). */
+int wb_write_data(const char *path, const void *data, size_t n, wb_error *err);
 int wb_write_text(const char *path, const char *text, wb_error *err);
 
-/** The whole of the file at path, NUL-terminated (caller frees); *len
- *  (nullable) its length.  NULL if it cannot be read. */
+/** The most a file given to walkbench may hold [bytes]: a scenario, a
+ *  settings or calibration file, a plan (16 MiB: the largest shipped is a
+ *  few kB). */
+#define WB_INPUT_MAX ((size_t)16 << 20)
+
+/** The most a file walkbench wrote itself may hold when it reads it back
+ *  [bytes]: a journal (a bench's keeps about 0.5 MB per run at a
+ *  documented dt, docs/resume.md: some 40 runs of the default bench are
+ *  ~20 MB, past WB_INPUT_MAX), a worker's result, a figure (4 GiB, or
+ *  what size_t holds). */
+#define WB_OUTPUT_MAX ((size_t)(SIZE_MAX / 2 > (4ull << 30) ? (4ull << 30) : SIZE_MAX / 2))
+
+/** The one rule for every file walkbench reads: the whole of the file at
+ *  path, which must be a regular file (a directory, a FIFO or a device is
+ *  refused, opened without waiting for a writer) of at most max bytes
+ *  (max <= SIZE_MAX / 2),
+ *  into *text, NUL-terminated (caller frees), and its length into *len
+ *  (nullable).  WB_OK; else WB_ERR_INPUT (WB_ERR_NOMEM) with a message
+ *  naming path and the reason -- the system's ("cannot open: No such file
+ *  or directory", "cannot read: Is a directory"), or the limit and what it
+ *  limits, `what` ("larger than 16 MiB: not a scenario") -- *text NULL and
+ *  errno the system's error (ENOENT: there is no such file). */
+int wb_read_input(const char *path, size_t max, const char *what, char **text, size_t *len, wb_error *err);
+
+/** wb_read_input of a file walkbench wrote (at most WB_OUTPUT_MAX), for a
+ *  caller that needs no reason: its text, or NULL. */
 char *wb_read_file(const char *path, size_t *len);
 
 /** Writes j, printed by cJSON and ended by a newline, to path atomically. */
