@@ -152,7 +152,8 @@ int wb_desc_validate(const wb_desc *d, wb_error *err, const char **section,
     /* The initial state within WB_INITIAL_RATE_MAX of the pendulum's rate
      * (the shorter leg's, the faster) and speed (the longer leg's). */
     const double lmin = fmin(d->leg[0].l, d->leg[1].l), lmax = fmax(d->leg[0].l, d->leg[1].l);
-    const double rate = WB_INITIAL_RATE_MAX * sqrt(d->g / lmin), speed = WB_INITIAL_RATE_MAX * sqrt(d->g * lmax);
+    const double rate = WB_INITIAL_RATE_MAX * sqrt(d->g / lmin);
+    const double speed = WB_INITIAL_RATE_MAX * sqrt(d->g * lmax);
     int rc = within(&ck, WB_FIELD(init.omega1), d->init.omega1, rate, "sqrt(g/l)");
     if (rc == WB_OK) rc = within(&ck, WB_FIELD(init.omega2), d->init.omega2, rate, "sqrt(g/l)");
     if (rc == WB_OK) rc = within(&ck, WB_FIELD(init.vx0), d->init.vx0, speed, "sqrt(g l)");

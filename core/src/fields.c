@@ -72,8 +72,9 @@ static const char *const FRICTION_CURVES[] = {"adams", "hollars", NULL};
      .required = 1, .def = d, rule, .json = "initial." name, .help = text}
 #define ANY .range = NULL
 #define TURN_RULE(k)                                                                               \
-    .lo = -2 * M_PI, .hi = 2 * M_PI, .bounds = WB_LO_CLOSED | WB_HI_CLOSED, .range = "|" k "| <= 2 pi", \
-    .what = "a leg angle", .why = TURN_WHY, .why_bound = WB_LO_CLOSED | WB_HI_CLOSED
+    .lo = -2 * M_PI, .hi = 2 * M_PI, .bounds = WB_LO_CLOSED | WB_HI_CLOSED,                         \
+    .range = "|" k "| <= 2 pi", .what = "a leg angle", .why = TURN_WHY,                            \
+    .why_bound = WB_LO_CLOSED | WB_HI_CLOSED
 #define RATE_RULE(k)                                                                               \
     .range = "|" k "| <= " TEXT(WB_INITIAL_RATE_MAX) " sqrt(g/l), l the shorter leg", .why = RATE_WHY
 #define SPEED_RULE(k)                                                                              \
@@ -101,8 +102,8 @@ static const wb_field FIELDS[] = {
      .unit = "kg m^-3/2 s^-1", .required = 1, .def = 1e7, FROM(0), .what = "the contact damping",
      .json = "contact.c", .help = "Hertz damping"},
     {.section = "contact", .key = "vs", .type = WB_FIELD_REAL, .offset = AT(contact.vs), .unit = "m/s",
-     .required = 1, .def = 1e-4, FROM(WB_SLIP_BAND_MIN), .what = "vs", .why = SLIP_BAND_WHY, .why_bound = WB_LO_CLOSED,
-     .json = "contact.vs_mps",
+     .required = 1, .def = 1e-4, FROM(WB_SLIP_BAND_MIN), .what = "vs", .why = SLIP_BAND_WHY,
+     .why_bound = WB_LO_CLOSED, .json = "contact.vs_mps",
      .help = "slip speed of the static friction peak"},
     {.section = "contact", .key = "vd", .type = WB_FIELD_REAL, .offset = AT(contact.vd), .unit = "m/s",
      .required = 1, .def = 1e-3, .range = ">= vs + " TEXT(WB_SLIP_BAND_MIN), .why = SLIP_BAND_WHY,
@@ -134,8 +135,10 @@ static const wb_field FIELDS[] = {
      .def = 0.05, .range = "box: > 0", .json = "foot.width_m", .help = "box width out of the plane"},
 
     /* Table I's initial state. */
-    INITIAL("theta1", theta1, "rad", 0.1655, "theta1_rad", "leg 1 angle from -Y towards +X", TURN_RULE("theta1")),
-    INITIAL("theta2", theta2, "rad", -0.2479, "theta2_rad", "leg 2 angle from -Y towards +X", TURN_RULE("theta2")),
+    INITIAL("theta1", theta1, "rad", 0.1655, "theta1_rad", "leg 1 angle from -Y towards +X",
+            TURN_RULE("theta1")),
+    INITIAL("theta2", theta2, "rad", -0.2479, "theta2_rad", "leg 2 angle from -Y towards +X",
+            TURN_RULE("theta2")),
     INITIAL("x0", x0, "m", 0.0, "x0_m", "hip x, down the ramp", ANY),
     INITIAL("y0", y0, "m", 0.3950, "y0_m", "hip y, normal to the ramp", ANY),
     INITIAL("omega1", omega1, "rad/s", -1.2565, "omega1_radps", "leg 1 rate", RATE_RULE("omega1")),
@@ -156,7 +159,8 @@ static const wb_field FIELDS[] = {
      .unit = "-", .def = 1e-4, ABOVE(0), .what = "period_tol", .json = "run.period_tol",
      .help = "relative tolerance of the period-n test"},
     {.section = "run", .key = "quiet", .type = WB_FIELD_REAL, .offset = AT(run.quiet), .unit = "s",
-     .def = WB_QUIET_LIMIT, FROM(WB_QUIET_MIN), .what = "the no-heel-strike fall time", .why_bound = WB_LO_CLOSED,
+     .def = WB_QUIET_LIMIT, FROM(WB_QUIET_MIN), .what = "the no-heel-strike fall time",
+     .why_bound = WB_LO_CLOSED,
      .why = "a millisecond is 450 times shorter than Table I's step and 50 times the rounding of t that "
             "CVODE's root-finding works to on the longest runs (2e-5 s at t = 1e9 s); at 4.9e-324 the "
             "guard underflowed in CVODE's sign test and the check never fired",
