@@ -41,6 +41,10 @@ function(walkbench_test name)
   if(T_CLI)
     add_dependencies(${name} walkbench)
   endif()
+  # what this build has, for a test to register a case only where it can
+  # run (never a skip that reads as a pass)
+  target_compile_definitions(${name} PRIVATE WB_TEST_WITH_MPI=$<BOOL:${WALKBENCH_WITH_MPI}>
+    WB_TEST_WITH_ODE=$<BOOL:${WALKBENCH_WITH_ODE}> WB_TEST_WITH_SIMBODY=$<BOOL:${WALKBENCH_WITH_SIMBODY}>)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT 1800 LABELS "${T_LABELS}"
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
@@ -91,14 +95,6 @@ walkbench_test(test_paper NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABEL
 # calibrate fits ode-native-fixed (and every other native-fixed mode built)
 walkbench_test(test_calibrate NEEDS WALKBENCH_TOOLS WALKBENCH_WITH_ODE LIBS walkbench_studies CLI LABELS study)
 walkbench_test(test_resume NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABELS study)
-# the sweep across MPI ranks where the build has MPI; where it has none, its
-# refusal to run under an MPI launcher
-foreach(t test_sweep test_resume)
-  if(TARGET ${t})
-    target_compile_definitions(${t} PRIVATE WB_TEST_WITH_MPI=$<BOOL:${WALKBENCH_WITH_MPI}>
-      WB_TEST_WITH_ODE=$<BOOL:${WALKBENCH_WITH_ODE}>)
-  endif()
-endforeach()
 
 # Install into a temporary prefix, run the installed command from an empty
 # directory, build the example against the installed package.

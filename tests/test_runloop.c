@@ -646,34 +646,31 @@ static void budget_ends_what_never_finished(void **state)
  * towards it in steps of 2 pi, below its rounding: test_adapter's
  * angles_unwrap_across_pi): a fixed-step run of 0.3 s ends (by a fall: the
  * angle's pose is wherever cos(1e300) puts it) well within the deadline. */
+#if WB_TEST_WITH_ODE
 static void huge_angle_ends_on_ode(void **state)
 {
     (void)state;
     const wb_engine_ops *e = wb_engine_find("ode-forced");
-    if (!e) {
-        print_message("ode-forced is not built (WALKBENCH_WITH_ODE=OFF)\n");
-        skip();
-    }
+    assert_non_null(e);
     wb_desc d = load_scenario("table1.ini", NULL, 0);
     d.init.theta1 = 1e300;
     wb_result r = run_with_deadline(&d, e, 0.3, 120);
     assert_true(r.fell || r.diverged || r.sim_time == 0.3);
     wb_result_free(&r);
 }
+#endif
 
 /* simbody-native hung on vs = 1e-16 as the reference did (Simbody's CPodes
  * takes steps of 1e-11 s there): it ends diverged with the budget's reason
  * (in about 9 s in Release: Simbody's steps cost 0.4 ms).  Its r = 1e-314
  * run ends at its time limit (Simbody sees the foot through its own
  * geometry, not the core's guard). */
+#if WB_TEST_WITH_SIMBODY
 static void budget_ends_simbody_native(void **state)
 {
     (void)state;
     const wb_engine_ops *e = wb_engine_find("simbody-native");
-    if (!e) {
-        print_message("simbody-native is not built (WALKBENCH_WITH_SIMBODY=OFF)\n");
-        skip();
-    }
+    assert_non_null(e);
     const wb_desc t1 = load_scenario("table1.ini", NULL, 0);
     wb_desc vs = t1, r = t1;
     vs.contact.vs = 1e-16;
@@ -686,6 +683,7 @@ static void budget_ends_simbody_native(void **state)
     assert_near(res.sim_time, 0.3, 1e-12);
     wb_result_free(&res);
 }
+#endif
 
 int main(void)
 {
@@ -702,8 +700,12 @@ int main(void)
         cmocka_unit_test(sample_after_strike_counts_in_the_new_step),
         cmocka_unit_test(budget_ends_an_adaptive_engine_that_stalls),
         cmocka_unit_test(budget_ends_what_never_finished),
+#if WB_TEST_WITH_SIMBODY
         cmocka_unit_test(budget_ends_simbody_native),
+#endif
+#if WB_TEST_WITH_ODE
         cmocka_unit_test(huge_angle_ends_on_ode),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
