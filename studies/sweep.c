@@ -12,6 +12,7 @@
 #include "jpool.h"
 #include "plot.h"
 #include "stop.h"
+#include "walkbench/fields.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"
@@ -23,15 +24,11 @@ int wb_vary_parse(const char *text, wb_vary *v, wb_error *err)
     if (!eq || eq == text || (size_t)(eq - text) >= sizeof v->key || !strchr(text, '.'))
         return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
     memcpy(v->key, text, (size_t)(eq - text));
-    char *end = NULL;
-    v->from = strtod(eq + 1, &end);
-    if (*end != ':') return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
-    v->to = strtod(end + 1, &end);
-    if (*end != ':') return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
-    const char *st = end + 1;
-    v->step = strtod(st, &end);
-    if (*end || end == st || !isfinite(v->from) || !isfinite(v->to) || !isfinite(v->step))
-        return wb_fail(err, WB_ERR_INPUT, "%s: FROM, TO and STEP must be finite numbers", text);
+    const char *c1 = strchr(eq + 1, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+    if (!c2) return wb_fail(err, WB_ERR_INPUT, "%s: expected section.key=FROM:TO:STEP", text);
+    if (wb_number_parse_n(eq + 1, (size_t)(c1 - eq - 1), &v->from) ||
+        wb_number_parse_n(c1 + 1, (size_t)(c2 - c1 - 1), &v->to) || wb_number_parse(c2 + 1, &v->step))
+        return wb_fail(err, WB_ERR_INPUT, "%s: FROM, TO and STEP must be finite decimal numbers", text);
     if (!(v->step > 0)) return wb_fail(err, WB_ERR_INPUT, "%s: STEP must be > 0", text);
     if (v->to < v->from) return wb_fail(err, WB_ERR_INPUT, "%s: TO must not be below FROM", text);
     /* inclusive of TO up to rounding */
@@ -378,13 +375,38 @@ static void sweep_name(void *user, int chain, int i, char *buf, size_t n)
         off += (size_t)snprintf(buf + off, n - off, "%s%s=%g", k ? ", " : " ", c->p->vary[k].key, v[k]);
 }
 
+int wb_vary_check(const wb_vary *vary, int n, const wb_engine_ops *e, wb_error *err)
+{
+    for (int k = 0; k < n; ++k) {
+        char engine[64], other[64];
+        const char *param = NULL, *param2 = NULL;
+        const int eng = wb_scenario_engine_key(vary[k].key, engine, sizeof engine, &param);
+        if (eng && strcmp(engine, e->name) != 0)
+            return wb_fail(err, WB_ERR_INPUT, "%s: a parameter of %s, which is not the engine run (%s): "
+                           "every point would be the same", vary[k].key, engine, e->name);
+        for (int j = 0; j < k; ++j) {
+            const int eng2 = wb_scenario_engine_key(vary[j].key, other, sizeof other, &param2);
+            const int same = eng && eng2 ? !strcmp(engine, other) && !strcmp(param, param2)
+                           : !eng && !eng2 && !strcmp(vary[k].key, vary[j].key);
+            if (same)
+                return wb_fail(err, WB_ERR_INPUT, "%s: varied twice (as %s too): one key, one range",
+                               vary[k].key, vary[j].key);
+        }
+    }
+    return WB_OK;
+}
+
 int wb_sweep_run(const wb_sweep_plan *p, wb_sweep_point *points, wb_error *err)
 {
     const int n = wb_sweep_size(p);
+    wb_error bad = {{0}};
+    if (wb_vary_check(p->vary, p->nvary, p->engine, &bad) != WB_OK)
+        return wb_fail(err, WB_ERR_INPUT, "--vary %s", bad.msg);
     for (int idx = 0; idx < n; ++idx) { /* every point valid before any run */
         wb_desc d;
         wb_error why = {{0}};
-        if (point_desc(p, idx, &d, &why) != WB_OK) {
+        wb_params prm;
+        if (point_desc(p, idx, &d, &why) != WB_OK || wb_params_resolve(p->engine, &d, &prm, &why) != WB_OK) {
             double v[WB_SWEEP_MAX_VARY];
             point_values(p, idx, v);
             return wb_fail(err, WB_ERR_INPUT, "%s reaches %.6g: %.400s", p->vary[0].key, v[0], why.msg);

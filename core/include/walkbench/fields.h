@@ -7,8 +7,9 @@
  * wb_desc_validate (desc.c), the key list of --help, the JSON description
  * (report.c) and the INI dump all read this one table.  Checks that relate
  * keys to each other (vd > vs, c <= l, mud <= mus, the foot's dimensions for
- * its shape) are code in wb_desc_validate and name their keys through the
- * table (wb_field_at); their rule is stated in the row's `range` text.
+ * its shape, the initial rates against sqrt(g / l)) are code in
+ * wb_desc_validate and name their keys through the table (wb_field_at);
+ * their rule is stated in the row's `range` text, its reason in `why`.
  *
  * Engine parameters are not rows: they are settings (wb_desc.settings, from
  * [engine.NAME] sections and [run] rtol/atol/max_step), checked against each
@@ -60,6 +61,15 @@ typedef struct wb_field {
                               written from lo and hi */
     const char *what;    /**< subject of its range message: "a leg's mass"
                               gives "a leg's mass must be > 0 kg" */
+    const char *why;     /**< the reason for a bound that is not the key's
+                              meaning alone (a floor or ceiling that keeps
+                              the problem resolvable: desc.h's WB_*_MIN and
+                              _MAX), appended to its range message and
+                              listed by `walkbench keys`; NULL: none */
+    unsigned why_bound;  /**< which of `bounds` `why` is for (a WB_LO_* or
+                              WB_HI_* bit); 0: for a rule of
+                              wb_desc_validate's that the row's `range`
+                              states */
     const char *json;    /**< path in the JSON description, with the unit in
                               the name: "gamma_rad", "legs.0.m_kg" */
     const char *const *choices; /**< CHOICE: NULL-terminated names */
@@ -117,6 +127,30 @@ void wb_field_range(const wb_field *f, char *buf, size_t len);
  *  index).  Returns 1, or 0 with the reason in why ("a leg's mass must be
  *  > 0 kg"). */
 int wb_field_check(const wb_field *f, double v, char *why, size_t len);
+
+/** What wb_number_parse found. */
+enum {
+    WB_NUMBER_OK = 0,
+    WB_NUMBER_NOT = -1,      /**< not a decimal number (letters, spaces, nothing) */
+    WB_NUMBER_HEX = -2,      /**< hexadecimal (0x10): refused, see below */
+    WB_NUMBER_INFINITE = -3, /**< inf, infinity or nan */
+    WB_NUMBER_RANGE = -4     /**< beyond a double's range (1e999) */
+};
+
+/** Reads the whole of text as a decimal number into *v: an optional sign,
+ *  digits with an optional point, an optional exponent, nothing else (no
+ *  spaces).  Every real a user writes is read by it -- scenario keys,
+ *  engine parameters, the command line's numbers -- as whole numbers are
+ *  read in base 10: strtod alone would take 0x10 as 16 and 0x1p-3 as
+ *  0.125, which no author of a scenario means, while a whole-number key
+ *  refuses them.  A value too small for a double reads as strtod rounds it
+ *  (towards 0).  Returns WB_NUMBER_OK, or what it found instead (*v is
+ *  then unchanged). */
+int wb_number_parse(const char *text, double *v);
+
+/** wb_number_parse of text[0..len) (e.g. "0.01" of "0.01:0.03"): of at
+ *  most 127 characters. */
+int wb_number_parse_n(const char *text, size_t len, double *v);
 
 /** The shortest text that reads back as v ("%.6g" up to "%.17g"). */
 void wb_format_number(double v, char *buf, size_t len);
