@@ -5,7 +5,9 @@
  * phase portrait of leg 1, each engine at its documented dt over the
  * reference; the normal and friction force of leg 1's foot over one step
  * (the paper's Figs. 5-6); the error against dt; and the error against
- * the cost (wall time per simulated second).
+ * the cost (wall time per simulated second).  Each trajectory's curve is
+ * drawn at its panel's resolution (wb_plot_curve: a pixel column's least
+ * and greatest sample), so a heel strike's force spike is drawn exactly.
  */
 #include <math.h>
 #include <plplot.h>
