@@ -69,6 +69,8 @@ walkbench_test(test_anim NEEDS WALKBENCH_TOOLS LIBS walkbench_support CLI LABELS
 walkbench_test(test_doc NEEDS WALKBENCH_TOOLS LIBS walkbench_support PkgConfig::PLPLOT LABELS unit)
 # The plots' decimation: a pixel column's extremes kept, the bound, the ends.
 walkbench_test(test_plot NEEDS WALKBENCH_TOOLS LIBS walkbench_support PkgConfig::PLPLOT LABELS unit)
+# The observed order of convergence on synthetic dt ladders of known order.
+walkbench_test(test_order NEEDS WALKBENCH_TOOLS LIBS walkbench_bench LABELS unit)
 
 # ---- the engines ------------------------------------------------------------------
 # Every property an engine promises, over every engine built.

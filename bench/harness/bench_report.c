@@ -116,13 +116,124 @@ static int walks_everywhere(const wb_bench_row *rows, int n, const char *engine,
     return seen > 0;
 }
 
+/* ---- the observed order of convergence ------------------------------------------- */
+
+static int qualifies(double dt, double err, double floor, int usable)
+{
+    return usable && dt > 0 && isfinite(err) && fabs(err) > 0 && !(fabs(err) <= floor);
+}
+
+wb_order_fit wb_bench_order(int n, const double *dt, const double *err, const double *floor,
+                            const int *usable)
+{
+    wb_order_fit fit = {NAN, 0, NAN, NAN};
+    int *ix = n > 0 ? malloc((size_t)n * sizeof *ix) : NULL;
+    if (!ix) return fit;
+    for (int i = 0; i < n; ++i) { /* the ladder by dt, ascending */
+        int j = i;
+        while (j > 0 && dt[ix[j - 1]] > dt[i]) {
+            ix[j] = ix[j - 1];
+            --j;
+        }
+        ix[j] = i;
+    }
+    int best = 0, best_len = 0;
+    for (int a = 0; a < n;) {
+        const int i = ix[a];
+        if (!qualifies(dt[i], err[i], floor ? floor[i] : NAN, usable[i])) {
+            ++a;
+            continue;
+        }
+        int b = a + 1; /* [a, b): the run from a */
+        while (b < n) {
+            const int p = ix[b - 1], q = ix[b];
+            if (!qualifies(dt[q], err[q], floor ? floor[q] : NAN, usable[q]) || !(dt[q] > dt[p])) break;
+            const double slope = log(fabs(err[q]) / fabs(err[p])) / log(dt[q] / dt[p]);
+            if (!(slope >= WB_ORDER_MIN_SLOPE)) break;
+            ++b;
+        }
+        if (b - a > best_len) {
+            best = a;
+            best_len = b - a;
+        }
+        a = b;
+    }
+    fit.points = best_len;
+    if (best_len > 0) {
+        fit.dt_lo = dt[ix[best]];
+        fit.dt_hi = dt[ix[best + best_len - 1]];
+    }
+    if (best_len >= WB_ORDER_MIN_POINTS) {
+        double mx = 0, my = 0;
+        for (int k = best; k < best + best_len; ++k) {
+            mx += log(dt[ix[k]]);
+            my += log(fabs(err[ix[k]]));
+        }
+        mx /= best_len;
+        my /= best_len;
+        double sxy = 0, sxx = 0;
+        for (int k = best; k < best + best_len; ++k) {
+            const double x = log(dt[ix[k]]) - mx;
+            sxy += x * (log(fabs(err[ix[k]])) - my);
+            sxx += x * x;
+        }
+        fit.order = sxy / sxx;
+    }
+    free(ix);
+    return fit;
+}
+
+/* The measures whose order is fitted, in the per-engine summary. */
+enum { ORDER_L, ORDER_T, NORDER };
+static const char *const ORDER_KEY[NORDER] = {"step_length", "step_period"};
+
+/* The order of engine's error in measure m on scenario, from its
+ * uncalibrated fixed-step rows (the ladder, or --dt): a row is usable
+ * when it walks with the reference's gait class there (the same
+ * period-n, or aperiodic where the reference is), its floor the run's own
+ * cycle spread (an error smaller than the gait's step-to-step spread is
+ * not measured). */
+static wb_order_fit engine_order(const wb_bench_row *rows, int n, const char *engine, const char *scenario,
+                                 int m)
+{
+    const wb_bench_row *ref = NULL;
+    for (int k = 0; k < n && !ref; ++k)
+        if (!strcmp(rows[k].engine, "reference") && !strcmp(rows[k].scenario, scenario)) ref = &rows[k];
+    wb_order_fit fit = {NAN, 0, NAN, NAN};
+    if (!ref || ref->verdict != WB_WALKS || n <= 0) return fit;
+    double *dt = malloc((size_t)n * 3 * sizeof *dt);
+    int *usable = malloc((size_t)n * sizeof *usable);
+    if (!dt || !usable) {
+        free(dt);
+        free(usable);
+        return fit;
+    }
+    double *err = dt + n, *floor = dt + 2 * n;
+    int np = 0;
+    for (int k = 0; k < n; ++k) {
+        const wb_bench_row *r = &rows[k];
+        if (strcmp(r->engine, engine) || strcmp(r->scenario, scenario) || r->calibrated || !(r->dt > 0)) continue;
+        dt[np] = r->dt;
+        err[np] = m == ORDER_L ? r->err_length : r->err_period;
+        floor[np] = r->cycle_spread;
+        usable[np] = r->verdict == WB_WALKS && r->period == ref->period;
+        np++;
+    }
+    fit = wb_bench_order(np, dt, err, floor, usable);
+    free(dt);
+    free(usable);
+    return fit;
+}
+
 typedef struct engine_summary {
     char engine[32];
     double default_dt, largest_walking, largest_1pct;
     double fidelity; /* mean over scenarios at the documented dt */
+    wb_order_fit *order; /* [scenario * NORDER + measure] (owned; NULL for
+                            the adaptive engines) */
 } engine_summary;
 
-static int summarize(const wb_bench_row *rows, int n, engine_summary *out, int max)
+static int summarize(const wb_bench_plan *plan, const wb_bench_row *rows, int n, engine_summary *out, int max)
 {
     int ne = 0;
     for (int k = 0; k < n; ++k) {
@@ -152,8 +263,17 @@ static int summarize(const wb_bench_row *rows, int n, engine_summary *out, int m
                 m++;
             }
         if (m) out[e].fidelity = sum / m;
+        if (out[e].default_dt > 0 && (out[e].order = malloc((size_t)plan->nscenarios * NORDER * sizeof *out[e].order)))
+            for (int s = 0; s < plan->nscenarios; ++s)
+                for (int q = 0; q < NORDER; ++q)
+                    out[e].order[s * NORDER + q] = engine_order(rows, n, out[e].engine, plan->scenarios[s], q);
     }
     return ne;
+}
+
+static void free_summaries(engine_summary *es, int ne)
+{
+    for (int e = 0; e < ne; ++e) free(es[e].order);
 }
 
 /* A law fidelity as text: "4.9 % RMS", or for a native contact that is
@@ -188,7 +308,8 @@ static int cheapest(const wb_bench_row *rows, int n, double target, char *engine
 
 /* ---- JSON ----------------------------------------------------------------------- */
 
-static cJSON *rows_json(const wb_bench_row *rows, int n, const engine_summary *es, int ne)
+static cJSON *rows_json(const wb_bench_plan *plan, const wb_bench_row *rows, int n, const engine_summary *es,
+                        int ne)
 {
     cJSON *o = cJSON_CreateObject();
     cJSON *arr = cJSON_AddArrayToObject(o, "runs");
@@ -216,6 +337,24 @@ static cJSON *rows_json(const wb_bench_row *rows, int n, const engine_summary *e
         for (int i = 0; i < 4; ++i) {
             if (isfinite(v[i])) cJSON_AddNumberToObject(j, k[i], v[i]);
             else cJSON_AddNullToObject(j, k[i]);
+        }
+        /* the observed order of convergence, per scenario and measure */
+        cJSON *ord = es[e].order ? cJSON_AddArrayToObject(j, "observed_order") : NULL;
+        for (int sc = 0; ord && sc < plan->nscenarios; ++sc) {
+            cJSON *so = cJSON_CreateObject();
+            cJSON_AddStringToObject(so, "scenario", plan->scenarios[sc]);
+            for (int q = 0; q < NORDER; ++q) {
+                const wb_order_fit *f = &es[e].order[sc * NORDER + q];
+                cJSON *m = cJSON_AddObjectToObject(so, ORDER_KEY[q]);
+                const double fv[3] = {f->order, f->dt_lo, f->dt_hi};
+                const char *fk[3] = {"order", "dt_min_s", "dt_max_s"};
+                for (int i = 0; i < 3; ++i) {
+                    if (isfinite(fv[i])) cJSON_AddNumberToObject(m, fk[i], fv[i]);
+                    else cJSON_AddNullToObject(m, fk[i]);
+                }
+                cJSON_AddNumberToObject(m, "points", f->points);
+            }
+            cJSON_AddItemToArray(ord, so);
         }
         cJSON_AddItemToArray(eng, j);
     }
@@ -284,20 +423,56 @@ static void table(wb_doc *d, const wb_bench_row *rows, int n, const char *scenar
     wb_doc_table_end(d);
 }
 
-static void engines_table(wb_doc *d, const engine_summary *es, int ne)
+/* One measure's observed orders, one per scenario in the plan's order:
+ * "1.02 [4] / – [2]" (the order, and the ladder points of its converged
+ * part). */
+static void order_cell(char *buf, size_t len, const wb_bench_plan *plan, const engine_summary *s, int q)
+{
+    size_t at = 0;
+    buf[0] = '\0';
+    if (!s->order) {
+        snprintf(buf, len, "–");
+        return;
+    }
+    for (int sc = 0; sc < plan->nscenarios && at < len; ++sc) {
+        const wb_order_fit *f = &s->order[sc * NORDER + q];
+        if (isfinite(f->order))
+            at += (size_t)snprintf(buf + at, len - at, "%s%.2f [%d]", sc ? " / " : "", f->order, f->points);
+        else at += (size_t)snprintf(buf + at, len - at, "%s– [%d]", sc ? " / " : "", f->points);
+    }
+}
+
+static void engines_table(wb_doc *d, const wb_bench_plan *plan, const engine_summary *es, int ne)
 {
     static const char *const head[] = {"engine", "documented dt [s]", "largest dt that walks [s]",
-                                       "largest dt within 1 % [s]", "law fidelity at the documented dt"};
-    wb_doc_table(d, 5, head);
+                                       "largest dt within 1 % [s]", "observed order of L [points]",
+                                       "observed order of T [points]", "law fidelity at the documented dt"};
+    enum { NH = sizeof head / sizeof head[0] };
+    char scen[1024];
+    size_t at = 0;
+    scen[0] = '\0';
+    for (int s = 0; s < plan->nscenarios && at < sizeof scen; ++s)
+        at += (size_t)snprintf(scen + at, sizeof scen - at, "%s%s", s ? " / " : "", plan->scenarios[s]);
+    wb_doc_para(d, "Observed order: the slope of log |error| against log dt on the dt ladder, fitted by least "
+                "squares over its converged part, one per scenario (%s): the longest run of consecutive "
+                "ladder points where the run walks with the reference's gait class, its |error| is above "
+                "the run's own cycle spread, and it falls from each dt to the next smaller one at a local "
+                "slope of at least %g; in brackets the points of that run. Fewer than %d points: no order "
+                "(–). A native contact that is not the paper's law converges to its own gait, not to the "
+                "reference's: its error stops falling at that difference, which the fit leaves out.",
+                scen, WB_ORDER_MIN_SLOPE, WB_ORDER_MIN_POINTS);
+    wb_doc_table(d, NH, head);
     for (int e = 0; e < ne; ++e) {
-        char a[32], b[32], c[32], f[32];
+        char a[32], b[32], c[32], f[32], ol[256], ot[256];
         if (es[e].default_dt > 0) snprintf(a, sizeof a, "%g", es[e].default_dt);
         else snprintf(a, sizeof a, "adaptive");
         num(b, sizeof b, "%g", es[e].largest_walking);
         num(c, sizeof c, "%g", es[e].largest_1pct);
         if (es[e].default_dt <= 0) snprintf(b, sizeof b, "–"), snprintf(c, sizeof c, "–");
+        order_cell(ol, sizeof ol, plan, &es[e], ORDER_L);
+        order_cell(ot, sizeof ot, plan, &es[e], ORDER_T);
         fidelity_text(f, sizeof f, es[e].fidelity);
-        const char *cell[5] = {es[e].engine, a, b, c, f};
+        const char *cell[NH] = {es[e].engine, a, b, c, ol, ot, f};
         wb_doc_row(d, NULL, cell);
     }
     wb_doc_table_end(d);
@@ -600,12 +775,15 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
     snprintf(path, sizeof path, "%s/results.csv", plan->out);
     if (write_csv(path, rows, nall, err) != WB_OK) return WB_ERR_IO;
     engine_summary es[32];
-    const int ne = summarize(rows, nrows, es, 32);
-    cJSON *j = rows_json(rows, nall, es, ne);
+    const int ne = summarize(plan, rows, nrows, es, 32);
+    cJSON *j = rows_json(plan, rows, nall, es, ne);
     snprintf(path, sizeof path, "%s/results.json", plan->out);
     const int jrc = wb_write_json(path, j, err);
     cJSON_Delete(j);
-    if (jrc != WB_OK) return WB_ERR_IO;
+    if (jrc != WB_OK) {
+        free_summaries(es, ne);
+        return WB_ERR_IO;
+    }
 
     wb_doc d;
     wb_doc_begin(&d, "walkbench report",
@@ -636,15 +814,17 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
         int nn = 0;
         if (wb_bench_plots(plan, rows, nrows, s, names, &nn, err) != WB_OK) {
             wb_doc_free(&d);
+            free_summaries(es, ne);
             return WB_ERR_IO;
         }
         for (int p = 0; p < nn; ++p) wb_doc_figure(&d, plan->out, names[p], caption[p % 5]);
     }
     wb_doc_heading(&d, 2, "Per engine");
-    engines_table(&d, es, ne);
+    engines_table(&d, plan, es, ne);
     calibrated_section(&d, plan, rows, nall);
     wb_doc_heading(&d, 2, "Recommendation");
     recommendation(&d, rows, nrows, es, ne);
     calibrated_recommendation(&d, rows, nall, nrows);
+    free_summaries(es, ne);
     return wb_doc_write(&d, plan->out, "report", err);
 }

@@ -128,6 +128,43 @@ typedef struct wb_bench_plan {
  *  as having no result) with the message in err. */
 int wb_bench_run(const wb_bench_plan *plan, wb_error *err);
 
+/* ---- the observed order of convergence (bench_report.c) ----------------- */
+
+/** Fewest ladder points an order is fitted on: two points give a slope
+ *  whatever the error does between them; a third is the least that tests
+ *  that the error follows a power of dt at all. */
+#define WB_ORDER_MIN_POINTS 3
+/** Least local slope d log|err| / d log dt between two neighbouring ladder
+ *  points for both to belong to the converged part: halfway between an
+ *  error that has stopped falling (a floor, slope 0) and a first-order one
+ *  (slope 1), i.e. the error falls by at least sqrt(2) per halving of dt. */
+#define WB_ORDER_MIN_SLOPE 0.5
+
+/** An observed order of convergence: err ~ C dt^order. */
+typedef struct wb_order_fit {
+    double order;   /**< least-squares slope of log|err| on log dt; NaN
+                         when fewer than WB_ORDER_MIN_POINTS qualify */
+    int points;     /**< ladder points of the converged part (fitted on
+                         when order is finite) */
+    double dt_lo, dt_hi; /**< [s] the converged part's smallest and largest
+                         dt; NaN when points is 0 */
+} wb_order_fit;
+
+/** Fits the observed order of an error over a dt ladder of n points (any
+ *  order of dt; dt [s], err relative, floor its noise floor, e.g. the run's
+ *  cycle spread, NaN or 0 for none; usable: the run walks with the
+ *  reference's gait class).  A point qualifies when usable, dt > 0 and
+ *  floor < |err| < inf; the converged part is the longest run of
+ *  consecutive ladder points (by dt, every point of the ladder counted, so
+ *  a fall or another gait between two points breaks it) that all qualify
+ *  and whose |err| rises from each to the next by a local slope of at
+ *  least WB_ORDER_MIN_SLOPE; of two equally long, the one at smaller dt
+ *  (nearer the asymptotic range).  The order is the least-squares slope
+ *  of log|err| against log dt over it when it has WB_ORDER_MIN_POINTS or
+ *  more points, else NaN. */
+wb_order_fit wb_bench_order(int n, const double *dt, const double *err, const double *floor,
+                            const int *usable);
+
 /* ---- the report (bench_report.c, bench_plots.c) ------------------------- */
 
 /** Writes results.csv, results.json, the plots, report.md and report.html
