@@ -109,6 +109,22 @@ static void files_agree(void **state)
     const cJSON *good = find_run(runs, "ode-forced", 5e-4);
     assert_string_equal(cJSON_GetObjectItem(good, "verdict")->valuestring, "walks");
     assert_true(cJSON_IsNumber(cJSON_GetObjectItem(good, "rel_err_step_length")));
+    /* the per-engine observed order: ode-forced has two dt that may
+     * qualify (the diverged 0.02 s cannot), fewer than the 3 an order is
+     * fitted on, so none; the report's table has the column */
+    const cJSON *es, *forced = NULL;
+    cJSON_ArrayForEach(es, cJSON_GetObjectItem(root, "engines"))
+    {
+        if (!strcmp(cJSON_GetObjectItem(es, "engine")->valuestring, "ode-forced")) forced = es;
+    }
+    assert_non_null(forced);
+    const cJSON *ord = cJSON_GetArrayItem(cJSON_GetObjectItem(forced, "observed_order"), 0);
+    assert_non_null(ord);
+    assert_non_null(strstr(cJSON_GetObjectItem(ord, "scenario")->valuestring, "table1"));
+    const cJSON *ol = cJSON_GetObjectItem(ord, "step_length");
+    assert_true(cJSON_GetObjectItem(ol, "points")->valueint <= 2);
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(ol, "order")));
+    assert_non_null(strstr(md, "observed order of L [points]"));
 
     /* the reference row is walkbench run's result for the same scenario */
     char out[1100], runs_dir[1100];

@@ -230,7 +230,7 @@ typedef struct engine_summary {
     double default_dt, largest_walking, largest_1pct;
     double fidelity; /* mean over scenarios at the documented dt */
     wb_order_fit *order; /* [scenario * NORDER + measure] (owned; NULL for
-                            the adaptive engines) */
+                            an engine with no run at a fixed dt) */
 } engine_summary;
 
 static int summarize(const wb_bench_plan *plan, const wb_bench_row *rows, int n, engine_summary *out, int max)
@@ -263,7 +263,9 @@ static int summarize(const wb_bench_plan *plan, const wb_bench_row *rows, int n,
                 m++;
             }
         if (m) out[e].fidelity = sum / m;
-        if (out[e].default_dt > 0 && (out[e].order = malloc((size_t)plan->nscenarios * NORDER * sizeof *out[e].order)))
+        int fixed_step = 0; /* rows at a dt (the documented one may not be in --dt) */
+        for (int k = 0; k < n && !fixed_step; ++k) fixed_step = !strcmp(rows[k].engine, out[e].engine) && rows[k].dt > 0;
+        if (fixed_step && (out[e].order = malloc((size_t)plan->nscenarios * NORDER * sizeof *out[e].order)))
             for (int s = 0; s < plan->nscenarios; ++s)
                 for (int q = 0; q < NORDER; ++q)
                     out[e].order[s * NORDER + q] = engine_order(rows, n, out[e].engine, plan->scenarios[s], q);
