@@ -189,10 +189,14 @@ static const char *const ORDER_KEY[NORDER] = {"step_length", "step_period"};
 
 /* The order of engine's error in measure m on scenario, from its
  * uncalibrated fixed-step rows (the ladder, or --dt): a row is usable
- * when it walks with the reference's gait class there (the same
- * period-n, or aperiodic where the reference is), its floor the run's own
+ * when it walks the reference's gait, i.e. walks and is not periodic with
+ * another period than a periodic reference; its floor is the run's own
  * cycle spread (an error smaller than the gait's step-to-step spread is
- * not measured). */
+ * not measured).  An aperiodic run is the same gait measured less sharply,
+ * not another one: at the engines' 1e-3 tolerance a heel strike's chatter
+ * makes a run aperiodic (ode-forced on Table I at 1e-4 s: spread 1.1e-3,
+ * its error 5.5e-3 on the first-order line of its neighbours), and the
+ * floor is what says how sharply. */
 static wb_order_fit engine_order(const wb_bench_row *rows, int n, const char *engine, const char *scenario,
                                  int m)
 {
@@ -216,7 +220,7 @@ static wb_order_fit engine_order(const wb_bench_row *rows, int n, const char *en
         dt[np] = r->dt;
         err[np] = m == ORDER_L ? r->err_length : r->err_period;
         floor[np] = r->cycle_spread;
-        usable[np] = r->verdict == WB_WALKS && r->period == ref->period;
+        usable[np] = r->verdict == WB_WALKS && !(r->period && ref->period && r->period != ref->period);
         np++;
     }
     fit = wb_bench_order(np, dt, err, floor, usable);
@@ -457,8 +461,9 @@ static void engines_table(wb_doc *d, const wb_bench_plan *plan, const engine_sum
         at += (size_t)snprintf(scen + at, sizeof scen - at, "%s%s", s ? " / " : "", plan->scenarios[s]);
     wb_doc_para(d, "Observed order: the slope of log |error| against log dt on the dt ladder, fitted by least "
                 "squares over its converged part, one per scenario (%s): the longest run of consecutive "
-                "ladder points where the run walks with the reference's gait class, its |error| is above "
-                "the run's own cycle spread, and it falls from each dt to the next smaller one at a local "
+                "ladder points where the run walks the reference's gait (not periodic with another period "
+                "than a periodic reference), its |error| is above the run's own cycle spread (the gait's "
+                "step-to-step scatter), and it falls from each dt to the next smaller one at a local "
                 "slope of at least %g; in brackets the points of that run. Fewer than %d points: no order "
                 "(–). A native contact that is not the paper's law converges to its own gait, not to the "
                 "reference's: its error stops falling at that difference, which the fit leaves out.",

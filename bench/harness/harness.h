@@ -152,8 +152,8 @@ typedef struct wb_order_fit {
 
 /** Fits the observed order of an error over a dt ladder of n points (any
  *  order of dt; dt [s], err relative, floor its noise floor, e.g. the run's
- *  cycle spread, NaN or 0 for none; usable: the run walks with the
- *  reference's gait class).  A point qualifies when usable, dt > 0 and
+ *  cycle spread, NaN or 0 for none; usable: the run walks the reference's
+ *  gait).  A point qualifies when usable, dt > 0 and
  *  floor < |err| < inf; the converged part is the longest run of
  *  consecutive ladder points (by dt, every point of the ladder counted, so
  *  a fall or another gait between two points breaks it) that all qualify
