@@ -73,9 +73,9 @@ static int sweep_and_report(const cli_command *c, const cli_args *a, wb_sweep_pl
     }
     for (int i = 0; lost.msg[0] && i < n; ++i) {
         if (!points[i].lost) continue;
-        fprintf(stderr, "walkbench sweep: no result at");
-        for (int k = 0; k < plan.nvary; ++k) fprintf(stderr, "%s %s=%.6g", k ? "," : "", plan.vary[k].key, points[i].value[k]);
-        fprintf(stderr, ": %s\n", points[i].why);
+        char values[400];
+        wb_sweep_values_text(&plan, points[i].value, values, sizeof values);
+        fprintf(stderr, "walkbench sweep: no result at %s: %s\n", values, points[i].why);
     }
     free(points);
     if (lost.msg[0]) {

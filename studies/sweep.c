@@ -370,9 +370,17 @@ static void sweep_name(void *user, int chain, int i, char *buf, size_t n)
     const sweep_ctx *c = user;
     double v[WB_SWEEP_MAX_VARY];
     point_values(c->p, chain_point(c, chain, i), v);
-    size_t off = (size_t)snprintf(buf, n, "point");
-    for (int k = 0; k < c->p->nvary && off < n; ++k)
-        off += (size_t)snprintf(buf + off, n - off, "%s%s=%g", k ? ", " : " ", c->p->vary[k].key, v[k]);
+    char values[400];
+    wb_sweep_values_text(c->p, v, values, sizeof values);
+    snprintf(buf, n, "point %s", values);
+}
+
+void wb_sweep_values_text(const wb_sweep_plan *p, const double *value, char *buf, size_t n)
+{
+    size_t off = 0;
+    buf[0] = '\0';
+    for (int k = 0; k < p->nvary && off < n; ++k)
+        off += (size_t)snprintf(buf + off, n - off, "%s%s=%g", k ? ", " : "", p->vary[k].key, value[k]);
 }
 
 int wb_vary_check(const wb_vary *vary, int n, const wb_engine_ops *e, wb_error *err)

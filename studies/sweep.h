@@ -96,6 +96,10 @@ int wb_sweep_mpi_begin(wb_sweep_plan *p, wb_error *err);
 /** Finalises MPI if wb_sweep_mpi_begin initialised it. */
 void wb_sweep_mpi_end(void);
 
+/** A point's varied values as text into buf: "model.gamma=0.015,
+ *  contact.k=800000". */
+void wb_sweep_values_text(const wb_sweep_plan *p, const double *value, char *buf, size_t n);
+
 /** Number of grid points; INT_MAX when there are more. */
 int wb_sweep_size(const wb_sweep_plan *p);
 

@@ -107,7 +107,8 @@ static void settings_text(const wb_desc *d, const wb_engine_ops *e, const char *
     if (at < len) snprintf(buf + at, len - at, " (%s)", base ? base + 1 : path);
 }
 
-static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, wb_bench_row *row)
+/* Job j's row before its run: which run it is, no figures yet. */
+static void row_begin(const wb_bench_plan *plan, const job *j, wb_bench_row *row)
 {
     memset(row, 0, sizeof *row);
     snprintf(row->scenario, sizeof row->scenario, "%s", plan->scenarios[j->scenario]);
@@ -115,10 +116,14 @@ static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, w
     row->dt = j->dt;
     row->default_dt = j->default_dt;
     row->calibrated = j->calib > 0;
-    if (j->calib) settings_text(d, j->engine, plan->calibrations[j->calib - 1], row->settings, sizeof row->settings);
-    row->fidelity = NAN;
-    row->fall_time = NAN;
+    row->fidelity = row->fall_time = NAN;
     row->cycle_spread = row->friction_tv = row->tv_ratio = NAN;
+}
+
+static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, wb_bench_row *row)
+{
+    row_begin(plan, j, row);
+    if (j->calib) settings_text(d, j->engine, plan->calibrations[j->calib - 1], row->settings, sizeof row->settings);
     observer o;
     memset(&o, 0, sizeof o);
     o.fid.law = &d->contact;
@@ -346,15 +351,8 @@ static void bench_lost(void *user, int k, int part, const char *why)
     const job *j = &c->jobs[k];
     wb_bench_row *row = &c->rows[k];
     free(row->traj); /* a result file that held half a row */
-    memset(row, 0, sizeof *row);
-    snprintf(row->scenario, sizeof row->scenario, "%s", c->plan->scenarios[j->scenario]);
-    snprintf(row->engine, sizeof row->engine, "%s", j->engine->name);
-    row->dt = j->dt;
-    row->default_dt = j->default_dt;
-    row->calibrated = j->calib > 0;
+    row_begin(c->plan, j, row);
     row->verdict = WB_NO_RESULT;
-    row->fidelity = row->fall_time = NAN;
-    row->cycle_spread = row->friction_tv = row->tv_ratio = NAN;
     row->step_length = row->step_period = row->speed = row->peak_normal = row->peak_friction = NAN;
     row->double_support = row->sim_time = row->wall_time = row->cpu_time = NAN;
     snprintf(row->why, sizeof row->why, "%s", why);
