@@ -3,7 +3,7 @@
 # library of the product.  timing/: the timing programs and the
 # convergence study, run by hand, built into build/bench/timing/: timings
 # live here, never in the tests.
-add_library(walkbench_bench harness/harness.c harness/bench_report.c harness/bench_plots.c)
+add_library(walkbench_bench harness/harness.c harness/bench_report.c harness/bench_plots.c harness/pick.c)
 target_include_directories(walkbench_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/harness)
 target_link_libraries(walkbench_bench PUBLIC walkbench_engines PRIVATE walkbench_warnings walkbench_support PkgConfig::CJSON PkgConfig::PLPLOT)
 

@@ -52,7 +52,8 @@ static int run(const cli_command *c, cli_args *a)
                           .progress = isatty(STDERR_FILENO), .resume = a->resume,
                           .period_tol = (a->given & O_PERIOD_TOL) ? a->period_tol : 0.0,
                           .calibrations = calib, .ncalibrations = ncalib,
-                          .unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT)};
+                          .unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT),
+                          .retime = (a->given & O_RETIME) ? (int)a->retime : WB_PICK_RETIME};
     wb_error err = {{0}};
     cli_stoppable();
     const int rc = wb_bench_run(&plan, &err);
@@ -81,6 +82,11 @@ const cli_command cli_cmd_bench = {
              "per step and its ratio to the reference's, wall time and real-time factor),\n"
              "plots as PNG and SVG, and DIR/report.md and a self-contained DIR/report.html ending in a\n"
              "recommendation (DIR: --out, default bench-out).  --json prints results.json.\n"
+             "The recommendation, for a 1 % and a 5 % target on step length and period: of the 3 cheapest\n"
+             "(engine, dt) that meet it by the bench's timing, each timed again --retime times (default 5)\n"
+             "one run at a time, the cheapest by the median CPU seconds per simulated second; a finalist\n"
+             "whose range of timings overlaps the cheapest's is tied within timing noise, and of the tied\n"
+             "the most accurate is chosen (docs/results.md).\n"
              "Each --calibrated calibrate.json (default: the installed calibrated/*.json, from `walkbench\n"
              "calibrate` at each native-fixed mode's default dt) also runs on every scenario, for the\n"
              "report's section \"Settings that reproduce the law\" and the recommendation's line on fixed\n"
@@ -93,7 +99,7 @@ const cli_command cli_cmd_bench = {
              "scenario; 1 when an output cannot be written or a run has no result (its worker killed, or past\n"
              "--unit-timeout: the report lists it, --resume computes it); 128 + the signal when stopped.\n",
     .options = O_ENGINES | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_PERIOD_TOL | O_RESUME |
-               O_CALIBRATED | O_UNIT_TIMEOUT,
+               O_CALIBRATED | O_UNIT_TIMEOUT | O_RETIME,
     .list_dt = 1,
     .run = run,
 };

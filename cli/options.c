@@ -108,6 +108,9 @@ static const opt_def OPTS[O_NOPT] = {
      "wall-clock seconds one unit of work (a run, a sweep's point, a paper study) may take;\n"
      "past it the unit is stopped and reported as having no result, and --resume computes it\n"
      "again (0: no limit; the default is far above what any normal unit takes)"},
+    {O_RETIME, "retime", "K", K_WHOLE, 0, 100, AT(retime),
+     "time each finalist of the recommendation again K times, one run at a time, and pick by\n"
+     "the median with its spread (default 5; 0: the bench's own timing decides)"},
 };
 #pragma GCC diagnostic pop
 

@@ -51,7 +51,8 @@ enum {
     O_HELDOUT = 1 << 21, /* --heldout S.K=V (repeatable) */
     O_CALIBRATED = 1 << 22, /* --calibrated FILE|none (repeatable) */
     O_UNIT_TIMEOUT = 1 << 23, /* --unit-timeout S */
-    O_NOPT = 24
+    O_RETIME = 1 << 24,  /* --retime K */
+    O_NOPT = 25
 };
 
 /** Most values of a repeatable or list option. */
@@ -88,6 +89,7 @@ typedef struct cli_args {
     const char *weights;            /**< --weights */
     const char *optimizer;          /**< --optimizer */
     long max_evals;                 /**< --max-evals */
+    long retime;                    /**< --retime */
     char *positional[CLI_MAX_LIST];    /**< the other arguments */
     int npositional;
     char *buffers[CLI_MAX_LIST];       /**< owned copies (freed by cli_free) */

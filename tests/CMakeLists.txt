@@ -71,6 +71,8 @@ walkbench_test(test_doc NEEDS WALKBENCH_TOOLS LIBS walkbench_support PkgConfig::
 walkbench_test(test_plot NEEDS WALKBENCH_TOOLS LIBS walkbench_support PkgConfig::PLPLOT LABELS unit)
 # The observed order of convergence on synthetic dt ladders of known order.
 walkbench_test(test_order NEEDS WALKBENCH_TOOLS LIBS walkbench_bench LABELS unit)
+# The pick's tie rule and finalists on made-up costs (no timing).
+walkbench_test(test_pick NEEDS WALKBENCH_TOOLS LIBS walkbench_bench LABELS unit)
 
 # ---- the engines ------------------------------------------------------------------
 # Every property an engine promises, over every engine built.

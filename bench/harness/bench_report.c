@@ -87,22 +87,45 @@ static int write_csv(const char *path, const wb_bench_row *rows, int n, wb_error
 /* ---- derived figures ---------------------------------------------------------- */
 
 /* Worst gait error of (engine, dt) over every scenario; NaN if any did
- * not walk; *cost = wall time per simulated second over all of them. */
+ * not walk; *cost = CPU time per simulated second over all of them. */
 static double combo_error(const wb_bench_row *rows, int n, const char *engine, double dt, double *cost)
 {
-    double worst = 0, wall = 0, sim = 0;
+    double worst = 0, cpu = 0, sim = 0;
     int seen = 0;
     for (int k = 0; k < n; ++k) {
         const wb_bench_row *r = &rows[k];
-        if (strcmp(r->engine, engine) || r->dt != dt) continue;
+        if (strcmp(r->engine, engine) || r->dt != dt || r->calibrated) continue;
         seen++;
-        wall += r->wall_time;
+        cpu += r->cpu_time;
         sim += r->sim_time;
         if (r->verdict != WB_WALKS || !isfinite(r->err_length) || !isfinite(r->err_period)) worst = NAN;
         else worst = fmax(worst, fmax(fabs(r->err_length), fabs(r->err_period)));
     }
-    if (cost) *cost = sim > 0 ? wall / sim : NAN;
+    if (cost) *cost = sim > 0 ? cpu / sim : NAN;
     return seen ? worst : NAN;
+}
+
+int wb_bench_candidates(const wb_bench_row *rows, int n, wb_pick_candidate **out)
+{
+    *out = malloc(((size_t)n + 1) * sizeof **out);
+    if (!*out) return -1;
+    int m = 0;
+    for (int k = 0; k < n; ++k) {
+        const wb_bench_row *r = &rows[k];
+        if (!strcmp(r->engine, "reference") || r->calibrated) continue;
+        int seen = 0; /* the combination's first row */
+        for (int i = 0; i < k && !seen; ++i)
+            seen = !rows[i].calibrated && rows[i].dt == r->dt && !strcmp(rows[i].engine, r->engine);
+        if (seen) continue;
+        wb_pick_candidate *c = &(*out)[m++];
+        memset(c, 0, sizeof *c);
+        snprintf(c->engine, sizeof c->engine, "%s", r->engine);
+        c->dt = r->dt;
+        c->accuracy = combo_error(rows, n, r->engine, r->dt, &c->pool_cost);
+        c->cost_median = c->cost_lo = c->cost_hi = c->pool_cost;
+        c->rtf_median = c->rtf_lo = c->rtf_hi = NAN;
+    }
+    return m;
 }
 
 static int walks_everywhere(const wb_bench_row *rows, int n, const char *engine, double dt)
@@ -291,27 +314,6 @@ static void fidelity_text(char *buf, size_t len, double fidelity)
     else snprintf(buf, len, "%.1f %% RMS", 100 * fidelity);
 }
 
-/* The cheapest (3-D engine, dt) whose gait is within target everywhere. */
-static int cheapest(const wb_bench_row *rows, int n, double target, char *engine, double *dt, double *cost,
-                    double *error)
-{
-    int found = 0;
-    for (int k = 0; k < n; ++k) {
-        if (!strcmp(rows[k].engine, "reference")) continue;
-        double c;
-        const double e = combo_error(rows, n, rows[k].engine, rows[k].dt, &c);
-        if (!(e <= target) || !isfinite(c)) continue;
-        if (!found || c < *cost) {
-            found = 1;
-            snprintf(engine, 32, "%s", rows[k].engine);
-            *dt = rows[k].dt;
-            *cost = c;
-            *error = e;
-        }
-    }
-    return found;
-}
-
 /* ---- JSON ----------------------------------------------------------------------- */
 
 static cJSON *rows_json(const wb_bench_plan *plan, const wb_bench_row *rows, int n, const engine_summary *es,
@@ -485,24 +487,77 @@ static void engines_table(wb_doc *d, const wb_bench_plan *plan, const engine_sum
     wb_doc_table_end(d);
 }
 
-static void recommendation(wb_doc *d, const wb_bench_row *rows, int n, const engine_summary *es, int ne)
+/* What the default bench calls its accuracy figure. */
+#define PICK_ACCURACY "worst error"
+
+/* The finalists of every target, re-timed, with the choice: one table. */
+static void finalists_table(wb_doc *d, const wb_bench_pick *p)
 {
-    const double targets[2] = {0.01, 0.05};
-    for (int i = 0; i < 2; ++i) {
-        char engine[32];
-        double dt, cost, error;
-        if (cheapest(rows, n, targets[i], engine, &dt, &cost, &error)) {
-            char at[48]; /* an adaptive engine runs at its own tolerance */
-            if (dt > 0) snprintf(at, sizeof at, "at dt = %g s", dt);
-            else snprintf(at, sizeof at, "at its default tolerance");
-            wb_doc_para(d, "For a %.0f %% accuracy target (step length and period, on every scenario): "
-                        "**%s** %s is the cheapest of the 3-D engines, %.0f× real time, "
-                        "worst error %.2f %%.",
-                        100 * targets[i], engine, at, 1.0 / cost, 100 * error);
+    static const char *const head[] = {"target", "engine", "dt [s]", "worst error", "pool: CPU s / sim s",
+                                       "re-timed: CPU s / sim s, median", "min–max", "RTF, median", "min–max",
+                                       "timings", "tied with the cheapest", "pick"};
+    enum { NH = sizeof head / sizeof head[0] };
+    wb_doc_table(d, NH, head);
+    for (int t = 0; t < WB_PICK_NTARGETS; ++t)
+        for (int i = 0; i < p->nfinal[t]; ++i) {
+            const wb_pick_candidate *f = &p->final[t][i];
+            const wb_pick_choice *ch = &p->choice[t];
+            char c[NH][64];
+            snprintf(c[0], 64, "%.0f %%", 100 * wb_pick_targets[t]);
+            snprintf(c[1], 64, "%s", f->engine);
+            if (f->dt > 0) snprintf(c[2], 64, "%g", f->dt);
+            else snprintf(c[2], 64, "adaptive");
+            snprintf(c[3], 64, "%.2f %%", 100 * f->accuracy);
+            num(c[4], 64, "%.4f", f->pool_cost);
+            num(c[5], 64, "%.4f", f->samples ? f->cost_median : NAN);
+            if (f->samples) snprintf(c[6], 64, "%.4f–%.4f", f->cost_lo, f->cost_hi);
+            else snprintf(c[6], 64, "–");
+            num(c[7], 64, "%.0f×", f->rtf_median);
+            if (f->samples) snprintf(c[8], 64, "%.0f–%.0f×", f->rtf_lo, f->rtf_hi);
+            else snprintf(c[8], 64, "–");
+            snprintf(c[9], 64, "%d of %d", f->samples, p->retime);
+            snprintf(c[10], 64, "%s", i == ch->cheapest ? "(the cheapest)"
+                                      : ch->cheapest >= 0 && wb_pick_tied(f, &p->final[t][ch->cheapest]) ? "yes"
+                                                                                                         : "no");
+            snprintf(c[11], 64, "%s", i == ch->chosen ? "**chosen**" : "");
+            const char *cell[NH];
+            for (int k = 0; k < NH; ++k) cell[k] = c[k];
+            wb_doc_row(d, NULL, cell);
         }
+    wb_doc_table_end(d);
+}
+
+static void recommendation(wb_doc *d, const wb_bench_row *rows, int n, const engine_summary *es, int ne,
+                           const wb_bench_pick *p)
+{
+    for (int t = 0; t < WB_PICK_NTARGETS; ++t) {
+        char what[1024];
+        wb_pick_sentence(what, sizeof what, p->final[t], p->nfinal[t], &p->choice[t], PICK_ACCURACY);
+        if (what[0])
+            wb_doc_para(d, "For a %.0f %% accuracy target (step length and period, on every scenario), of the "
+                        "3-D engines: %s.", 100 * wb_pick_targets[t], what);
         else
             wb_doc_para(d, "For a %.0f %% accuracy target no 3-D engine and dt of this run qualifies.",
-                        100 * targets[i]);
+                        100 * wb_pick_targets[t]);
+    }
+    int any = 0;
+    for (int t = 0; t < WB_PICK_NTARGETS; ++t) any |= p->nfinal[t] > 0;
+    if (any) {
+        if (p->retime > 0)
+            wb_doc_para(d, "How: for each target the finalists are the %d cheapest that meet it by the bench's "
+                        "own timing (two runs at a time, so only a rough ranking); each was timed again %d "
+                        "times on every scenario, one run at a time. Cost is CPU seconds per simulated second "
+                        "(the run's thread CPU time: free of the time a shared host takes the core away), the "
+                        "median of the timings with their least and greatest; the real-time factor beside it "
+                        "is of the same timings. A finalist whose range overlaps the cheapest's is tied with "
+                        "it within timing noise, and among the tied the most accurate is chosen (then the "
+                        "cheaper median).", WB_PICK_FINALISTS, p->retime);
+        else
+            wb_doc_para(d, "How: for each target the finalists are the %d cheapest that meet it by the bench's "
+                        "own timing (two runs at a time), not timed again (`--retime 0`): the cheapest by "
+                        "CPU seconds per simulated second is chosen, and a re-run may choose another.",
+                        WB_PICK_FINALISTS);
+        finalists_table(d, p);
     }
     /* among the native contacts that walk every scenario at their dt */
     int best = -1;
@@ -772,7 +827,8 @@ static void missing_section(wb_doc *d, const wb_bench_row *rows, int n)
     wb_doc_table_end(d);
 }
 
-int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_error *err)
+int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, const wb_bench_pick *pick,
+                   wb_error *err)
 {
     /* the calibrated runs come last (wb_bench_run): the engine tables,
      * plots and recommendation are the other rows' */
@@ -781,9 +837,23 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
     char path[4200];
     snprintf(path, sizeof path, "%s/results.csv", plan->out);
     if (write_csv(path, rows, nall, err) != WB_OK) return WB_ERR_IO;
+    wb_bench_pick made;
+    if (!pick) { /* from the rows as they are, not re-timed */
+        if (wb_bench_pick_make(plan, rows, nrows, 0, &made, err) != WB_OK) return WB_ERR_NOMEM;
+        pick = &made;
+    }
     engine_summary es[32];
     const int ne = summarize(plan, rows, nrows, es, 32);
     cJSON *j = rows_json(plan, rows, nall, es, ne);
+    cJSON *pj = cJSON_AddObjectToObject(j, "pick");
+    cJSON_AddNumberToObject(pj, "retime", pick->retime);
+    cJSON_AddNumberToObject(pj, "finalists_per_target", WB_PICK_FINALISTS);
+    cJSON_AddStringToObject(pj, "accuracy", "worst relative error of step length and period over the scenarios");
+    cJSON_AddStringToObject(pj, "cost", "CPU s per simulated s (thread CPU time), median of the timings");
+    cJSON_AddStringToObject(pj, "spread", "min-max of the timings");
+    cJSON *pt = cJSON_AddArrayToObject(pj, "targets");
+    for (int t = 0; t < WB_PICK_NTARGETS; ++t)
+        cJSON_AddItemToArray(pt, wb_pick_json(wb_pick_targets[t], pick->final[t], pick->nfinal[t], &pick->choice[t]));
     snprintf(path, sizeof path, "%s/results.json", plan->out);
     const int jrc = wb_write_json(path, j, err);
     cJSON_Delete(j);
@@ -830,7 +900,7 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
     engines_table(&d, plan, es, ne);
     calibrated_section(&d, plan, rows, nall);
     wb_doc_heading(&d, 2, "Recommendation");
-    recommendation(&d, rows, nrows, es, ne);
+    recommendation(&d, rows, nrows, es, ne, pick);
     calibrated_recommendation(&d, rows, nall, nrows);
     free_summaries(es, ne);
     return wb_doc_write(&d, plan->out, "report", err);

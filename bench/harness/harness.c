@@ -120,6 +120,14 @@ static void row_begin(const wb_bench_plan *plan, const job *j, wb_bench_row *row
     row->cycle_spread = row->friction_tv = row->tv_ratio = NAN;
 }
 
+int wb_bench_run_at(const wb_desc *d, const wb_engine_ops *engine, double dt, const wb_run_opts *ro,
+                    wb_result *r, wb_error *err)
+{
+    wb_desc dj = *d; /* this run's time step, as an engine setting */
+    if (dt > 0 && wb_desc_set_param(&dj, engine->name, "dt", dt, "--dt", err) != WB_OK) return WB_ERR_INPUT;
+    return wb_run(&dj, engine, ro, r, err);
+}
+
 static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, wb_bench_row *row)
 {
     row_begin(plan, j, row);
@@ -135,9 +143,7 @@ static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, w
     ro.user = &o;
     wb_result r;
     wb_error err = {{0}};
-    wb_desc dj = *d; /* this run's time step, as an engine setting */
-    if ((j->dt > 0 && wb_desc_set_param(&dj, j->engine->name, "dt", j->dt, "--dt", &err) != WB_OK) ||
-        wb_run(&dj, j->engine, &ro, &r, &err) != WB_OK) {
+    if (wb_bench_run_at(d, j->engine, j->dt, &ro, &r, &err) != WB_OK) {
         row->verdict = WB_ERROR;
         snprintf(row->why, sizeof row->why, "%.250s", err.msg);
         free(o.traj);
@@ -552,7 +558,20 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
     compare(rows, njobs);
     wb_bench_plan as_run = *plan;
     as_run.descs = desc;
-    rc = wb_bench_write(&as_run, rows, njobs, err);
+    /* the pick: its finalists timed again, one run at a time, now that
+     * nothing else of the bench runs (not journaled: a resumed bench
+     * times them again) */
+    int nmain = 0;
+    while (nmain < njobs && !jobs[nmain].calib) nmain++;
+    wb_bench_pick pick;
+    rc = wb_bench_pick_make(&as_run, rows, nmain, plan->retime, &pick, err);
+    if (rc == WB_ERR_STOPPED) {
+        char why[sizeof err->msg];
+        snprintf(why, sizeof why, "%s", err->msg);
+        wb_fail(err, rc, "%s while re-timing the pick's finalists: all %d runs are kept in %s/progress", why, njobs,
+                plan->out);
+    }
+    if (rc == WB_OK) rc = wb_bench_write(&as_run, rows, njobs, &pick, err);
     for (int k = 0; k < njobs; ++k) free(rows[k].traj);
     free(rows);
     free(jobs);

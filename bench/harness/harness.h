@@ -12,6 +12,7 @@
 
 #include "walkbench/desc.h"
 #include "walkbench/engine.h"
+#include "walkbench/run.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -117,6 +118,10 @@ typedef struct wb_bench_plan {
     double unit_timeout;    /**< wall-clock seconds a run may take before it
                                  is stopped as having no result (0: no
                                  limit; pool.h) */
+    int retime;             /**< re-timings of each finalist of the pick
+                                 (wb_pick_retime; `--retime`, default
+                                 WB_PICK_RETIME); 0: none, the pool's
+                                 timing decides */
 } wb_bench_plan;
 
 /** Runs the plan and writes its outputs, journaling each run in
@@ -165,12 +170,151 @@ typedef struct wb_order_fit {
 wb_order_fit wb_bench_order(int n, const double *dt, const double *err, const double *floor,
                             const int *usable);
 
+/* ---- the pick (pick.c): which engine at which dt, by a cost measured to be stable ---- */
+
+/** The accuracy targets the recommendation picks for: a relative error of
+ *  1 % and 5 %. */
+#define WB_PICK_NTARGETS 2
+extern const double wb_pick_targets[WB_PICK_NTARGETS];
+
+/** Finalists per target: the cheapest (engine, dt) that meet it by the
+ *  pool's timing, re-timed.  Three: the pool's timing (two runs at a time
+ *  on a shared host) ranks the cheapest few only roughly, but one whose
+ *  true cost is the least is among its three cheapest (docs/results.md:
+ *  the pool's ranks of the re-timed winner), and each finalist costs k
+ *  more runs of every scenario. */
+#define WB_PICK_FINALISTS 3
+
+/** Re-timings of each finalist by default (`--retime`): five, odd so that
+ *  the median is one of the timings, and the least number whose range
+ *  leaves out a single slowed run from the median (docs/results.md: the
+ *  spreads measured). */
+#define WB_PICK_RETIME 5
+
+/** An (engine, dt) the pick chooses among, with its accuracy and cost. */
+typedef struct wb_pick_candidate {
+    char engine[32];
+    double dt;            /**< [s]; 0: adaptive */
+    double accuracy;      /**< the accuracy figure, a relative error (|x -
+                               ref| / ref, smaller is better; NaN: not
+                               measured everywhere): the default bench's
+                               worst of step length and period over its
+                               scenarios; a population's 90th percentile */
+    double pool_cost;     /**< CPU seconds per simulated second in the
+                               bench's pool, over the runs the accuracy is
+                               of: what the finalists are chosen by */
+    int samples;          /**< re-timings that gave a timing (0: not
+                               re-timed: cost_* = pool_cost, rtf_* NaN) */
+    double cost_median, cost_lo, cost_hi; /**< CPU seconds per simulated
+                               second (the runs' thread CPU time: free of
+                               the time a shared host takes the core away)
+                               over the re-timings: their median, least
+                               and greatest (the spread: min-max) */
+    double rtf_median, rtf_lo, rtf_hi;    /**< the real-time factor
+                               (simulated over wall-clock seconds) of the
+                               same re-timings: median, least, greatest */
+} wb_pick_candidate;
+
+/** Up to max indices of candidates c[0..n) into out, the candidates that
+ *  meet target (accuracy <= target) and have a finite pool_cost, cheapest
+ *  by pool_cost first (then by engine name and dt: the same whatever the
+ *  input order); returns how many. */
+int wb_pick_finalists(int n, const wb_pick_candidate *c, double target, int max, int *out);
+
+/** Times each of c[0..n) again, k times, on every one of descs[0..ndescs)
+ *  (a timing: the run of each desc for plan->time simulated seconds at
+ *  the candidate's dt, by plan->engines' engine of that name, one after
+ *  another in one worker; its cost the sum of their CPU seconds over the
+ *  sum of their simulated seconds): on the worker pool with one worker,
+ *  so that nothing else of the bench runs beside it and a crash costs
+ *  one timing, the candidates taken in turn (timing 1 of each, then 2
+ *  ...: a drift of the host's load reaches each alike), each under
+ *  plan->unit_timeout, the pool's temporary folder in plan->out.  Fills
+ *  samples, cost_* and rtf_* (k 0, or no timing: samples 0, cost_* =
+ *  pool_cost).  WB_OK; WB_ERR_INPUT for an engine not in the plan; a stop
+ *  request: WB_ERR_STOPPED; the pool's errors. */
+int wb_pick_retime(const wb_bench_plan *plan, const wb_desc *descs, int ndescs, int k, wb_pick_candidate *c,
+                   int n, wb_error *err);
+
+/** Whether a's and b's cost intervals [cost_lo, cost_hi] overlap: tied
+ *  within timing noise. */
+int wb_pick_tied(const wb_pick_candidate *a, const wb_pick_candidate *b);
+
+/** The choice among finalists. */
+typedef struct wb_pick_choice {
+    int chosen;      /**< index of the finalist chosen; -1: none */
+    int cheapest;    /**< index of the cheapest by median cost; -1: none */
+    int ntied;       /**< the other finalists tied with the cheapest */
+    int by_accuracy; /**< the tie decided it: chosen is not the cheapest */
+} wb_pick_choice;
+
+/** The tie rule, on finalists f[0..n) (those with a finite cost_median,
+ *  cost_lo and cost_hi; the others are left out): the cheapest is the
+ *  least cost_median; the finalists whose cost interval overlaps the
+ *  cheapest's (wb_pick_tied) are tied with it within timing noise (a tie
+ *  with the cheapest, not a chain: b tied with a tied one is not); among
+ *  the cheapest and those tied with it the most accurate (least accuracy)
+ *  is chosen, then the cheaper by median, then the engine's name, then the
+ *  smaller dt -- so that the choice is the same under any order of f (the
+ *  cheapest likewise: least median, then accuracy, name, dt).  n 0, or no
+ *  finalist with a cost: chosen and cheapest -1. */
+wb_pick_choice wb_pick_choose(int n, const wb_pick_candidate *f);
+
+/** The choice in words, into buf: "**ENGINE** at dt = H s, WHAT 0.97 %,
+ *  0.0081 CPU s per simulated s (median of 5 timings, 0.0079-0.0085),
+ *  124× real time (118-127×)", and when the tie decided it: "; tied within
+ *  timing noise with ENGINE at dt = H s (0.0077 CPU s per simulated s,
+ *  0.0075-0.0080; WHAT 2.53 %), the cheaper by median; chosen by
+ *  accuracy".  WHAT names the accuracy figure ("worst error").  "" when
+ *  nothing was chosen. */
+void wb_pick_sentence(char *buf, size_t len, const wb_pick_candidate *f, int n, const wb_pick_choice *ch,
+                      const char *what);
+
+struct cJSON;
+/** The pick for one target as JSON: target, every finalist (engine, dt_s,
+ *  accuracy, pool and re-timed CPU s per simulated s with their spread,
+ *  real-time factor likewise, timings, tied_with_cheapest), chosen and
+ *  cheapest (engine and dt_s; null when none), tie (another finalist was
+ *  tied with the cheapest) and by_accuracy (the tie decided it). */
+struct cJSON *wb_pick_json(double target, const wb_pick_candidate *f, int n, const wb_pick_choice *ch);
+
+/** The default bench's pick: for each target its finalists, re-timed, and
+ *  the choice among them. */
+typedef struct wb_bench_pick {
+    int retime;                 /**< re-timings of each finalist (k) */
+    int nfinal[WB_PICK_NTARGETS];
+    wb_pick_candidate final[WB_PICK_NTARGETS][WB_PICK_FINALISTS]; /**< cheapest by the pool first */
+    wb_pick_choice choice[WB_PICK_NTARGETS];
+} wb_bench_pick;
+
+/** Every (3-D engine, dt) of rows[0..n) (the reference and calibrated runs
+ *  left out) as a candidate: accuracy the worst |error| of step length and
+ *  period over its runs (NaN if one does not walk), pool_cost its CPU
+ *  seconds over its simulated seconds.  Into *out (malloc'd, caller frees);
+ *  returns how many, -1 out of memory. */
+int wb_bench_candidates(const wb_bench_row *rows, int n, wb_pick_candidate **out);
+
+/** The default bench's pick from its rows[0..n) (wb_bench_candidates):
+ *  each target's finalists (wb_pick_finalists), every finalist re-timed k
+ *  times on plan->descs (wb_pick_retime; once when it is a finalist of
+ *  both targets), and the choice (wb_pick_choose).  k 0: no re-timing,
+ *  the pool's cost decides.  wb_pick_retime's errors. */
+int wb_bench_pick_make(const wb_bench_plan *plan, const wb_bench_row *rows, int n, int k, wb_bench_pick *pick,
+                       wb_error *err);
+
+/** A run of engine on d at dt (0: the engine's own; else d's dt setting
+ *  for engine replaced) with the options ro: wb_run's. */
+int wb_bench_run_at(const wb_desc *d, const wb_engine_ops *engine, double dt, const wb_run_opts *ro,
+                    wb_result *r, wb_error *err);
+
 /* ---- the report (bench_report.c, bench_plots.c) ------------------------- */
 
 /** Writes results.csv, results.json, the plots, report.md and report.html
  *  (with the walker animated: support/anim.h) into dir, each atomically;
- *  plan->descs must hold the scenarios as run. */
-int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_error *err);
+ *  plan->descs must hold the scenarios as run; the recommendation from
+ *  pick (NULL: made from the rows, not re-timed). */
+int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, const wb_bench_pick *pick,
+                   wb_error *err);
 
 /** Draws the plots of scenario index s into dir as NAME.png and NAME.svg;
  *  fills names[] (up to 8) with the plot base names written. */
