@@ -19,12 +19,13 @@ static int exists(const char *dir, const char *name)
 }
 
 /* Runs the small matrix: Table I for 2 s, ode-native at two dt and
- * ode-forced at a far too large one, with `jobs` workers, into dir. */
-static void small_bench(const char *dir, const char *jobs)
+ * ode-forced at a far too large one, with `jobs` workers, each finalist of
+ * the pick timed `retime` times, into dir. */
+static void small_bench(const char *dir, const char *jobs, const char *retime)
 {
     const char *argv[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", "--engines",
                           "ode-native,ode-forced", "--dt", "5e-4,1e-3,0.02", "--time", "2",
-                          "--jobs", jobs, "--out", dir, NULL};
+                          "--jobs", jobs, "--retime", retime, "--out", dir, NULL};
     char err[4096];
     assert_int_equal(run_cli(argv, NULL, err, sizeof err), 0);
 }
@@ -54,12 +55,124 @@ static const cJSON *find_run(const cJSON *runs, const char *engine, double dt)
     return NULL;
 }
 
+static double num_of(const cJSON *o, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItem(o, key);
+    assert_non_null(v);
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+/* results.json's pick and the report's recommendation, against the runs:
+ * each target's finalists are the (at most 3) cheapest by the runs' own
+ * CPU time per simulated second of the engine-dt pairs whose worst |error|
+ * of step length and period is within the target, both figures recomputed
+ * here from the rows; each timed k times (min <= median <= max) or, k 0,
+ * at the pool's cost; the choice one of them, the cheapest unless a tie
+ * decided it, and then a more accurate one tied with it, which the report
+ * says ("tied within timing noise ... chosen by accuracy").  No timing's
+ * value is asserted: only how the figures relate. */
+static void check_pick(const cJSON *root, const char *md, int k)
+{
+    const cJSON *pick = cJSON_GetObjectItem(root, "pick"), *runs = cJSON_GetObjectItem(root, "runs");
+    assert_non_null(pick);
+    assert_int_equal((int)num_of(pick, "retime"), k);
+    const cJSON *targets = cJSON_GetObjectItem(pick, "targets");
+    assert_int_equal(cJSON_GetArraySize(targets), 2);
+    int ties = 0;
+    for (int t = 0; t < 2; ++t) {
+        const cJSON *tg = cJSON_GetArrayItem(targets, t);
+        const double target = num_of(tg, "target");
+        assert_true(target == (t ? 0.05 : 0.01));
+        /* the qualifying pairs, from the rows: worst error, CPU over simulated s */
+        int nq = 0;
+        double qcost[64];
+        const cJSON *r;
+        cJSON_ArrayForEach(r, runs)
+        {
+            const char *eng = cJSON_GetObjectItem(r, "engine")->valuestring;
+            const double dt = num_of(r, "dt_s");
+            if (!strcmp(eng, "reference")) continue;
+            double worst = 0, cpu = 0, sim = 0;
+            int walks = 1;
+            const cJSON *q;
+            cJSON_ArrayForEach(q, runs)
+            {
+                if (strcmp(cJSON_GetObjectItem(q, "engine")->valuestring, eng) || num_of(q, "dt_s") != dt) continue;
+                const double el = num_of(q, "rel_err_step_length"), et = num_of(q, "rel_err_step_period");
+                walks &= !strcmp(cJSON_GetObjectItem(q, "verdict")->valuestring, "walks") && isfinite(el) &&
+                         isfinite(et);
+                worst = fmax(worst, fmax(fabs(el), fabs(et)));
+                cpu += num_of(q, "cpu_s");
+                sim += num_of(q, "sim_s");
+            }
+            if (walks && worst <= target && nq < 64) qcost[nq++] = cpu / sim;
+        }
+        const cJSON *fs = cJSON_GetObjectItem(tg, "finalists"), *f;
+        assert_int_equal(cJSON_GetArraySize(fs), nq < 3 ? nq : 3);
+        double prev = 0;
+        int rank = 0;
+        cJSON_ArrayForEach(f, fs)
+        {
+            const double pc = num_of(f, "pool_cpu_s_per_sim_s");
+            assert_true(num_of(f, "accuracy") <= target);
+            assert_true(pc >= prev); /* the cheapest first */
+            prev = pc;
+            int cheaper = 0; /* qualifying pairs cheaper than the rank-th finalist: at most rank */
+            for (int i = 0; i < nq; ++i) cheaper += qcost[i] < pc * (1 - 1e-12);
+            assert_true(cheaper <= rank++);
+            assert_int_equal((int)num_of(f, "timings"), k);
+            const double med = num_of(f, "cpu_s_per_sim_s_median");
+            if (k) {
+                assert_true(num_of(f, "cpu_s_per_sim_s_min") <= med && med <= num_of(f, "cpu_s_per_sim_s_max"));
+                assert_true(num_of(f, "real_time_factor_min") <= num_of(f, "real_time_factor_median"));
+            } else {
+                assert_true(med == pc);
+                assert_true(cJSON_IsNull(cJSON_GetObjectItem(f, "real_time_factor_median")));
+            }
+        }
+        const cJSON *chosen = cJSON_GetObjectItem(tg, "chosen"), *cheapest = cJSON_GetObjectItem(tg, "cheapest");
+        if (!nq) {
+            assert_true(cJSON_IsNull(chosen));
+            continue;
+        }
+        const cJSON *cf = NULL, *pf = NULL; /* the chosen's and the cheapest's rows among the finalists */
+        cJSON_ArrayForEach(f, fs)
+        {
+            const char *e = cJSON_GetObjectItem(f, "engine")->valuestring;
+            const double dt = num_of(f, "dt_s");
+            if (!strcmp(e, cJSON_GetObjectItem(chosen, "engine")->valuestring) && dt == num_of(chosen, "dt_s")) cf = f;
+            if (!strcmp(e, cJSON_GetObjectItem(cheapest, "engine")->valuestring) && dt == num_of(cheapest, "dt_s"))
+                pf = f;
+        }
+        assert_non_null(cf);
+        assert_non_null(pf);
+        cJSON_ArrayForEach(f, fs) assert_true(num_of(f, "cpu_s_per_sim_s_median") >= num_of(pf, "cpu_s_per_sim_s_median"));
+        if (cJSON_IsTrue(cJSON_GetObjectItem(tg, "by_accuracy"))) {
+            assert_true(cf != pf);
+            assert_true(cJSON_IsTrue(cJSON_GetObjectItem(cf, "tied_with_cheapest")));
+            assert_true(num_of(cf, "accuracy") <= num_of(pf, "accuracy"));
+            ties++;
+        } else {
+            assert_true(cf == pf);
+        }
+        /* the report names the choice */
+        char want[128];
+        snprintf(want, sizeof want, "**%s** at dt = %g s", cJSON_GetObjectItem(chosen, "engine")->valuestring,
+                 num_of(chosen, "dt_s"));
+        assert_non_null(strstr(md, want));
+    }
+    int said = 0; /* "chosen by accuracy", once per tie that decided */
+    for (const char *p = md; (p = strstr(p, "chosen by accuracy")); ++p) said++;
+    assert_int_equal(said, ties);
+    assert_non_null(strstr(md, k ? "timed again" : "--retime 0"));
+}
+
 static void files_agree(void **state)
 {
     (void)state;
     char dir[] = "/tmp/wb_test_bench_XXXXXX";
     assert_non_null(mkdtemp(dir));
-    small_bench(dir, "2");
+    small_bench(dir, "2", "5");
     const char *files[] = {"results.csv", "results.json", "report.md", "report.html",
                            "table1_angles.png", "table1_angles.svg", "table1_phase.png",
                            "table1_forces.png", "table1_error_dt.png", "table1_error_wall.svg"};
@@ -90,6 +203,7 @@ static void files_agree(void **state)
     snprintf(want, sizeof want, "%.6f", cJSON_GetObjectItem(nat, "step_length_m")->valuedouble);
     assert_non_null(strstr(md, want));
     assert_non_null(strstr(md, "## Recommendation"));
+    check_pick(root, md, 5);
     snprintf(path, sizeof path, "%s/report.html", dir);
     char *html = wb_read_file(path, NULL);
     assert_non_null(strstr(html, "<svg"));
@@ -162,10 +276,16 @@ static void files_agree(void **state)
     /* the same command with one job gives the same numbers, timings aside */
     char dir1[] = "/tmp/wb_test_bench1_XXXXXX";
     assert_non_null(mkdtemp(dir1));
-    small_bench(dir1, "1");
+    small_bench(dir1, "1", "0");
     cJSON *root1;
     const cJSON *runs1 = runs_of(dir1, &root1);
     assert_int_equal(cJSON_GetArraySize(runs1), 7);
+    /* and, with --retime 0, its pick from the pool's timing alone */
+    snprintf(path, sizeof path, "%s/report.md", dir1);
+    char *md1 = wb_read_file(path, NULL);
+    assert_non_null(md1);
+    check_pick(root1, md1, 0);
+    free(md1);
     const cJSON *r;
     cJSON_ArrayForEach(r, runs)
     {
@@ -320,6 +440,11 @@ static void bad_arguments(void **state)
     const char *a4[] = {"walkbench", "bench", "--calibrated", "/nonexistent.json", "--out", out, NULL};
     assert_int_equal(run_cli(a4, NULL, err, sizeof err), 2);
     assert_non_null(strstr(err, "/nonexistent.json: cannot open: No such file or directory"));
+    const char *a5[] = {"walkbench", "bench", "--retime", "101", "--out", out, NULL};
+    assert_int_equal(run_cli(a5, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "--retime 101: expected"));
+    const char *a6[] = {"walkbench", "bench", "--retime", "-1", "--out", out, NULL};
+    assert_int_equal(run_cli(a6, NULL, err, sizeof err), 2);
     struct stat st;
     assert_int_not_equal(stat(out, &st), 0);
     rmdir(dir);
