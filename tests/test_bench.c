@@ -66,7 +66,7 @@ static double num_of(const cJSON *o, const char *key)
  * each target's finalists are the (at most 3) cheapest by the runs' own
  * CPU time per simulated second of the engine-dt pairs whose worst |error|
  * of step length and period is within the target, both figures recomputed
- * here from the rows; each timed k times (min <= median <= max) or, k 0,
+ * here from the rows; each timed k times (lo <= median <= hi) or, k 0,
  * at the pool's cost; the choice one of them, the cheapest unless a tie
  * decided it, and then a more accurate one tied with it, which the report
  * says ("tied within timing noise ... chosen by accuracy").  No timing's
@@ -123,8 +123,8 @@ static void check_pick(const cJSON *root, const char *md, int k)
             assert_int_equal((int)num_of(f, "timings"), k);
             const double med = num_of(f, "cpu_s_per_sim_s_median");
             if (k) {
-                assert_true(num_of(f, "cpu_s_per_sim_s_min") <= med && med <= num_of(f, "cpu_s_per_sim_s_max"));
-                assert_true(num_of(f, "real_time_factor_min") <= num_of(f, "real_time_factor_median"));
+                assert_true(num_of(f, "cpu_s_per_sim_s_lo") <= med && med <= num_of(f, "cpu_s_per_sim_s_hi"));
+                assert_true(num_of(f, "real_time_factor_lo") <= num_of(f, "real_time_factor_median"));
             } else {
                 assert_true(med == pc);
                 assert_true(cJSON_IsNull(cJSON_GetObjectItem(f, "real_time_factor_median")));

@@ -1,9 +1,10 @@
-/* The pick's tie rule and finalists (wb_pick_choose, wb_pick_finalists,
- * bench/harness/pick.c) on made-up finalists, so that each expected choice
- * follows from the rule as harness.h states it: the cheapest by median;
- * the finalists whose [min, max] overlaps the cheapest's tied with it;
- * among the tied the most accurate, then the cheaper median, then the
- * name, then dt.  No timing is measured here: the costs are numbers given. */
+/* The pick's tie rule, finalists and cost interval (wb_pick_choose,
+ * wb_pick_finalists, wb_pick_order_stat, bench/harness/pick.c) on made-up
+ * finalists, so that each expected choice follows from the rule as
+ * harness.h states it: the cheapest by median; the finalists whose
+ * interval [lo, hi] overlaps the cheapest's tied with it; among the tied
+ * the most accurate, then the cheaper median, then the name, then dt.  No
+ * timing is measured here: the costs are numbers given. */
 #include "test_util.h"
 
 #include <cjson/cJSON.h>
@@ -11,7 +12,7 @@
 
 #include "harness.h"
 
-/* A finalist: engine, dt [s], accuracy (relative), cost median and range
+/* A finalist: engine, dt [s], accuracy (relative), cost median and interval
  * [CPU s per simulated s]. */
 static wb_pick_candidate fin(const char *engine, double dt, double acc, double med, double lo, double hi)
 {
@@ -219,11 +220,41 @@ static void finalists(void **state)
     assert_int_equal(wb_pick_finalists(0, NULL, 0.05, 3, out), 0);
 }
 
+/* The median's interval (wb_pick_order_stat) against its definition,
+ * counted out: each of k timings falls below or above the true median
+ * with probability 1/2, independently, so over the 2^k equally likely
+ * patterns x(j) .. x(k + 1 - j) holds the median in those with at least j
+ * below and j above; the interval is the largest j whose share is at
+ * least WB_PICK_CONFIDENCE, else 1.  And the values harness.h quotes. */
+static void median_interval(void **state)
+{
+    (void)state;
+    for (int k = 1; k <= 16; ++k) {
+        int want = 1;
+        for (int j = 1; j <= (k + 1) / 2; ++j) {
+            long hold = 0;
+            for (long p = 0; p < (1L << k); ++p) {
+                const int below = __builtin_popcountl((unsigned long)p);
+                hold += below >= j && k - below >= j;
+            }
+            if ((double)hold / (double)(1L << k) >= WB_PICK_CONFIDENCE) want = j;
+        }
+        assert_int_equal(wb_pick_order_stat(k), want);
+    }
+    assert_int_equal(wb_pick_order_stat(5), 1); /* 1 - 2/32 = 93.8 % */
+    assert_int_equal(wb_pick_order_stat(9), 2);
+    assert_int_equal(wb_pick_order_stat(11), 3);
+    assert_int_equal(wb_pick_order_stat(15), 4);
+    assert_int_equal(wb_pick_order_stat(4), 1); /* 87.5 %: none reaches 90 %, the range */
+    assert_int_equal(wb_pick_order_stat(0), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(clear_winner), cmocka_unit_test(overlap_by_accuracy), cmocka_unit_test(apart_by_cost),
         cmocka_unit_test(any_order),    cmocka_unit_test(degenerate),          cmocka_unit_test(finalists),
+        cmocka_unit_test(median_interval),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

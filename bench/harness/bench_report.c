@@ -490,12 +490,19 @@ static void engines_table(wb_doc *d, const wb_bench_plan *plan, const engine_sum
 /* What the default bench calls its accuracy figure. */
 #define PICK_ACCURACY "worst error"
 
+/* "st", "nd", "rd" or "th" after n. */
+static const char *ordinal(int n)
+{
+    if (n % 100 >= 11 && n % 100 <= 13) return "th";
+    return n % 10 == 1 ? "st" : n % 10 == 2 ? "nd" : n % 10 == 3 ? "rd" : "th";
+}
+
 /* The finalists of every target, re-timed, with the choice: one table. */
 static void finalists_table(wb_doc *d, const wb_bench_pick *p)
 {
     static const char *const head[] = {"target", "engine", "dt [s]", "worst error", "pool: CPU s / sim s",
-                                       "re-timed: CPU s / sim s, median", "min–max", "RTF, median", "min–max",
-                                       "timings", "tied with the cheapest", "pick"};
+                                       "re-timed: CPU s / sim s, median", "its 90 % interval", "RTF, median",
+                                       "its 90 % interval", "timings", "tied with the cheapest", "pick"};
     enum { NH = sizeof head / sizeof head[0] };
     wb_doc_table(d, NH, head);
     for (int t = 0; t < WB_PICK_NTARGETS; ++t)
@@ -546,12 +553,18 @@ static void recommendation(wb_doc *d, const wb_bench_row *rows, int n, const eng
         if (p->retime > 0)
             wb_doc_para(d, "How: for each target the finalists are the %d cheapest that meet it by the bench's "
                         "own timing (two runs at a time, so only a rough ranking); each was timed again %d "
-                        "times on every scenario, one run at a time. Cost is CPU seconds per simulated second "
-                        "(the run's thread CPU time: free of the time a shared host takes the core away), the "
-                        "median of the timings with their least and greatest; the real-time factor beside it "
-                        "is of the same timings. A finalist whose range overlaps the cheapest's is tied with "
-                        "it within timing noise, and among the tied the most accurate is chosen (then the "
-                        "cheaper median).", WB_PICK_FINALISTS, p->retime);
+                        "times on every scenario, one run at a time (`--retime`). Cost is CPU seconds per "
+                        "simulated second (the run's thread CPU time: free of the time a shared host takes the "
+                        "core away, not of a neighbour slowing the core), the median of the timings with its "
+                        "%.0f %% interval (distribution-free: of %d timings sorted, the %d%s to the %d%s; %s); "
+                        "the real-time factor beside it is of the same timings. A finalist whose interval "
+                        "overlaps the cheapest's is tied with it within timing noise, and among the tied the "
+                        "most accurate is chosen (then the cheaper median).",
+                        WB_PICK_FINALISTS, p->retime, 100 * WB_PICK_CONFIDENCE, p->retime,
+                        wb_pick_order_stat(p->retime), ordinal(wb_pick_order_stat(p->retime)),
+                        p->retime + 1 - wb_pick_order_stat(p->retime),
+                        ordinal(p->retime + 1 - wb_pick_order_stat(p->retime)),
+                        wb_pick_order_stat(p->retime) == 1 ? "the least and the greatest" : "the outer ones left out");
         else
             wb_doc_para(d, "How: for each target the finalists are the %d cheapest that meet it by the bench's "
                         "own timing (two runs at a time), not timed again (`--retime 0`): the cheapest by "
@@ -850,7 +863,9 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, con
     cJSON_AddNumberToObject(pj, "finalists_per_target", WB_PICK_FINALISTS);
     cJSON_AddStringToObject(pj, "accuracy", "worst relative error of step length and period over the scenarios");
     cJSON_AddStringToObject(pj, "cost", "CPU s per simulated s (thread CPU time), median of the timings");
-    cJSON_AddStringToObject(pj, "spread", "min-max of the timings");
+    cJSON_AddNumberToObject(pj, "interval_confidence", WB_PICK_CONFIDENCE);
+    cJSON_AddStringToObject(pj, "interval", "of the median, distribution-free: x(j) to x(k+1-j) of the k timings "
+                                            "sorted (wb_pick_order_stat; k = 5: the least and the greatest)");
     cJSON *pt = cJSON_AddArrayToObject(pj, "targets");
     for (int t = 0; t < WB_PICK_NTARGETS; ++t)
         cJSON_AddItemToArray(pt, wb_pick_json(wb_pick_targets[t], pick->final[t], pick->nfinal[t], &pick->choice[t]));

@@ -179,17 +179,32 @@ extern const double wb_pick_targets[WB_PICK_NTARGETS];
 
 /** Finalists per target: the cheapest (engine, dt) that meet it by the
  *  pool's timing, re-timed.  Three: the pool's timing (two runs at a time
- *  on a shared host) ranks the cheapest few only roughly, but one whose
- *  true cost is the least is among its three cheapest (docs/results.md:
- *  the pool's ranks of the re-timed winner), and each finalist costs k
- *  more runs of every scenario. */
+ *  on a shared host) ranks the cheapest few only roughly -- in six
+ *  default-size benches measured (docs/results.md) the finalist cheapest
+ *  when re-timed was the pool's first or second -- and each finalist costs
+ *  k more runs of every scenario. */
 #define WB_PICK_FINALISTS 3
 
 /** Re-timings of each finalist by default (`--retime`): five, odd so that
- *  the median is one of the timings, and the least number whose range
- *  leaves out a single slowed run from the median (docs/results.md: the
- *  spreads measured). */
+ *  the median is one of the timings, and the fewest whose range is a 90 %
+ *  confidence interval of the median (wb_pick_order_stat); each one more
+ *  is a run of every scenario per finalist added to the bench's time. */
 #define WB_PICK_RETIME 5
+
+/** The confidence of the interval a finalist's cost is given with. */
+#define WB_PICK_CONFIDENCE 0.90
+
+/** The interval of the median of k timings, distribution-free: sorted,
+ *  x(j) .. x(k + 1 - j), the largest j (1 <= j <= (k + 1) / 2) whose
+ *  interval holds the true median with probability at least
+ *  WB_PICK_CONFIDENCE, 1 - 2 P(Binomial(k, 1/2) < j) -- it misses only when
+ *  k + 1 - j or more timings fall on one side of the median; 1 (the least
+ *  and the greatest) when none reaches it (k < 5).  k = 5: 1 (93.8 %);
+ *  9: 2 (96.1 %); 11: 3 (93.5 %); 15: 4 (96.5 %).  Timings on a shared
+ *  host are slowed by its other work now and then by up to two times
+ *  (docs/results.md); the interval of the median narrows as k grows, where
+ *  the least-to-greatest range only widens.  Returns j; 0 for k < 1. */
+int wb_pick_order_stat(int k);
 
 /** An (engine, dt) the pick chooses among, with its accuracy and cost. */
 typedef struct wb_pick_candidate {
@@ -208,11 +223,11 @@ typedef struct wb_pick_candidate {
     double cost_median, cost_lo, cost_hi; /**< CPU seconds per simulated
                                second (the runs' thread CPU time: free of
                                the time a shared host takes the core away)
-                               over the re-timings: their median, least
-                               and greatest (the spread: min-max) */
+                               over the re-timings: their median and its
+                               interval (wb_pick_order_stat of samples) */
     double rtf_median, rtf_lo, rtf_hi;    /**< the real-time factor
                                (simulated over wall-clock seconds) of the
-                               same re-timings: median, least, greatest */
+                               same re-timings: median and interval */
 } wb_pick_candidate;
 
 /** Up to max indices of candidates c[0..n) into out, the candidates that
@@ -261,8 +276,8 @@ typedef struct wb_pick_choice {
 wb_pick_choice wb_pick_choose(int n, const wb_pick_candidate *f);
 
 /** The choice in words, into buf: "**ENGINE** at dt = H s, WHAT 0.97 %,
- *  0.0081 CPU s per simulated s (median of 5 timings, 0.0079-0.0085),
- *  124× real time (118-127×)", and when the tie decided it: "; tied within
+ *  0.0081 CPU s per simulated s (median of 5 timings, 0.0079-0.0085, its
+ *  90 % interval), 124× real time (118-127×)", and when the tie decided it: "; tied within
  *  timing noise with ENGINE at dt = H s (0.0077 CPU s per simulated s,
  *  0.0075-0.0080; WHAT 2.53 %), the cheaper by median; chosen by
  *  accuracy".  WHAT names the accuracy figure ("worst error").  "" when
@@ -272,8 +287,9 @@ void wb_pick_sentence(char *buf, size_t len, const wb_pick_candidate *f, int n, 
 
 struct cJSON;
 /** The pick for one target as JSON: target, every finalist (engine, dt_s,
- *  accuracy, pool and re-timed CPU s per simulated s with their spread,
- *  real-time factor likewise, timings, tied_with_cheapest), chosen and
+ *  accuracy, pool and re-timed CPU s per simulated s, the latter's median
+ *  with its interval (_lo, _hi), real-time factor likewise, timings,
+ *  tied_with_cheapest), chosen and
  *  cheapest (engine and dt_s; null when none), tie (another finalist was
  *  tied with the cheapest) and by_accuracy (the tie decided it). */
 struct cJSON *wb_pick_json(double target, const wb_pick_candidate *f, int n, const wb_pick_choice *ch);

@@ -117,13 +117,15 @@ static void at_dt(char *buf, size_t len, double dt)
     else snprintf(buf, len, "at its default tolerance"); /* an adaptive engine */
 }
 
-/* "0.0081 CPU s per simulated s (median of 5 timings, 0.0079–0.0085)", or
+/* "0.0081 CPU s per simulated s (median of 5 timings, 0.0079–0.0085, its
+ * 90 % interval)", or
  * the pool's cost when f was not re-timed. */
 static void cost_text(char *buf, size_t len, const wb_pick_candidate *f)
 {
     if (f->samples > 0)
-        snprintf(buf, len, "%.3g CPU s per simulated s (median of %d timing%s, %.3g–%.3g)", f->cost_median,
-                 f->samples, f->samples > 1 ? "s" : "", f->cost_lo, f->cost_hi);
+        snprintf(buf, len, "%.3g CPU s per simulated s (median of %d timing%s, %.3g–%.3g, its %.0f %% interval)",
+                 f->cost_median, f->samples, f->samples > 1 ? "s" : "", f->cost_lo, f->cost_hi,
+                 100 * WB_PICK_CONFIDENCE);
     else snprintf(buf, len, "%.3g CPU s per simulated s (the bench's pool, not re-timed)", f->cost_median);
 }
 
@@ -178,11 +180,11 @@ cJSON *wb_pick_json(double target, const wb_pick_candidate *f, int n, const wb_p
         put(j, "pool_cpu_s_per_sim_s", f[i].pool_cost);
         cJSON_AddNumberToObject(j, "timings", f[i].samples);
         put(j, "cpu_s_per_sim_s_median", f[i].cost_median);
-        put(j, "cpu_s_per_sim_s_min", f[i].cost_lo);
-        put(j, "cpu_s_per_sim_s_max", f[i].cost_hi);
+        put(j, "cpu_s_per_sim_s_lo", f[i].cost_lo);
+        put(j, "cpu_s_per_sim_s_hi", f[i].cost_hi);
         put(j, "real_time_factor_median", f[i].rtf_median);
-        put(j, "real_time_factor_min", f[i].rtf_lo);
-        put(j, "real_time_factor_max", f[i].rtf_hi);
+        put(j, "real_time_factor_lo", f[i].rtf_lo);
+        put(j, "real_time_factor_hi", f[i].rtf_hi);
         cJSON_AddBoolToObject(j, "tied_with_cheapest",
                               ch->cheapest >= 0 && i != ch->cheapest && has_cost(&f[i]) &&
                                   wb_pick_tied(&f[i], &f[ch->cheapest]));
@@ -253,6 +255,22 @@ static void retime_collect(void *user, int j, const char *path, const wb_pool_en
     free(data);
 }
 
+int wb_pick_order_stat(int k)
+{
+    if (k < 1) return 0;
+    /* P(Binomial(k, 1/2) < j), summed as j grows: the interval x(j) ..
+     * x(k + 1 - j) misses the median with twice that */
+    double below = 0, term = ldexp(1.0, -k); /* C(k, 0) / 2^k */
+    int j = 1;
+    for (int i = 0; i + 1 <= (k + 1) / 2; ++i) {
+        below += term; /* P(X <= i) */
+        term *= (double)(k - i) / (i + 1);
+        if (1 - 2 * below >= WB_PICK_CONFIDENCE) j = i + 1; /* x(i + 1) .. x(k - i) holds it */
+        else break;
+    }
+    return j < (k + 1) / 2 ? j : (k + 1) / 2;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     return cmp_key(*(const double *)a, *(const double *)b);
@@ -297,13 +315,14 @@ int wb_pick_retime(const wb_bench_plan *plan, const wb_desc *descs, int ndescs, 
         if (!m) continue; /* no timing: the pool's cost stands */
         qsort(cost, (size_t)m, sizeof *cost, cmp_double);
         qsort(rtf, (size_t)m, sizeof *rtf, cmp_double);
+        const int o = wb_pick_order_stat(m) - 1; /* the median's interval */
         c[i].samples = m;
         c[i].cost_median = median_sorted(cost, m);
-        c[i].cost_lo = cost[0];
-        c[i].cost_hi = cost[m - 1];
+        c[i].cost_lo = cost[o];
+        c[i].cost_hi = cost[m - 1 - o];
         c[i].rtf_median = median_sorted(rtf, m);
-        c[i].rtf_lo = rtf[0];
-        c[i].rtf_hi = rtf[m - 1];
+        c[i].rtf_lo = rtf[o];
+        c[i].rtf_hi = rtf[m - 1 - o];
     }
     free(x.ops);
     free(x.got);
