@@ -185,11 +185,16 @@ extern const double wb_pick_targets[WB_PICK_NTARGETS];
  *  k more runs of every scenario. */
 #define WB_PICK_FINALISTS 3
 
-/** Re-timings of each finalist by default (`--retime`): five, odd so that
- *  the median is one of the timings, and the fewest whose range is a 90 %
- *  confidence interval of the median (wb_pick_order_stat); each one more
- *  is a run of every scenario per finalist added to the bench's time. */
-#define WB_PICK_RETIME 5
+/** Re-timings of each finalist by default (`--retime`): eleven, odd so
+ *  that the median is one of the timings, its 90 % interval the 3rd to the
+ *  9th (wb_pick_order_stat: 93.5 %), which leaves out two timings at each
+ *  end.  On a host shared with other work a timing is now and then slowed
+ *  up to two times, and with five the interval (then the least and the
+ *  greatest) took such a timing in often enough to tie finalists 1.5 to 2
+ *  times apart in cost: of nine benches, two picked otherwise at five,
+ *  none of three at eleven (docs/results.md).  Each timing more is a run
+ *  of every scenario per finalist, added to the bench's time. */
+#define WB_PICK_RETIME 11
 
 /** The confidence of the interval a finalist's cost is given with. */
 #define WB_PICK_CONFIDENCE 0.90
