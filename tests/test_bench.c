@@ -421,6 +421,41 @@ static void calibrated_pick_per_scenario(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+/* A stop that comes once every run is in (the test hook asks for it as
+ * the last run is journaled) stops the bench while it re-times the pick's
+ * finalists: exit 128 + SIGINT saying every run is kept, no results
+ * written; resumed, it computes no run again, times the finalists and
+ * writes the outputs with the pick. */
+static void stop_while_retiming(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_bench_stop_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char err[8192], path[1100];
+    /* the reference and ode-native at one dt: two runs, one finalist */
+    const char *argv[] = {"walkbench", "bench", WB_SCENARIO_DIR "/table1.ini", "--engines", "ode-native",
+                          "--dt", "1e-3", "--time", "2", "--jobs", "1", "--retime", "3", "--out", dir, NULL, NULL};
+    setenv("WALKBENCH_STOP_AFTER", "2", 1);
+    assert_int_equal(run_cli(argv, NULL, err, sizeof err), 128 + 2 /* SIGINT */);
+    unsetenv("WALKBENCH_STOP_AFTER");
+    assert_non_null(strstr(err, "while re-timing the pick's finalists: all 2 runs are kept in"));
+    snprintf(path, sizeof path, "%s/results.json", dir);
+    struct stat st;
+    assert_int_not_equal(stat(path, &st), 0);
+    argv[15] = "--resume";
+    assert_int_equal(run_cli(argv, NULL, err, sizeof err), 0);
+    assert_non_null(strstr(err, "2 done"));
+    cJSON *root;
+    runs_of(dir, &root);
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    char *md = wb_read_file(path, NULL);
+    assert_non_null(md);
+    check_pick(root, md, 3);
+    free(md);
+    cJSON_Delete(root);
+    remove_tree(dir);
+}
+
 /* Bad arguments exit 2 and write nothing. */
 static void bad_arguments(void **state)
 {
@@ -456,6 +491,7 @@ int main(void)
         cmocka_unit_test(files_agree),
         cmocka_unit_test(calibrated_rows),
         cmocka_unit_test(calibrated_pick_per_scenario),
+        cmocka_unit_test(stop_while_retiming),
         cmocka_unit_test(bad_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
