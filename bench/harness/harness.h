@@ -179,10 +179,10 @@ extern const double wb_pick_targets[WB_PICK_NTARGETS];
 
 /** Finalists per target: the cheapest (engine, dt) that meet it by the
  *  pool's timing, re-timed.  Three: the pool's timing (two runs at a time
- *  on a shared host) ranks the cheapest few only roughly -- in six
- *  default-size benches measured (docs/results.md) the finalist cheapest
- *  when re-timed was the pool's first or second -- and each finalist costs
- *  k more runs of every scenario. */
+ *  on a shared host) ranks the cheapest few only roughly -- in the 14
+ *  benches measured (docs/results.md) the finalist cheapest when re-timed
+ *  was the pool's first or second, and the 1 % pick the pool's third in
+ *  two -- and each finalist costs k more runs of every scenario. */
 #define WB_PICK_FINALISTS 3
 
 /** Re-timings of each finalist by default (`--retime`): eleven, odd so
@@ -192,7 +192,7 @@ extern const double wb_pick_targets[WB_PICK_NTARGETS];
  *  up to two times, and with five the interval (then the least and the
  *  greatest) took such a timing in often enough to tie finalists 1.5 to 2
  *  times apart in cost: of nine benches, two picked otherwise at five,
- *  none of three at eleven (docs/results.md).  Each timing more is a run
+ *  none of five at eleven (docs/results.md).  Each timing more is a run
  *  of every scenario per finalist, added to the bench's time. */
 #define WB_PICK_RETIME 11
 
