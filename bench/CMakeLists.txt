@@ -3,9 +3,11 @@
 # library of the product.  timing/: the timing programs and the
 # convergence study, run by hand, built into build/bench/timing/: timings
 # live here, never in the tests.
-add_library(walkbench_bench harness/harness.c harness/bench_report.c harness/bench_plots.c)
+add_library(walkbench_bench harness/harness.c harness/bench_report.c harness/bench_plots.c
+  harness/population.c harness/population_report.c)
 target_include_directories(walkbench_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/harness)
-target_link_libraries(walkbench_bench PUBLIC walkbench_engines PRIVATE walkbench_warnings walkbench_support PkgConfig::CJSON PkgConfig::PLPLOT)
+target_link_libraries(walkbench_bench PUBLIC walkbench_engines walkbench_studies
+  PRIVATE walkbench_warnings walkbench_support PkgConfig::CJSON PkgConfig::PLPLOT PkgConfig::GSL)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/timing)
 

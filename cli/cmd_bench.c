@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "engines.h"
 #include "harness.h"
+#include "jpool.h"
 #include "scenarios.h"
 #include "walkbench/report.h"
 
@@ -45,25 +46,45 @@ static int run(const cli_command *c, cli_args *a)
     }
     const char *calib[CLI_MAX_LIST];
     const int ncalib = cli_calibrations(a, calib, CLI_MAX_LIST);
-    const char *out = a->out ? a->out : "bench-out";
+    const int population = (a->given & O_POPULATION) ? (int)a->population : 0;
+    if (!population && (a->given & (O_SEED | O_LADDER))) {
+        fprintf(stderr, "walkbench bench: --%s is for a population: add --population N\n",
+                (a->given & O_SEED) ? "seed" : "ladder");
+        return EXIT_INPUT;
+    }
+    const char *out = a->out ? a->out : population ? "population-out" : "bench-out";
     wb_bench_plan plan = {.scenarios = scen, .nscenarios = nscen, .descs = descs, .engines = engines,
                           .nengines = ne, .dts = a->ndt ? a->dt : NULL, .ndts = a->ndt,
-                          .time = (a->given & O_TIME) ? a->time : 20.0, .jobs = cli_jobs(a), .out = out,
+                          .time = (a->given & O_TIME) ? a->time : population ? 10.0 : 20.0, .jobs = cli_jobs(a), .out = out,
                           .progress = isatty(STDERR_FILENO), .resume = a->resume,
                           .period_tol = (a->given & O_PERIOD_TOL) ? a->period_tol : 0.0,
                           .calibrations = calib, .ncalibrations = ncalib,
-                          .unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT)};
+                          .unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT),
+                          .population = population, .seed = (a->given & O_SEED) ? (unsigned long)a->seed : 1,
+                          .ladder = a->ladder, .rank = 0, .ranks = 1};
     wb_error err = {{0}};
     cli_stoppable();
+    if (population) { /* a walker a unit: split across MPI's ranks, when under a launcher */
+        if (wb_jpool_under_mpi()) plan.progress = 0;
+        if (wb_jpool_mpi_begin(&plan.rank, &plan.ranks, &err) != WB_OK) {
+            fprintf(stderr, "walkbench bench: %s\n", err.msg);
+            free(descs);
+            return EXIT_INPUT;
+        }
+        plan.ncalibrations = 0; /* the calibrations are the scenarios' bench's */
+    }
     const int rc = wb_bench_run(&plan, &err);
+    if (population) wb_jpool_mpi_end();
     free(descs);
+    if (plan.rank != 0) return rc == WB_OK ? 0 : cli_exit(rc); /* rank 0 reports */
     if (rc == WB_ERR_STOPPED) cli_stopped(c, a, err.msg);
     else if (rc == WB_ERR_LOST)
         fprintf(stderr, "walkbench bench: %s; %s/report.md lists them\n", err.msg, out);
     else if (rc != WB_OK) fprintf(stderr, "walkbench bench: %s\n", err.msg);
     if (rc != WB_OK) return cli_exit(rc);
     if (a->json && cli_print_file(out, "results.json")) return EXIT_FAIL;
-    fprintf(stderr, "walkbench bench: wrote %s/report.html, report.md, results.csv, results.json\n", out);
+    fprintf(stderr, "walkbench bench: wrote %s/report.html, report.md, results.csv, results.json%s\n", out,
+            population ? ", walkers.csv" : "");
     return 0;
 }
 
@@ -85,6 +106,14 @@ const cli_command cli_cmd_bench = {
              "calibrate` at each native-fixed mode's default dt) also runs on every scenario, for the\n"
              "report's section \"Settings that reproduce the law\" and the recommendation's line on fixed\n"
              "settings; an engine not in the bench is left out.\n"
+             "--population N benches N walkers instead, drawn by Latin hypercube (--seed S, default 1)\n"
+             "around the scenarios (the slope, contact and body ranges of docs/population.md), each from\n"
+             "its periodic gait on the reference, every engine at its documented dt (--ladder: and on the\n"
+             "dt ladder) for --time seconds (default 10): per engine the median, 90th percentile and worst\n"
+             "error and the fraction that falls, and a pick from the 90th percentile, in DIR (default\n"
+             "population-out)/report.html, report.md, results.csv, results.json and walkers.csv (the\n"
+             "walkers drawn and their gaits).  One walker is one journaled unit; under MPI (mpirun -n N\n"
+             "walkbench bench --population ...) the walkers are split across the ranks.\n"
              "Engine runs are classified at --period-tol (default 1e-3), the reference at its scenario's\n"
              "period_tol; each class is reported with its cycle spread.\n"
              "Each run is journaled in DIR/progress as it finishes; SIGINT or SIGTERM stops the bench with\n"
@@ -93,7 +122,7 @@ const cli_command cli_cmd_bench = {
              "scenario; 1 when an output cannot be written or a run has no result (its worker killed, or past\n"
              "--unit-timeout: the report lists it, --resume computes it); 128 + the signal when stopped.\n",
     .options = O_ENGINES | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_PERIOD_TOL | O_RESUME |
-               O_CALIBRATED | O_UNIT_TIMEOUT,
+               O_CALIBRATED | O_UNIT_TIMEOUT | O_POPULATION | O_SEED | O_LADDER,
     .list_dt = 1,
     .run = run,
 };

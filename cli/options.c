@@ -108,6 +108,13 @@ static const opt_def OPTS[O_NOPT] = {
      "wall-clock seconds one unit of work (a run, a sweep's point, a paper study) may take;\n"
      "past it the unit is stopped and reported as having no result, and --resume computes it\n"
      "again (0: no limit; the default is far above what any normal unit takes)"},
+    {O_POPULATION, "population", "N", K_WHOLE, 1, 10000, AT(population),
+     "bench N walkers drawn around the scenarios (docs/population.md) instead of the scenarios"},
+    {O_SEED, "seed", "S", K_WHOLE, 1, 4294967295.0, AT(seed),
+     "the population's seed (default 1): the same seed, the same walkers on every machine"},
+    {O_LADDER, "ladder", NULL, K_FLAG, 0, 0, AT(ladder),
+     "with --population: each engine on the dt ladder (or the --dt list) too, not only at its\n"
+     "documented dt"},
 };
 #pragma GCC diagnostic pop
 

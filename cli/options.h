@@ -51,7 +51,10 @@ enum {
     O_HELDOUT = 1 << 21, /* --heldout S.K=V (repeatable) */
     O_CALIBRATED = 1 << 22, /* --calibrated FILE|none (repeatable) */
     O_UNIT_TIMEOUT = 1 << 23, /* --unit-timeout S */
-    O_NOPT = 24
+    O_POPULATION = 1 << 24, /* --population N */
+    O_SEED = 1 << 25,    /* --seed S */
+    O_LADDER = 1 << 26,  /* --ladder */
+    O_NOPT = 27
 };
 
 /** Most values of a repeatable or list option. */
@@ -73,6 +76,8 @@ typedef struct cli_args {
     double period_tol;              /**< --period-tol */
     double unit_timeout;            /**< --unit-timeout [s] */
     long steps, jobs, discard, period;
+    long population, seed;          /**< --population, --seed */
+    int ladder;                     /**< --ladder */
     const char *out;
     int json, cont, resume;
     const char *vary[CLI_MAX_LIST];    /**< --vary, in order */

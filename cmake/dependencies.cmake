@@ -92,6 +92,9 @@ if(WALKBENCH_TOOLS)
   pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
   # Derivative-free optimizers for `walkbench calibrate`.
   pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+  # The population's seeded random draw (mt19937) and its statistics
+  # (quantiles, rank correlations).
+  pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 endif()
 if(WALKBENCH_TOOLS AND WALKBENCH_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS C)

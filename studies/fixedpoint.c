@@ -35,7 +35,7 @@ void wb_fp_section_of(const wb_initial *init, double s[WB_FP_DIM])
     s[6] = init->omega2;
 }
 
-static wb_initial initial_of(const double s[WB_FP_DIM])
+wb_initial wb_fp_initial_of(const double s[WB_FP_DIM])
 {
     return (wb_initial){.theta1 = s[1], .theta2 = s[2], .x0 = 0.0, .y0 = s[0],
                         .omega1 = s[5], .omega2 = s[6], .vx0 = s[3], .vy0 = s[4]};
@@ -72,7 +72,7 @@ static int one_step(const wb_desc *base, const wb_engine_ops *e, const double s[
                     double *period, double *length, wb_error *err)
 {
     wb_desc d = *base;
-    d.init = initial_of(s);
+    d.init = wb_fp_initial_of(s);
     if (e->mode == WB_MODE_REFERENCE &&
         (wb_desc_set_param(&d, e->name, "rtol", FP_RTOL, "fixedpoint", NULL) != WB_OK ||
          wb_desc_set_param(&d, e->name, "atol", FP_ATOL, "fixedpoint", NULL) != WB_OK))

@@ -48,6 +48,10 @@ typedef struct wb_fixedpoint {
 /** The section state of a description's initial state (x0 dropped). */
 void wb_fp_section_of(const wb_initial *init, double s[WB_FP_DIM]);
 
+/** The initial state of section state s: x0 = 0, the rest from s (the
+ *  inverse of wb_fp_section_of). */
+wb_initial wb_fp_initial_of(const double s[WB_FP_DIM]);
+
 /** Applies the period-n map to s: out = P^n(s); *length and *period
  *  (nullable) receive the mean step length [m] and period [s].  Returns 0,
  *  or -1 if the walker fell, diverged or did not reach n heel strikes. */

@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "anim.h"
-#include "harness.h"
+#include "harness_internal.h"
 #include "doc.h"
 #include "walkbench/report.h"
 
@@ -835,3 +835,12 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
     free_summaries(es, ne);
     return wb_doc_write(&d, plan->out, "report", err);
 }
+
+/* ---- for the population bench (harness_internal.h) -------------------------------- */
+
+int wb_bench_write_csv(const char *path, const wb_bench_row *rows, int n, wb_error *err)
+{
+    return write_csv(path, rows, n, err);
+}
+
+const char *wb_bench_verdict_name(wb_verdict v) { return verdict_name(v); }

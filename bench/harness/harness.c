@@ -5,7 +5,7 @@
  * are independent, so the numbers are the same whatever --jobs is
  * (timings aside), and whether the bench was stopped and resumed.
  */
-#include "harness.h"
+#include "harness_internal.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -469,6 +469,7 @@ static int load_calibration(const wb_bench_plan *plan, int c, const wb_desc *des
 
 int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
 {
+    if (plan->population > 0) return wb_population_run(plan, err);
     /* every scenario and calibration loads, and the output directory
      * exists, before any run */
     wb_desc *desc = calloc((size_t)plan->nscenarios, sizeof *desc);
@@ -561,3 +562,18 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
     if (rc == WB_OK && lost.msg[0]) return wb_fail(err, WB_ERR_LOST, "%s", lost.msg);
     return rc;
 }
+
+/* ---- for the population bench (harness_internal.h) -------------------------------- */
+
+void wb_bench_run_row(const wb_bench_plan *plan, const wb_desc *d, int s, const wb_engine_ops *e, double dt,
+                      int default_dt, wb_bench_row *row)
+{
+    const job j = {s, e, dt, default_dt, 0};
+    run_job(plan, d, &j, row);
+}
+
+void wb_bench_compare(wb_bench_row *rows, int n) { compare(rows, n); }
+
+cJSON *wb_bench_row_json(const wb_bench_row *r) { return row_json(r); }
+
+int wb_bench_row_read(const cJSON *o, wb_bench_row *r) { return row_read(o, r); }

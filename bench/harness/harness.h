@@ -117,6 +117,15 @@ typedef struct wb_bench_plan {
     double unit_timeout;    /**< wall-clock seconds a run may take before it
                                  is stopped as having no result (0: no
                                  limit; pool.h) */
+    /* the population bench (docs/population.md): population > 0 walkers
+     * drawn around the scenarios (their bases), instead of the scenarios */
+    int population;         /**< walkers (0: the scenarios themselves) */
+    unsigned long seed;     /**< the draw's seed (>= 1; studies/population.h) */
+    int ladder;             /**< population: each engine on the dt ladder too
+                                 (or --dt), not only at its documented dt */
+    int rank, ranks;        /**< population under MPI (ranks > 1): this
+                                 process's rank and their number (jpool.h);
+                                 otherwise 0 and 1 */
 } wb_bench_plan;
 
 /** Runs the plan and writes its outputs, journaling each run in
@@ -125,7 +134,12 @@ typedef struct wb_bench_plan {
  *  or --resume against another plan: WB_ERR_INPUT; unwritable output:
  *  WB_ERR_IO; a stop request: WB_ERR_STOPPED, saying what is kept; runs
  *  the tool lost: WB_ERR_LOST, the outputs written with those runs listed
- *  as having no result) with the message in err. */
+ *  as having no result) with the message in err.
+ *  With plan->population > 0 it runs the population bench instead
+ *  (docs/population.md): each walker a journaled unit of the pool, split
+ *  across the ranks under MPI, rank 0 journaling and writing the outputs
+ *  (the other ranks return WB_OK, or rank 0's error, with nothing
+ *  written). */
 int wb_bench_run(const wb_bench_plan *plan, wb_error *err);
 
 /* ---- the observed order of convergence (bench_report.c) ----------------- */

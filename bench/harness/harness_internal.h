@@ -1,0 +1,34 @@
+/* walkbench — what the harness's files share among themselves: a bench
+ * row's run, its comparison, its journal form and its CSV (harness.c,
+ * bench_report.c), for the population bench (population.c). */
+#ifndef WALKBENCH_HARNESS_INTERNAL_H
+#define WALKBENCH_HARNESS_INTERNAL_H
+
+#include "harness.h"
+
+struct cJSON;
+
+/** One run, as the bench makes it: scenario index s of plan (its name in
+ *  the row), description d, engine e at dt (0: an adaptive engine's own
+ *  tolerance; default_dt: it is e's documented dt, and the row keeps its
+ *  trajectory), into *row (its trajectory owned). */
+void wb_bench_run_row(const wb_bench_plan *plan, const wb_desc *d, int s, const wb_engine_ops *e, double dt,
+                      int default_dt, wb_bench_row *row);
+
+/** Each row's errors from the reference's row of its scenario, among n. */
+void wb_bench_compare(wb_bench_row *rows, int n);
+
+/** A row as the journal records it, and back (-1: o is not one). */
+struct cJSON *wb_bench_row_json(const wb_bench_row *r);
+int wb_bench_row_read(const struct cJSON *o, wb_bench_row *r);
+
+/** results.csv of n rows at path, atomically. */
+int wb_bench_write_csv(const char *path, const wb_bench_row *rows, int n, wb_error *err);
+
+/** "walks", "fell", "diverged", "error", "no result". */
+const char *wb_bench_verdict_name(wb_verdict v);
+
+/** The population bench (population.c): plan->population walkers. */
+int wb_population_run(const wb_bench_plan *plan, wb_error *err);
+
+#endif
