@@ -27,7 +27,7 @@ extern "C" {
 
 /** Keys of the design space. */
 /** Keys of the design space.  A hip mass (model.M) is not among them:
- *  the 3-D engines' builds have none (docs/model.md §10), so a walker with
+ *  the 3-D engines' builds have none (docs/model.md §8), so a walker with
  *  one would run on the reference alone. */
 enum { WB_POP_NDIMS = 12 };
 

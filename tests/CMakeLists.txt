@@ -71,6 +71,7 @@ walkbench_test(test_doc NEEDS WALKBENCH_TOOLS LIBS walkbench_support PkgConfig::
 walkbench_test(test_plot NEEDS WALKBENCH_TOOLS LIBS walkbench_support PkgConfig::PLPLOT LABELS unit)
 # The observed order of convergence on synthetic dt ladders of known order.
 walkbench_test(test_order NEEDS WALKBENCH_TOOLS LIBS walkbench_bench LABELS unit)
+walkbench_test(test_population NEEDS WALKBENCH_TOOLS WALKBENCH_WITH_ODE LIBS walkbench_studies PkgConfig::GSL CLI LABELS study)
 
 # ---- the engines ------------------------------------------------------------------
 # Every property an engine promises, over every engine built.
