@@ -135,6 +135,23 @@ static void population_bench_runs(void **state)
     assert_memory_equal(a, b, na);
     free(a);
     free(b);
+    /* --resume over a whole journal runs nothing again: every number comes
+     * back from the journal, the timings too (a run again would not give
+     * the same wall time to 17 digits) */
+    char csv0[128];
+    snprintf(csv0, sizeof csv0, "%s/results.csv", dir[0]);
+    char *before = NULL, *after = NULL;
+    size_t nbefore = 0, nafter = 0;
+    assert_int_equal(wb_read_input(csv0, 1 << 20, "results", &before, &nbefore, NULL), WB_OK);
+    const char *again[] = {"walkbench", "bench", "--population", "3", "--seed", "5", "--engines", "ode-implicit",
+                           "--time", "2", "--out", dir[0], "--resume", NULL};
+    char rerr[4096];
+    assert_int_equal(run_cli(again, NULL, rerr, sizeof rerr), 0);
+    assert_int_equal(wb_read_input(csv0, 1 << 20, "results", &after, &nafter, NULL), WB_OK);
+    assert_int_equal(nbefore, nafter);
+    assert_memory_equal(before, after, nbefore);
+    free(before);
+    free(after);
     cJSON *j = read_json("test_population_out0/results.json");
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(j, "walkers")), 3);
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(j, "engines")), 2);
