@@ -22,3 +22,6 @@ target_link_libraries(bench_sweep PRIVATE walkbench_warnings walkbench_studies w
 
 add_executable(bench_calibrate timing/bench_calibrate.c)
 target_link_libraries(bench_calibrate PRIVATE walkbench_warnings walkbench_studies walkbench_engines)
+
+add_executable(bench_population timing/bench_population.c)
+target_link_libraries(bench_population PRIVATE walkbench_warnings walkbench_bench walkbench_support PkgConfig::CJSON)

@@ -164,6 +164,50 @@ static void population_bench_runs(void **state)
     for (int k = 0; k < 2; ++k) remove_tree(dir[k]);
 }
 
+/* results.json without its timings (the only numbers a run again changes). */
+static cJSON *untimed(const char *path)
+{
+    cJSON *j = read_json(path);
+    cJSON *e;
+    cJSON_ArrayForEach(e, cJSON_GetObjectItem(j, "engines"))
+    {
+        cJSON_DeleteItemFromObject(e, "cpu_s_per_sim_s");
+        cJSON_DeleteItemFromObject(e, "real_time_factor");
+    }
+    return j;
+}
+
+/* Under MPI the walkers are split across the ranks (a walker a unit) and
+ * rank 0 writes the outputs: the same walkers, gaits and statistics as
+ * one process's. */
+#if WB_TEST_WITH_MPI
+static void mpi_equals_serial(void **state)
+{
+    (void)state;
+    remove_tree("test_population_serial");
+    remove_tree("test_population_mpi");
+    const char *serial[] = {"walkbench", "bench", "--population", "3", "--seed", "5", "--engines", "ode-implicit",
+                            "--time", "2", "--out", "test_population_serial", NULL};
+    char err[4096];
+    assert_int_equal(run_cli(serial, NULL, err, sizeof err), 0);
+    char cmd[2048];
+    /* leak checking off for the ranks only: see test_sweep's mpi_equals_serial */
+    snprintf(cmd, sizeof cmd,
+             "ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -np 2 '%s' bench "
+             "--population 3 --seed 5 --engines ode-implicit --time 2 --out test_population_mpi >/dev/null 2>&1",
+             WB_CLI_PATH);
+    assert_int_equal(system(cmd), 0);
+    cJSON *a = untimed("test_population_serial/results.json"), *b = untimed("test_population_mpi/results.json");
+    assert_true(cJSON_Compare(cJSON_GetObjectItem(a, "walkers"), cJSON_GetObjectItem(b, "walkers"), 1));
+    assert_true(cJSON_Compare(cJSON_GetObjectItem(a, "engines"), cJSON_GetObjectItem(b, "engines"), 1));
+    assert_true(cJSON_Compare(cJSON_GetObjectItem(a, "pick"), cJSON_GetObjectItem(b, "pick"), 1));
+    cJSON_Delete(a);
+    cJSON_Delete(b);
+    remove_tree("test_population_serial");
+    remove_tree("test_population_mpi");
+}
+#endif
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -171,6 +215,9 @@ int main(void)
         cmocka_unit_test(lhs_is_stratified_and_seeded),
         cmocka_unit_test(walkers_lie_in_the_design_space),
         cmocka_unit_test(population_bench_runs),
+#if WB_TEST_WITH_MPI
+        cmocka_unit_test(mpi_equals_serial),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

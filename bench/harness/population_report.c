@@ -287,7 +287,7 @@ static int colour(int e) { return 2 + e % (WB_PLOT_NCOLOURS - 2); }
 static double lg(double e) { return e > 0 ? fmax(-7.0, fmin(0.0, log10(e))) : -7.0; }
 
 /* Each run's |err| over the walkers, one row per run: a strip plot; a fall
- * a red cross at the right edge. */
+ * a black cross at the right edge. */
 static void draw_strip(const plot_ctx *c, int q)
 {
     const int ns = c->ns;
@@ -295,7 +295,7 @@ static void draw_strip(const plot_ctx *c, int q)
     plschr(0, 0.7);
     plenv(-7.5, 1.2, -0.5, ns - 0.5, 0, 10);
     pllab(q == Q_L ? "|relative error of step length| (log)" : "|relative error of step period| (log)", "",
-          "error over the walkers (red x: falls where the reference walks)");
+          "error over the walkers (x, right: falls where the reference walks)");
     pllsty(3);
     for (int t = 0; t < 2; ++t) {
         const double xs[2] = {log10(TARGETS[t]), log10(TARGETS[t])}, ys[2] = {-0.5, ns - 0.5};
@@ -317,7 +317,7 @@ static void draw_strip(const plot_ctx *c, int q)
             const double jy = y0 + 0.6 * ((double)((k * 37) % 101) / 100.0 - 0.5);
             if (row->verdict != WB_WALKS || !isfinite(row_err(row, q))) {
                 const PLFLT x = 0.8, y = jy;
-                plcol0(2);
+                plcol0(1);
                 plpoin(1, &x, &y, 5);
             } else {
                 const PLFLT x = lg(row_err(row, q)), y = jy;
@@ -363,7 +363,9 @@ static void draw_params(void *user)
                 const wb_bench_row *row = judged(c->res, k, r);
                 if (!row || row->verdict != WB_WALKS || !isfinite(row->err_length)) continue;
                 const PLFLT x = c->res->walkers[k].values[j], y = lg(fabs(row->err_length));
-                plpoin(1, &x, &y, 1);
+                plssym(0, 0.6);
+                plpoin(1, &x, &y, 17);
+                plssym(0, 1.0);
             }
         }
     }
@@ -527,11 +529,16 @@ int wb_pop_write(const wb_pop_result *res, wb_error *err)
     int nd = 0;
     for (int r = 0; def && r < res->nruns; ++r)
         if (st[r].run->default_dt) def[nd++] = st[r];
-    plot_ctx pc = {res, def, nd};
-    const int strip_h = 120 + 22 * nd;
-    if (rc == WB_OK && !def) rc = wb_fail(err, WB_ERR_NOMEM, "out of memory");
-    if (rc == WB_OK) rc = wb_plot_page(p->out, "population_errors", 1100, 2 * strip_h, 1, 2, draw_strips, &pc, err);
-    if (rc == WB_OK) rc = wb_plot_page(p->out, "population_parameters", 1200, 1000, 4, 4, draw_params, &pc, err);
+    /* the strips: the 3-D engines (the reference's error is 0 by definition) */
+    pop_stats *strip = calloc((size_t)res->nruns + 1, sizeof *strip);
+    int nstrip = 0;
+    for (int i = 0; strip && i < nd; ++i)
+        if (def[i].run->engine->mode != WB_MODE_REFERENCE) strip[nstrip++] = def[i];
+    plot_ctx sc = {res, strip, nstrip};
+    const int strip_h = 120 + 22 * nstrip;
+    if (rc == WB_OK && (!def || !strip)) rc = wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    if (rc == WB_OK) rc = wb_plot_page(p->out, "population_errors", 1100, 2 * strip_h, 1, 2, draw_strips, &sc, err);
+    if (rc == WB_OK) rc = wb_plot_page(p->out, "population_parameters", 1200, 1000, 4, 4, draw_params, &sc, err);
     if (rc == WB_OK) {
         wb_doc d;
         wb_doc_begin(&d, "walkbench population",
@@ -561,6 +568,7 @@ int wb_pop_write(const wb_pop_result *res, wb_error *err)
                     "statistics: results.json.");
         rc = wb_doc_write(&d, p->out, "report", err);
     }
+    free(strip);
     free(def);
     free(st);
     return rc;
