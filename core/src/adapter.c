@@ -95,10 +95,10 @@ int wb_foot_contact_at(const wb_desc *d, int leg, const double q[4], const doubl
     const int in = wb_foot_ground_contact(d, leg, com, R, 0, gc) == 1;
     const double at[2] = {in ? gc->point[0] : x, in ? gc->point[1] : -ff->delta};
     /* the velocity of the leg's material point there */
-    const double w = qd[WB_TH1 + leg];
-    const double vx = qd[WB_X0] - w * (at[1] - q[WB_Y0]), vy = qd[WB_Y0] + w * (at[0] - q[WB_X0]);
-    ff->delta_dot = -vy;
-    ff->vt = vx;
+    double v[2];
+    wb_leg_point_velocity(q, qd, leg, at, v);
+    ff->delta_dot = -v[1];
+    ff->vt = v[0];
     if (in) ff->delta = gc->depth;
     ff->cop[0] = at[0];
     ff->cop[1] = at[1];

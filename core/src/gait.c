@@ -15,6 +15,7 @@ int wb_gait_init(wb_gait *g, const wb_desc *d)
 {
     memset(g, 0, sizeof *g);
     g->vd = d->contact.vd;
+    g->slope_force = wb_desc_total_mass(d) * d->g * sin(d->gamma);
     open_step(g, 0.0);
     return WB_OK;
 }
@@ -42,6 +43,15 @@ void wb_gait_sample(wb_gait *g, const double N[2], const double f[2], const doub
     g->sampled = 1;
 }
 
+void wb_gait_energy(wb_gait *g, double energy_change, double work_normal, double work_friction,
+                    double work_slope)
+{
+    g->open.energy_change += energy_change;
+    g->open.work_normal += work_normal;
+    g->open.work_friction += work_friction;
+    g->open.work_slope += work_slope;
+}
+
 const wb_step *wb_gait_strike(wb_gait *g, int leg, double t, double x_contact,
                               double hip_x, double theta_stance, double theta_trail,
                               int *oom)
@@ -66,6 +76,10 @@ const wb_step *wb_gait_strike(wb_gait *g, int leg, double t, double x_contact,
     }
     s.length = x_contact - g->open.x_contact;
     s.period = t - g->open.t;
+    s.slope_work = s.length > 0.0 && g->slope_force > 0.0 ? g->slope_force * s.length : NAN;
+    s.energy_residual = (s.energy_change - s.work_normal - s.work_friction) / s.slope_work;
+    s.normal_rel = s.work_normal / s.slope_work;
+    s.friction_rel = s.work_friction / s.slope_work;
     if (g->nsteps == g->cap) {
         int cap = g->cap ? 2 * g->cap : 64;
         wb_step *p = realloc(g->steps, (size_t)cap * sizeof *p);
@@ -137,9 +151,10 @@ wb_gait_summary wb_gait_summarize(const wb_gait *g, double tol)
     if (n == 0) {
         s.step_length = s.step_period = s.speed = s.hip_speed = NAN;
         s.peak_normal = s.peak_friction = s.double_support = s.friction_tv = NAN;
+        s.energy_residual = s.work_normal = s.work_friction = NAN;
         return s;
     }
-    double L = 0, T = 0, ds = 0, tv = 0;
+    double L = 0, T = 0, ds = 0, tv = 0, wn = 0, wf = 0, res = 0;
     const wb_step *first = &g->steps[g->nsteps - n];
     for (int j = g->nsteps - n; j < g->nsteps; ++j) {
         const wb_step *st = &g->steps[j];
@@ -147,6 +162,11 @@ wb_gait_summary wb_gait_summarize(const wb_gait *g, double tol)
         T += st->period;
         ds += st->double_support;
         tv += st->friction_tv;
+        wn += st->normal_rel;
+        wf += st->friction_rel;
+        /* a step without a slope to normalise by leaves the cycle without one */
+        if (isnan(st->energy_residual) || isnan(res)) res = NAN;
+        else if (fabs(st->energy_residual) > fabs(res)) res = st->energy_residual;
         for (int i = 0; i < 2; ++i) {
             s.peak_normal = fmax(s.peak_normal, st->peak_normal[i]);
             s.peak_friction = fmax(s.peak_friction, st->peak_friction[i]);
@@ -159,5 +179,8 @@ wb_gait_summary wb_gait_summarize(const wb_gait *g, double tol)
     s.hip_speed = (g->steps[g->nsteps - 1].hip_x - first->hip_x_start) / T;
     s.double_support = ds / n;
     s.friction_tv = tv / n;
+    s.energy_residual = res;
+    s.work_normal = wn / n;
+    s.work_friction = wf / n;
     return s;
 }

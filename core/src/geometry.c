@@ -187,3 +187,20 @@ int wb_foot_ground_contact(const wb_desc *d, int leg, const double com[3], const
     c->point[2] = ccdVec3Z(&deepest);
     return depth > 0.0;
 }
+
+void wb_leg_point_velocity(const double q[4], const double qd[4], int leg, const double p[2], double v[2])
+{
+    const double w = qd[2 + leg];
+    v[0] = qd[0] - w * (p[1] - q[1]);
+    v[1] = qd[1] + w * (p[0] - q[0]);
+}
+
+void wb_leg_point_moved(const double q0[4], const double q1[4], int leg, const double p0[2], double p1[2])
+{
+    const double a = q1[2 + leg] - q0[2 + leg], s = sin(a), cm1 = -2.0 * sin(0.5 * a) * sin(0.5 * a);
+    const double rx = p0[0] - q0[0], ry = p0[1] - q0[1]; /* from the hip */
+    /* p0 + the hip's displacement + (R(a) - I) r, with cos a - 1 written
+     * without the cancellation */
+    p1[0] = p0[0] + (q1[0] - q0[0]) + cm1 * rx - s * ry;
+    p1[1] = p0[1] + (q1[1] - q0[1]) + s * rx + cm1 * ry;
+}

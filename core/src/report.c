@@ -46,6 +46,15 @@ static cJSON *step_json(const wb_step *s)
     cJSON_AddBoolToObject(o, "slipped", s->slipped);
     add_num(o, "theta_stance_rad", s->theta_stance);
     add_num(o, "theta_trail_rad", s->theta_trail);
+    /* the energy books (docs/model.md §8) */
+    add_num(o, "energy_change_J", s->energy_change);
+    add_num(o, "work_normal_J", s->work_normal);
+    add_num(o, "work_friction_J", s->work_friction);
+    add_num(o, "work_slope_J", s->work_slope);
+    add_num(o, "slope_work_J", s->slope_work);
+    add_num(o, "energy_residual", s->energy_residual);
+    add_num(o, "work_normal_rel", s->normal_rel);
+    add_num(o, "work_friction_rel", s->friction_rel);
     return o;
 }
 
@@ -140,6 +149,18 @@ cJSON *wb_result_json(const wb_desc *d, const wb_result *r, int last_steps)
     add_num(o, "double_support_s", s->double_support);
     add_num(o, "friction_tv_N", s->friction_tv);
     cJSON_AddBoolToObject(o, "slipped", s->slipped);
+    add_num(o, "energy_residual", s->energy_residual);
+    add_num(o, "work_normal_rel", s->work_normal);
+    add_num(o, "work_friction_rel", s->work_friction);
+    cJSON *bk = cJSON_AddObjectToObject(o, "energy_books");
+    if (bk) {
+        add_num(bk, "e_start_J", r->books.e_start);
+        add_num(bk, "e_end_J", r->books.e_end);
+        add_num(bk, "work_normal_J", r->books.work_normal);
+        add_num(bk, "work_friction_J", r->books.work_friction);
+        add_num(bk, "work_slope_J", r->books.work_slope);
+        add_num(bk, "residual_J", r->books.residual);
+    }
     add_num(o, "sim_s", r->sim_time);
     add_num(o, "wall_s", r->wall_time);
     add_num(o, "real_time_factor", r->wall_time > 0 ? r->sim_time / r->wall_time : NAN);
@@ -159,14 +180,17 @@ int wb_steps_csv(FILE *f, const wb_result *r)
 {
     fprintf(f, "step,leg,t_s,x_contact_m,hip_x_m,length_m,period_s,"
                "peak_normal1_N,peak_normal2_N,peak_friction1_N,peak_friction2_N,"
-               "double_support_s,slipped,theta_stance_rad,theta_trail_rad\n");
+               "double_support_s,slipped,theta_stance_rad,theta_trail_rad,"
+               "energy_change_J,work_normal_J,work_friction_J,work_slope_J,energy_residual\n");
     for (int j = 0; j < r->gait.nsteps; ++j) {
         const wb_step *s = &r->gait.steps[j];
-        fprintf(f, "%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g\n",
+        fprintf(f, "%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,"
+                   "%.17g,%.17g,%.17g,%.17g,%.17g\n",
                 j + 1, s->leg + 1, s->t, s->x_contact, s->hip_x, s->length, s->period,
                 s->peak_normal[0], s->peak_normal[1], s->peak_friction[0],
                 s->peak_friction[1], s->double_support, s->slipped,
-                s->theta_stance, s->theta_trail);
+                s->theta_stance, s->theta_trail, s->energy_change, s->work_normal, s->work_friction,
+                s->work_slope, s->energy_residual);
     }
     return ferror(f) ? WB_ERR_IO : WB_OK;
 }

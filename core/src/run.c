@@ -36,16 +36,34 @@ wb_run_opts wb_run_opts_default(void)
     return o;
 }
 
+double wb_mechanical_energy(const wb_desc *d, const double q[4], const double qd[4])
+{
+    const wb_pose p = wb_walker_pose(d, q);
+    return wb_walker_kinetic(d, &p, qd) + wb_walker_potential(d, &p);
+}
+
 double wb_total_energy(const wb_desc *d, const wb_roles *r, const double q[4],
                        const double qd[4])
 {
-    const wb_pose p = wb_walker_pose(d, q);
-    double E = wb_walker_kinetic(d, &p, qd) + wb_walker_potential(d, &p);
+    double E = wb_mechanical_energy(d, q, qd);
     if (d->contact.enabled)
         for (int i = 0; i < 2; ++i)
             if (wb_roles_loaded(r, i))
                 E += wb_law_elastic_energy(&d->contact, wb_foot_penetration(d, i, q, NULL));
     return E;
+}
+
+void wb_contact_power(const double q[4], const double qd[4], const wb_foot_force F[2], double *normal,
+                      double *friction)
+{
+    *normal = *friction = 0.0;
+    for (int i = 0; i < 2; ++i) {
+        if (F[i].N == 0.0 && F[i].f == 0.0) continue; /* a foot off the ground: its cop may be anything */
+        double v[2];
+        wb_leg_point_velocity(q, qd, i, F[i].cop, v);
+        *normal += F[i].N * v[1];
+        *friction += F[i].f * v[0];
+    }
 }
 
 void wb_fidelity_sample(void *user, const wb_sample *s)
@@ -76,6 +94,15 @@ typedef struct crossing {
     int guard, dir;
 } crossing;
 
+/* The contact's power at the last few advance ends on one smooth curve
+ * (no event since has changed the forces), oldest first: t [s], the
+ * normal and friction forces' power [W]. */
+enum { POWER_SAMPLES = 8 };
+typedef struct power_samples {
+    int n;
+    double t[POWER_SAMPLES], pn[POWER_SAMPLES], pf[POWER_SAMPLES];
+} power_samples;
+
 typedef struct loop {
     const wb_desc *d;
     wb_engine *e;
@@ -87,6 +114,12 @@ typedef struct loop {
     int side[WB_NGUARDS]; /* sign of each guard's last nonzero value (0: none yet) */
     double last_emit, last_energy;
     double E0;
+    /* the energy books at the last advance's end (or the start): E = T +
+     * V [J], V [J]; an adaptive engine's contact power at the last advance
+     * ends on its current curve, the newest for the roles after the
+     * events there (power_integral) */
+    double book_E, book_V;
+    power_samples book_p;
     double window_t; /* the work budget's window: its start [s] ... */
     long window_n;   /* ... and the advances since */
 } loop;
@@ -185,6 +218,127 @@ static void sample_forces(loop *L, const wb_foot_force F[2])
     wb_gait_sample(&L->res->gait, N, f, vt);
 }
 
+/* The books' figures at (q, qd) with forces F: E, V and the contact's
+ * normal and friction power. */
+static void books_at(const loop *L, const double q[4], const double qd[4], const wb_foot_force F[2],
+                     double *E, double *V, double *pn, double *pf)
+{
+    const wb_pose p = wb_walker_pose(L->d, q);
+    *V = wb_walker_potential(L->d, &p);
+    *E = wb_walker_kinetic(L->d, &p, qd) + *V;
+    wb_contact_power(q, qd, F, pn, pf);
+}
+
+/* The integral [J] over an advance [t0, t1] of the contact's power: of
+ * the polynomial through the samples at t0 and t1 and at up to two
+ * earlier advance ends on the same curve, each at least (t1 - t0)/4 before
+ * the last taken -- a cubic, integrated exactly by the two-point Gauss
+ * rule; at equal steps the fourth-order Adams-Moulton rule h/24 (9 p1 +
+ * 19 p0 - 5 p-1 + p-2).  With no earlier sample, the trapezoid rule.
+ *
+ * Why not the trapezoid rule throughout: on the reference's steps through
+ * a stance (up to 5e-4 s while the power halves in one step) its error,
+ * -h^3/12 of the power's second derivative, came to 5.7e-4 of the slope's
+ * work per walking step on Table I, the quadratic through three samples'
+ * to 9e-5, the cubic's to 7e-6, measured against the power integrated on
+ * CVODE's own interpolant at 64 points per step (docs/model.md §8).  The
+ * spacing: the interpolation weighs a sample t - t_k from the others by
+ * about h / (t - t_k), and a sample much nearer than h (a root CVODE
+ * stopped at, with the rest of its step to come) would amplify its
+ * rounding.  Every sample's weights over the advances it takes part in
+ * sum to what the trapezoid rule gives it at equal steps, h: a spike one
+ * sample wide is counted once whole, only shared differently among the
+ * advances. */
+static void power_integral(const power_samples *ps, double t1, double pn1, double pf1, double *wn, double *wf)
+{
+    double t[4], pn[4], pf[4];
+    const double h = t1 - ps->t[ps->n - 1];
+    int n = 0;
+    for (int k = ps->n - 1; k >= 0 && n < 3; --k)
+        if (n == 0 || (t[n - 1] - ps->t[k] >= 0.25 * h && t[n - 1] > ps->t[k])) {
+            t[n] = ps->t[k];
+            pn[n] = ps->pn[k];
+            pf[n] = ps->pf[k];
+            n++;
+        }
+    t[n] = t1;
+    pn[n] = pn1;
+    pf[n] = pf1;
+    n++;
+    *wn = *wf = 0.0;
+    if (!(h > 0.0)) return;
+    const double mid = t1 - 0.5 * h, r = 0.5 * h / sqrt(3.0);
+    for (int g = -1; g <= 1; g += 2) {
+        const double x = mid + g * r;
+        for (int i = 0; i < n; ++i) {
+            double l = 0.5 * h;
+            for (int j = 0; j < n; ++j)
+                if (j != i) l *= (x - t[j]) / (t[i] - t[j]);
+            *wn += l * pn[i];
+            *wf += l * pf[i];
+        }
+    }
+}
+
+static void push_sample(power_samples *ps, double t, double pn, double pf)
+{
+    if (ps->n == POWER_SAMPLES) {
+        memmove(ps->t, ps->t + 1, (POWER_SAMPLES - 1) * sizeof ps->t[0]);
+        memmove(ps->pn, ps->pn + 1, (POWER_SAMPLES - 1) * sizeof ps->pn[0]);
+        memmove(ps->pf, ps->pf + 1, (POWER_SAMPLES - 1) * sizeof ps->pf[0]);
+        ps->n--;
+    }
+    ps->t[ps->n] = t;
+    ps->pn[ps->n] = pn;
+    ps->pf[ps->n] = pf;
+    ps->n++;
+}
+
+/* The work [J] of the forces Fh[0..1] that a fixed-step engine held
+ * through its step of h [s] from (q0, qd0) to (q1, qd1), each on the point
+ * of its leg at its cop at q0: the impulse Fh h times the mean of that
+ * point's velocities at the step's ends (wb_leg_point_moved and _velocity),
+ * the kinetic energy an impulse gives a body, 1/2 (v0 + v1) . M (v1 - v0)
+ * = (v0 + v1)/2 . J.
+ *
+ * Why not the force times its point's displacement: a semi-implicit Euler
+ * step moves the point by h v1, and the work F h v1 counts what a friction
+ * force that changes sign every step (stick-slip chatter, opposing the
+ * velocity of the step's start and so along the next) hands back and
+ * takes again as energy made: on Table I at their documented dt it put
+ * +0.15 of the slope's work per walking step in ode-forced's friction, and
+ * a residual of -0.21 to match, where the gait was within 0.6 % of the
+ * reference's; with the impulse's energy, -0.037 and -0.0024.  Nor the
+ * power's samples at the step's ends, as for an adaptive engine: each is
+ * the law at the state, f v <= 0 at every sample of a chatter that in
+ * fact hands energy back and forth, which put -0.23 in the friction and
+ * +0.21 in the residual (docs/model.md §8). */
+static void held_work(const double q0[4], const double qd0[4], const double q1[4], const double qd1[4], double h,
+                      const wb_foot_force Fh[2], double *wn, double *wf)
+{
+    *wn = *wf = 0.0;
+    for (int i = 0; i < 2; ++i) {
+        if (Fh[i].N == 0.0 && Fh[i].f == 0.0) continue; /* a foot off the ground: its cop may be anything */
+        double p1[2], v0[2], v1[2];
+        wb_leg_point_moved(q0, q1, i, Fh[i].cop, p1);
+        wb_leg_point_velocity(q0, qd0, i, Fh[i].cop, v0);
+        wb_leg_point_velocity(q1, qd1, i, p1, v1);
+        *wn += Fh[i].N * h * 0.5 * (v0[1] + v1[1]);
+        *wf += Fh[i].f * h * 0.5 * (v0[0] + v1[0]);
+    }
+}
+
+/* One advance's books, and the parts of it accounted to the steps. */
+typedef struct advance_books {
+    double dE, wn, wf, wg; /* [J] */
+} advance_books;
+
+static void book_part(loop *L, const advance_books *b, double from, double to)
+{
+    const double w = to - from;
+    if (w > 0.0) wb_gait_energy(&L->res->gait, w * b->dE, w * b->wn, w * b->wf, w * b->wg);
+}
+
 static int finite_state(const double q[4], const double qd[4])
 {
     for (int i = 0; i < 4; ++i)
@@ -259,12 +413,25 @@ static void loop_body(loop *L)
     update_sides(L, g0);
     emit(L, t0, q0, qd0, F, WB_EV_NONE, -1);
     L->E0 = wb_total_energy(d, &L->roles, q0, qd0);
+    {
+        double pn, pf;
+        books_at(L, q0, qd0, F, &L->book_E, &L->book_V, &pn, &pf);
+        push_sample(&L->book_p, t0, pn, pf);
+    }
+    L->res->books.e_start = L->res->books.e_end = L->book_E;
     L->window_t = t0;
     double next_progress = 0.0;
     const int locates = (L->e->ops->flags & WB_ENGINE_LOCATES_EVENTS) != 0;
     const int adaptive = (L->e->ops->flags & WB_ENGINE_ADAPTIVE) != 0;
 
+    /* what a fixed-step engine's forces() reports: the force its next step
+     * applies (a forced mode: the law at the state), or what its last step
+     * applied (the others: read back; engine.h) */
+    const int reports_next = L->e->ops->mode == WB_MODE_FORCED;
+
     while (t0 < L->t_end && !(L->res->fell && !L->ro->past_falls) && !L->res->diverged) {
+        wb_foot_force F0[2]; /* the forces at the step's start, for its roles */
+        memcpy(F0, F, sizeof F0);
         wb_located ev = {0};
         wb_error err = {{0}};
         if (wb_engine_advance(L->e, &L->roles, L->t_end, &ev, &err) != WB_OK) {
@@ -295,6 +462,34 @@ static void loop_body(loop *L)
             break;
         }
 
+        /* The energy books of this step (docs/model.md §8): an adaptive
+         * engine's forces are functions of its state, their power
+         * integrated on its samples at the steps' ends (the end's with the
+         * forces of the roles the step was taken under); a fixed-step
+         * engine holds a force through its step, whose work is the
+         * energy of its impulse (held_work). */
+        advance_books bk;
+        {
+            double E1, V1, pn1, pf1;
+            books_at(L, q1, qd1, F, &E1, &V1, &pn1, &pf1);
+            bk.dE = E1 - L->book_E;
+            bk.wg = L->book_V - V1;
+            if (adaptive) {
+                power_integral(&L->book_p, t1, pn1, pf1, &bk.wn, &bk.wf);
+                push_sample(&L->book_p, t1, pn1, pf1);
+            } else {
+                held_work(q0, qd0, q1, qd1, t1 - t0, reports_next ? F0 : F, &bk.wn, &bk.wf);
+            }
+            L->book_E = E1;
+            L->book_V = V1;
+            wb_energy_books *B = &L->res->books;
+            B->e_end = E1;
+            B->work_normal += bk.wn;
+            B->work_friction += bk.wf;
+            B->work_slope += bk.wg;
+            B->residual = B->e_end - B->e_start - B->work_normal - B->work_friction;
+        }
+
         /* The crossings of this step, in time order. */
         crossing cx[WB_NGUARDS];
         int nc = 0;
@@ -309,13 +504,17 @@ static void loop_body(loop *L)
         }
 
         /* Account the step piece by piece between crossings. */
-        double tp = t0;
+        double tp = t0, sp = 0.0;
         const unsigned rev = L->roles.revision;
         for (int c = 0; c < nc && !(L->res->fell && !L->ro->past_falls); ++c) {
             int st[2];
             stance_of(&L->roles, st);
             wb_gait_interval(&L->res->gait, tp, cx[c].t, st);
             tp = cx[c].t;
+            /* the books of the step up to the crossing, in proportion to
+             * the time (the state is interpolated linearly there too) */
+            book_part(L, &bk, sp, cx[c].s);
+            sp = cx[c].s;
             double qe[4], qde[4];
             for (int i = 0; i < 4; ++i) {
                 /* at the step's end (a located event) the state itself */
@@ -334,6 +533,7 @@ static void loop_body(loop *L)
         int st[2];
         stance_of(&L->roles, st);
         wb_gait_interval(&L->res->gait, tp, t1, st);
+        book_part(L, &bk, sp, 1.0);
         /* The forces at t1 for the roles after this step's events, counted
          * in the step they belong to (a sample just after a heel strike is
          * the new step's). */
@@ -342,6 +542,17 @@ static void loop_body(loop *L)
             break;
         }
         sample_forces(L, F);
+        if (adaptive && L->roles.revision != rev) {
+            /* forces of other roles from here: where they change the
+             * power, the next advance starts a new curve */
+            double pn, pf;
+            wb_contact_power(q1, qd1, F, &pn, &pf);
+            power_samples *ps = &L->book_p;
+            if (pn != ps->pn[ps->n - 1] || pf != ps->pf[ps->n - 1]) {
+                ps->n = 0;
+                push_sample(ps, t1, pn, pf);
+            }
+        }
 
         /* Samples every output_dt; the energy check every 10 ms (a runaway
          * grows exponentially: it is caught within a few checks). */

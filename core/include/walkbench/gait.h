@@ -33,6 +33,23 @@ typedef struct wb_step {
                                    step, sum over samples of |f - f_prev|,
                                    both feet [N]: chatter inflates it */
     int slipped;              /**< a foot slipped: |vt| > vd while N > 0 */
+    /* The energy books of the step (docs/model.md §8): E = T + V, the
+     * kinetic energy and the potential in the ramp's gravity (no elastic
+     * energy of the feet: what the feet store is in the contact's work). */
+    double energy_change;     /**< E at this strike less E at the last [J] */
+    double work_normal;       /**< the normal forces' work, sum over the feet
+                                   of the integral of N v_n [J] (v_n = -delta_dot,
+                                   the contact point's velocity along +Y) */
+    double work_friction;     /**< the friction forces' work, integral of f v_t [J] */
+    double work_slope;        /**< gravity's work, -(change of V) [J] */
+    double slope_work;        /**< the normalisation: m g L sin(gamma) with m the
+                                   walker's whole mass and L this step's length
+                                   [J]; NaN unless L > 0 and gamma > 0 */
+    double energy_residual;   /**< (energy_change - work_normal - work_friction)
+                                   / slope_work [-]: energy the engine made (> 0)
+                                   or lost (< 0) that no force accounts for */
+    double normal_rel;        /**< work_normal / slope_work [-] */
+    double friction_rel;      /**< work_friction / slope_work [-] */
 } wb_step;
 
 /** The accumulating analysis.  Zero-initialise, then wb_gait_init(). */
@@ -44,6 +61,8 @@ typedef struct wb_gait {
     wb_step open;         /**< the step in progress */
     double vd;            /**< slip threshold [m/s] */
     double last_f[2];     /**< each foot's friction at the last sample [N] */
+    double slope_force;   /**< m g sin(gamma), the walker's weight along the
+                               slope [N]: slope_work = slope_force L */
     int sampled;          /**< a sample has been seen */
 } wb_gait;
 
@@ -69,6 +88,10 @@ typedef struct wb_gait_summary {
     double double_support;/**< mean double-support time per step [s] */
     double friction_tv;   /**< mean total variation of friction per step [N] */
     int slipped;          /**< any slip in the cycle */
+    double energy_residual; /**< the cycle's step energy_residual of the largest
+                                 magnitude, its sign kept [-] */
+    double work_normal;   /**< mean normal_rel per step [-] */
+    double work_friction; /**< mean friction_rel per step [-] */
 } wb_gait_summary;
 
 int wb_gait_init(wb_gait *g, const wb_desc *d);
@@ -81,6 +104,13 @@ void wb_gait_interval(wb_gait *g, double t0, double t1, const int stance[2]);
 /** Accounts a sample of the applied forces: normal N [N], friction f [N],
  *  slip velocity vt [m/s] of each foot. */
 void wb_gait_sample(wb_gait *g, const double N[2], const double f[2], const double vt[2]);
+
+/** Accounts a piece of the energy books to the step in progress: the
+ *  change of E = T + V [J], the normal and friction forces' work [J] and
+ *  gravity's work [J] over it (the run loop's, between two advances or
+ *  the parts of one between its crossings). */
+void wb_gait_energy(wb_gait *g, double energy_change, double work_normal, double work_friction,
+                    double work_slope);
 
 /** A heel strike of leg `leg` at time t [s]; x_contact, hip_x [m], angles
  *  [rad].  Returns the completed step, or NULL for the first strike (or

@@ -47,6 +47,22 @@ int wb_foot_ground_contact(const wb_desc *d, int leg, const double com[3], const
  *  is docs/model.md §3's delta.  The role machine's guards use this.  Pure. */
 double wb_foot_penetration(const wb_desc *d, int leg, const double q[4], double *x_low);
 
+/** The velocity v [m/s] of leg `leg`'s material point at the world
+ *  position p = (x, y) [m], at the paper's coordinates q [m, m, rad, rad]
+ *  and rates qd [m/s, m/s, rad/s, rad/s]: the leg is a rigid body through
+ *  the hip (x0, y0), turning at theta_leg's rate, so v = (xd0, yd0) +
+ *  theta_leg' e_z x (p - hip).  At a foot's contact point it is the
+ *  velocity the contact's force acts through (the slip along +X, minus
+ *  the penetration rate along +Y).  Pure. */
+void wb_leg_point_velocity(const double q[4], const double qd[4], int leg, const double p[2], double v[2]);
+
+/** Where leg `leg`'s material point at p0 = (x, y) [m] at the coordinates
+ *  q0 is at the coordinates q1: p1 [m], the leg moved rigidly with the hip
+ *  (x0, y0) and turned by theta_leg's change.  A constant force held on
+ *  that point from q0 to q1 does the work F . (p1 - p0), whatever the path
+ *  between.  Pure. */
+void wb_leg_point_moved(const double q0[4], const double q1[4], int leg, const double p0[2], double p1[2]);
+
 #ifdef __cplusplus
 }
 #endif

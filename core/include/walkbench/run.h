@@ -70,6 +70,25 @@ typedef struct wb_run_opts {
     void *user;
 } wb_run_opts;
 
+/** The energy books of a run, over all of it (docs/model.md §8): the
+ *  mechanical energy E = T + V (kinetic, and potential in the ramp's
+ *  gravity; no elastic energy of the feet), the work of the contact forces
+ *  each engine reports (normal N and friction f at the contact point it
+ *  reports, cop) through the velocity of the leg's material point there,
+ *  computed from the engine's state (q, qd) by the core's geometry
+ *  (wb_leg_point_velocity), and gravity's work; the contact's power
+ *  integrated by the trapezoid rule over each engine advance.  The same
+ *  books per step are in each wb_step. */
+typedef struct wb_energy_books {
+    double e_start, e_end;  /**< E at the run's start and end [J] */
+    double work_normal;     /**< the normal forces' work [J] */
+    double work_friction;   /**< the friction forces' work [J] */
+    double work_slope;      /**< gravity's work, -(change of V) [J] */
+    double residual;        /**< e_end - e_start - work_normal - work_friction [J]:
+                                 energy the engine made (> 0) or lost (< 0)
+                                 that no force accounts for */
+} wb_energy_books;
+
 /** The verdict and figures of one run. */
 typedef struct wb_result {
     char engine[32];
@@ -83,6 +102,7 @@ typedef struct wb_result {
     int strikes;              /**< heel strikes */
     wb_gait gait;             /**< every complete step (owned) */
     wb_gait_summary summary;  /**< over the last gait cycle */
+    wb_energy_books books;    /**< the energy books of the whole run */
     double sim_time;          /**< simulated [s] */
     double wall_time;         /**< wall-clock [s] */
     double cpu_time;          /**< CPU time of the running thread [s]: on a
@@ -135,6 +155,18 @@ void wb_fidelity_sample(void *user, const wb_sample *s);
 
 /** The RMS relative difference of f's samples; NaN with none. */
 double wb_fidelity_rms(const wb_fidelity *f);
+
+/** The mechanical energy E = T + V [J] at (q, qd): kinetic, and the
+ *  potential in the ramp's gravity (zero at the origin); the energy books'
+ *  E.  Pure. */
+double wb_mechanical_energy(const wb_desc *d, const double q[4], const double qd[4]);
+
+/** The power [W] of the contact forces F[0..1] (each N along +Y and f along
+ *  +X, at its cop) on the legs at the state (q, qd): the normal forces' in
+ *  *normal, the friction forces' in *friction (sums over both feet).
+ *  Pure. */
+void wb_contact_power(const double q[4], const double qd[4], const wb_foot_force F[2], double *normal,
+                      double *friction);
 
 /** Total energy [J]: kinetic, gravity, and the elastic energy of the feet
  *  in stance (with q, qd and roles as given). */
