@@ -75,6 +75,11 @@ walkbench_test(test_order NEEDS WALKBENCH_TOOLS LIBS walkbench_bench LABELS unit
 # ---- the engines ------------------------------------------------------------------
 # Every property an engine promises, over every engine built.
 walkbench_test(test_conformance LABELS engine slow)
+# The energy books: the reference's residual within the issue's bar on
+# Tables I and II, the books' balance, and a forced mode's residual with a
+# conservative contact falling at its integrator's order (each forced mode
+# of the families built).
+walkbench_test(test_energy LABELS engine)
 # A family's white-box probe (engines/F/F_probe.*: what its tests read of
 # the library itself) is compiled into its test only, with the library it
 # reads, never into the engine library.

@@ -127,6 +127,7 @@ static void files_agree(void **state)
     assert_non_null(strstr(md, "observed order of L [points]"));
 
     /* the reference row is walkbench run's result for the same scenario */
+    const cJSON *r0;
     char out[1100], runs_dir[1100];
     snprintf(out, sizeof out, "%s/run.json", dir);
     snprintf(runs_dir, sizeof runs_dir, "%s/run-reference", dir);
@@ -152,10 +153,27 @@ static void files_agree(void **state)
     cJSON *run = cJSON_Parse(rt);
     const cJSON *ref = find_run(runs, "reference", 0.0);
     assert_non_null(ref);
-    const char *keys[] = {"step_length_m", "step_period_s", "speed_mps", "peak_normal_N", "peak_friction_N"};
+    const char *keys[] = {"step_length_m", "step_period_s", "speed_mps", "peak_normal_N", "peak_friction_N",
+                          "energy_residual", "work_normal_rel", "work_friction_rel"};
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i)
         assert_near(cJSON_GetObjectItem(ref, keys[i])->valuedouble,
                     cJSON_GetObjectItem(run, keys[i])->valuedouble, 0.0);
+    assert_non_null(strstr(md, "energy residual per step"));
+    /* the sentence for each engine whose residual dominates its error at
+     * its documented dt (|residual| >= |step-length error|), and for no
+     * other, from the numbers in results.json */
+    cJSON_ArrayForEach(r0, runs)
+    {
+        const char *eng = cJSON_GetObjectItem(r0, "engine")->valuestring;
+        if (!strcmp(eng, "reference") || cJSON_GetObjectItem(r0, "default_dt")->valuedouble != 1) continue;
+        const cJSON *res = cJSON_GetObjectItem(r0, "energy_residual"), *el = cJSON_GetObjectItem(r0, "rel_err_step_length");
+        const int dominates = cJSON_IsNumber(res) && cJSON_IsNumber(el) &&
+                              fabs(res->valuedouble) >= fabs(el->valuedouble) &&
+                              !strcmp(cJSON_GetObjectItem(r0, "verdict")->valuestring, "walks");
+        char sentence[128];
+        snprintf(sentence, sizeof sentence, "**%s**'s energy residual dominates its error", eng);
+        assert_int_equal(strstr(md, sentence) != NULL, dominates);
+    }
     assert_int_equal(cJSON_GetObjectItem(ref, "gait_period")->valueint,
                      cJSON_GetObjectItem(run, "gait_period")->valueint);
 

@@ -38,7 +38,7 @@ GET(dt) GET(fall_time) GET(strikes) GET(period) GET(step_length) GET(step_period
 GET(peak_normal) GET(peak_friction) GET(double_support) GET(slipped) GET(sim_time) GET(wall_time)
 GET(cpu_time) GET(fidelity) GET(err_length) GET(err_period) GET(err_speed) GET(err_normal)
 GET(err_friction) GET(default_dt) GET(period_tol) GET(cycle_spread) GET(spread_period) GET(friction_tv)
-GET(tv_ratio) GET(calibrated)
+GET(tv_ratio) GET(calibrated) GET(energy_residual) GET(work_normal) GET(work_friction)
 #undef GET
 
 static const column COLUMNS[] = {
@@ -51,7 +51,8 @@ static const column COLUMNS[] = {
     {"rel_err_step_length", get_err_length},
     {"rel_err_step_period", get_err_period}, {"rel_err_speed", get_err_speed},
     {"rel_err_peak_normal", get_err_normal}, {"rel_err_peak_friction", get_err_friction},
-    {"law_fidelity_rms", get_fidelity}, {"sim_s", get_sim_time}, {"wall_s", get_wall_time},
+    {"energy_residual", get_energy_residual}, {"work_normal_rel", get_work_normal},
+    {"work_friction_rel", get_work_friction}, {"law_fidelity_rms", get_fidelity}, {"sim_s", get_sim_time}, {"wall_s", get_wall_time},
     {"cpu_s", get_cpu_time}, {"real_time_factor", rtf}, {"calibrated", get_calibrated},
 };
 enum { NCOLUMNS = sizeof COLUMNS / sizeof COLUMNS[0] };
@@ -448,11 +449,72 @@ static void order_cell(char *buf, size_t len, const wb_bench_plan *plan, const e
     }
 }
 
-static void engines_table(wb_doc *d, const wb_bench_plan *plan, const engine_summary *es, int ne)
+static const wb_bench_row *documented(const wb_bench_row *rows, int n, const char *engine, const char *scenario);
+
+/* The energy residual of engine's documented-dt runs, one per scenario in
+ * the plan's order: "-1.2 % / +0.0021 %" (– where it has none). */
+static void residual_cell(char *buf, size_t len, const wb_bench_plan *plan, const wb_bench_row *rows, int n,
+                          const char *engine)
+{
+    size_t at = 0;
+    buf[0] = '\0';
+    for (int sc = 0; sc < plan->nscenarios && at < len; ++sc) {
+        const wb_bench_row *r = documented(rows, n, engine, plan->scenarios[sc]);
+        char v[32];
+        if (r && isfinite(r->energy_residual)) snprintf(v, sizeof v, "%+.2g %%", 100 * r->energy_residual);
+        else snprintf(v, sizeof v, "–");
+        at += (size_t)snprintf(buf + at, len - at, "%s%s", sc ? " / " : "", v);
+    }
+}
+
+/* Whether a run's energy residual dominates its error: the energy it made
+ * or lost per step that no force accounts for, relative to the slope's
+ * work, is at least its relative step-length error.  Why that measure:
+ * per step the slope's work m g L sin(gamma) is what the contact
+ * dissipates, so a residual of e per step is as if the slope gave (1 + e)
+ * times its work, which the gait's energy balance turns into its step: an
+ * unaccounted energy as large, relatively, as the step-length error can
+ * account for all of it. */
+static int residual_dominates(const wb_bench_row *r)
+{
+    return r && r->verdict == WB_WALKS && isfinite(r->energy_residual) && isfinite(r->err_length) &&
+           fabs(r->energy_residual) >= fabs(r->err_length);
+}
+
+/* The sentence for each engine whose residual dominates its error on some
+ * scenario at its documented dt. */
+static void residual_sentences(wb_doc *d, const wb_bench_plan *plan, const wb_bench_row *rows, int n,
+                               const engine_summary *es, int ne)
+{
+    for (int e = 0; e < ne; ++e) {
+        if (!strcmp(es[e].engine, "reference")) continue;
+        char list[1024];
+        size_t at = 0;
+        list[0] = '\0';
+        for (int sc = 0; sc < plan->nscenarios && at < sizeof list; ++sc) {
+            const wb_bench_row *r = documented(rows, n, es[e].engine, plan->scenarios[sc]);
+            if (!residual_dominates(r)) continue;
+            char a[32], b[32];
+            pct(a, sizeof a, r->energy_residual);
+            pct(b, sizeof b, r->err_length);
+            at += (size_t)snprintf(list + at, sizeof list - at, "%s%s (residual %s per step, step-length error %s)",
+                                   at ? "; " : "", plan->scenarios[sc], a, b);
+        }
+        if (at)
+            wb_doc_para(d, "**%s**'s energy residual dominates its error at its documented dt on %s: the "
+                        "energy it makes (+) or loses (–) per step that no force accounts for is, relative to "
+                        "the slope's work, at least its step-length error, enough to account for all of it.",
+                        es[e].engine, list);
+    }
+}
+
+static void engines_table(wb_doc *d, const wb_bench_plan *plan, const engine_summary *es, int ne,
+                          const wb_bench_row *rows, int n)
 {
     static const char *const head[] = {"engine", "documented dt [s]", "largest dt that walks [s]",
                                        "largest dt within 1 % [s]", "observed order of L [points]",
-                                       "observed order of T [points]", "law fidelity at the documented dt"};
+                                       "observed order of T [points]", "law fidelity at the documented dt",
+                                       "energy residual per step"};
     enum { NH = sizeof head / sizeof head[0] };
     char scen[1024];
     size_t at = 0;
@@ -468,9 +530,15 @@ static void engines_table(wb_doc *d, const wb_bench_plan *plan, const engine_sum
                 "(–). A native contact that is not the paper's law converges to its own gait, not to the "
                 "reference's: its error stops falling at that difference, which the fit leaves out.",
                 scen, WB_ORDER_MIN_SLOPE, WB_ORDER_MIN_POINTS);
+    wb_doc_para(d, "Energy residual: the energy books of the documented-dt run over its last gait cycle "
+                "(docs/model.md §8), one per scenario (%s): the change of the walker's mechanical energy over "
+                "a step less the work the contact forces the engine reports did, relative to the slope's "
+                "work m g L sin γ, the largest of the cycle's steps with its sign (+: energy made, –: "
+                "lost). The reference's measures the books' own precision at its tolerance; an engine's, "
+                "the energy its integration makes or loses that no force accounts for.", scen);
     wb_doc_table(d, NH, head);
     for (int e = 0; e < ne; ++e) {
-        char a[32], b[32], c[32], f[32], ol[256], ot[256];
+        char a[32], b[32], c[32], f[32], ol[256], ot[256], er[256];
         if (es[e].default_dt > 0) snprintf(a, sizeof a, "%g", es[e].default_dt);
         else snprintf(a, sizeof a, "adaptive");
         num(b, sizeof b, "%g", es[e].largest_walking);
@@ -479,7 +547,8 @@ static void engines_table(wb_doc *d, const wb_bench_plan *plan, const engine_sum
         order_cell(ol, sizeof ol, plan, &es[e], ORDER_L);
         order_cell(ot, sizeof ot, plan, &es[e], ORDER_T);
         fidelity_text(f, sizeof f, es[e].fidelity);
-        const char *cell[NH] = {es[e].engine, a, b, c, ol, ot, f};
+        residual_cell(er, sizeof er, plan, rows, n, es[e].engine);
+        const char *cell[NH] = {es[e].engine, a, b, c, ol, ot, f, er};
         wb_doc_row(d, NULL, cell);
     }
     wb_doc_table_end(d);
@@ -827,7 +896,8 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, wb_
         for (int p = 0; p < nn; ++p) wb_doc_figure(&d, plan->out, names[p], caption[p % 5]);
     }
     wb_doc_heading(&d, 2, "Per engine");
-    engines_table(&d, plan, es, ne);
+    engines_table(&d, plan, es, ne, rows, nrows);
+    residual_sentences(&d, plan, rows, nrows, es, ne);
     calibrated_section(&d, plan, rows, nall);
     wb_doc_heading(&d, 2, "Recommendation");
     recommendation(&d, rows, nrows, es, ne);

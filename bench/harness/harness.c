@@ -118,6 +118,7 @@ static void row_begin(const wb_bench_plan *plan, const job *j, wb_bench_row *row
     row->calibrated = j->calib > 0;
     row->fidelity = row->fall_time = NAN;
     row->cycle_spread = row->friction_tv = row->tv_ratio = NAN;
+    row->energy_residual = row->work_normal = row->work_friction = NAN;
 }
 
 static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, wb_bench_row *row)
@@ -154,6 +155,9 @@ static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, w
     row->cycle_spread = s->cycle_spread;
     row->spread_period = s->spread_period;
     row->friction_tv = s->friction_tv;
+    row->energy_residual = s->energy_residual;
+    row->work_normal = s->work_normal;
+    row->work_friction = s->work_friction;
     row->verdict = r.diverged ? WB_DIVERGED : r.fell ? WB_FELL : WB_WALKS;
     if (r.diverged) snprintf(row->why, sizeof row->why, "%.250s", r.diverge_reason);
     else if (r.fell) snprintf(row->why, sizeof row->why, "%s", r.fall_reason);
@@ -228,7 +232,7 @@ static const struct { const char *name; size_t off; int real; } ROW_FIELDS[] = {
     R(dt), I(default_dt), I(verdict), R(fall_time), I(strikes), I(period), R(step_length), R(step_period),
     R(speed), R(peak_normal), R(peak_friction), R(double_support), I(slipped), R(sim_time), R(wall_time),
     R(cpu_time), R(fidelity), I(fidelity_samples), R(period_tol), R(cycle_spread), I(spread_period),
-    R(friction_tv), I(calibrated),
+    R(friction_tv), I(calibrated), R(energy_residual), R(work_normal), R(work_friction),
 #undef R
 #undef I
 };

@@ -76,6 +76,12 @@ typedef struct wb_bench_row {
                                  engine's own penetration and rate, over the
                                  contact phases; NaN otherwise */
     int fidelity_samples;
+    double energy_residual; /**< the energy books over the last cycle
+                                 (docs/model.md §8): the step residual of
+                                 the largest magnitude, sign kept, relative
+                                 to the slope's work m g L sin(gamma) [-] */
+    double work_normal, work_friction; /**< the mean normal and friction
+                                 work per step over it, relative likewise [-] */
     double err_length, err_period, err_speed, err_normal, err_friction;
     int calibrated;         /**< 1: a run with a calibration's settings
                                  (wb_bench_plan.calibrations), not a row of
