@@ -1,4 +1,4 @@
-/* Tests of the energy books (docs/model.md §8, run.h's wb_energy_books and
+/* Tests of the energy books (docs/model.md §7, run.h's wb_energy_books and
  * gait.h's per-step figures):
  *
  *  - the reference's residual, per step, is at most 1e-4 of the slope's

@@ -469,16 +469,20 @@ static void residual_cell(char *buf, size_t len, const wb_bench_plan *plan, cons
 
 /* Whether a run's energy residual dominates its error: the energy it made
  * or lost per step that no force accounts for, relative to the slope's
- * work, is at least its relative step-length error.  Why that measure:
- * per step the slope's work m g L sin(gamma) is what the contact
- * dissipates, so a residual of e per step is as if the slope gave (1 + e)
- * times its work, which the gait's energy balance turns into its step: an
- * unaccounted energy as large, relatively, as the step-length error can
- * account for all of it. */
-static int residual_dominates(const wb_bench_row *r)
+ * work, is at least its relative step-length error, and above the books'
+ * own precision, the reference's residual on the same scenario (ref).
+ * Why that measure: per step the slope's work m g L sin(gamma) is what
+ * the contact dissipates, so a residual of e per step is as if the slope
+ * gave (1 + e) times its work, which the gait's energy balance turns into
+ * its step: an unaccounted energy as large, relatively, as the step-length
+ * error can account for all of it.  A residual within the books'
+ * precision measures nothing (simbody-forced's 4e-6 beside an error of
+ * 1e-6). */
+static int residual_dominates(const wb_bench_row *r, const wb_bench_row *ref)
 {
-    return r && r->verdict == WB_WALKS && isfinite(r->energy_residual) && isfinite(r->err_length) &&
-           fabs(r->energy_residual) >= fabs(r->err_length);
+    return r && ref && r->verdict == WB_WALKS && isfinite(r->energy_residual) && isfinite(r->err_length) &&
+           isfinite(ref->energy_residual) && fabs(r->energy_residual) >= fabs(r->err_length) &&
+           fabs(r->energy_residual) > fabs(ref->energy_residual);
 }
 
 /* The sentence for each engine whose residual dominates its error on some
@@ -493,17 +497,18 @@ static void residual_sentences(wb_doc *d, const wb_bench_plan *plan, const wb_be
         list[0] = '\0';
         for (int sc = 0; sc < plan->nscenarios && at < sizeof list; ++sc) {
             const wb_bench_row *r = documented(rows, n, es[e].engine, plan->scenarios[sc]);
-            if (!residual_dominates(r)) continue;
+            if (!residual_dominates(r, documented(rows, n, "reference", plan->scenarios[sc]))) continue;
             char a[32], b[32];
-            pct(a, sizeof a, r->energy_residual);
-            pct(b, sizeof b, r->err_length);
+            snprintf(a, sizeof a, "%+.2g %%", 100 * r->energy_residual);
+            snprintf(b, sizeof b, "%+.2g %%", 100 * r->err_length);
             at += (size_t)snprintf(list + at, sizeof list - at, "%s%s (residual %s per step, step-length error %s)",
                                    at ? "; " : "", plan->scenarios[sc], a, b);
         }
         if (at)
             wb_doc_para(d, "**%s**'s energy residual dominates its error at its documented dt on %s: the "
                         "energy it makes (+) or loses (–) per step that no force accounts for is, relative to "
-                        "the slope's work, at least its step-length error, enough to account for all of it.",
+                        "the slope's work, at least its step-length error (and above the books' precision, "
+                        "the reference's residual), enough to account for all of it.",
                         es[e].engine, list);
     }
 }
@@ -531,7 +536,7 @@ static void engines_table(wb_doc *d, const wb_bench_plan *plan, const engine_sum
                 "reference's: its error stops falling at that difference, which the fit leaves out.",
                 scen, WB_ORDER_MIN_SLOPE, WB_ORDER_MIN_POINTS);
     wb_doc_para(d, "Energy residual: the energy books of the documented-dt run over its last gait cycle "
-                "(docs/model.md §8), one per scenario (%s): the change of the walker's mechanical energy over "
+                "(docs/model.md §7), one per scenario (%s): the change of the walker's mechanical energy over "
                 "a step less the work the contact forces the engine reports did, relative to the slope's "
                 "work m g L sin γ, the largest of the cycle's steps with its sign (+: energy made, –: "
                 "lost). The reference's measures the books' own precision at its tolerance; an engine's, "

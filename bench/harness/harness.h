@@ -77,7 +77,7 @@ typedef struct wb_bench_row {
                                  contact phases; NaN otherwise */
     int fidelity_samples;
     double energy_residual; /**< the energy books over the last cycle
-                                 (docs/model.md §8): the step residual of
+                                 (docs/model.md §7): the step residual of
                                  the largest magnitude, sign kept, relative
                                  to the slope's work m g L sin(gamma) [-] */
     double work_normal, work_friction; /**< the mean normal and friction

@@ -46,7 +46,7 @@ static cJSON *step_json(const wb_step *s)
     cJSON_AddBoolToObject(o, "slipped", s->slipped);
     add_num(o, "theta_stance_rad", s->theta_stance);
     add_num(o, "theta_trail_rad", s->theta_trail);
-    /* the energy books (docs/model.md §8) */
+    /* the energy books (docs/model.md §7) */
     add_num(o, "energy_change_J", s->energy_change);
     add_num(o, "work_normal_J", s->work_normal);
     add_num(o, "work_friction_J", s->work_friction);

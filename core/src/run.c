@@ -241,7 +241,7 @@ static void books_at(const loop *L, const double q[4], const double qd[4], const
  * -h^3/12 of the power's second derivative, came to 5.7e-4 of the slope's
  * work per walking step on Table I, the quadratic through three samples'
  * to 9e-5, the cubic's to 7e-6, measured against the power integrated on
- * CVODE's own interpolant at 64 points per step (docs/model.md §8).  The
+ * CVODE's own interpolant at 64 points per step (docs/model.md §7).  The
  * spacing: the interpolation weighs a sample t - t_k from the others by
  * about h / (t - t_k), and a sample much nearer than h (a root CVODE
  * stopped at, with the rest of its step to come) would amplify its
@@ -312,7 +312,7 @@ static void push_sample(power_samples *ps, double t, double pn, double pf)
  * power's samples at the step's ends, as for an adaptive engine: each is
  * the law at the state, f v <= 0 at every sample of a chatter that in
  * fact hands energy back and forth, which put -0.23 in the friction and
- * +0.21 in the residual (docs/model.md §8). */
+ * +0.21 in the residual (docs/model.md §7). */
 static void held_work(const double q0[4], const double qd0[4], const double q1[4], const double qd1[4], double h,
                       const wb_foot_force Fh[2], double *wn, double *wf)
 {
@@ -462,7 +462,7 @@ static void loop_body(loop *L)
             break;
         }
 
-        /* The energy books of this step (docs/model.md §8): an adaptive
+        /* The energy books of this step (docs/model.md §7): an adaptive
          * engine's forces are functions of its state, their power
          * integrated on its samples at the steps' ends (the end's with the
          * forces of the roles the step was taken under); a fixed-step

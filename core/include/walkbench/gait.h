@@ -33,7 +33,7 @@ typedef struct wb_step {
                                    step, sum over samples of |f - f_prev|,
                                    both feet [N]: chatter inflates it */
     int slipped;              /**< a foot slipped: |vt| > vd while N > 0 */
-    /* The energy books of the step (docs/model.md §8): E = T + V, the
+    /* The energy books of the step (docs/model.md §7): E = T + V, the
      * kinetic energy and the potential in the ramp's gravity (no elastic
      * energy of the feet: what the feet store is in the contact's work). */
     double energy_change;     /**< E at this strike less E at the last [J] */

@@ -70,7 +70,7 @@ typedef struct wb_run_opts {
     void *user;
 } wb_run_opts;
 
-/** The energy books of a run, over all of it (docs/model.md §8): the
+/** The energy books of a run, over all of it (docs/model.md §7): the
  *  mechanical energy E = T + V (kinetic, and potential in the ramp's
  *  gravity; no elastic energy of the feet), the work of the contact forces
  *  each engine reports (normal N and friction f at the contact point it
