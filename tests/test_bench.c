@@ -160,9 +160,9 @@ static void files_agree(void **state)
                     cJSON_GetObjectItem(run, keys[i])->valuedouble, 0.0);
     assert_non_null(strstr(md, "energy residual per step"));
     /* the sentence for each engine whose residual dominates its error at
-     * its documented dt (|residual| >= |step-length error|, and above the
-     * reference's |residual|), and for no other, from the numbers in
-     * results.json */
+     * its documented dt (|residual| >= |step-length error|, of its sign,
+     * and above the reference's |residual|), and for no other, from the
+     * numbers in results.json */
     const double ref_res = fabs(cJSON_GetObjectItem(ref, "energy_residual")->valuedouble);
     cJSON_ArrayForEach(r0, runs)
     {
@@ -171,6 +171,7 @@ static void files_agree(void **state)
         const cJSON *res = cJSON_GetObjectItem(r0, "energy_residual"), *el = cJSON_GetObjectItem(r0, "rel_err_step_length");
         const int dominates = cJSON_IsNumber(res) && cJSON_IsNumber(el) &&
                               fabs(res->valuedouble) >= fabs(el->valuedouble) && fabs(res->valuedouble) > ref_res &&
+                              res->valuedouble * el->valuedouble >= 0 &&
                               !strcmp(cJSON_GetObjectItem(r0, "verdict")->valuestring, "walks");
         char sentence[128];
         snprintf(sentence, sizeof sentence, "**%s**'s energy residual dominates its error", eng);

@@ -98,10 +98,13 @@ static void reference_balance_the_other_way(void **state)
     assert_near(s->normal_rel + s->friction_rel, -1.0, REF_BAR);
     /* the friction's share is small and dissipative, the normal force's the rest */
     assert_true(s->friction_rel < 0.0 && s->friction_rel > -0.01);
-    /* the summary is that step's (one step a cycle) */
-    assert_near(r.summary.work_normal, s->normal_rel, 0.0);
-    assert_near(r.summary.work_friction, s->friction_rel, 0.0);
-    assert_near(r.summary.energy_residual, s->energy_residual, 0.0);
+    /* the summary's books are the last stride's, the cycle of one step
+     * twice (gait.h): the mean of the two steps' works, the larger residual */
+    const wb_step *p = s - 1;
+    assert_near(r.summary.work_normal, 0.5 * (s->normal_rel + p->normal_rel), 1e-15);
+    assert_near(r.summary.work_friction, 0.5 * (s->friction_rel + p->friction_rel), 1e-15);
+    assert_near(r.summary.energy_residual,
+                fabs(s->energy_residual) > fabs(p->energy_residual) ? s->energy_residual : p->energy_residual, 0.0);
     wb_result_free(&r);
 }
 

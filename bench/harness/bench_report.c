@@ -469,20 +469,23 @@ static void residual_cell(char *buf, size_t len, const wb_bench_plan *plan, cons
 
 /* Whether a run's energy residual dominates its error: the energy it made
  * or lost per step that no force accounts for, relative to the slope's
- * work, is at least its relative step-length error, and above the books'
- * own precision, the reference's residual on the same scenario (ref).
- * Why that measure: per step the slope's work m g L sin(gamma) is what
- * the contact dissipates, so a residual of e per step is as if the slope
- * gave (1 + e) times its work, which the gait's energy balance turns into
- * its step: an unaccounted energy as large, relatively, as the step-length
- * error can account for all of it.  A residual within the books'
- * precision measures nothing (simbody-forced's 4e-6 beside an error of
- * 1e-6). */
+ * work, is at least its relative step-length error and of its sign, and
+ * above the books' own precision, the reference's residual on the same
+ * scenario (ref).  Why that measure: per step the slope's work
+ * m g L sin(gamma) is what the contact dissipates, so a residual of e per
+ * step is as if the slope gave (1 + e) times its work -- a steeper slope
+ * (e > 0) or a shallower one, and the step grows with the slope (Table
+ * I's 0.193 m at gamma = 0.02, Table II's 0.341 m at 0.11): an unaccounted
+ * energy as large, relatively, as the step-length error and of its sign
+ * can account for all of it.  A residual of the other sign cannot
+ * (dart-rigid's -3.4 % beside a step 2.2 % long), and one within the
+ * books' precision measures nothing (simbody-forced's 4e-6 beside an
+ * error of 4e-6). */
 static int residual_dominates(const wb_bench_row *r, const wb_bench_row *ref)
 {
     return r && ref && r->verdict == WB_WALKS && isfinite(r->energy_residual) && isfinite(r->err_length) &&
            isfinite(ref->energy_residual) && fabs(r->energy_residual) >= fabs(r->err_length) &&
-           fabs(r->energy_residual) > fabs(ref->energy_residual);
+           r->energy_residual * r->err_length >= 0.0 && fabs(r->energy_residual) > fabs(ref->energy_residual);
 }
 
 /* The sentence for each engine whose residual dominates its error on some
@@ -507,8 +510,9 @@ static void residual_sentences(wb_doc *d, const wb_bench_plan *plan, const wb_be
         if (at)
             wb_doc_para(d, "**%s**'s energy residual dominates its error at its documented dt on %s: the "
                         "energy it makes (+) or loses (–) per step that no force accounts for is, relative to "
-                        "the slope's work, at least its step-length error (and above the books' precision, "
-                        "the reference's residual), enough to account for all of it.",
+                        "the slope's work, at least its step-length error and of its sign (energy lost acts "
+                        "as a shallower slope, which shortens the step), and above the books' precision, the "
+                        "reference's residual: enough to account for all of it.",
                         es[e].engine, list);
     }
 }

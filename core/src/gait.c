@@ -154,7 +154,7 @@ wb_gait_summary wb_gait_summarize(const wb_gait *g, double tol)
         s.energy_residual = s.work_normal = s.work_friction = NAN;
         return s;
     }
-    double L = 0, T = 0, ds = 0, tv = 0, wn = 0, wf = 0, res = 0;
+    double L = 0, T = 0, ds = 0, tv = 0;
     const wb_step *first = &g->steps[g->nsteps - n];
     for (int j = g->nsteps - n; j < g->nsteps; ++j) {
         const wb_step *st = &g->steps[j];
@@ -162,11 +162,6 @@ wb_gait_summary wb_gait_summarize(const wb_gait *g, double tol)
         T += st->period;
         ds += st->double_support;
         tv += st->friction_tv;
-        wn += st->normal_rel;
-        wf += st->friction_rel;
-        /* a step without a slope to normalise by leaves the cycle without one */
-        if (isnan(st->energy_residual) || isnan(res)) res = NAN;
-        else if (fabs(st->energy_residual) > fabs(res)) res = st->energy_residual;
         for (int i = 0; i < 2; ++i) {
             s.peak_normal = fmax(s.peak_normal, st->peak_normal[i]);
             s.peak_friction = fmax(s.peak_friction, st->peak_friction[i]);
@@ -179,8 +174,21 @@ wb_gait_summary wb_gait_summarize(const wb_gait *g, double tol)
     s.hip_speed = (g->steps[g->nsteps - 1].hip_x - first->hip_x_start) / T;
     s.double_support = ds / n;
     s.friction_tv = tv / n;
+    /* the energy books over whole strides: the cycle, twice when it has
+     * an odd number of steps (gait.h) */
+    int ne = n % 2 ? 2 * n : n;
+    if (ne > g->nsteps) ne = g->nsteps;
+    double wn = 0, wf = 0, res = 0;
+    for (int j = g->nsteps - ne; j < g->nsteps; ++j) {
+        const wb_step *st = &g->steps[j];
+        wn += st->normal_rel;
+        wf += st->friction_rel;
+        /* a step without a slope to normalise by leaves the cycle without one */
+        if (isnan(st->energy_residual) || isnan(res)) res = NAN;
+        else if (fabs(st->energy_residual) > fabs(res)) res = st->energy_residual;
+    }
     s.energy_residual = res;
-    s.work_normal = wn / n;
-    s.work_friction = wf / n;
+    s.work_normal = wn / ne;
+    s.work_friction = wf / ne;
     return s;
 }

@@ -88,7 +88,13 @@ typedef struct wb_gait_summary {
     double double_support;/**< mean double-support time per step [s] */
     double friction_tv;   /**< mean total variation of friction per step [N] */
     int slipped;          /**< any slip in the cycle */
-    double energy_residual; /**< the cycle's step energy_residual of the largest
+    /* The energy books over the cycle's steps, twice as many when they are
+     * odd (a period-1 cycle: its last two steps), so that each leg's
+     * strike ends one: an engine may keep them differently for each leg
+     * (ODE's state takes the hip from leg 1's body, and its steps lose
+     * 1.22 % and 0.64 % of the slope's work in turn, at 5e-4 s on Table I,
+     * on a period-1 gait). */
+    double energy_residual; /**< the step energy_residual of the largest
                                  magnitude, its sign kept [-] */
     double work_normal;   /**< mean normal_rel per step [-] */
     double work_friction; /**< mean friction_rel per step [-] */
