@@ -120,6 +120,7 @@ typedef struct loop {
      * events there (power_integral) */
     double book_E, book_V;
     power_samples book_p;
+    wb_pose book_pose; /* the slope's trigonometry set once, q per call */
     double window_t; /* the work budget's window: its start [s] ... */
     long window_n;   /* ... and the advances since */
 } loop;
@@ -220,12 +221,12 @@ static void sample_forces(loop *L, const wb_foot_force F[2])
 
 /* The books' figures at (q, qd) with forces F: E, V and the contact's
  * normal and friction power. */
-static void books_at(const loop *L, const double q[4], const double qd[4], const wb_foot_force F[2],
-                     double *E, double *V, double *pn, double *pf)
+static void books_at(loop *L, const double q[4], const double qd[4], const wb_foot_force F[2], double *E,
+                     double *V, double *pn, double *pf)
 {
-    const wb_pose p = wb_walker_pose(L->d, q);
-    *V = wb_walker_potential(L->d, &p);
-    *E = wb_walker_kinetic(L->d, &p, qd) + *V;
+    wb_walker_pose_move(&L->book_pose, q);
+    *V = wb_walker_potential(L->d, &L->book_pose);
+    *E = wb_walker_kinetic(L->d, &L->book_pose, qd) + *V;
     wb_contact_power(q, qd, F, pn, pf);
 }
 
@@ -415,6 +416,7 @@ static void loop_body(loop *L)
     L->E0 = wb_total_energy(d, &L->roles, q0, qd0);
     {
         double pn, pf;
+        L->book_pose = wb_walker_pose(d, q0);
         books_at(L, q0, qd0, F, &L->book_E, &L->book_V, &pn, &pf);
         push_sample(&L->book_p, t0, pn, pf);
     }

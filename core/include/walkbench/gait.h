@@ -91,9 +91,8 @@ typedef struct wb_gait_summary {
     /* The energy books over the cycle's steps, twice as many when they are
      * odd (a period-1 cycle: its last two steps), so that each leg's
      * strike ends one: an engine may keep them differently for each leg
-     * (ODE's state takes the hip from leg 1's body, and its steps lose
-     * 1.22 % and 0.64 % of the slope's work in turn, at 5e-4 s on Table I,
-     * on a period-1 gait). */
+     * (ODE's steps lose 1.22 % and 0.64 % of the slope's work in turn, at
+     * 5e-4 s on Table I's period-1 gait). */
     double energy_residual; /**< the step energy_residual of the largest
                                  magnitude, its sign kept [-] */
     double work_normal;   /**< mean normal_rel per step [-] */

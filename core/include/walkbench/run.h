@@ -76,9 +76,11 @@ typedef struct wb_run_opts {
  *  each engine reports (normal N and friction f at the contact point it
  *  reports, cop) through the velocity of the leg's material point there,
  *  computed from the engine's state (q, qd) by the core's geometry
- *  (wb_leg_point_velocity), and gravity's work; the contact's power
- *  integrated by the trapezoid rule over each engine advance.  The same
- *  books per step are in each wb_step. */
+ *  (wb_leg_point_velocity), and gravity's work.  Over each engine advance
+ *  an adaptive engine's contact power is integrated on its steps' ends (a
+ *  cubic through the last samples), a fixed-step engine's held force by
+ *  the energy of its impulse (docs/model.md §7 says why).  The same books
+ *  per step are in each wb_step. */
 typedef struct wb_energy_books {
     double e_start, e_end;  /**< E at the run's start and end [J] */
     double work_normal;     /**< the normal forces' work [J] */
