@@ -19,6 +19,7 @@
 #include "walkbench/geometry.h"
 #include "walkbench/reference.h"
 #include "walkbench/run.h"
+#include "walkbench/walker.h"
 
 /* ---- helpers ----------------------------------------------------------------- */
 
@@ -541,6 +542,46 @@ static void sample_after_strike_counts_in_the_new_step(void **state)
     }
 }
 
+/* The energy books of an advance a heel strike cuts go to the two steps
+ * in proportion to the time (run.c's book_part), as the state is
+ * interpolated there.  In the walk's strike piece the angles are fixed and
+ * the hip moves at a constant velocity, so E = T + V is linear in time
+ * there (T constant: the hip's block of M is the whole mass; V linear in
+ * x0, y0), and the strike at 22.2 u falls inside the advance [22 u, 23 u]
+ * whose ends both lie in the piece: the proportional share is exact.  So
+ * each step's energy change and gravity's work are E and -V at its strike
+ * less at the last, from the script's own state there (1e-12 J, the
+ * rounding of the sums), on the interpolating fake as on the locating
+ * one; without forces the contact did no work and the residual is the
+ * energy change over the slope's work m g L sin(gamma). */
+static void books_split_at_the_strike(void **state)
+{
+    (void)state;
+    const fake_script s = walk_script(6, NULL, NULL);
+    const wb_desc *d = table1();
+    for (int locating = 0; locating < 2; ++locating) {
+        rec L;
+        wb_result r = run_walk(locating, &s, limits(10.0, 4), &L);
+        assert_int_equal(r.gait.nsteps, 3);
+        for (int j = 0; j < 3; ++j) {
+            const double t0 = strike_time(j), t1 = strike_time(j + 1);
+            assert_true(fmod(t1, FAKE_WALK_U) > 0.1 * FAKE_WALK_U); /* inside an advance */
+            double q0[4], qd0[4], q1[4], qd1[4];
+            fake_q(&s, t0, q0, qd0);
+            fake_q(&s, t1, q1, qd1);
+            const wb_pose p0 = wb_walker_pose(d, q0), p1 = wb_walker_pose(d, q1);
+            const wb_step *st = &r.gait.steps[j];
+            assert_near(st->energy_change, wb_mechanical_energy(d, q1, qd1) - wb_mechanical_energy(d, q0, qd0), 1e-12);
+            assert_near(st->work_slope, wb_walker_potential(d, &p0) - wb_walker_potential(d, &p1), 1e-12);
+            assert_true(st->work_normal == 0.0 && st->work_friction == 0.0);
+            const double S = wb_desc_total_mass(d) * d->g * FAKE_WALK_V * FAKE_WALK_STEP * sin(d->gamma);
+            assert_near(st->slope_work, S, 1e-12 * S);
+            assert_near(st->energy_residual, st->energy_change / S, 1e-12);
+        }
+        wb_result_free(&r);
+    }
+}
+
 /* ---- the work budget ----------------------------------------------------------- */
 
 /* The walker held still, the hip 0.5 m up (above l = 0.4: both feet out of
@@ -698,6 +739,7 @@ int main(void)
         cmocka_unit_test(leaving_zero_is_a_crossing),
         cmocka_unit_test(progress_follows_the_steps_limit),
         cmocka_unit_test(sample_after_strike_counts_in_the_new_step),
+        cmocka_unit_test(books_split_at_the_strike),
         cmocka_unit_test(budget_ends_an_adaptive_engine_that_stalls),
         cmocka_unit_test(budget_ends_what_never_finished),
 #if WB_TEST_WITH_SIMBODY
