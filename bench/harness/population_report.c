@@ -43,6 +43,7 @@ typedef struct pop_stats {
     double med[NQ], p90[NQ], worst[NQ]; /* |relative error| among those it walks */
     double bias, p10s, p90s;            /* step length's signed error: median, 10th and 90th percentile */
     double gait_p90;     /* p90 of max(|err L|, |err T|), a fall infinite */
+    double energy_med, energy_p90; /* the energy residual per step (harness.h): signed median, p90 of |.| */
     double cost;         /* median CPU s per simulated s */
     double rtf;          /* median real-time factor */
     double rho[WB_POP_NDIMS]; /* Spearman rank correlation of |err L| with each key (NaN: too few) */
@@ -125,6 +126,16 @@ static void stats_of(const wb_pop_result *res, int r, pop_stats *st)
     }
     gsl_sort(v, 1, (size_t)m);
     st->bias = rank_q(v, m, 0.5);
+    int me = 0;
+    for (int k = 0; k < n; ++k) {
+        const wb_bench_row *row = judged(res, k, r);
+        if (row && row->verdict == WB_WALKS && isfinite(row->energy_residual)) x[me++] = row->energy_residual;
+    }
+    gsl_sort(x, 1, (size_t)me);
+    st->energy_med = rank_q(x, me, 0.5);
+    for (int i = 0; i < me; ++i) x[i] = fabs(x[i]);
+    gsl_sort(x, 1, (size_t)me);
+    st->energy_p90 = rank_q(x, me, 0.9);
     st->p10s = rank_q(v, m, 0.1);
     st->p90s = rank_q(v, m, 0.9);
     for (int j = 0; j < WB_POP_NDIMS; ++j) {
@@ -252,6 +263,8 @@ static cJSON *results_json(const wb_pop_result *res, const pop_stats *st, int ns
         wb_json_put(x, "step_length_p10", s->p10s);
         wb_json_put(x, "step_length_p90", s->p90s);
         wb_json_put(x, "gait_p90_with_falls", s->gait_p90);
+        wb_json_put(x, "energy_residual_median", s->energy_med);
+        wb_json_put(x, "energy_residual_p90_abs", s->energy_p90);
         wb_json_put(x, "cpu_s_per_sim_s", s->cost);
         wb_json_put(x, "real_time_factor", s->rtf);
         cJSON *rho = cJSON_AddObjectToObject(x, "rank_correlation_abs_err_step_length");
@@ -441,11 +454,11 @@ static void engines_section(wb_doc *d, const pop_stats *st, int ns)
 {
     static const char *const head[] = {"engine", "dt [s]", "walkers", "falls", "L median", "L p90", "L worst",
                                        "T p90", "T worst", "N p90", "|f| p90", "L bias [p10, p90]",
-                                       "CPU s / sim s", "RTF", "drives |err L|"};
-    wb_doc_table(d, 15, head);
+                                       "energy residual [p90 of |.|]", "CPU s / sim s", "RTF", "drives |err L|"};
+    wb_doc_table(d, 16, head);
     for (int i = 0; i < ns; ++i) {
         const pop_stats *s = &st[i];
-        char dt[24], walkers[24], falls[24], c[8][24], bias[64], cost[24], rtf[24], drv[96];
+        char dt[24], walkers[24], falls[24], c[8][24], bias[64], energy[64], cost[24], rtf[24], drv[96];
         if (s->run->dt > 0) snprintf(dt, sizeof dt, "%g", s->run->dt);
         else snprintf(dt, sizeof dt, "adaptive");
         snprintf(walkers, sizeof walkers, "%d", s->considered);
@@ -461,6 +474,9 @@ static void engines_section(wb_doc *d, const pop_stats *st, int ns)
         if (isfinite(s->bias))
             snprintf(bias, sizeof bias, "%+.2g %% [%+.2g, %+.2g]", 100 * s->bias, 100 * s->p10s, 100 * s->p90s);
         else snprintf(bias, sizeof bias, "–");
+        if (isfinite(s->energy_med))
+            snprintf(energy, sizeof energy, "%+.2g %% [%.2g %%]", 100 * s->energy_med, 100 * s->energy_p90);
+        else snprintf(energy, sizeof energy, "–");
         snprintf(cost, sizeof cost, isfinite(s->cost) ? "%.3g" : "–", s->cost);
         snprintf(rtf, sizeof rtf, isfinite(s->rtf) ? "%.0f×" : "–", s->rtf);
         const int a = s->run->engine->mode == WB_MODE_REFERENCE ? -1 : driver(s, -1);
@@ -470,7 +486,7 @@ static void engines_section(wb_doc *d, const pop_stats *st, int ns)
                      s->rho[b]);
         else snprintf(drv, sizeof drv, "–");
         const char *cells[] = {s->run->engine->name, dt, walkers, falls, c[0], c[1], c[2], c[3], c[4], c[5], c[6],
-                               bias, cost, rtf, drv};
+                               bias, energy, cost, rtf, drv};
         wb_doc_row(d, s->run->engine->mode == WB_MODE_REFERENCE ? "ref" : NULL, cells);
     }
     wb_doc_table_end(d);
@@ -549,7 +565,7 @@ int wb_pop_write(const wb_pop_result *res, wb_error *err)
                     "at its documented dt%s. Errors are relative to the reference's own run from the same state; "
                     "percentiles are over the walkers on which the reference walks, among those the engine walks "
                     "(falls are counted apart); L is the step length, T the step period, N and |f| the peak "
-                    "normal and friction forces. *drives |err L|* names the two keys whose values are most "
+                    "normal and friction forces; the energy residual is the energy per step that no force accounts for, over the slope's work (docs/results.md: the energy books): an engine's numerical injection (+) or dissipation (−). *drives |err L|* names the two keys whose values are most "
                     "rank-correlated (Spearman) with the engine's step length error.",
                     p->time, p->ladder ? " and on the dt ladder" : "");
         wb_doc_heading(&d, 2, "Walkers");
