@@ -3,9 +3,11 @@
 # library of the product.  timing/: the timing programs and the
 # convergence study, run by hand, built into build/bench/timing/: timings
 # live here, never in the tests.
-add_library(walkbench_bench harness/harness.c harness/bench_report.c harness/bench_plots.c harness/pick.c)
+add_library(walkbench_bench harness/harness.c harness/bench_report.c harness/bench_plots.c
+  harness/population.c harness/population_report.c harness/pick.c)
 target_include_directories(walkbench_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/harness)
-target_link_libraries(walkbench_bench PUBLIC walkbench_engines PRIVATE walkbench_warnings walkbench_support PkgConfig::CJSON PkgConfig::PLPLOT)
+target_link_libraries(walkbench_bench PUBLIC walkbench_engines walkbench_studies
+  PRIVATE walkbench_warnings walkbench_support PkgConfig::CJSON PkgConfig::PLPLOT PkgConfig::GSL)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/timing)
 
@@ -20,3 +22,6 @@ target_link_libraries(bench_sweep PRIVATE walkbench_warnings walkbench_studies w
 
 add_executable(bench_calibrate timing/bench_calibrate.c)
 target_link_libraries(bench_calibrate PRIVATE walkbench_warnings walkbench_studies walkbench_engines)
+
+add_executable(bench_population timing/bench_population.c)
+target_link_libraries(bench_population PRIVATE walkbench_warnings walkbench_bench walkbench_support PkgConfig::CJSON)

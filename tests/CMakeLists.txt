@@ -73,10 +73,16 @@ walkbench_test(test_plot NEEDS WALKBENCH_TOOLS LIBS walkbench_support PkgConfig:
 walkbench_test(test_order NEEDS WALKBENCH_TOOLS LIBS walkbench_bench LABELS unit)
 # The pick's tie rule and finalists on made-up costs (no timing).
 walkbench_test(test_pick NEEDS WALKBENCH_TOOLS LIBS walkbench_bench LABELS unit)
+walkbench_test(test_population NEEDS WALKBENCH_TOOLS WALKBENCH_WITH_ODE LIBS walkbench_studies PkgConfig::GSL CLI LABELS study)
 
 # ---- the engines ------------------------------------------------------------------
 # Every property an engine promises, over every engine built.
 walkbench_test(test_conformance LABELS engine slow)
+# The energy books: the reference's residual within the issue's bar on
+# Tables I and II, the books' balance, and a forced mode's residual with a
+# conservative contact falling at its integrator's order (each forced mode
+# of the families built).
+walkbench_test(test_energy LABELS engine)
 # A family's white-box probe (engines/F/F_probe.*: what its tests read of
 # the library itself) is compiled into its test only, with the library it
 # reads, never into the engine library.

@@ -5,7 +5,7 @@
  * are independent, so the numbers are the same whatever --jobs is
  * (timings aside), and whether the bench was stopped and resumed.
  */
-#include "harness.h"
+#include "harness_internal.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -118,6 +118,7 @@ static void row_begin(const wb_bench_plan *plan, const job *j, wb_bench_row *row
     row->calibrated = j->calib > 0;
     row->fidelity = row->fall_time = NAN;
     row->cycle_spread = row->friction_tv = row->tv_ratio = NAN;
+    row->energy_residual = row->work_normal = row->work_friction = NAN;
 }
 
 int wb_bench_run_at(const wb_desc *d, const wb_engine_ops *engine, double dt, const wb_run_opts *ro,
@@ -160,6 +161,9 @@ static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, w
     row->cycle_spread = s->cycle_spread;
     row->spread_period = s->spread_period;
     row->friction_tv = s->friction_tv;
+    row->energy_residual = s->energy_residual;
+    row->work_normal = s->work_normal;
+    row->work_friction = s->work_friction;
     row->verdict = r.diverged ? WB_DIVERGED : r.fell ? WB_FELL : WB_WALKS;
     if (r.diverged) snprintf(row->why, sizeof row->why, "%.250s", r.diverge_reason);
     else if (r.fell) snprintf(row->why, sizeof row->why, "%s", r.fall_reason);
@@ -234,7 +238,7 @@ static const struct { const char *name; size_t off; int real; } ROW_FIELDS[] = {
     R(dt), I(default_dt), I(verdict), R(fall_time), I(strikes), I(period), R(step_length), R(step_period),
     R(speed), R(peak_normal), R(peak_friction), R(double_support), I(slipped), R(sim_time), R(wall_time),
     R(cpu_time), R(fidelity), I(fidelity_samples), R(period_tol), R(cycle_spread), I(spread_period),
-    R(friction_tv), I(calibrated),
+    R(friction_tv), I(calibrated), R(energy_residual), R(work_normal), R(work_friction),
 #undef R
 #undef I
 };
@@ -475,6 +479,7 @@ static int load_calibration(const wb_bench_plan *plan, int c, const wb_desc *des
 
 int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
 {
+    if (plan->population > 0) return wb_population_run(plan, err);
     /* every scenario and calibration loads, and the output directory
      * exists, before any run */
     wb_desc *desc = calloc((size_t)plan->nscenarios, sizeof *desc);
@@ -580,3 +585,18 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
     if (rc == WB_OK && lost.msg[0]) return wb_fail(err, WB_ERR_LOST, "%s", lost.msg);
     return rc;
 }
+
+/* ---- for the population bench (harness_internal.h) -------------------------------- */
+
+void wb_bench_run_row(const wb_bench_plan *plan, const wb_desc *d, int s, const wb_engine_ops *e, double dt,
+                      int default_dt, wb_bench_row *row)
+{
+    const job j = {s, e, dt, default_dt, 0};
+    run_job(plan, d, &j, row);
+}
+
+void wb_bench_compare(wb_bench_row *rows, int n) { compare(rows, n); }
+
+cJSON *wb_bench_row_json(const wb_bench_row *r) { return row_json(r); }
+
+int wb_bench_row_read(const cJSON *o, wb_bench_row *r) { return row_read(o, r); }

@@ -12,7 +12,6 @@
 
 #include "walkbench/desc.h"
 #include "walkbench/engine.h"
-#include "walkbench/run.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -77,6 +76,12 @@ typedef struct wb_bench_row {
                                  engine's own penetration and rate, over the
                                  contact phases; NaN otherwise */
     int fidelity_samples;
+    double energy_residual; /**< the energy books over the last cycle
+                                 (docs/model.md §7): the step residual of
+                                 the largest magnitude, sign kept, relative
+                                 to the slope's work m g L sin(gamma) [-] */
+    double work_normal, work_friction; /**< the mean normal and friction
+                                 work per step over it, relative likewise [-] */
     double err_length, err_period, err_speed, err_normal, err_friction;
     int calibrated;         /**< 1: a run with a calibration's settings
                                  (wb_bench_plan.calibrations), not a row of
@@ -122,6 +127,15 @@ typedef struct wb_bench_plan {
                                  (wb_pick_retime; `--retime`, default
                                  WB_PICK_RETIME); 0: none, the pool's
                                  timing decides */
+    /* the population bench (docs/population.md): population > 0 walkers
+     * drawn around the scenarios (their bases), instead of the scenarios */
+    int population;         /**< walkers (0: the scenarios themselves) */
+    unsigned long seed;     /**< the draw's seed (>= 1; studies/population.h) */
+    int ladder;             /**< population: each engine on the dt ladder too
+                                 (or --dt), not only at its documented dt */
+    int rank, ranks;        /**< population under MPI (ranks > 1): this
+                                 process's rank and their number (jpool.h);
+                                 otherwise 0 and 1 */
 } wb_bench_plan;
 
 /** Runs the plan and writes its outputs, journaling each run in
@@ -130,7 +144,12 @@ typedef struct wb_bench_plan {
  *  or --resume against another plan: WB_ERR_INPUT; unwritable output:
  *  WB_ERR_IO; a stop request: WB_ERR_STOPPED, saying what is kept; runs
  *  the tool lost: WB_ERR_LOST, the outputs written with those runs listed
- *  as having no result) with the message in err. */
+ *  as having no result) with the message in err.
+ *  With plan->population > 0 it runs the population bench instead
+ *  (docs/population.md): each walker a journaled unit of the pool, split
+ *  across the ranks under MPI, rank 0 journaling and writing the outputs
+ *  (the other ranks return WB_OK, or rank 0's error, with nothing
+ *  written). */
 int wb_bench_run(const wb_bench_plan *plan, wb_error *err);
 
 /* ---- the observed order of convergence (bench_report.c) ----------------- */
@@ -322,11 +341,6 @@ int wb_bench_candidates(const wb_bench_row *rows, int n, wb_pick_candidate **out
  *  the pool's cost decides.  wb_pick_retime's errors. */
 int wb_bench_pick_make(const wb_bench_plan *plan, const wb_bench_row *rows, int n, int k, wb_bench_pick *pick,
                        wb_error *err);
-
-/** A run of engine on d at dt (0: the engine's own; else d's dt setting
- *  for engine replaced) with the options ro: wb_run's. */
-int wb_bench_run_at(const wb_desc *d, const wb_engine_ops *engine, double dt, const wb_run_opts *ro,
-                    wb_result *r, wb_error *err);
 
 /* ---- the report (bench_report.c, bench_plots.c) ------------------------- */
 

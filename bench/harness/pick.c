@@ -11,7 +11,7 @@
  * with other candidates and other scenarios to time on (a population)
  * uses both as they are.
  */
-#include "harness.h"
+#include "harness_internal.h"
 
 #include <math.h>
 #include <stdio.h>
