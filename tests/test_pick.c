@@ -57,14 +57,16 @@ static void clear_winner(void **state)
 
 /* The cheapest's range [1.0, 1.2] overlaps b's [1.1, 1.3]: tied within
  * timing noise, and b, the more accurate (1 % against 3 %), is chosen.
- * c is more accurate still but its range [1.25, 1.5] lies above the
- * cheapest's (1.25 > 1.2): it is tied with b, not with the cheapest, and a
- * tie is with the cheapest, not a chain, so c is not chosen. */
+ * c is more accurate still but its range [1.25, 1.6] lies above the
+ * cheapest's (1.25 > 1.2) and its median 1.45 is 1.32 times the
+ * cheapest's 1.1, past WB_PICK_TIE_RATIO (1.25): it is tied with b, not
+ * with the cheapest, and a tie is with the cheapest, not a chain, so c is
+ * not chosen. */
 static void overlap_by_accuracy(void **state)
 {
     (void)state;
     const wb_pick_candidate f[3] = {fin("a", 1e-3, 0.03, 1.1, 1.0, 1.2), fin("b", 1e-3, 0.01, 1.2, 1.1, 1.3),
-                                    fin("c", 1e-3, 0.001, 1.3, 1.25, 1.5)};
+                                    fin("c", 1e-3, 0.001, 1.45, 1.25, 1.6)};
     const wb_pick_choice ch = wb_pick_choose(3, f);
     assert_int_equal(ch.cheapest, 0);
     assert_chosen(f, &ch, "b", 1e-3);
@@ -92,8 +94,9 @@ static void overlap_by_accuracy(void **state)
     assert_false(cJSON_IsTrue(cJSON_GetObjectItem(cJSON_GetArrayItem(fs, 2), "tied_with_cheapest")));
     assert_int_equal(cJSON_GetObjectItem(cJSON_GetArrayItem(fs, 1), "timings")->valueint, 5);
     cJSON_Delete(j);
-    /* closed ranges: the cheapest's greatest equal to another's least is a tie */
-    const wb_pick_candidate g[2] = {fin("a", 1e-3, 0.03, 1.1, 1.0, 1.2), fin("b", 1e-3, 0.01, 1.3, 1.2, 1.4)};
+    /* closed ranges: the cheapest's greatest equal to another's least is a
+     * tie (the medians 1.0 and 1.3 apart by more than the ratio) */
+    const wb_pick_candidate g[2] = {fin("a", 1e-3, 0.03, 1.0, 0.9, 1.2), fin("b", 1e-3, 0.01, 1.3, 1.2, 1.4)};
     const wb_pick_choice gh = wb_pick_choose(2, g);
     assert_chosen(g, &gh, "b", 1e-3);
     /* the cheapest tied and the most accurate as well: a tie, not decided by it */
@@ -106,12 +109,13 @@ static void overlap_by_accuracy(void **state)
     assert_null(strstr(s, "chosen by accuracy"));
 }
 
-/* Ranges apart by a hair ([1.0, 1.19] against [1.2, 1.3]): no tie, the
- * cheaper chosen although its error (4.9 %) is ten times b's. */
+/* Ranges apart by a hair ([1.0, 1.19] against [1.2, 1.6]) and medians
+ * 1.1 and 1.45 (1.32 times: past the ratio 1.25): no tie, the cheaper
+ * chosen although its error (4.9 %) is ten times b's. */
 static void apart_by_cost(void **state)
 {
     (void)state;
-    const wb_pick_candidate f[2] = {fin("b", 5e-4, 0.0049, 1.25, 1.2, 1.3), fin("a", 2.5e-3, 0.049, 1.1, 1.0, 1.19)};
+    const wb_pick_candidate f[2] = {fin("b", 5e-4, 0.0049, 1.45, 1.2, 1.6), fin("a", 2.5e-3, 0.049, 1.1, 1.0, 1.19)};
     const wb_pick_choice ch = wb_pick_choose(2, f);
     assert_chosen(f, &ch, "a", 2.5e-3);
     assert_int_equal(ch.ntied, 0);
@@ -120,6 +124,26 @@ static void apart_by_cost(void **state)
     assert_true(cJSON_IsFalse(cJSON_GetObjectItem(j, "tie")));
     assert_true(cJSON_IsFalse(cJSON_GetObjectItem(j, "by_accuracy")));
     cJSON_Delete(j);
+}
+
+/* Medians within WB_PICK_TIE_RATIO (1.25) are tied even when their
+ * intervals are far narrower than their difference (a cost ratio moves
+ * with the host's state, which one bench's timings do not see): 1.0 and
+ * 1.24, each within ±1 %, tie and the more accurate is chosen; 1.0 and
+ * 1.26 do not, and the cheaper is. */
+static void within_ratio(void **state)
+{
+    (void)state;
+    const wb_pick_candidate f[2] = {fin("a", 1e-3, 0.03, 1.0, 0.99, 1.01), fin("b", 5e-4, 0.01, 1.24, 1.23, 1.25)};
+    wb_pick_choice ch = wb_pick_choose(2, f);
+    assert_chosen(f, &ch, "b", 5e-4);
+    assert_true(ch.by_accuracy);
+    assert_true(wb_pick_tied(&f[0], &f[1]) && wb_pick_tied(&f[1], &f[0]));
+    const wb_pick_candidate g[2] = {fin("a", 1e-3, 0.03, 1.0, 0.99, 1.01), fin("b", 5e-4, 0.01, 1.26, 1.25, 1.27)};
+    ch = wb_pick_choose(2, g);
+    assert_chosen(g, &ch, "a", 1e-3);
+    assert_int_equal(ch.ntied, 0);
+    assert_false(wb_pick_tied(&g[0], &g[1]));
 }
 
 /* Every order of five finalists gives the same choice and the same
@@ -254,7 +278,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(clear_winner), cmocka_unit_test(overlap_by_accuracy), cmocka_unit_test(apart_by_cost),
         cmocka_unit_test(any_order),    cmocka_unit_test(degenerate),          cmocka_unit_test(finalists),
-        cmocka_unit_test(median_interval),
+        cmocka_unit_test(within_ratio),  cmocka_unit_test(median_interval),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -636,18 +636,21 @@ static void recommendation(wb_doc *d, const wb_bench_row *rows, int n, const eng
                         "core away, not of a neighbour slowing the core), the median of the timings with its "
                         "%.0f %% interval (distribution-free: of %d timings sorted, the %d%s to the %d%s; %s); "
                         "the real-time factor beside it is of the same timings. A finalist whose interval "
-                        "overlaps the cheapest's is tied with it within timing noise, and among the tied the "
-                        "most accurate is chosen (then the cheaper median).",
+                        "overlaps the cheapest's, or whose median is within %g times the cheapest's (a cost "
+                        "ratio itself moves that much with the host's state), is tied with it within timing "
+                        "noise, and among the tied the most accurate is chosen (then the cheaper median).",
                         WB_PICK_FINALISTS, p->retime, 100 * WB_PICK_CONFIDENCE, p->retime,
                         wb_pick_order_stat(p->retime), ordinal(wb_pick_order_stat(p->retime)),
                         p->retime + 1 - wb_pick_order_stat(p->retime),
                         ordinal(p->retime + 1 - wb_pick_order_stat(p->retime)),
-                        wb_pick_order_stat(p->retime) == 1 ? "the least and the greatest" : "the outer ones left out");
+                        wb_pick_order_stat(p->retime) == 1 ? "the least and the greatest" : "the outer ones left out",
+                        WB_PICK_TIE_RATIO);
         else
             wb_doc_para(d, "How: for each target the finalists are the %d cheapest that meet it by the bench's "
                         "own timing (two runs at a time), not timed again (`--retime 0`): the cheapest by "
-                        "CPU seconds per simulated second is chosen, and a re-run may choose another.",
-                        WB_PICK_FINALISTS);
+                        "CPU seconds per simulated second, unless a finalist within %g times its cost is more "
+                        "accurate; a re-run may choose another.",
+                        WB_PICK_FINALISTS, WB_PICK_TIE_RATIO);
         finalists_table(d, p);
     }
     /* among the native contacts that walk every scenario at their dt */
@@ -942,6 +945,7 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, con
     cJSON_AddStringToObject(pj, "accuracy", "worst relative error of step length and period over the scenarios");
     cJSON_AddStringToObject(pj, "cost", "CPU s per simulated s (thread CPU time), median of the timings");
     cJSON_AddNumberToObject(pj, "interval_confidence", WB_PICK_CONFIDENCE);
+    cJSON_AddNumberToObject(pj, "tie_ratio", WB_PICK_TIE_RATIO);
     cJSON_AddStringToObject(pj, "interval", "of the median, distribution-free: x(j) to x(k+1-j) of the k timings "
                                             "sorted (wb_pick_order_stat; k = 5: the least and the greatest)");
     cJSON *pt = cJSON_AddArrayToObject(pj, "targets");

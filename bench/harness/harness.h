@@ -275,8 +275,19 @@ int wb_pick_finalists(int n, const wb_pick_candidate *c, double target, int max,
 int wb_pick_retime(const wb_bench_plan *plan, const wb_desc *descs, int ndescs, int k, wb_pick_candidate *c,
                    int n, wb_error *err);
 
-/** Whether a's and b's cost intervals [cost_lo, cost_hi] overlap: tied
- *  within timing noise. */
+/** Costs whose medians are within this ratio of each other are tied
+ *  whatever their intervals: a cost ratio itself moves with the host's
+ *  state, which the timings of one bench, all in about one state, do not
+ *  see -- bullet-native at 5e-4 s over ode-implicit at 1e-3 s measured
+ *  0.98 and 1.17 in two quiet benches minutes apart (their intervals
+ *  apart in the second), 0.90 to 1.49 over windows of five timings on a
+ *  busy host, while the 5 % pair, ode-implicit over bullet-native at
+ *  2.5e-3 s, measured 1.43 and more (docs/results.md). */
+#define WB_PICK_TIE_RATIO 1.25
+
+/** Whether a and b are tied within timing noise: their cost intervals
+ *  [cost_lo, cost_hi] overlap (closed intervals), or the greater of their
+ *  medians is at most WB_PICK_TIE_RATIO times the lesser. */
 int wb_pick_tied(const wb_pick_candidate *a, const wb_pick_candidate *b);
 
 /** The choice among finalists. */
@@ -290,7 +301,8 @@ typedef struct wb_pick_choice {
 /** The tie rule, on finalists f[0..n) (those with a finite cost_median,
  *  cost_lo and cost_hi; the others are left out): the cheapest is the
  *  least cost_median; the finalists whose cost interval overlaps the
- *  cheapest's (wb_pick_tied) are tied with it within timing noise (a tie
+ *  cheapest's, or whose median is within WB_PICK_TIE_RATIO of it
+ *  (wb_pick_tied), are tied with it within timing noise (a tie
  *  with the cheapest, not a chain: b tied with a tied one is not); among
  *  the cheapest and those tied with it the most accurate (least accuracy)
  *  is chosen, then the cheaper by median, then the engine's name, then the

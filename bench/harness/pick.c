@@ -67,7 +67,8 @@ int wb_pick_finalists(int n, const wb_pick_candidate *c, double target, int max,
 
 int wb_pick_tied(const wb_pick_candidate *a, const wb_pick_candidate *b)
 {
-    return a->cost_lo <= b->cost_hi && b->cost_lo <= a->cost_hi;
+    const double lo = fmin(a->cost_median, b->cost_median), hi = fmax(a->cost_median, b->cost_median);
+    return (a->cost_lo <= b->cost_hi && b->cost_lo <= a->cost_hi) || hi <= WB_PICK_TIE_RATIO * lo;
 }
 
 static int has_cost(const wb_pick_candidate *f)
