@@ -66,7 +66,8 @@ static double num_of(const cJSON *o, const char *key)
  * each target's finalists are the (at most 3) cheapest by the runs' own
  * CPU time per simulated second of the engine-dt pairs whose worst |error|
  * of step length and period is within the target, both figures recomputed
- * here from the rows; each timed k times (lo <= median <= hi) or, k 0,
+ * here from the rows; each timed k times (its cost, the lower quartile,
+ * at most the median, lo <= median <= hi) or, k 0,
  * at the pool's cost; the choice one of them, the cheapest unless a tie
  * decided it, and then a more accurate one tied with it, which the report
  * says ("tied within timing noise ... chosen by accuracy").  No timing's
@@ -121,12 +122,13 @@ static void check_pick(const cJSON *root, const char *md, int k)
             for (int i = 0; i < nq; ++i) cheaper += qcost[i] < pc * (1 - 1e-12);
             assert_true(cheaper <= rank++);
             assert_int_equal((int)num_of(f, "timings"), k);
-            const double med = num_of(f, "cpu_s_per_sim_s_median");
+            const double med = num_of(f, "cpu_s_per_sim_s_median"), cost = num_of(f, "cpu_s_per_sim_s");
             if (k) {
                 assert_true(num_of(f, "cpu_s_per_sim_s_lo") <= med && med <= num_of(f, "cpu_s_per_sim_s_hi"));
+                assert_true(cost <= med); /* the lower quartile */
                 assert_true(num_of(f, "real_time_factor_lo") <= num_of(f, "real_time_factor_median"));
             } else {
-                assert_true(med == pc);
+                assert_true(med == pc && cost == pc);
                 assert_true(cJSON_IsNull(cJSON_GetObjectItem(f, "real_time_factor_median")));
             }
         }
@@ -146,7 +148,17 @@ static void check_pick(const cJSON *root, const char *md, int k)
         }
         assert_non_null(cf);
         assert_non_null(pf);
-        cJSON_ArrayForEach(f, fs) assert_true(num_of(f, "cpu_s_per_sim_s_median") >= num_of(pf, "cpu_s_per_sim_s_median"));
+        cJSON_ArrayForEach(f, fs) assert_true(num_of(f, "cpu_s_per_sim_s") >= num_of(pf, "cpu_s_per_sim_s"));
+        /* the rule on the figures as written: of the cheapest and those
+         * within the tie ratio of its cost, the chosen is the most accurate */
+        const double ratio = num_of(pick, "tie_ratio");
+        assert_true(ratio >= 1);
+        cJSON_ArrayForEach(f, fs)
+        {
+            const int tied = num_of(f, "cpu_s_per_sim_s") <= ratio * num_of(pf, "cpu_s_per_sim_s");
+            assert_int_equal(cJSON_IsTrue(cJSON_GetObjectItem(f, "tied_with_cheapest")), tied && f != pf);
+            if (tied) assert_true(num_of(cf, "accuracy") <= num_of(f, "accuracy"));
+        }
         if (cJSON_IsTrue(cJSON_GetObjectItem(tg, "by_accuracy"))) {
             assert_true(cf != pf);
             assert_true(cJSON_IsTrue(cJSON_GetObjectItem(cf, "tied_with_cheapest")));

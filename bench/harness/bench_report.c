@@ -123,7 +123,7 @@ int wb_bench_candidates(const wb_bench_row *rows, int n, wb_pick_candidate **out
         snprintf(c->engine, sizeof c->engine, "%s", r->engine);
         c->dt = r->dt;
         c->accuracy = combo_error(rows, n, r->engine, r->dt, &c->pool_cost);
-        c->cost_median = c->cost_lo = c->cost_hi = c->pool_cost;
+        c->cost = c->cost_median = c->cost_lo = c->cost_hi = c->pool_cost;
         c->rtf_median = c->rtf_lo = c->rtf_hi = NAN;
     }
     return m;
@@ -579,8 +579,9 @@ static const char *ordinal(int n)
 static void finalists_table(wb_doc *d, const wb_bench_pick *p)
 {
     static const char *const head[] = {"target", "engine", "dt [s]", "worst error", "pool: CPU s / sim s",
-                                       "re-timed: CPU s / sim s, median", "its 90 % interval", "RTF, median",
-                                       "its 90 % interval", "timings", "tied with the cheapest", "pick"};
+                                       "re-timed: CPU s / sim s, lower quartile", "median", "its 90 % interval",
+                                       "RTF, median", "its 90 % interval", "timings", "tied with the cheapest",
+                                       "pick"};
     enum { NH = sizeof head / sizeof head[0] };
     wb_doc_table(d, NH, head);
     for (int t = 0; t < WB_PICK_NTARGETS; ++t)
@@ -594,17 +595,18 @@ static void finalists_table(wb_doc *d, const wb_bench_pick *p)
             else snprintf(c[2], 64, "adaptive");
             snprintf(c[3], 64, "%.2f %%", 100 * f->accuracy);
             num(c[4], 64, "%.4f", f->pool_cost);
-            num(c[5], 64, "%.4f", f->samples ? f->cost_median : NAN);
-            if (f->samples) snprintf(c[6], 64, "%.4f–%.4f", f->cost_lo, f->cost_hi);
-            else snprintf(c[6], 64, "–");
-            num(c[7], 64, "%.0f×", f->rtf_median);
-            if (f->samples) snprintf(c[8], 64, "%.0f–%.0f×", f->rtf_lo, f->rtf_hi);
-            else snprintf(c[8], 64, "–");
-            snprintf(c[9], 64, "%d of %d", f->samples, p->retime);
-            snprintf(c[10], 64, "%s", i == ch->cheapest ? "(the cheapest)"
+            num(c[5], 64, "%.4f", f->samples ? f->cost : NAN);
+            num(c[6], 64, "%.4f", f->samples ? f->cost_median : NAN);
+            if (f->samples) snprintf(c[7], 64, "%.4f–%.4f", f->cost_lo, f->cost_hi);
+            else snprintf(c[7], 64, "–");
+            num(c[8], 64, "%.0f×", f->rtf_median);
+            if (f->samples) snprintf(c[9], 64, "%.0f–%.0f×", f->rtf_lo, f->rtf_hi);
+            else snprintf(c[9], 64, "–");
+            snprintf(c[10], 64, "%d of %d", f->samples, p->retime);
+            snprintf(c[11], 64, "%s", i == ch->cheapest ? "(the cheapest)"
                                       : ch->cheapest >= 0 && wb_pick_tied(f, &p->final[t][ch->cheapest]) ? "yes"
                                                                                                          : "no");
-            snprintf(c[11], 64, "%s", i == ch->chosen ? "**chosen**" : "");
+            snprintf(c[12], 64, "%s", i == ch->chosen ? "**chosen**" : "");
             const char *cell[NH];
             for (int k = 0; k < NH; ++k) cell[k] = c[k];
             wb_doc_row(d, NULL, cell);
@@ -633,18 +635,17 @@ static void recommendation(wb_doc *d, const wb_bench_row *rows, int n, const eng
                         "own timing (two runs at a time, so only a rough ranking); each was timed again %d "
                         "times on every scenario, one run at a time (`--retime`). Cost is CPU seconds per "
                         "simulated second (the run's thread CPU time: free of the time a shared host takes the "
-                        "core away, not of a neighbour slowing the core), the median of the timings with its "
-                        "%.0f %% interval (distribution-free: of %d timings sorted, the %d%s to the %d%s; %s); "
-                        "the real-time factor beside it is of the same timings. A finalist whose interval "
-                        "overlaps the cheapest's, or whose median is within %g times the cheapest's (a cost "
-                        "ratio itself moves that much with the host's state), is tied with it within timing "
-                        "noise, and among the tied the most accurate is chosen (then the cheaper median).",
-                        WB_PICK_FINALISTS, p->retime, 100 * WB_PICK_CONFIDENCE, p->retime,
-                        wb_pick_order_stat(p->retime), ordinal(wb_pick_order_stat(p->retime)),
-                        p->retime + 1 - wb_pick_order_stat(p->retime),
-                        ordinal(p->retime + 1 - wb_pick_order_stat(p->retime)),
-                        wb_pick_order_stat(p->retime) == 1 ? "the least and the greatest" : "the outer ones left out",
-                        WB_PICK_TIE_RATIO);
+                        "core away, not of a neighbour slowing the core), compared by the lower quartile of the "
+                        "timings (the %d%s quickest): such noise only ever slows a run, so a quick timing is the "
+                        "run's own cost. Beside it the median with its %.0f %% interval (distribution-free: of %d "
+                        "timings sorted, the %d%s to the %d%s) and the real-time factor of the same timings. A "
+                        "finalist within %g times the cheapest's cost is tied with it within timing noise (on a "
+                        "shared host a ratio of two costs moves that much with the host's state), and among the "
+                        "tied the most accurate is chosen (then the cheaper).",
+                        WB_PICK_FINALISTS, p->retime, wb_pick_quartile(p->retime), ordinal(wb_pick_quartile(p->retime)),
+                        100 * WB_PICK_CONFIDENCE, p->retime, wb_pick_order_stat(p->retime),
+                        ordinal(wb_pick_order_stat(p->retime)), p->retime + 1 - wb_pick_order_stat(p->retime),
+                        ordinal(p->retime + 1 - wb_pick_order_stat(p->retime)), WB_PICK_TIE_RATIO);
         else
             wb_doc_para(d, "How: for each target the finalists are the %d cheapest that meet it by the bench's "
                         "own timing (two runs at a time), not timed again (`--retime 0`): the cheapest by "
@@ -943,7 +944,8 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, con
     cJSON_AddNumberToObject(pj, "retime", pick->retime);
     cJSON_AddNumberToObject(pj, "finalists_per_target", WB_PICK_FINALISTS);
     cJSON_AddStringToObject(pj, "accuracy", "worst relative error of step length and period over the scenarios");
-    cJSON_AddStringToObject(pj, "cost", "CPU s per simulated s (thread CPU time), median of the timings");
+    cJSON_AddStringToObject(pj, "cost", "CPU s per simulated s (thread CPU time): the lower quartile of the "
+                                        "timings (wb_pick_quartile), with their median and its interval");
     cJSON_AddNumberToObject(pj, "interval_confidence", WB_PICK_CONFIDENCE);
     cJSON_AddNumberToObject(pj, "tie_ratio", WB_PICK_TIE_RATIO);
     cJSON_AddStringToObject(pj, "interval", "of the median, distribution-free: x(j) to x(k+1-j) of the k timings "

@@ -204,18 +204,18 @@ extern const double wb_pick_targets[WB_PICK_NTARGETS];
  *  two -- and each finalist costs k more runs of every scenario. */
 #define WB_PICK_FINALISTS 3
 
-/** Re-timings of each finalist by default (`--retime`): eleven, odd so
- *  that the median is one of the timings, its 90 % interval the 3rd to the
- *  9th (wb_pick_order_stat: 93.5 %), which leaves out two timings at each
- *  end.  On a host shared with other work a timing is now and then slowed
- *  up to two times, and with five the interval (then the least and the
- *  greatest) took such a timing in often enough to tie finalists 1.5 to 2
- *  times apart in cost: of nine benches, two picked otherwise at five,
- *  none of five at eleven (docs/results.md).  Each timing more is a run
- *  of every scenario per finalist, added to the bench's time. */
+/** Re-timings of each finalist by default (`--retime`): eleven, so that
+ *  the lower quartile the pick compares (wb_pick_quartile: the 3rd
+ *  quickest) stays a quick timing while up to 8 of the 11 are slowed, and
+ *  the median's 90 % interval is the 3rd to the 9th (wb_pick_order_stat:
+ *  93.5 %).  On a host shared with other work a timing is slowed now and
+ *  then by up to two times (docs/results.md); with five timings the pick's
+ *  figure was the quickest alone, and ties came and went with it.  Each
+ *  timing more is a run of every scenario per finalist, added to the
+ *  bench's time. */
 #define WB_PICK_RETIME 11
 
-/** The confidence of the interval a finalist's cost is given with. */
+/** The confidence of the interval a finalist's median is given with. */
 #define WB_PICK_CONFIDENCE 0.90
 
 /** The interval of the median of k timings, distribution-free: sorted,
@@ -224,11 +224,17 @@ extern const double wb_pick_targets[WB_PICK_NTARGETS];
  *  WB_PICK_CONFIDENCE, 1 - 2 P(Binomial(k, 1/2) < j) -- it misses only when
  *  k + 1 - j or more timings fall on one side of the median; 1 (the least
  *  and the greatest) when none reaches it (k < 5).  k = 5: 1 (93.8 %);
- *  9: 2 (96.1 %); 11: 3 (93.5 %); 15: 4 (96.5 %).  Timings on a shared
- *  host are slowed by its other work now and then by up to two times
- *  (docs/results.md); the interval of the median narrows as k grows, where
- *  the least-to-greatest range only widens.  Returns j; 0 for k < 1. */
+ *  9: 2 (96.1 %); 11: 3 (93.5 %); 15: 4 (96.5 %).  Returns j; 0 for
+ *  k < 1. */
 int wb_pick_order_stat(int k);
+
+/** The lower quartile of k timings: sorted, the j-th quickest, j =
+ *  floor((k + 1) / 4), at least 1 (k = 5: the quickest; 11: the 3rd).
+ *  What the pick compares: timing noise on a shared host only ever slows
+ *  a run (another program slowing the core it runs on), never speeds it,
+ *  so a quick timing is the run's own cost, and the quartile, unlike the
+ *  quickest alone, is not one lucky timing.  Returns j; 0 for k < 1. */
+int wb_pick_quartile(int k);
 
 /** An (engine, dt) the pick chooses among, with its accuracy and cost. */
 typedef struct wb_pick_candidate {
@@ -244,11 +250,13 @@ typedef struct wb_pick_candidate {
                                of: what the finalists are chosen by */
     int samples;          /**< re-timings that gave a timing (0: not
                                re-timed: cost_* = pool_cost, rtf_* NaN) */
-    double cost_median, cost_lo, cost_hi; /**< CPU seconds per simulated
-                               second (the runs' thread CPU time: free of
-                               the time a shared host takes the core away)
-                               over the re-timings: their median and its
-                               interval (wb_pick_order_stat of samples) */
+    double cost;          /**< CPU seconds per simulated second (the runs'
+                               thread CPU time: free of the time a shared
+                               host takes the core away) over the
+                               re-timings: their lower quartile
+                               (wb_pick_quartile), what the pick compares */
+    double cost_median, cost_lo, cost_hi; /**< the same timings' median and
+                               its 90 % interval (wb_pick_order_stat) */
     double rtf_median, rtf_lo, rtf_hi;    /**< the real-time factor
                                (simulated over wall-clock seconds) of the
                                same re-timings: median and interval */
@@ -269,65 +277,64 @@ int wb_pick_finalists(int n, const wb_pick_candidate *c, double target, int max,
  *  one timing, the candidates taken in turn (timing 1 of each, then 2
  *  ...: a drift of the host's load reaches each alike), each under
  *  plan->unit_timeout, the pool's temporary folder in plan->out.  Fills
- *  samples, cost_* and rtf_* (k 0, or no timing: samples 0, cost_* =
- *  pool_cost).  WB_OK; WB_ERR_INPUT for an engine not in the plan; a stop
- *  request: WB_ERR_STOPPED; the pool's errors. */
+ *  samples, cost, cost_* and rtf_* (k 0, or no timing: samples 0, cost
+ *  and cost_* = pool_cost).  WB_OK; WB_ERR_INPUT for an engine not in the
+ *  plan; a stop request: WB_ERR_STOPPED; the pool's errors. */
 int wb_pick_retime(const wb_bench_plan *plan, const wb_desc *descs, int ndescs, int k, wb_pick_candidate *c,
                    int n, wb_error *err);
 
-/** Costs whose medians are within this ratio of each other are tied
- *  whatever their intervals: a cost ratio itself moves with the host's
+/** Costs within this ratio of each other are tied within timing noise:
+ *  on a shared host the ratio of two runs' costs moves with the host's
  *  state, which the timings of one bench, all in about one state, do not
- *  see -- bullet-native at 5e-4 s over ode-implicit at 1e-3 s measured
- *  0.98 and 1.17 in two quiet benches minutes apart (their intervals
- *  apart in the second), 0.90 to 1.49 over windows of five timings on a
- *  busy host, while the 5 % pair, ode-implicit over bullet-native at
- *  2.5e-3 s, measured 1.43 and more (docs/results.md). */
-#define WB_PICK_TIE_RATIO 1.25
+ *  see.  Measured (docs/results.md): the lower quartiles of bullet-native
+ *  at 5e-4 s and ode-implicit at 1e-3 s, one as cheap as the other within
+ *  that noise, 0.88 to 1.26 times apart over nine benches (1.04 to 1.24
+ *  over 25 windows of 11 timings); ode-implicit over bullet-native at
+ *  2.5e-3 s, whose costs differ, 1.55 to 2.29 (1.34 to 2.42). */
+#define WB_PICK_TIE_RATIO 1.3
 
-/** Whether a and b are tied within timing noise: their cost intervals
- *  [cost_lo, cost_hi] overlap (closed intervals), or the greater of their
- *  medians is at most WB_PICK_TIE_RATIO times the lesser. */
+/** Whether a and b are tied within timing noise: the greater of their
+ *  costs is at most WB_PICK_TIE_RATIO times the lesser. */
 int wb_pick_tied(const wb_pick_candidate *a, const wb_pick_candidate *b);
 
 /** The choice among finalists. */
 typedef struct wb_pick_choice {
     int chosen;      /**< index of the finalist chosen; -1: none */
-    int cheapest;    /**< index of the cheapest by median cost; -1: none */
+    int cheapest;    /**< index of the cheapest; -1: none */
     int ntied;       /**< the other finalists tied with the cheapest */
     int by_accuracy; /**< the tie decided it: chosen is not the cheapest */
 } wb_pick_choice;
 
-/** The tie rule, on finalists f[0..n) (those with a finite cost_median,
- *  cost_lo and cost_hi; the others are left out): the cheapest is the
- *  least cost_median; the finalists whose cost interval overlaps the
- *  cheapest's, or whose median is within WB_PICK_TIE_RATIO of it
- *  (wb_pick_tied), are tied with it within timing noise (a tie
- *  with the cheapest, not a chain: b tied with a tied one is not); among
- *  the cheapest and those tied with it the most accurate (least accuracy)
- *  is chosen, then the cheaper by median, then the engine's name, then the
- *  smaller dt -- so that the choice is the same under any order of f (the
- *  cheapest likewise: least median, then accuracy, name, dt).  n 0, or no
- *  finalist with a cost: chosen and cheapest -1. */
+/** The tie rule, on finalists f[0..n) (those with a finite cost; the
+ *  others are left out): the cheapest is the least cost; the finalists
+ *  within WB_PICK_TIE_RATIO of it (wb_pick_tied) are tied with it within
+ *  timing noise (a tie with the cheapest, not a chain: b tied with a tied
+ *  one is not); among the cheapest and those tied with it the most
+ *  accurate (least accuracy) is chosen, then the cheaper, then the
+ *  engine's name, then the smaller dt -- so that the choice is the same
+ *  under any order of f (the cheapest likewise: least cost, then
+ *  accuracy, name, dt).  n 0, or no finalist with a cost: chosen and
+ *  cheapest -1. */
 wb_pick_choice wb_pick_choose(int n, const wb_pick_candidate *f);
 
 /** The choice in words, into buf: "**ENGINE** at dt = H s, WHAT 0.97 %,
- *  0.0081 CPU s per simulated s (median of 5 timings, 0.0079-0.0085, its
- *  90 % interval), 124× real time (118-127×)", and when the tie decided it: "; tied within
- *  timing noise with ENGINE at dt = H s (0.0077 CPU s per simulated s,
- *  0.0075-0.0080; WHAT 2.53 %), the cheaper by median; chosen by
- *  accuracy".  WHAT names the accuracy figure ("worst error").  "" when
- *  nothing was chosen. */
+ *  0.0081 CPU s per simulated s (the lower quartile of 11 timings; median
+ *  0.0085, 0.0080-0.0093 its 90 % interval), 118× real time
+ *  (108-125×)", and when the tie decided it: "; tied within timing noise
+ *  with ENGINE at dt = H s (0.0077 CPU s per simulated s, within 1.3
+ *  times; WHAT 2.53 %), the cheaper; chosen by accuracy".  WHAT names the
+ *  accuracy figure ("worst error").  "" when nothing was chosen. */
 void wb_pick_sentence(char *buf, size_t len, const wb_pick_candidate *f, int n, const wb_pick_choice *ch,
                       const char *what);
 
 struct cJSON;
 /** The pick for one target as JSON: target, every finalist (engine, dt_s,
- *  accuracy, pool and re-timed CPU s per simulated s, the latter's median
- *  with its interval (_lo, _hi), real-time factor likewise, timings,
- *  tied_with_cheapest), chosen and
- *  cheapest (engine and dt_s; null when none), tie (another finalist was
- *  tied with the cheapest) and by_accuracy (the tie decided it). */
+ *  accuracy, the pool's and the re-timed CPU s per simulated s -- the
+ *  latter's lower quartile, median and the median's interval (_lo, _hi)
+ *  --, real-time factor's median and interval, timings,
+ *  tied_with_cheapest), chosen and cheapest (engine and dt_s; null when
+ *  none), tie (another finalist was tied with the cheapest) and
+ *  by_accuracy (the tie decided it). */
 struct cJSON *wb_pick_json(double target, const wb_pick_candidate *f, int n, const wb_pick_choice *ch);
 
 /** The default bench's pick: for each target its finalists, re-timed, and

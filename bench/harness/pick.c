@@ -4,12 +4,12 @@
  * The bench's pool runs two runs at a time on a shared host, so its
  * timings rank the cheapest few only roughly: the pick takes the cheapest
  * few that meet each target (the finalists), times each again one run at
- * a time, k times, and chooses by the median with its spread; finalists
- * whose costs overlap within that spread are tied, and among them
- * accuracy decides.  The choice is a pure function of its inputs
- * (wb_pick_choose), the timing another (wb_pick_retime), so that a bench
- * with other candidates and other scenarios to time on (a population)
- * uses both as they are.
+ * a time, k times, and compares their lower quartiles (timing noise only
+ * slows a run); finalists within WB_PICK_TIE_RATIO of the cheapest are
+ * tied within timing noise, and among them accuracy decides.  The choice
+ * is a pure function of its inputs (wb_pick_choose), the timing another
+ * (wb_pick_retime), so that a bench with other candidates and other
+ * scenarios to time on (a population) uses both as they are.
  */
 #include "harness_internal.h"
 
@@ -67,29 +67,25 @@ int wb_pick_finalists(int n, const wb_pick_candidate *c, double target, int max,
 
 int wb_pick_tied(const wb_pick_candidate *a, const wb_pick_candidate *b)
 {
-    const double lo = fmin(a->cost_median, b->cost_median), hi = fmax(a->cost_median, b->cost_median);
-    return (a->cost_lo <= b->cost_hi && b->cost_lo <= a->cost_hi) || hi <= WB_PICK_TIE_RATIO * lo;
+    return fmax(a->cost, b->cost) <= WB_PICK_TIE_RATIO * fmin(a->cost, b->cost);
 }
 
-static int has_cost(const wb_pick_candidate *f)
-{
-    return isfinite(f->cost_median) && isfinite(f->cost_lo) && isfinite(f->cost_hi);
-}
+static int has_cost(const wb_pick_candidate *f) { return isfinite(f->cost); }
 
-/* a before b as the cheapest: median, then accuracy, name, dt. */
+/* a before b as the cheapest: cost, then accuracy, name, dt. */
 static int cheaper(const wb_pick_candidate *a, const wb_pick_candidate *b)
 {
-    int k = cmp_key(a->cost_median, b->cost_median);
+    int k = cmp_key(a->cost, b->cost);
     if (!k) k = cmp_key(a->accuracy, b->accuracy);
     if (!k) k = cmp_name(a, b);
     return k < 0;
 }
 
-/* a before b among the tied: accuracy, then median, name, dt. */
+/* a before b among the tied: accuracy, then cost, name, dt. */
 static int better(const wb_pick_candidate *a, const wb_pick_candidate *b)
 {
     int k = cmp_key(a->accuracy, b->accuracy);
-    if (!k) k = cmp_key(a->cost_median, b->cost_median);
+    if (!k) k = cmp_key(a->cost, b->cost);
     if (!k) k = cmp_name(a, b);
     return k < 0;
 }
@@ -118,16 +114,18 @@ static void at_dt(char *buf, size_t len, double dt)
     else snprintf(buf, len, "at its default tolerance"); /* an adaptive engine */
 }
 
-/* "0.0081 CPU s per simulated s (median of 5 timings, 0.0079–0.0085, its
- * 90 % interval)", or
- * the pool's cost when f was not re-timed. */
+/* "0.0081 CPU s per simulated s (the lower quartile of 11 timings; median
+ * 0.0085, 0.0080–0.0093 its 90 % interval)", or the pool's cost when f was
+ * not re-timed. */
 static void cost_text(char *buf, size_t len, const wb_pick_candidate *f)
 {
     if (f->samples > 0)
-        snprintf(buf, len, "%.3g CPU s per simulated s (median of %d timing%s, %.3g–%.3g, its %.0f %% interval)",
-                 f->cost_median, f->samples, f->samples > 1 ? "s" : "", f->cost_lo, f->cost_hi,
+        snprintf(buf, len,
+                 "%.3g CPU s per simulated s (the lower quartile of %d timing%s; median %.3g, %.3g–%.3g its "
+                 "%.0f %% interval)",
+                 f->cost, f->samples, f->samples > 1 ? "s" : "", f->cost_median, f->cost_lo, f->cost_hi,
                  100 * WB_PICK_CONFIDENCE);
-    else snprintf(buf, len, "%.3g CPU s per simulated s (the bench's pool, not re-timed)", f->cost_median);
+    else snprintf(buf, len, "%.3g CPU s per simulated s (the bench's pool, not re-timed)", f->cost);
 }
 
 void wb_pick_sentence(char *buf, size_t len, const wb_pick_candidate *f, int n, const wb_pick_choice *ch,
@@ -137,7 +135,7 @@ void wb_pick_sentence(char *buf, size_t len, const wb_pick_candidate *f, int n, 
     buf[0] = '\0';
     if (ch->chosen < 0) return;
     const wb_pick_candidate *c = &f[ch->chosen];
-    char at[48], cost[160], rtf[64] = "";
+    char at[48], cost[200], rtf[64] = "";
     at_dt(at, sizeof at, c->dt);
     cost_text(cost, sizeof cost, c);
     if (c->samples > 0) snprintf(rtf, sizeof rtf, ", %.0f× real time (%.0f–%.0f×)", c->rtf_median, c->rtf_lo, c->rtf_hi);
@@ -146,9 +144,9 @@ void wb_pick_sentence(char *buf, size_t len, const wb_pick_candidate *f, int n, 
     const wb_pick_candidate *q = &f[ch->cheapest];
     at_dt(at, sizeof at, q->dt);
     snprintf(buf + w, len - (size_t)w,
-             "; tied within timing noise with %s %s (%.3g CPU s per simulated s, %.3g–%.3g; %s %.2f %%), "
-             "the cheaper by median; chosen by accuracy",
-             q->engine, at, q->cost_median, q->cost_lo, q->cost_hi, what, 100 * q->accuracy);
+             "; tied within timing noise with %s %s (%.3g CPU s per simulated s, within %g times; %s %.2f %%), "
+             "the cheaper; chosen by accuracy",
+             q->engine, at, q->cost, WB_PICK_TIE_RATIO, what, 100 * q->accuracy);
 }
 
 static void put(cJSON *o, const char *key, double v)
@@ -180,6 +178,7 @@ cJSON *wb_pick_json(double target, const wb_pick_candidate *f, int n, const wb_p
         put(j, "accuracy", f[i].accuracy);
         put(j, "pool_cpu_s_per_sim_s", f[i].pool_cost);
         cJSON_AddNumberToObject(j, "timings", f[i].samples);
+        put(j, "cpu_s_per_sim_s", f[i].cost);
         put(j, "cpu_s_per_sim_s_median", f[i].cost_median);
         put(j, "cpu_s_per_sim_s_lo", f[i].cost_lo);
         put(j, "cpu_s_per_sim_s_hi", f[i].cost_hi);
@@ -256,6 +255,12 @@ static void retime_collect(void *user, int j, const char *path, const wb_pool_en
     free(data);
 }
 
+int wb_pick_quartile(int k)
+{
+    if (k < 1) return 0;
+    return (k + 1) / 4 > 1 ? (k + 1) / 4 : 1;
+}
+
 int wb_pick_order_stat(int k)
 {
     if (k < 1) return 0;
@@ -287,7 +292,7 @@ int wb_pick_retime(const wb_bench_plan *plan, const wb_desc *descs, int ndescs, 
 {
     for (int i = 0; i < n; ++i) {
         c[i].samples = 0;
-        c[i].cost_median = c[i].cost_lo = c[i].cost_hi = c[i].pool_cost;
+        c[i].cost = c[i].cost_median = c[i].cost_lo = c[i].cost_hi = c[i].pool_cost;
         c[i].rtf_median = c[i].rtf_lo = c[i].rtf_hi = NAN;
     }
     if (k <= 0 || n <= 0 || ndescs <= 0) return WB_OK;
@@ -318,6 +323,7 @@ int wb_pick_retime(const wb_bench_plan *plan, const wb_desc *descs, int ndescs, 
         qsort(rtf, (size_t)m, sizeof *rtf, cmp_double);
         const int o = wb_pick_order_stat(m) - 1; /* the median's interval */
         c[i].samples = m;
+        c[i].cost = cost[wb_pick_quartile(m) - 1];
         c[i].cost_median = median_sorted(cost, m);
         c[i].cost_lo = cost[o];
         c[i].cost_hi = cost[m - 1 - o];
