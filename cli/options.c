@@ -117,7 +117,7 @@ static const opt_def OPTS[O_NOPT] = {
      "documented dt"},
     {O_RETIME, "retime", "K", K_WHOLE, 0, 100, AT(retime),
      "time each finalist of the recommendation again K times, one run at a time, and pick by\n"
-     "the median with its 90 % interval (default 11; 0: the bench's own timing decides)"},
+     "the timings' lower quartile (default 11; 0: the bench's own timing decides)"},
 };
 #pragma GCC diagnostic pop
 

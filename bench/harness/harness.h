@@ -198,7 +198,7 @@ extern const double wb_pick_targets[WB_PICK_NTARGETS];
 
 /** Finalists per target: the cheapest (engine, dt) that meet it by the
  *  pool's timing, re-timed.  Three: the pool's timing (two runs at a time
- *  on a shared host) ranks the cheapest few only roughly -- in the 14
+ *  on a shared host) ranks the cheapest few only roughly -- in the 20
  *  benches measured (docs/results.md) the finalist cheapest when re-timed
  *  was the pool's first or second, and the 1 % pick the pool's third in
  *  two -- and each finalist costs k more runs of every scenario. */
@@ -209,10 +209,11 @@ extern const double wb_pick_targets[WB_PICK_NTARGETS];
  *  quickest) stays a quick timing while up to 8 of the 11 are slowed, and
  *  the median's 90 % interval is the 3rd to the 9th (wb_pick_order_stat:
  *  93.5 %).  On a host shared with other work a timing is slowed now and
- *  then by up to two times (docs/results.md); with five timings the pick's
- *  figure was the quickest alone, and ties came and went with it.  Each
- *  timing more is a run of every scenario per finalist, added to the
- *  bench's time. */
+ *  then by up to two times (docs/results.md): over windows of consecutive
+ *  timings, a target's pick was another than its usual one in 10 of 130
+ *  (window, target) pairs with 5 timings (the quartile then the quickest
+ *  alone), 7 of 102 with 7, 2 of 74 with 9 and none of 50 with 11.  Each timing more is a run of every scenario per
+ *  finalist, added to the bench's time. */
 #define WB_PICK_RETIME 11
 
 /** The confidence of the interval a finalist's median is given with. */
