@@ -346,6 +346,14 @@ typedef struct wb_bench_pick {
  *  returns how many, -1 out of memory. */
 int wb_bench_candidates(const wb_bench_row *rows, int n, wb_pick_candidate **out);
 
+/** The pick among candidates cand[0..nc): each target's finalists
+ *  (wb_pick_finalists), every finalist re-timed k times on
+ *  descs[0..ndescs) (wb_pick_retime; once when it is a finalist of both
+ *  targets), and the choice (wb_pick_choose).  k 0: no re-timing, the
+ *  pool's cost decides.  wb_pick_retime's errors. */
+int wb_pick_make(const wb_bench_plan *plan, const wb_pick_candidate *cand, int nc, const wb_desc *descs, int ndescs,
+                 int k, wb_bench_pick *pick, wb_error *err);
+
 /** The default bench's pick from its rows[0..n) (wb_bench_candidates):
  *  each target's finalists (wb_pick_finalists), every finalist re-timed k
  *  times on plan->descs (wb_pick_retime; once when it is a finalist of

@@ -334,14 +334,11 @@ int wb_pick_retime(const wb_bench_plan *plan, const wb_desc *descs, int ndescs, 
 
 /* ---- the default bench's pick ------------------------------------------------------- */
 
-int wb_bench_pick_make(const wb_bench_plan *plan, const wb_bench_row *rows, int n, int k, wb_bench_pick *pick,
-                       wb_error *err)
+int wb_pick_make(const wb_bench_plan *plan, const wb_pick_candidate *cand, int nc, const wb_desc *descs, int ndescs,
+                 int k, wb_bench_pick *pick, wb_error *err)
 {
     memset(pick, 0, sizeof *pick);
     pick->retime = k;
-    wb_pick_candidate *cand = NULL;
-    const int nc = wb_bench_candidates(rows, n, &cand);
-    if (nc < 0) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
     /* the finalists of every target, each timed once (a finalist of both
      * targets has one timing, the same in both choices) */
     wb_pick_candidate timed[WB_PICK_NTARGETS * WB_PICK_FINALISTS];
@@ -357,8 +354,7 @@ int wb_bench_pick_make(const wb_bench_plan *plan, const wb_bench_row *rows, int 
             if (!seen) timed[nt++] = *f;
         }
     }
-    free(cand);
-    const int rc = wb_pick_retime(plan, plan->descs, plan->nscenarios, k, timed, nt, err);
+    const int rc = wb_pick_retime(plan, descs, ndescs, k, timed, nt, err);
     if (rc != WB_OK) return rc;
     for (int t = 0; t < WB_PICK_NTARGETS; ++t) {
         for (int i = 0; i < pick->nfinal[t]; ++i)
@@ -367,4 +363,16 @@ int wb_bench_pick_make(const wb_bench_plan *plan, const wb_bench_row *rows, int 
         pick->choice[t] = wb_pick_choose(pick->nfinal[t], pick->final[t]);
     }
     return WB_OK;
+}
+
+int wb_bench_pick_make(const wb_bench_plan *plan, const wb_bench_row *rows, int n, int k, wb_bench_pick *pick,
+                       wb_error *err)
+{
+    memset(pick, 0, sizeof *pick);
+    wb_pick_candidate *cand = NULL;
+    const int nc = wb_bench_candidates(rows, n, &cand);
+    if (nc < 0) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    const int rc = wb_pick_make(plan, cand, nc, plan->descs, plan->nscenarios, k, pick, err);
+    free(cand);
+    return rc;
 }

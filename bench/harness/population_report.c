@@ -25,8 +25,6 @@
 #include "walkbench/fields.h"
 #include "walkbench/report.h"
 
-/* The accuracy targets of the pick (the bench's). */
-static const double TARGETS[2] = {0.01, 0.05};
 
 /* Fewest walking walkers a rank correlation is reported on. */
 #define MIN_CORR 6
@@ -168,16 +166,40 @@ static int driver(const pop_stats *st, int skip)
 
 /* ---- the pick ------------------------------------------------------------------- */
 
-/* The cheapest 3-D run whose gait p90 (falls infinite) is within target. */
-static int pick(const pop_stats *st, int ns, double target)
+/* What the population's pick judges accuracy by (wb_pick_sentence). */
+#define PICK_ACCURACY "90th percentile error over the walkers (a fall a miss)"
+
+/* The pick (pick.c) among the 3-D runs: accuracy the 90th percentile of
+ * max(|err L|, |err T|) over the walkers, a fall infinite (so a run that
+ * falls on more than a tenth of them never meets a target); the pool's
+ * cost the median CPU s per simulated s over the walkers; the finalists
+ * re-timed on the first walker with a stable gait, from its fixed point
+ * (a run's cost per simulated second is the engine's and its dt's, near
+ * alike on every walker: one walker times it). */
+static int make_pick(const wb_pop_result *res, const pop_stats *st, int ns, wb_bench_pick *pick, wb_error *err)
 {
-    int best = -1;
+    wb_pick_candidate *cand = calloc((size_t)ns + 1, sizeof *cand);
+    if (!cand) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
+    int nc = 0;
     for (int i = 0; i < ns; ++i) {
-        if (st[i].run->engine->mode == WB_MODE_REFERENCE || !(st[i].gait_p90 <= target) || !isfinite(st[i].cost))
-            continue;
-        if (best < 0 || st[i].cost < st[best].cost) best = i;
+        if (st[i].run->engine->mode == WB_MODE_REFERENCE) continue;
+        wb_pick_candidate *c = &cand[nc++];
+        snprintf(c->engine, sizeof c->engine, "%s", st[i].run->engine->name);
+        c->dt = st[i].run->dt;
+        c->accuracy = st[i].gait_p90;
+        c->pool_cost = st[i].cost;
     }
-    return best;
+    wb_desc d;
+    int nd = 0;
+    for (int k = 0; k < res->n && !nd; ++k)
+        if (res->walkers[k].ran) {
+            d = res->walkers[k].desc;
+            d.init = wb_fp_initial_of(res->walkers[k].fp.s);
+            nd = 1;
+        }
+    const int rc = wb_pick_make(res->plan, cand, nc, &d, nd, res->plan->retime, pick, err);
+    free(cand);
+    return rc;
 }
 
 /* ---- CSV and JSON ------------------------------------------------------------------ */
@@ -211,7 +233,7 @@ static void put_q(cJSON *o, const char *name, const double *q)
     for (int i = 0; i < NQ; ++i) wb_json_put(x, Q_NAME[i], q[i]);
 }
 
-static cJSON *results_json(const wb_pop_result *res, const pop_stats *st, int ns, const int picks[2])
+static cJSON *results_json(const wb_pop_result *res, const pop_stats *st, int ns, const wb_bench_pick *pick)
 {
     const wb_bench_plan *p = res->plan;
     cJSON *o = cJSON_CreateObject();
@@ -272,17 +294,8 @@ static cJSON *results_json(const wb_pop_result *res, const pop_stats *st, int ns
         cJSON_AddItemToArray(es, x);
     }
     cJSON *pk = cJSON_AddArrayToObject(o, "pick");
-    for (int t = 0; t < 2; ++t) {
-        cJSON *x = cJSON_CreateObject();
-        wb_json_put(x, "target", TARGETS[t]);
-        if (picks[t] >= 0) {
-            cJSON_AddStringToObject(x, "engine", st[picks[t]].run->engine->name);
-            wb_json_put(x, "dt_s", st[picks[t]].run->dt);
-        } else {
-            cJSON_AddNullToObject(x, "engine");
-        }
-        cJSON_AddItemToArray(pk, x);
-    }
+    for (int t = 0; t < WB_PICK_NTARGETS; ++t)
+        cJSON_AddItemToArray(pk, wb_pick_json(wb_pick_targets[t], pick->final[t], pick->nfinal[t], &pick->choice[t]));
     return o;
 }
 
@@ -311,7 +324,7 @@ static void draw_strip(const plot_ctx *c, int q)
           "error over the walkers (x, right: falls where the reference walks)");
     pllsty(3);
     for (int t = 0; t < 2; ++t) {
-        const double xs[2] = {log10(TARGETS[t]), log10(TARGETS[t])}, ys[2] = {-0.5, ns - 0.5};
+        const double xs[2] = {log10(wb_pick_targets[t]), log10(wb_pick_targets[t])}, ys[2] = {-0.5, ns - 0.5};
         plline(2, (PLFLT *)xs, (PLFLT *)ys);
     }
     pllsty(1);
@@ -405,12 +418,6 @@ static void pct(char *buf, size_t n, double v)
     else snprintf(buf, n, "%.3g %%", 100 * v);
 }
 
-static void run_label(char *buf, size_t n, const wb_pop_run *r)
-{
-    if (r->dt > 0) snprintf(buf, n, "%s at %g s", r->engine->name, r->dt);
-    else snprintf(buf, n, "%s", r->engine->name);
-}
-
 static void walkers_section(wb_doc *d, const wb_pop_result *res)
 {
     int found = 0, stable = 0, period[3] = {0, 0, 0}, lost = 0, unstable = 0, nogait = 0;
@@ -492,22 +499,23 @@ static void engines_section(wb_doc *d, const pop_stats *st, int ns)
     wb_doc_table_end(d);
 }
 
-static void pick_section(wb_doc *d, const pop_stats *st, const int picks[2])
+static void pick_section(wb_doc *d, const wb_bench_pick *p)
 {
-    for (int t = 0; t < 2; ++t) {
-        if (picks[t] < 0) {
+    for (int t = 0; t < WB_PICK_NTARGETS; ++t) {
+        char what[1024];
+        wb_pick_sentence(what, sizeof what, p->final[t], p->nfinal[t], &p->choice[t], PICK_ACCURACY);
+        if (what[0])
+            wb_doc_para(d, "For a %.0f %% accuracy target (step length and period within it on 90 %% of the "
+                        "walkers, a fall counted as a miss), of the 3-D engines: %s.", 100 * wb_pick_targets[t], what);
+        else
             wb_doc_para(d, "For a %.0f %% accuracy target no 3-D engine and dt of this population qualifies: none "
-                        "walks at least 90 %% of the walkers within it.", 100 * TARGETS[t]);
-            continue;
-        }
-        const pop_stats *s = &st[picks[t]];
-        char at[64];
-        run_label(at, sizeof at, s->run);
-        wb_doc_para(d, "For a %.0f %% accuracy target (step length and period, on 90 %% of the walkers, a fall "
-                    "counted as a miss): **%s** is the cheapest of the 3-D engines, %.3g CPU s per simulated s "
-                    "(%.0f× real time), its 90th percentile error %.2g %%, falls on %.0f %% of the walkers.",
-                    100 * TARGETS[t], at, s->cost, s->rtf, 100 * s->gait_p90, 100 * s->fall_fraction);
+                        "walks 90 %% of the walkers within it.", 100 * wb_pick_targets[t]);
     }
+    if (p->retime > 0)
+        wb_doc_para(d, "The finalists (the %d cheapest per target by the population's own timing) were each timed "
+                    "again %d times, one run at a time, on the first walker; finalists whose costs are within "
+                    "timing noise of the cheapest's are tied, and the most accurate of them is chosen "
+                    "(docs/results.md: the pick).", WB_PICK_FINALISTS, p->retime);
 }
 
 int wb_pop_write(const wb_pop_result *res, wb_error *err)
@@ -533,9 +541,13 @@ int wb_pop_write(const wb_pop_result *res, wb_error *err)
     pop_stats *st = calloc((size_t)res->nruns, sizeof *st);
     if (!st) return wb_fail(err, WB_ERR_NOMEM, "out of memory");
     for (int r = 0; r < res->nruns; ++r) stats_of(res, r, &st[r]);
-    int picks[2];
-    for (int t = 0; t < 2; ++t) picks[t] = pick(st, res->nruns, TARGETS[t]);
-    cJSON *j = results_json(res, st, res->nruns, picks);
+    wb_bench_pick pick;
+    rc = make_pick(res, st, res->nruns, &pick, err);
+    if (rc != WB_OK) {
+        free(st);
+        return rc;
+    }
+    cJSON *j = results_json(res, st, res->nruns, &pick);
     snprintf(path, sizeof path, "%s/results.json", p->out);
     rc = wb_write_json(path, j, err);
     cJSON_Delete(j);
@@ -571,7 +583,7 @@ int wb_pop_write(const wb_pop_result *res, wb_error *err)
         wb_doc_heading(&d, 2, "Walkers");
         walkers_section(&d, res);
         wb_doc_heading(&d, 2, "Recommendation");
-        pick_section(&d, st, picks);
+        pick_section(&d, &pick);
         wb_doc_heading(&d, 2, "Per engine");
         engines_section(&d, st, res->nruns);
         wb_doc_figure(&d, p->out, "population_errors",

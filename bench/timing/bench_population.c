@@ -39,7 +39,8 @@ int main(int argc, char **argv)
     for (int i = 0; wb_engine_at(i) && ne < 64; ++i)
         if (wb_engine_at(i) != engines[0]) engines[ne++] = wb_engine_at(i);
     const wb_bench_plan plan = {.scenarios = scen, .nscenarios = nscen, .engines = engines, .nengines = ne,
-                                .time = 10.0, .jobs = 2, .out = out, .population = 32, .seed = 1, .ranks = 1};
+                                .time = 10.0, .jobs = 2, .out = out, .population = 32, .seed = 1, .ranks = 1,
+                                .retime = WB_PICK_RETIME};
     wb_error err = {{0}};
     const double t0 = now();
     const int rc = wb_bench_run(&plan, &err);
