@@ -14,6 +14,12 @@
 
 static int run(const cli_command *c, cli_args *a)
 {
+    const int population = (a->given & O_POPULATION) ? (int)a->population : 0;
+    if (!population && (a->given & (O_SEED | O_LADDER))) {
+        fprintf(stderr, "walkbench bench: --%s is for a population: add --population N\n",
+                (a->given & O_SEED) ? "seed" : "ladder");
+        return EXIT_INPUT;
+    }
     const char *const *scen;
     const int nscen = cli_scenarios(a, &scen);
     const wb_engine_ops *engines[CLI_MAX_LIST + 1];
@@ -46,12 +52,6 @@ static int run(const cli_command *c, cli_args *a)
     }
     const char *calib[CLI_MAX_LIST];
     const int ncalib = cli_calibrations(a, calib, CLI_MAX_LIST);
-    const int population = (a->given & O_POPULATION) ? (int)a->population : 0;
-    if (!population && (a->given & (O_SEED | O_LADDER))) {
-        fprintf(stderr, "walkbench bench: --%s is for a population: add --population N\n",
-                (a->given & O_SEED) ? "seed" : "ladder");
-        return EXIT_INPUT;
-    }
     const char *out = a->out ? a->out : population ? "population-out" : "bench-out";
     wb_bench_plan plan = {.scenarios = scen, .nscenarios = nscen, .descs = descs, .engines = engines,
                           .nengines = ne, .dts = a->ndt ? a->dt : NULL, .ndts = a->ndt,
