@@ -56,7 +56,6 @@ int wb_pop_draw(const wb_bench_plan *plan, const wb_desc *bases, wb_pop_member *
     int rc = wb_pop_lhs(n, plan->seed, u, err);
     for (int i = 0; rc == WB_OK && i < n; ++i) {
         memset(&w[i], 0, sizeof w[i]);
-        w[i].index = i;
         memcpy(w[i].u, u + (size_t)i * WB_POP_NDIMS, sizeof w[i].u);
         wb_error werr = {{0}};
         if (wb_pop_walker(bases, plan->nscenarios, w[i].u, &w[i].desc, w[i].values, &w[i].base, &werr) != WB_OK)

@@ -9,7 +9,6 @@
 
 /** One walker of the population. */
 typedef struct wb_pop_member {
-    int index;                    /**< 0-based: the draw's point */
     char name[24];                /**< "walker 7" (1-based), its rows' scenario */
     double u[WB_POP_NDIMS];       /**< its point of the unit hypercube */
     double values[WB_POP_NDIMS];  /**< the design space's keys as set */

@@ -420,14 +420,13 @@ static void pct(char *buf, size_t n, double v)
 
 static void walkers_section(wb_doc *d, const wb_pop_result *res)
 {
-    int found = 0, stable = 0, period[3] = {0, 0, 0}, lost = 0, unstable = 0, nogait = 0;
+    int stable = 0, period[3] = {0, 0, 0}, lost = 0, unstable = 0, nogait = 0;
     for (int k = 0; k < res->n; ++k) {
         const wb_pop_member *w = &res->walkers[k];
         if (w->lost) {
             lost++;
             continue;
         }
-        found += w->fp.converged;
         stable += w->ran;
         if (w->ran) period[w->fp.period == 1 ? 1 : 2]++;
         if (w->fp.converged && !w->fp.stable) unstable++;
@@ -441,7 +440,6 @@ static void walkers_section(wb_doc *d, const wb_pop_result *res)
                 res->n, p->seed, p->nscenarios == 2 ? "Tables I and II" : "the scenarios", stable,
                 100.0 * stable / res->n, period[1], period[2], res->n - stable, 100.0 * (res->n - stable) / res->n,
                 unstable, nogait, lost ? ", the rest have no result (their worker was lost)" : "");
-    (void)found;
     static const char *const head[] = {"key", "range", "scale", "why"};
     wb_doc_table(d, 4, head);
     for (int j = 0; j < WB_POP_NDIMS; ++j) {
