@@ -106,3 +106,24 @@ int wb_engine_fault(wb_engine *e, wb_engine_call call, wb_error *err)
     if (!e->ops->fault) return unsupported(e->ops, "a library fault", err);
     return e->ops->fault(e->content, call, err);
 }
+
+int wb_engine_model_file(const wb_engine *e, const wb_model_opts *o, char **text, wb_error *err)
+{
+    *text = NULL;
+    if (!e->ops->model_file) return unsupported(e->ops, "a model file", err);
+    return e->ops->model_file(e->content, o, text, err);
+}
+
+static const char *const format_names[WB_NFORMATS] = {"mjcf", "urdf", "sdf"};
+
+const char *wb_model_format_name(wb_model_format f)
+{
+    return (unsigned)f < WB_NFORMATS ? format_names[f] : "?";
+}
+
+int wb_model_format_find(const char *name)
+{
+    for (int f = 0; f < WB_NFORMATS; ++f)
+        if (strcmp(name, format_names[f]) == 0) return f;
+    return -1;
+}

@@ -549,13 +549,13 @@ static void bta_destroy(void *content)
 // them): a field added to wb_engine_ops cannot shift the others.
 #define BULLET_ENGINE(var, cname, VARIANT, MODE, FLAGS, PARAMS, SUMMARY, AT_START, SNIPPETS, SNIPPET_READ)      \
     const wb_engine_ops var = {.name = cname, .summary = SUMMARY, .mode = MODE, .library = "Bullet",          \
-                               .version = WB_BULLET_VERSION, .flags = FLAGS, .variant = VARIANT,              \
+                               .version = WB_BULLET_VERSION, .flags = FLAGS, .from_file = 0, .code_twin = nullptr, .twin_tol = 0, .variant = VARIANT, \
                                .params = PARAMS, .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]),          \
                                .create = bta_create, .advance = bta_advance, .state = bta_state,              \
                                .forces = bta_forces, .destroy = bta_destroy, .forces_at_start = AT_START,     \
                                .stats = bta_stats, .planarity = bta_planarity, .native_constants = nullptr,   \
                                .mass_matrix = nullptr, .set_state = bta_set_state, .snippets = SNIPPETS,     \
-                               .snippet_read = SNIPPET_READ, .fault = bta_fault}
+                               .snippet_read = SNIPPET_READ, .model_file = nullptr, .fault = bta_fault}
 
 BULLET_ENGINE(wb_engine_bullet_forced, "bullet-forced", bta::RIGID, WB_MODE_FORCED, 0u, forced_params,
               "rigid bodies and a hinge, the paper's law applied as forces each substep", nullptr, nullptr, nullptr);

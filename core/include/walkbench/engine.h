@@ -168,6 +168,34 @@ typedef enum wb_engine_call {
     WB_CALL_FORCES
 } wb_engine_call;
 
+/** Model-file formats (`walkbench export`), each read by libraries' own
+ *  loaders. */
+typedef enum wb_model_format {
+    WB_FORMAT_MJCF = 0, /**< MuJoCo's MJCF (mj_loadXML) */
+    WB_FORMAT_URDF,     /**< URDF (urdfdom; DART's DartLoader; MuJoCo compiles it) */
+    WB_FORMAT_SDF,      /**< SDFormat (libsdformat; DART's SdfParser; Gazebo) */
+    WB_NFORMATS
+} wb_model_format;
+
+/** Name of a format ("mjcf", "urdf", "sdf"). */
+const char *wb_model_format_name(wb_model_format f);
+
+/** The format called name (case as written above), or -1. */
+int wb_model_format_find(const char *name);
+
+/** How a model file is written, besides its format. */
+typedef struct wb_model_opts {
+    wb_model_format format;
+    int tilted_inertia; /**< 1: each leg's inertia written in principal axes
+                             turned 90 degrees about the leg's X axis, with
+                             moments (1.5 J, J, 1.5 J) -- the same J about
+                             the plane's normal, so the same walker -- for
+                             checking that a loader applies an inertial
+                             frame's rotation; 0: principal axes along the
+                             body's, moments (J, J, J), as every in-code
+                             build */
+} wb_model_opts;
+
 typedef struct wb_engine_ops wb_engine_ops;
 
 /** A mode's table: what it is, the parameters it takes, and its hooks.
@@ -183,6 +211,21 @@ struct wb_engine_ops {
     const char *library;   /**< "CVODE", "ODE", "Bullet", ... */
     const char *version;   /**< the library's version, as built against */
     unsigned flags;        /**< WB_ENGINE_* */
+    int from_file;         /**< 0, or 1 + the wb_model_format the mode is
+                                built from: its create writes its own
+                                model_file() in that format to a file and
+                                builds the walker with the library's own
+                                loader from that file (`walkbench export`
+                                writes the same file) */
+    const wb_engine_ops *code_twin; /**< from_file modes: the in-code mode
+                                building the same walker, whose runs a run
+                                from the file must equal (the conformance
+                                suite) ... */
+    double twin_tol;       /**< ... to this relative difference of step
+                                length and period: 0 bit for bit (the same
+                                code path), else the loader changed the
+                                model (e.g. dummy links), the mode's
+                                summary or header says how */
     int variant;           /**< which of its family's builds the mode uses, in
                                 the family's own numbering (e.g. Bullet's rigid
                                 bodies or multibody); 0 for a family of one
@@ -264,6 +307,15 @@ struct wb_engine_ops {
      *  for each (p is otherwise left as it is).  WB_ERR_INPUT with what
      *  could not be read.  Default: WB_ERR_UNSUPPORTED. */
     int (*snippet_read)(const wb_engine_ops *self, const wb_snippet *sn, wb_params *p, wb_error *err);
+    /** The walker as this content built it, as a model file in format
+     *  o->format that the library's own loader reads: the description's
+     *  bodies, masses and inertias, the planar mechanism, the ground, the
+     *  initial state and the mode's contact in the format's own terms,
+     *  with comments naming the keys behind each block and saying what the
+     *  format cannot (docs/export.md).  *text is malloc'd (the caller
+     *  frees it).  WB_ERR_UNSUPPORTED, with why, when the mode cannot be
+     *  said in that format.  Default: WB_ERR_UNSUPPORTED. */
+    int (*model_file)(const void *content, const wb_model_opts *o, char **text, wb_error *err);
     /** For the conformance suite: makes the library itself fail -- its
      *  own error (ODE's error handler, MuJoCo's mju_error, a C++ library's
      *  exception) -- in every call of `call` from now on, which must then
@@ -304,6 +356,7 @@ int wb_engine_set_state(wb_engine *e, const double q[4], const double qd[4], wb_
 int wb_engine_snippets(const wb_engine *e, wb_snippet *out, int max);
 int wb_snippet_read(const wb_engine_ops *ops, const wb_snippet *sn, wb_params *p, wb_error *err);
 int wb_engine_fault(wb_engine *e, wb_engine_call call, wb_error *err);
+int wb_engine_model_file(const wb_engine *e, const wb_model_opts *o, char **text, wb_error *err);
 
 /** Index of parameter `name` in e's table, or -1. */
 int wb_param_index(const wb_engine_ops *e, const char *name);
