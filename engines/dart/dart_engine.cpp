@@ -566,13 +566,13 @@ extern "C" {
 // Designated initializers, in declaration order (C++).
 #define DART_ENGINE(var, NAME, MODE, FLAGS, PARAMS, AT_START, SUMMARY)                                           \
     const wb_engine_ops var = {.name = NAME, .summary = SUMMARY, .mode = MODE, .library = "DART",                 \
-                               .version = WB_DART_VERSION, .flags = FLAGS, .variant = 0, .params = PARAMS,        \
+                               .version = WB_DART_VERSION, .flags = FLAGS, .from_file = 0, .code_twin = nullptr, .twin_tol = 0, .variant = 0, .params = PARAMS, \
                                .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]), .create = dart_create,         \
                                .advance = dart_advance, .state = dart_state, .forces = dart_forces,               \
                                .destroy = dart_destroy, .forces_at_start = AT_START, .stats = dart_stats,         \
                                .planarity = dart_planarity, .native_constants = nullptr,                          \
                                .mass_matrix = dart_mass_matrix, .set_state = dart_set_state, .snippets = nullptr, \
-                               .snippet_read = nullptr, .fault = dart_fault}
+                               .snippet_read = nullptr, .model_file = nullptr, .fault = dart_fault}
 
 DART_ENGINE(wb_engine_dart_forced, "dart-forced", WB_MODE_FORCED, 0u, forced_params, nullptr,
             "PlanarJoint + RevoluteJoint skeleton, the law by addExtForce before each step");

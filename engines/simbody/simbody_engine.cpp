@@ -644,13 +644,13 @@ static void sb_destroy(void *content)
 // field added to wb_engine_ops cannot shift the others.
 #define SIMBODY_ENGINE(var, cname, MODE, FLAGS, PARAMS, AT_START, SUMMARY)                                 \
     const wb_engine_ops var = {.name = cname, .summary = SUMMARY, .mode = MODE, .library = LIBRARY,         \
-                               .version = WB_SIMBODY_VERSION, .flags = WB_ENGINE_ADAPTIVE | (FLAGS),        \
-                               .variant = 0, .params = PARAMS, .nparams = NPARAMS, .create = sb_create,     \
+                               .version = WB_SIMBODY_VERSION, .flags = WB_ENGINE_ADAPTIVE | (FLAGS), .from_file = 0, \
+                               .code_twin = nullptr, .twin_tol = 0, .variant = 0, .params = PARAMS, .nparams = NPARAMS, .create = sb_create, \
                                .advance = sb_advance, .state = sb_state, .forces = sb_forces,              \
                                .destroy = sb_destroy, .forces_at_start = AT_START, .stats = sb_stats,       \
                                .planarity = sb_planarity, .native_constants = nullptr,                     \
                                .mass_matrix = sb_mass_matrix, .set_state = sb_set_state,                   \
-                               .snippets = nullptr, .snippet_read = nullptr, .fault = sb_fault}
+                               .snippets = nullptr, .snippet_read = nullptr, .model_file = nullptr, .fault = sb_fault}
 
 SIMBODY_ENGINE(wb_engine_simbody_forced, "simbody-forced", WB_MODE_FORCED, 0u, forced_params, nullptr,
                "Planar + Pin mobilizers, the law as a Force::Custom per foot, CPodes (BDF, Newton)");
