@@ -103,7 +103,8 @@ if(WALKBENCH_WITH_MUJOCO)
   # C, against Debian 12's libmujoco-dev 2.2.2 (its CMake package).
   walkbench_engine(mujoco SOURCES mujoco/mujoco_engine.c mujoco/mujoco_model.c mujoco/mujoco_snippets.c
     OPS wb_engine_mujoco_forced wb_engine_mujoco_native wb_engine_mujoco_native_fixed
-        wb_engine_mujoco_default
+        wb_engine_mujoco_default wb_engine_mujoco_mjcf_forced wb_engine_mujoco_mjcf_native_fixed
+        wb_engine_mujoco_mjcf_default
     LIBS mujoco::mujoco Threads::Threads
     DEFINITIONS WB_MUJOCO_VERSION="${mujoco_VERSION}")
 endif()

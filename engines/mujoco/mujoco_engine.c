@@ -95,6 +95,7 @@
 #include "mujoco_internal.h"
 #include "walkbench/geometry.h"
 #include "walkbench/law.h"
+#include "walkbench/model_file.h"
 
 #ifndef WB_MUJOCO_VERSION
 #define WB_MUJOCO_VERSION "unknown"
@@ -331,12 +332,12 @@ static const char *const mja_cones[] = {"pyramidal", "elliptic", NULL};
     {.name = "impratio", .unit = "-", .type = WB_PARAM_REAL, .def = 1, .lo = 1e-3, .hi = 1e6,       \
      .help = "MuJoCo's ratio of frictional to normal impedance (stiffens the soft friction)"}
 
-static const wb_param_def mja_forced_params[] = {
-    P_DT(WB_MUJOCO_FORCED_DT),
-    {.name = "integrator", .unit = "-", .type = WB_PARAM_CHOICE, .def = 0, .choices = mja_integrators,
-     .help = "euler: MuJoCo's semi-implicit Euler; rk4: its 4th-order Runge-Kutta (the law at every stage); "
-             "implicit: implicit in velocity, the law explicit (its derivative does not see callbacks)"},
-};
+#define MJA_FORCED_PARAMS \
+    P_DT(WB_MUJOCO_FORCED_DT), \
+    {.name = "integrator", .unit = "-", .type = WB_PARAM_CHOICE, .def = 0, .choices = mja_integrators, \
+     .help = "euler: MuJoCo's semi-implicit Euler; rk4: its 4th-order Runge-Kutta (the law at every stage); " \
+             "implicit: implicit in velocity, the law explicit (its derivative does not see callbacks)"}
+static const wb_param_def mja_forced_params[] = {MJA_FORCED_PARAMS};
 static const wb_param_def mja_native_params[] = {
     P_DT(WB_MUJOCO_NATIVE_DT),
     P_CONE(0),
@@ -345,36 +346,47 @@ static const wb_param_def mja_native_params[] = {
     {.name = "delta_floor", .unit = "m", .type = WB_PARAM_REAL, .def = WB_NATIVE_DELTA_FLOOR, .lo = 0.0,
      .hi = 1e-3, .help = "the spring and damper are the law's at max(delta, delta_floor) (adapter.h)"},
 };
-static const wb_param_def mja_fixed_params[] = {
-    P_DT(WB_MUJOCO_NATIVE_DT),
-    P_CONE(0),
-    P_NOSLIP(10),
-    P_IMPRATIO,
-    /* fitted by `walkbench calibrate` (adapter.h); the solref is (-kp, -kd)
-     * times the contact row's normalisation */
-    WB_NATIVE_FIXED_KP_PARAM,
-    WB_NATIVE_FIXED_KD_PARAM,
-    /* MuJoCo's own contact parameters, for a calibration or a user's values */
-    {.name = "solref0", .unit = "-", .type = WB_PARAM_REAL, .def = NAN, .lo = -1e15, .hi = 1e15,
-     .help = "MuJoCo's solref[0] as is (< 0: -stiffness, direct; > 0: time constant [s]); "
-             "default from kp (-kp times the contact row's normalisation)"},
-    {.name = "solref1", .unit = "-", .type = WB_PARAM_REAL, .def = NAN, .lo = -1e15, .hi = 1e15,
-     .help = "MuJoCo's solref[1] as is (< 0: -damping, direct; > 0: damping ratio); default from kd"},
-    {.name = "dmin", .unit = "-", .type = WB_PARAM_REAL, .def = MJA_IMP_FLOOR, .lo = MJA_IMP_FLOOR, .hi = 0.9999,
-     .help = "solimp[0], the impedance at zero penetration (default MuJoCo's floor, 1e-4)"},
-    {.name = "dmax", .unit = "-", .type = WB_PARAM_REAL, .def = MJA_IMP_FLOOR, .lo = MJA_IMP_FLOOR, .hi = 0.9999,
-     .help = "solimp[1], the impedance at penetration >= width (default 1e-4: a flat impedance)"},
-    {.name = "width", .unit = "m", .type = WB_PARAM_REAL, .def = 0.001, .lo = 0.0, .hi = 1.0,
-     .help = "solimp[2], the penetration over which the impedance goes from dmin to dmax"},
-    {.name = "midpoint", .unit = "-", .type = WB_PARAM_REAL, .def = 0.5, .lo = MJA_IMP_FLOOR, .hi = 0.9999,
-     .help = "solimp[3]"},
-    {.name = "power", .unit = "-", .type = WB_PARAM_REAL, .def = 2, .lo = 1, .hi = 1000,
-     .help = "solimp[4] (MuJoCo clamps it to >= 1)"},
-};
-static const wb_param_def mja_default_params[] = {
-    P_DT(WB_MUJOCO_DEFAULT_DT),
-    P_CONE(1),
-};
+#define MJA_FIXED_PARAMS \
+    P_DT(WB_MUJOCO_NATIVE_DT), \
+    P_CONE(0), \
+    P_NOSLIP(10), \
+    P_IMPRATIO, \
+    /* fitted by `walkbench calibrate` (adapter.h); the solref is (-kp, -kd) \
+     * times the contact row's normalisation */ \
+    WB_NATIVE_FIXED_KP_PARAM, \
+    WB_NATIVE_FIXED_KD_PARAM, \
+    /* MuJoCo's own contact parameters, for a calibration or a user's values */ \
+    {.name = "solref0", .unit = "-", .type = WB_PARAM_REAL, .def = NAN, .lo = -1e15, .hi = 1e15, \
+     .help = "MuJoCo's solref[0] as is (< 0: -stiffness, direct; > 0: time constant [s]); " \
+             "default from kp (-kp times the contact row's normalisation)"}, \
+    {.name = "solref1", .unit = "-", .type = WB_PARAM_REAL, .def = NAN, .lo = -1e15, .hi = 1e15, \
+     .help = "MuJoCo's solref[1] as is (< 0: -damping, direct; > 0: damping ratio); default from kd"}, \
+    {.name = "dmin", .unit = "-", .type = WB_PARAM_REAL, .def = MJA_IMP_FLOOR, .lo = MJA_IMP_FLOOR, .hi = 0.9999, \
+     .help = "solimp[0], the impedance at zero penetration (default MuJoCo's floor, 1e-4)"}, \
+    {.name = "dmax", .unit = "-", .type = WB_PARAM_REAL, .def = MJA_IMP_FLOOR, .lo = MJA_IMP_FLOOR, .hi = 0.9999, \
+     .help = "solimp[1], the impedance at penetration >= width (default 1e-4: a flat impedance)"}, \
+    {.name = "width", .unit = "m", .type = WB_PARAM_REAL, .def = 0.001, .lo = 0.0, .hi = 1.0, \
+     .help = "solimp[2], the penetration over which the impedance goes from dmin to dmax"}, \
+    {.name = "midpoint", .unit = "-", .type = WB_PARAM_REAL, .def = 0.5, .lo = MJA_IMP_FLOOR, .hi = 0.9999, \
+     .help = "solimp[3]"}, \
+    {.name = "power", .unit = "-", .type = WB_PARAM_REAL, .def = 2, .lo = 1, .hi = 1000, \
+     .help = "solimp[4] (MuJoCo clamps it to >= 1)"}
+static const wb_param_def mja_fixed_params[] = {MJA_FIXED_PARAMS};
+#define MJA_DEFAULT_PARAMS \
+    P_DT(WB_MUJOCO_DEFAULT_DT), \
+    P_CONE(1)
+static const wb_param_def mja_default_params[] = {MJA_DEFAULT_PARAMS};
+
+/* The modes built from their own MJCF (from_file): their twins' parameters
+ * and how the file writes the legs' inertias (wb_model_opts). */
+static const char *const mja_inertias[] = {"principal", "tilted", NULL};
+#define P_INERTIA                                                                                  \
+    {.name = "inertia", .unit = "-", .type = WB_PARAM_CHOICE, .def = 0, .choices = mja_inertias,     \
+     .help = "how the file writes each leg's inertia: principal (as in code), or tilted 90 degrees about X " \
+             "with moments (1.5J, J, 1.5J) -- the same walker, for checking the loader's rotation"}
+static const wb_param_def mja_forced_file_params[] = {MJA_FORCED_PARAMS, P_INERTIA};
+static const wb_param_def mja_fixed_file_params[] = {MJA_FIXED_PARAMS, P_INERTIA};
+static const wb_param_def mja_default_file_params[] = {MJA_DEFAULT_PARAMS, P_INERTIA};
 
 /* Parameter `name` of e from p, or fallback when e has none. */
 static double param(const wb_engine_ops *e, const wb_params *p, const char *name, double fallback)
@@ -420,15 +432,13 @@ typedef struct mja_building {
     double s0, s1;       /* native-fixed's solref0, solref1 (NaN: from kp, kd) */
 } mja_building;
 
-/* The model and its data from the MJCF, in the initial state. */
-static int build_model(void *arg, wb_error *err)
+/* E's data, probe and the ids and constants found in its model E->m
+ * (after a compile), in the initial state. */
+static int adopt_model(mja_eng *E, const mja_build *o, wb_error *err)
 {
-    const mja_building *b = arg;
-    mja_eng *E = b->E;
     const char *name = E->name;
-    char msg[1000];
-    E->m = mja_load_xml(b->xml, msg, sizeof msg);
-    if (!E->m) return wb_fail(err, WB_ERR_INPUT, "%s: MuJoCo cannot build this walker: %s", name, msg);
+    if (E->probe) mj_deleteData(E->probe);
+    if (E->data) mj_deleteData(E->data);
     E->data = mj_makeData(E->m);
     E->probe = mj_makeData(E->m);
     if (!E->data || !E->probe) return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", name);
@@ -439,10 +449,31 @@ static int build_model(void *arg, wb_error *err)
         E->foot_geom[i] = mj_name2id(E->m, mjOBJ_GEOM, nm);
         snprintf(nm, sizeof nm, "leg%d", i + 1);
         E->leg_body[i] = mj_name2id(E->m, mjOBJ_BODY, nm);
-        E->norm[i] = mja_normalisation(E->m, E->leg_body[i], E->d.contact.mud, b->o.elliptic, b->o.impratio);
+        if (E->foot_geom[i] < 0 || E->leg_body[i] < 0 || E->ground_geom < 0)
+            return wb_fail(err, WB_ERR_SOLVER, "%s: the model has no body leg%d, geom foot%d or geom ground", name,
+                           i + 1, i + 1);
+        E->norm[i] = mja_normalisation(E->m, E->leg_body[i], E->d.contact.mud, o->elliptic, o->impratio);
     }
     if (E->m->nq != MJA_NV || E->m->nv != MJA_NV)
         return wb_fail(err, WB_ERR_SOLVER, "%s: the model has %d coordinates, expected %d", name, E->m->nq, MJA_NV);
+    initial_state(&E->d, E->data);
+    initial_state(&E->d, E->probe);
+    memcpy(E->q0, E->data->qpos, sizeof E->q0);
+    memcpy(E->qd0, E->data->qvel, sizeof E->qd0);
+    for (int k = 0; k < mjNWARNING; ++k) E->warnings[k] = E->data->warning[k].number;
+    return WB_OK;
+}
+
+/* The model and its data from the MJCF, in the initial state. */
+static int build_model(void *arg, wb_error *err)
+{
+    const mja_building *b = arg;
+    mja_eng *E = b->E;
+    char msg[1000];
+    E->m = mja_load_xml(b->xml, msg, sizeof msg);
+    if (!E->m) return wb_fail(err, WB_ERR_INPUT, "%s: MuJoCo cannot build this walker: %s", E->name, msg);
+    const int rc = adopt_model(E, &b->o, err);
+    if (rc != WB_OK) return rc;
     /* native-fixed: the linearized law at the static penetration under the
      * walker's whole weight, delta0 = (m g cos(gamma) / k)^(2/3) */
     wb_native_fixed_spring(&E->d, &E->kp0, &E->kd0);
@@ -461,12 +492,85 @@ static int build_model(void *arg, wb_error *err)
                 E->m->geom_solimp[mjNIMP * E->foot_geom[i] + k] = param(b->self, b->prm, imp[k], 0);
         }
     }
-    initial_state(&E->d, E->data);
-    initial_state(&E->d, E->probe);
-    memcpy(E->q0, E->data->qpos, sizeof E->q0);
-    memcpy(E->qd0, E->data->qvel, sizeof E->qd0);
-    for (int k = 0; k < mjNWARNING; ++k) E->warnings[k] = E->data->warning[k].number;
     return WB_OK;
+}
+
+/* ---- the model file ------------------------------------------------------------ */
+
+/* The MJCF of the walker as E built it: the in-code text with the feet's
+ * solref and solimp as E's model holds them (a native-fixed mode's are
+ * set after compiling), the initial state as a keyframe and a header
+ * saying what the file does not carry.  NULL: out of memory. */
+static char *mjcf_of(const mja_eng *E, int tilted)
+{
+    double solref[2][2], solimp[2][5];
+    for (int i = 0; i < 2; ++i) {
+        for (int k = 0; k < 2; ++k) solref[i][k] = E->m->geom_solref[mjNREF * E->foot_geom[i] + k];
+        for (int k = 0; k < 5; ++k) solimp[i][k] = E->m->geom_solimp[mjNIMP * E->foot_geom[i] + k];
+    }
+    char header[1600];
+    snprintf(header, sizeof header,
+             "  <!-- walkbench's walker ([model], [leg2], [foot], [contact], [initial] of %s),\n"
+             "       the contact of %s (MuJoCo %s), as walkbench's own build compiles it.\n"
+             "       Not in this file -- code beside it (examples/mujoco_walk.c):\n"
+             "       - the stance/swing rule: a foot carries load only in stance (the paper's rule;\n"
+             "         walkbench::core's role machine, wb_roles), installed as mjcb_contactfilter: a\n"
+             "         plain mj_step loop lets the swing foot scuff the ground at mid-swing;\n"
+             "%s"
+             "       The initial state is keyframe 0. -->\n",
+             E->d.name[0] ? E->d.name : "the defaults", E->name, WB_MUJOCO_VERSION,
+             E->mode == WB_MODE_FORCED
+                 ? "       - the contact law: the feet collide with nothing; the paper's law is applied in\n"
+                   "         mjcb_passive at each loaded foot (walkbench's mujoco-forced);\n"
+                 : E->mode == WB_MODE_NATIVE_FIXED
+                       ? "       - solref below is direct (-stiffness, -damping) times MuJoCo's normalisation of the\n"
+                         "         contact row, so that the contact is a spring kp [N/m] and damper kd [N s/m]\n"
+                         "         (docs/export.md; walkbench engines mujoco-native-fixed);\n"
+                       : "       - the contact: MuJoCo's defaults, friction [contact] mud;\n");
+    mja_build o = E->o;
+    o.solref = (const double(*)[2])solref;
+    o.solimp = (const double(*)[5])solimp;
+    o.keyframe = 1;
+    o.tilted_inertia = tilted;
+    o.header = header;
+    return mja_walker_xml(&E->d, &o);
+}
+
+static int mja_model_file(const void *content, const wb_model_opts *opts, char **text, wb_error *err)
+{
+    const mja_eng *E = content;
+    if (opts->format != WB_FORMAT_MJCF)
+        return wb_fail(err, WB_ERR_UNSUPPORTED, "%s: writes MJCF only (MuJoCo compiles URDF, but URDF cannot say "
+                       "MuJoCo's contact)", E->name);
+    if (E->mode == WB_MODE_NATIVE)
+        return wb_fail(err, WB_ERR_UNSUPPORTED,
+                       "%s: its solref is re-derived from the law before every collision, which no file can "
+                       "say; export mujoco-native-fixed (one spring and damper, calibrated or at the static "
+                       "penetration)", E->name);
+    *text = mjcf_of(E, opts->tilted_inertia);
+    return *text ? WB_OK : wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", E->name);
+}
+
+/* A from_file mode: E, built in code, is rebuilt from its own MJCF written
+ * to a temporary file and compiled by mj_loadXML from that path -- the
+ * loader a user runs on `walkbench export`'s file. */
+static int load_from_file(void *arg, wb_error *err)
+{
+    mja_eng *E = arg;
+    const int tilted = E->tilted;
+    char *xml = mjcf_of(E, tilted);
+    if (!xml) return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", E->name);
+    char path[4096];
+    const int rc = wb_write_temp(xml, "walkbench-XXXXXX.xml", path, sizeof path, err);
+    free(xml);
+    if (rc != WB_OK) return rc;
+    char msg[1000] = "";
+    mjModel *m = mj_loadXML(path, NULL, msg, sizeof msg);
+    remove(path);
+    if (!m) return wb_fail(err, WB_ERR_SOLVER, "%s: mj_loadXML cannot load its own file: %s", E->name, msg);
+    mj_deleteModel(E->m);
+    E->m = m;
+    return adopt_model(E, &E->o, err);
 }
 
 /* Every MuJoCo mode's create: the mode is self's. */
@@ -510,8 +614,11 @@ static int mja_create(const wb_engine_ops *self, const wb_desc *d, const wb_para
         return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", name);
     }
     b.xml = xml;
-    const int rc = mja_guarded(name, build_model, &b, err);
+    E->o = b.o;
+    E->tilted = (int)param(self, prm, "inertia", 0);
+    int rc = mja_guarded(name, build_model, &b, err);
     free(xml);
+    if (rc == WB_OK && self->from_file) rc = mja_guarded(name, load_from_file, E, err);
     if (rc != WB_OK) {
         mja_destroy(E);
         return rc;
@@ -871,7 +978,8 @@ int mja_native_constants(const void *content, wb_native_const *out, int max)
     .version = WB_MUJOCO_VERSION, .create = mja_create, .advance = mja_advance,                    \
     .state = mja_state, .forces = mja_forces, .destroy = mja_destroy, .stats = mja_stats,          \
     .planarity = mja_planarity, .native_constants = mja_native_constants,                          \
-    .mass_matrix = mja_mass_matrix, .set_state = mja_set_state, .fault = mja_fault
+    .mass_matrix = mja_mass_matrix, .set_state = mja_set_state, .fault = mja_fault,                \
+    .model_file = mja_model_file
 #define MJA_CONTACT (WB_ENGINE_NATIVE_FORCE | WB_ENGINE_SOFT_FRICTION)
 
 const wb_engine_ops wb_engine_mujoco_forced = {
@@ -888,4 +996,22 @@ const wb_engine_ops wb_engine_mujoco_native_fixed = {
 const wb_engine_ops wb_engine_mujoco_default = {
     MJA_MODE("mujoco-default", WB_MODE_DEFAULT, MJA_CONTACT, mja_default_params),
     .summary = "MuJoCo's contact as a new user gets it: default solref/solimp, elliptic cone",
+    .forces_at_start = mja_forces_at_start};
+
+/* Built from their own MJCF by mj_loadXML (from_file): the same model as
+ * their twins' to the bit (the file's numbers are written with 17
+ * digits), so the same runs. */
+#define MJA_FILE(TWIN) .from_file = 1 + WB_FORMAT_MJCF, .code_twin = &TWIN, .twin_tol = 0
+const wb_engine_ops wb_engine_mujoco_mjcf_forced = {
+    MJA_MODE("mujoco-mjcf-forced", WB_MODE_FORCED, 0, mja_forced_file_params), MJA_FILE(wb_engine_mujoco_forced),
+    .summary = "mujoco-forced loaded by mj_loadXML from its exported MJCF"};
+const wb_engine_ops wb_engine_mujoco_mjcf_native_fixed = {
+    MJA_MODE("mujoco-mjcf-native-fixed", WB_MODE_NATIVE_FIXED, MJA_CONTACT, mja_fixed_file_params),
+    MJA_FILE(wb_engine_mujoco_native_fixed),
+    .summary = "mujoco-native-fixed loaded by mj_loadXML from its exported MJCF (solref in the file)",
+    .forces_at_start = mja_forces_at_start};
+const wb_engine_ops wb_engine_mujoco_mjcf_default = {
+    MJA_MODE("mujoco-mjcf-default", WB_MODE_DEFAULT, MJA_CONTACT, mja_default_file_params),
+    MJA_FILE(wb_engine_mujoco_default),
+    .summary = "mujoco-default loaded by mj_loadXML from its exported MJCF",
     .forces_at_start = mja_forces_at_start};

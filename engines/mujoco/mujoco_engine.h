@@ -51,6 +51,10 @@ extern const wb_engine_ops wb_engine_mujoco_forced;
 extern const wb_engine_ops wb_engine_mujoco_native;
 extern const wb_engine_ops wb_engine_mujoco_native_fixed;
 extern const wb_engine_ops wb_engine_mujoco_default;
+/* The same modes built from their own MJCF by mj_loadXML (from_file). */
+extern const wb_engine_ops wb_engine_mujoco_mjcf_forced;
+extern const wb_engine_ops wb_engine_mujoco_mjcf_native_fixed;
+extern const wb_engine_ops wb_engine_mujoco_mjcf_default;
 
 #ifdef __cplusplus
 }

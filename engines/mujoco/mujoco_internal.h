@@ -21,6 +21,21 @@ enum { MJA_NV = 4 };        /* x0, y0, theta1, theta2: qpos is the paper's q */
  * of MuJoCo's mass matrix only (the hip has no rotation). */
 #define MJA_HIP_MASS_FLOOR 1e-9
 
+/* What the MJCF of a mode carries besides the description. */
+typedef struct mja_build {
+    wb_engine_mode mode;
+    double dt;               /* MuJoCo's timestep [s] */
+    int integrator;          /* index in the `integrator` parameter's choices */
+    int elliptic, noslip;    /* the cone (0 pyramidal), noslip_iterations */
+    double impratio;
+    /* what a model file carries besides (mja_model_file); 0 / NULL in code */
+    const double (*solref)[2];   /* native modes: each foot's solref (NULL: set after loading) */
+    const double (*solimp)[5];   /* ... and solimp, with solref */
+    int keyframe;                /* 1: the initial state as keyframe 0 */
+    int tilted_inertia;          /* wb_model_opts's */
+    const char *header;          /* comment lines after <mujoco> (NULL: none) */
+} mja_build;
+
 typedef struct mja_eng {
     wb_desc d;               /* the description, copied */
     const char *name;        /* the mode's */
@@ -38,18 +53,12 @@ typedef struct mja_eng {
     wb_foot_force unloaded[2]; /* ... and the feet with no force, at that step's start */
     int warnings[mjNWARNING];  /* MuJoCo's warning counters after the last step */
     int fault;               /* 1 + the wb_engine_call that fails from now on (0: none) */
+    mja_build o;             /* what its MJCF was written with (the model file's too) */
+    int tilted;              /* a from_file mode's `inertia` (1: tilted, wb_model_opts) */
 } mja_eng;
 
 /* ---- the model (mujoco_model.c) ---------------------------------------------- */
 
-/* What the MJCF of a mode carries besides the description. */
-typedef struct mja_build {
-    wb_engine_mode mode;
-    double dt;               /* MuJoCo's timestep [s] */
-    int integrator;          /* index in the `integrator` parameter's choices */
-    int elliptic, noslip;    /* the cone (0 pyramidal), noslip_iterations */
-    double impratio;
-} mja_build;
 
 /* The walker of d as MJCF text for the mode o describes (malloc'd; NULL:
  * out of memory): a hip body "hip" on slide joints "x0", "y0", legs

@@ -11,124 +11,127 @@
  * it is.
  */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "mujoco_internal.h"
 #include "walkbench/geometry.h"
+#include "walkbench/model_file.h"
 
 /* ---- the walker as MJCF ----------------------------------------------------- */
-
-/* A growing text (tx appends); oom once an allocation failed. */
-typedef struct text {
-    char *s;
-    size_t n, cap;
-    int oom;
-} text;
-
-static void tx(text *t, const char *fmt, ...)
-{
-    if (t->oom) return;
-    for (;;) {
-        va_list ap;
-        va_start(ap, fmt);
-        const int k = vsnprintf(t->s ? t->s + t->n : NULL, t->s ? t->cap - t->n : 0, fmt, ap);
-        va_end(ap);
-        if (k < 0) {
-            t->oom = 1;
-            return;
-        }
-        if (t->s && t->n + (size_t)k < t->cap) {
-            t->n += (size_t)k;
-            return;
-        }
-        const size_t cap = 2 * (t->cap + (size_t)k + 256);
-        char *p = realloc(t->s, cap);
-        if (!p) {
-            t->oom = 1;
-            return;
-        }
-        t->s = p;
-        t->cap = cap;
-    }
-}
 
 /* The foot geom's type, size and position in the leg's body frame (at the
  * hip), from the core's placement (geometry.h: the centre in the frame of
  * the centre of mass, which is c below the hip). */
-static void foot_geom(text *t, const wb_desc *d, int i)
+static void foot_geom(wb_text *t, const wb_desc *d, int i)
 {
     const wb_foot_def *fd = &d->foot;
     double loc[3];
     wb_foot_centre_local(d, i, loc);
     const double pos[3] = {loc[0], loc[1] - d->leg[i].c, loc[2]};
     if (fd->shape == WB_FOOT_CAPSULE) /* MuJoCo's capsule lies along its Z: turn it to X */
-        tx(t, "type=\"capsule\" size=\"%.17g %.17g\" zaxis=\"1 0 0\"", fd->radius, fd->length / 2);
+        wb_text_add(t, "type=\"capsule\" size=\"%.17g %.17g\" zaxis=\"1 0 0\"", fd->radius, fd->length / 2);
     else if (fd->shape == WB_FOOT_BOX)
-        tx(t, "type=\"box\" size=\"%.17g %.17g %.17g\"", fd->length / 2, fd->height / 2, fd->width / 2);
+        wb_text_add(t, "type=\"box\" size=\"%.17g %.17g %.17g\"", fd->length / 2, fd->height / 2, fd->width / 2);
     else
-        tx(t, "type=\"sphere\" size=\"%.17g\"", d->leg[i].r);
-    tx(t, " pos=\"%.17g %.17g %.17g\"", pos[0], pos[1], pos[2]);
+        wb_text_add(t, "type=\"sphere\" size=\"%.17g\"", d->leg[i].r);
+    wb_text_add(t, " pos=\"%.17g %.17g %.17g\"", pos[0], pos[1], pos[2]);
 }
 
 /* MJCF's names of the `integrator` parameter's choices, in its order. */
 static const char *const xml_integrators[] = {"Euler", "RK4", "implicit"};
 
+/* The keys behind a leg's numbers: [model] for leg 1, [leg2] (over
+ * [model]) for leg 2. */
+static const char *leg_section(int i)
+{
+    return i == 0 ? "[model]" : "[leg2] over [model]";
+}
+
 char *mja_walker_xml(const wb_desc *d, const mja_build *o)
 {
-    text t = {0};
+    wb_text t = {0};
     const double mu = d->contact.mud;
     /* condim 1 (frictionless) when there is no friction: a pyramidal cone
      * with mu = 0 has no normal stiffness left (its R is 2 mu^2 R0) */
     const int condim = mu > 0 ? 3 : 1;
-    tx(&t, "<mujoco model=\"walkbench\">\n"
-           "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
-           "  <size njmax=\"64\" nconmax=\"16\"/>\n");
-    tx(&t, "  <option timestep=\"%.17g\" gravity=\"%.17g %.17g 0\" integrator=\"%s\"", o->dt,
-       d->g * sin(d->gamma), -d->g * cos(d->gamma), xml_integrators[o->integrator]);
+    wb_text_add(&t, "<mujoco model=\"walkbench\">\n");
+    if (o->header) wb_text_add(&t, "%s", o->header);
+    wb_text_add(&t, "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
+                    "  <size njmax=\"64\" nconmax=\"16\"/>\n");
+    wb_text_add(&t, "  <!-- the ramp as tilted gravity ([model] g, gamma): X down the ramp, Y out of it;\n"
+                    "       the step is the mode's dt -->\n");
+    wb_text_add(&t, "  <option timestep=\"%.17g\" gravity=\"%.17g %.17g 0\" integrator=\"%s\"", o->dt,
+                d->g * sin(d->gamma), -d->g * cos(d->gamma), xml_integrators[o->integrator]);
     if (o->mode != WB_MODE_FORCED)
-        tx(&t, " cone=\"%s\" noslip_iterations=\"%d\" impratio=\"%.17g\"", o->elliptic ? "elliptic" : "pyramidal",
-           o->noslip, o->impratio);
-    tx(&t, "/>\n  <worldbody>\n");
-    tx(&t, "    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\" zaxis=\"0 1 0\" friction=\"%.17g 0.005 0.0001\"/>\n",
-       mu);
-    tx(&t, "    <body name=\"hip\">\n"
-           "      <joint name=\"x0\" type=\"slide\" axis=\"1 0 0\"/>\n"
-           "      <joint name=\"y0\" type=\"slide\" axis=\"0 1 0\"/>\n"
-           "      <inertial pos=\"0 0 0\" mass=\"%.17g\" diaginertia=\"1e-9 1e-9 1e-9\"/>\n",
-       d->M > 0 ? d->M : MJA_HIP_MASS_FLOOR);
+        wb_text_add(&t, " cone=\"%s\" noslip_iterations=\"%d\" impratio=\"%.17g\"",
+                    o->elliptic ? "elliptic" : "pyramidal", o->noslip, o->impratio);
+    wb_text_add(&t, "/>\n  <worldbody>\n");
+    wb_text_add(&t, "    <!-- the ground, Y = 0; friction [contact] mud (the feet's priority makes theirs the contact's) -->\n"
+                    "    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\" zaxis=\"0 1 0\" friction=\"%.17g 0.005 0.0001\"/>\n",
+                mu);
+    wb_text_add(&t, "    <!-- the hip: two slide joints, so that qpos is the paper's q = (x0, y0, theta1, theta2);\n"
+                    "         mass [model] M, or %.0e kg when M = 0 (MuJoCo refuses a moving body without mass:\n"
+                    "         it adds to the x0 and y0 diagonal of the mass matrix only) -->\n"
+                    "    <body name=\"hip\">\n"
+                    "      <joint name=\"x0\" type=\"slide\" axis=\"1 0 0\"/>\n"
+                    "      <joint name=\"y0\" type=\"slide\" axis=\"0 1 0\"/>\n"
+                    "      <inertial pos=\"0 0 0\" mass=\"%.17g\" diaginertia=\"1e-9 1e-9 1e-9\"/>\n",
+                MJA_HIP_MASS_FLOOR, d->M > 0 ? d->M : MJA_HIP_MASS_FLOOR);
     for (int i = 0; i < 2; ++i) {
         const wb_leg *L = &d->leg[i];
-        tx(&t, "      <body name=\"leg%d\">\n"
-               "        <joint name=\"theta%d\" type=\"hinge\" axis=\"0 0 1\"/>\n"
-               "        <inertial pos=\"0 %.17g 0\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/>\n"
-               "        <geom name=\"foot%d\" ",
-           i + 1, i + 1, -L->c, L->m, L->J, L->J, L->J, i + 1);
+        wb_text_add(&t, "      <!-- leg %d, %s: mass m, centre of mass c below the hip, J about it (the plane's\n"
+                        "           normal); the foot a sphere of radius r centred l - r below the hip ([foot] shape) -->\n"
+                        "      <body name=\"leg%d\">\n"
+                        "        <joint name=\"theta%d\" type=\"hinge\" axis=\"0 0 1\"/>\n",
+                    i + 1, leg_section(i), i + 1, i + 1);
+        if (o->tilted_inertia) /* principal axes turned 90 degrees about X: Izz = J (engine.h) */
+            wb_text_add(&t,
+                        "        <inertial pos=\"0 %.17g 0\" quat=\"0.70710678118654757 0.70710678118654757 0 0\" "
+                        "mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/>\n",
+                        -L->c, L->m, 1.5 * L->J, L->J, 1.5 * L->J);
+        else
+            wb_text_add(&t, "        <inertial pos=\"0 %.17g 0\" mass=\"%.17g\" diaginertia=\"%.17g %.17g %.17g\"/>\n",
+                        -L->c, L->m, L->J, L->J, L->J);
+        wb_text_add(&t, "        <geom name=\"foot%d\" ", i + 1);
         foot_geom(&t, d, i);
         switch (o->mode) {
         case WB_MODE_FORCED:
-            tx(&t, " contype=\"0\" conaffinity=\"0\"");
+            wb_text_add(&t, " contype=\"0\" conaffinity=\"0\"");
             break;
         case WB_MODE_NATIVE:
         case WB_MODE_NATIVE_FIXED:
-            /* solref is set from the law (filter, or once after loading) */
-            tx(&t, " priority=\"1\" condim=\"%d\" friction=\"%.17g 0 0\" solref=\"-1 -1\""
-                   " solimp=\"%.17g %.17g 0.001 0.5 2\"",
-               condim, mu, MJA_IMP_FLOOR, MJA_IMP_FLOOR);
+            /* a solref of the file, or set from the law (filter, or once after loading) */
+            if (o->solref)
+                wb_text_add(&t,
+                            " priority=\"1\" condim=\"%d\" friction=\"%.17g 0 0\" solref=\"%.17g %.17g\""
+                            " solimp=\"%.17g %.17g %.17g %.17g %.17g\"",
+                            condim, mu, o->solref[i][0], o->solref[i][1], o->solimp[i][0], o->solimp[i][1],
+                            o->solimp[i][2], o->solimp[i][3], o->solimp[i][4]);
+            else
+                wb_text_add(&t, " priority=\"1\" condim=\"%d\" friction=\"%.17g 0 0\" solref=\"-1 -1\""
+                                " solimp=\"%.17g %.17g 0.001 0.5 2\"",
+                            condim, mu, MJA_IMP_FLOOR, MJA_IMP_FLOOR);
             break;
         default: /* MuJoCo's defaults but friction */
-            tx(&t, " priority=\"1\" friction=\"%.17g 0.005 0.0001\"", mu);
+            wb_text_add(&t, " priority=\"1\" friction=\"%.17g 0.005 0.0001\"", mu);
         }
-        tx(&t, "/>\n      </body>\n");
+        wb_text_add(&t, "/>\n      </body>\n");
     }
-    tx(&t, "    </body>\n  </worldbody>\n</mujoco>\n");
-    if (t.oom) {
-        free(t.s);
-        return NULL;
+    wb_text_add(&t, "    </body>\n  </worldbody>\n");
+    if (o->keyframe) {
+        const wb_initial *s = &d->init;
+        wb_text_add(&t,
+                    "  <!-- the initial state ([initial]): qpos = (x0, y0, theta1, theta2), qvel their rates;\n"
+                    "       load it with mj_resetDataKeyframe(m, d, 0) -->\n"
+                    "  <keyframe>\n"
+                    "    <key name=\"initial\" qpos=\"%.17g %.17g %.17g %.17g\" qvel=\"%.17g %.17g %.17g %.17g\"/>\n"
+                    "  </keyframe>\n",
+                    s->x0, s->y0, s->theta1, s->theta2, s->vx0, s->vy0, s->omega1, s->omega2);
     }
-    return t.s;
+    wb_text_add(&t, "</mujoco>\n");
+    return wb_text_take(&t);
 }
 
 /* ---- compiling it ----------------------------------------------------------- */

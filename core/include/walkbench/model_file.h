@@ -45,6 +45,13 @@ void wb_text_add(wb_text *t, const char *fmt, ...)
  *  allocation failed. */
 char *wb_text_take(wb_text *t);
 
+/** Writes text to a new temporary file in $TMPDIR (else /tmp) named
+ *  after name, whose XXXXXX is replaced (e.g. "walkbench-XXXXXX.urdf"),
+ *  and gives its path: for a mode built from its own model file, which
+ *  removes it after loading.  WB_ERR_IO naming the file and the system's
+ *  reason. */
+int wb_write_temp(const char *text, const char *name, char *path, size_t len, wb_error *err);
+
 /** What an engine adds to the walker's URDF or SDF: its mode's contact,
  *  said in the format's terms.  Every field may be NULL / 0. */
 typedef struct wb_model_contact {
