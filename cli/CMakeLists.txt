@@ -2,7 +2,7 @@
 # shared helpers (cli_common.c), where the scenarios are (scenarios.c), and
 # a file per command.
 add_executable(walkbench main.c options.c scenarios.c cli_common.c cmd_run.c cmd_bench.c cmd_sweep.c
-  cmd_fixedpoint.c cmd_paper.c cmd_engines.c cmd_calibrate.c cmd_scenarios.c)
+  cmd_fixedpoint.c cmd_paper.c cmd_engines.c cmd_calibrate.c cmd_scenarios.c cmd_export.c)
 set_target_properties(walkbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(walkbench PRIVATE walkbench_warnings walkbench_studies walkbench_bench walkbench_support
   walkbench_engines PkgConfig::CJSON)

@@ -14,7 +14,8 @@
 
 static const cli_command *const COMMANDS[] = {&cli_cmd_run,   &cli_cmd_bench,   &cli_cmd_paper, &cli_cmd_fixedpoint,
                                               &cli_cmd_sweep, &cli_cmd_calibrate, &cli_cmd_engines,
-                                              &cli_cmd_keys,  &cli_cmd_dump,  &cli_cmd_scenarios};
+                                              &cli_cmd_export, &cli_cmd_keys, &cli_cmd_dump,
+                                              &cli_cmd_scenarios};
 enum { NCOMMANDS = sizeof COMMANDS / sizeof COMMANDS[0] };
 
 static void usage_main(FILE *f)
@@ -36,6 +37,9 @@ static void usage_main(FILE *f)
                "  calibrate [SCENARIO...] --engine E\n"
                "                      the fixed contact settings of a native-fixed mode that best\n"
                "                      reproduce the reference, validated and exported as snippets\n"
+               "  export SCENARIO --format mjcf|urdf|sdf\n"
+               "                      the walker as a model file other software loads, with a\n"
+               "                      mode's contact (MuJoCo's MJCF, URDF, SDF)\n"
                "  engines             the engines and modes, with their parameters\n"
                "  keys                every scenario section and key with its unit\n"
                "  dump SCENARIO       the full description, every key, as a scenario file\n"

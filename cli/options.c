@@ -118,6 +118,11 @@ static const opt_def OPTS[O_NOPT] = {
     {O_RETIME, "retime", "K", K_WHOLE, 0, 100, AT(retime),
      "time each finalist of the recommendation again K times, one run at a time, and pick by\n"
      "the timings' lower quartile (default 11; 0: the bench's own timing decides)"},
+    {O_FORMAT, "format", "F", K_TEXT, 0, 0, AT(format), "model-file format: mjcf, urdf or sdf"},
+    {O_EXPORT, "export", "DIR", K_TEXT, 0, 0, AT(export_dir),
+     "also write each engine's walker, with the bench's settings, as the model files it can\n"
+     "(walkbench export) into DIR/<scenario>/, named in the report"},
+    {O_OUTFILE, "out", "FILE", K_TEXT, 0, 0, AT(out), "the file to write, atomically (default: standard output)"},
 };
 #pragma GCC diagnostic pop
 
@@ -351,8 +356,10 @@ static int parse_option(const cli_command *c, int argc, char **argv, int *i, cli
         return -1;
     }
     const opt_def *o = NULL;
-    for (int k = 0; k < O_NOPT && !o; ++k)
-        if (strlen(OPTS[k].name) == len && !strncmp(OPTS[k].name, arg + 2, len)) o = &OPTS[k];
+    for (int k = 0; k < O_NOPT; ++k) /* the command's own row of that name first (--out DIR, --out FILE) */
+        if (strlen(OPTS[k].name) == len && !strncmp(OPTS[k].name, arg + 2, len) &&
+            (!o || (c->options & OPTS[k].bit)))
+            o = &OPTS[k];
     if (!o) return unknown(c, arg);
     if (!(c->options & o->bit)) {
         fprintf(stderr, "walkbench %s: --%s is not an option of %s (see 'walkbench %s --help')\n", c->name, o->name,

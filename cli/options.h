@@ -55,7 +55,10 @@ enum {
     O_SEED = 1 << 25,    /* --seed S */
     O_LADDER = 1 << 26,  /* --ladder */
     O_RETIME = 1 << 27,  /* --retime K */
-    O_NOPT = 28
+    O_FORMAT = 1 << 28,  /* --format mjcf|urdf|sdf */
+    O_EXPORT = 1 << 29,  /* --export DIR */
+    O_OUTFILE = 1u << 30, /* --out FILE (the same field as --out DIR) */
+    O_NOPT = 31
 };
 
 /** Most values of a repeatable or list option. */
@@ -95,6 +98,8 @@ typedef struct cli_args {
     const char *optimizer;          /**< --optimizer */
     long max_evals;                 /**< --max-evals */
     long retime;                    /**< --retime */
+    const char *format;             /**< --format */
+    const char *export_dir;         /**< --export */
     char *positional[CLI_MAX_LIST];    /**< the other arguments */
     int npositional;
     char *buffers[CLI_MAX_LIST];       /**< owned copies (freed by cli_free) */

@@ -508,7 +508,14 @@ static char *mjcf_of(const mja_eng *E, int tilted)
         for (int k = 0; k < 2; ++k) solref[i][k] = E->m->geom_solref[mjNREF * E->foot_geom[i] + k];
         for (int k = 0; k < 5; ++k) solimp[i][k] = E->m->geom_solimp[mjNIMP * E->foot_geom[i] + k];
     }
-    char header[1600];
+    char fixed[600];
+    snprintf(fixed, sizeof fixed,
+             "       - solref below is direct (-kp A, -kd A): the spring kp = %.17g N/m and damper\n"
+             "         kd = %.17g N s/m (the mode's kp, kd: calibrated, or the law linearized at the static\n"
+             "         penetration, [contact] k, c) times A = %.17g 1/kg, MuJoCo's normalisation of the\n"
+             "         contact row (docs/export.md); solimp flat at its floor so it does not reshape them;\n",
+             E->kp0, E->kd0, E->norm[0]);
+    char header[2200];
     snprintf(header, sizeof header,
              "  <!-- walkbench's walker ([model], [leg2], [foot], [contact], [initial] of %s),\n"
              "       the contact of %s (MuJoCo %s), as walkbench's own build compiles it.\n"
@@ -522,11 +529,8 @@ static char *mjcf_of(const mja_eng *E, int tilted)
              E->mode == WB_MODE_FORCED
                  ? "       - the contact law: the feet collide with nothing; the paper's law is applied in\n"
                    "         mjcb_passive at each loaded foot (walkbench's mujoco-forced);\n"
-                 : E->mode == WB_MODE_NATIVE_FIXED
-                       ? "       - solref below is direct (-stiffness, -damping) times MuJoCo's normalisation of the\n"
-                         "         contact row, so that the contact is a spring kp [N/m] and damper kd [N s/m]\n"
-                         "         (docs/export.md; walkbench engines mujoco-native-fixed);\n"
-                       : "       - the contact: MuJoCo's defaults, friction [contact] mud;\n");
+                 : E->mode == WB_MODE_NATIVE_FIXED ? fixed
+                                                   : "       - the contact: MuJoCo's defaults, friction [contact] mud;\n");
     mja_build o = E->o;
     o.solref = (const double(*)[2])solref;
     o.solimp = (const double(*)[5])solimp;
