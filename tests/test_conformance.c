@@ -568,7 +568,12 @@ static void library_fault(void **state)
 /* States of the paper's coordinates far from a walk's (a leg swung past
  * the horizontal, one upside down), and a velocity: a map from the
  * library's coordinates that holds only near the gait shows there. */
-static const double Q_FAR[3][4] = {{0.0, 0.395, 0.1655, -0.2479}, {0.31, 0.37, -0.4, 0.52}, {-1.2, 0.41, 1.3, -2.9}};
+static const double Q_FAR[5][4] = {{0.0, 0.395, 0.1655, -0.2479},
+                                   {0.31, 0.37, -0.4, 0.52},
+                                   {-1.2, 0.41, 1.3, -2.9},
+                                   {2.5, -0.3, 3.0, 0.05},
+                                   {0.0, 1.7, -2.2, -1.1}};
+#define NFAR (int)(sizeof Q_FAR / sizeof Q_FAR[0])
 static const double QD_FAR[4] = {0.3, -0.1, 1.0, -2.0};
 
 /* The engine put in state (q, qd) by its set_state hook reads back that
@@ -608,35 +613,45 @@ static void mass_matrix_is_the_papers(void **state)
     const wb_engine_ops *e = *state;
     const char *variants[3][3] = {{NULL}, {"model.M=0.7"}, {"leg2.m=1.7", "leg2.c=0.23", "leg2.J=0.02"}};
     const int nv[3] = {0, 1, 3};
+    /* a mode built from its model file also from a file whose legs'
+     * inertias are written in tilted principal axes (engine.h's
+     * wb_model_opts): a loader that dropped the rotation (MuJoCo's URDF
+     * importer, google-deepmind/mujoco#3559) would give 1.5 J about the
+     * plane's normal, 50 % off */
+    const int tilt = wb_param_index(e, "inertia");
     int built = 0;
-    for (int v = 0; v < 3; ++v) {
-        const wb_desc d = load_scenario("table1.ini", variants[v], nv[v]);
-        wb_engine eng;
-        wb_error err = {{0}};
-        if (wb_engine_create(e, &d, NULL, &eng, &err) != WB_OK) {
-            assert_true(v > 0); /* Table I itself is built by every engine */
-            print_message("%s: variant %d not built: %s\n", e->name, v, err.msg);
-            continue;
+    for (int v = 0; v < 3; ++v)
+        for (int tilted = 0; tilted <= (tilt >= 0); ++tilted) {
+            const wb_desc d = load_scenario("table1.ini", variants[v], nv[v]);
+            wb_engine eng;
+            wb_error err = {{0}};
+            wb_params prm;
+            if (wb_params_resolve(e, &d, &prm, &err) != WB_OK) fail_msg("%s: %s", e->name, err.msg);
+            if (tilted) prm.v[tilt] = 1;
+            if (wb_engine_create(e, &d, &prm, &eng, &err) != WB_OK) {
+                assert_true(v > 0); /* Table I itself is built by every engine */
+                print_message("%s: variant %d not built: %s\n", e->name, v, err.msg);
+                continue;
+            }
+            double worst = 0, largest = 0;
+            for (int k = 0; k < NFAR; ++k) {
+                if (wb_engine_set_state(&eng, Q_FAR[k], QD_FAR, &err) != WB_OK) fail_msg("%s: %s", e->name, err.msg);
+                double Me[4][4], Mc[4][4];
+                if (wb_engine_mass_matrix(&eng, Me, &err) != WB_OK) fail_msg("%s: %s", e->name, err.msg);
+                const wb_pose p = wb_walker_pose(&d, Q_FAR[k]);
+                wb_walker_mass_matrix(&d, &p, Mc);
+                for (int r = 0; r < 4; ++r)
+                    for (int c = 0; c < 4; ++c) {
+                        worst = fmax(worst, fabs(Me[r][c] - Mc[r][c]));
+                        largest = fmax(largest, fabs(Mc[r][c]));
+                    }
+            }
+            wb_engine_destroy(&eng);
+            print_message("%s: mass matrix, variant %d%s: largest |M_engine - M_paper| %.3g (largest entry %.3g)\n",
+                          e->name, v, tilted ? ", inertia tilted in the file" : "", worst, largest);
+            assert_true(worst <= 1e-12 * largest);
+            built++;
         }
-        double worst = 0, largest = 0;
-        for (int k = 0; k < 3; ++k) {
-            if (wb_engine_set_state(&eng, Q_FAR[k], QD_FAR, &err) != WB_OK) fail_msg("%s: %s", e->name, err.msg);
-            double Me[4][4], Mc[4][4];
-            if (wb_engine_mass_matrix(&eng, Me, &err) != WB_OK) fail_msg("%s: %s", e->name, err.msg);
-            const wb_pose p = wb_walker_pose(&d, Q_FAR[k]);
-            wb_walker_mass_matrix(&d, &p, Mc);
-            for (int r = 0; r < 4; ++r)
-                for (int c = 0; c < 4; ++c) {
-                    worst = fmax(worst, fabs(Me[r][c] - Mc[r][c]));
-                    largest = fmax(largest, fabs(Mc[r][c]));
-                }
-        }
-        wb_engine_destroy(&eng);
-        print_message("%s: mass matrix, variant %d: largest |M_engine - M_paper| %.3g (largest entry %.3g)\n",
-                      e->name, v, worst, largest);
-        assert_true(worst <= 1e-12 * largest);
-        built++;
-    }
     assert_true(built >= 1);
 }
 
@@ -766,6 +781,41 @@ static const char *excluded_energy(const wb_engine_ops *e)
     return NULL;
 }
 
+/* A mode built from its own model file by its library's loader walks as
+ * its in-code twin: the same step lengths and periods over Table I's
+ * first DETERM_T seconds, to the bit where the loader compiles the same
+ * model (twin_tol 0), else to twin_tol relative (the loader changed the
+ * model: its table says how). */
+static void same_as_in_code(void **state)
+{
+    const wb_engine_ops *e = *state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_result a = run_engine(&d, e, 0, DETERM_T, NULL, NULL);
+    wb_result b = run_engine(&d, e->code_twin, 0, DETERM_T, NULL, NULL);
+    assert_int_equal(a.strikes, b.strikes);
+    assert_int_equal(a.gait.nsteps, b.gait.nsteps);
+    assert_true(a.gait.nsteps >= 3);
+    double worst = 0;
+    for (int k = 0; k < a.gait.nsteps; ++k) {
+        const wb_step *x = &a.gait.steps[k], *y = &b.gait.steps[k];
+        worst = fmax(worst, fmax(fabs(x->length - y->length) / fabs(y->length),
+                                 fabs(x->period - y->period) / fabs(y->period)));
+        if (e->twin_tol == 0)
+            assert_true(same_bits(x->length, y->length) && same_bits(x->period, y->period));
+    }
+    print_message("%s: largest relative difference of L and T from %s over %d steps: %.3g (allowed %g)\n",
+                  e->name, e->code_twin->name, a.gait.nsteps, worst, e->twin_tol);
+    assert_true(worst <= e->twin_tol);
+    wb_result_free(&a);
+    wb_result_free(&b);
+}
+
+static const char *excluded_twin(const wb_engine_ops *e)
+{
+    if (!e->from_file) return "it is built in code, not from a model file";
+    return NULL;
+}
+
 static const char *excluded_set_state(const wb_engine_ops *e)
 {
     if (!e->set_state) return "it has no set_state hook";
@@ -819,6 +869,7 @@ static const struct {
     {"library fault", library_fault, applies},
     {"set state", set_state_reads_back, excluded_set_state},
     {"mass matrix", mass_matrix_is_the_papers, excluded_mass_matrix},
+    {"same as in code", same_as_in_code, excluded_twin},
 };
 #define NPROPERTIES (int)(sizeof PROPERTIES / sizeof PROPERTIES[0])
 
