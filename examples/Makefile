@@ -9,3 +9,11 @@ SCENARIO_DIR := $(shell $(PKG_CONFIG) --variable=scenariodir walkbench)
 walkbench_example: $(SRC)walkbench_example.c
 	$(CC) -std=c11 $(CFLAGS) $(shell $(PKG_CONFIG) --cflags walkbench-reference) \
 	  -DWALKBENCH_SCENARIO_DIR='"$(SCENARIO_DIR)"' -o $@ $< $(shell $(PKG_CONFIG) --libs walkbench-reference)
+
+# The exported MJCF walked by MuJoCo (mujoco_walk.c): MuJoCo 2.2 ships no
+# pkg-config file; Debian's puts its headers and library on the default
+# paths (MUJOCO_LIBS to point elsewhere).
+MUJOCO_LIBS ?= -lmujoco
+mujoco_walk: $(SRC)mujoco_walk.c
+	$(CC) -std=c11 $(CFLAGS) $(shell $(PKG_CONFIG) --cflags walkbench) -o $@ $< \
+	  $(shell $(PKG_CONFIG) --libs walkbench) $(MUJOCO_LIBS)

@@ -3,8 +3,9 @@
 # empty temporary directory, the installed P/bin/walkbench finds its
 # scenarios by name (run table1, scenarios), runs a reduced bench and a
 # reduced paper (WALKBENCH_PAPER_QUICK) whose HTML reports render
-# (check_html), and the example (examples/) builds against the installed
-# package with find_package and with pkg-config, and runs.  No installed
+# (check_html), and the examples (examples/) build against the installed
+# package with find_package and with pkg-config, and run (the exported
+# MJCF walked by MuJoCo: wb_mujoco_example).  No installed
 # file names the source tree, the build tree or a static CVODE's directory
 # (the installed package with those moved away: test_library_alone.sh,
 # which has a build and a CVODE of its own to move); OBJECTS says how object
@@ -65,4 +66,5 @@ WALKBENCH_PAPER_QUICK=1 "$wb" paper --jobs 2 2> paper.err || fail "paper: $(cat 
 
 # ---- the example against the installed package ---------------------------------
 wb_example "$P" "$libdir" "$src" "$cmake" "$tmp/ex"
+wb_mujoco_example "$P" "$libdir" "$src" "$tmp/ex"
 echo "test_install: installed into $P, ran from $tmp/cwd, built the example both ways: passed"

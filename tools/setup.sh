@@ -28,7 +28,8 @@ packages=(build-essential cmake pkg-config dpkg-dev xz-utils
           libode-dev libccd-dev libbullet-dev g++ libmujoco-dev libsimbody-dev libdart-dev
           libplplot-dev plplot-driver-cairo fonts-dejavu-core liblapacke-dev
           libcmark-gfm-dev libcmark-gfm-extensions-dev
-          libopenmpi-dev openmpi-bin libnlopt-dev libgsl-dev)
+          libopenmpi-dev openmpi-bin libnlopt-dev libgsl-dev
+          libmujoco-samples libdart-utils-dev libdart-utils-urdf-dev libsdformat-dev liburdfdom-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
