@@ -382,6 +382,62 @@ static void native_constants_are_the_models(void **state)
     wb_engine_destroy(&c);
 }
 
+/* The exported MJCF carries the spring and damper asked for (mujoco#1739,
+ * #1741: N/m to solref): loaded by mj_loadXML from the file
+ * (mujoco-mjcf-native-fixed), MuJoCo's own model holds the file's solref
+ * (-kp A, -kd A), A MuJoCo's normalisation of the loaded model's contact
+ * row (mujoco_model.c's derivation), and MuJoCo's own contact force, read
+ * back through mj_contactForce while both feet are held loaded with no
+ * friction, is that spring and damper, kp delta + kd delta_dot, at the
+ * penetration and rate MuJoCo saw: to MuJoCo's own approximations, the
+ * a0 imp / diagApprox term (about 1e-3 N) and imp (A - diagApprox) with
+ * imp = 1e-4, so within 1e-3 RMS of the force over the samples carrying
+ * more than 1 N.  A file whose solref were the stiffness itself (the
+ * usual mistake: solref = -kp) would be off by the factor 1/A, here ~26. */
+static void exported_solref_is_the_spring(void **state)
+{
+    (void)state;
+    const char *sets[] = {"contact.mus=0", "contact.mud=0"};
+    const wb_desc d = load_scenario("table1.ini", sets, 2);
+    const double kp = 31415.93, kd = 171.8282;
+    const char *prm[] = {"kp", "31415.93", "kd", "171.8282"};
+    wb_engine c = create_engine(&d, &wb_engine_mujoco_mjcf_native_fixed, 1e-4, prm, 2);
+    wb_native_const k[64];
+    const int n = wb_engine_native_constants(&c, k, 64);
+    for (int i = 0; i < 2; ++i) {
+        char nm[32];
+        snprintf(nm, sizeof nm, "foot%d.normalisation", i + 1);
+        const double A = constant(k, n, nm);
+        assert_true(A > 0 && fabs(1 / A - 1) > 1); /* a factor far from 1: the test can tell */
+        snprintf(nm, sizeof nm, "foot%d.solref[0]", i + 1);
+        assert_true(constant(k, n, nm) == -kp * A);
+        snprintf(nm, sizeof nm, "foot%d.solref[1]", i + 1);
+        assert_true(constant(k, n, nm) == -kd * A);
+    }
+    wb_roles roles = start_roles(&d, 1);
+    double t = 0, sum_sq = 0;
+    int samples = 0;
+    while (t < 0.3) {
+        double q[4], qd[4];
+        step_engine(&c, &roles, 1e9, NULL);
+        engine_state(&c, &t, q, qd);
+        wb_foot_force F[2];
+        engine_forces(&c, &roles, F);
+        for (int i = 0; i < 2; ++i) {
+            const double spring = kp * F[i].delta + kd * F[i].delta_dot;
+            if (F[i].contacts == 0 || spring < 1.0) continue;
+            sum_sq += (F[i].N - spring) * (F[i].N - spring) / (spring * spring);
+            samples++;
+        }
+    }
+    wb_engine_destroy(&c);
+    const double rms = sqrt(sum_sq / samples);
+    print_message("exported solref: MuJoCo's force vs kp delta + kd delta_dot, RMS %.3g over %d samples\n", rms,
+                  samples);
+    assert_true(samples > 1000);
+    assert_true(rms < 1e-3);
+}
+
 /* mujoco-default walks Table I (its verdict, whatever its figures). */
 static void default_walks_table1(void **state)
 {
@@ -450,6 +506,7 @@ int main(void)
         cmocka_unit_test(native_agrees_with_reference),
         cmocka_unit_test(native_fixed_documented_failure),
         cmocka_unit_test(native_constants_are_the_models),
+        cmocka_unit_test(exported_solref_is_the_spring),
         cmocka_unit_test(default_walks_table1),
         cmocka_unit_test(bad_model_is_an_error_not_an_exit),
     };
