@@ -4,7 +4,7 @@
 # convergence study, run by hand, built into build/bench/timing/: timings
 # live here, never in the tests.
 add_library(walkbench_bench harness/harness.c harness/bench_report.c harness/bench_plots.c
-  harness/population.c harness/population_report.c harness/pick.c)
+  harness/population.c harness/population_report.c harness/pick.c harness/bench_export.c)
 target_include_directories(walkbench_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/harness)
 target_link_libraries(walkbench_bench PUBLIC walkbench_engines walkbench_studies
   PRIVATE walkbench_warnings walkbench_support PkgConfig::CJSON PkgConfig::PLPLOT PkgConfig::GSL)

@@ -20,6 +20,11 @@ static int run(const cli_command *c, cli_args *a)
                 (a->given & O_SEED) ? "seed" : "ladder");
         return EXIT_INPUT;
     }
+    if (population && (a->given & O_EXPORT)) {
+        fprintf(stderr, "walkbench bench: --export writes the scenarios' walkers, not a population's: "
+                        "leave out --population, or export a walker with 'walkbench export'\n");
+        return EXIT_INPUT;
+    }
     const char *const *scen;
     const int nscen = cli_scenarios(a, &scen);
     const wb_engine_ops *engines[CLI_MAX_LIST + 1];
@@ -61,7 +66,7 @@ static int run(const cli_command *c, cli_args *a)
                           .calibrations = calib, .ncalibrations = ncalib,
                           .unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT),
                           .population = population, .seed = (a->given & O_SEED) ? (unsigned long)a->seed : 1,
-                          .ladder = a->ladder, .rank = 0, .ranks = 1,
+                          .ladder = a->ladder, .rank = 0, .ranks = 1, .export_dir = a->export_dir,
                           .retime = (a->given & O_RETIME) ? (int)a->retime : WB_PICK_RETIME};
     wb_error err = {{0}};
     cli_stoppable();
@@ -128,7 +133,7 @@ const cli_command cli_cmd_bench = {
              "scenario; 1 when an output cannot be written or a run has no result (its worker killed, or past\n"
              "--unit-timeout: the report lists it, --resume computes it); 128 + the signal when stopped.\n",
     .options = O_ENGINES | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_PERIOD_TOL | O_RESUME |
-               O_CALIBRATED | O_UNIT_TIMEOUT | O_POPULATION | O_SEED | O_LADDER | O_RETIME,
+               O_CALIBRATED | O_UNIT_TIMEOUT | O_POPULATION | O_SEED | O_LADDER | O_RETIME | O_EXPORT,
     .list_dt = 1,
     .run = run,
 };

@@ -922,6 +922,33 @@ static void missing_section(wb_doc *d, const wb_bench_row *rows, int n)
     wb_doc_table_end(d);
 }
 
+/* The model files `--export DIR` wrote, or how to have them. */
+static void exports_section(wb_doc *d, const wb_bench_plan *plan)
+{
+    wb_doc_heading(d, 2, "Model files");
+    if (!plan->exported) {
+        wb_doc_para(d, "`walkbench bench --export DIR` writes each scenario's walker in each mode that has a "
+                    "model file (MuJoCo's MJCF, URDF, SDF), with the settings of its rows here -- a native-fixed "
+                    "mode's calibrated ones too -- ready to load in the engine's own loader; `walkbench export` "
+                    "writes one (docs/export.md).");
+        return;
+    }
+    wb_doc_para(d, "The walker of each scenario as model files, with the settings of the rows above, written into "
+                "`%s` (`--export`): each loads in the library's own loader, and the modes built from them "
+                "(`*-mjcf-*`, `*-urdf-*`, `*-sdf-*` in `walkbench engines`) reproduce their in-code twins' rows. "
+                "What no file carries -- the stance/swing rule, and a forced mode's law -- is code beside the "
+                "file (examples/mujoco_walk.c; docs/export.md).", plan->export_dir);
+    static const char *const head[] = {"scenario", "engine", "settings", "format", "file"};
+    wb_doc_table(d, 5, head);
+    for (int k = 0; k < plan->exported->n; ++k) {
+        const wb_bench_export *x = &plan->exported->file[k];
+        const char *cells[5] = {x->scenario, x->engine, x->calibrated ? "calibrated" : "documented", x->format,
+                                x->path};
+        wb_doc_row(d, NULL, cells);
+    }
+    wb_doc_table_end(d);
+}
+
 int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, const wb_bench_pick *pick,
                    wb_error *err)
 {
@@ -1002,6 +1029,7 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, con
     wb_doc_heading(&d, 2, "Recommendation");
     recommendation(&d, rows, nrows, es, ne, pick);
     calibrated_recommendation(&d, rows, nall, nrows);
+    exports_section(&d, plan);
     free_summaries(es, ne);
     return wb_doc_write(&d, plan->out, "report", err);
 }

@@ -531,7 +531,6 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
     for (int c = 0; c < plan->ncalibrations; ++c)
         for (int s = 0; cengine[c] && s < plan->nscenarios; ++s)
             jobs[njobs++] = (job){s, cengine[c], cdt[c * plan->nscenarios + s], 1, c + 1};
-    free(cengine);
     free(cdt);
     wb_bench_row *rows = calloc((size_t)njobs + 1, sizeof *rows);
     /* each run journaled as it is done; with --resume, those done before are not run again */
@@ -558,6 +557,7 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
         free(jobs);
         free(desc);
         free(cdesc);
+        free(cengine);
         return rc;
     }
     compare(rows, njobs);
@@ -576,12 +576,19 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
         wb_fail(err, rc, "%s while re-timing the pick's finalists: all %d runs are kept in %s/progress", why, njobs,
                 plan->out);
     }
+    wb_bench_exports exported = {0};
+    if (rc == WB_OK && plan->export_dir) {
+        rc = wb_bench_export_files(&as_run, desc, cdesc, cengine, &exported, err);
+        as_run.exported = &exported;
+    }
     if (rc == WB_OK) rc = wb_bench_write(&as_run, rows, njobs, &pick, err);
+    wb_bench_exports_free(&exported);
     for (int k = 0; k < njobs; ++k) free(rows[k].traj);
     free(rows);
     free(jobs);
     free(desc);
     free(cdesc);
+    free(cengine);
     if (rc == WB_OK && lost.msg[0]) return wb_fail(err, WB_ERR_LOST, "%s", lost.msg);
     return rc;
 }

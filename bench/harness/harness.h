@@ -95,6 +95,19 @@ typedef struct wb_bench_row {
     double *traj;           /**< ntraj rows of WB_TRAJ_COLS (owned) */
 } wb_bench_row;
 
+/** One model file `bench --export` wrote (bench_export.c). */
+typedef struct wb_bench_export {
+    char scenario[256], engine[64], format[8];
+    int calibrated;   /**< with the calibration's settings (else the documented) */
+    char path[4400];
+} wb_bench_export;
+
+/** The files `bench --export` wrote. */
+typedef struct wb_bench_exports {
+    wb_bench_export *file;
+    int n, cap;
+} wb_bench_exports;
+
 /** What to run. */
 typedef struct wb_bench_plan {
     const char *const *scenarios; /**< paths */
@@ -133,6 +146,11 @@ typedef struct wb_bench_plan {
     unsigned long seed;     /**< the draw's seed (>= 1; studies/population.h) */
     int ladder;             /**< population: each engine on the dt ladder too
                                  (or --dt), not only at its documented dt */
+    const char *export_dir; /**< `--export DIR`: each engine's walker as the
+                                 model files it writes, with its rows'
+                                 settings (NULL: none) */
+    const wb_bench_exports *exported; /**< filled by the harness for the
+                                 report: what export_dir holds */
     int rank, ranks;        /**< population under MPI (ranks > 1): this
                                  process's rank and their number (jpool.h);
                                  otherwise 0 and 1 */

@@ -38,4 +38,17 @@ const char *wb_bench_verdict_name(wb_verdict v);
 /** The population bench (population.c): plan->population walkers. */
 int wb_population_run(const wb_bench_plan *plan, wb_error *err);
 
+/** Writes plan->export_dir's model files (bench_export.c): for each
+ *  scenario s, each engine of the plan that writes a model file in code,
+ *  with desc[s]'s settings, and each calibration c whose engine
+ *  (cengine[c]) is in the plan, with cdesc[c * nscenarios + s]'s, in every
+ *  format the mode writes, as DIR/<scenario>/<engine>[-calibrated].<ext>;
+ *  *list (emptied first) names them, for the report.  WB_ERR_IO naming
+ *  the file. */
+int wb_bench_export_files(const wb_bench_plan *plan, const wb_desc *desc, const wb_desc *cdesc,
+                          const wb_engine_ops *const *cengine, wb_bench_exports *list, wb_error *err);
+void wb_bench_exports_free(wb_bench_exports *list);
+
+
+
 #endif
