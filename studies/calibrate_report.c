@@ -10,6 +10,7 @@
 
 #include "calibrate.h"
 #include "doc.h"
+#include "export.h"
 #include "plot.h"
 #include "walkbench/reference.h"
 #include "walkbench/report.h"
@@ -283,7 +284,44 @@ static void params_table(wb_doc *d, const wb_calib_result *r)
     wb_doc_table_end(d);
 }
 
-static void snippets_section(wb_doc *d, const wb_calib_plan *p, const wb_calib_result *r)
+/* The whole walker of the first fitted scenario with the fitted settings,
+ * as each model file the mode writes (export.h), beside the report:
+ * DIR/model-<engine>.<ext>, linked from the snippets' section.  Writes
+ * into links the Markdown links (empty: the mode writes none). */
+static int model_files(const char *dir, const wb_calib_plan *p, const wb_calib_result *r, char *links, size_t len,
+                       wb_error *err)
+{
+    const wb_calib_space *s = &r->space;
+    links[0] = '\0';
+    wb_desc d = p->fit[0];
+    for (int k = 0; k < s->n; ++k) {
+        char v[64];
+        snprintf(v, sizeof v, "%.17g", r->fitted[k]);
+        if (wb_desc_add_setting(&d, s->engine->name, param_name(s, k), v, "calibrate.json", err) != WB_OK)
+            return WB_ERR_INPUT;
+    }
+    size_t at = 0;
+    for (int f = 0; f < WB_NFORMATS; ++f) {
+        const wb_model_opts o = {.format = (wb_model_format)f};
+        char *text = NULL;
+        wb_error why = {{0}};
+        const int rc = wb_export_text(&d, s->engine, &o, &text, &why);
+        if (rc == WB_ERR_UNSUPPORTED) continue;
+        if (rc != WB_OK) return wb_fail(err, rc, "%s", why.msg);
+        char name[160], path[4400];
+        snprintf(name, sizeof name, "model-%s.%s", s->engine->name, wb_export_extension((wb_model_format)f));
+        snprintf(path, sizeof path, "%s/%s", dir, name);
+        const int wrc = wb_write_text(path, text, err);
+        free(text);
+        if (wrc != WB_OK) return WB_ERR_IO;
+        if (at < len)
+            at += (size_t)snprintf(links + at, len - at, "%s[%s](%s) (%s)", at ? ", " : "", name, name,
+                                   wb_model_format_name((wb_model_format)f));
+    }
+    return WB_OK;
+}
+
+static void snippets_section(wb_doc *d, const wb_calib_plan *p, const wb_calib_result *r, const char *files)
 {
     const wb_calib_space *s = &r->space;
     wb_doc_heading(d, 2, "Settings for your own setup");
@@ -291,6 +329,10 @@ static void snippets_section(wb_doc *d, const wb_calib_plan *p, const wb_calib_r
                    "(its numbers parsed as they are written, the scenario section and calibrate.json through "
                    "walkbench's own loaders), the values set on %s and run on %s again.",
                 s->engine->name, p->fit_names[0]);
+    if (files[0])
+        wb_doc_para(d, "The whole walker of %s with these settings, ready to load in the engine's own loader "
+                       "(`walkbench export`; the stance/swing rule is code beside it, docs/export.md): %s.",
+                    p->fit_names[0], files);
     for (int i = 0; i < r->nsnippets; ++i) {
         const wb_calib_snippet *x = &r->snippets[i];
         wb_doc_heading(d, 3, "%s", x->title);
@@ -391,6 +433,12 @@ int wb_calib_write(const wb_calib_plan *p, const wb_calib_result *r, const char 
                     "fitted values are well below what this resolution can tell apart.",
                 p->fit_names[0], S0, r->nudged_score, 100 * (r->nudged_score - S0) / S0);
     wb_doc_figure(&d, dir, "calibrate_history", "Convergence history");
-    snippets_section(&d, p, r);
+    char files[1024];
+    const int mrc = model_files(dir, p, r, files, sizeof files, err);
+    if (mrc != WB_OK) {
+        wb_doc_free(&d);
+        return mrc;
+    }
+    snippets_section(&d, p, r, files);
     return wb_doc_write(&d, dir, "calibrate", err);
 }
