@@ -107,6 +107,8 @@ walkbench_test(test_paper NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABEL
 # calibrate fits ode-native-fixed (and every other native-fixed mode built)
 walkbench_test(test_calibrate NEEDS WALKBENCH_TOOLS WALKBENCH_WITH_ODE LIBS walkbench_studies CLI LABELS study)
 walkbench_test(test_resume NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABELS study)
+# export and bench --export, the files read back by MuJoCo's own loader
+walkbench_test(test_export NEEDS WALKBENCH_TOOLS WALKBENCH_WITH_MUJOCO LIBS mujoco::mujoco CLI LABELS study)
 
 # Install into a temporary prefix, run the installed command from an empty
 # directory, build the example against the installed package.
