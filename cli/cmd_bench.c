@@ -43,8 +43,7 @@ static int run(const cli_command *c, cli_args *a)
             if (!dup) engines[ne++] = e;
         }
     } else {
-        for (int i = 0; wb_engine_at(i) && ne <= CLI_MAX_LIST; ++i)
-            if (wb_engine_at(i) != engines[0]) engines[ne++] = wb_engine_at(i);
+        ne = wb_bench_default_engines(population > 0, engines, CLI_MAX_LIST + 1);
     }
     wb_desc *descs = calloc((size_t)nscen, sizeof *descs);
     if (!descs) return EXIT_FAIL;

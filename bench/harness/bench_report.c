@@ -8,6 +8,7 @@
 #include "anim.h"
 #include "harness_internal.h"
 #include "doc.h"
+#include "engines.h"
 #include "walkbench/report.h"
 
 static const char *verdict_name(wb_verdict v)
@@ -114,6 +115,10 @@ int wb_bench_candidates(const wb_bench_row *rows, int n, wb_pick_candidate **out
     for (int k = 0; k < n; ++k) {
         const wb_bench_row *r = &rows[k];
         if (!strcmp(r->engine, "reference") || r->calibrated) continue;
+        /* a mode built from its model file is its in-code twin's walker
+         * (the conformance suite's "same as in code"): the twin stands */
+        const wb_engine_ops *e = wb_engine_find(r->engine);
+        if (e && e->from_file) continue;
         int seen = 0; /* the combination's first row */
         for (int i = 0; i < k && !seen; ++i)
             seen = !rows[i].calibrated && rows[i].dt == r->dt && !strcmp(rows[i].engine, r->engine);

@@ -15,7 +15,9 @@
 #include <cjson/cJSON.h>
 #include <stddef.h>
 
+#include "engines.h"
 #include "jpool.h"
+#include "walkbench/reference.h"
 #include "walkbench/report.h"
 #include "walkbench/run.h"
 #include "walkbench/scenario.h"
@@ -477,6 +479,16 @@ static int load_calibration(const wb_bench_plan *plan, int c, const wb_desc *des
     return WB_OK;
 }
 
+int wb_bench_default_engines(int population, const wb_engine_ops **out, int max)
+{
+    int n = 0;
+    out[n++] = &wb_engine_reference;
+    for (int i = 0; wb_engine_at(i) && n < max; ++i)
+        if (wb_engine_at(i) != &wb_engine_reference && !(population && wb_engine_at(i)->from_file))
+            out[n++] = wb_engine_at(i);
+    return n;
+}
+
 int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
 {
     if (plan->population > 0) return wb_population_run(plan, err);
@@ -523,6 +535,10 @@ int wb_bench_run(const wb_bench_plan *plan, wb_error *err)
             if (plan->dts) {
                 for (int k = 0; k < plan->ndts; ++k)
                     jobs[njobs++] = (job){s, eng, plan->dts[k], plan->dts[k] == dt0, 0};
+            } else if (eng->from_file) {
+                /* built from its model file: its twin's walker, whose ladder
+                 * the bench runs; the row checks the file at the documented dt */
+                jobs[njobs++] = (job){s, eng, dt0, 1, 0};
             } else {
                 for (int k = 0; k < WB_BENCH_NLADDER; ++k)
                     jobs[njobs++] = (job){s, eng, dt0 * wb_bench_ladder[k], wb_bench_ladder[k] == 1.0, 0};

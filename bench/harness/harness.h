@@ -156,6 +156,12 @@ typedef struct wb_bench_plan {
                                  otherwise 0 and 1 */
 } wb_bench_plan;
 
+/** The bench's engines when none are named: the reference first, then
+ *  every mode of the registry -- for a population (population = 1) not
+ *  those built from their model file (from_file), the same walkers as
+ *  their in-code twins.  Writes up to max into out; returns how many. */
+int wb_bench_default_engines(int population, const wb_engine_ops **out, int max);
+
 /** Runs the plan and writes its outputs, journaling each run in
  *  out/progress as it is done (support/journal.h).  Returns WB_OK when
  *  the harness ran (whatever the walkers did), or an error (bad scenario,

@@ -34,10 +34,7 @@ int main(int argc, char **argv)
     const char *const *scen = argc > 2 ? (const char *const *)argv + 2 : dflt;
     const int nscen = argc > 2 ? argc - 2 : 2;
     const wb_engine_ops *engines[64];
-    int ne = 0;
-    engines[ne++] = wb_engine_find("reference");
-    for (int i = 0; wb_engine_at(i) && ne < 64; ++i)
-        if (wb_engine_at(i) != engines[0]) engines[ne++] = wb_engine_at(i);
+    const int ne = wb_bench_default_engines(1, engines, 64);
     const wb_bench_plan plan = {.scenarios = scen, .nscenarios = nscen, .engines = engines, .nengines = ne,
                                 .time = 10.0, .jobs = 2, .out = out, .population = 32, .seed = 1, .ranks = 1,
                                 .retime = WB_PICK_RETIME};
