@@ -80,8 +80,16 @@ if(WALKBENCH_WITH_SIMBODY)
 endif()
 # DART through its CMake package too: its target asks for C++17, while its
 # pkg-config file pulls in fcl's, which forces -std=c++11.
+# Its loaders too (dart-urdf-*, dart-sdf-*: the walker built from its own
+# URDF and SDF): utils (SdfParser) and utils-urdf (DartLoader, on urdfdom).
+# The DART tests check the files with the formats' own parsers as well:
+# libsdformat (sdf::Root) and urdfdom (urdf::parseURDF).
 if(WALKBENCH_WITH_DART)
-  find_package(DART 6.12 CONFIG REQUIRED COMPONENTS dart)
+  find_package(DART 6.12 CONFIG REQUIRED COMPONENTS dart utils utils-urdf)
+  if(WALKBENCH_TESTS)
+    find_package(sdformat12 REQUIRED)
+    find_package(urdfdom REQUIRED)
+  endif()
 endif()
 
 # ---- the tools: the command, the harness, the studies ------------------------------

@@ -4,7 +4,7 @@
 # (engine.h) with its parameters, and the glue the engine adapters share.
 add_library(walkbench_core
   src/error.c src/desc.c src/scenario.c src/fields.c src/params.c src/law.c src/walker.c src/roles.c
-  src/gait.c src/run.c src/report.c src/geometry.c src/engine.c src/adapter.c src/text.c)
+  src/gait.c src/run.c src/report.c src/geometry.c src/engine.c src/adapter.c src/text.c src/model_file.c)
 add_library(walkbench::core ALIAS walkbench_core)
 target_include_directories(walkbench_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

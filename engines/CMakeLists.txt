@@ -121,8 +121,8 @@ if(WALKBENCH_WITH_DART)
   # Debian 12's dart/dart.hpp does not compile (a missing IkFast header):
   # the adapter includes DART's headers one by one.
   walkbench_engine(dart SOURCES dart/dart_engine.cpp
-    OPS wb_engine_dart_forced wb_engine_dart_rigid
-    LIBS dart
+    OPS wb_engine_dart_forced wb_engine_dart_rigid wb_engine_dart_urdf_forced wb_engine_dart_sdf_forced
+    LIBS dart dart-utils dart-utils-urdf
     DEFINITIONS WB_DART_VERSION="${DART_VERSION}")
   if(WALKBENCH_SANITIZE)
     # Eigen assumes glibc's malloc aligned unless __SANITIZE_ADDRESS__

@@ -63,17 +63,28 @@
 #include <dart/dynamics/SphereShape.hpp>
 #include <dart/dynamics/WeldJoint.hpp>
 #include <dart/simulation/World.hpp>
+#include <dart/utils/sdf/SdfParser.hpp>
+#include <dart/utils/urdf/DartLoader.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
 
 #include "cxx_guard.hpp"
 #include "walkbench/adapter.h"
 #include "walkbench/geometry.h"
 #include "walkbench/law.h"
+#include "walkbench/model_file.h"
 #include "walkbench/roles.h"
 #include "walkbench/walker.h"
 
@@ -119,6 +130,25 @@ void check_globals()
                                  "velocity, error allowance) were changed by other code in this process");
 }
 
+// ---- the skeleton's coordinates and the paper's -----------------------------------
+
+// One of the skeleton's four coordinates: the `dof`-th of joint `joint`,
+// equal to the paper's coordinate `paper` less the paper's `rel` (-1:
+// none).  In this order, a `rel` is always an earlier entry's `paper`.
+struct Coord {
+    const char *joint;
+    int dof, paper, rel;
+};
+
+// The in-code skeleton's and the URDF's (the same): PlanarJoint (x0, y0,
+// theta1) and the hip's RevoluteJoint (theta2 - theta1).
+const Coord PLANAR_COORDS[4] = {
+    {"leg1_planar", 0, WB_X0, -1}, {"leg1_planar", 1, WB_Y0, -1}, {"leg1_planar", 2, WB_TH1, -1}, {"hip", 0, WB_TH2, WB_TH1}};
+// The SDF's: a prismatic joint per hip coordinate, a revolute joint per
+// leg by its absolute angle: the paper's q itself.
+const Coord SDF_COORDS[4] = {
+    {"hip_x", 0, WB_X0, -1}, {"hip_y", 0, WB_Y0, -1}, {"leg1_hinge", 0, WB_TH1, -1}, {"leg2_hinge", 0, WB_TH2, -1}};
+
 struct Engine;
 
 // Only a loaded foot and the ground collide.
@@ -134,6 +164,7 @@ private:
 
 struct Engine {
     wb_desc d = {};                       // the description, copied
+    const wb_engine_ops *ops = nullptr;   // the mode's table
     wb_engine_mode mode = WB_MODE_FORCED; // the table's: FORCED (dart-forced) or DEFAULT (dart-rigid)
     const char *name = "", *library = ""; // the table's
     double dt = 0, liftoff = 0;
@@ -150,6 +181,9 @@ struct Engine {
     bool loaded[2] = {false, false};
     wb_foot_force applied[2] = {};
     int contacts_max = 0;
+    const Coord *coords = PLANAR_COORDS; // the skeleton's coordinates ...
+    int dof[4] = {0, 1, 2, 3};           // ... and each one's index in it
+    double dummy[2] = {0, 0};            // the SDF's dummy masses on X and Y [kg] (wb_model_sdf_dummy_mass)
 
     ~Engine()
     {
@@ -166,14 +200,11 @@ struct Engine {
     void paper(double q[4], double qd[4]) const
     {
         const Eigen::VectorXd p = walker->getPositions(), v = walker->getVelocities();
-        q[WB_X0] = p[0];
-        q[WB_Y0] = p[1];
-        q[WB_TH1] = p[2];
-        q[WB_TH2] = p[2] + p[3];
-        qd[WB_X0] = v[0];
-        qd[WB_Y0] = v[1];
-        qd[WB_TH1] = v[2];
-        qd[WB_TH2] = v[2] + v[3];
+        for (int k = 0; k < 4; ++k) {
+            const Coord &c = coords[k];
+            q[c.paper] = c.rel < 0 ? p[dof[k]] : p[dof[k]] + q[c.rel];
+            qd[c.paper] = c.rel < 0 ? v[dof[k]] : v[dof[k]] + qd[c.rel];
+        }
     }
 
     // Foot i's contact with the ground at (q, qd) by the core's geometry
@@ -280,13 +311,12 @@ bool FootFilter::ignoresCollision(const dart::collision::CollisionObject *a,
 }
 
 // A leg as a body: mass, centre of mass c below the hip (the body origin),
-// inertia J about it; a hip point mass merged in.
+// inertia J about it; a hip point mass merged in (wb_leg_merged: the
+// URDF's leg 1 is the same numbers).
 void set_inertia(dart::dynamics::BodyNode *b, const wb_leg &L, double hip_mass)
 {
-    const double m = L.m + hip_mass, c = L.m * L.c / m;
-    // about the combined centre of mass: J + m_leg c_leg^2 about the hip,
-    // less m c^2 (the hip mass at the origin adds nothing about the hip)
-    const double I = L.J + L.m * L.c * L.c - m * c * c;
+    double m, c, I;
+    wb_leg_merged(&L, hip_mass, &m, &c, &I);
     b->setMass(m);
     b->setLocalCOM(Eigen::Vector3d(0, -c, 0));
     b->setMomentOfInertia(I, I, I);
@@ -297,18 +327,19 @@ void set_inertia(dart::dynamics::BodyNode *b, const wb_leg &L, double hip_mass)
 void set_paper_state(Engine &E, const double q[4], const double qd[4])
 {
     Eigen::VectorXd p(4), v(4);
-    p << q[WB_X0], q[WB_Y0], q[WB_TH1], q[WB_TH2] - q[WB_TH1];
-    v << qd[WB_X0], qd[WB_Y0], qd[WB_TH1], qd[WB_TH2] - qd[WB_TH1];
+    for (int k = 0; k < 4; ++k) {
+        const Coord &c = E.coords[k];
+        p[E.dof[k]] = c.rel < 0 ? q[c.paper] : q[c.paper] - q[c.rel];
+        v[E.dof[k]] = c.rel < 0 ? qd[c.paper] : qd[c.paper] - qd[c.rel];
+    }
     E.walker->setPositions(p);
     E.walker->setVelocities(v);
 }
 
-void build(Engine &E, int primitive)
+// The walker's skeleton in code: the PlanarJoint and the RevoluteJoint.
+void build_walker(Engine &E)
 {
     const wb_desc *d = &E.d;
-    E.world = dart::simulation::World::create("walkbench");
-    E.world->setGravity(Eigen::Vector3d(d->g * std::sin(d->gamma), -d->g * std::cos(d->gamma), 0));
-    E.world->setTimeStep(E.dt);
     E.walker = dart::dynamics::Skeleton::create("walker");
     // every joint and body named: DART prints a message on stdout for each
     // name it has to make unique
@@ -327,6 +358,17 @@ void build(Engine &E, int primitive)
     set_inertia(E.leg[0], d->leg[0], d->M);
     set_inertia(E.leg[1], d->leg[1], 0.0);
     for (int i = 0; i < 2; ++i) E.leg[i]->setGravityMode(true);
+}
+
+// The world around E.walker (built in code, or loaded from a file): the
+// tilted gravity, the step, the initial state; dart-rigid's feet, ground
+// and filter.
+void build(Engine &E, int primitive)
+{
+    const wb_desc *d = &E.d;
+    E.world = dart::simulation::World::create("walkbench");
+    E.world->setGravity(Eigen::Vector3d(d->g * std::sin(d->gamma), -d->g * std::cos(d->gamma), 0));
+    E.world->setTimeStep(E.dt);
     const wb_initial &in = d->init;
     const double q[4] = {in.x0, in.y0, in.theta1, in.theta2}, qd[4] = {in.vx0, in.vy0, in.omega1, in.omega2};
     set_paper_state(E, q, qd);
@@ -369,10 +411,18 @@ void build(Engine &E, int primitive)
 
 enum { P_DT, P_LIFTOFF, P_COLLISION, NPARAMS_RIGID };
 enum { NPARAMS_FORCED = 1 };
+enum { P_INERTIA = 1, NPARAMS_URDF_FORCED };
 const char *const COLLISION[] = {"mesh", "primitive", nullptr};
+const char *const INERTIA[] = {"principal", "tilted", nullptr};
 const wb_param_def forced_params[NPARAMS_FORCED] = {
     {.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = WB_DART_FORCED_DT, .lo = 1e-7, .hi = 0.05,
      .choices = nullptr, .help = "fixed time step (World::setTimeStep)", .flags = 0, .fit_lo = 0, .fit_hi = 0}};
+const wb_param_def urdf_forced_params[NPARAMS_URDF_FORCED] = {
+    forced_params[0],
+    {.name = "inertia", .unit = "-", .type = WB_PARAM_CHOICE, .def = 0, .lo = 0, .hi = 0, .choices = INERTIA,
+     .help = "each leg's inertia in the file: principal (body axes) or tilted (axes turned 90 degrees about X, "
+             "moments 1.5J, J, 1.5J: the same walker once the loader applies the rotation)",
+     .flags = 0, .fit_lo = 0, .fit_hi = 0}};
 const wb_param_def rigid_params[NPARAMS_RIGID] = {
     {.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = WB_DART_RIGID_DT, .lo = 1e-7, .hi = 0.05,
      .choices = nullptr, .help = "fixed time step (World::setTimeStep; DART's and Gazebo's default is 1e-3)", .flags = 0, .fit_lo = 0, .fit_hi = 0},
@@ -398,12 +448,184 @@ int dart_create(const wb_engine_ops *self, const wb_desc *d, const wb_params *p,
     return wb::guarded(self->name, self->library, err, [&] {
         auto E = std::make_unique<Engine>();
         E->d = *d;
+        E->ops = self;
         E->mode = self->mode;
         E->name = self->name;
         E->library = self->library;
         E->dt = p->v[P_DT];
         if (rigid) E->liftoff = p->v[P_LIFTOFF];
+        build_walker(*E);
         build(*E, rigid ? (int)p->v[P_COLLISION] : 0);
+        wb_roles r;
+        const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
+        wb_roles_init(&r, d, q0);
+        for (int i = 0; i < 2; ++i) E->loaded[i] = d->contact.enabled && wb_roles_loaded(&r, i);
+        *content = E.release();
+        return WB_OK;
+    });
+}
+
+// ---- the walker as URDF and SDF, and built from them ----------------------------
+
+// The walker as `self` builds it, with its contact in the format's terms.
+int write_model(const wb_engine_ops *self, const wb_desc *d, double dt, const wb_model_opts *o, char **text,
+                wb_error *err)
+{
+    *text = nullptr;
+    if (o->format == WB_FORMAT_MJCF)
+        return wb_fail(err, WB_ERR_UNSUPPORTED,
+                       "%s: no MJCF: MJCF is MuJoCo's format and DART 6.12 reads none (its loaders read URDF, "
+                       "SDF 1.4-1.6 and its own SKEL); a MuJoCo mode writes the walker as MJCF",
+                       self->name);
+    const bool rigid = self->mode == WB_MODE_DEFAULT;
+    static const char *const forced_note =
+        "none for DART to resolve: the paper's law is applied in code (each loaded foot's force by "
+        "BodyNode::addExtForce before every step), so the feet must not collide: their shapes here give the "
+        "geometry the law reads, and a mode built from this file drops them";
+    static const char *const rigid_note =
+        "DART's rigid contact (its boxed LCP, Dantzig), friction [contact] mud on both feet and the ground "
+        "(DART takes the smaller), restitution 0; DART's contact softening is process-wide, at its defaults, "
+        "and dart-rigid's ground lies its `liftoff` parameter below Y = 0: neither is in the file";
+    char surface[512], gazebo[256];
+    std::snprintf(surface, sizeof surface,
+                  "<surface><friction><ode><mu>%.17g</mu><mu2>%.17g</mu2></ode></friction>"
+                  "<bounce><restitution_coefficient>0</restitution_coefficient></bounce></surface>",
+                  d->contact.mud, d->contact.mud);
+    std::snprintf(gazebo, sizeof gazebo, "    <mu1>%.17g</mu1><mu2>%.17g</mu2>", d->contact.mud, d->contact.mud);
+    wb_model_contact c = {};
+    c.mode = self->name;
+    c.dt = dt;
+    c.sdf_physics = "dart";
+    c.note = rigid ? rigid_note : forced_note;
+    if (rigid) {
+        c.sdf_surface = surface;
+        c.urdf_gazebo = gazebo;
+    }
+    return o->format == WB_FORMAT_URDF ? wb_model_urdf(d, o, &c, text, err) : wb_model_sdf(d, o, &c, text, err);
+}
+
+int dart_model_file(const void *content, const wb_model_opts *o, char **text, wb_error *err)
+{
+    const Engine *E = static_cast<const Engine *>(content);
+    return write_model(E->ops, &E->d, E->dt, o, text, err);
+}
+
+// A temporary file holding text, removed when this goes.
+struct TempFile {
+    std::string path;
+    ~TempFile()
+    {
+        if (!path.empty()) unlink(path.c_str());
+    }
+    int write(const char *name, const char *suffix, const char *text, wb_error *err)
+    {
+        const char *dir = std::getenv("TMPDIR");
+        std::string tmpl = std::string(dir && *dir ? dir : "/tmp") + "/walkbench-" + name + "-XXXXXX" + suffix;
+        std::vector<char> buf(tmpl.begin(), tmpl.end());
+        buf.push_back('\0');
+        const int fd = mkstemps(buf.data(), (int)std::strlen(suffix));
+        if (fd < 0)
+            return wb_fail(err, WB_ERR_IO, "%s: cannot create a temporary file %s: %s", name, tmpl.c_str(),
+                           std::strerror(errno));
+        path = buf.data();
+        const std::size_t n = std::strlen(text);
+        std::size_t done = 0;
+        while (done < n) {
+            const ssize_t k = ::write(fd, text + done, n - done);
+            if (k < 0 && errno == EINTR) continue;
+            if (k <= 0) {
+                const int e = k < 0 ? errno : EIO;
+                close(fd);
+                return wb_fail(err, WB_ERR_IO, "%s: cannot write %s: %s", name, path.c_str(), std::strerror(e));
+            }
+            done += (std::size_t)k;
+        }
+        if (close(fd) != 0)
+            return wb_fail(err, WB_ERR_IO, "%s: cannot write %s: %s", name, path.c_str(), std::strerror(errno));
+        return WB_OK;
+    }
+};
+
+// The loaded skeleton's coordinates by joint name (E.coords), checked:
+// each joint there with the dof, and nothing else moving.
+void find_coords(Engine &E, const Coord *coords, const char *file)
+{
+    E.coords = coords;
+    if (E.walker->getNumDofs() != 4)
+        throw std::runtime_error(std::string("the skeleton loaded from ") + file + " has " +
+                                 std::to_string(E.walker->getNumDofs()) + " degrees of freedom, not 4");
+    for (int k = 0; k < 4; ++k) {
+        const dart::dynamics::Joint *j = E.walker->getJoint(coords[k].joint);
+        if (!j || (int)j->getNumDofs() <= coords[k].dof)
+            throw std::runtime_error(std::string("the skeleton loaded from ") + file + " has no joint " +
+                                     coords[k].joint);
+        E.dof[k] = (int)j->getIndexInSkeleton((std::size_t)coords[k].dof);
+    }
+    for (int i = 0; i < 2; ++i) {
+        E.leg[i] = E.walker->getBodyNode(i == 0 ? "leg1" : "leg2");
+        if (!E.leg[i])
+            throw std::runtime_error(std::string("the skeleton loaded from ") + file + " has no body leg" +
+                                     std::to_string(i + 1));
+    }
+}
+
+// The walker skeleton from its own URDF (DartLoader) or SDF (SdfParser):
+// the bodies, inertias and joints as the file says them.  What DART's
+// loaders do not read is set as the in-code build sets it (build()):
+// gravity (URDF has none; SdfParser reads it only from <physics>, SDF
+// 1.4's place, not SDF 1.5+'s <world><gravity>), the initial state (neither
+// format holds one DART reads).  A forced mode drops the feet's shapes
+// (the law is applied in code; in code they have none).
+void load_walker(Engine &E, wb_model_format format, const char *path)
+{
+    const dart::common::Uri uri = dart::common::Uri::createFromPath(path);
+    if (format == WB_FORMAT_URDF) {
+        dart::utils::DartLoader loader;
+        const dart::dynamics::SkeletonPtr all = loader.parseSkeleton(uri);
+        if (!all) throw std::runtime_error(std::string("DartLoader could not read ") + path);
+        // world -> ground (fixed) -> leg1 (planar) -> leg2: leg 1 and what
+        // it carries become the walker, the ground is left behind
+        dart::dynamics::BodyNode *leg1 = all->getBodyNode("leg1");
+        if (!leg1) throw std::runtime_error(std::string("the skeleton loaded from ") + path + " has no body leg1");
+        E.walker = leg1->split("walker");
+        find_coords(E, PLANAR_COORDS, path);
+    } else {
+        const dart::simulation::WorldPtr w = dart::utils::SdfParser::readWorld(uri);
+        if (!w) throw std::runtime_error(std::string("SdfParser could not read ") + path);
+        E.walker = w->getSkeleton("walker");
+        if (!E.walker) throw std::runtime_error(std::string("the world loaded from ") + path + " has no model walker");
+        w->removeSkeleton(E.walker);
+        find_coords(E, SDF_COORDS, path);
+        wb_model_sdf_dummy_mass(&E.d, E.dummy);
+    }
+    for (std::size_t b = 0; b < E.walker->getNumBodyNodes(); ++b) E.walker->getBodyNode(b)->removeAllShapeNodes();
+}
+
+// The modes built from a file: the mode's own model_file() written to a
+// temporary file, loaded, removed; then the in-code modes' world.
+int dart_file_create(const wb_engine_ops *self, const wb_desc *d, const wb_params *p, void **content, wb_error *err)
+{
+    const wb_model_format format = (wb_model_format)(self->from_file - 1);
+    wb_model_opts o = {};
+    o.format = format;
+    o.tilted_inertia = format == WB_FORMAT_URDF && (int)p->v[P_INERTIA] == 1;
+    char *text = nullptr;
+    int rc = write_model(self, d, p->v[P_DT], &o, &text, err);
+    if (rc != WB_OK) return rc;
+    TempFile file;
+    rc = file.write(self->name, format == WB_FORMAT_URDF ? ".urdf" : ".sdf", text, err);
+    std::free(text);
+    if (rc != WB_OK) return rc;
+    return wb::guarded(self->name, self->library, err, [&] {
+        auto E = std::make_unique<Engine>();
+        E->d = *d;
+        E->ops = self;
+        E->mode = self->mode;
+        E->name = self->name;
+        E->library = self->library;
+        E->dt = p->v[P_DT];
+        load_walker(*E, format, file.path.c_str());
+        build(*E, 0);
         wb_roles r;
         const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
         wb_roles_init(&r, d, q0);
@@ -526,15 +748,18 @@ int dart_mass_matrix(const void *content, double M[4][4], wb_error *err)
         const Eigen::MatrixXd Md = E->walker->getMassMatrix();
         // DART's rates u = (vx0, vy0, w1, w2 - w1) = T qd_paper
         double T[4][4] = {{0}};
-        T[0][WB_X0] = 1;
-        T[1][WB_Y0] = 1;
-        T[2][WB_TH1] = 1;
-        T[3][WB_TH1] = -1;
-        T[3][WB_TH2] = 1;
+        for (int k = 0; k < 4; ++k) {
+            const Coord &c = E->coords[k];
+            T[E->dof[k]][c.paper] = 1;
+            if (c.rel >= 0) T[E->dof[k]][c.rel] = -1;
+        }
         double Mu[4][4];
         for (int a = 0; a < 4; ++a)
             for (int b = 0; b < 4; ++b) Mu[a][b] = Md(a, b);
         wb_mass_to_paper(T, Mu, M);
+        // the SDF's dummy links are not the paper's walker
+        M[WB_X0][WB_X0] -= E->dummy[0];
+        M[WB_Y0][WB_Y0] -= E->dummy[1];
         return WB_OK;
     });
 }
@@ -565,19 +790,29 @@ extern "C" {
 // Both modes' tables: the same hooks, one create reading the mode.
 // Designated initializers, in declaration order (C++).
 #define DART_ENGINE(var, NAME, MODE, FLAGS, PARAMS, AT_START, SUMMARY)                                           \
+    DART_ENGINE_FROM(var, NAME, MODE, FLAGS, PARAMS, AT_START, SUMMARY, 0, nullptr, 0, dart_create)
+#define DART_ENGINE_FROM(var, NAME, MODE, FLAGS, PARAMS, AT_START, SUMMARY, FROM, TWIN, TOL, CREATE)             \
     const wb_engine_ops var = {.name = NAME, .summary = SUMMARY, .mode = MODE, .library = "DART",                 \
-                               .version = WB_DART_VERSION, .flags = FLAGS, .from_file = 0, .code_twin = nullptr, .twin_tol = 0, .variant = 0, .params = PARAMS, \
-                               .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]), .create = dart_create,         \
+                               .version = WB_DART_VERSION, .flags = FLAGS, .from_file = FROM, .code_twin = TWIN,  \
+                               .twin_tol = TOL, .variant = 0, .params = PARAMS,                                   \
+                               .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]), .create = CREATE,              \
                                .advance = dart_advance, .state = dart_state, .forces = dart_forces,               \
                                .destroy = dart_destroy, .forces_at_start = AT_START, .stats = dart_stats,         \
                                .planarity = dart_planarity, .native_constants = nullptr,                          \
                                .mass_matrix = dart_mass_matrix, .set_state = dart_set_state, .snippets = nullptr, \
-                               .snippet_read = nullptr, .model_file = nullptr, .fault = dart_fault}
+                               .snippet_read = nullptr, .model_file = dart_model_file, .fault = dart_fault}
 
 DART_ENGINE(wb_engine_dart_forced, "dart-forced", WB_MODE_FORCED, 0u, forced_params, nullptr,
             "PlanarJoint + RevoluteJoint skeleton, the law by addExtForce before each step");
 DART_ENGINE(wb_engine_dart_rigid, "dart-rigid", WB_MODE_DEFAULT, WB_ENGINE_PROCESS_GLOBAL | WB_ENGINE_NATIVE_FORCE,
             rigid_params, dart_forces_at_start,
             "DART's rigid LCP contact as a Gazebo user gets it (friction mud), feet switched by a collision filter");
+DART_ENGINE_FROM(wb_engine_dart_urdf_forced, "dart-urdf-forced", WB_MODE_FORCED, 0u, urdf_forced_params, nullptr,
+                 "dart-forced's walker from its own URDF (DartLoader: world, ground, planar, continuous)",
+                 1 + WB_FORMAT_URDF, &wb_engine_dart_forced, WB_DART_URDF_TWIN_TOL, dart_file_create);
+DART_ENGINE_FROM(wb_engine_dart_sdf_forced, "dart-sdf-forced", WB_MODE_FORCED, 0u, forced_params, nullptr,
+                 "dart-forced's walker from its own SDF (SdfParser: sliders x, y with 1e-9 kg dummy links, a "
+                 "revolute per leg)",
+                 1 + WB_FORMAT_SDF, &wb_engine_dart_forced, WB_DART_SDF_TWIN_TOL, dart_file_create);
 
 } // extern "C"

@@ -41,8 +41,24 @@ extern "C" {
  *  its rest (docs/engines.md measures the smallest that works). */
 #define WB_DART_LIFTOFF 1e-5
 
+/** The modes built from their own file (engine.h's from_file):
+ *  dart-urdf-forced (DartLoader on the walker's URDF: the same skeleton as
+ *  dart-forced's, PlanarJoint and RevoluteJoint, the same numbers) and
+ *  dart-sdf-forced (SdfParser on its SDF: prismatic X, prismatic Y and a
+ *  revolute joint per leg, two dummy links of WB_MODEL_DUMMY_MASS).  Their
+ *  create writes the mode's model_file() to a temporary file (TMPDIR or
+ *  /tmp), loads it with DART's loader and removes it; the world around the
+ *  loaded walker (gravity, step, initial state) is the in-code modes',
+ *  because neither loader reads them from these files (docs/engines.md).
+ *  twin_tol: their runs' step length and period against dart-forced's
+ *  (measured in docs/engines.md). */
+#define WB_DART_URDF_TWIN_TOL 0.0
+#define WB_DART_SDF_TWIN_TOL 1e-6
+
 extern const wb_engine_ops wb_engine_dart_forced;
 extern const wb_engine_ops wb_engine_dart_rigid;
+extern const wb_engine_ops wb_engine_dart_urdf_forced;
+extern const wb_engine_ops wb_engine_dart_sdf_forced;
 
 #ifdef __cplusplus
 }

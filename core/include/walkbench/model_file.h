@@ -59,7 +59,27 @@ typedef struct wb_model_contact {
                                   extension); NULL: none */
     const char *note;        /**< what the file cannot say of the mode's
                                   contact, for the header comment */
+    const char *sdf_physics; /**< SDF: <physics type="..."> ("ode",
+                                  "dart", ...); NULL: "ode" */
 } wb_model_contact;
+
+/** Negligible mass [kg] (and each principal moment [kg m^2]) of the SDF's
+ *  massless links: the carriage `slider_x` always, and `hip` when [model] M
+ *  is 0 (SDF has no massless link: its default inertial is 1 kg).  A
+ *  loader's mass matrix holds it on the hip's rows: an engine takes it out
+ *  again (wb_model_sdf_dummy_mass). */
+#define WB_MODEL_DUMMY_MASS 1e-9
+
+/** The dummy mass [kg] the SDF of d adds to the paper's M(q) at
+ *  (x0, x0) and (y0, y0): out[0] (X: slider_x and a massless hip), out[1]
+ *  (Y: a massless hip). */
+void wb_model_sdf_dummy_mass(const wb_desc *d, double out[2]);
+
+/** A leg as one rigid body with the hip point mass hip_mass merged into it
+ *  exactly: mass *m = L->m + hip_mass [kg], centre of mass *c below the hip
+ *  [m], moment of inertia *I about that centre [kg m^2] (parallel axes).
+ *  The URDF's leg 1 and DART's in-code leg 1 are both this, bit for bit. */
+void wb_leg_merged(const wb_leg *L, double hip_mass, double *m, double *c, double *I);
 
 /** The walker of d as URDF (o->format must be WB_FORMAT_URDF): *text
  *  malloc'd.  WB_ERR_INPUT when d cannot be said in URDF (the reason names
