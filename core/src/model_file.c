@@ -26,6 +26,12 @@
 
 void wb_leg_merged(const wb_leg *L, double hip_mass, double *m, double *c, double *I)
 {
+    if (hip_mass == 0) { /* the leg's own numbers, exactly */
+        *m = L->m;
+        *c = L->c;
+        *I = L->J;
+        return;
+    }
     *m = L->m + hip_mass;
     *c = L->m * L->c / *m;
     /* about the combined centre of mass: J + m_leg c_leg^2 about the hip,

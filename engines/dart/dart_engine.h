@@ -53,7 +53,9 @@ extern "C" {
  *  twin_tol: their runs' step length and period against dart-forced's
  *  (measured in docs/engines.md). */
 #define WB_DART_URDF_TWIN_TOL 0.0
-#define WB_DART_SDF_TWIN_TOL 1e-6
+#define WB_DART_SDF_TWIN_TOL 2e-3 /* dart-forced's own reproducibility: its Table I L and T move by up to
+                                      1.2e-3 under a rounding-level change of its initial state (x0 by
+                                      1e-15 m, vx0 by an ulp); the SDF build differs by 8e-5 and 4.4e-4 */
 
 extern const wb_engine_ops wb_engine_dart_forced;
 extern const wb_engine_ops wb_engine_dart_rigid;
