@@ -32,6 +32,12 @@
 //       and touch-downs; so the engine's ground lies `liftoff` below the
 //       role machine's, Y = 0 (WB_DART_LIFTOFF).  The force is read back
 //       from the last collision result's contacts (their impulses over h).
+//   dart-urdf-forced, dart-sdf-forced   dart-forced's walker from the
+//       mode's own URDF (DartLoader) or SDF (SdfParser), written to a
+//       temporary file and loaded; the world around it is the in-code
+//       modes' (what the loaders drop: load_walker).  The skeleton's
+//       coordinates are found by joint name (Coord) and mapped to the
+//       paper's by a fixed +-1 matrix.
 //
 // No native-law mode: DART 6.12's only contact softening is process-wide
 // (ContactConstraint's static error reduction parameter, its cap on the

@@ -5,7 +5,7 @@
  * under engines/cxx_guard.hpp's wb::guarded: an exception out of DART
  * becomes the hook's WB_ERR_SOLVER, "NAME: DART: what()").
  *
- * Both modes have one create (the mode is the table's) and the optional
+ * The in-code modes have one create (the mode is the table's) and the optional
  * hooks planarity, mass_matrix (DART's Skeleton::getMassMatrix mapped to
  * the paper's coordinates), set_state (the skeleton's coordinates are the
  * paper's: exact) and fault; dart-rigid has forces_at_start (the feet's
