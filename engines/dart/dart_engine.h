@@ -5,7 +5,7 @@
  * under engines/cxx_guard.hpp's wb::guarded: an exception out of DART
  * becomes the hook's WB_ERR_SOLVER, "NAME: DART: what()").
  *
- * Both modes have one create (the mode is the table's) and the optional
+ * The in-code modes have one create (the mode is the table's) and the optional
  * hooks planarity, mass_matrix (DART's Skeleton::getMassMatrix mapped to
  * the paper's coordinates), set_state (the skeleton's coordinates are the
  * paper's: exact) and fault; dart-rigid has forces_at_start (the feet's
@@ -41,8 +41,26 @@ extern "C" {
  *  its rest (docs/engines.md measures the smallest that works). */
 #define WB_DART_LIFTOFF 1e-5
 
+/** The modes built from their own file (engine.h's from_file):
+ *  dart-urdf-forced (DartLoader on the walker's URDF: the same skeleton as
+ *  dart-forced's, PlanarJoint and RevoluteJoint, the same numbers) and
+ *  dart-sdf-forced (SdfParser on its SDF: prismatic X, prismatic Y and a
+ *  revolute joint per leg, two dummy links of WB_MODEL_DUMMY_MASS).  Their
+ *  create writes the mode's model_file() to a temporary file (TMPDIR or
+ *  /tmp), loads it with DART's loader and removes it; the world around the
+ *  loaded walker (gravity, step, initial state) is the in-code modes',
+ *  because neither loader reads them from these files (docs/engines.md).
+ *  twin_tol: their runs' step length and period against dart-forced's
+ *  (measured in docs/engines.md). */
+#define WB_DART_URDF_TWIN_TOL 0.0
+#define WB_DART_SDF_TWIN_TOL 2e-3 /* dart-forced's own reproducibility: its Table I L and T move by up to
+                                      1.2e-3 under a rounding-level change of its initial state (x0 by
+                                      1e-15 m, vx0 by an ulp); the SDF build differs by 8e-5 and 4.4e-4 */
+
 extern const wb_engine_ops wb_engine_dart_forced;
 extern const wb_engine_ops wb_engine_dart_rigid;
+extern const wb_engine_ops wb_engine_dart_urdf_forced;
+extern const wb_engine_ops wb_engine_dart_sdf_forced;
 
 #ifdef __cplusplus
 }
