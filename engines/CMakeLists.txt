@@ -104,7 +104,8 @@ if(WALKBENCH_WITH_MUJOCO)
   walkbench_engine(mujoco SOURCES mujoco/mujoco_engine.c mujoco/mujoco_model.c mujoco/mujoco_snippets.c
     OPS wb_engine_mujoco_forced wb_engine_mujoco_native wb_engine_mujoco_native_fixed
         wb_engine_mujoco_default wb_engine_mujoco_mjcf_forced wb_engine_mujoco_mjcf_native_fixed
-        wb_engine_mujoco_mjcf_default
+        wb_engine_mujoco_mjcf_default wb_engine_mujoco_urdf_forced wb_engine_mujoco_urdf_native_fixed
+        wb_engine_mujoco_urdf_default
     LIBS mujoco::mujoco Threads::Threads
     DEFINITIONS WB_MUJOCO_VERSION="${mujoco_VERSION}")
 endif()

@@ -781,31 +781,78 @@ static const char *excluded_energy(const wb_engine_ops *e)
     return NULL;
 }
 
+/* Largest relative difference of the mean step length and the mean
+ * period over the steps after the second (the gait, its transient left
+ * out; a mean, because a chattering or aperiodic gait's single cycle is
+ * one draw from a spread: mujoco-default's steps vary by 2 %) between a
+ * and b. */
+static double gait_difference(const wb_result *a, const wb_result *b)
+{
+    double m[2][2] = {{0}};
+    const wb_result *r[2] = {a, b};
+    for (int k = 0; k < 2; ++k) {
+        int n = 0;
+        for (int i = 2; i < r[k]->gait.nsteps; ++i, ++n) {
+            m[k][0] += r[k]->gait.steps[i].length;
+            m[k][1] += r[k]->gait.steps[i].period;
+        }
+        assert_true(n >= 10);
+        m[k][0] /= n;
+        m[k][1] /= n;
+    }
+    return fmax(fabs(m[0][0] - m[1][0]) / m[1][0], fabs(m[0][1] - m[1][1]) / m[1][1]);
+}
+
 /* A mode built from its own model file by its library's loader walks as
- * its in-code twin: the same step lengths and periods over Table I's
- * first DETERM_T seconds, to the bit where the loader compiles the same
- * model (twin_tol 0), else to twin_tol relative (the loader changed the
- * model: its table says how). */
+ * its in-code twin.  Where the loader compiles the same model (twin_tol
+ * 0): the same steps to the bit over Table I's first DETERM_T seconds.
+ * Where it changes the model (another parameterization, dummy links), the
+ * two differ by round-off at each step, which the engine amplifies as it
+ * amplifies any round-off: so over TWIN_T seconds of Table I the mean step
+ * length and period are held to twin_tol, or to TWIN_FACTOR times the
+ * twin's own response to a one-ulp change of its initial state (theta1 and
+ * omega1 one ulp up and down: the largest of the four), whichever is
+ * larger -- a fixed-step engine's explicit friction chatters and turns
+ * round-off into differences of 1e-4 (docs/export.md).  (The model itself
+ * is held to the paper's to 1e-12 by the mass-matrix property.) */
+#define TWIN_T 20.0
+#define TWIN_FACTOR 3.0
 static void same_as_in_code(void **state)
 {
     const wb_engine_ops *e = *state;
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
-    wb_result a = run_engine(&d, e, 0, DETERM_T, NULL, NULL);
-    wb_result b = run_engine(&d, e->code_twin, 0, DETERM_T, NULL, NULL);
-    assert_int_equal(a.strikes, b.strikes);
-    assert_int_equal(a.gait.nsteps, b.gait.nsteps);
-    assert_true(a.gait.nsteps >= 3);
-    double worst = 0;
-    for (int k = 0; k < a.gait.nsteps; ++k) {
-        const wb_step *x = &a.gait.steps[k], *y = &b.gait.steps[k];
-        worst = fmax(worst, fmax(fabs(x->length - y->length) / fabs(y->length),
-                                 fabs(x->period - y->period) / fabs(y->period)));
-        if (e->twin_tol == 0)
-            assert_true(same_bits(x->length, y->length) && same_bits(x->period, y->period));
+    if (e->twin_tol == 0) {
+        wb_result a = run_engine(&d, e, 0, DETERM_T, NULL, NULL);
+        wb_result b = run_engine(&d, e->code_twin, 0, DETERM_T, NULL, NULL);
+        assert_int_equal(a.strikes, b.strikes);
+        assert_int_equal(a.gait.nsteps, b.gait.nsteps);
+        assert_true(a.gait.nsteps >= 3);
+        for (int k = 0; k < a.gait.nsteps; ++k)
+            assert_true(same_bits(a.gait.steps[k].length, b.gait.steps[k].length) &&
+                        same_bits(a.gait.steps[k].period, b.gait.steps[k].period));
+        print_message("%s: %d steps, the same bits as %s's\n", e->name, a.gait.nsteps, e->code_twin->name);
+        wb_result_free(&a);
+        wb_result_free(&b);
+        return;
     }
-    print_message("%s: largest relative difference of L and T from %s over %d steps: %.3g (allowed %g)\n",
-                  e->name, e->code_twin->name, a.gait.nsteps, worst, e->twin_tol);
-    assert_true(worst <= e->twin_tol);
+    wb_result a = run_engine(&d, e, 0, TWIN_T, NULL, NULL);
+    wb_result b = run_engine(&d, e->code_twin, 0, TWIN_T, NULL, NULL);
+    assert_false(a.fell || b.fell);
+    const double diff = gait_difference(&a, &b);
+    double spread = 0;
+    for (int k = 0; k < 4; ++k) {
+        wb_desc p = d;
+        double *x = k < 2 ? &p.init.theta1 : &p.init.omega1;
+        *x = nextafter(*x, k % 2 ? INFINITY : -INFINITY);
+        wb_result r = run_engine(&p, e->code_twin, 0, TWIN_T, NULL, NULL);
+        spread = fmax(spread, gait_difference(&r, &b));
+        wb_result_free(&r);
+    }
+    const double allowed = fmax(e->twin_tol, TWIN_FACTOR * spread);
+    print_message("%s: L and T over %g s differ from %s's by %.3g; %s's own under a one-ulp change of its initial "
+                  "state by up to %.3g; allowed %.3g\n",
+                  e->name, TWIN_T, e->code_twin->name, diff, e->code_twin->name, spread, allowed);
+    assert_true(diff <= allowed);
     wb_result_free(&a);
     wb_result_free(&b);
 }

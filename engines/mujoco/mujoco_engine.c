@@ -184,6 +184,23 @@ static int foot_of_geom(const mja_eng *E, int g)
     return g == E->foot_geom[0] ? 0 : g == E->foot_geom[1] ? 1 : -1;
 }
 
+/* The paper's q (or its rate) from MuJoCo's qpos (or qvel), and back.  The
+ * same for a model of mja_walker_xml's (the hip on two slides, each leg a
+ * hinge: qpos is q); for a model compiled from the URDF (leg 1 on MuJoCo's
+ * planar joint, three joints of its own, leg 2 hinged on leg 1: its angle
+ * theta2 - theta1), E->relative.  Linear, so rates map alike. */
+static void to_paper(const mja_eng *E, const mjtNum *raw, double q[4])
+{
+    for (int k = 0; k < MJA_NV; ++k) q[k] = raw[k];
+    if (E->relative) q[3] = raw[2] + raw[3];
+}
+
+static void to_raw(const mja_eng *E, const double q[4], mjtNum *raw)
+{
+    for (int k = 0; k < MJA_NV; ++k) raw[k] = q[k];
+    if (E->relative) raw[3] = q[3] - q[2];
+}
+
 /* Foot i's contact with the ground in d's kinematics: the round foot from
  * its geom's centre (MuJoCo's sphere-plane collision, exactly), other
  * shapes from the core's geometry module.  Returns 1 when in the ground. */
@@ -246,17 +263,22 @@ static int forced_law(const mja_eng *E, const mjData *d, const wb_roles *roles, 
 {
     const mja_view P = {E, d, d->qvel};
     const wb_leg_probe probe = {probe_contact, probe_point_vel, &P};
-    return wb_forced_law(&E->d, roles, i, d->qpos, &probe, ff, gc, F);
+    double q[4];
+    to_paper(E, d->qpos, q);
+    return wb_forced_law(&E->d, roles, i, q, &probe, ff, gc, F);
 }
 
 /* What the engine reports of a foot with no contact force: its clearance
- * at q, its lowest point's velocity with qd (in d's kinematics). */
-static wb_foot_force free_foot(const mja_eng *E, const mjData *d, int i, const double *q, const double *qd)
+ * at qpos, its lowest point's velocity with qvel (MuJoCo's, in d's
+ * kinematics). */
+static wb_foot_force free_foot(const mja_eng *E, const mjData *d, int i, const double *qpos, const double *qd)
 {
     const mja_view P = {E, d, qd};
     const wb_leg_probe probe = {probe_contact, probe_point_vel, &P};
     const wb_roles none = {.role = {WB_SWING, WB_SWING}}; /* not loaded: the law does not act */
     wb_foot_force ff;
+    double q[4];
+    to_paper(E, qpos, q);
     wb_forced_law(&E->d, &none, i, q, &probe, &ff, NULL, NULL);
     return ff;
 }
@@ -409,17 +431,13 @@ static void mja_destroy(void *content)
     free(E);
 }
 
-/* Puts the description's initial state into d. */
-static void initial_state(const wb_desc *d, mjData *md)
+/* Puts the description's initial state into md. */
+static void initial_state(const mja_eng *E, mjData *md)
 {
-    md->qpos[0] = d->init.x0;
-    md->qpos[1] = d->init.y0;
-    md->qpos[2] = d->init.theta1;
-    md->qpos[3] = d->init.theta2;
-    md->qvel[0] = d->init.vx0;
-    md->qvel[1] = d->init.vy0;
-    md->qvel[2] = d->init.omega1;
-    md->qvel[3] = d->init.omega2;
+    const wb_initial *in = &E->d.init;
+    const double q[4] = {in->x0, in->y0, in->theta1, in->theta2}, qd[4] = {in->vx0, in->vy0, in->omega1, in->omega2};
+    to_raw(E, q, md->qpos);
+    to_raw(E, qd, md->qvel);
 }
 
 /* What create's MuJoCo calls (build_model) work from. */
@@ -442,13 +460,19 @@ static int adopt_model(mja_eng *E, const mja_build *o, wb_error *err)
     E->data = mj_makeData(E->m);
     E->probe = mj_makeData(E->m);
     if (!E->data || !E->probe) return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", name);
+    /* by name; a model compiled from URDF names no geom: the ground is
+     * then the world's geom (MuJoCo fuses the fixed ground link into it),
+     * each foot its leg's */
     E->ground_geom = mj_name2id(E->m, mjOBJ_GEOM, "ground");
+    if (E->ground_geom < 0 && E->m->body_geomnum[0] == 1) E->ground_geom = E->m->body_geomadr[0];
     for (int i = 0; i < 2; ++i) {
         char nm[16];
-        snprintf(nm, sizeof nm, "foot%d", i + 1);
-        E->foot_geom[i] = mj_name2id(E->m, mjOBJ_GEOM, nm);
         snprintf(nm, sizeof nm, "leg%d", i + 1);
         E->leg_body[i] = mj_name2id(E->m, mjOBJ_BODY, nm);
+        snprintf(nm, sizeof nm, "foot%d", i + 1);
+        E->foot_geom[i] = mj_name2id(E->m, mjOBJ_GEOM, nm);
+        if (E->foot_geom[i] < 0 && E->leg_body[i] >= 0 && E->m->body_geomnum[E->leg_body[i]] == 1)
+            E->foot_geom[i] = E->m->body_geomadr[E->leg_body[i]];
         if (E->foot_geom[i] < 0 || E->leg_body[i] < 0 || E->ground_geom < 0)
             return wb_fail(err, WB_ERR_SOLVER, "%s: the model has no body leg%d, geom foot%d or geom ground", name,
                            i + 1, i + 1);
@@ -456,8 +480,10 @@ static int adopt_model(mja_eng *E, const mja_build *o, wb_error *err)
     }
     if (E->m->nq != MJA_NV || E->m->nv != MJA_NV)
         return wb_fail(err, WB_ERR_SOLVER, "%s: the model has %d coordinates, expected %d", name, E->m->nq, MJA_NV);
-    initial_state(&E->d, E->data);
-    initial_state(&E->d, E->probe);
+    E->relative = E->m->body_jntnum[E->leg_body[0]] == 3; /* leg 1 on URDF's planar joint */
+    E->hip_floor = mj_name2id(E->m, mjOBJ_BODY, "hip") >= 0 && !(E->d.M > 0);
+    initial_state(E, E->data);
+    initial_state(E, E->probe);
     memcpy(E->q0, E->data->qpos, sizeof E->q0);
     memcpy(E->qd0, E->data->qvel, sizeof E->qd0);
     for (int k = 0; k < mjNWARNING; ++k) E->warnings[k] = E->data->warning[k].number;
@@ -540,41 +566,124 @@ static char *mjcf_of(const mja_eng *E, int tilted)
     return mja_walker_xml(&E->d, &o);
 }
 
+static int urdf_of(const mja_eng *E, int tilted, char **text, wb_error *err);
+
 static int mja_model_file(const void *content, const wb_model_opts *opts, char **text, wb_error *err)
 {
     const mja_eng *E = content;
-    if (opts->format != WB_FORMAT_MJCF)
-        return wb_fail(err, WB_ERR_UNSUPPORTED, "%s: writes MJCF only (MuJoCo compiles URDF, but URDF cannot say "
-                       "MuJoCo's contact)", E->name);
+    if (opts->format == WB_FORMAT_SDF)
+        return wb_fail(err, WB_ERR_UNSUPPORTED, "%s: MuJoCo reads MJCF and URDF, not SDF", E->name);
     if (E->mode == WB_MODE_NATIVE)
         return wb_fail(err, WB_ERR_UNSUPPORTED,
                        "%s: its solref is re-derived from the law before every collision, which no file can "
                        "say; export mujoco-native-fixed (one spring and damper, calibrated or at the static "
                        "penetration)", E->name);
+    if (opts->format == WB_FORMAT_URDF) return urdf_of(E, opts->tilted_inertia, text, err);
     *text = mjcf_of(E, opts->tilted_inertia);
     return *text ? WB_OK : wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", E->name);
 }
 
-/* A from_file mode: E, built in code, is rebuilt from its own MJCF written
- * to a temporary file and compiled by mj_loadXML from that path -- the
- * loader a user runs on `walkbench export`'s file. */
+/* What a URDF cannot say of a MuJoCo mode, as the in-code model `code`
+ * holds it, for the header of the mode's URDF: MuJoCo's options and the
+ * feet's contact. */
+static void urdf_note(const mja_eng *E, char *buf, size_t len)
+{
+    const mjModel *m = E->m;
+    const int g = E->foot_geom[0];
+    const mjtNum *sr = m->geom_solref + mjNREF * g, *si = m->geom_solimp + mjNIMP * g;
+    if (E->mode == WB_MODE_FORCED)
+        snprintf(buf, len,
+                 "MuJoCo compiles this URDF (mj_loadXML); set in code: m->opt.timestep, m->opt.gravity as above, "
+                 "the feet's contype = conaffinity = 0 (they collide with nothing): the paper's law is applied "
+                 "in mjcb_passive (walkbench's %s)", E->name);
+    else
+        snprintf(buf, len,
+                 "MuJoCo compiles this URDF (mj_loadXML) with its default contact; set in code as %s sets it: "
+                 "m->opt.timestep, gravity as above, cone %s, noslip_iterations %d, impratio %.17g; each foot "
+                 "geom priority %d, condim %d, friction (%.17g, %.17g, %.17g), solimp (%.17g, %.17g, %.17g, %.17g, "
+                 "%.17g), solref (%.17g, %.17g)%s; the ground's friction (%.17g, %.17g, %.17g)",
+                 E->name, E->o.elliptic ? "elliptic" : "pyramidal", E->o.noslip, E->o.impratio, m->geom_priority[g],
+                 m->geom_condim[g], m->geom_friction[3 * g], m->geom_friction[3 * g + 1],
+                 m->geom_friction[3 * g + 2], si[0], si[1], si[2], si[3], si[4], sr[0], sr[1],
+                 E->mode == WB_MODE_NATIVE_FIXED && !E->solref_given
+                     ? " -- that is (-kp A, -kd A) with A this model's normalisation of the contact row, "
+                       "which the URDF's model has its own of (docs/export.md: from N/m to solref)"
+                     : "",
+                 m->geom_friction[3 * E->ground_geom], m->geom_friction[3 * E->ground_geom + 1],
+                 m->geom_friction[3 * E->ground_geom + 2]);
+}
+
+/* The walker's URDF for mode E (the core's writer: the structure of
+ * DART's in-code skeleton, leg 2 hinged on leg 1), with what URDF cannot
+ * say in its header. */
+static int urdf_of(const mja_eng *E, int tilted, char **text, wb_error *err)
+{
+    char note[2000];
+    urdf_note(E, note, sizeof note);
+    const wb_model_opts o = {.format = WB_FORMAT_URDF, .tilted_inertia = tilted};
+    const wb_model_contact c = {.mode = E->name, .dt = E->dt, .note = note};
+    return wb_model_urdf(&E->d, &o, &c, text, err);
+}
+
+/* A URDF says no contact: the loaded model's feet and ground get the
+ * contact the in-code model `code` has -- a native-fixed spring and damper
+ * with the loaded model's own normalisation -- and its options. */
+static void set_what_urdf_cannot(mja_eng *E, const mjModel *code, const mja_eng *C)
+{
+    mjModel *m = E->m;
+    m->opt = code->opt;
+    const int gc[3] = {C->foot_geom[0], C->foot_geom[1], C->ground_geom},
+              gm[3] = {E->foot_geom[0], E->foot_geom[1], E->ground_geom};
+    for (int k = 0; k < 3; ++k) {
+        const int a = gc[k], b = gm[k];
+        m->geom_contype[b] = code->geom_contype[a];
+        m->geom_conaffinity[b] = code->geom_conaffinity[a];
+        m->geom_condim[b] = code->geom_condim[a];
+        m->geom_priority[b] = code->geom_priority[a];
+        m->geom_solmix[b] = code->geom_solmix[a];
+        m->geom_margin[b] = code->geom_margin[a];
+        m->geom_gap[b] = code->geom_gap[a];
+        memcpy(m->geom_friction + 3 * b, code->geom_friction + 3 * a, 3 * sizeof(mjtNum));
+        memcpy(m->geom_solref + mjNREF * b, code->geom_solref + mjNREF * a, mjNREF * sizeof(mjtNum));
+        memcpy(m->geom_solimp + mjNIMP * b, code->geom_solimp + mjNIMP * a, mjNIMP * sizeof(mjtNum));
+        if (k < 2 && E->mode == WB_MODE_NATIVE_FIXED && !E->solref_given) {
+            m->geom_solref[mjNREF * b] = -E->kp0 * E->norm[k];
+            m->geom_solref[mjNREF * b + 1] = -E->kd0 * E->norm[k];
+        }
+    }
+}
+
+/* A from_file mode: E, built in code, is rebuilt from its own model file
+ * (MJCF, or URDF) written to a temporary file and compiled by mj_loadXML
+ * from that path -- the loader a user runs on `walkbench export`'s file;
+ * what a URDF cannot say is then set as the in-code model has it. */
 static int load_from_file(void *arg, wb_error *err)
 {
     mja_eng *E = arg;
-    const int tilted = E->tilted;
-    char *xml = mjcf_of(E, tilted);
-    if (!xml) return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", E->name);
+    const int urdf = E->format == WB_FORMAT_URDF;
+    char *text = NULL;
+    if (urdf) {
+        const int rc = urdf_of(E, E->tilted, &text, err);
+        if (rc != WB_OK) return rc;
+    } else if (!(text = mjcf_of(E, E->tilted))) {
+        return wb_fail(err, WB_ERR_NOMEM, "%s: out of memory", E->name);
+    }
     char path[4096];
-    const int rc = wb_write_temp(xml, "walkbench-XXXXXX.xml", path, sizeof path, err);
-    free(xml);
+    const int rc = wb_write_temp(text, urdf ? "walkbench-XXXXXX.urdf" : "walkbench-XXXXXX.xml", path, sizeof path,
+                                 err);
+    free(text);
     if (rc != WB_OK) return rc;
     char msg[1000] = "";
     mjModel *m = mj_loadXML(path, NULL, msg, sizeof msg);
     remove(path);
     if (!m) return wb_fail(err, WB_ERR_SOLVER, "%s: mj_loadXML cannot load its own file: %s", E->name, msg);
-    mj_deleteModel(E->m);
+    mjModel *code = E->m;
+    const mja_eng C = *E; /* the in-code model's ids */
     E->m = m;
-    return adopt_model(E, &E->o, err);
+    int arc = adopt_model(E, &E->o, err);
+    if (arc == WB_OK && urdf) set_what_urdf_cannot(E, code, &C);
+    mj_deleteModel(code);
+    return arc;
 }
 
 /* Every MuJoCo mode's create: the mode is self's. */
@@ -620,6 +729,8 @@ static int mja_create(const wb_engine_ops *self, const wb_desc *d, const wb_para
     b.xml = xml;
     E->o = b.o;
     E->tilted = (int)param(self, prm, "inertia", 0);
+    E->format = self->from_file ? self->from_file - 1 : WB_FORMAT_MJCF;
+    E->solref_given = !isnan(s0);
     int rc = mja_guarded(name, build_model, &b, err);
     free(xml);
     if (rc == WB_OK && self->from_file) rc = mja_guarded(name, load_from_file, E, err);
@@ -663,15 +774,17 @@ static void read_native(const mja_eng *E, const mjData *d, const double *q, cons
             /* the geometry the law would see: the deepest contact, and the
              * velocity of the foot's material point at its deepest point,
              * dist/2 along the normal from the contact's position (MuJoCo
-             * puts it midway between the surfaces) */
+             * puts it midway between the surfaces).  n: the normal out of
+             * the ground, towards the foot (MuJoCo's frame points from
+             * geom1 to geom2: a plane is geom1, a box ground geom2) */
             deepest[i] = depth;
-            const double p[3] = {con->pos[0] + 0.5 * con->dist * con->frame[0],
-                                 con->pos[1] + 0.5 * con->dist * con->frame[1],
-                                 con->pos[2] + 0.5 * con->dist * con->frame[2]};
+            const double n[3] = {sign * con->frame[0], sign * con->frame[1], sign * con->frame[2]};
+            const double p[3] = {con->pos[0] + 0.5 * con->dist * n[0], con->pos[1] + 0.5 * con->dist * n[1],
+                                 con->pos[2] + 0.5 * con->dist * n[2]};
             double v[3];
             point_velocity(E, d, i, p, qd, v);
             out[i].delta = depth;
-            out[i].delta_dot = -(v[0] * con->frame[0] + v[1] * con->frame[1] + v[2] * con->frame[2]);
+            out[i].delta_dot = -(v[0] * n[0] + v[1] * n[1] + v[2] * n[2]);
             out[i].vt = v[0];
         }
     }
@@ -763,8 +876,8 @@ static void read_state(const mja_call *c)
     faulted(c->cE, WB_CALL_STATE);
     const mjData *d = c->cE->data;
     *c->t = d->time;
-    memcpy(c->q, d->qpos, MJA_NV * sizeof c->q[0]);
-    memcpy(c->qd, d->qvel, MJA_NV * sizeof c->qd[0]);
+    to_paper(c->cE, d->qpos, c->q);
+    to_paper(c->cE, d->qvel, c->qd);
 }
 
 static int mja_state(const void *content, double *t, double q[4], double qd[4], wb_error *err)
@@ -853,9 +966,22 @@ static void read_mass_matrix(const mja_call *c)
     mj_crb(E->m, E->probe);
     mjtNum full[MJA_NV * MJA_NV];
     mj_fullM(E->m, full, E->probe->qM);
+    /* in the paper's rates: M = T' M_mujoco T, qvel = T qd (to_raw) */
+    double T[MJA_NV][MJA_NV] = {{0}};
+    for (int k = 0; k < MJA_NV; ++k) {
+        double unit[MJA_NV] = {0}, col[MJA_NV];
+        unit[k] = 1;
+        to_raw(E, unit, col);
+        for (int r = 0; r < MJA_NV; ++r) T[r][k] = col[r];
+    }
     for (int r = 0; r < MJA_NV; ++r)
-        for (int k = 0; k < MJA_NV; ++k) c->M[r][k] = full[r * MJA_NV + k];
-    if (!(E->d.M > 0)) { /* as mja_walker_xml builds the hip */
+        for (int k = 0; k < MJA_NV; ++k) {
+            double sum = 0;
+            for (int a = 0; a < MJA_NV; ++a)
+                for (int b = 0; b < MJA_NV; ++b) sum += T[a][r] * full[a * MJA_NV + b] * T[b][k];
+            c->M[r][k] = sum;
+        }
+    if (E->hip_floor) { /* as mja_walker_xml builds the hip */
         c->M[0][0] -= MJA_HIP_MASS_FLOOR;
         c->M[1][1] -= MJA_HIP_MASS_FLOOR;
     }
@@ -905,11 +1031,11 @@ static void put_state(const mja_call *c)
         const mjtNum t = md->time;
         mj_resetData(E->m, md);
         md->time = t;
-        memcpy(md->qpos, c->q_set, MJA_NV * sizeof md->qpos[0]);
-        memcpy(md->qvel, c->qd_set, MJA_NV * sizeof md->qvel[0]);
+        to_raw(E, c->q_set, md->qpos);
+        to_raw(E, c->qd_set, md->qvel);
     }
-    memcpy(E->q0, c->q_set, sizeof E->q0);
-    memcpy(E->qd0, c->qd_set, sizeof E->qd0);
+    memcpy(E->q0, E->data->qpos, sizeof E->q0);
+    memcpy(E->qd0, E->data->qvel, sizeof E->qd0);
     memset(E->applied, 0, sizeof E->applied);
     memset(E->unloaded, 0, sizeof E->unloaded);
     for (int k = 0; k < mjNWARNING; ++k) E->warnings[k] = E->data->warning[k].number;
@@ -1005,6 +1131,11 @@ const wb_engine_ops wb_engine_mujoco_default = {
 /* Built from their own MJCF by mj_loadXML (from_file): the same model as
  * their twins' to the bit (the file's numbers are written with 17
  * digits), so the same runs. */
+/* The relative differences of step length and period from the twins that
+ * the URDF modes are held to (conformance suite): measured, and their
+ * cause, in docs/export.md. */
+#define MJA_URDF_FORCED_TOL 1e-9
+#define MJA_URDF_CONTACT_TOL 1e-6
 #define MJA_FILE(TWIN) .from_file = 1 + WB_FORMAT_MJCF, .code_twin = &TWIN, .twin_tol = 0
 const wb_engine_ops wb_engine_mujoco_mjcf_forced = {
     MJA_MODE("mujoco-mjcf-forced", WB_MODE_FORCED, 0, mja_forced_file_params), MJA_FILE(wb_engine_mujoco_forced),
@@ -1013,6 +1144,27 @@ const wb_engine_ops wb_engine_mujoco_mjcf_native_fixed = {
     MJA_MODE("mujoco-mjcf-native-fixed", WB_MODE_NATIVE_FIXED, MJA_CONTACT, mja_fixed_file_params),
     MJA_FILE(wb_engine_mujoco_native_fixed),
     .summary = "mujoco-native-fixed loaded by mj_loadXML from its exported MJCF (solref in the file)",
+    .forces_at_start = mja_forces_at_start};
+/* Built from the walker's URDF (core/src/model_file.c) by mj_loadXML,
+ * which compiles URDF: leg 1 on MuJoCo's reading of the planar joint,
+ * leg 2 hinged on it, no hip body (so no 1e-9 kg hip), a box for the
+ * ground; what URDF cannot say (the options, the contact) set in code as
+ * the twin has it.  Not the same model, so not the same bits: the
+ * tolerance is what the conformance suite holds them to. */
+#define MJA_URDF(TWIN, TOL) .from_file = 1 + WB_FORMAT_URDF, .code_twin = &TWIN, .twin_tol = TOL
+const wb_engine_ops wb_engine_mujoco_urdf_forced = {
+    MJA_MODE("mujoco-urdf-forced", WB_MODE_FORCED, 0, mja_forced_file_params),
+    MJA_URDF(wb_engine_mujoco_forced, MJA_URDF_FORCED_TOL),
+    .summary = "mujoco-forced loaded by mj_loadXML from the walker's URDF (timestep, gravity set in code)"};
+const wb_engine_ops wb_engine_mujoco_urdf_native_fixed = {
+    MJA_MODE("mujoco-urdf-native-fixed", WB_MODE_NATIVE_FIXED, MJA_CONTACT, mja_fixed_file_params),
+    MJA_URDF(wb_engine_mujoco_native_fixed, MJA_URDF_CONTACT_TOL),
+    .summary = "mujoco-native-fixed loaded by mj_loadXML from the walker's URDF (the contact set in code)",
+    .forces_at_start = mja_forces_at_start};
+const wb_engine_ops wb_engine_mujoco_urdf_default = {
+    MJA_MODE("mujoco-urdf-default", WB_MODE_DEFAULT, MJA_CONTACT, mja_default_file_params),
+    MJA_URDF(wb_engine_mujoco_default, MJA_URDF_CONTACT_TOL),
+    .summary = "mujoco-default loaded by mj_loadXML from the walker's URDF (friction, cone set in code)",
     .forces_at_start = mja_forces_at_start};
 const wb_engine_ops wb_engine_mujoco_mjcf_default = {
     MJA_MODE("mujoco-mjcf-default", WB_MODE_DEFAULT, MJA_CONTACT, mja_default_file_params),

@@ -55,6 +55,10 @@ extern const wb_engine_ops wb_engine_mujoco_default;
 extern const wb_engine_ops wb_engine_mujoco_mjcf_forced;
 extern const wb_engine_ops wb_engine_mujoco_mjcf_native_fixed;
 extern const wb_engine_ops wb_engine_mujoco_mjcf_default;
+/* Built from the walker's URDF by mj_loadXML (from_file). */
+extern const wb_engine_ops wb_engine_mujoco_urdf_forced;
+extern const wb_engine_ops wb_engine_mujoco_urdf_native_fixed;
+extern const wb_engine_ops wb_engine_mujoco_urdf_default;
 
 #ifdef __cplusplus
 }

@@ -55,6 +55,10 @@ typedef struct mja_eng {
     int fault;               /* 1 + the wb_engine_call that fails from now on (0: none) */
     mja_build o;             /* what its MJCF was written with (the model file's too) */
     int tilted;              /* a from_file mode's `inertia` (1: tilted, wb_model_opts) */
+    int relative;            /* qpos[3] is theta2 - theta1 (compiled from URDF: to_paper) */
+    int hip_floor;           /* the model has the hip of MJA_HIP_MASS_FLOOR */
+    int format;              /* a from_file mode's wb_model_format (else MJCF) */
+    int solref_given;        /* native-fixed's solref0, solref1 given as is (not from kp, kd) */
 } mja_eng;
 
 /* ---- the model (mujoco_model.c) ---------------------------------------------- */
