@@ -591,6 +591,14 @@ static void urdf_note(const mja_eng *E, char *buf, size_t len)
     const mjModel *m = E->m;
     const int g = E->foot_geom[0];
     const mjtNum *sr = m->geom_solref + mjNREF * g, *si = m->geom_solimp + mjNIMP * g;
+    char solref[400];
+    if (E->mode == WB_MODE_NATIVE_FIXED && !E->solref_given)
+        snprintf(solref, sizeof solref,
+                 "(-kp A, -kd A) with kp = %.17g N/m, kd = %.17g N s/m and A the loaded model's normalisation of "
+                 "the contact row (docs/export.md: from N/m to solref; %.17g 1/kg in walkbench's MJCF)",
+                 E->kp0, E->kd0, E->norm[0]);
+    else
+        snprintf(solref, sizeof solref, "(%.17g, %.17g)", sr[0], sr[1]);
     if (E->mode == WB_MODE_FORCED)
         snprintf(buf, len,
                  "MuJoCo compiles this URDF (mj_loadXML); set in code: m->opt.timestep, m->opt.gravity as above, "
@@ -601,14 +609,10 @@ static void urdf_note(const mja_eng *E, char *buf, size_t len)
                  "MuJoCo compiles this URDF (mj_loadXML) with its default contact; set in code as %s sets it: "
                  "m->opt.timestep, gravity as above, cone %s, noslip_iterations %d, impratio %.17g; each foot "
                  "geom priority %d, condim %d, friction (%.17g, %.17g, %.17g), solimp (%.17g, %.17g, %.17g, %.17g, "
-                 "%.17g), solref (%.17g, %.17g)%s; the ground's friction (%.17g, %.17g, %.17g)",
+                 "%.17g), solref %s; the ground's friction (%.17g, %.17g, %.17g)",
                  E->name, E->o.elliptic ? "elliptic" : "pyramidal", E->o.noslip, E->o.impratio, m->geom_priority[g],
                  m->geom_condim[g], m->geom_friction[3 * g], m->geom_friction[3 * g + 1],
-                 m->geom_friction[3 * g + 2], si[0], si[1], si[2], si[3], si[4], sr[0], sr[1],
-                 E->mode == WB_MODE_NATIVE_FIXED && !E->solref_given
-                     ? " -- that is (-kp A, -kd A) with A this model's normalisation of the contact row, "
-                       "which the URDF's model has its own of (docs/export.md: from N/m to solref)"
-                     : "",
+                 m->geom_friction[3 * g + 2], si[0], si[1], si[2], si[3], si[4], solref,
                  m->geom_friction[3 * E->ground_geom], m->geom_friction[3 * E->ground_geom + 1],
                  m->geom_friction[3 * E->ground_geom + 2]);
 }
