@@ -405,6 +405,76 @@ static void dart_contact_in_the_files(void **state)
     wb_engine_destroy(&f);
 }
 
+#if WB_TEST_WITH_ODE
+#include "ode/ode_engine.h"
+#include "walkbench/adapter.h"
+#include "walkbench/fields.h"
+
+/* ode-native-fixed's walker for Gazebo classic (ODE inside): its SDF holds
+ * on each foot the very <surface> of its Gazebo snippet (the same code),
+ * libsdformat reads it with no warning, and the first <max_step_size>,
+ * <kp>, <kd>, <min_depth>, <max_vel> of the file (the walker's model comes
+ * before the ground's) are the mode's own numbers, exactly; its URDF's Gazebo tags carry the same
+ * kp and kd, and urdfdom reads it. */
+static void ode_files_for_gazebo(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const wb_engine_ops *ops = &wb_engine_ode_native_fixed;
+    wb_engine e = create_engine(&d, ops, 0, NULL, 0);
+    wb_snippet sn[8];
+    const int n = wb_engine_snippets(&e, sn, 8);
+    const wb_snippet *kpkd = NULL;
+    for (int i = 0; i < n; ++i)
+        if (strstr(sn[i].title, "kp/kd")) kpkd = &sn[i];
+    assert_non_null(kpkd);
+    const char *end = strstr(kpkd->text, "</surface>\n");
+    assert_non_null(end);
+    char surface[1024];
+    snprintf(surface, sizeof surface, "%.*s", (int)(end - kpkd->text + strlen("</surface>")), kpkd->text);
+    wb_model_opts o = {.format = WB_FORMAT_SDF, .tilted_inertia = 0};
+    char *t = NULL;
+    wb_error err = {{0}};
+    assert_int_equal(wb_engine_model_file(&e, &o, &t, &err), WB_OK);
+    assert_non_null(strstr(t, surface));
+    char ground_kp[64];
+    snprintf(ground_kp, sizeof ground_kp, "<kp>%s</kp>", wb_number_text(1e15));
+    assert_non_null(strstr(t, ground_kp)); /* the ground's, as the snippet's comment says */
+    wb_probe_link l[8];
+    int nl;
+    char diag[512];
+    const int problems = wb_probe_sdformat(t, diag, sizeof diag, l, 8, &nl);
+    if (problems) print_message("%s\n", diag);
+    assert_int_equal(problems, 0);
+    /* the mode's numbers: its kp/kd snippet read back (kp and kd are
+     * derived at create when not given) */
+    wb_params want;
+    assert_int_equal(wb_params_resolve(ops, &d, &want, &err), WB_OK);
+    assert_int_equal(wb_snippet_read(ops, kpkd, &want, &err), WB_OK);
+    const char *const keys[] = {"dt", "kp", "kd", "min_depth", "max_vel"};
+    const char *const tags[] = {"<max_step_size>", "<kp>", "<kd>", "<min_depth>", "<max_vel>"};
+    for (int k = 0; k < 5; ++k) {
+        const int at = wb_param_index(ops, keys[k]);
+        assert_true(at >= 0);
+        double v = NAN;
+        assert_int_equal(wb_text_number_after(t, tags[k], &v), 0);
+        print_message("%s: %.17g first in the SDF, %.17g the mode's\n", keys[k], v, want.v[at]);
+        assert_true(v == want.v[at]);
+    }
+    free(t);
+    o.format = WB_FORMAT_URDF;
+    assert_int_equal(wb_engine_model_file(&e, &o, &t, &err), WB_OK);
+    assert_non_null(strstr(t, "<gazebo reference=\"leg1\">"));
+    assert_non_null(strstr(t, "<gazebo reference=\"ground\">"));
+    int p, h;
+    assert_int_equal(wb_probe_urdfdom(t, l, 8, &nl, &p, &h), 0);
+    free(t);
+    o.format = WB_FORMAT_MJCF;
+    assert_int_equal(wb_engine_model_file(&e, &o, &t, &err), WB_ERR_UNSUPPORTED);
+    wb_engine_destroy(&e);
+}
+#endif
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -416,6 +486,9 @@ int main(void)
         cmocka_unit_test(loaded_modes_clean_up),
         cmocka_unit_test(dart_contact_in_the_files),
         cmocka_unit_test(loaded_modes_against_code),
+#if WB_TEST_WITH_ODE
+        cmocka_unit_test(ode_files_for_gazebo),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

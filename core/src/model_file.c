@@ -114,7 +114,7 @@ static void header(wb_text *t, const wb_desc *d, const wb_model_contact *c, cons
                        "    leg2_hinge = theta2 (absolute"
                        " angles: exactly the paper's q), every link being written at q = 0\n");
     if (c && c->dt > 0)
-        wb_text_add(t, "  - time step: " N " s (the mode's)%s\n", c->dt, urdf ? "" : ", <max_step_size> below");
+        wb_text_add(t, "  - time step: " N " s (the mode's)%s\n", c->dt, urdf ? "" : ", the physics' max_step_size below");
     else if (urdf)
         wb_text_add(t, "  - time step: the mode's own (adaptive)\n");
     if (c && c->note) wb_text_add(t, "  - contact: %s\n", c->note);
@@ -249,9 +249,13 @@ int wb_model_urdf(const wb_desc *d, const wb_model_opts *o, const wb_model_conta
                             "  <joint name=\"hip\" type=\"continuous\"><parent link=\"leg1\"/><child link=\"leg2\"/>\n"
                             "    <origin xyz=\"0 0 0\"/><axis xyz=\"0 0 1\"/></joint>\n");
     }
-    if (c && c->urdf_gazebo)
+    if (c && c->urdf_gazebo) {
+        wb_text_add(&t, "\n  <!-- Gazebo's URDF extension: each foot's contact (its leg's collisions) -->");
         for (int i = 0; i < 2; ++i)
             wb_text_add(&t, "\n  <gazebo reference=\"leg%d\">\n%s\n  </gazebo>\n", i + 1, c->urdf_gazebo);
+    }
+    if (c && c->urdf_gazebo_ground)
+        wb_text_add(&t, "\n  <gazebo reference=\"ground\">\n%s\n  </gazebo>\n", c->urdf_gazebo_ground);
     wb_text_add(&t, "</robot>\n");
     return take(&t, text, err);
 }
@@ -266,10 +270,11 @@ static void sdf_inertial(wb_text *t, double m, double below, const double I[3], 
                 neg(below), tilted ? QUARTER_TURN : 0.0, m, I[0], I[1], I[2]);
 }
 
-static void sdf_surface(wb_text *t, const wb_desc *d, const wb_model_contact *c)
+static void sdf_surface(wb_text *t, const wb_desc *d, const wb_model_contact *c, int ground)
 {
-    if (c && c->sdf_surface) {
-        wb_text_add(t, "        %s\n", c->sdf_surface);
+    const char *given = !c ? NULL : ground && c->sdf_ground_surface ? c->sdf_ground_surface : c->sdf_surface;
+    if (given) {
+        wb_text_add(t, "        %s\n", given);
         return;
     }
     wb_text_add(t, "        <!-- friction: [contact] mud, the law's kinetic coefficient (SDF's Coulomb\n"
@@ -303,29 +308,18 @@ int wb_model_sdf(const wb_desc *d, const wb_model_opts *o, const wb_model_contac
     if (c && c->dt > 0)
         wb_text_add(&t, "<!-- the mode's fixed step --><max_step_size>" N "</max_step_size>", c->dt);
     wb_text_add(&t, "</physics>\n\n");
-    wb_text_add(&t, "    <!-- the ramp: a static box whose top face is Y = 0 -->\n"
-                    "    <model name=\"ground\"><static>true</static>\n"
-                    "      <link name=\"ground\"><collision name=\"ground\"><pose>0 " N " 0 0 0 0</pose>"
-                    "<geometry><box><size>" N " " N " " N "</size></box></geometry>\n",
-                -GROUND_DEPTH / 2, GROUND_SIZE, GROUND_DEPTH, GROUND_SIZE);
-    sdf_surface(&t, d, c);
-    wb_text_add(&t, "      </collision></link>\n    </model>\n\n");
     wb_text_add(&t, "    <!-- the walker at q = 0: every link's frame at the hip, every joint's axis in it -->\n"
                     "    <model name=\"walker\">\n");
     wb_text_add(&t, "    <!-- the carriage of the hip's X (negligible mass, see the top) -->\n"
                     "    <link name=\"slider_x\">\n");
     sdf_inertial(&t, WB_MODEL_DUMMY_MASS, 0.0, tiny, 0);
     wb_text_add(&t, "    </link>\n");
-    if (d->M > 0) {
-        const double pt[3] = {WB_MODEL_DUMMY_MASS, WB_MODEL_DUMMY_MASS, WB_MODEL_DUMMY_MASS};
-        wb_text_add(&t, "    <!-- the hip: [model] M, a point mass (moments negligible: it does not turn) -->\n"
-                        "    <link name=\"hip\">\n");
-        sdf_inertial(&t, d->M, 0.0, pt, 0);
-    } else {
-        wb_text_add(&t, "    <!-- the hip ([model] M = 0: negligible mass, see the top) -->\n"
-                        "    <link name=\"hip\">\n");
-        sdf_inertial(&t, WB_MODEL_DUMMY_MASS, 0.0, tiny, 0);
-    }
+    if (d->M > 0)
+        wb_text_add(&t, "    <!-- the hip: [model] M, a point mass (moments negligible: it does not turn) -->\n");
+    else
+        wb_text_add(&t, "    <!-- the hip ([model] M = 0: negligible mass, see the top) -->\n");
+    wb_text_add(&t, "    <link name=\"hip\">\n");
+    sdf_inertial(&t, d->M > 0 ? d->M : WB_MODEL_DUMMY_MASS, 0.0, tiny, 0);
     wb_text_add(&t, "    </link>\n");
     for (int i = 0; i < 2; ++i) {
         const leg_inertial li = inertial_of(d, i, 0);
@@ -338,7 +332,7 @@ int wb_model_sdf(const wb_desc *d, const wb_model_opts *o, const wb_model_contac
         wb_text_add(&t, "      <collision name=\"foot%d\"><pose>0 " N " 0 0 0 0</pose>", i + 1, -foot_below_hip(d, i));
         sdf_foot_geometry(&t, d, i);
         wb_text_add(&t, "\n");
-        sdf_surface(&t, d, c);
+        sdf_surface(&t, d, c, 0);
         wb_text_add(&t, "      </collision>\n    </link>\n");
     }
     wb_text_add(&t, "    <!-- q = (x0, y0, theta1, theta2): two sliders carry the hip, each leg turns about Z "
@@ -347,6 +341,14 @@ int wb_model_sdf(const wb_desc *d, const wb_model_opts *o, const wb_model_contac
     sdf_joint(&t, "hip_y", "prismatic", "slider_x", "hip", "0 1 0");
     sdf_joint(&t, "leg1_hinge", "revolute", "hip", "leg1", "0 0 1");
     sdf_joint(&t, "leg2_hinge", "revolute", "hip", "leg2", "0 0 1");
-    wb_text_add(&t, "    </model>\n  </world>\n</sdf>\n");
+    wb_text_add(&t, "    </model>\n\n");
+    wb_text_add(&t, "    <!-- the ramp: a static box whose top face is Y = 0 -->\n"
+                    "    <model name=\"ground\"><static>true</static>\n"
+                    "      <link name=\"ground\"><collision name=\"ground\"><pose>0 " N " 0 0 0 0</pose>"
+                    "<geometry><box><size>" N " " N " " N "</size></box></geometry>\n",
+                -GROUND_DEPTH / 2, GROUND_SIZE, GROUND_DEPTH, GROUND_SIZE);
+    sdf_surface(&t, d, c, 1);
+    wb_text_add(&t, "      </collision></link>\n    </model>\n");
+    wb_text_add(&t, "  </world>\n</sdf>\n");
     return take(&t, text, err);
 }

@@ -671,7 +671,8 @@ ODE_ENGINE(wb_engine_ode_native, "ode-native", WB_MODE_NATIVE, WB_ENGINE_NATIVE_
            "ODE's soft contact, ERP/CFM re-derived from the law each step", .forces_at_start = ode_forces_at_start);
 ODE_ENGINE(wb_engine_ode_native_fixed, "ode-native-fixed", WB_MODE_NATIVE_FIXED, WB_ENGINE_NATIVE_FORCE,
            ode_fixed_params, "ODE's soft contact, ERP/CFM fixed once (default: at the static penetration)",
-           .forces_at_start = ode_forces_at_start, .snippets = ode_snippets, .snippet_read = ode_snippet_read);
+           .forces_at_start = ode_forces_at_start, .snippets = ode_snippets, .snippet_read = ode_snippet_read,
+           .model_file = ode_model_file);
 ODE_ENGINE(wb_engine_ode_implicit, "ode-implicit", WB_MODE_IMPLICIT, WB_ENGINE_NATIVE_FORCE, ode_implicit_params,
            "the paper's law linearized into ODE's contact rows, solved with the dynamics",
            .forces_at_start = ode_forces_at_start);

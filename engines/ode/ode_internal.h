@@ -95,5 +95,8 @@ void ode_implicit_readback(ode_eng *E);
  * hooks of ode-native-fixed. */
 int ode_snippets(const void *content, wb_snippet *out, int max);
 int ode_snippet_read(const wb_engine_ops *self, const wb_snippet *sn, wb_params *p, wb_error *err);
+/* ode-native-fixed's walker as URDF and SDF for Gazebo classic
+ * (ode_snippets.c: the snippet's surface, reused). */
+int ode_model_file(const void *content, const wb_model_opts *o, char **text, wb_error *err);
 
 #endif

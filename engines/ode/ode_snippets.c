@@ -18,6 +18,7 @@
 
 #include "ode_internal.h"
 #include "walkbench/fields.h"
+#include "walkbench/model_file.h"
 
 /* An SDF <surface> whose <contact><ode> holds the elements ode (each line
  * indented by 6), then rest (nullable) inside <surface>, after a comment. */
@@ -26,6 +27,33 @@ static void sdf_surface(char *buf, size_t len, const char *comment, const char *
     snprintf(buf, len, "<!-- %s -->\n<surface>\n  <contact>\n    <ode>\n%s    </ode>\n  </contact>\n%s</surface>\n",
              comment, ode, rest ? rest : "");
 }
+
+/* Gazebo classic's <surface> of a foot's <collision> (kp/kd at the
+ * step, ODE's surface layer and cap, friction mud) and of the ground
+ * (the comment says why its numbers): the snippet's and the model files'. */
+static void gazebo_foot_surface(const ode_eng *E, char *buf, size_t len)
+{
+    const char *(*num)(double) = wb_number_text;
+    char comment[128], ode[256], rest[128];
+    snprintf(comment, sizeof comment, "<physics type=\"ode\"><max_step_size>%s</max_step_size>: the foot's "
+             "collision", num(E->dt));
+    snprintf(ode, sizeof ode, "      <kp>%s</kp>\n      <kd>%s</kd>\n      <max_vel>%s</max_vel>\n"
+             "      <min_depth>%s</min_depth>\n", num(E->kp0), num(E->kd0), num(E->max_vel), num(E->min_depth));
+    snprintf(rest, sizeof rest, "  <friction><ode><mu>%s</mu><mu2>%s</mu2></ode></friction>\n",
+             num(E->d.contact.mud), num(E->d.contact.mud));
+    sdf_surface(buf, len, comment, ode, rest);
+}
+
+#define GROUND_KP 1e15
+#define GROUND_KD 0.0
+#define GROUND_MAX_VEL 100.0
+
+static const char GAZEBO_NOTE[] =
+    "Gazebo classic's ODEPhysics::Collide makes soft_erp and soft_cfm from kp and kd at "
+    "max_step_size, the surfaces' kp in series and kd added: hence the ground's kp 1e15, kd 0 "
+    "(defaults 1e12, 1). A contact's max_vel and min_depth are the smaller of the two "
+    "surfaces' (SDF defaults 0.01 m/s, 0), cut to the world's <contact_max_correcting_vel> "
+    "(100) and <contact_surface_layer> (0.001 m): hence the ground's.";
 
 int ode_snippets(const void *content, wb_snippet *out, int max)
 {
@@ -61,25 +89,13 @@ int ode_snippets(const void *content, wb_snippet *out, int max)
     }
     if ((sn = wb_snippet_next(out, &n, max, "xml"))) {
         snprintf(sn->title, sizeof sn->title, "Gazebo classic (ODE): SDF <surface> of the foot's <collision>, kp/kd");
-        char comment[128], ode[256], rest[128];
-        snprintf(comment, sizeof comment, "<physics type=\"ode\"><max_step_size>%s</max_step_size>: the foot's "
-                 "collision", num(dt));
-        snprintf(ode, sizeof ode, "      <kp>%s</kp>\n      <kd>%s</kd>\n      <max_vel>%s</max_vel>\n"
-                 "      <min_depth>%s</min_depth>\n", num(kp), num(kd), num(mv), num(md));
-        snprintf(rest, sizeof rest, "  <friction><ode><mu>%s</mu><mu2>%s</mu2></ode></friction>\n", num(mu),
-                 num(mu));
-        sdf_surface(sn->text, sizeof sn->text, comment, ode, rest);
+        gazebo_foot_surface(E, sn->text, sizeof sn->text);
         const size_t at = strlen(sn->text);
         snprintf(sn->text + at, sizeof sn->text - at,
-                 "<!-- the ground's <surface><contact><ode>: <kp>1e15</kp> <kd>0</kd> <max_vel>100</max_vel> "
+                 "<!-- the ground's <surface><contact><ode>: <kp>%s</kp> <kd>%s</kd> <max_vel>%s</max_vel> "
                  "<min_depth>%s</min_depth> -->\n",
-                 num(md));
-        snprintf(sn->note, sizeof sn->note,
-                 "Gazebo classic's ODEPhysics::Collide makes soft_erp and soft_cfm from kp and kd at "
-                 "max_step_size, the surfaces' kp in series and kd added: hence the ground's kp 1e15, kd 0 "
-                 "(defaults 1e12, 1). A contact's max_vel and min_depth are the smaller of the two "
-                 "surfaces' (SDF defaults 0.01 m/s, 0), cut to the world's <contact_max_correcting_vel> "
-                 "(100) and <contact_surface_layer> (0.001 m): hence the ground's.");
+                 num(GROUND_KP), num(GROUND_KD), num(GROUND_MAX_VEL), num(md));
+        snprintf(sn->note, sizeof sn->note, "%s", GAZEBO_NOTE);
     }
     if ((sn = wb_snippet_next(out, &n, max, "xml"))) {
         snprintf(sn->title, sizeof sn->title, "SDF <surface> with soft_erp/soft_cfm");
@@ -132,4 +148,46 @@ int ode_snippet_read(const wb_engine_ops *self, const wb_snippet *sn, wb_params 
     wb_param_put(self, p, "min_depth", v[3]);
     wb_param_put(self, p, "max_vel", v[4]);
     return WB_OK;
+}
+
+/* ode-native-fixed's walker for Gazebo classic (ODE inside): the SDF with
+ * the snippet's <surface> on each foot and the ground's on the ground; the
+ * URDF with the same numbers as Gazebo's URDF extension tags. */
+int ode_model_file(const void *content, const wb_model_opts *o, char **text, wb_error *err)
+{
+    const ode_eng *E = content;
+    *text = NULL;
+    if (o->format == WB_FORMAT_MJCF)
+        return wb_fail(err, WB_ERR_UNSUPPORTED,
+                       "ode-native-fixed: no MJCF: ODE reads no model file, and MJCF is MuJoCo's; the URDF and "
+                       "SDF are for Gazebo classic, whose ODE contact they say");
+    const char *(*num)(double) = wb_number_text;
+    char foot[1024], ground[512], gz_foot[256], gz_ground[256], note[640];
+    gazebo_foot_surface(E, foot, sizeof foot);
+    char ode[256];
+    snprintf(ode, sizeof ode, "      <kp>%s</kp>\n      <kd>%s</kd>\n      <max_vel>%s</max_vel>\n"
+             "      <min_depth>%s</min_depth>\n", num(GROUND_KP), num(GROUND_KD), num(GROUND_MAX_VEL),
+             num(E->min_depth));
+    char rest[128];
+    snprintf(rest, sizeof rest, "  <friction><ode><mu>%s</mu><mu2>%s</mu2></ode></friction>\n",
+             num(E->d.contact.mud), num(E->d.contact.mud));
+    sdf_surface(ground, sizeof ground, "the ground's collision", ode, rest);
+    snprintf(gz_foot, sizeof gz_foot,
+             "    <kp>%s</kp><kd>%s</kd><maxVel>%s</maxVel><minDepth>%s</minDepth><mu1>%s</mu1><mu2>%s</mu2>",
+             num(E->kp0), num(E->kd0), num(E->max_vel), num(E->min_depth), num(E->d.contact.mud),
+             num(E->d.contact.mud));
+    snprintf(gz_ground, sizeof gz_ground,
+             "    <kp>%s</kp><kd>%s</kd><maxVel>%s</maxVel><minDepth>%s</minDepth><mu1>%s</mu1><mu2>%s</mu2>",
+             num(GROUND_KP), num(GROUND_KD), num(GROUND_MAX_VEL), num(E->min_depth), num(E->d.contact.mud),
+             num(E->d.contact.mud));
+    snprintf(note, sizeof note,
+             "ODE's soft contact as Gazebo classic makes it: kp %s N/m and kd %s N s/m on each foot, a linear "
+             "spring-damper fixed once (not the law's Hertz contact; [contact] k, c give it), friction "
+             "[contact] mud. %s",
+             num(E->kp0), num(E->kd0), GAZEBO_NOTE);
+    wb_model_contact c = {.mode = "ode-native-fixed", .dt = E->dt, .sdf_surface = foot,
+                          .sdf_ground_surface = ground, .urdf_gazebo = gz_foot, .urdf_gazebo_ground = gz_ground,
+                          .note = note, .sdf_physics = "ode"};
+    return o->format == WB_FORMAT_URDF ? wb_model_urdf(&E->d, o, &c, text, err)
+                                       : wb_model_sdf(&E->d, o, &c, text, err);
 }

@@ -57,6 +57,10 @@ typedef struct wb_model_contact {
     const char *urdf_gazebo; /**< URDF: the elements inside each foot's
                                   <gazebo reference="legN"> (Gazebo's
                                   extension); NULL: none */
+    const char *sdf_ground_surface; /**< SDF: the ground's <surface>;
+                                         NULL: sdf_surface's rule */
+    const char *urdf_gazebo_ground; /**< URDF: inside <gazebo
+                                         reference="ground">; NULL: none */
     const char *note;        /**< what the file cannot say of the mode's
                                   contact, for the header comment */
     const char *sdf_physics; /**< SDF: <physics type="..."> ("ode",
