@@ -408,7 +408,6 @@ static void dart_contact_in_the_files(void **state)
 #if WB_TEST_WITH_ODE
 #include "ode/ode_engine.h"
 #include "walkbench/adapter.h"
-#include "walkbench/fields.h"
 
 /* ode-native-fixed's walker for Gazebo classic (ODE inside): its SDF holds
  * on each foot the very <surface> of its Gazebo snippet (the same code),
@@ -437,9 +436,8 @@ static void ode_files_for_gazebo(void **state)
     wb_error err = {{0}};
     assert_int_equal(wb_engine_model_file(&e, &o, &t, &err), WB_OK);
     assert_non_null(strstr(t, surface));
-    char ground_kp[64];
-    snprintf(ground_kp, sizeof ground_kp, "<kp>%s</kp>", wb_number_text(1e15));
-    assert_non_null(strstr(t, ground_kp)); /* the ground's, as the snippet's comment says */
+    assert_non_null(strstr(kpkd->text, "<kp>1e15</kp>"));
+    assert_non_null(strstr(t, "<kp>1e15</kp>")); /* the ground's, as the snippet's comment says */
     wb_probe_link l[8];
     int nl;
     char diag[512];

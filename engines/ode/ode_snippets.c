@@ -44,9 +44,10 @@ static void gazebo_foot_surface(const ode_eng *E, char *buf, size_t len)
     sdf_surface(buf, len, comment, ode, rest);
 }
 
-#define GROUND_KP 1e15
-#define GROUND_KD 0.0
-#define GROUND_MAX_VEL 100.0
+/* The ground's surface for Gazebo (GAZEBO_NOTE says why), as written. */
+#define GROUND_KP "1e15"
+#define GROUND_KD "0"
+#define GROUND_MAX_VEL "100"
 
 static const char GAZEBO_NOTE[] =
     "Gazebo classic's ODEPhysics::Collide makes soft_erp and soft_cfm from kp and kd at "
@@ -92,9 +93,9 @@ int ode_snippets(const void *content, wb_snippet *out, int max)
         gazebo_foot_surface(E, sn->text, sizeof sn->text);
         const size_t at = strlen(sn->text);
         snprintf(sn->text + at, sizeof sn->text - at,
-                 "<!-- the ground's <surface><contact><ode>: <kp>%s</kp> <kd>%s</kd> <max_vel>%s</max_vel> "
-                 "<min_depth>%s</min_depth> -->\n",
-                 num(GROUND_KP), num(GROUND_KD), num(GROUND_MAX_VEL), num(md));
+                 "<!-- the ground's <surface><contact><ode>: <kp>" GROUND_KP "</kp> <kd>" GROUND_KD "</kd> "
+                 "<max_vel>" GROUND_MAX_VEL "</max_vel> <min_depth>%s</min_depth> -->\n",
+                 num(md));
         snprintf(sn->note, sizeof sn->note, "%s", GAZEBO_NOTE);
     }
     if ((sn = wb_snippet_next(out, &n, max, "xml"))) {
@@ -165,9 +166,8 @@ int ode_model_file(const void *content, const wb_model_opts *o, char **text, wb_
     char foot[1024], ground[512], gz_foot[256], gz_ground[256], note[640];
     gazebo_foot_surface(E, foot, sizeof foot);
     char ode[256];
-    snprintf(ode, sizeof ode, "      <kp>%s</kp>\n      <kd>%s</kd>\n      <max_vel>%s</max_vel>\n"
-             "      <min_depth>%s</min_depth>\n", num(GROUND_KP), num(GROUND_KD), num(GROUND_MAX_VEL),
-             num(E->min_depth));
+    snprintf(ode, sizeof ode, "      <kp>" GROUND_KP "</kp>\n      <kd>" GROUND_KD "</kd>\n      <max_vel>"
+             GROUND_MAX_VEL "</max_vel>\n      <min_depth>%s</min_depth>\n", num(E->min_depth));
     char rest[128];
     snprintf(rest, sizeof rest, "  <friction><ode><mu>%s</mu><mu2>%s</mu2></ode></friction>\n",
              num(E->d.contact.mud), num(E->d.contact.mud));
@@ -177,9 +177,9 @@ int ode_model_file(const void *content, const wb_model_opts *o, char **text, wb_
              num(E->kp0), num(E->kd0), num(E->max_vel), num(E->min_depth), num(E->d.contact.mud),
              num(E->d.contact.mud));
     snprintf(gz_ground, sizeof gz_ground,
-             "    <kp>%s</kp><kd>%s</kd><maxVel>%s</maxVel><minDepth>%s</minDepth><mu1>%s</mu1><mu2>%s</mu2>",
-             num(GROUND_KP), num(GROUND_KD), num(GROUND_MAX_VEL), num(E->min_depth), num(E->d.contact.mud),
-             num(E->d.contact.mud));
+             "    <kp>" GROUND_KP "</kp><kd>" GROUND_KD "</kd><maxVel>" GROUND_MAX_VEL "</maxVel><minDepth>%s</minDepth>"
+             "<mu1>%s</mu1><mu2>%s</mu2>",
+             num(E->min_depth), num(E->d.contact.mud), num(E->d.contact.mud));
     snprintf(note, sizeof note,
              "ODE's soft contact as Gazebo classic makes it: kp %s N/m and kd %s N s/m on each foot, a linear "
              "spring-damper fixed once (not the law's Hertz contact; [contact] k, c give it), friction "
