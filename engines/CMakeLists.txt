@@ -122,6 +122,7 @@ if(WALKBENCH_WITH_DART)
   # the adapter includes DART's headers one by one.
   walkbench_engine(dart SOURCES dart/dart_engine.cpp
     OPS wb_engine_dart_forced wb_engine_dart_rigid wb_engine_dart_urdf_forced wb_engine_dart_sdf_forced
+        wb_engine_dart_urdf_rigid wb_engine_dart_sdf_rigid
     LIBS dart dart-utils dart-utils-urdf
     DEFINITIONS WB_DART_VERSION="${DART_VERSION}")
   if(WALKBENCH_SANITIZE)

@@ -367,6 +367,28 @@ static void loaded_modes_against_code(void **state)
         wb_result_free(&sdf);
         wb_result_free(&moved);
     }
+    /* the rigid twins on Table I (dart-rigid falls on Table II): the URDF's
+     * bit for bit -- its feet made after the skeleton joins the world, as
+     * dart-rigid's (made before, the order of DART's collision objects
+     * moved L, T by 2.3e-3, 6.0e-3) -- the SDF's within
+     * WB_DART_SDF_RIGID_TWIN_TOL, dart-rigid's own step-to-step spread */
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_result code = run_engine(&d, &wb_engine_dart_rigid, 0, 20.0, NULL, NULL);
+    wb_result urdf = run_engine(&d, &wb_engine_dart_urdf_rigid, 0, 20.0, NULL, NULL);
+    wb_result sdf = run_engine(&d, &wb_engine_dart_sdf_rigid, 0, 20.0, NULL, NULL);
+    assert_false(code.fell);
+    assert_false(sdf.fell);
+    const double L = code.summary.step_length, T = code.summary.step_period;
+    if (urdf.fell || urdf.diverged) print_message("dart-urdf-rigid: %s %s\n", urdf.fall_reason, urdf.diverge_reason);
+    print_message("Table I, rigid: URDF dL %.3g dT %.3g; SDF dL %.3g dT %.3g\n", rel_diff(urdf.summary.step_length, L),
+                  rel_diff(urdf.summary.step_period, T), rel_diff(sdf.summary.step_length, L),
+                  rel_diff(sdf.summary.step_period, T));
+    assert_true(urdf.summary.step_length == L && urdf.summary.step_period == T);
+    assert_true(rel_diff(sdf.summary.step_length, L) <= WB_DART_SDF_RIGID_TWIN_TOL);
+    assert_true(rel_diff(sdf.summary.step_period, T) <= WB_DART_SDF_RIGID_TWIN_TOL);
+    wb_result_free(&code);
+    wb_result_free(&urdf);
+    wb_result_free(&sdf);
 }
 
 /* The mode's contact is in each file: dart-rigid's friction mud in SDF's
@@ -473,8 +495,9 @@ static void ode_files_for_gazebo(void **state)
 }
 #endif
 
-int main(void)
+int main(int argc, char **argv)
 {
+    if (argc > 1) cmocka_set_test_filter(argv[1]);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(writers_refuse),
         cmocka_unit_test(sdformat_reads_the_sdf),

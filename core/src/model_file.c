@@ -11,7 +11,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "walkbench/geometry.h"
 #include "walkbench/model_file.h"
 
 #define N "%.17g"
@@ -74,13 +73,13 @@ static int foot_supported(const wb_desc *d, const char *format, wb_error *err)
     return WB_OK;
 }
 
-/* The foot centre below the hip [m], along the leg (geometry.h's
- * placement: its lowest point at l from the hip). */
+/* The foot centre below the hip [m], along the leg: geometry.h's
+ * placement (wb_foot_centre_local, which measures it from the centre of
+ * mass), its lowest point at l from the hip -- l - r for the sphere, as
+ * engines/dart's in-code foot, l - height/2 for the box. */
 static double foot_below_hip(const wb_desc *d, int i)
 {
-    double p[3];
-    wb_foot_centre_local(d, i, p);
-    return d->leg[i].c - p[1];
+    return d->leg[i].l - (d->foot.shape == WB_FOOT_BOX ? 0.5 * d->foot.height : d->leg[i].r);
 }
 
 /* The header comment: what the format cannot say, with the numbers. */

@@ -182,6 +182,11 @@ struct Engine {
     dart::dynamics::SkeletonPtr walker, ground;
     dart::dynamics::BodyNode *leg[2] = {nullptr, nullptr};
     const dart::dynamics::ShapeFrame *foot[2] = {nullptr, nullptr};
+    // a loaded rigid walker's feet, from its file: each one's shape and
+    // placement on its leg (its node is made anew in build(), after the
+    // skeleton joins the world, as the in-code foot's)
+    dart::dynamics::ShapePtr file_foot[2];
+    Eigen::Isometry3d file_foot_at[2] = {Eigen::Isometry3d::Identity(), Eigen::Isometry3d::Identity()};
     const dart::dynamics::ShapeFrame *floor = nullptr;
     std::shared_ptr<FootFilter> filter;
     bool loaded[2] = {false, false};
@@ -381,12 +386,20 @@ void build(Engine &E, int primitive)
     E.world->addSkeleton(E.walker);
     if (E.mode == WB_MODE_FORCED) return;
 
-    // dart-rigid: feet, ground, filter
+    // dart-rigid: feet (a loaded walker's from its file: their friction
+    // and restitution set here, which neither loader reads), ground, filter
     for (int i = 0; i < 2; ++i) {
         const wb_leg &L = d->leg[i];
-        auto sn = E.leg[i]->createShapeNodeWith<dart::dynamics::CollisionAspect, dart::dynamics::DynamicsAspect>(
-            std::make_shared<dart::dynamics::SphereShape>(L.r));
-        sn->setRelativeTranslation(Eigen::Vector3d(0, -(L.l - L.r), 0));
+        dart::dynamics::ShapeNode *sn;
+        if (E.file_foot[i]) {
+            sn = E.leg[i]->createShapeNodeWith<dart::dynamics::CollisionAspect, dart::dynamics::DynamicsAspect>(
+                E.file_foot[i]);
+            sn->setRelativeTransform(E.file_foot_at[i]);
+        } else {
+            sn = E.leg[i]->createShapeNodeWith<dart::dynamics::CollisionAspect, dart::dynamics::DynamicsAspect>(
+                std::make_shared<dart::dynamics::SphereShape>(L.r));
+            sn->setRelativeTranslation(Eigen::Vector3d(0, -(L.l - L.r), 0));
+        }
         sn->getDynamicsAspect()->setFrictionCoeff(d->contact.mud);
         sn->getDynamicsAspect()->setRestitutionCoeff(0.0);
         E.foot[i] = sn;
@@ -604,6 +617,18 @@ void load_walker(Engine &E, wb_model_format format, const char *path)
         find_coords(E, SDF_COORDS, path);
         wb_model_sdf_dummy_mass(&E.d, E.dummy);
     }
+    // rigid: each leg's one collision shape is its foot, kept as a shape
+    // and a placement; the nodes go before the skeleton joins a world (a
+    // node removed from a skeleton in a world leaves DART's collision group
+    // holding it: a later node at its address then collided as it)
+    if (E.mode != WB_MODE_FORCED)
+        for (int i = 0; i < 2; ++i) {
+            if (E.leg[i]->getNumShapeNodes() != 1 || !E.leg[i]->getShapeNode(0)->getCollisionAspect())
+                throw std::runtime_error(std::string("the skeleton loaded from ") + path +
+                                         " has not one collision shape, the foot, on leg" + std::to_string(i + 1));
+            E.file_foot[i] = E.leg[i]->getShapeNode(0)->getShape();
+            E.file_foot_at[i] = E.leg[i]->getShapeNode(0)->getRelativeTransform();
+        }
     for (std::size_t b = 0; b < E.walker->getNumBodyNodes(); ++b) E.walker->getBodyNode(b)->removeAllShapeNodes();
 }
 
@@ -614,7 +639,7 @@ int dart_file_create(const wb_engine_ops *self, const wb_desc *d, const wb_param
     const wb_model_format format = (wb_model_format)(self->from_file - 1);
     wb_model_opts o = {};
     o.format = format;
-    o.tilted_inertia = format == WB_FORMAT_URDF && (int)p->v[P_INERTIA] == 1;
+    o.tilted_inertia = format == WB_FORMAT_URDF && self->mode == WB_MODE_FORCED && (int)p->v[P_INERTIA] == 1;
     char *text = nullptr;
     int rc = write_model(self, d, p->v[P_DT], &o, &text, err);
     if (rc != WB_OK) return rc;
@@ -630,8 +655,10 @@ int dart_file_create(const wb_engine_ops *self, const wb_desc *d, const wb_param
         E->name = self->name;
         E->library = self->library;
         E->dt = p->v[P_DT];
+        const bool rigid = self->mode == WB_MODE_DEFAULT;
+        if (rigid) E->liftoff = p->v[P_LIFTOFF];
         load_walker(*E, format, file.path.c_str());
-        build(*E, 0);
+        build(*E, rigid ? (int)p->v[P_COLLISION] : 0);
         wb_roles r;
         const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
         wb_roles_init(&r, d, q0);
@@ -816,6 +843,16 @@ DART_ENGINE(wb_engine_dart_rigid, "dart-rigid", WB_MODE_DEFAULT, WB_ENGINE_PROCE
 DART_ENGINE_FROM(wb_engine_dart_urdf_forced, "dart-urdf-forced", WB_MODE_FORCED, 0u, urdf_forced_params, nullptr,
                  "dart-forced's walker from its own URDF (DartLoader: world, ground, planar, continuous)",
                  1 + WB_FORMAT_URDF, &wb_engine_dart_forced, WB_DART_URDF_TWIN_TOL, dart_file_create);
+DART_ENGINE_FROM(wb_engine_dart_urdf_rigid, "dart-urdf-rigid", WB_MODE_DEFAULT,
+                 WB_ENGINE_PROCESS_GLOBAL | WB_ENGINE_NATIVE_FORCE, rigid_params, dart_forces_at_start,
+                 "dart-rigid's walker and feet from its own URDF (DartLoader); friction mud and restitution 0 set "
+                 "in code (URDF has none), the ground dart-rigid's",
+                 1 + WB_FORMAT_URDF, &wb_engine_dart_rigid, WB_DART_URDF_TWIN_TOL, dart_file_create);
+DART_ENGINE_FROM(wb_engine_dart_sdf_rigid, "dart-sdf-rigid", WB_MODE_DEFAULT,
+                 WB_ENGINE_PROCESS_GLOBAL | WB_ENGINE_NATIVE_FORCE, rigid_params, dart_forces_at_start,
+                 "dart-rigid's walker and feet from its own SDF (SdfParser); friction mud and restitution 0 set in "
+                 "code (SdfParser drops <surface>), the ground dart-rigid's",
+                 1 + WB_FORMAT_SDF, &wb_engine_dart_rigid, WB_DART_SDF_RIGID_TWIN_TOL, dart_file_create);
 DART_ENGINE_FROM(wb_engine_dart_sdf_forced, "dart-sdf-forced", WB_MODE_FORCED, 0u, forced_params, nullptr,
                  "dart-forced's walker from its own SDF (SdfParser: sliders x, y with 1e-9 kg dummy links, a "
                  "revolute per leg)",

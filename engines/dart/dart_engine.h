@@ -42,10 +42,14 @@ extern "C" {
 #define WB_DART_LIFTOFF 1e-5
 
 /** The modes built from their own file (engine.h's from_file):
- *  dart-urdf-forced (DartLoader on the walker's URDF: the same skeleton as
- *  dart-forced's, PlanarJoint and RevoluteJoint, the same numbers) and
- *  dart-sdf-forced (SdfParser on its SDF: prismatic X, prismatic Y and a
- *  revolute joint per leg, two dummy links of WB_MODEL_DUMMY_MASS).  Their
+ *  dart-urdf-forced, dart-urdf-rigid (DartLoader on the walker's URDF: the
+ *  same skeleton as the in-code modes', PlanarJoint and RevoluteJoint, the
+ *  same numbers) and dart-sdf-forced, dart-sdf-rigid (SdfParser on its
+ *  SDF: prismatic X, prismatic Y and a revolute joint per leg, two dummy
+ *  links of WB_MODEL_DUMMY_MASS).  The rigid ones take each foot's shape
+ *  and placement from the file and set its friction and restitution as
+ *  dart-rigid does (neither loader reads them); their ground is
+ *  dart-rigid's (`liftoff` below Y = 0).  Their
  *  create writes the mode's model_file() to a temporary file (TMPDIR or
  *  /tmp), loads it with DART's loader and removes it; the world around the
  *  loaded walker (gravity, step, initial state) is the in-code modes',
@@ -53,6 +57,9 @@ extern "C" {
  *  twin_tol: their runs' step length and period against dart-forced's
  *  (measured in docs/engines.md). */
 #define WB_DART_URDF_TWIN_TOL 0.0
+#define WB_DART_SDF_RIGID_TWIN_TOL 2e-2 /* dart-rigid's own gait: successive Table I steps spread by 1.1e-2,
+                                            a 1e-15 m shift of x0 moves L, T by 2.0e-3, 2.5e-3; the SDF
+                                            build differs by 3.3e-3, 8.2e-3 */
 #define WB_DART_SDF_TWIN_TOL 2e-3 /* dart-forced's own reproducibility: its Table I L and T move by up to
                                       1.2e-3 under a rounding-level change of its initial state (x0 by
                                       1e-15 m, vx0 by an ulp); the SDF build differs by 8e-5 and 4.4e-4 */
@@ -61,6 +68,8 @@ extern const wb_engine_ops wb_engine_dart_forced;
 extern const wb_engine_ops wb_engine_dart_rigid;
 extern const wb_engine_ops wb_engine_dart_urdf_forced;
 extern const wb_engine_ops wb_engine_dart_sdf_forced;
+extern const wb_engine_ops wb_engine_dart_urdf_rigid;
+extern const wb_engine_ops wb_engine_dart_sdf_rigid;
 
 #ifdef __cplusplus
 }
