@@ -16,7 +16,7 @@ option(WALKBENCH_WITH_ODE "Build the ODE engines (ode-forced, ode-native, ode-na
 option(WALKBENCH_WITH_BULLET "Build the Bullet engines (bullet-forced, bullet-native, bullet-native-fixed, bullet-implicit, bullet-mb-*)" ON)
 option(WALKBENCH_WITH_MUJOCO "Build the MuJoCo engines (mujoco-forced, mujoco-native, mujoco-native-fixed, mujoco-default)" ON)
 option(WALKBENCH_WITH_SIMBODY "Build the Simbody engines (simbody-forced, simbody-native; libsimbody-dev 3.7, a static CVODE)" ON)
-option(WALKBENCH_WITH_DART "Build the DART engines (dart-forced, dart-rigid, dart-urdf-forced, dart-sdf-forced; libdart-dev, libdart-utils-dev, libdart-utils-urdf-dev 6.12; the tests: libsdformat-dev 12, liburdfdom-dev)" ON)
+option(WALKBENCH_WITH_DART "Build the DART engines (dart-forced, dart-rigid, dart-urdf-forced, dart-sdf-forced, dart-urdf-rigid, dart-sdf-rigid; libdart-dev, libdart-utils-dev, libdart-utils-urdf-dev 6.12; the tests: libsdformat-dev 12, liburdfdom-dev)" ON)
 option(WALKBENCH_TESTS "Build the test suite (cmocka, run by ctest)" ON)
 option(WALKBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WALKBENCH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
