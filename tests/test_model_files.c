@@ -367,6 +367,28 @@ static void loaded_modes_against_code(void **state)
         wb_result_free(&sdf);
         wb_result_free(&moved);
     }
+    /* the rigid twins on Table I (dart-rigid falls on Table II): the URDF's
+     * bit for bit -- its feet made after the skeleton joins the world, as
+     * dart-rigid's (made before, the order of DART's collision objects
+     * moved L, T by 2.3e-3, 6.0e-3) -- the SDF's within
+     * WB_DART_SDF_RIGID_TWIN_TOL, dart-rigid's own step-to-step spread */
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    wb_result code = run_engine(&d, &wb_engine_dart_rigid, 0, 20.0, NULL, NULL);
+    wb_result urdf = run_engine(&d, &wb_engine_dart_urdf_rigid, 0, 20.0, NULL, NULL);
+    wb_result sdf = run_engine(&d, &wb_engine_dart_sdf_rigid, 0, 20.0, NULL, NULL);
+    assert_false(code.fell);
+    assert_false(sdf.fell);
+    const double L = code.summary.step_length, T = code.summary.step_period;
+    if (urdf.fell || urdf.diverged) print_message("dart-urdf-rigid: %s %s\n", urdf.fall_reason, urdf.diverge_reason);
+    print_message("Table I, rigid: URDF dL %.3g dT %.3g; SDF dL %.3g dT %.3g\n", rel_diff(urdf.summary.step_length, L),
+                  rel_diff(urdf.summary.step_period, T), rel_diff(sdf.summary.step_length, L),
+                  rel_diff(sdf.summary.step_period, T));
+    assert_true(urdf.summary.step_length == L && urdf.summary.step_period == T);
+    assert_true(rel_diff(sdf.summary.step_length, L) <= WB_DART_SDF_RIGID_TWIN_TOL);
+    assert_true(rel_diff(sdf.summary.step_period, T) <= WB_DART_SDF_RIGID_TWIN_TOL);
+    wb_result_free(&code);
+    wb_result_free(&urdf);
+    wb_result_free(&sdf);
 }
 
 /* The mode's contact is in each file: dart-rigid's friction mud in SDF's
@@ -405,8 +427,77 @@ static void dart_contact_in_the_files(void **state)
     wb_engine_destroy(&f);
 }
 
-int main(void)
+#if WB_TEST_WITH_ODE
+#include "ode/ode_engine.h"
+#include "walkbench/adapter.h"
+
+/* ode-native-fixed's walker for Gazebo classic (ODE inside): its SDF holds
+ * on each foot the very <surface> of its Gazebo snippet (the same code),
+ * libsdformat reads it with no warning, and the first <max_step_size>,
+ * <kp>, <kd>, <min_depth>, <max_vel> of the file (the walker's model comes
+ * before the ground's) are the mode's own numbers, exactly; its URDF's Gazebo tags carry the same
+ * kp and kd, and urdfdom reads it. */
+static void ode_files_for_gazebo(void **state)
 {
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const wb_engine_ops *ops = &wb_engine_ode_native_fixed;
+    wb_engine e = create_engine(&d, ops, 0, NULL, 0);
+    wb_snippet sn[8];
+    const int n = wb_engine_snippets(&e, sn, 8);
+    const wb_snippet *kpkd = NULL;
+    for (int i = 0; i < n; ++i)
+        if (strstr(sn[i].title, "kp/kd")) kpkd = &sn[i];
+    assert_non_null(kpkd);
+    const char *end = strstr(kpkd->text, "</surface>\n");
+    assert_non_null(end);
+    char surface[1024];
+    snprintf(surface, sizeof surface, "%.*s", (int)(end - kpkd->text + strlen("</surface>")), kpkd->text);
+    wb_model_opts o = {.format = WB_FORMAT_SDF, .tilted_inertia = 0};
+    char *t = NULL;
+    wb_error err = {{0}};
+    assert_int_equal(wb_engine_model_file(&e, &o, &t, &err), WB_OK);
+    assert_non_null(strstr(t, surface));
+    assert_non_null(strstr(kpkd->text, "<kp>1e15</kp>"));
+    assert_non_null(strstr(t, "<kp>1e15</kp>")); /* the ground's, as the snippet's comment says */
+    wb_probe_link l[8];
+    int nl;
+    char diag[512];
+    const int problems = wb_probe_sdformat(t, diag, sizeof diag, l, 8, &nl);
+    if (problems) print_message("%s\n", diag);
+    assert_int_equal(problems, 0);
+    /* the mode's numbers: its kp/kd snippet read back (kp and kd are
+     * derived at create when not given) */
+    wb_params want;
+    assert_int_equal(wb_params_resolve(ops, &d, &want, &err), WB_OK);
+    assert_int_equal(wb_snippet_read(ops, kpkd, &want, &err), WB_OK);
+    const char *const keys[] = {"dt", "kp", "kd", "min_depth", "max_vel"};
+    const char *const tags[] = {"<max_step_size>", "<kp>", "<kd>", "<min_depth>", "<max_vel>"};
+    for (int k = 0; k < 5; ++k) {
+        const int at = wb_param_index(ops, keys[k]);
+        assert_true(at >= 0);
+        double v = NAN;
+        assert_int_equal(wb_text_number_after(t, tags[k], &v), 0);
+        print_message("%s: %.17g first in the SDF, %.17g the mode's\n", keys[k], v, want.v[at]);
+        assert_true(v == want.v[at]);
+    }
+    free(t);
+    o.format = WB_FORMAT_URDF;
+    assert_int_equal(wb_engine_model_file(&e, &o, &t, &err), WB_OK);
+    assert_non_null(strstr(t, "<gazebo reference=\"leg1\">"));
+    assert_non_null(strstr(t, "<gazebo reference=\"ground\">"));
+    int p, h;
+    assert_int_equal(wb_probe_urdfdom(t, l, 8, &nl, &p, &h), 0);
+    free(t);
+    o.format = WB_FORMAT_MJCF;
+    assert_int_equal(wb_engine_model_file(&e, &o, &t, &err), WB_ERR_UNSUPPORTED);
+    wb_engine_destroy(&e);
+}
+#endif
+
+int main(int argc, char **argv)
+{
+    if (argc > 1) cmocka_set_test_filter(argv[1]);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(writers_refuse),
         cmocka_unit_test(sdformat_reads_the_sdf),
@@ -416,6 +507,9 @@ int main(void)
         cmocka_unit_test(loaded_modes_clean_up),
         cmocka_unit_test(dart_contact_in_the_files),
         cmocka_unit_test(loaded_modes_against_code),
+#if WB_TEST_WITH_ODE
+        cmocka_unit_test(ode_files_for_gazebo),
+#endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
