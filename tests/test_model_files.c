@@ -332,8 +332,10 @@ static void loaded_modes_clean_up(void **state)
  * because dart-forced at its dt of 1e-4 s is itself that sensitive to
  * rounding: moving the walker by 1e-15 m along the ramp (x0, a symmetry:
  * nothing in the law depends on it) changes its Table I step length and
- * period by as much.  So the SDF build meets dart-forced's own
- * reproducibility, not the issue's 1e-6; WB_DART_SDF_TWIN_TOL is that. */
+ * period by as much.  So the SDF build cannot meet the issue's 1e-6: this
+ * checks the cause (dart-forced's own shift beyond 1e-6) and prints the
+ * SDF's difference, which the conformance suite's "same as in code" holds
+ * to three times dart-forced's response to a one-ulp change. */
 static void loaded_modes_against_code(void **state)
 {
     (void)state;
@@ -356,12 +358,8 @@ static void loaded_modes_against_code(void **state)
                       rel_diff(moved.summary.step_period, T));
         assert_true(urdf.summary.step_length == L && urdf.summary.step_period == T);
         assert_int_equal(urdf.strikes, code.strikes);
-        if (tab == 1) {
-            assert_true(rel_diff(sdf.summary.step_length, L) <= WB_DART_SDF_TWIN_TOL);
-            assert_true(rel_diff(sdf.summary.step_period, T) <= WB_DART_SDF_TWIN_TOL);
-            /* dart-forced's own sensitivity: beyond 1e-6 */
-            assert_true(fmax(rel_diff(moved.summary.step_length, L), rel_diff(moved.summary.step_period, T)) > 1e-6);
-        }
+        /* dart-forced's own sensitivity: beyond 1e-6 */
+        assert_true(fmax(rel_diff(moved.summary.step_length, L), rel_diff(moved.summary.step_period, T)) > 1e-6);
         wb_result_free(&code);
         wb_result_free(&urdf);
         wb_result_free(&sdf);
@@ -370,8 +368,8 @@ static void loaded_modes_against_code(void **state)
     /* the rigid twins on Table I (dart-rigid falls on Table II): the URDF's
      * bit for bit -- its feet made after the skeleton joins the world, as
      * dart-rigid's (made before, the order of DART's collision objects
-     * moved L, T by 2.3e-3, 6.0e-3) -- the SDF's within
-     * WB_DART_SDF_RIGID_TWIN_TOL, dart-rigid's own step-to-step spread */
+     * moved L, T by 2.3e-3, 6.0e-3); the SDF's difference printed (the
+     * conformance suite bounds it by dart-rigid's own sensitivity) */
     const wb_desc d = load_scenario("table1.ini", NULL, 0);
     wb_result code = run_engine(&d, &wb_engine_dart_rigid, 0, 20.0, NULL, NULL);
     wb_result urdf = run_engine(&d, &wb_engine_dart_urdf_rigid, 0, 20.0, NULL, NULL);
@@ -384,8 +382,6 @@ static void loaded_modes_against_code(void **state)
                   rel_diff(urdf.summary.step_period, T), rel_diff(sdf.summary.step_length, L),
                   rel_diff(sdf.summary.step_period, T));
     assert_true(urdf.summary.step_length == L && urdf.summary.step_period == T);
-    assert_true(rel_diff(sdf.summary.step_length, L) <= WB_DART_SDF_RIGID_TWIN_TOL);
-    assert_true(rel_diff(sdf.summary.step_period, T) <= WB_DART_SDF_RIGID_TWIN_TOL);
     wb_result_free(&code);
     wb_result_free(&urdf);
     wb_result_free(&sdf);

@@ -57,12 +57,13 @@ extern "C" {
  *  twin_tol: their runs' step length and period against dart-forced's
  *  (measured in docs/engines.md). */
 #define WB_DART_URDF_TWIN_TOL 0.0
-#define WB_DART_SDF_RIGID_TWIN_TOL 2e-2 /* dart-rigid's own gait: successive Table I steps spread by 1.1e-2,
-                                            a 1e-15 m shift of x0 moves L, T by 2.0e-3, 2.5e-3; the SDF
-                                            build differs by 3.3e-3, 8.2e-3 */
-#define WB_DART_SDF_TWIN_TOL 2e-3 /* dart-forced's own reproducibility: its Table I L and T move by up to
-                                      1.2e-3 under a rounding-level change of its initial state (x0 by
-                                      1e-15 m, vx0 by an ulp); the SDF build differs by 8e-5 and 4.4e-4 */
+/* The SDF's walker is another parameterization with dummy links: not the
+ * same bits.  1e-6 (the bar the issue names) is the floor; above it the
+ * conformance suite holds the run to three times the twin's own response
+ * to a one-ulp change of its initial state, which dart-forced and
+ * dart-rigid turn into 1e-4 to 1e-2 (docs/export.md: measured). */
+#define WB_DART_SDF_RIGID_TWIN_TOL 1e-6
+#define WB_DART_SDF_TWIN_TOL 1e-6
 
 extern const wb_engine_ops wb_engine_dart_forced;
 extern const wb_engine_ops wb_engine_dart_rigid;

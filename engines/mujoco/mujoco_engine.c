@@ -1135,11 +1135,11 @@ const wb_engine_ops wb_engine_mujoco_default = {
 /* Built from their own MJCF by mj_loadXML (from_file): the same model as
  * their twins' to the bit (the file's numbers are written with 17
  * digits), so the same runs. */
-/* The relative differences of step length and period from the twins that
- * the URDF modes are held to (conformance suite): measured, and their
- * cause, in docs/export.md. */
-#define MJA_URDF_FORCED_TOL 1e-9
-#define MJA_URDF_CONTACT_TOL 1e-6
+/* The floor of the relative difference of step length and period from
+ * their twins that the URDF modes are held to: above it, the conformance
+ * suite's measure of the twin's own round-off sensitivity decides
+ * (measured, and why, in docs/export.md). */
+#define MJA_URDF_TOL 1e-6
 #define MJA_FILE(TWIN) .from_file = 1 + WB_FORMAT_MJCF, .code_twin = &TWIN, .twin_tol = 0
 const wb_engine_ops wb_engine_mujoco_mjcf_forced = {
     MJA_MODE("mujoco-mjcf-forced", WB_MODE_FORCED, 0, mja_forced_file_params), MJA_FILE(wb_engine_mujoco_forced),
@@ -1158,16 +1158,16 @@ const wb_engine_ops wb_engine_mujoco_mjcf_native_fixed = {
 #define MJA_URDF(TWIN, TOL) .from_file = 1 + WB_FORMAT_URDF, .code_twin = &TWIN, .twin_tol = TOL
 const wb_engine_ops wb_engine_mujoco_urdf_forced = {
     MJA_MODE("mujoco-urdf-forced", WB_MODE_FORCED, 0, mja_forced_file_params),
-    MJA_URDF(wb_engine_mujoco_forced, MJA_URDF_FORCED_TOL),
+    MJA_URDF(wb_engine_mujoco_forced, MJA_URDF_TOL),
     .summary = "mujoco-forced loaded by mj_loadXML from the walker's URDF (timestep, gravity set in code)"};
 const wb_engine_ops wb_engine_mujoco_urdf_native_fixed = {
     MJA_MODE("mujoco-urdf-native-fixed", WB_MODE_NATIVE_FIXED, MJA_CONTACT, mja_fixed_file_params),
-    MJA_URDF(wb_engine_mujoco_native_fixed, MJA_URDF_CONTACT_TOL),
+    MJA_URDF(wb_engine_mujoco_native_fixed, MJA_URDF_TOL),
     .summary = "mujoco-native-fixed loaded by mj_loadXML from the walker's URDF (the contact set in code)",
     .forces_at_start = mja_forces_at_start};
 const wb_engine_ops wb_engine_mujoco_urdf_default = {
     MJA_MODE("mujoco-urdf-default", WB_MODE_DEFAULT, MJA_CONTACT, mja_default_file_params),
-    MJA_URDF(wb_engine_mujoco_default, MJA_URDF_CONTACT_TOL),
+    MJA_URDF(wb_engine_mujoco_default, MJA_URDF_TOL),
     .summary = "mujoco-default loaded by mj_loadXML from the walker's URDF (friction, cone set in code)",
     .forces_at_start = mja_forces_at_start};
 const wb_engine_ops wb_engine_mujoco_mjcf_default = {
