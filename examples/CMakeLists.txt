@@ -22,3 +22,20 @@ if(mujoco_FOUND)
   target_compile_options(mujoco_walk PRIVATE -Wall -Wextra)
   target_link_libraries(mujoco_walk PRIVATE walkbench::core mujoco::mujoco)
 endif()
+
+# The exported URDF walked by DART with the law and the rule from the
+# installed core (dart_walk.cpp, C++: DART is), when DART's CMake package
+# is there (Debian's libdart-dev and libdart-utils-urdf-dev).
+# (C++ on before DART's package: its Boost looks for the C++ compiler.)
+include(CheckLanguage)
+check_language(CXX)
+if(CMAKE_CXX_COMPILER)
+  enable_language(CXX)
+  find_package(DART 6.12 QUIET CONFIG COMPONENTS dart utils-urdf)
+endif()
+if(DART_FOUND)
+  add_executable(dart_walk dart_walk.cpp)
+  set_target_properties(dart_walk PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_compile_options(dart_walk PRIVATE -Wall -Wextra)
+  target_link_libraries(dart_walk PRIVATE walkbench::core dart dart-utils-urdf)
+endif()

@@ -17,3 +17,12 @@ MUJOCO_LIBS ?= -lmujoco
 mujoco_walk: $(SRC)mujoco_walk.c
 	$(CC) -std=c11 $(CFLAGS) $(shell $(PKG_CONFIG) --cflags walkbench) -o $@ $< \
 	  $(shell $(PKG_CONFIG) --libs walkbench) $(MUJOCO_LIBS)
+
+# The exported URDF walked by DART (dart_walk.cpp): DART's pkg-config file
+# says -std=c++11 (from fcl's), which DART 6.12's own headers outgrow: C++17
+# comes after it; its URDF loader is a library of its own.
+CXX ?= g++
+CXXFLAGS ?= -O2 -Wall -Wextra
+dart_walk: $(SRC)dart_walk.cpp
+	$(CXX) $(CXXFLAGS) $(shell $(PKG_CONFIG) --cflags dart) -std=c++17 $(shell $(PKG_CONFIG) --cflags walkbench) \
+	  -o $@ $< $(shell $(PKG_CONFIG) --libs walkbench) -ldart-utils-urdf -ldart-utils $(shell $(PKG_CONFIG) --libs dart)

@@ -67,45 +67,57 @@ wb_example() {
   cmp -s "$out/cmake.txt" "$out/pc.txt" || fail "the example differs by pkg-config: $(cat "$out/pc.txt")"
 }
 
-# wb_mujoco_example PREFIX LIBDIR SOURCE_DIR OUT: when the example's CMake
-# build (OUT/cmake, wb_example) found MuJoCo, the installed command exports
-# Table I's calibrated mujoco-native-fixed walker as MJCF; mujoco_walk --
-# the file, the rule from the installed core, mj_step -- built by CMake and
-# by pkg-config, walks it 20 s with the same step length and period, to
-# the bit, as the installed `walkbench run` of that mode and settings (the
-# same model compiled from the same numbers, stepped by the same mj_step,
-# measured by the same run loop); MuJoCo's own mujoco-testspeed (Debian's
-# libmujoco-samples: a plain mj_loadXML + mj_step loop written by others)
-# loads and steps it, and counts its 4 degrees of freedom.
-wb_mujoco_example() {
-  local prefix=$1 libdir=$2 src=$3 out=$4
-  local wb=$prefix/bin/walkbench
-  if [ ! -x "$out/cmake/mujoco_walk" ] || ! "$wb" engines | grep -q '^mujoco-native-fixed '; then
-    echo "wb_mujoco_example: no MuJoCo in this build: not run"
-    return 0
-  fi cal=$prefix/share/walkbench/scenarios/calibrated/mujoco-native-fixed.json
-  local sc=$prefix/share/walkbench/scenarios/table1.ini
-  "$wb" export table1 --format mjcf --engine mujoco-native-fixed --settings "$cal" --out "$out/w.xml" \
-    2> "$out/export.err" || fail "export: $(cat "$out/export.err")"
-  PKG_CONFIG_PATH="$prefix/$libdir/pkgconfig" make -s -C "$out/pc" -f "$src/examples/Makefile" mujoco_walk \
-    > "$out/pc-mj.log" 2>&1 || { cat "$out/pc-mj.log" >&2; fail "mujoco_walk does not build by pkg-config"; }
-  "$out/cmake/mujoco_walk" "$out/w.xml" "$sc" 20 > "$out/mj-cmake.txt" || fail "mujoco_walk: $(cat "$out/mj-cmake.txt")"
-  "$out/pc/mujoco_walk" "$out/w.xml" "$sc" 20 > "$out/mj-pc.txt" || fail "mujoco_walk (pc): $(cat "$out/mj-pc.txt")"
-  cmp -s "$out/mj-cmake.txt" "$out/mj-pc.txt" || fail "mujoco_walk differs by pkg-config"
-  "$wb" run table1 --engine mujoco-native-fixed --settings "$cal" --time 20 --json > "$out/run.json"
-  local k
+# wb_walk_example PREFIX LIBDIR SOURCE_DIR OUT PROG FORMAT MODE [SETTINGS]:
+# when the example's CMake build (OUT/cmake, wb_example) made PROG (its
+# library was found) and the installed command has MODE, the installed
+# command exports Table I's walker as FORMAT for MODE (with SETTINGS, a
+# path under the installed scenarios); PROG -- the file, the rule from the
+# installed core, the library's own stepper -- built by CMake and by
+# pkg-config, walks it 20 s with the same step length and period, to the
+# bit, as the installed `walkbench run` of that mode and settings (the
+# same model read back from the same numbers, stepped by the same calls,
+# measured by the same run loop).
+wb_walk_example() {
+  local prefix=$1 libdir=$2 src=$3 out=$4 prog=$5 format=$6 mode=$7 settings=${8:-}
+  local wb=$prefix/bin/walkbench sc=$prefix/share/walkbench/scenarios/table1.ini
+  if [ ! -x "$out/cmake/$prog" ] || ! "$wb" engines | grep -q "^$mode "; then
+    echo "wb_walk_example: no $mode in this build: $prog not run"
+    return 1
+  fi
+  local set=()
+  [ -z "$settings" ] || set=(--settings "$prefix/share/walkbench/scenarios/$settings")
+  "$wb" export table1 --format "$format" --engine "$mode" "${set[@]}" --out "$out/$prog.$format" \
+    2> "$out/$prog-export.err" || fail "export: $(cat "$out/$prog-export.err")"
+  PKG_CONFIG_PATH="$prefix/$libdir/pkgconfig" make -s -C "$out/pc" -f "$src/examples/Makefile" "$prog" \
+    > "$out/pc-$prog.log" 2>&1 || { cat "$out/pc-$prog.log" >&2; fail "$prog does not build by pkg-config"; }
+  "$out/cmake/$prog" "$out/$prog.$format" "$sc" 20 > "$out/$prog-cmake.txt" || fail "$prog: $(cat "$out/$prog-cmake.txt")"
+  "$out/pc/$prog" "$out/$prog.$format" "$sc" 20 > "$out/$prog-pc.txt" || fail "$prog (pc): $(cat "$out/$prog-pc.txt")"
+  cmp -s "$out/$prog-cmake.txt" "$out/$prog-pc.txt" || fail "$prog differs by pkg-config"
+  "$wb" run table1 --engine "$mode" "${set[@]}" --time 20 --json > "$out/$prog-run.json"
+  local k a b
   for k in step_length_m step_period_s; do
-    local a b
-    a=$(awk -v k="$k" '$1 == k { print $2 }' "$out/mj-cmake.txt")
-    b=$(sed -n "s/^[[:space:]]*\"$k\":[[:space:]]*\([^,]*\),*$/\1/p" "$out/run.json" | head -1)
-    [ -n "$a" ] && [ "$a" = "$b" ] || fail "mujoco_walk's $k $a is not walkbench run's $b"
+    a=$(awk -v k="$k" '$1 == k { print $2 }' "$out/$prog-cmake.txt")
+    b=$(sed -n "s/^[[:space:]]*\"$k\":[[:space:]]*\([^,]*\),*$/\1/p" "$out/$prog-run.json" | head -1)
+    [ -n "$a" ] && [ "$a" = "$b" ] || fail "$prog's $k $a is not walkbench run --engine $mode's $b"
   done
-  if command -v mujoco-testspeed > /dev/null; then
-    (cd "$out" && mujoco-testspeed w.xml 2000 1 0.01 > testspeed.txt 2>&1) ||
+  echo "wb_walk_example: $prog equals walkbench run --engine $mode to the bit: $(tr '\n' ' ' < "$out/$prog-cmake.txt")"
+}
+
+# wb_file_examples PREFIX LIBDIR SOURCE_DIR OUT: the exported MJCF walked by
+# mujoco_walk (the calibrated mujoco-native-fixed of Table I) and the
+# exported URDF by dart_walk (dart-forced), each where its library is built;
+# and MuJoCo's own mujoco-testspeed (Debian's libmujoco-samples: a plain
+# mj_loadXML + mj_step loop written by others) loads and steps the MJCF and
+# counts its 4 degrees of freedom.
+wb_file_examples() {
+  local prefix=$1 libdir=$2 src=$3 out=$4
+  if wb_walk_example "$prefix" "$libdir" "$src" "$out" mujoco_walk mjcf mujoco-native-fixed \
+       calibrated/mujoco-native-fixed.json; then
+    command -v mujoco-testspeed > /dev/null ||
+      fail "mujoco-testspeed (libmujoco-samples) is not installed: tools/setup.sh installs it"
+    (cd "$out" && mujoco-testspeed mujoco_walk.mjcf 2000 1 0.01 > testspeed.txt 2>&1) ||
       fail "mujoco-testspeed cannot run the exported file: $(cat "$out/testspeed.txt")"
     grep -Eq 'Degrees of freedom *: *4$' "$out/testspeed.txt" || fail "mujoco-testspeed: $(cat "$out/testspeed.txt")"
-  else
-    fail "mujoco-testspeed (libmujoco-samples) is not installed: tools/setup.sh installs it"
   fi
-  echo "wb_mujoco_example: mujoco_walk equals walkbench run to the bit: $(tr '\n' ' ' < "$out/mj-cmake.txt")"
+  wb_walk_example "$prefix" "$libdir" "$src" "$out" dart_walk urdf dart-forced || true
 }

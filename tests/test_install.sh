@@ -5,7 +5,7 @@
 # reduced paper (WALKBENCH_PAPER_QUICK) whose HTML reports render
 # (check_html), and the examples (examples/) build against the installed
 # package with find_package and with pkg-config, and run (the exported
-# MJCF walked by MuJoCo: wb_mujoco_example).  No installed
+# MJCF walked by MuJoCo, the URDF by DART: wb_file_examples).  No installed
 # file names the source tree, the build tree or a static CVODE's directory
 # (the installed package with those moved away: test_library_alone.sh,
 # which has a build and a CVODE of its own to move); OBJECTS says how object
@@ -66,5 +66,5 @@ WALKBENCH_PAPER_QUICK=1 "$wb" paper --jobs 2 2> paper.err || fail "paper: $(cat 
 
 # ---- the example against the installed package ---------------------------------
 wb_example "$P" "$libdir" "$src" "$cmake" "$tmp/ex"
-wb_mujoco_example "$P" "$libdir" "$src" "$tmp/ex"
+wb_file_examples "$P" "$libdir" "$src" "$tmp/ex"
 echo "test_install: installed into $P, ran from $tmp/cwd, built the example both ways: passed"
