@@ -75,13 +75,13 @@ const cli_command cli_cmd_export = {
         "mjcf, dart-forced for urdf, dart-rigid for sdf), its settings from the scenario, --settings\n"
         "(e.g. scenarios/calibrated/mujoco-native-fixed.json) and --param.  Every block of the file has a\n"
         "comment naming the keys behind its numbers; numbers have 17 digits (they read back exactly).\n"
-        "The modes built from these files by each library's loader (mujoco-mjcf-*, dart-urdf-*, dart-sdf-*)\n"
-        "are in 'walkbench engines' and the bench; docs/export.md has the details.\n"
+        "The modes built from these files by each library's loader (mujoco-mjcf-*, mujoco-urdf-*,\n"
+        "dart-urdf-*, dart-sdf-*) are in 'walkbench engines' and the bench; docs/export.md has the details.\n"
         "\n"
         "What no file says, in any format: the stance/swing rule (a foot carries load only in stance;\n"
         "the swing foot passes the ground at mid-swing) -- install it in code beside the file, from the\n"
-        "installed core (examples/mujoco_walk.c); and the paper's Hertz law itself, which only a forced\n"
-        "mode's hook applies.  Each format's limits:\n"
+        "installed core (examples/mujoco_walk.c, examples/dart_walk.cpp); and the paper's Hertz law\n"
+        "itself, which only a forced mode's hook applies.  Each format's limits:\n"
         "  mjcf  MuJoCo 2.2's MJCF: the ramp as tilted gravity, the hip on two slide joints so that qpos is\n"
         "        the paper's q, a hip of 1e-9 kg when model.M = 0 (MuJoCo refuses a massless moving body;\n"
         "        it adds 1e-9 kg to the x0 and y0 diagonal of the mass matrix), the initial state as\n"
@@ -91,9 +91,12 @@ const cli_command cli_cmd_export = {
         "  urdf  no gravity, time step, initial state or compliant contact in the format: the file's\n"
         "        comment gives them to set in code; a planar joint for leg 1 and a revolute joint for leg 2\n"
         "        (DART's DartLoader and MuJoCo's URDF compiler both read planar joints).\n"
-        "  sdf   no planar joint: two prismatic joints through links of negligible stated mass; the\n"
-        "        contact as <surface> (friction; ODE's kp/kd where the mode has them -- DART's SDF parser\n"
-        "        ignores them, measured in the tests).\n",
+        "        MuJoCo compiles it too: its contact, which URDF cannot say, is in the header to set in\n"
+        "        code; ode-native-fixed adds Gazebo's <gazebo> tags (kp, kd, mu1, mu2).\n"
+        "  sdf   no planar joint: two prismatic joints through links of negligible stated mass (1e-9 kg\n"
+        "        each); the contact as <surface>: friction, and ODE's kp/kd/max_vel/min_depth\n"
+        "        (ode-native-fixed) or Bullet's kp/kd (bullet-*-native-fixed) for Gazebo classic -- DART's\n"
+        "        SDF parser drops the whole <surface> and an inertial pose's rotation (measured).\n",
     .options = O_ENGINE | O_SET | O_PARAM | O_SETTINGS | O_DT | O_FORMAT | O_OUTFILE,
     .run = run,
 };

@@ -44,7 +44,8 @@ function(walkbench_test name)
   # what this build has, for a test to register a case only where it can
   # run (never a skip that reads as a pass)
   target_compile_definitions(${name} PRIVATE WB_TEST_WITH_MPI=$<BOOL:${WALKBENCH_WITH_MPI}>
-    WB_TEST_WITH_ODE=$<BOOL:${WALKBENCH_WITH_ODE}> WB_TEST_WITH_SIMBODY=$<BOOL:${WALKBENCH_WITH_SIMBODY}>)
+    WB_TEST_WITH_ODE=$<BOOL:${WALKBENCH_WITH_ODE}> WB_TEST_WITH_SIMBODY=$<BOOL:${WALKBENCH_WITH_SIMBODY}>
+    WB_TEST_WITH_BULLET=$<BOOL:${WALKBENCH_WITH_BULLET}>)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT 1800 LABELS "${T_LABELS}"
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")

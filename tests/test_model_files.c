@@ -491,6 +491,55 @@ static void ode_files_for_gazebo(void **state)
 }
 #endif
 
+#if WB_TEST_WITH_BULLET
+#include "bullet/bullet_engine.h"
+#include "walkbench/adapter.h"
+
+/* bullet-native-fixed's walker for Gazebo classic with Bullet physics:
+ * libsdformat reads its SDF with no error or warning (the <bullet>
+ * elements of <surface> are SDF's), the physics is Bullet's at the mode's
+ * step, and the first <kp> and <kd> of the file (the walker's model comes
+ * before the ground's) are the mode's own spring and damper exactly -- its
+ * snippet's setContactStiffnessAndDamping read back; no URDF, no MJCF. */
+static void bullet_sdf_for_gazebo(void **state)
+{
+    (void)state;
+    const wb_desc d = load_scenario("table1.ini", NULL, 0);
+    const wb_engine_ops *ops = &wb_engine_bullet_native_fixed;
+    wb_engine e = create_engine(&d, ops, 0, NULL, 0);
+    wb_snippet sn[4];
+    assert_int_equal(wb_engine_snippets(&e, sn, 4), 1);
+    wb_params want;
+    wb_error err = {{0}};
+    assert_int_equal(wb_params_resolve(ops, &d, &want, &err), WB_OK);
+    assert_int_equal(wb_snippet_read(ops, &sn[0], &want, &err), WB_OK);
+    wb_model_opts o = {.format = WB_FORMAT_SDF, .tilted_inertia = 0};
+    char *t = NULL;
+    assert_int_equal(wb_engine_model_file(&e, &o, &t, &err), WB_OK);
+    wb_probe_link l[8];
+    int nl;
+    char diag[512];
+    const int problems = wb_probe_sdformat(t, diag, sizeof diag, l, 8, &nl);
+    if (problems) print_message("%s\n", diag);
+    assert_int_equal(problems, 0);
+    assert_non_null(strstr(t, "type=\"bullet\""));
+    const char *const keys[] = {"dt", "kp", "kd"};
+    const char *const tags[] = {"<max_step_size>", "<kp>", "<kd>"};
+    for (int k = 0; k < 3; ++k) {
+        double v = NAN;
+        assert_int_equal(wb_text_number_after(t, tags[k], &v), 0);
+        print_message("%s: %.17g first in the SDF, %.17g the mode's\n", keys[k], v, want.v[wb_param_index(ops, keys[k])]);
+        assert_true(v == want.v[wb_param_index(ops, keys[k])]);
+    }
+    free(t);
+    for (int f = 0; f < 2; ++f) {
+        o.format = f ? WB_FORMAT_URDF : WB_FORMAT_MJCF;
+        assert_int_equal(wb_engine_model_file(&e, &o, &t, &err), WB_ERR_UNSUPPORTED);
+    }
+    wb_engine_destroy(&e);
+}
+#endif
+
 int main(int argc, char **argv)
 {
     if (argc > 1) cmocka_set_test_filter(argv[1]);
@@ -505,6 +554,9 @@ int main(int argc, char **argv)
         cmocka_unit_test(loaded_modes_against_code),
 #if WB_TEST_WITH_ODE
         cmocka_unit_test(ode_files_for_gazebo),
+#endif
+#if WB_TEST_WITH_BULLET
+        cmocka_unit_test(bullet_sdf_for_gazebo),
 #endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -547,7 +547,7 @@ static void bta_destroy(void *content)
 // Every Bullet mode: one create, the build and the mode as data.
 // Designated initializers in declaration order (as C++17 compilers accept
 // them): a field added to wb_engine_ops cannot shift the others.
-#define BULLET_ENGINE(var, cname, VARIANT, MODE, FLAGS, PARAMS, SUMMARY, AT_START, SNIPPETS, SNIPPET_READ)      \
+#define BULLET_ENGINE(var, cname, VARIANT, MODE, FLAGS, PARAMS, SUMMARY, AT_START, SNIPPETS, SNIPPET_READ, FILE) \
     const wb_engine_ops var = {.name = cname, .summary = SUMMARY, .mode = MODE, .library = "Bullet",          \
                                .version = WB_BULLET_VERSION, .flags = FLAGS, .from_file = 0, .code_twin = nullptr, .twin_tol = 0, .variant = VARIANT, \
                                .params = PARAMS, .nparams = (int)(sizeof PARAMS / sizeof PARAMS[0]),          \
@@ -555,35 +555,35 @@ static void bta_destroy(void *content)
                                .forces = bta_forces, .destroy = bta_destroy, .forces_at_start = AT_START,     \
                                .stats = bta_stats, .planarity = bta_planarity, .native_constants = nullptr,   \
                                .mass_matrix = nullptr, .set_state = bta_set_state, .snippets = SNIPPETS,     \
-                               .snippet_read = SNIPPET_READ, .model_file = nullptr, .fault = bta_fault}
+                               .snippet_read = SNIPPET_READ, .model_file = FILE, .fault = bta_fault}
 
 BULLET_ENGINE(wb_engine_bullet_forced, "bullet-forced", bta::RIGID, WB_MODE_FORCED, 0u, forced_params,
-              "rigid bodies and a hinge, the paper's law applied as forces each substep", nullptr, nullptr, nullptr);
+              "rigid bodies and a hinge, the paper's law applied as forces each substep", nullptr, nullptr, nullptr, nullptr);
 BULLET_ENGINE(wb_engine_bullet_native, "bullet-native", bta::RIGID, WB_MODE_NATIVE, WB_ENGINE_NATIVE_FORCE,
               native_params, "rigid bodies, Bullet's contact with stiffness and damping re-derived from the law",
-              bta_forces_at_start, nullptr, nullptr);
+              bta_forces_at_start, nullptr, nullptr, nullptr);
 BULLET_ENGINE(wb_engine_bullet_implicit, "bullet-implicit", bta::RIGID, WB_MODE_IMPLICIT, WB_ENGINE_NATIVE_FORCE,
               implicit_params,
               "rigid bodies, the law linearized into Bullet's contact rows and solved with the dynamics",
-              bta_forces_at_start, nullptr, nullptr);
+              bta_forces_at_start, nullptr, nullptr, nullptr);
 BULLET_ENGINE(wb_engine_bullet_mb_forced, "bullet-mb-forced", bta::MULTIBODY, WB_MODE_FORCED, 0u, forced_params,
               "Featherstone multibody (planar + revolute joints), the law applied as forces", nullptr, nullptr,
-              nullptr);
+              nullptr, nullptr);
 BULLET_ENGINE(wb_engine_bullet_mb_native, "bullet-mb-native", bta::MULTIBODY, WB_MODE_NATIVE,
               WB_ENGINE_NATIVE_FORCE, native_params,
               "Featherstone multibody, Bullet's contact with stiffness and damping from the law", bta_forces_at_start,
-              nullptr, nullptr);
+              nullptr, nullptr, nullptr);
 BULLET_ENGINE(wb_engine_bullet_mb_implicit, "bullet-mb-implicit", bta::MULTIBODY, WB_MODE_IMPLICIT,
               WB_ENGINE_NATIVE_FORCE, implicit_params,
               "Featherstone multibody, the law linearized into Bullet's contact rows (friction rows completed)",
-              bta_forces_at_start, nullptr, nullptr);
+              bta_forces_at_start, nullptr, nullptr, nullptr);
 BULLET_ENGINE(wb_engine_bullet_native_fixed, "bullet-native-fixed", bta::RIGID, WB_MODE_NATIVE_FIXED,
               WB_ENGINE_NATIVE_FORCE, native_fixed_params,
               "rigid bodies, Bullet's contact stiffness and damping set once (default: at the static penetration)",
-              bta_forces_at_start, bta_snippets, bta_snippet_read);
+              bta_forces_at_start, bta_snippets, bta_snippet_read, bta_model_file);
 BULLET_ENGINE(wb_engine_bullet_mb_native_fixed, "bullet-mb-native-fixed", bta::MULTIBODY, WB_MODE_NATIVE_FIXED,
               WB_ENGINE_NATIVE_FORCE, native_fixed_params,
               "Featherstone multibody, Bullet's contact stiffness and damping set once (default: static penetration)",
-              bta_forces_at_start, bta_snippets, bta_snippet_read);
+              bta_forces_at_start, bta_snippets, bta_snippet_read, bta_model_file);
 
 } // extern "C"

@@ -208,6 +208,7 @@ extern "C" {
 // the ops' snippets and snippet_read hooks.
 int bta_snippets(const void *content, wb_snippet *out, int max);
 int bta_snippet_read(const wb_engine_ops *self, const wb_snippet *sn, wb_params *p, wb_error *err);
+int bta_model_file(const void *content, const wb_model_opts *o, char **text, wb_error *err);
 }
 
 #endif

@@ -14,6 +14,7 @@
 #include <cstring>
 
 #include "walkbench/fields.h"
+#include "walkbench/model_file.h"
 
 extern "C" {
 
@@ -53,6 +54,52 @@ int bta_snippet_read(const wb_engine_ops *self, const wb_snippet *sn, wb_params 
     static const char *const names[3] = {"dt", "kp", "kd"};
     for (int k = 0; k < 3; ++k) wb_param_put(self, p, names[k], v[k]);
     return WB_OK;
+}
+
+// The native-fixed modes' walker as SDF for Gazebo classic with its Bullet
+// physics (<physics type="bullet">): each foot's <surface> with Bullet's
+// kp and kd -- the spring and damper the adapter gives
+// setContactStiffnessAndDamping -- and its friction; the ground stiff and
+// undamped (the foot's values are the contact's, as in the snippet).  SDF
+// only: URDF says no contact, and Gazebo's URDF tags are ODE's.
+int bta_model_file(const void *content, const wb_model_opts *o, char **text, wb_error *err)
+{
+    const bta::Engine *E = static_cast<const bta::Engine *>(content);
+    *text = nullptr;
+    if (o->format != WB_FORMAT_SDF)
+        return wb_fail(err, WB_ERR_UNSUPPORTED,
+                       "%s: SDF only (Gazebo classic's Bullet contact is SDF's <surface><contact><bullet>; URDF "
+                       "says no contact, and MJCF is MuJoCo's)",
+                       E->self->name);
+    const char *mu = wb_number_text(E->d.contact.mud);
+    char foot[1024], ground[640], note[512];
+    std::snprintf(foot, sizeof foot,
+                  "<surface><!-- [contact] mud; Bullet's kp [N/m] and kd [N s/m]: the mode's kp, kd -->\n"
+                  "          <friction><bullet><friction>%s</friction><friction2>%s</friction2></bullet></friction>\n"
+                  "          <contact><bullet><kp>%s</kp><kd>%s</kd><split_impulse>false</split_impulse></bullet>"
+                  "</contact>\n"
+                  "        </surface>",
+                  mu, mu, wb_number_text(E->kp0), wb_number_text(E->kd0));
+    std::snprintf(ground, sizeof ground,
+                  "<surface><!-- stiff and undamped: in series with the foot's, the foot's are the contact's -->\n"
+                  "          <friction><bullet><friction>1</friction><friction2>1</friction2></bullet></friction>\n"
+                  "          <contact><bullet><kp>1e15</kp><kd>0</kd><split_impulse>false</split_impulse></bullet>"
+                  "</contact>\n"
+                  "        </surface>");
+    std::snprintf(note, sizeof note,
+                  "Bullet's contact as %s sets it: kp %s N/m and kd %s N s/m on each foot "
+                  "(setContactStiffnessAndDamping), a linear spring-damper fixed once (not the law's Hertz "
+                  "contact), friction [contact] mud; one substep of the step per step; the stance/swing rule is "
+                  "code (docs/export.md)",
+                  E->self->name, wb_number_text(E->kp0), wb_number_text(E->kd0));
+    wb_model_contact c = {};
+    c.mode = E->self->name;
+    c.dt = E->dt;
+    c.sdf_surface = foot;
+    c.sdf_ground_surface = ground;
+    c.note = note;
+    c.sdf_physics = "bullet";
+    return wb_model_sdf(&E->d, o, &c, text, err);
 }
 
 } // extern "C"
