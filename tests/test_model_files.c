@@ -423,9 +423,45 @@ static void dart_contact_in_the_files(void **state)
     wb_engine_destroy(&f);
 }
 
+#if WB_TEST_WITH_ODE || WB_TEST_WITH_BULLET
+#include "walkbench/adapter.h"
+
+/* A Gazebo-classic mode's SDF (engine e of table ops, on d): libsdformat
+ * reads it with no error or warning, and the first number after each of
+ * tags[0..n) in the file (the walker's model comes before the ground's) is
+ * the mode's parameter keys[k] exactly -- its snippet sn read back (kp and
+ * kd are derived at create when not given).  The SDF text, malloc'd. */
+static char *sdf_holds_the_modes_numbers(const wb_desc *d, const wb_engine_ops *ops, const wb_engine *e,
+                                         const wb_snippet *sn, const char *const *keys, const char *const *tags,
+                                         int n)
+{
+    const wb_model_opts o = {.format = WB_FORMAT_SDF, .tilted_inertia = 0};
+    char *t = NULL;
+    wb_error err = {{0}};
+    assert_int_equal(wb_engine_model_file(e, &o, &t, &err), WB_OK);
+    wb_probe_link l[8];
+    int nl;
+    char diag[512];
+    const int problems = wb_probe_sdformat(t, diag, sizeof diag, l, 8, &nl);
+    if (problems) print_message("%s\n", diag);
+    assert_int_equal(problems, 0);
+    wb_params want;
+    assert_int_equal(wb_params_resolve(ops, d, &want, &err), WB_OK);
+    assert_int_equal(wb_snippet_read(ops, sn, &want, &err), WB_OK);
+    for (int k = 0; k < n; ++k) {
+        const int at = wb_param_index(ops, keys[k]);
+        assert_true(at >= 0);
+        double v = NAN;
+        assert_int_equal(wb_text_number_after(t, tags[k], &v), 0);
+        print_message("%s: %.17g first in the SDF, %.17g the mode's\n", keys[k], v, want.v[at]);
+        assert_true(v == want.v[at]);
+    }
+    return t;
+}
+#endif
+
 #if WB_TEST_WITH_ODE
 #include "ode/ode_engine.h"
-#include "walkbench/adapter.h"
 
 /* ode-native-fixed's walker for Gazebo classic (ODE inside): its SDF holds
  * on each foot the very <surface> of its Gazebo snippet (the same code),
@@ -449,40 +485,20 @@ static void ode_files_for_gazebo(void **state)
     assert_non_null(end);
     char surface[1024];
     snprintf(surface, sizeof surface, "%.*s", (int)(end - kpkd->text + strlen("</surface>")), kpkd->text);
-    wb_model_opts o = {.format = WB_FORMAT_SDF, .tilted_inertia = 0};
-    char *t = NULL;
-    wb_error err = {{0}};
-    assert_int_equal(wb_engine_model_file(&e, &o, &t, &err), WB_OK);
+    const char *const keys[] = {"dt", "kp", "kd", "min_depth", "max_vel"};
+    const char *const tags[] = {"<max_step_size>", "<kp>", "<kd>", "<min_depth>", "<max_vel>"};
+    char *t = sdf_holds_the_modes_numbers(&d, ops, &e, kpkd, keys, tags, 5);
     assert_non_null(strstr(t, surface));
     assert_non_null(strstr(kpkd->text, "<kp>1e15</kp>"));
     assert_non_null(strstr(t, "<kp>1e15</kp>")); /* the ground's, as the snippet's comment says */
-    wb_probe_link l[8];
-    int nl;
-    char diag[512];
-    const int problems = wb_probe_sdformat(t, diag, sizeof diag, l, 8, &nl);
-    if (problems) print_message("%s\n", diag);
-    assert_int_equal(problems, 0);
-    /* the mode's numbers: its kp/kd snippet read back (kp and kd are
-     * derived at create when not given) */
-    wb_params want;
-    assert_int_equal(wb_params_resolve(ops, &d, &want, &err), WB_OK);
-    assert_int_equal(wb_snippet_read(ops, kpkd, &want, &err), WB_OK);
-    const char *const keys[] = {"dt", "kp", "kd", "min_depth", "max_vel"};
-    const char *const tags[] = {"<max_step_size>", "<kp>", "<kd>", "<min_depth>", "<max_vel>"};
-    for (int k = 0; k < 5; ++k) {
-        const int at = wb_param_index(ops, keys[k]);
-        assert_true(at >= 0);
-        double v = NAN;
-        assert_int_equal(wb_text_number_after(t, tags[k], &v), 0);
-        print_message("%s: %.17g first in the SDF, %.17g the mode's\n", keys[k], v, want.v[at]);
-        assert_true(v == want.v[at]);
-    }
     free(t);
-    o.format = WB_FORMAT_URDF;
+    wb_model_opts o = {.format = WB_FORMAT_URDF, .tilted_inertia = 0};
+    wb_error err = {{0}};
     assert_int_equal(wb_engine_model_file(&e, &o, &t, &err), WB_OK);
     assert_non_null(strstr(t, "<gazebo reference=\"leg1\">"));
     assert_non_null(strstr(t, "<gazebo reference=\"ground\">"));
-    int p, h;
+    wb_probe_link l[8];
+    int nl, p, h;
     assert_int_equal(wb_probe_urdfdom(t, l, 8, &nl, &p, &h), 0);
     free(t);
     o.format = WB_FORMAT_MJCF;
@@ -493,7 +509,6 @@ static void ode_files_for_gazebo(void **state)
 
 #if WB_TEST_WITH_BULLET
 #include "bullet/bullet_engine.h"
-#include "walkbench/adapter.h"
 
 /* bullet-native-fixed's walker for Gazebo classic with Bullet physics:
  * libsdformat reads its SDF with no error or warning (the <bullet>
@@ -509,28 +524,12 @@ static void bullet_sdf_for_gazebo(void **state)
     wb_engine e = create_engine(&d, ops, 0, NULL, 0);
     wb_snippet sn[4];
     assert_int_equal(wb_engine_snippets(&e, sn, 4), 1);
-    wb_params want;
-    wb_error err = {{0}};
-    assert_int_equal(wb_params_resolve(ops, &d, &want, &err), WB_OK);
-    assert_int_equal(wb_snippet_read(ops, &sn[0], &want, &err), WB_OK);
-    wb_model_opts o = {.format = WB_FORMAT_SDF, .tilted_inertia = 0};
-    char *t = NULL;
-    assert_int_equal(wb_engine_model_file(&e, &o, &t, &err), WB_OK);
-    wb_probe_link l[8];
-    int nl;
-    char diag[512];
-    const int problems = wb_probe_sdformat(t, diag, sizeof diag, l, 8, &nl);
-    if (problems) print_message("%s\n", diag);
-    assert_int_equal(problems, 0);
-    assert_non_null(strstr(t, "type=\"bullet\""));
     const char *const keys[] = {"dt", "kp", "kd"};
     const char *const tags[] = {"<max_step_size>", "<kp>", "<kd>"};
-    for (int k = 0; k < 3; ++k) {
-        double v = NAN;
-        assert_int_equal(wb_text_number_after(t, tags[k], &v), 0);
-        print_message("%s: %.17g first in the SDF, %.17g the mode's\n", keys[k], v, want.v[wb_param_index(ops, keys[k])]);
-        assert_true(v == want.v[wb_param_index(ops, keys[k])]);
-    }
+    char *t = sdf_holds_the_modes_numbers(&d, ops, &e, &sn[0], keys, tags, 3);
+    assert_non_null(strstr(t, "type=\"bullet\""));
+    wb_model_opts o = {.format = WB_FORMAT_SDF, .tilted_inertia = 0};
+    wb_error err = {{0}};
     free(t);
     for (int f = 0; f < 2; ++f) {
         o.format = f ? WB_FORMAT_URDF : WB_FORMAT_MJCF;
