@@ -453,6 +453,20 @@ const wb_param_def rigid_params[NPARAMS_RIGID] = {
 // ---- the hooks -----------------------------------------------------------------
 
 // One create for both modes: the mode is self's.
+// An engine of mode self for d with parameters p, its world not yet built.
+std::unique_ptr<Engine> new_engine(const wb_engine_ops *self, const wb_desc *d, const wb_params *p)
+{
+    auto E = std::make_unique<Engine>();
+    E->d = *d;
+    E->ops = self;
+    E->mode = self->mode;
+    E->name = self->name;
+    E->library = self->library;
+    E->dt = p->v[P_DT];
+    if (self->mode == WB_MODE_DEFAULT) E->liftoff = p->v[P_LIFTOFF];
+    return E;
+}
+
 int dart_create(const wb_engine_ops *self, const wb_desc *d, const wb_params *p, void **content, wb_error *err)
 {
     const bool rigid = self->mode == WB_MODE_DEFAULT;
@@ -465,14 +479,7 @@ int dart_create(const wb_engine_ops *self, const wb_desc *d, const wb_params *p,
                 return wb_fail(err, WB_ERR_INPUT, "%s: a point foot (r = 0) has no sphere to collide", self->name);
     }
     return wb::guarded(self->name, self->library, err, [&] {
-        auto E = std::make_unique<Engine>();
-        E->d = *d;
-        E->ops = self;
-        E->mode = self->mode;
-        E->name = self->name;
-        E->library = self->library;
-        E->dt = p->v[P_DT];
-        if (rigid) E->liftoff = p->v[P_LIFTOFF];
+        auto E = new_engine(self, d, p);
         build_walker(*E);
         build(*E, rigid ? (int)p->v[P_COLLISION] : 0);
         wb_roles r;
@@ -648,15 +655,8 @@ int dart_file_create(const wb_engine_ops *self, const wb_desc *d, const wb_param
     std::free(text);
     if (rc != WB_OK) return rc;
     return wb::guarded(self->name, self->library, err, [&] {
-        auto E = std::make_unique<Engine>();
-        E->d = *d;
-        E->ops = self;
-        E->mode = self->mode;
-        E->name = self->name;
-        E->library = self->library;
-        E->dt = p->v[P_DT];
+        auto E = new_engine(self, d, p);
         const bool rigid = self->mode == WB_MODE_DEFAULT;
-        if (rigid) E->liftoff = p->v[P_LIFTOFF];
         load_walker(*E, format, file.path.c_str());
         build(*E, rigid ? (int)p->v[P_COLLISION] : 0);
         wb_roles r;
