@@ -176,8 +176,8 @@ for t in table1_forces.svg report.html; do aim bench "$t" "${bench[@]}"; done
 # ---- calibrate: its plot and report (calibrate.json, the first, is too small:
 # the workers' result files, in the same folder, would meet the full disk first)
 calib=("$wb" calibrate table1 --engine ode-native-fixed --time 2 --max-evals 4 --heldout none --jobs 2 --out @OUT@)
-reference calibrate calibrate.json calibrate_history.png calibrate_history.svg calibrate.md calibrate.html \
-  -- "${calib[@]}" &&
+reference calibrate calibrate.json calibrate_history.png calibrate_history.svg model-ode-native-fixed.urdf \
+  model-ode-native-fixed.sdf calibrate.md calibrate.html -- "${calib[@]}" &&
 for t in calibrate_history.svg calibrate.html; do aim calibrate "$t" "${calib[@]}"; done
 
 # ---- paper (the quick one): a figure, whose failure it once ignored ---------------
