@@ -15,7 +15,8 @@
 // penetration from the leg's pose).  The program is an engine in the
 // core's sense -- one wb_engine_ops table -- so the run loop finds the heel
 // strikes and measures the gait as `walkbench run` does: on Table I its
-// step length and period equal dart-forced's at the same dt.
+// step length and period equal dart-forced's at the same dt, and its bench
+// row's.
 //
 // Built against an installed walkbench and Debian's DART 6.12 either way
 // (P: the install prefix):
@@ -182,6 +183,11 @@ int main(int argc, char **argv)
     std::printf("%s: %.3f s simulated, %d heel strikes, %s\n", argv[1], r.sim_time, r.strikes,
                 r.fell ? r.fall_reason : "walking");
     std::printf("step_length_m %.17g\nstep_period_s %.17g\n", r.summary.step_length, r.summary.step_period);
+    /* the gait as `walkbench bench` classifies an engine's: its period at a
+     * relative tolerance of 1e-3 (a fixed step aliases the heel strike),
+     * the figures over that last cycle -- the bench row's */
+    const wb_gait_summary b = wb_gait_summarize(&r.gait, 1e-3);
+    std::printf("bench_step_length_m %.17g\nbench_step_period_s %.17g\n", b.step_length, b.step_period);
     const int fell = r.fell;
     wb_result_free(&r);
     return fell ? 1 : 0;

@@ -15,7 +15,8 @@
  * its own mj_step.  The program is an engine in the core's sense -- one
  * wb_engine_ops table (engine.h) -- so the run loop finds the heel strikes
  * and measures the gait exactly as `walkbench run` does: step length and
- * period equal the bench's mujoco-native-fixed row at the same dt.
+ * period equal `walkbench run`'s, and, classified as the bench classifies
+ * an engine's gait, the bench's mujoco-native-fixed row at the same dt.
  *
  * SCENARIO is the description the file was exported from (the role machine
  * needs the legs' geometry and the run's settings).  Built against an
@@ -167,6 +168,11 @@ int main(int argc, char **argv)
     printf("%s: %.3f s simulated, %d heel strikes, %s\n", argv[1], r.sim_time, r.strikes,
            r.fell ? r.fall_reason : "walking");
     printf("step_length_m %.17g\nstep_period_s %.17g\n", r.summary.step_length, r.summary.step_period);
+    /* the gait as `walkbench bench` classifies an engine's: its period at a
+     * relative tolerance of 1e-3 (a fixed step aliases the heel strike),
+     * the figures over that last cycle -- the bench row's */
+    const wb_gait_summary b = wb_gait_summarize(&r.gait, 1e-3);
+    printf("bench_step_length_m %.17g\nbench_step_period_s %.17g\n", b.step_length, b.step_period);
     const int fell = r.fell;
     wb_result_free(&r);
     return fell ? 1 : 0;

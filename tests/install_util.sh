@@ -67,18 +67,20 @@ wb_example() {
   cmp -s "$out/cmake.txt" "$out/pc.txt" || fail "the example differs by pkg-config: $(cat "$out/pc.txt")"
 }
 
-# wb_walk_example PREFIX LIBDIR SOURCE_DIR OUT PROG FORMAT MODE [SETTINGS]:
+# wb_walk_example PREFIX LIBDIR SOURCE_DIR OUT PROG FORMAT MODE SETTINGS DT:
 # when the example's CMake build (OUT/cmake, wb_example) made PROG (its
 # library was found) and the installed command has MODE, the installed
 # command exports Table I's walker as FORMAT for MODE (with SETTINGS, a
-# path under the installed scenarios); PROG -- the file, the rule from the
-# installed core, the library's own stepper -- built by CMake and by
-# pkg-config, walks it 20 s with the same step length and period, to the
-# bit, as the installed `walkbench run` of that mode and settings (the
-# same model read back from the same numbers, stepped by the same calls,
-# measured by the same run loop).
+# path under the installed scenarios, or ""); PROG -- the file, the rule
+# from the installed core, the library's own stepper -- built by CMake and
+# by pkg-config, walks it 20 s with the same step length and period, to the
+# bit, as the installed `walkbench run` of that mode and settings, and, as
+# the bench classifies an engine's gait, as the bench's row of the mode at
+# its dt DT (the calibrated row with SETTINGS) -- the same model read back
+# from the same numbers, stepped by the same calls, measured by the same
+# run loop.
 wb_walk_example() {
-  local prefix=$1 libdir=$2 src=$3 out=$4 prog=$5 format=$6 mode=$7 settings=${8:-}
+  local prefix=$1 libdir=$2 src=$3 out=$4 prog=$5 format=$6 mode=$7 settings=$8
   local wb=$prefix/bin/walkbench sc=$prefix/share/walkbench/scenarios/table1.ini
   if [ ! -x "$out/cmake/$prog" ] || ! "$wb" engines | grep -q "^$mode "; then
     echo "wb_walk_example: no $mode in this build: $prog not run"
@@ -100,7 +102,26 @@ wb_walk_example() {
     b=$(sed -n "s/^[[:space:]]*\"$k\":[[:space:]]*\([^,]*\),*$/\1/p" "$out/$prog-run.json" | head -1)
     [ -n "$a" ] && [ "$a" = "$b" ] || fail "$prog's $k $a is not walkbench run --engine $mode's $b"
   done
-  echo "wb_walk_example: $prog equals walkbench run --engine $mode to the bit: $(tr '\n' ' ' < "$out/$prog-cmake.txt")"
+  # the bench's row of the mode at dt (its calibrated row when SETTINGS is
+  # a calibration: the installed ones run by default): the same gait
+  # classified as the bench classifies an engine's
+  local dt=$9 calibrated=0
+  [ -z "$settings" ] || calibrated=1
+  "$wb" bench table1 --engines "$mode" --dt "$dt" --time 20 --retime 0 --jobs 2 --out "$out/$prog-bench" \
+    2> "$out/$prog-bench.err" || fail "bench: $(cat "$out/$prog-bench.err")"
+  local row
+  row=$(awk -F, -v m="$mode" -v dt="$dt" -v c="$calibrated" '
+    NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+    $col["engine"] == m && $col["dt_s"] + 0 == dt + 0 && $col["calibrated"] == c {
+      print $col["step_length_m"], $col["step_period_s"] }' "$out/$prog-bench/results.csv")
+  for k in 1 2; do
+    local name=(bench_step_length_m bench_step_period_s)
+    a=$(awk -v k="${name[$((k - 1))]}" '$1 == k { print $2 }' "$out/$prog-cmake.txt")
+    b=$(echo "$row" | awk -v k="$k" '{ print $k }')
+    [ -n "$a" ] && awk -v a="$a" -v b="$b" 'BEGIN { exit !(a == b) }' ||
+      fail "$prog's ${name[$((k - 1))]} $a is not the bench row's $b ($mode at $dt, calibrated $calibrated)"
+  done
+  echo "wb_walk_example: $prog equals walkbench run --engine $mode, and its bench row, to the bit: $(tr '\n' ' ' < "$out/$prog-cmake.txt")"
 }
 
 # wb_file_examples PREFIX LIBDIR SOURCE_DIR OUT: the exported MJCF walked by
@@ -112,12 +133,12 @@ wb_walk_example() {
 wb_file_examples() {
   local prefix=$1 libdir=$2 src=$3 out=$4
   if wb_walk_example "$prefix" "$libdir" "$src" "$out" mujoco_walk mjcf mujoco-native-fixed \
-       calibrated/mujoco-native-fixed.json; then
+       calibrated/mujoco-native-fixed.json 1e-4; then
     command -v mujoco-testspeed > /dev/null ||
       fail "mujoco-testspeed (libmujoco-samples) is not installed: tools/setup.sh installs it"
     (cd "$out" && mujoco-testspeed mujoco_walk.mjcf 2000 1 0.01 > testspeed.txt 2>&1) ||
       fail "mujoco-testspeed cannot run the exported file: $(cat "$out/testspeed.txt")"
     grep -Eq 'Degrees of freedom *: *4$' "$out/testspeed.txt" || fail "mujoco-testspeed: $(cat "$out/testspeed.txt")"
   fi
-  wb_walk_example "$prefix" "$libdir" "$src" "$out" dart_walk urdf dart-forced || true
+  wb_walk_example "$prefix" "$libdir" "$src" "$out" dart_walk urdf dart-forced "" 1e-4 || true
 }
