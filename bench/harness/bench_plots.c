@@ -15,7 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "harness.h"
+#include "harness_internal.h"
 #include "plot.h"
 
 typedef struct plot_ctx {
@@ -277,7 +277,7 @@ int wb_bench_plots(const wb_bench_plan *plan, const wb_bench_row *rows, int nrow
     plot_ctx c = {plan, rows, nrows, s, NULL, {0}, 0, 0};
     for (int k = 0; k < nrows; ++k) {
         const wb_bench_row *r = &rows[k];
-        if (strcmp(r->scenario, plan->scenarios[s]) || !r->default_dt) continue;
+        if (strcmp(r->scenario, plan->scenarios[s]) || !wb_bench_drawn(r)) continue;
         if (!strcmp(r->engine, "reference"))
             c.ref = r;
         else if (c.ndef < 32)

@@ -866,7 +866,7 @@ static void animation(wb_doc *d, const wb_bench_plan *plan, const wb_bench_row *
     for (int pass = 0; pass < 2; ++pass) /* the reference first */
         for (int k = 0; k < n; ++k) {
             const wb_bench_row *r = &rows[k];
-            if (strcmp(r->scenario, plan->scenarios[s]) || !r->default_dt) continue;
+            if (strcmp(r->scenario, plan->scenarios[s]) || !wb_bench_drawn(r)) continue;
             if ((pass == 0) != (strcmp(r->engine, "reference") == 0)) continue;
             wb_anim_track *t = &tracks[nt++];
             wb_anim_track_init(t, r->engine, 0);
@@ -1047,3 +1047,9 @@ int wb_bench_write_csv(const char *path, const wb_bench_row *rows, int n, wb_err
 }
 
 const char *wb_bench_verdict_name(wb_verdict v) { return verdict_name(v); }
+
+int wb_bench_drawn(const wb_bench_row *r)
+{
+    const wb_engine_ops *e = wb_engine_find(r->engine);
+    return r->default_dt && !(e && e->from_file);
+}

@@ -187,7 +187,9 @@ static void run_job(const wb_bench_plan *plan, const wb_desc *d, const job *j, w
     row->nstrikes = o.nstrikes;
     memcpy(row->strike_t, o.strike_t, sizeof o.strike_t);
     memcpy(row->strike_leg, o.strike_leg, sizeof o.strike_leg);
-    row->ntraj = j->default_dt ? o.ntraj : 0; /* the plots show documented dts */
+    /* the plots and the animation show documented dts, and not a mode
+     * built from its model file (wb_bench_drawn) */
+    row->ntraj = j->default_dt && !j->engine->from_file ? o.ntraj : 0;
     row->traj = row->ntraj ? o.traj : NULL;
     if (!row->traj) free(o.traj);
     else as_reported(row->traj, row->ntraj);

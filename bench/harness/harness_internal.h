@@ -32,6 +32,11 @@ int wb_bench_row_read(const struct cJSON *o, wb_bench_row *r);
 /** results.csv of n rows at path, atomically. */
 int wb_bench_write_csv(const char *path, const wb_bench_row *rows, int n, wb_error *err);
 
+/** Whether the report's plots and animation draw row r: a documented-dt
+ *  row, not of a mode built from its model file (its twin's walker, drawn
+ *  already; the harness keeps no trajectory of it). */
+int wb_bench_drawn(const wb_bench_row *r);
+
 /** "walks", "fell", "diverged", "error", "no result". */
 const char *wb_bench_verdict_name(wb_verdict v);
 
