@@ -38,6 +38,9 @@ int wb_export_text(const wb_desc *d, const wb_engine_ops *e, const wb_model_opts
     *text = NULL;
     if (!e->model_file)
         return wb_fail(err, WB_ERR_UNSUPPORTED, "%s writes no model file", e->name);
+    if (e->from_file) /* its file is its twin's, which the twin writes */
+        return wb_fail(err, WB_ERR_UNSUPPORTED, "%s is built from %s's file: export %s", e->name,
+                       e->code_twin->name, e->code_twin->name);
     wb_engine eng;
     int rc = wb_engine_create(e, d, NULL, &eng, err);
     if (rc != WB_OK) return rc;

@@ -9,8 +9,8 @@
 
 /** The model file of d's walker in mode e (its parameters: d's settings for
  *  e, engine.h's wb_params_resolve) in format o->format: *text malloc'd.
- *  WB_ERR_UNSUPPORTED, saying why and which modes can, when e cannot
- *  write that format; WB_ERR_INPUT for a description or setting e cannot
+ *  WB_ERR_UNSUPPORTED, saying why, when e cannot write that format or is
+ *  built from a file (its twin writes it); WB_ERR_INPUT for a description or setting e cannot
  *  build. */
 int wb_export_text(const wb_desc *d, const wb_engine_ops *e, const wb_model_opts *o, char **text, wb_error *err);
 

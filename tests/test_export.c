@@ -109,6 +109,10 @@ static void bad_requests(void **state)
     assert_int_equal(run_cli(per_step, NULL, err, sizeof err), 2);
     assert_non_null(strstr(err, "re-derived"));
     assert_non_null(strstr(err, "mujoco-native-fixed")); /* the modes that can */
+    const char *loaded[] = {"walkbench", "export", "table1", "--format", "mjcf", "--engine", "mujoco-mjcf-default",
+                            "--out", out, NULL};
+    assert_int_equal(run_cli(loaded, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "export mujoco-default")); /* its twin writes its file */
     const char *reference[] = {"walkbench", "export", "table1", "--format", "mjcf", "--engine", "reference",
                                "--out", out, NULL};
     assert_int_equal(run_cli(reference, NULL, err, sizeof err), 2);
