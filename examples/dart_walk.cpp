@@ -22,10 +22,22 @@
 // (P: the install prefix):
 //   cmake -S examples -B ex -DCMAKE_PREFIX_PATH=P && cmake --build ex
 //   PKG_CONFIG_PATH=P/lib/pkgconfig make -f examples/Makefile dart_walk
+// DART's library was compiled, without sanitizers, with Eigen trusting
+// glibc's 16-byte aligned malloc; Eigen compiled under AddressSanitizer
+// does not (__SANITIZE_ADDRESS__), and would free the vectors DART returns
+// as blocks of its own alignment scheme.  A sanitized build of this
+// program (as the pkg-config route of a sanitized walkbench is: its Libs
+// carry -fsanitize) says what DART assumed.
+#if defined(__SANITIZE_ADDRESS__) && !defined(EIGEN_MALLOC_ALREADY_ALIGNED)
+#define EIGEN_MALLOC_ALREADY_ALIGNED 1
+#endif
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
+#include <string>
 
 #include <dart/common/Uri.hpp>
 #include <dart/dynamics/BodyNode.hpp>
@@ -39,7 +51,7 @@
 
 namespace {
 
-const char *file_path;  // the URDF, for create
+std::string file_path;  // the URDF, for create (absolute: DART's URIs need it)
 double step = 1e-4;     // the time step [s]: dart-forced's documented one
 
 struct Walker {
@@ -71,7 +83,7 @@ int create(const wb_engine_ops *, const wb_desc *d, const wb_params *, void **co
     dart::utils::DartLoader loader;
     const auto all = loader.parseSkeleton(dart::common::Uri::createFromPath(file_path));
     dart::dynamics::BodyNode *leg1 = all ? all->getBodyNode("leg1") : nullptr;
-    if (!leg1) return wb_fail(err, WB_ERR_INPUT, "%s: DartLoader read no leg1", file_path);
+    if (!leg1) return wb_fail(err, WB_ERR_INPUT, "%s: DartLoader read no leg1", file_path.c_str());
     w->walker = leg1->split("walker"); // leg 1 and leg 2, without the world and ground links
     w->leg[0] = w->walker->getBodyNode("leg1");
     w->leg[1] = w->walker->getBodyNode("leg2");
@@ -164,7 +176,7 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "usage: dart_walk URDF SCENARIO [TIME [DT]]\n");
         return 2;
     }
-    file_path = argv[1];
+    file_path = std::filesystem::absolute(argv[1]).string();
     if (argc > 4) step = std::atof(argv[4]);
     wb_desc d;
     wb_error err = {};
