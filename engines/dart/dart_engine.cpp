@@ -453,6 +453,17 @@ const wb_param_def rigid_params[NPARAMS_RIGID] = {
 // ---- the hooks -----------------------------------------------------------------
 
 // One create for both modes: the mode is self's.
+// Which feet the role machine loads at the initial state (dart-rigid's
+// filter reads them before the first step).
+void load_initial_roles(Engine &E)
+{
+    const wb_desc *d = &E.d;
+    wb_roles r;
+    const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
+    wb_roles_init(&r, d, q0);
+    for (int i = 0; i < 2; ++i) E.loaded[i] = d->contact.enabled && wb_roles_loaded(&r, i);
+}
+
 // An engine of mode self for d with parameters p, its world not yet built.
 std::unique_ptr<Engine> new_engine(const wb_engine_ops *self, const wb_desc *d, const wb_params *p)
 {
@@ -482,10 +493,7 @@ int dart_create(const wb_engine_ops *self, const wb_desc *d, const wb_params *p,
         auto E = new_engine(self, d, p);
         build_walker(*E);
         build(*E, rigid ? (int)p->v[P_COLLISION] : 0);
-        wb_roles r;
-        const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
-        wb_roles_init(&r, d, q0);
-        for (int i = 0; i < 2; ++i) E->loaded[i] = d->contact.enabled && wb_roles_loaded(&r, i);
+        load_initial_roles(*E);
         *content = E.release();
         return WB_OK;
     });
@@ -659,10 +667,7 @@ int dart_file_create(const wb_engine_ops *self, const wb_desc *d, const wb_param
         const bool rigid = self->mode == WB_MODE_DEFAULT;
         load_walker(*E, format, file.path.c_str());
         build(*E, rigid ? (int)p->v[P_COLLISION] : 0);
-        wb_roles r;
-        const double q0[4] = {d->init.x0, d->init.y0, d->init.theta1, d->init.theta2};
-        wb_roles_init(&r, d, q0);
-        for (int i = 0; i < 2; ++i) E->loaded[i] = d->contact.enabled && wb_roles_loaded(&r, i);
+        load_initial_roles(*E);
         *content = E.release();
         return WB_OK;
     });
