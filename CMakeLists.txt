@@ -17,6 +17,7 @@ option(WALKBENCH_WITH_BULLET "Build the Bullet engines (bullet-forced, bullet-na
 option(WALKBENCH_WITH_MUJOCO "Build the MuJoCo engines (mujoco-forced, mujoco-native, mujoco-native-fixed, mujoco-default)" ON)
 option(WALKBENCH_WITH_SIMBODY "Build the Simbody engines (simbody-forced, simbody-native; libsimbody-dev 3.7, a static CVODE)" ON)
 option(WALKBENCH_WITH_DART "Build the DART engines (dart-forced, dart-rigid, dart-urdf-forced, dart-sdf-forced, dart-urdf-rigid, dart-sdf-rigid; libdart-dev, libdart-utils-dev, libdart-utils-urdf-dev 6.12; the tests: libsdformat-dev 12, liburdfdom-dev)" ON)
+option(WALKBENCH_PYTHON "Build the Python package walkbench (python/; python3-dev, python3-numpy); with WALKBENCH_TOOLS" ON)
 option(WALKBENCH_TESTS "Build the test suite (cmocka, run by ctest)" ON)
 option(WALKBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WALKBENCH_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
@@ -34,7 +35,15 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+if(NOT WALKBENCH_TOOLS)
+  set(WALKBENCH_PYTHON OFF) # the package runs the tools' commands
+endif()
 include(cmake/dependencies.cmake)
+# The Python package is a shared module: every library it links is built
+# position-independent.
+if(WALKBENCH_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # The project's own warnings: one INTERFACE target each of its targets links
 # PRIVATE (so they stay out of what others build against an installed
@@ -63,6 +72,9 @@ if(WALKBENCH_TOOLS)
   add_subdirectory(studies)
   add_subdirectory(bench)
   add_subdirectory(cli)
+endif()
+if(WALKBENCH_PYTHON)
+  add_subdirectory(python)
 endif()
 
 include(cmake/install.cmake)

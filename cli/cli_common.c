@@ -13,28 +13,6 @@
 #include "walkbench/report.h"
 #include "walkbench/scenario.h"
 
-/* Checks every engine setting of d against the registry. */
-static int check_settings(const cli_command *c, const wb_desc *d)
-{
-    for (int i = 0; i < d->nsettings; ++i) {
-        const wb_setting *s = &d->settings[i];
-        const wb_engine_ops *e = wb_engine_find(s->engine);
-        if (!e) {
-            fprintf(stderr, "%s: %s.%s: unknown engine %s; 'walkbench engines' lists them\n", s->where, s->engine,
-                    s->key, s->engine);
-            return EXIT_INPUT;
-        }
-        wb_params p;
-        wb_error err = {{0}};
-        if (wb_params_resolve(e, d, &p, &err) != WB_OK) {
-            fprintf(stderr, "%s\n", err.msg);
-            return EXIT_INPUT;
-        }
-    }
-    (void)c;
-    return 0;
-}
-
 int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc *d)
 {
     wb_error err = {{0}};
@@ -68,7 +46,11 @@ int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc 
             return EXIT_INPUT;
         }
     }
-    return check_settings(c, d);
+    if (wb_settings_check(d, &err) != WB_OK) {
+        fprintf(stderr, "%s\n", err.msg);
+        return EXIT_INPUT;
+    }
+    return 0;
 }
 
 const wb_engine_ops *cli_engine(const cli_command *c, const cli_args *a)
@@ -84,12 +66,8 @@ const wb_engine_ops *cli_engine(const cli_command *c, const cli_args *a)
 int cli_apply_dt(const cli_command *c, const cli_args *a, const wb_engine_ops *e, wb_desc *d)
 {
     if (!a->ndt) return 0;
-    if (wb_param_index(e, "dt") < 0) {
-        fprintf(stderr, "walkbench %s: --dt: engine %s is adaptive and takes no fixed step\n", c->name, e->name);
-        return EXIT_INPUT;
-    }
     wb_error err = {{0}};
-    if (wb_desc_set_param(d, e->name, "dt", a->dt[0], "--dt", &err) != WB_OK) {
+    if (wb_engine_set_dt(d, e, a->dt[0], "--dt", &err) != WB_OK) {
         fprintf(stderr, "walkbench %s: %s\n", c->name, err.msg);
         return EXIT_INPUT;
     }
@@ -118,6 +96,12 @@ double cli_unit_timeout(const cli_args *a, double dflt)
 {
     return (a->given & O_UNIT_TIMEOUT) ? a->unit_timeout : dflt;
 }
+
+static int embedded;
+
+void cli_set_embedded(int on) { embedded = on; }
+
+int cli_progress_shown(void) { return !embedded && isatty(STDERR_FILENO); }
 
 void cli_progress(void *user, double frac)
 {

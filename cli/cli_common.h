@@ -42,6 +42,13 @@ int cli_jobs(const cli_args *a);
 /** --unit-timeout [s], or the command's default (0: no limit). */
 double cli_unit_timeout(const cli_args *a, double dflt);
 
+/** Whether to draw progress on stderr: when it is a terminal, and not
+ *  embedded. */
+int cli_progress_shown(void);
+
+/** Embedded in another program (the Python package): no progress drawn. */
+void cli_set_embedded(int on);
+
 /** A progress bar on stderr (a wb_progress_fn). */
 void cli_progress(void *user, double fraction);
 

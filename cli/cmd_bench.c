@@ -60,7 +60,7 @@ static int run(const cli_command *c, cli_args *a)
     wb_bench_plan plan = {.scenarios = scen, .nscenarios = nscen, .descs = descs, .engines = engines,
                           .nengines = ne, .dts = a->ndt ? a->dt : NULL, .ndts = a->ndt,
                           .time = (a->given & O_TIME) ? a->time : population ? 10.0 : 20.0, .jobs = cli_jobs(a), .out = out,
-                          .progress = isatty(STDERR_FILENO), .resume = a->resume,
+                          .progress = cli_progress_shown(), .resume = a->resume,
                           .period_tol = (a->given & O_PERIOD_TOL) ? a->period_tol : 0.0,
                           .calibrations = calib, .ncalibrations = ncalib,
                           .unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT),

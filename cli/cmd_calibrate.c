@@ -87,7 +87,7 @@ static int run(const cli_command *c, cli_args *a)
     wb_calib_plan plan = {.engine = e, .fit_names = scen, .nfit = nscen, .weights = wb_calib_weights_default(),
                           .bounds = a->bounds, .nbounds = a->nbounds, .opts = wb_calib_opts_default(),
                           .jobs = cli_jobs(a), .time = (a->given & O_TIME) ? a->time : 0.0,
-                          .progress = isatty(STDERR_FILENO) ? 2 : 1,
+                          .progress = cli_progress_shown() ? 2 : 1,
                           .unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT)};
     if (a->weights && parse_weights(a->weights, &plan.weights, &err) != WB_OK) {
         fprintf(stderr, "walkbench calibrate: %s\n", err.msg);

@@ -30,7 +30,7 @@ static int run(const cli_command *c, cli_args *a)
     const int lrc = cli_load(c, a, table1, &d);
     if (lrc) return lrc;
     wb_paper_plan plan = {.scenario_dir = dir, .out = out, .jobs = cli_jobs(a),
-                          .progress = isatty(STDERR_FILENO), .settings = d.settings, .nsettings = d.nsettings,
+                          .progress = cli_progress_shown(), .settings = d.settings, .nsettings = d.nsettings,
                           .resume = a->resume, .unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT)};
     const char *quick = getenv("WALKBENCH_PAPER_QUICK");
     plan.quick = quick && *quick && strcmp(quick, "0") != 0;

@@ -115,7 +115,7 @@ static int run(const cli_command *c, cli_args *a)
     wb_run_opts ro = wb_run_opts_default();
     ro.on_sample = on_sample;
     ro.user = &k;
-    if (isatty(STDERR_FILENO)) ro.on_progress = cli_progress;
+    if (cli_progress_shown()) ro.on_progress = cli_progress;
     wb_result r;
     rc = wb_run(&d, e, &ro, &r, &err);
     if (rc != WB_OK) {

@@ -130,7 +130,7 @@ static int run(const cli_command *c, cli_args *a)
         return EXIT_INPUT;
     }
     plan.base = &d;
-    plan.progress = isatty(STDERR_FILENO);
+    plan.progress = cli_progress_shown();
     plan.out = a->out;
     plan.resume = a->resume;
     cli_stoppable();

@@ -452,3 +452,10 @@ void cli_free(cli_args *a)
     for (int i = 0; i < a->nbuffers; ++i) free(a->buffers[i]);
     a->nbuffers = 0;
 }
+
+int cli_option_repeats(const char *name)
+{
+    for (int i = 0; i < O_NOPT; ++i)
+        if (OPTS[i].name && strcmp(OPTS[i].name, name) == 0) return OPTS[i].k == K_REPEAT;
+    return -1;
+}

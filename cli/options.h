@@ -126,6 +126,11 @@ int cli_parse(const cli_command *c, int argc, char **argv, cli_args *a);
 /** The usage text of c, generated from the option table. */
 void cli_usage(const cli_command *c, FILE *f);
 
+/** Whether option --name is repeatable (1: each value its own --name), a
+ *  single value or a comma-separated list (0), or unknown (-1): how a
+ *  program that builds a command line (the Python package) writes a list. */
+int cli_option_repeats(const char *name);
+
 /** Frees the copies cli_parse made of list values (a's lists point into
  *  them). */
 void cli_free(cli_args *a);

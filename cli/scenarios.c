@@ -31,12 +31,19 @@ static int is_file(const char *path)
     return stat(path, &st) == 0 && S_ISREG(st.st_mode);
 }
 
+static char data_dir[PATH_MAX + 64]; /* cli_scenario_dir's, once found */
+static int data_dir_done;
+
+void cli_scenario_dir_use(const char *path)
+{
+    if (!is_dir(path) || !realpath(path, data_dir)) data_dir[0] = '\0';
+    data_dir_done = 1;
+}
+
 const char *cli_scenario_dir(void)
 {
-    static char dir[PATH_MAX + 64];
-    static int done;
-    if (done) return dir[0] ? dir : NULL;
-    done = 1;
+    if (data_dir_done) return data_dir[0] ? data_dir : NULL;
+    data_dir_done = 1;
     static const char *const from_exe[] = {WB_DATA_FROM_BIN "/scenarios", WB_BUILD_SCENARIO_LINK};
     char exe[PATH_MAX];
     const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
@@ -47,10 +54,10 @@ const char *cli_scenario_dir(void)
         for (size_t i = 0; i < sizeof from_exe / sizeof *from_exe; ++i) {
             char path[PATH_MAX + 64];
             snprintf(path, sizeof path, "%s/%s", exe, from_exe[i]);
-            if (is_dir(path) && realpath(path, dir)) return dir;
+            if (is_dir(path) && realpath(path, data_dir)) return data_dir;
         }
     }
-    dir[0] = '\0';
+    data_dir[0] = '\0';
     return NULL;
 }
 

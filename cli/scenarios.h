@@ -14,6 +14,11 @@
  *  build tree); NULL if neither exists. */
 const char *cli_scenario_dir(void);
 
+/** Makes dir the data directory's scenarios (for a program that is not
+ *  DIR/bin/walkbench: the Python package names its own), before the first
+ *  cli_scenario_dir. */
+void cli_scenario_dir_use(const char *dir);
+
 /** Where the scenario argument arg is, into buf: arg itself if it is a file
  *  or a path (with a '/'), else NAME or NAME.ini in cli_scenario_dir().
  *  Returns 0, or EXIT_INPUT after printing (as command c) that no such

@@ -10,6 +10,7 @@
 #                                            reports' HTML), LAPACKE (Floquet
 #                                            multipliers), NLopt (calibrate)
 #   WALKBENCH_WITH_MPI:                      MPI (sweeps across ranks)
+#   WALKBENCH_PYTHON:                        python3's headers, NumPy's
 #   WALKBENCH_TESTS:                         cmocka
 
 find_package(PkgConfig REQUIRED)
@@ -106,6 +107,17 @@ if(WALKBENCH_TOOLS)
 endif()
 if(WALKBENCH_TOOLS AND WALKBENCH_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS C)
+endif()
+# The Python package (python/): Debian's python3 with its headers and
+# NumPy's (python3-dev, python3-numpy); the tests also run python3-pytest
+# and python3-matplotlib.  Debian's /usr/bin/python3 is the one whose
+# packages those are: it is taken unless Python3_EXECUTABLE names another
+# (a python3 earlier on PATH -- pyenv's, a virtualenv's -- has not got them).
+if(WALKBENCH_PYTHON)
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
 endif()
 
 # ---- the tests ----------------------------------------------------------------------

@@ -14,6 +14,11 @@ const wb_engine_ops *wb_engine_find(const char *name);
 /** The i-th engine (0-based), or NULL past the last. */
 const wb_engine_ops *wb_engine_at(int i);
 
+/** Checks every engine setting of d against the registry: WB_OK, or
+ *  WB_ERR_INPUT with a message naming the setting and its origin (an
+ *  unknown engine, an unknown key, a bad value). */
+int wb_settings_check(const wb_desc *d, wb_error *err);
+
 #ifdef __cplusplus
 }
 #endif

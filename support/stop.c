@@ -101,7 +101,9 @@ void wb_stop_request(int sig)
 
 int wb_stop_requested(void) { return requested; }
 
-void wb_stop_child(void)
+void wb_stop_child(void) { wb_stop_reset(); }
+
+void wb_stop_reset(void)
 {
     requested = 0;
     for (int i = 0; i < MAX_TRACKED; ++i) tracked[i] = 0;

@@ -48,6 +48,11 @@ void wb_stop_untrack(int pgid);
  *  request (a worker is stopped by its parent, by a signal). */
 void wb_stop_child(void);
 
+/** The dispositions wb_stop_install replaced put back, the request and the
+ *  tracked workers forgotten: a program that runs commands one after the
+ *  other in one process (the Python package) after each. */
+void wb_stop_reset(void);
+
 /** "SIGINT", "SIGTERM", or "signal N". */
 const char *wb_stop_name(int sig);
 

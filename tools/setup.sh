@@ -30,7 +30,8 @@ packages=(build-essential cmake pkg-config dpkg-dev xz-utils
           libplplot-dev plplot-driver-cairo fonts-dejavu-core liblapacke-dev
           libcmark-gfm-dev libcmark-gfm-extensions-dev
           libopenmpi-dev openmpi-bin libnlopt-dev libgsl-dev
-          libmujoco-samples libdart-utils-dev libdart-utils-urdf-dev libsdformat-dev liburdfdom-dev)
+          libmujoco-samples
+          python3-dev python3-numpy python3-pytest python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -22,6 +22,13 @@ int wb_param_index(const wb_engine_ops *e, const char *name)
     return -1;
 }
 
+int wb_engine_set_dt(wb_desc *d, const wb_engine_ops *e, double dt, const char *where, wb_error *err)
+{
+    if (wb_param_index(e, "dt") < 0)
+        return wb_fail(err, WB_ERR_INPUT, "%s: engine %s is adaptive and takes no fixed step", where, e->name);
+    return wb_desc_set_param(d, e->name, "dt", dt, where, err);
+}
+
 int wb_param_put(const wb_engine_ops *e, wb_params *p, const char *name, double v)
 {
     const int i = wb_param_index(e, name);

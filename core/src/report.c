@@ -176,41 +176,78 @@ cJSON *wb_result_json(const wb_desc *d, const wb_result *r, int last_steps)
     return o;
 }
 
+const char *const wb_step_columns[WB_STEP_COLS] = {
+    "step",          "leg",           "t_s",           "x_contact_m",      "hip_x_m",
+    "length_m",      "period_s",      "peak_normal1_N", "peak_normal2_N",  "peak_friction1_N",
+    "peak_friction2_N", "double_support_s", "slipped",  "theta_stance_rad", "theta_trail_rad",
+    "energy_change_J", "work_normal_J", "work_friction_J", "work_slope_J",   "energy_residual"};
+
+void wb_step_row(const wb_result *r, int j, double row[WB_STEP_COLS])
+{
+    const wb_step *s = &r->gait.steps[j];
+    const double v[WB_STEP_COLS] = {j + 1,          s->leg + 1,          s->t,
+                                    s->x_contact,   s->hip_x,            s->length,
+                                    s->period,      s->peak_normal[0],   s->peak_normal[1],
+                                    s->peak_friction[0], s->peak_friction[1], s->double_support,
+                                    s->slipped,     s->theta_stance,     s->theta_trail,
+                                    s->energy_change, s->work_normal,    s->work_friction,
+                                    s->work_slope,  s->energy_residual};
+    memcpy(row, v, sizeof v);
+}
+
+/* The header line of columns cols[0..n). */
+static void csv_header(FILE *f, const char *const *cols, int n)
+{
+    for (int k = 0; k < n; ++k) fprintf(f, "%s%s", k ? "," : "", cols[k]);
+    fputc('\n', f);
+}
+
 int wb_steps_csv(FILE *f, const wb_result *r)
 {
-    fprintf(f, "step,leg,t_s,x_contact_m,hip_x_m,length_m,period_s,"
-               "peak_normal1_N,peak_normal2_N,peak_friction1_N,peak_friction2_N,"
-               "double_support_s,slipped,theta_stance_rad,theta_trail_rad,"
-               "energy_change_J,work_normal_J,work_friction_J,work_slope_J,energy_residual\n");
+    csv_header(f, wb_step_columns, WB_STEP_COLS);
     for (int j = 0; j < r->gait.nsteps; ++j) {
-        const wb_step *s = &r->gait.steps[j];
-        fprintf(f, "%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,%.17g,%.17g,"
-                   "%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                j + 1, s->leg + 1, s->t, s->x_contact, s->hip_x, s->length, s->period,
-                s->peak_normal[0], s->peak_normal[1], s->peak_friction[0],
-                s->peak_friction[1], s->double_support, s->slipped,
-                s->theta_stance, s->theta_trail, s->energy_change, s->work_normal, s->work_friction,
-                s->work_slope, s->energy_residual);
+        double v[WB_STEP_COLS];
+        wb_step_row(r, j, v);
+        for (int k = 0; k < WB_STEP_COLS; ++k) {
+            const int whole = k == 0 || k == 1 || k == 12; /* step, leg, slipped */
+            if (whole) fprintf(f, "%s%d", k ? "," : "", (int)v[k]);
+            else fprintf(f, ",%.17g", v[k]);
+        }
+        fputc('\n', f);
     }
     return ferror(f) ? WB_ERR_IO : WB_OK;
 }
 
-void wb_sample_csv_header(FILE *f)
+const char *const wb_sample_columns[WB_SAMPLE_COLS] = {
+    "t_s",  "x0_m", "y0_m", "theta1_rad", "theta2_rad", "vx0_mps", "vy0_mps", "omega1_radps", "omega2_radps",
+    "N1_N", "f1_N", "N2_N", "f2_N",       "delta1_m",   "delta2_m", "role1",  "role2",        "armed1",
+    "armed2", "event", "event_leg"};
+
+void wb_sample_row(const wb_sample *s, double row[WB_SAMPLE_COLS])
 {
-    fprintf(f, "t_s,x0_m,y0_m,theta1_rad,theta2_rad,vx0_mps,vy0_mps,omega1_radps,omega2_radps,"
-               "N1_N,f1_N,N2_N,f2_N,delta1_m,delta2_m,role1,role2,armed1,armed2,event,event_leg\n");
+    row[0] = s->t;
+    for (int i = 0; i < 4; ++i) row[1 + i] = s->q[i];
+    for (int i = 0; i < 4; ++i) row[5 + i] = s->qd[i];
+    for (int i = 0; i < 2; ++i) {
+        row[9 + 2 * i] = s->foot[i].N;
+        row[10 + 2 * i] = s->foot[i].f;
+        row[13 + i] = s->foot[i].delta;
+        row[15 + i] = s->role[i] == WB_STANCE;
+        row[17 + i] = s->armed[i];
+    }
+    row[19] = s->event;
+    row[20] = s->event_leg >= 0 ? s->event_leg + 1 : 0;
 }
+
+void wb_sample_csv_header(FILE *f) { csv_header(f, wb_sample_columns, WB_SAMPLE_COLS); }
 
 void wb_sample_csv_row(FILE *f, const wb_sample *s)
 {
-    fprintf(f, "%.17g", s->t);
-    for (int i = 0; i < 4; ++i) fprintf(f, ",%.17g", s->q[i]);
-    for (int i = 0; i < 4; ++i) fprintf(f, ",%.17g", s->qd[i]);
-    for (int i = 0; i < 2; ++i) fprintf(f, ",%.17g,%.17g", s->foot[i].N, s->foot[i].f);
-    fprintf(f, ",%.17g,%.17g,%s,%s,%d,%d,%s,%d\n", s->foot[0].delta, s->foot[1].delta,
-            s->role[0] == WB_STANCE ? "stance" : "swing",
-            s->role[1] == WB_STANCE ? "stance" : "swing", s->armed[0], s->armed[1],
-            wb_event_name(s->event), s->event_leg >= 0 ? s->event_leg + 1 : 0);
+    double v[WB_SAMPLE_COLS];
+    wb_sample_row(s, v);
+    for (int k = 0; k < 15; ++k) fprintf(f, "%s%.17g", k ? "," : "", v[k]);
+    fprintf(f, ",%s,%s,%d,%d,%s,%d\n", v[15] ? "stance" : "swing", v[16] ? "stance" : "swing", (int)v[17],
+            (int)v[18], wb_event_name((wb_event_kind)v[19]), (int)v[20]);
 }
 
 /* ---- files written atomically and checked ------------------------------------- */

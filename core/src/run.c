@@ -2,6 +2,7 @@
 #include "walkbench/run.h"
 
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -9,6 +10,13 @@
 #include "walkbench/geometry.h"
 #include "walkbench/law.h"
 #include "walkbench/walker.h"
+
+/* wb_run_stop_request's flag, read before every engine step */
+static volatile sig_atomic_t run_stop;
+
+void wb_run_stop_request(void) { run_stop = 1; }
+void wb_run_stop_clear(void) { run_stop = 0; }
+int wb_run_stop_requested(void) { return run_stop; }
 
 /* The state blew up when the walker gained more energy than it would take to
  * lift it by a whole leg length: the law only dissipates, so no faithful
@@ -432,6 +440,10 @@ static void loop_body(loop *L)
     const int reports_next = L->e->ops->mode == WB_MODE_FORCED;
 
     while (t0 < L->t_end && !(L->res->fell && !L->ro->past_falls) && !L->res->diverged) {
+        if (run_stop) {
+            L->res->stopped = 1;
+            break;
+        }
         wb_foot_force F0[2]; /* the forces at the step's start, for its roles */
         memcpy(F0, F, sizeof F0);
         wb_located ev = {0};

@@ -358,6 +358,12 @@ int wb_snippet_read(const wb_engine_ops *ops, const wb_snippet *sn, wb_params *p
 int wb_engine_fault(wb_engine *e, wb_engine_call call, wb_error *err);
 int wb_engine_model_file(const wb_engine *e, const wb_model_opts *o, char **text, wb_error *err);
 
+/** Sets engine e's fixed step in d to dt [s] (its parameter "dt"), from
+ *  where (named in a message: "--dt").  WB_OK, or WB_ERR_INPUT when e is
+ *  adaptive and takes no fixed step (dt's range is checked with the other
+ *  parameters, by wb_params_resolve). */
+int wb_engine_set_dt(wb_desc *d, const wb_engine_ops *e, double dt, const char *where, wb_error *err);
+
 /** Index of parameter `name` in e's table, or -1. */
 int wb_param_index(const wb_engine_ops *e, const char *name);
 

@@ -31,10 +31,25 @@ struct cJSON *wb_desc_json(const wb_desc *d);
  *  its search bounds) -- an entry of `walkbench engines --json`. */
 struct cJSON *wb_engine_json(const wb_engine_ops *e);
 
+/** The columns of steps.csv, one row per step: their names (with units),
+ *  and step j of r's gait as numbers (the whole ones -- step, leg, slipped
+ *  -- exactly so), the CSV's and the Python package's arrays alike. */
+enum { WB_STEP_COLS = 20 };
+extern const char *const wb_step_columns[WB_STEP_COLS];
+void wb_step_row(const wb_result *r, int j, double row[WB_STEP_COLS]);
+
 /** Writes the step records as CSV (header line first). */
 int wb_steps_csv(FILE *f, const wb_result *r);
 
-/** The header and one row of trajectory.csv. */
+/** The columns of trajectory.csv: their names, and sample s as numbers,
+ *  the roles 1 for stance and 0 for swing, the event its wb_event_kind
+ *  (wb_event_name), the leg 1 or 2 (0: none). */
+enum { WB_SAMPLE_COLS = 21 };
+extern const char *const wb_sample_columns[WB_SAMPLE_COLS];
+void wb_sample_row(const wb_sample *s, double row[WB_SAMPLE_COLS]);
+
+/** The header and one row of trajectory.csv (the roles and the event by
+ *  name). */
 void wb_sample_csv_header(FILE *f);
 void wb_sample_csv_row(FILE *f, const wb_sample *s);
 

@@ -100,6 +100,8 @@ typedef struct wb_result {
     double fall_time;         /**< [s], NaN if it did not fall */
     int diverged;             /**< the engine failed, the state blew up or
                                    the run broke its work budget */
+    int stopped;              /**< ended early by wb_run_stop_request: not a
+                                   result (its figures are of a part) */
     char diverge_reason[WB_ERROR_LEN];
     int strikes;              /**< heel strikes */
     wb_gait gait;             /**< every complete step (owned) */
@@ -120,6 +122,15 @@ typedef struct wb_result {
 } wb_result;
 
 wb_run_opts wb_run_opts_default(void);
+
+/** Asks every run of the process to end before its next engine step, with
+ *  res->stopped set, until wb_run_stop_clear: a program's way to interrupt
+ *  runs deep inside a study (the Python package's SIGINT, for
+ *  KeyboardInterrupt).  Async-signal-safe.  The command line never calls
+ *  it. */
+void wb_run_stop_request(void);
+void wb_run_stop_clear(void);
+int wb_run_stop_requested(void);
 
 /** Runs d on engine e, with e's parameters from d's settings (engine.h's
  *  wb_params_resolve).  Returns WB_OK with the verdict in *res (to be freed
