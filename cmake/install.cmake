@@ -2,6 +2,7 @@
 # top-level CMakeLists.txt once every target exists):
 #
 #   P/bin/walkbench                          the command
+#   P/lib/python3.X/dist-packages/walkbench  the Python package (python/CMakeLists.txt)
 #   P/share/walkbench/scenarios/*.ini        the scenarios (found by name: `walkbench run table1`)
 #   P/share/walkbench/scenarios/calibrated/*.json  the calibrations the bench runs by default
 #   P/share/doc/walkbench/                   README.md, docs/, examples/

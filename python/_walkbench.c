@@ -30,6 +30,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli_common.h"
 #include "commands.h"
@@ -46,8 +47,19 @@ static PyObject *EngineError;
 
 /* ---- SIGINT during a call of the main thread --------------------------------- */
 
+static volatile pid_t interrupt_pid; /* the process whose call it stops */
+
+/* In the calling process: the call's runs and pools asked to stop.  In a
+ * worker the pool forked (which inherits the handler): the worker ends by
+ * the signal, as the command line's do, so that its pool takes it for no
+ * result -- never a run cut short for a result. */
 static void on_sigint(int sig)
 {
+    if (getpid() != interrupt_pid) {
+        signal(sig, SIG_DFL);
+        raise(sig);
+        return;
+    }
     wb_stop_request(sig);
     wb_run_stop_request();
 }
@@ -61,6 +73,7 @@ static void interrupt_begin(interrupt *it, int on)
 {
     it->on = on;
     if (!on) return;
+    interrupt_pid = getpid();
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_sigint;

@@ -166,3 +166,27 @@ endif()
 if(wb_tests_left_out)
   message(STATUS "walkbench tests left out (what they need is off):${wb_tests_left_out}")
 endif()
+
+# The Python package (python/tests, pytest; docs/python.md): each file a
+# test, run by Debian's python3 against the build tree's package, with the
+# walkbench command beside it to compare with.  Under the sanitizers the
+# package's module needs their runtime loaded first (python3 has not got
+# it), and Python's own allocations, which LeakSanitizer would report, are
+# not the module's: the module's leaks are measured by test_leaks.py.
+if(WALKBENCH_PYTHON)
+  set(wb_py_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "WALKBENCH=$<TARGET_FILE:walkbench>" "MPLBACKEND=Agg"
+    "WALKBENCH_SOURCE=${PROJECT_SOURCE_DIR}")
+  if(WALKBENCH_SANITIZE)
+    execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE wb_asan
+      OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND wb_py_env "LD_PRELOAD=${wb_asan}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  file(GLOB wb_py_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/python/tests/test_*.py)
+  foreach(t ${wb_py_tests})
+    get_filename_component(n ${t} NAME_WE)
+    add_test(NAME python_${n} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t})
+    set_tests_properties(python_${n} PROPERTIES TIMEOUT 1200 LABELS python ENVIRONMENT "${wb_py_env}")
+  endforeach()
+else()
+  set(wb_tests_left_out "${wb_tests_left_out} python_*(WALKBENCH_PYTHON=OFF)")
+endif()
