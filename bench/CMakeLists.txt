@@ -25,3 +25,7 @@ target_link_libraries(bench_calibrate PRIVATE walkbench_warnings walkbench_studi
 
 add_executable(bench_population timing/bench_population.c)
 target_link_libraries(bench_population PRIVATE walkbench_warnings walkbench_bench walkbench_support PkgConfig::CJSON)
+
+# the C baseline of bench_python.py (the binding's cost per wb.run call)
+add_executable(bench_run_calls timing/bench_run_calls.c)
+target_link_libraries(bench_run_calls PRIVATE walkbench_warnings walkbench_engines PkgConfig::CJSON)

@@ -8,7 +8,8 @@
  *
  * Threads.  A run releases the GIL; runs of different threads go in
  * parallel, but for an engine whose library is process-wide
- * (WB_ENGINE_PROCESS_GLOBAL: one at a time, serialised here).  A command
+ * (WB_ENGINE_PROCESS_GLOBAL, and WB_ENGINE_THREAD_BOUND, ODE's: one at a
+ * time, serialised here).  A command
  * swaps the process's stdout and stderr (glibc's are variables) for
  * buffers while it runs, so commands are serialised too.
  *
@@ -24,6 +25,7 @@
 #include <numpy/arrayobject.h>
 
 #include <cjson/cJSON.h>
+#include <float.h>
 #include <math.h>
 #include <pthread.h>
 #include <signal.h>
@@ -71,8 +73,13 @@ typedef struct interrupt {
 
 static void interrupt_begin(interrupt *it, int on)
 {
-    it->on = on;
+    it->on = 0;
     if (!on) return;
+    /* SIGINT ignored (signal.signal(SIGINT, SIG_IGN), nohup) stays
+     * ignored, as wb_stop_install leaves it */
+    sigaction(SIGINT, NULL, &it->old);
+    if (it->old.sa_handler == SIG_IGN) return;
+    it->on = 1;
     interrupt_pid = getpid();
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
@@ -275,6 +282,9 @@ static PyObject *py_command(PyObject *self, PyObject *args)
         failed = 1;
     } else {
         interrupt it;
+        /* a request an interrupted run left (on_sigint makes both) is not
+         * this command's: it would stop it at once */
+        wb_stop_reset();
         wb_run_stop_clear();
         interrupt_begin(&it, interruptible);
         rc = cli_main((int)n, copy);
@@ -293,6 +303,16 @@ static PyObject *py_command(PyObject *self, PyObject *args)
                                 (Py_ssize_t)cap.err_n, stopped);
     capture_free(&cap);
     return r;
+}
+
+/* ValueError with the n bytes of text as its message (PyErr_SetObject
+ * takes a reference of its own: the message's is dropped here). */
+static void value_error(const char *text, size_t n)
+{
+    PyObject *msg = PyUnicode_DecodeUTF8(text, (Py_ssize_t)n, "replace");
+    if (!msg) return;
+    PyErr_SetObject(PyExc_ValueError, msg);
+    Py_DECREF(msg);
 }
 
 /* load(command, path, sets, settings, params) -> Desc: the scenario as the
@@ -354,7 +374,7 @@ static PyObject *py_load(PyObject *self, PyObject *args)
         /* the message without its newline */
         size_t n = cap.err_n;
         while (n && cap.err_text[n - 1] == '\n') --n;
-        PyErr_SetObject(PyExc_ValueError, PyUnicode_DecodeUTF8(cap.err_text, (Py_ssize_t)n, "replace"));
+        value_error(cap.err_text, n);
         capture_free(&cap);
         Py_DECREF(obj);
         return NULL;
@@ -363,36 +383,82 @@ static PyObject *py_load(PyObject *self, PyObject *args)
     return (PyObject *)obj;
 }
 
-/* ---- one run --------------------------------------------------------------------- */
+/* ---- cJSON as Python objects -------------------------------------------------- */
 
-/* The samples, trajectory.csv's columns (wb_sample_row) row after row. */
-typedef struct samples {
-    double *v;
-    size_t n, cap; /* rows */
-    int oom;
-} samples;
-
-static void on_sample(void *user, const wb_sample *s)
+/* A cJSON number as json.loads reads cJSON_Print's text of it (cJSON 1.7's
+ * print_number, which the command's --json is): None for NaN and the
+ * infinities; valueint printed ("%d") when the value is it; else the text
+ * "%1.15g" when it reads back within cJSON's compare_double (a relative
+ * DBL_EPSILON), else "%1.17g" (exact) -- read back as an int when that
+ * text has neither a point nor an exponent.  A value whose shortest
+ * decimal (Python's repr) has at most 15 digits is its own "%1.15g" (the
+ * shortest is within 2^-52 of it, the 15 digits' half step at least
+ * 5e-16: the nearest 15 digits are those), so only the longer ones are
+ * printed and read here. */
+static PyObject *json_number(const cJSON *j)
 {
-    samples *b = user;
-    if (b->oom) return;
-    if (b->n == b->cap) {
-        const size_t cap = b->cap ? 2 * b->cap : 1024;
-        double *v = realloc(b->v, cap * WB_SAMPLE_COLS * sizeof *v);
-        if (!v) {
-            b->oom = 1;
-            return;
+    const double d = j->valuedouble;
+    if (isnan(d) || isinf(d)) Py_RETURN_NONE;
+    if (d == (double)j->valueint) return PyLong_FromLong(j->valueint);
+    char *repr = PyOS_double_to_string(d, 'r', 0, 0, NULL);
+    if (!repr) return NULL;
+    int digits = 0, lead = 1;
+    for (const char *c = repr; *c && *c != 'e'; ++c)
+        if (*c >= '0' && *c <= '9' && !(lead && *c == '0')) {
+            lead = 0;
+            ++digits;
         }
-        b->v = v;
-        b->cap = cap;
+    PyMem_Free(repr);
+    if (digits <= 15) /* "%1.15g" has a point or an exponent but for a whole number below 1e15 */
+        return d == floor(d) && fabs(d) < 1e15 ? PyLong_FromDouble(d) : PyFloat_FromDouble(d);
+    char text[32];
+    snprintf(text, sizeof text, "%1.15g", d);
+    double v = strtod(text, NULL);
+    if (!(fabs(v - d) <= fmax(fabs(v), fabs(d)) * DBL_EPSILON)) {
+        snprintf(text, sizeof text, "%1.17g", d);
+        v = d;
     }
-    wb_sample_row(s, b->v + b->n++ * WB_SAMPLE_COLS);
+    return strpbrk(text, ".eE") ? PyFloat_FromDouble(v) : PyLong_FromString(text, NULL, 10);
 }
+
+/* cJSON j as json.loads reads its cJSON_PrintUnformatted text, without the
+ * text (NULL with an exception set).  cJSON's printer is most of the cost
+ * of a short run's result: bench/timing/bench_python.py. */
+static PyObject *json_object_of(const cJSON *j)
+{
+    if (cJSON_IsNumber(j)) return json_number(j);
+    if (cJSON_IsString(j)) return PyUnicode_FromString(j->valuestring);
+    if (cJSON_IsTrue(j)) Py_RETURN_TRUE;
+    if (cJSON_IsFalse(j)) Py_RETURN_FALSE;
+    if (cJSON_IsNull(j)) Py_RETURN_NONE;
+    const int array = cJSON_IsArray(j);
+    if (!array && !cJSON_IsObject(j)) return PyErr_Format(PyExc_SystemError, "a cJSON item of type %d", j->type);
+    /* keys as json.loads makes them: not interned (PyDict_SetItemString
+     * would, growing the interpreter's table of them) */
+    PyObject *o = array ? PyList_New(0) : PyDict_New();
+    for (const cJSON *c = j->child; o && c; c = c->next) {
+        PyObject *k = array ? NULL : PyUnicode_FromString(c->string), *v = array || k ? json_object_of(c) : NULL;
+        if (!v || (array ? PyList_Append(o, v) : PyDict_SetItem(o, k, v)) != 0) Py_CLEAR(o);
+        Py_XDECREF(k);
+        Py_XDECREF(v);
+    }
+    return o;
+}
+
+/* json_object_of(j), j deleted (NULL: out of memory). */
+static PyObject *json_object(cJSON *j)
+{
+    PyObject *o = j ? json_object_of(j) : PyErr_NoMemory();
+    cJSON_Delete(j);
+    return o;
+}
+
+/* ---- one run --------------------------------------------------------------------- */
 
 static void free_capsule(PyObject *cap) { free(PyCapsule_GetPointer(cap, "walkbench.samples")); }
 
 /* The samples as an (n, WB_SAMPLE_COLS) float64 array that owns their memory. */
-static PyObject *samples_array(samples *b)
+static PyObject *samples_array(wb_sample_table *b)
 {
     npy_intp dims[2] = {(npy_intp)b->n, WB_SAMPLE_COLS};
     if (!b->v) { /* no sample: an empty array of its own */
@@ -423,8 +489,9 @@ static PyObject *steps_array(const wb_result *r)
 static pthread_mutex_t global_engine_lock = PTHREAD_MUTEX_INITIALIZER;
 
 /* run(desc, engine, dt, time, steps, trajectory, interruptible) ->
- * (json, trajectory or None, steps): `walkbench run` without its files.
- * dt, time: NaN for none; steps: < 0 for none. */
+ * (json, trajectory or None, steps): `walkbench run` without its files,
+ * json its --json as a dict (json_object).  dt, time: NaN for none;
+ * steps: < 0 for none. */
 static PyObject *py_run(PyObject *self, PyObject *args)
 {
     (void)self;
@@ -454,17 +521,24 @@ static PyObject *py_run(PyObject *self, PyObject *args)
         d->run.steps = steps;
         d->run.time = 1e9; /* until the steps are done or it falls */
     }
-    samples b = {0};
+    wb_sample_table b = {0};
     wb_run_opts ro = wb_run_opts_default();
     if (want_traj) {
-        ro.on_sample = on_sample;
+        ro.on_sample = wb_sample_table_add;
         ro.user = &b;
     }
     wb_result r;
     int rc;
-    const int global = (e->flags & WB_ENGINE_PROCESS_GLOBAL) != 0;
+    /* a thread-bound family (ODE) is process-wide too, in threads of one
+     * process: Debian's ODE (no ODE_EXT_mt_collisions) shares its collider
+     * and its default stepping threads between all worlds, and quickstep's
+     * random numbers (two runs at once crashed in dWorldStep) */
+    const int global = (e->flags & (WB_ENGINE_PROCESS_GLOBAL | WB_ENGINE_THREAD_BOUND)) != 0;
     Py_BEGIN_ALLOW_THREADS if (global) pthread_mutex_lock(&global_engine_lock);
     interrupt it;
+    /* a SIGINT after the main thread's last call had ended its run is not
+     * this run's (only that call's handler sets the flag) */
+    if (interruptible) wb_run_stop_clear();
     interrupt_begin(&it, interruptible);
     rc = wb_run(d, e, &ro, &r, &err);
     interrupt_end(&it);
@@ -484,7 +558,7 @@ static PyObject *py_run(PyObject *self, PyObject *args)
         PyErr_SetNone(PyExc_KeyboardInterrupt);
         return NULL;
     }
-    PyObject *json = b.oom ? PyErr_NoMemory() : json_text(wb_result_json(d, &r, 10));
+    PyObject *json = b.oom ? PyErr_NoMemory() : json_object(wb_result_json(d, &r, 10));
     PyObject *traj = json && want_traj ? samples_array(&b) : (Py_INCREF(Py_None), Py_None);
     PyObject *st = json && traj ? steps_array(&r) : NULL;
     wb_result_free(&r);
@@ -497,6 +571,50 @@ static PyObject *py_run(PyObject *self, PyObject *args)
         return NULL;
     }
     return Py_BuildValue("(NNN)", json, traj, st);
+}
+
+/* check_run(args): args (["--time", "20"], ...) checked as `walkbench run`
+ * checks its options (the one option table: its ranges, its messages), or
+ * ValueError with the message. */
+static PyObject *py_check_run(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *list;
+    if (!PyArg_ParseTuple(args, "O!", &PyList_Type, &list)) return NULL;
+    Py_ssize_t n;
+    const char **v = argv_of(list, &n);
+    if (!v) return NULL;
+    char **argv = calloc((size_t)n + 2, sizeof *argv);
+    if (!argv) {
+        free(v);
+        return PyErr_NoMemory();
+    }
+    argv[0] = (char *)cli_cmd_run.name;
+    for (Py_ssize_t i = 0; i < n; ++i) argv[i + 1] = (char *)v[i];
+    free(v);
+    capture cap;
+    int rc = 0, failed = 0;
+    cli_args a;
+    Py_BEGIN_ALLOW_THREADS pthread_mutex_lock(&command_lock);
+    if (capture_begin(&cap) != 0) {
+        failed = 1;
+    } else {
+        rc = cli_parse(&cli_cmd_run, (int)n + 1, argv, &a);
+        cli_free(&a);
+        capture_end(&cap);
+    }
+    pthread_mutex_unlock(&command_lock);
+    Py_END_ALLOW_THREADS free(argv);
+    if (failed) return PyErr_NoMemory();
+    if (rc != 0) {
+        size_t k = cap.err_n;
+        while (k && cap.err_text[k - 1] == '\n') --k;
+        value_error(cap.err_text, k);
+        capture_free(&cap);
+        return NULL;
+    }
+    capture_free(&cap);
+    Py_RETURN_NONE;
 }
 
 /* ---- the tables -------------------------------------------------------------------- */
@@ -594,6 +712,7 @@ static PyMethodDef methods[] = {
     {"load", py_load, METH_VARARGS, "load(command, path, sets, settings, params) -> Desc"},
     {"run", py_run, METH_VARARGS,
      "run(desc, engine, dt, time, steps, trajectory, interruptible) -> (json, trajectory, steps)"},
+    {"check_run", py_check_run, METH_VARARGS, "check_run(args): walkbench run's options checked, or ValueError"},
     {"fields", py_fields, METH_NOARGS, "fields() -> [dict]: the scenario keys"},
     {"columns", py_columns, METH_NOARGS, "columns() -> (trajectory.csv's, steps.csv's)"},
     {"event_names", py_event_names, METH_NOARGS, "event_names() -> [str]"},

@@ -126,7 +126,7 @@ if(WALKBENCH_TOOLS)
   endif()
   add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR}
     ${PROJECT_SOURCE_DIR} ${CMAKE_INSTALL_LIBDIR} ${CMAKE_COMMAND} $<TARGET_FILE:check_html> ${SUNDIALS_DIR}
-    ${wb_objects})
+    ${wb_objects} $<IF:$<BOOL:${WALKBENCH_PYTHON}>,${Python3_EXECUTABLE},none>)
   set_tests_properties(test_install PROPERTIES TIMEOUT 900 LABELS study
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 else()

@@ -2,6 +2,17 @@
 # What test_install.sh and test_library_alone.sh check of an installed
 # walkbench, sourced by both (each defines fail()).
 
+# wb_has_engine WALKBENCH MODE: the command WALKBENCH has the engine mode
+# MODE.  Its list is read whole first: `walkbench engines | grep -q` under
+# pipefail is false most times when it is true, grep leaving at its first
+# match and walkbench then writing the rest of its 22 kB into a closed pipe
+# (SIGPIPE, status 141).
+wb_has_engine() {
+  local list
+  list=$("$1" engines) || fail "$1 engines failed"
+  grep -q "^$2 " <<< "$list"
+}
+
 # wb_static_cvode SUNDIALS_DIR: prints the prefix of the SUNDIALS whose CMake
 # package is SUNDIALS_DIR (PREFIX/lib/cmake/sundials) when its CVODE is
 # static only, as tools/setup.sh builds it -- walkbench then binds CVODE
@@ -82,7 +93,7 @@ wb_example() {
 wb_walk_example() {
   local prefix=$1 libdir=$2 src=$3 out=$4 prog=$5 format=$6 mode=$7 settings=$8
   local wb=$prefix/bin/walkbench sc=$prefix/share/walkbench/scenarios/table1.ini
-  if [ ! -x "$out/cmake/$prog" ] || ! "$wb" engines | grep -q "^$mode "; then
+  if [ ! -x "$out/cmake/$prog" ] || ! wb_has_engine "$wb" "$mode"; then
     echo "wb_walk_example: no $mode in this build: $prog not run"
     return 1
   fi
@@ -141,4 +152,84 @@ wb_file_examples() {
     grep -Eq 'Degrees of freedom *: *4$' "$out/testspeed.txt" || fail "mujoco-testspeed: $(cat "$out/testspeed.txt")"
   fi
   wb_walk_example "$prefix" "$libdir" "$src" "$out" dart_walk urdf dart-forced "" 1e-4 || true
+}
+
+# wb_python_package PREFIX SOURCE_DIR BUILD_DIR OBJECTS PYTHON OUT: the
+# installed Python package (PREFIX/lib/python3.X/dist-packages/walkbench)
+# as a new user runs it: its pure-Python files are the source's, byte for
+# byte (and no other), its files name neither tree (wb_names_none, object
+# code as OBJECTS says), and in the empty directory OUT/cwd, with only its
+# site-packages on PYTHONPATH and nothing else of the environment (the
+# sanitizers' runtime preloaded when the module links it, as ctest's
+# python tests do), the issue's line
+#   import walkbench as wb; r = wb.run(wb.scenario('table1'), engine=E, time=5)
+#   print(r.step_length_m, r.trajectory['t_s'].shape)
+# (the trajectory's columns are trajectory.csv's: 't_s', not the issue's
+# 't') prints the step length of the installed `walkbench run table1
+# --engine E --time 5 --json`, to the bit, and as many samples as its
+# trajectory.csv has rows; E is ode-implicit when built, else the
+# reference.  The package imported is PREFIX's, the scenario it ran
+# PREFIX's.
+wb_python_package() {
+  local prefix=$1 src=$2 build=$3 objects=$4 python=$5 out=$6 wb=$1/bin/walkbench
+  local pkgs=("$prefix"/lib/python3*/dist-packages/walkbench)
+  if [ ! -d "${pkgs[0]}" ] || [ ${#pkgs[@]} -ne 1 ]; then
+    fail "the build has the Python package but it is not installed once in $prefix/lib/python3*/dist-packages: ${pkgs[*]}"
+  fi
+  local pkg=${pkgs[0]} site f so
+  site=$(dirname "$pkg")
+  for f in "$src"/python/walkbench/*.py; do
+    cmp -s "$f" "$pkg/${f##*/}" || fail "the installed ${f##*/} is not the source's python/walkbench/${f##*/}"
+  done
+  for f in "$pkg"/*.py; do
+    [ "${f##*/}" = _layout.py ] || [ -e "$src/python/walkbench/${f##*/}" ] ||
+      fail "the installed package has ${f##*/}, which the source has not"
+  done
+  so=$(compgen -G "$pkg/_walkbench.*.so") || fail "no _walkbench module installed in $pkg"
+  [ -s "$pkg/_layout.py" ] || fail "no _layout.py installed in $pkg"
+  mkdir -p "$out"
+  wb_names_none "$pkg" "$out/names" "$objects" "$src" "$build"
+
+  mkdir -p "$out/cwd" "$out/home"
+  local asan env
+  asan=$(ldd "$so" | awk '$1 ~ /^libasan\.so/ { print $3 }')
+  env=(env -i "PATH=/usr/bin:/bin" "HOME=$out/home" "PYTHONPATH=$site")
+  [ -z "$asan" ] || env+=("LD_PRELOAD=$asan" "ASAN_OPTIONS=detect_leaks=0")
+  local engine=reference
+  if wb_has_engine "$wb" ode-implicit; then engine=ode-implicit; fi
+  (cd "$out/cwd" && "${env[@]}" "$python" -c "import walkbench as wb; r = wb.run(wb.scenario('table1'), engine='$engine', time=5); print(r.step_length_m, r.trajectory['t_s'].shape)") \
+    > "$out/line.txt" 2> "$out/line.err" || fail "the issue's line failed: $(cat "$out/line.err")"
+  [ ! -s "$out/line.err" ] || fail "the issue's line wrote to stderr: $(cat "$out/line.err")"
+  [ -z "$(ls -A "$out/cwd")" ] || fail "the issue's line left files in its directory: $(ls -A "$out/cwd")"
+  (cd "$out/cwd" && "${env[@]}" "$python" -c "import walkbench as wb; d = wb.scenario('table1')
+print(wb.__file__); print(wb._walkbench.__file__); print(d.name)") > "$out/where.txt" 2>&1 ||
+    fail "the package: $(cat "$out/where.txt")"
+  (cd "$out" && "$wb" run table1 --engine "$engine" --time 5 --json --out run-out > run.json 2> run.err) ||
+    fail "walkbench run --engine $engine: $(cat "$out/run.err")"
+  # compared as floats parsed from both, and the places everything came from
+  "$python" - "$out/line.txt" "$out/run.json" "$out/run-out/trajectory.csv" "$out/where.txt" "$prefix" "$pkg" "$engine" <<'PY' ||
+import json, os, sys
+line, run, traj, where, prefix, pkg, engine = sys.argv[1:]
+words = open(line).read().split(None, 1)
+got, shape = float(words[0]), words[1].strip()
+j = json.load(open(run))
+if got != j["step_length_m"]:
+    sys.exit(f"the package's step length {got!r} is not walkbench run --engine {engine} --json's {j['step_length_m']!r}")
+if not (j["steps"] > 2 and not j["fell"] and j["step_length_m"] > 0.1):
+    sys.exit(f"walkbench run --engine {engine} did not walk: {j['steps']} steps, fell {j['fell']}")
+with open(traj) as f:
+    rows = sum(1 for _ in f) - 1
+if shape != f"({rows},)":
+    sys.exit(f"the package's trajectory['t_s'].shape {shape} is not trajectory.csv's ({rows},)")
+init, module, scenario = open(where).read().split("\n")[:3]
+scenarios = os.path.join(prefix, "share", "walkbench", "scenarios")
+for what, path, under in (("walkbench", init, pkg), ("walkbench._walkbench", module, pkg),
+                          ("wb.scenario('table1')", scenario, scenarios)):
+    if os.path.commonpath([os.path.realpath(path), os.path.realpath(under)]) != os.path.realpath(under):
+        sys.exit(f"{what} is {path}, not under {under}")
+if os.path.realpath(scenario) != os.path.realpath(j["scenario"]):
+    sys.exit(f"wb.scenario('table1') is {scenario}, walkbench run's {j['scenario']}")
+PY
+    fail "the installed package (see above)"
+  echo "wb_python_package: the installed package's $engine run, from an empty directory, is walkbench run's: $(cat "$out/line.txt")"
 }

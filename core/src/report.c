@@ -239,6 +239,23 @@ void wb_sample_row(const wb_sample *s, double row[WB_SAMPLE_COLS])
     row[20] = s->event_leg >= 0 ? s->event_leg + 1 : 0;
 }
 
+void wb_sample_table_add(void *table, const wb_sample *s)
+{
+    wb_sample_table *b = table;
+    if (b->oom) return;
+    if (b->n == b->cap) {
+        const size_t cap = b->cap ? 2 * b->cap : 1024;
+        double *v = realloc(b->v, cap * WB_SAMPLE_COLS * sizeof *v);
+        if (!v) {
+            b->oom = 1;
+            return;
+        }
+        b->v = v;
+        b->cap = cap;
+    }
+    wb_sample_row(s, b->v + b->n++ * WB_SAMPLE_COLS);
+}
+
 void wb_sample_csv_header(FILE *f) { csv_header(f, wb_sample_columns, WB_SAMPLE_COLS); }
 
 void wb_sample_csv_row(FILE *f, const wb_sample *s)

@@ -23,6 +23,7 @@ KeyboardInterrupt.  docs/python.md is the manual.
 """
 
 import csv
+import functools
 import json
 import math
 import os
@@ -228,22 +229,39 @@ class Result:
     fall_reason, gait_period, ...; ``r.json`` is that dict whole), the
     trajectory and the steps as dicts of 1-D arrays named as trajectory.csv's
     and steps.csv's columns (the roles "stance"/"swing", the event by name;
-    the others views of one array, without a copy)."""
+    the others views of one array, without a copy; each dict made when
+    first read: a loop reading only the figures does not pay for them)."""
 
-    def __init__(self, text, traj, steps):
-        self.json = json.loads(text)
-        self.trajectory = None
-        if traj is not None:
-            cols = {n: traj[:, k] for k, n in enumerate(_TRAJ_COLS)}
-            for n in ("role1", "role2"):
-                cols[n] = _ROLES[cols[n].astype(np.intp)]
-            cols["event"] = _EVENTS[cols["event"].astype(np.intp)]
-            for n in ("armed1", "armed2", "event_leg"):
-                cols[n] = cols[n].astype(np.int64)
-            self.trajectory = cols
-        self.steps = {n: steps[:, k] for k, n in enumerate(_STEP_COLS)}
+    def __init__(self, j, traj, steps):
+        self.json = j  # the binding's dict: json.loads of the --json text
+        self._traj, self._steps = traj, steps
+
+    @functools.cached_property
+    def trajectory(self):
+        """trajectory.csv's columns (None for a run with trajectory=False)."""
+        if self._traj is None:
+            return None
+        cols = {n: self._traj[:, k] for k, n in enumerate(_TRAJ_COLS)}
+        for n in ("role1", "role2"):
+            cols[n] = _ROLES[cols[n].astype(np.intp)]
+        cols["event"] = _EVENTS[cols["event"].astype(np.intp)]
+        for n in ("armed1", "armed2", "event_leg"):
+            cols[n] = cols[n].astype(np.int64)
+        return cols
+
+    @property
+    def heel_strikes(self):
+        """The heel strikes (``walkbench run --json``'s "steps", which the
+        attribute steps, the steps' arrays, hides)."""
+        return self.json["steps"]
+
+    @functools.cached_property
+    def steps(self):
+        """steps.csv's columns (``r.json["steps"]`` is the count of heel strikes)."""
+        cols = {n: self._steps[:, k] for k, n in enumerate(_STEP_COLS)}
         for n in ("step", "leg", "slipped"):
-            self.steps[n] = self.steps[n].astype(np.int64)
+            cols[n] = cols[n].astype(np.int64)
+        return cols
 
     def __getattr__(self, name):
         try:
@@ -252,13 +270,21 @@ class Result:
             raise AttributeError(name) from None
 
     def __dir__(self):
-        return list(self.__dict__) + list(self.json)
+        return ["json", "trajectory", "steps", "heel_strikes"] + list(self.json)
 
     def __repr__(self):
         j = self.json
         verdict = "diverged" if j["diverged"] else "fell" if j["fell"] else "walks"
         return (f"<walkbench.Result {j['engine']}: {verdict}, {j['steps']} heel strikes, "
                 f"L {j['step_length_m']} m, T {j['step_period_s']} s>")
+
+
+@functools.lru_cache(maxsize=64)  # a value once accepted is not parsed again (a failure is not kept)
+def _check_run(dt, time, steps):
+    """dt, time and steps in the command line's ranges (steps=0 would be no
+    limit, a run of 1e9 s; dt=NaN the default step), and not both time and
+    steps, as `walkbench run` checks them."""
+    _c.check_run(_options(dict(dt=dt, time=time, steps=steps)))
 
 
 def run(desc, engine="reference", dt=None, time=None, steps=None, params=None, settings=None, trajectory=True):
@@ -268,6 +294,7 @@ def run(desc, engine="reference", dt=None, time=None, steps=None, params=None, s
     value}) and settings files.  Returns a :class:`Result`
     (trajectory=False: without the trajectory, the cheaper)."""
     d = _desc(desc)
+    _check_run(dt, time, steps)
     if params or settings:
         d = d.replace(settings=settings, params=params)
     return Result(*_c.run(d._c, engine, math.nan if dt is None else float(dt), math.nan if time is None else
@@ -329,6 +356,27 @@ def _read_csv(path):
         rows = list(csv.reader(f))
     header, body = rows[0], rows[1:]
     return {name: _cells([r[k] for r in body]) for k, name in enumerate(header)}
+
+
+def _columns(records):
+    """A JSON list of objects as arrays, one per key (a missing or null
+    value NaN where the others are numbers)."""
+    names = list(dict.fromkeys(k for r in records for k in r))
+    cols = {}
+    for n in names:
+        v = [r.get(n) for r in records]
+        if all(isinstance(x, bool) for x in v):
+            cols[n] = np.array(v, dtype=bool)
+        elif all(x is None or isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
+            cols[n] = np.array([math.nan if x is None else x for x in v])
+        elif all(isinstance(x, list) for x in v) and len({np.shape(x) for x in v}) == 1:
+            try:  # lists of numbers alike (multipliers, section states): one more axis
+                cols[n] = np.array(v, dtype=np.float64)
+            except (TypeError, ValueError):
+                cols[n] = np.array(v, dtype=object)
+        else:
+            cols[n] = np.array(v, dtype=object)
+    return cols
 
 
 class Rows(dict):
@@ -399,13 +447,15 @@ def sweep(desc, vary, out=None, **options):
 def calibrate(scenarios=None, out=None, **options):
     """``walkbench calibrate [SCENARIO...] --engine E``: a native-fixed mode's
     contact settings fitted to the reference (engine=, max_evals=,
-    optimizer=, bounds=, weights=, heldout=, ...).  Returns calibrate.json
-    (its "settings" for settings= of run); the reports only into out."""
+    optimizer=, bounds=, weights=, heldout=, ...).  Returns its history,
+    one row per evaluation (eval, J and each fitted value), as arrays;
+    ``.json`` is calibrate.json (its "settings" for settings= of run, through
+    the file in out).  The reports only into out."""
     positional = [] if scenarios is None else [os.fspath(s) for s in
                                                 ([scenarios] if isinstance(scenarios, (str, os.PathLike))
                                                  else scenarios)]
     rows = _study("calibrate", positional, None, "calibrate.json", out, options)
-    return rows.json
+    return Rows(_columns(rows.json["history"]), rows.json, rows.out)
 
 
 def fixedpoint(desc, **options):
@@ -419,10 +469,7 @@ def fixedpoint(desc, **options):
         _fail(status, err)
     j = json.loads(out)
     if "points" in j:
-        points = j["points"]
-        names = list(dict.fromkeys(k for p in points for k in p))
-        cols = {n: np.array([p.get(n) for p in points]) for n in names}
-        return Rows(cols, j, None)
+        return Rows(_columns(j["points"]), j, None)
     if j.get("multipliers"):
         j["multipliers"] = np.array([complex(re, im) for re, im in j["multipliers"]])
     return j

@@ -48,6 +48,18 @@ enum { WB_SAMPLE_COLS = 21 };
 extern const char *const wb_sample_columns[WB_SAMPLE_COLS];
 void wb_sample_row(const wb_sample *s, double row[WB_SAMPLE_COLS]);
 
+/** A run's samples as a table in memory: wb_sample_row's rows, one after
+ *  the other (row i at v + i * WB_SAMPLE_COLS), grown as they come.  Start
+ *  from {0}; pass wb_sample_table_add as the run's on_sample with the
+ *  table as its user; oom is set (and the later samples dropped) if memory
+ *  ran out; free v with free().  The Python package's trajectory. */
+typedef struct wb_sample_table {
+    double *v;
+    size_t n, cap; /**< rows held, rows room */
+    int oom;
+} wb_sample_table;
+void wb_sample_table_add(void *table, const wb_sample *s);
+
 /** The header and one row of trajectory.csv (the roles and the event by
  *  name). */
 void wb_sample_csv_header(FILE *f);
