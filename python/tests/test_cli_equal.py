@@ -174,6 +174,21 @@ def test_trajectory_is_a_view_without_a_copy():
     assert np.shares_memory(t, whole) and same_bits(whole[:, 0], t)
 
 
+def test_columns_are_found_without_their_units():
+    # the issue's own line reads r.trajectory['t']: each CSV column is also
+    # found by its name without its unit suffix, the same array; the keys
+    # stay the CSV's, and a name that is not a column less its unit (the
+    # start of "energy_residual", which has none) is no column
+    r = wb.run("table1", time=0.5)
+    for short, name in (("t", "t_s"), ("theta1", "theta1_rad"), ("N1", "N1_N"), ("omega2", "omega2_radps")):
+        assert r.trajectory[short] is r.trajectory[name]
+        assert short not in r.trajectory
+    assert r.steps["length"] is r.steps["length_m"] and r.steps["energy_change"] is r.steps["energy_change_J"]
+    for missing in ("energy", "x", "role"):
+        with pytest.raises(KeyError):
+            r.steps[missing] if missing == "energy" else r.trajectory[missing]
+
+
 def test_sweep_equals_cli(tmp_path):
     vary = "model.gamma=0.005:0.024:0.001"  # 20 slopes, all walking on Table I's walker
     opts = dict(steps=6, discard=3, jobs=2)

@@ -35,7 +35,7 @@ import numpy as np
 from . import _layout
 from . import _walkbench as _c
 
-__all__ = ["Description", "EngineError", "Result", "Rows", "bench", "calibrate", "engines", "fixedpoint", "keys",
+__all__ = ["Columns", "Description", "EngineError", "Result", "Rows", "bench", "calibrate", "engines", "fixedpoint", "keys",
            "load", "run", "scenario", "sweep"]
 
 EngineError = _c.EngineError
@@ -223,6 +223,21 @@ def _desc(d):
 
 # ---- one run ----------------------------------------------------------------------
 
+_UNITS = ("s", "m", "rad", "mps", "radps", "N", "J")  # the units the CSVs' names end in
+
+
+class Columns(dict):
+    """Columns by their CSV names ("t_s", "theta1_rad", "N1_N"), each also
+    found by its name without the unit ("t", "theta1", "N1"); the keys are
+    the CSV's."""
+
+    def __missing__(self, name):
+        matches = [n for n in self if n.rpartition("_")[::2] in ((name, u) for u in _UNITS)]
+        if len(matches) == 1:
+            return self[matches[0]]
+        raise KeyError(name)
+
+
 class Result:
     """One run: its figures as attributes (``walkbench run --json``'s keys:
     step_length_m, step_period_s, speed_mps, peak_normal_N, fell,
@@ -241,7 +256,7 @@ class Result:
         """trajectory.csv's columns (None for a run with trajectory=False)."""
         if self._traj is None:
             return None
-        cols = {n: self._traj[:, k] for k, n in enumerate(_TRAJ_COLS)}
+        cols = Columns((n, self._traj[:, k]) for k, n in enumerate(_TRAJ_COLS))
         for n in ("role1", "role2"):
             cols[n] = _ROLES[cols[n].astype(np.intp)]
         cols["event"] = _EVENTS[cols["event"].astype(np.intp)]
@@ -258,7 +273,7 @@ class Result:
     @functools.cached_property
     def steps(self):
         """steps.csv's columns (``r.json["steps"]`` is the count of heel strikes)."""
-        cols = {n: self._steps[:, k] for k, n in enumerate(_STEP_COLS)}
+        cols = Columns((n, self._steps[:, k]) for k, n in enumerate(_STEP_COLS))
         for n in ("step", "leg", "slipped"):
             cols[n] = cols[n].astype(np.int64)
         return cols
