@@ -233,23 +233,61 @@ static void capture_free(capture *c)
     free(c->err_text);
 }
 
-/* A Python list of str into argv (pointers into the list's strings, which
- * outlive the call); NULL with an exception set. */
-static const char **argv_of(PyObject *list, Py_ssize_t *n)
+/* fn(user) with the GIL released, under the command lock, stdout and
+ * stderr into *cap (to be freed by capture_free): fn's return, or -1
+ * (*cap empty) when the buffers could not be made. */
+static int captured(int (*fn)(void *), void *user, capture *cap)
+{
+    int rc = -1;
+    Py_BEGIN_ALLOW_THREADS pthread_mutex_lock(&command_lock);
+    if (capture_begin(cap) == 0) {
+        rc = fn(user);
+        fflush(stdout);
+        fflush(stderr);
+        capture_end(cap);
+    } else {
+        memset(cap, 0, sizeof *cap);
+    }
+    pthread_mutex_unlock(&command_lock);
+    Py_END_ALLOW_THREADS return rc;
+}
+
+/* ValueError with what the call printed on stderr, without its last
+ * newline (PyErr_SetObject takes a reference of its own: the message's is
+ * dropped here); cap freed.  NULL. */
+static PyObject *input_error(capture *cap)
+{
+    size_t n = cap->err_n;
+    while (n && cap->err_text[n - 1] == '\n') --n;
+    PyObject *msg = PyUnicode_DecodeUTF8(cap->err_text, (Py_ssize_t)n, "replace");
+    if (msg) {
+        PyErr_SetObject(PyExc_ValueError, msg);
+        Py_DECREF(msg);
+    }
+    capture_free(cap);
+    return NULL;
+}
+
+/* A Python list of str into a NULL-terminated array (pointers into the
+ * list's strings, which outlive the call), after lead when it is not NULL;
+ * *n its length.  NULL with an exception set. */
+static char **argv_of(PyObject *list, const char *lead, Py_ssize_t *n)
 {
     if (!PyList_Check(list)) {
         PyErr_SetString(PyExc_TypeError, "expected a list of str");
         return NULL;
     }
-    *n = PyList_GET_SIZE(list);
-    const char **v = calloc((size_t)*n + 1, sizeof *v);
+    const Py_ssize_t first = lead != NULL;
+    *n = first + PyList_GET_SIZE(list);
+    char **v = calloc((size_t)*n + 1, sizeof *v);
     if (!v) {
         PyErr_NoMemory();
         return NULL;
     }
-    for (Py_ssize_t i = 0; i < *n; ++i) {
-        PyObject *s = PyList_GET_ITEM(list, i);
-        v[i] = PyUnicode_Check(s) ? PyUnicode_AsUTF8(s) : NULL;
+    if (lead) v[0] = (char *)lead;
+    for (Py_ssize_t i = first; i < *n; ++i) {
+        PyObject *s = PyList_GET_ITEM(list, i - first);
+        v[i] = PyUnicode_Check(s) ? (char *)PyUnicode_AsUTF8(s) : NULL;
         if (!v[i]) {
             free(v);
             if (!PyErr_Occurred()) PyErr_SetString(PyExc_TypeError, "expected a list of str");
@@ -259,60 +297,63 @@ static const char **argv_of(PyObject *list, Py_ssize_t *n)
     return v;
 }
 
+/* A command line, run as the program runs it. */
+typedef struct command_call {
+    char **argv;
+    int argc, interruptible, stopped;
+} command_call;
+
+static int run_command(void *user)
+{
+    command_call *k = user;
+    interrupt it;
+    /* a request an interrupted run left (on_sigint makes both) is not
+     * this command's: it would stop it at once */
+    wb_stop_reset();
+    wb_run_stop_clear();
+    interrupt_begin(&it, k->interruptible);
+    const int rc = cli_main(k->argc, k->argv);
+    k->stopped = wb_stop_requested() || wb_run_stop_requested();
+    wb_stop_reset(); /* what the command's wb_stop_install replaced */
+    wb_run_stop_clear();
+    interrupt_end(&it);
+    return rc;
+}
+
 /* command(argv, interruptible) -> (status, stdout, stderr, stopped): the
  * command line ["walkbench", COMMAND, ARGS...] run as the program runs it. */
 static PyObject *py_command(PyObject *self, PyObject *args)
 {
     (void)self;
     PyObject *list;
-    int interruptible;
-    if (!PyArg_ParseTuple(args, "O!p", &PyList_Type, &list, &interruptible)) return NULL;
+    command_call k = {0};
+    if (!PyArg_ParseTuple(args, "O!p", &PyList_Type, &list, &k.interruptible)) return NULL;
     Py_ssize_t n;
-    const char **argv = argv_of(list, &n);
-    if (!argv) return NULL;
-    /* cli_parse keeps pointers into argv: copies it may own */
-    char **copy = calloc((size_t)n + 1, sizeof *copy);
-    for (Py_ssize_t i = 0; copy && i < n; ++i) copy[i] = (char *)argv[i];
-    free(argv);
-    if (!copy) return PyErr_NoMemory();
+    k.argv = argv_of(list, NULL, &n);
+    if (!k.argv) return NULL;
+    k.argc = (int)n;
     capture cap;
-    int rc = 0, stopped = 0, failed = 0;
-    Py_BEGIN_ALLOW_THREADS pthread_mutex_lock(&command_lock);
-    if (capture_begin(&cap) != 0) {
-        failed = 1;
-    } else {
-        interrupt it;
-        /* a request an interrupted run left (on_sigint makes both) is not
-         * this command's: it would stop it at once */
-        wb_stop_reset();
-        wb_run_stop_clear();
-        interrupt_begin(&it, interruptible);
-        rc = cli_main((int)n, copy);
-        fflush(stdout);
-        fflush(stderr);
-        stopped = wb_stop_requested() || wb_run_stop_requested();
-        wb_stop_reset(); /* what the command's wb_stop_install replaced */
-        wb_run_stop_clear();
-        interrupt_end(&it);
-        capture_end(&cap);
-    }
-    pthread_mutex_unlock(&command_lock);
-    Py_END_ALLOW_THREADS free(copy);
-    if (failed) return PyErr_NoMemory();
+    const int rc = captured(run_command, &k, &cap);
+    free(k.argv);
+    if (rc < 0) return PyErr_NoMemory();
     PyObject *r = Py_BuildValue("(is#s#i)", rc, cap.out_text, (Py_ssize_t)cap.out_n, cap.err_text,
-                                (Py_ssize_t)cap.err_n, stopped);
+                                (Py_ssize_t)cap.err_n, k.stopped);
     capture_free(&cap);
     return r;
 }
 
-/* ValueError with the n bytes of text as its message (PyErr_SetObject
- * takes a reference of its own: the message's is dropped here). */
-static void value_error(const char *text, size_t n)
+/* A scenario loaded as the command line loads it. */
+typedef struct load_call {
+    const cli_command *c;
+    const cli_args *a;
+    const char *path;
+    wb_desc *d;
+} load_call;
+
+static int run_load(void *user)
 {
-    PyObject *msg = PyUnicode_DecodeUTF8(text, (Py_ssize_t)n, "replace");
-    if (!msg) return;
-    PyErr_SetObject(PyExc_ValueError, msg);
-    Py_DECREF(msg);
+    const load_call *k = user;
+    return cli_load(k->c, k->a, k->path, k->d);
 }
 
 /* load(command, path, sets, settings, params) -> Desc: the scenario as the
@@ -330,10 +371,14 @@ static PyObject *py_load(PyObject *self, PyObject *args)
     cli_args a;
     memset(&a, 0, sizeof a);
     Py_ssize_t ns, nf, np;
-    const char **vs = argv_of(sets, &ns), **vf = vs ? argv_of(settings, &nf) : NULL,
-               **vp = vf ? argv_of(params, &np) : NULL;
-    if (!vp || ns > CLI_MAX_LIST || nf > CLI_MAX_LIST || np > CLI_MAX_LIST) {
-        if (vp) PyErr_Format(PyExc_ValueError, "at most %d settings of each kind", CLI_MAX_LIST);
+    char **vs = argv_of(sets, NULL, &ns), **vf = vs ? argv_of(settings, NULL, &nf) : NULL,
+         **vp = vf ? argv_of(params, NULL, &np) : NULL;
+    DescObject *obj = NULL;
+    if (vp && (ns > CLI_MAX_LIST || nf > CLI_MAX_LIST || np > CLI_MAX_LIST))
+        PyErr_Format(PyExc_ValueError, "at most %d settings of each kind", CLI_MAX_LIST);
+    else if (vp)
+        obj = PyObject_New(DescObject, &DescType);
+    if (!obj) {
         free(vs);
         free(vf);
         free(vp);
@@ -346,38 +391,15 @@ static PyObject *py_load(PyObject *self, PyObject *args)
     a.nsettings = (int)nf;
     a.nparams = (int)np;
     const cli_command c = {.name = name};
-    DescObject *obj = PyObject_New(DescObject, &DescType);
-    if (!obj) {
-        free(vs);
-        free(vf);
-        free(vp);
-        return NULL;
-    }
+    load_call k = {&c, &a, path, &obj->d};
     capture cap;
-    int rc = 0, failed = 0;
-    Py_BEGIN_ALLOW_THREADS pthread_mutex_lock(&command_lock);
-    if (capture_begin(&cap) != 0) {
-        failed = 1;
-    } else {
-        rc = cli_load(&c, &a, path, &obj->d);
-        capture_end(&cap);
-    }
-    pthread_mutex_unlock(&command_lock);
-    Py_END_ALLOW_THREADS free(vs);
+    const int rc = captured(run_load, &k, &cap);
+    free(vs);
     free(vf);
     free(vp);
-    if (failed) {
-        Py_DECREF(obj);
-        return PyErr_NoMemory();
-    }
     if (rc != 0) {
-        /* the message without its newline */
-        size_t n = cap.err_n;
-        while (n && cap.err_text[n - 1] == '\n') --n;
-        value_error(cap.err_text, n);
-        capture_free(&cap);
         Py_DECREF(obj);
-        return NULL;
+        return rc < 0 ? PyErr_NoMemory() : input_error(&cap);
     }
     capture_free(&cap);
     return (PyObject *)obj;
@@ -573,6 +595,21 @@ static PyObject *py_run(PyObject *self, PyObject *args)
     return Py_BuildValue("(NNN)", json, traj, st);
 }
 
+/* `walkbench run`'s options parsed. */
+typedef struct parse_call {
+    char **argv;
+    int argc;
+} parse_call;
+
+static int run_parse(void *user)
+{
+    const parse_call *k = user;
+    cli_args a;
+    const int rc = cli_parse(&cli_cmd_run, k->argc, k->argv, &a);
+    cli_free(&a);
+    return rc == 0 ? 0 : EXIT_INPUT; /* -1 is --help's: not an option to check */
+}
+
 /* check_run(args): args (["--time", "20"], ...) checked as `walkbench run`
  * checks its options (the one option table: its ranges, its messages), or
  * ValueError with the message. */
@@ -582,37 +619,14 @@ static PyObject *py_check_run(PyObject *self, PyObject *args)
     PyObject *list;
     if (!PyArg_ParseTuple(args, "O!", &PyList_Type, &list)) return NULL;
     Py_ssize_t n;
-    const char **v = argv_of(list, &n);
-    if (!v) return NULL;
-    char **argv = calloc((size_t)n + 2, sizeof *argv);
-    if (!argv) {
-        free(v);
-        return PyErr_NoMemory();
-    }
-    argv[0] = (char *)cli_cmd_run.name;
-    for (Py_ssize_t i = 0; i < n; ++i) argv[i + 1] = (char *)v[i];
-    free(v);
+    parse_call k = {argv_of(list, cli_cmd_run.name, &n), 0};
+    if (!k.argv) return NULL;
+    k.argc = (int)n;
     capture cap;
-    int rc = 0, failed = 0;
-    cli_args a;
-    Py_BEGIN_ALLOW_THREADS pthread_mutex_lock(&command_lock);
-    if (capture_begin(&cap) != 0) {
-        failed = 1;
-    } else {
-        rc = cli_parse(&cli_cmd_run, (int)n + 1, argv, &a);
-        cli_free(&a);
-        capture_end(&cap);
-    }
-    pthread_mutex_unlock(&command_lock);
-    Py_END_ALLOW_THREADS free(argv);
-    if (failed) return PyErr_NoMemory();
-    if (rc != 0) {
-        size_t k = cap.err_n;
-        while (k && cap.err_text[k - 1] == '\n') --k;
-        value_error(cap.err_text, k);
-        capture_free(&cap);
-        return NULL;
-    }
+    const int rc = captured(run_parse, &k, &cap);
+    free(k.argv);
+    if (rc < 0) return PyErr_NoMemory();
+    if (rc != 0) return input_error(&cap);
     capture_free(&cap);
     Py_RETURN_NONE;
 }

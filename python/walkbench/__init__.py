@@ -414,16 +414,34 @@ def _study(command, positional, csv_name, json_name, out, options):
     with tempfile.TemporaryDirectory(prefix="walkbench-") as tmp:
         where = os.fspath(out) if out is not None else os.path.join(tmp, "out")
         status, _, err = _command([command] + positional + _options(options) + ["--out", where])
-        if status not in (0,) and not os.path.exists(os.path.join(where, json_name)):
-            _fail(status, err)
-        if status != 0 and status != 1:
+        # 1 with the outputs written: units the tool lost, which they list
+        if status not in (0, 1) or status == 1 and not os.path.exists(os.path.join(where, json_name)):
             _fail(status, err)
         with open(os.path.join(where, json_name)) as f:
             meta = json.load(f)
         columns = _read_csv(os.path.join(where, csv_name)) if csv_name else {}
-        if status == 1:  # units the tool lost: the outputs list them
+        if status == 1:
             meta.setdefault("lost", err.strip())
         return Rows(columns, meta, os.path.abspath(where) if out is not None else None)
+
+
+def _scenario_args(command, scenarios):
+    """The SCENARIO arguments of a command that takes several: None (its
+    default), one or a list of names, paths or unchanged Descriptions."""
+    if scenarios is None:
+        return []
+    if isinstance(scenarios, (str, os.PathLike, Description)):
+        scenarios = [scenarios]
+    argv = []
+    for s in scenarios:
+        if isinstance(s, Description):
+            if s._sets or s._settings or s._params:
+                raise ValueError(f"{command}: a scenario with changes: write it to a file (d.dump()) and pass "
+                                 "its path")
+            argv.append(s._path)
+        else:
+            argv.append(os.fspath(s))
+    return argv
 
 
 def bench(scenarios=None, out=None, **options):
@@ -432,21 +450,7 @@ def bench(scenarios=None, out=None, **options):
     calibrated=, ...).  Returns results.csv's rows as arrays; ``.json`` is
     results.json.  The reports (report.html...) are written only into
     out."""
-    if scenarios is None:
-        positional = []
-    elif isinstance(scenarios, (str, os.PathLike, Description)):
-        positional = [scenarios]
-    else:
-        positional = list(scenarios)
-    argv = []
-    for s in positional:
-        if isinstance(s, Description):
-            if s._sets or s._settings or s._params:
-                raise ValueError("bench: a scenario with changes: write it to a file (d.dump()) and pass its path")
-            argv.append(s._path)
-        else:
-            argv.append(os.fspath(s))
-    return _study("bench", argv, "results.csv", "results.json", out, options)
+    return _study("bench", _scenario_args("bench", scenarios), "results.csv", "results.json", out, options)
 
 
 def sweep(desc, vary, out=None, **options):
@@ -466,10 +470,7 @@ def calibrate(scenarios=None, out=None, **options):
     one row per evaluation (eval, J and each fitted value), as arrays;
     ``.json`` is calibrate.json (its "settings" for settings= of run, through
     the file in out).  The reports only into out."""
-    positional = [] if scenarios is None else [os.fspath(s) for s in
-                                                ([scenarios] if isinstance(scenarios, (str, os.PathLike))
-                                                 else scenarios)]
-    rows = _study("calibrate", positional, None, "calibrate.json", out, options)
+    rows = _study("calibrate", _scenario_args("calibrate", scenarios), None, "calibrate.json", out, options)
     return Rows(_columns(rows.json["history"]), rows.json, rows.out)
 
 
