@@ -28,7 +28,7 @@ typedef enum { K_FLAG, K_TEXT, K_REPEAT, K_LIST, K_PAIRS, K_REAL, K_REALS, K_WHO
 typedef enum { D_NONE, D_ITEM, D_KEY } dup_rule;
 
 typedef struct opt_def {
-    unsigned bit;
+    unsigned long long bit;
     const char *name, *arg;
     kind k;
     double lo, hi;     /* K_REAL, K_REALS, K_WHOLE */
@@ -123,6 +123,13 @@ static const opt_def OPTS[O_NOPT] = {
      "also write each engine's walker, with the bench's settings, as the model files it can\n"
      "(walkbench export) into DIR/<scenario>/, named in the report"},
     {O_OUTFILE, "out", "FILE", K_TEXT, 0, 0, AT(out), "the file to write, atomically (default: standard output)"},
+    {O_JACOBIAN, "jacobian", "M", K_TEXT, 0, 0, AT(jacobian),
+     "how the map's Jacobian is found: central (differences of 1e-6: a smooth map) or\n"
+     "least_squares (random pairs on the slow manifold: a fixed-step engine's rough map)\n"
+     "(default: central for the reference, least_squares for the engines)"},
+    {O_PUSH, "push", NULL, K_FLAG, 0, 0, AT(push),
+     "also push the settled gait (a hip velocity impulse, a swing-leg angle offset, two sizes\n"
+     "each) and fit the walk back's decay and rotation per step (Prony)"},
 };
 #pragma GCC diagnostic pop
 

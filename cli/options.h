@@ -57,16 +57,19 @@ enum {
     O_RETIME = 1 << 27,  /* --retime K */
     O_FORMAT = 1 << 28,  /* --format mjcf|urdf|sdf */
     O_EXPORT = 1 << 29,  /* --export DIR */
-    O_OUTFILE = 1u << 30, /* --out FILE (the same field as --out DIR) */
-    O_NOPT = 31
+    O_OUTFILE = 1u << 30  /* --out FILE (the same field as --out DIR) */
 };
+/* past an int's bits: the options are a 64-bit set */
+#define O_JACOBIAN (1ull << 31) /* --jacobian METHOD */
+#define O_PUSH (1ull << 32)     /* --push */
+#define O_NOPT 33
 
 /** Most values of a repeatable or list option. */
 #define CLI_MAX_LIST 64
 
 /** What the parser found.  Unset numbers are NaN (reals) or -1 (whole). */
 typedef struct cli_args {
-    unsigned given;                 /**< options present (O_*) */
+    unsigned long long given;       /**< options present (O_*) */
     const char *engine;             /**< --engine */
     const char *engines[CLI_MAX_LIST]; /**< --engines, split */
     int nengines;
@@ -83,7 +86,8 @@ typedef struct cli_args {
     long population, seed;          /**< --population, --seed */
     int ladder;                     /**< --ladder */
     const char *out;
-    int json, cont, resume;
+    int json, cont, resume, push;
+    const char *jacobian;           /**< --jacobian */
     const char *vary[CLI_MAX_LIST];    /**< --vary, in order */
     int nvary;
     const char *settings[CLI_MAX_LIST]; /**< --settings files, in order */
@@ -113,7 +117,7 @@ typedef struct cli_command {
     const char *name;
     const char *synopsis;  /**< positional arguments, e.g. "SCENARIO" */
     const char *about;     /**< paragraphs printed after the options */
-    unsigned options;      /**< O_* it takes */
+    unsigned long long options; /**< O_* it takes */
     int list_dt;           /**< --dt takes a comma-separated list */
     int (*run)(const struct cli_command *c, cli_args *a);
 } cli_command;

@@ -85,7 +85,7 @@ static int solve_at(const wb_cont_plan *p, double v, const double *guess, wb_fix
     snprintf(set, sizeof set, "%s=%.17g", p->vary.key, v);
     wb_error why = {{0}};
     int rc = wb_scenario_override(&d, set, &why);
-    if (rc == WB_OK) rc = wb_fp_solve(&d, p->engine, p->period, guess, fp, &why);
+    if (rc == WB_OK) rc = wb_fp_solve_with(&d, p->engine, p->period, guess, p->method, fp, &why);
     if (rc != WB_OK) return wb_fail(err, rc, "%s = %.6g: %.450s", p->vary.key, v, why.msg);
     return WB_OK;
 }

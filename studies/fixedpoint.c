@@ -1,6 +1,7 @@
 /* walkbench — fixed points of the step-to-step map (fixedpoint.h). */
 #include "fixedpoint.h"
 
+#include <gsl/gsl_rng.h>
 #include <lapacke.h>
 #include <math.h>
 #include <stdio.h>
@@ -21,8 +22,7 @@
  * at a fixed point solved to NEWTON_TOL, |P^m(s) - s| is of the order of the
  * residual (times the conditioning of dP^n - I), while the points of a
  * genuine period-n orbit are apart by far more (even just past a doubling,
- * by the square root of the distance to it). */
-#define PERIOD_TOL (100 * NEWTON_TOL)
+ * by the square root of the distance to it): 100 times Newton's tolerance. */
 
 void wb_fp_section_of(const wb_initial *init, double s[WB_FP_DIM])
 {
@@ -135,20 +135,266 @@ int wb_fp_map(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB
 
 /* dP^n/ds by central differences, column-major for LAPACK; returns as
  * one_step. */
-static int jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM],
-                    double J[WB_FP_DIM * WB_FP_DIM], wb_error *err)
+static int jacobian_step(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM], double h,
+                         double J[WB_FP_DIM * WB_FP_DIM], wb_error *err)
 {
     for (int c = 0; c < WB_FP_DIM; ++c) {
         double sp[WB_FP_DIM], sm[WB_FP_DIM], fp[WB_FP_DIM], fm[WB_FP_DIM];
         memcpy(sp, s, sizeof sp);
         memcpy(sm, s, sizeof sm);
-        sp[c] += FD_STEP;
-        sm[c] -= FD_STEP;
+        sp[c] += h;
+        sm[c] -= h;
         int rc = map_n(d, e, n, sp, fp, NULL, NULL, err);
         if (rc == 0) rc = map_n(d, e, n, sm, fm, NULL, NULL, err);
         if (rc != 0) return rc;
-        for (int r = 0; r < WB_FP_DIM; ++r) J[c * WB_FP_DIM + r] = (fp[r] - fm[r]) / (2 * FD_STEP);
+        for (int r = 0; r < WB_FP_DIM; ++r) J[c * WB_FP_DIM + r] = (fp[r] - fm[r]) / (2 * h);
     }
+    return 0;
+}
+
+static int jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM],
+                    double J[WB_FP_DIM * WB_FP_DIM], wb_error *err)
+{
+    return jacobian_step(d, e, n, s, FD_STEP, J, err);
+}
+
+/* ---- the Jacobian by least squares on the slow manifold ---------------
+ *
+ * A fixed-step engine's map is piecewise smooth: within a piece of the
+ * section (about 1e-5 wide in theta1 at dt = 1e-4) the heel strike falls
+ * in the same engine step, so a difference step inside a piece measures a
+ * "local" derivative that misses the strike time's sensitivity; steps of
+ * 1e-3 and more see the map's true slope, with the pieces' jumps on top as
+ * a roughness.  And the contact's two fast coordinates (y0, vy0: the
+ * stance foot on its Hertz spring) cannot be perturbed by 1e-3 without a
+ * penetration change far outside the linear range.  So:
+ *
+ *  1. K pairs s +- delta_k, delta_k random signs times h times each slow
+ *     coordinate's scale (theta1, theta2, vx0, omega1, omega2), are
+ *     mapped LSQ_SETTLE times: the images approach the gait's slow
+ *     manifold, their fast coordinates functions of the slow ones (the
+ *     off-manifold part shrinks by the fast multipliers, 0.005 and less
+ *     on Table I, per map).  One settling map is not enough: the stance
+ *     coordinates' slope is large, and the 0.5 % left off the manifold
+ *     biased the reference's |lambda| by +0.047 (0.537 for 0.490); after
+ *     three, by 2.6e-5 (h = 1e-3).
+ *  2. The settled images a+-_k are mapped once more, b+-_k = P(a+-_k).
+ *     The slow part of (b+ - b-) regressed on that of (a+ - a-)
+ *     (LAPACKE_dgelsd, no intercept: a pair's quadratic terms cancel) is
+ *     the map's Jacobian on the manifold, J_red (5 x 5); the directions
+ *     the images do not span (the settling has shrunk them below
+ *     LSQ_RCOND of the largest) get no coefficient, and their multipliers
+ *     come out 0: what is resolved is the dominant ones.
+ *  3. The fit's residuals are the map's roughness (it sets Newton's
+ *     tolerance); a pairs bootstrap of the regression (LSQ_BOOT resamples)
+ *     gives each multiplier's standard uncertainty.
+ *  4. h climbs LSQ_STEPS until that uncertainty of the dominant modulus is
+ *     below LSQ_TARGET: the smallest step the map's roughness allows (the
+ *     bias grows with h: on the reference, 2.6e-5 at 1e-3, 7e-5 at 2e-3,
+ *     1.3e-3 at 1e-2; docs/studies.md).
+ */
+#define LSQ_PAIRS 24
+#define LSQ_RCOND 1e-2
+#define LSQ_BOOT 200
+#define LSQ_SEED 24u
+#define LSQ_NEWTON_MAX 8
+#define LSQ_SETTLE 3
+#define LSQ_TARGET 0.005
+static const double LSQ_STEPS[] = {1e-3, 2e-3, 5e-3, 1e-2, 2e-2};
+enum { LSQ_NSTEPS = sizeof LSQ_STEPS / sizeof LSQ_STEPS[0] };
+enum { NSLOW = 5 };
+static const int slow_coord[NSLOW] = {1, 2, 3, 5, 6};
+
+static double coord_scale(const double *s, int i)
+{
+    return fmax(fabs(s[i]), 0.1);
+}
+
+typedef struct lsq_fit {
+    double a[WB_FP_DIM];            /* P^n(s) */
+    double b[WB_FP_DIM];            /* P^n(P^n(s)) */
+    double J[NSLOW * NSLOW];        /* J_red, column-major */
+    double H[2 * NSLOW];            /* d(y0, vy0)/d(slow) on the manifold, column-major */
+    double noise;                   /* the map's roughness: the largest output's residual std, SI */
+    double re[NSLOW], im[NSLOW];    /* J_red's eigenvalues, by modulus descending */
+    double u_mod[NSLOW], u_re[NSLOW], u_im[NSLOW]; /* their bootstrap standard deviations */
+    int maps;
+    double h;                       /* the relative step */
+} lsq_fit;
+
+/* Eigenvalues of the column-major n x n A (destroyed), by modulus
+ * descending, a complex pair with the positive imaginary part first. */
+static int eig_sorted(int n, double *A, double *re, double *im)
+{
+    double wr[WB_FP_DIM], wi[WB_FP_DIM], vl[1], vr[1];
+    if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', n, A, n, wr, wi, vl, 1, vr, 1) != 0) return -1;
+    int idx[WB_FP_DIM];
+    for (int i = 0; i < n; ++i) idx[i] = i;
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 1; j < n; ++j) {
+            const double mi = hypot(wr[idx[i]], wi[idx[i]]), mj = hypot(wr[idx[j]], wi[idx[j]]);
+            if (mj > mi || (mj == mi && wi[idx[j]] > wi[idx[i]])) {
+                const int t = idx[i];
+                idx[i] = idx[j];
+                idx[j] = t;
+            }
+        }
+    for (int i = 0; i < n; ++i) {
+        re[i] = wr[idx[i]];
+        im[i] = wi[idx[i]];
+    }
+    return 0;
+}
+
+/* Row-major design X (k x NSLOW) and responses Y (k x ny): the least
+ * squares coefficients into C (NSLOW x ny, row-major); X, Y destroyed.
+ * Returns 0 or -1. */
+static int fit(int k, double *X, int ny, double *Y, double *C)
+{
+    double sv[NSLOW];
+    lapack_int rank;
+    if (LAPACKE_dgelsd(LAPACK_ROW_MAJOR, k, NSLOW, ny, X, NSLOW, Y, ny, sv, LSQ_RCOND, &rank) != 0) return -1;
+    memcpy(C, Y, sizeof(double) * NSLOW * ny);
+    return 0;
+}
+
+/* J_red (column-major) from the pairs rows[] of the differences. */
+static int fit_jred(int k, const int *rows, const double *dA, const double *dB, double *J)
+{
+    double X[LSQ_PAIRS * NSLOW], Y[LSQ_PAIRS * NSLOW], C[NSLOW * NSLOW];
+    for (int r = 0; r < k; ++r)
+        for (int j = 0; j < NSLOW; ++j) {
+            X[r * NSLOW + j] = dA[rows[r] * NSLOW + j];
+            Y[r * NSLOW + j] = dB[rows[r] * NSLOW + j];
+        }
+    if (fit(k, X, NSLOW, Y, C)) return -1;
+    /* dB = dA C, so J = C^T: J[i][j] = C[j][i]; column-major J[j * NSLOW + i] */
+    for (int i = 0; i < NSLOW; ++i)
+        for (int j = 0; j < NSLOW; ++j) J[j * NSLOW + i] = C[j * NSLOW + i];
+    return 0;
+}
+
+static int lsq_jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM], double h,
+                        lsq_fit *f, wb_error *err)
+{
+    enum { K = LSQ_PAIRS };
+    double ap[K][WB_FP_DIM], am[K][WB_FP_DIM], bp[K][WB_FP_DIM], bm[K][WB_FP_DIM];
+    int rc = map_n(d, e, n, s, f->a, NULL, NULL, err);
+    if (rc == 0) rc = map_n(d, e, n, f->a, f->b, NULL, NULL, err);
+    if (rc != 0) return rc;
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!g) return wb_fail(err, WB_ERR_SOLVER, "out of memory");
+    gsl_rng_set(g, LSQ_SEED);
+    for (int k = 0; k < K && rc == 0; ++k) {
+        double sp[WB_FP_DIM], sm[WB_FP_DIM];
+        memcpy(sp, s, sizeof sp);
+        memcpy(sm, s, sizeof sm);
+        for (int j = 0; j < NSLOW; ++j) {
+            const int c = slow_coord[j];
+            const double dl = (gsl_rng_uniform(g) < 0.5 ? -1 : 1) * h * coord_scale(s, c);
+            sp[c] += dl;
+            sm[c] -= dl;
+        }
+        for (int m = 0; m < LSQ_SETTLE && rc == 0; ++m) {
+            rc = map_n(d, e, n, sp, ap[k], NULL, NULL, err);
+            if (rc == 0) rc = map_n(d, e, n, sm, am[k], NULL, NULL, err);
+            memcpy(sp, ap[k], sizeof sp);
+            memcpy(sm, am[k], sizeof sm);
+        }
+        if (rc == 0) rc = map_n(d, e, n, ap[k], bp[k], NULL, NULL, err);
+        if (rc == 0) rc = map_n(d, e, n, am[k], bm[k], NULL, NULL, err);
+    }
+    f->maps = 2 + 2 * K * (LSQ_SETTLE + 1);
+    f->h = h;
+    if (rc != 0) {
+        gsl_rng_free(g);
+        return rc;
+    }
+    double dA[K * NSLOW], dB[K * NSLOW], dF[K * WB_FP_DIM], dY[K * 2];
+    for (int k = 0; k < K; ++k) {
+        for (int j = 0; j < NSLOW; ++j) {
+            dA[k * NSLOW + j] = ap[k][slow_coord[j]] - am[k][slow_coord[j]];
+            dB[k * NSLOW + j] = bp[k][slow_coord[j]] - bm[k][slow_coord[j]];
+        }
+        for (int i = 0; i < WB_FP_DIM; ++i) dF[k * WB_FP_DIM + i] = bp[k][i] - bm[k][i];
+        dY[k * 2 + 0] = ap[k][0] - am[k][0];
+        dY[k * 2 + 1] = ap[k][4] - am[k][4];
+    }
+    int rows[K];
+    for (int k = 0; k < K; ++k) rows[k] = k;
+    int bad = fit_jred(K, rows, dA, dB, f->J);
+    /* the fast coordinates on the manifold, and the residuals of every output */
+    double X[K * NSLOW], C[NSLOW * WB_FP_DIM], Y2[K * WB_FP_DIM];
+    memcpy(X, dA, sizeof X);
+    memcpy(Y2, dY, sizeof dY);
+    if (!bad) bad = fit(K, X, 2, Y2, C);
+    for (int j = 0; j < NSLOW && !bad; ++j) {
+        f->H[j * 2 + 0] = C[j * 2 + 0];
+        f->H[j * 2 + 1] = C[j * 2 + 1];
+    }
+    memcpy(X, dA, sizeof X);
+    memcpy(Y2, dF, sizeof dF);
+    if (!bad) bad = fit(K, X, WB_FP_DIM, Y2, C);
+    f->noise = 0;
+    for (int i = 0; i < WB_FP_DIM && !bad; ++i) {
+        double rss = 0;
+        for (int k = 0; k < K; ++k) {
+            double pred = 0;
+            for (int j = 0; j < NSLOW; ++j) pred += dA[k * NSLOW + j] * C[j * WB_FP_DIM + i];
+            rss += pow(dF[k * WB_FP_DIM + i] - pred, 2);
+        }
+        /* a difference of two maps carries twice one map's variance */
+        f->noise = fmax(f->noise, sqrt(rss / (K - NSLOW) / 2));
+    }
+    double A[NSLOW * NSLOW];
+    memcpy(A, f->J, sizeof A);
+    if (!bad) bad = eig_sorted(NSLOW, A, f->re, f->im);
+    /* pairs bootstrap */
+    double sm_[NSLOW] = {0}, sm2[NSLOW] = {0}, sr[NSLOW] = {0}, sr2[NSLOW] = {0}, si[NSLOW] = {0}, si2[NSLOW] = {0};
+    for (int b = 0; b < LSQ_BOOT && !bad; ++b) {
+        for (int k = 0; k < K; ++k) rows[k] = (int)gsl_rng_uniform_int(g, K);
+        double Jb[NSLOW * NSLOW], re[NSLOW], im[NSLOW];
+        if (fit_jred(K, rows, dA, dB, Jb) || eig_sorted(NSLOW, Jb, re, im)) continue;
+        for (int i = 0; i < NSLOW; ++i) {
+            const double m = hypot(re[i], im[i]);
+            sm_[i] += m;
+            sm2[i] += m * m;
+            sr[i] += re[i];
+            sr2[i] += re[i] * re[i];
+            si[i] += fabs(im[i]);
+            si2[i] += im[i] * im[i];
+        }
+    }
+    gsl_rng_free(g);
+    if (bad) return wb_fail(err, WB_ERR_SOLVER, "the least-squares fit of the Jacobian failed");
+    for (int i = 0; i < NSLOW; ++i) {
+        const double B = LSQ_BOOT;
+        f->u_mod[i] = sqrt(fmax(0, sm2[i] / B - pow(sm_[i] / B, 2)));
+        f->u_re[i] = sqrt(fmax(0, sr2[i] / B - pow(sr[i] / B, 2)));
+        f->u_im[i] = sqrt(fmax(0, si2[i] / B - pow(si[i] / B, 2)));
+    }
+    return 0;
+}
+
+/* lsq_jacobian at the smallest of LSQ_STEPS whose dominant modulus is
+ * known to LSQ_TARGET, or (none is) at the one that knows it best; *h0 > 0:
+ * at that step alone. */
+static int lsq_ladder(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM], double h0,
+                      lsq_fit *f, wb_error *err)
+{
+    if (h0 > 0) return lsq_jacobian(d, e, n, s, h0, f, err);
+    lsq_fit best = {0}, cur;
+    int have = 0;
+    for (int i = 0; i < LSQ_NSTEPS; ++i) {
+        const int rc = lsq_jacobian(d, e, n, s, LSQ_STEPS[i], &cur, err);
+        if (rc > 0) return rc;
+        if (rc < 0) break; /* the walker fell from a pair: larger steps will too */
+        if (!have || cur.u_mod[0] < best.u_mod[0]) best = cur;
+        have = 1;
+        if (cur.u_mod[0] <= LSQ_TARGET) break;
+    }
+    if (!have) return -1;
+    *f = best;
     return 0;
 }
 
@@ -162,8 +408,8 @@ static double max_abs(const double *v, int n)
 /* *period = the least divisor m of n with P^m(s) = s to PERIOD_TOL (n if
  * none), and for m < n *residual = |P^m(s) - s|.  Returns 0, or an engine
  * error code. */
-static int least_period(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM], double *residual,
-                        int *period, wb_error *err)
+static int least_period(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM], double tol,
+                        double *residual, int *period, wb_error *err)
 {
     *period = n;
     for (int m = 1; m < n; ++m) {
@@ -174,7 +420,7 @@ static int least_period(const wb_desc *d, const wb_engine_ops *e, int n, const d
         if (rc < 0) continue; /* P^n(s) exists, so P^m(s) does: not reached */
         for (int i = 0; i < WB_FP_DIM; ++i) F[i] = Pm[i] - s[i];
         const double r = max_abs(F, WB_FP_DIM);
-        if (r < PERIOD_TOL) {
+        if (r < tol) {
             *period = m;
             *residual = r;
             break;
@@ -195,32 +441,27 @@ static int least_period(const wb_desc *d, const wb_engine_ops *e, int n, const d
         }                                                                      \
     } while (0)
 
-int wb_fp_solve(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fixedpoint *fp,
-                wb_error *err)
+const char *wb_fp_method_name(wb_fp_method m)
 {
-    memset(fp, 0, sizeof *fp);
-    fp->period = n;
-    if (n < 1 || n > 16) return wb_fail(err, WB_ERR_INPUT, "a period of %d steps: expected 1 to 16", n);
-    if (!symmetric(d) && n % 2)
-        return wb_fail(err, WB_ERR_INPUT, "a period of %d steps: the legs differ, so a gait's period is even "
-                                          "(the legs are relabelled only for the symmetric walker)", n);
-    double s[WB_FP_DIM];
-    if (guess) {
-        memcpy(s, guess, sizeof s);
-    } else { /* walk 40 steps from the scenario to near the gait */
-        wb_fp_section_of(&d->init, s);
-        for (int k = 0; k < 40; ++k) {
-            double nx[WB_FP_DIM];
-            FP_RUN(one_step(d, e, s, nx, NULL, NULL, err), "the walker fell while settling from the scenario's state");
-            memcpy(s, nx, sizeof s);
-        }
+    switch (m) {
+    case WB_FP_AUTO: return "auto";
+    case WB_FP_CENTRAL: return "central";
+    case WB_FP_LSQ: return "least_squares";
     }
+    return "?";
+}
+
+/* Newton with central differences, from s (updated): the map is smooth and
+ * its residual falls to NEWTON_TOL. */
+static int newton_central(const wb_desc *d, const wb_engine_ops *e, int n, double s[WB_FP_DIM], wb_fixedpoint *fp,
+                          wb_error *err)
+{
     double F[WB_FP_DIM], Ps[WB_FP_DIM];
     for (fp->iterations = 0; fp->iterations <= NEWTON_MAX; ++fp->iterations) {
         FP_RUN(map_n(d, e, n, s, Ps, NULL, NULL, err), "the walker fell from a Newton iterate");
         for (int i = 0; i < WB_FP_DIM; ++i) F[i] = Ps[i] - s[i];
         fp->residual = max_abs(F, WB_FP_DIM);
-        if (fp->residual < NEWTON_TOL) {
+        if (fp->residual < fp->tol) {
             fp->converged = 1;
             break;
         }
@@ -247,47 +488,282 @@ int wb_fp_solve(const wb_desc *d, const wb_engine_ops *e, int n, const double *g
             double r = 0;
             for (int i = 0; i < WB_FP_DIM; ++i) r = fmax(r, fabs(pt[i] - st[i]));
             if (r < fp->residual || tries == 7) {
-                memcpy(s, st, sizeof s);
+                memcpy(s, st, sizeof s[0] * WB_FP_DIM);
                 break;
             }
         }
     }
-    memcpy(fp->s, s, sizeof s);
-    if (!fp->converged) {
-        snprintf(fp->why, sizeof fp->why, "Newton did not reach %g in %d iterations (residual %.3g)", NEWTON_TOL,
-                 NEWTON_MAX, fp->residual);
-        return WB_OK;
+    return WB_OK;
+}
+
+/* Newton on the slow manifold with least-squares Jacobians, from s
+ * (updated; on return the fit at s in *f when converged): from the image
+ * a = P(s), the step solves (J_red - I) dz = -(P(a) - a) in the slow
+ * coordinates and moves the fast ones along the manifold (H dz).  The
+ * residual asked is 5 times the map's roughness measured by the fit at
+ * each iterate (NEWTON_TOL when that is smaller). */
+static int newton_lsq(const wb_desc *d, const wb_engine_ops *e, int n, double s[WB_FP_DIM], wb_fixedpoint *fp,
+                      lsq_fit *f, wb_error *err)
+{
+    for (fp->iterations = 0; fp->iterations <= LSQ_NEWTON_MAX; ++fp->iterations) {
+        FP_RUN(lsq_ladder(d, e, n, s, fp->iterations ? f->h : 0, f, err), "the walker fell near a Newton iterate");
+        fp->step = f->h;
+        fp->noise = f->noise;
+        fp->tol = fmax(NEWTON_TOL, 5 * f->noise);
+        fp->maps = f->maps;
+        double F[WB_FP_DIM];
+        for (int i = 0; i < WB_FP_DIM; ++i) F[i] = f->a[i] - s[i];
+        fp->residual = max_abs(F, WB_FP_DIM);
+        if (fp->residual < fp->tol) {
+            fp->converged = 1;
+            break;
+        }
+        if (fp->iterations == LSQ_NEWTON_MAX) break;
+        double A[NSLOW * NSLOW], b[NSLOW];
+        lapack_int piv[NSLOW];
+        memcpy(A, f->J, sizeof A);
+        for (int j = 0; j < NSLOW; ++j) {
+            A[j * NSLOW + j] -= 1.0;
+            b[j] = -(f->b[slow_coord[j]] - f->a[slow_coord[j]]);
+        }
+        if (LAPACKE_dgesv(LAPACK_COL_MAJOR, NSLOW, 1, A, NSLOW, piv, b, NSLOW) != 0) {
+            snprintf(fp->why, sizeof fp->why, "dP - I is singular: a multiplier at +1 (a fold)");
+            return WB_OK;
+        }
+        double st[WB_FP_DIM];
+        memcpy(st, f->a, sizeof st);
+        for (int j = 0; j < NSLOW; ++j) {
+            st[slow_coord[j]] += b[j];
+            st[0] += f->H[j * 2 + 0] * b[j];
+            st[4] += f->H[j * 2 + 1] * b[j];
+        }
+        memcpy(s, st, sizeof st);
     }
-    /* the orbit's least period: what is reported, means and multipliers its own */
-    const int rc = least_period(d, e, n, s, &fp->residual, &fp->period, err);
-    if (rc != 0) return rc;
-    const int m = fp->period;
-    fp->converged = 0; /* until the multipliers are known */
-    FP_RUN(map_n(d, e, m, s, Ps, &fp->step_length, &fp->step_period, err), "the walker fell from the fixed point");
-    double J[WB_FP_DIM * WB_FP_DIM], vl[1], vr[1];
+    return WB_OK;
+}
+
+static void sort_multipliers(wb_fixedpoint *fp, int n, const double *re, const double *im)
+{
+    fp->nmult = n;
+    fp->stable = 1;
+    for (int i = 0; i < n; ++i) {
+        fp->mult_re[i] = re[i];
+        fp->mult_im[i] = im[i];
+        if (hypot(re[i], im[i]) >= 1.0) fp->stable = 0;
+    }
+    fp->max_mult = hypot(fp->mult_re[0], fp->mult_im[0]);
+}
+
+/* The multipliers by central differences, and their uncertainty from the
+ * same at twice the step: the truncation error of central differences
+ * grows as h^2 and their rounding error as 1/h, so the difference between
+ * the two bounds the error at h by (for truncation) a third of it or (for
+ * rounding) the whole of it: the whole of it is taken. */
+static int central_multipliers(const wb_desc *d, const wb_engine_ops *e, int m, const double s[WB_FP_DIM],
+                               wb_fixedpoint *fp, wb_error *err)
+{
+    double J[WB_FP_DIM * WB_FP_DIM], J2[WB_FP_DIM * WB_FP_DIM], re[WB_FP_DIM], im[WB_FP_DIM], re2[WB_FP_DIM],
+        im2[WB_FP_DIM];
     FP_RUN(jacobian(d, e, m, s, J, err), "the walker fell near the fixed point");
-    double wr[WB_FP_DIM], wi[WB_FP_DIM];
-    if (LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', WB_FP_DIM, J, WB_FP_DIM, wr, wi, vl, 1, vr, 1) != 0) {
+    FP_RUN(jacobian_step(d, e, m, s, 2 * FD_STEP, J2, err), "the walker fell near the fixed point");
+    if (eig_sorted(WB_FP_DIM, J, re, im) || eig_sorted(WB_FP_DIM, J2, re2, im2)) {
         snprintf(fp->why, sizeof fp->why, "the eigenvalue solver failed");
         return WB_OK;
     }
-    fp->converged = 1;
-    /* sort by modulus, descending */
-    int idx[WB_FP_DIM];
-    for (int i = 0; i < WB_FP_DIM; ++i) idx[i] = i;
-    for (int i = 0; i < WB_FP_DIM; ++i)
-        for (int j = i + 1; j < WB_FP_DIM; ++j)
-            if (hypot(wr[idx[j]], wi[idx[j]]) > hypot(wr[idx[i]], wi[idx[i]])) {
-                const int t = idx[i];
-                idx[i] = idx[j];
-                idx[j] = t;
-            }
-    fp->stable = 1;
+    sort_multipliers(fp, WB_FP_DIM, re, im);
     for (int i = 0; i < WB_FP_DIM; ++i) {
-        fp->mult_re[i] = wr[idx[i]];
-        fp->mult_im[i] = wi[idx[i]];
-        if (hypot(wr[idx[i]], wi[idx[i]]) >= 1.0) fp->stable = 0;
+        fp->mult_u[i] = fabs(hypot(re[i], im[i]) - hypot(re2[i], im2[i]));
+        fp->mult_u_re[i] = fabs(re[i] - re2[i]);
+        fp->mult_u_im[i] = fabs(fabs(im[i]) - fabs(im2[i]));
     }
-    fp->max_mult = hypot(fp->mult_re[0], fp->mult_im[0]);
+    fp->max_mult_u = fp->mult_u[0];
+    fp->maps = 4 * WB_FP_DIM;
+    fp->step = FD_STEP;
+    fp->converged = 1;
+    return WB_OK;
+}
+
+int wb_fp_solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fp_method method,
+                     wb_fixedpoint *fp, wb_error *err)
+{
+    memset(fp, 0, sizeof *fp);
+    fp->period = n;
+    if (method == WB_FP_AUTO) method = e->mode == WB_MODE_REFERENCE ? WB_FP_CENTRAL : WB_FP_LSQ;
+    fp->method = method;
+    fp->tol = NEWTON_TOL;
+    if (n < 1 || n > 16) return wb_fail(err, WB_ERR_INPUT, "a period of %d steps: expected 1 to 16", n);
+    if (!symmetric(d) && n % 2)
+        return wb_fail(err, WB_ERR_INPUT, "a period of %d steps: the legs differ, so a gait's period is even "
+                                          "(the legs are relabelled only for the symmetric walker)", n);
+    double s[WB_FP_DIM];
+    if (guess) {
+        memcpy(s, guess, sizeof s);
+    } else { /* walk 40 steps from the scenario to near the gait */
+        wb_fp_section_of(&d->init, s);
+        for (int k = 0; k < 40; ++k) {
+            double nx[WB_FP_DIM];
+            FP_RUN(one_step(d, e, s, nx, NULL, NULL, err), "the walker fell while settling from the scenario's state");
+            memcpy(s, nx, sizeof s);
+        }
+    }
+    lsq_fit f;
+    const int rc = method == WB_FP_LSQ ? newton_lsq(d, e, n, s, fp, &f, err) : newton_central(d, e, n, s, fp, err);
+    if (rc != WB_OK || fp->why[0]) return rc;
+    memcpy(fp->s, s, sizeof s);
+    if (!fp->converged) {
+        snprintf(fp->why, sizeof fp->why, "Newton did not reach %.3g in %d iterations (residual %.3g)", fp->tol,
+                 fp->iterations, fp->residual);
+        return WB_OK;
+    }
+    /* the orbit's least period: what is reported, means and multipliers its own */
+    const double tol = fp->tol;
+    int m = n;
+    const int prc = least_period(d, e, n, s, 100 * tol, &fp->residual, &m, err);
+    if (prc != 0) return prc;
+    fp->period = m;
+    fp->converged = 0; /* until the multipliers are known */
+    double Ps[WB_FP_DIM];
+    FP_RUN(map_n(d, e, m, s, Ps, &fp->step_length, &fp->step_period, err), "the walker fell from the fixed point");
+    if (method == WB_FP_CENTRAL) return central_multipliers(d, e, m, s, fp, err);
+    if (m != n) FP_RUN(lsq_ladder(d, e, m, s, 0, &f, err), "the walker fell near the fixed point");
+    fp->step = f.h;
+    sort_multipliers(fp, NSLOW, f.re, f.im);
+    for (int i = 0; i < NSLOW; ++i) {
+        fp->mult_u[i] = f.u_mod[i];
+        fp->mult_u_re[i] = f.u_re[i];
+        fp->mult_u_im[i] = f.u_im[i];
+    }
+    fp->max_mult_u = fp->mult_u[0];
+    fp->noise = f.noise;
+    fp->converged = 1;
+    return WB_OK;
+}
+
+int wb_fp_solve(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fixedpoint *fp,
+                wb_error *err)
+{
+    return wb_fp_solve_with(d, e, n, guess, WB_FP_AUTO, fp, err);
+}
+
+/* ---- the walk back from a push (Prony) -------------------------------- */
+
+#define PUSH_SKIP 3       /* the first steps carry the fast modes and the zero multiplier's */
+#define PUSH_FLOOR 10.0   /* times the map's roughness */
+#define PUSH_BOOT 200
+
+const struct wb_push_def wb_push_defs[WB_NPUSH] = {
+    {WB_PUSH_HIP_VELOCITY, 0.02}, {WB_PUSH_HIP_VELOCITY, 0.05},
+    {WB_PUSH_SWING_ANGLE, 0.01}, {WB_PUSH_SWING_ANGLE, 0.03},
+};
+
+const char *wb_push_name(wb_push_kind kind)
+{
+    return kind == WB_PUSH_HIP_VELOCITY ? "hip_velocity" : "swing_angle";
+}
+
+/* Linear prediction x[k+2] = a x[k+1] + b x[k] over rows[] (k values),
+ * least squares; the root of z^2 = a z + b of larger modulus (im >= 0).
+ * Returns 0, or -1 when the normal equations are singular. */
+static int prony2(const double *x, int nrow, const int *rows, double *re, double *im)
+{
+    double A11 = 0, A12 = 0, A22 = 0, r1 = 0, r2 = 0;
+    for (int i = 0; i < nrow; ++i) {
+        const int k = rows[i];
+        /* each row scaled by its size: every step weighs the same, the
+         * early large (and least linear) deviations no more than the rest */
+        const double w = 1.0 / fmax(fabs(x[k]), fabs(x[k + 1])), x0 = w * x[k], x1 = w * x[k + 1], x2 = w * x[k + 2];
+        A11 += x1 * x1;
+        A12 += x1 * x0;
+        A22 += x0 * x0;
+        r1 += x2 * x1;
+        r2 += x2 * x0;
+    }
+    const double det = A11 * A22 - A12 * A12;
+    if (!(fabs(det) > 0)) return -1;
+    const double a = (r1 * A22 - r2 * A12) / det, b = (A11 * r2 - A12 * r1) / det, disc = a * a + 4 * b;
+    if (disc < 0) {
+        *re = a / 2;
+        *im = sqrt(-disc) / 2;
+    } else {
+        const double z1 = (a + sqrt(disc)) / 2, z2 = (a - sqrt(disc)) / 2;
+        *re = fabs(z1) >= fabs(z2) ? z1 : z2;
+        *im = 0;
+    }
+    return 0;
+}
+
+int wb_fp_push(const wb_desc *d, const wb_engine_ops *e, const wb_fixedpoint *fp, wb_push_response out[WB_NPUSH],
+               wb_error *err)
+{
+    const int per = fp->period;
+    /* the gait's own step lengths over one period, from its fixed point */
+    double Lstar[16], cur[WB_FP_DIM], nx[WB_FP_DIM];
+    memcpy(cur, fp->s, sizeof cur);
+    for (int k = 0; k < per; ++k) {
+        double L;
+        int rc = one_step(d, e, cur, nx, NULL, &L, err);
+        if (rc > 0) return rc;
+        if (rc < 0) return wb_fail(err, WB_ERR_SOLVER, "the walker fell from its fixed point");
+        Lstar[k] = L;
+        memcpy(cur, nx, sizeof cur);
+    }
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!g) return wb_fail(err, WB_ERR_SOLVER, "out of memory");
+    gsl_rng_set(g, LSQ_SEED);
+    for (int p = 0; p < WB_NPUSH; ++p) {
+        wb_push_response *o = &out[p];
+        memset(o, 0, sizeof *o);
+        o->kind = wb_push_defs[p].kind;
+        o->size = wb_push_defs[p].size;
+        o->floor = fmax(1e-12, PUSH_FLOOR * fp->noise);
+        o->re = o->im = o->modulus = o->rotation = o->u_modulus = o->u_rotation = NAN;
+        memcpy(cur, fp->s, sizeof cur);
+        cur[o->kind == WB_PUSH_HIP_VELOCITY ? 3 : 2] += o->size;
+        for (int k = 0; k < WB_PUSH_STEPS && !o->fell; ++k) {
+            double L;
+            const int rc = one_step(d, e, cur, nx, NULL, &L, err);
+            if (rc > 0) {
+                gsl_rng_free(g);
+                return rc;
+            }
+            if (rc < 0) o->fell = 1;
+            else {
+                o->dev[k] = L - Lstar[k % per];
+                memcpy(cur, nx, sizeof cur);
+            }
+        }
+        if (o->fell) continue;
+        /* rows k with x[k], x[k+1], x[k+2] all above the floor */
+        int rows[WB_PUSH_STEPS], nrow = 0;
+        for (int k = PUSH_SKIP; k + 2 < WB_PUSH_STEPS; ++k) {
+            if (fabs(o->dev[k + 2]) < o->floor) break;
+            rows[nrow++] = k;
+        }
+        o->steps = nrow ? nrow + 2 : 0;
+        if (nrow < 4 || prony2(o->dev, nrow, rows, &o->re, &o->im)) continue;
+        o->fitted = 1;
+        o->modulus = hypot(o->re, o->im);
+        o->rotation = atan2(o->im, o->re);
+        /* pairs bootstrap over the prediction's rows */
+        double sm = 0, sm2 = 0, sa = 0, sa2 = 0;
+        int nb = 0;
+        for (int b = 0; b < PUSH_BOOT; ++b) {
+            int rb[WB_PUSH_STEPS];
+            for (int i = 0; i < nrow; ++i) rb[i] = rows[gsl_rng_uniform_int(g, (unsigned long)nrow)];
+            double re, im;
+            if (prony2(o->dev, nrow, rb, &re, &im)) continue;
+            const double m = hypot(re, im), a = atan2(im, re);
+            sm += m;
+            sm2 += m * m;
+            sa += a;
+            sa2 += a * a;
+            nb++;
+        }
+        if (nb > 1) {
+            o->u_modulus = sqrt(fmax(0, sm2 / nb - pow(sm / nb, 2)));
+            o->u_rotation = sqrt(fmax(0, sa2 / nb - pow(sa / nb, 2)));
+        }
+    }
+    gsl_rng_free(g);
     return WB_OK;
 }

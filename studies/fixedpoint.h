@@ -29,6 +29,19 @@ enum { WB_FP_DIM = 7 };
 /** Delay after the heel strike that defines the section [s]. */
 #define WB_FP_DELAY 0.05
 
+/** How the map's Jacobian is obtained (docs/studies.md, "Fixed points in
+ *  every engine"). */
+typedef enum wb_fp_method {
+    WB_FP_AUTO = 0,   /**< central differences for the reference, least squares otherwise */
+    WB_FP_CENTRAL,    /**< central differences of step 1e-6 in every coordinate: a smooth map only */
+    WB_FP_LSQ         /**< least squares on the slow manifold over 24 random pairs, the step
+                           the smallest of 1e-3 .. 2e-2 of each coordinate's scale that the
+                           map's roughness allows: a rough (fixed-step) map */
+} wb_fp_method;
+
+/** "auto", "central", "least_squares". */
+const char *wb_fp_method_name(wb_fp_method m);
+
 typedef struct wb_fixedpoint {
     int converged;              /**< a fixed point and its multipliers were found */
     int period;                 /**< the orbit's least period: the least m dividing the n
@@ -42,6 +55,19 @@ typedef struct wb_fixedpoint {
     double mult_re[WB_FP_DIM], mult_im[WB_FP_DIM]; /**< multipliers, by |.| descending */
     double max_mult;            /**< the largest modulus, the zero one aside */
     int stable;                 /**< every multiplier inside the unit circle */
+    int nmult;                  /**< multipliers resolved: 7 (central), 5 (least squares: the two
+                                     fast ones of the contact, below 0.01, are not) */
+    double mult_u[WB_FP_DIM];   /**< each multiplier's standard uncertainty (of its modulus) */
+    double mult_u_re[WB_FP_DIM], mult_u_im[WB_FP_DIM]; /**< of its real and |imaginary| parts */
+    double max_mult_u;          /**< max_mult's standard uncertainty */
+    wb_fp_method method;        /**< the method used (never AUTO) */
+    double tol;                 /**< the residual asked of Newton (max norm, SI): 1e-10, or
+                                     5 times the map's measured roughness if larger */
+    double noise;               /**< the map's measured roughness (least squares: the fit's
+                                     residual std; central: 0, not measured) [SI] */
+    int maps;                   /**< maps per Jacobian */
+    double step;                /**< the difference step: central, absolute [SI]; least squares,
+                                     relative to each coordinate's scale max(|s_i|, 0.1) */
     char why[160];              /**< why Newton stopped, when not converged */
 } wb_fixedpoint;
 
@@ -67,6 +93,55 @@ int wb_fp_map(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB
  *  the engine's code otherwise) when it could not be attempted. */
 int wb_fp_solve(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fixedpoint *fp,
                 wb_error *err);
+
+/** wb_fp_solve with the Jacobian's method chosen. */
+int wb_fp_solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fp_method method,
+                     wb_fixedpoint *fp, wb_error *err);
+
+/** A documented push of the settled gait (at the section: 0.05 s after a
+ *  heel strike, leg 1 the stance leg). */
+typedef enum wb_push_kind {
+    WB_PUSH_HIP_VELOCITY, /**< the hip's forward velocity vx0 += size [m/s], the rest unchanged */
+    WB_PUSH_SWING_ANGLE   /**< the swing leg's angle theta2 += size [rad], the rest unchanged */
+} wb_push_kind;
+
+/** "hip_velocity", "swing_angle". */
+const char *wb_push_name(wb_push_kind kind);
+
+/** The four pushes walked back from: each kind at two sizes. */
+enum { WB_NPUSH = 4, WB_PUSH_STEPS = 24 };
+extern const struct wb_push_def {
+    wb_push_kind kind;
+    double size;   /**< m/s or rad */
+} wb_push_defs[WB_NPUSH];
+
+/** The walk back from a push, and its dominant multiplier by Prony's method:
+ *  the step lengths' deviations from the gait's, x_k (k = 0 the step of the
+ *  push), fitted by the linear prediction x_{k+2} = a x_{k+1} + b x_k
+ *  (least squares) over the steps from the 4th on while |x_k| stays above
+ *  the engine's noise floor; the prediction's characteristic roots are the
+ *  dominant multipliers, their modulus the decay per step and their
+ *  argument the rotation per step. */
+typedef struct wb_push_response {
+    wb_push_kind kind;
+    double size;        /**< m/s or rad */
+    int fell;           /**< the walker fell after the push */
+    int fitted;         /**< enough steps above the noise floor were fitted */
+    int steps;          /**< steps fitted (rows of the prediction + 2) */
+    double floor;       /**< the noise floor of the deviations [m] */
+    double re, im;      /**< the dominant root (im >= 0) */
+    double modulus, u_modulus;   /**< |root|: the decay per step, and its standard uncertainty */
+    double rotation, u_rotation; /**< arg(root) [rad per step], and its standard uncertainty */
+    double dev[WB_PUSH_STEPS];   /**< x_k [m] */
+} wb_push_response;
+
+/** The four pushes of wb_push_defs from fp's fixed point (period 1 or 2),
+ *  each walked WB_PUSH_STEPS steps.  The noise floor is 10 times the map's
+ *  measured roughness (fp->noise), and 1e-12 m at least.  Returns WB_OK
+ *  (falls and fits that could not be made are results), or an engine's
+ *  error code when a run could not be made. */
+int wb_fp_push(const wb_desc *d, const wb_engine_ops *e, const wb_fixedpoint *fp, wb_push_response out[WB_NPUSH],
+               wb_error *err);
 
 #ifdef __cplusplus
 }
