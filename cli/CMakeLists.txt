@@ -3,7 +3,7 @@
 # file per command and the dispatcher (dispatch.c), as one library that the
 # program (main.c) and the Python package (python/) both run.
 add_library(walkbench_cli STATIC dispatch.c options.c scenarios.c cli_common.c cmd_run.c cmd_bench.c cmd_sweep.c
-  cmd_fixedpoint.c cmd_paper.c cmd_engines.c cmd_calibrate.c cmd_scenarios.c cmd_export.c)
+  cmd_fixedpoint.c cmd_paper.c cmd_engines.c cmd_calibrate.c cmd_scenarios.c cmd_export.c cmd_stability.c)
 target_include_directories(walkbench_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(walkbench_cli PRIVATE walkbench_warnings PUBLIC walkbench_studies walkbench_bench walkbench_support
   walkbench_engines PkgConfig::CJSON)

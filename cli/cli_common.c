@@ -53,6 +53,24 @@ int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc 
     return 0;
 }
 
+int cli_engine_list(const cli_command *c, const cli_args *a, const wb_engine_ops **out)
+{
+    int ne = 0;
+    out[ne++] = wb_engine_find("reference");
+    for (int i = 0; i < a->nengines; ++i) {
+        const wb_engine_ops *e = wb_engine_find(a->engines[i]);
+        if (!e) {
+            fprintf(stderr, "walkbench %s: --engines: unknown engine '%s'; 'walkbench engines' lists them\n", c->name,
+                    a->engines[i]);
+            return -1;
+        }
+        int dup = 0;
+        for (int k = 0; k < ne; ++k) dup |= out[k] == e;
+        if (!dup) out[ne++] = e;
+    }
+    return ne;
+}
+
 const wb_engine_ops *cli_engine(const cli_command *c, const cli_args *a)
 {
     const char *name = a->engine ? a->engine : "reference";

@@ -22,6 +22,11 @@ int cli_load(const cli_command *c, const cli_args *a, const char *path, wb_desc 
 /** The --engine (default: the reference), or NULL after printing why. */
 const wb_engine_ops *cli_engine(const cli_command *c, const cli_args *a);
 
+/** The reference, then each --engines mode once, in their order, into out
+ *  (room for CLI_MAX_LIST + 1); returns how many (1 + those named: none
+ *  named, just the reference), or -1 after printing an unknown name. */
+int cli_engine_list(const cli_command *c, const cli_args *a, const wb_engine_ops **out);
+
 /** Applies --dt (one value) to engine e in d.  0 or EXIT_INPUT. */
 int cli_apply_dt(const cli_command *c, const cli_args *a, const wb_engine_ops *e, wb_desc *d);
 

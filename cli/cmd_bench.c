@@ -28,23 +28,9 @@ static int run(const cli_command *c, cli_args *a)
     const char *const *scen;
     const int nscen = cli_scenarios(a, &scen);
     const wb_engine_ops *engines[CLI_MAX_LIST + 1];
-    int ne = 0;
-    engines[ne++] = wb_engine_find("reference");
-    if (a->nengines) {
-        for (int i = 0; i < a->nengines; ++i) {
-            const wb_engine_ops *e = wb_engine_find(a->engines[i]);
-            if (!e) {
-                fprintf(stderr, "walkbench bench: --engines: unknown engine '%s'; 'walkbench engines' lists them\n",
-                        a->engines[i]);
-                return EXIT_INPUT;
-            }
-            int dup = 0;
-            for (int k = 0; k < ne; ++k) dup |= engines[k] == e;
-            if (!dup) engines[ne++] = e;
-        }
-    } else {
-        ne = wb_bench_default_engines(population > 0, engines, CLI_MAX_LIST + 1);
-    }
+    int ne = a->nengines ? cli_engine_list(c, a, engines)
+                         : wb_bench_default_engines(population > 0, engines, CLI_MAX_LIST + 1);
+    if (ne < 0) return EXIT_INPUT;
     wb_desc *descs = calloc((size_t)nscen, sizeof *descs);
     if (!descs) return EXIT_FAIL;
     for (int s = 0; s < nscen; ++s) {

@@ -26,8 +26,13 @@ static cJSON *fp_json(const wb_fixedpoint *fp, int n)
     cJSON_AddNumberToObject(o, "jacobian_maps", fp->maps);
     cJSON_AddNumberToObject(o, "jacobian_step", fp->step);
     cJSON_AddNumberToObject(o, "tolerance", fp->tol);
-    if (fp->method == WB_FP_LSQ) cJSON_AddNumberToObject(o, "map_noise", fp->noise);
-    else cJSON_AddNullToObject(o, "map_noise");
+    if (fp->method == WB_FP_LSQ) {
+        cJSON_AddNumberToObject(o, "map_noise", fp->noise);
+        cJSON_AddNumberToObject(o, "map_noise_length_m", fp->noise_length);
+    } else {
+        cJSON_AddNullToObject(o, "map_noise");
+        cJSON_AddNullToObject(o, "map_noise_length_m");
+    }
     if (fp->converged) {
         cJSON_AddNumberToObject(o, "step_length_m", fp->step_length);
         cJSON_AddNumberToObject(o, "step_period_s", fp->step_period);
@@ -56,7 +61,7 @@ static cJSON *fp_json(const wb_fixedpoint *fp, int n)
 static cJSON *push_json(const wb_push_response *r, int json)
 {
     cJSON *a = cJSON_CreateArray();
-    if (!json) printf("  the walk back from a push (Prony, the step lengths' deviations):\n");
+    if (!json) printf("  the walk back from a push (Prony over the step lengths and the section's coordinates):\n");
     for (int p = 0; p < WB_NPUSH; ++p) {
         const wb_push_response *o = &r[p];
         cJSON *j = cJSON_CreateObject();
@@ -65,7 +70,8 @@ static cJSON *push_json(const wb_push_response *r, int json)
         cJSON_AddStringToObject(j, "unit", o->kind == WB_PUSH_HIP_VELOCITY ? "m/s" : "rad");
         cJSON_AddBoolToObject(j, "fell", o->fell);
         cJSON_AddBoolToObject(j, "fitted", o->fitted);
-        cJSON_AddNumberToObject(j, "steps_fitted", o->steps);
+        cJSON_AddNumberToObject(j, "steps_above_floor", o->steps);
+        cJSON_AddNumberToObject(j, "rows_fitted", o->rows);
         cJSON_AddNumberToObject(j, "noise_floor_m", o->floor);
         if (o->fitted) {
             const double m[2] = {o->re, o->im};
@@ -83,10 +89,10 @@ static cJSON *push_json(const wb_push_response *r, int json)
         if (json) continue;
         printf("    %-12s %5.3g %-4s ", wb_push_name(o->kind), o->size, o->kind == WB_PUSH_HIP_VELOCITY ? "m/s" : "rad");
         if (o->fell) printf("the walker fell\n");
-        else if (!o->fitted) printf("no fit: %d steps above the noise floor %.2g m\n", o->steps, o->floor);
+        else if (!o->fitted) printf("no fit: %d rows above the noise floors\n", o->rows);
         else
-            printf("decay %.4f +- %.2g per step, rotation %.4f +- %.2g rad (%d steps)\n", o->modulus, o->u_modulus,
-                   o->rotation, o->u_rotation, o->steps);
+            printf("decay %.4f +- %.2g per step, rotation %.4f +- %.2g rad (%d rows)\n", o->modulus, o->u_modulus,
+                   o->rotation, o->u_rotation, o->rows);
     }
     return a;
 }
@@ -122,6 +128,7 @@ static void fp_cont_event(void *user, const wb_bifurcation *b)
     cJSON_AddNumberToObject(ev, o->key, b->value);
     cJSON_AddNumberToObject(ev, "bracket", b->hi - b->lo);
     cJSON_AddNumberToObject(ev, "bisections", b->bisections);
+    cJSON_AddBoolToObject(ev, "precision_limited", b->limited);
     for (int k = 0; k < 2; ++k) {
         const double m[2] = {b->re[k], b->im[k]};
         cJSON_AddItemToObject(ev, k ? "multiplier_after" : "multiplier_before", cJSON_CreateDoubleArray(m, 2));
@@ -134,8 +141,9 @@ static void fp_cont_event(void *user, const wb_bifurcation *b)
     static const char *const what[] = {"period doubling", "fold", "Neimark-Sacker bifurcation"};
     static const char *const how[] = {"", ": it jumps across the circle (the map is not smooth there)",
                                       ": not a bifurcation, Newton reached another orbit there"};
-    printf("  %s at %s = %.6g (bracket %.2g), multiplier %.5f%+.5fi -> %.5f%+.5fi%s\n", what[b->kind], o->key,
-           b->value, b->hi - b->lo, b->re[0], b->im[0], b->re[1], b->im[1], how[b->jump]);
+    printf("  %s at %s = %.6g (bracket %.2g%s), multiplier %.5f%+.5fi -> %.5f%+.5fi%s\n", what[b->kind], o->key,
+           b->value, b->hi - b->lo, b->limited ? ", the map's precision" : "", b->re[0], b->im[0], b->re[1], b->im[1],
+           how[b->jump]);
 }
 
 static void print_fp(const wb_fixedpoint *fp, int n)

@@ -6,7 +6,7 @@
 #include "commands.h"
 #include "options.h"
 
-static const cli_command *const COMMANDS[] = {&cli_cmd_run,   &cli_cmd_bench,   &cli_cmd_paper, &cli_cmd_fixedpoint,
+static const cli_command *const COMMANDS[] = {&cli_cmd_run,   &cli_cmd_bench,   &cli_cmd_paper, &cli_cmd_fixedpoint, &cli_cmd_stability,
                                               &cli_cmd_sweep, &cli_cmd_calibrate, &cli_cmd_engines,
                                               &cli_cmd_export, &cli_cmd_keys, &cli_cmd_dump,
                                               &cli_cmd_scenarios};
@@ -26,6 +26,8 @@ static void usage_main(FILE *f)
                "  paper               every study of the paper, claim by claim\n"
                "  fixedpoint SCENARIO the periodic gait as a fixed point of the step-to-step map,\n"
                "                      its Floquet multipliers and their continuation\n"
+               "  stability           each engine's gait stability: multipliers with uncertainties,\n"
+               "                      the walk back from a push, the period-doubling slope\n"
                "  sweep SCENARIO --vary S.K=FROM:TO:STEP\n"
                "                      a grid of variants, the settled steps (bifurcation diagrams)\n"
                "  calibrate [SCENARIO...] --engine E\n"

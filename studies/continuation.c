@@ -90,6 +90,18 @@ static int solve_at(const wb_cont_plan *p, double v, const double *guess, wb_fix
     return WB_OK;
 }
 
+/* Whether a least-squares fixed point cannot tell which side of the unit
+ * circle one of its multipliers is on: within 2 of its uncertainties of
+ * it.  (Central differences on the reference's smooth map resolve the
+ * circle far below the brackets bisected to.) */
+static int uncertain(const wb_fixedpoint *fp)
+{
+    if (fp->method != WB_FP_LSQ) return 0;
+    for (int i = 0; i < fp->nmult; ++i)
+        if (fabs(hypot(fp->mult_re[i], fp->mult_im[i]) - 1.0) < 2 * fp->mult_u[i]) return 1;
+    return 0;
+}
+
 static double distance(const wb_fixedpoint *a, const wb_fixedpoint *b)
 {
     double m = 0;
@@ -110,12 +122,16 @@ static int locate(const wb_cont_plan *p, double lo, const wb_fixedpoint *a, doub
     for (int k = 0; k < 2 * WB_FP_DIM && outside(&ulo) != outside(&ub); ++k) {
         double h = hi;
         fhi = *b;
-        int it = 0;
+        int it = 0, limited = 0;
         for (; it < WB_CONT_BISECTIONS; ++it) {
             const double m = 0.5 * (lo + h);
             const int rc = solve_at(p, m, flo.s, &mid, err);
             if (rc != WB_OK) return rc;
             if (!mid.converged || mid.period != flo.period) break; /* lost, or on another orbit */
+            if (uncertain(&mid)) { /* the map's precision: the bracket can shrink no further */
+                limited = 1;
+                break;
+            }
             const wb_unstable um = wb_cont_unstable(&mid);
             if (outside(&um) == outside(&ulo)) {
                 lo = m;
@@ -125,7 +141,7 @@ static int locate(const wb_cont_plan *p, double lo, const wb_fixedpoint *a, doub
                 fhi = mid;
             }
         }
-        const int done = it == WB_CONT_BISECTIONS, orbit = done && distance(&flo, &fhi) > ORBIT_TOL;
+        const int done = it == WB_CONT_BISECTIONS || limited, orbit = !limited && done && distance(&flo, &fhi) > ORBIT_TOL;
         if (orbit && h == hi && !resolved) {
             /* every midpoint stayed on the branch: the sample at hi is another
              * orbit; solve it again from the branch, a bracket away */
@@ -138,13 +154,13 @@ static int locate(const wb_cont_plan *p, double lo, const wb_fixedpoint *a, doub
                 continue; /* from lo on, against the branch's own point at hi */
             }
         }
-        wb_bifurcation ev = {.value = 0.5 * (lo + h), .lo = lo, .hi = h, .bisections = it};
+        wb_bifurcation ev = {.value = 0.5 * (lo + h), .lo = lo, .hi = h, .bisections = it, .limited = limited};
         const wb_unstable uhi = wb_cont_unstable(&fhi);
         wb_cont_crossed(&ulo, &uhi, &ev.kind);
         nearest(&flo, ev.kind, &ev.re[0], &ev.im[0]);
         nearest(&fhi, ev.kind, &ev.re[1], &ev.im[1]);
         if (orbit) ev.jump = WB_JUMP_ORBIT;
-        else if (done && (fabs(hypot(ev.re[0], ev.im[0]) - 1.0) > JUMP_TOL ||
+        else if (done && !limited && (fabs(hypot(ev.re[0], ev.im[0]) - 1.0) > JUMP_TOL ||
                           fabs(hypot(ev.re[1], ev.im[1]) - 1.0) > JUMP_TOL))
             ev.jump = WB_JUMP_MULTIPLIER;
         r->events++;

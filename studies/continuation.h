@@ -71,7 +71,11 @@ typedef struct wb_bifurcation {
     wb_bif_kind kind;
     double value;       /**< the key's value: the bracket's midpoint */
     double lo, hi;      /**< the bracket: the lower side's count at lo, changed at hi */
-    int bisections;     /**< WB_CONT_BISECTIONS, fewer if a midpoint had no fixed point */
+    int bisections;     /**< WB_CONT_BISECTIONS, fewer if a midpoint had no fixed point or
+                             (limited) the map's precision was reached */
+    int limited;        /**< bisection stopped at a midpoint (least squares) whose multiplier
+                             was within 2 of its uncertainties of the unit circle: [lo, hi]
+                             is as precise as the engine's map allows */
     double re[2], im[2]; /**< the multiplier nearest the crossing (-1, +1, the circle) at lo and hi */
     wb_bif_jump jump;   /**< judged only after every bisection (else NONE) */
 } wb_bifurcation;

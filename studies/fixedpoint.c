@@ -216,6 +216,8 @@ typedef struct lsq_fit {
     double J[NSLOW * NSLOW];        /* J_red, column-major */
     double H[2 * NSLOW];            /* d(y0, vy0)/d(slow) on the manifold, column-major */
     double noise;                   /* the map's roughness: the largest output's residual std, SI */
+    double noise_length;            /* the same of the step length [m] */
+    double noise_state[WB_FP_DIM];  /* each coordinate's, SI */
     double re[NSLOW], im[NSLOW];    /* J_red's eigenvalues, by modulus descending */
     double u_mod[NSLOW], u_re[NSLOW], u_im[NSLOW]; /* their bootstrap standard deviations */
     int maps;
@@ -278,7 +280,7 @@ static int lsq_jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const d
                         lsq_fit *f, wb_error *err)
 {
     enum { K = LSQ_PAIRS };
-    double ap[K][WB_FP_DIM], am[K][WB_FP_DIM], bp[K][WB_FP_DIM], bm[K][WB_FP_DIM];
+    double ap[K][WB_FP_DIM], am[K][WB_FP_DIM], bp[K][WB_FP_DIM], bm[K][WB_FP_DIM], Lp[K], Lm[K];
     int rc = map_n(d, e, n, s, f->a, NULL, NULL, err);
     if (rc == 0) rc = map_n(d, e, n, f->a, f->b, NULL, NULL, err);
     if (rc != 0) return rc;
@@ -301,8 +303,8 @@ static int lsq_jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const d
             memcpy(sp, ap[k], sizeof sp);
             memcpy(sm, am[k], sizeof sm);
         }
-        if (rc == 0) rc = map_n(d, e, n, ap[k], bp[k], NULL, NULL, err);
-        if (rc == 0) rc = map_n(d, e, n, am[k], bm[k], NULL, NULL, err);
+        if (rc == 0) rc = map_n(d, e, n, ap[k], bp[k], &Lp[k], NULL, err);
+        if (rc == 0) rc = map_n(d, e, n, am[k], bm[k], &Lm[k], NULL, err);
     }
     f->maps = 2 + 2 * K * (LSQ_SETTLE + 1);
     f->h = h;
@@ -310,13 +312,14 @@ static int lsq_jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const d
         gsl_rng_free(g);
         return rc;
     }
-    double dA[K * NSLOW], dB[K * NSLOW], dF[K * WB_FP_DIM], dY[K * 2];
+    double dA[K * NSLOW], dB[K * NSLOW], dF[K * (WB_FP_DIM + 1)], dY[K * 2];
     for (int k = 0; k < K; ++k) {
         for (int j = 0; j < NSLOW; ++j) {
             dA[k * NSLOW + j] = ap[k][slow_coord[j]] - am[k][slow_coord[j]];
             dB[k * NSLOW + j] = bp[k][slow_coord[j]] - bm[k][slow_coord[j]];
         }
-        for (int i = 0; i < WB_FP_DIM; ++i) dF[k * WB_FP_DIM + i] = bp[k][i] - bm[k][i];
+        for (int i = 0; i < WB_FP_DIM; ++i) dF[k * (WB_FP_DIM + 1) + i] = bp[k][i] - bm[k][i];
+        dF[k * (WB_FP_DIM + 1) + WB_FP_DIM] = Lp[k] - Lm[k];
         dY[k * 2 + 0] = ap[k][0] - am[k][0];
         dY[k * 2 + 1] = ap[k][4] - am[k][4];
     }
@@ -324,7 +327,7 @@ static int lsq_jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const d
     for (int k = 0; k < K; ++k) rows[k] = k;
     int bad = fit_jred(K, rows, dA, dB, f->J);
     /* the fast coordinates on the manifold, and the residuals of every output */
-    double X[K * NSLOW], C[NSLOW * WB_FP_DIM], Y2[K * WB_FP_DIM];
+    double X[K * NSLOW], C[NSLOW * (WB_FP_DIM + 1)], Y2[K * (WB_FP_DIM + 1)];
     memcpy(X, dA, sizeof X);
     memcpy(Y2, dY, sizeof dY);
     if (!bad) bad = fit(K, X, 2, Y2, C);
@@ -334,17 +337,23 @@ static int lsq_jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const d
     }
     memcpy(X, dA, sizeof X);
     memcpy(Y2, dF, sizeof dF);
-    if (!bad) bad = fit(K, X, WB_FP_DIM, Y2, C);
+    if (!bad) bad = fit(K, X, WB_FP_DIM + 1, Y2, C);
     f->noise = 0;
-    for (int i = 0; i < WB_FP_DIM && !bad; ++i) {
+    for (int i = 0; i <= WB_FP_DIM && !bad; ++i) {
         double rss = 0;
         for (int k = 0; k < K; ++k) {
             double pred = 0;
-            for (int j = 0; j < NSLOW; ++j) pred += dA[k * NSLOW + j] * C[j * WB_FP_DIM + i];
-            rss += pow(dF[k * WB_FP_DIM + i] - pred, 2);
+            for (int j = 0; j < NSLOW; ++j) pred += dA[k * NSLOW + j] * C[j * (WB_FP_DIM + 1) + i];
+            rss += pow(dF[k * (WB_FP_DIM + 1) + i] - pred, 2);
         }
         /* a difference of two maps carries twice one map's variance */
-        f->noise = fmax(f->noise, sqrt(rss / (K - NSLOW) / 2));
+        const double sd = sqrt(rss / (K - NSLOW) / 2);
+        if (i < WB_FP_DIM) {
+            f->noise = fmax(f->noise, sd);
+            f->noise_state[i] = sd;
+        } else {
+            f->noise_length = sd;
+        }
     }
     double A[NSLOW * NSLOW];
     memcpy(A, f->J, sizeof A);
@@ -596,7 +605,26 @@ int wb_fp_solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const doub
         return wb_fail(err, WB_ERR_INPUT, "a period of %d steps: the legs differ, so a gait's period is even "
                                           "(the legs are relabelled only for the symmetric walker)", n);
     double s[WB_FP_DIM];
-    if (guess) {
+    if (guess && method == WB_FP_LSQ) {
+        /* a rough map's Newton from a guess afar (the continuation's last
+         * value) can fall in its pairs' settling maps: walk from the guess
+         * first, and start from the walk's state that moved least */
+        double cur[WB_FP_DIM], nx[WB_FP_DIM], best = INFINITY;
+        memcpy(s, guess, sizeof s);
+        memcpy(cur, guess, sizeof cur);
+        for (int k = 0; k <= 40; ++k) {
+            const int rc = map_n(d, e, n, cur, nx, NULL, NULL, err);
+            if (rc > 0) return rc;
+            if (rc < 0) break;
+            double r = 0;
+            for (int i = 0; i < WB_FP_DIM; ++i) r = fmax(r, fabs(nx[i] - cur[i]));
+            if (r < best) {
+                best = r;
+                memcpy(s, cur, sizeof s);
+            }
+            memcpy(cur, nx, sizeof cur);
+        }
+    } else if (guess) {
         memcpy(s, guess, sizeof s);
     } else { /* walk 40 steps from the scenario to near the gait */
         wb_fp_section_of(&d->init, s);
@@ -635,6 +663,8 @@ int wb_fp_solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const doub
     }
     fp->max_mult_u = fp->mult_u[0];
     fp->noise = f.noise;
+    fp->noise_length = f.noise_length;
+    memcpy(fp->noise_state, f.noise_state, sizeof fp->noise_state);
     fp->converged = 1;
     return WB_OK;
 }
@@ -661,17 +691,27 @@ const char *wb_push_name(wb_push_kind kind)
     return kind == WB_PUSH_HIP_VELOCITY ? "hip_velocity" : "swing_angle";
 }
 
-/* Linear prediction x[k+2] = a x[k+1] + b x[k] over rows[] (k values),
- * least squares; the root of z^2 = a z + b of larger modulus (im >= 0).
- * Returns 0, or -1 when the normal equations are singular. */
-static int prony2(const double *x, int nrow, const int *rows, double *re, double *im)
+/* The channels fitted: the step length and the section's slow coordinates,
+ * each governed by the same dominant multipliers once the fast modes have
+ * died out. */
+enum { NCHAN = 1 + NSLOW };
+typedef struct prony_row {
+    int chan, k;
+} prony_row;
+
+/* Linear prediction x[k+2] = a x[k+1] + b x[k] over rows[] (a channel and
+ * a k each), least squares; the root of z^2 = a z + b of larger modulus
+ * (im >= 0).  Returns 0, or -1 when the normal equations are singular. */
+static int prony2(double x[NCHAN][WB_PUSH_STEPS], int nrow, const prony_row *rows, double *re, double *im)
 {
     double A11 = 0, A12 = 0, A22 = 0, r1 = 0, r2 = 0;
     for (int i = 0; i < nrow; ++i) {
-        const int k = rows[i];
+        const double *c = x[rows[i].chan];
+        const int k = rows[i].k;
         /* each row scaled by its size: every step weighs the same, the
-         * early large (and least linear) deviations no more than the rest */
-        const double w = 1.0 / fmax(fabs(x[k]), fabs(x[k + 1])), x0 = w * x[k], x1 = w * x[k + 1], x2 = w * x[k + 2];
+         * early large (and least linear) deviations no more than the rest,
+         * and every channel whatever its unit */
+        const double w = 1.0 / fmax(fabs(c[k]), fabs(c[k + 1])), x0 = w * c[k], x1 = w * c[k + 1], x2 = w * c[k + 2];
         A11 += x1 * x1;
         A12 += x1 * x0;
         A22 += x0 * x0;
@@ -696,8 +736,8 @@ int wb_fp_push(const wb_desc *d, const wb_engine_ops *e, const wb_fixedpoint *fp
                wb_error *err)
 {
     const int per = fp->period;
-    /* the gait's own step lengths over one period, from its fixed point */
-    double Lstar[16], cur[WB_FP_DIM], nx[WB_FP_DIM];
+    /* the gait's own step lengths and section states over one period */
+    double Lstar[16], Sstar[16][WB_FP_DIM], cur[WB_FP_DIM], nx[WB_FP_DIM];
     memcpy(cur, fp->s, sizeof cur);
     for (int k = 0; k < per; ++k) {
         double L;
@@ -705,8 +745,14 @@ int wb_fp_push(const wb_desc *d, const wb_engine_ops *e, const wb_fixedpoint *fp
         if (rc > 0) return rc;
         if (rc < 0) return wb_fail(err, WB_ERR_SOLVER, "the walker fell from its fixed point");
         Lstar[k] = L;
+        memcpy(Sstar[k], nx, sizeof nx);
         memcpy(cur, nx, sizeof cur);
     }
+    /* each channel's noise floor */
+    double floor[NCHAN];
+    floor[0] = fmax(1e-12, PUSH_FLOOR * fp->noise_length);
+    for (int j = 0; j < NSLOW; ++j)
+        floor[1 + j] = fmax(1e-12 * coord_scale(fp->s, slow_coord[j]), PUSH_FLOOR * fp->noise_state[slow_coord[j]]);
     gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
     if (!g) return wb_fail(err, WB_ERR_SOLVER, "out of memory");
     gsl_rng_set(g, LSQ_SEED);
@@ -715,8 +761,9 @@ int wb_fp_push(const wb_desc *d, const wb_engine_ops *e, const wb_fixedpoint *fp
         memset(o, 0, sizeof *o);
         o->kind = wb_push_defs[p].kind;
         o->size = wb_push_defs[p].size;
-        o->floor = fmax(1e-12, PUSH_FLOOR * fp->noise);
+        o->floor = floor[0];
         o->re = o->im = o->modulus = o->rotation = o->u_modulus = o->u_rotation = NAN;
+        double x[NCHAN][WB_PUSH_STEPS];
         memcpy(cur, fp->s, sizeof cur);
         cur[o->kind == WB_PUSH_HIP_VELOCITY ? 3 : 2] += o->size;
         for (int k = 0; k < WB_PUSH_STEPS && !o->fell; ++k) {
@@ -726,21 +773,26 @@ int wb_fp_push(const wb_desc *d, const wb_engine_ops *e, const wb_fixedpoint *fp
                 gsl_rng_free(g);
                 return rc;
             }
-            if (rc < 0) o->fell = 1;
-            else {
-                o->dev[k] = L - Lstar[k % per];
-                memcpy(cur, nx, sizeof cur);
+            if (rc < 0) {
+                o->fell = 1;
+                break;
             }
+            o->dev[k] = x[0][k] = L - Lstar[k % per];
+            for (int j = 0; j < NSLOW; ++j) x[1 + j][k] = nx[slow_coord[j]] - Sstar[k % per][slow_coord[j]];
+            memcpy(cur, nx, sizeof cur);
         }
         if (o->fell) continue;
-        /* rows k with x[k], x[k+1], x[k+2] all above the floor */
-        int rows[WB_PUSH_STEPS], nrow = 0;
-        for (int k = PUSH_SKIP; k + 2 < WB_PUSH_STEPS; ++k) {
-            if (fabs(o->dev[k + 2]) < o->floor) break;
-            rows[nrow++] = k;
-        }
-        o->steps = nrow ? nrow + 2 : 0;
-        if (nrow < 4 || prony2(o->dev, nrow, rows, &o->re, &o->im)) continue;
+        /* each channel's rows while x[k+2] stays above its floor */
+        prony_row rows[NCHAN * WB_PUSH_STEPS];
+        int nrow = 0;
+        for (int c = 0; c < NCHAN; ++c)
+            for (int k = PUSH_SKIP; k + 2 < WB_PUSH_STEPS; ++k) {
+                if (fabs(x[c][k + 2]) < floor[c]) break;
+                rows[nrow++] = (prony_row){c, k};
+                if (c == 0) o->steps = k + 3;
+            }
+        o->rows = nrow;
+        if (nrow < 4 || prony2(x, nrow, rows, &o->re, &o->im)) continue;
         o->fitted = 1;
         o->modulus = hypot(o->re, o->im);
         o->rotation = atan2(o->im, o->re);
@@ -748,15 +800,15 @@ int wb_fp_push(const wb_desc *d, const wb_engine_ops *e, const wb_fixedpoint *fp
         double sm = 0, sm2 = 0, sa = 0, sa2 = 0;
         int nb = 0;
         for (int b = 0; b < PUSH_BOOT; ++b) {
-            int rb[WB_PUSH_STEPS];
+            prony_row rb[NCHAN * WB_PUSH_STEPS];
             for (int i = 0; i < nrow; ++i) rb[i] = rows[gsl_rng_uniform_int(g, (unsigned long)nrow)];
             double re, im;
-            if (prony2(o->dev, nrow, rb, &re, &im)) continue;
-            const double m = hypot(re, im), a = atan2(im, re);
+            if (prony2(x, nrow, rb, &re, &im)) continue;
+            const double m = hypot(re, im), an = atan2(im, re);
             sm += m;
             sm2 += m * m;
-            sa += a;
-            sa2 += a * a;
+            sa += an;
+            sa2 += an * an;
             nb++;
         }
         if (nb > 1) {

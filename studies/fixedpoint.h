@@ -65,6 +65,8 @@ typedef struct wb_fixedpoint {
                                      5 times the map's measured roughness if larger */
     double noise;               /**< the map's measured roughness (least squares: the fit's
                                      residual std; central: 0, not measured) [SI] */
+    double noise_length;        /**< the same of the step length (least squares; 0 central) [m] */
+    double noise_state[WB_FP_DIM]; /**< the same of each section coordinate, SI */
     int maps;                   /**< maps per Jacobian */
     double step;                /**< the difference step: central, absolute [SI]; least squares,
                                      relative to each coordinate's scale max(|s_i|, 0.1) */
@@ -116,10 +118,12 @@ extern const struct wb_push_def {
 } wb_push_defs[WB_NPUSH];
 
 /** The walk back from a push, and its dominant multiplier by Prony's method:
- *  the step lengths' deviations from the gait's, x_k (k = 0 the step of the
- *  push), fitted by the linear prediction x_{k+2} = a x_{k+1} + b x_k
- *  (least squares) over the steps from the 4th on while |x_k| stays above
- *  the engine's noise floor; the prediction's characteristic roots are the
+ *  the deviations from the gait's of the step length and of the section's
+ *  five slow coordinates, x_k (k = 0 the step of the push), all fitted by
+ *  one linear prediction x_{k+2} = a x_{k+1} + b x_k (least squares, each
+ *  row scaled by its size) over the steps from the 4th on while |x_k|
+ *  stays above that channel's noise floor (10 times the map's measured
+ *  roughness of it); the prediction's characteristic roots are the
  *  dominant multipliers, their modulus the decay per step and their
  *  argument the rotation per step. */
 typedef struct wb_push_response {
@@ -127,8 +131,9 @@ typedef struct wb_push_response {
     double size;        /**< m/s or rad */
     int fell;           /**< the walker fell after the push */
     int fitted;         /**< enough steps above the noise floor were fitted */
-    int steps;          /**< steps fitted (rows of the prediction + 2) */
-    double floor;       /**< the noise floor of the deviations [m] */
+    int steps;          /**< steps of the step length above its floor (0: none fitted) */
+    int rows;           /**< rows of the prediction, over every channel */
+    double floor;       /**< the noise floor of the step length's deviations [m] */
     double re, im;      /**< the dominant root (im >= 0) */
     double modulus, u_modulus;   /**< |root|: the decay per step, and its standard uncertainty */
     double rotation, u_rotation; /**< arg(root) [rad per step], and its standard uncertainty */
@@ -136,8 +141,7 @@ typedef struct wb_push_response {
 } wb_push_response;
 
 /** The four pushes of wb_push_defs from fp's fixed point (period 1 or 2),
- *  each walked WB_PUSH_STEPS steps.  The noise floor is 10 times the map's
- *  measured roughness (fp->noise), and 1e-12 m at least.  Returns WB_OK
+ *  each walked WB_PUSH_STEPS steps.  Returns WB_OK
  *  (falls and fits that could not be made are results), or an engine's
  *  error code when a run could not be made. */
 int wb_fp_push(const wb_desc *d, const wb_engine_ops *e, const wb_fixedpoint *fp, wb_push_response out[WB_NPUSH],
