@@ -9,6 +9,7 @@
 
 #include "engines.h"
 #include "scenarios.h"
+#include "stability.h"
 #include "stop.h"
 #include "walkbench/report.h"
 #include "walkbench/scenario.h"
@@ -69,6 +70,17 @@ int cli_engine_list(const cli_command *c, const cli_args *a, const wb_engine_ops
         if (!dup) out[ne++] = e;
     }
     return ne;
+}
+
+int cli_stability(const cli_command *c, const cli_args *a, struct wb_stability **out, int *n)
+{
+    *out = NULL;
+    *n = 0;
+    if (!a->stability) return 0;
+    wb_error err = {{0}};
+    if (wb_stability_load(a->stability, out, n, &err) == WB_OK) return 0;
+    fprintf(stderr, "walkbench %s: --stability %s\n", c->name, err.msg);
+    return EXIT_INPUT;
 }
 
 const wb_engine_ops *cli_engine(const cli_command *c, const cli_args *a)

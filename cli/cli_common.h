@@ -27,6 +27,11 @@ const wb_engine_ops *cli_engine(const cli_command *c, const cli_args *a);
  *  named, just the reference), or -1 after printing an unknown name. */
 int cli_engine_list(const cli_command *c, const cli_args *a, const wb_engine_ops **out);
 
+/** --stability FILE's records into *out (malloc'ed; NULL and 0 without the
+ *  option).  0, or EXIT_INPUT after printing why (the file named). */
+struct wb_stability;
+int cli_stability(const cli_command *c, const cli_args *a, struct wb_stability **out, int *n);
+
 /** Applies --dt (one value) to engine e in d.  0 or EXIT_INPUT. */
 int cli_apply_dt(const cli_command *c, const cli_args *a, const wb_engine_ops *e, wb_desc *d);
 

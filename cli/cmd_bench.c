@@ -40,6 +40,12 @@ static int run(const cli_command *c, cli_args *a)
             return rc;
         }
     }
+    struct wb_stability *stab;
+    int nstab;
+    if (cli_stability(c, a, &stab, &nstab)) {
+        free(descs);
+        return EXIT_INPUT;
+    }
     const char *calib[CLI_MAX_LIST];
     const int ncalib = cli_calibrations(a, calib, CLI_MAX_LIST);
     const char *out = a->out ? a->out : population ? "population-out" : "bench-out";
@@ -52,7 +58,8 @@ static int run(const cli_command *c, cli_args *a)
                           .unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT),
                           .population = population, .seed = (a->given & O_SEED) ? (unsigned long)a->seed : 1,
                           .ladder = a->ladder, .rank = 0, .ranks = 1, .export_dir = a->export_dir,
-                          .retime = (a->given & O_RETIME) ? (int)a->retime : WB_PICK_RETIME};
+                          .retime = (a->given & O_RETIME) ? (int)a->retime : WB_PICK_RETIME,
+                          .stability = stab, .nstability = nstab};
     wb_error err = {{0}};
     cli_stoppable();
     if (population) { /* a walker a unit: split across MPI's ranks, when under a launcher */
@@ -60,6 +67,7 @@ static int run(const cli_command *c, cli_args *a)
         if (wb_jpool_mpi_begin(&plan.rank, &plan.ranks, &err) != WB_OK) {
             fprintf(stderr, "walkbench bench: %s\n", err.msg);
             free(descs);
+            free(stab);
             return EXIT_INPUT;
         }
         plan.ncalibrations = 0; /* the calibrations are the scenarios' bench's */
@@ -67,6 +75,7 @@ static int run(const cli_command *c, cli_args *a)
     const int rc = wb_bench_run(&plan, &err);
     if (population) wb_jpool_mpi_end();
     free(descs);
+    free(stab);
     if (plan.rank != 0) return rc == WB_OK ? 0 : cli_exit(rc); /* rank 0 reports */
     if (rc == WB_ERR_STOPPED) cli_stopped(c, a, err.msg);
     else if (rc == WB_ERR_LOST)
@@ -118,7 +127,7 @@ const cli_command cli_cmd_bench = {
              "scenario; 1 when an output cannot be written or a run has no result (its worker killed, or past\n"
              "--unit-timeout: the report lists it, --resume computes it); 128 + the signal when stopped.\n",
     .options = O_ENGINES | O_SET | O_PARAM | O_SETTINGS | O_DT | O_TIME | O_JOBS | O_OUT | O_JSON | O_PERIOD_TOL | O_RESUME |
-               O_CALIBRATED | O_UNIT_TIMEOUT | O_POPULATION | O_SEED | O_LADDER | O_RETIME | O_EXPORT,
+               O_CALIBRATED | O_UNIT_TIMEOUT | O_POPULATION | O_SEED | O_LADDER | O_RETIME | O_EXPORT | O_STABILITY,
     .list_dt = 1,
     .run = run,
 };

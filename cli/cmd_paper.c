@@ -32,11 +32,15 @@ static int run(const cli_command *c, cli_args *a)
     wb_paper_plan plan = {.scenario_dir = dir, .out = out, .jobs = cli_jobs(a),
                           .progress = cli_progress_shown(), .settings = d.settings, .nsettings = d.nsettings,
                           .resume = a->resume, .unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT)};
+    struct wb_stability *stab;
+    if (cli_stability(c, a, &stab, &plan.nstability)) return EXIT_INPUT;
+    plan.stability = stab;
     const char *quick = getenv("WALKBENCH_PAPER_QUICK");
     plan.quick = quick && *quick && strcmp(quick, "0") != 0;
     wb_error err = {{0}};
     cli_stoppable();
     const int rc = wb_paper_run(&plan, &err);
+    free(stab);
     if (rc == WB_ERR_STOPPED) cli_stopped(c, a, err.msg);
     else if (rc != WB_OK) fprintf(stderr, "walkbench paper: %s\n", err.msg);
     if (rc != WB_OK) return cli_exit(rc);
@@ -63,6 +67,6 @@ const cli_command cli_cmd_paper = {
              "With WALKBENCH_PAPER_QUICK=1 in the environment it is a smoke test of a few seconds (for\n"
              "tests): of the pooled studies only the first stiffness's slope diagram and the reference's\n"
              "headline runs; the claims that need the others are not measured, and the report says so.\n",
-    .options = O_PARAM | O_SETTINGS | O_JOBS | O_OUT | O_JSON | O_RESUME | O_UNIT_TIMEOUT,
+    .options = O_PARAM | O_SETTINGS | O_JOBS | O_OUT | O_JSON | O_RESUME | O_UNIT_TIMEOUT | O_STABILITY,
     .run = run,
 };

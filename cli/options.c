@@ -130,6 +130,9 @@ static const opt_def OPTS[O_NOPT] = {
     {O_PUSH, "push", NULL, K_FLAG, 0, 0, AT(push),
      "also push the settled gait (a hip velocity impulse, a swing-leg angle offset, two sizes\n"
      "each) and fit the walk back's decay and rotation per step (Prony)"},
+    {O_STABILITY, "stability", "FILE", K_TEXT, 0, 0, AT(stability),
+     "a stability.json (walkbench stability) whose engines' multipliers, push responses and\n"
+     "doubling slopes the report shows in its section \"Gait stability\""},
 };
 #pragma GCC diagnostic pop
 

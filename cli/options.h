@@ -62,7 +62,8 @@ enum {
 /* past an int's bits: the options are a 64-bit set */
 #define O_JACOBIAN (1ull << 31) /* --jacobian METHOD */
 #define O_PUSH (1ull << 32)     /* --push */
-#define O_NOPT 33
+#define O_STABILITY (1ull << 33) /* --stability FILE */
+#define O_NOPT 34
 
 /** Most values of a repeatable or list option. */
 #define CLI_MAX_LIST 64
@@ -88,6 +89,7 @@ typedef struct cli_args {
     const char *out;
     int json, cont, resume, push;
     const char *jacobian;           /**< --jacobian */
+    const char *stability;          /**< --stability */
     const char *vary[CLI_MAX_LIST];    /**< --vary, in order */
     int nvary;
     const char *settings[CLI_MAX_LIST]; /**< --settings files, in order */

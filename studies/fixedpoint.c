@@ -189,9 +189,10 @@ static int jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const doubl
  *     tolerance); a pairs bootstrap of the regression (LSQ_BOOT resamples)
  *     gives each multiplier's standard uncertainty.
  *  4. h climbs LSQ_STEPS until that uncertainty of the dominant modulus is
- *     below LSQ_TARGET: the smallest step the map's roughness allows (the
- *     bias grows with h: on the reference, 2.6e-5 at 1e-3, 7e-5 at 2e-3,
- *     1.3e-3 at 1e-2; docs/studies.md).
+ *     below LSQ_TARGET, or two steps running have not cut it by a third:
+ *     the smallest step the map's roughness allows (the bias grows with
+ *     h: on the reference, 2.6e-5 at 1e-3, 7e-5 at 2e-3, 1.3e-3 at 1e-2;
+ *     docs/studies.md).
  */
 #define LSQ_PAIRS 24
 #define LSQ_RCOND 1e-2
@@ -200,6 +201,7 @@ static int jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const doubl
 #define LSQ_NEWTON_MAX 8
 #define LSQ_SETTLE 3
 #define LSQ_TARGET 0.005
+#define LSQ_LEVEL (2.0 / 3.0)
 static const double LSQ_STEPS[] = {1e-3, 2e-3, 5e-3, 1e-2, 2e-2};
 enum { LSQ_NSTEPS = sizeof LSQ_STEPS / sizeof LSQ_STEPS[0] };
 enum { NSLOW = 5 };
@@ -386,21 +388,27 @@ static int lsq_jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const d
 }
 
 /* lsq_jacobian at the smallest of LSQ_STEPS whose dominant modulus is
- * known to LSQ_TARGET, or (none is) at the one that knows it best; *h0 > 0:
- * at that step alone. */
+ * known to LSQ_TARGET, or (none is) at the one that knows it best, the
+ * climb ending where a larger step no longer helps; h0 > 0: at that step
+ * alone. */
 static int lsq_ladder(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM], double h0,
                       lsq_fit *f, wb_error *err)
 {
     if (h0 > 0) return lsq_jacobian(d, e, n, s, h0, f, err);
     lsq_fit best = {0}, cur;
-    int have = 0;
+    int have = 0, flat = 0;
     for (int i = 0; i < LSQ_NSTEPS; ++i) {
         const int rc = lsq_jacobian(d, e, n, s, LSQ_STEPS[i], &cur, err);
         if (rc > 0) return rc;
         if (rc < 0) break; /* the walker fell from a pair: larger steps will too */
-        if (!have || cur.u_mod[0] < best.u_mod[0]) best = cur;
+        const int better = !have || cur.u_mod[0] < best.u_mod[0];
+        /* past the noise's rule (u falling as 1/h) the nonlinearity takes
+         * over: stop when two larger steps running have not cut the best
+         * uncertainty by a third (one may not: u is itself an estimate) */
+        flat = have && !(cur.u_mod[0] < LSQ_LEVEL * best.u_mod[0]) ? flat + 1 : 0;
+        if (better) best = cur;
         have = 1;
-        if (cur.u_mod[0] <= LSQ_TARGET) break;
+        if (cur.u_mod[0] <= LSQ_TARGET || flat == 2) break;
     }
     if (!have) return -1;
     *f = best;

@@ -38,6 +38,9 @@ typedef struct wb_paper_plan {
     double unit_timeout;      /**< wall-clock seconds a study may take
                                    before it is stopped as having no result
                                    (0: no limit; pool.h) */
+    const struct wb_stability *stability; /**< `--stability FILE`'s records, for the
+                                   report's section "Gait stability" (NULL: none) */
+    int nstability;
 } wb_paper_plan;
 
 /** Runs the studies and writes out/paper.md, out/paper.html, out/paper.json

@@ -8,6 +8,7 @@
 #include <stdio.h>
 
 #include "doc.h"
+#include "stability.h"
 #include "walkbench/report.h"
 
 /* Each forced engine's headline runs, one row each. */
@@ -131,6 +132,8 @@ int paper_report(const wb_paper_plan *p, const paper_scenarios *s, const paper_m
 
     wb_doc_heading(&d, 2, "The headline claims on each forced engine (20 s runs at each engine's documented dt)");
     engines_table(&d, j);
+
+    if (p->nstability) wb_stability_section(&d, 2, p->stability, p->nstability, "from --stability");
 
     wb_doc_heading(&d, 2, "Beyond the paper: the rigid-impact limit");
     wb_doc_para(&d,

@@ -4,11 +4,16 @@
  * Jacobian-free measure of the dominant multiplier. */
 #include "test_util.h"
 
+#include <cjson/cJSON.h>
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "engines.h"
 #include "fixedpoint.h"
+#include "stability.h"
 #include "walkbench/reference.h"
 
 static wb_fixedpoint solve(const char *engine, double dt, wb_fp_method method)
@@ -116,11 +121,110 @@ static void simbody_forced_has_the_reference_multipliers(void **state)
 }
 #endif
 
+/* fixedpoint's JSON gives every multiplier its uncertainty, names the
+ * method and Newton's tolerance, and --push adds the four pushes; bad
+ * input exits 2 naming the option. */
+static void fixedpoint_json_has_uncertainties(void **state)
+{
+    (void)state;
+    const char *argv[] = {"walkbench", "fixedpoint", "table1", "--push", "--json", NULL};
+    cJSON *j = cli_json(argv);
+    const cJSON *m = cJSON_GetObjectItem(j, "multipliers"), *u = cJSON_GetObjectItem(j, "multiplier_uncertainties");
+    assert_int_equal(cJSON_GetArraySize(m), WB_FP_DIM);
+    assert_int_equal(cJSON_GetArraySize(u), WB_FP_DIM);
+    for (int i = 0; i < WB_FP_DIM; ++i) assert_int_equal(cJSON_GetArraySize(cJSON_GetArrayItem(u, i)), 3);
+    assert_string_equal(cJSON_GetObjectItem(j, "jacobian")->valuestring, "central");
+    assert_near(cJSON_GetObjectItem(j, "tolerance")->valuedouble, 1e-10, 1e-20);
+    assert_true(cJSON_GetObjectItem(j, "largest_multiplier_modulus_uncertainty")->valuedouble > 0);
+    const cJSON *p = cJSON_GetObjectItem(j, "push_response");
+    assert_int_equal(cJSON_GetArraySize(p), WB_NPUSH);
+    for (int i = 0; i < WB_NPUSH; ++i)
+        assert_true(cJSON_IsTrue(cJSON_GetObjectItem(cJSON_GetArrayItem(p, i), "fitted")));
+    cJSON_Delete(j);
+    char err[1024];
+    const char *bad[] = {"walkbench", "fixedpoint", "table1", "--jacobian", "newton", NULL};
+    assert_int_equal(run_cli(bad, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "--jacobian newton"));
+    const char *pv[] = {"walkbench", "fixedpoint", "table1", "--push", "--vary", "model.gamma=0.02:0.03:0.01", NULL};
+    assert_int_equal(run_cli(pv, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "--push"));
+}
+
+/* `walkbench stability` on the reference: its record is the fixed point
+ * computed on its own (the same solve), the doubling slope the
+ * continuation's (tests/test_fixedpoint.c: 0.098413 to 4e-6, itself
+ * docs/studies.md's 0.09841 +- 3e-6); stability.json reads back, and the
+ * bench's and the paper's reports show the section from it.  A file that
+ * is not one is refused naming it, exit 2. */
+static void stability_command_and_reports(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/wb_test_stab_XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char out[4200], json[4300], md[4300];
+    snprintf(out, sizeof out, "%s/st", dir);
+    snprintf(json, sizeof json, "%s/stability.json", out);
+    snprintf(md, sizeof md, "%s/stability.md", out);
+    const char *argv[] = {"walkbench", "stability", "--engines", "reference", "--out", out, "--jobs", "1", NULL};
+    char err[2048];
+    assert_int_equal(run_cli(argv, NULL, err, sizeof err), 0);
+    wb_stability *s;
+    int n;
+    wb_error e = {{0}};
+    assert_int_equal(wb_stability_load(json, &s, &n, &e), WB_OK);
+    assert_int_equal(n, 1);
+    assert_string_equal(s[0].engine, "reference");
+    const wb_fixedpoint fp = solve(NULL, 0, WB_FP_AUTO);
+    assert_near(s[0].t1.mod, fp.max_mult, 1e-12);
+    assert_true(s[0].t1.u_mod > 0);
+    assert_true(s[0].t2.converged && s[0].t2.period == 2 && s[0].t2.stable);
+    assert_true(s[0].doubling_found);
+    assert_near(s[0].doubling, 0.098413, 4e-6);
+    assert_true(s[0].doubling_lo < s[0].doubling && s[0].doubling < s[0].doubling_hi);
+    for (int p = 0; p < WB_NPUSH; ++p) assert_true(s[0].push[p].fitted);
+    free(s);
+    char *text = wb_read_file(md, NULL);
+    assert_non_null(strstr(text, "Gait stability"));
+    assert_non_null(strstr(text, "| reference |"));
+    free(text);
+    /* the bench's report and the paper's, from the file */
+    char bout[4200], rep[4300];
+    snprintf(bout, sizeof bout, "%s/bench", dir);
+    snprintf(rep, sizeof rep, "%s/report.md", bout);
+    const char *bench[] = {"walkbench", "bench", "table1", "--engines", "reference", "--time", "1", "--calibrated",
+                           "none", "--stability", json, "--out", bout, NULL};
+    assert_int_equal(run_cli(bench, NULL, err, sizeof err), 0);
+    text = wb_read_file(rep, NULL);
+    assert_non_null(strstr(text, "## Gait stability"));
+    free(text);
+    char pout[4200], prep[4300];
+    snprintf(pout, sizeof pout, "%s/paper", dir);
+    snprintf(prep, sizeof prep, "%s/paper.md", pout);
+    setenv("WALKBENCH_PAPER_QUICK", "1", 1);
+    const char *paper[] = {"walkbench", "paper", "--stability", json, "--out", pout, "--jobs", "1", NULL};
+    assert_int_equal(run_cli(paper, NULL, err, sizeof err), 0);
+    unsetenv("WALKBENCH_PAPER_QUICK");
+    text = wb_read_file(prep, NULL);
+    assert_non_null(strstr(text, "## Gait stability"));
+    free(text);
+    /* a file that is not a stability.json */
+    const char *badb[] = {"walkbench", "bench", "table1", "--engines", "reference", "--time", "1", "--stability", md,
+                          "--out", bout, NULL};
+    assert_int_equal(run_cli(badb, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, md));
+    const char *badp[] = {"walkbench", "paper", "--stability", "/nonexistent/stability.json", "--out", bout, NULL};
+    assert_int_equal(run_cli(badp, NULL, err, sizeof err), 2);
+    assert_non_null(strstr(err, "/nonexistent/stability.json"));
+    remove_tree(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(least_squares_agrees_with_central_differences),
         cmocka_unit_test(push_response_gives_the_dominant_multiplier),
+        cmocka_unit_test(fixedpoint_json_has_uncertainties),
+        cmocka_unit_test(stability_command_and_reports),
 #if WB_TEST_WITH_ODE
         cmocka_unit_test(ode_implicit_multipliers_with_their_uncertainty),
 #endif

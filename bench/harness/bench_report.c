@@ -8,6 +8,7 @@
 #include "anim.h"
 #include "harness_internal.h"
 #include "doc.h"
+#include "stability.h"
 #include "engines.h"
 #include "walkbench/report.h"
 
@@ -1034,6 +1035,7 @@ int wb_bench_write(const wb_bench_plan *plan, wb_bench_row *rows, int nrows, con
     wb_doc_heading(&d, 2, "Recommendation");
     recommendation(&d, rows, nrows, es, ne, pick);
     calibrated_recommendation(&d, rows, nall, nrows);
+    if (plan->nstability) wb_stability_section(&d, 2, plan->stability, plan->nstability, "from --stability");
     exports_section(&d, plan);
     free_summaries(es, ne);
     return wb_doc_write(&d, plan->out, "report", err);

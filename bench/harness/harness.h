@@ -151,6 +151,9 @@ typedef struct wb_bench_plan {
                                  settings (NULL: none) */
     const wb_bench_exports *exported; /**< filled by the harness for the
                                  report: what export_dir holds */
+    const struct wb_stability *stability; /**< `--stability FILE`'s records, for the
+                                 report's section "Gait stability" (NULL: none) */
+    int nstability;
     int rank, ranks;        /**< population under MPI (ranks > 1): this
                                  process's rank and their number (jpool.h);
                                  otherwise 0 and 1 */
