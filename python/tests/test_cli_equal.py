@@ -226,6 +226,19 @@ def test_fixedpoint_equals_cli():
     assert got["converged"] is True
 
 
+def test_stability_equals_cli(tmp_path):
+    rows = wb.stability(engines="reference", jobs=1, out=tmp_path / "py")
+    cli("stability", "--engines", "reference", "--jobs", 1, "--out", tmp_path / "cli")
+    want = json.loads((tmp_path / "cli" / "stability.json").read_text())
+    got = rows.json
+    for j in (got, want):  # the study's own wall time differs
+        for e in j["engines"]:
+            e.pop("wall_s")
+    assert_same(got, want)
+    assert list(rows["engine"]) == ["reference"]
+    assert rows["table1"][0]["modulus"] == want["engines"][0]["table1"]["modulus"]
+
+
 def test_fixedpoint_continuation_equals_cli():
     vary = "model.gamma=0.015:0.02:0.0025"
     got = wb.fixedpoint("table1", vary=vary)
@@ -238,6 +251,8 @@ def test_fixedpoint_continuation_equals_cli():
         for k, p in enumerate(points):
             if isinstance(p[name], list):  # the multipliers, the section's state: numbers
                 assert same_bits(np.asarray(column[k], dtype=float), np.asarray(p[name], dtype=float)), (name, k)
+            elif p[name] is None:  # a null is NaN in a column of numbers (_columns)
+                assert np.isnan(column[k]), (name, k)
             else:
                 v = column[k].item() if isinstance(column[k], np.generic) else column[k]
                 assert_same(v, p[name], f"{name}[{k}]")

@@ -474,6 +474,18 @@ def calibrate(scenarios=None, out=None, **options):
     return Rows(_columns(rows.json["history"]), rows.json, rows.out)
 
 
+def stability(out=None, **options):
+    """``walkbench stability``: each engine's gait stability (engines=, dt=,
+    jobs=, ...): Tables I and II's dominant Floquet multipliers with their
+    uncertainties, the walk back from four pushes and Table I's doubling
+    slope.  Returns one row per engine (engine, dt_s, wall_s and the
+    records' nested dicts as arrays of objects); ``.json`` is
+    stability.json (for stability= of bench and paper, through the file in
+    out).  The reports only into out."""
+    rows = _study("stability", [], None, "stability.json", out, options)
+    return Rows(_columns(rows.json["engines"]), rows.json, rows.out)
+
+
 def fixedpoint(desc, **options):
     """``walkbench fixedpoint SCENARIO --json``: the periodic gait as a fixed
     point of the step-to-step map (engine=, dt=, period=), its Floquet
