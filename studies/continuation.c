@@ -199,12 +199,17 @@ int wb_continue(const wb_cont_plan *p, wb_cont_result *r, wb_error *err)
             have = 0;
             continue;
         }
-        if (have && prev.period == cur.period) {
+        /* a point whose map cannot tell a multiplier's side of the circle is
+         * no end of a bracket: the bracket spans it, from the last point
+         * that could to the next */
+        const int ambiguous = uncertain(&cur);
+        if (have && prev.period == cur.period && !ambiguous) {
             rc = locate(p, vprev, &prev, v, &cur, r, &stop, err);
             if (rc != WB_OK) return rc;
         }
         r->points++;
         if (p->on_point) p->on_point(p->user, v, &cur);
+        if (ambiguous && have) continue;
         prev = cur;
         vprev = v;
         have = 1;

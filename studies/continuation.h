@@ -116,7 +116,11 @@ typedef struct wb_cont_result {
  *  two values whose orbits differ in least period.  Returns WB_OK, or
  *  WB_ERR_INPUT before any solve for a parameter of an engine other than
  *  p->engine (wb_vary_check), or wb_fp_solve's error (a value that makes
- *  the description invalid: WB_ERR_INPUT, naming it). */
+ *  the description invalid: WB_ERR_INPUT, naming it).  On a rough map
+ *  (least squares) a value whose fixed point has a multiplier within 2 of
+ *  its uncertainties of the unit circle cannot tell which side it is on:
+ *  it ends no bracket, and a crossing is looked for between the values on
+ *  either side of it that can. */
 int wb_continue(const wb_cont_plan *p, wb_cont_result *r, wb_error *err);
 
 #ifdef __cplusplus
