@@ -651,10 +651,14 @@ int wb_fp_solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const doub
                  fp->iterations, fp->residual);
         return WB_OK;
     }
-    /* the orbit's least period: what is reported, means and multipliers its own */
-    const double tol = fp->tol;
+    /* the orbit's least period: what is reported, means and multipliers its
+     * own.  A smooth map's residual is far below the distance between a
+     * genuine orbit's points (100 times it); a rough map's tolerance is its
+     * noise, and 100 times that (0.8 for ode-implicit at 5e-4) would take a
+     * period-two orbit for period one: 3 times it there. */
+    const double tol = fp->tol * (method == WB_FP_LSQ ? 3 : 100);
     int m = n;
-    const int prc = least_period(d, e, n, s, 100 * tol, &fp->residual, &m, err);
+    const int prc = least_period(d, e, n, s, tol, &fp->residual, &m, err);
     if (prc != 0) return prc;
     fp->period = m;
     fp->converged = 0; /* until the multipliers are known */
