@@ -192,8 +192,10 @@ static int run(const cli_command *c, cli_args *a)
     if (a->jacobian) {
         if (!strcmp(a->jacobian, "central")) method = WB_FP_CENTRAL;
         else if (!strcmp(a->jacobian, "least_squares")) method = WB_FP_LSQ;
+        else if (!strcmp(a->jacobian, "sensitivities")) method = WB_FP_SENS;
         else {
-            fprintf(stderr, "walkbench fixedpoint: --jacobian %s: expected central or least_squares\n", a->jacobian);
+            fprintf(stderr, "walkbench fixedpoint: --jacobian %s: expected central, least_squares or sensitivities\n",
+                    a->jacobian);
             return EXIT_INPUT;
         }
     }
@@ -260,9 +262,10 @@ const cli_command cli_cmd_fixedpoint = {
     .about = "Finds the period-N gait (--period, default 1) as a fixed point of the step-to-step map by\n"
              "Newton's method, from the scenario walked 40 steps: the map takes the state 0.05 s after a\n"
              "heel strike, without x0, to the same point of the next step, the legs relabelled after each\n"
-             "step for the symmetric walker.  The Jacobian (--jacobian) is by central differences for the\n"
-             "reference and by least squares over random pairs for an engine, whose fixed step makes the map\n"
-             "rough; Newton's tolerance is set from the roughness measured.  The Floquet multipliers are the\n"
+             "step for the symmetric walker.  The Jacobian (--jacobian) is the reference's forward\n"
+             "sensitivities (CVODES; Newton's tolerance 100 x the map's rtol), and by least squares over\n"
+             "random pairs for an engine, whose fixed step makes the map rough; Newton's tolerance is then\n"
+             "set from the roughness measured.  The Floquet multipliers are the\n"
              "Jacobian's eigenvalues (LAPACK), each with its standard uncertainty; one of them is 0 on this\n"
              "section (the flow's own direction).  The gait is stable when every multiplier is inside the\n"
              "unit circle.\n"

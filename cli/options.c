@@ -124,9 +124,10 @@ static const opt_def OPTS[O_NOPT] = {
      "(walkbench export) into DIR/<scenario>/, named in the report"},
     {O_OUTFILE, "out", "FILE", K_TEXT, 0, 0, AT(out), "the file to write, atomically (default: standard output)"},
     {O_JACOBIAN, "jacobian", "M", K_TEXT, 0, 0, AT(jacobian),
-     "how the map's Jacobian is found: central (differences of 1e-6: a smooth map) or\n"
-     "least_squares (random pairs on the slow manifold: a fixed-step engine's rough map)\n"
-     "(default: central for the reference, least_squares for the engines)"},
+     "how the map's Jacobian is found: central (differences of 1e-6: a smooth map),\n"
+     "least_squares (random pairs on the slow manifold: a fixed-step engine's rough map) or\n"
+     "sensitivities (the reference's CVODES, exact to its tolerance)\n"
+     "(default: sensitivities for the reference, least_squares for the engines)"},
     {O_PUSH, "push", NULL, K_FLAG, 0, 0, AT(push),
      "also push the settled gait (a hip velocity impulse, a swing-leg angle offset, two sizes\n"
      "each) and fit the walk back's decay and rotation per step (Prony)"},

@@ -16,7 +16,10 @@
 find_package(PkgConfig REQUIRED)
 
 # ---- the library: the core and the reference ------------------------------------
-find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
+# CVODES, CVODE with forward sensitivities (the reference's Floquet
+# multipliers, studies/fixedpoint.c): the same integrator under the same
+# function names, so the reference links CVODES alone, never both.
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial sunlinsoldense sunmatrixdense)
 # wb_sundials_library(<name> <var>): the library SUNDIALS::<name> stands
 # for -- an interface target naming SUNDIALS::<name>_static or _shared, the
 # shared one when SUNDIALS was built both ways (Debian's).
@@ -37,7 +40,7 @@ endfunction()
 # SUNDIALS 2.x or a user's own SUNDIALS.  With a shared CVODE (Debian's, the
 # fallback) the reference links it by name, and so does whatever is built
 # against the installed package (cmake/install.cmake).
-wb_sundials_library(cvode wb_cvode)
+wb_sundials_library(cvodes wb_cvode)
 get_target_property(wb_cvode_type ${wb_cvode} TYPE)
 if(wb_cvode_type STREQUAL "STATIC_LIBRARY" OR WALKBENCH_WITH_SIMBODY)
   set(WB_BIND_CVODE ON)
@@ -72,7 +75,7 @@ endif()
 # the configuration stops and says so: a family asked for is never left out
 # in silence.
 if(WALKBENCH_WITH_SIMBODY)
-  if(NOT TARGET SUNDIALS::cvode_static OR NOT TARGET SUNDIALS::generic_static)
+  if(NOT TARGET SUNDIALS::cvodes_static OR NOT TARGET SUNDIALS::generic_static)
     message(FATAL_ERROR "WALKBENCH_WITH_SIMBODY needs a static CVODE (tools/setup.sh builds one into .deps/sundials: "
       "pass -DSUNDIALS_DIR=.deps/sundials/lib/cmake/sundials): Simbody's libSimTKmath exports SUNDIALS 2.x symbols "
       "that clash with a shared SUNDIALS 6.  Or configure with -DWALKBENCH_WITH_SIMBODY=OFF.")

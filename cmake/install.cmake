@@ -88,7 +88,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/walkbenchConfig.cmake ${CMAKE_CURRENT_
 # package's find_package(SUNDIALS)).
 set(WB_PC_SUNDIALS_LIBS "")
 if(WB_BIND_CVODE)
-  get_target_property(wb_sundials_include SUNDIALS::cvode_static INTERFACE_INCLUDE_DIRECTORIES)
+  get_target_property(wb_sundials_include SUNDIALS::cvodes_static INTERFACE_INCLUDE_DIRECTORIES)
   set(wb_sundials_license "")
   foreach(dir IN LISTS wb_sundials_include)
     foreach(f ${dir}/sundials/LICENSE ${dir}/../share/doc/libsundials-dev/copyright)
@@ -108,7 +108,7 @@ if(WB_BIND_CVODE)
 else()
   # CVODE's libraries by their directory (unless the linker searches it
   # anyway) and names, each after a space: SUNDIALS has no .pc file.
-  foreach(lib cvode nvecserial sunlinsoldense sunmatrixdense)
+  foreach(lib cvodes nvecserial sunlinsoldense sunmatrixdense)
     wb_sundials_library(${lib} t)
     get_target_property(configs ${t} IMPORTED_CONFIGURATIONS)
     set(loc "")

@@ -26,7 +26,7 @@ function(walkbench_engine family)
 endfunction()
 
 set(wb_reference_sources reference/reference.c)
-set(wb_reference_libs SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
+set(wb_reference_libs SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixdense)
 if(WB_BIND_CVODE)
   # The reference core and the CVODE archive members it uses are linked
   # into one relocatable object whose globals, except the reference's API
@@ -55,7 +55,7 @@ if(WB_BIND_CVODE)
   # position-independent as the library it goes into (cmake/install.cmake)
   set_target_properties(walkbench_reference_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
   set(archives "")
-  foreach(c cvode nvecserial sunlinsoldense sunmatrixdense sunnonlinsolnewton sunnonlinsolfixedpoint generic)
+  foreach(c cvodes nvecserial sunlinsoldense sunmatrixdense sunnonlinsolnewton sunnonlinsolfixedpoint generic)
     list(APPEND archives $<TARGET_FILE:SUNDIALS::${c}_static>)
   endforeach()
   set(bound ${CMAKE_CURRENT_BINARY_DIR}/reference_bound.o)

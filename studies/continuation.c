@@ -78,6 +78,14 @@ static void nearest(const wb_fixedpoint *fp, wb_bif_kind kind, double *re, doubl
     }
 }
 
+int wb_cont_bisections(const wb_engine_ops *e, wb_fp_method m, double width)
+{
+    int n = WB_CONT_BISECTIONS;
+    if (m == WB_FP_SENS || (m == WB_FP_AUTO && wb_engine_has_sens(e)))
+        while (fabs(width) / (double)(1L << n) >= WB_CONT_BRACKET_SENS && n < 52) n++;
+    return n;
+}
+
 static int solve_at(const wb_cont_plan *p, double v, const double *guess, wb_fixedpoint *fp, wb_error *err)
 {
     wb_desc d = *p->base;
@@ -119,11 +127,12 @@ static int locate(const wb_cont_plan *p, double lo, const wb_fixedpoint *a, doub
     wb_fixedpoint flo = *a, fhi, mid;
     wb_unstable ub = wb_cont_unstable(b), ulo = wb_cont_unstable(&flo);
     int resolved = 0;
+    const int halvings = wb_cont_bisections(p->engine, p->method, hi - lo);
     for (int k = 0; k < 2 * WB_FP_DIM && outside(&ulo) != outside(&ub); ++k) {
         double h = hi;
         fhi = *b;
         int it = 0, limited = 0;
-        for (; it < WB_CONT_BISECTIONS; ++it) {
+        for (; it < halvings; ++it) {
             const double m = 0.5 * (lo + h);
             const int rc = solve_at(p, m, flo.s, &mid, err);
             if (rc != WB_OK) return rc;
@@ -141,7 +150,7 @@ static int locate(const wb_cont_plan *p, double lo, const wb_fixedpoint *a, doub
                 fhi = mid;
             }
         }
-        const int done = it == WB_CONT_BISECTIONS || limited, orbit = !limited && done && distance(&flo, &fhi) > ORBIT_TOL;
+        const int done = it == halvings || limited, orbit = !limited && done && distance(&flo, &fhi) > ORBIT_TOL;
         if (orbit && h == hi && !resolved) {
             /* every midpoint stayed on the branch: the sample at hi is another
              * orbit; solve it again from the branch, a bracket away */

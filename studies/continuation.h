@@ -13,7 +13,8 @@
  * real multipliers beyond -1 alone would take for two doublings, and a look
  * at the dominant multiplier alone would miss behind a larger one.  The
  * change is located by bisection on the key, WB_CONT_BISECTIONS halvings of
- * the interval, each midpoint a Newton solve from the lower side's fixed
+ * the interval (more with an engine's sensitivities: wb_cont_bisections),
+ * each midpoint a Newton solve from the lower side's fixed
  * point; what crossed is read off which class of multiplier (real below
  * -1, real above +1, complex) changed its count across the final bracket.
  */
@@ -29,8 +30,22 @@ extern "C" {
 
 /** Halvings of the interval between two values: the paper's slope step of
  *  0.005 gives a bracket of 3.1e-7 (the doubling slopes are printed to
- *  1e-5, the README's to 1e-6), `--vary ...:0.02` one of 1.2e-6. */
+ *  1e-5, the README's to 1e-6), `--vary ...:0.02` one of 1.2e-6.  The
+ *  multipliers by central differences locate a doubling to no better
+ *  (their noise: +-2.5e-6 in the slope, docs/studies.md). */
 enum { WB_CONT_BISECTIONS = 14 };
+
+/** An engine whose multipliers come from forward sensitivities (the
+ *  reference: known to ~1e-9, a doubling's slope to ~1e-11) is bisected on
+ *  until the bracket is below this: the paper's step of 0.005 takes 19
+ *  halvings, 0.04 takes 22. */
+#define WB_CONT_BRACKET_SENS 1e-8
+
+/** The halvings of an interval of this width on engine e with the
+ *  Jacobian's method m: WB_CONT_BISECTIONS, or more with forward
+ *  sensitivities (WB_FP_SENS, or WB_FP_AUTO on an engine that has them),
+ *  down to a bracket below WB_CONT_BRACKET_SENS. */
+int wb_cont_bisections(const wb_engine_ops *e, wb_fp_method m, double width);
 
 typedef enum wb_bif_kind {
     WB_BIF_PERIOD_DOUBLING, /**< a real multiplier through -1 */
@@ -71,7 +86,7 @@ typedef struct wb_bifurcation {
     wb_bif_kind kind;
     double value;       /**< the key's value: the bracket's midpoint */
     double lo, hi;      /**< the bracket: the lower side's count at lo, changed at hi */
-    int bisections;     /**< WB_CONT_BISECTIONS, fewer if a midpoint had no fixed point or
+    int bisections;     /**< wb_cont_bisections's, fewer if a midpoint had no fixed point or
                              (limited) the map's precision was reached */
     int limited;        /**< bisection stopped at a midpoint (least squares) whose multiplier
                              was within 2 of its uncertainties of the unit circle: [lo, hi]

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "walkbench/run.h"
+#include "walkbench/walker.h"
 
 /* The map is differenced numerically: its integration must be far finer
  * than the difference step (FD_STEP) times the map's slope, and than the
@@ -17,6 +18,17 @@
 #define FP_ATOL 1e-14
 #define FD_STEP 1e-6
 #define NEWTON_TOL 1e-10
+/* With the Jacobian from forward sensitivities (an engine that has them,
+ * the reference) Newton converges quadratically, down to the map's own
+ * noise: a change of s by 1e-12 changes CVODE's step sequence, and with it
+ * P(s) by up to 1.4e-9, 1.2e-10 and 3e-11 at rtol 1e-11, 1e-12 and 1e-13
+ * (Table I, measured), where Newton stalls at residuals of 3e-11 (rtol
+ * 1e-12) and 3e-12 (1e-13).  So the residual asked is NEWTON_TOL_SENS
+ * times the map's rtol, a little above that floor: 1e-10 at the default
+ * FP_RTOL (a residual far below 1e-10 would need a tighter integration,
+ * and buys nothing: the multipliers move by ~1e-10 for such a change of s,
+ * well below the integration's own 3e-10 between rtol 1e-11 and 1e-12). */
+#define NEWTON_TOL_SENS 100.0
 #define NEWTON_MAX 30
 /* A period-n fixed point is of least period m | n when P^m(s) = s to this:
  * at a fixed point solved to NEWTON_TOL, |P^m(s) - s| is of the order of the
@@ -46,9 +58,30 @@ static int symmetric(const wb_desc *d)
     return memcmp(&d->leg[0], &d->leg[1], sizeof d->leg[0]) == 0;
 }
 
+/* The map's state y = (q, qd) on the section, relabelled (swap: legs
+ * exchanged) so that the striking leg is leg 1 again; x0 dropped. */
+static void relabel(const double y[8], int swap, double out[WB_FP_DIM])
+{
+    out[0] = y[1];
+    out[1] = y[swap ? 3 : 2];
+    out[2] = y[swap ? 2 : 3];
+    out[3] = y[4];
+    out[4] = y[5];
+    out[5] = y[swap ? 7 : 6];
+    out[6] = y[swap ? 6 : 7];
+}
+
+enum { NY = 8 };
+
 typedef struct strike_watch {
     int leg;
     double t;
+    /* with sensitivities: */
+    wb_engine *eng;                 /* the engine, read at the strike */
+    double S[NY * WB_FP_DIM];       /* dy/ds there (column-major) */
+    double q[4], qd[4];             /* the state there */
+    int sens_rc;                    /* wb_engine_sens's code there */
+    wb_error err;
 } strike_watch;
 
 static void watch_strike(void *user, const wb_sample *smp)
@@ -57,7 +90,57 @@ static void watch_strike(void *user, const wb_sample *smp)
     if (smp->event == WB_EV_HEEL_STRIKE) {
         w->leg = smp->event_leg;
         w->t = smp->t;
+        if (w->eng) { /* the engine stopped at the strike it located */
+            double ydot[NY];
+            memcpy(w->q, smp->q, sizeof w->q);
+            memcpy(w->qd, smp->qd, sizeof w->qd);
+            w->sens_rc = wb_engine_sens(w->eng, w->S, ydot, &w->err);
+        }
     }
+}
+
+/* The map's Jacobian from the sensitivities S = dy/ds at the strike (w) and
+ * at the run's end (S1, with the vector field F1 there): the end is the
+ * strike's time t_s plus the delay, and t_s moves with s where the
+ * striking foot's penetration delta reaches 0, so dt_s/ds = -(ddelta/dy S)
+ * / (ddelta/dy F) at the strike, and dP/ds = S1 + F1 dt_s/ds (the flow over
+ * the delay carries F at the strike into F1).  delta depends on q alone,
+ * so ddelta/dy applied to a tangent (dq, .) is wb_walker_foot's delta_dot
+ * with dq for the rates, and applied to F the foot's delta_dot itself.  No
+ * jump of S at the role events on the way: the law's force is 0 at each
+ * and continuous, so is the vector field (docs/model.md §6).  Jstep:
+ * column-major, relabelled with swap. */
+static void step_jacobian(const wb_desc *d, const strike_watch *w, const double S1[NY * WB_FP_DIM],
+                          const double F1[NY], int swap, double Jstep[WB_FP_DIM * WB_FP_DIM])
+{
+    const wb_pose p = wb_walker_pose(d, w->q);
+    const double rate = wb_walker_foot(d, &p, w->leg, w->qd).delta_dot;
+    for (int j = 0; j < WB_FP_DIM; ++j) {
+        const double *Sj = w->S + NY * j;
+        const double dts = -wb_walker_foot(d, &p, w->leg, Sj).delta_dot / rate;
+        double col[NY];
+        for (int i = 0; i < NY; ++i) col[i] = S1[NY * j + i] + F1[i] * dts;
+        relabel(col, swap, Jstep + WB_FP_DIM * j);
+    }
+}
+
+/* The map's tolerances for the reference: FP_RTOL and FP_ATOL, each
+ * unless the description gives the reference its own (a setting:
+ * --param reference.rtol=...). */
+static int map_tolerances(wb_desc *d, const wb_engine_ops *e, wb_error *err)
+{
+    if (e->mode != WB_MODE_REFERENCE) return WB_OK;
+    wb_params prm;
+    const int rc = wb_params_resolve(e, d, &prm, err);
+    if (rc != WB_OK) return rc;
+    const char *const key[2] = {"rtol", "atol"};
+    const double v[2] = {FP_RTOL, FP_ATOL};
+    for (int k = 0; k < 2; ++k) {
+        const int i = wb_param_index(e, key[k]);
+        if (i >= 0 && !prm.given[i] && wb_desc_set_param(d, e->name, key[k], v[k], "fixedpoint", err) != WB_OK)
+            return WB_ERR_INPUT;
+    }
+    return WB_OK;
 }
 
 /* One step of the map from s: to the state WB_FP_DELAY after the next heel
@@ -65,19 +148,19 @@ static void watch_strike(void *user, const wb_sample *smp)
  * leg 1 again.  *period receives the step's period (from strike to strike:
  * the strike's time plus the delay the step began with), *length the hip's
  * advance over the step, which on a periodic gait is the step length.
- * Returns 0; -1 if the walker fell, diverged or did not strike; or the
- * engine's error code (err filled) if it could not run at all -- bad input
- * for that engine or a failure of it, not a result of the state. */
+ * Jstep (nullable; an engine with sensitivities only) receives the step's
+ * Jacobian dP/ds, column-major, from them.  Returns 0; -1 if the walker
+ * fell, diverged or did not strike; or the engine's error code (err filled)
+ * if it could not run at all -- bad input for that engine or a failure of
+ * it, not a result of the state. */
 static int one_step(const wb_desc *base, const wb_engine_ops *e, const double s[WB_FP_DIM], double out[WB_FP_DIM],
-                    double *period, double *length, wb_error *err)
+                    double *period, double *length, double *Jstep, wb_error *err)
 {
     wb_desc d = *base;
     d.init = wb_fp_initial_of(s);
-    if (e->mode == WB_MODE_REFERENCE &&
-        (wb_desc_set_param(&d, e->name, "rtol", FP_RTOL, "fixedpoint", NULL) != WB_OK ||
-         wb_desc_set_param(&d, e->name, "atol", FP_ATOL, "fixedpoint", NULL) != WB_OK))
-        return -1;
-    strike_watch w = {-1, 0.0};
+    int rc = map_tolerances(&d, e, err);
+    if (rc != WB_OK) return rc;
+    strike_watch w = {.leg = -1};
     wb_run_opts ro = wb_run_opts_default();
     ro.time = 10.0; /* a step is well under a second; 3 s without one is a fall */
     ro.steps = 0;
@@ -86,21 +169,42 @@ static int one_step(const wb_desc *base, const wb_engine_ops *e, const double s[
     ro.on_sample = watch_strike;
     ro.user = &w;
     wb_result r;
-    const int rc = wb_run(&d, e, &ro, &r, err);
-    if (rc != WB_OK) return rc;
+    double S1[NY * WB_FP_DIM], F1[NY];
+    if (!Jstep) {
+        rc = wb_run(&d, e, &ro, &r, err);
+        if (rc != WB_OK) return rc;
+    } else { /* the engine in hand, its sensitivities to s from the start */
+        wb_engine eng;
+        rc = wb_engine_create(e, &d, NULL, &eng, err);
+        if (rc != WB_OK) return rc;
+        double S0[NY * WB_FP_DIM] = {0}; /* s embedded in y: x0's row 0 */
+        for (int j = 0; j < WB_FP_DIM; ++j) S0[NY * j + j + 1] = 1.0;
+        rc = wb_engine_sens_start(&eng, WB_FP_DIM, S0, err);
+        if (rc != WB_OK) {
+            wb_engine_destroy(&eng);
+            return rc;
+        }
+        w.eng = &eng;
+        wb_run_engine(&eng, &d, &ro, &r);
+        rc = w.leg >= 0 ? w.sens_rc : WB_OK;
+        if (rc != WB_OK) *err = w.err;
+        if (rc == WB_OK) rc = wb_engine_sens(&eng, S1, F1, err);
+        wb_engine_destroy(&eng);
+        if (rc != WB_OK) {
+            wb_result_free(&r);
+            return rc;
+        }
+    }
     const int ok = !r.fell && !r.diverged && r.strikes == 1 && w.leg >= 0;
     if (ok) {
-        const double *q = r.final_q, *qd = r.final_qd;
+        double y[NY];
+        memcpy(y, r.final_q, sizeof r.final_q);
+        memcpy(y + 4, r.final_qd, sizeof r.final_qd);
         const int swap = symmetric(base) && w.leg == 1;
-        out[0] = q[1];
-        out[1] = q[swap ? 3 : 2];
-        out[2] = q[swap ? 2 : 3];
-        out[3] = qd[0];
-        out[4] = qd[1];
-        out[5] = qd[swap ? 3 : 2];
-        out[6] = qd[swap ? 2 : 3];
+        relabel(y, swap, out);
         if (period) *period = w.t + WB_FP_DELAY;
-        if (length) *length = q[0];
+        if (length) *length = r.final_q[0];
+        if (Jstep) step_jacobian(&d, &w, S1, F1, swap, Jstep);
     }
     wb_result_free(&r);
     return ok ? 0 : -1;
@@ -114,7 +218,7 @@ static int map_n(const wb_desc *d, const wb_engine_ops *e, int n, const double s
     memcpy(cur, s, sizeof cur);
     for (int k = 0; k < n; ++k) {
         double t, x;
-        const int rc = one_step(d, e, cur, nxt, &t, &x, err);
+        const int rc = one_step(d, e, cur, nxt, &t, &x, NULL, err);
         if (rc != 0) return rc;
         T += t;
         L += x;
@@ -133,8 +237,12 @@ int wb_fp_map(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB
     return map_n(d, e, n, s, out, length, period, &err) == 0 ? 0 : -1;
 }
 
-/* dP^n/ds by central differences, column-major for LAPACK; returns as
- * one_step. */
+/* How dP^n/ds is had (jacobian or sens_jacobian): column-major for
+ * LAPACK; returns as one_step. */
+typedef int jacobian_fn(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM],
+                        double J[WB_FP_DIM * WB_FP_DIM], wb_error *err);
+
+/* dP^n/ds by central differences of step h. */
 static int jacobian_step(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM], double h,
                          double J[WB_FP_DIM * WB_FP_DIM], wb_error *err)
 {
@@ -157,6 +265,41 @@ static int jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const doubl
 {
     return jacobian_step(d, e, n, s, FD_STEP, J, err);
 }
+
+/* dP^n/ds from forward sensitivities: each step's (one_step's Jstep),
+ * multiplied along the orbit. */
+static int sens_jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM],
+                         double J[WB_FP_DIM * WB_FP_DIM], wb_error *err)
+{
+    double cur[WB_FP_DIM], nxt[WB_FP_DIM], Jk[WB_FP_DIM * WB_FP_DIM], P[WB_FP_DIM * WB_FP_DIM];
+    memcpy(cur, s, sizeof cur);
+    for (int k = 0; k < n; ++k) {
+        const int rc = one_step(d, e, cur, nxt, NULL, NULL, Jk, err);
+        if (rc != 0) return rc;
+        if (k == 0) {
+            memcpy(J, Jk, sizeof Jk);
+        } else { /* J := Jk J */
+            for (int c = 0; c < WB_FP_DIM; ++c)
+                for (int r = 0; r < WB_FP_DIM; ++r) {
+                    double acc = 0.0;
+                    for (int m = 0; m < WB_FP_DIM; ++m) acc += Jk[m * WB_FP_DIM + r] * J[c * WB_FP_DIM + m];
+                    P[c * WB_FP_DIM + r] = acc;
+                }
+            memcpy(J, P, sizeof P);
+        }
+        memcpy(cur, nxt, sizeof cur);
+    }
+    return 0;
+}
+
+int wb_fp_sens_jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM],
+                        double J[WB_FP_DIM * WB_FP_DIM])
+{
+    wb_error err = {{0}};
+    if (!wb_engine_has_sens(e) || n < 1) return -1;
+    return sens_jacobian(d, e, n, s, J, &err) == 0 ? 0 : -1;
+}
+
 
 /* ---- the Jacobian by least squares on the slow manifold ---------------
  *
@@ -464,14 +607,15 @@ const char *wb_fp_method_name(wb_fp_method m)
     case WB_FP_AUTO: return "auto";
     case WB_FP_CENTRAL: return "central";
     case WB_FP_LSQ: return "least_squares";
+    case WB_FP_SENS: return "sensitivities";
     }
     return "?";
 }
 
-/* Newton with central differences, from s (updated): the map is smooth and
- * its residual falls to NEWTON_TOL. */
-static int newton_central(const wb_desc *d, const wb_engine_ops *e, int n, double s[WB_FP_DIM], wb_fixedpoint *fp,
-                          wb_error *err)
+/* Newton with the Jacobian jac (central differences or sensitivities), from
+ * s (updated): the map is smooth and its residual falls to fp->tol. */
+static int newton_central(const wb_desc *d, const wb_engine_ops *e, int n, double s[WB_FP_DIM], jacobian_fn *jac,
+                          wb_fixedpoint *fp, wb_error *err)
 {
     double F[WB_FP_DIM], Ps[WB_FP_DIM];
     for (fp->iterations = 0; fp->iterations <= NEWTON_MAX; ++fp->iterations) {
@@ -485,7 +629,7 @@ static int newton_central(const wb_desc *d, const wb_engine_ops *e, int n, doubl
         if (fp->iterations == NEWTON_MAX) break;
         double A[WB_FP_DIM * WB_FP_DIM], b[WB_FP_DIM];
         lapack_int piv[WB_FP_DIM];
-        FP_RUN(jacobian(d, e, n, s, A, err), "the walker fell near a Newton iterate");
+        FP_RUN(jac(d, e, n, s, A, err), "the walker fell near a Newton iterate");
         for (int i = 0; i < WB_FP_DIM; ++i) {
             A[i * WB_FP_DIM + i] -= 1.0; /* dP - I */
             b[i] = -F[i];
@@ -571,18 +715,42 @@ static void sort_multipliers(wb_fixedpoint *fp, int n, const double *re, const d
     fp->max_mult = hypot(fp->mult_re[0], fp->mult_im[0]);
 }
 
+/* The map's rtol for e (map_tolerances's), or 0 for an engine without one. */
+static double map_rtol(const wb_desc *base, const wb_engine_ops *e, wb_error *err)
+{
+    wb_desc d = *base;
+    wb_params prm;
+    const int i = wb_param_index(e, "rtol");
+    if (i < 0 || map_tolerances(&d, e, err) != WB_OK || wb_params_resolve(e, &d, &prm, err) != WB_OK) return 0;
+    return prm.v[i];
+}
+
 /* The multipliers by central differences, and their uncertainty from the
  * same at twice the step: the truncation error of central differences
  * grows as h^2 and their rounding error as 1/h, so the difference between
  * the two bounds the error at h by (for truncation) a third of it or (for
- * rounding) the whole of it: the whole of it is taken. */
+ * rounding) the whole of it: the whole of it is taken.  From sensitivities
+ * (method WB_FP_SENS), the second Jacobian is the sensitivities' at ten
+ * times the map's rtol, at the same fixed point: their error falls with
+ * the tolerance, so the difference bounds the error at rtol by a ninth of
+ * it (measured on Table I: 3e-10 apart between 1e-11 and 1e-12, where
+ * rtol 1e-12 is 4e-11 from 1e-13): the whole of it is taken. */
 static int central_multipliers(const wb_desc *d, const wb_engine_ops *e, int m, const double s[WB_FP_DIM],
                                wb_fixedpoint *fp, wb_error *err)
 {
     double J[WB_FP_DIM * WB_FP_DIM], J2[WB_FP_DIM * WB_FP_DIM], re[WB_FP_DIM], im[WB_FP_DIM], re2[WB_FP_DIM],
         im2[WB_FP_DIM];
-    FP_RUN(jacobian(d, e, m, s, J, err), "the walker fell near the fixed point");
-    FP_RUN(jacobian_step(d, e, m, s, 2 * FD_STEP, J2, err), "the walker fell near the fixed point");
+    if (fp->method == WB_FP_SENS) {
+        wb_desc loose = *d;
+        const double rtol = map_rtol(d, e, err);
+        if (wb_desc_set_param(&loose, e->name, "rtol", fmin(10 * rtol, 0.1), "fixedpoint", err) != WB_OK)
+            return WB_ERR_INPUT;
+        FP_RUN(sens_jacobian(d, e, m, s, J, err), "the walker fell near the fixed point");
+        FP_RUN(sens_jacobian(&loose, e, m, s, J2, err), "the walker fell near the fixed point");
+    } else {
+        FP_RUN(jacobian(d, e, m, s, J, err), "the walker fell near the fixed point");
+        FP_RUN(jacobian_step(d, e, m, s, 2 * FD_STEP, J2, err), "the walker fell near the fixed point");
+    }
     if (eig_sorted(WB_FP_DIM, J, re, im) || eig_sorted(WB_FP_DIM, J2, re2, im2)) {
         snprintf(fp->why, sizeof fp->why, "the eigenvalue solver failed");
         return WB_OK;
@@ -594,8 +762,8 @@ static int central_multipliers(const wb_desc *d, const wb_engine_ops *e, int m, 
         fp->mult_u_im[i] = fabs(fabs(im[i]) - fabs(im2[i]));
     }
     fp->max_mult_u = fp->mult_u[0];
-    fp->maps = 4 * WB_FP_DIM;
-    fp->step = FD_STEP;
+    fp->maps = fp->method == WB_FP_SENS ? 2 : 4 * WB_FP_DIM;
+    fp->step = fp->method == WB_FP_SENS ? 0 : FD_STEP;
     fp->converged = 1;
     return WB_OK;
 }
@@ -605,9 +773,19 @@ int wb_fp_solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const doub
 {
     memset(fp, 0, sizeof *fp);
     fp->period = n;
-    if (method == WB_FP_AUTO) method = e->mode == WB_MODE_REFERENCE ? WB_FP_CENTRAL : WB_FP_LSQ;
+    /* the one place the Jacobian's method is chosen: from sensitivities
+     * where the engine integrates them */
+    if (method == WB_FP_AUTO)
+        method = wb_engine_has_sens(e) ? WB_FP_SENS : e->mode == WB_MODE_REFERENCE ? WB_FP_CENTRAL : WB_FP_LSQ;
     fp->method = method;
     fp->tol = NEWTON_TOL;
+    if (method == WB_FP_SENS) {
+        if (!wb_engine_has_sens(e))
+            return wb_fail(err, WB_ERR_INPUT, "%s integrates no sensitivities: its Jacobian is by central differences "
+                                              "or least squares", e->name);
+        const double rtol = map_rtol(d, e, err);
+        if (rtol > 0) fp->tol = NEWTON_TOL_SENS * rtol;
+    }
     if (n < 1 || n > 16) return wb_fail(err, WB_ERR_INPUT, "a period of %d steps: expected 1 to 16", n);
     if (!symmetric(d) && n % 2)
         return wb_fail(err, WB_ERR_INPUT, "a period of %d steps: the legs differ, so a gait's period is even "
@@ -638,12 +816,14 @@ int wb_fp_solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const doub
         wb_fp_section_of(&d->init, s);
         for (int k = 0; k < 40; ++k) {
             double nx[WB_FP_DIM];
-            FP_RUN(one_step(d, e, s, nx, NULL, NULL, err), "the walker fell while settling from the scenario's state");
+            FP_RUN(one_step(d, e, s, nx, NULL, NULL, NULL, err), "the walker fell while settling from the scenario's state");
             memcpy(s, nx, sizeof s);
         }
     }
     lsq_fit f;
-    const int rc = method == WB_FP_LSQ ? newton_lsq(d, e, n, s, fp, &f, err) : newton_central(d, e, n, s, fp, err);
+    const int rc = method == WB_FP_LSQ ? newton_lsq(d, e, n, s, fp, &f, err)
+                                       : newton_central(d, e, n, s, method == WB_FP_SENS ? sens_jacobian : jacobian,
+                                                        fp, err);
     if (rc != WB_OK || fp->why[0]) return rc;
     memcpy(fp->s, s, sizeof s);
     if (!fp->converged) {
@@ -664,7 +844,7 @@ int wb_fp_solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const doub
     fp->converged = 0; /* until the multipliers are known */
     double Ps[WB_FP_DIM];
     FP_RUN(map_n(d, e, m, s, Ps, &fp->step_length, &fp->step_period, err), "the walker fell from the fixed point");
-    if (method == WB_FP_CENTRAL) return central_multipliers(d, e, m, s, fp, err);
+    if (method != WB_FP_LSQ) return central_multipliers(d, e, m, s, fp, err);
     if (m != n) FP_RUN(lsq_ladder(d, e, m, s, 0, &f, err), "the walker fell near the fixed point");
     fp->step = f.h;
     sort_multipliers(fp, NSLOW, f.re, f.im);
@@ -753,7 +933,7 @@ int wb_fp_push(const wb_desc *d, const wb_engine_ops *e, const wb_fixedpoint *fp
     memcpy(cur, fp->s, sizeof cur);
     for (int k = 0; k < per; ++k) {
         double L;
-        int rc = one_step(d, e, cur, nx, NULL, &L, err);
+        int rc = one_step(d, e, cur, nx, NULL, &L, NULL, err);
         if (rc > 0) return rc;
         if (rc < 0) return wb_fail(err, WB_ERR_SOLVER, "the walker fell from its fixed point");
         Lstar[k] = L;
@@ -780,7 +960,7 @@ int wb_fp_push(const wb_desc *d, const wb_engine_ops *e, const wb_fixedpoint *fp
         cur[o->kind == WB_PUSH_HIP_VELOCITY ? 3 : 2] += o->size;
         for (int k = 0; k < WB_PUSH_STEPS && !o->fell; ++k) {
             double L;
-            const int rc = one_step(d, e, cur, nx, NULL, &L, err);
+            const int rc = one_step(d, e, cur, nx, NULL, &L, NULL, err);
             if (rc > 0) {
                 gsl_rng_free(g);
                 return rc;

@@ -32,14 +32,18 @@ enum { WB_FP_DIM = 7 };
 /** How the map's Jacobian is obtained (docs/studies.md, "Fixed points in
  *  every engine"). */
 typedef enum wb_fp_method {
-    WB_FP_AUTO = 0,   /**< central differences for the reference, least squares otherwise */
+    WB_FP_AUTO = 0,   /**< sensitivities where the engine has them (the reference), else
+                           central differences for the reference, least squares otherwise */
     WB_FP_CENTRAL,    /**< central differences of step 1e-6 in every coordinate: a smooth map only */
-    WB_FP_LSQ         /**< least squares on the slow manifold over 24 random pairs, the step
+    WB_FP_LSQ,        /**< least squares on the slow manifold over 24 random pairs, the step
                            the smallest of 1e-3 .. 2e-2 of each coordinate's scale that the
                            map's roughness allows: a rough (fixed-step) map */
+    WB_FP_SENS        /**< the engine's forward sensitivities (wb_engine_has_sens: the
+                           reference's CVODES), with the strike time's correction
+                           (wb_fp_sens_jacobian): exact to the integration's tolerance */
 } wb_fp_method;
 
-/** "auto", "central", "least_squares". */
+/** "auto", "central", "least_squares", "sensitivities". */
 const char *wb_fp_method_name(wb_fp_method m);
 
 typedef struct wb_fixedpoint {
@@ -62,14 +66,17 @@ typedef struct wb_fixedpoint {
     double max_mult_u;          /**< max_mult's standard uncertainty */
     wb_fp_method method;        /**< the method used (never AUTO) */
     double tol;                 /**< the residual asked of Newton (max norm, SI): 1e-10, or
-                                     5 times the map's measured roughness if larger */
+                                     5 times the map's measured roughness if larger;
+                                     sensitivities: 100 times the map's rtol (its noise) */
     double noise;               /**< the map's measured roughness (least squares: the fit's
                                      residual std; central: 0, not measured) [SI] */
     double noise_length;        /**< the same of the step length (least squares; 0 central) [m] */
     double noise_state[WB_FP_DIM]; /**< the same of each section coordinate, SI */
-    int maps;                   /**< maps per Jacobian */
+    int maps;                   /**< maps per Jacobian (sensitivities: runs of P^m with them,
+                                     at the map's rtol and ten times it for the uncertainty) */
     double step;                /**< the difference step: central, absolute [SI]; least squares,
-                                     relative to each coordinate's scale max(|s_i|, 0.1) */
+                                     relative to each coordinate's scale max(|s_i|, 0.1);
+                                     sensitivities: 0 */
     char why[160];              /**< why Newton stopped, when not converged */
 } wb_fixedpoint;
 
@@ -85,6 +92,13 @@ wb_initial wb_fp_initial_of(const double s[WB_FP_DIM]);
  *  or -1 if the walker fell, diverged or did not reach n heel strikes. */
 int wb_fp_map(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM],
               double out[WB_FP_DIM], double *length, double *period);
+
+/** dP^n/ds at s from the engine's forward sensitivities (an engine with
+ *  them: wb_engine_has_sens), column-major (J[7 c + r] = dP_r/ds_c), the
+ *  Jacobian wb_fp_solve uses for such an engine.  Returns 0, or -1 if the
+ *  walker fell, diverged, did not strike or the engine has none. */
+int wb_fp_sens_jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM],
+                        double J[WB_FP_DIM * WB_FP_DIM]);
 
 /** Newton's method for P^n(s) = s from *guess (the section state; NULL:
  *  the description's initial state walked for 40 steps first), then the

@@ -107,6 +107,7 @@ walkbench_test(test_model_files NEEDS WALKBENCH_WITH_DART SOURCES model_files_pr
 walkbench_test(test_bench NEEDS WALKBENCH_TOOLS WALKBENCH_WITH_ODE LIBS walkbench_studies CLI LABELS study)
 walkbench_test(test_sweep NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABELS study)
 walkbench_test(test_fixedpoint NEEDS WALKBENCH_TOOLS LIBS walkbench_studies LABELS study)
+walkbench_test(test_fixedpoint_sens NEEDS WALKBENCH_TOOLS LIBS walkbench_studies LABELS study)
 walkbench_test(test_stability NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABELS study)
 walkbench_test(test_garcia NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABELS study)
 walkbench_test(test_paper NEEDS WALKBENCH_TOOLS LIBS walkbench_studies CLI LABELS study slow)

@@ -21,7 +21,7 @@ wb_has_engine() {
 wb_static_cvode() {
   local lib
   lib=$(cd "$1/../.." && pwd) || return 0
-  if [ -e "$lib/libsundials_cvode.a" ] && ! compgen -G "$lib/libsundials_cvode.so*" >/dev/null; then
+  if [ -e "$lib/libsundials_cvodes.a" ] && ! compgen -G "$lib/libsundials_cvodes.so*" >/dev/null; then
     (cd "$lib/.." && pwd)
   fi
 }

@@ -195,10 +195,13 @@ static void record_event(void *user, const wb_bifurcation *b)
  * shows the branch going on unchanged to within a bracket of 0.06, so the
  * value is solved again from there -- no "fold" is reported, and the point
  * is the branch's (0.4686 s).  Between 0.06 and 0.1 the gait doubles:
- * located by WB_CONT_BISECTIONS halvings to a bracket of 0.04 / 2^14, the
- * multiplier at its ends straddling -1 closely (a smooth crossing), where
- * steps of 0.005 put it too (0.098413, within the multipliers' noise, which
- * is +-2.5e-6 in gamma), and the continuation stops there as asked. */
+ * located, the reference's multipliers being from its sensitivities, by
+ * halvings down to a bracket below WB_CONT_BRACKET_SENS (22 of them: 0.04 /
+ * 2^22 = 9.5e-9), the multiplier at its ends straddling -1 closely (a
+ * smooth crossing), where steps of 0.005 put it too (0.0984135 at rtol
+ * 1e-11 and 1e-12 alike, docs/studies.md: the 1e-8 asked covers both the
+ * bracket and the integration), and the continuation stops there as
+ * asked. */
 static void continuation_locates_the_doubling(void **state)
 {
     (void)state;
@@ -217,8 +220,11 @@ static void continuation_locates_the_doubling(void **state)
     assert_int_equal(E.points, 3);
     assert_near(E.T[1], 0.468586, 1e-6);
     assert_int_equal(E.b[0].kind, WB_BIF_PERIOD_DOUBLING);
-    assert_int_equal(E.b[0].bisections, WB_CONT_BISECTIONS);
-    assert_near(E.b[0].hi - E.b[0].lo, 0.04 / (1 << WB_CONT_BISECTIONS), 1e-12);
+    assert_int_equal(E.b[0].bisections, 22);
+    assert_int_equal(wb_cont_bisections(&wb_engine_reference, WB_FP_AUTO, 0.04), 22);
+    assert_int_equal(wb_cont_bisections(&wb_engine_reference, WB_FP_CENTRAL, 0.04), WB_CONT_BISECTIONS);
+    assert_near(E.b[0].hi - E.b[0].lo, 0.04 / (1 << 22), 1e-15);
+    assert_true(E.b[0].hi - E.b[0].lo < WB_CONT_BRACKET_SENS);
     assert_true(E.b[0].re[0] > -1.0 && E.b[0].re[0] < -0.999 && E.b[0].im[0] == 0.0);
     assert_true(E.b[0].re[1] < -1.0 && E.b[0].re[1] > -1.001 && E.b[0].im[1] == 0.0);
     assert_int_equal(E.b[0].jump, WB_JUMP_NONE);

@@ -42,18 +42,26 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 
-# ---- 2. CVODE, optimised, from Debian's own source package ----------------------
+# ---- 2. CVODES, optimised, from Debian's own source package ---------------------
 # Debian 12's libsundials binaries are compiled without optimisation
 # (debian/rules passes -DCMAKE_C_FLAGS=-fcommon, which replaces the -O2 of
 # the default flags; the disassembly shows -O0 code), which makes the
-# reference core three times slower.  So CVODE is rebuilt here, with -O2,
-# from the same Debian source package (sundials 6.4.1+dfsg1), and only its
-# serial, dense parts.  If Debian's sources cannot be had, the installed
-# libsundials-dev is used instead: everything works, only slower.
+# reference core three times slower.  So CVODES (CVODE with forward
+# sensitivities, under the same names: the reference's Floquet multipliers)
+# is rebuilt here, with -O2, from the same Debian source package (sundials
+# 6.4.1+dfsg1), and only its serial, dense parts.  A .deps/sundials of an
+# older checkout, built with CVODE alone, is rebuilt.  If Debian's sources
+# cannot be had, the installed libsundials-dev (which ships CVODES) is used
+# instead: everything works, only slower.
 sundials_prefix="$deps/sundials"
-if [ ! -f "$sundials_prefix/lib/cmake/sundials/SUNDIALSConfig.cmake" ]; then
+sundials_built() {
+  [ -f "$sundials_prefix/lib/cmake/sundials/SUNDIALSConfig.cmake" ] &&
+    [ -f "$sundials_prefix/lib/libsundials_cvodes.a" ]
+}
+if ! sundials_built; then
   (
     set -e
+    rm -rf "$sundials_prefix" "$deps/src/sundials-build" # a CVODE-only build's, if any
     mkdir -p "$deps/src"
     cd "$deps/src"
     if ! ls sundials-*/CMakeLists.txt >/dev/null 2>&1; then
@@ -73,20 +81,20 @@ if [ ! -f "$sundials_prefix/lib/cmake/sundials/SUNDIALSConfig.cmake" ]; then
     src=$(ls -d sundials-*/ | head -n 1)
     cmake -S "$src" -B sundials-build -DCMAKE_BUILD_TYPE=Release \
       -DCMAKE_INSTALL_PREFIX="$sundials_prefix" -DCMAKE_POSITION_INDEPENDENT_CODE=ON \
-      -DBUILD_ARKODE=OFF -DBUILD_CVODES=OFF -DBUILD_IDA=OFF -DBUILD_IDAS=OFF \
+      -DBUILD_ARKODE=OFF -DBUILD_CVODE=OFF -DBUILD_CVODES=ON -DBUILD_IDA=OFF -DBUILD_IDAS=OFF \
       -DBUILD_KINSOL=OFF -DBUILD_SHARED_LIBS=OFF -DBUILD_STATIC_LIBS=ON \
       -DEXAMPLES_ENABLE_C=OFF -DEXAMPLES_INSTALL=OFF \
       -DBUILD_FORTRAN_MODULE_INTERFACE=OFF >/dev/null
     cmake --build sundials-build -j"$(nproc)" >sundials-build.log 2>&1
     cmake --install sundials-build >>sundials-build.log 2>&1
-  ) || echo "setup: could not build CVODE from Debian's sources; using the installed libsundials-dev (slower)" >&2
+  ) || echo "setup: could not build CVODES from Debian's sources; using the installed libsundials-dev (slower)" >&2
 fi
 sundials_args=()
-if [ -f "$sundials_prefix/lib/cmake/sundials/SUNDIALSConfig.cmake" ]; then
+if sundials_built; then
   sundials_args=(-DSUNDIALS_DIR="$sundials_prefix/lib/cmake/sundials")
 else
-  # Simbody needs the static CVODE (CMakeLists.txt refuses it otherwise)
-  echo "setup: without the static CVODE the Simbody engines are left out" >&2
+  # Simbody needs the static CVODES (CMakeLists.txt refuses it otherwise)
+  echo "setup: without the static CVODES the Simbody engines are left out" >&2
   sundials_args=(-DWALKBENCH_WITH_SIMBODY=OFF)
 fi
 

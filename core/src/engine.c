@@ -114,6 +114,23 @@ int wb_engine_model_file(const wb_engine *e, const wb_model_opts *o, char **text
     return e->ops->model_file(e->content, o, text, err);
 }
 
+int wb_engine_has_sens(const wb_engine_ops *ops)
+{
+    return ops->sens_start && ops->sens;
+}
+
+int wb_engine_sens_start(wb_engine *e, int k, const double *S0, wb_error *err)
+{
+    if (!wb_engine_has_sens(e->ops)) return unsupported(e->ops, "forward sensitivities", err);
+    return e->ops->sens_start(e->content, k, S0, err);
+}
+
+int wb_engine_sens(wb_engine *e, double *S, double ydot[8], wb_error *err)
+{
+    if (!wb_engine_has_sens(e->ops)) return unsupported(e->ops, "forward sensitivities", err);
+    return e->ops->sens(e->content, S, ydot, err);
+}
+
 static const char *const format_names[WB_NFORMATS] = {"mjcf", "urdf", "sdf"};
 
 const char *wb_model_format_name(wb_model_format f)

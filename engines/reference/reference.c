@@ -1,7 +1,10 @@
 /* walkbench — the reference core: the paper's 4-DOF equations (docs/model.md §2)
  * integrated by SUNDIALS CVODE (BDF, Newton iteration, dense direct linear
  * solver, analytic Jacobian), every role event and fall condition located by
- * CVODE's root-finding.
+ * CVODE's root-finding.  CVODE is CVODES's (CVODE with forward
+ * sensitivities, the same functions): on request (sens_start) the state's
+ * sensitivities to its initial values are integrated with it, their
+ * right-hand side J(y) S from the same analytic Jacobian.
  *
  * The integrator is never re-initialised: the law acts on every "loaded"
  * leg (roles.h), whose force is zero on both sides of each role event, so
@@ -12,7 +15,7 @@
  */
 #include "walkbench/reference.h"
 
-#include <cvode/cvode.h>
+#include <cvodes/cvodes.h>
 #include <math.h>
 #include <nvector/nvector_serial.h>
 #include <stdlib.h>
@@ -40,6 +43,17 @@ typedef struct ref {
     int at_root;            /* the last CVode call returned at a root */
     int fault;              /* the fault hook's: the next advance asks CVODE for a stop time behind it */
     long base[7];           /* counters from before the last CVodeReInit */
+    double rtol, atol;      /* the tolerances, for the sensitivities' too */
+    int stepped;            /* an advance has been made */
+    /* forward sensitivities (sens_start): */
+    int nsens;              /* k, 0 when off */
+    N_Vector *yS;           /* k vectors: S0, then scratch for CVodeGetSens */
+    int sens_fresh;         /* no step since sens_start: S is yS itself */
+    wb_roles last_roles;    /* the last advance's roles (roles0 before), for sens's F(y) */
+    /* J(y) of the last sensitivity right-hand side, reused while y is the
+     * same (the staggered corrector's iterations): */
+    int jS_valid;
+    double jS_y[8], jS[8][8];
 } ref;
 
 /* ---- the equations ------------------------------------------------------ */
@@ -251,6 +265,32 @@ static int f_jac(sunrealtype t, N_Vector yv, N_Vector fy, SUNMatrix Jm, void *us
     return 0;
 }
 
+/* The sensitivities' right-hand side: S_j' = J(y) S_j, with J the analytic
+ * Jacobian of the same vector field (CVODES's own would be a difference
+ * quotient). */
+static int f_sens(int ns, sunrealtype t, N_Vector yv, N_Vector ydv, N_Vector *yS, N_Vector *ySdot, void *user,
+                  N_Vector t1, N_Vector t2)
+{
+    (void)t; (void)t1; (void)t2;
+    ref *R = user;
+    const double *y = N_VGetArrayPointer(yv);
+    if (!R->jS_valid || memcmp(y, R->jS_y, sizeof R->jS_y) != 0) {
+        if (jac_eval(&R->d, R->roles, &R->pose, y, N_VGetArrayPointer(ydv) + 4, R->jS)) return 1;
+        memcpy(R->jS_y, y, sizeof R->jS_y);
+        R->jS_valid = 1;
+    }
+    for (int j = 0; j < ns; ++j) {
+        const double *S = N_VGetArrayPointer(yS[j]);
+        double *Sd = N_VGetArrayPointer(ySdot[j]);
+        for (int r = 0; r < NY; ++r) {
+            double acc = 0.0;
+            for (int c = 0; c < NY; ++c) acc += R->jS[r][c] * S[c];
+            Sd[r] = acc;
+        }
+    }
+    return 0;
+}
+
 static int f_roots(sunrealtype t, N_Vector yv, sunrealtype *g, void *user)
 {
     const ref *R = user;
@@ -271,7 +311,8 @@ static void ref_destroy(void *content)
     ref *R = content;
     if (!R) return;
     /* Reverse order of creation. */
-    if (R->cvode) CVodeFree(&R->cvode);
+    if (R->cvode) CVodeFree(&R->cvode); /* its sensitivities' memory too */
+    if (R->yS) N_VDestroyVectorArray(R->yS, R->nsens);
     if (R->LS) SUNLinSolFree(R->LS);
     if (R->A) SUNMatDestroy(R->A);
     if (R->y) N_VDestroy(R->y);
@@ -316,8 +357,11 @@ static int ref_create(const wb_engine_ops *self, const wb_desc *d, const wb_para
     ref *R = calloc(1, sizeof *R);
     if (!R) return wb_fail(err, WB_ERR_NOMEM, "reference: out of memory");
     R->d = *d;
+    R->rtol = prm->v[P_RTOL];
+    R->atol = prm->v[P_ATOL];
     wb_roles_init(&R->roles0, d, (const double[4]){d->init.x0, d->init.y0, d->init.theta1, d->init.theta2});
     R->roles = &R->roles0;
+    R->last_roles = R->roles0;
     static const double q_origin[4] = {0.0, 0.0, 0.0, 0.0};
     R->pose = wb_walker_pose(d, q_origin); /* slope terms; q set per call */
     int good = SUNContext_Create(NULL, &R->ctx) == 0;
@@ -385,13 +429,24 @@ static int restart_here(ref *R, wb_error *err)
     counters(R, v);
     for (int k = 0; k < 7; ++k) R->base[k] += v[k];
     R->cv_msg[0] = '\0';
-    return ok(R, CVodeReInit(R->cvode, R->t, R->y), "CVodeReInit", err);
+    if (!ok(R, CVodeReInit(R->cvode, R->t, R->y), "CVodeReInit", err)) return 0;
+    if (R->nsens && !R->sens_fresh) {
+        /* the sensitivities at R->t, a fresh start of theirs too (CVodeReInit
+         * leaves their history as it was) */
+        double t;
+        if (!ok(R, CVodeGetSens(R->cvode, &t, R->yS), "CVodeGetSens", err) ||
+            !ok(R, CVodeSensReInit(R->cvode, CV_STAGGERED, R->yS), "CVodeSensReInit", err))
+            return 0;
+        R->sens_fresh = 1;
+    }
+    return 1;
 }
 
 static int ref_advance(void *content, const wb_roles *roles, double t_stop, wb_located *ev, wb_error *err)
 {
     ref *R = content;
     R->roles = roles; /* read by the right-hand side during this call */
+    R->jS_valid = 0;  /* J depends on the roles too */
     ev->n = 0;
     if (!ok(R, CVodeSetStopTime(R->cvode, t_stop), "CVodeSetStopTime", err)) return WB_ERR_SOLVER;
     if (R->fault && /* a stop time behind the solution: CVODE refuses it (CV_ILL_INPUT) */
@@ -408,6 +463,9 @@ static int ref_advance(void *content, const wb_roles *roles, double t_stop, wb_l
     }
     if (!ok(R, flag, "CVode", err)) return WB_ERR_SOLVER;
     R->t = t;
+    R->stepped = 1;
+    R->last_roles = *roles;
+    R->sens_fresh = 0;
     R->at_root = flag == CV_ROOT_RETURN;
     if (flag == CV_ROOT_RETURN) {
         int found[WB_NGUARDS];
@@ -460,7 +518,77 @@ static int ref_set_state(void *content, const double q[4], const double qd[4], w
     memcpy(y, q, 4 * sizeof *q);
     memcpy(y + 4, qd, 4 * sizeof *qd);
     R->at_root = 0;
+    if (R->nsens) { /* they were of the old state */
+        if (!ok(R, CVodeSensToggleOff(R->cvode), "CVodeSensToggleOff", err)) return WB_ERR_SOLVER;
+        N_VDestroyVectorArray(R->yS, R->nsens);
+        R->yS = NULL;
+        R->nsens = 0;
+    }
     return restart_here(R, err) ? WB_OK : WB_ERR_SOLVER;
+}
+
+/* The sensitivities in CVODES's error test (CVodeSetSensErrCon), with
+ * tolerances WB_REFERENCE_SENS_TOL rtol (reference.h): without the test
+ * their error is not controlled at all, and the map's Jacobian was off by
+ * 1e-4 (the contact's stiff phases need steps the state alone does not
+ * ask for); with the state's own rtol and atol (atol 1e-14 per unit of s:
+ * far below rtol |S| for sensitivities of order 1) the steps were 3.5
+ * times as many as the state's alone and the multipliers 3e-9 apart
+ * between rtol 1e-11 and 1e-12.  Staggered (the state's corrector first,
+ * then the sensitivities' with the same Newton matrix): CV_SIMULTANEOUS
+ * gave the same precision five times slower. */
+static int ref_sens_start(void *content, int k, const double *S0, wb_error *err)
+{
+    ref *R = content;
+    if (k < 1 || k > NY)
+        return wb_fail(err, WB_ERR_INPUT, "reference: %d sensitivities: expected 1 to %d", k, NY);
+    if (R->stepped && !restart_here(R, err)) return WB_ERR_SOLVER; /* a fresh start here */
+    if (R->nsens != k) {
+        if (R->nsens) {
+            CVodeSensFree(R->cvode);
+            N_VDestroyVectorArray(R->yS, R->nsens);
+            R->nsens = 0;
+        }
+        R->yS = N_VCloneVectorArray(k, R->y);
+        if (!R->yS) return wb_fail(err, WB_ERR_NOMEM, "reference: out of memory");
+    }
+    for (int j = 0; j < k; ++j) memcpy(N_VGetArrayPointer(R->yS[j]), S0 + (size_t)NY * j, NY * sizeof *S0);
+    double abstol[NY];
+    for (int j = 0; j < k; ++j) abstol[j] = WB_REFERENCE_SENS_TOL * R->rtol;
+    int good = R->nsens == k ? ok(R, CVodeSensReInit(R->cvode, CV_STAGGERED, R->yS), "CVodeSensReInit", err)
+                             : ok(R, CVodeSensInit(R->cvode, k, CV_STAGGERED, f_sens, R->yS), "CVodeSensInit", err);
+    const int had = R->nsens;
+    R->nsens = k;
+    good = good &&
+           ok(R, CVodeSensSStolerances(R->cvode, WB_REFERENCE_SENS_TOL * R->rtol, abstol), "CVodeSensSStolerances",
+              err) &&
+           ok(R, CVodeSetSensErrCon(R->cvode, SUNTRUE), "CVodeSetSensErrCon", err);
+    if (!good) {
+        if (!had) { /* nothing half made */
+            N_VDestroyVectorArray(R->yS, k);
+            R->yS = NULL;
+            R->nsens = 0;
+        }
+        return WB_ERR_SOLVER;
+    }
+    R->sens_fresh = 1;
+    return WB_OK;
+}
+
+static int ref_sens(void *content, double *S, double ydot[8], wb_error *err)
+{
+    ref *R = content;
+    if (!R->nsens)
+        return wb_fail(err, WB_ERR_INPUT, "reference: no sensitivities asked for (sens_start)");
+    if (!R->sens_fresh) {
+        double t; /* into yS: S0 is no longer needed */
+        if (!ok(R, CVodeGetSens(R->cvode, &t, R->yS), "CVodeGetSens", err)) return WB_ERR_SOLVER;
+    }
+    for (int j = 0; j < R->nsens; ++j) memcpy(S + (size_t)NY * j, N_VGetArrayPointer(R->yS[j]), NY * sizeof *S);
+    wb_pose p = R->pose;
+    if (rhs_eval(&R->d, &R->last_roles, &p, N_VGetArrayPointer(R->y), ydot))
+        return wb_fail(err, WB_ERR_SOLVER, "reference: the vector field is not finite at the current state");
+    return WB_OK;
 }
 
 static int ref_stats(const void *content, wb_stat *out, int max)
@@ -491,7 +619,7 @@ const wb_engine_ops wb_engine_reference = {
     .name = "reference",
     .summary = "the paper's equations, SUNDIALS CVODE (BDF, Newton, dense, analytic Jacobian), events by root-finding",
     .mode = WB_MODE_REFERENCE,
-    .library = "SUNDIALS CVODE",
+    .library = "SUNDIALS CVODES",
     .version = SUNDIALS_VERSION,
     .flags = WB_ENGINE_ADAPTIVE | WB_ENGINE_LOCATES_EVENTS,
     .params = ref_params,
@@ -505,4 +633,6 @@ const wb_engine_ops wb_engine_reference = {
     .stats = ref_stats,
     .set_state = ref_set_state,
     .fault = ref_fault,
+    .sens_start = ref_sens_start,
+    .sens = ref_sens,
 };

@@ -322,6 +322,22 @@ struct wb_engine_ops {
      *  return it as a failure with the library's message.  Default:
      *  WB_ERR_UNSUPPORTED. */
     int (*fault)(void *content, wb_engine_call call, wb_error *err);
+    /** Forward sensitivities (an integrator that has them: the reference's
+     *  CVODES): from the current state on, also integrates S = dy/dp, the
+     *  derivatives of the state y = (q, qd) with respect to k parameters
+     *  of the state now (1 <= k <= 8), starting from S = S0 now.  S0 and
+     *  every S below are 8 x k, column-major (S[8 j + i] = dy_i/dp_j, y_i
+     *  in the unit of q_i or qd_i per unit of p_j).  A run then carries S
+     *  through every event: the law's force is continuous where the roles
+     *  change (docs/model.md §6), so S has no jump there.  Any further
+     *  set_state drops them.  Default: WB_ERR_UNSUPPORTED. */
+    int (*sens_start)(void *content, int k, const double *S0, wb_error *err);
+    /** S at the current time (after an advance: at its end, a located
+     *  event's time included), and the vector field y' = F(y) there [SI/s],
+     *  with the forces of the roles of the last advance (for the
+     *  correction by an event's time: S + F dt/dp).  Default:
+     *  WB_ERR_UNSUPPORTED; WB_ERR_INPUT before sens_start. */
+    int (*sens)(void *content, double *S, double ydot[8], wb_error *err);
 };
 
 /** An engine: a mode's table bound to the content it made. */
@@ -357,6 +373,11 @@ int wb_engine_snippets(const wb_engine *e, wb_snippet *out, int max);
 int wb_snippet_read(const wb_engine_ops *ops, const wb_snippet *sn, wb_params *p, wb_error *err);
 int wb_engine_fault(wb_engine *e, wb_engine_call call, wb_error *err);
 int wb_engine_model_file(const wb_engine *e, const wb_model_opts *o, char **text, wb_error *err);
+int wb_engine_sens_start(wb_engine *e, int k, const double *S0, wb_error *err);
+int wb_engine_sens(wb_engine *e, double *S, double ydot[8], wb_error *err);
+
+/** Whether mode ops has forward sensitivities (sens_start and sens). */
+int wb_engine_has_sens(const wb_engine_ops *ops);
 
 /** Sets engine e's fixed step in d to dt [s] (its parameter "dt"), from
  *  where (named in a message: "--dt").  WB_OK, or WB_ERR_INPUT when e is

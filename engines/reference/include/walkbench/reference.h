@@ -18,6 +18,15 @@ extern "C" {
  *  and it takes twice as many steps (docs/convergence.md). */
 #define WB_REFERENCE_NEWTON_COEF 3e-4
 
+/** The forward sensitivities' tolerances (sens_start), relative to the
+ *  state's rtol: their relative tolerance is WB_REFERENCE_SENS_TOL rtol,
+ *  and so is their absolute one, per unit of the parameter (they start as
+ *  unit vectors and stay of order 1 on the walker: the map's Jacobian's
+ *  entries are 1e-3 to 12).  At the state's own tolerances the Floquet
+ *  multipliers of Table I moved by 3e-9 between rtol 1e-11 and 1e-12; at a
+ *  tenth, by 4e-10 (docs/studies.md). */
+#define WB_REFERENCE_SENS_TOL 0.1
+
 extern const wb_engine_ops wb_engine_reference;
 
 /** The first-order system y' = F(y), y = (q, qd) [SI], with the contact
