@@ -7,7 +7,9 @@
  * map P takes such a state to the same point of the next step, the legs
  * relabelled (swapped) after each step: the symmetric walker's period-one
  * gait is a fixed point of P, a period-n gait one of P^n.  Newton's method
- * solves P^n(s) = s with the Jacobian by central differences; the Floquet
+ * solves P^n(s) = s with the Jacobian from the engine's forward
+ * sensitivities where it has them (the reference: wb_fp_sens_jacobian), by
+ * central differences elsewhere; the Floquet
  * multipliers are the eigenvalues of dP^n/ds (LAPACKE_dgeev).  The section
  * is a delay after an event, not a hypersurface, so one multiplier is 0
  * (the direction along the flow collapses); the others are the gait's

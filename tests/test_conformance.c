@@ -500,7 +500,7 @@ static void make_fault(void *user, const wb_sample *s)
     f->t_made = s->t;
 }
 
-/* The last word of a library's name ("SUNDIALS CVODE": "CVODE"), which
+/* The last word of a library's name ("SUNDIALS CVODES": "CVODES"), which
  * its failures' messages carry. */
 static const char *library_word(const wb_engine_ops *e)
 {
