@@ -555,7 +555,8 @@ static void bta_destroy(void *content)
                                .forces = bta_forces, .destroy = bta_destroy, .forces_at_start = AT_START,     \
                                .stats = bta_stats, .planarity = bta_planarity, .native_constants = nullptr,   \
                                .mass_matrix = nullptr, .set_state = bta_set_state, .snippets = SNIPPETS,     \
-                               .snippet_read = SNIPPET_READ, .model_file = FILE, .fault = bta_fault}
+                               .snippet_read = SNIPPET_READ, .model_file = FILE, .fault = bta_fault, \
+                               .sens_start = nullptr, .sens = nullptr}
 
 BULLET_ENGINE(wb_engine_bullet_forced, "bullet-forced", bta::RIGID, WB_MODE_FORCED, 0u, forced_params,
               "rigid bodies and a hinge, the paper's law applied as forces each substep", nullptr, nullptr, nullptr, nullptr);

@@ -838,7 +838,8 @@ extern "C" {
                                .destroy = dart_destroy, .forces_at_start = AT_START, .stats = dart_stats,         \
                                .planarity = dart_planarity, .native_constants = nullptr,                          \
                                .mass_matrix = dart_mass_matrix, .set_state = dart_set_state, .snippets = nullptr, \
-                               .snippet_read = nullptr, .model_file = dart_model_file, .fault = dart_fault}
+                               .snippet_read = nullptr, .model_file = dart_model_file, .fault = dart_fault, \
+                               .sens_start = nullptr, .sens = nullptr}
 
 DART_ENGINE(wb_engine_dart_forced, "dart-forced", WB_MODE_FORCED, 0u, forced_params, nullptr,
             "PlanarJoint + RevoluteJoint skeleton, the law by addExtForce before each step");

@@ -650,7 +650,8 @@ static void sb_destroy(void *content)
                                .destroy = sb_destroy, .forces_at_start = AT_START, .stats = sb_stats,       \
                                .planarity = sb_planarity, .native_constants = nullptr,                     \
                                .mass_matrix = sb_mass_matrix, .set_state = sb_set_state,                   \
-                               .snippets = nullptr, .snippet_read = nullptr, .model_file = nullptr, .fault = sb_fault}
+                               .snippets = nullptr, .snippet_read = nullptr, .model_file = nullptr, .fault = sb_fault, \
+                               .sens_start = nullptr, .sens = nullptr}
 
 SIMBODY_ENGINE(wb_engine_simbody_forced, "simbody-forced", WB_MODE_FORCED, 0u, forced_params, nullptr,
                "Planar + Pin mobilizers, the law as a Force::Custom per foot, CPodes (BDF, Newton)");
