@@ -816,7 +816,8 @@ int wb_fp_solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const doub
         wb_fp_section_of(&d->init, s);
         for (int k = 0; k < 40; ++k) {
             double nx[WB_FP_DIM];
-            FP_RUN(one_step(d, e, s, nx, NULL, NULL, NULL, err), "the walker fell while settling from the scenario's state");
+            FP_RUN(one_step(d, e, s, nx, NULL, NULL, NULL, err),
+                   "the walker fell while settling from the scenario's state");
             memcpy(s, nx, sizeof s);
         }
     }
