@@ -49,8 +49,10 @@ fi
 # reference core three times slower.  So CVODES (CVODE with forward
 # sensitivities, under the same names: the reference's Floquet multipliers)
 # is rebuilt here, with -O2, from the same Debian source package (sundials
-# 6.4.1+dfsg1), and only its serial, dense parts.  A .deps/sundials of an
-# older checkout, built with CVODE alone, is rebuilt.  If Debian's sources
+# 6.4.1+dfsg1), and only its serial, dense parts; CVODE beside it (the
+# reference links CVODES alone) for a build of an older checkout against
+# the same prefix.  A .deps/sundials of an older checkout, built with CVODE
+# alone, is rebuilt.  If Debian's sources
 # cannot be had, the installed libsundials-dev (which ships CVODES) is used
 # instead: everything works, only slower.
 sundials_prefix="$deps/sundials"
@@ -81,7 +83,7 @@ if ! sundials_built; then
     src=$(ls -d sundials-*/ | head -n 1)
     cmake -S "$src" -B sundials-build -DCMAKE_BUILD_TYPE=Release \
       -DCMAKE_INSTALL_PREFIX="$sundials_prefix" -DCMAKE_POSITION_INDEPENDENT_CODE=ON \
-      -DBUILD_ARKODE=OFF -DBUILD_CVODE=OFF -DBUILD_CVODES=ON -DBUILD_IDA=OFF -DBUILD_IDAS=OFF \
+      -DBUILD_ARKODE=OFF -DBUILD_CVODE=ON -DBUILD_CVODES=ON -DBUILD_IDA=OFF -DBUILD_IDAS=OFF \
       -DBUILD_KINSOL=OFF -DBUILD_SHARED_LIBS=OFF -DBUILD_STATIC_LIBS=ON \
       -DEXAMPLES_ENABLE_C=OFF -DEXAMPLES_INSTALL=OFF \
       -DBUILD_FORTRAN_MODULE_INTERFACE=OFF >/dev/null
