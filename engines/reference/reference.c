@@ -43,7 +43,7 @@ typedef struct ref {
     int at_root;            /* the last CVode call returned at a root */
     int fault;              /* the fault hook's: the next advance asks CVODE for a stop time behind it */
     long base[7];           /* counters from before the last CVodeReInit */
-    double rtol, atol;      /* the tolerances, for the sensitivities' too */
+    double rtol;            /* the state's, for the sensitivities' tolerances */
     int stepped;            /* an advance has been made */
     /* forward sensitivities (sens_start): */
     int nsens;              /* k, 0 when off */
@@ -358,7 +358,6 @@ static int ref_create(const wb_engine_ops *self, const wb_desc *d, const wb_para
     if (!R) return wb_fail(err, WB_ERR_NOMEM, "reference: out of memory");
     R->d = *d;
     R->rtol = prm->v[P_RTOL];
-    R->atol = prm->v[P_ATOL];
     wb_roles_init(&R->roles0, d, (const double[4]){d->init.x0, d->init.y0, d->init.theta1, d->init.theta2});
     R->roles = &R->roles0;
     R->last_roles = R->roles0;
