@@ -133,7 +133,8 @@ static void fixedpoint_json_has_uncertainties(void **state)
     assert_int_equal(cJSON_GetArraySize(m), WB_FP_DIM);
     assert_int_equal(cJSON_GetArraySize(u), WB_FP_DIM);
     for (int i = 0; i < WB_FP_DIM; ++i) assert_int_equal(cJSON_GetArraySize(cJSON_GetArrayItem(u, i)), 3);
-    assert_string_equal(cJSON_GetObjectItem(j, "jacobian")->valuestring, "central");
+    /* the reference's own method, and its tolerance 100 x the map's rtol 1e-12 */
+    assert_string_equal(cJSON_GetObjectItem(j, "jacobian")->valuestring, "sensitivities");
     assert_near(cJSON_GetObjectItem(j, "tolerance")->valuedouble, 1e-10, 1e-20);
     assert_true(cJSON_GetObjectItem(j, "largest_multiplier_modulus_uncertainty")->valuedouble > 0);
     const cJSON *p = cJSON_GetObjectItem(j, "push_response");
