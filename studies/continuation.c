@@ -127,7 +127,9 @@ static int locate(const wb_cont_plan *p, double lo, const wb_fixedpoint *a, doub
     wb_fixedpoint flo = *a, fhi, mid;
     wb_unstable ub = wb_cont_unstable(b), ulo = wb_cont_unstable(&flo);
     int resolved = 0;
-    const int halvings = wb_cont_bisections(p->engine, p->method, hi - lo);
+    /* by the method the lower side was solved with (AUTO's sensitivities
+     * may have fallen back to the engine's other method) */
+    const int halvings = wb_cont_bisections(p->engine, a->method, hi - lo);
     for (int k = 0; k < 2 * WB_FP_DIM && outside(&ulo) != outside(&ub); ++k) {
         double h = hi;
         fhi = *b;

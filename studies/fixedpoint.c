@@ -205,6 +205,8 @@ static int one_step(const wb_desc *base, const wb_engine_ops *e, const double s[
         if (period) *period = w.t + WB_FP_DELAY;
         if (length) *length = r.final_q[0];
         if (Jstep) step_jacobian(&d, &w, S1, F1, swap, Jstep);
+    } else if (Jstep && r.diverged) {
+        snprintf(err->msg, sizeof err->msg, "%s", r.diverge_reason); /* for sens_jacobian */
     }
     wb_result_free(&r);
     return ok ? 0 : -1;
@@ -267,7 +269,11 @@ static int jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const doubl
 }
 
 /* dP^n/ds from forward sensitivities: each step's (one_step's Jstep),
- * multiplied along the orbit. */
+ * multiplied along the orbit.  A step the map makes but the sensitivities'
+ * run does not (it diverged: on Garcia's walker, whose impact is a spring
+ * of k = 1e7 in scaled units, the sensitivities' error test asks for more
+ * steps than the run loop's work budget allows at the strike) is
+ * WB_ERR_UNSUPPORTED, with the run's reason: not a fall of the walker. */
 static int sens_jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM],
                          double J[WB_FP_DIM * WB_FP_DIM], wb_error *err)
 {
@@ -275,6 +281,13 @@ static int sens_jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const 
     memcpy(cur, s, sizeof cur);
     for (int k = 0; k < n; ++k) {
         const int rc = one_step(d, e, cur, nxt, NULL, NULL, Jk, err);
+        if (rc < 0 && err->msg[0]) {
+            char why[sizeof err->msg];
+            snprintf(why, sizeof why, "%s", err->msg);
+            if (one_step(d, e, cur, nxt, NULL, NULL, NULL, err) == 0)
+                return wb_fail(err, WB_ERR_UNSUPPORTED, "%s: its sensitivities' run diverged where the map's did not "
+                                                        "(%.300s)", e->name, why);
+        }
         if (rc != 0) return rc;
         if (k == 0) {
             memcpy(J, Jk, sizeof Jk);
@@ -768,8 +781,22 @@ static int central_multipliers(const wb_desc *d, const wb_engine_ops *e, int m, 
     return WB_OK;
 }
 
+static int solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fp_method method,
+                      wb_fixedpoint *fp, wb_error *err);
+
 int wb_fp_solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fp_method method,
                      wb_fixedpoint *fp, wb_error *err)
+{
+    const int rc = solve_with(d, e, n, guess, method, fp, err);
+    if (rc != WB_ERR_UNSUPPORTED || method != WB_FP_AUTO || fp->method != WB_FP_SENS) return rc;
+    /* the sensitivities could not be integrated where the map could
+     * (sens_jacobian): the engine's other method */
+    err->msg[0] = '\0';
+    return solve_with(d, e, n, guess, e->mode == WB_MODE_REFERENCE ? WB_FP_CENTRAL : WB_FP_LSQ, fp, err);
+}
+
+static int solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fp_method method,
+                      wb_fixedpoint *fp, wb_error *err)
 {
     memset(fp, 0, sizeof *fp);
     fp->period = n;

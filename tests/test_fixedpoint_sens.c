@@ -304,6 +304,27 @@ static void sensitivities_only_where_the_engine_has_them(void **state)
     assert_true(fp.converged);
 }
 
+/* Garcia's walker in scaled units strikes on a spring of k = 1e7: there the
+ * sensitivities' error test asks for more steps than the run loop's work
+ * budget allows (the map's own run stays within it).  Asked for, the
+ * sensitivities are then an error of the solve that says so; by default
+ * the solve falls back to central differences and finds the gait. */
+static void sensitivities_fall_back_where_they_cannot_be_integrated(void **state)
+{
+    (void)state;
+    static const char *const sets[] = {"model.gamma=0.013"};
+    const wb_desc d = load_scenario("garcia.ini", sets, 1);
+    wb_fixedpoint fp;
+    wb_error err = {{0}};
+    assert_int_equal(wb_fp_solve_with(&d, &wb_engine_reference, 1, NULL, WB_FP_SENS, &fp, &err), WB_ERR_UNSUPPORTED);
+    assert_non_null(strstr(err.msg, "work budget"));
+    memset(&err, 0, sizeof err);
+    assert_int_equal(wb_fp_solve(&d, &wb_engine_reference, 1, NULL, &fp, &err), WB_OK);
+    assert_true(fp.converged);
+    assert_int_equal(fp.method, WB_FP_CENTRAL);
+    assert_true(fp.stable);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -314,6 +335,7 @@ int main(void)
         cmocka_unit_test(flow_direction_is_the_zero_multiplier),
         cmocka_unit_test(liouville_without_contact),
         cmocka_unit_test(sensitivities_only_where_the_engine_has_them),
+        cmocka_unit_test(sensitivities_fall_back_where_they_cannot_be_integrated),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
