@@ -14,9 +14,10 @@
 #include "walkbench/error.h"
 #include "walkbench/report.h"
 
-/* Table I's doubling slope on the reference, located to 3e-6
- * (docs/studies.md), which the report quotes beside the study's own. */
-#define REF_DOUBLING 0.09841
+/* Table I's doubling slope on the reference, located to 1e-8 by the
+ * sensitivities' multipliers (docs/studies.md), which the report quotes
+ * beside the study's own. */
+#define REF_DOUBLING 0.0984128
 
 static double seconds(void)
 {
@@ -273,7 +274,7 @@ void wb_stability_section(wb_doc *d, int level, const wb_stability *s, int n, co
         if (s[i].have && !strcmp(s[i].engine, "reference")) ref = &s[i];
     char rl[64] = "not in this study", rd[64] = "not in this study";
     if (ref && ref->t1.converged) snprintf(rl, sizeof rl, "%.5f", ref->t1.mod);
-    if (ref && ref->doubling_found) snprintf(rd, sizeof rd, "%.5f", ref->doubling);
+    if (ref && ref->doubling_found) snprintf(rd, sizeof rd, "%.7f", ref->doubling);
     wb_doc_heading(d, level, "Gait stability");
     wb_doc_para(d,
                 "Each engine's own step-to-step map (%s): Table I's period-one gait and Table II's period-two "
@@ -281,7 +282,7 @@ void wb_stability_section(wb_doc *d, int level, const wb_stability *s, int n, co
                 "uncertainty (least squares on a rough, fixed-step map; docs/studies.md), the walk back from "
                 "four pushes (the decay per step by Prony's method: a second estimate of |λ| without a Jacobian), "
                 "and Table I's period-doubling slope along the slope, located by bisection to the precision the "
-                "engine's map allows. The reference's Table I: |λ| = %s; its doubling: γ = %s (to 3e-6: %.5f, "
+                "engine's map allows. The reference's Table I: |λ| = %s; its doubling: γ = %s (to 1e-8: %.7f, "
                 "docs/studies.md). Δ is against the reference, in combined uncertainties u for |λ|.",
                 source, rl, rd, REF_DOUBLING);
     static const char *const head[] = {"engine", "dt [s]", "Table I |λ| ± u", "Δ|λ| vs reference",
