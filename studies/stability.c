@@ -282,8 +282,8 @@ void wb_stability_section(wb_doc *d, int level, const wb_stability *s, int n, co
                 "uncertainty (least squares on a rough, fixed-step map; docs/studies.md), the walk back from "
                 "four pushes (the decay per step by Prony's method: a second estimate of |λ| without a Jacobian), "
                 "and Table I's period-doubling slope along the slope, located by bisection to the precision the "
-                "engine's map allows. The reference's Table I: |λ| = %s; its doubling: γ = %s (to 1e-8: %.7f, "
-                "docs/studies.md). Δ is against the reference, in combined uncertainties u for |λ|.",
+                "engine's map allows. The reference's Table I: |λ| = %s; its doubling: γ = %s (docs/studies.md: "
+                "%.7f, to 1e-8). Δ is against the reference, in combined uncertainties u for |λ|.",
                 source, rl, rd, REF_DOUBLING);
     static const char *const head[] = {"engine", "dt [s]", "Table I |λ| ± u", "Δ|λ| vs reference",
                                        "Table II (period 2) |λ| ± u", "doubling slope γ", "Δγ vs reference",
@@ -305,9 +305,12 @@ void wb_stability_section(wb_doc *d, int level, const wb_stability *s, int n, co
                          fabs(r->t1.mod - ref->t1.mod) / hypot(r->t1.u_mod, ref->t1.u_mod));
             else c[3][0] = '\0';
             fmt_fp(c[4], sizeof c[4], &r->t2);
-            if (r->doubling_found)
-                snprintf(c[5], sizeof c[5], "%.5f (bracket %.1e%s)", r->doubling, r->doubling_hi - r->doubling_lo,
+            if (r->doubling_found) { /* as many digits as the bracket holds */
+                const double br = r->doubling_hi - r->doubling_lo;
+                const int dig = br > 0 ? (int)fmin(9, fmax(3, ceil(-log10(br)))) : 5;
+                snprintf(c[5], sizeof c[5], "%.*f (bracket %.1e%s)", dig, r->doubling, br,
                          r->doubling_limited ? ", the map's precision" : "");
+            }
             else if (!isnan(r->lost_at)) snprintf(c[5], sizeof c[5], "none: no gait from γ = %.3f", r->lost_at);
             else snprintf(c[5], sizeof c[5], "none up to γ = %.2f", WB_STAB_GAMMA_TO);
             if (ref && ref != r && r->doubling_found && ref->doubling_found)
