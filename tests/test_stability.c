@@ -119,6 +119,25 @@ static void simbody_forced_has_the_reference_multipliers(void **state)
     assert_near(fabs(s.mult_im[0]), fabs(ref.mult_im[0]), 1e-3);
     assert_true(s.max_mult_u < 1e-3);
 }
+
+/* simbody-native's contact is the law's Hertz normal force to rounding
+ * with Hollars' friction curve: its dominant pair is the reference's run
+ * with contact.friction = hollars, to within 1e-3 (the issue's bar). */
+static void simbody_native_has_the_hollars_reference_multipliers(void **state)
+{
+    (void)state;
+    static const char *const hollars[] = {"contact.friction=hollars"};
+    const wb_desc dh = load_scenario("table1.ini", hollars, 1);
+    wb_fixedpoint ref;
+    wb_error err = {{0}};
+    assert_int_equal(wb_fp_solve(&dh, &wb_engine_reference, 1, NULL, &ref, &err), WB_OK);
+    assert_true(ref.converged);
+    const wb_fixedpoint s = solve("simbody-native", 0, WB_FP_AUTO);
+    print_message("reference (hollars) %.6f%+.6fi, simbody-native %.6f%+.6fi\n", ref.mult_re[0], ref.mult_im[0],
+                  s.mult_re[0], s.mult_im[0]);
+    assert_near(s.mult_re[0], ref.mult_re[0], 1e-3);
+    assert_near(fabs(s.mult_im[0]), fabs(ref.mult_im[0]), 1e-3);
+}
 #endif
 
 /* fixedpoint's JSON gives every multiplier its uncertainty, names the
@@ -231,6 +250,7 @@ int main(void)
 #endif
 #if WB_TEST_WITH_SIMBODY
         cmocka_unit_test(simbody_forced_has_the_reference_multipliers),
+        cmocka_unit_test(simbody_native_has_the_hollars_reference_multipliers),
 #endif
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
