@@ -48,6 +48,10 @@ int cli_jobs(const cli_args *a);
  *  a busy 2-core host; the whole of `walkbench paper` takes 42 s), so
  *  that only a unit that would never end reaches it (docs/resume.md). */
 #define CLI_UNIT_TIMEOUT 600.0
+/** The same for `walkbench stability`, whose unit is an engine's whole
+ *  study: 20 times the longest measured (ode-implicit at 5e-4, 550 s on a
+ *  busy 2-core host). */
+#define CLI_STABILITY_UNIT_TIMEOUT 11000.0
 
 /** --unit-timeout [s], or the command's default (0: no limit). */
 double cli_unit_timeout(const cli_args *a, double dflt);

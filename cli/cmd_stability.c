@@ -32,7 +32,7 @@ static int run(const cli_command *c, cli_args *a)
     const wb_stability_plan plan = {.t1 = &t1, .t2 = &t2, .engines = engines, .nengines = ne,
                                     .dt = a->ndt ? a->dt[0] : 0.0, .jobs = cli_jobs(a), .out = out,
                                     .resume = a->resume, .progress = cli_progress_shown(),
-                                    .unit_timeout = cli_unit_timeout(a, CLI_UNIT_TIMEOUT)};
+                                    .unit_timeout = cli_unit_timeout(a, CLI_STABILITY_UNIT_TIMEOUT)};
     wb_error err = {{0}};
     cli_stoppable();
     const int rc = wb_stability_run(&plan, &err);
