@@ -134,22 +134,35 @@ static int locate(const wb_cont_plan *p, double lo, const wb_fixedpoint *a, doub
         double h = hi;
         fhi = *b;
         int it = 0, limited = 0;
+        /* [zlo, zhi]: the midpoints whose map could not tell the side (a
+         * rough map's, near the crossing); the bracket then shrinks from
+         * either side of that zone, never into it */
+        double zlo = NAN, zhi = NAN;
         for (; it < halvings; ++it) {
-            const double m = 0.5 * (lo + h);
+            double m = 0.5 * (lo + h);
+            if (limited) { /* the larger gap beside the zone */
+                if (zlo - lo >= h - zhi) m = 0.5 * (lo + zlo);
+                else m = 0.5 * (zhi + h);
+                if (fmax(zlo - lo, h - zhi) < 0.25 * (zhi - zlo)) break; /* the zone is the precision */
+            }
             const int rc = solve_at(p, m, flo.s, &mid, err);
             if (rc != WB_OK) return rc;
             if (!mid.converged || mid.period != flo.period) break; /* lost, or on another orbit */
-            if (uncertain(&mid)) { /* the map's precision: the bracket can shrink no further */
+            if (uncertain(&mid)) {
+                zlo = limited ? fmin(zlo, m) : m;
+                zhi = limited ? fmax(zhi, m) : m;
                 limited = 1;
-                break;
+                continue;
             }
             const wb_unstable um = wb_cont_unstable(&mid);
             if (outside(&um) == outside(&ulo)) {
                 lo = m;
                 flo = mid;
+                if (limited && m > zhi) limited = 0; /* the zone was short of the crossing */
             } else {
                 h = m;
                 fhi = mid;
+                if (limited && m < zlo) limited = 0;
             }
         }
         const int done = it == halvings || limited, orbit = !limited && done && distance(&flo, &fhi) > ORBIT_TOL;
