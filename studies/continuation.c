@@ -129,7 +129,7 @@ static int locate(const wb_cont_plan *p, double lo, const wb_fixedpoint *a, doub
     int resolved = 0;
     /* by the method the lower side was solved with (AUTO's sensitivities
      * may have fallen back to the engine's other method) */
-    const int halvings = wb_cont_bisections(p->engine, a->method, hi - lo);
+    const int halvings = p->halvings > 0 ? p->halvings : wb_cont_bisections(p->engine, a->method, hi - lo);
     for (int k = 0; k < 2 * WB_FP_DIM && outside(&ulo) != outside(&ub); ++k) {
         double h = hi;
         fhi = *b;

@@ -104,7 +104,10 @@ typedef struct wb_cont_plan {
     const wb_desc *base;
     const wb_engine_ops *engine;
     int period;             /**< the n of P^n */
-    wb_fp_method method;    /**< the Jacobian's (WB_FP_AUTO: the engine's default) */
+    wb_fp_method method;    /**< the Jacobian's (WB_FP_AUTO: the engine's default), with
+                                 WB_FP_NO_UNCERTAINTY where only the count matters */
+    int halvings;           /**< > 0: bisect this many times, whatever the method
+                                 (0: wb_cont_bisections's) */
     wb_vary vary;           /**< the key and its values */
     int stop;               /**< WB_CONT_STOP_* flags; 0: every value */
     /** each value's fixed point (converged or not), in order (nullable) */

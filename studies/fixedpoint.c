@@ -749,7 +749,7 @@ static double map_rtol(const wb_desc *base, const wb_engine_ops *e, wb_error *er
  * it (measured on Table I: 3e-10 apart between 1e-11 and 1e-12, where
  * rtol 1e-12 is 4e-11 from 1e-13): the whole of it is taken. */
 static int central_multipliers(const wb_desc *d, const wb_engine_ops *e, int m, const double s[WB_FP_DIM],
-                               wb_fixedpoint *fp, wb_error *err)
+                               int with_u, wb_fixedpoint *fp, wb_error *err)
 {
     double J[WB_FP_DIM * WB_FP_DIM], J2[WB_FP_DIM * WB_FP_DIM], re[WB_FP_DIM], im[WB_FP_DIM], re2[WB_FP_DIM],
         im2[WB_FP_DIM];
@@ -759,20 +759,22 @@ static int central_multipliers(const wb_desc *d, const wb_engine_ops *e, int m, 
         if (wb_desc_set_param(&loose, e->name, "rtol", fmin(10 * rtol, 0.1), "fixedpoint", err) != WB_OK)
             return WB_ERR_INPUT;
         FP_RUN(sens_jacobian(d, e, m, s, J, err), "the walker fell near the fixed point");
-        FP_RUN(sens_jacobian(&loose, e, m, s, J2, err), "the walker fell near the fixed point");
+        if (with_u) FP_RUN(sens_jacobian(&loose, e, m, s, J2, err), "the walker fell near the fixed point");
     } else {
         FP_RUN(jacobian(d, e, m, s, J, err), "the walker fell near the fixed point");
-        FP_RUN(jacobian_step(d, e, m, s, 2 * FD_STEP, J2, err), "the walker fell near the fixed point");
+        if (with_u)
+            FP_RUN(jacobian_step(d, e, m, s, 2 * FD_STEP, J2, err), "the walker fell near the fixed point");
     }
+    if (!with_u) memcpy(J2, J, sizeof J2);
     if (eig_sorted(WB_FP_DIM, J, re, im) || eig_sorted(WB_FP_DIM, J2, re2, im2)) {
         snprintf(fp->why, sizeof fp->why, "the eigenvalue solver failed");
         return WB_OK;
     }
     sort_multipliers(fp, WB_FP_DIM, re, im);
     for (int i = 0; i < WB_FP_DIM; ++i) {
-        fp->mult_u[i] = fabs(hypot(re[i], im[i]) - hypot(re2[i], im2[i]));
-        fp->mult_u_re[i] = fabs(re[i] - re2[i]);
-        fp->mult_u_im[i] = fabs(fabs(im[i]) - fabs(im2[i]));
+        fp->mult_u[i] = with_u ? fabs(hypot(re[i], im[i]) - hypot(re2[i], im2[i])) : NAN;
+        fp->mult_u_re[i] = with_u ? fabs(re[i] - re2[i]) : NAN;
+        fp->mult_u_im[i] = with_u ? fabs(fabs(im[i]) - fabs(im2[i])) : NAN;
     }
     fp->max_mult_u = fp->mult_u[0];
     fp->maps = fp->method == WB_FP_SENS ? 2 : 4 * WB_FP_DIM;
@@ -782,21 +784,23 @@ static int central_multipliers(const wb_desc *d, const wb_engine_ops *e, int m, 
 }
 
 static int solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fp_method method,
-                      wb_fixedpoint *fp, wb_error *err);
+                      int with_u, wb_fixedpoint *fp, wb_error *err);
 
 int wb_fp_solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fp_method method,
                      wb_fixedpoint *fp, wb_error *err)
 {
-    const int rc = solve_with(d, e, n, guess, method, fp, err);
+    const int with_u = !((int)method & WB_FP_NO_UNCERTAINTY);
+    method = (wb_fp_method)((int)method & ~WB_FP_NO_UNCERTAINTY);
+    const int rc = solve_with(d, e, n, guess, method, with_u, fp, err);
     if (rc != WB_ERR_UNSUPPORTED || method != WB_FP_AUTO || fp->method != WB_FP_SENS) return rc;
     /* the sensitivities could not be integrated where the map could
      * (sens_jacobian): the engine's other method */
     err->msg[0] = '\0';
-    return solve_with(d, e, n, guess, e->mode == WB_MODE_REFERENCE ? WB_FP_CENTRAL : WB_FP_LSQ, fp, err);
+    return solve_with(d, e, n, guess, e->mode == WB_MODE_REFERENCE ? WB_FP_CENTRAL : WB_FP_LSQ, with_u, fp, err);
 }
 
 static int solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fp_method method,
-                      wb_fixedpoint *fp, wb_error *err)
+                      int with_u, wb_fixedpoint *fp, wb_error *err)
 {
     memset(fp, 0, sizeof *fp);
     fp->period = n;
@@ -872,7 +876,7 @@ static int solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const dou
     fp->converged = 0; /* until the multipliers are known */
     double Ps[WB_FP_DIM];
     FP_RUN(map_n(d, e, m, s, Ps, &fp->step_length, &fp->step_period, err), "the walker fell from the fixed point");
-    if (method != WB_FP_LSQ) return central_multipliers(d, e, m, s, fp, err);
+    if (method != WB_FP_LSQ) return central_multipliers(d, e, m, s, with_u, fp, err);
     if (m != n) FP_RUN(lsq_ladder(d, e, m, s, 0, &f, err), "the walker fell near the fixed point");
     fp->step = f.h;
     sort_multipliers(fp, NSLOW, f.re, f.im);

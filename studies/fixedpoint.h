@@ -112,6 +112,13 @@ int wb_fp_sens_jacobian(const wb_desc *d, const wb_engine_ops *e, int n, const d
 int wb_fp_solve(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fixedpoint *fp,
                 wb_error *err);
 
+/** OR'ed into wb_fp_solve_with's method: the multipliers without their
+ *  uncertainty (mult_u and max_mult_u NaN), for a search that needs only
+ *  how many lie outside the unit circle (the paper's doubling slopes):
+ *  one final Jacobian instead of two.  A rough map's (least squares) are
+ *  the bootstrap's, and kept. */
+#define WB_FP_NO_UNCERTAINTY 0x100
+
 /** wb_fp_solve with the Jacobian's method chosen. */
 int wb_fp_solve_with(const wb_desc *d, const wb_engine_ops *e, int n, const double *guess, wb_fp_method method,
                      wb_fixedpoint *fp, wb_error *err);

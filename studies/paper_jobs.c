@@ -37,7 +37,11 @@ wb_fixedpoint paper_fixed(const wb_desc *d, int n, const double *guess)
  * 0.02 in steps of 0.005, then bisection.  NaN if it is lost otherwise. */
 static double doubling_slope(const wb_desc *d, double *lost_at)
 {
+    /* the paper prints the slopes to 1e-5: the 14 halvings of 0.005 (a
+     * bracket of 3e-7), and the multipliers' count without their
+     * uncertainty, are enough */
     wb_cont_plan cp = {.base = d, .engine = &wb_engine_reference, .period = 1,
+                       .method = (wb_fp_method)(WB_FP_AUTO | WB_FP_NO_UNCERTAINTY), .halvings = WB_CONT_BISECTIONS,
                        .stop = WB_CONT_STOP_LOST | WB_CONT_STOP_DOUBLING};
     wb_cont_result r = {0, 0, NAN, NAN};
     wb_error err = {{0}};
