@@ -578,7 +578,7 @@ static double max_abs(const double *v, int n)
     return m;
 }
 
-/* *period = the least divisor m of n with P^m(s) = s to PERIOD_TOL (n if
+/* *period = the least divisor m of n with P^m(s) = s to tol (n if
  * none), and for m < n *residual = |P^m(s) - s|.  Returns 0, or an engine
  * error code. */
 static int least_period(const wb_desc *d, const wb_engine_ops *e, int n, const double s[WB_FP_DIM], double tol,
