@@ -96,6 +96,11 @@ if(WALKBENCH_WITH_DART)
   endif()
 endif()
 
+# Box2D, the 2-D engine, through its CMake package (box2d::box2d).
+if(WALKBENCH_WITH_BOX2D)
+  find_package(box2d 2.4 CONFIG REQUIRED)
+endif()
+
 # ---- the tools: the command, the harness, the studies ------------------------------
 if(WALKBENCH_TOOLS)
   pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)

@@ -54,6 +54,18 @@ static int has_own_contact(const wb_engine_ops *e)
     return e->mode == WB_MODE_NATIVE_FIXED || e->mode == WB_MODE_DEFAULT;
 }
 
+/* The round-off of an engine's state [m, rad, m/s, rad/s]: double's
+ * (dbl, the property's own bound), or a single-precision library's
+ * (WB_ENGINE_SINGLE_PRECISION: Box2D's float).  Float keeps 24 bits: a
+ * number of magnitude up to 4 (every state here) is rounded by up to
+ * 2^-22 = 2.4e-7, and a reading composes two such roundings (a body's
+ * centre of mass, and its angle or rate times a lever of at most 1 m):
+ * 1e-6 bounds it with a margin of 2. */
+static double state_roundoff(const wb_engine_ops *e, double dbl)
+{
+    return (e->flags & WB_ENGINE_SINGLE_PRECISION) ? 1e-6 : dbl;
+}
+
 /* Table I, and its roles at the initial state into *roles. */
 static wb_desc table1_at_start(wb_roles *roles)
 {
@@ -245,7 +257,8 @@ static void forces_contract(void **state)
 /* The forces at t = 0, before any step, for the roles of t = 0.  Every
  * engine is built in the description's initial state, so it sees the
  * reference's geometry (penetration, its rate, the slip velocity) to the
- * round-off of building bodies from q: 1e-9 (m, m/s).  A law mode's forces
+ * round-off of building bodies from q: 1e-9 (m, m/s); a single-precision
+ * library's, state_roundoff.  A law mode's forces
  * are then the law's (a forced mode once reported zero force before its
  * first step): N and f within 1 % of the reference's.  A native mode's
  * contract before the first step is its own contact model at that state
@@ -268,9 +281,10 @@ static void forces_at_t0(void **state)
                       i + 1, F[i].N, R[i].N, F[i].f, R[i].f, F[i].delta, R[i].delta);
         if (!wb_roles_loaded(&roles, i)) continue;
         loaded++;
-        assert_near(F[i].delta, R[i].delta, 1e-9);
-        assert_near(F[i].delta_dot, R[i].delta_dot, 1e-9);
-        assert_near(F[i].vt, R[i].vt, 1e-9);
+        const double eps = state_roundoff(e, 1e-9);
+        assert_near(F[i].delta, R[i].delta, eps);
+        assert_near(F[i].delta_dot, R[i].delta_dot, eps);
+        assert_near(F[i].vt, R[i].vt, eps);
         if (is_law_mode(e)) {
             assert_near(F[i].N, R[i].N, 0.01 * R[i].N);
             assert_near(F[i].f, R[i].f, 0.01 * fabs(R[i].f));
@@ -300,7 +314,16 @@ static void forces_at_t0(void **state)
  * contact follow.  Over 2 s that sliding gets sensitive enough to the step
  * that runs at different dt part ways: a native mode makes 3 heel strikes
  * from its default dt to an eighth of it, 2 below, and its excursion does
- * not shrink across that range (1.08, 1.32, 1.38 J at dt/2, /4, /8). */
+ * not shrink across that range (1.08, 1.32, 1.38 J at dt/2, /4, /8).
+ *
+ * A single-precision library (WB_ENGINE_SINGLE_PRECISION) adds its own
+ * error, which grows as dt shrinks (more steps, each rounding its position
+ * increment h v, ~1e-5 m, to float's 24 bits of a coordinate of ~0.3 m:
+ * 1e-3 of it) and parts the sliding runs the same way: box2d-forced gives
+ * 0.0200, 0.0121, 0.00471 J where the double-precision forced modes give
+ * 0.0194, 0.0097, 0.0049 J.  Its excursion must shrink at least like a
+ * first-order method over the two halvings together (below 0.36 = 0.6^2),
+ * not at each. */
 static void energy_drift(void **state)
 {
     const wb_engine_ops *e = *state;
@@ -327,6 +350,10 @@ static void energy_drift(void **state)
     for (int k = 0; k < 3; ++k) drift[k] = energy_excursion(&d, e, dt / (1 << k), ENERGY_T, &E0);
     print_message("%s: energy excursion over %g s (E0 = %.6g J) at dt %.3g, %.3g, %.3g: %.3g %.3g %.3g J\n",
                   e->name, ENERGY_T, E0, dt, dt / 2, dt / 4, drift[0], drift[1], drift[2]);
+    if (e->flags & WB_ENGINE_SINGLE_PRECISION) {
+        assert_true(drift[2] < 0.36 * drift[0]);
+        return;
+    }
     assert_true(drift[1] < 0.6 * drift[0]);
     assert_true(drift[2] < 0.6 * drift[1]);
 }
@@ -578,7 +605,8 @@ static const double QD_FAR[4] = {0.3, -0.1, 1.0, -2.0};
 
 /* The engine put in state (q, qd) by its set_state hook reads back that
  * state (to 1e-12: a rigid-body engine computes q from its bodies, exact
- * to round-off), and can step from there. */
+ * to round-off; a single-precision library to its round-off,
+ * state_roundoff), and can step from there. */
 static void set_state_reads_back(void **state)
 {
     const wb_engine_ops *e = *state;
@@ -599,7 +627,7 @@ static void set_state_reads_back(void **state)
         wb_engine_destroy(&eng);
     }
     print_message("%s: largest |state read back - state set| %.3g\n", e->name, worst);
-    assert_true(worst < 1e-12);
+    assert_true(worst < state_roundoff(e, 1e-12));
 }
 
 /* The engine's own mass matrix, mapped to the paper's coordinates (its
@@ -750,7 +778,8 @@ static void metadata(void **state)
     assert_true((unsigned)e->mode < WB_NMODES);
     assert_true(strcmp(wb_engine_mode_name(e->mode), "?") != 0);
     const unsigned known = WB_ENGINE_ADAPTIVE | WB_ENGINE_THREAD_BOUND | WB_ENGINE_PROCESS_GLOBAL |
-                           WB_ENGINE_NATIVE_FORCE | WB_ENGINE_SOFT_FRICTION | WB_ENGINE_LOCATES_EVENTS;
+                           WB_ENGINE_NATIVE_FORCE | WB_ENGINE_SOFT_FRICTION | WB_ENGINE_LOCATES_EVENTS |
+                           WB_ENGINE_SINGLE_PRECISION;
     assert_int_equal(e->flags & ~known, 0);
     assert_true(e->create && e->advance && e->state && e->forces && e->destroy);
     assert_ptr_equal(wb_engine_find(e->name), e);

@@ -26,7 +26,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; fi
 packages=(build-essential cmake pkg-config dpkg-dev xz-utils
           libsundials-dev libinih-dev libcjson-dev libcmocka-dev clang
           libode-dev libccd-dev libbullet-dev g++ libmujoco-dev libsimbody-dev libdart-dev
-          libdart-utils-dev libdart-utils-urdf-dev libsdformat-dev liburdfdom-dev
+          libdart-utils-dev libdart-utils-urdf-dev libsdformat-dev liburdfdom-dev libbox2d-dev
           libplplot-dev plplot-driver-cairo fonts-dejavu-core liblapacke-dev
           libcmark-gfm-dev libcmark-gfm-extensions-dev
           libopenmpi-dev openmpi-bin libnlopt-dev libgsl-dev

@@ -571,6 +571,7 @@ cJSON *wb_engine_json(const wb_engine_ops *e)
     cJSON_AddBoolToObject(o, "thread_bound", (e->flags & WB_ENGINE_THREAD_BOUND) != 0);
     cJSON_AddBoolToObject(o, "process_global", (e->flags & WB_ENGINE_PROCESS_GLOBAL) != 0);
     cJSON_AddBoolToObject(o, "soft_friction", (e->flags & WB_ENGINE_SOFT_FRICTION) != 0);
+    cJSON_AddBoolToObject(o, "single_precision", (e->flags & WB_ENGINE_SINGLE_PRECISION) != 0);
     cJSON *ps = cJSON_AddArrayToObject(o, "params");
     for (int k = 0; k < e->nparams; ++k) {
         const wb_param_def *p = &e->params[k];

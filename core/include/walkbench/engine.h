@@ -63,11 +63,18 @@ enum {
                                              model, not the law's, so the
                                              gait need not converge to the
                                              reference's as dt shrinks */
-    WB_ENGINE_LOCATES_EVENTS = 1u << 5  /**< advance() stops at every guard
+    WB_ENGINE_LOCATES_EVENTS = 1u << 5, /**< advance() stops at every guard
                                              crossing and reports it (root-
                                              finding); without it the run
                                              loop detects crossings between
                                              steps and interpolates */
+    WB_ENGINE_SINGLE_PRECISION = 1u << 6 /**< the library keeps its state in
+                                             single precision (Box2D's
+                                             float): state() is rounded to
+                                             24 bits, ~1e-7 of the walker's
+                                             size, and whatever is derived
+                                             from it (the feet's geometry,
+                                             the law) carries that rounding */
 };
 
 /** Types of an engine parameter. */
