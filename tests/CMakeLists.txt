@@ -97,6 +97,7 @@ walkbench_test(test_mujoco NEEDS WALKBENCH_WITH_MUJOCO SOURCES ${wb_engines}/muj
 walkbench_test(test_simbody NEEDS WALKBENCH_WITH_SIMBODY LIBS walkbench_engine_simbody LABELS engine slow)
 walkbench_test(test_dart NEEDS WALKBENCH_WITH_DART SOURCES ${wb_engines}/dart/dart_probe.cpp
   LIBS walkbench_engine_dart dart LABELS engine)
+walkbench_test(test_box2d NEEDS WALKBENCH_WITH_BOX2D LIBS walkbench_engine_box2d LABELS engine)
 # the walker's URDF and SDF read by libsdformat, urdfdom and DART's loaders,
 # and the DART modes built from them
 walkbench_test(test_model_files NEEDS WALKBENCH_WITH_DART SOURCES model_files_probe.cpp

@@ -628,7 +628,7 @@ static void recommendation(wb_doc *d, const wb_bench_row *rows, int n, const eng
         wb_pick_sentence(what, sizeof what, p->final[t], p->nfinal[t], &p->choice[t], PICK_ACCURACY);
         if (what[0])
             wb_doc_para(d, "For a %.0f %% accuracy target (step length and period, on every scenario), of the "
-                        "3-D engines: %s.", 100 * wb_pick_targets[t], what);
+                        "engines: %s.", 100 * wb_pick_targets[t], what);
         else
             wb_doc_para(d, "For a %.0f %% accuracy target no 3-D engine and dt of this run qualifies.",
                         100 * wb_pick_targets[t]);

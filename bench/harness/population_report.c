@@ -504,7 +504,7 @@ static void pick_section(wb_doc *d, const wb_bench_pick *p)
         wb_pick_sentence(what, sizeof what, p->final[t], p->nfinal[t], &p->choice[t], PICK_ACCURACY);
         if (what[0])
             wb_doc_para(d, "For a %.0f %% accuracy target (step length and period within it on 90 %% of the "
-                        "walkers, a fall counted as a miss), of the 3-D engines: %s.", 100 * wb_pick_targets[t], what);
+                        "walkers, a fall counted as a miss), of the engines: %s.", 100 * wb_pick_targets[t], what);
         else
             wb_doc_para(d, "For a %.0f %% accuracy target no 3-D engine and dt of this population qualifies: none "
                         "walks 90 %% of the walkers within it.", 100 * wb_pick_targets[t]);
@@ -555,7 +555,7 @@ int wb_pop_write(const wb_pop_result *res, wb_error *err)
     int nd = 0;
     for (int r = 0; def && r < res->nruns; ++r)
         if (st[r].run->default_dt) def[nd++] = st[r];
-    /* the strips: the 3-D engines (the reference's error is 0 by definition) */
+    /* the strips: the engines (the reference's error is 0 by definition) */
     pop_stats *strip = calloc((size_t)res->nruns + 1, sizeof *strip);
     int nstrip = 0;
     for (int i = 0; strip && i < nd; ++i)

@@ -18,6 +18,16 @@
 // correction (nonlinear Gauss-Seidel).  Sleeping is off (a walker that
 // stops must be seen to stop, not frozen); continuous collision is
 // Box2D's default (on), which only box2d-rigid's feet and ground use.
+//
+// Box2D's world follows the walker (b2World::ShiftOrigin, Box2D's own tool
+// for large worlds): its origin is kept within 1/8 m of leg 1's centre of
+// mass, in shifts by multiples of 1/64 m, which are exact in float (a body
+// at p becomes p - s with no rounding); the adapter adds the origin, in
+// double, back to every position it reads.  Without it the walker's X
+// coordinate grows by 0.2-0.35 m a step, and a float at 8 m (Table I's 20 s)
+// rounds to 1e-6 m: each step's position increment h v (1e-5 m at h =
+// 2.5e-5 s) lost 5 % to rounding, and the gait measured worse as dt shrank
+// (docs/engines.md).
 
 #include "box2d_engine.h"
 
@@ -64,6 +74,7 @@ struct Engine {
     wb_engine_mode mode = WB_MODE_FORCED; // FORCED (box2d-forced) or DEFAULT (box2d-rigid)
     const char *name = "", *library = "";
     double dt = 0, liftoff = 0, t = 0;
+    double origin[2] = {0, 0}; // Box2D's world origin in the ramp frame [m] (ShiftOrigin)
     int vel_iters = 0, pos_iters = 0;
     long steps = 0;
     int fault = 0; // 1 + the wb_engine_call every one of which fails (0: none)
@@ -118,8 +129,8 @@ struct Engine {
     {
         const b2Vec2 hip = leg[0]->GetWorldPoint(b2Vec2(0.0f, (float)built.leg[0].c));
         const b2Vec2 v = leg[0]->GetLinearVelocityFromWorldPoint(hip);
-        q[WB_X0] = hip.x;
-        q[WB_Y0] = hip.y;
+        q[WB_X0] = origin[0] + hip.x;
+        q[WB_Y0] = origin[1] + hip.y;
         qd[WB_X0] = v.x;
         qd[WB_Y0] = v.y;
         for (int i = 0; i < 2; ++i) {
@@ -134,7 +145,7 @@ struct Engine {
         for (int i = 0; i < 2; ++i) {
             wb_body_state b;
             wb_leg_body(&built, i, q, qd, &b);
-            leg[i]->SetTransform(b2Vec2((float)b.com[0], (float)b.com[1]), (float)b.theta);
+            leg[i]->SetTransform(b2Vec2((float)(b.com[0] - origin[0]), (float)(b.com[1] - origin[1])), (float)b.theta);
             leg[i]->SetLinearVelocity(b2Vec2((float)b.v[0], (float)b.v[1]));
             leg[i]->SetAngularVelocity((float)b.omega);
         }
@@ -151,7 +162,7 @@ struct Engine {
             wb_foot_force ff;
             if (!wb_roles_loaded(roles, i) || !wb_law_at_state(&d, i, q, qd, &gc, &ff) || !(ff.N > 0)) continue;
             const b2Vec2 F((float)(ff.N * gc.normal[0] + ff.f), (float)(ff.N * gc.normal[1]));
-            leg[i]->ApplyForce(F, b2Vec2((float)gc.point[0], (float)gc.point[1]), false);
+            leg[i]->ApplyForce(F, b2Vec2((float)(gc.point[0] - origin[0]), (float)(gc.point[1] - origin[1])), false);
         }
     }
 
@@ -164,6 +175,18 @@ struct Engine {
             wb_ground_contact gc;
             wb_foot_contact_at(&d, i, q, qd, &gc, &out[i]);
         }
+    }
+
+    // The world's origin moved to within 1/8 m of leg 1's centre of mass,
+    // by a multiple of 1/64 m (exact: see the top of this file).
+    void follow()
+    {
+        const b2Vec2 c = leg[0]->GetPosition();
+        if (std::fabs(c.x) <= 0.125f && std::fabs(c.y) <= 0.125f) return;
+        const b2Vec2 s(std::round(c.x * 64.0f) / 64.0f, std::round(c.y * 64.0f) / 64.0f);
+        world->ShiftOrigin(s);
+        origin[0] += s.x;
+        origin[1] += s.y;
     }
 
     int footOf(const b2Fixture *f) const
@@ -199,8 +222,8 @@ void FootListener::PostSolve(b2Contact *contact, const b2ContactImpulse *impulse
         const double Px = sign * (pn * n.x + pt * t.x), Py = sign * (pn * n.y + pt * t.y);
         E->impulse[i][0] += Px;
         E->impulse[i][1] += Py;
-        E->moment[i][0] += Py * wm.points[k].x;
-        E->moment[i][1] += Py * wm.points[k].y;
+        E->moment[i][0] += Py * (E->origin[0] + wm.points[k].x);
+        E->moment[i][1] += Py * (E->origin[1] + wm.points[k].y);
         E->points[i] += pn > 0;
     }
 }
@@ -357,6 +380,7 @@ int box2d_create(const wb_engine_ops *self, const wb_desc *d, const wb_params *p
         E->pos_iters = (int)p->v[P_POS_ITERS];
         if (rigid) E->liftoff = p->v[P_LIFTOFF];
         build(*E);
+        E->follow();
         load_initial_roles(*E);
         *content = E.release();
         return WB_OK;
@@ -370,6 +394,7 @@ int box2d_advance(void *content, const wb_roles *roles, double t_stop, wb_locate
     return E->guarded(err, [&] {
         E->faulted(WB_CALL_ADVANCE);
         E->checkFinite("before b2World::Step");
+        E->follow();
         // dt, or the rest to t_stop when that is shorter -- or longer by no
         // more than rounding (no sliver of a step left for the next)
         const double h = t_stop - E->t <= E->dt * (1 + 1e-9) ? t_stop - E->t : E->dt;
