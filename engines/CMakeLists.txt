@@ -139,7 +139,7 @@ endif()
 
 if(WALKBENCH_WITH_BOX2D)
   walkbench_engine(box2d SOURCES box2d/box2d_engine.cpp
-    OPS wb_engine_box2d_forced wb_engine_box2d_rigid
+    OPS wb_engine_box2d_forced wb_engine_box2d_implicit wb_engine_box2d_rigid
     LIBS box2d::box2d
     DEFINITIONS WB_BOX2D_VERSION="${box2d_VERSION}")
 endif()

@@ -250,8 +250,11 @@ static void forces_contract(void **state)
      * friction row in an iteration whose normal impulse is zero, keeping its
      * earlier impulse: at the first step of a heel strike bullet-native
      * reads back N = 0 with 0.27 N of friction.  (Measured at the default
-     * dt; impulses below 3e-4 N s, invisible in the gait.) */
-    if (is_law_mode(e)) assert_true(C.worst_cone <= 1e-9);
+     * dt; impulses below 3e-4 N s, invisible in the gait.)  A
+     * single-precision library's forces are float's: 2^-24 of forces up to
+     * 500 N is 3e-5 N, and box2d-implicit's friction, the law's mu times
+     * the N its step gives, is iterated to 1e-5 of itself: 1e-4 N. */
+    if (is_law_mode(e)) assert_true(C.worst_cone <= ((e->flags & WB_ENGINE_SINGLE_PRECISION) ? 1e-4 : 1e-9));
 }
 
 /* The forces at t = 0, before any step, for the roles of t = 0.  Every

@@ -34,6 +34,7 @@
 #include <box2d/box2d.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -83,6 +84,13 @@ struct Engine {
     b2Body *leg[2] = {nullptr, nullptr};
     b2Fixture *foot[2] = {nullptr, nullptr}; // box2d-rigid's
     std::unique_ptr<FootListener> listener;
+    // box2d-implicit: the static body the feet's springs hang from, each
+    // loaded foot's spring over the current step, and the law's friction
+    // applied with it
+    b2Body *anchor = nullptr;
+    b2DistanceJoint *spring[2] = {nullptr, nullptr};
+    double friction[2] = {0, 0}, mu[2] = {0, 0}, delta_floor = 0;
+    long passes = 0, pulls = 0; // box2d-implicit: Box2D steps taken, springs dropped for pulling
     bool loaded[2] = {false, false};
     // box2d-rigid, over the current step: the impulse on each foot [N s]
     // (X, Y), its normal part times each point (for the centre of
@@ -166,6 +174,104 @@ struct Engine {
         }
     }
 
+    // Before a box2d-implicit step: each loaded foot in the ground where
+    // the law pushes gets the law's spring-damper at its depth
+    // (wb_native_spring) as a soft b2DistanceJoint from a point SPRING_ARM
+    // below its contact point to the contact point, rest length
+    // SPRING_ARM + delta (its elastic force kp delta up, its damper
+    // kd delta_dot), which Box2D solves implicitly with the step (its soft
+    // constraint: the spring-damper at the step's end); the law's friction
+    // at that state is applied as a force.
+    static constexpr double SPRING_ARM = 0.1; // [m]: short, so that float resolves delta in its length
+    void springs(const wb_roles *roles)
+    {
+        double q[4], qd[4];
+        paper(q, qd);
+        for (int i = 0; i < 2; ++i) {
+            if (spring[i]) world->DestroyJoint(spring[i]);
+            spring[i] = nullptr;
+            friction[i] = 0;
+            wb_ground_contact gc;
+            wb_foot_force ff;
+            double kp, kd;
+            if (!d.contact.enabled || !wb_roles_loaded(roles, i) || !wb_law_at_state(&d, i, q, qd, &gc, &ff) ||
+                !(ff.N > 0) || !wb_native_spring(&d.contact, gc.depth, delta_floor, &kp, &kd))
+                continue;
+            const b2Vec2 p((float)(gc.point[0] - origin[0]), (float)(gc.point[1] - origin[1]));
+            b2DistanceJointDef jd;
+            jd.Initialize(anchor, leg[i], p - b2Vec2(0.0f, (float)SPRING_ARM), p);
+            jd.length = (float)(SPRING_ARM + gc.depth);
+            jd.minLength = 0.0f;
+            jd.maxLength = FLT_MAX;
+            jd.stiffness = (float)kp;
+            jd.damping = (float)kd;
+            spring[i] = static_cast<b2DistanceJoint *>(world->CreateJoint(&jd));
+            mu[i] = ff.f / ff.N;
+            friction[i] = ff.f;
+        }
+    }
+
+    // A Box2D joint is two-sided: a spring whose step ended pulling (its
+    // damper, at a lift-off) did what the law's ground never does (N =
+    // max(0, ...)).  So a box2d-implicit step is taken again from the same
+    // state without the springs that pulled (the law's clamp, as an
+    // implicit contact's complementarity drops the row), their friction
+    // with them: the bodies' state is float, put back exactly.  And the
+    // friction is the law's mu(vt) at the step's start times the spring's
+    // N over the step, which the step itself gives: the step is taken again
+    // with the friction of the last one's N until the two agree to
+    // FRICTION_TOL of the friction (float's resolution of an impulse, with
+    // a margin), at most MAX_PASSES times.
+    struct Saved {
+        b2Vec2 p, v;
+        float a, w;
+    };
+    void save(Saved s[2]) const
+    {
+        for (int i = 0; i < 2; ++i)
+            s[i] = {leg[i]->GetPosition(), leg[i]->GetLinearVelocity(), leg[i]->GetAngle(),
+                    leg[i]->GetAngularVelocity()};
+    }
+    void restore(const Saved s[2])
+    {
+        for (int i = 0; i < 2; ++i) {
+            leg[i]->SetTransform(s[i].p, s[i].a);
+            leg[i]->SetLinearVelocity(s[i].v);
+            leg[i]->SetAngularVelocity(s[i].w);
+        }
+    }
+    static constexpr double FRICTION_TOL = 1e-5;
+    static constexpr int MAX_PASSES = 12;
+    void stepImplicit(double h, double N[2])
+    {
+        Saved s[2];
+        save(s);
+        for (int pass = 1;; ++pass) {
+            for (int i = 0; i < 2; ++i)
+                if (spring[i]) leg[i]->ApplyForce(b2Vec2((float)friction[i], 0.0f), spring[i]->GetAnchorB(), false);
+            world->Step((float)h, vel_iters, pos_iters);
+            passes++;
+            bool again = false;
+            for (int i = 0; i < 2; ++i) {
+                N[i] = spring[i] ? spring[i]->GetReactionForce((float)(1.0 / h)).y : 0.0;
+                if (!spring[i]) continue;
+                if (!(N[i] > 0)) {
+                    world->DestroyJoint(spring[i]);
+                    spring[i] = nullptr;
+                    friction[i] = 0;
+                    pulls++;
+                    again = true;
+                } else if (std::fabs(mu[i] * N[i] - friction[i]) > FRICTION_TOL * std::fabs(mu[i] * N[i]) &&
+                           pass < MAX_PASSES) {
+                    friction[i] = mu[i] * N[i];
+                    again = true;
+                }
+            }
+            if (!again) return;
+            restore(s);
+        }
+    }
+
     // Each foot's geometry now, with no force (the core's, from the state).
     void geometry(wb_foot_force out[2]) const
     {
@@ -230,6 +336,7 @@ void FootListener::PostSolve(b2Contact *contact, const b2ContactImpulse *impulse
 
 enum { P_DT, P_VEL_ITERS, P_POS_ITERS, NPARAMS_FORCED };
 enum { P_LIFTOFF = NPARAMS_FORCED, NPARAMS_RIGID };
+enum { P_FLOOR = NPARAMS_FORCED, NPARAMS_IMPLICIT };
 
 #define BOX2D_DT_PARAM(DEF, HI, HELP)                                                                         \
     {.name = "dt", .unit = "s", .type = WB_PARAM_REAL, .def = DEF, .lo = 1e-7, .hi = HI, .choices = nullptr,  \
@@ -244,6 +351,11 @@ const wb_param_def forced_params[NPARAMS_FORCED] = {
                       "b2World::Step's velocityIterations (Box2D's manual: 8; only the hip joint is solved)"),
     BOX2D_ITERS_PARAM("position_iterations", WB_BOX2D_FORCED_POS_ITERS,
                       "b2World::Step's positionIterations (Box2D's manual: 3)")};
+const wb_param_def implicit_params[NPARAMS_IMPLICIT] = {
+    forced_params[0], forced_params[1], forced_params[2],
+    {.name = "delta_floor", .unit = "m", .type = WB_PARAM_REAL, .def = WB_NATIVE_DELTA_FLOOR, .lo = 0, .hi = 1e-3,
+     .choices = nullptr, .help = "the spring's stiffness evaluated at no less than this depth (adapter.h's onset floor)",
+     .flags = 0, .fit_lo = 0, .fit_hi = 0}};
 const wb_param_def rigid_params[NPARAMS_RIGID] = {
     BOX2D_DT_PARAM(WB_BOX2D_RIGID_DT, 0.5,
                    "fixed time step (b2World::Step's timeStep; the RL walkers' 1/50 s: Gymnasium's FPS = 50)"),
@@ -290,7 +402,11 @@ void build(Engine &E)
     E.world = std::make_unique<b2World>(b2Vec2((float)(d.g * std::sin(d.gamma)), (float)(-d.g * std::cos(d.gamma))));
     E.world->SetAllowSleeping(false);
     for (int i = 0; i < 2; ++i) E.leg[i] = make_leg(*E.world, E.built, i);
-    if (E.mode != WB_MODE_FORCED) {
+    if (E.mode == WB_MODE_IMPLICIT) {
+        b2BodyDef ad;
+        E.anchor = E.world->CreateBody(&ad);
+    }
+    if (E.mode == WB_MODE_DEFAULT) {
         // the feet: a circle of radius r, l - r below the hip (l - r - c
         // below the centre of mass), friction mud, restitution 0
         for (int i = 0; i < 2; ++i) {
@@ -349,7 +465,7 @@ bool finite_state(const double q[4], const double qd[4])
 
 int box2d_create(const wb_engine_ops *self, const wb_desc *d, const wb_params *p, void **content, wb_error *err)
 {
-    const bool rigid = self->mode != WB_MODE_FORCED;
+    const bool rigid = self->mode == WB_MODE_DEFAULT;
     for (int i = 0; i < 2; ++i)
         if (!(d->leg[i].J > 0))
             return wb_fail(err, WB_ERR_INPUT, "%s: leg %d has J = 0; a Box2D body needs J > 0", self->name, i + 1);
@@ -379,6 +495,7 @@ int box2d_create(const wb_engine_ops *self, const wb_desc *d, const wb_params *p
         E->vel_iters = (int)p->v[P_VEL_ITERS];
         E->pos_iters = (int)p->v[P_POS_ITERS];
         if (rigid) E->liftoff = p->v[P_LIFTOFF];
+        if (self->mode == WB_MODE_IMPLICIT) E->delta_floor = p->v[P_FLOOR];
         build(*E);
         E->follow();
         load_initial_roles(*E);
@@ -400,6 +517,8 @@ int box2d_advance(void *content, const wb_roles *roles, double t_stop, wb_locate
         const double h = t_stop - E->t <= E->dt * (1 + 1e-9) ? t_stop - E->t : E->dt;
         if (E->mode == WB_MODE_FORCED) {
             if (E->d.contact.enabled) E->applyLaw(roles);
+        } else if (E->mode == WB_MODE_IMPLICIT) {
+            E->springs(roles);
         } else {
             for (int i = 0; i < 2; ++i) {
                 E->loaded[i] = E->d.contact.enabled && wb_roles_loaded(roles, i);
@@ -408,9 +527,25 @@ int box2d_advance(void *content, const wb_roles *roles, double t_stop, wb_locate
             }
             E->geometry(E->applied);
         }
-        E->world->Step((float)h, E->vel_iters, E->pos_iters); // clears the applied forces after it
+        double N[2] = {0, 0};
+        if (E->mode == WB_MODE_IMPLICIT)
+            E->stepImplicit(h, N);
+        else
+            E->world->Step((float)h, E->vel_iters, E->pos_iters); // clears the applied forces after it
         E->checkFinite("after b2World::Step");
-        if (E->mode != WB_MODE_FORCED)
+        if (E->mode == WB_MODE_IMPLICIT) {
+            // the springs' forces over the step (Box2D's joint feedback),
+            // with the geometry of the step's end
+            E->geometry(E->applied);
+            for (int i = 0; i < 2; ++i) {
+                if (!E->spring[i]) continue;
+                wb_foot_force &a = E->applied[i];
+                a.N = N[i];
+                a.f = E->friction[i];
+                a.contacts = 1;
+            }
+        }
+        if (E->mode == WB_MODE_DEFAULT)
             for (int i = 0; i < 2; ++i) {
                 wb_foot_force &a = E->applied[i];
                 a.f = E->impulse[i][0] / h;
@@ -449,7 +584,7 @@ int box2d_forces(const void *content, const wb_roles *roles, wb_foot_force out[2
     return E->guarded(err, [&] {
         E->faulted(WB_CALL_FORCES);
         E->checkFinite("reading the forces");
-        if (E->mode != WB_MODE_FORCED) {
+        if (E->mode != WB_MODE_FORCED && E->steps > 0) {
             for (int i = 0; i < 2; ++i) out[i] = E->applied[i];
             return WB_OK;
         }
@@ -489,6 +624,8 @@ int box2d_stats(const void *content, wb_stat *out, int max)
                            {"steps", (double)E->steps},
                            {"velocity_iterations", (double)E->vel_iters},
                            {"position_iterations", (double)E->pos_iters},
+                           {"box2d_steps_per_step", E->steps ? (double)E->passes / (double)E->steps : 0.0},
+                           {"springs_dropped", (double)E->pulls},
                            {"contacts_per_foot_max", (double)E->contacts_max}};
     int n = 0;
     for (; n < (int)(sizeof all / sizeof all[0]) && n < max; ++n) out[n] = all[n];
@@ -541,6 +678,10 @@ extern "C" {
 
 BOX2D_ENGINE(wb_engine_box2d_forced, "box2d-forced", WB_MODE_FORCED, 0u, forced_params, nullptr,
              "two bodies and a b2RevoluteJoint in Box2D's plane, the law by b2Body::ApplyForce before each step");
+BOX2D_ENGINE(wb_engine_box2d_implicit, "box2d-implicit", WB_MODE_IMPLICIT, WB_ENGINE_NATIVE_FORCE, implicit_params,
+             nullptr,
+             "the law's spring-damper at each foot as a soft b2DistanceJoint (solved implicitly), its friction a "
+             "force");
 BOX2D_ENGINE(wb_engine_box2d_rigid, "box2d-rigid", WB_MODE_DEFAULT, WB_ENGINE_NATIVE_FORCE, rigid_params,
              box2d_forces_at_start,
              "Box2D's rigid contact as the RL walkers get it (50 Hz, 180/60 iterations, friction mud), feet "

@@ -74,6 +74,7 @@ extern "C" {
 #define WB_BOX2D_LIFTOFF 1e-4
 
 extern const wb_engine_ops wb_engine_box2d_forced;
+extern const wb_engine_ops wb_engine_box2d_implicit;
 extern const wb_engine_ops wb_engine_box2d_rigid;
 
 #ifdef __cplusplus
