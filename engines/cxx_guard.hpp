@@ -10,6 +10,7 @@
 
 #include <exception>
 
+#include "walkbench/engine.h"
 #include "walkbench/error.h"
 
 namespace wb {
@@ -25,6 +26,16 @@ template <class Body> int guarded(const char *name, const char *library, wb_erro
     } catch (...) {
         return wb_fail(err, WB_ERR_SOLVER, "%s: %s: an unknown C++ exception", name, library);
     }
+}
+
+/// The fault hook (engine.h) of a C++ adapter whose content type E keeps
+/// the call that is to fail as `int fault`, 1 + its wb_engine_call (0:
+/// none): the adapter's hooks check it and make the library fail there.
+template <class E> int record_fault(void *content, wb_engine_call call, wb_error *err) noexcept
+{
+    (void)err;
+    static_cast<E *>(content)->fault = 1 + (int)call;
+    return WB_OK;
 }
 
 } // namespace wb

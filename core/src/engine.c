@@ -56,6 +56,13 @@ int wb_engine_forces(const wb_engine *e, const wb_roles *roles, wb_foot_force ou
     return rc;
 }
 
+int wb_stats_copy(const wb_stat *all, int n, wb_stat *out, int max)
+{
+    int k = 0;
+    for (; k < n && k < max; ++k) out[k] = all[k];
+    return k;
+}
+
 int wb_engine_stats(const wb_engine *e, wb_stat *out, int max)
 {
     return e->ops->stats ? e->ops->stats(e->content, out, max) : 0;

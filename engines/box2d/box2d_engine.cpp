@@ -627,9 +627,7 @@ int box2d_stats(const void *content, wb_stat *out, int max)
                            {"box2d_steps_per_step", E->steps ? (double)E->passes / (double)E->steps : 0.0},
                            {"springs_dropped", (double)E->pulls},
                            {"contacts_per_foot_max", (double)E->contacts_max}};
-    int n = 0;
-    for (; n < (int)(sizeof all / sizeof all[0]) && n < max; ++n) out[n] = all[n];
-    return n;
+    return wb_stats_copy(all, (int)(sizeof all / sizeof all[0]), out, max);
 }
 
 // Exactly 0 by construction: Box2D's world is the plane itself, its bodies
@@ -651,12 +649,6 @@ int box2d_set_state(void *content, const double q[4], const double qd[4], wb_err
     });
 }
 
-int box2d_fault(void *content, wb_engine_call call, wb_error *err)
-{
-    (void)err;
-    static_cast<Engine *>(content)->fault = 1 + (int)call;
-    return WB_OK;
-}
 
 } // namespace
 
@@ -673,7 +665,7 @@ extern "C" {
                                .forces = box2d_forces, .destroy = box2d_destroy, .forces_at_start = AT_START,    \
                                .stats = box2d_stats, .planarity = box2d_planarity, .native_constants = nullptr,  \
                                .mass_matrix = nullptr, .set_state = box2d_set_state, .snippets = nullptr,        \
-                               .snippet_read = nullptr, .model_file = nullptr, .fault = box2d_fault,             \
+                               .snippet_read = nullptr, .model_file = nullptr, .fault = wb::record_fault<Engine>,             \
                                .sens_start = nullptr, .sens = nullptr}
 
 BOX2D_ENGINE(wb_engine_box2d_forced, "box2d-forced", WB_MODE_FORCED, 0u, forced_params, nullptr,

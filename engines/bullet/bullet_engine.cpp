@@ -504,12 +504,6 @@ static int bta_set_state(void *content, const double q[4], const double qd[4], w
     });
 }
 
-static int bta_fault(void *content, wb_engine_call call, wb_error *err)
-{
-    (void)err;
-    static_cast<Engine *>(content)->fault = 1 + (int)call;
-    return WB_OK;
-}
 
 static int bta_stats(const void *content, wb_stat *out, int max)
 {
@@ -555,7 +549,7 @@ static void bta_destroy(void *content)
                                .forces = bta_forces, .destroy = bta_destroy, .forces_at_start = AT_START,     \
                                .stats = bta_stats, .planarity = bta_planarity, .native_constants = nullptr,   \
                                .mass_matrix = nullptr, .set_state = bta_set_state, .snippets = SNIPPETS,     \
-                               .snippet_read = SNIPPET_READ, .model_file = FILE, .fault = bta_fault, \
+                               .snippet_read = SNIPPET_READ, .model_file = FILE, .fault = wb::record_fault<Engine>, \
                                .sens_start = nullptr, .sens = nullptr}
 
 BULLET_ENGINE(wb_engine_bullet_forced, "bullet-forced", bta::RIGID, WB_MODE_FORCED, 0u, forced_params,

@@ -754,9 +754,7 @@ int dart_stats(const void *content, wb_stat *out, int max)
 {
     const Engine *E = static_cast<const Engine *>(content);
     const wb_stat all[] = {{"dt_s", E->dt}, {"steps", (double)E->steps}, {"contacts_per_foot_max", (double)E->contacts_max}};
-    int n = 0;
-    for (; n < (int)(sizeof all / sizeof all[0]) && n < max; ++n) out[n] = all[n];
-    return n;
+    return wb_stats_copy(all, (int)(sizeof all / sizeof all[0]), out, max);
 }
 
 // The largest |z| [m] of the legs' frames and out-of-plane tilt of their Z
@@ -813,12 +811,6 @@ int dart_set_state(void *content, const double q[4], const double qd[4], wb_erro
     });
 }
 
-int dart_fault(void *content, wb_engine_call call, wb_error *err)
-{
-    (void)err;
-    static_cast<Engine *>(content)->fault = 1 + (int)call;
-    return WB_OK;
-}
 
 } // namespace
 
@@ -838,7 +830,7 @@ extern "C" {
                                .destroy = dart_destroy, .forces_at_start = AT_START, .stats = dart_stats,         \
                                .planarity = dart_planarity, .native_constants = nullptr,                          \
                                .mass_matrix = dart_mass_matrix, .set_state = dart_set_state, .snippets = nullptr, \
-                               .snippet_read = nullptr, .model_file = dart_model_file, .fault = dart_fault, \
+                               .snippet_read = nullptr, .model_file = dart_model_file, .fault = wb::record_fault<Engine>, \
                                .sens_start = nullptr, .sens = nullptr}
 
 DART_ENGINE(wb_engine_dart_forced, "dart-forced", WB_MODE_FORCED, 0u, forced_params, nullptr,

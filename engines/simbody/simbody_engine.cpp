@@ -556,7 +556,7 @@ static int sb_stats(const void *content, wb_stat *out, int max)
                                {"realizations", (double)I.getNumRealizations()},
                                {"reinitializations", (double)E->reinits},
                                {"events_located", (double)E->located}};
-        for (; n < (int)(sizeof all / sizeof all[0]) && n < max; ++n) out[n] = all[n];
+        n = wb_stats_copy(all, (int)(sizeof all / sizeof all[0]), out, max);
         return WB_OK;
     });
     return n;

@@ -372,6 +372,9 @@ int wb_engine_state(const wb_engine *e, double *t, double q[4], double qd[4], wb
  *  the roles do not load carry no force. */
 int wb_engine_forces(const wb_engine *e, const wb_roles *roles, wb_foot_force out[2], wb_error *err);
 int wb_engine_stats(const wb_engine *e, wb_stat *out, int max);
+/** Copies the first min(n, max) of a stats hook's n statistics all[] to
+ *  out and returns how many: a stats hook's answer. */
+int wb_stats_copy(const wb_stat *all, int n, wb_stat *out, int max);
 double wb_engine_planarity(const wb_engine *e);
 int wb_engine_native_constants(const wb_engine *e, wb_native_const *out, int max);
 int wb_engine_mass_matrix(const wb_engine *e, double M[4][4], wb_error *err);
