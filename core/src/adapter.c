@@ -115,6 +115,14 @@ int wb_law_at_state(const wb_desc *d, int leg, const double q[4], const double q
     return 1;
 }
 
+void wb_law_at_feet(const wb_desc *d, const double q[4], const double qd[4], wb_foot_force out[2])
+{
+    for (int i = 0; i < 2; ++i) {
+        wb_ground_contact gc;
+        wb_law_at_state(d, i, q, qd, &gc, &out[i]);
+    }
+}
+
 int wb_native_spring(const wb_contact *c, double delta, double floor, double *kp, double *kd)
 {
     const double de = fmax(delta, floor);

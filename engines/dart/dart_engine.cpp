@@ -725,10 +725,7 @@ int dart_forces(const void *content, const wb_roles *roles, wb_foot_force out[2]
         }
         double q[4], qd[4];
         E->paper(q, qd);
-        for (int i = 0; i < 2; ++i) {
-            wb_ground_contact gc;
-            E->law(i, q, qd, gc, out[i]);
-        }
+        wb_law_at_feet(&E->d, q, qd, out);
         return WB_OK;
     });
 }

@@ -509,10 +509,7 @@ static int sb_forces(const void *content, const wb_roles *roles, wb_foot_force o
         }
         double q[4], qd[4];
         E->paper(s, q, qd);
-        for (int i = 0; i < 2; ++i) {
-            wb_ground_contact gc;
-            wb_law_at_state(&E->d, i, q, qd, &gc, &out[i]);
-        }
+        wb_law_at_feet(&E->d, q, qd, out);
         return WB_OK;
     });
 }

@@ -134,6 +134,10 @@ int wb_foot_contact_at(const wb_desc *d, int leg, const double q[4], const doubl
 int wb_law_at_state(const wb_desc *d, int leg, const double q[4], const double qd[4], wb_ground_contact *gc,
                     wb_foot_force *ff);
 
+/** wb_law_at_state at both feet, into out[0] and out[1]: a forced mode's
+ *  forces() for an engine whose state is the paper's.  Pure. */
+void wb_law_at_feet(const wb_desc *d, const double q[4], const double qd[4], wb_foot_force out[2]);
+
 /* ---- the native spring-damper ------------------------------------------------- */
 
 /** The default onset floor of a native contact's spring [m]: the smallest
