@@ -45,11 +45,10 @@ extern const double paper_c[PAPER_NC];            /* Fig. 14 */
 extern const double paper_mu[PAPER_NMU][2];       /* Fig. 15: mus, mud [-] */
 extern const double paper_rigid_k[PAPER_NRIGID];  /* with c = 1e4 k */
 
-/* The engines whose contact is the paper's law applied as a force, for
- * the headline claims on every engine ("reference" among them). */
 /* The engines whose headline claims are checked: the reference and every
- * mode that imposes the law (forced and implicit), from the registry. */
-enum { PAPER_NFORCED = 16 };
+ * mode that imposes the law (forced and implicit), from the registry: 16
+ * in a build with every family (Box2D's two made it 16), room for 8 more. */
+enum { PAPER_NFORCED = 24 };
 int paper_forced(const wb_engine_ops *out[PAPER_NFORCED]);
 
 /* The scenarios every part starts from, loaded once. */
