@@ -17,7 +17,7 @@ option(WALKBENCH_WITH_BULLET "Build the Bullet engines (bullet-forced, bullet-na
 option(WALKBENCH_WITH_MUJOCO "Build the MuJoCo engines (mujoco-forced, mujoco-native, mujoco-native-fixed, mujoco-default)" ON)
 option(WALKBENCH_WITH_SIMBODY "Build the Simbody engines (simbody-forced, simbody-native; libsimbody-dev 3.7, a static CVODE)" ON)
 option(WALKBENCH_WITH_DART "Build the DART engines (dart-forced, dart-rigid, dart-urdf-forced, dart-sdf-forced, dart-urdf-rigid, dart-sdf-rigid; libdart-dev, libdart-utils-dev, libdart-utils-urdf-dev 6.12; the tests: libsdformat-dev 12, liburdfdom-dev)" ON)
-option(WALKBENCH_WITH_BOX2D "Build the Box2D engines (box2d-forced, box2d-rigid; libbox2d-dev 2.4.1)" ON)
+option(WALKBENCH_WITH_BOX2D "Build the Box2D engines (box2d-forced, box2d-implicit, box2d-rigid; libbox2d-dev 2.4.1)" ON)
 option(WALKBENCH_PYTHON "Build the Python package walkbench (python/; python3-dev, python3-numpy); with WALKBENCH_TOOLS" ON)
 option(WALKBENCH_TESTS "Build the test suite (cmocka, run by ctest)" ON)
 option(WALKBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
