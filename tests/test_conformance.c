@@ -323,7 +323,7 @@ static void forces_at_t0(void **state)
  * error, which grows as dt shrinks (more steps, each rounding its position
  * increment h v, ~1e-5 m, to float's 24 bits of a coordinate of ~0.3 m:
  * 1e-3 of it) and parts the sliding runs the same way: box2d-forced gives
- * 0.0200, 0.0121, 0.00471 J where the double-precision forced modes give
+ * 0.0202, 0.0120, 0.00475 J where the double-precision forced modes give
  * 0.0194, 0.0097, 0.0049 J.  Its excursion must shrink at least like a
  * first-order method over the two halvings together (below 0.36 = 0.6^2),
  * not at each. */

@@ -123,6 +123,14 @@ void wb_law_at_feet(const wb_desc *d, const double q[4], const double qd[4], wb_
     }
 }
 
+void wb_feet_contact_at(const wb_desc *d, const double q[4], const double qd[4], wb_foot_force out[2])
+{
+    for (int i = 0; i < 2; ++i) {
+        wb_ground_contact gc;
+        wb_foot_contact_at(d, i, q, qd, &gc, &out[i]);
+    }
+}
+
 int wb_native_spring(const wb_contact *c, double delta, double floor, double *kp, double *kd)
 {
     const double de = fmax(delta, floor);

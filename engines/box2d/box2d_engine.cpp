@@ -160,7 +160,7 @@ struct Engine {
     }
 
     // Before a forced step: the law's force at each loaded foot, at its
-    // contact point.
+    // contact point (none with [contact] off: wb_law_at_state).
     void applyLaw(const wb_roles *roles)
     {
         double q[4], qd[4];
@@ -194,8 +194,8 @@ struct Engine {
             wb_ground_contact gc;
             wb_foot_force ff;
             double kp, kd;
-            if (!d.contact.enabled || !wb_roles_loaded(roles, i) || !wb_law_at_state(&d, i, q, qd, &gc, &ff) ||
-                !(ff.N > 0) || !wb_native_spring(&d.contact, gc.depth, delta_floor, &kp, &kd))
+            if (!wb_roles_loaded(roles, i) || !wb_law_at_state(&d, i, q, qd, &gc, &ff) || !(ff.N > 0) ||
+                !wb_native_spring(&d.contact, gc.depth, delta_floor, &kp, &kd))
                 continue;
             const b2Vec2 p((float)(gc.point[0] - origin[0]), (float)(gc.point[1] - origin[1]));
             b2DistanceJointDef jd;
@@ -242,6 +242,8 @@ struct Engine {
     }
     static constexpr double FRICTION_TOL = 1e-5;
     static constexpr int MAX_PASSES = 12;
+    // One box2d-implicit step of h (springs() made them), taken again as
+    // above; N[i] is spring i's read-back normal force [N] (0: none).
     void stepImplicit(double h, double N[2])
     {
         Saved s[2];
@@ -253,8 +255,9 @@ struct Engine {
             passes++;
             bool again = false;
             for (int i = 0; i < 2; ++i) {
-                N[i] = spring[i] ? spring[i]->GetReactionForce((float)(1.0 / h)).y : 0.0;
+                N[i] = 0;
                 if (!spring[i]) continue;
+                N[i] = spring[i]->GetReactionForce((float)(1.0 / h)).y;
                 if (!(N[i] > 0)) {
                     world->DestroyJoint(spring[i]);
                     spring[i] = nullptr;
@@ -277,10 +280,7 @@ struct Engine {
     {
         double q[4], qd[4];
         paper(q, qd);
-        for (int i = 0; i < 2; ++i) {
-            wb_ground_contact gc;
-            wb_foot_contact_at(&d, i, q, qd, &gc, &out[i]);
-        }
+        wb_feet_contact_at(&d, q, qd, out);
     }
 
     // The world's origin moved to within 1/8 m of leg 1's centre of mass,
@@ -516,7 +516,7 @@ int box2d_advance(void *content, const wb_roles *roles, double t_stop, wb_locate
         // more than rounding (no sliver of a step left for the next)
         const double h = t_stop - E->t <= E->dt * (1 + 1e-9) ? t_stop - E->t : E->dt;
         if (E->mode == WB_MODE_FORCED) {
-            if (E->d.contact.enabled) E->applyLaw(roles);
+            E->applyLaw(roles);
         } else if (E->mode == WB_MODE_IMPLICIT) {
             E->springs(roles);
         } else {

@@ -504,7 +504,6 @@ static int bta_set_state(void *content, const double q[4], const double qd[4], w
     });
 }
 
-
 static int bta_stats(const void *content, wb_stat *out, int max)
 {
     const Engine *E = static_cast<const Engine *>(content);

@@ -218,13 +218,6 @@ struct Engine {
         }
     }
 
-    // Foot i's contact with the ground at (q, qd) by the core's geometry
-    // (adapter.h); returns 1 when it is in the ground.
-    int footContact(int i, const double q[4], const double qd[4], wb_ground_contact &gc, wb_foot_force &ff) const
-    {
-        return wb_foot_contact_at(&d, i, q, qd, &gc, &ff);
-    }
-
     // The core's law at foot i (whatever its role); returns 1 when the foot
     // is in the ground, with (N, f) in ff.
     int law(int i, const double q[4], const double qd[4], wb_ground_contact &gc, wb_foot_force &ff) const
@@ -258,10 +251,7 @@ struct Engine {
     {
         double q[4], qd[4];
         paper(q, qd);
-        for (int i = 0; i < 2; ++i) {
-            wb_ground_contact gc;
-            footContact(i, q, qd, gc, out[i]);
-        }
+        wb_feet_contact_at(&d, q, qd, out);
     }
 
     // After a rigid step: the forces DART's contacts applied to each foot.
@@ -807,7 +797,6 @@ int dart_set_state(void *content, const double q[4], const double qd[4], wb_erro
         return WB_OK;
     });
 }
-
 
 } // namespace
 

@@ -138,6 +138,11 @@ int wb_law_at_state(const wb_desc *d, int leg, const double q[4], const double q
  *  forces() for an engine whose state is the paper's.  Pure. */
 void wb_law_at_feet(const wb_desc *d, const double q[4], const double qd[4], wb_foot_force out[2]);
 
+/** wb_foot_contact_at at both feet, into out[0] and out[1]: each foot's
+ *  geometry with no force (a rigid contact's before its solver runs).
+ *  Pure. */
+void wb_feet_contact_at(const wb_desc *d, const double q[4], const double qd[4], wb_foot_force out[2]);
+
 /* ---- the native spring-damper ------------------------------------------------- */
 
 /** The default onset floor of a native contact's spring [m]: the smallest
